@@ -163,6 +163,30 @@ def test_adaptive_force_tracking_setpoint_is_eq6() -> None:
     assert t["g_h"][0] == pytest.approx(0.25 * 3.0 / 15.0)
 
 
+def test_adaptive_force_tracking_held_steps_do_not_adapt() -> None:
+    iiwa = imp.Model.builtin("kuka_iiwa14")
+    q = np.array([0.0, 0.6, 0.0, -1.3, 0.0, -0.9, 0.0])
+    qd = np.array([0.0, 0.05, 0.0, -0.02, 0.0, 0.01, 0.0])
+    kw = dict(stiffness=2500.0, mass=10.0, alpha=0.1, h0=0.25, omega_f=12.56)
+    a, b = imp.AdaptiveForceTracking(iiwa, **kw), imp.AdaptiveForceTracking(iiwa, **kw)
+    w = np.array([3.0, 0, 0, 0, 0, 0])
+    first = a.update(q, qd, [15.0, 0.0, 0.0], dt=1e-3, wrench=w)
+    b.update(q, qd, [15.0, 0.0, 0.0], dt=1e-3, wrench=w)
+    # Same state, same set-point: the held step is the update's inner impedance step.
+    held = a.update_held(q, qd, dt=1e-3)
+    np.testing.assert_allclose(held.tau, first.tau, rtol=1e-12, atol=1e-12)
+    for k, v in first.terms.items():
+        np.testing.assert_array_equal(held.terms[k], v)
+    moved = a.update_held(q + 0.01, qd, dt=1e-3)
+    assert not np.allclose(moved.tau, first.tau)
+    # The next update is the one a controller without held steps computes.
+    na = a.update(q, qd, [15.0, 0.0, 0.0], dt=1e-3, wrench=w)
+    nb = b.update(q, qd, [15.0, 0.0, 0.0], dt=1e-3, wrench=w)
+    np.testing.assert_array_equal(na.terms["g_pf"], nb.terms["g_pf"])
+    with pytest.raises(imp.ShapeError):
+        a.update_held(q[:3], qd, dt=1e-3)
+
+
 def test_cooperative_impedance_runs_two_arms() -> None:
     ur5 = imp.Model.builtin("ur5")
     q = [np.array([0.0, -1.2, 1.5, -1.9, -1.57, 0.0])] * 2

@@ -113,29 +113,45 @@ fn find<'a>(runs: &'a [Value], base: &str, omega: f64, controller: &str, alpha: 
 }
 
 #[test]
-fn compliant_base_adaptive_law_tracks_without_overshoot_below_2_hz() {
+fn compliant_base_adaptive_law_tracks_without_overshoot_at_the_filter_bandwidth() {
     let m = run("compliant-base", &[]);
     let runs = m["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 21);
     for r in runs {
-        assert!(num(r, "steady_error_n") < 0.05, "{r}");
+        // Every run settles on f_d to 1 %; on the linear base to 0.05 N.
+        let limit = if r["base"] == "linear" { 0.05 } else { 0.15 };
+        assert!(num(r, "steady_error_n") < limit, "{r}");
     }
-    // Linear base, ω_f = 3.14 and 6.28: no overshoot, and the response reaches the filter's
-    // bandwidth (ω_f/2π) at 3.14.
-    for w in [3.14, 6.28] {
+    // S4's targets on the linear base: no overshoot (≤ 1 %) for every ω_f, and the closed loop
+    // reaches the 2 Hz of the reference filter at ω_f = 12.56 (≥ 1.8 Hz; ω_f/2π at 3.14).
+    for w in [3.14, 6.28, 12.56] {
         let r = find(runs, "linear", w, "adaptive", Some(0.1));
         assert!(num(r, "overshoot_pct") <= 1.0, "{r}");
     }
+    let fast = find(runs, "linear", 12.56, "adaptive", Some(0.1));
+    assert!(num(fast, "bandwidth_hz") >= 1.8, "{fast}");
     let slow = find(runs, "linear", 3.14, "adaptive", Some(0.1));
     assert!((num(slow, "bandwidth_hz") - 0.5).abs() < 0.05, "{slow}");
-    // The steel stop makes the fast reference overshoot (S4 Fig. 8), more than the linear base.
-    let gap = find(runs, "gap", 12.56, "adaptive", Some(0.1));
-    let lin = find(runs, "linear", 12.56, "adaptive", Some(0.1));
+    // The non-adaptive offset overshoots more than the adaptive law at the fast reference, on
+    // every base, and the steel stop makes its overshoot worse than on the linear base.
+    for base in ["linear", "hardening", "gap"] {
+        let (a, b) = (find(runs, base, 12.56, "adaptive", Some(0.1)), find(runs, base, 12.56, "baseline", None));
+        assert!(num(b, "overshoot_pct") > num(a, "overshoot_pct") + 1.0, "{b} vs {a}");
+    }
+    let (gap, lin) = (find(runs, "gap", 12.56, "baseline", None), find(runs, "linear", 12.56, "baseline", None));
     assert!(num(gap, "overshoot_pct") > num(lin, "overshoot_pct"), "{gap} vs {lin}");
     // The air gap is smaller than the deflection at 15 N, so the stop is hit.
-    assert!(num(gap, "max_base_deflection_m") > 0.002, "{gap}");
-    // Missed (EXPERIMENTS.md, "compliant-base"): at ω_f = 12.56 the linear-base overshoot is
-    // above 1 % and the bandwidth below 1.8 Hz with S4's α = 0.1; we do not assert those.
+    assert!(num(find(runs, "gap", 12.56, "adaptive", Some(0.1)), "max_base_deflection_m") > 0.002);
+}
+
+/// Why the scenario runs at 4 kHz (EXPERIMENTS.md): with S4's α in SI, G_pf winds up during a
+/// slow reference to a force-loop gain K_r·G_pf ≈ α|f_d|K_r/(2ω_f) ≈ 600 at ω_f = 3.14, which a
+/// 1 kHz loop cannot hold: the contact limit-cycles.
+#[test]
+fn compliant_base_at_1_khz_limit_cycles_under_s4_gains() {
+    let m = run("compliant-base", &[("bases", "linear"), ("omega_f", "3.14"), ("dt", "0.001")]);
+    let r = find(m["runs"].as_array().unwrap(), "linear", 3.14, "adaptive", Some(0.1));
+    assert!(num(r, "overshoot_pct") > 20.0, "{r}");
 }
 
 #[test]

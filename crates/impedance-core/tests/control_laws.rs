@@ -296,3 +296,56 @@ fn joint_damping_stability_limit() {
     let bad2 = CartesianImpedance::new(&model2, model2.ee_frame(), gains(0.5)).unwrap();
     assert!(bad2.check_joint_damping(&model2, &mut data2, &[0.0], 1e-3).is_ok());
 }
+
+/// S4's outer law at a lower rate than its inner impedance: `update_held` pulls the tip to the
+/// set-point of the last `update` with exactly the inner Cartesian impedance (same gains), and
+/// leaves the adaptation (`G_pf`, the force filter) untouched.
+#[test]
+fn s4_held_steps_run_the_inner_impedance_only() {
+    use impedance_core::control::AdaptiveForceTracking;
+    let model = random_model(61, 6);
+    let ee = model.ee_frame();
+    let mut data = Data::new(&model);
+    let p = common::adaptive_params();
+    let mut r = SplitMix64::new(7);
+    let (q1, qd1) = (random_q(&mut r, 6, 1.0), random_q(&mut r, 6, 0.5));
+    let (q2, qd2) = (random_q(&mut r, 6, 1.0), random_q(&mut r, 6, 0.5));
+    let w = Wrench { force: Vector3::new(-3.0, 0.4, 0.1), torque: Vector3::zeros() };
+    let f_d = Vector3::new(-15.0, 0.0, 0.0);
+    let dt = 1e-3;
+
+    let mut a = AdaptiveForceTracking::new(&model, ee, p).unwrap();
+    // Before any update the held set-point is the current pose.
+    a.update_held(&model, &mut data, &RobotState::new(&q1, &[0.0; 6]), dt).unwrap();
+    let first = a.update(&model, &mut data, &RobotState::new(&q1, &qd1).with_wrench(w), &f_d, dt).unwrap();
+    let mut b = a.clone();
+    let held = a.update_held(&model, &mut data, &RobotState::new(&q2, &qd2).with_wrench(w), dt).unwrap();
+    assert_eq!(held.terms, first.terms, "held steps report the last update's terms");
+
+    // The reference: the same Cartesian impedance, built here from the parameters, towards the
+    // pose S4's set-point defines (hold rotation; x from eq. 6, y and z held).
+    let hold = frame_placement(&model, &mut data, &q1, ee).unwrap();
+    let mut target = hold.translation.vector;
+    target.x = first.terms.setpoint.x;
+    let d = |i: usize| 2.0 * p.damping_ratio * (p.stiffness[i] * p.mass[i]).sqrt();
+    let mut dc = impedance_core::Matrix6::zeros();
+    for i in 0..3 {
+        dc[(i, i)] = d(i);
+        dc[(i + 3, i + 3)] = p.rotational_damping[i];
+    }
+    let spring = SpatialSpring::diagonal(p.stiffness, p.rotational_stiffness).unwrap();
+    let gains = CartesianImpedanceGains::new(spring, &[p.joint_damping; 6]).unwrap().with_cartesian_damping(dc).unwrap();
+    let mut reference = CartesianImpedance::new(&model, ee, gains).unwrap();
+    let goal = Isometry3::from_parts(Translation3::from(target), hold.rotation);
+    let want = reference.update(&model, &mut data, &RobotState::new(&q2, &qd2), &PoseReference::from(goal), dt).unwrap();
+    for (h, e) in held.torque.tau().iter().zip(want.torque.tau()) {
+        assert!((h - e).abs() < 1e-9 * (1.0 + e.abs()), "{h} vs {e}");
+    }
+
+    // The next update adapts as if the held steps had not happened.
+    let s3 = RobotState::new(&q2, &qd2).with_wrench(w);
+    let next_a = a.update(&model, &mut data, &s3, &f_d, dt).unwrap();
+    let next_b = b.update(&model, &mut data, &s3, &f_d, dt).unwrap();
+    assert_eq!(next_a.terms, next_b.terms);
+    assert!(next_a.terms.g_pf.x > first.terms.g_pf.x, "|f| < |f_d|: G_pf grows on update");
+}

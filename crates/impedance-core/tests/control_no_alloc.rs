@@ -75,6 +75,7 @@ fn every_update_is_allocation_free() {
         s1.update(&model, &mut data, &st, &HoganReference::from(p).with_force(w), 1e-3).unwrap();
         pid.update(&model, &mut data, &st, &[0.0; 6], &[0.0; 6], 1e-3).unwrap();
         s4.update(&model, &mut data, &st, &Vector3::new(-15.0, 0.0, 0.0), 1e-3).unwrap();
+        s4.update_held(&model, &mut data, &st, 1e-3).unwrap();
         adm.update(&[1.0, 0.0, -1.0], 1e-3).unwrap();
         let _ = one.force(0.1, 0.0, 0.0) + dist.sample(1e-3).unwrap();
         null.update(&model, &mut data, &q, &qd).unwrap();

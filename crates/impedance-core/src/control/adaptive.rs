@@ -118,6 +118,8 @@ pub struct AdaptiveForceTracking {
     filter: FirstOrderFilter,
     g_pf: Vector3<f64>,
     hold: Option<Isometry3<f64>>,
+    /// The last set-point pose and terms, for [`AdaptiveForceTracking::update_held`].
+    last: Option<(Isometry3<f64>, AdaptiveTerms)>,
     jac: Jacobian,
 }
 
@@ -146,6 +148,7 @@ impl AdaptiveForceTracking {
             filter,
             g_pf: Vector3::zeros(),
             hold: None,
+            last: None,
             jac: Jacobian::zeros(),
         })
     }
@@ -173,6 +176,7 @@ impl AdaptiveForceTracking {
         self.g_pf = Vector3::zeros();
         let _ = self.filter.reset_to(&[0.0; 3]);
         self.hold = None;
+        self.last = None;
         self.inner.reset();
     }
 
@@ -235,6 +239,36 @@ impl AdaptiveForceTracking {
             }
         }
         let setpoint = pose_from_parts(&rotation_matrix(&hold), &p);
+        self.last = Some((setpoint, terms));
+        let inner = self.inner.update(model, data, state, &PoseReference::from(setpoint), dt)?;
+        Ok(AdaptiveForceOutput { torque: inner.torque, terms, inner })
+    }
+
+    /// One step of the inner impedance towards the last set-point of
+    /// [`AdaptiveForceTracking::update`], without adapting (`G_pf`, the filter and the set-point
+    /// stay): for an inner loop that runs faster than the outer set-point updates, as on a robot
+    /// whose own impedance controller receives set-points at a lower rate. Before the first
+    /// `update` the set-point is the current tip pose. The returned terms are those of the last
+    /// `update`.
+    ///
+    /// # Errors
+    /// Dimension errors, bad `dt`, [`Error::NonFinite`] under the error policy.
+    pub fn update_held(&mut self, model: &Model, data: &mut Data, state: &RobotState<'_>, dt: f64) -> Result<AdaptiveForceOutput> {
+        check_dt(dt)?;
+        crate::error::check_len("q", state.q, model.nv())?;
+        crate::error::check_len("qd", state.qd, model.nv())?;
+        if !state.is_finite() {
+            let inner = self.inner.reject("state", model, data, state, dt)?;
+            return Ok(AdaptiveForceOutput { torque: inner.torque, terms: AdaptiveTerms::default(), inner });
+        }
+        let (setpoint, terms) = match self.last {
+            Some(l) => l,
+            None => {
+                let x_wt = frame_placement(model, data, state.q, self.frame)?;
+                let hold = *self.hold.get_or_insert(x_wt);
+                (hold, AdaptiveTerms { setpoint: hold.translation.vector, ..AdaptiveTerms::default() })
+            }
+        };
         let inner = self.inner.update(model, data, state, &PoseReference::from(setpoint), dt)?;
         Ok(AdaptiveForceOutput { torque: inner.torque, terms, inner })
     }

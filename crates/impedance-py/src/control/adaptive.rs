@@ -5,7 +5,8 @@ use super::{output, state, state_args, wrench_arg, PyControlOutput};
 use crate::convert::{scalar_or_vec, out3, pose, vec_n};
 use crate::errors::IntoPy;
 use crate::model::PyModel;
-use impedance_core::control::{self, AdaptiveForceParams};
+use impedance_core::control::{self, AdaptiveForceOutput, AdaptiveForceParams};
+use impedance_core::spatial::Wrench;
 use impedance_core::{Data, Model};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
@@ -78,21 +79,17 @@ impl PyAdaptiveForceTracking {
         let (q, qd) = state_args(q, qd, self.model.nv())?;
         let f_d = vec_n::<3>(f_d, "f_d")?;
         let out = self.law.update(&self.model, &mut self.data, &state(&q, &qd, wrench_arg(wrench)?), &f_d, dt).py()?;
-        let t = &out.terms;
-        let terms = PyDict::new(py);
-        for (k, v) in [
-            ("f_desired", &t.f_desired),
-            ("f_filtered", &t.f_filtered),
-            ("f_measured", &t.f_measured),
-            ("e_f", &t.e_f),
-            ("g_pf", &t.g_pf),
-            ("g_h", &t.g_h),
-            ("g_d", &t.g_d),
-            ("setpoint", &t.setpoint),
-        ] {
-            terms.set_item(k, out3(py, v))?;
-        }
-        output(py, &out.torque, terms)
+        adaptive_output(py, &out)
+    }
+
+    /// One step of the inner impedance towards the last `update`'s set-point, without adapting
+    /// (`G_pf`, the force filter and the set-point stay): for an inner loop that runs faster
+    /// than the outer law. `q`, `qd` `(nv,)`; the terms are those of the last `update`.
+    #[pyo3(signature = (q, qd, *, dt))]
+    fn update_held(&mut self, py: Python<'_>, q: &Bound<'_, PyAny>, qd: &Bound<'_, PyAny>, dt: f64) -> PyResult<PyControlOutput> {
+        let (q, qd) = state_args(q, qd, self.model.nv())?;
+        let out = self.law.update_held(&self.model, &mut self.data, &state(&q, &qd, Wrench::default()), dt).py()?;
+        adaptive_output(py, &out)
     }
 
     /// Hold the pose `hold` `(4, 4)` on the axes that do not track force.
@@ -105,4 +102,23 @@ impl PyAdaptiveForceTracking {
     fn reset(&mut self) {
         self.law.reset();
     }
+}
+
+/// The torque parts and S4's terms (`(3,)` each) of one step.
+fn adaptive_output(py: Python<'_>, out: &AdaptiveForceOutput) -> PyResult<PyControlOutput> {
+    let t = &out.terms;
+    let terms = PyDict::new(py);
+    for (k, v) in [
+        ("f_desired", &t.f_desired),
+        ("f_filtered", &t.f_filtered),
+        ("f_measured", &t.f_measured),
+        ("e_f", &t.e_f),
+        ("g_pf", &t.g_pf),
+        ("g_h", &t.g_h),
+        ("g_d", &t.g_d),
+        ("setpoint", &t.setpoint),
+    ] {
+        terms.set_item(k, out3(py, v))?;
+    }
+    output(py, &out.torque, terms)
 }

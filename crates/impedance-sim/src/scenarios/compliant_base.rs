@@ -24,8 +24,8 @@ pub(crate) const INFO: ScenarioInfo = ScenarioInfo {
     params: &[
         Param { key: "bases", default: "linear,hardening,gap", help: "which bases to run: linear (S4 Fig. 5a), hardening (5b), gap (5c)" },
         Param { key: "omega_f", default: "3.14,6.28,12.56", help: "reference-filter bandwidths ω_f [rad/s] (S4)" },
-        Param { key: "alpha", default: "0.1", help: "deformation gain α [mm/(N²·s)] (S4: 0.1; unit inferred, see EXPERIMENTS.md)" },
-        Param { key: "alpha_gap", default: "0.01", help: "the reduced α also run on the gap base (S4 Fig. 9)" },
+        Param { key: "alpha", default: "0.1", help: "deformation gain α [m/(N²·s)] (S4: 0.1)" },
+        Param { key: "alpha_gap", default: "0.01", help: "the reduced α [m/(N²·s)] also run on the gap base (S4 Fig. 9: 0.01)" },
         Param { key: "h0", default: "0.25", help: "target additional damping h₀ (S4: 0.25)" },
         Param { key: "h_r", default: "0.5", help: "impedance damping ratio h_r (S4: 0.5)" },
         Param { key: "force", default: "-15", help: "reference force f_d along world x, exerted on the environment [N] (S4: −15)" },
@@ -42,6 +42,8 @@ pub(crate) const INFO: ScenarioInfo = ScenarioInfo {
         Param { key: "env_stiffness", default: "10000", help: "environment stiffness K_e [N/m] (ours: S4 is silent)" },
         Param { key: "env_damping", default: "10", help: "environment damping D_e [N·s/m] (ours)" },
         Param { key: "t_step", default: "0.5", help: "time of the reference step [s]" },
+        Param { key: "dt", default: "0.00025", help: "control and physics period [s] (ours: S4's gains need ≥ 4 kHz, see EXPERIMENTS.md)" },
+        Param { key: "outer_every", default: "1", help: "the adaptive law (eqs. 4–6) updates the set-point every this many periods; the inner impedance runs every period" },
     ],
     duration: 6.0,
 };
@@ -64,6 +66,9 @@ struct Pusher {
     r_bw: UnitQuaternion<f64>,
     force: f64,
     t_step: f64,
+    /// The outer law runs every `outer_every` control periods (counted by `tick`).
+    outer_every: u64,
+    tick: u64,
     last: Option<AdaptiveForceOutput>,
 }
 
@@ -77,7 +82,13 @@ impl Controller for Pusher {
         let w = Wrench { force: self.r_bw * r.wrist.force, torque: self.r_bw * r.wrist.torque };
         let state = RobotState::new(&r.q, &r.qd).with_wrench(w);
         let f_d_world = Vector3::new(if obs.t >= self.t_step { self.force } else { 0.0 }, 0.0, 0.0);
-        let out = self.law.update(&self.model, &mut self.data, &state, &(self.r_bw * f_d_world), obs.dt)?;
+        let out = if self.tick % self.outer_every == 0 {
+            let outer_dt = obs.dt * self.outer_every as f64;
+            self.law.update(&self.model, &mut self.data, &state, &(self.r_bw * f_d_world), outer_dt)?
+        } else {
+            self.law.update_held(&self.model, &mut self.data, &state, obs.dt)?
+        };
+        self.tick += 1;
         tau[0].copy_from_slice(out.torque.tau());
         self.last = Some(out);
         Ok(())
@@ -150,7 +161,7 @@ const BASES: [&str; 3] = ["linear", "hardening", "gap"];
 
 fn one_run(p: &Params, o: &ScenarioOptions, cell: &Cell, spec: RunSpec, log: bool) -> Result<RunResult> {
     let (xml, s) = (cell.xml, &cell.start);
-    let mut scene = Scene::new(SceneConfig { solver_iterations: 1, ..SceneConfig::default() })?;
+    let mut scene = Scene::new(SceneConfig { solver_iterations: 1, dt: p.f64_min("dt", 0.0, false)?, ..SceneConfig::default() })?;
     let m_b = p.f64_min("base_mass", 0.0, false)?;
     let mount = Mount::Prismatic { axis: Vector3::x(), mass: m_b };
     let r = scene.add_robot(xml, &RobotOptions { base: s.base, q0: s.q0.to_vec(), mount, ..RobotOptions::default() })?;
@@ -163,7 +174,7 @@ fn one_run(p: &Params, o: &ScenarioOptions, cell: &Cell, spec: RunSpec, log: boo
     let lambda = operational_space_inertia(&model, &mut data, &s.q0, model.ee_frame(), ReferenceFrame::WorldAligned)?;
     let k_r = p.f64_min("k_r", 0.0, false)?;
     let (h0, alpha) = match spec.law {
-        Law::Adaptive => (p.f64_min("h0", 0.0, true)?, spec.alpha * 1e-3),
+        Law::Adaptive => (p.f64_min("h0", 0.0, true)?, spec.alpha),
         Law::Baseline => (0.0, 0.0),
     };
     let params = AdaptiveForceParams {
@@ -186,7 +197,12 @@ fn one_run(p: &Params, o: &ScenarioOptions, cell: &Cell, spec: RunSpec, log: boo
         return Err(config("force must be a non-zero number [N]"));
     }
     let t_step = p.f64_min("t_step", 0.0, true)?;
-    let mut ctl = Pusher { model, data, law, r_bw: s.base.rotation.inverse(), force, t_step, last: None };
+    let outer_every = p.f64_min("outer_every", 1.0, true)?;
+    if outer_every.fract() != 0.0 || outer_every > 1e6 {
+        return Err(config("outer_every must be a whole number of periods ≥ 1"));
+    }
+    let outer_every = outer_every as u64;
+    let mut ctl = Pusher { model, data, law, r_bw: s.base.rotation.inverse(), force, t_step, outer_every, tick: 0, last: None };
     let (mut t, mut f, mut deflection) = (Vec::new(), Vec::new(), Vec::new());
     let mut hook = |sc: &Scene, _: &Observation, _: &[Vec<f64>]| {
         t.push(sc.time());
