@@ -13,7 +13,7 @@ mod kinova_wall;
 mod one_dof;
 mod params;
 pub(crate) mod setup;
-pub(crate) mod signals;
+pub mod signals;
 mod ur5_tracking;
 
 pub use params::{Param, Params};
