@@ -319,6 +319,12 @@ fn s4_held_steps_run_the_inner_impedance_only() {
     a.update_held(&model, &mut data, &RobotState::new(&q1, &[0.0; 6]), dt).unwrap();
     let first = a.update(&model, &mut data, &RobotState::new(&q1, &qd1).with_wrench(w), &f_d, dt).unwrap();
     let mut b = a.clone();
+    // Same state, same set-point: the held step (the inner law's own Jacobian) is the update's
+    // inner step (the Jacobian the outer law computed for ẋ).
+    let same = a.clone().update_held(&model, &mut data, &RobotState::new(&q1, &qd1), dt).unwrap();
+    for (h, e) in same.torque.tau().iter().zip(first.torque.tau()) {
+        assert!((h - e).abs() < 1e-12 * (1.0 + e.abs()), "{h} vs {e}");
+    }
     let held = a.update_held(&model, &mut data, &RobotState::new(&q2, &qd2).with_wrench(w), dt).unwrap();
     assert_eq!(held.terms, first.terms, "held steps report the last update's terms");
 

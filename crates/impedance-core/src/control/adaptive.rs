@@ -240,7 +240,7 @@ impl AdaptiveForceTracking {
         }
         let setpoint = pose_from_parts(&rotation_matrix(&hold), &p);
         self.last = Some((setpoint, terms));
-        let inner = self.inner.update(model, data, state, &PoseReference::from(setpoint), dt)?;
+        let inner = self.inner.update_with_jacobian(model, data, state, &PoseReference::from(setpoint), dt, &self.jac)?;
         Ok(AdaptiveForceOutput { torque: inner.torque, terms, inner })
     }
 

@@ -271,6 +271,32 @@ impl CartesianImpedance {
         reference: &PoseReference,
         dt: f64,
     ) -> Result<CartesianOutput> {
+        self.step(model, data, state, reference, dt, None)
+    }
+
+    /// [`CartesianImpedance::update`] with the frame's world-aligned Jacobian at `state.q`
+    /// already computed by the caller (an outer law that needed it first).
+    pub(crate) fn update_with_jacobian(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        reference: &PoseReference,
+        dt: f64,
+        jac: &Jacobian,
+    ) -> Result<CartesianOutput> {
+        self.step(model, data, state, reference, dt, Some(jac))
+    }
+
+    fn step(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        reference: &PoseReference,
+        dt: f64,
+        given: Option<&Jacobian>,
+    ) -> Result<CartesianOutput> {
         check_dt(dt)?;
         let nv = model.nv();
         check_len("q", state.q, nv)?;
@@ -298,13 +324,16 @@ impl CartesianImpedance {
         let x_dt = self.clip(Relative { r: mul3(&r_dw, &tip.r), p: mul3v(&r_dw, &(tip.p - p_wd)) }, &mut clipped);
         torque.flags.error_clipped = clipped;
         torque.flags.tank_limited = self.blend_spring(&x_dt)?;
-        frame_jacobian(model, data, state.q, self.frame, ReferenceFrame::WorldAligned, &mut self.jac)?;
+        if given.is_none() {
+            frame_jacobian(model, data, state.q, self.frame, ReferenceFrame::WorldAligned, &mut self.jac)?;
+        }
+        let jac = given.unwrap_or(&self.jac);
         let w_tip = self.gains.spring.wrench_rp(&x_dt.r, &x_dt.p);
         let mut w_world = Wrench { force: mul3v(&tip.r, &w_tip.force), torque: mul3v(&tip.r, &w_tip.torque) };
         let w6 = w_world.to_vector6();
         let mut dissipated = 0.0;
         for c in 0..nv {
-            let col = self.jac.fixed_view::<6, 1>(0, c);
+            let col = jac.fixed_view::<6, 1>(0, c);
             torque.stiffness[c] = col.dot(&w6);
             torque.damping[c] = -d_n[c] * state.qd[c];
             dissipated += d_n[c] * state.qd[c] * state.qd[c];
@@ -313,7 +342,7 @@ impl CartesianImpedance {
             // Cartesian damping on the relative twist at the tip point.
             let mut v_tip = Vector6::zeros();
             for c in 0..nv {
-                v_tip += self.jac.column(c) * state.qd[c];
+                v_tip += jac.column(c) * state.qd[c];
             }
             let v_d = reference.twist.linear + reference.twist.angular.cross(&(tip.p - p_wd));
             let w_d = reference.twist.angular;
@@ -321,7 +350,7 @@ impl CartesianImpedance {
             let f_damp = -(self.gains.cartesian_damping * dv);
             dissipated += dv.dot(&(self.gains.cartesian_damping * dv));
             for c in 0..nv {
-                torque.damping[c] += self.jac.column(c).dot(&f_damp);
+                torque.damping[c] += jac.column(c).dot(&f_damp);
             }
             w_world.force += Vector3::new(f_damp[0], f_damp[1], f_damp[2]);
             w_world.torque += Vector3::new(f_damp[3], f_damp[4], f_damp[5]);
