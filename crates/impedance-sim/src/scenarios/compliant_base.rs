@@ -2,6 +2,10 @@
 //! air gap then a steel stop) pushes a compliant environment ahead of it with a reference
 //! force stepped to f_d = −15 N, under S4's adaptive set-point law (eqs. 4–6) over a Cartesian
 //! impedance, and under a non-adaptive baseline for contrast.
+//!
+//! The loop runs at 4 kHz: with S4's α (SI) the gain G_pf winds up to a force loop that a 1 kHz
+//! loop cannot hold (EXPERIMENTS.md shows the rate sweep; `--set dt=0.001` reproduces the limit
+//! cycle). `outer_every` runs the adaptive law slower than the inner impedance.
 
 use super::setup::{iiwa_ahead, r6, IiwaAhead};
 use super::signals::{step_bandwidth_hz, step_figures};
