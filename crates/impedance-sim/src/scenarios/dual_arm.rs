@@ -39,6 +39,7 @@ pub(crate) const INFO: ScenarioInfo = ScenarioInfo {
         Param { key: "ki", default: "2000,2000,1000,150,150,100", help: "joint PID K_I per joint [N·m/(rad·s)]" },
         Param { key: "force_filter_hz", default: "0", help: "first-order low-pass on the wrist F/T sensors [Hz] (0: none)" },
         Param { key: "configs", default: "position,external,internal,both", help: "which of the four configurations to run (the MCAP log records the last)" },
+        Param { key: "dt", default: "0.001", help: "control and physics period [s]" },
     ],
     duration: 12.0,
 };
@@ -171,7 +172,7 @@ fn one_run(p: &Params, o: &ScenarioOptions, external: bool, internal: bool, log:
     ];
     let q0: Vec<Vec<f64>> = (0..2).map(|k| ik(&probe, &(bases[k].inverse() * ee[k]), &UR5_SEEDS)).collect::<Result<_>>()?;
     // Rapier's solver carries the grasp: 4 iterations keep the closed chain to ≈ 1e-6 m.
-    let mut scene = Scene::new(SceneConfig { solver_iterations: 4, ..SceneConfig::default() })?;
+    let mut scene = Scene::new(SceneConfig { solver_iterations: 4, dt: p.f64_min("dt", 0.0, false)?, ..SceneConfig::default() })?;
     scene.set_sensors(crate::scene::SensorConfig { force_filter_hz: p.f64_min("force_filter_hz", 0.0, true)?, ..crate::scene::SensorConfig::default() });
     for k in 0..2 {
         scene.add_robot(xml, &RobotOptions { base: bases[k], q0: q0[k].clone(), ..RobotOptions::default() })?;
