@@ -38,6 +38,8 @@
 #![deny(unsafe_code)]
 // `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Index loops over several fixed-size arrays in lockstep read like the equations they implement.
+#![allow(clippy::needless_range_loop)]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("impedance-core needs floating-point functions: enable feature `std` (default) or `libm`.");

@@ -208,8 +208,8 @@ fn disabled_filters_pass_the_trajectory_through() {
     let [d0, d1] = &mut datas;
     let out = ctl.update([&models[0], &models[1]], [d0, d1], states, &reference, 1e-3).unwrap();
     assert_eq!(out.object_reference, reference);
-    for k in 0..2 {
-        let (pose, twist, acc) = end_effector_motion(&reference.pose, &reference.twist, &reference.acceleration, &grasp[k]);
+    for (k, g) in grasp.iter().enumerate() {
+        let (pose, twist, acc) = end_effector_motion(&reference.pose, &reference.twist, &reference.acceleration, g);
         assert_eq!(out.arm_references[k], TrajectoryPoint { pose, twist, acceleration: acc });
         assert!(out.torques[k].tau().iter().all(|t| t.is_finite()));
     }

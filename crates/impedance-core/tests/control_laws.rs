@@ -71,11 +71,11 @@ fn zero_error_and_zero_velocity_give_exactly_gravity() {
         let x = frame_placement(&model, &mut data, &q, ee).unwrap();
         let out = s0.update(&model, &mut data, &RobotState::new(&q, &zeros), &PoseReference::from(x), 1e-3).unwrap();
         let p = pid.update(&model, &mut data, &RobotState::new(&q, &zeros), &q, &zeros, 1e-3).unwrap();
-        for i in 0..7 {
-            assert!((out.torque.total[i] - g[i]).abs() < 1e-12 * (1.0 + g[i].abs()), "S0 joint {i}");
-            assert!((out.torque.gravity[i] - g[i]).abs() < 1e-12 * (1.0 + g[i].abs()));
+        for (i, &gi) in g.iter().enumerate().take(7) {
+            assert!((out.torque.total[i] - gi).abs() < 1e-12 * (1.0 + gi.abs()), "S0 joint {i}");
+            assert!((out.torque.gravity[i] - gi).abs() < 1e-12 * (1.0 + gi.abs()));
             assert_eq!(p.torque.total[i], p.torque.gravity[i]);
-            assert!((p.torque.gravity[i] - g[i]).abs() < 1e-12 * (1.0 + g[i].abs()), "PID joint {i}");
+            assert!((p.torque.gravity[i] - gi).abs() < 1e-12 * (1.0 + gi.abs()), "PID joint {i}");
         }
     }
 }

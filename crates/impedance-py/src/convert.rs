@@ -89,7 +89,7 @@ pub fn vector(obj: &Bound<'_, PyAny>, name: &str, expected: Option<usize>) -> Py
     if obj.is_instance_of::<pyo3::types::PyString>() || obj.is_instance_of::<pyo3::types::PyBytes>() {
         return Err(dtype_error(name, "a string"));
     }
-    let v: Vec<f64> = obj.extract().map_err(|_| dtype_error(name, &format!("{}", obj.get_type().name().map_or_else(|_| "?".into(), |n| n.to_string()))))?;
+    let v: Vec<f64> = obj.extract().map_err(|_| dtype_error(name, &obj.get_type().name().map_or_else(|_| "?".into(), |n| n.to_string())))?;
     check(v.len())?;
     buf.data[..v.len()].copy_from_slice(&v);
     buf.len = v.len();

@@ -39,7 +39,7 @@ impl PyModel {
         Ok(FrameId(i))
     }
 
-    fn q<'a>(&self, q: &'a Bound<'_, PyAny>, name: &str) -> PyResult<crate::convert::Buf> {
+    fn q(&self, q: &Bound<'_, PyAny>, name: &str) -> PyResult<crate::convert::Buf> {
         vector(q, name, Some(self.model.nv()))
     }
 }

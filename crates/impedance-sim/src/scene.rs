@@ -92,8 +92,7 @@ impl Scene {
         if !(config.dt > 0.0 && config.dt.is_finite() && config.substeps >= 1 && config.solver_iterations >= 1 && config.contact_frequency > 0.0) {
             return Err(config_err("dt > 0, substeps ≥ 1, solver_iterations ≥ 1 and contact_frequency > 0 are required"));
         }
-        let mut world = PhysicsWorld::default();
-        world.gravity = vec_glam(&config.gravity);
+        let mut world = PhysicsWorld { gravity: vec_glam(&config.gravity), ..PhysicsWorld::default() };
         world.integration_parameters.dt = config.dt / config.substeps as f64;
         world.integration_parameters.num_solver_iterations = config.solver_iterations;
         world.integration_parameters.contact_softness = SpringCoefficients::new(config.contact_frequency, 10.0);

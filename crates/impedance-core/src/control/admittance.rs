@@ -66,7 +66,7 @@ impl AdmittanceFilter {
         }
         check_len("b", b, n)?;
         check_len("k", k, n)?;
-        if (0..n).any(|i| !(m[i] > 0.0 && b[i] >= 0.0 && k[i] >= 0.0) || !(m[i].is_finite() && b[i].is_finite() && k[i].is_finite())) {
+        if (0..n).any(|i| !(m[i] > 0.0 && b[i] >= 0.0 && k[i] >= 0.0 && m[i].is_finite() && b[i].is_finite() && k[i].is_finite())) {
             return Err(Error::InvalidParameter { what: "admittance", reason: "need m > 0, b ≥ 0, k ≥ 0 (finite)" });
         }
         let mut f = AdmittanceFilter {
@@ -96,7 +96,7 @@ impl AdmittanceFilter {
         }
         let k = omega_n * omega_n * m;
         let b = 2.0 * m * omega_n * zeta;
-        let n = axes.min(MAX_AXES).max(1);
+        let n = axes.clamp(1, MAX_AXES);
         Self::new(&[m; MAX_AXES][..n], &[b; MAX_AXES][..n], &[k; MAX_AXES][..n])
     }
 

@@ -190,7 +190,7 @@ pub fn check_gains(m: &[f64], d: &[f64], k: &[f64], dt: f64) -> Result<GainRepor
     };
     for i in 0..m.len() {
         let (mi, di, ki) = (m[i], d[i], k[i]);
-        if !(mi > 0.0 && di >= 0.0 && ki >= 0.0) || !(mi.is_finite() && di.is_finite() && ki.is_finite()) {
+        if !(mi > 0.0 && di >= 0.0 && ki >= 0.0 && mi.is_finite() && di.is_finite() && ki.is_finite()) {
             push(&mut r, Finding::NotPositive { axis: i });
             r.stable = false;
             r.passive = false;

@@ -30,7 +30,7 @@ pub enum Elbow {
 /// [`Error::Unreachable`] if `p` is farther than `l₂ + l₃` from the shoulder or closer than
 /// `|l₂ − l₃|`, or on the `z` axis through the shoulder (θ₁ undefined); [`Error::NonFinite`].
 pub fn ik_3dof(l1: f64, l2: f64, l3: f64, p: &Vector3<f64>, elbow: Elbow) -> Result<[f64; 3]> {
-    if !p.iter().all(|x| x.is_finite()) || !(l2 > 0.0 && l3 > 0.0) {
+    if !(p.iter().all(|x| x.is_finite()) && l2 > 0.0 && l3 > 0.0) {
         return Err(Error::NonFinite { what: "IK target or link lengths" });
     }
     let r1 = math::sqrt(p.x * p.x + p.y * p.y);

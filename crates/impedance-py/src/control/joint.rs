@@ -13,6 +13,9 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+/// A float64 numpy vector owned by Python.
+type Array<'py> = Bound<'py, PyArray1<f64>>;
+
 /// Joint PID with gravity compensation and anti-windup (paper S2's inner loop):
 /// `τ = K_P e + K_I ∫e + K_D ė + g(q)`, gains [N·m/rad], [N·m/(rad·s)], [N·m·s/rad] as scalars
 /// or `(nv,)`; `integral_limit` bounds `|K_I ∫e|` [N·m].
@@ -90,7 +93,7 @@ impl PyJointPid {
 
     /// `(kp, ki, kd)` arrays `(nv,)`.
     #[getter]
-    fn gains<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+    fn gains<'py>(&self, py: Python<'py>) -> (Array<'py>, Array<'py>, Array<'py>) {
         let g = self.law.gains();
         let nv = self.model.nv();
         let v = |x: &JointVector| out_vec(py, &x.as_slice()[..nv]);

@@ -120,8 +120,8 @@ impl Controller for Cell {
         let states = [0, 1].map(|k| RobotState::new(&obs.robots[k].q, &obs.robots[k].qd).with_wrench(obs.robots[k].wrist));
         let [d0, d1] = &mut self.datas;
         let out = self.law.update([&self.models[0], &self.models[1]], [d0, d1], states, &reference, obs.dt)?;
-        for k in 0..2 {
-            tau[k].copy_from_slice(out.torques[k].tau());
+        for (t, o) in tau.iter_mut().zip(&out.torques) {
+            t.copy_from_slice(o.tau());
         }
         self.last = Some(out);
         self.desired = Some(reference);

@@ -46,7 +46,18 @@ struct Outcome {
     vibration: f64,
 }
 
-fn one_run(mass: f64, k: f64, d: f64, step: f64, std: f64, hold: f64, seed: u64, o: &ScenarioOptions, log: bool) -> Result<Outcome> {
+/// What every run of the sweeps shares: the mass, the reference step and the disturbance.
+#[derive(Debug, Clone, Copy)]
+struct Cell {
+    mass: f64,
+    step: f64,
+    std: f64,
+    hold: f64,
+    seed: u64,
+}
+
+fn one_run(c: Cell, k: f64, d: f64, o: &ScenarioOptions, log: bool) -> Result<Outcome> {
+    let Cell { mass, step, std, hold, seed } = c;
     let mut scene = Scene::new(SceneConfig { gravity: Vector3::zeros(), solver_iterations: 1, ..SceneConfig::default() })?;
     scene.add_robot(&slider(mass), &RobotOptions::default())?;
     let law = OneDofImpedance::new(k, d)?;
@@ -82,15 +93,16 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
     let seed = o.seed.unwrap_or(1);
     let d_fixed = p.f64_min("d_c", 0.0, true)?;
     let k_fixed = p.f64_min("k_c", 0.0, true)?;
+    let cell = Cell { mass, step, std, hold, seed };
     let mut by_k = Vec::new();
     for (i, k) in p.list("k_c_sweep")?.into_iter().enumerate() {
         // The same disturbance sequence in every run (same seed): only the gains change.
-        let out = one_run(mass, k, d_fixed, step, std, hold, seed, o, i == 0)?;
+        let out = one_run(cell, k, d_fixed, o, i == 0)?;
         by_k.push(json!({"k_c": k, "rms_error_m": r6(out.rms_error)}));
     }
     let mut by_d = Vec::new();
     for d in p.list("d_c_sweep")? {
-        let out = one_run(mass, k_fixed, d, step, std, hold, seed, o, false)?;
+        let out = one_run(cell, k_fixed, d, o, false)?;
         by_d.push(json!({"d_c": d, "oscillation_amplitude_m": r6(out.vibration)}));
     }
     let err: Vec<f64> = by_k.iter().map(|v| v["rms_error_m"].as_f64().unwrap_or(f64::NAN)).collect();

@@ -195,7 +195,7 @@ mod tests {
         assert!((m_est - m).abs() / m < 0.01, "{m_est}");
         // A 1 ms delay on the output moves it by about ζ ω_n τ ≈ 1 %, as documented.
         let lag = 10; // samples of 0.1 ms
-        let delayed: Vec<f64> = std::iter::repeat(0.0).take(lag).chain(y[..y.len() - lag].iter().copied()).collect();
+        let delayed: Vec<f64> = std::iter::repeat_n(0.0, lag).chain(y[..y.len() - lag].iter().copied()).collect();
         let f_d = quadrature_frequency(&h1_estimate(&u, &delayed, dt, 5.5)).unwrap();
         let shift = (f_q - f_d) / f_q;
         assert!(shift > 0.0 && shift < 1.5 * zeta * 2.0 * PI * f_n * 1e-3, "{shift}");
