@@ -237,9 +237,12 @@ impl Scene {
             for r in &self.robots {
                 r.reset_forces(&mut self.world);
             }
-            if let Some(g) = &self.grasp {
-                self.world.bodies[g.body].reset_forces(true);
-                self.world.bodies[g.body].reset_torques(true);
+            // Objects: the held one and any other body a surface pushes (Rapier keeps user
+            // forces until they are reset).
+            let objects = self.grasp.iter().map(|g| g.body).chain(self.surfaces.iter().flat_map(PenaltySurface::object_bodies));
+            for body in objects {
+                self.world.bodies[body].reset_forces(true);
+                self.world.bodies[body].reset_torques(true);
             }
             for r in &self.robots {
                 r.apply_torques(&mut self.world);

@@ -1,6 +1,7 @@
 //! Contact and compliant-base physics: the skin of paper S0 (500 N/m, 0.1 N·s/m) pushed with
 //! 5 N settles at 10 mm and reads 5 N; an impact reads exactly k·δ + c·δ̇ (no spike); the
-//! compliant base deflects F/K_b and the air-gap base stiffens at the gap.
+//! compliant base deflects F/K_b and the air-gap base stiffens at the gap; a box rests level on
+//! its four corners (objects are pushed at their vertices).
 
 mod common;
 
@@ -129,4 +130,40 @@ fn air_gap_base_stiffens_at_the_gap() {
     let expect = gap + (w2 - k * gap) / (k + ks);
     assert!((x2.abs() - expect).abs() < 0.01 * expect, "above the gap: {} vs {expect}", x2.abs());
     assert!(x2.abs() < w2 / k, "the stop carries load");
+}
+
+/// A free 2 kg box set flat on a penalty surface (10⁴ N/m, 200 N·s/m per contact spring).
+/// Returns its settled height of the bottom face's centre [m], its tilt [rad] and the reading.
+fn box_on_surface(tilt_about_x: f64) -> (f64, f64, impedance_sim::env::ContactReading) {
+    use impedance_sim::convert::{pose_glam, pose_na};
+    use rapier3d_f64::prelude::{ColliderBuilder, RigidBodyBuilder};
+    let mut scene = Scene::new(SceneConfig::default()).unwrap();
+    let he = Vector3::new(0.1, 0.15, 0.05);
+    let start = Isometry3::new(Vector3::new(0.0, 0.0, he.z + 1e-4), Vector3::x() * tilt_about_x);
+    let body = scene.world.insert_body(RigidBodyBuilder::dynamic().pose(pose_glam(&start)).can_sleep(false));
+    let collider = scene.world.insert_collider(ColliderBuilder::cuboid(he.x, he.y, he.z).mass(2.0), Some(body));
+    let mut surface = PenaltySurface::new("table", Vector3::zeros(), Vector3::z(), 0.5, 1e4, 200.0).unwrap();
+    surface.touch_collider(collider, &scene.world);
+    scene.add_surface(surface);
+    for _ in 0..3000 {
+        scene.step();
+    }
+    let x = pose_na(scene.world.bodies[body].position());
+    let up = x.rotation * Vector3::z();
+    ((x * nalgebra::Point3::new(0.0, 0.0, -he.z)).z, up.angle(&Vector3::z()), *scene.surfaces[0].reading())
+}
+
+/// A cuboid is carried at its vertices: flat, by four springs (δ = m g / 4k), level, reading
+/// m g; tilted onto one edge it is set back down flat by the restoring moment of its corners
+/// (a single deepest-point force would jump between the corners of the edge).
+#[test]
+fn a_box_rests_level_on_its_four_corners() {
+    let w = 2.0 * 9.81;
+    let (z, tilt, s) = box_on_surface(0.0);
+    assert!((z + w / 4e4).abs() < 0.01 * w / 4e4, "bottom at {z} m, expected {} m", -w / 4e4);
+    assert!(tilt < 1e-6, "tilt {tilt} rad");
+    assert!((s.normal_force - w).abs() < 1e-3 * w, "F = {} N", s.normal_force);
+    let (z, tilt, s) = box_on_surface(0.05);
+    assert!(tilt < 1e-4, "a box dropped on an edge settles flat: tilt {tilt} rad");
+    assert!((z + w / 4e4).abs() < 0.02 * w / 4e4 && (s.normal_force - w).abs() < 1e-3 * w, "{z} m, {} N", s.normal_force);
 }

@@ -1,6 +1,6 @@
 //! Massless penalty contact: the skin of paper S0 and other soft surfaces.
 
-use crate::convert::{pose_glam, vec_glam, vec_na};
+use crate::convert::{pose_glam, pose_na, vec_glam, vec_na};
 use crate::error::{config, Result};
 use crate::robot::SimRobot;
 use impedance_core::spatial::Wrench;
@@ -33,10 +33,18 @@ struct Target {
     robot: Option<usize>,
     collider: ColliderHandle,
     body: RigidBodyHandle,
+    /// Push a cuboid at each of its penetrating vertices rather than at its deepest point.
+    vertices: bool,
 }
 
 /// A massless penalty surface: a shape fixed in the world (a slab), an outward normal, and
 /// the material law `F = max(0, k δ + c δ̇)` along that normal.
+///
+/// Robot colliders are pushed at their deepest point (one law per collider). Objects added with
+/// [`touch_collider`](Self::touch_collider) that are cuboids are pushed at each vertex inside the
+/// slab, each with the law: a box resting on an edge or a face is carried by two or four such
+/// springs, so tilting it meets a restoring moment. A single deepest point would jump between
+/// the corners of a level edge and rock the box (bang-bang moment).
 #[derive(Debug, Clone)]
 pub struct PenaltySurface {
     /// Name (for logs).
@@ -57,6 +65,8 @@ pub struct PenaltySurface {
     /// Every force applied this period: (body, force, moment about the world origin), summed
     /// over substeps by [`wrench_on`](Self::wrench_on).
     pub(crate) on_robot: Vec<(RigidBodyHandle, Vector3<f64>, Vector3<f64>)>,
+    /// Contact points (world) and depths of one target, reused across substeps.
+    scratch: Vec<(Vector3<f64>, f64)>,
 }
 
 impl PenaltySurface {
@@ -88,6 +98,7 @@ impl PenaltySurface {
             acc: ContactReading::default(),
             samples: 0,
             on_robot: Vec::new(),
+            scratch: Vec::with_capacity(8),
         })
     }
 
@@ -115,16 +126,24 @@ impl PenaltySurface {
     pub fn touch_robot(&mut self, index: usize, robot: &SimRobot, world: &PhysicsWorld) {
         for c in robot.colliders() {
             if let Some(parent) = world.colliders[c.handle].parent() {
-                self.targets.push(Target { robot: Some(index), collider: c.handle, body: parent });
+                self.targets.push(Target { robot: Some(index), collider: c.handle, body: parent, vertices: false });
             }
         }
     }
 
-    /// Let the surface push any other collider (e.g. a held object).
+    /// Let the surface push any other collider (e.g. a held object); a cuboid is pushed at its
+    /// vertices (see the type's docs).
     pub fn touch_collider(&mut self, collider: ColliderHandle, world: &PhysicsWorld) {
-        if let Some(parent) = world.colliders[collider].parent() {
-            self.targets.push(Target { robot: None, collider, body: parent });
+        let col = &world.colliders[collider];
+        if let Some(parent) = col.parent() {
+            let vertices = col.shape().as_cuboid().is_some();
+            self.targets.push(Target { robot: None, collider, body: parent, vertices });
         }
+    }
+
+    /// The bodies of the objects (not robots) this surface pushes.
+    pub(crate) fn object_bodies(&self) -> impl Iterator<Item = RigidBodyHandle> + '_ {
+        self.targets.iter().filter(|t| t.robot.is_none()).map(|t| t.body)
     }
 
     /// The reading averaged over the last control period.
@@ -146,30 +165,38 @@ impl PenaltySurface {
         let mut total = Vector3::zeros();
         let mut weighted_point = Vector3::zeros();
         let (mut depth, mut rate, mut any) = (0.0f64, 0.0, false);
+        let mut points = core::mem::take(&mut self.scratch);
         for t in &self.targets {
             let col = &world.colliders[t.collider];
-            let Ok(Some(c)) = query::contact(col.position(), col.shape(), &surface_pose, &*self.shape, 0.0) else { continue };
-            if c.dist >= 0.0 {
-                continue;
+            points.clear();
+            match col.shape().as_cuboid().filter(|_| t.vertices) {
+                Some(cuboid) => self.penetrating_vertices(&pose_na(col.position()), &vec_na(cuboid.half_extents), &mut points),
+                None => {
+                    let Ok(Some(c)) = query::contact(col.position(), col.shape(), &surface_pose, &*self.shape, 0.0) else { continue };
+                    if c.dist < 0.0 {
+                        points.push(((vec_na(c.point1) + vec_na(c.point2)) * 0.5, -c.dist));
+                    }
+                }
             }
-            let delta = -c.dist;
-            let p = (vec_na(c.point1) + vec_na(c.point2)) * 0.5;
-            let v = SimRobot::point_velocity(world, t.body, &p);
-            let delta_dot = -v.dot(&n);
-            let f_n = (self.stiffness * delta + self.damping * delta_dot).max(0.0);
-            let v_t = v - n * v.dot(&n);
-            let f = n * f_n - v_t * self.tangential_damping;
-            world.bodies[t.body].add_force_at_point(vec_glam(&f), vec_glam(&p), true);
-            total -= f;
-            weighted_point += p * f_n;
-            if delta > depth {
-                depth = delta;
-                rate = delta_dot;
+            for &(p, delta) in &points {
+                let v = SimRobot::point_velocity(world, t.body, &p);
+                let delta_dot = -v.dot(&n);
+                let f_n = (self.stiffness * delta + self.damping * delta_dot).max(0.0);
+                let v_t = v - n * v.dot(&n);
+                let f = n * f_n - v_t * self.tangential_damping;
+                world.bodies[t.body].add_force_at_point(vec_glam(&f), vec_glam(&p), true);
+                total -= f;
+                weighted_point += p * f_n;
+                if delta > depth {
+                    depth = delta;
+                    rate = delta_dot;
+                }
+                any = true;
+                let moment = p.cross(&f);
+                self.on_robot.push((t.body, f, moment));
             }
-            any = true;
-            let moment = p.cross(&f);
-            self.on_robot.push((t.body, f, moment));
         }
+        self.scratch = points;
         let f_normal = -total.dot(&n);
         self.acc.force += total;
         self.acc.normal_force += f_normal;
@@ -180,6 +207,22 @@ impl PenaltySurface {
         self.acc.penetration_rate += rate;
         self.acc.in_contact |= any;
         self.samples += 1;
+    }
+
+    /// The vertices of the cuboid `half_extents` at `pose` that lie inside the slab, with their
+    /// depth below its outer face \[m\].
+    fn penetrating_vertices(&self, pose: &Isometry3<f64>, half_extents: &Vector3<f64>, out: &mut Vec<(Vector3<f64>, f64)>) {
+        let Some(slab) = self.shape.as_cuboid() else { return };
+        let hs = vec_na(slab.half_extents);
+        for k in 0..8 {
+            let sign = |bit: usize| if k & bit == 0 { -1.0 } else { 1.0 };
+            let local = Vector3::new(sign(1) * half_extents.x, sign(2) * half_extents.y, sign(4) * half_extents.z);
+            let p = pose * nalgebra::Point3::from(local);
+            let q = self.pose.inverse_transform_point(&p);
+            if q.x.abs() <= hs.x && q.y.abs() <= hs.y && q.z.abs() <= hs.z && q.z < hs.z {
+                out.push((p.coords, hs.z - q.z));
+            }
+        }
     }
 
     pub(crate) fn end_period(&mut self) {
