@@ -38,8 +38,9 @@ struct Cell {
 
 /// Overshoot [%] and bandwidth [Hz] of the two-mass model under S4's law (`adaptive`) or the
 /// fixed offset (α = h₀ = 0). Semi-implicit Euler at `dt`; the controller sees the force of the
-/// previous period, as in the simulation.
-fn two_mass(c: &Cell, omega_f: f64, adaptive: bool) -> (f64, f64) {
+/// previous period, as in the simulation. `arm` is only there for the law's constructor (its
+/// inner impedance is not used here).
+fn two_mass(arm: &Model, c: &Cell, omega_f: f64, adaptive: bool) -> (f64, f64) {
     let (alpha, h0) = if adaptive { (c.alpha, c.h0) } else { (0.0, 0.0) };
     let params = AdaptiveForceParams {
         alpha,
@@ -54,9 +55,7 @@ fn two_mass(c: &Cell, omega_f: f64, adaptive: bool) -> (f64, f64) {
         min_force: 0.5,
         joint_damping: 0.0,
     };
-    // The law only needs a model for its inner impedance, which we do not use here.
-    let probe = Model::from_urdf_str(impedance_sim::robots::urdf("kuka_iiwa14").unwrap(), Some("ee")).unwrap();
-    let mut law = AdaptiveForceTracking::new(&probe, probe.ee_frame(), params).unwrap();
+    let mut law = AdaptiveForceTracking::new(arm, arm.ee_frame(), params).unwrap();
     let d_r = 2.0 * c.h_r * (c.k_r * c.m_r).sqrt();
     // x_b: base displacement towards the environment; x_r: tip relative to the base.
     let (mut x_b, mut v_b, mut x_r, mut v_r, mut f_seen) = (0.0, 0.0, 0.0, 0.0, 0.0);
@@ -94,10 +93,10 @@ fn the_simulated_arm_on_its_base_behaves_like_s4_two_mass_model() {
     let par = |k: &str| p[k].as_f64().or_else(|| p[k].as_str().and_then(|s| s.parse().ok())).unwrap_or_else(|| panic!("parameter {k}: {p}"));
     let runs = m["runs"].as_array().unwrap();
     let m_r = num(&runs[0], "apparent_mass_kg");
-    let arm = Model::from_urdf_str(impedance_sim::robots::urdf("kuka_iiwa14").unwrap(), Some("ee")).unwrap().total_mass();
+    let arm = Model::from_urdf_str(impedance_sim::robots::urdf("kuka_iiwa14").unwrap(), Some("ee")).unwrap();
     let cell = Cell {
         m_r,
-        m_base: par("base_mass") + arm - m_r,
+        m_base: par("base_mass") + arm.total_mass() - m_r,
         k_b: par("base_stiffness"),
         d_b: num(&runs[0], "base_damping_nsm"),
         k_e: par("env_stiffness"),
@@ -113,7 +112,7 @@ fn the_simulated_arm_on_its_base_behaves_like_s4_two_mass_model() {
     };
     for r in runs {
         let (w, adaptive) = (num(r, "omega_f"), r["controller"] == "adaptive");
-        let (os, bw) = two_mass(&cell, w, adaptive);
+        let (os, bw) = two_mass(&arm, &cell, w, adaptive);
         let (os_sim, bw_sim) = (num(r, "overshoot_pct"), num(r, "bandwidth_hz"));
         eprintln!("ω_f {w:5} {:8}: sim {os_sim:6.2} % {bw_sim:.3} Hz, two-mass model {os:6.2} % {bw:.3} Hz", r["controller"].as_str().unwrap());
         assert!((bw_sim - bw).abs() / bw < 0.10, "ω_f {w}, adaptive {adaptive}: bandwidth sim {bw_sim} vs model {bw}");
@@ -121,6 +120,6 @@ fn the_simulated_arm_on_its_base_behaves_like_s4_two_mass_model() {
     }
     // The loop-rate limit is the law's, not Rapier's: sampled at 1 kHz the model, too, cannot
     // hold the gain G_pf winds up to at the slow reference.
-    let (os_1khz, _) = two_mass(&Cell { dt: 1e-3, ..cell }, 3.14, true);
+    let (os_1khz, _) = two_mass(&arm, &Cell { dt: 1e-3, ..cell }, 3.14, true);
     assert!(os_1khz > 20.0, "two-mass model at 1 kHz, ω_f = 3.14: {os_1khz} %");
 }

@@ -215,15 +215,10 @@ impl AdaptiveForceTracking {
     /// # Errors
     /// Dimension errors, bad `dt`, [`Error::NonFinite`] under the error policy.
     pub fn update(&mut self, model: &Model, data: &mut Data, state: &RobotState<'_>, f_d: &Vector3<f64>, dt: f64) -> Result<AdaptiveForceOutput> {
-        check_dt(dt)?;
-        let nv = model.nv();
-        crate::error::check_len("q", state.q, nv)?;
-        crate::error::check_len("qd", state.qd, nv)?;
-        if !state.is_finite() || !f_d.iter().all(|x| x.is_finite()) {
-            let what = if state.is_finite() { "reference force" } else { "state" };
-            let inner = self.inner.reject(what, model, data, state, dt)?;
-            return Ok(AdaptiveForceOutput { torque: inner.torque, terms: AdaptiveTerms::default(), inner });
+        if let Some(rejected) = self.screen(model, data, state, f_d, dt)? {
+            return Ok(rejected);
         }
+        let nv = model.nv();
         let x_wt = frame_placement(model, data, state.q, self.frame)?;
         let hold = *self.hold.get_or_insert(x_wt);
         frame_jacobian(model, data, state.q, self.frame, ReferenceFrame::WorldAligned, &mut self.jac)?;
@@ -240,7 +235,7 @@ impl AdaptiveForceTracking {
         }
         let setpoint = pose_from_parts(&rotation_matrix(&hold), &p);
         self.last = Some((setpoint, terms));
-        let inner = self.inner.update_with_jacobian(model, data, state, &PoseReference::from(setpoint), dt, &self.jac)?;
+        let inner = self.inner.update_with_jacobian(model, data, state, &PoseReference::from(setpoint), dt, Some(&self.jac))?;
         Ok(AdaptiveForceOutput { torque: inner.torque, terms, inner })
     }
 
@@ -254,12 +249,8 @@ impl AdaptiveForceTracking {
     /// # Errors
     /// Dimension errors, bad `dt`, [`Error::NonFinite`] under the error policy.
     pub fn update_held(&mut self, model: &Model, data: &mut Data, state: &RobotState<'_>, dt: f64) -> Result<AdaptiveForceOutput> {
-        check_dt(dt)?;
-        crate::error::check_len("q", state.q, model.nv())?;
-        crate::error::check_len("qd", state.qd, model.nv())?;
-        if !state.is_finite() {
-            let inner = self.inner.reject("state", model, data, state, dt)?;
-            return Ok(AdaptiveForceOutput { torque: inner.torque, terms: AdaptiveTerms::default(), inner });
+        if let Some(rejected) = self.screen(model, data, state, &Vector3::zeros(), dt)? {
+            return Ok(rejected);
         }
         let (setpoint, terms) = match self.last {
             Some(l) => l,
@@ -271,5 +262,19 @@ impl AdaptiveForceTracking {
         };
         let inner = self.inner.update(model, data, state, &PoseReference::from(setpoint), dt)?;
         Ok(AdaptiveForceOutput { torque: inner.torque, terms, inner })
+    }
+
+    /// The input checks both steps share: dimension and `dt` errors, and for a non-finite state
+    /// or reference force the inner law's flagged safe output (or its error, by policy).
+    fn screen(&mut self, model: &Model, data: &mut Data, state: &RobotState<'_>, f_d: &Vector3<f64>, dt: f64) -> Result<Option<AdaptiveForceOutput>> {
+        check_dt(dt)?;
+        crate::error::check_len("q", state.q, model.nv())?;
+        crate::error::check_len("qd", state.qd, model.nv())?;
+        if state.is_finite() && f_d.iter().all(|x| x.is_finite()) {
+            return Ok(None);
+        }
+        let what = if state.is_finite() { "reference force" } else { "state" };
+        let inner = self.inner.reject(what, model, data, state, dt)?;
+        Ok(Some(AdaptiveForceOutput { torque: inner.torque, terms: AdaptiveTerms::default(), inner }))
     }
 }

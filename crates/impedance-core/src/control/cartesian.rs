@@ -271,24 +271,12 @@ impl CartesianImpedance {
         reference: &PoseReference,
         dt: f64,
     ) -> Result<CartesianOutput> {
-        self.step(model, data, state, reference, dt, None)
+        self.update_with_jacobian(model, data, state, reference, dt, None)
     }
 
-    /// [`CartesianImpedance::update`] with the frame's world-aligned Jacobian at `state.q`
-    /// already computed by the caller (an outer law that needed it first).
+    /// [`CartesianImpedance::update`], with the frame's world-aligned Jacobian at `state.q`
+    /// given if the caller (an outer law that needed it first) has already computed it.
     pub(crate) fn update_with_jacobian(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &PoseReference,
-        dt: f64,
-        jac: &Jacobian,
-    ) -> Result<CartesianOutput> {
-        self.step(model, data, state, reference, dt, Some(jac))
-    }
-
-    fn step(
         &mut self,
         model: &Model,
         data: &mut Data,

@@ -33,8 +33,6 @@ struct Target {
     robot: Option<usize>,
     collider: ColliderHandle,
     body: RigidBodyHandle,
-    /// Push a cuboid at each of its penetrating vertices rather than at its deepest point.
-    vertices: bool,
 }
 
 /// A massless penalty surface: a shape fixed in the world (a slab), an outward normal, and
@@ -126,7 +124,7 @@ impl PenaltySurface {
     pub fn touch_robot(&mut self, index: usize, robot: &SimRobot, world: &PhysicsWorld) {
         for c in robot.colliders() {
             if let Some(parent) = world.colliders[c.handle].parent() {
-                self.targets.push(Target { robot: Some(index), collider: c.handle, body: parent, vertices: false });
+                self.targets.push(Target { robot: Some(index), collider: c.handle, body: parent });
             }
         }
     }
@@ -134,10 +132,8 @@ impl PenaltySurface {
     /// Let the surface push any other collider (e.g. a held object); a cuboid is pushed at its
     /// vertices (see the type's docs).
     pub fn touch_collider(&mut self, collider: ColliderHandle, world: &PhysicsWorld) {
-        let col = &world.colliders[collider];
-        if let Some(parent) = col.parent() {
-            let vertices = col.shape().as_cuboid().is_some();
-            self.targets.push(Target { robot: None, collider, body: parent, vertices });
+        if let Some(parent) = world.colliders[collider].parent() {
+            self.targets.push(Target { robot: None, collider, body: parent });
         }
     }
 
@@ -169,7 +165,8 @@ impl PenaltySurface {
         for t in &self.targets {
             let col = &world.colliders[t.collider];
             points.clear();
-            match col.shape().as_cuboid().filter(|_| t.vertices) {
+            // Objects that are cuboids: every penetrating vertex; anything else: the deepest point.
+            match col.shape().as_cuboid().filter(|_| t.robot.is_none()) {
                 Some(cuboid) => self.penetrating_vertices(&pose_na(col.position()), &vec_na(cuboid.half_extents), &mut points),
                 None => {
                     let Ok(Some(c)) = query::contact(col.position(), col.shape(), &surface_pose, &*self.shape, 0.0) else { continue };
