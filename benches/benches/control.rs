@@ -4,9 +4,10 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use impedance_benches::{gen3, ur5, GEN3_Q, GEN3_QD, UR5_Q};
 use impedance_core::control::{
-    AdaptiveForceParams, AdaptiveForceTracking, ArmSetup, CartesianImpedance, CartesianImpedanceGains, ClikGains,
-    CooperativeConfig, CooperativeImpedance, HoganGains, HoganImpedance, HoganReference, ImpedanceParams,
-    JointPidGains, PoseReference, RobotState, TrajectoryPoint,
+    AdaptiveForceParams, AdaptiveForceTracking, ArmSetup, CartesianImpedance,
+    CartesianImpedanceGains, ClikGains, CooperativeConfig, CooperativeImpedance, HoganGains,
+    HoganImpedance, HoganReference, ImpedanceParams, JointPidGains, PoseReference, RobotState,
+    TrajectoryPoint,
 };
 use impedance_core::spatial::{Twist, Wrench};
 use impedance_core::spring::SpatialSpring;
@@ -21,24 +22,49 @@ fn gen3_laws(c: &mut Criterion) {
     let x0 = frame_placement(&model, &mut data, &GEN3_Q[0], ee).unwrap();
     let target = PoseReference::from(x0 * Isometry3::translation(0.05, 0.0, 0.0));
     let spring = SpatialSpring::diagonal(Vector3::repeat(500.0), Vector3::repeat(50.0)).unwrap();
-    let mut s0 = CartesianImpedance::new(&model, ee, CartesianImpedanceGains::new(spring, &[0.3; 7]).unwrap()).unwrap();
+    let mut s0 = CartesianImpedance::new(
+        &model,
+        ee,
+        CartesianImpedanceGains::new(spring, &[0.3; 7]).unwrap(),
+    )
+    .unwrap();
     let mut g = c.benchmark_group("gen3_step");
     let mut k = 0usize;
     g.bench_function("s0_cartesian_impedance", |b| {
         b.iter(|| {
             k ^= 1;
             let st = RobotState::new(black_box(&GEN3_Q[k]), &GEN3_QD);
-            black_box(s0.update(&model, &mut data, &st, &target, 1e-3).unwrap().torque.total[0])
+            black_box(
+                s0.update(&model, &mut data, &st, &target, 1e-3)
+                    .unwrap()
+                    .torque
+                    .total[0],
+            )
         })
     });
-    let gains = HoganGains::with_damping_ratio(Vector6::repeat(2.0), Vector6::new(500.0, 500.0, 500.0, 50.0, 50.0, 50.0), 1.0).unwrap();
+    let gains = HoganGains::with_damping_ratio(
+        Vector6::repeat(2.0),
+        Vector6::new(500.0, 500.0, 500.0, 50.0, 50.0, 50.0),
+        1.0,
+    )
+    .unwrap();
     let mut s1 = HoganImpedance::new(&model, ee, gains).unwrap();
-    let r1 = HoganReference { pose: target.pose, twist: Twist::default(), acceleration: Twist::default(), force: Wrench::default() };
+    let r1 = HoganReference {
+        pose: target.pose,
+        twist: Twist::default(),
+        acceleration: Twist::default(),
+        force: Wrench::default(),
+    };
     g.bench_function("s1_hogan_inverse_dynamics", |b| {
         b.iter(|| {
             k ^= 1;
             let st = RobotState::new(black_box(&GEN3_Q[k]), &GEN3_QD);
-            black_box(s1.update(&model, &mut data, &st, &r1, 1e-3).unwrap().torque.total[0])
+            black_box(
+                s1.update(&model, &mut data, &st, &r1, 1e-3)
+                    .unwrap()
+                    .torque
+                    .total[0],
+            )
         })
     });
     let params = AdaptiveForceParams {
@@ -59,9 +85,16 @@ fn gen3_laws(c: &mut Criterion) {
     g.bench_function("s4_adaptive_force_tracking", |b| {
         b.iter(|| {
             k ^= 1;
-            let st = RobotState::new(black_box(&GEN3_Q[k]), &GEN3_QD)
-                .with_wrench(Wrench { force: Vector3::new(-5.0, 0.0, 0.0), torque: Vector3::zeros() });
-            black_box(s4.update(&model, &mut data, &st, &f_d, 1e-3).unwrap().torque.total[0])
+            let st = RobotState::new(black_box(&GEN3_Q[k]), &GEN3_QD).with_wrench(Wrench {
+                force: Vector3::new(-5.0, 0.0, 0.0),
+                torque: Vector3::zeros(),
+            });
+            black_box(
+                s4.update(&model, &mut data, &st, &f_d, 1e-3)
+                    .unwrap()
+                    .torque
+                    .total[0],
+            )
         })
     });
     g.finish();
@@ -74,23 +107,48 @@ fn ur5_laws(c: &mut Criterion) {
     let ee = model.ee_frame();
     let qd = [0.1; 6];
     let x0 = frame_placement(&model, &mut data, &UR5_Q[0], ee).unwrap();
-    let gains = HoganGains::with_damping_ratio(Vector6::repeat(2.0), Vector6::new(500.0, 500.0, 500.0, 50.0, 50.0, 50.0), 1.0).unwrap();
+    let gains = HoganGains::with_damping_ratio(
+        Vector6::repeat(2.0),
+        Vector6::new(500.0, 500.0, 500.0, 50.0, 50.0, 50.0),
+        1.0,
+    )
+    .unwrap();
     let mut s1 = HoganImpedance::new(&model, ee, gains).unwrap();
-    let r1 = HoganReference { pose: x0, twist: Twist::default(), acceleration: Twist::default(), force: Wrench::default() };
+    let r1 = HoganReference {
+        pose: x0,
+        twist: Twist::default(),
+        acceleration: Twist::default(),
+        force: Wrench::default(),
+    };
     let mut g = c.benchmark_group("ur5_step");
     let mut k = 0usize;
     g.bench_function("s1_hogan_inverse_dynamics", |b| {
         b.iter(|| {
             k ^= 1;
             let st = RobotState::new(black_box(&UR5_Q[k]), &qd);
-            black_box(s1.update(&model, &mut data, &st, &r1, 1e-3).unwrap().torque.total[0])
+            black_box(
+                s1.update(&model, &mut data, &st, &r1, 1e-3)
+                    .unwrap()
+                    .torque
+                    .total[0],
+            )
         })
     });
-    let ip = ImpedanceParams { mass: Vector6::new(2.0, 1.0, 2.0, 2.0, 2.0, 2.0), damping: Vector6::new(1e3, 1e3, 1e3, 80.0, 80.0, 80.0), stiffness: Vector6::new(370.0, 500.0, 370.0, 2.0, 2.0, 2.0) };
+    let ip = ImpedanceParams {
+        mass: Vector6::new(2.0, 1.0, 2.0, 2.0, 2.0, 2.0),
+        damping: Vector6::new(1e3, 1e3, 1e3, 80.0, 80.0, 80.0),
+        stiffness: Vector6::new(370.0, 500.0, 370.0, 2.0, 2.0, 2.0),
+    };
     // Both arms at UR5_Q[0], bases 1 m apart along y; the object between the two tips.
-    let (b1, b2) = (Isometry3::translation(0.0, 0.5, 0.0), Isometry3::translation(0.0, -0.5, 0.0));
+    let (b1, b2) = (
+        Isometry3::translation(0.0, 0.5, 0.0),
+        Isometry3::translation(0.0, -0.5, 0.0),
+    );
     let (e1, e2) = (b1 * x0, b2 * x0);
-    let object = Isometry3::from_parts(((e1.translation.vector + e2.translation.vector) / 2.0).into(), e1.rotation);
+    let object = Isometry3::from_parts(
+        ((e1.translation.vector + e2.translation.vector) / 2.0).into(),
+        e1.rotation,
+    );
     let setup = |base: Isometry3<f64>, tip: Isometry3<f64>| ArmSetup {
         base,
         frame: ee,
@@ -103,19 +161,43 @@ fn ur5_laws(c: &mut Criterion) {
         object_mass: 1.3792,
         object_inertia: Matrix3::from_diagonal(&Vector3::new(0.03, 0.03, 0.0123)),
         alpha: [1.5, 1.5],
-        external: ImpedanceParams { mass: Vector6::zeros(), damping: Vector6::new(1300.0, 1300.0, 1500.0, 10.0, 10.0, 10.0), stiffness: Vector6::new(650.0, 650.0, 800.0, 1.5, 1.5, 10.0) },
+        external: ImpedanceParams {
+            mass: Vector6::zeros(),
+            damping: Vector6::new(1300.0, 1300.0, 1500.0, 10.0, 10.0, 10.0),
+            stiffness: Vector6::new(650.0, 650.0, 800.0, 1.5, 1.5, 10.0),
+        },
         gravity: Vector3::new(0.0, 0.0, -9.81),
         external_on: true,
         internal_on: true,
     };
-    let mut s3 = CooperativeImpedance::new([&model, &model], [setup(b1, e1), setup(b2, e2)], config).unwrap();
-    let reference = TrajectoryPoint { pose: object, twist: Twist::default(), acceleration: Twist::default() };
-    let h = Wrench { force: Vector3::new(0.0, 5.0, 7.0), torque: Vector3::zeros() };
+    let mut s3 =
+        CooperativeImpedance::new([&model, &model], [setup(b1, e1), setup(b2, e2)], config)
+            .unwrap();
+    let reference = TrajectoryPoint {
+        pose: object,
+        twist: Twist::default(),
+        acceleration: Twist::default(),
+    };
+    let h = Wrench {
+        force: Vector3::new(0.0, 5.0, 7.0),
+        torque: Vector3::zeros(),
+    };
     g.bench_function("s3_cooperative_two_arms", |b| {
         b.iter(|| {
             k ^= 1;
             let st = RobotState::new(black_box(&UR5_Q[k]), &qd).with_wrench(h);
-            black_box(s3.update([&model, &model], [&mut data, &mut data2], [st, st], &reference, 1e-3).unwrap().torques[0].total[0])
+            black_box(
+                s3.update(
+                    [&model, &model],
+                    [&mut data, &mut data2],
+                    [st, st],
+                    &reference,
+                    1e-3,
+                )
+                .unwrap()
+                .torques[0]
+                    .total[0],
+            )
         })
     });
     g.finish();

@@ -4,7 +4,9 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use impedance_benches::{gen3, GEN3_Q, GEN3_QD};
-use impedance_core::{crba, forward_kinematics, frame_jacobian, gravity, rnea, Data, Jacobian, ReferenceFrame};
+use impedance_core::{
+    crba, forward_kinematics, frame_jacobian, gravity, rnea, Data, Jacobian, ReferenceFrame,
+};
 use std::hint::black_box;
 
 fn algorithms(c: &mut Criterion) {
@@ -19,7 +21,15 @@ fn algorithms(c: &mut Criterion) {
             k ^= 1;
             let q = black_box(&GEN3_Q[k]);
             forward_kinematics(&model, &mut data, q).unwrap();
-            frame_jacobian(&model, &mut data, q, ee, ReferenceFrame::WorldAligned, &mut jac).unwrap();
+            frame_jacobian(
+                &model,
+                &mut data,
+                q,
+                ee,
+                ReferenceFrame::WorldAligned,
+                &mut jac,
+            )
+            .unwrap();
             black_box(&jac);
         })
     });
@@ -27,7 +37,15 @@ fn algorithms(c: &mut Criterion) {
         b.iter(|| {
             k ^= 1;
             let q = black_box(&GEN3_Q[k]);
-            frame_jacobian(&model, &mut data, q, ee, ReferenceFrame::WorldAligned, &mut jac).unwrap();
+            frame_jacobian(
+                &model,
+                &mut data,
+                q,
+                ee,
+                ReferenceFrame::WorldAligned,
+                &mut jac,
+            )
+            .unwrap();
             black_box(&jac);
         })
     });
@@ -53,7 +71,6 @@ fn algorithms(c: &mut Criterion) {
     g.finish();
 }
 
-
 /// The same algorithms when a control step already computed the kinematics for this `q`
 /// (the cache hits): the extra cost each adds inside a step.
 fn cached(c: &mut Criterion) {
@@ -61,14 +78,24 @@ fn cached(c: &mut Criterion) {
     let mut data = Data::new(&model);
     let q = GEN3_Q[0];
     let mut g = c.benchmark_group("gen3_cached_kinematics");
-    g.bench_function("crba", |b| b.iter(|| black_box(crba(&model, &mut data, black_box(&q)).unwrap()[(0, 0)])));
-    g.bench_function("gravity", |b| b.iter(|| black_box(gravity(&model, &mut data, black_box(&q)).unwrap()[0])));
+    g.bench_function("crba", |b| {
+        b.iter(|| black_box(crba(&model, &mut data, black_box(&q)).unwrap()[(0, 0)]))
+    });
+    g.bench_function("gravity", |b| {
+        b.iter(|| black_box(gravity(&model, &mut data, black_box(&q)).unwrap()[0]))
+    });
     g.finish();
     let mut k = 0usize;
     c.bench_function("gen3/fk_bodies_only", |b| {
         b.iter(|| {
             k ^= 1;
-            impedance_core::frame_placement(&model, &mut data, black_box(&GEN3_Q[k]), impedance_core::FrameId(0)).unwrap()
+            impedance_core::frame_placement(
+                &model,
+                &mut data,
+                black_box(&GEN3_Q[k]),
+                impedance_core::FrameId(0),
+            )
+            .unwrap()
         })
     });
 }

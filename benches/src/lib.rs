@@ -6,7 +6,10 @@ use std::path::PathBuf;
 /// Path of one of our URDF files.
 #[must_use]
 pub fn urdf(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join("urdf").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("urdf")
+        .join(name)
 }
 
 /// The Kinova Gen3 model.
@@ -18,7 +21,15 @@ pub fn gen3() -> Model {
 /// Two configurations the benchmarks alternate between, so no kinematics cache is hit.
 pub const GEN3_Q: [[f64; 7]; 2] = [
     // q_home of paper S0: [0, 15, 180, −130, 0, 55, 90]°.
-    [0.0, 0.2617993877991494, core::f64::consts::PI, -2.2689280275926285, 0.0, 0.9599310885968813, core::f64::consts::FRAC_PI_2],
+    [
+        0.0,
+        0.2617993877991494,
+        core::f64::consts::PI,
+        -2.2689280275926285,
+        0.0,
+        0.9599310885968813,
+        core::f64::consts::FRAC_PI_2,
+    ],
     [0.3, 0.5, 2.9, -2.0, 0.4, 0.7, 1.2],
 ];
 
@@ -32,4 +43,7 @@ pub fn ur5() -> Model {
 }
 
 /// Two UR5 configurations away from singularities.
-pub const UR5_Q: [[f64; 6]; 2] = [[0.0, -1.2, 1.5, -1.9, -1.57, 0.0], [0.2, -1.0, 1.3, -1.7, -1.4, 0.3]];
+pub const UR5_Q: [[f64; 6]; 2] = [
+    [0.0, -1.2, 1.5, -1.9, -1.57, 0.0],
+    [0.2, -1.0, 1.3, -1.7, -1.4, 0.3],
+];

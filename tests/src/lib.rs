@@ -5,7 +5,10 @@ use std::path::PathBuf;
 /// The repository root.
 #[must_use]
 pub fn repo_root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().expect("tests/ has a parent").to_path_buf()
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("tests/ has a parent")
+        .to_path_buf()
 }
 
 /// Path of one of our URDF files.
@@ -32,14 +35,19 @@ pub fn load_reference(robot: &str) -> Option<serde_json::Value> {
         eprintln!("skipping: no reference data (set IMPEDANCE_REFERENCE_DIR or provide ../shared/reference)");
         return None;
     };
-    let text = std::fs::read_to_string(dir.join(format!("{robot}.json"))).expect("reference file readable");
+    let text = std::fs::read_to_string(dir.join(format!("{robot}.json")))
+        .expect("reference file readable");
     Some(serde_json::from_str(&text).expect("reference JSON parses"))
 }
 
 /// A JSON array of numbers as a vector.
 #[must_use]
 pub fn vec_of(v: &serde_json::Value) -> Vec<f64> {
-    v.as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
+    v.as_array()
+        .expect("array")
+        .iter()
+        .map(|x| x.as_f64().expect("number"))
+        .collect()
 }
 
 /// A JSON array of arrays (row-major) as rows.
@@ -52,14 +60,20 @@ pub fn mat_of(v: &serde_json::Value) -> Vec<Vec<f64>> {
 #[must_use]
 pub fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len(), "length mismatch");
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 /// Assert `|a − b|∞ ≤ tol`, naming the quantity.
 #[track_caller]
 pub fn assert_close(what: &str, a: &[f64], b: &[f64], tol: f64) {
     let d = max_abs_diff(a, b);
-    assert!(d <= tol, "{what}: max |diff| = {d:e} > {tol:e}\n ours: {a:?}\n ref:  {b:?}");
+    assert!(
+        d <= tol,
+        "{what}: max |diff| = {d:e} > {tol:e}\n ours: {a:?}\n ref:  {b:?}"
+    );
 }
 
 pub use impedance_core::random::SplitMix64 as Rng;

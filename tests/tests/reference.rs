@@ -5,8 +5,9 @@
 //! message where the reference folder is absent (users' clones).
 
 use impedance_core::{
-    coriolis, coriolis_matrix, crba, forward_kinematics, frame_jacobian, frame_jacobian_dot_times_v,
-    gravity, operational_space_inertia, rnea, Data, Jacobian, Model, ReferenceFrame,
+    coriolis, coriolis_matrix, crba, forward_kinematics, frame_jacobian,
+    frame_jacobian_dot_times_v, gravity, operational_space_inertia, rnea, Data, Jacobian, Model,
+    ReferenceFrame,
 };
 use impedance_tests::{assert_close, load_reference, mat_of, urdf, vec_of};
 
@@ -86,38 +87,58 @@ fn flat(rows: &[Vec<f64>]) -> Vec<f64> {
 
 fn pose_rows(x: &nalgebra::Isometry3<f64>) -> Vec<f64> {
     let m = x.to_homogeneous();
-    (0..4).flat_map(|r| (0..4).map(move |c| m[(r, c)])).collect()
+    (0..4)
+        .flat_map(|r| (0..4).map(move |c| m[(r, c)]))
+        .collect()
 }
 
 fn jac_rows(j: &Jacobian, nv: usize) -> Vec<f64> {
-    (0..6).flat_map(|r| (0..nv).map(move |c| j[(r, c)])).collect()
+    (0..6)
+        .flat_map(|r| (0..nv).map(move |c| j[(r, c)]))
+        .collect()
 }
 
 const TOL: f64 = 1e-9;
 
 fn check_robot(robot: &str) {
-    let Some(r) = load_reference(robot) else { return };
+    let Some(r) = load_reference(robot) else {
+        return;
+    };
     let (file, links) = setup(robot);
     let model = Model::from_urdf_file(urdf(file), Some("ee")).expect("our URDF loads");
     let nv = model.nv();
     // The reference has no rotor inertia; our files carry armature for simulation.
-    assert!(model.armature().iter().any(|a| *a > 0.0), "{robot}: our URDF declares armature");
+    assert!(
+        model.armature().iter().any(|a| *a > 0.0),
+        "{robot}: our URDF declares armature"
+    );
     let model = model.with_armature(&vec![0.0; nv]).unwrap();
     assert_eq!(nv as u64, r["nv"].as_u64().unwrap());
-    let ref_names: Vec<String> = r["joint_names"].as_array().unwrap().iter().map(|s| s.as_str().unwrap().into()).collect();
+    let ref_names: Vec<String> = r["joint_names"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_str().unwrap().into())
+        .collect();
     assert_eq!(ref_names.len(), nv);
     for (i, j) in model.joints().iter().enumerate() {
         let rj = &r["joints"][i];
         let eff = rj["effort_limit"].as_f64().unwrap();
         assert_eq!(j.limits().effort, eff, "{robot} joint {i} effort");
         let vel = rj["velocity_limit"].as_f64().unwrap();
-        assert!((j.limits().velocity - vel).abs() < 1e-12, "{robot} joint {i} velocity");
+        assert!(
+            (j.limits().velocity - vel).abs() < 1e-12,
+            "{robot} joint {i} velocity"
+        );
         match rj["lower"].as_f64() {
             Some(lo) => assert!((j.limits().lower - lo).abs() < 1e-12),
             None => assert!(j.limits().lower.is_infinite()),
         }
     }
-    assert!((model.total_mass() - r["total_mass_moving"].as_f64().unwrap()).abs() < 1e-12, "{robot} mass");
+    assert!(
+        (model.total_mass() - r["total_mass_moving"].as_f64().unwrap()).abs() < 1e-12,
+        "{robot} mass"
+    );
     let ee = model.frame_id("ee").unwrap();
     let mut data = Data::new(&model);
     for case in r["cases"].as_array().unwrap() {
@@ -127,38 +148,112 @@ fn check_robot(robot: &str) {
         let qd = vec_of(&case["qd"]);
         let qdd = vec_of(&case["qdd"]);
         forward_kinematics(&model, &mut data, &q).unwrap();
-        assert_close(&what("ee_pose"), &pose_rows(&data.frame_pose(ee).unwrap()), &flat(&mat_of(&case["ee_pose"])), TOL);
+        assert_close(
+            &what("ee_pose"),
+            &pose_rows(&data.frame_pose(ee).unwrap()),
+            &flat(&mat_of(&case["ee_pose"])),
+            TOL,
+        );
         for (rn, ours) in links {
-            let Some(refpose) = case["link_poses"].get(*rn) else { continue };
+            let Some(refpose) = case["link_poses"].get(*rn) else {
+                continue;
+            };
             let id = model.frame_id(ours).unwrap();
-            assert_close(&what(&format!("pose of {rn}")), &pose_rows(&data.frame_pose(id).unwrap()), &flat(&mat_of(refpose)), TOL);
+            assert_close(
+                &what(&format!("pose of {rn}")),
+                &pose_rows(&data.frame_pose(id).unwrap()),
+                &flat(&mat_of(refpose)),
+                TOL,
+            );
         }
         let mut j = Jacobian::zeros();
-        frame_jacobian(&model, &mut data, &q, ee, ReferenceFrame::WorldAligned, &mut j).unwrap();
-        assert_close(&what("J_lwa"), &jac_rows(&j, nv), &flat(&mat_of(&case["J_lwa"])), TOL);
+        frame_jacobian(
+            &model,
+            &mut data,
+            &q,
+            ee,
+            ReferenceFrame::WorldAligned,
+            &mut j,
+        )
+        .unwrap();
+        assert_close(
+            &what("J_lwa"),
+            &jac_rows(&j, nv),
+            &flat(&mat_of(&case["J_lwa"])),
+            TOL,
+        );
         frame_jacobian(&model, &mut data, &q, ee, ReferenceFrame::Local, &mut j).unwrap();
-        assert_close(&what("J_local"), &jac_rows(&j, nv), &flat(&mat_of(&case["J_local"])), TOL);
-        let djqd = frame_jacobian_dot_times_v(&model, &mut data, &q, &qd, ee, ReferenceFrame::WorldAligned).unwrap();
-        assert_close(&what("dJ_lwa qd"), djqd.as_slice(), &vec_of(&case["dJ_lwa_qd"]), TOL);
-        assert_close(&what("g"), gravity(&model, &mut data, &q).unwrap(), &vec_of(&case["gravity_torque"]), TOL);
+        assert_close(
+            &what("J_local"),
+            &jac_rows(&j, nv),
+            &flat(&mat_of(&case["J_local"])),
+            TOL,
+        );
+        let djqd = frame_jacobian_dot_times_v(
+            &model,
+            &mut data,
+            &q,
+            &qd,
+            ee,
+            ReferenceFrame::WorldAligned,
+        )
+        .unwrap();
+        assert_close(
+            &what("dJ_lwa qd"),
+            djqd.as_slice(),
+            &vec_of(&case["dJ_lwa_qd"]),
+            TOL,
+        );
+        assert_close(
+            &what("g"),
+            gravity(&model, &mut data, &q).unwrap(),
+            &vec_of(&case["gravity_torque"]),
+            TOL,
+        );
         let m: Vec<f64> = {
             let m = crba(&model, &mut data, &q).unwrap();
-            (0..nv).flat_map(|r| (0..nv).map(move |c| (r, c))).map(|(r, c)| m[(r, c)]).collect()
+            (0..nv)
+                .flat_map(|r| (0..nv).map(move |c| (r, c)))
+                .map(|(r, c)| m[(r, c)])
+                .collect()
         };
         assert_close(&what("M"), &m, &flat(&mat_of(&case["mass_matrix"])), TOL);
-        assert_close(&what("rnea"), rnea(&model, &mut data, &q, &qd, &qdd).unwrap(), &vec_of(&case["rnea_tau"]), TOL);
-        assert_close(&what("C qd"), coriolis(&model, &mut data, &q, &qd).unwrap(), &vec_of(&case["coriolis_vector"]), TOL);
+        assert_close(
+            &what("rnea"),
+            rnea(&model, &mut data, &q, &qd, &qdd).unwrap(),
+            &vec_of(&case["rnea_tau"]),
+            TOL,
+        );
+        assert_close(
+            &what("C qd"),
+            coriolis(&model, &mut data, &q, &qd).unwrap(),
+            &vec_of(&case["coriolis_vector"]),
+            TOL,
+        );
         let c: Vec<f64> = {
             let c = coriolis_matrix(&model, &mut data, &q, &qd).unwrap();
-            (0..nv).flat_map(|r| (0..nv).map(move |k| (r, k))).map(|(r, k)| c[(r, k)]).collect()
+            (0..nv)
+                .flat_map(|r| (0..nv).map(move |k| (r, k)))
+                .map(|(r, k)| c[(r, k)])
+                .collect()
         };
-        assert_close(&what("C"), &c, &flat(&mat_of(&case["coriolis_matrix"])), TOL);
+        assert_close(
+            &what("C"),
+            &c,
+            &flat(&mat_of(&case["coriolis_matrix"])),
+            TOL,
+        );
         if let Some(lam) = case["op_space_inertia_lwa"].as_array() {
             let rows: Vec<Vec<f64>> = lam.iter().map(vec_of).collect();
             let reference = flat(&rows);
             let scale = reference.iter().fold(1.0f64, |a, b| a.max(b.abs()));
-            let l = operational_space_inertia(&model, &mut data, &q, ee, ReferenceFrame::WorldAligned).unwrap();
-            let ours: Vec<f64> = (0..6).flat_map(|r| (0..6).map(move |c| (r, c))).map(|(r, c)| l[(r, c)]).collect();
+            let l =
+                operational_space_inertia(&model, &mut data, &q, ee, ReferenceFrame::WorldAligned)
+                    .unwrap();
+            let ours: Vec<f64> = (0..6)
+                .flat_map(|r| (0..6).map(move |c| (r, c)))
+                .map(|(r, c)| l[(r, c)])
+                .collect();
             assert_close(&what("Lambda"), &ours, &reference, TOL * scale);
         }
     }

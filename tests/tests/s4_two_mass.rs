@@ -41,7 +41,11 @@ struct Cell {
 /// previous period, as in the simulation. `arm` is only there for the law's constructor (its
 /// inner impedance is not used here).
 fn two_mass(arm: &Model, c: &Cell, omega_f: f64, adaptive: bool) -> (f64, f64) {
-    let (alpha, h0) = if adaptive { (c.alpha, c.h0) } else { (0.0, 0.0) };
+    let (alpha, h0) = if adaptive {
+        (c.alpha, c.h0)
+    } else {
+        (0.0, 0.0)
+    };
     let params = AdaptiveForceParams {
         alpha,
         h0,
@@ -64,7 +68,15 @@ fn two_mass(arm: &Model, c: &Cell, omega_f: f64, adaptive: bool) -> (f64, f64) {
     for k in 0..n {
         let time = k as f64 * c.dt;
         let f_d = if time >= c.t_step { c.f_d } else { 0.0 };
-        let terms = law.adapt(&Vector3::new(x_r, 0.0, 0.0), &Vector3::new(v_r, 0.0, 0.0), &Vector3::new(f_seen, 0.0, 0.0), &Vector3::new(f_d, 0.0, 0.0), c.dt).unwrap();
+        let terms = law
+            .adapt(
+                &Vector3::new(x_r, 0.0, 0.0),
+                &Vector3::new(v_r, 0.0, 0.0),
+                &Vector3::new(f_seen, 0.0, 0.0),
+                &Vector3::new(f_d, 0.0, 0.0),
+                c.dt,
+            )
+            .unwrap();
         // The inner impedance: a spring to the set-point and the damping D_r.
         let push = c.k_r * (terms.setpoint.x - x_r) - d_r * v_r;
         let f_env = (c.k_e * (x_b + x_r) + c.d_e * (v_b + v_r)).max(0.0);
@@ -78,11 +90,16 @@ fn two_mass(arm: &Model, c: &Cell, omega_f: f64, adaptive: bool) -> (f64, f64) {
         t.push(time + c.dt);
         f.push(f_env);
     }
-    (step_figures(&t, &f, c.t_step, c.f_d).overshoot_pct, step_bandwidth_hz(&t, &f, c.t_step, c.f_d, 20.0))
+    (
+        step_figures(&t, &f, c.t_step, c.f_d).overshoot_pct,
+        step_bandwidth_hz(&t, &f, c.t_step, c.f_d, 20.0),
+    )
 }
 
 fn num(v: &Value, key: &str) -> f64 {
-    v[key].as_f64().unwrap_or_else(|| panic!("no number `{key}` in {v}"))
+    v[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("no number `{key}` in {v}"))
 }
 
 #[test]
@@ -90,10 +107,18 @@ fn the_simulated_arm_on_its_base_behaves_like_s4_two_mass_model() {
     let sets = [("bases".to_string(), "linear".to_string())];
     let m = scenarios::run("compliant-base", &sets, &ScenarioOptions::default()).unwrap();
     let p = &m["parameters"];
-    let par = |k: &str| p[k].as_f64().or_else(|| p[k].as_str().and_then(|s| s.parse().ok())).unwrap_or_else(|| panic!("parameter {k}: {p}"));
+    let par = |k: &str| {
+        p[k].as_f64()
+            .or_else(|| p[k].as_str().and_then(|s| s.parse().ok()))
+            .unwrap_or_else(|| panic!("parameter {k}: {p}"))
+    };
     let runs = m["runs"].as_array().unwrap();
     let m_r = num(&runs[0], "apparent_mass_kg");
-    let arm = Model::from_urdf_str(impedance_sim::robots::urdf("kuka_iiwa14").unwrap(), Some("ee")).unwrap();
+    let arm = Model::from_urdf_str(
+        impedance_sim::robots::urdf("kuka_iiwa14").unwrap(),
+        Some("ee"),
+    )
+    .unwrap();
     let cell = Cell {
         m_r,
         m_base: par("base_mass") + arm.total_mass() - m_r,
@@ -115,11 +140,21 @@ fn the_simulated_arm_on_its_base_behaves_like_s4_two_mass_model() {
         let (os, bw) = two_mass(&arm, &cell, w, adaptive);
         let (os_sim, bw_sim) = (num(r, "overshoot_pct"), num(r, "bandwidth_hz"));
         eprintln!("ω_f {w:5} {:8}: sim {os_sim:6.2} % {bw_sim:.3} Hz, two-mass model {os:6.2} % {bw:.3} Hz", r["controller"].as_str().unwrap());
-        assert!((bw_sim - bw).abs() / bw < 0.10, "ω_f {w}, adaptive {adaptive}: bandwidth sim {bw_sim} vs model {bw}");
-        assert_eq!(os_sim > 1.0, os > 1.0, "ω_f {w}, adaptive {adaptive}: overshoot sim {os_sim} % vs model {os} %");
+        assert!(
+            (bw_sim - bw).abs() / bw < 0.10,
+            "ω_f {w}, adaptive {adaptive}: bandwidth sim {bw_sim} vs model {bw}"
+        );
+        assert_eq!(
+            os_sim > 1.0,
+            os > 1.0,
+            "ω_f {w}, adaptive {adaptive}: overshoot sim {os_sim} % vs model {os} %"
+        );
     }
     // The loop-rate limit is the law's, not Rapier's: sampled at 1 kHz the model, too, cannot
     // hold the gain G_pf winds up to at the slow reference.
     let (os_1khz, _) = two_mass(&arm, &Cell { dt: 1e-3, ..cell }, 3.14, true);
-    assert!(os_1khz > 20.0, "two-mass model at 1 kHz, ω_f = 3.14: {os_1khz} %");
+    assert!(
+        os_1khz > 20.0,
+        "two-mass model at 1 kHz, ω_f = 3.14: {os_1khz} %"
+    );
 }

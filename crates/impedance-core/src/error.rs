@@ -245,7 +245,11 @@ pub(crate) fn check_len(what: &'static str, s: &[f64], expected: usize) -> Resul
     if s.len() == expected {
         Ok(())
     } else {
-        Err(Error::DimensionMismatch { what, expected, found: s.len() })
+        Err(Error::DimensionMismatch {
+            what,
+            expected,
+            found: s.len(),
+        })
     }
 }
 
@@ -255,7 +259,10 @@ pub(crate) fn check_dt(dt: f64) -> Result<()> {
     if dt.is_finite() && dt > 0.0 {
         Ok(())
     } else {
-        Err(Error::InvalidParameter { what: "dt", reason: "must be positive and finite [s]" })
+        Err(Error::InvalidParameter {
+            what: "dt",
+            reason: "must be positive and finite [s]",
+        })
     }
 }
 

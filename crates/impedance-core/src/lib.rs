@@ -42,7 +42,9 @@
 #![allow(clippy::needless_range_loop)]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
-compile_error!("impedance-core needs floating-point functions: enable feature `std` (default) or `libm`.");
+compile_error!(
+    "impedance-core needs floating-point functions: enable feature `std` (default) or `libm`."
+);
 
 #[cfg(feature = "alloc")]
 extern crate alloc;

@@ -14,7 +14,10 @@ pub struct Name {
 
 impl Name {
     /// The empty name.
-    pub const EMPTY: Name = Name { buf: [0; NAME_CAPACITY], len: 0 };
+    pub const EMPTY: Name = Name {
+        buf: [0; NAME_CAPACITY],
+        len: 0,
+    };
 
     /// Store `s`, or `None` if it is longer than [`NAME_CAPACITY`] bytes.
     #[must_use]
@@ -25,7 +28,10 @@ impl Name {
         }
         let mut buf = [0u8; NAME_CAPACITY];
         buf[..bytes.len()].copy_from_slice(bytes);
-        Some(Name { buf, len: bytes.len() as u8 })
+        Some(Name {
+            buf,
+            len: bytes.len() as u8,
+        })
     }
 
     /// Store `s`, cutting it at a character boundary if it is too long (for error messages).

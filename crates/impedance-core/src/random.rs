@@ -16,7 +16,10 @@ impl SplitMix64 {
     /// A generator with the given seed; equal seeds give equal sequences on every platform.
     #[must_use]
     pub fn new(seed: u64) -> Self {
-        SplitMix64 { state: seed, spare_normal: None }
+        SplitMix64 {
+            state: seed,
+            spare_normal: None,
+        }
     }
 
     /// The next 64 random bits.

@@ -4,8 +4,9 @@
 //! rate-independent filters, the gain check, the energy tank and a hand-worked S4 example.
 
 use impedance_core::control::{
-    check_gains, reference_acceleration, AdaptiveForceParams, AdaptiveForceTracking, AdmittanceFilter, EnergyTank,
-    Finding, FirstOrderFilter, HoganGains, OneDofImpedance, PoseFilter, RandomDisturbance,
+    check_gains, reference_acceleration, AdaptiveForceParams, AdaptiveForceTracking,
+    AdmittanceFilter, EnergyTank, Finding, FirstOrderFilter, HoganGains, OneDofImpedance,
+    PoseFilter, RandomDisturbance,
 };
 use impedance_core::{Model, Vector6};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
@@ -19,11 +20,13 @@ fn exact(m: f64, b: f64, k: f64, f: f64, v0: f64, t: f64) -> f64 {
     if z < 1.0 {
         let wd = wn * (1.0 - z * z).sqrt();
         let e = (-z * wn * t).exp();
-        xs * (1.0 - e * ((wd * t).cos() + z / (1.0 - z * z).sqrt() * (wd * t).sin())) + v0 / wd * e * (wd * t).sin()
+        xs * (1.0 - e * ((wd * t).cos() + z / (1.0 - z * z).sqrt() * (wd * t).sin()))
+            + v0 / wd * e * (wd * t).sin()
     } else if z > 1.0 {
         let s = (z * z - 1.0).sqrt();
         let (r1, r2) = (-wn * (z - s), -wn * (z + s));
-        xs * (1.0 + (r2 * (r1 * t).exp() - r1 * (r2 * t).exp()) / (r1 - r2)) + v0 * ((r1 * t).exp() - (r2 * t).exp()) / (r1 - r2)
+        xs * (1.0 + (r2 * (r1 * t).exp() - r1 * (r2 * t).exp()) / (r1 - r2))
+            + v0 * ((r1 * t).exp() - (r2 * t).exp()) / (r1 - r2)
     } else {
         let e = (-wn * t).exp();
         xs * (1.0 - e * (1.0 + wn * t)) + v0 * t * e
@@ -33,7 +36,11 @@ fn exact(m: f64, b: f64, k: f64, f: f64, v0: f64, t: f64) -> f64 {
 #[test]
 fn admittance_step_and_impulse_match_the_exact_solution() {
     // S2's outer loop (m = 1, k = 20.25, b = 100.8) and an under-damped and a critical case.
-    for (m, b, k) in [(1.0, 100.8, 20.25), (1.0, 6.3, 20.25), (2.0, 2.0 * (2.0f64 * 50.0).sqrt(), 50.0)] {
+    for (m, b, k) in [
+        (1.0, 100.8, 20.25),
+        (1.0, 6.3, 20.25),
+        (2.0, 2.0 * (2.0f64 * 50.0).sqrt(), 50.0),
+    ] {
         for dt in [1e-3, 7e-3] {
             let mut step = AdmittanceFilter::new(&[m], &[b], &[k]).unwrap();
             let mut imp = AdmittanceFilter::new(&[m], &[b], &[k]).unwrap();
@@ -59,7 +66,9 @@ fn natural_frequency_design_gives_the_requested_poles() {
     let (m, b, k) = f.parameters(0);
     assert!((k - 20.25).abs() < 1e-12 && (b - 100.8).abs() < 1e-12 && m == 1.0);
     for (wn, z) in [(4.5, 0.7), (4.5, 2.2), (10.0, 1.0)] {
-        let (m, b, k) = AdmittanceFilter::from_natural_frequency(wn, z, 1.3, 1).unwrap().parameters(0);
+        let (m, b, k) = AdmittanceFilter::from_natural_frequency(wn, z, 1.3, 1)
+            .unwrap()
+            .parameters(0);
         // Poles of m s² + b s + k: product k/m = ω_n², sum −b/m = −2ζω_n.
         assert!((k / m - wn * wn).abs() < 1e-12);
         assert!((b / m - 2.0 * z * wn).abs() < 1e-12);
@@ -71,7 +80,10 @@ fn s2_damping_ratios_overshoot_or_not() {
     let peak = |z: f64| {
         let mut f = AdmittanceFilter::from_natural_frequency(4.5, z, 1.0, 1).unwrap();
         let xs = 1.0 / (4.5f64 * 4.5);
-        (0..20_000).map(|_| f.update(&[1.0], 1e-3).unwrap()[0]).fold(0.0, f64::max) / xs
+        (0..20_000)
+            .map(|_| f.update(&[1.0], 1e-3).unwrap()[0])
+            .fold(0.0, f64::max)
+            / xs
     };
     assert!(peak(0.7) > 1.04, "ζ = 0.7 overshoots by ≈ 4.6 %");
     assert!(peak(2.2) <= 1.0 + 1e-12);
@@ -82,8 +94,14 @@ fn s2_damping_ratios_overshoot_or_not() {
 fn rk4(m: f64, x: &mut f64, v: &mut f64, dt: f64, f: impl Fn(f64, f64) -> f64) {
     let acc = |x: f64, v: f64| f(x, v) / m;
     let (k1x, k1v) = (*v, acc(*x, *v));
-    let (k2x, k2v) = (*v + 0.5 * dt * k1v, acc(*x + 0.5 * dt * k1x, *v + 0.5 * dt * k1v));
-    let (k3x, k3v) = (*v + 0.5 * dt * k2v, acc(*x + 0.5 * dt * k2x, *v + 0.5 * dt * k2v));
+    let (k2x, k2v) = (
+        *v + 0.5 * dt * k1v,
+        acc(*x + 0.5 * dt * k1x, *v + 0.5 * dt * k1v),
+    );
+    let (k3x, k3v) = (
+        *v + 0.5 * dt * k2v,
+        acc(*x + 0.5 * dt * k2x, *v + 0.5 * dt * k2v),
+    );
     let (k4x, k4v) = (*v + dt * k3v, acc(*x + dt * k3x, *v + dt * k3v));
     *x += dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
     *v += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
@@ -106,7 +124,12 @@ fn one_dof_impedance_matches_the_exact_solution() {
         assert!(worst < 1e-6, "K_c = {k}, D_c = {d}: {worst:e}");
     }
     assert!(OneDofImpedance::new(-1.0, 1.0).is_err());
-    assert_eq!(OneDofImpedance::new(1.0, 1.0).unwrap().force(f64::NAN, 0.0, 0.0), 0.0);
+    assert_eq!(
+        OneDofImpedance::new(1.0, 1.0)
+            .unwrap()
+            .force(f64::NAN, 0.0, 0.0),
+        0.0
+    );
 }
 
 #[test]
@@ -119,7 +142,11 @@ fn disturbance_is_seeded_and_held() {
     // Held for 10 samples of 1 ms.
     assert!(va[..10].iter().all(|x| *x == va[0]) && va[10] != va[0]);
     let var = va.iter().map(|x| x * x).sum::<f64>() / va.len() as f64;
-    assert!((var.sqrt() - 5.0).abs() < 1.5, "std ≈ 5 N, got {}", var.sqrt());
+    assert!(
+        (var.sqrt() - 5.0).abs() < 1.5,
+        "std ≈ 5 N, got {}",
+        var.sqrt()
+    );
 }
 
 #[test]
@@ -127,7 +154,12 @@ fn hogan_double_integrator_reproduces_eq1() {
     // Plant: ẍ = ẍ_r (a perfect inverse-dynamics inner loop, S1 Fig. 1 with G = I).
     // Closed loop: M_d ë + B_d ė + K_d e = f_d − f_e with e = x − x_d, x_d constant (eq. 1 with
     // its right-hand side read as the force on the robot; see hogan.rs).
-    let gains = HoganGains::new(Vector6::repeat(2.0), Vector6::repeat(16.0), Vector6::repeat(200.0)).unwrap();
+    let gains = HoganGains::new(
+        Vector6::repeat(2.0),
+        Vector6::repeat(16.0),
+        Vector6::repeat(200.0),
+    )
+    .unwrap();
     let x_d = Vector6::new(0.3, 0.35, 0.4, 0.0, 0.0, 0.0);
     let f_e = Vector6::new(5.0, 0.0, -3.0, 0.2, 0.0, 0.0);
     let f_d = Vector6::new(10.0, 0.0, 0.0, 0.0, 0.0, 0.0);
@@ -176,7 +208,10 @@ fn first_order_filters_do_not_depend_on_the_loop_rate() {
     }
     // The pose filter: the same fraction of the way along the geodesic.
     let a = Isometry3::identity();
-    let b = Isometry3::from_parts(Translation3::new(0.2, 0.0, 0.0), UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, 1.0)));
+    let b = Isometry3::from_parts(
+        Translation3::new(0.2, 0.0, 0.0),
+        UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, 1.0)),
+    );
     let run = |dt: f64| {
         let mut f = PoseFilter::new(0.1).unwrap();
         f.update(&a, dt).unwrap();
@@ -188,8 +223,13 @@ fn first_order_filters_do_not_depend_on_the_loop_rate() {
     };
     let (x1, x2) = (run(1e-3), run(1e-4));
     let frac = 1.0 - (-1.0f64).exp();
-    assert!((x1.translation.x - 0.2 * frac).abs() < 1e-12 && (x2.translation.x - 0.2 * frac).abs() < 1e-12);
-    assert!((x1.rotation.angle() - frac).abs() < 1e-12 && (x2.rotation.angle() - frac).abs() < 1e-12);
+    assert!(
+        (x1.translation.x - 0.2 * frac).abs() < 1e-12
+            && (x2.translation.x - 0.2 * frac).abs() < 1e-12
+    );
+    assert!(
+        (x1.rotation.angle() - frac).abs() < 1e-12 && (x2.rotation.angle() - frac).abs() < 1e-12
+    );
 }
 
 #[test]
@@ -199,21 +239,47 @@ fn gain_check_finds_instability_and_non_passivity() {
     assert!(!r.stable && !r.passive, "{:?}", r.findings());
     // Well damped at 1 kHz: stable, passive (d = 20 > k dt / 2 = 0.05), no overshoot finding.
     let r = check_gains(&[1.0], &[20.0], &[100.0], 1e-3).unwrap();
-    assert!(r.stable && r.passive && r.findings().is_empty(), "{:?}", r.findings());
+    assert!(
+        r.stable && r.passive && r.findings().is_empty(),
+        "{:?}",
+        r.findings()
+    );
     // Too stiff for the rate: k dt²/m = 4.4 > 4 ⇒ unstable.
     let r = check_gains(&[1.0], &[1.0], &[4.4e6], 1e-3).unwrap();
     assert!(!r.stable);
-    assert!(r.findings().iter().any(|f| matches!(f, Finding::Unstable { .. })));
+    assert!(r
+        .findings()
+        .iter()
+        .any(|f| matches!(f, Finding::Unstable { .. })));
     assert!(r.require_stable("test").is_err());
     // Passivity boundary: d just below / above k dt / 2.
-    assert!(!check_gains(&[1.0], &[0.49], &[1000.0], 1e-3).unwrap().passive);
-    assert!(check_gains(&[1.0], &[0.51], &[1000.0], 1e-3).unwrap().passive);
+    assert!(
+        !check_gains(&[1.0], &[0.49], &[1000.0], 1e-3)
+            .unwrap()
+            .passive
+    );
+    assert!(
+        check_gains(&[1.0], &[0.51], &[1000.0], 1e-3)
+            .unwrap()
+            .passive
+    );
     // ζ = 0.7 overshoots 4.6 %.
     let r = check_gains(&[1.0], &[6.3], &[20.25], 1e-3).unwrap();
-    let over = r.findings().iter().find_map(|f| if let Finding::Overshoots { overshoot, .. } = f { Some(*overshoot) } else { None });
+    let over = r.findings().iter().find_map(|f| {
+        if let Finding::Overshoots { overshoot, .. } = f {
+            Some(*overshoot)
+        } else {
+            None
+        }
+    });
     assert!((over.unwrap() - 0.046).abs() < 0.001);
     assert!(!format!("{}", r.findings()[0]).is_empty());
-    assert!(check_gains(&[-1.0], &[0.0], &[1.0], 1e-3).unwrap().findings()[0] == Finding::NotPositive { axis: 0 });
+    assert!(
+        check_gains(&[-1.0], &[0.0], &[1.0], 1e-3)
+            .unwrap()
+            .findings()[0]
+            == Finding::NotPositive { axis: 0 }
+    );
 }
 
 #[test]
@@ -265,12 +331,22 @@ fn s4_adaptive_law_worked_example() {
     };
     let mut a = AdaptiveForceTracking::new(&model, model.ee_frame(), params).unwrap();
     let t = a
-        .adapt(&Vector3::new(0.2, 0.0, 0.0), &Vector3::new(-0.01, 0.0, 0.0), &Vector3::new(-0.5, 0.0, 0.0), &Vector3::new(-15.0, 0.0, 0.0), 0.01)
+        .adapt(
+            &Vector3::new(0.2, 0.0, 0.0),
+            &Vector3::new(-0.01, 0.0, 0.0),
+            &Vector3::new(-0.5, 0.0, 0.0),
+            &Vector3::new(-15.0, 0.0, 0.0),
+            0.01,
+        )
         .unwrap();
     assert!((t.f_filtered.x + 1.427_438_7).abs() < 1e-7);
     assert!((t.g_pf.x - 1.379_857_4e-3).abs() < 1e-9);
     assert!((t.g_d.x - 1.666_666_7).abs() < 1e-6);
-    assert!((t.setpoint.x - 0.197_309_49).abs() < 1e-8, "{}", t.setpoint.x);
+    assert!(
+        (t.setpoint.x - 0.197_309_49).abs() < 1e-8,
+        "{}",
+        t.setpoint.x
+    );
     // f^d = 0 on y and z: G_pf held at 0, G_h = h₀, no division by zero.
     assert_eq!(t.g_pf.y, 0.0);
     assert_eq!(t.g_h.y, 0.25);
@@ -281,10 +357,35 @@ fn two_link() -> Model {
     use impedance_core::model::{Inertia, JointKind, ModelBuilder};
     use nalgebra::Matrix3;
     let mut b = ModelBuilder::new("two_link");
-    let j1 = b.add_joint("j1", None, JointKind::Revolute, Vector3::z(), Isometry3::identity()).unwrap();
-    b.set_inertia(j1, Inertia::new(1.0, Vector3::new(0.2, 0.0, 0.0), Matrix3::identity() * 0.01).unwrap()).unwrap();
-    let j2 = b.add_joint("j2", Some(j1), JointKind::Revolute, Vector3::z(), Isometry3::translation(0.4, 0.0, 0.0)).unwrap();
-    b.set_inertia(j2, Inertia::new(1.0, Vector3::new(0.2, 0.0, 0.0), Matrix3::identity() * 0.01).unwrap()).unwrap();
-    b.add_frame("ee", Some(j2), &Isometry3::translation(0.4, 0.0, 0.0)).unwrap();
+    let j1 = b
+        .add_joint(
+            "j1",
+            None,
+            JointKind::Revolute,
+            Vector3::z(),
+            Isometry3::identity(),
+        )
+        .unwrap();
+    b.set_inertia(
+        j1,
+        Inertia::new(1.0, Vector3::new(0.2, 0.0, 0.0), Matrix3::identity() * 0.01).unwrap(),
+    )
+    .unwrap();
+    let j2 = b
+        .add_joint(
+            "j2",
+            Some(j1),
+            JointKind::Revolute,
+            Vector3::z(),
+            Isometry3::translation(0.4, 0.0, 0.0),
+        )
+        .unwrap();
+    b.set_inertia(
+        j2,
+        Inertia::new(1.0, Vector3::new(0.2, 0.0, 0.0), Matrix3::identity() * 0.01).unwrap(),
+    )
+    .unwrap();
+    b.add_frame("ee", Some(j2), &Isometry3::translation(0.4, 0.0, 0.0))
+        .unwrap();
     b.build().unwrap()
 }

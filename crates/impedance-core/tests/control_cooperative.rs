@@ -5,10 +5,12 @@
 mod common;
 
 use common::{random_chain, random_model, random_q, random_unit};
-use impedance_core::control::grasp::{decompose, end_effector_motion, grasp_inverse, grasp_matrix, null_space, null_space_inverse};
+use impedance_core::control::grasp::{
+    decompose, end_effector_motion, grasp_inverse, grasp_matrix, null_space, null_space_inverse,
+};
 use impedance_core::control::{
-    ArmSetup, Clik, ClikGains, CooperativeConfig, CooperativeImpedance, ExternalImpedance, ImpedanceParams,
-    InternalImpedance, JointPidGains, RobotState, TrajectoryPoint,
+    ArmSetup, Clik, ClikGains, CooperativeConfig, CooperativeImpedance, ExternalImpedance,
+    ImpedanceParams, InternalImpedance, JointPidGains, RobotState, TrajectoryPoint,
 };
 use impedance_core::random::SplitMix64;
 use impedance_core::spatial::{skew, Twist};
@@ -31,7 +33,12 @@ fn grasp_decomposition_reconstructs_and_internal_part_is_in_the_null_space() {
         // W W† = I, W V = 0.
         assert!((w * grasp_inverse(&r1, &r2) - SMatrix::<f64, 6, 6>::identity()).amax() < 1e-12);
         assert!((w * null_space(&r1, &r2)).amax() < 1e-12);
-        assert!((null_space_inverse(&r1, &r2) * null_space(&r1, &r2) - SMatrix::<f64, 6, 6>::identity()).amax() < 1e-10);
+        assert!(
+            (null_space_inverse(&r1, &r2) * null_space(&r1, &r2)
+                - SMatrix::<f64, 6, 6>::identity())
+            .amax()
+                < 1e-10
+        );
         // h = h_E + h_I and W h_I = 0.
         for k in 0..2 {
             let h = if k == 0 { h1 } else { h2 };
@@ -55,7 +62,11 @@ fn load_sharing_inverse_creates_no_internal_load_but_moore_penrose_does() {
     let mp = w.transpose() * (w * w.transpose()).try_inverse().unwrap();
     let vi = null_space_inverse(&r1, &r2);
     assert!((vi * grasp_inverse(&r1, &r2) * h_e).amax() < 1e-12);
-    assert!((vi * mp * h_e).amax() > 1e-2, "Moore–Penrose squeezes: {}", (vi * mp * h_e).amax());
+    assert!(
+        (vi * mp * h_e).amax() > 1e-2,
+        "Moore–Penrose squeezes: {}",
+        (vi * mp * h_e).amax()
+    );
     // Each arm's share is a wrench through the object point: its moment there vanishes
     // apart from half the external moment.
     let share = grasp_inverse(&r1, &r2) * Vector6::new(4.0, -2.0, 1.0, 0.0, 0.0, 0.0);
@@ -67,12 +78,23 @@ fn load_sharing_inverse_creates_no_internal_load_but_moore_penrose_does() {
 }
 
 fn params(mass: Vector6, damping: Vector6, stiffness: Vector6) -> ImpedanceParams {
-    ImpedanceParams { mass, damping, stiffness }
+    ImpedanceParams {
+        mass,
+        damping,
+        stiffness,
+    }
 }
 
 fn point(pose: Isometry3<f64>, v: Vector6, a: Vector6) -> TrajectoryPoint {
-    let t = |x: &Vector6| Twist { linear: x.fixed_rows::<3>(0).into(), angular: x.fixed_rows::<3>(3).into() };
-    TrajectoryPoint { pose, twist: t(&v), acceleration: t(&a) }
+    let t = |x: &Vector6| Twist {
+        linear: x.fixed_rows::<3>(0).into(),
+        angular: x.fixed_rows::<3>(3).into(),
+    };
+    TrajectoryPoint {
+        pose,
+        twist: t(&v),
+        acceleration: t(&a),
+    }
 }
 
 /// With perfect tracking (object = reference) and the object's dynamics (eq. 2), the external
@@ -80,27 +102,48 @@ fn point(pose: Isometry3<f64>, v: Vector6, a: Vector6) -> TrajectoryPoint {
 /// (with the damping term taken at the end of the step).
 #[test]
 fn external_impedance_reproduces_eq23() {
-    let (m, j) = (1.3792, Matrix3::from_diagonal(&Vector3::new(0.03, 0.03, 0.0123)));
+    let (m, j) = (
+        1.3792,
+        Matrix3::from_diagonal(&Vector3::new(0.03, 0.03, 0.0123)),
+    );
     let g0 = Vector3::new(0.0, 0.0, -9.81);
     let (ap, ao) = (1.5, 1.5);
-    let p = params(Vector6::zeros(), Vector6::new(1300.0, 1300.0, 1500.0, 10.0, 10.0, 10.0), Vector6::new(650.0, 650.0, 800.0, 1.5, 1.5, 10.0));
+    let p = params(
+        Vector6::zeros(),
+        Vector6::new(1300.0, 1300.0, 1500.0, 10.0, 10.0, 10.0),
+        Vector6::new(650.0, 650.0, 800.0, 1.5, 1.5, 10.0),
+    );
     let mut r = SplitMix64::new(2);
     for _ in 0..20 {
         let mut f = ExternalImpedance::new(m, j, ap, ao, p, g0).unwrap();
-        let x_r = Isometry3::from_parts(Translation3::new(0.5, 0.0, 0.3), UnitQuaternion::from_scaled_axis(random_unit(&mut r) * 0.3));
+        let x_r = Isometry3::from_parts(
+            Translation3::new(0.5, 0.0, 0.3),
+            UnitQuaternion::from_scaled_axis(random_unit(&mut r) * 0.3),
+        );
         let v_r = v6(&mut r, 0.2); // body twist of Σ_r
         let rr = x_r.rotation;
         let world = |x: &Vector6| {
-            let (l, a) = (rr * Vector3::new(x[0], x[1], x[2]), rr * Vector3::new(x[3], x[4], x[5]));
+            let (l, a) = (
+                rr * Vector3::new(x[0], x[1], x[2]),
+                rr * Vector3::new(x[3], x[4], x[5]),
+            );
             Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z)
         };
         f.reset_to(&point(x_r, world(&v_r), Vector6::zeros()));
-        let x_d = x_r * Isometry3::from_parts(Translation3::new(0.01, -0.02, 0.005), UnitQuaternion::from_scaled_axis(Vector3::new(0.02, 0.0, -0.03)));
+        let x_d = x_r
+            * Isometry3::from_parts(
+                Translation3::new(0.01, -0.02, 0.005),
+                UnitQuaternion::from_scaled_axis(Vector3::new(0.02, 0.0, -0.03)),
+            );
         let (v_d, a_d) = (v6(&mut r, 0.2), v6(&mut r, 0.5)); // body axes of Σ_r
         let desired = point(x_d, world(&v_d), world(&a_d));
         let h_env = v6(&mut r, 10.0); // body axes
-        // Expected v̇ from (23), body axes.
-        let spring = impedance_core::spring::GeometricSpring::diagonal(p.stiffness.fixed_rows::<3>(0).into(), p.stiffness.fixed_rows::<3>(3).into()).unwrap();
+                                      // Expected v̇ from (23), body axes.
+        let spring = impedance_core::spring::GeometricSpring::diagonal(
+            p.stiffness.fixed_rows::<3>(0).into(),
+            p.stiffness.fixed_rows::<3>(3).into(),
+        )
+        .unwrap();
         let hd = spring.wrench(&x_r, &x_d);
         let h_delta = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0) + {
             let (f_, m_) = (rr.inverse() * hd.force, rr.inverse() * hd.torque);
@@ -110,7 +153,9 @@ fn external_impedance_reproduces_eq23() {
         // (A M_e + D_e dt) Δv̇ = h_env − D_e Δv − h_Δ.
         let dt = 1e-3;
         let am_inv = |x: &Vector6| {
-            let jd = j * ao + Matrix3::from_diagonal(&Vector3::new(p.damping[3], p.damping[4], p.damping[5])) * dt;
+            let jd = j * ao
+                + Matrix3::from_diagonal(&Vector3::new(p.damping[3], p.damping[4], p.damping[5]))
+                    * dt;
             let w = jd.try_inverse().unwrap() * Vector3::new(x[3], x[4], x[5]);
             let l = |i: usize| x[i] / (ap * m + p.damping[i] * dt);
             Vector6::new(l(0), l(1), l(2), w.x, w.y, w.z)
@@ -118,16 +163,26 @@ fn external_impedance_reproduces_eq23() {
         let dv = v_d - v_r;
         let vdot = a_d - am_inv(&(h_env - p.damping.component_mul(&dv) - h_delta));
         // Object dynamics (eq. 2): h_e = M v̇ + C v + g + h_env (body axes).
-        let (vl, w) = (Vector3::new(v_r[0], v_r[1], v_r[2]), Vector3::new(v_r[3], v_r[4], v_r[5]));
-        let lin = (Vector3::new(vdot[0], vdot[1], vdot[2]) + w.cross(&vl)) * m - rr.inverse() * g0 * m;
+        let (vl, w) = (
+            Vector3::new(v_r[0], v_r[1], v_r[2]),
+            Vector3::new(v_r[3], v_r[4], v_r[5]),
+        );
+        let lin =
+            (Vector3::new(vdot[0], vdot[1], vdot[2]) + w.cross(&vl)) * m - rr.inverse() * g0 * m;
         let ang = j * Vector3::new(vdot[3], vdot[4], vdot[5]) + w.cross(&(j * w));
         let h_e_body = Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z) + h_env;
         let out = f.update(&desired, &world(&h_e_body), dt).unwrap();
         let expect = world(&vdot);
         let got = out.acceleration.to_vector6();
-        assert!((got - expect).amax() < 1e-9 * (1.0 + expect.amax()), "{got} vs {expect}");
+        assert!(
+            (got - expect).amax() < 1e-9 * (1.0 + expect.amax()),
+            "{got} vs {expect}"
+        );
     }
-    assert!(ExternalImpedance::new(m, j, 0.9, 1.5, p, g0).is_err(), "α < 1 is rejected");
+    assert!(
+        ExternalImpedance::new(m, j, 0.9, 1.5, p, g0).is_err(),
+        "α < 1 is rejected"
+    );
 }
 
 #[test]
@@ -135,16 +190,27 @@ fn internal_impedance_settles_where_the_spring_carries_the_squeeze() {
     // Eq. (25): at steady state h_Δ,I = h_I.
     // S3's translational values; a stiffer rotation than S3's (K_o = 2, D_o = 80: a 40 s time
     // constant) so the test settles in 60 s.
-    let p = params(Vector6::new(2.0, 1.0, 2.0, 2.0, 2.0, 2.0), Vector6::new(1000.0, 1000.0, 1000.0, 20.0, 20.0, 20.0), Vector6::new(370.0, 500.0, 370.0, 20.0, 20.0, 20.0));
+    let p = params(
+        Vector6::new(2.0, 1.0, 2.0, 2.0, 2.0, 2.0),
+        Vector6::new(1000.0, 1000.0, 1000.0, 20.0, 20.0, 20.0),
+        Vector6::new(370.0, 500.0, 370.0, 20.0, 20.0, 20.0),
+    );
     let mut f = InternalImpedance::new(p).unwrap();
-    let x_d = Isometry3::from_parts(Translation3::new(0.4, 0.2, 0.5), UnitQuaternion::from_scaled_axis(Vector3::new(0.1, -0.2, 0.3)));
+    let x_d = Isometry3::from_parts(
+        Translation3::new(0.4, 0.2, 0.5),
+        UnitQuaternion::from_scaled_axis(Vector3::new(0.1, -0.2, 0.3)),
+    );
     let desired = point(x_d, Vector6::zeros(), Vector6::zeros());
     let h_i = Vector6::new(8.0, -5.0, 3.0, 0.05, -0.02, 0.04);
     let mut out = desired;
     for _ in 0..60_000 {
         out = f.update(&desired, &h_i, 1e-3).unwrap();
     }
-    let spring = impedance_core::spring::GeometricSpring::diagonal(p.stiffness.fixed_rows::<3>(0).into(), p.stiffness.fixed_rows::<3>(3).into()).unwrap();
+    let spring = impedance_core::spring::GeometricSpring::diagonal(
+        p.stiffness.fixed_rows::<3>(0).into(),
+        p.stiffness.fixed_rows::<3>(3).into(),
+    )
+    .unwrap();
     let w = spring.wrench(&out.pose, &x_d).to_vector6();
     assert!((w - h_i).amax() < 1e-6, "{w} vs {h_i}");
     // The reference backs off along the squeeze: pushing +x moves Σ_r towards −x.
@@ -167,7 +233,11 @@ fn clik_converges_to_a_reachable_pose() {
     // so allow 30 s (e^{−23}).
     let mut q = vec![];
     for _ in 0..30_000 {
-        q = clik.update(&model, &mut data, &reference, 1e-3).unwrap().0.to_vec();
+        q = clik
+            .update(&model, &mut data, &reference, 1e-3)
+            .unwrap()
+            .0
+            .to_vec();
     }
     let x = frame_placement(&model, &mut data, &q, ee).unwrap();
     assert!((x.translation.vector - target.translation.vector).norm() < 1e-6);
@@ -178,44 +248,81 @@ fn clik_converges_to_a_reachable_pose() {
 fn disabled_filters_pass_the_trajectory_through() {
     let models = [random_model(81, 6), random_model(82, 6)];
     let mut datas = [Data::new(&models[0]), Data::new(&models[1])];
-    let grasp = [Isometry3::translation(0.0, 0.2, 0.0), Isometry3::translation(0.0, -0.2, 0.0)];
+    let grasp = [
+        Isometry3::translation(0.0, 0.2, 0.0),
+        Isometry3::translation(0.0, -0.2, 0.0),
+    ];
     let setup = |k: usize| ArmSetup {
         base: Isometry3::translation(0.0, if k == 0 { 0.5 } else { -0.5 }, 0.0),
         frame: models[k].ee_frame(),
         grasp: grasp[k],
         pid: JointPidGains::new(&[100.0; 6], &[1.0; 6], &[5.0; 6]).unwrap(),
         clik: ClikGains::paper(),
-        internal: params(Vector6::repeat(2.0), Vector6::repeat(100.0), Vector6::repeat(300.0)),
+        internal: params(
+            Vector6::repeat(2.0),
+            Vector6::repeat(100.0),
+            Vector6::repeat(300.0),
+        ),
     };
     let config = CooperativeConfig {
         object_mass: 1.3792,
         object_inertia: Matrix3::from_diagonal(&Vector3::new(0.03, 0.03, 0.0123)),
         alpha: [1.5, 1.5],
-        external: params(Vector6::zeros(), Vector6::repeat(500.0), Vector6::repeat(600.0)),
+        external: params(
+            Vector6::zeros(),
+            Vector6::repeat(500.0),
+            Vector6::repeat(600.0),
+        ),
         gravity: Vector3::new(0.0, 0.0, -9.81),
         external_on: false,
         internal_on: false,
     };
-    let mut ctl = CooperativeImpedance::new([&models[0], &models[1]], [setup(0), setup(1)], config).unwrap();
+    let mut ctl =
+        CooperativeImpedance::new([&models[0], &models[1]], [setup(0), setup(1)], config).unwrap();
     let reference = point(
-        Isometry3::from_parts(Translation3::new(0.4, 0.0, 0.3), UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.2, 0.0))),
+        Isometry3::from_parts(
+            Translation3::new(0.4, 0.0, 0.3),
+            UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.2, 0.0)),
+        ),
         Vector6::new(0.01, 0.0, 0.02, 0.0, 0.1, 0.0),
         Vector6::zeros(),
     );
     let q = [vec![0.1; 6], vec![-0.1; 6]];
-    let h = impedance_core::spatial::Wrench { force: Vector3::new(5.0, 3.0, -2.0), torque: Vector3::new(0.1, 0.0, 0.2) };
-    let states = [RobotState::new(&q[0], &[0.0; 6]).with_wrench(h), RobotState::new(&q[1], &[0.0; 6]).with_wrench(h)];
+    let h = impedance_core::spatial::Wrench {
+        force: Vector3::new(5.0, 3.0, -2.0),
+        torque: Vector3::new(0.1, 0.0, 0.2),
+    };
+    let states = [
+        RobotState::new(&q[0], &[0.0; 6]).with_wrench(h),
+        RobotState::new(&q[1], &[0.0; 6]).with_wrench(h),
+    ];
     let [d0, d1] = &mut datas;
-    let out = ctl.update([&models[0], &models[1]], [d0, d1], states, &reference, 1e-3).unwrap();
+    let out = ctl
+        .update([&models[0], &models[1]], [d0, d1], states, &reference, 1e-3)
+        .unwrap();
     assert_eq!(out.object_reference, reference);
     for (k, g) in grasp.iter().enumerate() {
-        let (pose, twist, acc) = end_effector_motion(&reference.pose, &reference.twist, &reference.acceleration, g);
-        assert_eq!(out.arm_references[k], TrajectoryPoint { pose, twist, acceleration: acc });
+        let (pose, twist, acc) = end_effector_motion(
+            &reference.pose,
+            &reference.twist,
+            &reference.acceleration,
+            g,
+        );
+        assert_eq!(
+            out.arm_references[k],
+            TrajectoryPoint {
+                pose,
+                twist,
+                acceleration: acc
+            }
+        );
         assert!(out.torques[k].tau().iter().all(|t| t.is_finite()));
     }
     // Switched on, the filters change the references (the wrenches are not zero).
     ctl.set_impedances(true, true);
     let [d0, d1] = &mut datas;
-    let out = ctl.update([&models[0], &models[1]], [d0, d1], states, &reference, 1e-3).unwrap();
+    let out = ctl
+        .update([&models[0], &models[1]], [d0, d1], states, &reference, 1e-3)
+        .unwrap();
     assert_ne!(out.object_reference.acceleration, reference.acceleration);
 }

@@ -14,10 +14,34 @@ const L3: f64 = 0.30;
 /// Table 1: rows (α_{i−1}, a_{i−1}, d_i, θ_i).
 fn table() -> [DhRow; 4] {
     [
-        DhRow { alpha: 0.0, a: 0.0, d: L1, theta: 0.0, joint: DhJoint::Revolute },
-        DhRow { alpha: FRAC_PI_2, a: 0.0, d: 0.0, theta: 0.0, joint: DhJoint::Revolute },
-        DhRow { alpha: 0.0, a: L2, d: 0.0, theta: 0.0, joint: DhJoint::Revolute },
-        DhRow { alpha: 0.0, a: L3, d: 0.0, theta: 0.0, joint: DhJoint::Fixed },
+        DhRow {
+            alpha: 0.0,
+            a: 0.0,
+            d: L1,
+            theta: 0.0,
+            joint: DhJoint::Revolute,
+        },
+        DhRow {
+            alpha: FRAC_PI_2,
+            a: 0.0,
+            d: 0.0,
+            theta: 0.0,
+            joint: DhJoint::Revolute,
+        },
+        DhRow {
+            alpha: 0.0,
+            a: L2,
+            d: 0.0,
+            theta: 0.0,
+            joint: DhJoint::Revolute,
+        },
+        DhRow {
+            alpha: 0.0,
+            a: L3,
+            d: 0.0,
+            theta: 0.0,
+            joint: DhJoint::Fixed,
+        },
     ]
 }
 
@@ -26,7 +50,12 @@ fn inertias() -> [Inertia; 3] {
     let d = |a: f64, b: f64, c: f64| Matrix3::from_diagonal(&Vector3::new(a, b, c));
     [
         Inertia::new(0.30, Vector3::new(0.0, 0.0, -0.03), d(4e-4, 4e-4, 3e-4)).unwrap(),
-        Inertia::new(0.40, Vector3::new(0.15, 0.0, 0.0), d(8e-5, 3.04e-3, 3.04e-3)).unwrap(),
+        Inertia::new(
+            0.40,
+            Vector3::new(0.15, 0.0, 0.0),
+            d(8e-5, 3.04e-3, 3.04e-3),
+        )
+        .unwrap(),
         Inertia::new(0.35, Vector3::new(0.17, 0.0, 0.0), d(7e-5, 2.7e-3, 2.7e-3)).unwrap(),
     ]
 }
@@ -38,10 +67,22 @@ fn eq7(t1: f64, t2: f64, t3: f64) -> Matrix4<f64> {
     let (c23, s23) = ((t2 + t3).cos(), (t2 + t3).sin());
     let r = L2 * c2 + L3 * c23;
     Matrix4::new(
-        c1 * c23, -c1 * s23, s1, c1 * r,
-        s1 * c23, -s1 * s23, -c1, s1 * r,
-        s23, c23, 0.0, L1 + L2 * s2 + L3 * s23,
-        0.0, 0.0, 0.0, 1.0,
+        c1 * c23,
+        -c1 * s23,
+        s1,
+        c1 * r,
+        s1 * c23,
+        -s1 * s23,
+        -c1,
+        s1 * r,
+        s23,
+        c23,
+        0.0,
+        L1 + L2 * s2 + L3 * s23,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
     )
 }
 
@@ -66,7 +107,10 @@ fn dh_model_matches_closed_form() {
 fn dh_model_equals_urdf_model() {
     use impedance_core::{crba, gravity};
     // The URDF declares 0.005 kg·m² of armature per joint.
-    let dh = Model::from_modified_dh("beyhan_3dof", &table(), &inertias()).unwrap().with_armature(&[0.005; 3]).unwrap();
+    let dh = Model::from_modified_dh("beyhan_3dof", &table(), &inertias())
+        .unwrap()
+        .with_armature(&[0.005; 3])
+        .unwrap();
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../urdf/beyhan_3dof.urdf");
     let urdf = Model::from_urdf_file(path, Some("ee")).unwrap();
     let (mut d1, mut d2) = (Data::new(&dh), Data::new(&urdf));

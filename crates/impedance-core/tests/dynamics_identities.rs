@@ -11,7 +11,8 @@ use impedance_core::random::SplitMix64;
 use impedance_core::spatial::log_so3;
 use impedance_core::{
     coriolis, coriolis_matrix, crba, forward_dynamics, frame_jacobian, frame_jacobian_dot_times_v,
-    frame_placement, gravity, operational_space_inertia, rnea, Data, Jacobian, Model, ReferenceFrame,
+    frame_placement, gravity, operational_space_inertia, rnea, Data, Jacobian, Model,
+    ReferenceFrame,
 };
 use nalgebra::DMatrix;
 
@@ -51,20 +52,32 @@ fn check_identities(model: &Model, seed: u64) {
         let cq = &c * nalgebra::DVector::from_column_slice(&qd);
         for i in 0..nv {
             let tscale = tau.iter().fold(1.0f64, |a, b| a.max(b.abs()));
-            assert!((tau[i] - (mq[i] + cqd[i] + g[i])).abs() < 1e-10 * tscale, "rnea identity");
-            assert!((cq[i] - cqd[i]).abs() < 1e-10 * tscale, "C q̇ matrix vs vector");
+            assert!(
+                (tau[i] - (mq[i] + cqd[i] + g[i])).abs() < 1e-10 * tscale,
+                "rnea identity"
+            );
+            assert!(
+                (cq[i] - cqd[i]).abs() < 1e-10 * tscale,
+                "C q̇ matrix vs vector"
+            );
         }
         // Gravity equals RNEA(q, 0, 0).
         let zeros = vec![0.0; nv];
         let g2 = rnea(model, &mut data, &q, &zeros, &zeros).unwrap().to_vec();
-        assert!(max_abs(g.iter().zip(&g2).map(|(a, b)| a - b)) < 1e-12 * scale.max(max_abs(g.iter().copied())));
+        assert!(
+            max_abs(g.iter().zip(&g2).map(|(a, b)| a - b))
+                < 1e-12 * scale.max(max_abs(g.iter().copied()))
+        );
         // CRBA columns from RNEA: M e_k = rnea(q, 0, e_k) − g.
         for k in 0..nv {
             let mut e = vec![0.0; nv];
             e[k] = 1.0;
             let col = rnea(model, &mut data, &q, &zeros, &e).unwrap().to_vec();
             for i in 0..nv {
-                assert!((col[i] - g[i] - m[(i, k)]).abs() < 1e-11 * scale, "CRBA column {k}");
+                assert!(
+                    (col[i] - g[i] - m[(i, k)]).abs() < 1e-11 * scale,
+                    "CRBA column {k}"
+                );
             }
         }
         // Ṁ − 2C skew-symmetric, Ṁ by central differences along q̇.
@@ -72,10 +85,18 @@ fn check_identities(model: &Model, seed: u64) {
         let mm = mass(model, &mut data, &axpy(&q, -H, &qd));
         let mdot = (mp - mm) / (2.0 * H);
         let n = &mdot - 2.0 * &c;
-        assert!((&n + n.transpose()).amax() < FD_TOL * scale.max(mdot.amax()), "Ṁ − 2C skew");
+        assert!(
+            (&n + n.transpose()).amax() < FD_TOL * scale.max(mdot.amax()),
+            "Ṁ − 2C skew"
+        );
         // Forward dynamics inverts RNEA.
-        let qdd2 = forward_dynamics(model, &mut data, &q, &qd, &tau).unwrap().to_vec();
-        assert!(max_abs(qdd.iter().zip(&qdd2).map(|(a, b)| a - b)) < 1e-8, "forward dynamics");
+        let qdd2 = forward_dynamics(model, &mut data, &q, &qd, &tau)
+            .unwrap()
+            .to_vec();
+        assert!(
+            max_abs(qdd.iter().zip(&qdd2).map(|(a, b)| a - b)) < 1e-8,
+            "forward dynamics"
+        );
         // J q̇ against finite differences of FK, both reference frames.
         let ee = model.ee_frame();
         let xp = frame_placement(model, &mut data, &axpy(&q, H, &qd), ee).unwrap();
@@ -98,17 +119,26 @@ fn check_identities(model: &Model, seed: u64) {
         let tl = &jl * &qdv;
         for k in 0..3 {
             let v_local = (r0.transpose() * v_fd)[k];
-            assert!((tl[k] - v_local).abs() < FD_TOL * tscale, "J_local q̇ linear");
+            assert!(
+                (tl[k] - v_local).abs() < FD_TOL * tscale,
+                "J_local q̇ linear"
+            );
         }
         // J̇ q̇ against central differences of J q̇ along q(t) = q + t q̇.
         for reference in [ReferenceFrame::WorldAligned, ReferenceFrame::Local] {
             let jp = jac(model, &mut data, &axpy(&q, H, &qd), reference);
             let jm = jac(model, &mut data, &axpy(&q, -H, &qd), reference);
             let fd = (jp - jm) * &qdv / (2.0 * H);
-            let ours = frame_jacobian_dot_times_v(model, &mut data, &q, &qd, ee, reference).unwrap();
+            let ours =
+                frame_jacobian_dot_times_v(model, &mut data, &q, &qd, ee, reference).unwrap();
             let s = fd.amax().max(1.0);
             for k in 0..6 {
-                assert!((ours[k] - fd[k]).abs() < FD_TOL * s, "J̇ q̇ {reference:?} row {k}: {} vs {}", ours[k], fd[k]);
+                assert!(
+                    (ours[k] - fd[k]).abs() < FD_TOL * s,
+                    "J̇ q̇ {reference:?} row {k}: {} vs {}",
+                    ours[k],
+                    fd[k]
+                );
             }
         }
         // Λ = (J M⁻¹ Jᵀ)⁻¹ when J has full row rank.
@@ -117,7 +147,14 @@ fn check_identities(model: &Model, seed: u64) {
             if let Some(inv) = a.clone().try_inverse() {
                 let sv = a.clone().singular_values();
                 if sv.min() > 1e-6 * sv.max() {
-                    let l = operational_space_inertia(model, &mut data, &q, ee, ReferenceFrame::WorldAligned).unwrap();
+                    let l = operational_space_inertia(
+                        model,
+                        &mut data,
+                        &q,
+                        ee,
+                        ReferenceFrame::WorldAligned,
+                    )
+                    .unwrap();
                     let ls = inv.amax().max(1.0);
                     for i in 0..6 {
                         for j in 0..6 {
@@ -150,8 +187,17 @@ fn identities_on_our_robots() {
 fn jacobian_of_a_too_small_model_is_singular_for_lambda() {
     let model = random_model(11, 3);
     let mut data = Data::new(&model);
-    let r = operational_space_inertia(&model, &mut data, &[0.1, 0.2, 0.3], model.ee_frame(), ReferenceFrame::WorldAligned);
-    assert!(matches!(r, Err(impedance_core::Error::Singular { .. })), "{r:?}");
+    let r = operational_space_inertia(
+        &model,
+        &mut data,
+        &[0.1, 0.2, 0.3],
+        model.ee_frame(),
+        ReferenceFrame::WorldAligned,
+    );
+    assert!(
+        matches!(r, Err(impedance_core::Error::Singular { .. })),
+        "{r:?}"
+    );
 }
 
 #[test]
@@ -159,9 +205,25 @@ fn wrong_lengths_and_nan_are_typed_errors() {
     use impedance_core::Error;
     let model = random_model(12, 4);
     let mut data = Data::new(&model);
-    assert!(matches!(gravity(&model, &mut data, &[0.0; 3]), Err(Error::DimensionMismatch { what: "q", expected: 4, found: 3 })));
-    assert!(matches!(gravity(&model, &mut data, &[0.0, f64::NAN, 0.0, 0.0]), Err(Error::NonFinite { what: "q" })));
-    assert!(matches!(rnea(&model, &mut data, &[0.0; 4], &[0.0; 4], &[0.0; 5]), Err(Error::DimensionMismatch { what: "qdd", .. })));
+    assert!(matches!(
+        gravity(&model, &mut data, &[0.0; 3]),
+        Err(Error::DimensionMismatch {
+            what: "q",
+            expected: 4,
+            found: 3
+        })
+    ));
+    assert!(matches!(
+        gravity(&model, &mut data, &[0.0, f64::NAN, 0.0, 0.0]),
+        Err(Error::NonFinite { what: "q" })
+    ));
+    assert!(matches!(
+        rnea(&model, &mut data, &[0.0; 4], &[0.0; 4], &[0.0; 5]),
+        Err(Error::DimensionMismatch { what: "qdd", .. })
+    ));
     let other = random_model(13, 4);
-    assert!(matches!(gravity(&other, &mut data, &[0.0; 4]), Err(Error::InvalidParameter { what: "data", .. })));
+    assert!(matches!(
+        gravity(&other, &mut data, &[0.0; 4]),
+        Err(Error::InvalidParameter { what: "data", .. })
+    ));
 }

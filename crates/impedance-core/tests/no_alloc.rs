@@ -4,8 +4,8 @@ mod common;
 
 use impedance_core::{
     coriolis, coriolis_matrix, crba, forward_dynamics, forward_kinematics, frame_jacobian,
-    frame_jacobian_dot_times_v, frame_placement, gravity, operational_space_inertia, rnea, Data, Jacobian,
-    ReferenceFrame,
+    frame_jacobian_dot_times_v, frame_placement, gravity, operational_space_inertia, rnea, Data,
+    Jacobian, ReferenceFrame,
 };
 
 #[global_allocator]
@@ -25,7 +25,15 @@ fn algorithms_do_not_allocate() {
         qk[0] += k as f64 * 0.1;
         forward_kinematics(&model, &mut data, &qk).unwrap();
         frame_placement(&model, &mut data, &qk, ee).unwrap();
-        frame_jacobian(&model, &mut data, &qk, ee, ReferenceFrame::WorldAligned, &mut jac).unwrap();
+        frame_jacobian(
+            &model,
+            &mut data,
+            &qk,
+            ee,
+            ReferenceFrame::WorldAligned,
+            &mut jac,
+        )
+        .unwrap();
         frame_jacobian_dot_times_v(&model, &mut data, &qk, &qd, ee, ReferenceFrame::Local).unwrap();
         gravity(&model, &mut data, &qk).unwrap();
         rnea(&model, &mut data, &qk, &qd, &qd).unwrap();

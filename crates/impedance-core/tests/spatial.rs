@@ -1,7 +1,9 @@
 //! Property tests of the spatial-math helpers: exp/log round trips on SO(3) and SE(3),
 //! adjoint identities.
 
-use impedance_core::spatial::{adjoint, adjoint_dual, exp_se3, exp_so3, log_se3, log_so3, Twist, Wrench, transform_twist};
+use impedance_core::spatial::{
+    adjoint, adjoint_dual, exp_se3, exp_so3, log_se3, log_so3, transform_twist, Twist, Wrench,
+};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3, Vector6};
 use proptest::prelude::*;
 
@@ -10,7 +12,9 @@ fn vec3() -> impl Strategy<Value = Vector3<f64>> {
 }
 
 fn iso() -> impl Strategy<Value = Isometry3<f64>> {
-    (vec3(), vec3()).prop_map(|(t, w)| Isometry3::from_parts(Translation3::from(t), UnitQuaternion::from_scaled_axis(w)))
+    (vec3(), vec3()).prop_map(|(t, w)| {
+        Isometry3::from_parts(Translation3::from(t), UnitQuaternion::from_scaled_axis(w))
+    })
 }
 
 proptest! {

@@ -35,7 +35,11 @@ fn pose(r: &mut SplitMix64, t: f64, angle: f64) -> Isometry3<f64> {
 /// A random S0 spring with a coupling block small enough that K stays positive definite.
 fn s0_spring(r: &mut SplitMix64, coupled: bool) -> SpatialSpring {
     loop {
-        let kc = if coupled { sym(r, 3.0) } else { Matrix3::zeros() };
+        let kc = if coupled {
+            sym(r, 3.0)
+        } else {
+            Matrix3::zeros()
+        };
         if let Ok(s) = SpatialSpring::new(spd(r, 200.0), spd(r, 10.0), kc) {
             return s;
         }
@@ -72,7 +76,12 @@ fn grad(f: impl Fn(&[f64; 6]) -> f64) -> [f64; 6] {
 fn assert_neg_grad(w: &Wrench, g: &[f64; 6], scale: f64, what: &str) {
     let wv = w.to_vector6();
     for i in 0..6 {
-        assert!((wv[i] + g[i]).abs() < 1e-6 * scale, "{what}: component {i}: wrench {} vs −∇V {}", wv[i], -g[i]);
+        assert!(
+            (wv[i] + g[i]).abs() < 1e-6 * scale,
+            "{what}: component {i}: wrench {} vs −∇V {}",
+            wv[i],
+            -g[i]
+        );
     }
 }
 
@@ -193,7 +202,11 @@ fn printed_s3_moment_is_not_the_gradient() {
     let kp = Matrix3::from_diagonal(&Vector3::new(100.0, 400.0, 900.0));
     let s = GeometricSpring::new(kp, Matrix3::identity() * 5.0).unwrap();
     let x_wr = pose(&mut r, 1.0, 3.0);
-    let x_wd = x_wr * Isometry3::from_parts(Translation3::new(0.2, -0.1, 0.15), UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.9, 0.3)));
+    let x_wd = x_wr
+        * Isometry3::from_parts(
+            Translation3::new(0.2, -0.1, 0.15),
+            UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.9, 0.3)),
+        );
     let g = grad(|d| s.energy(&perturb_world(&x_wr, d), &x_wd));
     let shipped = s.wrench(&x_wr, &x_wd);
     assert_neg_grad(&shipped, &g, 900.0, "shipped R_r version");
@@ -203,25 +216,50 @@ fn printed_s3_moment_is_not_the_gradient() {
     let rd = x_wd.rotation.to_rotation_matrix().into_inner();
     let shipped_mu_p = 0.5 * skew(&dp) * rr * kp * rr.transpose() * dp;
     let printed_mu_p = 0.5 * skew(&dp) * rd * kp * rd.transpose() * dp;
-    let printed = Wrench { force: shipped.force, torque: shipped.torque - shipped_mu_p + printed_mu_p };
+    let printed = Wrench {
+        force: shipped.force,
+        torque: shipped.torque - shipped_mu_p + printed_mu_p,
+    };
     let err = (printed.torque + Vector3::new(g[3], g[4], g[5])).amax();
-    assert!(err > 1.0, "the printed moment differs from −∇V by {err} N·m");
+    assert!(
+        err > 1.0,
+        "the printed moment differs from −∇V by {err} N·m"
+    );
 }
 
 #[test]
 fn stiffness_must_be_symmetric_psd() {
     let bad = Matrix3::new(1.0, 2.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
-    assert!(matches!(SpatialSpring::new(bad, Matrix3::identity(), Matrix3::zeros()), Err(Error::NotSymmetric { what: "K_t" })));
+    assert!(matches!(
+        SpatialSpring::new(bad, Matrix3::identity(), Matrix3::zeros()),
+        Err(Error::NotSymmetric { what: "K_t" })
+    ));
     let neg = Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, 1.0));
-    assert!(matches!(SpatialSpring::new(Matrix3::identity(), neg, Matrix3::zeros()), Err(Error::NotPositiveSemidefinite { what: "K_o", .. })));
+    assert!(matches!(
+        SpatialSpring::new(Matrix3::identity(), neg, Matrix3::zeros()),
+        Err(Error::NotPositiveSemidefinite { what: "K_o", .. })
+    ));
     // Symmetric blocks but a coupling too strong for K to stay semi-definite.
     assert!(matches!(
-        SpatialSpring::new(Matrix3::identity(), Matrix3::identity(), Matrix3::identity() * 2.0),
+        SpatialSpring::new(
+            Matrix3::identity(),
+            Matrix3::identity(),
+            Matrix3::identity() * 2.0
+        ),
         Err(Error::NotPositiveSemidefinite { what: "K", .. })
     ));
-    assert!(matches!(SpatialSpring::new(Matrix3::identity(), Matrix3::identity(), bad), Err(Error::NotSymmetric { what: "K_c" })));
-    assert!(matches!(GeometricSpring::new(neg, Matrix3::identity()), Err(Error::NotPositiveSemidefinite { what: "K_p", .. })));
-    assert!(matches!(GeometricSpring::diagonal(Vector3::new(f64::NAN, 1.0, 1.0), Vector3::zeros()), Err(Error::NonFinite { .. })));
+    assert!(matches!(
+        SpatialSpring::new(Matrix3::identity(), Matrix3::identity(), bad),
+        Err(Error::NotSymmetric { what: "K_c" })
+    ));
+    assert!(matches!(
+        GeometricSpring::new(neg, Matrix3::identity()),
+        Err(Error::NotPositiveSemidefinite { what: "K_p", .. })
+    ));
+    assert!(matches!(
+        GeometricSpring::diagonal(Vector3::new(f64::NAN, 1.0, 1.0), Vector3::zeros()),
+        Err(Error::NonFinite { .. })
+    ));
     // Semi-definite (a zero axis) is allowed.
     assert!(SpatialSpring::diagonal(Vector3::new(500.0, 0.0, 500.0), Vector3::zeros()).is_ok());
 }

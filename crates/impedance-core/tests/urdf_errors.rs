@@ -34,16 +34,29 @@ fn malformed_xml() {
 
 #[test]
 fn floating_and_planar_joints() {
-    for (t, kind) in [("floating", "floating"), ("planar", "planar"), ("spherical", "spherical")] {
+    for (t, kind) in [
+        ("floating", "floating"),
+        ("planar", "planar"),
+        ("spherical", "spherical"),
+    ] {
         let e = Model::from_urdf_str(&two_links(t, INERTIAL), None).unwrap_err();
-        assert_eq!(e, Error::UnsupportedJoint { joint: impedance_core::Name::new("j").unwrap(), kind });
+        assert_eq!(
+            e,
+            Error::UnsupportedJoint {
+                joint: impedance_core::Name::new("j").unwrap(),
+                kind
+            }
+        );
     }
 }
 
 #[test]
 fn moving_link_without_inertial() {
     let e = Model::from_urdf_str(&two_links("revolute", ""), None).unwrap_err();
-    assert!(matches!(e, Error::MissingInertial { link } if link == "b"), "{e}");
+    assert!(
+        matches!(e, Error::MissingInertial { link } if link == "b"),
+        "{e}"
+    );
     // A fixed child without inertial is fine (a frame).
     assert!(Model::from_urdf_str(
         &wrap(&format!(r#"<link name="a">{INERTIAL}</link><link name="b"/><link name="c">{INERTIAL}</link>
@@ -58,7 +71,10 @@ fn moving_link_without_inertial() {
 fn negative_mass() {
     let bad = r#"<inertial><mass value="-1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
     let e = Model::from_urdf_str(&two_links("revolute", bad), None).unwrap_err();
-    assert!(matches!(e, Error::NegativeMass { link, mass } if link == "b" && mass == -1.0), "{e}");
+    assert!(
+        matches!(e, Error::NegativeMass { link, mass } if link == "b" && mass == -1.0),
+        "{e}"
+    );
 }
 
 #[test]
@@ -66,14 +82,23 @@ fn non_positive_definite_inertia() {
     // A negative principal moment.
     let bad = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="-0.01" iyz="0" izz="0.01"/></inertial>"#;
     let e = Model::from_urdf_str(&two_links("revolute", bad), None).unwrap_err();
-    assert!(matches!(e, Error::InvalidInertia { link, .. } if link == "b"), "{e}");
+    assert!(
+        matches!(e, Error::InvalidInertia { link, .. } if link == "b"),
+        "{e}"
+    );
     // Positive moments that no body can have (1 + 1 < 3).
     let bad = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.03"/></inertial>"#;
     let e = Model::from_urdf_str(&two_links("revolute", bad), None).unwrap_err();
-    assert!(matches!(e, Error::InvalidInertia { reason, .. } if reason.contains("triangle")), "{e}");
+    assert!(
+        matches!(e, Error::InvalidInertia { reason, .. } if reason.contains("triangle")),
+        "{e}"
+    );
     // Off-diagonal terms making the tensor indefinite.
     let bad = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0.05" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
-    assert!(matches!(Model::from_urdf_str(&two_links("revolute", bad), None), Err(Error::InvalidInertia { .. })));
+    assert!(matches!(
+        Model::from_urdf_str(&two_links("revolute", bad), None),
+        Err(Error::InvalidInertia { .. })
+    ));
 }
 
 #[test]
@@ -85,32 +110,50 @@ fn kinematic_loops() {
 <joint name="j2" type="revolute"><parent link="b"/><child link="c"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
 <joint name="j3" type="revolute"><parent link="a"/><child link="c"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#
     ));
-    assert!(matches!(Model::from_urdf_str(&xml, None), Err(Error::KinematicLoop { link }) if link == "c"));
+    assert!(
+        matches!(Model::from_urdf_str(&xml, None), Err(Error::KinematicLoop { link }) if link == "c")
+    );
     // A cycle b -> c -> b beside a root a (every link has one parent except a).
     let xml = wrap(&format!(
         r#"<link name="a">{INERTIAL}</link><link name="b">{INERTIAL}</link><link name="c">{INERTIAL}</link>
 <joint name="j1" type="revolute"><parent link="b"/><child link="c"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
 <joint name="j2" type="revolute"><parent link="c"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#
     ));
-    assert!(matches!(Model::from_urdf_str(&xml, None), Err(Error::KinematicLoop { .. })));
+    assert!(matches!(
+        Model::from_urdf_str(&xml, None),
+        Err(Error::KinematicLoop { .. })
+    ));
 }
 
 #[test]
 fn unknown_frame_and_link() {
     let e = Model::from_urdf_str(&two_links("revolute", INERTIAL), Some("tool")).unwrap_err();
-    assert!(matches!(e, Error::UnknownFrame { name } if name == "tool"), "{e}");
+    assert!(
+        matches!(e, Error::UnknownFrame { name } if name == "tool"),
+        "{e}"
+    );
     let xml = wrap(&format!(
         r#"<link name="a">{INERTIAL}</link>
 <joint name="j" type="revolute"><parent link="a"/><child link="ghost"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#
     ));
-    assert!(matches!(Model::from_urdf_str(&xml, None), Err(Error::UnknownLink { name }) if name == "ghost"));
+    assert!(
+        matches!(Model::from_urdf_str(&xml, None), Err(Error::UnknownLink { name }) if name == "ghost")
+    );
 }
 
 #[test]
 fn two_roots_and_no_links() {
-    let xml = wrap(&format!(r#"<link name="a">{INERTIAL}</link><link name="b">{INERTIAL}</link>"#));
-    assert!(matches!(Model::from_urdf_str(&xml, None), Err(Error::InvalidTree { .. })));
-    assert!(matches!(Model::from_urdf_str(&wrap(""), None), Err(Error::InvalidTree { .. })));
+    let xml = wrap(&format!(
+        r#"<link name="a">{INERTIAL}</link><link name="b">{INERTIAL}</link>"#
+    ));
+    assert!(matches!(
+        Model::from_urdf_str(&xml, None),
+        Err(Error::InvalidTree { .. })
+    ));
+    assert!(matches!(
+        Model::from_urdf_str(&wrap(""), None),
+        Err(Error::InvalidTree { .. })
+    ));
 }
 
 #[test]
@@ -130,7 +173,10 @@ fn inertial_rpy_is_applied_and_unknown_tags_are_skipped() {
     let j = &m.joints()[0];
     let i = j.inertia().rotational;
     // R_y(π/2) maps z to x: the small moment now lies on x.
-    assert!((i[(0, 0)] - 0.001).abs() < 1e-12 && (i[(2, 2)] - 0.02).abs() < 1e-12, "{i}");
+    assert!(
+        (i[(0, 0)] - 0.001).abs() < 1e-12 && (i[(2, 2)] - 0.02).abs() < 1e-12,
+        "{i}"
+    );
     assert_eq!(j.limits().lower, f64::NEG_INFINITY);
     assert_eq!(j.limits().effort, 10.0);
     assert_eq!((j.damping(), j.friction(), j.armature()), (0.5, 0.1, 0.02));

@@ -6,7 +6,10 @@ use crate::errors::{raise, shape};
 use impedance_core::{JointVector, Vector6, MAX_NV};
 use nalgebra::{Isometry3, Matrix3, Rotation3, SMatrix, Translation3, UnitQuaternion, Vector3};
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{
+    IntoPyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray,
+    PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 
 /// Up to `MAX_NV` numbers read from Python without a heap allocation.
@@ -33,38 +36,66 @@ impl Buf {
 }
 
 fn dtype_error(name: &str, got: &str) -> PyErr {
-    raise("DtypeError", format!("`{name}` must be real numbers (a float64 numpy array or a sequence), got {got}"))
+    raise(
+        "DtypeError",
+        format!("`{name}` must be real numbers (a float64 numpy array or a sequence), got {got}"),
+    )
 }
 
 fn shape_text(s: &[usize]) -> String {
     match s {
         [n] => format!("({n},)"),
-        _ => format!("({})", s.iter().map(ToString::to_string).collect::<Vec<_>>().join(", ")),
+        _ => format!(
+            "({})",
+            s.iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
     }
 }
 
 /// A numpy array of a real dtype as float64 (a converted copy for other dtypes), or an error
 /// naming `name`; `None` if `obj` is not a numpy array.
-fn as_f64_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Option<Bound<'py, PyUntypedArray>>> {
-    let Ok(arr) = obj.cast::<PyUntypedArray>() else { return Ok(None) };
+fn as_f64_array<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<Option<Bound<'py, PyUntypedArray>>> {
+    let Ok(arr) = obj.cast::<PyUntypedArray>() else {
+        return Ok(None);
+    };
     let kind = arr.dtype().kind();
     if kind == b'f' && arr.dtype().itemsize() == 8 {
         return Ok(Some(arr.clone()));
     }
     if matches!(kind, b'f' | b'i' | b'u') {
         let converted = arr.call_method1("astype", ("float64",))?;
-        return Ok(Some(converted.cast_into::<PyUntypedArray>().map_err(PyErr::from)?));
+        return Ok(Some(
+            converted
+                .cast_into::<PyUntypedArray>()
+                .map_err(PyErr::from)?,
+        ));
     }
-    Err(dtype_error(name, &format!("an array of dtype {}", arr.dtype().str()?)))
+    Err(dtype_error(
+        name,
+        &format!("an array of dtype {}", arr.dtype().str()?),
+    ))
 }
 
 /// A 1-D argument of `expected` entries (any length up to `MAX_NV` if `None`).
 pub fn vector(obj: &Bound<'_, PyAny>, name: &str, expected: Option<usize>) -> PyResult<Buf> {
-    let mut buf = Buf { data: [0.0; MAX_NV], len: 0 };
+    let mut buf = Buf {
+        data: [0.0; MAX_NV],
+        len: 0,
+    };
     let check = |n: usize| -> PyResult<()> {
         match expected {
-            Some(e) if e != n => Err(shape(format!("`{name}` must have shape ({e},), got ({n},)"))),
-            None if n > MAX_NV => Err(shape(format!("`{name}` has {n} entries, more than the {MAX_NV} supported"))),
+            Some(e) if e != n => Err(shape(format!(
+                "`{name}` must have shape ({e},), got ({n},)"
+            ))),
+            None if n > MAX_NV => Err(shape(format!(
+                "`{name}` has {n} entries, more than the {MAX_NV} supported"
+            ))),
             _ => Ok(()),
         }
     };
@@ -82,14 +113,25 @@ pub fn vector(obj: &Bound<'_, PyAny>, name: &str, expected: Option<usize>) -> Py
     if let Some(arr) = as_f64_array(obj, name)? {
         if arr.ndim() != 1 {
             let want = expected.map_or("(n,)".to_string(), |e| format!("({e},)"));
-            return Err(shape(format!("`{name}` must have shape {want}, got {}", shape_text(arr.shape()))));
+            return Err(shape(format!(
+                "`{name}` must have shape {want}, got {}",
+                shape_text(arr.shape())
+            )));
         }
         return vector(arr.as_any(), name, expected);
     }
-    if obj.is_instance_of::<pyo3::types::PyString>() || obj.is_instance_of::<pyo3::types::PyBytes>() {
+    if obj.is_instance_of::<pyo3::types::PyString>() || obj.is_instance_of::<pyo3::types::PyBytes>()
+    {
         return Err(dtype_error(name, "a string"));
     }
-    let v: Vec<f64> = obj.extract().map_err(|_| dtype_error(name, &obj.get_type().name().map_or_else(|_| "?".into(), |n| n.to_string())))?;
+    let v: Vec<f64> = obj.extract().map_err(|_| {
+        dtype_error(
+            name,
+            &obj.get_type()
+                .name()
+                .map_or_else(|_| "?".into(), |n| n.to_string()),
+        )
+    })?;
     check(v.len())?;
     buf.data[..v.len()].copy_from_slice(&v);
     buf.len = v.len();
@@ -103,7 +145,10 @@ pub fn vec_n<const N: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<SMa
 }
 
 /// A `rows × cols` matrix argument.
-pub fn matrix<const R: usize, const C: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<SMatrix<f64, R, C>> {
+pub fn matrix<const R: usize, const C: usize>(
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+) -> PyResult<SMatrix<f64, R, C>> {
     let bad = |got: String| shape(format!("`{name}` must have shape ({R}, {C}), got {got}"));
     if let Ok(a) = obj.cast::<PyArray2<f64>>() {
         // SAFETY: as in `vector`: copied out under the GIL.
@@ -119,9 +164,15 @@ pub fn matrix<const R: usize, const C: usize>(obj: &Bound<'_, PyAny>, name: &str
         }
         return matrix::<R, C>(arr.as_any(), name);
     }
-    let rows: Vec<Vec<f64>> = obj.extract().map_err(|_| dtype_error(name, "something that is not a 2-D array of numbers"))?;
+    let rows: Vec<Vec<f64>> = obj
+        .extract()
+        .map_err(|_| dtype_error(name, "something that is not a 2-D array of numbers"))?;
     if rows.len() != R || rows.iter().any(|r| r.len() != C) {
-        return Err(bad(format!("{} rows of lengths {:?}", rows.len(), rows.iter().map(Vec::len).collect::<Vec<_>>())));
+        return Err(bad(format!(
+            "{} rows of lengths {:?}",
+            rows.len(),
+            rows.iter().map(Vec::len).collect::<Vec<_>>()
+        )));
     }
     Ok(SMatrix::<f64, R, C>::from_fn(|i, j| rows[i][j]))
 }
@@ -131,11 +182,15 @@ pub fn matrix<const R: usize, const C: usize>(obj: &Bound<'_, PyAny>, name: &str
 pub fn pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Isometry3<f64>> {
     let m = matrix::<4, 4>(obj, name)?;
     if !m.iter().all(|x| x.is_finite()) {
-        return Err(raise("NonFiniteError", format!("`{name}` contains NaN or infinity")));
+        return Err(raise(
+            "NonFiniteError",
+            format!("`{name}` contains NaN or infinity"),
+        ));
     }
     let r: Matrix3<f64> = m.fixed_view::<3, 3>(0, 0).into_owned();
     let ortho = (r.transpose() * r - Matrix3::identity()).amax();
-    let last = (m[(3, 0)].abs() + m[(3, 1)].abs() + m[(3, 2)].abs() + (m[(3, 3)] - 1.0).abs()) > 1e-9;
+    let last =
+        (m[(3, 0)].abs() + m[(3, 1)].abs() + m[(3, 2)].abs() + (m[(3, 3)] - 1.0).abs()) > 1e-9;
     if ortho > 1e-6 || r.determinant() < 0.0 || last {
         return Err(raise(
             "ParameterError",
@@ -143,11 +198,17 @@ pub fn pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Isometry3<f64>> {
         ));
     }
     let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix(&r));
-    Ok(Isometry3::from_parts(Translation3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]), rot))
+    Ok(Isometry3::from_parts(
+        Translation3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]),
+        rot,
+    ))
 }
 
 /// An `N`-vector argument given as a scalar (repeated) or `(N,)`.
-pub fn scalar_or_vec<const N: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<SMatrix<f64, N, 1>> {
+pub fn scalar_or_vec<const N: usize>(
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+) -> PyResult<SMatrix<f64, N, 1>> {
     if let Ok(k) = obj.extract::<f64>() {
         return Ok(SMatrix::<f64, N, 1>::repeat(k));
     }
@@ -156,7 +217,10 @@ pub fn scalar_or_vec<const N: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyRe
 
 /// An `N × N` stiffness- or damping-like argument: a scalar (isotropic), an `(N,)` diagonal
 /// or an `(N, N)` matrix.
-pub fn square_or_diag<const N: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<SMatrix<f64, N, N>> {
+pub fn square_or_diag<const N: usize>(
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+) -> PyResult<SMatrix<f64, N, N>> {
     if let Ok(k) = obj.extract::<f64>() {
         return Ok(SMatrix::<f64, N, N>::identity() * k);
     }
@@ -178,13 +242,21 @@ pub fn per_joint(obj: &Bound<'_, PyAny>, name: &str, nv: usize) -> PyResult<Buf>
 
 /// `nv` copies of `value` (`nv ≤ MAX_NV`).
 fn filled(nv: usize, value: f64) -> Buf {
-    let mut b = Buf { data: [0.0; MAX_NV], len: nv.min(MAX_NV) };
+    let mut b = Buf {
+        data: [0.0; MAX_NV],
+        len: nv.min(MAX_NV),
+    };
     b.data[..b.len].fill(value);
     b
 }
 
 /// [`per_joint`], or `default` on every joint when `None`.
-pub fn per_joint_or(obj: Option<&Bound<'_, PyAny>>, name: &str, nv: usize, default: f64) -> PyResult<Buf> {
+pub fn per_joint_or(
+    obj: Option<&Bound<'_, PyAny>>,
+    name: &str,
+    nv: usize,
+    default: f64,
+) -> PyResult<Buf> {
     obj.map_or_else(|| Ok(filled(nv, default)), |o| per_joint(o, name, nv))
 }
 
@@ -204,7 +276,12 @@ pub fn out3<'py>(py: Python<'py>, v: &Vector3<f64>) -> Bound<'py, PyArray1<f64>>
 }
 
 /// A new `rows × cols` C-ordered array from `f(i, j)`, allocated by numpy and filled in place.
-pub fn out_mat<'py>(py: Python<'py>, rows: usize, cols: usize, f: impl Fn(usize, usize) -> f64) -> Bound<'py, PyArray2<f64>> {
+pub fn out_mat<'py>(
+    py: Python<'py>,
+    rows: usize,
+    cols: usize,
+    f: impl Fn(usize, usize) -> f64,
+) -> Bound<'py, PyArray2<f64>> {
     // SAFETY: a fresh C-contiguous array that no one else has seen; every element is written
     // before it is returned.
     unsafe {

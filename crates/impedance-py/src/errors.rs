@@ -59,7 +59,11 @@ pub fn core(e: CoreError) -> PyErr {
 pub fn sim(e: SimError) -> PyErr {
     let class = match &e {
         SimError::Core(c) => core_class(c),
-        SimError::Io { message, .. } if message.contains("No such file") || message.contains("not found") => "MissingFileError",
+        SimError::Io { message, .. }
+            if message.contains("No such file") || message.contains("not found") =>
+        {
+            "MissingFileError"
+        }
         SimError::Io { .. } | SimError::Log { .. } => "LogError",
         SimError::Diverged { .. } => "DivergedError",
         _ => "ParameterError",

@@ -27,14 +27,21 @@ impl PyModel {
 
     /// A frame given as a name or an index; the end-effector frame for `None`.
     pub(crate) fn frame_of(model: &Model, frame: Option<&Bound<'_, PyAny>>) -> PyResult<FrameId> {
-        let Some(f) = frame else { return Ok(model.ee_frame()) };
+        let Some(f) = frame else {
+            return Ok(model.ee_frame());
+        };
         if f.is_instance_of::<PyString>() {
             let name: String = f.extract()?;
             return model.frame_id(&name).py();
         }
-        let i: usize = f.extract().map_err(|_| parameter("`frame` must be a frame name (str) or index (int)"))?;
+        let i: usize = f
+            .extract()
+            .map_err(|_| parameter("`frame` must be a frame name (str) or index (int)"))?;
         if i >= model.frames().len() {
-            return Err(parameter(format!("frame index {i} out of range: the model has {} frames", model.frames().len())));
+            return Err(parameter(format!(
+                "frame index {i} out of range: the model has {} frames",
+                model.frames().len()
+            )));
         }
         Ok(FrameId(i))
     }
@@ -48,7 +55,9 @@ pub(crate) fn reference_of(reference: &str) -> PyResult<ReferenceFrame> {
     match reference {
         "world_aligned" | "local_world_aligned" => Ok(ReferenceFrame::WorldAligned),
         "local" => Ok(ReferenceFrame::Local),
-        other => Err(parameter(format!("`reference` must be \"world_aligned\" or \"local\", got {other:?}"))),
+        other => Err(parameter(format!(
+            "`reference` must be \"world_aligned\" or \"local\", got {other:?}"
+        ))),
     }
 }
 
@@ -75,7 +84,9 @@ impl PyModel {
     #[pyo3(signature = (name, *, ee_frame=None))]
     fn builtin(name: &str, ee_frame: Option<&str>) -> PyResult<Self> {
         let xml = impedance_sim::robots::urdf(name).py()?;
-        Ok(Self::wrap(Model::from_urdf_str(xml, ee_frame.or(Some("ee"))).py()?))
+        Ok(Self::wrap(
+            Model::from_urdf_str(xml, ee_frame.or(Some("ee"))).py()?,
+        ))
     }
 
     /// A serial chain from a modified-DH table (Craig; paper S2 eq. 1).
@@ -94,13 +105,22 @@ impl PyModel {
         inertias: Option<&Bound<'_, PyAny>>,
         name: &str,
     ) -> PyResult<Self> {
-        let table: Vec<Vec<f64>> = rows.extract().map_err(|_| shape("`rows` must have shape (n, 4)"))?;
+        let table: Vec<Vec<f64>> = rows
+            .extract()
+            .map_err(|_| shape("`rows` must have shape (n, 4)"))?;
         if table.is_empty() || table.iter().any(|r| r.len() != 4) {
-            return Err(shape("`rows` must have shape (n, 4): [alpha, a, d, theta] per row"));
+            return Err(shape(
+                "`rows` must have shape (n, 4): [alpha, a, d, theta] per row",
+            ));
         }
-        let kinds: Vec<char> = joints.map_or_else(|| vec!['R'; table.len()], |s| s.chars().collect());
+        let kinds: Vec<char> =
+            joints.map_or_else(|| vec!['R'; table.len()], |s| s.chars().collect());
         if kinds.len() != table.len() {
-            return Err(shape(format!("`joints` has {} letters for {} rows", kinds.len(), table.len())));
+            return Err(shape(format!(
+                "`joints` has {} letters for {} rows",
+                kinds.len(),
+                table.len()
+            )));
         }
         let mut dh = Vec::with_capacity(table.len());
         for (r, k) in table.iter().zip(&kinds) {
@@ -110,23 +130,39 @@ impl PyModel {
                 'F' => DhJoint::Fixed,
                 other => return Err(parameter(format!("joint letter {other:?}: use R, P or F"))),
             };
-            dh.push(DhRow { alpha: r[0], a: r[1], d: r[2], theta: r[3], joint });
+            dh.push(DhRow {
+                alpha: r[0],
+                a: r[1],
+                d: r[2],
+                theta: r[3],
+                joint,
+            });
         }
         let moving = dh.iter().filter(|r| r.joint != DhJoint::Fixed).count();
         let m = vector(masses, "masses", Some(moving))?;
         let coms: Vec<Vec<f64>> = match coms {
-            Some(c) => c.extract().map_err(|_| shape(format!("`coms` must have shape ({moving}, 3)")))?,
+            Some(c) => c
+                .extract()
+                .map_err(|_| shape(format!("`coms` must have shape ({moving}, 3)")))?,
             None => vec![vec![0.0; 3]; moving],
         };
         let rot: Vec<Vec<Vec<f64>>> = match inertias {
-            Some(i) => i.extract().map_err(|_| shape(format!("`inertias` must have shape ({moving}, 3, 3)")))?,
+            Some(i) => i
+                .extract()
+                .map_err(|_| shape(format!("`inertias` must have shape ({moving}, 3, 3)")))?,
             None => vec![vec![vec![0.0; 3]; 3]; moving],
         };
         if coms.len() != moving || coms.iter().any(|c| c.len() != 3) {
             return Err(shape(format!("`coms` must have shape ({moving}, 3)")));
         }
-        if rot.len() != moving || rot.iter().any(|r| r.len() != 3 || r.iter().any(|x| x.len() != 3)) {
-            return Err(shape(format!("`inertias` must have shape ({moving}, 3, 3)")));
+        if rot.len() != moving
+            || rot
+                .iter()
+                .any(|r| r.len() != 3 || r.iter().any(|x| x.len() != 3))
+        {
+            return Err(shape(format!(
+                "`inertias` must have shape ({moving}, 3, 3)"
+            )));
         }
         let mut ines = Vec::with_capacity(moving);
         for k in 0..moving {
@@ -150,7 +186,9 @@ impl PyModel {
 
     /// The same robot under another gravity `(3,)` [m/s²] (root axes).
     fn with_gravity(&self, g: &Bound<'_, PyAny>) -> PyResult<Self> {
-        Ok(Self::wrap(self.model.with_gravity(vec_n::<3>(g, "g")?).py()?))
+        Ok(Self::wrap(
+            self.model.with_gravity(vec_n::<3>(g, "g")?).py()?,
+        ))
     }
 
     /// Robot name.
@@ -168,19 +206,32 @@ impl PyModel {
     /// Joint names, in tree order.
     #[getter]
     fn joint_names(&self) -> Vec<String> {
-        self.model.joint_names().iter().map(ToString::to_string).collect()
+        self.model
+            .joint_names()
+            .iter()
+            .map(ToString::to_string)
+            .collect()
     }
 
     /// Frame names (links, fixed children, the end effector).
     #[getter]
     fn frame_names(&self) -> Vec<String> {
-        self.model.frame_names().iter().map(ToString::to_string).collect()
+        self.model
+            .frame_names()
+            .iter()
+            .map(ToString::to_string)
+            .collect()
     }
 
     /// Name of the end-effector frame.
     #[getter]
     fn ee_frame(&self) -> PyResult<String> {
-        Ok(self.model.frame(self.model.ee_frame()).py()?.name().to_string())
+        Ok(self
+            .model
+            .frame(self.model.ee_frame())
+            .py()?
+            .name()
+            .to_string())
     }
 
     /// Lower joint limits `(nv,)` (−inf where none).
@@ -198,13 +249,19 @@ impl PyModel {
     /// Effort limits `(nv,)` [N·m or N] (+inf where none).
     #[getter]
     fn effort_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        out_vec(py, &self.model.effort_limits().as_slice()[..self.model.nv()])
+        out_vec(
+            py,
+            &self.model.effort_limits().as_slice()[..self.model.nv()],
+        )
     }
 
     /// Velocity limits `(nv,)` [rad/s or m/s] (+inf where none).
     #[getter]
     fn velocity_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        out_vec(py, &self.model.velocity_limits().as_slice()[..self.model.nv()])
+        out_vec(
+            py,
+            &self.model.velocity_limits().as_slice()[..self.model.nv()],
+        )
     }
 
     /// Armature per joint `(nv,)` [kg·m²].
@@ -227,21 +284,41 @@ impl PyModel {
 
     /// Pose `X_WF` `(4, 4)` of `frame` (name or index; default the end effector).
     #[pyo3(signature = (q, frame=None))]
-    fn forward_kinematics<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn forward_kinematics<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.q(q, "q")?;
         let f = Self::frame_of(&self.model, frame)?;
-        let x = impedance_core::frame_placement(&self.model, &mut self.data, q.as_slice(), f).py()?;
+        let x =
+            impedance_core::frame_placement(&self.model, &mut self.data, q.as_slice(), f).py()?;
         Ok(out_pose(py, &x))
     }
 
     /// Frame Jacobian `(6, nv)`, linear rows first; `reference` is `"world_aligned"` (origin of
     /// the frame, world axes: Pinocchio's LOCAL_WORLD_ALIGNED) or `"local"` (frame axes).
     #[pyo3(signature = (q, frame=None, reference="world_aligned"))]
-    fn jacobian<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: Option<&Bound<'py, PyAny>>, reference: &str) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn jacobian<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&Bound<'py, PyAny>>,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.q(q, "q")?;
         let f = Self::frame_of(&self.model, frame)?;
         let mut jac = Jacobian::zeros();
-        impedance_core::frame_jacobian(&self.model, &mut self.data, q.as_slice(), f, reference_of(reference)?, &mut jac).py()?;
+        impedance_core::frame_jacobian(
+            &self.model,
+            &mut self.data,
+            q.as_slice(),
+            f,
+            reference_of(reference)?,
+            &mut jac,
+        )
+        .py()?;
         Ok(out_mat(py, 6, self.model.nv(), |i, j| jac[(i, j)]))
     }
 
@@ -259,38 +336,93 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd) = (self.q(q, "q")?, self.q(qd, "qd")?);
         let f = Self::frame_of(&self.model, frame)?;
-        let a = impedance_core::frame_jacobian_dot_times_v(&self.model, &mut self.data, q.as_slice(), qd.as_slice(), f, reference_of(reference)?).py()?;
+        let a = impedance_core::frame_jacobian_dot_times_v(
+            &self.model,
+            &mut self.data,
+            q.as_slice(),
+            qd.as_slice(),
+            f,
+            reference_of(reference)?,
+        )
+        .py()?;
         Ok(out6(py, &a))
     }
 
     /// Gravity torques `g(q)` `(nv,)` [N·m or N].
-    fn gravity<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn gravity<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = self.q(q, "q")?;
-        Ok(out_vec(py, impedance_core::gravity(&self.model, &mut self.data, q.as_slice()).py()?))
+        Ok(out_vec(
+            py,
+            impedance_core::gravity(&self.model, &mut self.data, q.as_slice()).py()?,
+        ))
     }
 
     /// Inverse dynamics `τ = M q̈ + C q̇ + g` `(nv,)` (RNEA).
-    fn rnea<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>, qdd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn rnea<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd, qdd) = (self.q(q, "q")?, self.q(qd, "qd")?, self.q(qdd, "qdd")?);
-        Ok(out_vec(py, impedance_core::rnea(&self.model, &mut self.data, q.as_slice(), qd.as_slice(), qdd.as_slice()).py()?))
+        Ok(out_vec(
+            py,
+            impedance_core::rnea(
+                &self.model,
+                &mut self.data,
+                q.as_slice(),
+                qd.as_slice(),
+                qdd.as_slice(),
+            )
+            .py()?,
+        ))
     }
 
     /// Coriolis and centrifugal torques `C(q, q̇) q̇` `(nv,)`.
-    fn coriolis<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn coriolis<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd) = (self.q(q, "q")?, self.q(qd, "qd")?);
-        Ok(out_vec(py, impedance_core::coriolis(&self.model, &mut self.data, q.as_slice(), qd.as_slice()).py()?))
+        Ok(out_vec(
+            py,
+            impedance_core::coriolis(&self.model, &mut self.data, q.as_slice(), qd.as_slice())
+                .py()?,
+        ))
     }
 
     /// Coriolis matrix `C(q, q̇)` `(nv, nv)` with `Ṁ − 2C` skew-symmetric (Pinocchio's).
-    fn coriolis_matrix<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn coriolis_matrix<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let (q, qd) = (self.q(q, "q")?, self.q(qd, "qd")?);
         let nv = self.model.nv();
-        let c = impedance_core::coriolis_matrix(&self.model, &mut self.data, q.as_slice(), qd.as_slice()).py()?;
+        let c = impedance_core::coriolis_matrix(
+            &self.model,
+            &mut self.data,
+            q.as_slice(),
+            qd.as_slice(),
+        )
+        .py()?;
         Ok(out_mat(py, nv, nv, |i, j| c[(i, j)]))
     }
 
     /// Joint-space mass matrix `M(q)` `(nv, nv)`, symmetric (CRBA; armature included).
-    fn mass_matrix<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn mass_matrix<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.q(q, "q")?;
         let nv = self.model.nv();
         let m = impedance_core::crba(&self.model, &mut self.data, q.as_slice()).py()?;
@@ -298,27 +430,64 @@ impl PyModel {
     }
 
     /// Forward dynamics `q̈ = M⁻¹ (τ − C q̇ − g)` `(nv,)`.
-    fn forward_dynamics<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>, tau: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn forward_dynamics<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd, tau) = (self.q(q, "q")?, self.q(qd, "qd")?, self.q(tau, "tau")?);
-        Ok(out_vec(py, impedance_core::forward_dynamics(&self.model, &mut self.data, q.as_slice(), qd.as_slice(), tau.as_slice()).py()?))
+        Ok(out_vec(
+            py,
+            impedance_core::forward_dynamics(
+                &self.model,
+                &mut self.data,
+                q.as_slice(),
+                qd.as_slice(),
+                tau.as_slice(),
+            )
+            .py()?,
+        ))
     }
 
     /// Operational-space inertia `Λ = (J M⁻¹ Jᵀ)⁻¹` `(6, 6)` of `frame`.
     #[pyo3(signature = (q, frame=None, reference="world_aligned"))]
-    fn operational_space_inertia<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: Option<&Bound<'py, PyAny>>, reference: &str) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn operational_space_inertia<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&Bound<'py, PyAny>>,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.q(q, "q")?;
         let f = Self::frame_of(&self.model, frame)?;
-        let l = impedance_core::operational_space_inertia(&self.model, &mut self.data, q.as_slice(), f, reference_of(reference)?).py()?;
+        let l = impedance_core::operational_space_inertia(
+            &self.model,
+            &mut self.data,
+            q.as_slice(),
+            f,
+            reference_of(reference)?,
+        )
+        .py()?;
         Ok(out_mat(py, 6, 6, |i, j| l[(i, j)]))
     }
 
     fn __repr__(&self) -> String {
-        format!("Model(name={:?}, nv={}, ee_frame={:?})", self.model.name(), self.model.nv(), self.ee_frame().unwrap_or_default())
+        format!(
+            "Model(name={:?}, nv={}, ee_frame={:?})",
+            self.model.name(),
+            self.model.nv(),
+            self.ee_frame().unwrap_or_default()
+        )
     }
 }
 
 /// The names of our built-in robots (`Model.builtin(name)`, `Sim(robot=name)`).
 #[pyfunction]
 pub fn robots() -> Vec<String> {
-    impedance_sim::robots::ROBOTS.iter().map(|(n, _)| (*n).to_string()).collect()
+    impedance_sim::robots::ROBOTS
+        .iter()
+        .map(|(n, _)| (*n).to_string())
+        .collect()
 }

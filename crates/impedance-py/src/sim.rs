@@ -21,7 +21,10 @@ use std::path::PathBuf;
 /// Names of the papers' scenarios.
 #[pyfunction]
 pub fn scenarios_list() -> Vec<String> {
-    scenarios::list().iter().map(|i| i.name.to_string()).collect()
+    scenarios::list()
+        .iter()
+        .map(|i| i.name.to_string())
+        .collect()
 }
 
 /// A scenario's description: `name`, `paper`, `summary`, `duration` and `params` (a list of
@@ -50,23 +53,42 @@ pub fn describe(py: Python<'_>, name: &str) -> PyResult<Py<PyDict>> {
 /// them); returns the metrics as JSON text. The GIL is released while it runs.
 #[pyfunction]
 #[pyo3(signature = (name, params, *, out=None, duration=None, seed=None))]
-pub fn run_scenario(py: Python<'_>, name: &str, params: Vec<(String, String)>, out: Option<PathBuf>, duration: Option<f64>, seed: Option<u64>) -> PyResult<String> {
+pub fn run_scenario(
+    py: Python<'_>,
+    name: &str,
+    params: Vec<(String, String)>,
+    out: Option<PathBuf>,
+    duration: Option<f64>,
+    seed: Option<u64>,
+) -> PyResult<String> {
     if let Some(d) = duration {
         if !(d > 0.0 && d.is_finite()) {
             return Err(parameter("`duration` must be positive [s]"));
         }
     }
-    let options = ScenarioOptions { out, duration, seed, ..ScenarioOptions::default() };
+    let options = ScenarioOptions {
+        out,
+        duration,
+        seed,
+        ..ScenarioOptions::default()
+    };
     let name = name.to_string();
-    let metrics = py.detach(move || scenarios::run(&name, &params, &options)).py()?;
+    let metrics = py
+        .detach(move || scenarios::run(&name, &params, &options))
+        .py()?;
     Ok(metrics.to_string())
 }
 
 /// The messages of an MCAP log written by the simulator: a list of `(topic, time [s], json)`.
 #[pyfunction]
 pub fn read_log(py: Python<'_>, path: PathBuf) -> PyResult<Vec<(String, f64, String)>> {
-    let msgs = py.detach(|| impedance_sim::log::read_messages(&path)).py()?;
-    Ok(msgs.into_iter().map(|m| (m.topic, m.time, m.data.to_string())).collect())
+    let msgs = py
+        .detach(|| impedance_sim::log::read_messages(&path))
+        .py()?;
+    Ok(msgs
+        .into_iter()
+        .map(|m| (m.topic, m.time, m.data.to_string()))
+        .collect())
 }
 
 /// A simulated robot for custom loops: Rapier multibody built from our URDF (or `urdf` text),
@@ -96,13 +118,24 @@ impl PySim {
         let xml = match (robot, urdf) {
             (Some(name), None) => impedance_sim::robots::urdf(name).py()?.to_string(),
             (None, Some(x)) => x.to_string(),
-            _ => return Err(parameter("give exactly one of `robot` (a built-in name) or `urdf` (URDF text)")),
+            _ => {
+                return Err(parameter(
+                    "give exactly one of `robot` (a built-in name) or `urdf` (URDF text)",
+                ))
+            }
         };
         let g = match gravity {
             Some(g) => vec_n::<3>(g, "gravity")?,
             None => Vector3::new(0.0, 0.0, -9.81),
         };
-        let mut scene = Scene::new(SceneConfig { dt, substeps, solver_iterations, contact_frequency, gravity: g }).py()?;
+        let mut scene = Scene::new(SceneConfig {
+            dt,
+            substeps,
+            solver_iterations,
+            contact_frequency,
+            gravity: g,
+        })
+        .py()?;
         let q0 = match q0 {
             Some(q) => vector(q, "q0", None)?.as_slice().to_vec(),
             None => Vec::new(),
@@ -111,7 +144,17 @@ impl PySim {
             Some(b) => pose(b, "base")?,
             None => Isometry3::identity(),
         };
-        scene.add_robot(&xml, &RobotOptions { q0, base, urdf_damping, ..RobotOptions::default() }).py()?;
+        scene
+            .add_robot(
+                &xml,
+                &RobotOptions {
+                    q0,
+                    base,
+                    urdf_damping,
+                    ..RobotOptions::default()
+                },
+            )
+            .py()?;
         Ok(PySim { scene })
     }
 
@@ -137,14 +180,31 @@ impl PySim {
     /// (world), `stiffness` [N/m], `damping` [N·s/m], square of half-size `half_size` [m];
     /// returns its index.
     #[pyo3(signature = (*, point, normal, stiffness, damping=0.0, half_size=0.5, name="surface"))]
-    fn add_surface(&mut self, point: &Bound<'_, PyAny>, normal: &Bound<'_, PyAny>, stiffness: f64, damping: f64, half_size: f64, name: &str) -> PyResult<usize> {
-        let s = PenaltySurface::new(name, vec_n::<3>(point, "point")?, vec_n::<3>(normal, "normal")?, half_size, stiffness, damping).py()?;
+    fn add_surface(
+        &mut self,
+        point: &Bound<'_, PyAny>,
+        normal: &Bound<'_, PyAny>,
+        stiffness: f64,
+        damping: f64,
+        half_size: f64,
+        name: &str,
+    ) -> PyResult<usize> {
+        let s = PenaltySurface::new(
+            name,
+            vec_n::<3>(point, "point")?,
+            vec_n::<3>(normal, "normal")?,
+            half_size,
+            stiffness,
+            damping,
+        )
+        .py()?;
         Ok(self.scene.add_surface(s))
     }
 
     /// Push the end effector with `force` `(3,)` [N] (world) from now on.
     fn set_external_force(&mut self, force: &Bound<'_, PyAny>) -> PyResult<()> {
-        self.scene.set_external_force(0, vec_n::<3>(force, "force")?);
+        self.scene
+            .set_external_force(0, vec_n::<3>(force, "force")?);
         Ok(())
     }
 
@@ -202,24 +262,49 @@ impl PySim {
         out: Option<PathBuf>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let nv = self.scene.robots[0].nv();
-        fn need<'a, 'py>(o: Option<&'a Bound<'py, PyAny>>, what: &str) -> PyResult<&'a Bound<'py, PyAny>> {
+        fn need<'a, 'py>(
+            o: Option<&'a Bound<'py, PyAny>>,
+            what: &str,
+        ) -> PyResult<&'a Bound<'py, PyAny>> {
             o.ok_or_else(|| parameter(format!("this controller needs `{what}`")))
         }
-        let mut law: Box<dyn Controller + '_> = if let Ok(c) = controller.cast::<PyCartesianImpedance>() {
-            Box::new(BoundLaw::Cartesian(c.borrow_mut(), pose(need(target, "target")?, "target")?))
+        let mut law: Box<dyn Controller + '_> = if let Ok(c) =
+            controller.cast::<PyCartesianImpedance>()
+        {
+            Box::new(BoundLaw::Cartesian(
+                c.borrow_mut(),
+                pose(need(target, "target")?, "target")?,
+            ))
         } else if let Ok(c) = controller.cast::<PyHoganImpedance>() {
             let w = crate::control::wrench_named(desired_wrench, "desired_wrench")?;
-            Box::new(BoundLaw::Hogan(c.borrow_mut(), pose(need(target, "target")?, "target")?, w))
+            Box::new(BoundLaw::Hogan(
+                c.borrow_mut(),
+                pose(need(target, "target")?, "target")?,
+                w,
+            ))
         } else if let Ok(c) = controller.cast::<PyJointPid>() {
-            Box::new(BoundLaw::Pid(c.borrow_mut(), vector(need(q_d, "q_d")?, "q_d", Some(nv))?.as_slice().to_vec(), vec![0.0; nv]))
+            Box::new(BoundLaw::Pid(
+                c.borrow_mut(),
+                vector(need(q_d, "q_d")?, "q_d", Some(nv))?
+                    .as_slice()
+                    .to_vec(),
+                vec![0.0; nv],
+            ))
         } else if let Ok(c) = controller.cast::<PyAdaptiveForceTracking>() {
-            Box::new(BoundLaw::Adaptive(c.borrow_mut(), vec_n::<3>(need(f_d, "f_d")?, "f_d")?))
+            Box::new(BoundLaw::Adaptive(
+                c.borrow_mut(),
+                vec_n::<3>(need(f_d, "f_d")?, "f_d")?,
+            ))
         } else {
             return Err(parameter("`controller` must be a CartesianImpedance, HoganImpedance, JointPid or AdaptiveForceTracking"));
         };
         let mut rec = Recording::default();
         let mut hook = |s: &Scene, _: &Observation, tau: &[Vec<f64>]| rec.push(s, tau);
-        let opts = RunOptions { duration: steps as f64 * self.scene.config.dt, log: out, ..RunOptions::default() };
+        let opts = RunOptions {
+            duration: steps as f64 * self.scene.config.dt,
+            log: out,
+            ..RunOptions::default()
+        };
         impedance_sim::run(&mut self.scene, law.as_mut(), &opts, Some(&mut hook)).py()?;
         drop(law);
         rec.into_dict(py, nv)
@@ -242,20 +327,39 @@ impl Controller for BoundLaw<'_> {
         let parts = match self {
             BoundLaw::Cartesian(c, x) => {
                 let c = &mut **c;
-                c.law.update(&c.model, &mut c.data, &state, &PoseReference::from(*x), obs.dt)?.torque
+                c.law
+                    .update(
+                        &c.model,
+                        &mut c.data,
+                        &state,
+                        &PoseReference::from(*x),
+                        obs.dt,
+                    )?
+                    .torque
             }
             BoundLaw::Hogan(c, x, w) => {
                 let c = &mut **c;
-                let reference = HoganReference { pose: *x, twist: Default::default(), acceleration: Default::default(), force: *w };
-                c.law.update(&c.model, &mut c.data, &state, &reference, obs.dt)?.torque
+                let reference = HoganReference {
+                    pose: *x,
+                    twist: Default::default(),
+                    acceleration: Default::default(),
+                    force: *w,
+                };
+                c.law
+                    .update(&c.model, &mut c.data, &state, &reference, obs.dt)?
+                    .torque
             }
             BoundLaw::Pid(c, q_d, qd_d) => {
                 let c = &mut **c;
-                c.law.update(&c.model, &mut c.data, &state, q_d, qd_d, obs.dt)?.torque
+                c.law
+                    .update(&c.model, &mut c.data, &state, q_d, qd_d, obs.dt)?
+                    .torque
             }
             BoundLaw::Adaptive(c, f) => {
                 let c = &mut **c;
-                c.law.update(&c.model, &mut c.data, &state, f, obs.dt)?.torque
+                c.law
+                    .update(&c.model, &mut c.data, &state, f, obs.dt)?
+                    .torque
             }
         };
         tau[0].copy_from_slice(parts.tau());
@@ -283,16 +387,23 @@ impl Recording {
         self.qd.resize(at + nv, 0.0);
         s.robots[0].read_state(&s.world, &mut self.q[at..], &mut self.qd[at..]);
         self.tau.extend_from_slice(&tau[0]);
-        self.wrist.extend_from_slice(s.wrist_wrench(0).to_vector6().as_slice());
-        self.ee.extend_from_slice(s.ee_pose(0).translation.vector.as_slice());
-        let f = s.surfaces.iter().fold(Vector3::zeros(), |a, x| a + x.reading().force);
+        self.wrist
+            .extend_from_slice(s.wrist_wrench(0).to_vector6().as_slice());
+        self.ee
+            .extend_from_slice(s.ee_pose(0).translation.vector.as_slice());
+        let f = s
+            .surfaces
+            .iter()
+            .fold(Vector3::zeros(), |a, x| a + x.reading().force);
         self.contact.extend_from_slice(f.as_slice());
     }
 
     fn into_dict(self, py: Python<'_>, nv: usize) -> PyResult<Bound<'_, PyDict>> {
         let n = self.t.len();
         let table = |v: Vec<f64>, cols: usize| -> PyResult<_> {
-            Array2::from_shape_vec((n, cols), v).map(|a| a.into_pyarray(py)).map_err(|e| parameter(e.to_string()))
+            Array2::from_shape_vec((n, cols), v)
+                .map(|a| a.into_pyarray(py))
+                .map_err(|e| parameter(e.to_string()))
         };
         let d = PyDict::new(py);
         d.set_item("t", crate::convert::out_vec(py, &self.t))?;

@@ -1,6 +1,6 @@
 //! The two spatial springs: S0's co-stiffness spring and S3's geometrically consistent one.
 
-use crate::convert::{square_or_diag, out6, out_mat, pose};
+use crate::convert::{out6, out_mat, pose, square_or_diag};
 use crate::errors::IntoPy;
 use impedance_core::spring;
 use nalgebra::Matrix3;
@@ -21,19 +21,35 @@ pub struct PySpatialSpring {
 impl PySpatialSpring {
     #[new]
     #[pyo3(signature = (*, k_t, k_o, k_c=None))]
-    fn new(k_t: &Bound<'_, PyAny>, k_o: &Bound<'_, PyAny>, k_c: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+    fn new(
+        k_t: &Bound<'_, PyAny>,
+        k_o: &Bound<'_, PyAny>,
+        k_c: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
         let kc = match k_c {
             Some(k) => square_or_diag::<3>(k, "k_c")?,
             None => Matrix3::zeros(),
         };
-        let inner = spring::SpatialSpring::new(square_or_diag::<3>(k_t, "k_t")?, square_or_diag::<3>(k_o, "k_o")?, kc).py()?;
+        let inner = spring::SpatialSpring::new(
+            square_or_diag::<3>(k_t, "k_t")?,
+            square_or_diag::<3>(k_o, "k_o")?,
+            kc,
+        )
+        .py()?;
         Ok(PySpatialSpring { inner })
     }
 
     /// The wrench `[f; τ]` `(6,)` [N, N·m] on the tip T, in T coordinates (moment about T's
     /// origin), for the tip pose `x_dt` `(4, 4)` seen from the desired frame D.
-    fn wrench<'py>(&self, py: Python<'py>, x_dt: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        Ok(out6(py, &self.inner.wrench(&pose(x_dt, "x_dt")?).to_vector6()))
+    fn wrench<'py>(
+        &self,
+        py: Python<'py>,
+        x_dt: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(out6(
+            py,
+            &self.inner.wrench(&pose(x_dt, "x_dt")?).to_vector6(),
+        ))
     }
 
     /// Potential energy [J] for tip pose `x_dt` `(4, 4)`; zero when the frames coincide.
@@ -62,17 +78,36 @@ impl PyGeometricSpring {
     #[new]
     #[pyo3(signature = (*, k_p, k_o))]
     fn new(k_p: &Bound<'_, PyAny>, k_o: &Bound<'_, PyAny>) -> PyResult<Self> {
-        Ok(PyGeometricSpring { inner: spring::GeometricSpring::new(square_or_diag::<3>(k_p, "k_p")?, square_or_diag::<3>(k_o, "k_o")?).py()? })
+        Ok(PyGeometricSpring {
+            inner: spring::GeometricSpring::new(
+                square_or_diag::<3>(k_p, "k_p")?,
+                square_or_diag::<3>(k_o, "k_o")?,
+            )
+            .py()?,
+        })
     }
 
     /// Elastic wrench `[f; μ]` `(6,)` on Σ_r (pose `x_wr`) pulled towards Σ_d (`x_wd`), both
     /// `(4, 4)` in the base frame; base coordinates, moment about Σ_r's origin.
-    fn wrench<'py>(&self, py: Python<'py>, x_wr: &Bound<'py, PyAny>, x_wd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        Ok(out6(py, &self.inner.wrench(&pose(x_wr, "x_wr")?, &pose(x_wd, "x_wd")?).to_vector6()))
+    fn wrench<'py>(
+        &self,
+        py: Python<'py>,
+        x_wr: &Bound<'py, PyAny>,
+        x_wd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(out6(
+            py,
+            &self
+                .inner
+                .wrench(&pose(x_wr, "x_wr")?, &pose(x_wd, "x_wd")?)
+                .to_vector6(),
+        ))
     }
 
     /// Potential energy `V_p + V_o` [J].
     fn energy(&self, x_wr: &Bound<'_, PyAny>, x_wd: &Bound<'_, PyAny>) -> PyResult<f64> {
-        Ok(self.inner.energy(&pose(x_wr, "x_wr")?, &pose(x_wd, "x_wd")?))
+        Ok(self
+            .inner
+            .energy(&pose(x_wr, "x_wr")?, &pose(x_wd, "x_wd")?))
     }
 }

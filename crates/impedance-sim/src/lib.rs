@@ -22,5 +22,7 @@ pub mod scene;
 pub use error::{Result, SimError};
 pub use impedance_core as core;
 pub use robot::{Mount, RobotOptions, SimRobot};
-pub use runner::{run, Controller, FnController, Observation, RobotObservation, RunOptions, RunReport};
+pub use runner::{
+    run, Controller, FnController, Observation, RobotObservation, RunOptions, RunReport,
+};
 pub use scene::{Scene, SceneConfig, SensorConfig};

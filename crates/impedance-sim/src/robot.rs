@@ -115,12 +115,25 @@ fn basis(axis: &Vector3<f64>) -> Pose {
 fn shape_of(g: &impedance_core::urdf_rs::Geometry) -> Option<(ColliderBuilder, Isometry3<f64>)> {
     use impedance_core::urdf_rs::Geometry;
     // Rapier's cylinder runs along y, URDF's along z: turn y onto z.
-    let y_to_z = Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_scaled_axis(Vector3::x() * core::f64::consts::FRAC_PI_2));
+    let y_to_z = Isometry3::from_parts(
+        Translation3::identity(),
+        UnitQuaternion::from_scaled_axis(Vector3::x() * core::f64::consts::FRAC_PI_2),
+    );
     match g {
-        Geometry::Sphere { radius } => Some((ColliderBuilder::ball(*radius), Isometry3::identity())),
-        Geometry::Box { size } => Some((ColliderBuilder::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0), Isometry3::identity())),
-        Geometry::Cylinder { radius, length } => Some((ColliderBuilder::cylinder(length / 2.0, *radius), y_to_z)),
-        Geometry::Capsule { radius, length } => Some((ColliderBuilder::capsule_z(length / 2.0, *radius), Isometry3::identity())),
+        Geometry::Sphere { radius } => {
+            Some((ColliderBuilder::ball(*radius), Isometry3::identity()))
+        }
+        Geometry::Box { size } => Some((
+            ColliderBuilder::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
+            Isometry3::identity(),
+        )),
+        Geometry::Cylinder { radius, length } => {
+            Some((ColliderBuilder::cylinder(length / 2.0, *radius), y_to_z))
+        }
+        Geometry::Capsule { radius, length } => Some((
+            ColliderBuilder::capsule_z(length / 2.0, *radius),
+            Isometry3::identity(),
+        )),
         Geometry::Mesh { .. } => None,
     }
 }
@@ -136,15 +149,24 @@ impl SimRobot {
     /// # Errors
     /// URDF and model errors, a `q0` of the wrong length, an invalid mount.
     pub fn build(world: &mut PhysicsWorld, xml: &str, options: &RobotOptions) -> Result<SimRobot> {
-        let (mut model, urdf) = Model::from_urdf_str_with_robot(xml, options.ee_frame.as_deref().or(Some("ee")))
-            .or_else(|_| Model::from_urdf_str_with_robot(xml, options.ee_frame.as_deref()))?;
+        let (mut model, urdf) =
+            Model::from_urdf_str_with_robot(xml, options.ee_frame.as_deref().or(Some("ee")))
+                .or_else(|_| Model::from_urdf_str_with_robot(xml, options.ee_frame.as_deref()))?;
         if let Some(name) = &options.ee_frame {
             model = model.with_ee_frame(name)?;
         }
         let nv = model.nv();
-        let q0 = if options.q0.is_empty() { vec![0.0; nv] } else { options.q0.clone() };
+        let q0 = if options.q0.is_empty() {
+            vec![0.0; nv]
+        } else {
+            options.q0.clone()
+        };
         if q0.len() != nv {
-            return Err(config(format!("q0 has {} entries, the robot {} has {nv} joints", q0.len(), model.name())));
+            return Err(config(format!(
+                "q0 has {} entries, the robot {} has {nv} joints",
+                q0.len(),
+                model.name()
+            )));
         }
         let mut data = Data::new(&model);
         forward_kinematics(&model, &mut data, &q0)?;
@@ -154,7 +176,9 @@ impl SimRobot {
         let mut root = ground;
         if let Mount::Prismatic { axis, mass } = options.mount {
             if !(mass > 0.0 && axis.norm() > 1e-9) {
-                return Err(config("a prismatic mount needs a positive mass and a non-zero axis"));
+                return Err(config(
+                    "a prismatic mount needs a positive mass and a non-zero axis",
+                ));
             }
             let axis_w = axis.normalize();
             let axis_local = options.base.rotation.inverse() * axis_w;
@@ -162,12 +186,21 @@ impl SimRobot {
             let body = world.insert_body(
                 RigidBodyBuilder::dynamic()
                     .pose(pose_glam(&options.base))
-                    .additional_mass_properties(MassProperties::new(rapier3d_f64::math::Vector::ZERO, mass, rapier3d_f64::math::Vector::new(i, i, i)))
+                    .additional_mass_properties(MassProperties::new(
+                        rapier3d_f64::math::Vector::ZERO,
+                        mass,
+                        rapier3d_f64::math::Vector::new(i, i, i),
+                    ))
                     .can_sleep(false),
             );
             let b = basis(&axis_local);
-            let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES).local_frame1(b).local_frame2(b).contacts_enabled(false);
-            world.insert_multibody_joint(ground, body, joint).ok_or_else(|| config("the mount joint could not be inserted"))?;
+            let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
+                .local_frame1(b)
+                .local_frame2(b)
+                .contacts_enabled(false);
+            world
+                .insert_multibody_joint(ground, body, joint)
+                .ok_or_else(|| config("the mount joint could not be inserted"))?;
             mount_body = Some((body, 0, axis_w));
             root = body;
         }
@@ -179,7 +212,11 @@ impl SimRobot {
             let body = world.insert_body(
                 RigidBodyBuilder::dynamic()
                     .pose(pose_glam(&x_wb))
-                    .additional_mass_properties(MassProperties::with_inertia_matrix(vec_glam(&ine.com), ine.mass, mat_glam(&ine.rotational)))
+                    .additional_mass_properties(MassProperties::with_inertia_matrix(
+                        vec_glam(&ine.com),
+                        ine.mass,
+                        mat_glam(&ine.rotational),
+                    ))
                     .can_sleep(false),
             );
             let (parent_body, parent_dynamic) = match j.parent() {
@@ -201,18 +238,38 @@ impl SimRobot {
             }
             let h = world
                 .insert_multibody_joint(parent_body, body, builder)
-                .ok_or_else(|| config(format!("joint `{}` could not be inserted (loop?)", j.name())))?;
+                .ok_or_else(|| {
+                    config(format!(
+                        "joint `{}` could not be inserted (loop?)",
+                        j.name()
+                    ))
+                })?;
             handle.get_or_insert(h);
-            let (_, link_id) = world.multibody_joints.get(h).ok_or_else(|| config("multibody lost"))?;
-            links.push(Link { body, link_id, dof: 0, kind: j.kind(), axis: j.axis(), parent_body, parent_dynamic });
+            let (_, link_id) = world
+                .multibody_joints
+                .get(h)
+                .ok_or_else(|| config("multibody lost"))?;
+            links.push(Link {
+                body,
+                link_id,
+                dof: 0,
+                kind: j.kind(),
+                axis: j.axis(),
+                parent_body,
+                parent_dynamic,
+            });
         }
         let handle = handle.ok_or_else(|| config("a robot needs at least one moving joint"))?;
         let mut colliders = Vec::new();
         for link in &urdf.links {
-            let Ok(frame) = model.frame_id(&link.name) else { continue };
+            let Ok(frame) = model.frame_id(&link.name) else {
+                continue;
+            };
             let f = *model.frame(frame)?;
             for c in &link.collision {
-                let Some((builder, pre)) = shape_of(&c.geometry) else { continue };
+                let Some((builder, pre)) = shape_of(&c.geometry) else {
+                    continue;
+                };
                 let local = f.placement() * iso(&c.origin) * pre;
                 let parent = match f.parent() {
                     Some(b) => links[b].body,
@@ -222,14 +279,25 @@ impl SimRobot {
                     .position(pose_glam(&local))
                     .density(0.0)
                     .friction(0.0)
-                    .collision_groups(InteractionGroups::new(ROBOT_GROUP, ENV_GROUP, InteractionTestMode::And));
+                    .collision_groups(InteractionGroups::new(
+                        ROBOT_GROUP,
+                        ENV_GROUP,
+                        InteractionTestMode::And,
+                    ));
                 let h = world.insert_collider(collider, Some(parent));
-                colliders.push(RobotCollider { handle: h, body: f.parent(), link: link.name.clone() });
+                colliders.push(RobotCollider {
+                    handle: h,
+                    body: f.parent(),
+                    link: link.name.clone(),
+                });
             }
         }
         // Joint state, DoF indices, and Rapier's defaults switched off.
         {
-            let (mb, _) = world.multibody_joints.get_mut(handle).ok_or_else(|| config("multibody lost"))?;
+            let (mb, _) = world
+                .multibody_joints
+                .get_mut(handle)
+                .ok_or_else(|| config("multibody lost"))?;
             mb.forward_kinematics(&world.bodies, true);
             for l in &mut links {
                 l.dof = mb.link(l.link_id).map(|k| k.assembly_id()).unwrap_or(0);
@@ -258,7 +326,17 @@ impl SimRobot {
             mb.set_self_contacts_enabled(false);
         }
         let ee = model.ee_frame();
-        Ok(SimRobot { model, ee, handle, ground, mount_body, links, colliders, base: options.base, tau: vec![0.0; nv] })
+        Ok(SimRobot {
+            model,
+            ee,
+            handle,
+            ground,
+            mount_body,
+            links,
+            colliders,
+            base: options.base,
+            tau: vec![0.0; nv],
+        })
     }
 
     /// Number of arm joints.
@@ -301,7 +379,11 @@ impl SimRobot {
             for (i, l) in self.links.iter().enumerate() {
                 if let Some(link) = mb.link(l.link_id) {
                     let c = link.joint().coords();
-                    q[i] = if l.kind == JointKind::Prismatic { c[0] } else { c[3] };
+                    q[i] = if l.kind == JointKind::Prismatic {
+                        c[0]
+                    } else {
+                        c[3]
+                    };
                 }
                 qd[i] = v[l.dof];
             }
@@ -334,7 +416,10 @@ impl SimRobot {
         let mut now_q = vec![0.0; self.nv()];
         let mut now_qd = vec![0.0; self.nv()];
         self.read_state(world, &mut now_q, &mut now_qd);
-        let (mb, _) = world.multibody_joints.get_mut(self.handle).ok_or_else(|| config("multibody lost"))?;
+        let (mb, _) = world
+            .multibody_joints
+            .get_mut(self.handle)
+            .ok_or_else(|| config("multibody lost"))?;
         let mut disp = vec![0.0; mb.ndofs()];
         for (i, l) in self.links.iter().enumerate() {
             disp[l.dof] = q[i] - now_q[i];
@@ -362,7 +447,11 @@ impl SimRobot {
     /// Wrong length or non-finite torques.
     pub fn set_torques(&mut self, tau: &[f64]) -> Result<()> {
         if tau.len() != self.nv() {
-            return Err(config(format!("torque has {} entries, expected {}", tau.len(), self.nv())));
+            return Err(config(format!(
+                "torque has {} entries, expected {}",
+                tau.len(),
+                self.nv()
+            )));
         }
         if !tau.iter().all(|t| t.is_finite()) {
             return Err(config("non-finite joint torque"));
@@ -422,7 +511,11 @@ impl SimRobot {
 
     /// World velocity of the material point `p` (world) of body `body`.
     #[must_use]
-    pub(crate) fn point_velocity(world: &PhysicsWorld, body: RigidBodyHandle, p: &Vector3<f64>) -> Vector3<f64> {
+    pub(crate) fn point_velocity(
+        world: &PhysicsWorld,
+        body: RigidBodyHandle,
+        p: &Vector3<f64>,
+    ) -> Vector3<f64> {
         let b = &world.bodies[body];
         let com = vec_na(b.center_of_mass());
         vec_na(b.linvel()) + vec_na(b.angvel()).cross(&(p - com))

@@ -91,7 +91,15 @@ pub struct RunOptions {
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { duration: 1.0, log: None, log_every: 1, tf_every: 10, max_joint_velocity: 100.0, stop: None, progress: false }
+        RunOptions {
+            duration: 1.0,
+            log: None,
+            log_every: 1,
+            tf_every: 10,
+            max_joint_velocity: 100.0,
+            stop: None,
+            progress: false,
+        }
     }
 }
 
@@ -117,7 +125,12 @@ pub type StepHook<'a> = dyn FnMut(&Scene, &Observation, &[Vec<f64>]) + 'a;
 /// # Errors
 /// [`SimError::Diverged`] when the state becomes non-finite or too fast (the log is
 /// finalised with a `/diagnostics` entry first), the controller's errors, log errors.
-pub fn run(scene: &mut Scene, controller: &mut dyn Controller, options: &RunOptions, hook: Option<&mut StepHook<'_>>) -> Result<RunReport> {
+pub fn run(
+    scene: &mut Scene,
+    controller: &mut dyn Controller,
+    options: &RunOptions,
+    hook: Option<&mut StepHook<'_>>,
+) -> Result<RunReport> {
     let mut log = match &options.log {
         Some(p) => Some(McapLog::create(p)?),
         None => None,
@@ -129,7 +142,17 @@ pub fn run(scene: &mut Scene, controller: &mut dyn Controller, options: &RunOpti
             Ok(_) => ("info", "finished".to_string()),
             Err(e) => ("error", e.to_string()),
         };
-        l.write("/diagnostics", "impedance.Diagnostic", DIAGNOSTIC_SCHEMA, scene.time(), &Diagnostic { t: scene.time(), level: level.into(), message })?;
+        l.write(
+            "/diagnostics",
+            "impedance.Diagnostic",
+            DIAGNOSTIC_SCHEMA,
+            scene.time(),
+            &Diagnostic {
+                t: scene.time(),
+                level: level.into(),
+                message,
+            },
+        )?;
         l.finish()?;
     }
     let messages = log.as_ref().map_or(0, McapLog::messages);
@@ -148,21 +171,43 @@ fn run_inner(
 ) -> Result<RunReport> {
     let n = (options.duration / scene.config.dt).round().max(0.0) as u64;
     let mut tau: Vec<Vec<f64>> = scene.robots.iter().map(|r| vec![0.0; r.nv()]).collect();
-    let names: Vec<Vec<String>> = scene.robots.iter().map(|r| r.model.joints().iter().map(|j| j.name().to_string()).collect()).collect();
+    let names: Vec<Vec<String>> = scene
+        .robots
+        .iter()
+        .map(|r| {
+            r.model
+                .joints()
+                .iter()
+                .map(|j| j.name().to_string())
+                .collect()
+        })
+        .collect();
     let started = std::time::Instant::now();
     let mut last_report = started;
     let mut interrupted = false;
     for step in 0..n {
-        if options.stop.as_ref().is_some_and(|s| s.load(Ordering::SeqCst)) {
+        if options
+            .stop
+            .as_ref()
+            .is_some_and(|s| s.load(Ordering::SeqCst))
+        {
             interrupted = true;
             break;
         }
-        let mut obs = Observation { t: scene.time(), dt: scene.config.dt, robots: Vec::with_capacity(scene.robots.len()) };
+        let mut obs = Observation {
+            t: scene.time(),
+            dt: scene.config.dt,
+            robots: Vec::with_capacity(scene.robots.len()),
+        };
         for k in 0..scene.robots.len() {
             let nv = scene.robots[k].nv();
             let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
             scene.sense(k, &mut q, &mut qd);
-            obs.robots.push(RobotObservation { q, qd, wrist: scene.wrist_wrench(k) });
+            obs.robots.push(RobotObservation {
+                q,
+                qd,
+                wrist: scene.wrist_wrench(k),
+            });
         }
         for t in &mut tau {
             t.iter_mut().for_each(|x| *x = 0.0);
@@ -170,7 +215,12 @@ fn run_inner(
         controller.control(&obs, &mut tau)?;
         for (k, t) in tau.iter().enumerate() {
             if let Some(bad) = t.iter().position(|x| !x.is_finite()) {
-                return Err(SimError::Diverged { time: scene.time(), what: format!("robot {k}: the controller commanded a non-finite torque on joint {bad}") });
+                return Err(SimError::Diverged {
+                    time: scene.time(),
+                    what: format!(
+                        "robot {k}: the controller commanded a non-finite torque on joint {bad}"
+                    ),
+                });
             }
             scene.set_torques(k, t)?;
         }
@@ -182,18 +232,42 @@ fn run_inner(
         if let Some(l) = log.as_deref_mut() {
             if step % options.log_every.max(1) as u64 == 0 {
                 let logged = step / options.log_every.max(1) as u64;
-                write_step(l, scene, controller, &names, &tau, logged % options.tf_every.max(1) as u64 == 0)?;
+                write_step(
+                    l,
+                    scene,
+                    controller,
+                    &names,
+                    &tau,
+                    logged % options.tf_every.max(1) as u64 == 0,
+                )?;
             }
         }
-        if options.progress && last_report.elapsed().as_secs_f64() > 0.5 && started.elapsed().as_secs_f64() > 1.0 {
-            eprint!("\r  {:5.1} % ({:.2} / {:.2} s simulated)", 100.0 * (step + 1) as f64 / n as f64, scene.time(), options.duration);
+        if options.progress
+            && last_report.elapsed().as_secs_f64() > 0.5
+            && started.elapsed().as_secs_f64() > 1.0
+        {
+            eprint!(
+                "\r  {:5.1} % ({:.2} / {:.2} s simulated)",
+                100.0 * (step + 1) as f64 / n as f64,
+                scene.time(),
+                options.duration
+            );
             last_report = std::time::Instant::now();
         }
     }
     if options.progress && started.elapsed().as_secs_f64() > 1.0 {
-        eprintln!("\r  100.0 % ({:.2} s simulated in {:.1} s)            ", scene.time(), started.elapsed().as_secs_f64());
+        eprintln!(
+            "\r  100.0 % ({:.2} s simulated in {:.1} s)            ",
+            scene.time(),
+            started.elapsed().as_secs_f64()
+        );
     }
-    Ok(RunReport { steps: scene.steps(), time: scene.time(), interrupted, log_messages: 0 })
+    Ok(RunReport {
+        steps: scene.steps(),
+        time: scene.time(),
+        interrupted,
+        log_messages: 0,
+    })
 }
 
 fn check_divergence(scene: &Scene, max_v: f64) -> Result<()> {
@@ -202,12 +276,18 @@ fn check_divergence(scene: &Scene, max_v: f64) -> Result<()> {
         let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
         r.read_state(&scene.world, &mut q, &mut qd);
         if let Some(i) = q.iter().chain(&qd).position(|x| !x.is_finite()) {
-            return Err(SimError::Diverged { time: scene.time(), what: format!("robot {k}: non-finite joint state (entry {i})") });
+            return Err(SimError::Diverged {
+                time: scene.time(),
+                what: format!("robot {k}: non-finite joint state (entry {i})"),
+            });
         }
         if let Some(i) = qd.iter().position(|v| v.abs() > max_v) {
             return Err(SimError::Diverged {
                 time: scene.time(),
-                what: format!("robot {k}: joint {i} runs away at {:.1} (limit {max_v})", qd[i]),
+                what: format!(
+                    "robot {k}: joint {i} runs away at {:.1} (limit {max_v})",
+                    qd[i]
+                ),
             });
         }
     }
@@ -225,10 +305,21 @@ fn pos(x: &Isometry3<f64>) -> [f64; 3] {
 }
 
 fn suffix(k: usize, n: usize) -> String {
-    if n > 1 { format!("/arm{k}") } else { String::new() }
+    if n > 1 {
+        format!("/arm{k}")
+    } else {
+        String::new()
+    }
 }
 
-fn write_step(log: &mut McapLog, scene: &Scene, controller: &dyn Controller, names: &[Vec<String>], tau: &[Vec<f64>], tf: bool) -> Result<()> {
+fn write_step(
+    log: &mut McapLog,
+    scene: &Scene,
+    controller: &dyn Controller,
+    names: &[Vec<String>],
+    tau: &[Vec<f64>],
+    tf: bool,
+) -> Result<()> {
     let t = scene.time();
     let nr = scene.robots.len();
     let mut transforms = Vec::new();
@@ -237,33 +328,115 @@ fn write_step(log: &mut McapLog, scene: &Scene, controller: &dyn Controller, nam
         let nv = r.nv();
         let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
         r.read_state(&scene.world, &mut q, &mut qd);
-        log.write(&format!("/joint_states{sfx}"), "impedance.JointStates", JOINT_STATES_SCHEMA, t, &JointStates { t, name: &names[k], q: &q, qd: &qd, tau_cmd: &tau[k], tau_applied: r.torques() })?;
+        log.write(
+            &format!("/joint_states{sfx}"),
+            "impedance.JointStates",
+            JOINT_STATES_SCHEMA,
+            t,
+            &JointStates {
+                t,
+                name: &names[k],
+                q: &q,
+                qd: &qd,
+                tau_cmd: &tau[k],
+                tau_applied: r.torques(),
+            },
+        )?;
         let body = pose_na(scene.world.bodies[r.ee_body()].position());
-        let x_body_ee = r.model.frame(r.ee).map(|f| f.placement()).unwrap_or_else(|_| Isometry3::identity());
+        let x_body_ee = r
+            .model
+            .frame(r.ee)
+            .map(|f| f.placement())
+            .unwrap_or_else(|_| Isometry3::identity());
         let ee = body * x_body_ee;
-        log.write(&format!("/ee/pose{sfx}"), "impedance.Pose", POSE_SCHEMA, t, &PoseMsg { t, frame_id: "world".into(), position: pos(&ee), orientation: quat(&ee) })?;
+        log.write(
+            &format!("/ee/pose{sfx}"),
+            "impedance.Pose",
+            POSE_SCHEMA,
+            t,
+            &PoseMsg {
+                t,
+                frame_id: "world".into(),
+                position: pos(&ee),
+                orientation: quat(&ee),
+            },
+        )?;
         if let Some(target) = controller.target(k) {
-            log.write(&format!("/ee/target{sfx}"), "impedance.Pose", POSE_SCHEMA, t, &PoseMsg { t, frame_id: "world".into(), position: pos(&target), orientation: quat(&target) })?;
+            log.write(
+                &format!("/ee/target{sfx}"),
+                "impedance.Pose",
+                POSE_SCHEMA,
+                t,
+                &PoseMsg {
+                    t,
+                    frame_id: "world".into(),
+                    position: pos(&target),
+                    orientation: quat(&target),
+                },
+            )?;
         }
         let w = scene.wrist_wrench(k);
         let f = [w.force.x, w.force.y, w.force.z];
         let m = [w.torque.x, w.torque.y, w.torque.z];
-        log.write(&format!("/wrench/wrist{sfx}"), "impedance.Wrench", WRENCH_SCHEMA, t, &WrenchMsg { t, source: format!("wrist{k}"), force: f, torque: m, normal_force: 0.0, penetration: 0.0 })?;
+        log.write(
+            &format!("/wrench/wrist{sfx}"),
+            "impedance.Wrench",
+            WRENCH_SCHEMA,
+            t,
+            &WrenchMsg {
+                t,
+                source: format!("wrist{k}"),
+                force: f,
+                torque: m,
+                normal_force: 0.0,
+                penetration: 0.0,
+            },
+        )?;
         if let Some((x, xd)) = r.mount_state(&scene.world) {
-            let force = scene.bases.iter().find(|b| b.robot == k).map_or(0.0, |b| b.force);
-            log.write(&format!("/base/state{sfx}"), "impedance.BaseState", BASE_SCHEMA, t, &BaseMsg { t, x, xd, force })?;
+            let force = scene
+                .bases
+                .iter()
+                .find(|b| b.robot == k)
+                .map_or(0.0, |b| b.force);
+            log.write(
+                &format!("/base/state{sfx}"),
+                "impedance.BaseState",
+                BASE_SCHEMA,
+                t,
+                &BaseMsg { t, x, xd, force },
+            )?;
         }
         if tf {
             let stamp = FoxgloveTime::from_secs(t);
             for i in 0..nv {
                 let x = r.body_pose(&scene.world, i);
-                let name = format!("{}{}", if nr > 1 { format!("arm{k}/") } else { String::new() }, r.model.joints()[i].link_name());
+                let name = format!(
+                    "{}{}",
+                    if nr > 1 {
+                        format!("arm{k}/")
+                    } else {
+                        String::new()
+                    },
+                    r.model.joints()[i].link_name()
+                );
                 transforms.push(FrameTransform {
                     timestamp: stamp,
                     parent_frame_id: "world".into(),
                     child_frame_id: name,
-                    translation: FoxgloveVector3 { x: x.translation.x, y: x.translation.y, z: x.translation.z },
-                    rotation: { let q = x.rotation.coords; FoxgloveQuaternion { x: q.x, y: q.y, z: q.z, w: q.w } },
+                    translation: FoxgloveVector3 {
+                        x: x.translation.x,
+                        y: x.translation.y,
+                        z: x.translation.z,
+                    },
+                    rotation: {
+                        let q = x.rotation.coords;
+                        FoxgloveQuaternion {
+                            x: q.x,
+                            y: q.y,
+                            z: q.z,
+                            w: q.w,
+                        }
+                    },
                 });
             }
         }
@@ -277,26 +450,67 @@ fn write_step(log: &mut McapLog, scene: &Scene, controller: &dyn Controller, nam
         penetration: r.penetration,
     };
     for s in &scene.surfaces {
-        log.write("/wrench/contact", "impedance.Wrench", WRENCH_SCHEMA, t, &contact(&s.name, s.reading()))?;
+        log.write(
+            "/wrench/contact",
+            "impedance.Wrench",
+            WRENCH_SCHEMA,
+            t,
+            &contact(&s.name, s.reading()),
+        )?;
     }
     for s in &scene.rigid_surfaces {
-        log.write("/wrench/contact", "impedance.Wrench", WRENCH_SCHEMA, t, &contact(&s.name, s.reading()))?;
+        log.write(
+            "/wrench/contact",
+            "impedance.Wrench",
+            WRENCH_SCHEMA,
+            t,
+            &contact(&s.name, s.reading()),
+        )?;
     }
     for p in &scene.plates {
-        log.write("/wrench/contact", "impedance.Wrench", WRENCH_SCHEMA, t, &contact("plate", p.reading()))?;
+        log.write(
+            "/wrench/contact",
+            "impedance.Wrench",
+            WRENCH_SCHEMA,
+            t,
+            &contact("plate", p.reading()),
+        )?;
     }
     if let Some(g) = &scene.grasp {
         let x = g.pose(&scene.world);
-        log.write("/object/pose", "impedance.Pose", POSE_SCHEMA, t, &PoseMsg { t, frame_id: "world".into(), position: pos(&x), orientation: quat(&x) })?;
+        log.write(
+            "/object/pose",
+            "impedance.Pose",
+            POSE_SCHEMA,
+            t,
+            &PoseMsg {
+                t,
+                frame_id: "world".into(),
+                position: pos(&x),
+                orientation: quat(&x),
+            },
+        )?;
     }
     if let Some(mut fields) = controller.log_fields() {
         if let Some(o) = fields.as_object_mut() {
             o.insert("t".into(), serde_json::json!(t));
         }
-        log.write(&format!("/controller/{}", controller.name()), "impedance.Controller", CONTROLLER_SCHEMA, t, &fields)?;
+        log.write(
+            &format!("/controller/{}", controller.name()),
+            "impedance.Controller",
+            CONTROLLER_SCHEMA,
+            t,
+            &fields,
+        )?;
     }
     if tf && !transforms.is_empty() {
-        log.write("/tf", "foxglove.FrameTransforms", FRAME_TRANSFORMS_SCHEMA, t, &FrameTransforms { transforms })?;
+        log.write(
+            "/tf",
+            "foxglove.FrameTransforms",
+            FRAME_TRANSFORMS_SCHEMA,
+            t,
+            &FrameTransforms { transforms },
+        )?;
     }
     Ok(())
 }

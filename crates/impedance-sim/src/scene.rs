@@ -29,7 +29,13 @@ pub struct SceneConfig {
 
 impl Default for SceneConfig {
     fn default() -> Self {
-        SceneConfig { dt: 1e-3, substeps: 1, solver_iterations: 4, contact_frequency: 300.0, gravity: Vector3::new(0.0, 0.0, -9.81) }
+        SceneConfig {
+            dt: 1e-3,
+            substeps: 1,
+            solver_iterations: 4,
+            contact_frequency: 300.0,
+            gravity: Vector3::new(0.0, 0.0, -9.81),
+        }
     }
 }
 
@@ -50,7 +56,13 @@ pub struct SensorConfig {
 
 impl Default for SensorConfig {
     fn default() -> Self {
-        SensorConfig { encoder_noise: 0.0, force_noise: 0.0, torque_noise: 0.0, force_filter_hz: 0.0, seed: 0 }
+        SensorConfig {
+            encoder_noise: 0.0,
+            force_noise: 0.0,
+            torque_noise: 0.0,
+            force_filter_hz: 0.0,
+            seed: 0,
+        }
     }
 }
 
@@ -89,13 +101,22 @@ impl Scene {
     /// # Errors
     /// Invalid timing or solver settings.
     pub fn new(config: SceneConfig) -> Result<Self> {
-        if !(config.dt > 0.0 && config.dt.is_finite() && config.substeps >= 1 && config.solver_iterations >= 1 && config.contact_frequency > 0.0) {
+        if !(config.dt > 0.0
+            && config.dt.is_finite()
+            && config.substeps >= 1
+            && config.solver_iterations >= 1
+            && config.contact_frequency > 0.0)
+        {
             return Err(config_err("dt > 0, substeps ≥ 1, solver_iterations ≥ 1 and contact_frequency > 0 are required"));
         }
-        let mut world = PhysicsWorld { gravity: vec_glam(&config.gravity), ..PhysicsWorld::default() };
+        let mut world = PhysicsWorld {
+            gravity: vec_glam(&config.gravity),
+            ..PhysicsWorld::default()
+        };
         world.integration_parameters.dt = config.dt / config.substeps as f64;
         world.integration_parameters.num_solver_iterations = config.solver_iterations;
-        world.integration_parameters.contact_softness = SpringCoefficients::new(config.contact_frequency, 10.0);
+        world.integration_parameters.contact_softness =
+            SpringCoefficients::new(config.contact_frequency, 10.0);
         Ok(Scene {
             world,
             config,
@@ -205,7 +226,11 @@ impl Scene {
     pub fn ee_pose(&self, r: usize) -> nalgebra::Isometry3<f64> {
         let robot = &self.robots[r];
         let x_w_body = crate::convert::pose_na(self.world.bodies[robot.ee_body()].position());
-        let x_body_ee = robot.model.frame(robot.ee).map(|f| f.placement()).unwrap_or_else(|_| nalgebra::Isometry3::identity());
+        let x_body_ee = robot
+            .model
+            .frame(robot.ee)
+            .map(|f| f.placement())
+            .unwrap_or_else(|_| nalgebra::Isometry3::identity());
         x_w_body * x_body_ee
     }
 
@@ -214,7 +239,10 @@ impl Scene {
     /// # Errors
     /// Wrong length, non-finite torques.
     pub fn set_torques(&mut self, r: usize, tau: &[f64]) -> Result<()> {
-        self.robots.get_mut(r).ok_or_else(|| config(format!("no robot {r}")))?.set_torques(tau)
+        self.robots
+            .get_mut(r)
+            .ok_or_else(|| config(format!("no robot {r}")))?
+            .set_torques(tau)
     }
 
     /// Advance one control period.
@@ -239,7 +267,11 @@ impl Scene {
             }
             // Objects: the held one and any other body a surface pushes (Rapier keeps user
             // forces until they are reset).
-            let objects = self.grasp.iter().map(|g| g.body).chain(self.surfaces.iter().flat_map(PenaltySurface::object_bodies));
+            let objects = self
+                .grasp
+                .iter()
+                .map(|g| g.body)
+                .chain(self.surfaces.iter().flat_map(PenaltySurface::object_bodies));
             for body in objects {
                 self.world.bodies[body].reset_forces(true);
                 self.world.bodies[body].reset_torques(true);
@@ -309,7 +341,10 @@ impl Scene {
             on.torque /= n_sub;
             let p_e = self.ee_pose(i).translation.vector;
             // Exerted by the tool: the negative, moment taken about the EE origin.
-            let mut w = Wrench { force: -on.force, torque: -(on.torque - p_e.cross(&on.force)) };
+            let mut w = Wrench {
+                force: -on.force,
+                torque: -(on.torque - p_e.cross(&on.force)),
+            };
             if let Some(g) = &self.grasp {
                 if let Some(k) = g.joints.iter().position(|(ri, ..)| *ri == i) {
                     let gr = g.readings()[k];
@@ -326,9 +361,14 @@ impl Scene {
                 }
             }
             let filtered = if self.sensors.force_filter_hz > 0.0 && self.steps > 0 {
-                let a = 1.0 - (-core::f64::consts::TAU * self.sensors.force_filter_hz * self.config.dt).exp();
+                let a = 1.0
+                    - (-core::f64::consts::TAU * self.sensors.force_filter_hz * self.config.dt)
+                        .exp();
                 let prev = self.wrist_filtered[i];
-                Wrench { force: prev.force + (noisy.force - prev.force) * a, torque: prev.torque + (noisy.torque - prev.torque) * a }
+                Wrench {
+                    force: prev.force + (noisy.force - prev.force) * a,
+                    torque: prev.torque + (noisy.torque - prev.torque) * a,
+                }
             } else {
                 noisy
             };
@@ -356,7 +396,11 @@ impl Scene {
         for (i, mut r) in truth.into_iter().enumerate() {
             if self.sensors.force_noise > 0.0 {
                 let n = self.sensors.force_noise;
-                r.force += Vector3::new(n * self.rng.normal(), n * self.rng.normal(), n * self.rng.normal());
+                r.force += Vector3::new(
+                    n * self.rng.normal(),
+                    n * self.rng.normal(),
+                    n * self.rng.normal(),
+                );
                 r.normal_force += n * self.rng.normal();
             }
             if !fresh && a < 1.0 {
@@ -377,7 +421,9 @@ fn rigid_contact_wrench(world: &PhysicsWorld, robot: &SimRobot) -> Wrench {
     let dt = world.integration_parameters.dt;
     let mut w = Wrench::default();
     for c in robot.colliders() {
-        let Some(parent) = world.colliders[c.handle].parent() else { continue };
+        let Some(parent) = world.colliders[c.handle].parent() else {
+            continue;
+        };
         if parent != body {
             continue;
         }
@@ -387,7 +433,11 @@ fn rigid_contact_wrench(world: &PhysicsWorld, robot: &SimRobot) -> Wrench {
             }
             let imp = crate::convert::vec_na(pair.total_impulse());
             // total_impulse pushes collider2 away from collider1.
-            let on_robot = if pair.collider1 == c.handle { -imp } else { imp } / dt;
+            let on_robot = if pair.collider1 == c.handle {
+                -imp
+            } else {
+                imp
+            } / dt;
             let mut p = crate::convert::vec_na(world.bodies[body].translation());
             if let Some(m) = pair.manifolds().first() {
                 if let Some(pt) = m.points.first() {

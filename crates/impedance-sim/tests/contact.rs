@@ -24,13 +24,24 @@ fn pusher(damping: f64) -> String {
 }
 
 fn zero_g() -> SceneConfig {
-    SceneConfig { gravity: Vector3::zeros(), ..SceneConfig::default() }
+    SceneConfig {
+        gravity: Vector3::zeros(),
+        ..SceneConfig::default()
+    }
 }
 
 #[test]
 fn skin_pushed_with_5n_settles_at_10mm_and_reads_5n() {
     let mut scene = Scene::new(zero_g()).unwrap();
-    let r = scene.add_robot(&pusher(20.0), &RobotOptions { urdf_damping: true, ..Default::default() }).unwrap();
+    let r = scene
+        .add_robot(
+            &pusher(20.0),
+            &RobotOptions {
+                urdf_damping: true,
+                ..Default::default()
+            },
+        )
+        .unwrap();
     // The ball's surface touches x = 0.02 at q = 0; the skin face is there.
     scene.add_surface(PenaltySurface::skin(Vector3::new(0.02, 0.0, 0.0), -Vector3::x()).unwrap());
     for _ in 0..5000 {
@@ -38,36 +49,68 @@ fn skin_pushed_with_5n_settles_at_10mm_and_reads_5n() {
         scene.step();
     }
     let s = scene.surfaces[0].reading();
-    assert!((s.penetration - 0.010).abs() < 0.010 * 0.01, "δ = {} m", s.penetration);
-    assert!((s.normal_force - 5.0).abs() < 0.05, "F = {} N", s.normal_force);
+    assert!(
+        (s.penetration - 0.010).abs() < 0.010 * 0.01,
+        "δ = {} m",
+        s.penetration
+    );
+    assert!(
+        (s.normal_force - 5.0).abs() < 0.05,
+        "F = {} N",
+        s.normal_force
+    );
     // The wrist sensor sees the same 5 N, exerted by the tool along +x.
     let w = scene.wrist_wrench(r);
-    assert!((w.force.x - 5.0).abs() < 0.05 && w.force.yz().norm() < 1e-9, "{:?}", w.force);
+    assert!(
+        (w.force.x - 5.0).abs() < 0.05 && w.force.yz().norm() < 1e-9,
+        "{:?}",
+        w.force
+    );
 }
 
 #[test]
 fn impact_on_the_skin_has_no_spike() {
     let mut scene = Scene::new(zero_g()).unwrap();
-    let r = scene.add_robot(&pusher(0.0), &RobotOptions::default()).unwrap();
+    let r = scene
+        .add_robot(&pusher(0.0), &RobotOptions::default())
+        .unwrap();
     scene.add_surface(PenaltySurface::skin(Vector3::new(0.05, 0.0, 0.0), -Vector3::x()).unwrap());
-    scene.robots[r].set_state(&mut scene.world, &[0.0], &[0.3]).unwrap();
+    scene.robots[r]
+        .set_state(&mut scene.world, &[0.0], &[0.3])
+        .unwrap();
     let mut peak: f64 = 0.0;
     for _ in 0..400 {
         scene.set_torques(r, &[0.0]).unwrap();
         scene.step();
         let s = *scene.surfaces[0].reading();
         let model_force = (500.0 * s.penetration + 0.1 * s.penetration_rate).max(0.0);
-        assert!((s.normal_force - model_force).abs() < 1e-9, "F = {} vs kδ + cδ̇ = {model_force}", s.normal_force);
+        assert!(
+            (s.normal_force - model_force).abs() < 1e-9,
+            "F = {} vs kδ + cδ̇ = {model_force}",
+            s.normal_force
+        );
         peak = peak.max(s.normal_force);
     }
     // Energy: ½ m v² = ½ k δ² ⇒ δ_max ≈ v √(m/k) = 0.3 · 0.0447 = 13.4 mm, F_max ≈ 6.7 N.
     assert!(peak < 6.8 && peak > 6.5, "peak {peak} N");
     // A 0.1 kg sprung plate of the same material rings at impact: a spike above k·δ.
     let mut scene = Scene::new(zero_g()).unwrap();
-    let r = scene.add_robot(&pusher(0.0), &RobotOptions::default()).unwrap();
-    let plate = SprungPlate::new(&mut scene.world, Vector3::new(0.05, 0.0, 0.0), -Vector3::x(), 0.1, 500.0, 0.1).unwrap();
+    let r = scene
+        .add_robot(&pusher(0.0), &RobotOptions::default())
+        .unwrap();
+    let plate = SprungPlate::new(
+        &mut scene.world,
+        Vector3::new(0.05, 0.0, 0.0),
+        -Vector3::x(),
+        0.1,
+        500.0,
+        0.1,
+    )
+    .unwrap();
     scene.plates.push(plate);
-    scene.robots[r].set_state(&mut scene.world, &[0.0], &[0.3]).unwrap();
+    scene.robots[r]
+        .set_state(&mut scene.world, &[0.0], &[0.3])
+        .unwrap();
     let mut spike = 0.0f64;
     let mut spring_peak = 0.0f64;
     for _ in 0..400 {
@@ -77,28 +120,61 @@ fn impact_on_the_skin_has_no_spike() {
         spike = spike.max(s.normal_force);
         spring_peak = spring_peak.max(500.0 * s.penetration);
     }
-    assert!(spike > 1.5 * spring_peak, "plate contact peak {spike} N vs spring {spring_peak} N");
+    assert!(
+        spike > 1.5 * spring_peak,
+        "plate contact peak {spike} N vs spring {spring_peak} N"
+    );
 }
 
 #[test]
 fn rigid_surface_reads_the_pushing_force() {
     let mut scene = Scene::new(zero_g()).unwrap();
-    let r = scene.add_robot(&pusher(20.0), &RobotOptions { urdf_damping: true, ..Default::default() }).unwrap();
-    let s = RigidSurface::new(&mut scene.world, "wall", Vector3::new(0.021, 0.0, 0.0), -Vector3::x(), 0.5).unwrap();
+    let r = scene
+        .add_robot(
+            &pusher(20.0),
+            &RobotOptions {
+                urdf_damping: true,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    let s = RigidSurface::new(
+        &mut scene.world,
+        "wall",
+        Vector3::new(0.021, 0.0, 0.0),
+        -Vector3::x(),
+        0.5,
+    )
+    .unwrap();
     scene.rigid_surfaces.push(s);
     for _ in 0..3000 {
         scene.set_torques(r, &[5.0]).unwrap();
         scene.step();
     }
     let reading = scene.rigid_surfaces[0].reading();
-    assert!((reading.normal_force - 5.0).abs() < 0.05, "F = {} N", reading.normal_force);
+    assert!(
+        (reading.normal_force - 5.0).abs() < 0.05,
+        "F = {} N",
+        reading.normal_force
+    );
     let w = scene.wrist_wrench(r);
     assert!((w.force.x - 5.0).abs() < 0.05, "wrist {:?}", w.force);
 }
 
 fn mounted(law: BaseLaw, gravity: f64) -> (f64, f64) {
-    let mut scene = Scene::new(SceneConfig { gravity: Vector3::new(0.0, 0.0, -gravity), ..SceneConfig::default() }).unwrap();
-    let opts = RobotOptions { mount: Mount::Prismatic { axis: Vector3::z(), mass: 10.0 }, base: Isometry3::identity(), ..Default::default() };
+    let mut scene = Scene::new(SceneConfig {
+        gravity: Vector3::new(0.0, 0.0, -gravity),
+        ..SceneConfig::default()
+    })
+    .unwrap();
+    let opts = RobotOptions {
+        mount: Mount::Prismatic {
+            axis: Vector3::z(),
+            mass: 10.0,
+        },
+        base: Isometry3::identity(),
+        ..Default::default()
+    };
     let r = scene.add_robot(&pusher(50.0), &opts).unwrap();
     scene.bases.push(BaseSpring::new(r, law).unwrap());
     for _ in 0..8000 {
@@ -112,23 +188,38 @@ fn mounted(law: BaseLaw, gravity: f64) -> (f64, f64) {
 
 #[test]
 fn base_spring_static_deflection_is_f_over_k() {
-    let law = BaseLaw::Linear { stiffness: 4000.0, damping: 60.0 };
+    let law = BaseLaw::Linear {
+        stiffness: 4000.0,
+        damping: 60.0,
+    };
     let (x, w) = mounted(law, 9.81);
     let expect = -w / 4000.0;
-    assert!((x - expect).abs() < 0.01 * expect.abs(), "x = {x} m, F/K = {expect} m");
+    assert!(
+        (x - expect).abs() < 0.01 * expect.abs(),
+        "x = {x} m, F/K = {expect} m"
+    );
 }
 
 #[test]
 fn air_gap_base_stiffens_at_the_gap() {
     let (k, ks, gap) = (4000.0, 2e5, 0.04);
-    let law = BaseLaw::Gap { stiffness: k, gap, stop_stiffness: ks, damping: 150.0 };
+    let law = BaseLaw::Gap {
+        stiffness: k,
+        gap,
+        stop_stiffness: ks,
+        damping: 150.0,
+    };
     // Below the gap: K_b alone.
     let (x1, w1) = mounted(law, 9.81);
     assert!((x1 + w1 / k).abs() < 0.01 * w1 / k, "below the gap: {x1}");
     // Above: |x| = g + (W − K_b g) / (K_b + K_s).
     let (x2, w2) = mounted(law, 9.81 * 6.0);
     let expect = gap + (w2 - k * gap) / (k + ks);
-    assert!((x2.abs() - expect).abs() < 0.01 * expect, "above the gap: {} vs {expect}", x2.abs());
+    assert!(
+        (x2.abs() - expect).abs() < 0.01 * expect,
+        "above the gap: {} vs {expect}",
+        x2.abs()
+    );
     assert!(x2.abs() < w2 / k, "the stop carries load");
 }
 
@@ -139,10 +230,21 @@ fn box_on_surface(tilt_about_x: f64) -> (f64, f64, impedance_sim::env::ContactRe
     use rapier3d_f64::prelude::{ColliderBuilder, RigidBodyBuilder};
     let mut scene = Scene::new(SceneConfig::default()).unwrap();
     let he = Vector3::new(0.1, 0.15, 0.05);
-    let start = Isometry3::new(Vector3::new(0.0, 0.0, he.z + 1e-4), Vector3::x() * tilt_about_x);
-    let body = scene.world.insert_body(RigidBodyBuilder::dynamic().pose(pose_glam(&start)).can_sleep(false));
-    let collider = scene.world.insert_collider(ColliderBuilder::cuboid(he.x, he.y, he.z).mass(2.0), Some(body));
-    let mut surface = PenaltySurface::new("table", Vector3::zeros(), Vector3::z(), 0.5, 1e4, 200.0).unwrap();
+    let start = Isometry3::new(
+        Vector3::new(0.0, 0.0, he.z + 1e-4),
+        Vector3::x() * tilt_about_x,
+    );
+    let body = scene.world.insert_body(
+        RigidBodyBuilder::dynamic()
+            .pose(pose_glam(&start))
+            .can_sleep(false),
+    );
+    let collider = scene.world.insert_collider(
+        ColliderBuilder::cuboid(he.x, he.y, he.z).mass(2.0),
+        Some(body),
+    );
+    let mut surface =
+        PenaltySurface::new("table", Vector3::zeros(), Vector3::z(), 0.5, 1e4, 200.0).unwrap();
     surface.touch_collider(collider, &scene.world);
     scene.add_surface(surface);
     for _ in 0..3000 {
@@ -150,7 +252,11 @@ fn box_on_surface(tilt_about_x: f64) -> (f64, f64, impedance_sim::env::ContactRe
     }
     let x = pose_na(scene.world.bodies[body].position());
     let up = x.rotation * Vector3::z();
-    ((x * nalgebra::Point3::new(0.0, 0.0, -he.z)).z, up.angle(&Vector3::z()), *scene.surfaces[0].reading())
+    (
+        (x * nalgebra::Point3::new(0.0, 0.0, -he.z)).z,
+        up.angle(&Vector3::z()),
+        *scene.surfaces[0].reading(),
+    )
 }
 
 /// A cuboid is carried at its vertices: flat, by four springs (δ = m g / 4k), level, reading
@@ -160,10 +266,25 @@ fn box_on_surface(tilt_about_x: f64) -> (f64, f64, impedance_sim::env::ContactRe
 fn a_box_rests_level_on_its_four_corners() {
     let w = 2.0 * 9.81;
     let (z, tilt, s) = box_on_surface(0.0);
-    assert!((z + w / 4e4).abs() < 0.01 * w / 4e4, "bottom at {z} m, expected {} m", -w / 4e4);
+    assert!(
+        (z + w / 4e4).abs() < 0.01 * w / 4e4,
+        "bottom at {z} m, expected {} m",
+        -w / 4e4
+    );
     assert!(tilt < 1e-6, "tilt {tilt} rad");
-    assert!((s.normal_force - w).abs() < 1e-3 * w, "F = {} N", s.normal_force);
+    assert!(
+        (s.normal_force - w).abs() < 1e-3 * w,
+        "F = {} N",
+        s.normal_force
+    );
     let (z, tilt, s) = box_on_surface(0.05);
-    assert!(tilt < 1e-4, "a box dropped on an edge settles flat: tilt {tilt} rad");
-    assert!((z + w / 4e4).abs() < 0.02 * w / 4e4 && (s.normal_force - w).abs() < 1e-3 * w, "{z} m, {} N", s.normal_force);
+    assert!(
+        tilt < 1e-4,
+        "a box dropped on an edge settles flat: tilt {tilt} rad"
+    );
+    assert!(
+        (z + w / 4e4).abs() < 0.02 * w / 4e4 && (s.normal_force - w).abs() < 1e-3 * w,
+        "{z} m, {} N",
+        s.normal_force
+    );
 }

@@ -15,7 +15,11 @@ fn random_q(r: &mut SplitMix64, model: &impedance_core::Model) -> Vec<f64> {
         .iter()
         .map(|j| {
             let l = j.limits();
-            let (lo, hi) = if l.lower.is_finite() { (l.lower, l.upper) } else { (-3.0, 3.0) };
+            let (lo, hi) = if l.lower.is_finite() {
+                (l.lower, l.upper)
+            } else {
+                (-3.0, 3.0)
+            };
             r.range(lo * 0.9, hi * 0.9)
         })
         .collect()
@@ -26,12 +30,24 @@ fn rapier_link_poses_equal_core_forward_kinematics() {
     let mut r = SplitMix64::new(1);
     for name in ROBOTS {
         let xml = urdf(name);
-        let base = Isometry3::from_parts(Translation3::new(0.3, -0.2, 0.1), UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, 0.7)));
+        let base = Isometry3::from_parts(
+            Translation3::new(0.3, -0.2, 0.1),
+            UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, 0.7)),
+        );
         for _ in 0..3 {
             let probe = impedance_core::Model::from_urdf_str(&xml, None).unwrap();
             let q = random_q(&mut r, &probe);
             let mut scene = Scene::new(SceneConfig::default()).unwrap();
-            let i = scene.add_robot(&xml, &RobotOptions { base, q0: q.clone(), ..Default::default() }).unwrap();
+            let i = scene
+                .add_robot(
+                    &xml,
+                    &RobotOptions {
+                        base,
+                        q0: q.clone(),
+                        ..Default::default()
+                    },
+                )
+                .unwrap();
             let robot = &scene.robots[i];
             let mut data = Data::new(&robot.model);
             forward_kinematics(&robot.model, &mut data, &q).unwrap();
@@ -43,7 +59,10 @@ fn rapier_link_poses_equal_core_forward_kinematics() {
                 let rap = robot.body_pose(&scene.world, k);
                 let dp = (core.translation.vector - rap.translation.vector).norm();
                 let dr = core.rotation.angle_to(&rap.rotation);
-                assert!(dp < 1e-9 && dr < 1e-9, "{name} link {k}: {dp:e} m, {dr:e} rad");
+                assert!(
+                    dp < 1e-9 && dr < 1e-9,
+                    "{name} link {k}: {dp:e} m, {dr:e} rad"
+                );
             }
         }
     }
@@ -58,8 +77,20 @@ fn rapier_accelerations_equal_core_forward_dynamics() {
         let xml = urdf(name);
         let probe = impedance_core::Model::from_urdf_str(&xml, None).unwrap();
         let q = random_q(&mut r, &probe);
-        let mut scene = Scene::new(SceneConfig { dt: 1e-4, ..SceneConfig::default() }).unwrap();
-        let i = scene.add_robot(&xml, &RobotOptions { q0: q.clone(), ..Default::default() }).unwrap();
+        let mut scene = Scene::new(SceneConfig {
+            dt: 1e-4,
+            ..SceneConfig::default()
+        })
+        .unwrap();
+        let i = scene
+            .add_robot(
+                &xml,
+                &RobotOptions {
+                    q0: q.clone(),
+                    ..Default::default()
+                },
+            )
+            .unwrap();
         let nv = q.len();
         let tau: Vec<f64> = (0..nv).map(|_| r.range(-3.0, 3.0)).collect();
         scene.set_torques(i, &tau).unwrap();
@@ -68,11 +99,17 @@ fn rapier_accelerations_equal_core_forward_dynamics() {
         scene.robots[i].read_state(&scene.world, &mut q1, &mut qd1);
         let model = scene.robots[i].model.clone();
         let mut data = Data::new(&model);
-        let qdd = forward_dynamics(&model, &mut data, &q, &vec![0.0; nv], &tau).unwrap().to_vec();
+        let qdd = forward_dynamics(&model, &mut data, &q, &vec![0.0; nv], &tau)
+            .unwrap()
+            .to_vec();
         let scale = qdd.iter().fold(1.0f64, |a, b| a.max(b.abs()));
         for k in 0..nv {
             let a = qd1[k] / 1e-4;
-            assert!((a - qdd[k]).abs() < 1e-6 * scale, "{name} joint {k}: rapier {a} vs core {}", qdd[k]);
+            assert!(
+                (a - qdd[k]).abs() < 1e-6 * scale,
+                "{name} joint {k}: rapier {a} vs core {}",
+                qdd[k]
+            );
         }
     }
 }
@@ -85,7 +122,15 @@ fn gravity_compensation_holds_every_arm_still() {
         let probe = impedance_core::Model::from_urdf_str(&xml, None).unwrap();
         let q0 = random_q(&mut r, &probe);
         let mut scene = Scene::new(SceneConfig::default()).unwrap();
-        let i = scene.add_robot(&xml, &RobotOptions { q0: q0.clone(), ..Default::default() }).unwrap();
+        let i = scene
+            .add_robot(
+                &xml,
+                &RobotOptions {
+                    q0: q0.clone(),
+                    ..Default::default()
+                },
+            )
+            .unwrap();
         let model = scene.robots[i].model.clone();
         let mut data = Data::new(&model);
         let nv = q0.len();
@@ -97,7 +142,11 @@ fn gravity_compensation_holds_every_arm_still() {
             scene.step();
         }
         scene.sense(i, &mut q, &mut qd);
-        let drift = q.iter().zip(&q0).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let drift = q
+            .iter()
+            .zip(&q0)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
         assert!(drift < 1e-6, "{name}: drift {drift:e} rad after 5 s");
     }
 }

@@ -41,7 +41,9 @@ pub fn coriolis_matrix<'d>(
     let mut s_dot = [Vector6::zeros(); MAX_NV];
     for i in 0..nv {
         s[i] = motion_subspace(model, data, i);
-        let v_p = model.joints[i].parent.map_or(Vector6::zeros(), |p| data.v[p]);
+        let v_p = model.joints[i]
+            .parent
+            .map_or(Vector6::zeros(), |p| data.v[p]);
         data.v[i] = v_p + s[i] * qd[i];
         s_dot[i] = cross_motion(&data.v[i], &s[i]);
         let ine = data.inertia[i];

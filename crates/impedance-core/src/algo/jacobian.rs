@@ -121,7 +121,8 @@ pub fn frame_jacobian_dot_times_v(
         match model.joints[i].kind {
             JointKind::Prismatic => lin += a_dot * qd[i],
             _ => {
-                lin += (a_dot.cross(&(x_wf.p - origin(data, i))) + a.cross(&(v_f - vel[i]))) * qd[i];
+                lin +=
+                    (a_dot.cross(&(x_wf.p - origin(data, i))) + a.cross(&(v_f - vel[i]))) * qd[i];
                 ang += a_dot * qd[i];
             }
         }

@@ -50,7 +50,10 @@ pub(crate) fn ensure_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Re
     let nv = model.nv;
     check_len("q", q, nv)?;
     if data.kinematics_valid
-        && data.q[..nv].iter().zip(q).all(|(a, b)| a.to_bits() == b.to_bits())
+        && data.q[..nv]
+            .iter()
+            .zip(q)
+            .all(|(a, b)| a.to_bits() == b.to_bits())
     {
         return Ok(());
     }

@@ -8,7 +8,12 @@ use crate::{math, JointMatrix};
 ///
 /// # Errors
 /// [`Error::Singular`] if the block is not positive definite.
-pub(crate) fn cholesky(what: &'static str, a: &JointMatrix, n: usize, l: &mut JointMatrix) -> Result<()> {
+pub(crate) fn cholesky(
+    what: &'static str,
+    a: &JointMatrix,
+    n: usize,
+    l: &mut JointMatrix,
+) -> Result<()> {
     for j in 0..n {
         let mut d = a[(j, j)];
         for k in 0..j {

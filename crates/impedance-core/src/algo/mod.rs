@@ -16,11 +16,10 @@ mod rnea;
 pub(crate) mod spatial_inertia;
 
 pub use coriolis::coriolis_matrix;
-pub use crba::{crba, forward_dynamics};
 pub(crate) use crba::compute_mass_matrix as crba_into_data;
-pub(crate) use kinematics::{ensure_kinematics, frame_pose};
+pub use crba::{crba, forward_dynamics};
 pub use jacobian::{frame_jacobian, frame_jacobian_dot_times_v, ReferenceFrame};
+pub(crate) use kinematics::{ensure_kinematics, frame_pose};
 pub use kinematics::{forward_kinematics, frame_placement};
 pub use op_space::operational_space_inertia;
 pub use rnea::{coriolis, gravity, nonlinear_effects, rnea};
-

@@ -43,9 +43,13 @@ pub fn operational_space_inertia(
     }
     // Reject near-rank-deficient J (the reference data uses cond(J) < 1e4, i.e. a ratio of
     // eigenvalues of J M⁻¹ Jᵀ above ~1e-8 scaled by M).
-    let chol = Chol6::new(&a).ok_or(Error::Singular { what: "J M⁻¹ Jᵀ" })?;
+    let chol = Chol6::new(&a).ok_or(Error::Singular {
+        what: "J M⁻¹ Jᵀ"
+    })?;
     if !(chol.min_diagonal() > 1e-7 * chol.max_diagonal()) {
-        return Err(Error::Singular { what: "J M⁻¹ Jᵀ" });
+        return Err(Error::Singular {
+            what: "J M⁻¹ Jᵀ"
+        });
     }
     data.lambda = chol.inverse();
     Ok(data.lambda)

@@ -3,8 +3,8 @@
 use super::kinematics::{ensure_kinematics, origin};
 use super::spatial_inertia::{cross_force, cross_motion, join, SpatialInertia};
 use crate::error::{check_finite, check_len, Result};
-use crate::model::{Data, JointKind, Model};
 use crate::model::pose::mul3;
+use crate::model::{Data, JointKind, Model};
 use crate::{Vector6, MAX_NV};
 use nalgebra::Vector3;
 
@@ -35,9 +35,14 @@ pub(crate) fn update_inertias(model: &Model, data: &mut Data) {
 
 /// `R I Rᵀ` for symmetric `I`, computing the six distinct entries only.
 #[inline(always)]
-fn rotate_symmetric(r: &nalgebra::Matrix3<f64>, i: &nalgebra::Matrix3<f64>) -> nalgebra::Matrix3<f64> {
+fn rotate_symmetric(
+    r: &nalgebra::Matrix3<f64>,
+    i: &nalgebra::Matrix3<f64>,
+) -> nalgebra::Matrix3<f64> {
     let ri = mul3(r, i);
-    let e = |a: usize, b: usize| ri[(a, 0)] * r[(b, 0)] + ri[(a, 1)] * r[(b, 1)] + ri[(a, 2)] * r[(b, 2)];
+    let e = |a: usize, b: usize| {
+        ri[(a, 0)] * r[(b, 0)] + ri[(a, 1)] * r[(b, 1)] + ri[(a, 2)] * r[(b, 2)]
+    };
     let (xx, xy, xz, yy, yz, zz) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
     nalgebra::Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
 }
@@ -62,7 +67,11 @@ fn rnea_impl(
         check_finite("qdd", qdd)?;
     }
     update_inertias(model, data);
-    let a0 = if with_gravity { join(&(-model.gravity), &Vector3::zeros()) } else { Vector6::zeros() };
+    let a0 = if with_gravity {
+        join(&(-model.gravity), &Vector3::zeros())
+    } else {
+        Vector6::zeros()
+    };
     let mut subspace = [Vector6::zeros(); MAX_NV];
     for i in 0..nv {
         let s = motion_subspace(model, data, i);

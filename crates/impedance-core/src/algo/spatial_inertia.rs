@@ -102,7 +102,10 @@ impl SpatialInertia {
     #[inline(always)]
     pub fn apply(&self, v: &Vector6) -> Vector6 {
         let (vv, vw) = (lin(v), ang(v));
-        join(&(vv * self.m - self.h.cross(&vw)), &(self.h.cross(&vv) + self.i * vw))
+        join(
+            &(vv * self.m - self.h.cross(&vw)),
+            &(self.h.cross(&vv) + self.i * vw),
+        )
     }
 
     #[inline(always)]
@@ -116,7 +119,8 @@ impl SpatialInertia {
     pub fn matrix(&self) -> Matrix6 {
         let sh = skew(&self.h);
         let mut m = Matrix6::zeros();
-        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * self.m));
+        m.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * self.m));
         m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-sh));
         m.fixed_view_mut::<3, 3>(3, 0).copy_from(&sh);
         m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.i);

@@ -14,14 +14,16 @@
 //! held (no adaptation) and `G_h,i = h₀` (full added damping). `G_pf` is kept ≥ 0 (projection:
 //! a negative gain would reverse the force correction).
 
-use super::cartesian::{CartesianImpedance, CartesianImpedanceGains, CartesianOutput, PoseReference};
+use super::cartesian::{
+    CartesianImpedance, CartesianImpedanceGains, CartesianOutput, PoseReference,
+};
 use super::filter::FirstOrderFilter;
 use super::{RobotState, SafetyLimits};
+use crate::control::TorqueParts;
 use crate::error::{check_dt, Error, Result};
 use crate::model::{Data, FrameId, Model};
 use crate::spatial::{pose_from_parts, rotation_matrix};
 use crate::spring::SpatialSpring;
-use crate::control::TorqueParts;
 use crate::{frame_jacobian, frame_placement, math, Jacobian, Matrix6, ReferenceFrame};
 use nalgebra::{Isometry3, Vector3};
 
@@ -131,14 +133,19 @@ impl AdaptiveForceTracking {
     pub fn new(model: &Model, frame: FrameId, params: AdaptiveForceParams) -> Result<Self> {
         params.check()?;
         let spring = SpatialSpring::diagonal(params.stiffness, params.rotational_stiffness)?;
-        let d = Vector3::from_fn(|i, _| 2.0 * params.damping_ratio * math::sqrt(params.stiffness[i] * params.mass[i]));
+        let d = Vector3::from_fn(|i, _| {
+            2.0 * params.damping_ratio * math::sqrt(params.stiffness[i] * params.mass[i])
+        });
         let mut dc = Matrix6::zeros();
         for i in 0..3 {
             dc[(i, i)] = d[i];
             dc[(i + 3, i + 3)] = params.rotational_damping[i];
         }
-        let gains = CartesianImpedanceGains::new(spring, &[params.joint_damping; crate::MAX_NV][..model.nv()])?
-            .with_cartesian_damping(dc)?;
+        let gains = CartesianImpedanceGains::new(
+            spring,
+            &[params.joint_damping; crate::MAX_NV][..model.nv()],
+        )?
+        .with_cartesian_damping(dc)?;
         let mut filter = FirstOrderFilter::from_bandwidth(3, params.omega_f)?;
         filter.reset_to(&[0.0; 3])?;
         Ok(AdaptiveForceTracking {
@@ -185,25 +192,49 @@ impl AdaptiveForceTracking {
     ///
     /// # Errors
     /// Bad `dt`, non-finite inputs.
-    pub fn adapt(&mut self, x: &Vector3<f64>, xd: &Vector3<f64>, f: &Vector3<f64>, f_d: &Vector3<f64>, dt: f64) -> Result<AdaptiveTerms> {
+    pub fn adapt(
+        &mut self,
+        x: &Vector3<f64>,
+        xd: &Vector3<f64>,
+        f: &Vector3<f64>,
+        f_d: &Vector3<f64>,
+        dt: f64,
+    ) -> Result<AdaptiveTerms> {
         check_dt(dt)?;
-        if !x.iter().chain(xd.iter()).chain(f.iter()).chain(f_d.iter()).all(|v| v.is_finite()) {
-            return Err(Error::NonFinite { what: "adaptive force inputs" });
+        if !x
+            .iter()
+            .chain(xd.iter())
+            .chain(f.iter())
+            .chain(f_d.iter())
+            .all(|v| v.is_finite())
+        {
+            return Err(Error::NonFinite {
+                what: "adaptive force inputs",
+            });
         }
         let p = &self.params;
         let ff = self.filter.update(f_d.as_slice(), dt)?;
         let f_filtered = Vector3::new(ff[0], ff[1], ff[2]);
-        let mut t = AdaptiveTerms { f_desired: *f_d, f_filtered, f_measured: *f, ..Default::default() };
+        let mut t = AdaptiveTerms {
+            f_desired: *f_d,
+            f_filtered,
+            f_measured: *f,
+            ..Default::default()
+        };
         for i in 0..3 {
             let guarded = math::abs(f_d[i]) < p.min_force;
             if !guarded {
-                self.g_pf[i] += p.alpha * (1.0 - math::abs(f[i]) / math::abs(f_d[i])) * math::abs(f_filtered[i]) * dt;
+                self.g_pf[i] += p.alpha
+                    * (1.0 - math::abs(f[i]) / math::abs(f_d[i]))
+                    * math::abs(f_filtered[i])
+                    * dt;
                 self.g_pf[i] = self.g_pf[i].max(0.0);
             }
             t.g_h[i] = if guarded { p.h0 } else { p.h0 * f[i] / f_d[i] };
             t.g_d[i] = 2.0 * math::sqrt(p.stiffness[i] * p.mass[i]) * t.g_h[i];
             t.e_f[i] = f_filtered[i] - f[i];
-            t.setpoint[i] = x[i] + self.g_pf[i] * t.e_f[i] - t.g_d[i] * xd[i] / p.stiffness[i] + f_filtered[i] / p.stiffness[i];
+            t.setpoint[i] = x[i] + self.g_pf[i] * t.e_f[i] - t.g_d[i] * xd[i] / p.stiffness[i]
+                + f_filtered[i] / p.stiffness[i];
         }
         t.g_pf = self.g_pf;
         Ok(t)
@@ -214,14 +245,28 @@ impl AdaptiveForceTracking {
     ///
     /// # Errors
     /// Dimension errors, bad `dt`, [`Error::NonFinite`] under the error policy.
-    pub fn update(&mut self, model: &Model, data: &mut Data, state: &RobotState<'_>, f_d: &Vector3<f64>, dt: f64) -> Result<AdaptiveForceOutput> {
+    pub fn update(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        f_d: &Vector3<f64>,
+        dt: f64,
+    ) -> Result<AdaptiveForceOutput> {
         if let Some(rejected) = self.screen(model, data, state, f_d, dt)? {
             return Ok(rejected);
         }
         let nv = model.nv();
         let x_wt = frame_placement(model, data, state.q, self.frame)?;
         let hold = *self.hold.get_or_insert(x_wt);
-        frame_jacobian(model, data, state.q, self.frame, ReferenceFrame::WorldAligned, &mut self.jac)?;
+        frame_jacobian(
+            model,
+            data,
+            state.q,
+            self.frame,
+            ReferenceFrame::WorldAligned,
+            &mut self.jac,
+        )?;
         let mut xd = Vector3::zeros();
         for c in 0..nv {
             xd += self.jac.fixed_view::<3, 1>(0, c) * state.qd[c];
@@ -235,8 +280,19 @@ impl AdaptiveForceTracking {
         }
         let setpoint = pose_from_parts(&rotation_matrix(&hold), &p);
         self.last = Some((setpoint, terms));
-        let inner = self.inner.update_with_jacobian(model, data, state, &PoseReference::from(setpoint), dt, Some(&self.jac))?;
-        Ok(AdaptiveForceOutput { torque: inner.torque, terms, inner })
+        let inner = self.inner.update_with_jacobian(
+            model,
+            data,
+            state,
+            &PoseReference::from(setpoint),
+            dt,
+            Some(&self.jac),
+        )?;
+        Ok(AdaptiveForceOutput {
+            torque: inner.torque,
+            terms,
+            inner,
+        })
     }
 
     /// One step of the inner impedance towards the last set-point of
@@ -248,7 +304,13 @@ impl AdaptiveForceTracking {
     ///
     /// # Errors
     /// Dimension errors, bad `dt`, [`Error::NonFinite`] under the error policy.
-    pub fn update_held(&mut self, model: &Model, data: &mut Data, state: &RobotState<'_>, dt: f64) -> Result<AdaptiveForceOutput> {
+    pub fn update_held(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        dt: f64,
+    ) -> Result<AdaptiveForceOutput> {
         if let Some(rejected) = self.screen(model, data, state, &Vector3::zeros(), dt)? {
             return Ok(rejected);
         }
@@ -257,24 +319,51 @@ impl AdaptiveForceTracking {
             None => {
                 let x_wt = frame_placement(model, data, state.q, self.frame)?;
                 let hold = *self.hold.get_or_insert(x_wt);
-                (hold, AdaptiveTerms { setpoint: hold.translation.vector, ..AdaptiveTerms::default() })
+                (
+                    hold,
+                    AdaptiveTerms {
+                        setpoint: hold.translation.vector,
+                        ..AdaptiveTerms::default()
+                    },
+                )
             }
         };
-        let inner = self.inner.update(model, data, state, &PoseReference::from(setpoint), dt)?;
-        Ok(AdaptiveForceOutput { torque: inner.torque, terms, inner })
+        let inner = self
+            .inner
+            .update(model, data, state, &PoseReference::from(setpoint), dt)?;
+        Ok(AdaptiveForceOutput {
+            torque: inner.torque,
+            terms,
+            inner,
+        })
     }
 
     /// The input checks both steps share: dimension and `dt` errors, and for a non-finite state
     /// or reference force the inner law's flagged safe output (or its error, by policy).
-    fn screen(&mut self, model: &Model, data: &mut Data, state: &RobotState<'_>, f_d: &Vector3<f64>, dt: f64) -> Result<Option<AdaptiveForceOutput>> {
+    fn screen(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        f_d: &Vector3<f64>,
+        dt: f64,
+    ) -> Result<Option<AdaptiveForceOutput>> {
         check_dt(dt)?;
         crate::error::check_len("q", state.q, model.nv())?;
         crate::error::check_len("qd", state.qd, model.nv())?;
         if state.is_finite() && f_d.iter().all(|x| x.is_finite()) {
             return Ok(None);
         }
-        let what = if state.is_finite() { "reference force" } else { "state" };
+        let what = if state.is_finite() {
+            "reference force"
+        } else {
+            "state"
+        };
         let inner = self.inner.reject(what, model, data, state, dt)?;
-        Ok(Some(AdaptiveForceOutput { torque: inner.torque, terms: AdaptiveTerms::default(), inner }))
+        Ok(Some(AdaptiveForceOutput {
+            torque: inner.torque,
+            terms: AdaptiveTerms::default(),
+            inner,
+        }))
     }
 }

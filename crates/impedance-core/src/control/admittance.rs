@@ -62,12 +62,25 @@ impl AdmittanceFilter {
     pub fn new(m: &[f64], b: &[f64], k: &[f64]) -> Result<Self> {
         let n = m.len();
         if n == 0 || n > MAX_AXES {
-            return Err(Error::CapacityExceeded { what: "admittance axes", capacity: MAX_AXES });
+            return Err(Error::CapacityExceeded {
+                what: "admittance axes",
+                capacity: MAX_AXES,
+            });
         }
         check_len("b", b, n)?;
         check_len("k", k, n)?;
-        if (0..n).any(|i| !(m[i] > 0.0 && b[i] >= 0.0 && k[i] >= 0.0 && m[i].is_finite() && b[i].is_finite() && k[i].is_finite())) {
-            return Err(Error::InvalidParameter { what: "admittance", reason: "need m > 0, b ≥ 0, k ≥ 0 (finite)" });
+        if (0..n).any(|i| {
+            !(m[i] > 0.0
+                && b[i] >= 0.0
+                && k[i] >= 0.0
+                && m[i].is_finite()
+                && b[i].is_finite()
+                && k[i].is_finite())
+        }) {
+            return Err(Error::InvalidParameter {
+                what: "admittance",
+                reason: "need m > 0, b ≥ 0, k ≥ 0 (finite)",
+            });
         }
         let mut f = AdmittanceFilter {
             n,
@@ -92,12 +105,19 @@ impl AdmittanceFilter {
     /// As [`new`](Self::new), and `ω_n ≤ 0`, `ζ < 0`.
     pub fn from_natural_frequency(omega_n: f64, zeta: f64, m: f64, axes: usize) -> Result<Self> {
         if !(omega_n > 0.0 && zeta >= 0.0) {
-            return Err(Error::InvalidParameter { what: "omega_n, zeta", reason: "need ω_n > 0 and ζ ≥ 0" });
+            return Err(Error::InvalidParameter {
+                what: "omega_n, zeta",
+                reason: "need ω_n > 0 and ζ ≥ 0",
+            });
         }
         let k = omega_n * omega_n * m;
         let b = 2.0 * m * omega_n * zeta;
         let n = axes.clamp(1, MAX_AXES);
-        Self::new(&[m; MAX_AXES][..n], &[b; MAX_AXES][..n], &[k; MAX_AXES][..n])
+        Self::new(
+            &[m; MAX_AXES][..n],
+            &[b; MAX_AXES][..n],
+            &[k; MAX_AXES][..n],
+        )
     }
 
     /// Number of axes.
@@ -138,7 +158,11 @@ impl AdmittanceFilter {
         let (m, b, k) = (self.m[i], self.b[i], self.k[i]);
         let a = Matrix3::new(0.0, 1.0, 0.0, -k / m, -b / m, 1.0 / m, 0.0, 0.0, 0.0) * dt;
         let e = expm3(&a);
-        self.cache[i] = Discrete { dt, phi: [[e[(0, 0)], e[(0, 1)]], [e[(1, 0)], e[(1, 1)]]], gamma: [e[(0, 2)], e[(1, 2)]] };
+        self.cache[i] = Discrete {
+            dt,
+            phi: [[e[(0, 0)], e[(0, 1)]], [e[(1, 0)], e[(1, 1)]]],
+            gamma: [e[(0, 2)], e[(1, 2)]],
+        };
     }
 
     /// Advance by `dt` \[s\] with force `f` \[N\] (one per axis, held over the step); returns the

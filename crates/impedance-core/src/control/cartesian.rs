@@ -5,10 +5,10 @@ use super::safety::{SafetyLimits, SafetyState};
 use super::tank::{EnergyTank, TankReport};
 use super::trajectory::TrajectoryPoint;
 use super::{PoseFilter, RobotState, TorqueParts};
-use crate::error::{check_dt, check_len, Error, Result};
-use crate::model::{Data, FrameId, Model};
 use crate::algo::{ensure_kinematics, frame_pose};
+use crate::error::{check_dt, check_len, Error, Result};
 use crate::model::pose::{mul3, mul3v};
+use crate::model::{Data, FrameId, Model};
 use crate::spatial::{exp_so3, log_so3, rotation_matrix, Twist, Wrench};
 use crate::spring::SpatialSpring;
 use crate::{frame_jacobian, gravity, Jacobian, JointVector, Matrix6, ReferenceFrame, Vector6};
@@ -32,12 +32,21 @@ impl CartesianImpedanceGains {
     /// # Errors
     /// [`Error::InvalidParameter`] for negative or non-finite damping.
     pub fn new(spring: SpatialSpring, joint_damping: &[f64]) -> Result<Self> {
-        if joint_damping.len() > crate::MAX_NV || joint_damping.iter().any(|d| !(d.is_finite() && *d >= 0.0)) {
-            return Err(Error::InvalidParameter { what: "joint_damping", reason: "must be finite and non-negative [N·m·s/rad]" });
+        if joint_damping.len() > crate::MAX_NV
+            || joint_damping.iter().any(|d| !(d.is_finite() && *d >= 0.0))
+        {
+            return Err(Error::InvalidParameter {
+                what: "joint_damping",
+                reason: "must be finite and non-negative [N·m·s/rad]",
+            });
         }
         let mut d = JointVector::zeros();
         d.as_mut_slice()[..joint_damping.len()].copy_from_slice(joint_damping);
-        Ok(CartesianImpedanceGains { spring, joint_damping: d, cartesian_damping: Matrix6::zeros() })
+        Ok(CartesianImpedanceGains {
+            spring,
+            joint_damping: d,
+            cartesian_damping: Matrix6::zeros(),
+        })
     }
 
     /// The same gains with a Cartesian damping matrix (symmetric, positive semi-definite).
@@ -62,13 +71,19 @@ pub struct PoseReference {
 
 impl From<Isometry3<f64>> for PoseReference {
     fn from(pose: Isometry3<f64>) -> Self {
-        PoseReference { pose, twist: Twist::default() }
+        PoseReference {
+            pose,
+            twist: Twist::default(),
+        }
     }
 }
 
 impl From<TrajectoryPoint> for PoseReference {
     fn from(p: TrajectoryPoint) -> Self {
-        PoseReference { pose: p.pose, twist: p.twist }
+        PoseReference {
+            pose: p.pose,
+            twist: p.twist,
+        }
     }
 }
 
@@ -143,7 +158,14 @@ impl CartesianImpedance {
     ///
     /// # Errors
     /// [`Error::UnstableGains`], plus those of [`new`](Self::new).
-    pub fn new_checked(model: &Model, data: &mut Data, frame: FrameId, gains: CartesianImpedanceGains, q: &[f64], dt: f64) -> Result<Self> {
+    pub fn new_checked(
+        model: &Model,
+        data: &mut Data,
+        frame: FrameId,
+        gains: CartesianImpedanceGains,
+        q: &[f64],
+        dt: f64,
+    ) -> Result<Self> {
         let c = Self::new(model, frame, gains)?;
         c.check_joint_damping(model, data, q, dt)?;
         Ok(c)
@@ -207,7 +229,9 @@ impl CartesianImpedance {
 
     /// Clip `X_DT` to the error bounds (position by norm, rotation by angle).
     fn clip(&self, x: Relative, clipped: &mut bool) -> Relative {
-        if !(self.limits.max_position_error.is_finite() || self.limits.max_orientation_error.is_finite()) {
+        if !(self.limits.max_position_error.is_finite()
+            || self.limits.max_orientation_error.is_finite())
+        {
             return x;
         }
         let mut p = x.p;
@@ -231,7 +255,9 @@ impl CartesianImpedance {
 
     /// Bring a pending spring in, as far as the tank allows (the spring energy is linear in K).
     fn blend_spring(&mut self, x_dt: &Relative) -> Result<bool> {
-        let Some(new) = self.pending_spring else { return Ok(false) };
+        let Some(new) = self.pending_spring else {
+            return Ok(false);
+        };
         let old = self.gains.spring;
         let dv = new.energy_rp(&x_dt.r, &x_dt.p) - old.energy_rp(&x_dt.r, &x_dt.p);
         let beta = match &mut self.tank {
@@ -290,11 +316,20 @@ impl CartesianImpedance {
         check_len("q", state.q, nv)?;
         check_len("qd", state.qd, nv)?;
         let d_n = self.gains.joint_damping;
-        let finite_ref = reference.pose.translation.vector.iter().chain(reference.pose.rotation.coords.iter())
+        let finite_ref = reference
+            .pose
+            .translation
+            .vector
+            .iter()
+            .chain(reference.pose.rotation.coords.iter())
             .chain(reference.twist.to_vector6().iter())
             .all(|x| x.is_finite());
         if !state.is_finite() || !finite_ref {
-            let what = if state.is_finite() { "reference" } else { "state" };
+            let what = if state.is_finite() {
+                "reference"
+            } else {
+                "state"
+            };
             return self.reject(what, model, data, state, dt);
         }
         let x_wd = match &mut self.filter {
@@ -309,15 +344,31 @@ impl CartesianImpedance {
         let p_wd = x_wd.translation.vector;
         let r_dw = r_wd.transpose();
         let mut clipped = false;
-        let x_dt = self.clip(Relative { r: mul3(&r_dw, &tip.r), p: mul3v(&r_dw, &(tip.p - p_wd)) }, &mut clipped);
+        let x_dt = self.clip(
+            Relative {
+                r: mul3(&r_dw, &tip.r),
+                p: mul3v(&r_dw, &(tip.p - p_wd)),
+            },
+            &mut clipped,
+        );
         torque.flags.error_clipped = clipped;
         torque.flags.tank_limited = self.blend_spring(&x_dt)?;
         if given.is_none() {
-            frame_jacobian(model, data, state.q, self.frame, ReferenceFrame::WorldAligned, &mut self.jac)?;
+            frame_jacobian(
+                model,
+                data,
+                state.q,
+                self.frame,
+                ReferenceFrame::WorldAligned,
+                &mut self.jac,
+            )?;
         }
         let jac = given.unwrap_or(&self.jac);
         let w_tip = self.gains.spring.wrench_rp(&x_dt.r, &x_dt.p);
-        let mut w_world = Wrench { force: mul3v(&tip.r, &w_tip.force), torque: mul3v(&tip.r, &w_tip.torque) };
+        let mut w_world = Wrench {
+            force: mul3v(&tip.r, &w_tip.force),
+            torque: mul3v(&tip.r, &w_tip.torque),
+        };
         let w6 = w_world.to_vector6();
         let mut dissipated = 0.0;
         for c in 0..nv {
@@ -355,7 +406,16 @@ impl CartesianImpedance {
             }
             None => None,
         };
-        self.limits.finish(model, data, state.q, state.qd, &d_n, &mut self.safety, &mut torque, dt);
+        self.limits.finish(
+            model,
+            data,
+            state.q,
+            state.qd,
+            &d_n,
+            &mut self.safety,
+            &mut torque,
+            dt,
+        );
         let e_p = p_wd - tip.p;
         let e_o = log_so3(&mul3(&r_wd, &tip.r.transpose()));
         Ok(CartesianOutput {
@@ -379,7 +439,16 @@ impl CartesianImpedance {
         dt: f64,
     ) -> Result<CartesianOutput> {
         let d_n = self.gains.joint_damping;
-        let torque = self.limits.reject_input(what, model, data, state.q, state.qd, &d_n, &mut self.safety, dt)?;
+        let torque = self.limits.reject_input(
+            what,
+            model,
+            data,
+            state.q,
+            state.qd,
+            &d_n,
+            &mut self.safety,
+            dt,
+        )?;
         Ok(CartesianOutput {
             torque,
             wrench_tip: Wrench::default(),
@@ -387,7 +456,11 @@ impl CartesianImpedance {
             pose_error: Vector6::zeros(),
             spring_energy: 0.0,
             tip_pose: Isometry3::identity(),
-            tank: self.tank.map(|t| TankReport { energy: t.energy(), scale: 1.0, ..Default::default() }),
+            tank: self.tank.map(|t| TankReport {
+                energy: t.energy(),
+                scale: 1.0,
+                ..Default::default()
+            }),
         })
     }
 
@@ -398,7 +471,13 @@ impl CartesianImpedance {
     ///
     /// # Errors
     /// [`Error::UnstableGains`] if the margin is negative; model errors.
-    pub fn check_joint_damping(&self, model: &Model, data: &mut Data, q: &[f64], dt: f64) -> Result<f64> {
+    pub fn check_joint_damping(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        dt: f64,
+    ) -> Result<f64> {
         super::gains::check_joint_damping(model, data, q, &self.gains.joint_damping, dt)
     }
 }

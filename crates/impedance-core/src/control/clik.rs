@@ -6,7 +6,10 @@ use super::trajectory::TrajectoryPoint;
 use crate::error::{check_dt, check_len, Error, Result};
 use crate::model::{Data, FrameId, Model};
 use crate::spatial::quaternion_error;
-use crate::{frame_jacobian, frame_jacobian_dot_times_v, frame_placement, Jacobian, JointVector, ReferenceFrame, Vector6};
+use crate::{
+    frame_jacobian, frame_jacobian_dot_times_v, frame_placement, Jacobian, JointVector,
+    ReferenceFrame, Vector6,
+};
 
 /// CLIK gains: `k_Pp` [1/s²], `k_Po` [1/s²], `k_Vp` [1/s], `k_Vo` [1/s] (S3 uses 150, 50, 192,
 /// 13.8), and the damping of the pseudo-inverse near singularities.
@@ -30,7 +33,14 @@ impl ClikGains {
     /// S3's gains: `k_Pp = 150`, `k_Po = 50`, `k_Vp = 192`, `k_Vo = 13.8`.
     #[must_use]
     pub fn paper() -> Self {
-        ClikGains { k_pp: 150.0, k_po: 50.0, k_vp: 192.0, k_vo: 13.8, threshold: 0.02, max_damping: 0.05 }
+        ClikGains {
+            k_pp: 150.0,
+            k_po: 50.0,
+            k_vp: 192.0,
+            k_vo: 13.8,
+            threshold: 0.02,
+            max_damping: 0.05,
+        }
     }
 }
 
@@ -60,10 +70,24 @@ impl Clik {
     /// [`Error::InvalidIndex`], [`Error::InvalidParameter`] for negative gains.
     pub fn new(model: &Model, frame: FrameId, gains: ClikGains) -> Result<Self> {
         model.frame(frame)?;
-        if [gains.k_pp, gains.k_po, gains.k_vp, gains.k_vo].iter().any(|g| !(*g >= 0.0)) {
-            return Err(Error::InvalidParameter { what: "CLIK gains", reason: "must be non-negative" });
+        if [gains.k_pp, gains.k_po, gains.k_vp, gains.k_vo]
+            .iter()
+            .any(|g| !(*g >= 0.0))
+        {
+            return Err(Error::InvalidParameter {
+                what: "CLIK gains",
+                reason: "must be non-negative",
+            });
         }
-        Ok(Clik { gains, frame, q: JointVector::zeros(), qd: JointVector::zeros(), qdd: JointVector::zeros(), initialized: false, jac: Jacobian::zeros() })
+        Ok(Clik {
+            gains,
+            frame,
+            q: JointVector::zeros(),
+            qd: JointVector::zeros(),
+            qdd: JointVector::zeros(),
+            initialized: false,
+            jac: Jacobian::zeros(),
+        })
     }
 
     /// Start the joint references at `q`, `qd` (normally the measured state).
@@ -91,18 +115,41 @@ impl Clik {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] if not started, bad `dt`, model errors.
-    pub fn update(&mut self, model: &Model, data: &mut Data, reference: &ClikReference, dt: f64) -> Result<(&[f64], &[f64])> {
+    pub fn update(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        reference: &ClikReference,
+        dt: f64,
+    ) -> Result<(&[f64], &[f64])> {
         check_dt(dt)?;
         if !self.initialized {
-            return Err(Error::InvalidParameter { what: "CLIK", reason: "call reset_to(q, qd) first" });
+            return Err(Error::InvalidParameter {
+                what: "CLIK",
+                reason: "call reset_to(q, qd) first",
+            });
         }
         let nv = model.nv();
         let q = &self.q.as_slice()[..nv];
         let qd = &self.qd.as_slice()[..nv];
         check_len("q_r", q, nv)?;
         let x_c = frame_placement(model, data, q, self.frame)?;
-        frame_jacobian(model, data, q, self.frame, ReferenceFrame::WorldAligned, &mut self.jac)?;
-        let jdqd = frame_jacobian_dot_times_v(model, data, q, qd, self.frame, ReferenceFrame::WorldAligned)?;
+        frame_jacobian(
+            model,
+            data,
+            q,
+            self.frame,
+            ReferenceFrame::WorldAligned,
+            &mut self.jac,
+        )?;
+        let jdqd = frame_jacobian_dot_times_v(
+            model,
+            data,
+            q,
+            qd,
+            self.frame,
+            ReferenceFrame::WorldAligned,
+        )?;
         let mut v_c = Vector6::zeros();
         for c in 0..nv {
             v_c += self.jac.column(c) * qd[c];
@@ -123,7 +170,9 @@ impl Clik {
         }
         if !self.q.iter().chain(self.qd.iter()).all(|x| x.is_finite()) {
             self.initialized = false;
-            return Err(Error::NonFinite { what: "CLIK joint reference (diverged; restart with reset_to)" });
+            return Err(Error::NonFinite {
+                what: "CLIK joint reference (diverged; restart with reset_to)",
+            });
         }
         Ok((&self.q.as_slice()[..nv], &self.qd.as_slice()[..nv]))
     }

@@ -15,9 +15,9 @@ use super::pid::{JointPid, JointPidGains};
 use super::trajectory::TrajectoryPoint;
 use super::{RobotState, TorqueParts};
 use crate::error::{check_dt, Result};
+use crate::frame_placement;
 use crate::model::{Data, FrameId, Model};
 use crate::spatial::Twist;
-use crate::frame_placement;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 /// How one arm is set up in the cell, as the controller believes it.
@@ -97,7 +97,11 @@ impl CooperativeImpedance {
     ///
     /// # Errors
     /// Parameter errors of the filters, CLIK and PID.
-    pub fn new(models: [&Model; 2], setups: [ArmSetup; 2], config: CooperativeConfig) -> Result<Self> {
+    pub fn new(
+        models: [&Model; 2],
+        setups: [ArmSetup; 2],
+        config: CooperativeConfig,
+    ) -> Result<Self> {
         let external = ExternalImpedance::new(
             config.object_mass,
             config.object_inertia,
@@ -114,7 +118,12 @@ impl CooperativeImpedance {
                 internal: InternalImpedance::new(setups[k].internal)?,
             })
         };
-        Ok(CooperativeImpedance { config, external, arms: [arm(0)?, arm(1)?], started: false })
+        Ok(CooperativeImpedance {
+            config,
+            external,
+            arms: [arm(0)?, arm(1)?],
+            started: false,
+        })
     }
 
     /// Switch the external and internal impedances on or off (takes effect at once; a filter
@@ -176,9 +185,16 @@ impl CooperativeImpedance {
             }
             self.started = true;
         }
-        let object_reference =
-            if self.config.external_on { self.external.update(reference, &decomposition.external, dt)? } else { *reference };
-        let mut torques = [TorqueParts::zeros(models[0].nv()), TorqueParts::zeros(models[1].nv())];
+        let object_reference = if self.config.external_on {
+            self.external
+                .update(reference, &decomposition.external, dt)?
+        } else {
+            *reference
+        };
+        let mut torques = [
+            TorqueParts::zeros(models[0].nv()),
+            TorqueParts::zeros(models[1].nv()),
+        ];
         let mut arm_references = [object_reference; 2];
         for (k, data) in datas.into_iter().enumerate() {
             let arm = &mut self.arms[k];
@@ -188,16 +204,24 @@ impl CooperativeImpedance {
                 &object_reference.acceleration,
                 &arm.setup.grasp,
             );
-            let desired = TrajectoryPoint { pose, twist, acceleration: acc };
+            let desired = TrajectoryPoint {
+                pose,
+                twist,
+                acceleration: acc,
+            };
             let world_ref = if self.config.internal_on {
-                arm.internal.update(&desired, &decomposition.internal_parts[k], dt)?
+                arm.internal
+                    .update(&desired, &decomposition.internal_parts[k], dt)?
             } else {
                 desired
             };
             arm_references[k] = world_ref;
             // World → arm base frame.
             let b_inv = arm.setup.base.inverse();
-            let rot = |t: &Twist| Twist { linear: b_inv.rotation * t.linear, angular: b_inv.rotation * t.angular };
+            let rot = |t: &Twist| Twist {
+                linear: b_inv.rotation * t.linear,
+                angular: b_inv.rotation * t.angular,
+            };
             let base_ref = TrajectoryPoint {
                 pose: b_inv * world_ref.pose,
                 twist: rot(&world_ref.twist),
@@ -215,15 +239,24 @@ impl CooperativeImpedance {
                     // The CLIK lost the reference (e.g. out of reach): hold the measured
                     // configuration and restart the CLIK there.
                     qr[..nv].copy_from_slice(states[k].q);
-                    arm.clik.reset_to(states[k].q, &[0.0; crate::MAX_NV][..nv])?;
+                    arm.clik
+                        .reset_to(states[k].q, &[0.0; crate::MAX_NV][..nv])?;
                     true
                 }
                 Err(e) => return Err(e),
             };
-            let out = arm.pid.update(models[k], data, &states[k], &qr[..nv], &qdr[..nv], dt)?;
+            let out = arm
+                .pid
+                .update(models[k], data, &states[k], &qr[..nv], &qdr[..nv], dt)?;
             torques[k] = out.torque;
             torques[k].flags.non_finite_output |= diverged;
         }
-        Ok(CooperativeOutput { torques, decomposition, object_reference, arm_references, object_pose })
+        Ok(CooperativeOutput {
+            torques,
+            decomposition,
+            object_reference,
+            arm_references,
+            object_pose,
+        })
     }
 }

@@ -38,9 +38,17 @@ impl DampedInverse {
 /// # Errors
 /// [`Error::Singular`] if `J Jᵀ + λ² I` cannot be inverted (a rank-deficient J with no damping),
 /// [`Error::InvalidParameter`] for negative parameters.
-pub fn damped_pseudo_inverse(jac: &Jacobian, nv: usize, threshold: f64, max_damping: f64) -> Result<DampedInverse> {
+pub fn damped_pseudo_inverse(
+    jac: &Jacobian,
+    nv: usize,
+    threshold: f64,
+    max_damping: f64,
+) -> Result<DampedInverse> {
     if !(threshold >= 0.0 && max_damping >= 0.0) {
-        return Err(Error::InvalidParameter { what: "damping", reason: "threshold and max damping must be non-negative" });
+        return Err(Error::InvalidParameter {
+            what: "damping",
+            reason: "threshold and max damping must be non-negative",
+        });
     }
     let jjt = jjt(jac, nv);
     let chol = Chol6::new(&jjt);
@@ -57,9 +65,18 @@ pub fn damped_pseudo_inverse(jac: &Jacobian, nv: usize, threshold: f64, max_damp
     };
     let inv = match (lambda2 == 0.0, inv0) {
         (true, Some(inv)) => inv,
-        _ => Chol6::new(&(jjt + Matrix6::identity() * lambda2)).ok_or(Error::Singular { what: "J Jᵀ + λ² I" })?.inverse(),
+        _ => Chol6::new(&(jjt + Matrix6::identity() * lambda2))
+            .ok_or(Error::Singular {
+                what: "J Jᵀ + λ² I",
+            })?
+            .inverse(),
     };
-    Ok(DampedInverse { matrix: times_jt(jac, &inv, nv), damping: math::sqrt(lambda2), min_singular_value: sigma_min, nv })
+    Ok(DampedInverse {
+        matrix: times_jt(jac, &inv, nv),
+        damping: math::sqrt(lambda2),
+        min_singular_value: sigma_min,
+        nv,
+    })
 }
 
 /// Smallest eigenvalue of an SPD 6 × 6 matrix `A` given `A⁻¹`: power iteration on `A⁻¹` with a
@@ -77,7 +94,11 @@ fn min_eigenvalue(a_inv: &Matrix6) -> f64 {
         }
         x = y / n;
     }
-    if mu > 0.0 { 1.0 / mu } else { 0.0 }
+    if mu > 0.0 {
+        1.0 / mu
+    } else {
+        0.0
+    }
 }
 
 fn times_jt(jac: &Jacobian, inv: &Matrix6, nv: usize) -> SMatrix<f64, MAX_NV, 6> {
@@ -104,8 +125,17 @@ pub(crate) fn jjt(jac: &Jacobian, nv: usize) -> Matrix6 {
 }
 
 /// `Jᵀ (J Jᵀ + λ² I)⁻¹` for a given `λ²`.
-pub(crate) fn inverse_with(jac: &Jacobian, jjt: &Matrix6, nv: usize, lambda2: f64) -> Result<SMatrix<f64, MAX_NV, 6>> {
+pub(crate) fn inverse_with(
+    jac: &Jacobian,
+    jjt: &Matrix6,
+    nv: usize,
+    lambda2: f64,
+) -> Result<SMatrix<f64, MAX_NV, 6>> {
     let a = jjt + Matrix6::identity() * lambda2;
-    let inv = Chol6::new(&a).ok_or(Error::Singular { what: "J Jᵀ + λ² I" })?.inverse();
+    let inv = Chol6::new(&a)
+        .ok_or(Error::Singular {
+            what: "J Jᵀ + λ² I",
+        })?
+        .inverse();
     Ok(times_jt(jac, &inv, nv))
 }

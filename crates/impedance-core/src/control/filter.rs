@@ -21,7 +21,10 @@ fn check_tc(tc: f64) -> Result<()> {
     if tc.is_finite() && tc >= 0.0 {
         Ok(())
     } else {
-        Err(Error::InvalidParameter { what: "time_constant", reason: "must be finite and non-negative [s]" })
+        Err(Error::InvalidParameter {
+            what: "time_constant",
+            reason: "must be finite and non-negative [s]",
+        })
     }
 }
 
@@ -43,9 +46,17 @@ impl FirstOrderFilter {
     pub fn new(n: usize, time_constant: f64) -> Result<Self> {
         check_tc(time_constant)?;
         if n > MAX_NV {
-            return Err(Error::CapacityExceeded { what: "filter channels", capacity: MAX_NV });
+            return Err(Error::CapacityExceeded {
+                what: "filter channels",
+                capacity: MAX_NV,
+            });
         }
-        Ok(FirstOrderFilter { time_constant, n, y: JointVector::zeros(), initialized: false })
+        Ok(FirstOrderFilter {
+            time_constant,
+            n,
+            y: JointVector::zeros(),
+            initialized: false,
+        })
     }
 
     /// From a bandwidth ω [rad/s] (`time_constant = 1/ω`).
@@ -54,7 +65,10 @@ impl FirstOrderFilter {
     /// [`Error::InvalidParameter`] if `omega` is not positive.
     pub fn from_bandwidth(n: usize, omega: f64) -> Result<Self> {
         if !(omega > 0.0 && omega.is_finite()) {
-            return Err(Error::InvalidParameter { what: "omega", reason: "must be positive [rad/s]" });
+            return Err(Error::InvalidParameter {
+                what: "omega",
+                reason: "must be positive [rad/s]",
+            });
         }
         Self::new(n, 1.0 / omega)
     }
@@ -119,7 +133,11 @@ impl PoseFilter {
     /// [`Error::InvalidParameter`] for a negative time constant.
     pub fn new(time_constant: f64) -> Result<Self> {
         check_tc(time_constant)?;
-        Ok(PoseFilter { time_constant, x: Isometry3::identity(), initialized: false })
+        Ok(PoseFilter {
+            time_constant,
+            x: Isometry3::identity(),
+            initialized: false,
+        })
     }
 
     /// Forget the state (the next input passes straight through).
@@ -133,8 +151,16 @@ impl PoseFilter {
     /// Bad `dt`, [`Error::NonFinite`].
     pub fn update(&mut self, target: &Isometry3<f64>, dt: f64) -> Result<Isometry3<f64>> {
         check_dt(dt)?;
-        if !target.translation.vector.iter().chain(target.rotation.coords.iter()).all(|x| x.is_finite()) {
-            return Err(Error::NonFinite { what: "pose set-point" });
+        if !target
+            .translation
+            .vector
+            .iter()
+            .chain(target.rotation.coords.iter())
+            .all(|x| x.is_finite())
+        {
+            return Err(Error::NonFinite {
+                what: "pose set-point",
+            });
         }
         if !self.initialized {
             self.x = *target;
@@ -142,7 +168,8 @@ impl PoseFilter {
             return Ok(self.x);
         }
         let a = blend(self.time_constant, dt);
-        let p = self.x.translation.vector + (target.translation.vector - self.x.translation.vector) * a;
+        let p =
+            self.x.translation.vector + (target.translation.vector - self.x.translation.vector) * a;
         let r = rotation_matrix(&self.x);
         let rel = log_so3(&(r.transpose() * rotation_matrix(target)));
         let r_new = r * exp_so3(&(rel * a));

@@ -131,7 +131,10 @@ impl GainReport {
     /// Largest spectral radius over the axes.
     #[must_use]
     pub fn spectral_radius(&self) -> f64 {
-        self.axes().iter().map(|a| a.spectral_radius).fold(0.0, f64::max)
+        self.axes()
+            .iter()
+            .map(|a| a.spectral_radius)
+            .fold(0.0, f64::max)
     }
 
     /// `Ok` if stable, else [`Error::UnstableGains`] naming `what`.
@@ -142,7 +145,10 @@ impl GainReport {
         if self.stable {
             Ok(())
         } else {
-            Err(Error::UnstableGains { what, spectral_radius: self.spectral_radius() })
+            Err(Error::UnstableGains {
+                what,
+                spectral_radius: self.spectral_radius(),
+            })
         }
     }
 }
@@ -169,10 +175,17 @@ fn spectral_radius_2x2(a: f64, b: f64, c: f64, d: f64) -> f64 {
 pub fn check_gains(m: &[f64], d: &[f64], k: &[f64], dt: f64) -> Result<GainReport> {
     check_dt(dt)?;
     if d.len() != m.len() || k.len() != m.len() {
-        return Err(Error::DimensionMismatch { what: "m, d, k", expected: m.len(), found: d.len().min(k.len()) });
+        return Err(Error::DimensionMismatch {
+            what: "m, d, k",
+            expected: m.len(),
+            found: d.len().min(k.len()),
+        });
     }
     if m.len() > MAX_AXES {
-        return Err(Error::CapacityExceeded { what: "axes", capacity: MAX_AXES });
+        return Err(Error::CapacityExceeded {
+            what: "axes",
+            capacity: MAX_AXES,
+        });
     }
     let mut r = GainReport {
         n: m.len(),
@@ -190,7 +203,13 @@ pub fn check_gains(m: &[f64], d: &[f64], k: &[f64], dt: f64) -> Result<GainRepor
     };
     for i in 0..m.len() {
         let (mi, di, ki) = (m[i], d[i], k[i]);
-        if !(mi > 0.0 && di >= 0.0 && ki >= 0.0 && mi.is_finite() && di.is_finite() && ki.is_finite()) {
+        if !(mi > 0.0
+            && di >= 0.0
+            && ki >= 0.0
+            && mi.is_finite()
+            && di.is_finite()
+            && ki.is_finite())
+        {
             push(&mut r, Finding::NotPositive { axis: i });
             r.stable = false;
             r.passive = false;
@@ -198,7 +217,11 @@ pub fn check_gains(m: &[f64], d: &[f64], k: &[f64], dt: f64) -> Result<GainRepor
             continue;
         }
         let wn = math::sqrt(ki / mi);
-        let zeta = if ki > 0.0 { di / (2.0 * math::sqrt(ki * mi)) } else { f64::INFINITY };
+        let zeta = if ki > 0.0 {
+            di / (2.0 * math::sqrt(ki * mi))
+        } else {
+            f64::INFINITY
+        };
         let rho = spectral_radius_2x2(
             1.0 - ki * dt * dt / (2.0 * mi),
             dt - di * dt * dt / (2.0 * mi),
@@ -207,8 +230,16 @@ pub fn check_gains(m: &[f64], d: &[f64], k: &[f64], dt: f64) -> Result<GainRepor
         );
         let bound = ki * dt / 2.0;
         let passive = di > bound;
-        let wd = if zeta < 1.0 { wn * math::sqrt(1.0 - zeta * zeta) } else { 0.0 };
-        let samples = if wd > 0.0 { core::f64::consts::TAU / (wd * dt) } else { f64::INFINITY };
+        let wd = if zeta < 1.0 {
+            wn * math::sqrt(1.0 - zeta * zeta)
+        } else {
+            0.0
+        };
+        let samples = if wd > 0.0 {
+            core::f64::consts::TAU / (wd * dt)
+        } else {
+            f64::INFINITY
+        };
         r.axes[i] = AxisReport {
             natural_frequency: wn,
             damping_ratio: zeta,
@@ -220,18 +251,39 @@ pub fn check_gains(m: &[f64], d: &[f64], k: &[f64], dt: f64) -> Result<GainRepor
         // Marginal stability (ρ = 1, e.g. k = 0 with an integrator) counts as stable.
         if rho > 1.0 + 1e-12 {
             r.stable = false;
-            push(&mut r, Finding::Unstable { axis: i, spectral_radius: rho });
+            push(
+                &mut r,
+                Finding::Unstable {
+                    axis: i,
+                    spectral_radius: rho,
+                },
+            );
         }
         if !passive && ki > 0.0 {
             r.passive = false;
-            push(&mut r, Finding::NotPassive { axis: i, damping: di, bound });
+            push(
+                &mut r,
+                Finding::NotPassive {
+                    axis: i,
+                    damping: di,
+                    bound,
+                },
+            );
         }
         if samples < 10.0 {
             push(&mut r, Finding::CoarseSampling { axis: i, samples });
         }
         if zeta < 1.0 && ki > 0.0 {
-            let overshoot = math::exp(-zeta * core::f64::consts::PI / math::sqrt(1.0 - zeta * zeta));
-            push(&mut r, Finding::Overshoots { axis: i, damping_ratio: zeta, overshoot });
+            let overshoot =
+                math::exp(-zeta * core::f64::consts::PI / math::sqrt(1.0 - zeta * zeta));
+            push(
+                &mut r,
+                Finding::Overshoots {
+                    axis: i,
+                    damping_ratio: zeta,
+                    overshoot,
+                },
+            );
         }
     }
     Ok(r)
@@ -269,7 +321,10 @@ pub fn check_joint_damping(
     let lambda_max = nalgebra::SymmetricEigen::new(b).eigenvalues.max();
     let margin = 2.0 - lambda_max * dt;
     if margin < 0.0 {
-        return Err(Error::UnstableGains { what: "joint damping", spectral_radius: (1.0 - lambda_max * dt).abs() });
+        return Err(Error::UnstableGains {
+            what: "joint damping",
+            spectral_radius: (1.0 - lambda_max * dt).abs(),
+        });
     }
     Ok(margin)
 }

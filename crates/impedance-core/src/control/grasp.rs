@@ -23,9 +23,11 @@ pub fn grasp_matrix(r1: &Vector3<f64>, r2: &Vector3<f64>) -> GraspMatrix {
     let mut w = GraspMatrix::zeros();
     for (k, r) in [r1, r2].iter().enumerate() {
         let c = 6 * k;
-        w.fixed_view_mut::<3, 3>(0, c).copy_from(&Matrix3::identity());
+        w.fixed_view_mut::<3, 3>(0, c)
+            .copy_from(&Matrix3::identity());
         w.fixed_view_mut::<3, 3>(3, c).copy_from(&skew(r));
-        w.fixed_view_mut::<3, 3>(3, c + 3).copy_from(&Matrix3::identity());
+        w.fixed_view_mut::<3, 3>(3, c + 3)
+            .copy_from(&Matrix3::identity());
     }
     w
 }
@@ -42,9 +44,12 @@ pub fn grasp_inverse(r1: &Vector3<f64>, r2: &Vector3<f64>) -> GraspInverse {
     let mut w = GraspInverse::zeros();
     for (k, r) in [r1, r2].iter().enumerate() {
         let row = 6 * k;
-        w.fixed_view_mut::<3, 3>(row, 0).copy_from(&(Matrix3::identity() * 0.5));
-        w.fixed_view_mut::<3, 3>(row + 3, 0).copy_from(&(skew(r) * -0.5));
-        w.fixed_view_mut::<3, 3>(row + 3, 3).copy_from(&(Matrix3::identity() * 0.5));
+        w.fixed_view_mut::<3, 3>(row, 0)
+            .copy_from(&(Matrix3::identity() * 0.5));
+        w.fixed_view_mut::<3, 3>(row + 3, 0)
+            .copy_from(&(skew(r) * -0.5));
+        w.fixed_view_mut::<3, 3>(row + 3, 3)
+            .copy_from(&(Matrix3::identity() * 0.5));
     }
     w
 }
@@ -54,11 +59,16 @@ pub fn grasp_inverse(r1: &Vector3<f64>, r2: &Vector3<f64>) -> GraspInverse {
 #[must_use]
 pub fn null_space(r1: &Vector3<f64>, r2: &Vector3<f64>) -> GraspInverse {
     let mut v = GraspInverse::zeros();
-    v.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
-    v.fixed_view_mut::<3, 3>(3, 3).copy_from(&Matrix3::identity());
-    v.fixed_view_mut::<3, 3>(6, 0).copy_from(&(-Matrix3::identity()));
-    v.fixed_view_mut::<3, 3>(9, 0).copy_from(&(skew(r2) - skew(r1)));
-    v.fixed_view_mut::<3, 3>(9, 3).copy_from(&(-Matrix3::identity()));
+    v.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&Matrix3::identity());
+    v.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&Matrix3::identity());
+    v.fixed_view_mut::<3, 3>(6, 0)
+        .copy_from(&(-Matrix3::identity()));
+    v.fixed_view_mut::<3, 3>(9, 0)
+        .copy_from(&(skew(r2) - skew(r1)));
+    v.fixed_view_mut::<3, 3>(9, 3)
+        .copy_from(&(-Matrix3::identity()));
     v
 }
 
@@ -70,7 +80,9 @@ pub fn null_space_inverse(r1: &Vector3<f64>, r2: &Vector3<f64>) -> SMatrix<f64, 
     let p = SMatrix::<f64, 12, 12>::identity() - grasp_inverse(r1, r2) * grasp_matrix(r1, r2);
     let vtv = v.transpose() * v;
     // VᵀV is symmetric positive definite (V has full column rank).
-    let inv = nalgebra::Cholesky::new(vtv).map(|c| c.inverse()).unwrap_or_else(SMatrix::<f64, 6, 6>::identity);
+    let inv = nalgebra::Cholesky::new(vtv)
+        .map(|c| c.inverse())
+        .unwrap_or_else(SMatrix::<f64, 6, 6>::identity);
     inv * v.transpose() * p
 }
 
@@ -89,7 +101,12 @@ pub struct Decomposition {
 
 /// Split `h₁`, `h₂` (world, moments about each end effector) into external and internal parts.
 #[must_use]
-pub fn decompose(r1: &Vector3<f64>, r2: &Vector3<f64>, h1: &Vector6, h2: &Vector6) -> Decomposition {
+pub fn decompose(
+    r1: &Vector3<f64>,
+    r2: &Vector3<f64>,
+    h1: &Vector6,
+    h2: &Vector6,
+) -> Decomposition {
     let mut h = SMatrix::<f64, 12, 1>::zeros();
     h.fixed_rows_mut::<6>(0).copy_from(h1);
     h.fixed_rows_mut::<6>(6).copy_from(h2);
@@ -97,7 +114,8 @@ pub fn decompose(r1: &Vector3<f64>, r2: &Vector3<f64>, h1: &Vector6, h2: &Vector
     let h_e = grasp_inverse(r1, r2) * external;
     let h_i = h - h_e;
     let internal = null_space_inverse(r1, r2) * h;
-    let part = |x: &SMatrix<f64, 12, 1>, k: usize| -> Vector6 { x.fixed_rows::<6>(6 * k).into_owned() };
+    let part =
+        |x: &SMatrix<f64, 12, 1>, k: usize| -> Vector6 { x.fixed_rows::<6>(6 * k).into_owned() };
     Decomposition {
         external,
         external_parts: [part(&h_e, 0), part(&h_e, 1)],
@@ -122,7 +140,10 @@ pub fn end_effector_motion(
         (x_we.translation.vector + r).into(),
         UnitQuaternion::new_normalize(*(x_we.rotation * x_ek.rotation).quaternion()),
     );
-    let v = Twist { linear: twist.linear + w.cross(&r), angular: w };
+    let v = Twist {
+        linear: twist.linear + w.cross(&r),
+        angular: w,
+    };
     let a = Twist {
         linear: acceleration.linear + w.cross(&w.cross(&r)) + acceleration.angular.cross(&r),
         angular: acceleration.angular,

@@ -21,7 +21,10 @@ use crate::algo::crba_into_data;
 use crate::error::{check_dt, check_len, Error, Result};
 use crate::model::{Data, FrameId, Model};
 use crate::spatial::{log_so3, rotation_matrix, Twist, Wrench};
-use crate::{coriolis, frame_jacobian, frame_jacobian_dot_times_v, frame_placement, gravity, Jacobian, JointVector, ReferenceFrame, Vector6, MAX_NV};
+use crate::{
+    coriolis, frame_jacobian, frame_jacobian_dot_times_v, frame_placement, gravity, Jacobian,
+    JointVector, ReferenceFrame, Vector6, MAX_NV,
+};
 use nalgebra::Isometry3;
 
 /// Diagonal desired impedance `M_d`, `B_d`, `K_d` (linear first) [kg, kg·m²; N·s/m,
@@ -43,11 +46,22 @@ impl HoganGains {
     /// [`Error::InvalidParameter`] unless `M_d > 0`, `B_d ≥ 0`, `K_d ≥ 0`, all finite.
     pub fn new(mass: Vector6, damping: Vector6, stiffness: Vector6) -> Result<Self> {
         let ok = (0..6).all(|i| mass[i] > 0.0 && damping[i] >= 0.0 && stiffness[i] >= 0.0)
-            && mass.iter().chain(damping.iter()).chain(stiffness.iter()).all(|x| x.is_finite());
+            && mass
+                .iter()
+                .chain(damping.iter())
+                .chain(stiffness.iter())
+                .all(|x| x.is_finite());
         if !ok {
-            return Err(Error::InvalidParameter { what: "Hogan gains", reason: "need M_d > 0, B_d ≥ 0, K_d ≥ 0 (diagonal, finite)" });
+            return Err(Error::InvalidParameter {
+                what: "Hogan gains",
+                reason: "need M_d > 0, B_d ≥ 0, K_d ≥ 0 (diagonal, finite)",
+            });
         }
-        Ok(HoganGains { mass, damping, stiffness })
+        Ok(HoganGains {
+            mass,
+            damping,
+            stiffness,
+        })
     }
 
     /// Damping ratio `ζ` on every axis: `B_d = 2 ζ √(M_d K_d)`.
@@ -55,7 +69,8 @@ impl HoganGains {
     /// # Errors
     /// As [`new`](Self::new).
     pub fn with_damping_ratio(mass: Vector6, stiffness: Vector6, zeta: f64) -> Result<Self> {
-        let damping = Vector6::from_fn(|i, _| 2.0 * zeta * crate::math::sqrt(mass[i] * stiffness[i]));
+        let damping =
+            Vector6::from_fn(|i, _| 2.0 * zeta * crate::math::sqrt(mass[i] * stiffness[i]));
         Self::new(mass, damping, stiffness)
     }
 
@@ -64,7 +79,12 @@ impl HoganGains {
     /// # Errors
     /// Bad `dt`.
     pub fn check(&self, dt: f64) -> Result<GainReport> {
-        check_gains(self.mass.as_slice(), self.damping.as_slice(), self.stiffness.as_slice(), dt)
+        check_gains(
+            self.mass.as_slice(),
+            self.damping.as_slice(),
+            self.stiffness.as_slice(),
+            dt,
+        )
     }
 }
 
@@ -83,7 +103,12 @@ pub struct HoganReference {
 
 impl From<TrajectoryPoint> for HoganReference {
     fn from(p: TrajectoryPoint) -> Self {
-        HoganReference { pose: p.pose, twist: p.twist, acceleration: p.acceleration, force: Wrench::default() }
+        HoganReference {
+            pose: p.pose,
+            twist: p.twist,
+            acceleration: p.acceleration,
+            force: Wrench::default(),
+        }
     }
 }
 
@@ -120,8 +145,19 @@ pub struct HoganOutput {
 
 /// `ẍ_r = ẍ_d + M_d⁻¹ (f_d − f_e + B_d ė + K_d e)` (S1 eq. 2 with the desired force).
 #[must_use]
-pub fn reference_acceleration(gains: &HoganGains, e: &Vector6, e_dot: &Vector6, xdd_d: &Vector6, f_d: &Vector6, f_e: &Vector6) -> Vector6 {
-    Vector6::from_fn(|i, _| xdd_d[i] + (f_d[i] - f_e[i] + gains.damping[i] * e_dot[i] + gains.stiffness[i] * e[i]) / gains.mass[i])
+pub fn reference_acceleration(
+    gains: &HoganGains,
+    e: &Vector6,
+    e_dot: &Vector6,
+    xdd_d: &Vector6,
+    f_d: &Vector6,
+    f_e: &Vector6,
+) -> Vector6 {
+    Vector6::from_fn(|i, _| {
+        xdd_d[i]
+            + (f_d[i] - f_e[i] + gains.damping[i] * e_dot[i] + gains.stiffness[i] * e[i])
+                / gains.mass[i]
+    })
 }
 
 /// Paper S1's impedance controller.
@@ -181,9 +217,17 @@ impl HoganImpedance {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] for negative values.
-    pub fn with_inverse_damping(mut self, threshold: f64, max_damping: f64, nullspace_damping: f64) -> Result<Self> {
+    pub fn with_inverse_damping(
+        mut self,
+        threshold: f64,
+        max_damping: f64,
+        nullspace_damping: f64,
+    ) -> Result<Self> {
         if !(threshold >= 0.0 && max_damping >= 0.0 && nullspace_damping >= 0.0) {
-            return Err(Error::InvalidParameter { what: "inverse damping", reason: "must be non-negative" });
+            return Err(Error::InvalidParameter {
+                what: "inverse damping",
+                reason: "must be non-negative",
+            });
         }
         self.threshold = threshold;
         self.max_damping = max_damping;
@@ -230,14 +274,32 @@ impl HoganImpedance {
         check_len("q", state.q, nv)?;
         check_len("qd", state.qd, nv)?;
         let d_null = JointVector::repeat(self.nullspace_damping);
-        let finite_ref = reference.pose.translation.vector.iter().chain(reference.pose.rotation.coords.iter())
+        let finite_ref = reference
+            .pose
+            .translation
+            .vector
+            .iter()
+            .chain(reference.pose.rotation.coords.iter())
             .chain(reference.twist.to_vector6().iter())
             .chain(reference.acceleration.to_vector6().iter())
             .chain(reference.force.to_vector6().iter())
             .all(|x| x.is_finite());
         if !state.is_finite() || !finite_ref {
-            let what = if state.is_finite() { "reference" } else { "state" };
-            let torque = self.limits.reject_input(what, model, data, state.q, state.qd, &d_null, &mut self.safety, dt)?;
+            let what = if state.is_finite() {
+                "reference"
+            } else {
+                "state"
+            };
+            let torque = self.limits.reject_input(
+                what,
+                model,
+                data,
+                state.q,
+                state.qd,
+                &d_null,
+                &mut self.safety,
+                dt,
+            )?;
             return Ok(HoganOutput {
                 torque,
                 task_acceleration: Vector6::zeros(),
@@ -251,8 +313,22 @@ impl HoganImpedance {
         }
         let mut torque = TorqueParts::zeros(nv);
         let x = frame_placement(model, data, state.q, self.frame)?;
-        frame_jacobian(model, data, state.q, self.frame, ReferenceFrame::WorldAligned, &mut self.jac)?;
-        let jdqd = frame_jacobian_dot_times_v(model, data, state.q, state.qd, self.frame, ReferenceFrame::WorldAligned)?;
+        frame_jacobian(
+            model,
+            data,
+            state.q,
+            self.frame,
+            ReferenceFrame::WorldAligned,
+            &mut self.jac,
+        )?;
+        let jdqd = frame_jacobian_dot_times_v(
+            model,
+            data,
+            state.q,
+            state.qd,
+            self.frame,
+            ReferenceFrame::WorldAligned,
+        )?;
         let e_p = reference.pose.translation.vector - x.translation.vector;
         let e_o = log_so3(&(rotation_matrix(&reference.pose) * rotation_matrix(&x).transpose()));
         let mut e = Vector6::new(e_p.x, e_p.y, e_p.z, e_o.x, e_o.y, e_o.z);
@@ -283,7 +359,9 @@ impl HoganImpedance {
         let mut tau_fd = joint(&m_inv(&f_d));
         let tank = match &mut self.tank {
             Some(t) => {
-                let dissipated: f64 = (0..6).map(|i| self.gains.damping[i] * e_dot[i] * e_dot[i]).sum();
+                let dissipated: f64 = (0..6)
+                    .map(|i| self.gains.damping[i] * e_dot[i] * e_dot[i])
+                    .sum();
                 let r = t.regulate(state.qd, &mut tau_fd.as_mut_slice()[..nv], dissipated, dt)?;
                 torque.flags.tank_limited = r.scale < 1.0;
                 f_d *= r.scale;
@@ -317,8 +395,24 @@ impl HoganImpedance {
         }
         let g = gravity(model, data, state.q)?;
         torque.gravity.as_mut_slice()[..nv].copy_from_slice(g);
-        let xdd_r = reference_acceleration(&self.gains, &e, &e_dot, &reference.acceleration.to_vector6(), &f_d, &f_e);
-        self.limits.finish(model, data, state.q, state.qd, &d_null, &mut self.safety, &mut torque, dt);
+        let xdd_r = reference_acceleration(
+            &self.gains,
+            &e,
+            &e_dot,
+            &reference.acceleration.to_vector6(),
+            &f_d,
+            &f_e,
+        );
+        self.limits.finish(
+            model,
+            data,
+            state.q,
+            state.qd,
+            &d_null,
+            &mut self.safety,
+            &mut torque,
+            dt,
+        );
         Ok(HoganOutput {
             torque,
             task_acceleration: xdd_r,

@@ -5,7 +5,9 @@ use super::dls::{inverse_with, jjt};
 use crate::error::{Error, Result};
 use crate::model::{Data, FrameId, Model};
 use crate::spatial::{log_so3, rotation_matrix};
-use crate::{frame_jacobian, frame_placement, math, Jacobian, JointVector, ReferenceFrame, Vector6};
+use crate::{
+    frame_jacobian, frame_placement, math, Jacobian, JointVector, ReferenceFrame, Vector6,
+};
 use nalgebra::{Isometry3, Vector3};
 
 /// Which of the two elbow solutions of a planar 2-link sub-chain.
@@ -31,21 +33,35 @@ pub enum Elbow {
 /// `|l₂ − l₃|`, or on the `z` axis through the shoulder (θ₁ undefined); [`Error::NonFinite`].
 pub fn ik_3dof(l1: f64, l2: f64, l3: f64, p: &Vector3<f64>, elbow: Elbow) -> Result<[f64; 3]> {
     if !(p.iter().all(|x| x.is_finite()) && l2 > 0.0 && l3 > 0.0) {
-        return Err(Error::NonFinite { what: "IK target or link lengths" });
+        return Err(Error::NonFinite {
+            what: "IK target or link lengths",
+        });
     }
     let r1 = math::sqrt(p.x * p.x + p.y * p.y);
     if r1 < 1e-12 {
-        return Err(Error::Unreachable { what: "IK target on the joint-1 axis (θ₁ undefined)" });
+        return Err(Error::Unreachable {
+            what: "IK target on the joint-1 axis (θ₁ undefined)",
+        });
     }
     let theta1 = math::atan2(p.y, p.x);
     let r2 = p.z - l1;
     let r3 = math::sqrt(r1 * r1 + r2 * r2);
     if r3 > l2 + l3 || r3 < math::abs(l2 - l3) {
-        return Err(Error::Unreachable { what: "IK target (3-DOF arm)" });
+        return Err(Error::Unreachable {
+            what: "IK target (3-DOF arm)",
+        });
     }
     let phi2 = math::atan2(r2, r1);
-    let phi3 = math::acos(math::clamp((l2 * l2 + l3 * l3 - r3 * r3) / (2.0 * l2 * l3), -1.0, 1.0));
-    let phi1 = math::acos(math::clamp((l2 * l2 + r3 * r3 - l3 * l3) / (2.0 * l2 * r3), -1.0, 1.0));
+    let phi3 = math::acos(math::clamp(
+        (l2 * l2 + l3 * l3 - r3 * r3) / (2.0 * l2 * l3),
+        -1.0,
+        1.0,
+    ));
+    let phi1 = math::acos(math::clamp(
+        (l2 * l2 + r3 * r3 - l3 * l3) / (2.0 * l2 * r3),
+        -1.0,
+        1.0,
+    ));
     let pi = core::f64::consts::PI;
     Ok(match elbow {
         Elbow::Up => [theta1, phi2 + phi1, phi3 - pi],
@@ -71,7 +87,13 @@ pub struct DlsIk {
 
 impl Default for DlsIk {
     fn default() -> Self {
-        DlsIk { max_iterations: 200, tolerance: 1e-10, damping: 1e-3, weights: Vector6::repeat(1.0), max_step: 0.2 }
+        DlsIk {
+            max_iterations: 200,
+            tolerance: 1e-10,
+            damping: 1e-3,
+            weights: Vector6::repeat(1.0),
+            max_step: 0.2,
+        }
     }
 }
 
@@ -90,7 +112,10 @@ impl DlsIk {
     /// Position-only IK (rotation rows weighted zero).
     #[must_use]
     pub fn position_only() -> Self {
-        DlsIk { weights: Vector6::new(1.0, 1.0, 1.0, 0.0, 0.0, 0.0), ..DlsIk::default() }
+        DlsIk {
+            weights: Vector6::new(1.0, 1.0, 1.0, 0.0, 0.0, 0.0),
+            ..DlsIk::default()
+        }
     }
 
     /// Solve for `X_WF = target` starting at `q0`.
@@ -98,7 +123,14 @@ impl DlsIk {
     /// # Errors
     /// [`Error::Unreachable`] if the error does not fall below the tolerance within the budget;
     /// dimension and model errors.
-    pub fn solve(&self, model: &Model, data: &mut Data, frame: FrameId, target: &Isometry3<f64>, q0: &[f64]) -> Result<IkSolution> {
+    pub fn solve(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        frame: FrameId,
+        target: &Isometry3<f64>,
+        q0: &[f64],
+    ) -> Result<IkSolution> {
         let nv = model.nv();
         crate::error::check_len("q0", q0, nv)?;
         let mut q = JointVector::zeros();
@@ -113,12 +145,23 @@ impl DlsIk {
             let e = Vector6::new(ep.x, ep.y, ep.z, eo.x, eo.y, eo.z).component_mul(&self.weights);
             err = e.norm();
             if err < self.tolerance {
-                return Ok(IkSolution { q, iterations: it, error: err });
+                return Ok(IkSolution {
+                    q,
+                    iterations: it,
+                    error: err,
+                });
             }
             if it == self.max_iterations {
                 break;
             }
-            frame_jacobian(model, data, &q.as_slice()[..nv], frame, ReferenceFrame::WorldAligned, &mut jac)?;
+            frame_jacobian(
+                model,
+                data,
+                &q.as_slice()[..nv],
+                frame,
+                ReferenceFrame::WorldAligned,
+                &mut jac,
+            )?;
             for r in 0..6 {
                 for c in 0..nv {
                     jac[(r, c)] *= self.weights[r];
@@ -135,6 +178,8 @@ impl DlsIk {
             }
         }
         let _ = err;
-        Err(Error::Unreachable { what: "IK target (DLS did not converge)" })
+        Err(Error::Unreachable {
+            what: "IK target (DLS did not converge)",
+        })
     }
 }

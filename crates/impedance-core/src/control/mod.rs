@@ -42,7 +42,9 @@ mod safety;
 mod tank;
 mod trajectory;
 
-pub use adaptive::{AdaptiveForceOutput, AdaptiveForceParams, AdaptiveForceTracking, AdaptiveTerms};
+pub use adaptive::{
+    AdaptiveForceOutput, AdaptiveForceParams, AdaptiveForceTracking, AdaptiveTerms,
+};
 pub use admittance::AdmittanceFilter;
 pub use cartesian::{CartesianImpedance, CartesianImpedanceGains, CartesianOutput, PoseReference};
 pub use clik::{Clik, ClikGains, ClikReference};
@@ -54,11 +56,11 @@ pub use filter::{FirstOrderFilter, PoseFilter};
 pub use gains::{check_gains, check_joint_damping, AxisReport, Finding, GainReport};
 pub use hogan::{reference_acceleration, HoganGains, HoganImpedance, HoganOutput, HoganReference};
 pub use ik::{ik_3dof, DlsIk, Elbow, IkSolution};
-pub use nullspace::{NullspacePosture, NullspaceOutput};
+pub use nullspace::{NullspaceOutput, NullspacePosture};
 pub use object_impedance::{ExternalImpedance, ImpedanceParams, InternalImpedance};
 pub use one_dof::{OneDofImpedance, RandomDisturbance};
 pub use output::{RobotState, TorqueParts};
 pub use pid::{JointPid, JointPidGains, PidOutput};
 pub use safety::{NonFinitePolicy, SafetyFlags, SafetyLimits, SafetyState};
 pub use tank::{EnergyTank, TankReport};
-pub use trajectory::{min_jerk, TransformTrajectory, TrajectoryPoint};
+pub use trajectory::{min_jerk, TrajectoryPoint, TransformTrajectory};

@@ -7,7 +7,9 @@ use crate::algo::crba_into_data;
 use crate::algo::linalg::{cholesky, solve_lower, solve_upper_transposed, Chol6};
 use crate::error::{check_len, Error, Result};
 use crate::model::{Data, FrameId, Model};
-use crate::{frame_jacobian, Jacobian, JointMatrix, JointVector, Matrix6, ReferenceFrame, Vector6, MAX_NV};
+use crate::{
+    frame_jacobian, Jacobian, JointMatrix, JointVector, Matrix6, ReferenceFrame, Vector6, MAX_NV,
+};
 
 /// Output of [`NullspacePosture::update`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,28 +41,51 @@ impl NullspacePosture {
     ///
     /// # Errors
     /// Dimension errors, negative gains, unknown frame.
-    pub fn new(model: &Model, frame: FrameId, posture: &[f64], stiffness: &[f64], damping: &[f64]) -> Result<Self> {
+    pub fn new(
+        model: &Model,
+        frame: FrameId,
+        posture: &[f64],
+        stiffness: &[f64],
+        damping: &[f64],
+    ) -> Result<Self> {
         model.frame(frame)?;
         let nv = model.nv();
         check_len("posture", posture, nv)?;
         check_len("stiffness", stiffness, nv)?;
         check_len("damping", damping, nv)?;
-        if stiffness.iter().chain(damping).any(|g| !(*g >= 0.0)) || !posture.iter().all(|x| x.is_finite()) {
-            return Err(Error::InvalidParameter { what: "posture gains", reason: "must be non-negative and finite" });
+        if stiffness.iter().chain(damping).any(|g| !(*g >= 0.0))
+            || !posture.iter().all(|x| x.is_finite())
+        {
+            return Err(Error::InvalidParameter {
+                what: "posture gains",
+                reason: "must be non-negative and finite",
+            });
         }
         let v = |s: &[f64]| {
             let mut x = JointVector::zeros();
             x.as_mut_slice()[..nv].copy_from_slice(s);
             x
         };
-        Ok(NullspacePosture { frame, posture: v(posture), stiffness: v(stiffness), damping: v(damping), regularization: 1e-8 })
+        Ok(NullspacePosture {
+            frame,
+            posture: v(posture),
+            stiffness: v(stiffness),
+            damping: v(damping),
+            regularization: 1e-8,
+        })
     }
 
     /// The projected posture torque at `q`, `qd`.
     ///
     /// # Errors
     /// Dimension errors, a singular mass matrix.
-    pub fn update(&self, model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> Result<NullspaceOutput> {
+    pub fn update(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        qd: &[f64],
+    ) -> Result<NullspaceOutput> {
         let nv = model.nv();
         check_len("q", q, nv)?;
         check_len("qd", qd, nv)?;
@@ -77,10 +102,23 @@ impl NullspacePosture {
     ///
     /// # Errors
     /// As [`update`](Self::update).
-    pub fn project(&self, model: &Model, data: &mut Data, q: &[f64], tau0: &JointVector) -> Result<JointVector> {
+    pub fn project(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        tau0: &JointVector,
+    ) -> Result<JointVector> {
         let nv = model.nv();
         let mut jac = Jacobian::zeros();
-        frame_jacobian(model, data, q, self.frame, ReferenceFrame::WorldAligned, &mut jac)?;
+        frame_jacobian(
+            model,
+            data,
+            q,
+            self.frame,
+            ReferenceFrame::WorldAligned,
+            &mut jac,
+        )?;
         crba_into_data(model, data, q)?;
         let mut l = JointMatrix::zeros();
         cholesky("mass matrix", &data.mass, nv, &mut l)?;
@@ -105,7 +143,11 @@ impl NullspacePosture {
                 a[(r, c)] += (0..nv).map(|k| jac[(r, k)] * minv_jt[c][k]).sum::<f64>();
             }
         }
-        let lambda = Chol6::new(&a).ok_or(Error::Singular { what: "J M⁻¹ Jᵀ" })?.inverse();
+        let lambda = Chol6::new(&a)
+            .ok_or(Error::Singular {
+                what: "J M⁻¹ Jᵀ"
+            })?
+            .inverse();
         let jy = Vector6::from_fn(|r, _| (0..nv).map(|k| jac[(r, k)] * y[k]).sum());
         let w = lambda * jy;
         let mut tau = *tau0;

@@ -10,7 +10,7 @@
 
 use super::trajectory::TrajectoryPoint;
 use crate::error::{check_dt, Error, Result};
-use crate::spatial::{exp_so3, rotation_matrix, pose_from_parts, Twist};
+use crate::spatial::{exp_so3, pose_from_parts, rotation_matrix, Twist};
 use crate::spring::GeometricSpring;
 use crate::Vector6;
 use nalgebra::{Isometry3, Matrix3, Vector3};
@@ -28,17 +28,29 @@ pub struct ImpedanceParams {
 
 impl ImpedanceParams {
     fn check(&self, need_mass: bool) -> Result<()> {
-        let ok = (0..6).all(|i| (!need_mass || self.mass[i] > 0.0) && self.damping[i] >= 0.0 && self.stiffness[i] >= 0.0)
-            && self.mass.iter().chain(self.damping.iter()).chain(self.stiffness.iter()).all(|x| x.is_finite());
+        let ok = (0..6).all(|i| {
+            (!need_mass || self.mass[i] > 0.0) && self.damping[i] >= 0.0 && self.stiffness[i] >= 0.0
+        }) && self
+            .mass
+            .iter()
+            .chain(self.damping.iter())
+            .chain(self.stiffness.iter())
+            .all(|x| x.is_finite());
         if ok {
             Ok(())
         } else {
-            Err(Error::InvalidParameter { what: "impedance parameters", reason: "need mass > 0, damping ≥ 0, stiffness ≥ 0" })
+            Err(Error::InvalidParameter {
+                what: "impedance parameters",
+                reason: "need mass > 0, damping ≥ 0, stiffness ≥ 0",
+            })
         }
     }
 
     fn spring(&self) -> Result<GeometricSpring> {
-        GeometricSpring::diagonal(self.stiffness.fixed_rows::<3>(0).into(), self.stiffness.fixed_rows::<3>(3).into())
+        GeometricSpring::diagonal(
+            self.stiffness.fixed_rows::<3>(0).into(),
+            self.stiffness.fixed_rows::<3>(3).into(),
+        )
     }
 }
 
@@ -54,7 +66,10 @@ impl Reference {
     fn from_point(p: &TrajectoryPoint) -> Self {
         let rt = p.pose.rotation.inverse();
         let (l, a) = (rt * p.twist.linear, rt * p.twist.angular);
-        Reference { pose: p.pose, v: Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z) }
+        Reference {
+            pose: p.pose,
+            v: Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z),
+        }
     }
 
     /// Integrate over `dt` and return the new point; the acceleration is expressed with the
@@ -63,18 +78,27 @@ impl Reference {
         let r_old = self.pose.rotation;
         self.integrate(vdot, dt);
         let r = self.pose.rotation;
-        let w = |r: &nalgebra::UnitQuaternion<f64>, x: &Vector6, k: usize| r * Vector3::new(x[k], x[k + 1], x[k + 2]);
+        let w = |r: &nalgebra::UnitQuaternion<f64>, x: &Vector6, k: usize| {
+            r * Vector3::new(x[k], x[k + 1], x[k + 2])
+        };
         TrajectoryPoint {
             pose: self.pose,
-            twist: Twist { linear: w(&r, &self.v, 0), angular: w(&r, &self.v, 3) },
-            acceleration: Twist { linear: w(&r_old, vdot, 0), angular: w(&r_old, vdot, 3) },
+            twist: Twist {
+                linear: w(&r, &self.v, 0),
+                angular: w(&r, &self.v, 3),
+            },
+            acceleration: Twist {
+                linear: w(&r_old, vdot, 0),
+                angular: w(&r_old, vdot, 3),
+            },
         }
     }
 
     fn integrate(&mut self, vdot: &Vector6, dt: f64) {
         self.v += vdot * dt;
         let r = rotation_matrix(&self.pose);
-        let p = self.pose.translation.vector + r * Vector3::new(self.v[0], self.v[1], self.v[2]) * dt;
+        let p =
+            self.pose.translation.vector + r * Vector3::new(self.v[0], self.v[1], self.v[2]) * dt;
         let r = r * exp_so3(&(Vector3::new(self.v[3], self.v[4], self.v[5]) * dt));
         self.pose = pose_from_parts(&r, &p);
     }
@@ -139,17 +163,37 @@ impl ExternalImpedance {
         gravity: Vector3<f64>,
     ) -> Result<Self> {
         if !(alpha_p >= 1.0 && alpha_o >= 1.0 && alpha_p.is_finite() && alpha_o.is_finite()) {
-            return Err(Error::InvalidParameter { what: "alpha_p, alpha_o", reason: "must be ≥ 1 (S3 eq. 22 is unstable below)" });
+            return Err(Error::InvalidParameter {
+                what: "alpha_p, alpha_o",
+                reason: "must be ≥ 1 (S3 eq. 22 is unstable below)",
+            });
         }
         if !(mass > 0.0) || nalgebra::Cholesky::new(inertia).is_none() {
-            return Err(Error::InvalidParameter { what: "object", reason: "mass and inertia must be positive" });
+            return Err(Error::InvalidParameter {
+                what: "object",
+                reason: "mass and inertia must be positive",
+            });
         }
         params.check(false)?;
         let need_d = |a: f64, d: &[f64]| a > 1.0 || d.iter().all(|x| *x > 0.0);
-        if !need_d(alpha_p, &params.damping.as_slice()[..3]) || !need_d(alpha_o, &params.damping.as_slice()[3..]) {
-            return Err(Error::InvalidParameter { what: "damping", reason: "α = 1 needs positive damping (first-order filter)" });
+        if !need_d(alpha_p, &params.damping.as_slice()[..3])
+            || !need_d(alpha_o, &params.damping.as_slice()[3..])
+        {
+            return Err(Error::InvalidParameter {
+                what: "damping",
+                reason: "α = 1 needs positive damping (first-order filter)",
+            });
         }
-        Ok(ExternalImpedance { mass, inertia, alpha_p, alpha_o, params, spring: params.spring()?, gravity, state: None })
+        Ok(ExternalImpedance {
+            mass,
+            inertia,
+            alpha_p,
+            alpha_o,
+            params,
+            spring: params.spring()?,
+            gravity,
+            state: None,
+        })
     }
 
     /// Start the reference at `start`.
@@ -167,7 +211,12 @@ impl ExternalImpedance {
     ///
     /// # Errors
     /// Bad `dt`, non-finite inputs.
-    pub fn update(&mut self, desired: &TrajectoryPoint, h_e: &Vector6, dt: f64) -> Result<TrajectoryPoint> {
+    pub fn update(
+        &mut self,
+        desired: &TrajectoryPoint,
+        h_e: &Vector6,
+        dt: f64,
+    ) -> Result<TrajectoryPoint> {
         check_dt(dt)?;
         if !h_e.iter().all(|x| x.is_finite()) {
             return Err(Error::NonFinite { what: "h_e" });
@@ -177,26 +226,43 @@ impl ExternalImpedance {
         let v_d = in_frame(&s.pose, &desired.twist);
         let a_d = in_frame(&s.pose, &desired.acceleration);
         let h_delta = elastic(&self.spring, &s.pose, &desired.pose);
-        let (fe, me) = (rt * Vector3::new(h_e[0], h_e[1], h_e[2]), rt * Vector3::new(h_e[3], h_e[4], h_e[5]));
+        let (fe, me) = (
+            rt * Vector3::new(h_e[0], h_e[1], h_e[2]),
+            rt * Vector3::new(h_e[3], h_e[4], h_e[5]),
+        );
         let g = rt * (-self.gravity * self.mass);
-        let (vl, w) = (Vector3::new(s.v[0], s.v[1], s.v[2]), Vector3::new(s.v[3], s.v[4], s.v[5]));
+        let (vl, w) = (
+            Vector3::new(s.v[0], s.v[1], s.v[2]),
+            Vector3::new(s.v[3], s.v[4], s.v[5]),
+        );
         let c_lin = w.cross(&vl) * self.mass;
         let c_ang = w.cross(&(self.inertia * w));
         let d = &self.params.damping;
         // Right-hand side without the D_e v_er term, per block; v_ed taken at the end of the
         // step so that the damping term is implicit (see the type's docs).
         let lin = |i: usize| {
-            self.alpha_p * self.mass * a_d[i] + d[i] * (v_d[i] + a_d[i] * dt) + h_delta[i] - fe[i] + c_lin[i] + g[i]
+            self.alpha_p * self.mass * a_d[i] + d[i] * (v_d[i] + a_d[i] * dt) + h_delta[i] - fe[i]
+                + c_lin[i]
+                + g[i]
         };
         let ang_m = self.inertia * Vector3::new(a_d[3], a_d[4], a_d[5]) * self.alpha_o;
-        let ang = |i: usize| ang_m[i] + d[i + 3] * (v_d[i + 3] + a_d[i + 3] * dt) + h_delta[i + 3] - me[i] + c_ang[i];
+        let ang = |i: usize| {
+            ang_m[i] + d[i + 3] * (v_d[i + 3] + a_d[i + 3] * dt) + h_delta[i + 3] - me[i] + c_ang[i]
+        };
         let mut vdot = Vector6::zeros();
         for i in 0..3 {
             vdot[i] = (lin(i) - d[i] * s.v[i]) / ((self.alpha_p - 1.0) * self.mass + d[i] * dt);
         }
-        let rhs = Vector3::new(ang(0) - d[3] * s.v[3], ang(1) - d[4] * s.v[4], ang(2) - d[5] * s.v[5]);
-        let j = self.inertia * (self.alpha_o - 1.0) + Matrix3::from_diagonal(&Vector3::new(d[3], d[4], d[5])) * dt;
-        let wdot = nalgebra::Cholesky::new(j).map(|c| c.solve(&rhs)).unwrap_or_else(Vector3::zeros);
+        let rhs = Vector3::new(
+            ang(0) - d[3] * s.v[3],
+            ang(1) - d[4] * s.v[4],
+            ang(2) - d[5] * s.v[5],
+        );
+        let j = self.inertia * (self.alpha_o - 1.0)
+            + Matrix3::from_diagonal(&Vector3::new(d[3], d[4], d[5])) * dt;
+        let wdot = nalgebra::Cholesky::new(j)
+            .map(|c| c.solve(&rhs))
+            .unwrap_or_else(Vector3::zeros);
         vdot.fixed_rows_mut::<3>(3).copy_from(&wdot);
         let out = s.advance(&vdot, dt);
         self.state = Some(s);
@@ -223,7 +289,11 @@ impl InternalImpedance {
     /// [`Error::InvalidParameter`] for non-positive masses or negative gains.
     pub fn new(params: ImpedanceParams) -> Result<Self> {
         params.check(true)?;
-        Ok(InternalImpedance { params, spring: params.spring()?, state: None })
+        Ok(InternalImpedance {
+            params,
+            spring: params.spring()?,
+            state: None,
+        })
     }
 
     /// Start the reference at `start`.
@@ -241,7 +311,12 @@ impl InternalImpedance {
     ///
     /// # Errors
     /// Bad `dt`, non-finite inputs.
-    pub fn update(&mut self, desired: &TrajectoryPoint, h_i: &Vector6, dt: f64) -> Result<TrajectoryPoint> {
+    pub fn update(
+        &mut self,
+        desired: &TrajectoryPoint,
+        h_i: &Vector6,
+        dt: f64,
+    ) -> Result<TrajectoryPoint> {
         check_dt(dt)?;
         if !h_i.iter().all(|x| x.is_finite()) {
             return Err(Error::NonFinite { what: "h_I" });
@@ -251,11 +326,18 @@ impl InternalImpedance {
         let v_d = in_frame(&s.pose, &desired.twist);
         let a_d = in_frame(&s.pose, &desired.acceleration);
         let h_delta = elastic(&self.spring, &s.pose, &desired.pose);
-        let (f, m) = (rt * Vector3::new(h_i[0], h_i[1], h_i[2]), rt * Vector3::new(h_i[3], h_i[4], h_i[5]));
+        let (f, m) = (
+            rt * Vector3::new(h_i[0], h_i[1], h_i[2]),
+            rt * Vector3::new(h_i[3], h_i[4], h_i[5]),
+        );
         let h = Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
         let p = &self.params;
         // Implicit in the damping: M_I Δv̇ = h_I − D_I (Δv + Δv̇ dt) − h_Δ.
-        let vdot = Vector6::from_fn(|i, _| a_d[i] - (h[i] - p.damping[i] * (v_d[i] - s.v[i]) - h_delta[i]) / (p.mass[i] + p.damping[i] * dt));
+        let vdot = Vector6::from_fn(|i, _| {
+            a_d[i]
+                - (h[i] - p.damping[i] * (v_d[i] - s.v[i]) - h_delta[i])
+                    / (p.mass[i] + p.damping[i] * dt)
+        });
         let out = s.advance(&vdot, dt);
         self.state = Some(s);
         Ok(out)

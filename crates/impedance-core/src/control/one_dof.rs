@@ -20,7 +20,10 @@ impl OneDofImpedance {
     /// [`Error::InvalidParameter`] for negative or non-finite gains.
     pub fn new(k_c: f64, d_c: f64) -> Result<Self> {
         if !(k_c >= 0.0 && d_c >= 0.0 && k_c.is_finite() && d_c.is_finite()) {
-            return Err(Error::InvalidParameter { what: "k_c, d_c", reason: "must be finite and non-negative" });
+            return Err(Error::InvalidParameter {
+                what: "k_c, d_c",
+                reason: "must be finite and non-negative",
+            });
         }
         Ok(OneDofImpedance { k_c, d_c })
     }
@@ -31,7 +34,10 @@ impl OneDofImpedance {
     /// As [`new`](Self::new), and for `m ≤ 0`.
     pub fn critically_damped(k_c: f64, m: f64) -> Result<Self> {
         if !(m > 0.0) {
-            return Err(Error::InvalidParameter { what: "m", reason: "must be positive [kg]" });
+            return Err(Error::InvalidParameter {
+                what: "m",
+                reason: "must be positive [kg]",
+            });
         }
         Self::new(k_c, 2.0 * crate::math::sqrt(k_c * m))
     }
@@ -69,14 +75,31 @@ impl RandomDisturbance {
     /// [`Error::InvalidParameter`] for negative `std` or non-positive `hold`.
     pub fn new(seed: u64, std: f64, hold: f64) -> Result<Self> {
         if !(std >= 0.0 && std.is_finite() && hold > 0.0 && hold.is_finite()) {
-            return Err(Error::InvalidParameter { what: "disturbance", reason: "std ≥ 0 and hold > 0 [s]" });
+            return Err(Error::InvalidParameter {
+                what: "disturbance",
+                reason: "std ≥ 0 and hold > 0 [s]",
+            });
         }
-        Ok(RandomDisturbance { rng: SplitMix64::new(seed), seed, std, hold, elapsed: 0.0, value: 0.0, started: false })
+        Ok(RandomDisturbance {
+            rng: SplitMix64::new(seed),
+            seed,
+            std,
+            hold,
+            elapsed: 0.0,
+            value: 0.0,
+            started: false,
+        })
     }
 
     /// Start the sequence again.
     pub fn reset(&mut self) {
-        *self = RandomDisturbance { rng: SplitMix64::new(self.seed), elapsed: 0.0, value: 0.0, started: false, ..*self };
+        *self = RandomDisturbance {
+            rng: SplitMix64::new(self.seed),
+            elapsed: 0.0,
+            value: 0.0,
+            started: false,
+            ..*self
+        };
     }
 
     /// The force for the next `dt` \[s\].

@@ -20,7 +20,11 @@ impl<'a> RobotState<'a> {
     /// State without a wrench measurement.
     #[must_use]
     pub fn new(q: &'a [f64], qd: &'a [f64]) -> Self {
-        RobotState { q, qd, wrench: Wrench::default() }
+        RobotState {
+            q,
+            qd,
+            wrench: Wrench::default(),
+        }
     }
 
     /// The same state with a measured wrench.

@@ -34,12 +34,23 @@ impl JointPidGains {
     pub fn new(kp: &[f64], ki: &[f64], kd: &[f64]) -> Result<Self> {
         let nv = kp.len();
         if nv > MAX_NV {
-            return Err(Error::CapacityExceeded { what: "joints", capacity: MAX_NV });
+            return Err(Error::CapacityExceeded {
+                what: "joints",
+                capacity: MAX_NV,
+            });
         }
         check_len("ki", ki, nv)?;
         check_len("kd", kd, nv)?;
-        if kp.iter().chain(ki).chain(kd).any(|g| !(g.is_finite() && *g >= 0.0)) {
-            return Err(Error::InvalidParameter { what: "PID gains", reason: "must be finite and non-negative" });
+        if kp
+            .iter()
+            .chain(ki)
+            .chain(kd)
+            .any(|g| !(g.is_finite() && *g >= 0.0))
+        {
+            return Err(Error::InvalidParameter {
+                what: "PID gains",
+                reason: "must be finite and non-negative",
+            });
         }
         let v = |s: &[f64]| {
             let mut x = JointVector::zeros();
@@ -66,7 +77,10 @@ impl JointPidGains {
     /// [`Error::InvalidParameter`] unless every pole is negative and every inertia positive.
     pub fn pole_placement(inertia: &[f64], poles: [f64; 3]) -> Result<Self> {
         if poles.iter().any(|p| !(*p < 0.0)) || inertia.iter().any(|j| !(*j > 0.0)) {
-            return Err(Error::InvalidParameter { what: "pole placement", reason: "poles must be negative and inertias positive" });
+            return Err(Error::InvalidParameter {
+                what: "pole placement",
+                reason: "poles must be negative and inertias positive",
+            });
         }
         let [a, b, c] = poles;
         let sum = a + b + c;
@@ -90,7 +104,10 @@ impl JointPidGains {
     /// [`Error::InvalidParameter`] for a negative bound.
     pub fn with_integral_limit(mut self, limit: f64) -> Result<Self> {
         if !(limit >= 0.0) {
-            return Err(Error::InvalidParameter { what: "integral_limit", reason: "must be non-negative [N·m]" });
+            return Err(Error::InvalidParameter {
+                what: "integral_limit",
+                reason: "must be non-negative [N·m]",
+            });
         }
         self.integral_limit = JointVector::repeat(limit);
         Ok(self)
@@ -132,7 +149,11 @@ impl JointPid {
     /// [`Error::DimensionMismatch`] if the gains are for another number of joints.
     pub fn new(model: &Model, gains: JointPidGains) -> Result<Self> {
         if gains.nv != model.nv() {
-            return Err(Error::DimensionMismatch { what: "PID gains", expected: model.nv(), found: gains.nv });
+            return Err(Error::DimensionMismatch {
+                what: "PID gains",
+                expected: model.nv(),
+                found: gains.nv,
+            });
         }
         Ok(JointPid {
             gains,
@@ -188,16 +209,34 @@ impl JointPid {
         check_len("qd_d", qd_d, nv)?;
         let g = &self.gains;
         if !state.is_finite() || !q_d.iter().chain(qd_d).all(|x| x.is_finite()) {
-            let what = if state.is_finite() { "reference" } else { "state" };
-            let torque = self.limits.reject_input(what, model, data, state.q, state.qd, &g.kd, &mut self.safety, dt)?;
-            return Ok(PidOutput { torque, error: JointVector::zeros(), integral: self.integral });
+            let what = if state.is_finite() {
+                "reference"
+            } else {
+                "state"
+            };
+            let torque = self.limits.reject_input(
+                what,
+                model,
+                data,
+                state.q,
+                state.qd,
+                &g.kd,
+                &mut self.safety,
+                dt,
+            )?;
+            return Ok(PidOutput {
+                torque,
+                error: JointVector::zeros(),
+                integral: self.integral,
+            });
         }
         let mut torque = TorqueParts::zeros(nv);
         let mut error = JointVector::zeros();
         for i in 0..nv {
             let e = q_d[i] - state.q[i];
             error[i] = e;
-            let pushes_into_saturation = self.saturated_sign[i] != 0.0 && self.saturated_sign[i] * e > 0.0;
+            let pushes_into_saturation =
+                self.saturated_sign[i] != 0.0 && self.saturated_sign[i] * e > 0.0;
             if !pushes_into_saturation {
                 self.integral[i] += e * dt;
             }
@@ -217,12 +256,29 @@ impl JointPid {
             let grav = gravity(model, data, state.q)?;
             torque.gravity.as_mut_slice()[..nv].copy_from_slice(grav);
         }
-        self.limits.finish(model, data, state.q, state.qd, &g.kd, &mut self.safety, &mut torque, dt);
+        self.limits.finish(
+            model,
+            data,
+            state.q,
+            state.qd,
+            &g.kd,
+            &mut self.safety,
+            &mut torque,
+            dt,
+        );
         let requested = torque.requested();
         for i in 0..nv {
             let diff = requested[i] - torque.total[i];
-            self.saturated_sign[i] = if diff.abs() > 1e-12 { diff.signum() } else { 0.0 };
+            self.saturated_sign[i] = if diff.abs() > 1e-12 {
+                diff.signum()
+            } else {
+                0.0
+            };
         }
-        Ok(PidOutput { torque, error, integral: self.integral })
+        Ok(PidOutput {
+            torque,
+            error,
+            integral: self.integral,
+        })
     }
 }

@@ -112,7 +112,10 @@ impl SafetyLimits {
     /// [`Error::InvalidParameter`] if `rate` is not positive.
     pub fn with_rate_limit(mut self, rate: f64) -> Result<Self> {
         if !(rate > 0.0) {
-            return Err(Error::InvalidParameter { what: "max_rate", reason: "must be positive [N·m/s]" });
+            return Err(Error::InvalidParameter {
+                what: "max_rate",
+                reason: "must be positive [N·m/s]",
+            });
         }
         self.max_rate = JointVector::repeat(rate);
         Ok(self)
@@ -124,7 +127,10 @@ impl SafetyLimits {
     /// [`Error::InvalidParameter`] if a bound is not positive.
     pub fn with_error_clipping(mut self, position: f64, orientation: f64) -> Result<Self> {
         if !(position > 0.0 && orientation > 0.0) {
-            return Err(Error::InvalidParameter { what: "error clipping", reason: "bounds must be positive" });
+            return Err(Error::InvalidParameter {
+                what: "error clipping",
+                reason: "bounds must be positive",
+            });
         }
         self.max_position_error = position;
         self.max_orientation_error = orientation;
@@ -148,8 +154,13 @@ impl SafetyLimits {
     /// `true` if it clipped.
     pub fn clip_error(&self, e: &mut Vector6) -> bool {
         let mut clipped = false;
-        for (start, bound) in [(0, self.max_position_error), (3, self.max_orientation_error)] {
-            let n = math::sqrt(e[start] * e[start] + e[start + 1] * e[start + 1] + e[start + 2] * e[start + 2]);
+        for (start, bound) in [
+            (0, self.max_position_error),
+            (3, self.max_orientation_error),
+        ] {
+            let n = math::sqrt(
+                e[start] * e[start] + e[start + 1] * e[start + 1] + e[start + 2] * e[start + 2],
+            );
             if n > bound {
                 let s = bound / n;
                 for i in start..start + 3 {
@@ -164,7 +175,13 @@ impl SafetyLimits {
     /// Rate-limit, then saturate `tau` in place; remembers the result for the next step.
     /// (Saturation after the rate limit keeps both bounds: clipping to a box that contains
     /// the previous torque never increases the change.)
-    pub fn apply(&self, state: &mut SafetyState, tau: &mut JointVector, dt: f64, flags: &mut SafetyFlags) {
+    pub fn apply(
+        &self,
+        state: &mut SafetyState,
+        tau: &mut JointVector,
+        dt: f64,
+        flags: &mut SafetyFlags,
+    ) {
         for i in 0..self.nv {
             if state.has_previous && self.max_rate[i].is_finite() {
                 let step = self.max_rate[i] * dt;
@@ -198,9 +215,8 @@ impl SafetyLimits {
         damping: &JointVector,
     ) -> JointVector {
         let mut tau = JointVector::zeros();
-        let finite = q.len() == self.nv
-            && qd.len() == self.nv
-            && q.iter().chain(qd).all(|x| x.is_finite());
+        let finite =
+            q.len() == self.nv && qd.len() == self.nv && q.iter().chain(qd).all(|x| x.is_finite());
         if finite {
             if let Ok(g) = gravity(model, data, q) {
                 for i in 0..self.nv {

@@ -51,7 +51,13 @@ impl EnergyTank {
                 reason: "need 0 ≤ floor ≤ initial ≤ max and fade ≥ 0 [J]",
             });
         }
-        Ok(EnergyTank { energy: initial, initial, floor, max, fade })
+        Ok(EnergyTank {
+            energy: initial,
+            initial,
+            floor,
+            max,
+            fade,
+        })
     }
 
     /// Current level \[J\].
@@ -94,17 +100,29 @@ impl EnergyTank {
     ///
     /// # Errors
     /// Bad `dt`, length mismatch, or non-finite inputs.
-    pub fn regulate(&mut self, qd: &[f64], tau_np: &mut [f64], dissipated: f64, dt: f64) -> Result<TankReport> {
+    pub fn regulate(
+        &mut self,
+        qd: &[f64],
+        tau_np: &mut [f64],
+        dissipated: f64,
+        dt: f64,
+    ) -> Result<TankReport> {
         check_dt(dt)?;
         crate::error::check_len("tau_np", tau_np, qd.len())?;
         if !(dissipated.is_finite()) || !qd.iter().chain(tau_np.iter()).all(|x| x.is_finite()) {
-            return Err(Error::NonFinite { what: "energy tank input" });
+            return Err(Error::NonFinite {
+                what: "energy tank input",
+            });
         }
         let power_in = dissipated.max(0.0);
         let p: f64 = qd.iter().zip(tau_np.iter()).map(|(v, t)| v * t).sum();
         let mut scale = 1.0;
         if p > 0.0 {
-            let fade = if self.fade > 0.0 { math::clamp((self.energy - self.floor) / self.fade, 0.0, 1.0) } else { 1.0 };
+            let fade = if self.fade > 0.0 {
+                math::clamp((self.energy - self.floor) / self.fade, 0.0, 1.0)
+            } else {
+                1.0
+            };
             let affordable = (self.energy - self.floor + dt * power_in) / (dt * p);
             scale = fade.min(affordable).clamp(0.0, 1.0);
         }
@@ -112,7 +130,14 @@ impl EnergyTank {
             *t *= scale;
         }
         let power_out = p * scale;
-        self.energy = (self.energy + dt * (power_in - power_out)).min(self.max).max(self.floor);
-        Ok(TankReport { energy: self.energy, scale, power_out, power_in })
+        self.energy = (self.energy + dt * (power_in - power_out))
+            .min(self.max)
+            .max(self.floor);
+        Ok(TankReport {
+            energy: self.energy,
+            scale,
+            power_out,
+            power_in,
+        })
     }
 }

@@ -54,12 +54,26 @@ impl TransformTrajectory {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] unless `t_end > t_start`, both finite.
-    pub fn new(start: Isometry3<f64>, end: Isometry3<f64>, t_start: f64, t_end: f64) -> Result<Self> {
+    pub fn new(
+        start: Isometry3<f64>,
+        end: Isometry3<f64>,
+        t_start: f64,
+        t_end: f64,
+    ) -> Result<Self> {
         if !(t_start.is_finite() && t_end.is_finite() && t_end > t_start) {
-            return Err(Error::InvalidParameter { what: "trajectory times", reason: "need t_end > t_start [s]" });
+            return Err(Error::InvalidParameter {
+                what: "trajectory times",
+                reason: "need t_end > t_start [s]",
+            });
         }
         let rotation = log_so3(&(rotation_matrix(&start).transpose() * rotation_matrix(&end)));
-        Ok(TransformTrajectory { start, end, t_start, t_end, rotation })
+        Ok(TransformTrajectory {
+            start,
+            end,
+            t_start,
+            t_end,
+            rotation,
+        })
     }
 
     /// The pose, twist and acceleration at time `t` \[s\].
@@ -75,8 +89,14 @@ impl TransformTrajectory {
         let w_world = r0 * self.rotation;
         TrajectoryPoint {
             pose: pose_from_parts(&r, &p),
-            twist: Twist { linear: dp * sd, angular: w_world * sd },
-            acceleration: Twist { linear: dp * sdd, angular: w_world * sdd },
+            twist: Twist {
+                linear: dp * sd,
+                angular: w_world * sd,
+            },
+            acceleration: Twist {
+                linear: dp * sdd,
+                angular: w_world * sdd,
+            },
         }
     }
 

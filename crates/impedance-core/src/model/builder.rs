@@ -28,7 +28,9 @@ pub struct ModelBuilder {
 }
 
 fn name(s: &str) -> Result<Name> {
-    Name::new(s).ok_or(Error::NameTooLong { name: Name::truncated(s) })
+    Name::new(s).ok_or(Error::NameTooLong {
+        name: Name::truncated(s),
+    })
 }
 
 impl ModelBuilder {
@@ -73,12 +75,19 @@ impl ModelBuilder {
         placement: Isometry3<f64>,
     ) -> Result<usize> {
         if self.nv == MAX_NV {
-            return Err(Error::CapacityExceeded { what: "joints", capacity: MAX_NV });
+            return Err(Error::CapacityExceeded {
+                what: "joints",
+                capacity: MAX_NV,
+            });
         }
         let n = name(joint_name)?;
         if let Some(p) = parent {
             if p >= self.nv {
-                return Err(Error::InvalidIndex { what: "parent joint", index: p, count: self.nv });
+                return Err(Error::InvalidIndex {
+                    what: "parent joint",
+                    index: p,
+                    count: self.nv,
+                });
             }
         }
         let norm = axis.norm();
@@ -87,7 +96,9 @@ impl ModelBuilder {
         }
         let pose = Pose::from_isometry(&placement);
         if !pose.r.iter().chain(pose.p.iter()).all(|x| x.is_finite()) {
-            return Err(Error::NonFinite { what: "joint placement" });
+            return Err(Error::NonFinite {
+                what: "joint placement",
+            });
         }
         let axis = axis / norm;
         let (axis_kind, axis_sign) = Joint::classify_axis(&axis);
@@ -108,7 +119,11 @@ impl ModelBuilder {
 
     fn joint_mut(&mut self, j: usize) -> Result<&mut Joint> {
         let count = self.nv;
-        self.joints[..count].get_mut(j).ok_or(Error::InvalidIndex { what: "joint", index: j, count })
+        self.joints[..count].get_mut(j).ok_or(Error::InvalidIndex {
+            what: "joint",
+            index: j,
+            count,
+        })
     }
 
     /// Name the link (body frame) moved by joint `j` (default: the joint's name).
@@ -143,8 +158,10 @@ impl ModelBuilder {
         inertia: &Inertia,
     ) -> Result<()> {
         if let Some(p) = parent {
-            let link = Inertia::new(inertia.mass, inertia.com, inertia.rotational)
-                .map_err(|e| name_link(e, self.joints.get(p).map(|j| j.link).unwrap_or_default()))?;
+            let link =
+                Inertia::new(inertia.mass, inertia.com, inertia.rotational).map_err(|e| {
+                    name_link(e, self.joints.get(p).map(|j| j.link).unwrap_or_default())
+                })?;
             let moved = link.transformed(&Pose::from_isometry(x_bl));
             let j = self.joint_mut(p)?;
             j.inertia = j.inertia.merged(&moved);
@@ -219,19 +236,32 @@ impl ModelBuilder {
     ) -> Result<()> {
         // One frame per body plus the root are created at build time.
         if self.nextra + self.nv + 1 >= MAX_FRAMES {
-            return Err(Error::CapacityExceeded { what: "frames", capacity: MAX_FRAMES });
+            return Err(Error::CapacityExceeded {
+                what: "frames",
+                capacity: MAX_FRAMES,
+            });
         }
         if let Some(p) = parent {
             if p >= self.nv {
-                return Err(Error::InvalidIndex { what: "parent joint", index: p, count: self.nv });
+                return Err(Error::InvalidIndex {
+                    what: "parent joint",
+                    index: p,
+                    count: self.nv,
+                });
             }
         }
         let pose = Pose::from_isometry(placement);
         if !pose.r.iter().chain(pose.p.iter()).all(|x| x.is_finite()) {
-            return Err(Error::NonFinite { what: "frame placement" });
+            return Err(Error::NonFinite {
+                what: "frame placement",
+            });
         }
-        self.extra[self.nextra] =
-            Frame { name: name(frame_name)?, parent, placement: pose, kind: FrameKind::Fixed };
+        self.extra[self.nextra] = Frame {
+            name: name(frame_name)?,
+            parent,
+            placement: pose,
+            kind: FrameKind::Fixed,
+        };
         self.nextra += 1;
         Ok(())
     }
@@ -258,7 +288,10 @@ impl ModelBuilder {
         // Explicit stack; children are pushed in reverse so they pop in insertion order.
         let mut stack = [0usize; MAX_NV];
         let mut top = 0;
-        for root in (0..self.nv).rev().filter(|&i| self.joints[i].parent.is_none()) {
+        for root in (0..self.nv)
+            .rev()
+            .filter(|&i| self.joints[i].parent.is_none())
+        {
             stack[top] = root;
             top += 1;
         }
@@ -267,7 +300,10 @@ impl ModelBuilder {
             let i = stack[top];
             order[len] = i;
             len += 1;
-            for c in (0..self.nv).rev().filter(|&c| self.joints[c].parent == Some(i)) {
+            for c in (0..self.nv)
+                .rev()
+                .filter(|&c| self.joints[c].parent == Some(i))
+            {
                 stack[top] = c;
                 top += 1;
             }
@@ -293,7 +329,8 @@ impl ModelBuilder {
             let mut j = self.joints[old];
             j.parent = j.parent.map(|p| new_index[p]);
             let ine = j.inertia;
-            j.inertia = Inertia::new(ine.mass, ine.com, ine.rotational).map_err(|e| name_link(e, j.link))?;
+            j.inertia = Inertia::new(ine.mass, ine.com, ine.rotational)
+                .map_err(|e| name_link(e, j.link))?;
             joints[k] = j;
         }
         // Subtree ranges: in depth-first order a subtree is contiguous.
@@ -307,24 +344,41 @@ impl ModelBuilder {
         for a in 0..nv {
             for b in a + 1..nv {
                 if joints[a].name == joints[b].name {
-                    return Err(Error::DuplicateName { name: joints[a].name });
+                    return Err(Error::DuplicateName {
+                        name: joints[a].name,
+                    });
                 }
             }
         }
         // Frames: root, root-welded frames, then each body and the frames welded to it.
         let total = 1 + nv + self.nextra;
         if total > MAX_FRAMES {
-            return Err(Error::CapacityExceeded { what: "frames", capacity: MAX_FRAMES });
+            return Err(Error::CapacityExceeded {
+                what: "frames",
+                capacity: MAX_FRAMES,
+            });
         }
         let mut frames: [Frame; MAX_FRAMES] = core::array::from_fn(|_| Frame::default());
-        frames[0] = Frame { name: self.root, parent: None, placement: Pose::IDENTITY, kind: FrameKind::Root };
-        let mut nf = 1;
-        let push_welded = |frames: &mut [Frame; MAX_FRAMES], nf: &mut usize, parent: Option<usize>| {
-            for f in self.extra[..self.nextra].iter().filter(|f| f.parent == parent) {
-                frames[*nf] = Frame { parent: parent.map(|p| new_index[p]), ..*f };
-                *nf += 1;
-            }
+        frames[0] = Frame {
+            name: self.root,
+            parent: None,
+            placement: Pose::IDENTITY,
+            kind: FrameKind::Root,
         };
+        let mut nf = 1;
+        let push_welded =
+            |frames: &mut [Frame; MAX_FRAMES], nf: &mut usize, parent: Option<usize>| {
+                for f in self.extra[..self.nextra]
+                    .iter()
+                    .filter(|f| f.parent == parent)
+                {
+                    frames[*nf] = Frame {
+                        parent: parent.map(|p| new_index[p]),
+                        ..*f
+                    };
+                    *nf += 1;
+                }
+            };
         push_welded(&mut frames, &mut nf, None);
         for (k, &old) in order[..nv].iter().enumerate() {
             frames[nf] = Frame {
@@ -339,7 +393,9 @@ impl ModelBuilder {
         for a in 0..nf {
             for b in a + 1..nf {
                 if frames[a].name == frames[b].name {
-                    return Err(Error::DuplicateName { name: frames[a].name });
+                    return Err(Error::DuplicateName {
+                        name: frames[a].name,
+                    });
                 }
             }
         }

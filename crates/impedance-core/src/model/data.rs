@@ -135,7 +135,11 @@ impl Data {
         if i < self.nv {
             Ok(self.body[i].to_isometry())
         } else {
-            Err(Error::InvalidIndex { what: "body", index: i, count: self.nv })
+            Err(Error::InvalidIndex {
+                what: "body",
+                index: i,
+                count: self.nv,
+            })
         }
     }
 
@@ -154,6 +158,10 @@ impl Data {
         self.frames[..self.nframes]
             .get(id.0)
             .map(|p| p.to_isometry())
-            .ok_or(Error::InvalidIndex { what: "frame", index: id.0, count: self.nframes })
+            .ok_or(Error::InvalidIndex {
+                what: "frame",
+                index: id.0,
+                count: self.nframes,
+            })
     }
 }

@@ -47,8 +47,14 @@ fn rot_z(a: f64) -> Matrix3<f64> {
 impl DhRow {
     /// `X_{i−1,i}` with the row's variable at its offset (q = 0).
     fn placement(&self) -> Pose {
-        let x = Pose { r: rot_x(self.alpha), p: Vector3::new(self.a, 0.0, 0.0) };
-        let z = Pose { r: rot_z(self.theta), p: Vector3::new(0.0, 0.0, self.d) };
+        let x = Pose {
+            r: rot_x(self.alpha),
+            p: Vector3::new(self.a, 0.0, 0.0),
+        };
+        let z = Pose {
+            r: rot_z(self.theta),
+            p: Vector3::new(0.0, 0.0, self.d),
+        };
         x.compose(&z)
     }
 }
@@ -67,7 +73,11 @@ impl Model {
     pub fn from_modified_dh(name: &str, rows: &[DhRow], inertias: &[Inertia]) -> Result<Model> {
         let moving = rows.iter().filter(|r| r.joint != DhJoint::Fixed).count();
         if inertias.len() != moving {
-            return Err(Error::DimensionMismatch { what: "inertias", expected: moving, found: inertias.len() });
+            return Err(Error::DimensionMismatch {
+                what: "inertias",
+                expected: moving,
+                found: inertias.len(),
+            });
         }
         let mut b = ModelBuilder::new(name);
         let mut parent: Option<usize> = None;
@@ -85,8 +95,18 @@ impl Model {
                     offset = x;
                 }
                 DhJoint::Revolute | DhJoint::Prismatic => {
-                    let kind = if row.joint == DhJoint::Revolute { JointKind::Revolute } else { JointKind::Prismatic };
-                    let j = b.add_joint(fmt_name(&mut buf, "joint_", idx), parent, kind, Vector3::z(), x.to_isometry())?;
+                    let kind = if row.joint == DhJoint::Revolute {
+                        JointKind::Revolute
+                    } else {
+                        JointKind::Prismatic
+                    };
+                    let j = b.add_joint(
+                        fmt_name(&mut buf, "joint_", idx),
+                        parent,
+                        kind,
+                        Vector3::z(),
+                        x.to_isometry(),
+                    )?;
                     let mut lbuf = [0u8; 32];
                     b.set_link_name(j, fmt_name(&mut lbuf, "link_", idx))?;
                     b.set_inertia(j, inertias[j])?;

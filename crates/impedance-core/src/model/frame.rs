@@ -30,7 +30,12 @@ pub struct Frame {
 
 impl Default for Frame {
     fn default() -> Self {
-        Frame { name: Name::EMPTY, parent: None, placement: Pose::IDENTITY, kind: FrameKind::Root }
+        Frame {
+            name: Name::EMPTY,
+            parent: None,
+            placement: Pose::IDENTITY,
+            kind: FrameKind::Root,
+        }
     }
 }
 

@@ -53,12 +53,18 @@ impl Inertia {
         }
         let scale = rotational.amax().max(1e-12);
         if (rotational - rotational.transpose()).amax() > 1e-9 * scale {
-            return Err(Error::InvalidInertia { link, reason: "not symmetric" });
+            return Err(Error::InvalidInertia {
+                link,
+                reason: "not symmetric",
+            });
         }
         let ev = SymmetricEigen::new(rotational).eigenvalues;
         let tol = 1e-9 * scale;
         if ev.min() < -tol {
-            return Err(Error::InvalidInertia { link, reason: "a principal moment is negative" });
+            return Err(Error::InvalidInertia {
+                link,
+                reason: "a principal moment is negative",
+            });
         }
         let sum = ev.sum();
         if ev.iter().any(|&e| sum - e < e - tol) {
@@ -67,7 +73,11 @@ impl Inertia {
                 reason: "principal moments violate the triangle inequality",
             });
         }
-        Ok(Inertia { mass, com, rotational })
+        Ok(Inertia {
+            mass,
+            com,
+            rotational,
+        })
     }
 
     /// The same body seen from another frame: `x` is the pose of the body frame in that frame.
@@ -92,7 +102,11 @@ impl Inertia {
             let d = i.com - c;
             i.rotational + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * i.mass
         };
-        Inertia { mass: m, com: c, rotational: shift(self) + shift(o) }
+        Inertia {
+            mass: m,
+            com: c,
+            rotational: shift(self) + shift(o),
+        }
     }
 }
 

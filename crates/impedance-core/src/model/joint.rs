@@ -168,7 +168,13 @@ impl Joint {
 
     pub(crate) fn classify_axis(axis: &Vector3<f64>) -> (AxisKind, f64) {
         let exact = |i: usize| {
-            (0..3).all(|k| if k == i { axis[k].abs() == 1.0 } else { axis[k] == 0.0 })
+            (0..3).all(|k| {
+                if k == i {
+                    axis[k].abs() == 1.0
+                } else {
+                    axis[k] == 0.0
+                }
+            })
         };
         for (i, kind) in [(0, AxisKind::X), (1, AxisKind::Y), (2, AxisKind::Z)] {
             if exact(i) {

@@ -83,7 +83,11 @@ impl Model {
     /// # Errors
     /// [`Error::InvalidIndex`] if `i >= nv`.
     pub fn joint(&self, i: usize) -> Result<&Joint> {
-        self.joints().get(i).ok_or(Error::InvalidIndex { what: "joint", index: i, count: self.nv })
+        self.joints().get(i).ok_or(Error::InvalidIndex {
+            what: "joint",
+            index: i,
+            count: self.nv,
+        })
     }
 
     /// Index of the joint called `name`.
@@ -94,7 +98,9 @@ impl Model {
         self.joints()
             .iter()
             .position(|j| j.name == name)
-            .ok_or(Error::UnknownJoint { name: Name::truncated(name) })
+            .ok_or(Error::UnknownJoint {
+                name: Name::truncated(name),
+            })
     }
 
     /// All frames: the root first, then each body followed by the frames welded to it.
@@ -124,7 +130,9 @@ impl Model {
             .iter()
             .position(|f| f.name == name)
             .map(FrameId)
-            .ok_or(Error::UnknownFrame { name: Name::truncated(name) })
+            .ok_or(Error::UnknownFrame {
+                name: Name::truncated(name),
+            })
     }
 
     /// The end-effector frame used when a caller does not name one.
@@ -265,14 +273,26 @@ impl Model {
         for j in self.joints() {
             eat(j.parent.map_or(-1.0, |p| p as f64));
             eat(j.kind as u8 as f64);
-            j.axis.iter().chain(j.placement.r.iter()).chain(j.placement.p.iter()).for_each(|x| eat(*x));
+            j.axis
+                .iter()
+                .chain(j.placement.r.iter())
+                .chain(j.placement.p.iter())
+                .for_each(|x| eat(*x));
             eat(j.inertia.mass);
-            j.inertia.com.iter().chain(j.inertia.rotational.iter()).for_each(|x| eat(*x));
+            j.inertia
+                .com
+                .iter()
+                .chain(j.inertia.rotational.iter())
+                .for_each(|x| eat(*x));
             eat(j.armature);
         }
         for f in self.frames() {
             eat(f.parent.map_or(-1.0, |p| p as f64));
-            f.placement.r.iter().chain(f.placement.p.iter()).for_each(|x| eat(*x));
+            f.placement
+                .r
+                .iter()
+                .chain(f.placement.p.iter())
+                .for_each(|x| eat(*x));
         }
         h
     }

@@ -24,7 +24,10 @@ impl Pose {
     };
 
     pub fn from_isometry(x: &Isometry3<f64>) -> Pose {
-        Pose { r: rotation_matrix(x), p: x.translation.vector }
+        Pose {
+            r: rotation_matrix(x),
+            p: x.translation.vector,
+        }
     }
 
     pub fn to_isometry(self) -> Isometry3<f64> {
@@ -34,7 +37,10 @@ impl Pose {
     /// `X_AC = X_AB * X_BC`.
     #[inline(always)]
     pub fn compose(&self, b: &Pose) -> Pose {
-        Pose { r: mul3(&self.r, &b.r), p: self.p + mul3v(&self.r, &b.p) }
+        Pose {
+            r: mul3(&self.r, &b.r),
+            p: self.p + mul3v(&self.r, &b.p),
+        }
     }
 
     /// A point given in B, expressed in A.

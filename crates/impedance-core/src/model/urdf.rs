@@ -26,11 +26,16 @@ pub struct UrdfOptions<'a> {
 }
 
 fn nm(s: &str) -> Result<Name> {
-    Name::new(s).ok_or(Error::NameTooLong { name: Name::truncated(s) })
+    Name::new(s).ok_or(Error::NameTooLong {
+        name: Name::truncated(s),
+    })
 }
 
 fn pose(o: &urdf_rs::Pose) -> Pose {
-    Pose { r: rpy_matrix(o.rpy[0], o.rpy[1], o.rpy[2]), p: Vector3::new(o.xyz[0], o.xyz[1], o.xyz[2]) }
+    Pose {
+        r: rpy_matrix(o.rpy[0], o.rpy[1], o.rpy[2]),
+        p: Vector3::new(o.xyz[0], o.xyz[1], o.xyz[2]),
+    }
 }
 
 /// What urdf-rs does not tell us: which links have an `<inertial>` element, and the
@@ -44,8 +49,13 @@ fn scan_extras(xml: &str) -> Result<Extras> {
     use quick_xml::events::Event;
     let mut reader = quick_xml::Reader::from_str(xml);
     let mut stack: Vec<(Vec<u8>, Option<String>)> = Vec::new();
-    let mut extras = Extras { links_with_inertial: HashSet::new(), armature: HashMap::new() };
-    let parse_err = |e: &dyn core::fmt::Display| Error::UrdfParse { message: e.to_string() };
+    let mut extras = Extras {
+        links_with_inertial: HashSet::new(),
+        armature: HashMap::new(),
+    };
+    let parse_err = |e: &dyn core::fmt::Display| Error::UrdfParse {
+        message: e.to_string(),
+    };
     loop {
         let ev = reader.read_event().map_err(|e| parse_err(&e))?;
         let (start, empty) = match &ev {
@@ -62,12 +72,15 @@ fn scan_extras(xml: &str) -> Result<Extras> {
         let tag = s.name().as_ref().to_vec();
         let attr = |key: &str| -> Result<Option<String>> {
             match s.try_get_attribute(key).map_err(|e| parse_err(&e))? {
-                Some(a) => Ok(Some(a.unescape_value().map_err(|e| parse_err(&e))?.into_owned())),
+                Some(a) => Ok(Some(
+                    a.unescape_value().map_err(|e| parse_err(&e))?.into_owned(),
+                )),
                 None => Ok(None),
             }
         };
         let depth = stack.len();
-        let parent_is = |t: &[u8]| stack.last().is_some_and(|(p, _)| p.as_slice() == t) && depth == 2;
+        let parent_is =
+            |t: &[u8]| stack.last().is_some_and(|(p, _)| p.as_slice() == t) && depth == 2;
         if tag == b"inertial" && parent_is(b"link") {
             if let Some((_, Some(link))) = stack.last() {
                 extras.links_with_inertial.insert(link.clone());
@@ -82,7 +95,11 @@ fn scan_extras(xml: &str) -> Result<Extras> {
             }
         }
         if !empty {
-            let name = if depth == 1 && (tag == b"link" || tag == b"joint") { attr("name")? } else { None };
+            let name = if depth == 1 && (tag == b"link" || tag == b"joint") {
+                attr("name")?
+            } else {
+                None
+            };
             stack.push((tag, name));
         }
     }
@@ -97,7 +114,10 @@ impl Model {
     /// planar, spherical), [`Error::MissingInertial`], [`Error::NegativeMass`],
     /// [`Error::InvalidInertia`], [`Error::KinematicLoop`], [`Error::InvalidTree`],
     /// [`Error::UnknownLink`], [`Error::UnknownFrame`], capacity errors.
-    pub fn from_urdf_file(path: impl AsRef<std::path::Path>, ee_frame: Option<&str>) -> Result<Model> {
+    pub fn from_urdf_file(
+        path: impl AsRef<std::path::Path>,
+        ee_frame: Option<&str>,
+    ) -> Result<Model> {
         Self::from_urdf_file_with(path, UrdfOptions { ee_frame })
     }
 
@@ -105,7 +125,10 @@ impl Model {
     ///
     /// # Errors
     /// As [`from_urdf_file`](Self::from_urdf_file).
-    pub fn from_urdf_file_with(path: impl AsRef<std::path::Path>, options: UrdfOptions<'_>) -> Result<Model> {
+    pub fn from_urdf_file_with(
+        path: impl AsRef<std::path::Path>,
+        options: UrdfOptions<'_>,
+    ) -> Result<Model> {
         let path = path.as_ref();
         let xml = std::fs::read_to_string(path).map_err(|e| Error::FileNotFound {
             path: path.display().to_string(),
@@ -127,26 +150,37 @@ impl Model {
     ///
     /// # Errors
     /// As [`from_urdf_str`](Self::from_urdf_str).
-    pub fn from_urdf_str_with_robot(xml: &str, ee_frame: Option<&str>) -> Result<(Model, urdf_rs::Robot)> {
+    pub fn from_urdf_str_with_robot(
+        xml: &str,
+        ee_frame: Option<&str>,
+    ) -> Result<(Model, urdf_rs::Robot)> {
         let extras = scan_extras(xml)?;
-        let robot = urdf_rs::read_from_string(xml).map_err(|e| Error::UrdfParse { message: e.to_string() })?;
+        let robot = urdf_rs::read_from_string(xml).map_err(|e| Error::UrdfParse {
+            message: e.to_string(),
+        })?;
         let model = build(&robot, &extras, ee_frame)?;
         Ok((model, robot))
     }
 }
 
 fn build(robot: &urdf_rs::Robot, extras: &Extras, ee_frame: Option<&str>) -> Result<Model> {
-    let links: HashMap<&str, &urdf_rs::Link> = robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
+    let links: HashMap<&str, &urdf_rs::Link> =
+        robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
     // Parent joint of every child link; a second parent closes a loop.
     let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
     for j in &robot.joints {
         for l in [&j.parent.link, &j.child.link] {
             if !links.contains_key(l.as_str()) {
-                return Err(Error::UnknownLink { name: Name::truncated(l) });
+                return Err(Error::UnknownLink {
+                    name: Name::truncated(l),
+                });
             }
         }
-        if parent_joint.insert(j.child.link.as_str(), j).is_some() || j.child.link == j.parent.link {
-            return Err(Error::KinematicLoop { link: Name::truncated(&j.child.link) });
+        if parent_joint.insert(j.child.link.as_str(), j).is_some() || j.child.link == j.parent.link
+        {
+            return Err(Error::KinematicLoop {
+                link: Name::truncated(&j.child.link),
+            });
         }
     }
     let roots: Vec<&str> = robot
@@ -160,12 +194,20 @@ fn build(robot: &urdf_rs::Robot, extras: &Extras, ee_frame: Option<&str>) -> Res
         [] => {
             let link = robot.links.first().map(|l| l.name.as_str()).unwrap_or("");
             return Err(if robot.links.is_empty() {
-                Error::InvalidTree { reason: "the URDF has no links" }
+                Error::InvalidTree {
+                    reason: "the URDF has no links",
+                }
             } else {
-                Error::KinematicLoop { link: Name::truncated(link) }
+                Error::KinematicLoop {
+                    link: Name::truncated(link),
+                }
             });
         }
-        _ => return Err(Error::InvalidTree { reason: "more than one root link (links without a parent joint)" }),
+        _ => {
+            return Err(Error::InvalidTree {
+                reason: "more than one root link (links without a parent joint)",
+            })
+        }
     };
     let mut b = ModelBuilder::new(&robot.name);
     b.set_root_name(root)?;
@@ -173,7 +215,11 @@ fn build(robot: &urdf_rs::Robot, extras: &Extras, ee_frame: Option<&str>) -> Res
     let mut stack: Vec<(&str, Option<usize>, Pose)> = vec![(root, None, Pose::IDENTITY)];
     let mut visited = 1usize;
     while let Some((link, body, x_bl)) = stack.pop() {
-        let children: Vec<&urdf_rs::Joint> = robot.joints.iter().filter(|j| j.parent.link == link).collect();
+        let children: Vec<&urdf_rs::Joint> = robot
+            .joints
+            .iter()
+            .filter(|j| j.parent.link == link)
+            .collect();
         for j in children {
             visited += 1;
             let child = j.child.link.as_str();
@@ -215,7 +261,9 @@ fn build(robot: &urdf_rs::Robot, extras: &Extras, ee_frame: Option<&str>) -> Res
         // Every non-root link has exactly one parent, so an unreachable link sits on a cycle.
         let reached: Vec<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
         let link = reached.first().copied().unwrap_or("");
-        return Err(Error::KinematicLoop { link: Name::truncated(link) });
+        return Err(Error::KinematicLoop {
+            link: Name::truncated(link),
+        });
     }
     if let Some(ee) = ee_frame {
         b.set_ee_frame(ee)?;
@@ -224,7 +272,10 @@ fn build(robot: &urdf_rs::Robot, extras: &Extras, ee_frame: Option<&str>) -> Res
 }
 
 fn unsupported(j: &urdf_rs::Joint, kind: &'static str) -> Error {
-    Error::UnsupportedJoint { joint: Name::truncated(&j.name), kind }
+    Error::UnsupportedJoint {
+        joint: Name::truncated(&j.name),
+        kind,
+    }
 }
 
 /// The link's inertia in its own frame, or `None` if it has no `<inertial>`.
@@ -234,10 +285,14 @@ fn link_inertia(link: &urdf_rs::Link, extras: &Extras) -> Result<Option<Inertia>
     }
     let i = &link.inertial;
     let t = &i.inertia;
-    let local = Matrix3::new(t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz);
+    let local = Matrix3::new(
+        t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+    );
     let o = pose(&i.origin);
     let rotated = o.r * local * o.r.transpose();
-    Inertia::new(i.mass.value, o.p, rotated).map(Some).map_err(|e| name_link(e, Name::truncated(&link.name)))
+    Inertia::new(i.mass.value, o.p, rotated)
+        .map(Some)
+        .map_err(|e| name_link(e, Name::truncated(&link.name)))
 }
 
 /// Limits of a moving joint; a missing `<limit>` (all zero) or a zero effort/velocity mean
@@ -250,5 +305,10 @@ fn limits(j: &urdf_rs::Joint, kind: JointKind) -> JointLimits {
         _ if l.lower == 0.0 && l.upper == 0.0 => (f64::NEG_INFINITY, f64::INFINITY),
         _ => (l.lower, l.upper),
     };
-    JointLimits { lower, upper, velocity: positive_or_inf(l.velocity), effort: positive_or_inf(l.effort) }
+    JointLimits {
+        lower,
+        upper,
+        velocity: positive_or_inf(l.velocity),
+        effort: positive_or_inf(l.effort),
+    }
 }

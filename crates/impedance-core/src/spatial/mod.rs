@@ -10,9 +10,7 @@ mod so3;
 
 pub use motion::{Twist, Wrench};
 pub use se3::{
-    adjoint, adjoint_dual, exp_se3, log_se3, pose_from_parts, rotation_matrix, shift_twist, shift_wrench,
-    transform_twist, transform_wrench,
+    adjoint, adjoint_dual, exp_se3, log_se3, pose_from_parts, rotation_matrix, shift_twist,
+    shift_wrench, transform_twist, transform_wrench,
 };
-pub use so3::{
-    exp_so3, log_so3, quaternion_error, quaternion_from_matrix, skew, skew_part, vee,
-};
+pub use so3::{exp_so3, log_so3, quaternion_error, quaternion_from_matrix, skew, skew_part, vee};

@@ -25,7 +25,10 @@ impl Twist {
     /// From a linear-first 6-vector `[v; ω]`.
     #[must_use]
     pub fn from_vector6(v: &Vector6) -> Self {
-        Twist { linear: v.fixed_rows::<3>(0).into(), angular: v.fixed_rows::<3>(3).into() }
+        Twist {
+            linear: v.fixed_rows::<3>(0).into(),
+            angular: v.fixed_rows::<3>(3).into(),
+        }
     }
     /// As a linear-first 6-vector `[v; ω]`.
     #[must_use]
@@ -44,7 +47,10 @@ impl Wrench {
     /// From a force-first 6-vector `[f; τ]`.
     #[must_use]
     pub fn from_vector6(v: &Vector6) -> Self {
-        Wrench { force: v.fixed_rows::<3>(0).into(), torque: v.fixed_rows::<3>(3).into() }
+        Wrench {
+            force: v.fixed_rows::<3>(0).into(),
+            torque: v.fixed_rows::<3>(3).into(),
+        }
     }
     /// As a force-first 6-vector `[f; τ]`.
     #[must_use]
@@ -55,7 +61,10 @@ impl Wrench {
     /// From paper S0's moment-first order `[m; f]` (conversion at the boundary).
     #[must_use]
     pub fn from_moment_first(v: &Vector6) -> Self {
-        Wrench { force: v.fixed_rows::<3>(3).into(), torque: v.fixed_rows::<3>(0).into() }
+        Wrench {
+            force: v.fixed_rows::<3>(3).into(),
+            torque: v.fixed_rows::<3>(0).into(),
+        }
     }
     /// To paper S0's moment-first order `[m; f]`.
     #[must_use]
@@ -68,13 +77,19 @@ impl Wrench {
 impl core::ops::Add for Wrench {
     type Output = Wrench;
     fn add(self, o: Wrench) -> Wrench {
-        Wrench { force: self.force + o.force, torque: self.torque + o.torque }
+        Wrench {
+            force: self.force + o.force,
+            torque: self.torque + o.torque,
+        }
     }
 }
 
 impl core::ops::Neg for Wrench {
     type Output = Wrench;
     fn neg(self) -> Wrench {
-        Wrench { force: -self.force, torque: -self.torque }
+        Wrench {
+            force: -self.force,
+            torque: -self.torque,
+        }
     }
 }

@@ -49,7 +49,10 @@ pub fn adjoint_dual(x_ab: &Isometry3<f64>) -> Matrix6 {
 pub fn transform_twist(x_ab: &Isometry3<f64>, v_b: &Twist) -> Twist {
     let w = x_ab.rotation * v_b.angular;
     let v = x_ab.rotation * v_b.linear + x_ab.translation.vector.cross(&w);
-    Twist { linear: v, angular: w }
+    Twist {
+        linear: v,
+        angular: w,
+    }
 }
 
 /// Wrench given in B (moment about B's origin) re-expressed in A (moment about A's origin).
@@ -57,19 +60,28 @@ pub fn transform_twist(x_ab: &Isometry3<f64>, v_b: &Twist) -> Twist {
 pub fn transform_wrench(x_ab: &Isometry3<f64>, f_b: &Wrench) -> Wrench {
     let f = x_ab.rotation * f_b.force;
     let t = x_ab.rotation * f_b.torque + x_ab.translation.vector.cross(&f);
-    Wrench { force: f, torque: t }
+    Wrench {
+        force: f,
+        torque: t,
+    }
 }
 
 /// Same twist, same axes, reference point moved from P to Q: `v_Q = v_P + ω × p_PQ`.
 #[must_use]
 pub fn shift_twist(v_p: &Twist, p_pq: &Vector3<f64>) -> Twist {
-    Twist { linear: v_p.linear + v_p.angular.cross(p_pq), angular: v_p.angular }
+    Twist {
+        linear: v_p.linear + v_p.angular.cross(p_pq),
+        angular: v_p.angular,
+    }
 }
 
 /// Same wrench, same axes, moment taken about Q instead of P: `τ_Q = τ_P − p_PQ × f`.
 #[must_use]
 pub fn shift_wrench(f_p: &Wrench, p_pq: &Vector3<f64>) -> Wrench {
-    Wrench { force: f_p.force, torque: f_p.torque - p_pq.cross(&f_p.force) }
+    Wrench {
+        force: f_p.force,
+        torque: f_p.torque - p_pq.cross(&f_p.force),
+    }
 }
 
 /// Exponential of a body twist `ξ = [v; ω]` (one unit of time): the pose reached by moving
@@ -116,7 +128,10 @@ pub fn log_se3(x: &Isometry3<f64>) -> Vector6 {
 /// A pose from a rotation matrix (assumed orthonormal) and a translation.
 #[must_use]
 pub fn pose_from_parts(r: &Matrix3<f64>, p: &Vector3<f64>) -> Isometry3<f64> {
-    Isometry3::from_parts(Translation3::from(*p), super::so3::quaternion_from_matrix(r))
+    Isometry3::from_parts(
+        Translation3::from(*p),
+        super::so3::quaternion_from_matrix(r),
+    )
 }
 
 #[cfg(test)]
@@ -134,8 +149,14 @@ mod tests {
     #[test]
     fn adjoint_matches_transform_twist_and_wrench() {
         let x = pose();
-        let v = Twist { linear: Vector3::new(0.1, 0.2, -0.3), angular: Vector3::new(-1.0, 0.5, 0.2) };
-        let f = Wrench { force: Vector3::new(3.0, -1.0, 2.0), torque: Vector3::new(0.5, 0.1, -0.4) };
+        let v = Twist {
+            linear: Vector3::new(0.1, 0.2, -0.3),
+            angular: Vector3::new(-1.0, 0.5, 0.2),
+        };
+        let f = Wrench {
+            force: Vector3::new(3.0, -1.0, 2.0),
+            torque: Vector3::new(0.5, 0.1, -0.4),
+        };
         let va = transform_twist(&x, &v);
         let fa = transform_wrench(&x, &f);
         assert!((adjoint(&x) * v.to_vector6() - va.to_vector6()).norm() < 1e-14);
@@ -157,13 +178,19 @@ mod tests {
 
     #[test]
     fn shift_is_consistent_with_transform() {
-        let v = Twist { linear: Vector3::new(0.1, 0.2, -0.3), angular: Vector3::new(-1.0, 0.5, 0.2) };
+        let v = Twist {
+            linear: Vector3::new(0.1, 0.2, -0.3),
+            angular: Vector3::new(-1.0, 0.5, 0.2),
+        };
         let p = Vector3::new(0.5, -0.2, 0.1);
         // Moving the reference point by p equals re-expressing in a frame translated by p.
         let x = Isometry3::translation(p.x, p.y, p.z);
         let via_transform = transform_twist(&x.inverse(), &v);
         assert!((shift_twist(&v, &p).to_vector6() - via_transform.to_vector6()).norm() < 1e-15);
-        let f = Wrench { force: Vector3::new(3.0, -1.0, 2.0), torque: Vector3::new(0.5, 0.1, -0.4) };
+        let f = Wrench {
+            force: Vector3::new(3.0, -1.0, 2.0),
+            torque: Vector3::new(0.5, 0.1, -0.4),
+        };
         let fw = transform_wrench(&x.inverse(), &f);
         assert!((shift_wrench(&f, &p).to_vector6() - fw.to_vector6()).norm() < 1e-15);
     }

@@ -16,7 +16,11 @@ pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 #[inline]
 #[must_use]
 pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
-    0.5 * Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)])
+    0.5 * Vector3::new(
+        m[(2, 1)] - m[(1, 2)],
+        m[(0, 2)] - m[(2, 0)],
+        m[(1, 0)] - m[(0, 1)],
+    )
 }
 
 /// The skew-symmetric part `as(A) = ½ (A − Aᵀ)` (paper S0's `as(·)` operator).
@@ -33,7 +37,10 @@ pub fn exp_so3(w: &Vector3<f64>) -> Matrix3<f64> {
     let t = math::sqrt(t2);
     // a = sin t / t, b = (1 − cos t) / t², with Taylor series below 1e-4 rad (error < 1e-17).
     let (a, b) = if t < 1e-4 {
-        (1.0 - t2 / 6.0 + t2 * t2 / 120.0, 0.5 - t2 / 24.0 + t2 * t2 / 720.0)
+        (
+            1.0 - t2 / 6.0 + t2 * t2 / 120.0,
+            0.5 - t2 / 24.0 + t2 * t2 / 720.0,
+        )
     } else {
         let (s, c) = math::sin_cos(t);
         (s / t, (1.0 - c) / t2)
@@ -74,7 +81,11 @@ pub fn quaternion_from_matrix(r: &Matrix3<f64>) -> UnitQuaternion<f64> {
         y = (r[(1, 2)] + r[(2, 1)]) / s;
         z = 0.25 * s;
     }
-    let q = if w < 0.0 { Quaternion::new(-w, -x, -y, -z) } else { Quaternion::new(w, x, y, z) };
+    let q = if w < 0.0 {
+        Quaternion::new(-w, -x, -y, -z)
+    } else {
+        Quaternion::new(w, x, y, z)
+    };
     UnitQuaternion::new_normalize(q)
 }
 

@@ -77,7 +77,10 @@ impl GeometricSpring {
         let eps = r_r * eps_r;
         let e = Matrix3::identity() * eta - skew(&eps);
         let mu_o = 2.0 * e.transpose() * (r_r * self.k_o * r_r.transpose()) * eps;
-        Wrench { force, torque: mu_p + mu_o }
+        Wrench {
+            force,
+            torque: mu_p + mu_o,
+        }
     }
 
     /// Potential energy `V_p + V_o` \[J\] (eqs. 14 and 16).

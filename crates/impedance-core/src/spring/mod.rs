@@ -34,9 +34,14 @@ macro_rules! check_psd_fn {
             if (k - k.transpose()).amax() > STIFFNESS_TOL * scale {
                 return Err(Error::NotSymmetric { what });
             }
-            let min = SymmetricEigen::new(0.5 * (k + k.transpose())).eigenvalues.min();
+            let min = SymmetricEigen::new(0.5 * (k + k.transpose()))
+                .eigenvalues
+                .min();
             if min < -STIFFNESS_TOL * scale {
-                return Err(Error::NotPositiveSemidefinite { what, min_eigenvalue: min });
+                return Err(Error::NotPositiveSemidefinite {
+                    what,
+                    min_eigenvalue: min,
+                });
             }
             Ok(())
         }

@@ -72,7 +72,11 @@ impl SpatialSpring {
     /// # Errors
     /// As [`new`](Self::new): negative or non-finite entries are rejected.
     pub fn diagonal(k_t: Vector3<f64>, k_o: Vector3<f64>) -> Result<Self> {
-        Self::new(Matrix3::from_diagonal(&k_t), Matrix3::from_diagonal(&k_o), Matrix3::zeros())
+        Self::new(
+            Matrix3::from_diagonal(&k_t),
+            Matrix3::from_diagonal(&k_o),
+            Matrix3::zeros(),
+        )
     }
 
     /// The 6 × 6 stiffness, linear first: `[[K_t, K_cᵀ], [K_c, K_o]]`.
@@ -80,7 +84,8 @@ impl SpatialSpring {
     pub fn stiffness(&self) -> Matrix6 {
         let mut k = Matrix6::zeros();
         k.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.k_t);
-        k.fixed_view_mut::<3, 3>(0, 3).copy_from(&self.k_c.transpose());
+        k.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&self.k_c.transpose());
         k.fixed_view_mut::<3, 3>(3, 0).copy_from(&self.k_c);
         k.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.k_o);
         k
@@ -112,13 +117,18 @@ impl SpatialSpring {
         let p = skew(p_dt);
         let gt_rt = mul3(&self.g_t, &rt);
         let p_r = mul3(&p, r);
-        let mut m = -2.0 * skew_part(&mul3(&self.g_o, r)) - skew_part(&mul3(&mul3(&gt_rt, &p), &p_r));
-        let mut f = -mul3(&mul3(&rt, &skew_part(&mul3(&self.g_t, &p))), r) - skew_part(&mul3(&gt_rt, &p_r));
+        let mut m =
+            -2.0 * skew_part(&mul3(&self.g_o, r)) - skew_part(&mul3(&mul3(&gt_rt, &p), &p_r));
+        let mut f =
+            -mul3(&mul3(&rt, &skew_part(&mul3(&self.g_t, &p))), r) - skew_part(&mul3(&gt_rt, &p_r));
         if self.coupled {
             m -= 2.0 * skew_part(&mul3(&self.g_c, &p_r));
             f -= 2.0 * skew_part(&mul3(&self.g_c, r));
         }
-        Wrench { force: vee(&f), torque: vee(&m) }
+        Wrench {
+            force: vee(&f),
+            torque: vee(&m),
+        }
     }
 
     /// Potential energy \[J\] stored for tip pose `x_dt = X_DT`; zero when the frames coincide.
@@ -132,7 +142,8 @@ impl SpatialSpring {
     pub(crate) fn energy_rp(&self, r: &Matrix3<f64>, p_dt: &Vector3<f64>) -> f64 {
         let p = skew(p_dt);
         let pr = mul3(&p, r);
-        let mut v = -0.25 * mul3(&mul3(&p, &self.g_t), &p).trace() - 0.25 * mul3(&mul3(&pr, &self.g_t), &mul3(&r.transpose(), &p)).trace()
+        let mut v = -0.25 * mul3(&mul3(&p, &self.g_t), &p).trace()
+            - 0.25 * mul3(&mul3(&pr, &self.g_t), &mul3(&r.transpose(), &p)).trace()
             + self.g_o.trace()
             - mul3(&self.g_o, r).trace();
         if self.coupled {

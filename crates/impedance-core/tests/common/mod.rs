@@ -25,7 +25,11 @@ pub fn random_unit(r: &mut SplitMix64) -> Vector3<f64> {
 pub fn random_pose(r: &mut SplitMix64, scale: f64) -> Isometry3<f64> {
     let axis = random_unit(r);
     Isometry3::from_parts(
-        Translation3::new(r.range(-scale, scale), r.range(-scale, scale), r.range(-scale, scale)),
+        Translation3::new(
+            r.range(-scale, scale),
+            r.range(-scale, scale),
+            r.range(-scale, scale),
+        ),
         UnitQuaternion::from_scaled_axis(axis * r.range(-3.0, 3.0)),
     )
 }
@@ -35,7 +39,8 @@ pub fn random_inertia(r: &mut SplitMix64) -> Inertia {
     let m = r.range(0.2, 3.0);
     let (a, b, c) = (r.range(0.02, 0.3), r.range(0.02, 0.3), r.range(0.02, 0.3));
     let d = Vector3::new(b * b + c * c, a * a + c * c, a * a + b * b) * (m / 12.0);
-    let rot = UnitQuaternion::from_scaled_axis(random_unit(r) * r.range(0.0, 3.0)).to_rotation_matrix();
+    let rot =
+        UnitQuaternion::from_scaled_axis(random_unit(r) * r.range(0.0, 3.0)).to_rotation_matrix();
     let i = rot.matrix() * Matrix3::from_diagonal(&d) * rot.matrix().transpose();
     let com = Vector3::new(r.range(-0.1, 0.1), r.range(-0.1, 0.1), r.range(-0.1, 0.3));
     Inertia::new(m, com, 0.5 * (i + i.transpose())).expect("valid inertia")
@@ -80,17 +85,30 @@ fn build_random(seed: u64, nv: usize, branches: bool) -> Model {
             _ => random_unit(&mut r),
         };
         names.push(format!("j{i}"));
-        let j = b.add_joint(&names[i], parent, kind, axis, random_pose(&mut r, 0.3)).unwrap();
+        let j = b
+            .add_joint(&names[i], parent, kind, axis, random_pose(&mut r, 0.3))
+            .unwrap();
         b.set_inertia(j, random_inertia(&mut r)).unwrap();
         b.set_armature(j, r.range(0.0, 0.05)).unwrap();
         if kind == JointKind::Revolute {
-            b.set_limits(j, JointLimits { lower: -3.0, upper: 3.0, velocity: 2.0, effort: 50.0 }).unwrap();
+            b.set_limits(
+                j,
+                JointLimits {
+                    lower: -3.0,
+                    upper: 3.0,
+                    velocity: 2.0,
+                    effort: 50.0,
+                },
+            )
+            .unwrap();
         }
         if r.uniform() < 0.3 {
-            b.add_frame(&format!("tool{i}"), Some(j), &random_pose(&mut r, 0.2)).unwrap();
+            b.add_frame(&format!("tool{i}"), Some(j), &random_pose(&mut r, 0.2))
+                .unwrap();
         }
     }
-    b.add_frame("ee", Some(nv - 1), &random_pose(&mut r, 0.1)).unwrap();
+    b.add_frame("ee", Some(nv - 1), &random_pose(&mut r, 0.1))
+        .unwrap();
     b.build().unwrap()
 }
 
@@ -110,10 +128,16 @@ pub fn max_abs(a: impl IntoIterator<Item = f64>) -> f64 {
 #[cfg(feature = "urdf")]
 pub fn urdf_models() -> Vec<Model> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../urdf");
-    ["kinova_gen3.urdf", "ur5.urdf", "kuka_iiwa14.urdf", "franka_panda.urdf", "beyhan_3dof.urdf"]
-        .iter()
-        .map(|f| Model::from_urdf_file(dir.join(f), None).expect("our URDF loads"))
-        .collect()
+    [
+        "kinova_gen3.urdf",
+        "ur5.urdf",
+        "kuka_iiwa14.urdf",
+        "franka_panda.urdf",
+        "beyhan_3dof.urdf",
+    ]
+    .iter()
+    .map(|f| Model::from_urdf_file(dir.join(f), None).expect("our URDF loads"))
+    .collect()
 }
 
 /// A global allocator that counts allocations; a test binary installs it with

@@ -2,7 +2,7 @@
 
 use super::support::{limits_for, PySafetyLimits};
 use super::{output, state, state_args, wrench_arg, PyControlOutput};
-use crate::convert::{scalar_or_vec, out3, pose, vec_n};
+use crate::convert::{out3, pose, scalar_or_vec, vec_n};
 use crate::errors::IntoPy;
 use crate::model::PyModel;
 use impedance_core::control::{self, AdaptiveForceOutput, AdaptiveForceParams};
@@ -11,7 +11,6 @@ use impedance_core::{Data, Model};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-
 
 /// Paper S4's adaptive interaction controller (eqs. 4–6) over a Cartesian impedance.
 ///
@@ -57,8 +56,12 @@ impl PyAdaptiveForceTracking {
             stiffness: scalar_or_vec::<3>(stiffness, "stiffness")?,
             mass: scalar_or_vec::<3>(mass, "mass")?,
             damping_ratio,
-            rotational_stiffness: rotational_stiffness.map_or(Ok(Vector3::repeat(100.0)), |k| scalar_or_vec::<3>(k, "rotational_stiffness"))?,
-            rotational_damping: rotational_damping.map_or(Ok(Vector3::repeat(10.0)), |d| scalar_or_vec::<3>(d, "rotational_damping"))?,
+            rotational_stiffness: rotational_stiffness.map_or(Ok(Vector3::repeat(100.0)), |k| {
+                scalar_or_vec::<3>(k, "rotational_stiffness")
+            })?,
+            rotational_damping: rotational_damping.map_or(Ok(Vector3::repeat(10.0)), |d| {
+                scalar_or_vec::<3>(d, "rotational_damping")
+            })?,
             force_axes: [force_axes.0, force_axes.1, force_axes.2],
             min_force,
             joint_damping,
@@ -68,17 +71,38 @@ impl PyAdaptiveForceTracking {
         if let Some(l) = limits_for(limits, m.nv())? {
             law = law.with_limits(l);
         }
-        Ok(PyAdaptiveForceTracking { data: Data::new(&m), model: m, law })
+        Ok(PyAdaptiveForceTracking {
+            data: Data::new(&m),
+            model: m,
+            law,
+        })
     }
 
     /// One step: `q`, `qd` `(nv,)`, reference force `f_d` `(3,)` [N] the tip should exert on
     /// the environment (model root axes), measured `wrench` `(6,)`. Terms (`(3,)` each):
     /// `f_desired`, `f_filtered`, `f_measured`, `e_f`, `g_pf`, `g_h`, `g_d`, `setpoint`.
     #[pyo3(signature = (q, qd, f_d, *, dt, wrench=None))]
-    fn update(&mut self, py: Python<'_>, q: &Bound<'_, PyAny>, qd: &Bound<'_, PyAny>, f_d: &Bound<'_, PyAny>, dt: f64, wrench: Option<&Bound<'_, PyAny>>) -> PyResult<PyControlOutput> {
+    fn update(
+        &mut self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        f_d: &Bound<'_, PyAny>,
+        dt: f64,
+        wrench: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<PyControlOutput> {
         let (q, qd) = state_args(q, qd, self.model.nv())?;
         let f_d = vec_n::<3>(f_d, "f_d")?;
-        let out = self.law.update(&self.model, &mut self.data, &state(&q, &qd, wrench_arg(wrench)?), &f_d, dt).py()?;
+        let out = self
+            .law
+            .update(
+                &self.model,
+                &mut self.data,
+                &state(&q, &qd, wrench_arg(wrench)?),
+                &f_d,
+                dt,
+            )
+            .py()?;
         adaptive_output(py, &out)
     }
 
@@ -86,9 +110,23 @@ impl PyAdaptiveForceTracking {
     /// (`G_pf`, the force filter and the set-point stay): for an inner loop that runs faster
     /// than the outer law. `q`, `qd` `(nv,)`; the terms are those of the last `update`.
     #[pyo3(signature = (q, qd, *, dt))]
-    fn update_held(&mut self, py: Python<'_>, q: &Bound<'_, PyAny>, qd: &Bound<'_, PyAny>, dt: f64) -> PyResult<PyControlOutput> {
+    fn update_held(
+        &mut self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        dt: f64,
+    ) -> PyResult<PyControlOutput> {
         let (q, qd) = state_args(q, qd, self.model.nv())?;
-        let out = self.law.update_held(&self.model, &mut self.data, &state(&q, &qd, Wrench::default()), dt).py()?;
+        let out = self
+            .law
+            .update_held(
+                &self.model,
+                &mut self.data,
+                &state(&q, &qd, Wrench::default()),
+                dt,
+            )
+            .py()?;
         adaptive_output(py, &out)
     }
 

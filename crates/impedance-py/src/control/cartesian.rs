@@ -5,13 +5,14 @@ use super::{output, state, state_args, twist_arg, wrench_arg, PyControlOutput};
 use crate::convert::{out6, out_pose, per_joint_or, pose, scalar_or_vec, square_or_diag};
 use crate::errors::{parameter, IntoPy};
 use crate::model::PyModel;
-use impedance_core::control::{self, CartesianImpedanceGains, HoganGains, HoganReference, PoseReference};
+use impedance_core::control::{
+    self, CartesianImpedanceGains, HoganGains, HoganReference, PoseReference,
+};
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{Data, Model};
 use nalgebra::Matrix3;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-
 
 /// Paper S0's Cartesian impedance: `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c V)`, with the
 /// spatial spring of stiffnesses `k_t` [N/m], `k_o` [N·m/rad], `k_c` (scalars, `(3,)` or
@@ -47,21 +48,34 @@ impl PyCartesianImpedance {
             Some(k) => square_or_diag::<3>(k, "k_c")?,
             None => Matrix3::zeros(),
         };
-        let spring = SpatialSpring::new(square_or_diag::<3>(k_t, "k_t")?, square_or_diag::<3>(k_o, "k_o")?, kc).py()?;
+        let spring = SpatialSpring::new(
+            square_or_diag::<3>(k_t, "k_t")?,
+            square_or_diag::<3>(k_o, "k_o")?,
+            kc,
+        )
+        .py()?;
         let dn = per_joint_or(joint_damping, "joint_damping", nv, 0.0)?;
         let mut gains = CartesianImpedanceGains::new(spring, dn.as_slice()).py()?;
         if let Some(d) = cartesian_damping {
-            gains = gains.with_cartesian_damping(square_or_diag::<6>(d, "cartesian_damping")?).py()?;
+            gains = gains
+                .with_cartesian_damping(square_or_diag::<6>(d, "cartesian_damping")?)
+                .py()?;
         }
         let frame = PyModel::frame_of(&m, frame)?;
-        let mut law = control::CartesianImpedance::new(&m, frame, gains).py()?.with_gravity_compensation(gravity_compensation);
+        let mut law = control::CartesianImpedance::new(&m, frame, gains)
+            .py()?
+            .with_gravity_compensation(gravity_compensation);
         if let Some(l) = limits_for(limits, nv)? {
             law = law.with_limits(l);
         }
         if let Some(t) = tank {
             law = law.with_tank(t.inner);
         }
-        Ok(PyCartesianImpedance { data: Data::new(&m), model: m, law })
+        Ok(PyCartesianImpedance {
+            data: Data::new(&m),
+            model: m,
+            law,
+        })
     }
 
     /// One step: joint state `q`, `qd` `(nv,)`, desired pose `target` `(4, 4)` (`X_WD`),
@@ -81,8 +95,20 @@ impl PyCartesianImpedance {
         wrench: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyControlOutput> {
         let (q, qd) = state_args(q, qd, self.model.nv())?;
-        let reference = PoseReference { pose: pose(target, "target")?, twist: twist_arg(target_velocity, "target_velocity")? };
-        let out = self.law.update(&self.model, &mut self.data, &state(&q, &qd, wrench_arg(wrench)?), &reference, dt).py()?;
+        let reference = PoseReference {
+            pose: pose(target, "target")?,
+            twist: twist_arg(target_velocity, "target_velocity")?,
+        };
+        let out = self
+            .law
+            .update(
+                &self.model,
+                &mut self.data,
+                &state(&q, &qd, wrench_arg(wrench)?),
+                &reference,
+                dt,
+            )
+            .py()?;
         let terms = PyDict::new(py);
         terms.set_item("pose_error", out6(py, &out.pose_error))?;
         terms.set_item("spring_energy", out.spring_energy)?;
@@ -98,12 +124,24 @@ impl PyCartesianImpedance {
 
     /// Change the stiffness (applied at the next step; paid from the tank if there is one).
     #[pyo3(signature = (*, k_t, k_o, k_c=None))]
-    fn set_stiffness(&mut self, k_t: &Bound<'_, PyAny>, k_o: &Bound<'_, PyAny>, k_c: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+    fn set_stiffness(
+        &mut self,
+        k_t: &Bound<'_, PyAny>,
+        k_o: &Bound<'_, PyAny>,
+        k_c: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
         let kc = match k_c {
             Some(k) => square_or_diag::<3>(k, "k_c")?,
             None => Matrix3::zeros(),
         };
-        self.law.set_spring(SpatialSpring::new(square_or_diag::<3>(k_t, "k_t")?, square_or_diag::<3>(k_o, "k_o")?, kc).py()?);
+        self.law.set_spring(
+            SpatialSpring::new(
+                square_or_diag::<3>(k_t, "k_t")?,
+                square_or_diag::<3>(k_o, "k_o")?,
+                kc,
+            )
+            .py()?,
+        );
         Ok(())
     }
 
@@ -113,7 +151,9 @@ impl PyCartesianImpedance {
     #[pyo3(signature = (q, *, dt))]
     fn check_joint_damping(&mut self, q: &Bound<'_, PyAny>, dt: f64) -> PyResult<f64> {
         let q = crate::convert::vector(q, "q", Some(self.model.nv()))?;
-        self.law.check_joint_damping(&self.model, &mut self.data, q.as_slice(), dt).py()
+        self.law
+            .check_joint_damping(&self.model, &mut self.data, q.as_slice(), dt)
+            .py()
     }
 
     /// Forget the safety layer's memory, the set-point filter and pending stiffness.
@@ -148,12 +188,17 @@ impl PyHoganImpedance {
         dt: Option<f64>,
     ) -> PyResult<Self> {
         let m = model.model.clone();
-        let (md, kd) = (scalar_or_vec::<6>(mass, "mass")?, scalar_or_vec::<6>(stiffness, "stiffness")?);
+        let (md, kd) = (
+            scalar_or_vec::<6>(mass, "mass")?,
+            scalar_or_vec::<6>(stiffness, "stiffness")?,
+        );
         let gains = match (damping, damping_ratio) {
             (Some(d), None) => HoganGains::new(md, scalar_or_vec::<6>(d, "damping")?, kd).py()?,
             (None, Some(z)) => HoganGains::with_damping_ratio(md, kd, z).py()?,
             (None, None) => HoganGains::with_damping_ratio(md, kd, 1.0).py()?,
-            (Some(_), Some(_)) => return Err(parameter("give `damping` or `damping_ratio`, not both")),
+            (Some(_), Some(_)) => {
+                return Err(parameter("give `damping` or `damping_ratio`, not both"))
+            }
         };
         let frame = PyModel::frame_of(&m, frame)?;
         let mut law = match dt {
@@ -163,7 +208,11 @@ impl PyHoganImpedance {
         if let Some(l) = limits_for(limits, m.nv())? {
             law = law.with_limits(l);
         }
-        Ok(PyHoganImpedance { data: Data::new(&m), model: m, law })
+        Ok(PyHoganImpedance {
+            data: Data::new(&m),
+            model: m,
+            law,
+        })
     }
 
     /// One step: `q`, `qd` `(nv,)`, desired pose `target` `(4, 4)`, optional
@@ -193,7 +242,16 @@ impl PyHoganImpedance {
             acceleration: twist_arg(target_acceleration, "target_acceleration")?,
             force,
         };
-        let out = self.law.update(&self.model, &mut self.data, &state(&q, &qd, wrench_arg(wrench)?), &reference, dt).py()?;
+        let out = self
+            .law
+            .update(
+                &self.model,
+                &mut self.data,
+                &state(&q, &qd, wrench_arg(wrench)?),
+                &reference,
+                dt,
+            )
+            .py()?;
         let terms = PyDict::new(py);
         terms.set_item("task_acceleration", out6(py, &out.task_acceleration))?;
         terms.set_item("pose_error", out6(py, &out.pose_error))?;

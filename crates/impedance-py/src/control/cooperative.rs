@@ -1,16 +1,17 @@
 //! Paper S3's cooperative (dual-arm) impedance.
 
 use super::{output, state, state_args, twist_arg, PyControlOutput};
-use crate::convert::{scalar_or_vec, square_or_diag, out6, out_pose, per_joint, pose, vec_n};
+use crate::convert::{out6, out_pose, per_joint, pose, scalar_or_vec, square_or_diag, vec_n};
 use crate::errors::IntoPy;
 use crate::model::PyModel;
-use impedance_core::control::{self, ArmSetup, ClikGains, CooperativeConfig, ImpedanceParams, JointPidGains, TrajectoryPoint};
+use impedance_core::control::{
+    self, ArmSetup, ClikGains, CooperativeConfig, ImpedanceParams, JointPidGains, TrajectoryPoint,
+};
 use impedance_core::spatial::Wrench;
 use impedance_core::{Data, Model, Vector6};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-
 
 /// Paper S3's controller for two arms holding one object: external (object) impedance
 /// eq. (22), internal impedance eq. (24) per arm, second-order CLIK and joint PID with gravity
@@ -61,21 +62,46 @@ impl PyCooperativeImpedance {
             damping: scalar_or_vec::<6>(internal_damping, "internal_damping")?,
             stiffness: scalar_or_vec::<6>(internal_stiffness, "internal_stiffness")?,
         };
-        let (b, g) = ([pose(&bases.0, "bases[0]")?, pose(&bases.1, "bases[1]")?], [pose(&grasps.0, "grasps[0]")?, pose(&grasps.1, "grasps[1]")?]);
-        let clik = ClikGains { k_pp: clik.0, k_po: clik.1, k_vp: clik.2, k_vo: clik.3, ..ClikGains::paper() };
+        let (b, g) = (
+            [pose(&bases.0, "bases[0]")?, pose(&bases.1, "bases[1]")?],
+            [pose(&grasps.0, "grasps[0]")?, pose(&grasps.1, "grasps[1]")?],
+        );
+        let clik = ClikGains {
+            k_pp: clik.0,
+            k_po: clik.1,
+            k_vp: clik.2,
+            k_vo: clik.3,
+            ..ClikGains::paper()
+        };
         let setup = |k: usize| -> PyResult<ArmSetup> {
             let nv = ms[k].nv();
-            let mut pid = JointPidGains::new(per_joint(kp, "kp", nv)?.as_slice(), per_joint(ki, "ki", nv)?.as_slice(), per_joint(kd, "kd", nv)?.as_slice()).py()?;
+            let mut pid = JointPidGains::new(
+                per_joint(kp, "kp", nv)?.as_slice(),
+                per_joint(ki, "ki", nv)?.as_slice(),
+                per_joint(kd, "kd", nv)?.as_slice(),
+            )
+            .py()?;
             if let Some(l) = integral_limit {
                 pid = pid.with_integral_limit(l).py()?;
             }
-            Ok(ArmSetup { base: b[k], frame: ms[k].ee_frame(), grasp: g[k], pid, clik, internal: internal_params })
+            Ok(ArmSetup {
+                base: b[k],
+                frame: ms[k].ee_frame(),
+                grasp: g[k],
+                pid,
+                clik,
+                internal: internal_params,
+            })
         };
         let config = CooperativeConfig {
             object_mass,
             object_inertia: square_or_diag::<3>(object_inertia, "object_inertia")?,
             alpha: [alpha.0, alpha.1],
-            external: ImpedanceParams { mass: Vector6::zeros(), damping: scalar_or_vec::<6>(external_damping, "external_damping")?, stiffness: scalar_or_vec::<6>(external_stiffness, "external_stiffness")? },
+            external: ImpedanceParams {
+                mass: Vector6::zeros(),
+                damping: scalar_or_vec::<6>(external_damping, "external_damping")?,
+                stiffness: scalar_or_vec::<6>(external_stiffness, "external_stiffness")?,
+            },
             gravity: match gravity {
                 Some(g) => vec_n::<3>(g, "gravity")?,
                 None => Vector3::new(0.0, 0.0, -9.81),
@@ -83,8 +109,14 @@ impl PyCooperativeImpedance {
             external_on: external,
             internal_on: internal,
         };
-        let law = control::CooperativeImpedance::new([&ms[0], &ms[1]], [setup(0)?, setup(1)?], config).py()?;
-        Ok(PyCooperativeImpedance { datas: [Data::new(&ms[0]), Data::new(&ms[1])], models: ms, law })
+        let law =
+            control::CooperativeImpedance::new([&ms[0], &ms[1]], [setup(0)?, setup(1)?], config)
+                .py()?;
+        Ok(PyCooperativeImpedance {
+            datas: [Data::new(&ms[0]), Data::new(&ms[1])],
+            models: ms,
+            law,
+        })
     }
 
     /// One step. `q`, `qd`, `wrenches`: pairs (one per arm) of `(nv,)`, `(nv,)` and `(6,)` —
@@ -108,7 +140,10 @@ impl PyCooperativeImpedance {
     ) -> PyResult<(PyControlOutput, PyControlOutput)> {
         let (q0, qd0) = state_args(&q.0, &qd.0, self.models[0].nv())?;
         let (q1, qd1) = state_args(&q.1, &qd.1, self.models[1].nv())?;
-        let w = [Wrench::from_vector6(&vec_n::<6>(&wrenches.0, "wrenches[0]")?), Wrench::from_vector6(&vec_n::<6>(&wrenches.1, "wrenches[1]")?)];
+        let w = [
+            Wrench::from_vector6(&vec_n::<6>(&wrenches.0, "wrenches[0]")?),
+            Wrench::from_vector6(&vec_n::<6>(&wrenches.1, "wrenches[1]")?),
+        ];
         let reference = TrajectoryPoint {
             pose: pose(object_pose, "object_pose")?,
             twist: twist_arg(object_twist, "object_twist")?,
@@ -117,7 +152,13 @@ impl PyCooperativeImpedance {
         let [d0, d1] = &mut self.datas;
         let out = self
             .law
-            .update([&self.models[0], &self.models[1]], [d0, d1], [state(&q0, &qd0, w[0]), state(&q1, &qd1, w[1])], &reference, dt)
+            .update(
+                [&self.models[0], &self.models[1]],
+                [d0, d1],
+                [state(&q0, &qd0, w[0]), state(&q1, &qd1, w[1])],
+                &reference,
+                dt,
+            )
             .py()?;
         let arm = |k: usize| -> PyResult<PyControlOutput> {
             let terms = PyDict::new(py);

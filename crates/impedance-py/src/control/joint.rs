@@ -27,7 +27,12 @@ pub struct PyJointPid {
 }
 
 impl PyJointPid {
-    fn build(model: &Model, gains: JointPidGains, integral_limit: Option<f64>, limits: Option<PyRef<'_, PySafetyLimits>>) -> PyResult<Self> {
+    fn build(
+        model: &Model,
+        gains: JointPidGains,
+        integral_limit: Option<f64>,
+        limits: Option<PyRef<'_, PySafetyLimits>>,
+    ) -> PyResult<Self> {
         let gains = match integral_limit {
             Some(l) => gains.with_integral_limit(l).py()?,
             None => gains,
@@ -36,7 +41,11 @@ impl PyJointPid {
         if let Some(l) = limits_for(limits, model.nv())? {
             law = law.with_limits(l);
         }
-        Ok(PyJointPid { model: model.clone(), data: Data::new(model), law })
+        Ok(PyJointPid {
+            model: model.clone(),
+            data: Data::new(model),
+            law,
+        })
     }
 }
 
@@ -53,7 +62,12 @@ impl PyJointPid {
         limits: Option<PyRef<'_, PySafetyLimits>>,
     ) -> PyResult<Self> {
         let nv = model.model.nv();
-        let gains = JointPidGains::new(per_joint(kp, "kp", nv)?.as_slice(), per_joint(ki, "ki", nv)?.as_slice(), per_joint(kd, "kd", nv)?.as_slice()).py()?;
+        let gains = JointPidGains::new(
+            per_joint(kp, "kp", nv)?.as_slice(),
+            per_joint(ki, "ki", nv)?.as_slice(),
+            per_joint(kd, "kd", nv)?.as_slice(),
+        )
+        .py()?;
         Self::build(&model.model, gains, integral_limit, limits)
     }
 
@@ -79,12 +93,30 @@ impl PyJointPid {
     /// One step towards `q_d` (and `qd_d`, default zero) `(nv,)`. Parts: `stiffness` = P,
     /// `damping` = D, `feedforward` = I, `gravity` = g(q). Terms: `error`, `integral` `(nv,)`.
     #[pyo3(signature = (q, qd, q_d, *, dt, qd_d=None))]
-    fn update(&mut self, py: Python<'_>, q: &Bound<'_, PyAny>, qd: &Bound<'_, PyAny>, q_d: &Bound<'_, PyAny>, dt: f64, qd_d: Option<&Bound<'_, PyAny>>) -> PyResult<PyControlOutput> {
+    fn update(
+        &mut self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        q_d: &Bound<'_, PyAny>,
+        dt: f64,
+        qd_d: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<PyControlOutput> {
         let nv = self.model.nv();
         let (q, qd) = state_args(q, qd, nv)?;
         let q_d = vector(q_d, "q_d", Some(nv))?;
         let qd_d = per_joint_or(qd_d, "qd_d", nv, 0.0)?;
-        let out = self.law.update(&self.model, &mut self.data, &state(&q, &qd, Wrench::default()), q_d.as_slice(), qd_d.as_slice(), dt).py()?;
+        let out = self
+            .law
+            .update(
+                &self.model,
+                &mut self.data,
+                &state(&q, &qd, Wrench::default()),
+                q_d.as_slice(),
+                qd_d.as_slice(),
+                dt,
+            )
+            .py()?;
         let terms = PyDict::new(py);
         terms.set_item("error", out_vec(py, &out.error.as_slice()[..nv]))?;
         terms.set_item("integral", out_vec(py, &out.integral.as_slice()[..nv]))?;
@@ -119,25 +151,54 @@ pub struct PyAdmittanceFilter {
 impl PyAdmittanceFilter {
     #[new]
     #[pyo3(signature = (*, m, b, k, axes=None))]
-    fn new(m: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, k: &Bound<'_, PyAny>, axes: Option<usize>) -> PyResult<Self> {
+    fn new(
+        m: &Bound<'_, PyAny>,
+        b: &Bound<'_, PyAny>,
+        k: &Bound<'_, PyAny>,
+        axes: Option<usize>,
+    ) -> PyResult<Self> {
         let n = match axes {
             Some(n) => n,
-            None => [m, b, k].iter().filter_map(|o| if o.extract::<f64>().is_ok() { None } else { vector(o, "m", None).ok().map(|v| v.as_slice().len()) }).max().unwrap_or(1),
+            None => [m, b, k]
+                .iter()
+                .filter_map(|o| {
+                    if o.extract::<f64>().is_ok() {
+                        None
+                    } else {
+                        vector(o, "m", None).ok().map(|v| v.as_slice().len())
+                    }
+                })
+                .max()
+                .unwrap_or(1),
         };
-        let (m, b, k) = (per_joint(m, "m", n)?, per_joint(b, "b", n)?, per_joint(k, "k", n)?);
-        Ok(PyAdmittanceFilter { inner: control::AdmittanceFilter::new(m.as_slice(), b.as_slice(), k.as_slice()).py()? })
+        let (m, b, k) = (
+            per_joint(m, "m", n)?,
+            per_joint(b, "b", n)?,
+            per_joint(k, "k", n)?,
+        );
+        Ok(PyAdmittanceFilter {
+            inner: control::AdmittanceFilter::new(m.as_slice(), b.as_slice(), k.as_slice()).py()?,
+        })
     }
 
     /// S2's parametrisation: `k = ω_n² m`, `b = 2 m ω_n ζ` on `axes` axes.
     #[staticmethod]
     #[pyo3(signature = (*, omega_n, zeta, m=1.0, axes=3))]
     fn from_natural_frequency(omega_n: f64, zeta: f64, m: f64, axes: usize) -> PyResult<Self> {
-        Ok(PyAdmittanceFilter { inner: control::AdmittanceFilter::from_natural_frequency(omega_n, zeta, m, axes).py()? })
+        Ok(PyAdmittanceFilter {
+            inner: control::AdmittanceFilter::from_natural_frequency(omega_n, zeta, m, axes)
+                .py()?,
+        })
     }
 
     /// Advance by `dt` under the force `f` `(n,)`; returns the displacement `x` `(n,)`.
     #[pyo3(signature = (f, *, dt))]
-    fn update<'py>(&mut self, py: Python<'py>, f: &Bound<'py, PyAny>, dt: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn update<'py>(
+        &mut self,
+        py: Python<'py>,
+        f: &Bound<'py, PyAny>,
+        dt: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let f = vector(f, "f", Some(self.inner.axes()))?;
         Ok(out_vec(py, self.inner.update(f.as_slice(), dt).py()?))
     }
@@ -163,7 +224,12 @@ impl PyAdmittanceFilter {
     /// Set the state `x`, `v` `(n,)`.
     fn set_state(&mut self, x: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyResult<()> {
         let n = self.inner.axes();
-        self.inner.set_state(vector(x, "x", Some(n))?.as_slice(), vector(v, "v", Some(n))?.as_slice()).py()
+        self.inner
+            .set_state(
+                vector(x, "x", Some(n))?.as_slice(),
+                vector(v, "v", Some(n))?.as_slice(),
+            )
+            .py()
     }
 
     /// Back to rest at zero.
@@ -185,30 +251,66 @@ pub struct PyNullspacePosture {
 impl PyNullspacePosture {
     #[new]
     #[pyo3(signature = (model, *, posture, stiffness, damping, frame=None))]
-    fn new(model: &PyModel, posture: &Bound<'_, PyAny>, stiffness: &Bound<'_, PyAny>, damping: &Bound<'_, PyAny>, frame: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+    fn new(
+        model: &PyModel,
+        posture: &Bound<'_, PyAny>,
+        stiffness: &Bound<'_, PyAny>,
+        damping: &Bound<'_, PyAny>,
+        frame: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
         let m = model.model.clone();
         let nv = m.nv();
         let frame = PyModel::frame_of(&m, frame)?;
-        let inner = control::NullspacePosture::new(&m, frame, vector(posture, "posture", Some(nv))?.as_slice(), per_joint(stiffness, "stiffness", nv)?.as_slice(), per_joint(damping, "damping", nv)?.as_slice()).py()?;
-        Ok(PyNullspacePosture { data: Data::new(&m), model: m, inner })
+        let inner = control::NullspacePosture::new(
+            &m,
+            frame,
+            vector(posture, "posture", Some(nv))?.as_slice(),
+            per_joint(stiffness, "stiffness", nv)?.as_slice(),
+            per_joint(damping, "damping", nv)?.as_slice(),
+        )
+        .py()?;
+        Ok(PyNullspacePosture {
+            data: Data::new(&m),
+            model: m,
+            inner,
+        })
     }
 
     /// The projected posture torque `(nv,)` at `q`, `qd`.
-    fn update<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn update<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd) = state_args(q, qd, self.model.nv())?;
-        let out = self.inner.update(&self.model, &mut self.data, q.as_slice(), qd.as_slice()).py()?;
+        let out = self
+            .inner
+            .update(&self.model, &mut self.data, q.as_slice(), qd.as_slice())
+            .py()?;
         Ok(out_vec(py, &out.tau.as_slice()[..out.nv]))
     }
 
     /// Project any joint torque `tau0` `(nv,)` into the null space at `q`.
-    fn project<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>, tau0: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn project<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        tau0: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let nv = self.model.nv();
         let q = vector(q, "q", Some(nv))?;
         let t = vector(tau0, "tau0", Some(nv))?.joint();
         if !t.iter().all(|x| x.is_finite()) {
-            return Err(crate::errors::raise("NonFiniteError", "`tau0` contains NaN or infinity"));
+            return Err(crate::errors::raise(
+                "NonFiniteError",
+                "`tau0` contains NaN or infinity",
+            ));
         }
-        let out = self.inner.project(&self.model, &mut self.data, q.as_slice(), &t).py()?;
+        let out = self
+            .inner
+            .project(&self.model, &mut self.data, q.as_slice(), &t)
+            .py()?;
         Ok(out_vec(py, &out.as_slice()[..nv]))
     }
 }

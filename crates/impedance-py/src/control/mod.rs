@@ -47,8 +47,18 @@ pub struct PyControlOutput {
 #[pymethods]
 impl PyControlOutput {
     fn __repr__(&self, py: Python<'_>) -> String {
-        let tau = self.tau.bind(py).repr().map_or_else(|_| "?".into(), |r| r.to_string());
-        let keys: Vec<String> = self.terms.bind(py).keys().iter().map(|k| k.to_string()).collect();
+        let tau = self
+            .tau
+            .bind(py)
+            .repr()
+            .map_or_else(|_| "?".into(), |r| r.to_string());
+        let keys: Vec<String> = self
+            .terms
+            .bind(py)
+            .keys()
+            .iter()
+            .map(|k| k.to_string())
+            .collect();
         format!("ControlOutput(tau={tau}, terms=[{}])", keys.join(", "))
     }
 }
@@ -66,7 +76,11 @@ pub(crate) fn flags_dict<'py>(py: Python<'py>, f: &SafetyFlags) -> PyResult<Boun
 }
 
 /// Build the output from the torque parts and the law's terms.
-pub(crate) fn output(py: Python<'_>, t: &TorqueParts, terms: Bound<'_, PyDict>) -> PyResult<PyControlOutput> {
+pub(crate) fn output(
+    py: Python<'_>,
+    t: &TorqueParts,
+    terms: Bound<'_, PyDict>,
+) -> PyResult<PyControlOutput> {
     let n = t.nv;
     let v = |x: &impedance_core::JointVector| out_vec(py, &x.as_slice()[..n]).unbind();
     Ok(PyControlOutput {
@@ -102,11 +116,19 @@ pub(crate) fn wrench_arg(w: Option<&Bound<'_, PyAny>>) -> PyResult<Wrench> {
 }
 
 /// `(q, qd)` of `nv` entries.
-pub(crate) fn state_args(q: &Bound<'_, PyAny>, qd: &Bound<'_, PyAny>, nv: usize) -> PyResult<(crate::convert::Buf, crate::convert::Buf)> {
+pub(crate) fn state_args(
+    q: &Bound<'_, PyAny>,
+    qd: &Bound<'_, PyAny>,
+    nv: usize,
+) -> PyResult<(crate::convert::Buf, crate::convert::Buf)> {
     Ok((vector(q, "q", Some(nv))?, vector(qd, "qd", Some(nv))?))
 }
 
 /// A robot state borrowing `q`, `qd`.
-pub(crate) fn state<'a>(q: &'a crate::convert::Buf, qd: &'a crate::convert::Buf, w: Wrench) -> RobotState<'a> {
+pub(crate) fn state<'a>(
+    q: &'a crate::convert::Buf,
+    qd: &'a crate::convert::Buf,
+    w: Wrench,
+) -> RobotState<'a> {
     RobotState::new(q.as_slice(), qd.as_slice()).with_wrench(w)
 }

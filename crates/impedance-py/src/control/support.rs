@@ -38,7 +38,9 @@ impl PySafetyLimits {
             if v.iter().all(|x| *x > 0.0) {
                 Ok(())
             } else {
-                Err(parameter(format!("`{what}` must be positive (use inf for no limit)")))
+                Err(parameter(format!(
+                    "`{what}` must be positive (use inf for no limit)"
+                )))
             }
         };
         if let Some(e) = effort {
@@ -52,31 +54,54 @@ impl PySafetyLimits {
             s.max_rate = r.joint();
         }
         if max_position_error.is_some() || max_orientation_error.is_some() {
-            s = s.with_error_clipping(max_position_error.unwrap_or(f64::INFINITY), max_orientation_error.unwrap_or(f64::INFINITY)).py()?;
+            s = s
+                .with_error_clipping(
+                    max_position_error.unwrap_or(f64::INFINITY),
+                    max_orientation_error.unwrap_or(f64::INFINITY),
+                )
+                .py()?;
         }
         let policy = match non_finite {
             "safe_torque" => NonFinitePolicy::SafeTorque,
             "error" => NonFinitePolicy::Error,
-            other => return Err(parameter(format!("`non_finite` must be \"safe_torque\" or \"error\", got {other:?}"))),
+            other => {
+                return Err(parameter(format!(
+                    "`non_finite` must be \"safe_torque\" or \"error\", got {other:?}"
+                )))
+            }
         };
-        Ok(PySafetyLimits { inner: s.with_policy(policy), state: SafetyState::default() })
+        Ok(PySafetyLimits {
+            inner: s.with_policy(policy),
+            state: SafetyState::default(),
+        })
     }
 
     /// Rate-limit then saturate `tau` `(nv,)` (remembering it for the next call); returns the
     /// limited torque and the flags.
     #[pyo3(signature = (tau, *, dt))]
-    fn apply<'py>(&mut self, py: Python<'py>, tau: &Bound<'py, PyAny>, dt: f64) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyDict>)> {
+    fn apply<'py>(
+        &mut self,
+        py: Python<'py>,
+        tau: &Bound<'py, PyAny>,
+        dt: f64,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyDict>)> {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(parameter("`dt` must be positive [s]"));
         }
         let t = vector(tau, "tau", Some(self.inner.nv()))?;
         if !t.as_slice().iter().all(|x| x.is_finite()) {
-            return Err(crate::errors::raise("NonFiniteError", "`tau` contains NaN or infinity"));
+            return Err(crate::errors::raise(
+                "NonFiniteError",
+                "`tau` contains NaN or infinity",
+            ));
         }
         let mut j = t.joint();
         let mut flags = SafetyFlags::default();
         self.inner.apply(&mut self.state, &mut j, dt, &mut flags);
-        Ok((out_vec(py, &j.as_slice()[..self.inner.nv()]), flags_dict(py, &flags)?))
+        Ok((
+            out_vec(py, &j.as_slice()[..self.inner.nv()]),
+            flags_dict(py, &flags)?,
+        ))
     }
 
     /// Forget the previous torque (rate limit).
@@ -98,9 +123,15 @@ impl PySafetyLimits {
 }
 
 /// The limits' core value, checked against the controller's joint count.
-pub(crate) fn limits_for(limits: Option<PyRef<'_, PySafetyLimits>>, nv: usize) -> PyResult<Option<control::SafetyLimits>> {
+pub(crate) fn limits_for(
+    limits: Option<PyRef<'_, PySafetyLimits>>,
+    nv: usize,
+) -> PyResult<Option<control::SafetyLimits>> {
     match limits {
-        Some(l) if l.inner.nv() != nv => Err(parameter(format!("`limits` were made for {} joints, the model has {nv}", l.inner.nv()))),
+        Some(l) if l.inner.nv() != nv => Err(parameter(format!(
+            "`limits` were made for {} joints, the model has {nv}",
+            l.inner.nv()
+        ))),
         Some(l) => Ok(Some(l.inner)),
         None => Ok(None),
     }
@@ -119,7 +150,9 @@ impl PyEnergyTank {
     #[new]
     #[pyo3(signature = (*, initial, floor, max, fade=0.0))]
     fn new(initial: f64, floor: f64, max: f64, fade: f64) -> PyResult<Self> {
-        Ok(PyEnergyTank { inner: control::EnergyTank::new(initial, floor, max, fade).py()? })
+        Ok(PyEnergyTank {
+            inner: control::EnergyTank::new(initial, floor, max, fade).py()?,
+        })
     }
 
     /// Current level [J].
@@ -132,11 +165,21 @@ impl PyEnergyTank {
     /// tank below the floor, after adding `dissipated` [W]. Returns the scaled torque and a
     /// report (`energy`, `scale`, `power_out`, `power_in`).
     #[pyo3(signature = (qd, tau_np, *, dissipated, dt))]
-    fn regulate<'py>(&mut self, py: Python<'py>, qd: &Bound<'py, PyAny>, tau_np: &Bound<'py, PyAny>, dissipated: f64, dt: f64) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyDict>)> {
+    fn regulate<'py>(
+        &mut self,
+        py: Python<'py>,
+        qd: &Bound<'py, PyAny>,
+        tau_np: &Bound<'py, PyAny>,
+        dissipated: f64,
+        dt: f64,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyDict>)> {
         let qd = vector(qd, "qd", None)?;
         let tau = vector(tau_np, "tau_np", Some(qd.as_slice().len()))?;
         let mut t = tau.as_slice().to_vec();
-        let r = self.inner.regulate(qd.as_slice(), &mut t, dissipated, dt).py()?;
+        let r = self
+            .inner
+            .regulate(qd.as_slice(), &mut t, dissipated, dt)
+            .py()?;
         let d = PyDict::new(py);
         d.set_item("energy", r.energy)?;
         d.set_item("scale", r.scale)?;
@@ -160,7 +203,13 @@ impl PyEnergyTank {
 /// (sentences, most important first).
 #[pyfunction]
 #[pyo3(signature = (m, d, k, *, dt))]
-pub fn check_gains<'py>(py: Python<'py>, m: &Bound<'py, PyAny>, d: &Bound<'py, PyAny>, k: &Bound<'py, PyAny>, dt: f64) -> PyResult<Bound<'py, PyDict>> {
+pub fn check_gains<'py>(
+    py: Python<'py>,
+    m: &Bound<'py, PyAny>,
+    d: &Bound<'py, PyAny>,
+    k: &Bound<'py, PyAny>,
+    dt: f64,
+) -> PyResult<Bound<'py, PyDict>> {
     let len = |o: &Bound<'_, PyAny>, name: &str| -> PyResult<usize> {
         if o.extract::<f64>().is_ok() {
             Ok(1)
@@ -169,7 +218,11 @@ pub fn check_gains<'py>(py: Python<'py>, m: &Bound<'py, PyAny>, d: &Bound<'py, P
         }
     };
     let n = len(m, "m")?.max(len(d, "d")?).max(len(k, "k")?);
-    let (m, d, k) = (per_joint(m, "m", n)?, per_joint(d, "d", n)?, per_joint(k, "k", n)?);
+    let (m, d, k) = (
+        per_joint(m, "m", n)?,
+        per_joint(d, "d", n)?,
+        per_joint(k, "k", n)?,
+    );
     let r = control::check_gains(m.as_slice(), d.as_slice(), k.as_slice(), dt).py()?;
     let out = PyDict::new(py);
     out.set_item("stable", r.stable)?;
@@ -187,6 +240,12 @@ pub fn check_gains<'py>(py: Python<'py>, m: &Bound<'py, PyAny>, d: &Bound<'py, P
         axes.append(x)?;
     }
     out.set_item("axes", axes)?;
-    out.set_item("findings", r.findings().iter().map(ToString::to_string).collect::<Vec<_>>())?;
+    out.set_item(
+        "findings",
+        r.findings()
+            .iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>(),
+    )?;
     Ok(out)
 }

@@ -23,7 +23,11 @@ fn flatten(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>)
     match v {
         serde_json::Value::Object(m) if prefix != "parameters" => {
             for (k, x) in m {
-                let key = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                let key = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
                 flatten(&key, x, out);
             }
         }
@@ -46,16 +50,24 @@ fn run(args: &[String]) -> Result<(), (u8, String)> {
             Ok(())
         }
         Some("describe") => {
-            let name = args.get(1).ok_or_else(|| usage("describe needs a scenario name"))?;
+            let name = args
+                .get(1)
+                .ok_or_else(|| usage("describe needs a scenario name"))?;
             let info = scenarios::info(name).map_err(|e| (2, e.to_string()))?;
-            println!("{} — {}\n{}\ndefault duration: {} s\nparameters (--set key=value):", info.name, info.paper, info.summary, info.duration);
+            println!(
+                "{} — {}\n{}\ndefault duration: {} s\nparameters (--set key=value):",
+                info.name, info.paper, info.summary, info.duration
+            );
             for p in info.params {
                 println!("  {:<22} = {:<12} {}", p.key, p.default, p.help);
             }
             Ok(())
         }
         Some("run") => {
-            let name = args.get(1).filter(|a| !a.starts_with("--")).ok_or_else(|| usage("run needs a scenario name"))?;
+            let name = args
+                .get(1)
+                .filter(|a| !a.starts_with("--"))
+                .ok_or_else(|| usage("run needs a scenario name"))?;
             let mut options = ScenarioOptions::default();
             let mut sets = Vec::new();
             let mut json = false;
@@ -64,23 +76,37 @@ fn run(args: &[String]) -> Result<(), (u8, String)> {
                 let a = args[i].as_str();
                 let mut value = || -> Result<String, (u8, String)> {
                     i += 1;
-                    args.get(i).cloned().ok_or_else(|| usage(&format!("{a} needs a value")))
+                    args.get(i)
+                        .cloned()
+                        .ok_or_else(|| usage(&format!("{a} needs a value")))
                 };
                 match a {
                     "--json" => json = true,
                     "--out" => options.out = Some(PathBuf::from(value()?)),
                     "--duration" => {
                         let v = value()?;
-                        let d = v.parse::<f64>().ok().filter(|d| *d > 0.0 && d.is_finite()).ok_or_else(|| usage(&format!("--duration: `{v}` is not a positive number of seconds")))?;
+                        let d = v
+                            .parse::<f64>()
+                            .ok()
+                            .filter(|d| *d > 0.0 && d.is_finite())
+                            .ok_or_else(|| {
+                                usage(&format!(
+                                    "--duration: `{v}` is not a positive number of seconds"
+                                ))
+                            })?;
                         options.duration = Some(d);
                     }
                     "--seed" => {
                         let v = value()?;
-                        options.seed = Some(v.parse::<u64>().map_err(|_| usage(&format!("--seed: `{v}` is not a non-negative integer")))?);
+                        options.seed = Some(v.parse::<u64>().map_err(|_| {
+                            usage(&format!("--seed: `{v}` is not a non-negative integer"))
+                        })?);
                     }
                     "--set" => {
                         let v = value()?;
-                        let (k, x) = v.split_once('=').ok_or_else(|| usage(&format!("--set expects key=value, got `{v}`")))?;
+                        let (k, x) = v
+                            .split_once('=')
+                            .ok_or_else(|| usage(&format!("--set expects key=value, got `{v}`")))?;
                         sets.push((k.trim().to_string(), x.trim().to_string()));
                     }
                     other => return Err(usage(&format!("unknown option `{other}`"))),
@@ -95,11 +121,16 @@ fn run(args: &[String]) -> Result<(), (u8, String)> {
             options.stop = Some(stop.clone());
             options.progress = std::io::stderr().is_terminal();
             let metrics = scenarios::run(name, &sets, &options).map_err(|e| match e {
-                SimError::UnknownScenario { .. } | SimError::UnknownKey { .. } | SimError::InvalidValue { .. } => (2, e.to_string()),
+                SimError::UnknownScenario { .. }
+                | SimError::UnknownKey { .. }
+                | SimError::InvalidValue { .. } => (2, e.to_string()),
                 other => (1, other.to_string()),
             })?;
             if json {
-                println!("{}", serde_json::to_string_pretty(&metrics).unwrap_or_default());
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&metrics).unwrap_or_default()
+                );
             } else {
                 let mut rows = Vec::new();
                 flatten("", &metrics, &mut rows);

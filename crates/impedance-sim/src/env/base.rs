@@ -46,8 +46,17 @@ impl BaseLaw {
     pub fn force(&self, x: f64, v: f64) -> f64 {
         match *self {
             BaseLaw::Linear { stiffness, damping } => -stiffness * x - damping * v,
-            BaseLaw::Hardening { stiffness, cubic, damping } => -stiffness * x - cubic * x * x * x - damping * v,
-            BaseLaw::Gap { stiffness, gap, stop_stiffness, damping } => {
+            BaseLaw::Hardening {
+                stiffness,
+                cubic,
+                damping,
+            } => -stiffness * x - cubic * x * x * x - damping * v,
+            BaseLaw::Gap {
+                stiffness,
+                gap,
+                stop_stiffness,
+                damping,
+            } => {
                 let over = (x.abs() - gap).max(0.0);
                 -stiffness * x - stop_stiffness * over * x.signum() - damping * v
             }
@@ -57,15 +66,24 @@ impl BaseLaw {
     fn check(&self) -> Result<()> {
         let ok = match *self {
             BaseLaw::Linear { stiffness, damping } => stiffness > 0.0 && damping >= 0.0,
-            BaseLaw::Hardening { stiffness, cubic, damping } => stiffness > 0.0 && cubic >= 0.0 && damping >= 0.0,
-            BaseLaw::Gap { stiffness, gap, stop_stiffness, damping } => {
-                stiffness > 0.0 && gap >= 0.0 && stop_stiffness > 0.0 && damping >= 0.0
-            }
+            BaseLaw::Hardening {
+                stiffness,
+                cubic,
+                damping,
+            } => stiffness > 0.0 && cubic >= 0.0 && damping >= 0.0,
+            BaseLaw::Gap {
+                stiffness,
+                gap,
+                stop_stiffness,
+                damping,
+            } => stiffness > 0.0 && gap >= 0.0 && stop_stiffness > 0.0 && damping >= 0.0,
         };
         if ok {
             Ok(())
         } else {
-            Err(config("base spring: stiffness must be positive, damping and gap non-negative"))
+            Err(config(
+                "base spring: stiffness must be positive, damping and gap non-negative",
+            ))
         }
     }
 }
@@ -90,11 +108,18 @@ impl BaseSpring {
     /// Invalid law parameters.
     pub fn new(robot: usize, law: BaseLaw) -> Result<Self> {
         law.check()?;
-        Ok(BaseSpring { robot, law, state: (0.0, 0.0), force: 0.0 })
+        Ok(BaseSpring {
+            robot,
+            law,
+            state: (0.0, 0.0),
+            force: 0.0,
+        })
     }
 
     pub(crate) fn apply(&mut self, robot: &SimRobot, world: &mut PhysicsWorld) {
-        let (Some((x, v)), Some((body, axis))) = (robot.mount_state(world), robot.mount()) else { return };
+        let (Some((x, v)), Some((body, axis))) = (robot.mount_state(world), robot.mount()) else {
+            return;
+        };
         self.state = (x, v);
         self.force = self.law.force(x, v);
         let p = world.bodies[body].translation();

@@ -54,13 +54,21 @@ impl Grasp {
         let body = world.insert_body(
             RigidBodyBuilder::dynamic()
                 .pose(pose_glam(&pose))
-                .additional_mass_properties(MassProperties::with_inertia_matrix(rapier3d_f64::math::Vector::ZERO, mass, mat_glam(&inertia)))
+                .additional_mass_properties(MassProperties::with_inertia_matrix(
+                    rapier3d_f64::math::Vector::ZERO,
+                    mass,
+                    mat_glam(&inertia),
+                ))
                 .can_sleep(false),
         );
         let collider = world.insert_collider(
             ColliderBuilder::cuboid(size.x / 2.0, size.y / 2.0, size.z / 2.0)
                 .density(0.0)
-                .collision_groups(InteractionGroups::new(ENV_GROUP, Group::NONE, InteractionTestMode::And)),
+                .collision_groups(InteractionGroups::new(
+                    ENV_GROUP,
+                    Group::NONE,
+                    InteractionTestMode::And,
+                )),
             Some(body),
         );
         let mut joints = Vec::new();
@@ -70,12 +78,21 @@ impl Grasp {
             let frame = robot.model.frame(robot.ee)?;
             let x_body_ee = frame.placement();
             let x_ee_obj = (x_w_body * x_body_ee).inverse() * pose;
-            let joint = FixedJointBuilder::new().local_frame1(pose_glam(&(x_body_ee * x_ee_obj))).local_frame2(Pose::IDENTITY);
+            let joint = FixedJointBuilder::new()
+                .local_frame1(pose_glam(&(x_body_ee * x_ee_obj)))
+                .local_frame2(Pose::IDENTITY);
             let h = world.insert_impulse_joint(ee_body, body, joint);
             joints.push((*index, h, ee_body, x_body_ee));
         }
         let n = joints.len();
-        Ok(Grasp { body, collider, joints, readings: vec![GraspReading::default(); n], acc: vec![GraspReading::default(); n], samples: 0 })
+        Ok(Grasp {
+            body,
+            collider,
+            joints,
+            readings: vec![GraspReading::default(); n],
+            acc: vec![GraspReading::default(); n],
+            samples: 0,
+        })
     }
 
     /// The wrench of each arm (in the order the robots were given), last control period.
@@ -91,7 +108,9 @@ impl Grasp {
     }
 
     pub(crate) fn begin_period(&mut self) {
-        self.acc.iter_mut().for_each(|r| *r = GraspReading::default());
+        self.acc
+            .iter_mut()
+            .for_each(|r| *r = GraspReading::default());
         self.samples = 0;
     }
 
@@ -102,7 +121,9 @@ impl Grasp {
     /// checked against the object's weight in `tests/grasp.rs`).
     pub(crate) fn after_substep(&mut self, world: &PhysicsWorld, dt: f64, iterations: usize) {
         for (k, (_, h, ee_body, x_body_ee)) in self.joints.iter().enumerate() {
-            let Some(j) = world.impulse_joints.get(*h) else { continue };
+            let Some(j) = world.impulse_joints.get(*h) else {
+                continue;
+            };
             let x_w_body = pose_na(world.bodies[*ee_body].position());
             let frame1 = x_w_body * pose_na(&j.data.local_frame1);
             let s = iterations as f64 / dt;
@@ -123,8 +144,10 @@ impl Grasp {
     pub(crate) fn end_period(&mut self) {
         let k = self.samples.max(1) as f64;
         for (r, a) in self.readings.iter_mut().zip(&self.acc) {
-            *r = GraspReading { force: a.force / k, torque: a.torque / k };
+            *r = GraspReading {
+                force: a.force / k,
+                torque: a.torque / k,
+            };
         }
     }
 }
-

@@ -73,15 +73,26 @@ impl PenaltySurface {
     ///
     /// # Errors
     /// Negative gains, a zero normal.
-    pub fn new(name: &str, point: Vector3<f64>, normal: Vector3<f64>, half_size: f64, stiffness: f64, damping: f64) -> Result<Self> {
+    pub fn new(
+        name: &str,
+        point: Vector3<f64>,
+        normal: Vector3<f64>,
+        half_size: f64,
+        stiffness: f64,
+        damping: f64,
+    ) -> Result<Self> {
         if !(stiffness > 0.0 && damping >= 0.0 && half_size > 0.0 && normal.norm() > 1e-9) {
-            return Err(config(format!("surface `{name}`: need k > 0, c ≥ 0, a size and a normal")));
+            return Err(config(format!(
+                "surface `{name}`: need k > 0, c ≥ 0, a size and a normal"
+            )));
         }
         let n = normal.normalize();
         let thickness = 0.5;
         // A cuboid whose local +z face is the surface.
-        let rot = nalgebra::UnitQuaternion::rotation_between(&Vector3::z(), &n)
-            .unwrap_or_else(|| nalgebra::UnitQuaternion::from_scaled_axis(Vector3::x() * core::f64::consts::PI));
+        let rot =
+            nalgebra::UnitQuaternion::rotation_between(&Vector3::z(), &n).unwrap_or_else(|| {
+                nalgebra::UnitQuaternion::from_scaled_axis(Vector3::x() * core::f64::consts::PI)
+            });
         let center = point - n * (thickness / 2.0);
         Ok(PenaltySurface {
             name: name.to_string(),
@@ -117,14 +128,19 @@ impl PenaltySurface {
     /// A point on the surface.
     #[must_use]
     pub fn point(&self) -> Vector3<f64> {
-        self.pose.translation.vector + self.normal * self.shape.as_cuboid().map_or(0.0, |c| c.half_extents.z)
+        self.pose.translation.vector
+            + self.normal * self.shape.as_cuboid().map_or(0.0, |c| c.half_extents.z)
     }
 
     /// Let the surface push the colliders of robot `index`.
     pub fn touch_robot(&mut self, index: usize, robot: &SimRobot, world: &PhysicsWorld) {
         for c in robot.colliders() {
             if let Some(parent) = world.colliders[c.handle].parent() {
-                self.targets.push(Target { robot: Some(index), collider: c.handle, body: parent });
+                self.targets.push(Target {
+                    robot: Some(index),
+                    collider: c.handle,
+                    body: parent,
+                });
             }
         }
     }
@@ -133,13 +149,20 @@ impl PenaltySurface {
     /// vertices (see the type's docs).
     pub fn touch_collider(&mut self, collider: ColliderHandle, world: &PhysicsWorld) {
         if let Some(parent) = world.colliders[collider].parent() {
-            self.targets.push(Target { robot: None, collider, body: parent });
+            self.targets.push(Target {
+                robot: None,
+                collider,
+                body: parent,
+            });
         }
     }
 
     /// The bodies of the objects (not robots) this surface pushes.
     pub(crate) fn object_bodies(&self) -> impl Iterator<Item = RigidBodyHandle> + '_ {
-        self.targets.iter().filter(|t| t.robot.is_none()).map(|t| t.body)
+        self.targets
+            .iter()
+            .filter(|t| t.robot.is_none())
+            .map(|t| t.body)
     }
 
     /// The reading averaged over the last control period.
@@ -167,9 +190,21 @@ impl PenaltySurface {
             points.clear();
             // Objects that are cuboids: every penetrating vertex; anything else: the deepest point.
             match col.shape().as_cuboid().filter(|_| t.robot.is_none()) {
-                Some(cuboid) => self.penetrating_vertices(&pose_na(col.position()), &vec_na(cuboid.half_extents), &mut points),
+                Some(cuboid) => self.penetrating_vertices(
+                    &pose_na(col.position()),
+                    &vec_na(cuboid.half_extents),
+                    &mut points,
+                ),
                 None => {
-                    let Ok(Some(c)) = query::contact(col.position(), col.shape(), &surface_pose, &*self.shape, 0.0) else { continue };
+                    let Ok(Some(c)) = query::contact(
+                        col.position(),
+                        col.shape(),
+                        &surface_pose,
+                        &*self.shape,
+                        0.0,
+                    ) else {
+                        continue;
+                    };
                     if c.dist < 0.0 {
                         points.push(((vec_na(c.point1) + vec_na(c.point2)) * 0.5, -c.dist));
                     }
@@ -208,12 +243,23 @@ impl PenaltySurface {
 
     /// The vertices of the cuboid `half_extents` at `pose` that lie inside the slab, with their
     /// depth below its outer face \[m\].
-    fn penetrating_vertices(&self, pose: &Isometry3<f64>, half_extents: &Vector3<f64>, out: &mut Vec<(Vector3<f64>, f64)>) {
-        let Some(slab) = self.shape.as_cuboid() else { return };
+    fn penetrating_vertices(
+        &self,
+        pose: &Isometry3<f64>,
+        half_extents: &Vector3<f64>,
+        out: &mut Vec<(Vector3<f64>, f64)>,
+    ) {
+        let Some(slab) = self.shape.as_cuboid() else {
+            return;
+        };
         let hs = vec_na(slab.half_extents);
         for k in 0..8 {
             let sign = |bit: usize| if k & bit == 0 { -1.0 } else { 1.0 };
-            let local = Vector3::new(sign(1) * half_extents.x, sign(2) * half_extents.y, sign(4) * half_extents.z);
+            let local = Vector3::new(
+                sign(1) * half_extents.x,
+                sign(2) * half_extents.y,
+                sign(4) * half_extents.z,
+            );
             let p = pose * nalgebra::Point3::from(local);
             let q = self.pose.inverse_transform_point(&p);
             if q.x.abs() <= hs.x && q.y.abs() <= hs.y && q.z.abs() <= hs.z && q.z < hs.z {

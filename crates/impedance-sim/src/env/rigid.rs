@@ -7,20 +7,33 @@ use crate::robot::{SimRobot, ENV_GROUP, ROBOT_GROUP};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
 
-fn slab(point: &Vector3<f64>, normal: &Vector3<f64>, half_size: f64, half_thickness: f64) -> (Isometry3<f64>, ColliderBuilder) {
+fn slab(
+    point: &Vector3<f64>,
+    normal: &Vector3<f64>,
+    half_size: f64,
+    half_thickness: f64,
+) -> (Isometry3<f64>, ColliderBuilder) {
     let n = normal.normalize();
     let rot = UnitQuaternion::rotation_between(&Vector3::z(), &n)
         .unwrap_or_else(|| UnitQuaternion::from_scaled_axis(Vector3::x() * core::f64::consts::PI));
     let pose = Isometry3::from_parts((point - n * half_thickness).into(), rot);
     let c = ColliderBuilder::cuboid(half_size, half_size, half_thickness)
         .friction(0.0)
-        .collision_groups(InteractionGroups::new(ENV_GROUP, ROBOT_GROUP, InteractionTestMode::And));
+        .collision_groups(InteractionGroups::new(
+            ENV_GROUP,
+            ROBOT_GROUP,
+            InteractionTestMode::And,
+        ));
     (pose, c)
 }
 
 /// Sum the contact impulses between `collider` and the robot colliders over one substep:
 /// returns (force on the environment collider's side, contact point).
-fn contact_force(world: &PhysicsWorld, collider: ColliderHandle, dt: f64) -> (Vector3<f64>, Vector3<f64>, bool) {
+fn contact_force(
+    world: &PhysicsWorld,
+    collider: ColliderHandle,
+    dt: f64,
+) -> (Vector3<f64>, Vector3<f64>, bool) {
     let mut f = Vector3::zeros();
     let mut point = Vector3::zeros();
     let mut any = false;
@@ -30,7 +43,11 @@ fn contact_force(world: &PhysicsWorld, collider: ColliderHandle, dt: f64) -> (Ve
         }
         // The impulse pushes collider1 and collider2 apart along the normal from 1 to 2.
         let imp = vec_na(pair.total_impulse());
-        let on_env = if pair.collider1 == collider { -imp } else { imp };
+        let on_env = if pair.collider1 == collider {
+            -imp
+        } else {
+            imp
+        };
         f += on_env / dt;
         if let Some(m) = pair.manifolds().first() {
             if let Some(p) = m.points.first() {
@@ -63,7 +80,13 @@ impl RigidSurface {
     ///
     /// # Errors
     /// A zero normal.
-    pub fn new(world: &mut PhysicsWorld, name: &str, point: Vector3<f64>, normal: Vector3<f64>, half_size: f64) -> Result<Self> {
+    pub fn new(
+        world: &mut PhysicsWorld,
+        name: &str,
+        point: Vector3<f64>,
+        normal: Vector3<f64>,
+        half_size: f64,
+    ) -> Result<Self> {
         if normal.norm() < 1e-9 {
             return Err(config("rigid surface: zero normal"));
         }
@@ -139,9 +162,18 @@ impl SprungPlate {
     ///
     /// # Errors
     /// Non-positive mass or stiffness.
-    pub fn new(world: &mut PhysicsWorld, point: Vector3<f64>, normal: Vector3<f64>, mass: f64, k: f64, c: f64) -> Result<Self> {
+    pub fn new(
+        world: &mut PhysicsWorld,
+        point: Vector3<f64>,
+        normal: Vector3<f64>,
+        mass: f64,
+        k: f64,
+        c: f64,
+    ) -> Result<Self> {
         if !(mass > 0.0 && k > 0.0 && c >= 0.0 && normal.norm() > 1e-9) {
-            return Err(config("sprung plate: need mass > 0, k > 0, c ≥ 0 and a normal"));
+            return Err(config(
+                "sprung plate: need mass > 0, k > 0, c ≥ 0 and a normal",
+            ));
         }
         let n = normal.normalize();
         let (pose, collider) = slab(&point, &n, 0.3, 0.01);
@@ -150,7 +182,11 @@ impl SprungPlate {
         let body = world.insert_body(
             RigidBodyBuilder::dynamic()
                 .pose(pose_glam(&pose))
-                .additional_mass_properties(MassProperties::new(rapier3d_f64::math::Vector::ZERO, mass, rapier3d_f64::math::Vector::new(i, i, i)))
+                .additional_mass_properties(MassProperties::new(
+                    rapier3d_f64::math::Vector::ZERO,
+                    mass,
+                    rapier3d_f64::math::Vector::new(i, i, i),
+                ))
                 .gravity_scale(0.0)
                 .can_sleep(false),
         );
@@ -161,7 +197,16 @@ impl SprungPlate {
             .motor_position(0.0, k, c);
         world.insert_impulse_joint(ground, body, joint);
         let _ = vec_glam(&n);
-        Ok(SprungPlate { collider, body, normal: n, rest: point, reading: ContactReading::default(), acc: Vector3::zeros(), samples: 0, any: false })
+        Ok(SprungPlate {
+            collider,
+            body,
+            normal: n,
+            rest: point,
+            reading: ContactReading::default(),
+            acc: Vector3::zeros(),
+            samples: 0,
+            any: false,
+        })
     }
 
     /// The reading of the last control period (penetration = plate displacement).

@@ -106,7 +106,10 @@ impl FoxgloveTime {
     #[must_use]
     pub fn from_secs(t: f64) -> Self {
         let ns = (t.max(0.0) * 1e9).round() as u64;
-        FoxgloveTime { sec: (ns / 1_000_000_000) as u32, nsec: (ns % 1_000_000_000) as u32 }
+        FoxgloveTime {
+            sec: (ns / 1_000_000_000) as u32,
+            nsec: (ns % 1_000_000_000) as u32,
+        }
     }
 }
 

@@ -7,7 +7,9 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 fn log_err(e: impl std::fmt::Display) -> SimError {
-    SimError::Log { message: e.to_string() }
+    SimError::Log {
+        message: e.to_string(),
+    }
 }
 
 /// An open MCAP file.
@@ -22,7 +24,10 @@ pub struct McapLog {
 
 impl std::fmt::Debug for McapLog {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("McapLog").field("path", &self.path).field("messages", &self.messages).finish()
+        f.debug_struct("McapLog")
+            .field("path", &self.path)
+            .field("messages", &self.messages)
+            .finish()
     }
 }
 
@@ -33,7 +38,10 @@ impl McapLog {
     /// [`SimError::Io`] if the file cannot be created.
     pub fn create(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref().to_path_buf();
-        let file = File::create(&path).map_err(|e| SimError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let file = File::create(&path).map_err(|e| SimError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
         let writer = mcap::WriteOptions::new()
             .compression(None)
             .chunk_size(Some(1 << 20))
@@ -41,7 +49,14 @@ impl McapLog {
             .library("impedance-sim")
             .create(BufWriter::new(file))
             .map_err(log_err)?;
-        Ok(McapLog { writer: Some(writer), path, schemas: BTreeMap::new(), channels: BTreeMap::new(), sequence: 0, messages: 0 })
+        Ok(McapLog {
+            writer: Some(writer),
+            path,
+            schemas: BTreeMap::new(),
+            channels: BTreeMap::new(),
+            sequence: 0,
+            messages: 0,
+        })
     }
 
     /// The file's path.
@@ -60,16 +75,23 @@ impl McapLog {
         if let Some(id) = self.channels.get(topic) {
             return Ok(*id);
         }
-        let w = self.writer.as_mut().ok_or_else(|| log_err("log already finished"))?;
+        let w = self
+            .writer
+            .as_mut()
+            .ok_or_else(|| log_err("log already finished"))?;
         let sid = match self.schemas.get(schema_name) {
             Some(id) => *id,
             None => {
-                let id = w.add_schema(schema_name, "jsonschema", schema.as_bytes()).map_err(log_err)?;
+                let id = w
+                    .add_schema(schema_name, "jsonschema", schema.as_bytes())
+                    .map_err(log_err)?;
                 self.schemas.insert(schema_name.to_string(), id);
                 id
             }
         };
-        let id = w.add_channel(sid, topic, "json", &BTreeMap::new()).map_err(log_err)?;
+        let id = w
+            .add_channel(sid, topic, "json", &BTreeMap::new())
+            .map_err(log_err)?;
         self.channels.insert(topic.to_string(), id);
         Ok(id)
     }
@@ -79,13 +101,28 @@ impl McapLog {
     ///
     /// # Errors
     /// [`SimError::Log`].
-    pub fn write(&mut self, topic: &str, schema_name: &str, schema: &str, t: f64, message: &impl serde::Serialize) -> Result<()> {
+    pub fn write(
+        &mut self,
+        topic: &str,
+        schema_name: &str,
+        schema: &str,
+        t: f64,
+        message: &impl serde::Serialize,
+    ) -> Result<()> {
         let id = self.channel(topic, schema_name, schema)?;
         let data = serde_json::to_vec(message).map_err(log_err)?;
         let ns = (t.max(0.0) * 1e9).round() as u64;
         self.sequence = self.sequence.wrapping_add(1);
-        let header = mcap::records::MessageHeader { channel_id: id, sequence: self.sequence, log_time: ns, publish_time: ns };
-        let w = self.writer.as_mut().ok_or_else(|| log_err("log already finished"))?;
+        let header = mcap::records::MessageHeader {
+            channel_id: id,
+            sequence: self.sequence,
+            log_time: ns,
+            publish_time: ns,
+        };
+        let w = self
+            .writer
+            .as_mut()
+            .ok_or_else(|| log_err("log already finished"))?;
         w.write_to_known_channel(&header, &data).map_err(log_err)?;
         self.messages += 1;
         Ok(())
@@ -126,12 +163,19 @@ pub struct LoggedMessage {
 /// [`SimError::Io`], [`SimError::Log`] for a malformed file.
 pub fn read_messages(path: impl AsRef<Path>) -> Result<Vec<LoggedMessage>> {
     let path = path.as_ref();
-    let bytes = std::fs::read(path).map_err(|e| SimError::Io { path: path.display().to_string(), message: e.to_string() })?;
+    let bytes = std::fs::read(path).map_err(|e| SimError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
     let mut out = Vec::new();
     for m in mcap::MessageStream::new(&bytes).map_err(log_err)? {
         let m = m.map_err(log_err)?;
         let data = serde_json::from_slice(&m.data).map_err(log_err)?;
-        out.push(LoggedMessage { topic: m.channel.topic.clone(), time: m.log_time as f64 * 1e-9, data });
+        out.push(LoggedMessage {
+            topic: m.channel.topic.clone(),
+            time: m.log_time as f64 * 1e-9,
+            data,
+        });
     }
     Ok(out)
 }

@@ -10,7 +10,9 @@ use crate::error::Result;
 use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Controller, Observation, RunOptions};
 use crate::scene::{Scene, SceneConfig};
-use impedance_core::control::{ik_3dof, min_jerk, AdmittanceFilter, Elbow, JointPid, JointPidGains, PidOutput, RobotState};
+use impedance_core::control::{
+    ik_3dof, min_jerk, AdmittanceFilter, Elbow, JointPid, JointPidGains, PidOutput, RobotState,
+};
 use impedance_core::{crba, Data, Model};
 use nalgebra::{Isometry3, Vector3};
 use serde_json::json;
@@ -49,7 +51,10 @@ struct Motion {
 impl Motion {
     fn at(&self, t: f64) -> (Vector3<f64>, Vector3<f64>) {
         let (s, sd, _) = min_jerk(t / self.duration);
-        (self.p0 + (self.p1 - self.p0) * s, (self.p1 - self.p0) * (sd / self.duration))
+        (
+            self.p0 + (self.p1 - self.p0) * s,
+            (self.p1 - self.p0) * (sd / self.duration),
+        )
     }
 }
 
@@ -67,7 +72,11 @@ struct WallController {
 
 impl Controller for WallController {
     fn name(&self) -> &str {
-        if self.admittance.is_some() { "c_ic" } else { "pid_gc" }
+        if self.admittance.is_some() {
+            "c_ic"
+        } else {
+            "pid_gc"
+        }
     }
 
     fn control(&mut self, obs: &Observation, tau: &mut [Vec<f64>]) -> Result<()> {
@@ -90,7 +99,9 @@ impl Controller for WallController {
         };
         self.q_prev = Some(q_d);
         let state = RobotState::new(&r.q, &r.qd);
-        let out = self.pid.update(&self.model, &mut self.data, &state, &q_d, &qd_d, obs.dt)?;
+        let out = self
+            .pid
+            .update(&self.model, &mut self.data, &state, &q_d, &qd_d, obs.dt)?;
         tau[0].copy_from_slice(out.torque.tau());
         self.last = Some(out);
         Ok(())
@@ -120,18 +131,40 @@ fn vec3(v: &[f64]) -> Result<Vector3<f64>> {
     if v.len() == 3 {
         Ok(Vector3::new(v[0], v[1], v[2]))
     } else {
-        Err(crate::error::config("start/end need three comma-separated numbers"))
+        Err(crate::error::config(
+            "start/end need three comma-separated numbers",
+        ))
     }
 }
 
 fn one_run(p: &Params, o: &ScenarioOptions, zeta: Option<f64>, log: bool) -> Result<Outcome> {
     let xml = crate::robots::urdf("beyhan_3dof")?;
-    let motion = Motion { p0: vec3(&p.list("start")?)?, p1: vec3(&p.list("end")?)?, duration: p.f64_min("t_move", 0.0, false)? };
+    let motion = Motion {
+        p0: vec3(&p.list("start")?)?,
+        p1: vec3(&p.list("end")?)?,
+        duration: p.f64_min("t_move", 0.0, false)?,
+    };
     let q0 = ik_3dof(L.0, L.1, L.2, &motion.p0, Elbow::Up)?.to_vec();
-    let mut scene = Scene::new(SceneConfig { solver_iterations: 1, ..SceneConfig::default() })?;
-    scene.add_robot(xml, &RobotOptions { q0: q0.clone(), ..RobotOptions::default() })?;
+    let mut scene = Scene::new(SceneConfig {
+        solver_iterations: 1,
+        ..SceneConfig::default()
+    })?;
+    scene.add_robot(
+        xml,
+        &RobotOptions {
+            q0: q0.clone(),
+            ..RobotOptions::default()
+        },
+    )?;
     let wall_x = p.f64("wall_x")?;
-    scene.add_surface(PenaltySurface::new("wall", Vector3::new(wall_x, 0.0, motion.p0.z), -Vector3::x(), 0.25, p.f64_min("wall_stiffness", 0.0, false)?, p.f64_min("wall_damping", 0.0, true)?)?);
+    scene.add_surface(PenaltySurface::new(
+        "wall",
+        Vector3::new(wall_x, 0.0, motion.p0.z),
+        -Vector3::x(),
+        0.25,
+        p.f64_min("wall_stiffness", 0.0, false)?,
+        p.f64_min("wall_damping", 0.0, true)?,
+    )?);
     let model = scene.robots[0].model.clone();
     let mut data = Data::new(&model);
     // Pole placement on our model: each joint as the inertia M_ii(q0) (armature included).
@@ -141,18 +174,42 @@ fn one_run(p: &Params, o: &ScenarioOptions, zeta: Option<f64>, log: bool) -> Res
     if poles.len() != 3 {
         return Err(crate::error::config("poles: three numbers"));
     }
-    let gains = JointPidGains::pole_placement(&inertia, [poles[0], poles[1], poles[2]])?.with_integral_limit(p.f64_min("integral_limit", 0.0, true)?)?;
+    let gains = JointPidGains::pole_placement(&inertia, [poles[0], poles[1], poles[2]])?
+        .with_integral_limit(p.f64_min("integral_limit", 0.0, true)?)?;
     let pid = JointPid::new(&model, gains)?;
     let admittance = match zeta {
-        Some(z) => Some(AdmittanceFilter::from_natural_frequency(p.f64_min("omega_n", 0.0, false)?, z, p.f64_min("mass", 0.0, false)?, 3)?),
+        Some(z) => Some(AdmittanceFilter::from_natural_frequency(
+            p.f64_min("omega_n", 0.0, false)?,
+            z,
+            p.f64_min("mass", 0.0, false)?,
+            3,
+        )?),
         None => None,
     };
-    let mut ctl = WallController { model, data, pid, admittance, motion, q_prev: None, last: None, x_adm: [0.0; 3], target: Isometry3::identity() };
+    let mut ctl = WallController {
+        model,
+        data,
+        pid,
+        admittance,
+        motion,
+        q_prev: None,
+        last: None,
+        x_adm: [0.0; 3],
+        target: Isometry3::identity(),
+    };
     let (mut t, mut force, mut z_err) = (Vec::new(), Vec::new(), Vec::new());
-    let motion2 = Motion { p0: ctl.motion.p0, p1: ctl.motion.p1, duration: ctl.motion.duration };
+    let motion2 = Motion {
+        p0: ctl.motion.p0,
+        p1: ctl.motion.p1,
+        duration: ctl.motion.duration,
+    };
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
         let r = &s.robots[0];
-        let x = crate::convert::pose_na(s.world.bodies[r.ee_body()].position()) * r.model.frame(r.ee).map(|f| f.placement()).unwrap_or_else(|_| Isometry3::identity());
+        let x = crate::convert::pose_na(s.world.bodies[r.ee_body()].position())
+            * r.model
+                .frame(r.ee)
+                .map(|f| f.placement())
+                .unwrap_or_else(|_| Isometry3::identity());
         let (p_ref, _) = motion2.at(s.time());
         t.push(s.time());
         force.push(s.surfaces[0].reading().normal_force);
@@ -161,8 +218,13 @@ fn one_run(p: &Params, o: &ScenarioOptions, zeta: Option<f64>, log: bool) -> Res
     let opts = o.run_options(INFO.duration, if log { o.out.clone() } else { None });
     run_sim(&mut scene, &mut ctl, &opts, Some(&mut hook))?;
     let contact = force.iter().position(|f| *f > 0.05).unwrap_or(force.len());
-    let z_drift = z_err[contact.min(z_err.len())..].iter().fold(0.0f64, |a, b| a.max(b.abs()));
-    Ok(Outcome { peak_force: max(&force), z_drift })
+    let z_drift = z_err[contact.min(z_err.len())..]
+        .iter()
+        .fold(0.0f64, |a, b| a.max(b.abs()));
+    Ok(Outcome {
+        peak_force: max(&force),
+        z_drift,
+    })
 }
 
 /// The ζ sweep: the arm holds the start pose in free space and, at t = 1 s, a step force
@@ -172,29 +234,79 @@ fn push_run(p: &Params, o: &ScenarioOptions, zeta: f64) -> Result<f64> {
     let xml = crate::robots::urdf("beyhan_3dof")?;
     let p0 = vec3(&p.list("start")?)?;
     let q0 = ik_3dof(L.0, L.1, L.2, &p0, Elbow::Up)?.to_vec();
-    let mut scene = Scene::new(SceneConfig { solver_iterations: 1, ..SceneConfig::default() })?;
-    scene.add_robot(xml, &RobotOptions { q0: q0.clone(), ..RobotOptions::default() })?;
+    let mut scene = Scene::new(SceneConfig {
+        solver_iterations: 1,
+        ..SceneConfig::default()
+    })?;
+    scene.add_robot(
+        xml,
+        &RobotOptions {
+            q0: q0.clone(),
+            ..RobotOptions::default()
+        },
+    )?;
     let model = scene.robots[0].model.clone();
     let mut data = Data::new(&model);
     let m = crba(&model, &mut data, &q0)?.into_owned();
     let poles = p.list("poles")?;
-    let gains = JointPidGains::pole_placement(&[m[(0, 0)], m[(1, 1)], m[(2, 2)]], [poles[0], poles[1], poles[2]])?
-        .with_integral_limit(p.f64_min("integral_limit", 0.0, true)?)?;
-    let (omega, mass, push) = (p.f64_min("omega_n", 0.0, false)?, p.f64_min("mass", 0.0, false)?, p.f64_min("push", 0.0, false)?);
-    let admittance = Some(AdmittanceFilter::from_natural_frequency(omega, zeta, mass, 3)?);
-    let motion = Motion { p0, p1: p0, duration: 1.0 };
-    let mut ctl = WallController { model, data, pid: JointPid::new(&scene.robots[0].model, gains)?, admittance, motion, q_prev: None, last: None, x_adm: [0.0; 3], target: Isometry3::identity() };
+    let gains = JointPidGains::pole_placement(
+        &[m[(0, 0)], m[(1, 1)], m[(2, 2)]],
+        [poles[0], poles[1], poles[2]],
+    )?
+    .with_integral_limit(p.f64_min("integral_limit", 0.0, true)?)?;
+    let (omega, mass, push) = (
+        p.f64_min("omega_n", 0.0, false)?,
+        p.f64_min("mass", 0.0, false)?,
+        p.f64_min("push", 0.0, false)?,
+    );
+    let admittance = Some(AdmittanceFilter::from_natural_frequency(
+        omega, zeta, mass, 3,
+    )?);
+    let motion = Motion {
+        p0,
+        p1: p0,
+        duration: 1.0,
+    };
+    let mut ctl = WallController {
+        model,
+        data,
+        pid: JointPid::new(&scene.robots[0].model, gains)?,
+        admittance,
+        motion,
+        q_prev: None,
+        last: None,
+        x_adm: [0.0; 3],
+        target: Isometry3::identity(),
+    };
     let x_start = scene.ee_pose(0).translation.x;
     let mut peak: f64 = 0.0;
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
         peak = peak.max(x_start - s.ee_pose(0).translation.x);
     };
-    let mut wrapper = crate::runner::FnController(|obs: &Observation, tau: &mut [Vec<f64>]| ctl.control(obs, tau));
+    let mut wrapper = crate::runner::FnController(|obs: &Observation, tau: &mut [Vec<f64>]| {
+        ctl.control(obs, tau)
+    });
     let opts = o.run_options(8.0, None);
     // Apply the push from t = 1 s through the step hook of a first 1-s run, then continue.
-    run_sim(&mut scene, &mut wrapper, &RunOptions { duration: 1.0, ..opts.clone() }, None)?;
+    run_sim(
+        &mut scene,
+        &mut wrapper,
+        &RunOptions {
+            duration: 1.0,
+            ..opts.clone()
+        },
+        None,
+    )?;
     scene.set_external_force(0, Vector3::new(-push, 0.0, 0.0));
-    run_sim(&mut scene, &mut wrapper, &RunOptions { duration: 7.0, ..opts }, Some(&mut hook))?;
+    run_sim(
+        &mut scene,
+        &mut wrapper,
+        &RunOptions {
+            duration: 7.0,
+            ..opts
+        },
+        Some(&mut hook),
+    )?;
     let expected = push / (omega * omega * mass);
     Ok(100.0 * ((peak - expected) / expected).max(0.0))
 }

@@ -15,7 +15,9 @@ use crate::error::{config, Result};
 use crate::robot::{Mount, RobotOptions};
 use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
-use impedance_core::control::{AdaptiveForceOutput, AdaptiveForceParams, AdaptiveForceTracking, RobotState};
+use impedance_core::control::{
+    AdaptiveForceOutput, AdaptiveForceParams, AdaptiveForceTracking, RobotState,
+};
 use impedance_core::spatial::Wrench;
 use impedance_core::{operational_space_inertia, Data, Model, ReferenceFrame};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -83,14 +85,32 @@ impl Controller for Pusher {
 
     fn control(&mut self, obs: &Observation, tau: &mut [Vec<f64>]) -> Result<()> {
         let r = &obs.robots[0];
-        let w = Wrench { force: self.r_bw * r.wrist.force, torque: self.r_bw * r.wrist.torque };
+        let w = Wrench {
+            force: self.r_bw * r.wrist.force,
+            torque: self.r_bw * r.wrist.torque,
+        };
         let state = RobotState::new(&r.q, &r.qd).with_wrench(w);
-        let f_d_world = Vector3::new(if obs.t >= self.t_step { self.force } else { 0.0 }, 0.0, 0.0);
+        let f_d_world = Vector3::new(
+            if obs.t >= self.t_step {
+                self.force
+            } else {
+                0.0
+            },
+            0.0,
+            0.0,
+        );
         let out = if self.tick % self.outer_every == 0 {
             let outer_dt = obs.dt * self.outer_every as f64;
-            self.law.update(&self.model, &mut self.data, &state, &(self.r_bw * f_d_world), outer_dt)?
+            self.law.update(
+                &self.model,
+                &mut self.data,
+                &state,
+                &(self.r_bw * f_d_world),
+                outer_dt,
+            )?
         } else {
-            self.law.update_held(&self.model, &mut self.data, &state, obs.dt)?
+            self.law
+                .update_held(&self.model, &mut self.data, &state, obs.dt)?
         };
         self.tick += 1;
         tau[0].copy_from_slice(out.torque.tau());
@@ -136,12 +156,26 @@ struct RunResult {
 /// The base spring; `moving_mass` \[kg\] is everything the mount carries (its own mass and the arm's).
 fn base_law(p: &Params, name: &str, moving_mass: f64) -> Result<BaseLaw> {
     let stiffness = p.f64_min("base_stiffness", 0.0, false)?;
-    let damping = 2.0 * p.f64_min("base_damping_ratio", 0.0, true)? * (stiffness * moving_mass).sqrt();
+    let damping =
+        2.0 * p.f64_min("base_damping_ratio", 0.0, true)? * (stiffness * moving_mass).sqrt();
     Ok(match name {
         "linear" => BaseLaw::Linear { stiffness, damping },
-        "hardening" => BaseLaw::Hardening { stiffness, cubic: p.f64_min("hardening", 0.0, true)?, damping },
-        "gap" => BaseLaw::Gap { stiffness, gap: p.f64_min("gap", 0.0, true)?, stop_stiffness: p.f64_min("stop_stiffness", 0.0, false)?, damping },
-        other => return Err(config(format!("unknown base {other:?}; expected linear, hardening or gap"))),
+        "hardening" => BaseLaw::Hardening {
+            stiffness,
+            cubic: p.f64_min("hardening", 0.0, true)?,
+            damping,
+        },
+        "gap" => BaseLaw::Gap {
+            stiffness,
+            gap: p.f64_min("gap", 0.0, true)?,
+            stop_stiffness: p.f64_min("stop_stiffness", 0.0, false)?,
+            damping,
+        },
+        other => {
+            return Err(config(format!(
+                "unknown base {other:?}; expected linear, hardening or gap"
+            )))
+        }
     })
 }
 
@@ -156,26 +190,64 @@ impl Cell {
     fn new() -> Result<Self> {
         let xml = crate::robots::urdf("kuka_iiwa14")?;
         let probe = Model::from_urdf_str(xml, Some("ee"))?;
-        Ok(Cell { xml, start: iiwa_ahead(&probe)?, arm_mass: probe.total_mass() })
+        Ok(Cell {
+            xml,
+            start: iiwa_ahead(&probe)?,
+            arm_mass: probe.total_mass(),
+        })
     }
 }
 
 /// The bases of S4 Fig. 5, by name.
 const BASES: [&str; 3] = ["linear", "hardening", "gap"];
 
-fn one_run(p: &Params, o: &ScenarioOptions, cell: &Cell, spec: RunSpec, log: bool) -> Result<RunResult> {
+fn one_run(
+    p: &Params,
+    o: &ScenarioOptions,
+    cell: &Cell,
+    spec: RunSpec,
+    log: bool,
+) -> Result<RunResult> {
     let (xml, s) = (cell.xml, &cell.start);
-    let mut scene = Scene::new(SceneConfig { solver_iterations: 1, dt: p.f64_min("dt", 0.0, false)?, ..SceneConfig::default() })?;
+    let mut scene = Scene::new(SceneConfig {
+        solver_iterations: 1,
+        dt: p.f64_min("dt", 0.0, false)?,
+        ..SceneConfig::default()
+    })?;
     let m_b = p.f64_min("base_mass", 0.0, false)?;
-    let mount = Mount::Prismatic { axis: Vector3::x(), mass: m_b };
-    let r = scene.add_robot(xml, &RobotOptions { base: s.base, q0: s.q0.to_vec(), mount, ..RobotOptions::default() })?;
+    let mount = Mount::Prismatic {
+        axis: Vector3::x(),
+        mass: m_b,
+    };
+    let r = scene.add_robot(
+        xml,
+        &RobotOptions {
+            base: s.base,
+            q0: s.q0.to_vec(),
+            mount,
+            ..RobotOptions::default()
+        },
+    )?;
     let base = base_law(p, spec.base, m_b + cell.arm_mass)?;
     scene.bases.push(BaseSpring::new(r, base)?);
     // The environment's face passes through the start tip, facing the robot (+x).
-    scene.add_surface(PenaltySurface::new("environment", s.tip, Vector3::x(), 0.1, p.f64_min("env_stiffness", 0.0, false)?, p.f64_min("env_damping", 0.0, true)?)?);
+    scene.add_surface(PenaltySurface::new(
+        "environment",
+        s.tip,
+        Vector3::x(),
+        0.1,
+        p.f64_min("env_stiffness", 0.0, false)?,
+        p.f64_min("env_damping", 0.0, true)?,
+    )?);
     let model = scene.robots[r].model.clone();
     let mut data = Data::new(&model);
-    let lambda = operational_space_inertia(&model, &mut data, &s.q0, model.ee_frame(), ReferenceFrame::WorldAligned)?;
+    let lambda = operational_space_inertia(
+        &model,
+        &mut data,
+        &s.q0,
+        model.ee_frame(),
+        ReferenceFrame::WorldAligned,
+    )?;
     let k_r = p.f64_min("k_r", 0.0, false)?;
     let (h0, alpha) = match spec.law {
         Law::Adaptive => (p.f64_min("h0", 0.0, true)?, spec.alpha),
@@ -206,7 +278,17 @@ fn one_run(p: &Params, o: &ScenarioOptions, cell: &Cell, spec: RunSpec, log: boo
         return Err(config("outer_every must be a whole number of periods ≥ 1"));
     }
     let outer_every = outer_every as u64;
-    let mut ctl = Pusher { model, data, law, r_bw: s.base.rotation.inverse(), force, t_step, outer_every, tick: 0, last: None };
+    let mut ctl = Pusher {
+        model,
+        data,
+        law,
+        r_bw: s.base.rotation.inverse(),
+        force,
+        t_step,
+        outer_every,
+        tick: 0,
+        last: None,
+    };
     let (mut t, mut f, mut deflection) = (Vec::new(), Vec::new(), Vec::new());
     let mut hook = |sc: &Scene, _: &Observation, _: &[Vec<f64>]| {
         t.push(sc.time());
@@ -227,7 +309,9 @@ fn one_run(p: &Params, o: &ScenarioOptions, cell: &Cell, spec: RunSpec, log: boo
         max_base_deflection_m: deflection.iter().copied().fold(0.0, f64::max),
         apparent_mass_kg: lambda[(0, 0)],
         base_damping: match base {
-            BaseLaw::Linear { damping, .. } | BaseLaw::Hardening { damping, .. } | BaseLaw::Gap { damping, .. } => damping,
+            BaseLaw::Linear { damping, .. }
+            | BaseLaw::Hardening { damping, .. }
+            | BaseLaw::Gap { damping, .. } => damping,
         },
     })
 }
@@ -237,15 +321,37 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
     if omegas.is_empty() || omegas.iter().any(|w| !(*w > 0.0)) {
         return Err(config("omega_f must list positive bandwidths [rad/s]"));
     }
-    let (alpha, alpha_gap) = (p.f64_min("alpha", 0.0, true)?, p.f64_min("alpha_gap", 0.0, true)?);
+    let (alpha, alpha_gap) = (
+        p.f64_min("alpha", 0.0, true)?,
+        p.f64_min("alpha_gap", 0.0, true)?,
+    );
     let mut specs = Vec::new();
     for name in p.str("bases")?.split(',').map(str::trim) {
-        let base = BASES.iter().copied().find(|b| *b == name).ok_or_else(|| config(format!("unknown base {name:?}; expected linear, hardening or gap")))?;
+        let base = BASES.iter().copied().find(|b| *b == name).ok_or_else(|| {
+            config(format!(
+                "unknown base {name:?}; expected linear, hardening or gap"
+            ))
+        })?;
         for &omega_f in &omegas {
-            specs.push(RunSpec { base, omega_f, alpha, law: Law::Adaptive });
-            specs.push(RunSpec { base, omega_f, alpha: 0.0, law: Law::Baseline });
+            specs.push(RunSpec {
+                base,
+                omega_f,
+                alpha,
+                law: Law::Adaptive,
+            });
+            specs.push(RunSpec {
+                base,
+                omega_f,
+                alpha: 0.0,
+                law: Law::Baseline,
+            });
             if base == "gap" {
-                specs.push(RunSpec { base, omega_f, alpha: alpha_gap, law: Law::Adaptive });
+                specs.push(RunSpec {
+                    base,
+                    omega_f,
+                    alpha: alpha_gap,
+                    law: Law::Adaptive,
+                });
             }
         }
     }

@@ -13,8 +13,8 @@ use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::grasp::decompose;
 use impedance_core::control::{
-    min_jerk, ArmSetup, ClikGains, CooperativeConfig, CooperativeImpedance, CooperativeOutput, ImpedanceParams, JointPidGains,
-    RobotState, TrajectoryPoint,
+    min_jerk, ArmSetup, ClikGains, CooperativeConfig, CooperativeImpedance, CooperativeOutput,
+    ImpedanceParams, JointPidGains, RobotState, TrajectoryPoint,
 };
 use impedance_core::spatial::Twist;
 use impedance_core::{Data, Model, Vector6};
@@ -26,20 +26,76 @@ pub(crate) const INFO: ScenarioInfo = ScenarioInfo {
     paper: "S3 (Caccavale et al., dual-arm six-DOF impedance)",
     summary: "two UR5 hold the S3 box against a compliant surface in the four configurations",
     params: &[
-        Param { key: "surface_stiffness", default: "10000", help: "compliant surface stiffness [N/m] (S3: a wooden plane; value ours)" },
-        Param { key: "surface_damping", default: "200", help: "surface damping [N·s/m]" },
-        Param { key: "surface_offset", default: "0.005", help: "how much higher the surface is than planned [m] (unknown to the controller)" },
-        Param { key: "push", default: "0.011", help: "extra push after contact [m] (S3: 0.011)" },
-        Param { key: "rotation", default: "0.23", help: "object rotation about y during the lift [rad] (S3: 0.23)" },
-        Param { key: "calibration_mm", default: "2", help: "grasp calibration error: arm 2's virtual stick is this much short [mm]" },
-        Param { key: "calibration_rad", default: "0.01", help: "grasp calibration error about x [rad]" },
-        Param { key: "alpha", default: "1.5", help: "α_p = α_o (S3: 1.5)" },
-        Param { key: "kp", default: "4000,4000,2000,300,300,200", help: "joint PID K_P per joint [N·m/rad] (re-tuned for torque control)" },
-        Param { key: "kd", default: "150,150,80,10,10,6", help: "joint PID K_D per joint [N·m·s/rad]" },
-        Param { key: "ki", default: "2000,2000,1000,150,150,100", help: "joint PID K_I per joint [N·m/(rad·s)]" },
-        Param { key: "force_filter_hz", default: "0", help: "first-order low-pass on the wrist F/T sensors [Hz] (0: none)" },
-        Param { key: "configs", default: "position,external,internal,both", help: "which of the four configurations to run (the MCAP log records the last)" },
-        Param { key: "dt", default: "0.001", help: "control and physics period [s]" },
+        Param {
+            key: "surface_stiffness",
+            default: "10000",
+            help: "compliant surface stiffness [N/m] (S3: a wooden plane; value ours)",
+        },
+        Param {
+            key: "surface_damping",
+            default: "200",
+            help: "surface damping [N·s/m]",
+        },
+        Param {
+            key: "surface_offset",
+            default: "0.005",
+            help: "how much higher the surface is than planned [m] (unknown to the controller)",
+        },
+        Param {
+            key: "push",
+            default: "0.011",
+            help: "extra push after contact [m] (S3: 0.011)",
+        },
+        Param {
+            key: "rotation",
+            default: "0.23",
+            help: "object rotation about y during the lift [rad] (S3: 0.23)",
+        },
+        Param {
+            key: "calibration_mm",
+            default: "2",
+            help: "grasp calibration error: arm 2's virtual stick is this much short [mm]",
+        },
+        Param {
+            key: "calibration_rad",
+            default: "0.01",
+            help: "grasp calibration error about x [rad]",
+        },
+        Param {
+            key: "alpha",
+            default: "1.5",
+            help: "α_p = α_o (S3: 1.5)",
+        },
+        Param {
+            key: "kp",
+            default: "4000,4000,2000,300,300,200",
+            help: "joint PID K_P per joint [N·m/rad] (re-tuned for torque control)",
+        },
+        Param {
+            key: "kd",
+            default: "150,150,80,10,10,6",
+            help: "joint PID K_D per joint [N·m·s/rad]",
+        },
+        Param {
+            key: "ki",
+            default: "2000,2000,1000,150,150,100",
+            help: "joint PID K_I per joint [N·m/(rad·s)]",
+        },
+        Param {
+            key: "force_filter_hz",
+            default: "0",
+            help: "first-order low-pass on the wrist F/T sensors [Hz] (0: none)",
+        },
+        Param {
+            key: "configs",
+            default: "position,external,internal,both",
+            help: "which of the four configurations to run (the MCAP log records the last)",
+        },
+        Param {
+            key: "dt",
+            default: "0.001",
+            help: "control and physics period [s]",
+        },
     ],
     duration: 12.0,
 };
@@ -94,9 +150,18 @@ impl Plan {
         let angle = self.rotation * s1;
         let rot = UnitQuaternion::from_scaled_axis(Vector3::y() * angle) * self.start.rotation;
         TrajectoryPoint {
-            pose: Isometry3::from_parts(Translation3::from(self.start.translation.vector + Vector3::new(0.0, 0.0, z)), rot),
-            twist: Twist { linear: Vector3::new(0.0, 0.0, zd), angular: Vector3::y() * self.rotation * s1d },
-            acceleration: Twist { linear: Vector3::new(0.0, 0.0, zdd), angular: Vector3::y() * self.rotation * s1dd },
+            pose: Isometry3::from_parts(
+                Translation3::from(self.start.translation.vector + Vector3::new(0.0, 0.0, z)),
+                rot,
+            ),
+            twist: Twist {
+                linear: Vector3::new(0.0, 0.0, zd),
+                angular: Vector3::y() * self.rotation * s1d,
+            },
+            acceleration: Twist {
+                linear: Vector3::new(0.0, 0.0, zdd),
+                angular: Vector3::y() * self.rotation * s1dd,
+            },
         }
     }
 }
@@ -117,9 +182,17 @@ impl Controller for Cell {
 
     fn control(&mut self, obs: &Observation, tau: &mut [Vec<f64>]) -> Result<()> {
         let reference = self.plan.at(obs.t);
-        let states = [0, 1].map(|k| RobotState::new(&obs.robots[k].q, &obs.robots[k].qd).with_wrench(obs.robots[k].wrist));
+        let states = [0, 1].map(|k| {
+            RobotState::new(&obs.robots[k].q, &obs.robots[k].qd).with_wrench(obs.robots[k].wrist)
+        });
         let [d0, d1] = &mut self.datas;
-        let out = self.law.update([&self.models[0], &self.models[1]], [d0, d1], states, &reference, obs.dt)?;
+        let out = self.law.update(
+            [&self.models[0], &self.models[1]],
+            [d0, d1],
+            states,
+            &reference,
+            obs.dt,
+        )?;
         for (t, o) in tau.iter_mut().zip(&out.torques) {
             t.copy_from_slice(o.tau());
         }
@@ -158,28 +231,71 @@ fn gains(p: &Params) -> Result<JointPidGains> {
     Ok(g.with_integral_limit(40.0)?)
 }
 
-fn one_run(p: &Params, o: &ScenarioOptions, external: bool, internal: bool, log: bool) -> Result<Outcome> {
+fn one_run(
+    p: &Params,
+    o: &ScenarioOptions,
+    external: bool,
+    internal: bool,
+    log: bool,
+) -> Result<Outcome> {
     let xml = crate::robots::urdf("ur5")?;
     let probe = Model::from_urdf_str(xml, Some("ee"))?;
     let object = Isometry3::translation(0.5, 0.0, 0.40);
-    let bases = [Isometry3::translation(0.0, 0.45, 0.0), Isometry3::translation(0.0, -0.45, 0.0)];
-    // End effectors on the ±y faces, tool z into the object.
-    let r1 = Rotation3::from_matrix_unchecked(Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0));
-    let r2 = Rotation3::from_matrix_unchecked(Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0));
-    let ee = [
-        Isometry3::from_parts(Translation3::new(0.5, SIZE[1] / 2.0, 0.40), UnitQuaternion::from_rotation_matrix(&r1)),
-        Isometry3::from_parts(Translation3::new(0.5, -SIZE[1] / 2.0, 0.40), UnitQuaternion::from_rotation_matrix(&r2)),
+    let bases = [
+        Isometry3::translation(0.0, 0.45, 0.0),
+        Isometry3::translation(0.0, -0.45, 0.0),
     ];
-    let q0: Vec<Vec<f64>> = (0..2).map(|k| ik(&probe, &(bases[k].inverse() * ee[k]), &UR5_SEEDS)).collect::<Result<_>>()?;
+    // End effectors on the ±y faces, tool z into the object.
+    let r1 = Rotation3::from_matrix_unchecked(Matrix3::new(
+        1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0,
+    ));
+    let r2 = Rotation3::from_matrix_unchecked(Matrix3::new(
+        1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0,
+    ));
+    let ee = [
+        Isometry3::from_parts(
+            Translation3::new(0.5, SIZE[1] / 2.0, 0.40),
+            UnitQuaternion::from_rotation_matrix(&r1),
+        ),
+        Isometry3::from_parts(
+            Translation3::new(0.5, -SIZE[1] / 2.0, 0.40),
+            UnitQuaternion::from_rotation_matrix(&r2),
+        ),
+    ];
+    let q0: Vec<Vec<f64>> = (0..2)
+        .map(|k| ik(&probe, &(bases[k].inverse() * ee[k]), &UR5_SEEDS))
+        .collect::<Result<_>>()?;
     // Rapier's solver carries the grasp: 4 iterations keep the closed chain to ≈ 1e-6 m.
-    let mut scene = Scene::new(SceneConfig { solver_iterations: 4, dt: p.f64_min("dt", 0.0, false)?, ..SceneConfig::default() })?;
-    scene.set_sensors(crate::scene::SensorConfig { force_filter_hz: p.f64_min("force_filter_hz", 0.0, true)?, ..crate::scene::SensorConfig::default() });
+    let mut scene = Scene::new(SceneConfig {
+        solver_iterations: 4,
+        dt: p.f64_min("dt", 0.0, false)?,
+        ..SceneConfig::default()
+    })?;
+    scene.set_sensors(crate::scene::SensorConfig {
+        force_filter_hz: p.f64_min("force_filter_hz", 0.0, true)?,
+        ..crate::scene::SensorConfig::default()
+    });
     for k in 0..2 {
-        scene.add_robot(xml, &RobotOptions { base: bases[k], q0: q0[k].clone(), ..RobotOptions::default() })?;
+        scene.add_robot(
+            xml,
+            &RobotOptions {
+                base: bases[k],
+                q0: q0[k].clone(),
+                ..RobotOptions::default()
+            },
+        )?;
     }
     let grasp = {
-        let robots: Vec<(usize, &crate::robot::SimRobot)> = (0..2).map(|k| (k, &scene.robots[k])).collect();
-        Grasp::new(&mut scene.world, &robots, MASS, inertia(), Vector3::new(SIZE[0], SIZE[1], SIZE[2]), object)?
+        let robots: Vec<(usize, &crate::robot::SimRobot)> =
+            (0..2).map(|k| (k, &scene.robots[k])).collect();
+        Grasp::new(
+            &mut scene.world,
+            &robots,
+            MASS,
+            inertia(),
+            Vector3::new(SIZE[0], SIZE[1], SIZE[2]),
+            object,
+        )?
     };
     scene.grasp = Some(grasp);
     // The plan lowers the rotated box until its lowest corner reaches the planned height.
@@ -204,10 +320,20 @@ fn one_run(p: &Params, o: &ScenarioOptions, external: bool, internal: bool, log:
     let true_grasp = [object.inverse() * ee[0], object.inverse() * ee[1]];
     let believed = [
         true_grasp[0],
-        Isometry3::from_parts(Translation3::new(0.0, cal_m, 0.0), UnitQuaternion::from_scaled_axis(Vector3::x() * cal_r)) * true_grasp[1],
+        Isometry3::from_parts(
+            Translation3::new(0.0, cal_m, 0.0),
+            UnitQuaternion::from_scaled_axis(Vector3::x() * cal_r),
+        ) * true_grasp[1],
     ];
     let setup = |k: usize| -> Result<ArmSetup> {
-        Ok(ArmSetup { base: bases[k], frame: models[k].ee_frame(), grasp: believed[k], pid: gains(p)?, clik: ClikGains::paper(), internal: internal_params() })
+        Ok(ArmSetup {
+            base: bases[k],
+            frame: models[k].ee_frame(),
+            grasp: believed[k],
+            pid: gains(p)?,
+            clik: ClikGains::paper(),
+            internal: internal_params(),
+        })
     };
     let alpha = p.f64("alpha")?;
     let config = CooperativeConfig {
@@ -220,19 +346,49 @@ fn one_run(p: &Params, o: &ScenarioOptions, external: bool, internal: bool, log:
         internal_on: internal,
     };
     let law = CooperativeImpedance::new([&models[0], &models[1]], [setup(0)?, setup(1)?], config)?;
-    let plan = Plan { start: object, rotation, lift, descent, push: p.f64_min("push", 0.0, true)? };
-    let mut cell = Cell { datas: [Data::new(&models[0]), Data::new(&models[1])], models, law, plan, last: None, desired: None };
+    let plan = Plan {
+        start: object,
+        rotation,
+        lift,
+        descent,
+        push: p.f64_min("push", 0.0, true)?,
+    };
+    let mut cell = Cell {
+        datas: [Data::new(&models[0]), Data::new(&models[1])],
+        models,
+        law,
+        plan,
+        last: None,
+        desired: None,
+    };
     let plan_copy = Plan { ..cell.plan };
-    let (mut t, mut f_env, mut m_env, mut f_int, mut m_int, mut e_pos) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut t, mut f_env, mut m_env, mut f_int, mut m_int, mut e_pos) = (
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+    );
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
-        let g = s.grasp.as_ref().map(|g| g.pose(&s.world)).unwrap_or_else(Isometry3::identity);
+        let g = s
+            .grasp
+            .as_ref()
+            .map(|g| g.pose(&s.world))
+            .unwrap_or_else(Isometry3::identity);
         let c = s.surfaces[0].reading();
         t.push(s.time());
         f_env.push(c.force.norm());
-        m_env.push(if c.in_contact { (c.point - g.translation.vector).cross(&c.force).norm() } else { 0.0 });
+        m_env.push(if c.in_contact {
+            (c.point - g.translation.vector).cross(&c.force).norm()
+        } else {
+            0.0
+        });
         // Internal wrench from the true sticks (ground truth of the squeeze).
         let (a, b) = (s.wrist_wrench_true(0), s.wrist_wrench_true(1));
-        let r: Vec<Vector3<f64>> = (0..2).map(|k| s.ee_pose(k).translation.vector - g.translation.vector).collect();
+        let r: Vec<Vector3<f64>> = (0..2)
+            .map(|k| s.ee_pose(k).translation.vector - g.translation.vector)
+            .collect();
         let d = decompose(&r[0], &r[1], &a.to_vector6(), &b.to_vector6());
         f_int.push(d.internal.fixed_rows::<3>(0).norm());
         m_int.push(d.internal.fixed_rows::<3>(3).norm());
@@ -254,12 +410,26 @@ fn one_run(p: &Params, o: &ScenarioOptions, external: bool, internal: bool, log:
 }
 
 pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
-    let all = [("position", false, false), ("external", true, false), ("internal", false, true), ("both", true, true)];
-    let wanted: Vec<String> = p.str("configs")?.split(',').map(|w| w.trim().to_string()).collect();
+    let all = [
+        ("position", false, false),
+        ("external", true, false),
+        ("internal", false, true),
+        ("both", true, true),
+    ];
+    let wanted: Vec<String> = p
+        .str("configs")?
+        .split(',')
+        .map(|w| w.trim().to_string())
+        .collect();
     if let Some(bad) = wanted.iter().find(|w| !all.iter().any(|(n, _, _)| n == *w)) {
-        return Err(crate::error::config(format!("unknown configuration {bad:?}; expected position, external, internal or both")));
+        return Err(crate::error::config(format!(
+            "unknown configuration {bad:?}; expected position, external, internal or both"
+        )));
     }
-    let chosen: Vec<_> = all.iter().filter(|(n, _, _)| wanted.iter().any(|w| w == n)).collect();
+    let chosen: Vec<_> = all
+        .iter()
+        .filter(|(n, _, _)| wanted.iter().any(|w| w == n))
+        .collect();
     let mut configs = serde_json::Map::new();
     for (i, (name, ext, int)) in chosen.iter().enumerate() {
         // The MCAP log (--out) records the last configuration run.

@@ -10,9 +10,13 @@ use crate::error::{config, Result};
 use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
-use impedance_core::control::{CartesianImpedance, CartesianImpedanceGains, PoseReference, RobotState};
+use impedance_core::control::{
+    CartesianImpedance, CartesianImpedanceGains, PoseReference, RobotState,
+};
 use impedance_core::spring::SpatialSpring;
-use impedance_core::{frame_placement, operational_space_inertia, Data, Matrix6, Model, ReferenceFrame};
+use impedance_core::{
+    frame_placement, operational_space_inertia, Data, Matrix6, Model, ReferenceFrame,
+};
 use nalgebra::{Isometry3, Vector3};
 use serde_json::json;
 
@@ -21,16 +25,56 @@ pub(crate) const INFO: ScenarioInfo = ScenarioInfo {
     paper: "S4 §II-A (Roveda et al. 2019, impedance mass identification)",
     summary: "chirp 0–5.5 Hz on the impedance set-point along x; H1 FRF → f_N → M_r = K_r/(2πf_N)²",
     params: &[
-        Param { key: "k_r", default: "500,2500,5000", help: "impedance stiffnesses K_r,x [N/m] (S4 Table 1)" },
-        Param { key: "h_r", default: "0.5", help: "damping ratio: D_r,x = 2 h_r √(K_r M_r) with M_r from the model (S4: 0.5)" },
-        Param { key: "f_max", default: "5.5", help: "chirp end frequency [Hz] (S4: 0–5.5 Hz)" },
-        Param { key: "chirp_time", default: "40", help: "chirp duration [s] (ours), followed by 3 s at rest" },
-        Param { key: "amplitude", default: "0.005", help: "chirp amplitude [m] (ours)" },
-        Param { key: "k_hold", default: "20000", help: "stiffness holding y and z [N/m] (ours: \"held stiff\")" },
-        Param { key: "k_rot", default: "1000", help: "rotational stiffness [N·m/rad] (ours)" },
-        Param { key: "d_hold", default: "400", help: "damping on y and z [N·s/m]" },
-        Param { key: "d_rot", default: "20", help: "rotational damping [N·m·s/rad]" },
-        Param { key: "joint_damping", default: "0", help: "joint damping [N·m·s/rad] (adds damping, not stiffness)" },
+        Param {
+            key: "k_r",
+            default: "500,2500,5000",
+            help: "impedance stiffnesses K_r,x [N/m] (S4 Table 1)",
+        },
+        Param {
+            key: "h_r",
+            default: "0.5",
+            help: "damping ratio: D_r,x = 2 h_r √(K_r M_r) with M_r from the model (S4: 0.5)",
+        },
+        Param {
+            key: "f_max",
+            default: "5.5",
+            help: "chirp end frequency [Hz] (S4: 0–5.5 Hz)",
+        },
+        Param {
+            key: "chirp_time",
+            default: "40",
+            help: "chirp duration [s] (ours), followed by 3 s at rest",
+        },
+        Param {
+            key: "amplitude",
+            default: "0.005",
+            help: "chirp amplitude [m] (ours)",
+        },
+        Param {
+            key: "k_hold",
+            default: "20000",
+            help: "stiffness holding y and z [N/m] (ours: \"held stiff\")",
+        },
+        Param {
+            key: "k_rot",
+            default: "1000",
+            help: "rotational stiffness [N·m/rad] (ours)",
+        },
+        Param {
+            key: "d_hold",
+            default: "400",
+            help: "damping on y and z [N·s/m]",
+        },
+        Param {
+            key: "d_rot",
+            default: "20",
+            help: "rotational damping [N·m·s/rad]",
+        },
+        Param {
+            key: "joint_damping",
+            default: "0",
+            help: "joint damping [N·m·s/rad] (adds damping, not stiffness)",
+        },
     ],
     duration: 43.0,
 };
@@ -69,9 +113,19 @@ impl Controller for Shaker {
         let x0 = self.setpoint(obs.t);
         let mut target = self.start;
         target.translation.vector.x += x0;
-        let x = frame_placement(&self.model, &mut self.data, &r.q, self.model.ee_frame())?.translation.vector.x - self.start.translation.vector.x;
+        let x = frame_placement(&self.model, &mut self.data, &r.q, self.model.ee_frame())?
+            .translation
+            .vector
+            .x
+            - self.start.translation.vector.x;
         self.record.push((x0, x));
-        let out = self.law.update(&self.model, &mut self.data, &RobotState::new(&r.q, &r.qd), &PoseReference::from(target), obs.dt)?;
+        let out = self.law.update(
+            &self.model,
+            &mut self.data,
+            &RobotState::new(&r.q, &r.qd),
+            &PoseReference::from(target),
+            obs.dt,
+        )?;
         tau[0].copy_from_slice(out.torque.tau());
         Ok(())
     }
@@ -92,20 +146,48 @@ struct Identified {
     dc_gain: f64,
 }
 
-fn identify(p: &Params, o: &ScenarioOptions, xml: &str, s: &IiwaAhead, k_r: f64, log: bool) -> Result<Identified> {
-    let mut scene = Scene::new(SceneConfig { solver_iterations: 1, ..SceneConfig::default() })?;
-    let r = scene.add_robot(xml, &RobotOptions { base: s.base, q0: s.q0.to_vec(), ..RobotOptions::default() })?;
+fn identify(
+    p: &Params,
+    o: &ScenarioOptions,
+    xml: &str,
+    s: &IiwaAhead,
+    k_r: f64,
+    log: bool,
+) -> Result<Identified> {
+    let mut scene = Scene::new(SceneConfig {
+        solver_iterations: 1,
+        ..SceneConfig::default()
+    })?;
+    let r = scene.add_robot(
+        xml,
+        &RobotOptions {
+            base: s.base,
+            q0: s.q0.to_vec(),
+            ..RobotOptions::default()
+        },
+    )?;
     let model = scene.robots[r].model.clone();
     let mut data = Data::new(&model);
     let ee = model.ee_frame();
-    let lambda = operational_space_inertia(&model, &mut data, &s.q0, ee, ReferenceFrame::WorldAligned)?;
+    let lambda =
+        operational_space_inertia(&model, &mut data, &s.q0, ee, ReferenceFrame::WorldAligned)?;
     let m_held = lambda[(0, 0)];
     let m_free = lambda.try_inverse().map_or(f64::NAN, |li| 1.0 / li[(0, 0)]);
     // The same without our URDF's armature (rotor inertia), for comparison with S4's robot.
     let bare = model.with_armature(&vec![0.0; model.nv()])?;
-    let m_bare = operational_space_inertia(&bare, &mut Data::new(&bare), &s.q0, ee, ReferenceFrame::WorldAligned)?[(0, 0)];
-    let (k_hold, k_rot) = (p.f64_min("k_hold", 0.0, false)?, p.f64_min("k_rot", 0.0, false)?);
-    let spring = SpatialSpring::diagonal(Vector3::new(k_r, k_hold, k_hold), Vector3::repeat(k_rot))?;
+    let m_bare = operational_space_inertia(
+        &bare,
+        &mut Data::new(&bare),
+        &s.q0,
+        ee,
+        ReferenceFrame::WorldAligned,
+    )?[(0, 0)];
+    let (k_hold, k_rot) = (
+        p.f64_min("k_hold", 0.0, false)?,
+        p.f64_min("k_rot", 0.0, false)?,
+    );
+    let spring =
+        SpatialSpring::diagonal(Vector3::new(k_r, k_hold, k_hold), Vector3::repeat(k_rot))?;
     let mut d = Matrix6::zeros();
     d[(0, 0)] = 2.0 * p.f64_min("h_r", 0.0, true)? * (k_r * m_held).sqrt();
     let d_hold = p.f64_min("d_hold", 0.0, true)?;
@@ -114,11 +196,18 @@ fn identify(p: &Params, o: &ScenarioOptions, xml: &str, s: &IiwaAhead, k_r: f64,
     for i in 3..6 {
         d[(i, i)] = d_rot;
     }
-    let gains = CartesianImpedanceGains::new(spring, &vec![p.f64_min("joint_damping", 0.0, true)?; model.nv()])?.with_cartesian_damping(d)?;
+    let gains = CartesianImpedanceGains::new(
+        spring,
+        &vec![p.f64_min("joint_damping", 0.0, true)?; model.nv()],
+    )?
+    .with_cartesian_damping(d)?;
     let dt = scene.config.dt;
     let law = CartesianImpedance::new_checked(&model, &mut data, ee, gains, &s.q0, dt)?;
     let start = frame_placement(&model, &mut data, &s.q0, ee)?;
-    let (f_max, chirp_time) = (p.f64_min("f_max", 0.0, false)?, p.f64_min("chirp_time", 0.0, false)?);
+    let (f_max, chirp_time) = (
+        p.f64_min("f_max", 0.0, false)?,
+        p.f64_min("chirp_time", 0.0, false)?,
+    );
     let mut shaker = Shaker {
         model,
         data,
@@ -134,10 +223,21 @@ fn identify(p: &Params, o: &ScenarioOptions, xml: &str, s: &IiwaAhead, k_r: f64,
     run_sim(&mut scene, &mut shaker, &opts, None)?;
     let (u, y): (Vec<f64>, Vec<f64>) = shaker.record.iter().copied().unzip();
     let frf = h1_estimate(&u, &y, dt, f_max);
-    let f_n = quadrature_frequency(&frf)
-        .ok_or_else(|| config(format!("K_r = {k_r}: the FRF phase never reaches −90° below {f_max} Hz")))?;
+    let f_n = quadrature_frequency(&frf).ok_or_else(|| {
+        config(format!(
+            "K_r = {k_r}: the FRF phase never reaches −90° below {f_max} Hz"
+        ))
+    })?;
     let dc_gain = low_frequency_gain(&frf, 0.3);
-    Ok(Identified { k_r, f_n, m_est: k_r / (2.0 * core::f64::consts::PI * f_n).powi(2), m_held, m_free, m_bare, dc_gain })
+    Ok(Identified {
+        k_r,
+        f_n,
+        m_est: k_r / (2.0 * core::f64::consts::PI * f_n).powi(2),
+        m_held,
+        m_free,
+        m_bare,
+        dc_gain,
+    })
 }
 
 pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {

@@ -9,8 +9,8 @@ use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{
-    CartesianImpedance, CartesianImpedanceGains, CartesianOutput, DlsIk, JointPid, JointPidGains, PoseReference, RobotState,
-    TransformTrajectory,
+    CartesianImpedance, CartesianImpedanceGains, CartesianOutput, DlsIk, JointPid, JointPidGains,
+    PoseReference, RobotState, TransformTrajectory,
 };
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{frame_placement, Data, Matrix6, Model};
@@ -20,29 +20,90 @@ use serde_json::json;
 pub(crate) const INFO: ScenarioInfo = ScenarioInfo {
     name: "kinova-wall",
     paper: "S0 (MathWorks, Kinova Gen3 Cartesian impedance)",
-    summary: "Gen3 tip driven 5 cm into a 500 N/m skin 10 cm beyond home; S0 reports ≈ 1 cm and < 6 N",
+    summary:
+        "Gen3 tip driven 5 cm into a 500 N/m skin 10 cm beyond home; S0 reports ≈ 1 cm and < 6 N",
     params: &[
-        Param { key: "controller", default: "impedance", help: "impedance (S0's law) or joint-pd (stiff joint-position PD + gravity)" },
-        Param { key: "k_t", default: "125", help: "translational stiffness K_t [N/m] (isotropic)" },
-        Param { key: "k_o", default: "10", help: "rotational stiffness K_o [N·m/rad] (isotropic)" },
-        Param { key: "joint_damping", default: "5", help: "joint damping D_n [N·m·s/rad] on every joint (stable thanks to the armature)" },
-        Param { key: "cartesian_damping", default: "0", help: "translational Cartesian damping [N·s/m] (0: off)" },
-        Param { key: "wall_stiffness", default: "500", help: "skin stiffness [N/m] (S0: 500)" },
-        Param { key: "wall_damping", default: "0.1", help: "skin damping [N·s/m] (S0: 0.1)" },
-        Param { key: "wall_offset", default: "0.10", help: "wall distance beyond the home tip along x [m] (S0: 0.1)" },
-        Param { key: "ingress", default: "0.05", help: "goal depth inside the wall [m] (S0: depthOfIngress = 0.05)" },
-        Param { key: "t_start", default: "0.5", help: "trajectory start [s] (S0: 0.5)" },
-        Param { key: "t_end", default: "2.0", help: "trajectory end [s] (S0: 2)" },
-        Param { key: "pd_kp", default: "400", help: "joint-pd stiffness [N·m/rad]" },
-        Param { key: "pd_kd", default: "20", help: "joint-pd damping [N·m·s/rad]" },
-        Param { key: "solver_iterations", default: "1", help: "Rapier solver iterations (no rigid contact here)" },
+        Param {
+            key: "controller",
+            default: "impedance",
+            help: "impedance (S0's law) or joint-pd (stiff joint-position PD + gravity)",
+        },
+        Param {
+            key: "k_t",
+            default: "125",
+            help: "translational stiffness K_t [N/m] (isotropic)",
+        },
+        Param {
+            key: "k_o",
+            default: "10",
+            help: "rotational stiffness K_o [N·m/rad] (isotropic)",
+        },
+        Param {
+            key: "joint_damping",
+            default: "5",
+            help: "joint damping D_n [N·m·s/rad] on every joint (stable thanks to the armature)",
+        },
+        Param {
+            key: "cartesian_damping",
+            default: "0",
+            help: "translational Cartesian damping [N·s/m] (0: off)",
+        },
+        Param {
+            key: "wall_stiffness",
+            default: "500",
+            help: "skin stiffness [N/m] (S0: 500)",
+        },
+        Param {
+            key: "wall_damping",
+            default: "0.1",
+            help: "skin damping [N·s/m] (S0: 0.1)",
+        },
+        Param {
+            key: "wall_offset",
+            default: "0.10",
+            help: "wall distance beyond the home tip along x [m] (S0: 0.1)",
+        },
+        Param {
+            key: "ingress",
+            default: "0.05",
+            help: "goal depth inside the wall [m] (S0: depthOfIngress = 0.05)",
+        },
+        Param {
+            key: "t_start",
+            default: "0.5",
+            help: "trajectory start [s] (S0: 0.5)",
+        },
+        Param {
+            key: "t_end",
+            default: "2.0",
+            help: "trajectory end [s] (S0: 2)",
+        },
+        Param {
+            key: "pd_kp",
+            default: "400",
+            help: "joint-pd stiffness [N·m/rad]",
+        },
+        Param {
+            key: "pd_kd",
+            default: "20",
+            help: "joint-pd damping [N·m·s/rad]",
+        },
+        Param {
+            key: "solver_iterations",
+            default: "1",
+            help: "Rapier solver iterations (no rigid contact here)",
+        },
     ],
     duration: 6.0,
 };
 
 enum Law {
     Impedance(Box<CartesianImpedance>),
-    JointPd { pid: Box<JointPid>, q0: Vec<f64>, q1: Vec<f64> },
+    JointPd {
+        pid: Box<JointPid>,
+        q0: Vec<f64>,
+        q1: Vec<f64>,
+    },
 }
 
 struct WallController {
@@ -69,15 +130,29 @@ impl Controller for WallController {
         self.target = point.pose;
         match &mut self.law {
             Law::Impedance(c) => {
-                let out = c.update(&self.model, &mut self.data, &state, &PoseReference::from(point), obs.dt)?;
+                let out = c.update(
+                    &self.model,
+                    &mut self.data,
+                    &state,
+                    &PoseReference::from(point),
+                    obs.dt,
+                )?;
                 tau[0].copy_from_slice(out.torque.tau());
                 self.last = Some(out);
             }
             Law::JointPd { pid, q0, q1 } => {
                 // Joint-space interpolation with the same time scaling as the pose.
                 let frac = interpolation_fraction(&self.traj, obs.t);
-                let q_d: Vec<f64> = q0.iter().zip(q1.iter()).map(|(a, b)| a + frac.0 * (b - a)).collect();
-                let qd_d: Vec<f64> = q0.iter().zip(q1.iter()).map(|(a, b)| frac.1 * (b - a)).collect();
+                let q_d: Vec<f64> = q0
+                    .iter()
+                    .zip(q1.iter())
+                    .map(|(a, b)| a + frac.0 * (b - a))
+                    .collect();
+                let qd_d: Vec<f64> = q0
+                    .iter()
+                    .zip(q1.iter())
+                    .map(|(a, b)| frac.1 * (b - a))
+                    .collect();
                 let out = pid.update(&self.model, &mut self.data, &state, &q_d, &qd_d, obs.dt)?;
                 tau[0].copy_from_slice(out.torque.tau());
             }
@@ -110,15 +185,30 @@ fn interpolation_fraction(traj: &TransformTrajectory, t: f64) -> (f64, f64) {
     let d = traj.end().translation.vector - traj.start().translation.vector;
     let p = traj.sample(t);
     let n2 = d.norm_squared().max(1e-300);
-    ((p.pose.translation.vector - traj.start().translation.vector).dot(&d) / n2, p.twist.linear.dot(&d) / n2)
+    (
+        (p.pose.translation.vector - traj.start().translation.vector).dot(&d) / n2,
+        p.twist.linear.dot(&d) / n2,
+    )
 }
 
 pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
     let xml = crate::robots::urdf("kinova_gen3")?;
-    let q_home: Vec<f64> = [0.0, 15.0, 180.0, -130.0, 0.0, 55.0, 90.0].iter().map(|d: &f64| d.to_radians()).collect();
-    let cfg = SceneConfig { solver_iterations: p.usize("solver_iterations")?.max(1), ..SceneConfig::default() };
+    let q_home: Vec<f64> = [0.0, 15.0, 180.0, -130.0, 0.0, 55.0, 90.0]
+        .iter()
+        .map(|d: &f64| d.to_radians())
+        .collect();
+    let cfg = SceneConfig {
+        solver_iterations: p.usize("solver_iterations")?.max(1),
+        ..SceneConfig::default()
+    };
     let mut scene = Scene::new(cfg)?;
-    let r = scene.add_robot(xml, &RobotOptions { q0: q_home.clone(), ..RobotOptions::default() })?;
+    let r = scene.add_robot(
+        xml,
+        &RobotOptions {
+            q0: q_home.clone(),
+            ..RobotOptions::default()
+        },
+    )?;
     let model = scene.robots[r].model.clone();
     let ee = model.ee_frame();
     let mut data = Data::new(&model);
@@ -128,29 +218,66 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
     let k_wall = p.f64_min("wall_stiffness", 0.0, false)?;
     let c_wall = p.f64_min("wall_damping", 0.0, true)?;
     let wall_point = x_home.translation.vector + Vector3::new(offset, 0.0, 0.0);
-    scene.add_surface(PenaltySurface::new("skin", wall_point, -Vector3::x(), 0.5, k_wall, c_wall)?);
+    scene.add_surface(PenaltySurface::new(
+        "skin",
+        wall_point,
+        -Vector3::x(),
+        0.5,
+        k_wall,
+        c_wall,
+    )?);
     let mut goal = x_home;
     goal.translation.vector.x += offset + ingress;
     let traj = TransformTrajectory::new(x_home, goal, p.f64("t_start")?, p.f64("t_end")?)?;
     let controller_kind = p.choice("controller", &["impedance", "joint-pd"])?;
     let law = if controller_kind == "impedance" {
-        let spring = SpatialSpring::diagonal(Vector3::repeat(p.f64_min("k_t", 0.0, true)?), Vector3::repeat(p.f64_min("k_o", 0.0, true)?))?;
+        let spring = SpatialSpring::diagonal(
+            Vector3::repeat(p.f64_min("k_t", 0.0, true)?),
+            Vector3::repeat(p.f64_min("k_o", 0.0, true)?),
+        )?;
         let cd = p.f64_min("cartesian_damping", 0.0, true)?;
         let mut dc = Matrix6::zeros();
         for i in 0..3 {
             dc[(i, i)] = cd;
         }
-        let gains = CartesianImpedanceGains::new(spring, &vec![p.f64_min("joint_damping", 0.0, true)?; model.nv()])?.with_cartesian_damping(dc)?;
+        let gains = CartesianImpedanceGains::new(
+            spring,
+            &vec![p.f64_min("joint_damping", 0.0, true)?; model.nv()],
+        )?
+        .with_cartesian_damping(dc)?;
         let c = CartesianImpedance::new_checked(&model, &mut data, ee, gains, &q_home, cfg.dt)?;
         Law::Impedance(Box::new(c))
     } else {
-        let ik = DlsIk { max_iterations: 500, ..DlsIk::default() };
-        let sol = ik.solve(&model, &mut data, ee, &goal, &q_home).map_err(|_| config("joint-pd: the goal pose has no IK solution"))?;
-        let (kp, kd) = (p.f64_min("pd_kp", 0.0, false)?, p.f64_min("pd_kd", 0.0, true)?);
-        let gains = JointPidGains::new(&vec![kp; model.nv()], &vec![0.0; model.nv()], &vec![kd; model.nv()])?;
-        Law::JointPd { pid: Box::new(JointPid::new(&model, gains)?), q0: q_home.clone(), q1: sol.q.as_slice()[..model.nv()].to_vec() }
+        let ik = DlsIk {
+            max_iterations: 500,
+            ..DlsIk::default()
+        };
+        let sol = ik
+            .solve(&model, &mut data, ee, &goal, &q_home)
+            .map_err(|_| config("joint-pd: the goal pose has no IK solution"))?;
+        let (kp, kd) = (
+            p.f64_min("pd_kp", 0.0, false)?,
+            p.f64_min("pd_kd", 0.0, true)?,
+        );
+        let gains = JointPidGains::new(
+            &vec![kp; model.nv()],
+            &vec![0.0; model.nv()],
+            &vec![kd; model.nv()],
+        )?;
+        Law::JointPd {
+            pid: Box::new(JointPid::new(&model, gains)?),
+            q0: q_home.clone(),
+            q1: sol.q.as_slice()[..model.nv()].to_vec(),
+        }
     };
-    let mut controller = WallController { model: model.clone(), data, law, traj, last: None, target: x_home };
+    let mut controller = WallController {
+        model: model.clone(),
+        data,
+        law,
+        traj,
+        last: None,
+        target: x_home,
+    };
     let (mut t, mut force, mut depth) = (Vec::new(), Vec::new(), Vec::new());
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
         let c = s.surfaces[0].reading();
@@ -159,11 +286,20 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         depth.push(c.penetration);
     };
     let duration = o.duration.unwrap_or(INFO.duration);
-    let report = run_sim(&mut scene, &mut controller, &o.run_options(duration, o.out.clone()), Some(&mut hook))?;
+    let report = run_sim(
+        &mut scene,
+        &mut controller,
+        &o.run_options(duration, o.out.clone()),
+        Some(&mut hook),
+    )?;
     let from = (report.time - 0.5).max(0.0);
     let f_ss = mean_after(&t, &force, from);
     let d_ss = mean_after(&t, &depth, from);
-    let residual = if f_ss > 0.0 { 100.0 * (f_ss - k_wall * d_ss).abs() / f_ss } else { f64::NAN };
+    let residual = if f_ss > 0.0 {
+        100.0 * (f_ss - k_wall * d_ss).abs() / f_ss
+    } else {
+        f64::NAN
+    };
     Ok(json!({
         "scenario": INFO.name,
         "controller": controller_kind,

@@ -57,7 +57,13 @@ pub struct ScenarioOptions {
 impl ScenarioOptions {
     /// Run options for one simulation of `duration` \[s\], logging to `log` if given.
     pub(crate) fn run_options(&self, duration: f64, log: Option<PathBuf>) -> RunOptions {
-        RunOptions { duration: self.duration.unwrap_or(duration), log, progress: self.progress, stop: self.stop.clone(), ..RunOptions::default() }
+        RunOptions {
+            duration: self.duration.unwrap_or(duration),
+            log,
+            progress: self.progress,
+            stop: self.stop.clone(),
+            ..RunOptions::default()
+        }
     }
 }
 
@@ -65,7 +71,11 @@ type Runner = fn(&Params, &ScenarioOptions) -> Result<serde_json::Value>;
 
 fn registry() -> Vec<(ScenarioInfo, Runner)> {
     vec![
-        (one_dof::INFO, one_dof::run as Runner), (kinova_wall::INFO, kinova_wall::run as Runner), (ur5_tracking::INFO, ur5_tracking::run as Runner), (beyhan_wall::INFO, beyhan_wall::run as Runner), (dual_arm::INFO, dual_arm::run as Runner),
+        (one_dof::INFO, one_dof::run as Runner),
+        (kinova_wall::INFO, kinova_wall::run as Runner),
+        (ur5_tracking::INFO, ur5_tracking::run as Runner),
+        (beyhan_wall::INFO, beyhan_wall::run as Runner),
+        (dual_arm::INFO, dual_arm::run as Runner),
         (compliant_base::INFO, compliant_base::run as Runner),
         (frf_mass::INFO, frf_mass::run as Runner),
     ]
@@ -86,18 +96,28 @@ pub fn info(name: &str) -> Result<ScenarioInfo> {
         .into_iter()
         .map(|(i, _)| i)
         .find(|i| i.name == name)
-        .ok_or_else(|| SimError::UnknownScenario { name: name.into(), valid: list().iter().map(|i| i.name.to_string()).collect() })
+        .ok_or_else(|| SimError::UnknownScenario {
+            name: name.into(),
+            valid: list().iter().map(|i| i.name.to_string()).collect(),
+        })
 }
 
 /// Run scenario `name` with `--set` overrides `sets`; returns its metrics object.
 ///
 /// # Errors
 /// Unknown scenario, keys or values; simulation errors (divergence, …).
-pub fn run(name: &str, sets: &[(String, String)], options: &ScenarioOptions) -> Result<serde_json::Value> {
+pub fn run(
+    name: &str,
+    sets: &[(String, String)],
+    options: &ScenarioOptions,
+) -> Result<serde_json::Value> {
     let (info, runner) = registry()
         .into_iter()
         .find(|(i, _)| i.name == name)
-        .ok_or_else(|| SimError::UnknownScenario { name: name.into(), valid: list().iter().map(|i| i.name.to_string()).collect() })?;
+        .ok_or_else(|| SimError::UnknownScenario {
+            name: name.into(),
+            valid: list().iter().map(|i| i.name.to_string()).collect(),
+        })?;
     let params = Params::new(info.params, sets)?;
     runner(&params, options)
 }

@@ -17,14 +17,46 @@ pub(crate) const INFO: ScenarioInfo = ScenarioInfo {
     paper: "S0 (1-DOF impedance example)",
     summary: "mass–spring–damper impedance with a random disturbance: sweeps of K_c and D_c",
     params: &[
-        Param { key: "mass", default: "1.0", help: "moving mass m [kg] (S0 gives none)" },
-        Param { key: "k_c_sweep", default: "25,50,100,200,400", help: "stiffnesses of the K_c sweep [N/m]" },
-        Param { key: "d_c", default: "10", help: "damping during the K_c sweep [N·s/m]" },
-        Param { key: "d_c_sweep", default: "20,10,5,2.5,1.25", help: "dampings of the D_c sweep [N·s/m]" },
-        Param { key: "k_c", default: "100", help: "stiffness during the D_c sweep [N/m]" },
-        Param { key: "step", default: "0.1", help: "set-point step X_d [m] at t = 0.5 s" },
-        Param { key: "disturbance_std", default: "5", help: "disturbance standard deviation [N] (large against 1 kg)" },
-        Param { key: "disturbance_hold", default: "0.01", help: "disturbance hold time [s] (100 Hz band)" },
+        Param {
+            key: "mass",
+            default: "1.0",
+            help: "moving mass m [kg] (S0 gives none)",
+        },
+        Param {
+            key: "k_c_sweep",
+            default: "25,50,100,200,400",
+            help: "stiffnesses of the K_c sweep [N/m]",
+        },
+        Param {
+            key: "d_c",
+            default: "10",
+            help: "damping during the K_c sweep [N·s/m]",
+        },
+        Param {
+            key: "d_c_sweep",
+            default: "20,10,5,2.5,1.25",
+            help: "dampings of the D_c sweep [N·s/m]",
+        },
+        Param {
+            key: "k_c",
+            default: "100",
+            help: "stiffness during the D_c sweep [N/m]",
+        },
+        Param {
+            key: "step",
+            default: "0.1",
+            help: "set-point step X_d [m] at t = 0.5 s",
+        },
+        Param {
+            key: "disturbance_std",
+            default: "5",
+            help: "disturbance standard deviation [N] (large against 1 kg)",
+        },
+        Param {
+            key: "disturbance_hold",
+            default: "0.01",
+            help: "disturbance hold time [s] (100 Hz band)",
+        },
     ],
     duration: 10.0,
 };
@@ -57,8 +89,18 @@ struct Cell {
 }
 
 fn one_run(c: Cell, k: f64, d: f64, o: &ScenarioOptions, log: bool) -> Result<Outcome> {
-    let Cell { mass, step, std, hold, seed } = c;
-    let mut scene = Scene::new(SceneConfig { gravity: Vector3::zeros(), solver_iterations: 1, ..SceneConfig::default() })?;
+    let Cell {
+        mass,
+        step,
+        std,
+        hold,
+        seed,
+    } = c;
+    let mut scene = Scene::new(SceneConfig {
+        gravity: Vector3::zeros(),
+        solver_iterations: 1,
+        ..SceneConfig::default()
+    })?;
     scene.add_robot(&slider(mass), &RobotOptions::default())?;
     let law = OneDofImpedance::new(k, d)?;
     let mut disturbance = RandomDisturbance::new(seed, std, hold)?;
@@ -80,9 +122,17 @@ fn one_run(c: Cell, k: f64, d: f64, o: &ScenarioOptions, log: bool) -> Result<Ou
     let rms = (e.iter().map(|x| x * x).sum::<f64>() / e.len().max(1) as f64).sqrt();
     // Vibration: spread of the error once the step has settled (t > 2 s).
     let mean = mean_after(&t, &e, 2.0);
-    let late: Vec<f64> = t.iter().zip(&e).filter(|(ti, _)| **ti >= 2.0).map(|(_, x)| (x - mean) * (x - mean)).collect();
+    let late: Vec<f64> = t
+        .iter()
+        .zip(&e)
+        .filter(|(ti, _)| **ti >= 2.0)
+        .map(|(_, x)| (x - mean) * (x - mean))
+        .collect();
     let vibration = (late.iter().sum::<f64>() / late.len().max(1) as f64).sqrt();
-    Ok(Outcome { rms_error: rms, vibration })
+    Ok(Outcome {
+        rms_error: rms,
+        vibration,
+    })
 }
 
 pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
@@ -93,7 +143,13 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
     let seed = o.seed.unwrap_or(1);
     let d_fixed = p.f64_min("d_c", 0.0, true)?;
     let k_fixed = p.f64_min("k_c", 0.0, true)?;
-    let cell = Cell { mass, step, std, hold, seed };
+    let cell = Cell {
+        mass,
+        step,
+        std,
+        hold,
+        seed,
+    };
     let mut by_k = Vec::new();
     for (i, k) in p.list("k_c_sweep")?.into_iter().enumerate() {
         // The same disturbance sequence in every run (same seed): only the gains change.
@@ -105,8 +161,14 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         let out = one_run(cell, k_fixed, d, o, false)?;
         by_d.push(json!({"d_c": d, "oscillation_amplitude_m": r6(out.vibration)}));
     }
-    let err: Vec<f64> = by_k.iter().map(|v| v["rms_error_m"].as_f64().unwrap_or(f64::NAN)).collect();
-    let vib: Vec<f64> = by_d.iter().map(|v| v["oscillation_amplitude_m"].as_f64().unwrap_or(f64::NAN)).collect();
+    let err: Vec<f64> = by_k
+        .iter()
+        .map(|v| v["rms_error_m"].as_f64().unwrap_or(f64::NAN))
+        .collect();
+    let vib: Vec<f64> = by_d
+        .iter()
+        .map(|v| v["oscillation_amplitude_m"].as_f64().unwrap_or(f64::NAN))
+        .collect();
     Ok(json!({
         "scenario": INFO.name,
         "rms_error_by_kc": by_k,

@@ -26,20 +26,34 @@ impl Params {
     /// # Errors
     /// [`SimError::UnknownKey`] for a key that is not declared.
     pub fn new(declared: &'static [Param], sets: &[(String, String)]) -> Result<Self> {
-        let mut values: BTreeMap<&'static str, String> = declared.iter().map(|p| (p.key, p.default.to_string())).collect();
+        let mut values: BTreeMap<&'static str, String> = declared
+            .iter()
+            .map(|p| (p.key, p.default.to_string()))
+            .collect();
         for (k, v) in sets {
             match declared.iter().find(|p| p.key == k) {
                 Some(p) => {
                     values.insert(p.key, v.clone());
                 }
-                None => return Err(SimError::UnknownKey { key: k.clone(), valid: declared.iter().map(|p| p.key.to_string()).collect() }),
+                None => {
+                    return Err(SimError::UnknownKey {
+                        key: k.clone(),
+                        valid: declared.iter().map(|p| p.key.to_string()).collect(),
+                    })
+                }
             }
         }
         Ok(Params { values })
     }
 
     fn raw(&self, key: &str) -> Result<&str> {
-        self.values.get(key).map(String::as_str).ok_or_else(|| SimError::UnknownKey { key: key.into(), valid: self.values.keys().map(|k| k.to_string()).collect() })
+        self.values
+            .get(key)
+            .map(String::as_str)
+            .ok_or_else(|| SimError::UnknownKey {
+                key: key.into(),
+                valid: self.values.keys().map(|k| k.to_string()).collect(),
+            })
     }
 
     /// A string value.
@@ -59,7 +73,11 @@ impl Params {
         if choices.contains(&v) {
             Ok(v.to_string())
         } else {
-            Err(SimError::InvalidValue { key: key.into(), value: v.into(), reason: format!("one of: {}", choices.join(", ")) })
+            Err(SimError::InvalidValue {
+                key: key.into(),
+                value: v.into(),
+                reason: format!("one of: {}", choices.join(", ")),
+            })
         }
     }
 
@@ -69,7 +87,15 @@ impl Params {
     /// [`SimError::InvalidValue`].
     pub fn f64(&self, key: &str) -> Result<f64> {
         let v = self.raw(key)?;
-        v.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| SimError::InvalidValue { key: key.into(), value: v.into(), reason: "a finite number".into() })
+        v.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| SimError::InvalidValue {
+                key: key.into(),
+                value: v.into(),
+                reason: "a finite number".into(),
+            })
     }
 
     /// A number with a lower bound.
@@ -82,7 +108,11 @@ impl Params {
             Ok(x)
         } else {
             let op = if inclusive { "≥" } else { ">" };
-            Err(SimError::InvalidValue { key: key.into(), value: x.to_string(), reason: format!("must be {op} {min}") })
+            Err(SimError::InvalidValue {
+                key: key.into(),
+                value: x.to_string(),
+                reason: format!("must be {op} {min}"),
+            })
         }
     }
 
@@ -95,7 +125,11 @@ impl Params {
         v.split(',')
             .map(|s| s.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
             .collect::<Option<Vec<f64>>>()
-            .ok_or_else(|| SimError::InvalidValue { key: key.into(), value: v.into(), reason: "comma-separated numbers".into() })
+            .ok_or_else(|| SimError::InvalidValue {
+                key: key.into(),
+                value: v.into(),
+                reason: "comma-separated numbers".into(),
+            })
     }
 
     /// A non-negative integer.
@@ -104,12 +138,23 @@ impl Params {
     /// [`SimError::InvalidValue`].
     pub fn usize(&self, key: &str) -> Result<usize> {
         let v = self.raw(key)?;
-        v.trim().parse::<usize>().map_err(|_| SimError::InvalidValue { key: key.into(), value: v.into(), reason: "a non-negative integer".into() })
+        v.trim()
+            .parse::<usize>()
+            .map_err(|_| SimError::InvalidValue {
+                key: key.into(),
+                value: v.into(),
+                reason: "a non-negative integer".into(),
+            })
     }
 
     /// Every value, for the metrics' `parameters` entry.
     #[must_use]
     pub fn to_json(&self) -> serde_json::Value {
-        serde_json::Value::Object(self.values.iter().map(|(k, v)| ((*k).to_string(), serde_json::Value::String(v.clone()))).collect())
+        serde_json::Value::Object(
+            self.values
+                .iter()
+                .map(|(k, v)| ((*k).to_string(), serde_json::Value::String(v.clone())))
+                .collect(),
+        )
     }
 }

@@ -3,7 +3,11 @@
 /// Mean of `v` over the samples whose time is ≥ `from` (`t` and `v` aligned).
 #[must_use]
 pub fn mean_after(t: &[f64], v: &[f64], from: f64) -> f64 {
-    let (s, n) = t.iter().zip(v).filter(|(ti, _)| **ti >= from).fold((0.0, 0usize), |(s, n), (_, x)| (s + x, n + 1));
+    let (s, n) = t
+        .iter()
+        .zip(v)
+        .filter(|(ti, _)| **ti >= from)
+        .fold((0.0, 0usize), |(s, n), (_, x)| (s + x, n + 1));
     if n == 0 {
         f64::NAN
     } else {
@@ -33,18 +37,33 @@ pub fn r6(x: f64) -> f64 {
 ///
 /// # Errors
 /// [`crate::SimError::InvalidConfig`] if no seed converges.
-pub fn ik(model: &impedance_core::Model, target: &nalgebra::Isometry3<f64>, seeds: &[&[f64]]) -> crate::Result<Vec<f64>> {
+pub fn ik(
+    model: &impedance_core::Model,
+    target: &nalgebra::Isometry3<f64>,
+    seeds: &[&[f64]],
+) -> crate::Result<Vec<f64>> {
     let mut data = impedance_core::Data::new(model);
-    let solver = impedance_core::control::DlsIk { max_iterations: 2000, ..impedance_core::control::DlsIk::default() };
+    let solver = impedance_core::control::DlsIk {
+        max_iterations: 2000,
+        ..impedance_core::control::DlsIk::default()
+    };
     seeds
         .iter()
-        .find_map(|s| solver.solve(model, &mut data, model.ee_frame(), target, s).ok())
+        .find_map(|s| {
+            solver
+                .solve(model, &mut data, model.ee_frame(), target, s)
+                .ok()
+        })
         .map(|s| s.q.as_slice()[..model.nv()].to_vec())
         .ok_or_else(|| crate::error::config(format!("no IK solution for {target}")))
 }
 
 /// The UR5 seeds that reach the scenarios' poses.
-pub const UR5_SEEDS: [&[f64]; 3] = [&[0.0, -1.2, 1.5, -1.9, -1.57, 0.0], &[0.5, -1.0, 1.2, -1.7, -1.57, 0.3], &[-0.5, -1.4, 1.8, -2.0, 1.57, 0.0]];
+pub const UR5_SEEDS: [&[f64]; 3] = [
+    &[0.0, -1.2, 1.5, -1.9, -1.57, 0.0],
+    &[0.5, -1.0, 1.2, -1.7, -1.57, 0.3],
+    &[-0.5, -1.4, 1.8, -2.0, 1.57, 0.0],
+];
 
 /// The iiwa 14 start of the S4 scenarios: the robot faces world −x (base yawed by π), its tip
 /// 0.6 m ahead of the base at 0.45 m height with the tool (the `ee` frame's x axis) pointing
@@ -65,11 +84,25 @@ pub struct IiwaAhead {
 /// No IK solution (a changed model).
 pub fn iiwa_ahead(model: &impedance_core::Model) -> crate::Result<IiwaAhead> {
     use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-    let base = Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&Vector3::z_axis(), core::f64::consts::PI));
-    let target = Isometry3::from_parts(Translation3::new(0.6, 0.0, 0.45), UnitQuaternion::identity());
-    let seeds: [&[f64]; 3] = [&[0.0, 0.6, 0.0, -1.3, 0.0, -0.9, 0.0], &[0.0, 0.3, 0.0, -1.6, 0.0, 1.2, 0.0], &[0.2, 0.8, -0.2, -1.0, 0.1, 0.5, 0.0]];
+    let base = Isometry3::from_parts(
+        Translation3::identity(),
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), core::f64::consts::PI),
+    );
+    let target = Isometry3::from_parts(
+        Translation3::new(0.6, 0.0, 0.45),
+        UnitQuaternion::identity(),
+    );
+    let seeds: [&[f64]; 3] = [
+        &[0.0, 0.6, 0.0, -1.3, 0.0, -0.9, 0.0],
+        &[0.0, 0.3, 0.0, -1.6, 0.0, 1.2, 0.0],
+        &[0.2, 0.8, -0.2, -1.0, 0.1, 0.5, 0.0],
+    ];
     let q = ik(model, &target, &seeds)?;
     let mut q0 = [0.0; 7];
     q0.copy_from_slice(&q);
-    Ok(IiwaAhead { q0, base, tip: base * target.translation.vector })
+    Ok(IiwaAhead {
+        q0,
+        base,
+        tip: base * target.translation.vector,
+    })
 }

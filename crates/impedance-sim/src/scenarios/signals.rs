@@ -18,12 +18,29 @@ pub struct StepFigures {
 #[must_use]
 pub fn step_figures(t: &[f64], y: &[f64], t0: f64, target: f64) -> StepFigures {
     let s = target.signum();
-    let after: Vec<(f64, f64)> = t.iter().zip(y).filter(|(ti, _)| **ti >= t0).map(|(ti, yi)| (*ti, yi * s)).collect();
+    let after: Vec<(f64, f64)> = t
+        .iter()
+        .zip(y)
+        .filter(|(ti, _)| **ti >= t0)
+        .map(|(ti, yi)| (*ti, yi * s))
+        .collect();
     let goal = target.abs();
-    let peak = after.iter().map(|(_, v)| *v).fold(f64::NEG_INFINITY, f64::max);
-    let first = |level: f64| after.iter().find(|(_, v)| *v >= level).map_or(f64::NAN, |(ti, _)| *ti);
+    let peak = after
+        .iter()
+        .map(|(_, v)| *v)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let first = |level: f64| {
+        after
+            .iter()
+            .find(|(_, v)| *v >= level)
+            .map_or(f64::NAN, |(ti, _)| *ti)
+    };
     let t_end = t.last().copied().unwrap_or(0.0);
-    let tail: Vec<f64> = after.iter().filter(|(ti, _)| *ti >= t_end - 1.0).map(|(_, v)| (v - goal).abs()).collect();
+    let tail: Vec<f64> = after
+        .iter()
+        .filter(|(ti, _)| *ti >= t_end - 1.0)
+        .map(|(_, v)| (v - goal).abs())
+        .collect();
     StepFigures {
         overshoot_pct: 100.0 * ((peak - goal) / goal).max(0.0),
         rise_time_s: first(0.9 * goal) - first(0.1 * goal),
@@ -113,7 +130,11 @@ pub fn h1_estimate(u: &[f64], y: &[f64], dt: f64, f_max: f64) -> Vec<FrfPoint> {
             }
             // S_uy = conj(U)·Y, S_uu = |U|².
             let suu = (ur * ur + ui * ui).max(1e-300);
-            FrfPoint { f_hz: k as f64 / (n as f64 * dt), re: (ur * yr + ui * yi) / suu, im: (ur * yi - ui * yr) / suu }
+            FrfPoint {
+                f_hz: k as f64 / (n as f64 * dt),
+                re: (ur * yr + ui * yi) / suu,
+                im: (ur * yi - ui * yr) / suu,
+            }
         })
         .collect()
 }
@@ -128,14 +149,19 @@ pub fn quadrature_frequency(points: &[FrfPoint]) -> Option<f64> {
     let target = -core::f64::consts::FRAC_PI_2;
     points.windows(2).find_map(|w| {
         let (a, b) = (phase(&w[0]), phase(&w[1]));
-        (a > target && b <= target && a - b < PI).then(|| w[0].f_hz + (a - target) / (a - b) * (w[1].f_hz - w[0].f_hz))
+        (a > target && b <= target && a - b < PI)
+            .then(|| w[0].f_hz + (a - target) / (a - b) * (w[1].f_hz - w[0].f_hz))
     })
 }
 
 /// The DC gain: `|H|` averaged over the bins below `f_max` \[Hz\].
 #[must_use]
 pub fn low_frequency_gain(points: &[FrfPoint], f_max: f64) -> f64 {
-    let g: Vec<f64> = points.iter().filter(|p| p.f_hz <= f_max).map(FrfPoint::gain).collect();
+    let g: Vec<f64> = points
+        .iter()
+        .filter(|p| p.f_hz <= f_max)
+        .map(FrfPoint::gain)
+        .collect();
     g.iter().sum::<f64>() / g.len().max(1) as f64
 }
 
@@ -152,14 +178,22 @@ mod tests {
         let t: Vec<f64> = (0..8000).map(|k| k as f64 * dt).collect();
         let mut y = vec![0.0; t.len()];
         for k in 1..t.len() {
-            y[k] = if t[k] >= 0.5 { y[k - 1] + a * (-15.0 - y[k - 1]) } else { 0.0 };
+            y[k] = if t[k] >= 0.5 {
+                y[k - 1] + a * (-15.0 - y[k - 1])
+            } else {
+                0.0
+            };
         }
         let bw = step_bandwidth_hz(&t, &y, 0.5, -15.0, 10.0);
         assert!((bw - omega / (2.0 * PI)).abs() < 0.01, "{bw}");
         let s = step_figures(&t, &y, 0.5, -15.0);
         assert!(s.overshoot_pct < 1e-9 && s.steady_error < 1e-6);
         // 10–90 % rise of a first-order lag: ln 9 / ω.
-        assert!((s.rise_time_s - 9f64.ln() / omega).abs() < 2.0 * dt, "{}", s.rise_time_s);
+        assert!(
+            (s.rise_time_s - 9f64.ln() / omega).abs() < 2.0 * dt,
+            "{}",
+            s.rise_time_s
+        );
     }
 
     /// H1 of a mass–spring–damper driven through its spring by a 0–5.5 Hz chirp (then held
@@ -175,7 +209,11 @@ mod tests {
         let rate = 5.5 / (n as f64 * dt);
         for i in 0..n + rest {
             let t = i as f64 * dt;
-            let r = if i < n { 0.01 * (PI * rate * t * t).sin() } else { 0.0 };
+            let r = if i < n {
+                0.01 * (PI * rate * t * t).sin()
+            } else {
+                0.0
+            };
             v += (k * (r - x) - c * v) / m * dt;
             x += v * dt;
             u.push(r);
@@ -184,9 +222,15 @@ mod tests {
         let h = h1_estimate(&u, &y, dt, 5.5);
         let f_n = (k / m).sqrt() / (2.0 * PI);
         // Near f_n the phase is −90° and |H| = 1/(2ζ).
-        let near = h.iter().min_by(|a, b| (a.f_hz - f_n).abs().total_cmp(&(b.f_hz - f_n).abs())).unwrap();
+        let near = h
+            .iter()
+            .min_by(|a, b| (a.f_hz - f_n).abs().total_cmp(&(b.f_hz - f_n).abs()))
+            .unwrap();
         assert!((near.gain() - 1.0 / (2.0 * zeta)).abs() < 0.02, "{near:?}");
-        assert!(near.im < 0.0 && near.re.abs() < 0.05 * near.im.abs(), "{near:?}");
+        assert!(
+            near.im < 0.0 && near.re.abs() < 0.05 * near.im.abs(),
+            "{near:?}"
+        );
         let f_q = quadrature_frequency(&h).unwrap();
         assert!((f_q - f_n).abs() / f_n < 0.003, "{f_q} vs {f_n}");
         assert!((low_frequency_gain(&h, 0.3) - 1.0).abs() < 0.01);
@@ -195,9 +239,14 @@ mod tests {
         assert!((m_est - m).abs() / m < 0.01, "{m_est}");
         // A 1 ms delay on the output moves it by about ζ ω_n τ ≈ 1 %, as documented.
         let lag = 10; // samples of 0.1 ms
-        let delayed: Vec<f64> = std::iter::repeat_n(0.0, lag).chain(y[..y.len() - lag].iter().copied()).collect();
+        let delayed: Vec<f64> = std::iter::repeat_n(0.0, lag)
+            .chain(y[..y.len() - lag].iter().copied())
+            .collect();
         let f_d = quadrature_frequency(&h1_estimate(&u, &delayed, dt, 5.5)).unwrap();
         let shift = (f_q - f_d) / f_q;
-        assert!(shift > 0.0 && shift < 1.5 * zeta * 2.0 * PI * f_n * 1e-3, "{shift}");
+        assert!(
+            shift > 0.0 && shift < 1.5 * zeta * 2.0 * PI * f_n * 1e-3,
+            "{shift}"
+        );
     }
 }

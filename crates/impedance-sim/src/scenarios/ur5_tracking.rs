@@ -9,7 +9,9 @@ use crate::error::{config, Result};
 use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
-use impedance_core::control::{min_jerk, DlsIk, HoganGains, HoganImpedance, HoganOutput, HoganReference, RobotState};
+use impedance_core::control::{
+    min_jerk, DlsIk, HoganGains, HoganImpedance, HoganOutput, HoganReference, RobotState,
+};
 use impedance_core::spatial::{Twist, Wrench};
 use impedance_core::{Data, Model, Vector6};
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
@@ -63,11 +65,19 @@ impl Reference {
     fn wave(&self, t: f64, k: f64) -> (f64, f64, f64) {
         let (u, ud, udd) = ramp(t, 0.0, 1.0);
         let (dn, dnd, dndd) = ramp(t, 5.0, FREE_END);
-        let (w, wd, wdd) = (u * (1.0 - dn), ud * (1.0 - dn) - u * dnd, udd * (1.0 - dn) - 2.0 * ud * dnd - u * dndd);
+        let (w, wd, wdd) = (
+            u * (1.0 - dn),
+            ud * (1.0 - dn) - u * dnd,
+            udd * (1.0 - dn) - 2.0 * ud * dnd - u * dndd,
+        );
         let a = self.amplitude;
         let om = k * self.omega;
         let (s, c) = (om * t).sin_cos();
-        (self.center + a * w * s, a * (wd * s + w * om * c), a * (wdd * s + 2.0 * wd * om * c - w * om * om * s))
+        (
+            self.center + a * w * s,
+            a * (wd * s + w * om * c),
+            a * (wdd * s + 2.0 * wd * om * c - w * om * om * s),
+        )
     }
 
     fn at(&self, t: f64) -> HoganReference {
@@ -79,12 +89,25 @@ impl Reference {
             x = (self.center + span * s, span * sd, span * sdd);
             force = self.force * ramp(t, APPROACH_END + 0.5, APPROACH_END + 1.5).0;
         }
-        let (y, z) = if t > FREE_END { ((self.center, 0.0, 0.0), z) } else { (y, z) };
+        let (y, z) = if t > FREE_END {
+            ((self.center, 0.0, 0.0), z)
+        } else {
+            (y, z)
+        };
         HoganReference {
             pose: Isometry3::from_parts(Translation3::new(x.0, y.0, z.0), self.rotation),
-            twist: Twist { linear: Vector3::new(x.1, y.1, z.1), angular: Vector3::zeros() },
-            acceleration: Twist { linear: Vector3::new(x.2, y.2, z.2), angular: Vector3::zeros() },
-            force: Wrench { force: Vector3::new(force, 0.0, 0.0), torque: Vector3::zeros() },
+            twist: Twist {
+                linear: Vector3::new(x.1, y.1, z.1),
+                angular: Vector3::zeros(),
+            },
+            acceleration: Twist {
+                linear: Vector3::new(x.2, y.2, z.2),
+                angular: Vector3::zeros(),
+            },
+            force: Wrench {
+                force: Vector3::new(force, 0.0, 0.0),
+                torque: Vector3::zeros(),
+            },
         }
     }
 }
@@ -108,7 +131,9 @@ impl Controller for Tracking {
         let state = RobotState::new(&r.q, &r.qd).with_wrench(r.wrist);
         let reference = self.reference.at(obs.t);
         self.target = reference.pose;
-        let out = self.law.update(&self.model, &mut self.data, &state, &reference, obs.dt)?;
+        let out = self
+            .law
+            .update(&self.model, &mut self.data, &state, &reference, obs.dt)?;
         tau[0].copy_from_slice(out.torque.tau());
         self.last = Some(out);
         Ok(())
@@ -135,7 +160,9 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
     let xml = crate::robots::urdf("ur5")?;
     let probe = Model::from_urdf_str(xml, Some("ee"))?;
     // Tool z along +x (towards the surface): R = [y_w, z_w, x_w].
-    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0)));
+    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+        Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0),
+    ));
     let reference = Reference {
         center: p.f64("center")?,
         amplitude: p.f64_min("amplitude", 0.0, true)?,
@@ -147,14 +174,33 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
     };
     let start = reference.at(0.0).pose;
     let mut data = Data::new(&probe);
-    let ik = DlsIk { max_iterations: 2000, ..DlsIk::default() };
-    let q0 = [[0.0, -1.2, 1.5, -1.9, -1.57, 0.0], [0.8, -1.0, 1.6, -2.2, -1.57, 0.0], [0.8, -1.4, 1.8, -0.4, 1.57, 0.0]]
-        .iter()
-        .find_map(|seed| ik.solve(&probe, &mut data, probe.ee_frame(), &start, seed).ok())
-        .ok_or_else(|| config("ur5-tracking: the start pose has no IK solution"))?;
+    let ik = DlsIk {
+        max_iterations: 2000,
+        ..DlsIk::default()
+    };
+    let q0 = [
+        [0.0, -1.2, 1.5, -1.9, -1.57, 0.0],
+        [0.8, -1.0, 1.6, -2.2, -1.57, 0.0],
+        [0.8, -1.4, 1.8, -0.4, 1.57, 0.0],
+    ]
+    .iter()
+    .find_map(|seed| {
+        ik.solve(&probe, &mut data, probe.ee_frame(), &start, seed)
+            .ok()
+    })
+    .ok_or_else(|| config("ur5-tracking: the start pose has no IK solution"))?;
     let q0 = q0.q.as_slice()[..6].to_vec();
-    let mut scene = Scene::new(SceneConfig { solver_iterations: 1, ..SceneConfig::default() })?;
-    scene.add_robot(xml, &RobotOptions { q0, ..RobotOptions::default() })?;
+    let mut scene = Scene::new(SceneConfig {
+        solver_iterations: 1,
+        ..SceneConfig::default()
+    })?;
+    scene.add_robot(
+        xml,
+        &RobotOptions {
+            q0,
+            ..RobotOptions::default()
+        },
+    )?;
     let model = scene.robots[0].model.clone();
     scene.add_surface(PenaltySurface::new(
         "surface",
@@ -164,15 +210,35 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         p.f64_min("surface_stiffness", 0.0, false)?,
         p.f64_min("surface_damping", 0.0, true)?,
     )?);
-    let (m, k, zeta) = (p.f64_min("mass", 0.0, false)?, p.f64_min("stiffness", 0.0, false)?, p.f64_min("damping_ratio", 0.0, true)?);
-    let gains = HoganGains::with_damping_ratio(Vector6::new(m, m, m, m / 10.0, m / 10.0, m / 10.0), Vector6::new(k, k, k, k / 5.0, k / 5.0, k / 5.0), zeta)?;
+    let (m, k, zeta) = (
+        p.f64_min("mass", 0.0, false)?,
+        p.f64_min("stiffness", 0.0, false)?,
+        p.f64_min("damping_ratio", 0.0, true)?,
+    );
+    let gains = HoganGains::with_damping_ratio(
+        Vector6::new(m, m, m, m / 10.0, m / 10.0, m / 10.0),
+        Vector6::new(k, k, k, k / 5.0, k / 5.0, k / 5.0),
+        zeta,
+    )?;
     let law = HoganImpedance::new_checked(&model, model.ee_frame(), gains, scene.config.dt)?;
-    let mut ctl = Tracking { model: model.clone(), data: Data::new(&model), law, reference, last: None, target: start };
-    let (mut t, mut e_pos, mut e_rot, mut fx, mut fn_) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut ctl = Tracking {
+        model: model.clone(),
+        data: Data::new(&model),
+        law,
+        reference,
+        last: None,
+        target: start,
+    };
+    let (mut t, mut e_pos, mut e_rot, mut fx, mut fn_) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
         let r = &s.robots[0];
         let body = crate::convert::pose_na(s.world.bodies[r.ee_body()].position());
-        let x = body * r.model.frame(r.ee).map(|f| f.placement()).unwrap_or_else(|_| Isometry3::identity());
+        let x = body
+            * r.model
+                .frame(r.ee)
+                .map(|f| f.placement())
+                .unwrap_or_else(|_| Isometry3::identity());
         let d = ctl_reference(&s.time(), p);
         if let Some(d) = d {
             t.push(s.time());
@@ -183,7 +249,12 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         fn_.push(s.surfaces[0].reading().normal_force);
     };
     let duration = o.duration.unwrap_or(INFO.duration);
-    let report = run_sim(&mut scene, &mut ctl, &o.run_options(duration, o.out.clone()), Some(&mut hook))?;
+    let report = run_sim(
+        &mut scene,
+        &mut ctl,
+        &o.run_options(duration, o.out.clone()),
+        Some(&mut hook),
+    )?;
     let free: Vec<usize> = (0..t.len()).filter(|&i| t[i] <= FREE_END).collect();
     let max_e = free.iter().map(|&i| e_pos[i]).fold(0.0, f64::max);
     let max_o = free.iter().map(|&i| e_rot[i]).fold(0.0, f64::max);
@@ -204,7 +275,9 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
 
 /// The reference at time `t` (rebuilt from the parameters for the metrics hook).
 fn ctl_reference(t: &f64, p: &Params) -> Option<HoganReference> {
-    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0)));
+    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+        Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0),
+    ));
     let r = Reference {
         center: p.f64("center").ok()?,
         amplitude: p.f64("amplitude").ok()?,
