@@ -5,9 +5,9 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use impedance_benches::{gen3, ur5, GEN3_Q, GEN3_QD, UR5_Q};
 use impedance_core::control::{
     AdaptiveForceParams, AdaptiveForceTracking, ArmSetup, CartesianImpedance,
-    CartesianImpedanceGains, ClikGains, CooperativeConfig, CooperativeImpedance, HoganGains,
-    HoganImpedance, HoganReference, ImpedanceParams, JointPidGains, PoseReference, RobotState,
-    TrajectoryPoint,
+    CartesianImpedanceGains, ClikGains, ControlLaw, CooperativeConfig, CooperativeImpedance,
+    DualArm, ForceReference, HoganGains, HoganImpedance, HoganReference, ImpedanceParams,
+    JointPidGains, PoseReference, RobotState, TrajectoryPoint,
 };
 use impedance_core::spatial::{Twist, Wrench};
 use impedance_core::spring::SpatialSpring;
@@ -81,7 +81,7 @@ fn gen3_laws(c: &mut Criterion) {
         joint_damping: 0.1,
     };
     let mut s4 = AdaptiveForceTracking::new(&model, ee, params).unwrap();
-    let f_d = Vector3::new(-15.0, 0.0, 0.0);
+    let f_d = ForceReference::track(Vector3::new(-15.0, 0.0, 0.0));
     g.bench_function("s4_adaptive_force_tracking", |b| {
         b.iter(|| {
             k ^= 1;
@@ -103,7 +103,10 @@ fn gen3_laws(c: &mut Criterion) {
 fn ur5_laws(c: &mut Criterion) {
     let model = ur5();
     let mut data = Data::new(&model);
-    let mut data2 = Data::new(&model);
+    let dual = DualArm {
+        arms: [model.clone(), model.clone()],
+    };
+    let mut datas = [Data::new(&model), Data::new(&model)];
     let ee = model.ee_frame();
     let qd = [0.1; 6];
     let x0 = frame_placement(&model, &mut data, &UR5_Q[0], ee).unwrap();
@@ -187,15 +190,9 @@ fn ur5_laws(c: &mut Criterion) {
             k ^= 1;
             let st = RobotState::new(black_box(&UR5_Q[k]), &qd).with_wrench(h);
             black_box(
-                s3.update(
-                    [&model, &model],
-                    [&mut data, &mut data2],
-                    [st, st],
-                    &reference,
-                    1e-3,
-                )
-                .unwrap()
-                .torques[0]
+                s3.update(&dual, &mut datas, &[st, st], &reference, 1e-3)
+                    .unwrap()
+                    .torques[0]
                     .total[0],
             )
         })

@@ -112,7 +112,7 @@ def test_admittance_settles_at_f_over_k() -> None:
 def test_nullspace_torque_causes_no_task_acceleration(gen3: imp.Model) -> None:
     n = imp.NullspacePosture(gen3, posture=np.zeros(7), stiffness=10.0, damping=1.0)
     q, qd = Q_HOME_GEN3, np.linspace(-0.1, 0.1, 7)
-    tau = n.update(q, qd)
+    tau = n.update(q, qd, dt=1e-3).tau
     j, m = gen3.jacobian(q), gen3.mass_matrix(q)
     # J M⁻¹ τ = 0 up to the projector's 1e-8 regularisation of J M⁻¹ Jᵀ.
     acc = np.linalg.solve(m, tau)

@@ -12,6 +12,7 @@ use impedance_core::control::{
     ArmSetup, Clik, ClikGains, CooperativeConfig, CooperativeImpedance, ExternalImpedance,
     ImpedanceParams, InternalImpedance, JointPidGains, RobotState, TrajectoryPoint,
 };
+use impedance_core::control::{ControlLaw, DualArm};
 use impedance_core::random::SplitMix64;
 use impedance_core::spatial::{skew, Twist};
 use impedance_core::{frame_placement, Data, Vector6};
@@ -296,9 +297,11 @@ fn disabled_filters_pass_the_trajectory_through() {
         RobotState::new(&q[0], &[0.0; 6]).with_wrench(h),
         RobotState::new(&q[1], &[0.0; 6]).with_wrench(h),
     ];
-    let [d0, d1] = &mut datas;
+    let dual = DualArm {
+        arms: [models[0].clone(), models[1].clone()],
+    };
     let out = ctl
-        .update([&models[0], &models[1]], [d0, d1], states, &reference, 1e-3)
+        .update(&dual, &mut datas, &states, &reference, 1e-3)
         .unwrap();
     assert_eq!(out.object_reference, reference);
     for (k, g) in grasp.iter().enumerate() {
@@ -320,9 +323,8 @@ fn disabled_filters_pass_the_trajectory_through() {
     }
     // Switched on, the filters change the references (the wrenches are not zero).
     ctl.set_impedances(true, true);
-    let [d0, d1] = &mut datas;
     let out = ctl
-        .update([&models[0], &models[1]], [d0, d1], states, &reference, 1e-3)
+        .update(&dual, &mut datas, &states, &reference, 1e-3)
         .unwrap();
     assert_ne!(out.object_reference.acceleration, reference.acceleration);
 }

@@ -9,6 +9,7 @@ use impedance_core::control::{
     ik_3dof, CartesianImpedance, CartesianImpedanceGains, DlsIk, Elbow, HoganGains, HoganImpedance,
     HoganReference, JointPid, JointPidGains, NullspacePosture, PoseReference, RobotState,
 };
+use impedance_core::control::{ControlLaw, ForceReference, JointReference};
 use impedance_core::model::{DhJoint, DhRow, Inertia};
 use impedance_core::random::SplitMix64;
 use impedance_core::spatial::{exp_so3, pose_from_parts, Twist, Wrench};
@@ -110,8 +111,7 @@ fn zero_error_and_zero_velocity_give_exactly_gravity() {
                 &model,
                 &mut data,
                 &RobotState::new(&q, &zeros),
-                &q,
-                &zeros,
+                &JointReference::new(&q, &zeros).unwrap(),
                 1e-3,
             )
             .unwrap();
@@ -313,19 +313,22 @@ fn nullspace_torque_causes_no_task_acceleration() {
     let model = random_model(51, 7);
     let mut data = Data::new(&model);
     let ee = model.ee_frame();
-    let posture = NullspacePosture::new(&model, ee, &[0.0; 7], &[20.0; 7], &[2.0; 7]).unwrap();
+    let mut posture = NullspacePosture::new(&model, ee, &[20.0; 7], &[2.0; 7]).unwrap();
+    let q_n = JointReference::position(&[0.0; 7]).unwrap();
     let mut r = SplitMix64::new(5);
     for _ in 0..10 {
         let q = random_q(&mut r, 7, 2.0);
         let qd = random_q(&mut r, 7, 1.0);
-        let out = posture.update(&model, &mut data, &q, &qd).unwrap();
+        let out = posture
+            .update(&model, &mut data, &RobotState::new(&q, &qd), &q_n, 1e-3)
+            .unwrap();
         // J M⁻¹ τ = 0: solve M y = τ and project.
         let m = crba(&model, &mut data, &q).unwrap().into_owned();
         let y = m
             .cholesky()
             .unwrap()
             .solve(&nalgebra::DVector::from_column_slice(
-                &out.tau.as_slice()[..7],
+                &out.torque.total.as_slice()[..7],
             ));
         let mut j = Jacobian::zeros();
         frame_jacobian(
@@ -343,7 +346,7 @@ fn nullspace_torque_causes_no_task_acceleration() {
             assert!(a.abs() < 1e-6 * scale, "task acceleration {a}");
         }
         assert!(
-            out.tau.amax() > 1e-3,
+            out.torque.total.amax() > 1e-3,
             "the projection does not kill everything"
         );
     }
@@ -540,14 +543,20 @@ fn s4_held_steps_run_the_inner_impedance_only() {
 
     let mut a = AdaptiveForceTracking::new(&model, ee, p).unwrap();
     // Before any update the held set-point is the current pose.
-    a.update_held(&model, &mut data, &RobotState::new(&q1, &[0.0; 6]), dt)
-        .unwrap();
+    a.update(
+        &model,
+        &mut data,
+        &RobotState::new(&q1, &[0.0; 6]),
+        &ForceReference::held(),
+        dt,
+    )
+    .unwrap();
     let first = a
         .update(
             &model,
             &mut data,
             &RobotState::new(&q1, &qd1).with_wrench(w),
-            &f_d,
+            &f_d.into(),
             dt,
         )
         .unwrap();
@@ -556,16 +565,23 @@ fn s4_held_steps_run_the_inner_impedance_only() {
     // inner step (the Jacobian the outer law computed for ẋ).
     let same = a
         .clone()
-        .update_held(&model, &mut data, &RobotState::new(&q1, &qd1), dt)
+        .update(
+            &model,
+            &mut data,
+            &RobotState::new(&q1, &qd1),
+            &ForceReference::held(),
+            dt,
+        )
         .unwrap();
     for (h, e) in same.torque.tau().iter().zip(first.torque.tau()) {
         assert!((h - e).abs() < 1e-12 * (1.0 + e.abs()), "{h} vs {e}");
     }
     let held = a
-        .update_held(
+        .update(
             &model,
             &mut data,
             &RobotState::new(&q2, &qd2).with_wrench(w),
+            &ForceReference::held(),
             dt,
         )
         .unwrap();
@@ -607,8 +623,8 @@ fn s4_held_steps_run_the_inner_impedance_only() {
 
     // The next update adapts as if the held steps had not happened.
     let s3 = RobotState::new(&q2, &qd2).with_wrench(w);
-    let next_a = a.update(&model, &mut data, &s3, &f_d, dt).unwrap();
-    let next_b = b.update(&model, &mut data, &s3, &f_d, dt).unwrap();
+    let next_a = a.update(&model, &mut data, &s3, &f_d.into(), dt).unwrap();
+    let next_b = b.update(&model, &mut data, &s3, &f_d.into(), dt).unwrap();
     assert_eq!(next_a.terms, next_b.terms);
     assert!(
         next_a.terms.g_pf.x > first.terms.g_pf.x,

@@ -11,6 +11,9 @@ use impedance_core::control::{
     JointPidGains, NullspacePosture, OneDofImpedance, PoseReference, RandomDisturbance, RobotState,
     TransformTrajectory,
 };
+use impedance_core::control::{
+    AdmittanceControl, ControlLaw, DualArm, Elbow, ForceReference, JointReference, ThreeDofIk,
+};
 use impedance_core::spatial::Wrench;
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{frame_placement, Data, Vector6};
@@ -25,7 +28,7 @@ fn every_update_is_allocation_free() {
     let model2 = random_model(102, 6);
     let ee = model.ee_frame();
     let mut data = Box::new(Data::new(&model));
-    let mut data2 = Box::new(Data::new(&model2));
+
     let spring = SpatialSpring::diagonal(Vector3::repeat(300.0), Vector3::repeat(20.0)).unwrap();
     let mut s0 = CartesianImpedance::new(
         &model,
@@ -49,9 +52,26 @@ fn every_update_is_allocation_free() {
     let params = common::adaptive_params();
     let mut s4 = AdaptiveForceTracking::new(&model, ee, params).unwrap();
     let mut adm = AdmittanceFilter::from_natural_frequency(4.5, 11.2, 1.0, 3).unwrap();
-    let one = OneDofImpedance::new(100.0, 5.0).unwrap();
+    let mut one = OneDofImpedance::new(100.0, 5.0).unwrap();
     let mut dist = RandomDisturbance::new(1, 2.0, 0.01).unwrap();
-    let null = NullspacePosture::new(&model, ee, &[0.0; 6], &[1.0; 6], &[0.1; 6]).unwrap();
+    let mut null = NullspacePosture::new(&model, ee, &[1.0; 6], &[0.1; 6]).unwrap();
+    let zero_ref = JointReference::position(&[0.0; 6]).unwrap();
+    let slider = random_model(103, 1);
+    let mut slider_data = Box::new(Data::new(&slider));
+    let arm3 = random_model(104, 3);
+    let mut arm3_data = Box::new(Data::new(&arm3));
+    let ik3 = ThreeDofIk {
+        links: [0.2, 0.3, 0.3],
+        elbow: Elbow::Up,
+    };
+    let pid3 = JointPid::new(
+        &arm3,
+        JointPidGains::new(&[10.0; 3], &[1.0; 3], &[1.0; 3]).unwrap(),
+    )
+    .unwrap();
+    let adm3 = AdmittanceFilter::from_natural_frequency(4.5, 11.2, 1.0, 3).unwrap();
+    let mut cic = AdmittanceControl::new(Some(adm3), ik3, pid3).unwrap();
+    let (q3, p3) = ([0.1, 0.6, -1.2], Vector3::new(0.34, 0.0, 0.44));
     let mut clik = Clik::new(&model, ee, ClikGains::paper()).unwrap();
     let ip = ImpedanceParams {
         mass: Vector6::repeat(2.0),
@@ -89,6 +109,10 @@ fn every_update_is_allocation_free() {
         torque: Vector3::new(0.1, 0.0, 0.0),
     };
     let ik = DlsIk::default();
+    let dual = DualArm {
+        arms: [model.clone(), model2.clone()],
+    };
+    let mut dual_data = Box::new([Data::new(&model), Data::new(&model2)]);
     let before = common::allocations();
     for k in 0..5 {
         let t = 0.5 + 0.3 * k as f64;
@@ -104,23 +128,46 @@ fn every_update_is_allocation_free() {
             1e-3,
         )
         .unwrap();
-        pid.update(&model, &mut data, &st, &[0.0; 6], &[0.0; 6], 1e-3)
-            .unwrap();
-        s4.update(&model, &mut data, &st, &Vector3::new(-15.0, 0.0, 0.0), 1e-3)
-            .unwrap();
-        s4.update_held(&model, &mut data, &st, 1e-3).unwrap();
-        adm.update(&[1.0, 0.0, -1.0], 1e-3).unwrap();
-        let _ = one.force(0.1, 0.0, 0.0) + dist.sample(1e-3).unwrap();
-        null.update(&model, &mut data, &q, &qd).unwrap();
-        clik.update(&model, &mut data, &p, 1e-3).unwrap();
-        coop.update(
-            [&model, &model2],
-            [&mut data, &mut data2],
-            [st, st],
-            &p,
+        pid.update(&model, &mut data, &st, &zero_ref, 1e-3).unwrap();
+        s4.update(
+            &model,
+            &mut data,
+            &st,
+            &Vector3::new(-15.0, 0.0, 0.0).into(),
             1e-3,
         )
         .unwrap();
+        s4.update(&model, &mut data, &st, &ForceReference::held(), 1e-3)
+            .unwrap();
+        adm.update(&[1.0, 0.0, -1.0], 1e-3).unwrap();
+        let _ = one.force(0.1, 0.0, 0.0) + dist.sample(1e-3).unwrap();
+        one.update(
+            &slider,
+            &mut slider_data,
+            &RobotState::new(&[0.0], &[0.1]),
+            &0.1,
+            1e-3,
+        )
+        .unwrap();
+        cic.update(
+            &arm3,
+            &mut arm3_data,
+            &RobotState::new(&q3, &[0.0; 3]),
+            &p3,
+            1e-3,
+        )
+        .unwrap();
+        null.update(
+            &model,
+            &mut data,
+            &RobotState::new(&q, &qd),
+            &zero_ref,
+            1e-3,
+        )
+        .unwrap();
+        clik.update(&model, &mut data, &p, 1e-3).unwrap();
+        coop.update(&dual, &mut dual_data, &[st, st], &p, 1e-3)
+            .unwrap();
         let _ = decompose(
             &Vector3::x(),
             &-Vector3::x(),

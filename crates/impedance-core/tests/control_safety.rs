@@ -11,8 +11,10 @@ use impedance_core::control::{
     HoganImpedance, HoganReference, JointPid, JointPidGains, NonFinitePolicy, PoseReference,
     RobotState, SafetyFlags, SafetyLimits, SafetyState,
 };
+use impedance_core::control::{ControlLaw, JointReference, NullspacePosture, OneDofImpedance};
 use impedance_core::random::SplitMix64;
 use impedance_core::spatial::Twist;
+use impedance_core::spatial::Wrench;
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{frame_placement, gravity, Data, Error, JointVector, Model, Vector6};
 use nalgebra::{Isometry3, Vector3};
@@ -24,8 +26,11 @@ proptest! {
     #[test]
     fn saturation_and_rate_limits_are_never_exceeded(seed in any::<u64>(), rate in 1.0..500.0f64, dt in 1e-4..1e-2f64) {
         let model = random_model(91, 5);
-        let mut limits = SafetyLimits::from_model(&model).with_rate_limit(rate).unwrap();
-        limits.effort = JointVector::from_fn(|i, _| if i < 5 { 2.0 + i as f64 } else { 0.0 });
+        let limits = SafetyLimits::from_model(&model)
+            .with_rate_limit(rate)
+            .unwrap()
+            .with_effort(&[2.0, 3.0, 4.0, 5.0, 6.0])
+            .unwrap();
         let mut state = SafetyState::default();
         let mut r = SplitMix64::new(seed);
         let mut prev: Option<JointVector> = None;
@@ -34,7 +39,7 @@ proptest! {
             let mut flags = SafetyFlags::default();
             limits.apply(&mut state, &mut tau, dt, &mut flags);
             for i in 0..5 {
-                prop_assert!(tau[i].abs() <= limits.effort[i] + 1e-12);
+                prop_assert!(tau[i].abs() <= limits.effort()[i] + 1e-12);
                 if let Some(p) = prev {
                     prop_assert!((tau[i] - p[i]).abs() <= rate * dt + 1e-9);
                 }
@@ -138,9 +143,15 @@ fn run_all(
         l.s1.update(m, data, &st, &r_s1, 1e-3)
             .map(|o| (o.torque.tau().to_vec(), o.torque.flags)),
         l.pid
-            .update(m, data, &st, &q_d, &zero, 1e-3)
+            .update(
+                m,
+                data,
+                &st,
+                &JointReference::new(&q_d, &zero).unwrap(),
+                1e-3,
+            )
             .map(|o| (o.torque.tau().to_vec(), o.torque.flags)),
-        l.s4.update(m, data, &st, &Vector3::new(f, 0.0, 0.0), 1e-3)
+        l.s4.update(m, data, &st, &Vector3::new(f, 0.0, 0.0).into(), 1e-3)
             .map(|o| (o.torque.tau().to_vec(), o.torque.flags)),
     ]
 }
@@ -262,4 +273,130 @@ fn huge_references_are_clipped_and_stay_finite() {
         out.wrench_world.force.norm()
     );
     assert!(finite(out.torque.tau()));
+}
+
+#[test]
+fn limits_are_validated_when_built() {
+    let model = random_model(95, 3);
+    let base = SafetyLimits::from_model(&model);
+    for bad in [f64::NAN, -5.0, f64::NEG_INFINITY] {
+        assert!(matches!(
+            base.with_effort(&[1.0, bad, 1.0]),
+            Err(Error::InvalidParameter { what: "effort", .. })
+        ));
+        assert!(matches!(
+            base.with_rate_limits(&[bad, 1.0, 1.0]),
+            Err(Error::InvalidParameter {
+                what: "max_rate",
+                ..
+            })
+        ));
+    }
+    assert!(matches!(
+        base.with_effort(&[1.0, 1.0]),
+        Err(Error::DimensionMismatch { .. })
+    ));
+    // +∞ is the explicit "no limit"; 0 is a valid (zero-torque) limit.
+    let l = base.with_effort(&[f64::INFINITY, 0.0, 2.0]).unwrap();
+    let mut tau = JointVector::from_fn(|i, _| if i < 3 { 7.0 } else { 0.0 });
+    let mut flags = SafetyFlags::default();
+    l.apply(&mut SafetyState::default(), &mut tau, 1e-3, &mut flags);
+    assert_eq!(&tau.as_slice()[..3], &[7.0, 0.0, 2.0]);
+    assert!(flags.saturated);
+}
+
+/// Every input of a law under one policy: a NaN in the pose, in the reference twist or in the
+/// measured wrench gives the same flagged safe torque; under the error policy each raises.
+#[test]
+fn every_input_follows_the_same_policy() {
+    let model = random_model(96, 6);
+    let ee = model.ee_frame();
+    let mut data = Data::new(&model);
+    let q = [0.1, -0.2, 0.3, 0.0, 0.2, 0.1];
+    let qd = [0.1; 6];
+    let x = frame_placement(&model, &mut data, &q, ee).unwrap();
+    let mut bad_pose = PoseReference::from(x);
+    bad_pose.pose.translation.x = f64::NAN;
+    let mut bad_twist = PoseReference::from(x);
+    bad_twist.twist.linear.y = f64::NAN;
+    let bad_wrench = Wrench {
+        force: Vector3::new(f64::NAN, 0.0, 0.0),
+        torque: Vector3::zeros(),
+    };
+    let spring = SpatialSpring::diagonal(Vector3::repeat(300.0), Vector3::repeat(20.0)).unwrap();
+    let gains = CartesianImpedanceGains::new(spring, &[0.5; 6]).unwrap();
+    for policy in [NonFinitePolicy::SafeTorque, NonFinitePolicy::Error] {
+        let limits = SafetyLimits::from_model(&model).with_policy(policy);
+        let mut s0 = CartesianImpedance::new(&model, ee, gains)
+            .unwrap()
+            .with_limits(limits);
+        let cases = [
+            (RobotState::new(&q, &qd), bad_pose),
+            (RobotState::new(&q, &qd), bad_twist),
+            (
+                RobotState::new(&q, &qd).with_wrench(bad_wrench),
+                PoseReference::from(x),
+            ),
+        ];
+        let mut torques = Vec::new();
+        for (st, r) in &cases {
+            let out = s0.update(&model, &mut data, st, r, 1e-3);
+            match policy {
+                NonFinitePolicy::SafeTorque => {
+                    let out = out.unwrap();
+                    assert!(out.torque.flags.non_finite_input && out.torque.flags.safe_torque);
+                    torques.push(out.torque.tau().to_vec());
+                }
+                NonFinitePolicy::Error => {
+                    assert!(matches!(out, Err(Error::NonFinite { .. })), "{out:?}");
+                }
+            }
+        }
+        if let [a, rest @ ..] = torques.as_slice() {
+            assert!(
+                rest.iter().all(|t| t == a),
+                "the three inputs give one safe torque"
+            );
+        }
+        // The null-space posture follows the same policy (its fallback has no gravity).
+        let mut null = NullspacePosture::new(&model, ee, &[5.0; 6], &[0.5; 6])
+            .unwrap()
+            .with_limits(limits);
+        let mut nan_posture = JointReference::position(&q).unwrap();
+        nan_posture.q[2] = f64::NAN;
+        let out = null.update(
+            &model,
+            &mut data,
+            &RobotState::new(&q, &qd),
+            &nan_posture,
+            1e-3,
+        );
+        match policy {
+            NonFinitePolicy::SafeTorque => {
+                let out = out.unwrap();
+                assert!(out.torque.flags.safe_torque);
+                for (t, v) in out.torque.tau().iter().zip(qd) {
+                    assert!((t + 0.5 * v).abs() < 1e-15);
+                }
+            }
+            NonFinitePolicy::Error => assert!(matches!(out, Err(Error::NonFinite { .. }))),
+        }
+        // So does the 1-DOF law.
+        let slider = random_model(97, 1);
+        let mut sd = Data::new(&slider);
+        let mut one = OneDofImpedance::new(100.0, 5.0)
+            .unwrap()
+            .with_limits(SafetyLimits::unlimited(1).with_policy(policy));
+        let out = one.update(
+            &slider,
+            &mut sd,
+            &RobotState::new(&[0.0], &[0.2]),
+            &f64::NAN,
+            1e-3,
+        );
+        match policy {
+            NonFinitePolicy::SafeTorque => assert_eq!(out.unwrap().tau(), &[-1.0]),
+            NonFinitePolicy::Error => assert!(matches!(out, Err(Error::NonFinite { .. }))),
+        }
+    }
 }

@@ -6,7 +6,9 @@ use crate::control::joint::PyJointPid;
 use crate::convert::{out3, out6, out_pose, pose, vec_n, vector};
 use crate::errors::{parameter, IntoPy};
 use crate::model::PyModel;
-use impedance_core::control::{HoganReference, PoseReference, RobotState};
+use impedance_core::control::{
+    ControlLaw, ForceReference, HoganReference, JointReference, PoseReference, RobotState,
+};
 use impedance_core::spatial::Wrench;
 use impedance_sim::env::PenaltySurface;
 use impedance_sim::scenarios::{self, ScenarioOptions};
@@ -351,14 +353,21 @@ impl Controller for BoundLaw<'_> {
             }
             BoundLaw::Pid(c, q_d, qd_d) => {
                 let c = &mut **c;
+                let reference = JointReference::new(q_d, qd_d)?;
                 c.law
-                    .update(&c.model, &mut c.data, &state, q_d, qd_d, obs.dt)?
+                    .update(&c.model, &mut c.data, &state, &reference, obs.dt)?
                     .torque
             }
             BoundLaw::Adaptive(c, f) => {
                 let c = &mut **c;
                 c.law
-                    .update(&c.model, &mut c.data, &state, f, obs.dt)?
+                    .update(
+                        &c.model,
+                        &mut c.data,
+                        &state,
+                        &ForceReference::track(*f),
+                        obs.dt,
+                    )?
                     .torque
             }
         };

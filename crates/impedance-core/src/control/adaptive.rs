@@ -18,6 +18,7 @@ use super::cartesian::{
     CartesianImpedance, CartesianImpedanceGains, CartesianOutput, PoseReference,
 };
 use super::filter::FirstOrderFilter;
+use super::law::{ControlLaw, LawOutput, Screen};
 use super::{RobotState, SafetyLimits};
 use crate::control::TorqueParts;
 use crate::error::{check_dt, Error, Result};
@@ -178,15 +179,6 @@ impl AdaptiveForceTracking {
         self.hold = Some(pose);
     }
 
-    /// Restart: `G_pf = 0`, `f^f = 0`, hold pose taken again at the next update.
-    pub fn reset(&mut self) {
-        self.g_pf = Vector3::zeros();
-        let _ = self.filter.reset_to(&[0.0; 3]);
-        self.hold = None;
-        self.last = None;
-        self.inner.reset();
-    }
-
     /// Eqs. (4)–(6) alone: from the measured tip position `x` \[m\], velocity `xd` [m/s],
     /// force `f` \[N\] and reference force `f_d` \[N\] (world axes), the new set-point.
     ///
@@ -240,12 +232,8 @@ impl AdaptiveForceTracking {
         Ok(t)
     }
 
-    /// One control step: `state.wrench.force` is the measured force the tip exerts on the
-    /// environment, `f_d` the reference force (world axes) \[N\].
-    ///
-    /// # Errors
-    /// Dimension errors, bad `dt`, [`Error::NonFinite`] under the error policy.
-    pub fn update(
+    /// One step that adapts: eqs. 4–6 give the new set-point, the inner impedance pulls to it.
+    fn track(
         &mut self,
         model: &Model,
         data: &mut Data,
@@ -253,9 +241,6 @@ impl AdaptiveForceTracking {
         f_d: &Vector3<f64>,
         dt: f64,
     ) -> Result<AdaptiveForceOutput> {
-        if let Some(rejected) = self.screen(model, data, state, f_d, dt)? {
-            return Ok(rejected);
-        }
         let nv = model.nv();
         let x_wt = frame_placement(model, data, state.q, self.frame)?;
         let hold = *self.hold.get_or_insert(x_wt);
@@ -280,14 +265,10 @@ impl AdaptiveForceTracking {
         }
         let setpoint = pose_from_parts(&rotation_matrix(&hold), &p);
         self.last = Some((setpoint, terms));
-        let inner = self.inner.update_with_jacobian(
-            model,
-            data,
-            state,
-            &PoseReference::from(setpoint),
-            dt,
-            Some(&self.jac),
-        )?;
+        let reference = PoseReference::from(setpoint);
+        let inner =
+            self.inner
+                .update_with_jacobian(model, data, state, &reference, dt, Some(&self.jac))?;
         Ok(AdaptiveForceOutput {
             torque: inner.torque,
             terms,
@@ -295,25 +276,14 @@ impl AdaptiveForceTracking {
         })
     }
 
-    /// One step of the inner impedance towards the last set-point of
-    /// [`AdaptiveForceTracking::update`], without adapting (`G_pf`, the filter and the set-point
-    /// stay): for an inner loop that runs faster than the outer set-point updates, as on a robot
-    /// whose own impedance controller receives set-points at a lower rate. Before the first
-    /// `update` the set-point is the current tip pose. The returned terms are those of the last
-    /// `update`.
-    ///
-    /// # Errors
-    /// Dimension errors, bad `dt`, [`Error::NonFinite`] under the error policy.
-    pub fn update_held(
+    /// One step of the inner impedance towards the last set-point, without adapting.
+    fn held(
         &mut self,
         model: &Model,
         data: &mut Data,
         state: &RobotState<'_>,
         dt: f64,
     ) -> Result<AdaptiveForceOutput> {
-        if let Some(rejected) = self.screen(model, data, state, &Vector3::zeros(), dt)? {
-            return Ok(rejected);
-        }
         let (setpoint, terms) = match self.last {
             Some(l) => l,
             None => {
@@ -328,42 +298,109 @@ impl AdaptiveForceTracking {
                 )
             }
         };
-        let inner = self
-            .inner
-            .update(model, data, state, &PoseReference::from(setpoint), dt)?;
+        let inner = self.inner.update_with_jacobian(
+            model,
+            data,
+            state,
+            &PoseReference::from(setpoint),
+            dt,
+            None,
+        )?;
         Ok(AdaptiveForceOutput {
             torque: inner.torque,
             terms,
             inner,
         })
     }
+}
 
-    /// The input checks both steps share: dimension and `dt` errors, and for a non-finite state
-    /// or reference force the inner law's flagged safe output (or its error, by policy).
-    fn screen(
+/// The reference of [`AdaptiveForceTracking`]: the force the tip should exert on the
+/// environment (world axes) \[N\], or a held step.
+///
+/// A held step (`hold = true`) runs the inner impedance towards the last set-point without
+/// adapting (`G_pf`, the filter and the set-point stay; `force` is not read): for an inner loop
+/// faster than the outer set-point updates, as on a robot whose own impedance controller
+/// receives set-points at a lower rate. Before the first adapting step the set-point is the
+/// current tip pose; a held step returns the terms of the last adapting step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ForceReference {
+    /// `f^d` \[N\].
+    pub force: Vector3<f64>,
+    /// Hold the set-point (no adaptation) this step.
+    pub hold: bool,
+}
+
+impl ForceReference {
+    /// Track `force` \[N\].
+    #[must_use]
+    pub fn track(force: Vector3<f64>) -> Self {
+        ForceReference { force, hold: false }
+    }
+
+    /// A held step.
+    #[must_use]
+    pub fn held() -> Self {
+        ForceReference {
+            force: Vector3::zeros(),
+            hold: true,
+        }
+    }
+}
+
+impl From<Vector3<f64>> for ForceReference {
+    fn from(force: Vector3<f64>) -> Self {
+        Self::track(force)
+    }
+}
+
+impl Screen for ForceReference {
+    fn is_finite(&self) -> bool {
+        self.hold || self.force.iter().all(|x| x.is_finite())
+    }
+}
+
+impl LawOutput for AdaptiveForceOutput {
+    fn torques(&self) -> &[TorqueParts] {
+        core::slice::from_ref(&self.torque)
+    }
+}
+
+impl ControlLaw for AdaptiveForceTracking {
+    type Plant = Model;
+    type Reference = ForceReference;
+    type Output = AdaptiveForceOutput;
+    const NAME: &'static str = "adaptive_force_tracking";
+
+    /// One step: `state.wrench.force` is the measured force the tip exerts on the environment.
+    fn update(
         &mut self,
         model: &Model,
         data: &mut Data,
         state: &RobotState<'_>,
-        f_d: &Vector3<f64>,
+        reference: &ForceReference,
         dt: f64,
-    ) -> Result<Option<AdaptiveForceOutput>> {
-        check_dt(dt)?;
-        crate::error::check_len("q", state.q, model.nv())?;
-        crate::error::check_len("qd", state.qd, model.nv())?;
-        if state.is_finite() && f_d.iter().all(|x| x.is_finite()) {
-            return Ok(None);
+    ) -> Result<AdaptiveForceOutput> {
+        if let Some(torque) = self.inner.screen(model, data, state, reference, dt)? {
+            let inner = self.inner.rejected(torque);
+            return Ok(AdaptiveForceOutput {
+                torque: inner.torque,
+                terms: AdaptiveTerms::default(),
+                inner,
+            });
         }
-        let what = if state.is_finite() {
-            "reference force"
+        if reference.hold {
+            self.held(model, data, state, dt)
         } else {
-            "state"
-        };
-        let inner = self.inner.reject(what, model, data, state, dt)?;
-        Ok(Some(AdaptiveForceOutput {
-            torque: inner.torque,
-            terms: AdaptiveTerms::default(),
-            inner,
-        }))
+            self.track(model, data, state, &reference.force, dt)
+        }
+    }
+
+    /// Restart: `G_pf = 0`, `f^f = 0`, hold pose taken again at the next update.
+    fn reset(&mut self) {
+        self.g_pf = Vector3::zeros();
+        let _ = self.filter.reset_to(&[0.0; 3]);
+        self.hold = None;
+        self.last = None;
+        self.inner.reset();
     }
 }

@@ -1,12 +1,14 @@
 //! Paper S0: Cartesian impedance with the co-stiffness spatial spring, gravity compensation
 //! and joint damping, `τ = Jᵀ(q) W⁰ + g(q) − D_n q̇`.
 
-use super::safety::{SafetyLimits, SafetyState};
+use super::guard::{Fallback, Guard};
+use super::law::{ControlLaw, LawOutput, Screen};
+use super::safety::SafetyLimits;
 use super::tank::{EnergyTank, TankReport};
 use super::trajectory::TrajectoryPoint;
 use super::{PoseFilter, RobotState, TorqueParts};
 use crate::algo::{ensure_kinematics, frame_pose};
-use crate::error::{check_dt, check_len, Error, Result};
+use crate::error::{Error, Result};
 use crate::model::pose::{mul3, mul3v};
 use crate::model::{Data, FrameId, Model};
 use crate::spatial::{exp_so3, log_so3, rotation_matrix, Twist, Wrench};
@@ -120,8 +122,7 @@ pub struct CartesianImpedance {
     pending_spring: Option<SpatialSpring>,
     frame: FrameId,
     gravity_compensation: bool,
-    limits: SafetyLimits,
-    safety: SafetyState,
+    guard: Guard,
     jac: Jacobian,
     tank: Option<EnergyTank>,
     filter: Option<PoseFilter>,
@@ -145,8 +146,7 @@ impl CartesianImpedance {
             pending_spring: None,
             frame,
             gravity_compensation: true,
-            limits: SafetyLimits::from_model(model),
-            safety: SafetyState::default(),
+            guard: Guard::new(SafetyLimits::from_model(model)),
             jac: Jacobian::zeros(),
             tank: None,
             filter: None,
@@ -174,8 +174,14 @@ impl CartesianImpedance {
     /// Replace the safety limits.
     #[must_use]
     pub fn with_limits(mut self, limits: SafetyLimits) -> Self {
-        self.limits = limits;
+        self.guard.set_limits(limits);
         self
+    }
+
+    /// The safety limits.
+    #[must_use]
+    pub fn limits(&self) -> &SafetyLimits {
+        self.guard.limits()
     }
 
     /// Guard stiffness changes with an energy tank.
@@ -217,8 +223,8 @@ impl CartesianImpedance {
     }
 
     /// Forget filter, tank and rate-limit history.
-    pub fn reset(&mut self) {
-        self.safety.reset();
+    fn reset_all(&mut self) {
+        self.guard.reset();
         if let Some(f) = &mut self.filter {
             f.reset();
         }
@@ -229,8 +235,8 @@ impl CartesianImpedance {
 
     /// Clip `X_DT` to the error bounds (position by norm, rotation by angle).
     fn clip(&self, x: Relative, clipped: &mut bool) -> Relative {
-        if !(self.limits.max_position_error.is_finite()
-            || self.limits.max_orientation_error.is_finite())
+        if !(self.guard.limits().max_position_error().is_finite()
+            || self.guard.limits().max_orientation_error().is_finite())
         {
             return x;
         }
@@ -238,12 +244,12 @@ impl CartesianImpedance {
         let mut w = log_so3(&x.r);
         let (pn, wn) = (p.norm(), w.norm());
         let mut changed = false;
-        if pn > self.limits.max_position_error {
-            p *= self.limits.max_position_error / pn;
+        if pn > self.guard.limits().max_position_error() {
+            p *= self.guard.limits().max_position_error() / pn;
             changed = true;
         }
-        if wn > self.limits.max_orientation_error {
-            w *= self.limits.max_orientation_error / wn;
+        if wn > self.guard.limits().max_orientation_error() {
+            w *= self.guard.limits().max_orientation_error() / wn;
             changed = true;
         }
         if !changed {
@@ -283,24 +289,7 @@ impl CartesianImpedance {
         Ok(beta < 1.0)
     }
 
-    /// One control step for joint state `state` and desired pose `reference`.
-    ///
-    /// # Errors
-    /// [`Error::DimensionMismatch`] for wrong lengths, bad `dt`; [`Error::NonFinite`] for
-    /// NaN/∞ inputs only under [`super::NonFinitePolicy::Error`] (otherwise a flagged safe
-    /// torque is returned).
-    pub fn update(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &PoseReference,
-        dt: f64,
-    ) -> Result<CartesianOutput> {
-        self.update_with_jacobian(model, data, state, reference, dt, None)
-    }
-
-    /// [`CartesianImpedance::update`], with the frame's world-aligned Jacobian at `state.q`
+    /// One step ([`ControlLaw::update`]), with the frame's world-aligned Jacobian at `state.q`
     /// given if the caller (an outer law that needed it first) has already computed it.
     pub(crate) fn update_with_jacobian(
         &mut self,
@@ -311,27 +300,42 @@ impl CartesianImpedance {
         dt: f64,
         given: Option<&Jacobian>,
     ) -> Result<CartesianOutput> {
-        check_dt(dt)?;
-        let nv = model.nv();
-        check_len("q", state.q, nv)?;
-        check_len("qd", state.qd, nv)?;
-        let d_n = self.gains.joint_damping;
-        let finite_ref = reference
-            .pose
-            .translation
-            .vector
-            .iter()
-            .chain(reference.pose.rotation.coords.iter())
-            .chain(reference.twist.to_vector6().iter())
-            .all(|x| x.is_finite());
-        if !state.is_finite() || !finite_ref {
-            let what = if state.is_finite() {
-                "reference"
-            } else {
-                "state"
-            };
-            return self.reject(what, model, data, state, dt);
+        if let Some(torque) = self.screen(model, data, state, reference, dt)? {
+            return Ok(self.rejected(torque));
         }
+        self.law(model, data, state, reference, dt, given)
+    }
+
+    /// The guard's input screen with this law's fallback (for S4, which screens its own
+    /// reference with the inner law's limits).
+    pub(crate) fn screen<R: Screen + ?Sized>(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        reference: &R,
+        dt: f64,
+    ) -> Result<Option<TorqueParts>> {
+        let fallback = Fallback {
+            damping: &self.gains.joint_damping,
+            gravity: self.gravity_compensation,
+        };
+        self.guard
+            .screen(model, data, state, reference, fallback, dt)
+    }
+
+    /// The law itself, on screened inputs.
+    fn law(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        reference: &PoseReference,
+        dt: f64,
+        given: Option<&Jacobian>,
+    ) -> Result<CartesianOutput> {
+        let nv = model.nv();
+        let d_n = self.gains.joint_damping;
         let x_wd = match &mut self.filter {
             Some(f) => f.update(&reference.pose, dt)?,
             None => reference.pose,
@@ -406,16 +410,12 @@ impl CartesianImpedance {
             }
             None => None,
         };
-        self.limits.finish(
-            model,
-            data,
-            state.q,
-            state.qd,
-            &d_n,
-            &mut self.safety,
-            &mut torque,
-            dt,
-        );
+        let fallback = Fallback {
+            damping: &d_n,
+            gravity: self.gravity_compensation,
+        };
+        self.guard
+            .finish(model, data, state, fallback, &mut torque, dt);
         let e_p = p_wd - tip.p;
         let e_o = log_so3(&mul3(&r_wd, &tip.r.transpose()));
         Ok(CartesianOutput {
@@ -429,27 +429,9 @@ impl CartesianImpedance {
         })
     }
 
-    /// The flagged safe output for a non-finite input (or the error, by policy).
-    pub(crate) fn reject(
-        &mut self,
-        what: &'static str,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        dt: f64,
-    ) -> Result<CartesianOutput> {
-        let d_n = self.gains.joint_damping;
-        let torque = self.limits.reject_input(
-            what,
-            model,
-            data,
-            state.q,
-            state.qd,
-            &d_n,
-            &mut self.safety,
-            dt,
-        )?;
-        Ok(CartesianOutput {
+    /// The output for screened-out inputs: the guard's safe torque, no law terms.
+    pub(crate) fn rejected(&self, torque: TorqueParts) -> CartesianOutput {
+        CartesianOutput {
             torque,
             wrench_tip: Wrench::default(),
             wrench_world: Wrench::default(),
@@ -461,7 +443,7 @@ impl CartesianImpedance {
                 scale: 1.0,
                 ..Default::default()
             }),
-        })
+        }
     }
 
     /// Check that the joint damping `D_n` is stable at time step `dt` for configuration `q`:
@@ -479,5 +461,45 @@ impl CartesianImpedance {
         dt: f64,
     ) -> Result<f64> {
         super::gains::check_joint_damping(model, data, q, &self.gains.joint_damping, dt)
+    }
+}
+
+impl Screen for PoseReference {
+    fn is_finite(&self) -> bool {
+        self.pose
+            .translation
+            .vector
+            .iter()
+            .chain(self.pose.rotation.coords.iter())
+            .chain(self.twist.to_vector6().iter())
+            .all(|x| x.is_finite())
+    }
+}
+
+impl LawOutput for CartesianOutput {
+    fn torques(&self) -> &[TorqueParts] {
+        core::slice::from_ref(&self.torque)
+    }
+}
+
+impl ControlLaw for CartesianImpedance {
+    type Plant = Model;
+    type Reference = PoseReference;
+    type Output = CartesianOutput;
+    const NAME: &'static str = "cartesian_impedance";
+
+    fn update(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        reference: &PoseReference,
+        dt: f64,
+    ) -> Result<CartesianOutput> {
+        self.update_with_jacobian(model, data, state, reference, dt, None)
+    }
+
+    fn reset(&mut self) {
+        self.reset_all();
     }
 }

@@ -10,9 +10,11 @@
 
 use super::clik::{Clik, ClikGains};
 use super::grasp::{decompose, end_effector_motion, Decomposition};
+use super::law::{ControlLaw, DualArm, JointReference, LawOutput, Screen};
 use super::object_impedance::{ExternalImpedance, ImpedanceParams, InternalImpedance};
 use super::pid::{JointPid, JointPidGains};
 use super::trajectory::TrajectoryPoint;
+use super::SafetyLimits;
 use super::{RobotState, TorqueParts};
 use crate::error::{check_dt, Result};
 use crate::frame_placement;
@@ -141,36 +143,86 @@ impl CooperativeImpedance {
         self.config.internal_on = internal_on;
     }
 
-    /// Restart everything at the next update.
-    pub fn reset(&mut self) {
-        self.started = false;
-        self.external.reset();
-        for a in &mut self.arms {
-            a.internal.reset();
-            a.pid.reset();
+    /// Replace the safety limits of arm 1 and arm 2 (default: each model's effort limits).
+    /// Their non-finite policies decide what a NaN/∞ input does to the whole cell.
+    #[must_use]
+    pub fn with_limits(mut self, limits: [SafetyLimits; 2]) -> Self {
+        for (arm, l) in self.arms.iter_mut().zip(limits) {
+            arm.pid = arm.pid.clone().with_limits(l);
         }
+        self
     }
 
+    /// The safety limits of arm `k` (0 or 1).
+    #[must_use]
+    pub fn limits(&self, k: usize) -> Option<&SafetyLimits> {
+        self.arms.get(k).map(|a| a.pid.limits())
+    }
+
+    /// The guard's screen for both arms: `Some` safe torques for both when any input of
+    /// either is not finite (both wrenches and the reference feed both arms).
+    fn screen(
+        &mut self,
+        model: &DualArm,
+        data: &mut [Data; 2],
+        states: &[RobotState<'_>; 2],
+        reference: &ObjectReference,
+        dt: f64,
+    ) -> Result<Option<[TorqueParts; 2]>> {
+        check_dt(dt)?;
+        let mut rejected = [None, None];
+        for k in 0..2 {
+            rejected[k] =
+                self.arms[k]
+                    .pid
+                    .screen(&model.arms[k], &mut data[k], &states[k], reference, dt)?;
+        }
+        if rejected.iter().all(Option::is_none) {
+            return Ok(None);
+        }
+        let mut torques = [
+            TorqueParts::zeros(model.arms[0].nv()),
+            TorqueParts::zeros(model.arms[1].nv()),
+        ];
+        for k in 0..2 {
+            torques[k] = match rejected[k] {
+                Some(t) => t,
+                None => self.arms[k].pid.reject(
+                    "the other arm's input",
+                    &model.arms[k],
+                    &mut data[k],
+                    &states[k],
+                    dt,
+                )?,
+            };
+        }
+        Ok(Some(torques))
+    }
+
+    /// One control step on screened inputs.
     /// One control step. `states\[k\].wrench` is the wrench end effector `k` exerts on the
     /// object, **world axes**, moment about the end effector.
     ///
     /// # Errors
     /// Dimension errors, bad `dt`, non-finite wrenches, model errors.
-    pub fn update(
+    fn law(
         &mut self,
-        models: [&Model; 2],
-        datas: [&mut Data; 2],
-        states: [RobotState<'_>; 2],
+        model: &DualArm,
+        datas: &mut [Data; 2],
+        states: &[RobotState<'_>; 2],
         reference: &ObjectReference,
         dt: f64,
     ) -> Result<CooperativeOutput> {
-        check_dt(dt)?;
-        let [d1, d2] = datas;
-        let datas = [d1, d2];
+        let models = [&model.arms[0], &model.arms[1]];
         // Measured end-effector poses in the world.
         let mut x_we = [Isometry3::identity(); 2];
         for k in 0..2 {
-            let x_be = frame_placement(models[k], datas[k], states[k].q, self.arms[k].setup.frame)?;
+            let x_be = frame_placement(
+                models[k],
+                &mut datas[k],
+                states[k].q,
+                self.arms[k].setup.frame,
+            )?;
             x_we[k] = self.arms[k].setup.base * x_be;
         }
         let object_pose = x_we[0] * self.arms[0].setup.grasp.inverse();
@@ -196,7 +248,7 @@ impl CooperativeImpedance {
             TorqueParts::zeros(models[1].nv()),
         ];
         let mut arm_references = [object_reference; 2];
-        for (k, data) in datas.into_iter().enumerate() {
+        for (k, data) in datas.iter_mut().enumerate() {
             let arm = &mut self.arms[k];
             let (pose, twist, acc) = end_effector_motion(
                 &object_reference.pose,
@@ -245,9 +297,10 @@ impl CooperativeImpedance {
                 }
                 Err(e) => return Err(e),
             };
+            let joint_ref = JointReference::new(&qr[..nv], &qdr[..nv])?;
             let out = arm
                 .pid
-                .update(models[k], data, &states[k], &qr[..nv], &qdr[..nv], dt)?;
+                .update(models[k], data, &states[k], &joint_ref, dt)?;
             torques[k] = out.torque;
             torques[k].flags.non_finite_output |= diverged;
         }
@@ -258,5 +311,63 @@ impl CooperativeImpedance {
             arm_references,
             object_pose,
         })
+    }
+}
+
+impl Screen for TrajectoryPoint {
+    fn is_finite(&self) -> bool {
+        self.pose
+            .translation
+            .vector
+            .iter()
+            .chain(self.pose.rotation.coords.iter())
+            .chain(self.twist.to_vector6().iter())
+            .chain(self.acceleration.to_vector6().iter())
+            .all(|x| x.is_finite())
+    }
+}
+
+impl LawOutput for CooperativeOutput {
+    fn torques(&self) -> &[TorqueParts] {
+        &self.torques
+    }
+}
+
+impl ControlLaw for CooperativeImpedance {
+    type Plant = DualArm;
+    type Reference = ObjectReference;
+    type Output = CooperativeOutput;
+    const NAME: &'static str = "cooperative_impedance";
+
+    /// One control step. `state[k].wrench` is the wrench end effector `k` exerts on the
+    /// object, **world axes**, moment about the end effector.
+    fn update(
+        &mut self,
+        model: &DualArm,
+        data: &mut [Data; 2],
+        state: &[RobotState<'_>; 2],
+        reference: &ObjectReference,
+        dt: f64,
+    ) -> Result<CooperativeOutput> {
+        if let Some(torques) = self.screen(model, data, state, reference, dt)? {
+            return Ok(CooperativeOutput {
+                torques,
+                decomposition: super::grasp::Decomposition::zero(),
+                object_reference: *reference,
+                arm_references: [*reference; 2],
+                object_pose: Isometry3::identity(),
+            });
+        }
+        self.law(model, data, state, reference, dt)
+    }
+
+    /// Restart everything at the next update.
+    fn reset(&mut self) {
+        self.started = false;
+        self.external.reset();
+        for a in &mut self.arms {
+            a.internal.reset();
+            a.pid.reset();
+        }
     }
 }

@@ -99,6 +99,19 @@ pub struct Decomposition {
     pub internal: Vector6,
 }
 
+impl Decomposition {
+    /// All zero.
+    #[must_use]
+    pub fn zero() -> Self {
+        Decomposition {
+            external: Vector6::zeros(),
+            external_parts: [Vector6::zeros(); 2],
+            internal_parts: [Vector6::zeros(); 2],
+            internal: Vector6::zeros(),
+        }
+    }
+}
+
 /// Split `h₁`, `h₂` (world, moments about each end effector) into external and internal parts.
 #[must_use]
 pub fn decompose(

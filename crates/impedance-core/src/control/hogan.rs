@@ -13,12 +13,14 @@
 
 use super::dls::damped_pseudo_inverse;
 use super::gains::{check_gains, GainReport};
-use super::safety::{SafetyLimits, SafetyState};
+use super::guard::{Fallback, Guard};
+use super::law::{ControlLaw, LawOutput, Screen};
+use super::safety::SafetyLimits;
 use super::tank::{EnergyTank, TankReport};
 use super::trajectory::TrajectoryPoint;
 use super::{RobotState, TorqueParts};
 use crate::algo::crba_into_data;
-use crate::error::{check_dt, check_len, Error, Result};
+use crate::error::{Error, Result};
 use crate::model::{Data, FrameId, Model};
 use crate::spatial::{log_so3, rotation_matrix, Twist, Wrench};
 use crate::{
@@ -165,8 +167,7 @@ pub fn reference_acceleration(
 pub struct HoganImpedance {
     gains: HoganGains,
     frame: FrameId,
-    limits: SafetyLimits,
-    safety: SafetyState,
+    guard: Guard,
     jac: Jacobian,
     threshold: f64,
     max_damping: f64,
@@ -185,8 +186,7 @@ impl HoganImpedance {
         Ok(HoganImpedance {
             gains,
             frame,
-            limits: SafetyLimits::from_model(model),
-            safety: SafetyState::default(),
+            guard: Guard::new(SafetyLimits::from_model(model)),
             jac: Jacobian::zeros(),
             threshold: 0.02,
             max_damping: 0.05,
@@ -208,8 +208,14 @@ impl HoganImpedance {
     /// Replace the safety limits.
     #[must_use]
     pub fn with_limits(mut self, limits: SafetyLimits) -> Self {
-        self.limits = limits;
+        self.guard.set_limits(limits);
         self
+    }
+
+    /// The safety limits.
+    #[must_use]
+    pub fn limits(&self) -> &SafetyLimits {
+        self.guard.limits()
     }
 
     /// Pseudo-inverse damping: threshold on σ_min and maximal λ; null-space damping of
@@ -248,20 +254,8 @@ impl HoganImpedance {
         &self.gains
     }
 
-    /// Forget rate-limit history and refill the tank.
-    pub fn reset(&mut self) {
-        self.safety.reset();
-        if let Some(t) = &mut self.tank {
-            t.reset();
-        }
-    }
-
-    /// One control step.
-    ///
-    /// # Errors
-    /// Dimension errors, bad `dt`, [`Error::NonFinite`] under the error policy, singular
-    /// `J Jᵀ` without damping.
-    pub fn update(
+    /// The law on screened inputs.
+    fn law(
         &mut self,
         model: &Model,
         data: &mut Data,
@@ -269,48 +263,8 @@ impl HoganImpedance {
         reference: &HoganReference,
         dt: f64,
     ) -> Result<HoganOutput> {
-        check_dt(dt)?;
         let nv = model.nv();
-        check_len("q", state.q, nv)?;
-        check_len("qd", state.qd, nv)?;
         let d_null = JointVector::repeat(self.nullspace_damping);
-        let finite_ref = reference
-            .pose
-            .translation
-            .vector
-            .iter()
-            .chain(reference.pose.rotation.coords.iter())
-            .chain(reference.twist.to_vector6().iter())
-            .chain(reference.acceleration.to_vector6().iter())
-            .chain(reference.force.to_vector6().iter())
-            .all(|x| x.is_finite());
-        if !state.is_finite() || !finite_ref {
-            let what = if state.is_finite() {
-                "reference"
-            } else {
-                "state"
-            };
-            let torque = self.limits.reject_input(
-                what,
-                model,
-                data,
-                state.q,
-                state.qd,
-                &d_null,
-                &mut self.safety,
-                dt,
-            )?;
-            return Ok(HoganOutput {
-                torque,
-                task_acceleration: Vector6::zeros(),
-                pose_error: Vector6::zeros(),
-                velocity_error: Vector6::zeros(),
-                damping: 0.0,
-                min_singular_value: 0.0,
-                tip_pose: Isometry3::identity(),
-                tank: None,
-            });
-        }
         let mut torque = TorqueParts::zeros(nv);
         let x = frame_placement(model, data, state.q, self.frame)?;
         frame_jacobian(
@@ -332,7 +286,7 @@ impl HoganImpedance {
         let e_p = reference.pose.translation.vector - x.translation.vector;
         let e_o = log_so3(&(rotation_matrix(&reference.pose) * rotation_matrix(&x).transpose()));
         let mut e = Vector6::new(e_p.x, e_p.y, e_p.z, e_o.x, e_o.y, e_o.z);
-        torque.flags.error_clipped = self.limits.clip_error(&mut e);
+        torque.flags.error_clipped = self.guard.clip_error(&mut e);
         let mut v = Vector6::zeros();
         for c in 0..nv {
             v += self.jac.column(c) * state.qd[c];
@@ -403,16 +357,12 @@ impl HoganImpedance {
             &f_d,
             &f_e,
         );
-        self.limits.finish(
-            model,
-            data,
-            state.q,
-            state.qd,
-            &d_null,
-            &mut self.safety,
-            &mut torque,
-            dt,
-        );
+        let fallback = Fallback {
+            damping: &d_null,
+            gravity: true,
+        };
+        self.guard
+            .finish(model, data, state, fallback, &mut torque, dt);
         Ok(HoganOutput {
             torque,
             task_acceleration: xdd_r,
@@ -423,5 +373,72 @@ impl HoganImpedance {
             tip_pose: x,
             tank,
         })
+    }
+}
+
+impl Screen for HoganReference {
+    fn is_finite(&self) -> bool {
+        self.pose
+            .translation
+            .vector
+            .iter()
+            .chain(self.pose.rotation.coords.iter())
+            .chain(self.twist.to_vector6().iter())
+            .chain(self.acceleration.to_vector6().iter())
+            .chain(self.force.to_vector6().iter())
+            .all(|x| x.is_finite())
+    }
+}
+
+impl LawOutput for HoganOutput {
+    fn torques(&self) -> &[TorqueParts] {
+        core::slice::from_ref(&self.torque)
+    }
+}
+
+impl ControlLaw for HoganImpedance {
+    type Plant = Model;
+    type Reference = HoganReference;
+    type Output = HoganOutput;
+    const NAME: &'static str = "hogan_impedance";
+
+    /// One control step (errors also for a singular `J Jᵀ` without damping).
+    fn update(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        reference: &HoganReference,
+        dt: f64,
+    ) -> Result<HoganOutput> {
+        let d_null = JointVector::repeat(self.nullspace_damping);
+        let fallback = Fallback {
+            damping: &d_null,
+            gravity: true,
+        };
+        if let Some(torque) = self
+            .guard
+            .screen(model, data, state, reference, fallback, dt)?
+        {
+            return Ok(HoganOutput {
+                torque,
+                task_acceleration: Vector6::zeros(),
+                pose_error: Vector6::zeros(),
+                velocity_error: Vector6::zeros(),
+                damping: 0.0,
+                min_singular_value: 0.0,
+                tip_pose: Isometry3::identity(),
+                tank: None,
+            });
+        }
+        self.law(model, data, state, reference, dt)
+    }
+
+    /// Forget rate-limit history and refill the tank.
+    fn reset(&mut self) {
+        self.guard.reset();
+        if let Some(t) = &mut self.tank {
+            t.reset();
+        }
     }
 }

@@ -1,16 +1,20 @@
 //! Control laws of papers S0–S4 and the safety layer they share.
 //!
-//! Every law is allocation-free and takes `dt` explicitly. The common shape is
-//! `update(&mut self, model, data, state, reference, dt) -> Result<Output>`, `reset()`, named
-//! gain constructors, and an output that carries the total torque *and* its parts so a log
-//! can show why a torque was commanded.
+//! Every law implements [`ControlLaw`]: `update(&mut self, model, data, state, reference, dt)
+//! -> Result<Output>` and `reset()`, with an associated reference type (what it tracks) and
+//! output type (the torque parts of each arm it drives, plus the law's own terms, so a log can
+//! show why a torque was commanded). Every law is allocation-free, takes `dt` explicitly and goes
+//! through one [`Guard`]: the same input screen (lengths, `dt`, NaN/∞ under one
+//! [`NonFinitePolicy`] for state, reference and measured wrench) and the same finish (fallback
+//! torque, rate limit, saturation to validated [`SafetyLimits`]). A consumer (simulator,
+//! bindings, a C ABI) drives any law through the trait and never writes its own screen.
 //!
 //! | law | paper | type |
 //! |---|---|---|
 //! | Cartesian impedance, gravity compensation, joint damping | S0 | [`CartesianImpedance`] |
 //! | 1-DOF mass–spring–damper impedance with a random disturbance | S0 | [`OneDofImpedance`], [`RandomDisturbance`] |
 //! | Hogan impedance with desired force over inverse dynamics | S1 | [`HoganImpedance`] |
-//! | admittance filter, joint PID + gravity, analytic and DLS IK | S2 | [`AdmittanceFilter`], [`JointPid`], [`ik_3dof`], [`DlsIk`] |
+//! | C-IC (admittance over IK over joint PID + gravity), its pieces, DLS IK | S2 | [`AdmittanceControl`] ([`AdmittanceFilter`], [`JointPid`], [`ik_3dof`]), [`DlsIk`] |
 //! | external/internal impedance of two arms holding an object | S3 | [`CooperativeImpedance`] (+ [`grasp`], [`Clik`]) |
 //! | adaptive force tracking on a compliant base | S4 | [`AdaptiveForceTracking`] |
 //! | null-space posture for redundant arms | — | [`NullspacePosture`] |
@@ -25,14 +29,17 @@
 mod adaptive;
 mod admittance;
 mod cartesian;
+mod cic;
 mod clik;
 mod cooperative;
 mod dls;
 mod filter;
 mod gains;
 pub mod grasp;
+mod guard;
 mod hogan;
 mod ik;
+mod law;
 mod nullspace;
 mod object_impedance;
 mod one_dof;
@@ -43,10 +50,11 @@ mod tank;
 mod trajectory;
 
 pub use adaptive::{
-    AdaptiveForceOutput, AdaptiveForceParams, AdaptiveForceTracking, AdaptiveTerms,
+    AdaptiveForceOutput, AdaptiveForceParams, AdaptiveForceTracking, AdaptiveTerms, ForceReference,
 };
 pub use admittance::AdmittanceFilter;
 pub use cartesian::{CartesianImpedance, CartesianImpedanceGains, CartesianOutput, PoseReference};
+pub use cic::{AdmittanceControl, AdmittanceOutput, ThreeDofIk};
 pub use clik::{Clik, ClikGains, ClikReference};
 pub use cooperative::{
     ArmSetup, CooperativeConfig, CooperativeImpedance, CooperativeOutput, ObjectReference,
@@ -54,8 +62,10 @@ pub use cooperative::{
 pub use dls::{damped_pseudo_inverse, DampedInverse};
 pub use filter::{FirstOrderFilter, PoseFilter};
 pub use gains::{check_gains, check_joint_damping, AxisReport, Finding, GainReport};
+pub use guard::Guard;
 pub use hogan::{reference_acceleration, HoganGains, HoganImpedance, HoganOutput, HoganReference};
 pub use ik::{ik_3dof, DlsIk, Elbow, IkSolution};
+pub use law::{ControlLaw, DualArm, JointReference, LawOutput, Plant, Screen};
 pub use nullspace::{NullspaceOutput, NullspacePosture};
 pub use object_impedance::{ExternalImpedance, ImpedanceParams, InternalImpedance};
 pub use one_dof::{OneDofImpedance, RandomDisturbance};

@@ -1,8 +1,15 @@
 //! Null-space posture control for redundant arms with the dynamically consistent projector
 //! (Khatib 1987): `τ = (I − Jᵀ J̄ᵀ) τ₀`, `J̄ = M⁻¹ Jᵀ Λ`, `Λ = (J M⁻¹ Jᵀ)⁻¹`,
-//! `τ₀ = K_n (q_n − q) − D_n q̇`. The projected torque produces no task-space acceleration
-//! (`J M⁻¹ τ = 0`, tested), so it can be added to any task-space law.
+//! `τ₀ = K_n (q_n − q) + D_n (q̇_n − q̇)`. The projected torque produces no task-space
+//! acceleration (`J M⁻¹ τ = 0`, tested), so it can be added to any task-space law.
+//!
+//! It is a [`ControlLaw`] like the others: its reference is the posture ([`JointReference`]),
+//! and it goes through the same guard. Being an add-on, it falls back to `−D_n q̇` (no
+//! gravity) on non-finite inputs, and its default limits are the model's effort limits.
 
+use super::guard::{Fallback, Guard};
+use super::law::{ControlLaw, JointReference, LawOutput};
+use super::{RobotState, SafetyLimits, TorqueParts};
 use crate::algo::crba_into_data;
 use crate::algo::linalg::{cholesky, solve_lower, solve_upper_transposed, Chol6};
 use crate::error::{check_len, Error, Result};
@@ -11,13 +18,12 @@ use crate::{
     frame_jacobian, Jacobian, JointMatrix, JointVector, Matrix6, ReferenceFrame, Vector6, MAX_NV,
 };
 
-/// Output of [`NullspacePosture::update`].
+/// Output of [`NullspacePosture`]'s update: `torque.stiffness` is the projected spring,
+/// `torque.damping` the projected damper.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NullspaceOutput {
-    /// Number of meaningful entries.
-    pub nv: usize,
-    /// The projected torque `(I − Jᵀ J̄ᵀ) τ₀`.
-    pub tau: JointVector,
+    /// Torque and its parts.
+    pub torque: TorqueParts,
     /// The posture torque before projection, `τ₀`.
     pub raw: JointVector,
 }
@@ -26,35 +32,106 @@ pub struct NullspaceOutput {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NullspacePosture {
     frame: FrameId,
-    /// Posture `q_n` \[rad\].
-    pub posture: JointVector,
-    /// `K_n` [N·m/rad].
-    pub stiffness: JointVector,
-    /// `D_n` [N·m·s/rad].
-    pub damping: JointVector,
+    nv: usize,
+    stiffness: JointVector,
+    damping: JointVector,
     /// Regularisation `λ²` added to `J M⁻¹ Jᵀ` near singularities.
     pub regularization: f64,
+    guard: Guard,
+}
+
+/// The projector `I − Jᵀ Λ J M⁻¹` at one configuration, factorised once.
+struct Projector {
+    nv: usize,
+    jac: Jacobian,
+    chol: JointMatrix,
+    lambda: Matrix6,
+}
+
+impl Projector {
+    fn new(
+        model: &Model,
+        data: &mut Data,
+        frame: FrameId,
+        q: &[f64],
+        regularization: f64,
+    ) -> Result<Self> {
+        let nv = model.nv();
+        let mut jac = Jacobian::zeros();
+        frame_jacobian(
+            model,
+            data,
+            q,
+            frame,
+            ReferenceFrame::WorldAligned,
+            &mut jac,
+        )?;
+        crba_into_data(model, data, q)?;
+        let mut chol = JointMatrix::zeros();
+        cholesky("mass matrix", &data.mass, nv, &mut chol)?;
+        let mut p = Projector {
+            nv,
+            jac,
+            chol,
+            lambda: Matrix6::zeros(),
+        };
+        // M⁻¹ Jᵀ column by column, then Λ = (J M⁻¹ Jᵀ + λ² I)⁻¹.
+        let mut minv_jt = [[0.0; MAX_NV]; 6];
+        for (r, col) in minv_jt.iter_mut().enumerate() {
+            for c in 0..nv {
+                col[c] = p.jac[(r, c)];
+            }
+            p.solve(&mut col[..nv]);
+        }
+        let mut a = Matrix6::identity() * regularization;
+        for r in 0..6 {
+            for c in 0..6 {
+                a[(r, c)] += (0..nv).map(|k| p.jac[(r, k)] * minv_jt[c][k]).sum::<f64>();
+            }
+        }
+        p.lambda = Chol6::new(&a)
+            .ok_or(Error::Singular {
+                what: "J M⁻¹ Jᵀ"
+            })?
+            .inverse();
+        Ok(p)
+    }
+
+    fn solve(&self, b: &mut [f64]) {
+        solve_lower(&self.chol, self.nv, b);
+        solve_upper_transposed(&self.chol, self.nv, b);
+    }
+
+    fn apply(&self, tau0: &JointVector) -> JointVector {
+        let nv = self.nv;
+        let mut y = [0.0; MAX_NV];
+        y[..nv].copy_from_slice(&tau0.as_slice()[..nv]);
+        self.solve(&mut y[..nv]);
+        let jy = Vector6::from_fn(|r, _| (0..nv).map(|k| self.jac[(r, k)] * y[k]).sum());
+        let w = self.lambda * jy;
+        let mut tau = *tau0;
+        for i in 0..nv {
+            tau[i] -= self.jac.column(i).dot(&w);
+        }
+        tau
+    }
 }
 
 impl NullspacePosture {
-    /// Posture `q_n`, stiffness and damping per joint.
+    /// Stiffness `K_n` [N·m/rad] and damping `D_n` [N·m·s/rad] per joint, projected into the
+    /// null space of `frame`; the model's effort limits.
     ///
     /// # Errors
-    /// Dimension errors, negative gains, unknown frame.
-    pub fn new(
-        model: &Model,
-        frame: FrameId,
-        posture: &[f64],
-        stiffness: &[f64],
-        damping: &[f64],
-    ) -> Result<Self> {
+    /// Dimension errors, negative or non-finite gains, unknown frame.
+    pub fn new(model: &Model, frame: FrameId, stiffness: &[f64], damping: &[f64]) -> Result<Self> {
         model.frame(frame)?;
         let nv = model.nv();
-        check_len("posture", posture, nv)?;
         check_len("stiffness", stiffness, nv)?;
         check_len("damping", damping, nv)?;
-        if stiffness.iter().chain(damping).any(|g| !(*g >= 0.0))
-            || !posture.iter().all(|x| x.is_finite())
+        if stiffness
+            .iter()
+            .chain(damping)
+            .any(|g| !(g.is_finite() && *g >= 0.0))
         {
             return Err(Error::InvalidParameter {
                 what: "posture gains",
@@ -68,40 +145,43 @@ impl NullspacePosture {
         };
         Ok(NullspacePosture {
             frame,
-            posture: v(posture),
+            nv,
             stiffness: v(stiffness),
             damping: v(damping),
             regularization: 1e-8,
+            guard: Guard::new(SafetyLimits::from_model(model)),
         })
     }
 
-    /// The projected posture torque at `q`, `qd`.
-    ///
-    /// # Errors
-    /// Dimension errors, a singular mass matrix.
-    pub fn update(
-        &self,
-        model: &Model,
-        data: &mut Data,
-        q: &[f64],
-        qd: &[f64],
-    ) -> Result<NullspaceOutput> {
-        let nv = model.nv();
-        check_len("q", q, nv)?;
-        check_len("qd", qd, nv)?;
-        crate::error::check_finite("qd", qd)?;
-        let mut raw = JointVector::zeros();
-        for i in 0..nv {
-            raw[i] = self.stiffness[i] * (self.posture[i] - q[i]) - self.damping[i] * qd[i];
-        }
-        let tau = self.project(model, data, q, &raw)?;
-        Ok(NullspaceOutput { nv, tau, raw })
+    /// Replace the safety limits.
+    #[must_use]
+    pub fn with_limits(mut self, limits: SafetyLimits) -> Self {
+        self.guard.set_limits(limits);
+        self
     }
 
-    /// `(I − Jᵀ Λ J M⁻¹) τ₀` for any `τ₀`.
+    /// The safety limits.
+    #[must_use]
+    pub fn limits(&self) -> &SafetyLimits {
+        self.guard.limits()
+    }
+
+    /// `K_n` [N·m/rad], `nv` entries.
+    #[must_use]
+    pub fn stiffness(&self) -> &[f64] {
+        &self.stiffness.as_slice()[..self.nv]
+    }
+
+    /// `D_n` [N·m·s/rad], `nv` entries.
+    #[must_use]
+    pub fn damping(&self) -> &[f64] {
+        &self.damping.as_slice()[..self.nv]
+    }
+
+    /// `(I − Jᵀ Λ J M⁻¹) τ₀` for any `τ₀` at `q`.
     ///
     /// # Errors
-    /// As [`update`](Self::update).
+    /// Dimension errors, non-finite `q` or `τ₀`, a singular mass matrix.
     pub fn project(
         &self,
         model: &Model,
@@ -109,51 +189,67 @@ impl NullspacePosture {
         q: &[f64],
         tau0: &JointVector,
     ) -> Result<JointVector> {
-        let nv = model.nv();
-        let mut jac = Jacobian::zeros();
-        frame_jacobian(
-            model,
-            data,
-            q,
-            self.frame,
-            ReferenceFrame::WorldAligned,
-            &mut jac,
-        )?;
-        crba_into_data(model, data, q)?;
-        let mut l = JointMatrix::zeros();
-        cholesky("mass matrix", &data.mass, nv, &mut l)?;
-        let solve = |b: &mut [f64]| {
-            solve_lower(&l, nv, b);
-            solve_upper_transposed(&l, nv, b);
+        check_len("q", q, model.nv())?;
+        crate::error::check_finite("q", q)?;
+        crate::error::check_finite("tau0", &tau0.as_slice()[..model.nv()])?;
+        Ok(Projector::new(model, data, self.frame, q, self.regularization)?.apply(tau0))
+    }
+}
+
+impl LawOutput for NullspaceOutput {
+    fn torques(&self) -> &[TorqueParts] {
+        core::slice::from_ref(&self.torque)
+    }
+}
+
+impl ControlLaw for NullspacePosture {
+    type Plant = Model;
+    type Reference = JointReference;
+    type Output = NullspaceOutput;
+    const NAME: &'static str = "nullspace_posture";
+
+    /// The projected posture torque towards the posture `q_n`, `q̇_n` of `reference`.
+    fn update(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        reference: &JointReference,
+        dt: f64,
+    ) -> Result<NullspaceOutput> {
+        let fallback = Fallback {
+            damping: &self.damping,
+            gravity: false,
         };
-        // y = M⁻¹ τ₀, and M⁻¹ Jᵀ column by column.
-        let mut y = [0.0; MAX_NV];
-        y[..nv].copy_from_slice(&tau0.as_slice()[..nv]);
-        solve(&mut y[..nv]);
-        let mut minv_jt = [[0.0; MAX_NV]; 6];
-        for (r, col) in minv_jt.iter_mut().enumerate() {
-            for c in 0..nv {
-                col[c] = jac[(r, c)];
-            }
-            solve(&mut col[..nv]);
+        if let Some(torque) = self
+            .guard
+            .screen(model, data, state, reference, fallback, dt)?
+        {
+            return Ok(NullspaceOutput {
+                torque,
+                raw: JointVector::zeros(),
+            });
         }
-        let mut a = Matrix6::identity() * self.regularization;
-        for r in 0..6 {
-            for c in 0..6 {
-                a[(r, c)] += (0..nv).map(|k| jac[(r, k)] * minv_jt[c][k]).sum::<f64>();
-            }
-        }
-        let lambda = Chol6::new(&a)
-            .ok_or(Error::Singular {
-                what: "J M⁻¹ Jᵀ"
-            })?
-            .inverse();
-        let jy = Vector6::from_fn(|r, _| (0..nv).map(|k| jac[(r, k)] * y[k]).sum());
-        let w = lambda * jy;
-        let mut tau = *tau0;
+        let nv = model.nv();
+        let (mut spring, mut damper) = (JointVector::zeros(), JointVector::zeros());
         for i in 0..nv {
-            tau[i] -= jac.column(i).dot(&w);
+            spring[i] = self.stiffness[i] * (reference.q[i] - state.q[i]);
+            damper[i] = self.damping[i] * (reference.qd[i] - state.qd[i]);
         }
-        Ok(tau)
+        let projector = Projector::new(model, data, self.frame, state.q, self.regularization)?;
+        let mut torque = TorqueParts::zeros(nv);
+        torque.stiffness = projector.apply(&spring);
+        torque.damping = projector.apply(&damper);
+        self.guard
+            .finish(model, data, state, fallback, &mut torque, dt);
+        Ok(NullspaceOutput {
+            torque,
+            raw: spring + damper,
+        })
+    }
+
+    /// Forget the rate-limit history.
+    fn reset(&mut self) {
+        self.guard.reset();
     }
 }

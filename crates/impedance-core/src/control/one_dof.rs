@@ -1,16 +1,26 @@
 //! Paper S0's 1-DOF example: a mass pulled to a set-point by a spring–damper controller,
 //! `F_c = K_c (X_d − X_m) − D_c Ẋ_m`, and the seeded random disturbance it is tested with.
 
+use super::guard::{Fallback, Guard};
+use super::law::ControlLaw;
+use super::{RobotState, SafetyLimits, TorqueParts};
 use crate::error::{check_dt, Error, Result};
+use crate::model::{Data, Model};
 use crate::random::SplitMix64;
+use crate::JointVector;
 
 /// The 1-DOF impedance law.
+///
+/// As a [`ControlLaw`] it drives a one-joint model: the reference is `X_d` \[m\], the state's
+/// `q[0]`, `qd[0]` are `X_m`, `Ẋ_m`, and the output's `stiffness` and `damping` parts are
+/// `K_c (X_d − X_m)` and `−D_c Ẋ_m` (no gravity compensation: S0's example has none).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OneDofImpedance {
     /// Stiffness `K_c` [N/m].
     pub k_c: f64,
     /// Damping `D_c` [N·s/m].
     pub d_c: f64,
+    guard: Guard,
 }
 
 impl OneDofImpedance {
@@ -25,7 +35,11 @@ impl OneDofImpedance {
                 reason: "must be finite and non-negative",
             });
         }
-        Ok(OneDofImpedance { k_c, d_c })
+        Ok(OneDofImpedance {
+            k_c,
+            d_c,
+            guard: Guard::new(SafetyLimits::unlimited(1)),
+        })
     }
 
     /// Critically damped for mass `m` \[kg\]: `D_c = 2 √(K_c m)`.
@@ -42,6 +56,13 @@ impl OneDofImpedance {
         Self::new(k_c, 2.0 * crate::math::sqrt(k_c * m))
     }
 
+    /// Replace the safety limits (default: none, for one joint).
+    #[must_use]
+    pub fn with_limits(mut self, limits: SafetyLimits) -> Self {
+        self.guard.set_limits(limits);
+        self
+    }
+
     /// `F_c = K_c (x_d − x_m) − D_c ẋ_m` \[N\]; non-finite inputs give 0 N.
     #[must_use]
     pub fn force(&self, x_d: f64, x_m: f64, v_m: f64) -> f64 {
@@ -51,6 +72,47 @@ impl OneDofImpedance {
         } else {
             0.0
         }
+    }
+}
+
+impl ControlLaw for OneDofImpedance {
+    type Plant = Model;
+    type Reference = f64;
+    type Output = TorqueParts;
+    const NAME: &'static str = "one_dof_impedance";
+
+    /// One step towards the set-point `X_d` = `reference` \[m\].
+    fn update(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        reference: &f64,
+        dt: f64,
+    ) -> Result<TorqueParts> {
+        let mut damping = JointVector::zeros();
+        damping[0] = self.d_c;
+        let fallback = Fallback {
+            damping: &damping,
+            gravity: false,
+        };
+        if let Some(torque) = self
+            .guard
+            .screen(model, data, state, reference, fallback, dt)?
+        {
+            return Ok(torque);
+        }
+        let mut torque = TorqueParts::zeros(model.nv());
+        torque.stiffness[0] = self.k_c * (reference - state.q[0]);
+        torque.damping[0] = -(self.d_c * state.qd[0]);
+        self.guard
+            .finish(model, data, state, fallback, &mut torque, dt);
+        Ok(torque)
+    }
+
+    /// Forget the rate-limit history.
+    fn reset(&mut self) {
+        self.guard.reset();
     }
 }
 

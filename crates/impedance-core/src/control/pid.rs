@@ -1,9 +1,11 @@
 //! Joint PID with gravity compensation (paper S2 eq. 18, paper S3 eq. 10):
 //! `τ = K_P (q_d − q) + K_I ∫(q_d − q) dt + K_D (q̇_d − q̇) + g(q)`.
 
-use super::safety::{SafetyLimits, SafetyState};
+use super::guard::{Fallback, Guard};
+use super::law::{ControlLaw, JointReference, LawOutput};
+use super::safety::SafetyLimits;
 use super::{RobotState, TorqueParts};
-use crate::error::{check_dt, check_len, Error, Result};
+use crate::error::{check_len, Error, Result};
 use crate::model::{Data, Model};
 use crate::{gravity, JointVector, MAX_NV};
 
@@ -137,8 +139,7 @@ pub struct PidOutput {
 pub struct JointPid {
     gains: JointPidGains,
     integral: JointVector,
-    limits: SafetyLimits,
-    safety: SafetyState,
+    guard: Guard,
     saturated_sign: JointVector,
 }
 
@@ -158,8 +159,7 @@ impl JointPid {
         Ok(JointPid {
             gains,
             integral: JointVector::zeros(),
-            limits: SafetyLimits::from_model(model),
-            safety: SafetyState::default(),
+            guard: Guard::new(SafetyLimits::from_model(model)),
             saturated_sign: JointVector::zeros(),
         })
     }
@@ -167,8 +167,14 @@ impl JointPid {
     /// Replace the safety limits.
     #[must_use]
     pub fn with_limits(mut self, limits: SafetyLimits) -> Self {
-        self.limits = limits;
+        self.guard.set_limits(limits);
         self
+    }
+
+    /// The safety limits.
+    #[must_use]
+    pub fn limits(&self) -> &SafetyLimits {
+        self.guard.limits()
     }
 
     /// Gains.
@@ -177,59 +183,58 @@ impl JointPid {
         &self.gains
     }
 
-    /// Clear the integral and the rate-limit history.
-    pub fn reset(&mut self) {
-        self.integral = JointVector::zeros();
-        self.saturated_sign = JointVector::zeros();
-        self.safety.reset();
+    /// Its fallback on non-finite inputs: gravity plus the derivative gain as damping.
+    fn fallback(gains: &JointPidGains) -> Fallback<'_> {
+        Fallback {
+            damping: &gains.kd,
+            gravity: true,
+        }
     }
 
-    /// One step towards `q_d`, `qd_d` (`nv` each).
-    ///
-    /// Anti-windup: the integral stops growing on a joint whose last torque was saturated in
-    /// the direction the error pushes (conditional integration), and `|K_I ∫e|` is clamped to
-    /// `integral_limit`.
-    ///
-    /// # Errors
-    /// Dimension errors, bad `dt`, [`Error::NonFinite`] under the error policy.
-    pub fn update(
+    /// The guard's screen with this law's fallback (for S3, which drives two PIDs).
+    pub(crate) fn screen<R: super::law::Screen + ?Sized>(
         &mut self,
         model: &Model,
         data: &mut Data,
         state: &RobotState<'_>,
-        q_d: &[f64],
-        qd_d: &[f64],
+        reference: &R,
+        dt: f64,
+    ) -> Result<Option<TorqueParts>> {
+        self.guard.screen(
+            model,
+            data,
+            state,
+            reference,
+            Self::fallback(&self.gains),
+            dt,
+        )
+    }
+
+    /// The guard's safe torque for a non-finite input `what` (or the error, by policy).
+    pub(crate) fn reject(
+        &mut self,
+        what: &'static str,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        dt: f64,
+    ) -> Result<TorqueParts> {
+        self.guard
+            .reject(what, model, data, state, Self::fallback(&self.gains), dt)
+    }
+
+    /// The law on screened inputs (`q_d`, `q̇_d` of the reference).
+    fn law(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        reference: &JointReference,
         dt: f64,
     ) -> Result<PidOutput> {
-        check_dt(dt)?;
         let nv = model.nv();
-        check_len("q", state.q, nv)?;
-        check_len("qd", state.qd, nv)?;
-        check_len("q_d", q_d, nv)?;
-        check_len("qd_d", qd_d, nv)?;
+        let (q_d, qd_d) = (&reference.q, &reference.qd);
         let g = &self.gains;
-        if !state.is_finite() || !q_d.iter().chain(qd_d).all(|x| x.is_finite()) {
-            let what = if state.is_finite() {
-                "reference"
-            } else {
-                "state"
-            };
-            let torque = self.limits.reject_input(
-                what,
-                model,
-                data,
-                state.q,
-                state.qd,
-                &g.kd,
-                &mut self.safety,
-                dt,
-            )?;
-            return Ok(PidOutput {
-                torque,
-                error: JointVector::zeros(),
-                integral: self.integral,
-            });
-        }
         let mut torque = TorqueParts::zeros(nv);
         let mut error = JointVector::zeros();
         for i in 0..nv {
@@ -256,16 +261,8 @@ impl JointPid {
             let grav = gravity(model, data, state.q)?;
             torque.gravity.as_mut_slice()[..nv].copy_from_slice(grav);
         }
-        self.limits.finish(
-            model,
-            data,
-            state.q,
-            state.qd,
-            &g.kd,
-            &mut self.safety,
-            &mut torque,
-            dt,
-        );
+        self.guard
+            .finish(model, data, state, Self::fallback(g), &mut torque, dt);
         let requested = torque.requested();
         for i in 0..nv {
             let diff = requested[i] - torque.total[i];
@@ -280,5 +277,55 @@ impl JointPid {
             error,
             integral: self.integral,
         })
+    }
+}
+
+impl LawOutput for PidOutput {
+    fn torques(&self) -> &[TorqueParts] {
+        core::slice::from_ref(&self.torque)
+    }
+}
+
+impl ControlLaw for JointPid {
+    type Plant = Model;
+    type Reference = JointReference;
+    type Output = PidOutput;
+    const NAME: &'static str = "joint_pid";
+
+    /// One step towards `q_d`, `q̇_d`.
+    ///
+    /// Anti-windup: the integral stops growing on a joint whose last torque was saturated in
+    /// the direction the error pushes (conditional integration), and `|K_I ∫e|` is clamped to
+    /// `integral_limit`.
+    fn update(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        reference: &JointReference,
+        dt: f64,
+    ) -> Result<PidOutput> {
+        if let Some(torque) = self.guard.screen(
+            model,
+            data,
+            state,
+            reference,
+            Self::fallback(&self.gains),
+            dt,
+        )? {
+            return Ok(PidOutput {
+                torque,
+                error: JointVector::zeros(),
+                integral: self.integral,
+            });
+        }
+        self.law(model, data, state, reference, dt)
+    }
+
+    /// Clear the integral and the rate-limit history.
+    fn reset(&mut self) {
+        self.integral = JointVector::zeros();
+        self.saturated_sign = JointVector::zeros();
+        self.guard.reset();
     }
 }

@@ -2,8 +2,8 @@
 //! saturation to the effort limits, and Cartesian error clipping.
 
 use crate::error::{Error, Result};
-use crate::model::{Data, Model};
-use crate::{gravity, math, JointVector, Vector6};
+use crate::model::Model;
+use crate::{math, JointVector, Vector6};
 
 /// What to do when an input (state, reference, measurement) is NaN or infinite.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -49,20 +49,18 @@ impl SafetyFlags {
     }
 }
 
-/// Limits shared by every controller.
+/// Limits shared by every controller, built only through validating constructors.
+///
+/// Every effort and rate limit is finite and ≥ 0, or `+∞` (explicitly unbounded); NaN,
+/// negative and `−∞` limits are refused with [`Error::InvalidParameter`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SafetyLimits {
     nv: usize,
-    /// `|τ_i| ≤ effort_i` [N·m or N] (`+∞`: no limit).
-    pub effort: JointVector,
-    /// `|τ_i(k) − τ_i(k−1)| ≤ max_rate_i · dt` [N·m/s] (`+∞`: no limit).
-    pub max_rate: JointVector,
-    /// Largest Cartesian position error the laws act on \[m\] (`+∞`: no clipping).
-    pub max_position_error: f64,
-    /// Largest orientation error the laws act on \[rad\] (`+∞`: no clipping).
-    pub max_orientation_error: f64,
-    /// NaN/∞ handling.
-    pub non_finite: NonFinitePolicy,
+    effort: JointVector,
+    max_rate: JointVector,
+    max_position_error: f64,
+    max_orientation_error: f64,
+    non_finite: NonFinitePolicy,
 }
 
 /// The safety layer's memory (the last commanded torque, for the rate limit).
@@ -79,17 +77,27 @@ impl SafetyState {
     }
 }
 
+/// `true` for a limit that is finite and ≥ 0, or `+∞`.
+fn valid_limit(x: f64) -> bool {
+    x >= 0.0
+}
+
 impl SafetyLimits {
     /// The model's effort limits; no rate limit, no error clipping, safe-torque policy.
+    ///
+    /// A joint whose model limit is not a valid bound (NaN, negative) gets none here; the
+    /// model loaders refuse such limits.
     #[must_use]
     pub fn from_model(model: &Model) -> Self {
+        let mut effort = model.effort_limits();
+        for e in effort.iter_mut() {
+            if !valid_limit(*e) {
+                *e = f64::INFINITY;
+            }
+        }
         SafetyLimits {
-            nv: model.nv(),
-            effort: model.effort_limits(),
-            max_rate: JointVector::repeat(f64::INFINITY),
-            max_position_error: f64::INFINITY,
-            max_orientation_error: f64::INFINITY,
-            non_finite: NonFinitePolicy::SafeTorque,
+            effort,
+            ..Self::unlimited(model.nv())
         }
     }
 
@@ -104,6 +112,37 @@ impl SafetyLimits {
             max_orientation_error: f64::INFINITY,
             non_finite: NonFinitePolicy::SafeTorque,
         }
+    }
+
+    fn per_joint(&self, what: &'static str, limits: &[f64]) -> Result<JointVector> {
+        crate::error::check_len(what, limits, self.nv)?;
+        if !limits.iter().all(|x| valid_limit(*x)) {
+            return Err(Error::InvalidParameter {
+                what,
+                reason: "each limit must be finite and ≥ 0, or +∞ for none",
+            });
+        }
+        let mut v = JointVector::repeat(f64::INFINITY);
+        v.as_mut_slice()[..self.nv].copy_from_slice(limits);
+        Ok(v)
+    }
+
+    /// The same limits with effort bounds `|τ_i| ≤ effort_i` [N·m or N], `nv` entries.
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`]; [`Error::InvalidParameter`] for a NaN or negative bound.
+    pub fn with_effort(mut self, effort: &[f64]) -> Result<Self> {
+        self.effort = self.per_joint("effort", effort)?;
+        Ok(self)
+    }
+
+    /// The same limits with per-joint torque-rate bounds [N·m/s], `nv` entries.
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`]; [`Error::InvalidParameter`] for a NaN or negative bound.
+    pub fn with_rate_limits(mut self, rates: &[f64]) -> Result<Self> {
+        self.max_rate = self.per_joint("max_rate", rates)?;
+        Ok(self)
     }
 
     /// The same limits with a torque-rate limit of `rate` [N·m/s] on every joint.
@@ -121,7 +160,7 @@ impl SafetyLimits {
         Ok(self)
     }
 
-    /// The same limits with Cartesian error clipping \[m\], \[rad\].
+    /// The same limits with Cartesian error clipping \[m\], \[rad\] (`+∞`: none).
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] if a bound is not positive.
@@ -142,6 +181,36 @@ impl SafetyLimits {
     pub fn with_policy(mut self, policy: NonFinitePolicy) -> Self {
         self.non_finite = policy;
         self
+    }
+
+    /// Effort bounds [N·m or N], `nv` entries (`+∞`: none).
+    #[must_use]
+    pub fn effort(&self) -> &[f64] {
+        &self.effort.as_slice()[..self.nv]
+    }
+
+    /// Torque-rate bounds [N·m/s], `nv` entries (`+∞`: none).
+    #[must_use]
+    pub fn max_rate(&self) -> &[f64] {
+        &self.max_rate.as_slice()[..self.nv]
+    }
+
+    /// Largest Cartesian position error the laws act on \[m\] (`+∞`: no clipping).
+    #[must_use]
+    pub fn max_position_error(&self) -> f64 {
+        self.max_position_error
+    }
+
+    /// Largest orientation error the laws act on \[rad\] (`+∞`: no clipping).
+    #[must_use]
+    pub fn max_orientation_error(&self) -> f64 {
+        self.max_orientation_error
+    }
+
+    /// The NaN/∞ policy.
+    #[must_use]
+    pub fn policy(&self) -> NonFinitePolicy {
+        self.non_finite
     }
 
     /// Number of joints.
@@ -203,81 +272,5 @@ impl SafetyLimits {
         }
         state.previous = *tau;
         state.has_previous = true;
-    }
-
-    /// The safe fallback: `g(q) − D q̇` when the joint state is finite, zero otherwise.
-    pub(crate) fn fallback(
-        &self,
-        model: &Model,
-        data: &mut Data,
-        q: &[f64],
-        qd: &[f64],
-        damping: &JointVector,
-    ) -> JointVector {
-        let mut tau = JointVector::zeros();
-        let finite =
-            q.len() == self.nv && qd.len() == self.nv && q.iter().chain(qd).all(|x| x.is_finite());
-        if finite {
-            if let Ok(g) = gravity(model, data, q) {
-                for i in 0..self.nv {
-                    tau[i] = g[i] - damping[i] * qd[i];
-                }
-            }
-        }
-        if !tau.iter().all(|x| x.is_finite()) {
-            tau = JointVector::zeros();
-        }
-        tau
-    }
-
-    /// The end of every control law: replace a non-finite requested torque by the fallback,
-    /// then rate-limit and saturate. `parts.total` receives the result.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn finish(
-        &self,
-        model: &Model,
-        data: &mut Data,
-        q: &[f64],
-        qd: &[f64],
-        damping: &JointVector,
-        state: &mut SafetyState,
-        parts: &mut super::TorqueParts,
-        dt: f64,
-    ) {
-        let mut tau = parts.requested();
-        if !tau.iter().all(|x| x.is_finite()) {
-            parts.flags.non_finite_output = true;
-            parts.flags.safe_torque = true;
-            tau = self.fallback(model, data, q, qd, damping);
-        }
-        self.apply(state, &mut tau, dt, &mut parts.flags);
-        parts.total = tau;
-    }
-
-    /// Handle a non-finite input according to the policy: `Err` for [`NonFinitePolicy::Error`],
-    /// otherwise the flagged, limited fallback torque.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn reject_input(
-        &self,
-        what: &'static str,
-        model: &Model,
-        data: &mut Data,
-        q: &[f64],
-        qd: &[f64],
-        damping: &JointVector,
-        state: &mut SafetyState,
-        dt: f64,
-    ) -> Result<super::TorqueParts> {
-        if self.non_finite == NonFinitePolicy::Error {
-            return Err(Error::NonFinite { what });
-        }
-        let mut parts = super::TorqueParts::zeros(self.nv);
-        parts.flags.non_finite_input = true;
-        parts.flags.safe_torque = true;
-        let mut tau = self.fallback(model, data, q, qd, damping);
-        let dt = if dt.is_finite() && dt > 0.0 { dt } else { 0.0 };
-        self.apply(state, &mut tau, dt, &mut parts.flags);
-        parts.total = tau;
-        Ok(parts)
     }
 }

@@ -5,7 +5,9 @@ use super::{output, state, state_args, wrench_arg, PyControlOutput};
 use crate::convert::{out3, pose, scalar_or_vec, vec_n};
 use crate::errors::IntoPy;
 use crate::model::PyModel;
-use impedance_core::control::{self, AdaptiveForceOutput, AdaptiveForceParams};
+use impedance_core::control::{
+    self, AdaptiveForceOutput, AdaptiveForceParams, ControlLaw, ForceReference,
+};
 use impedance_core::spatial::Wrench;
 use impedance_core::{Data, Model};
 use nalgebra::Vector3;
@@ -99,7 +101,7 @@ impl PyAdaptiveForceTracking {
                 &self.model,
                 &mut self.data,
                 &state(&q, &qd, wrench_arg(wrench)?),
-                &f_d,
+                &ForceReference::track(f_d),
                 dt,
             )
             .py()?;
@@ -120,10 +122,11 @@ impl PyAdaptiveForceTracking {
         let (q, qd) = state_args(q, qd, self.model.nv())?;
         let out = self
             .law
-            .update_held(
+            .update(
                 &self.model,
                 &mut self.data,
                 &state(&q, &qd, Wrench::default()),
+                &ForceReference::held(),
                 dt,
             )
             .py()?;

@@ -6,7 +6,7 @@ use crate::convert::{out6, out_pose, per_joint_or, pose, scalar_or_vec, square_o
 use crate::errors::{parameter, IntoPy};
 use crate::model::PyModel;
 use impedance_core::control::{
-    self, CartesianImpedanceGains, HoganGains, HoganReference, PoseReference,
+    self, CartesianImpedanceGains, ControlLaw, HoganGains, HoganReference, PoseReference,
 };
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{Data, Model};

@@ -1,14 +1,16 @@
 //! Paper S3's cooperative (dual-arm) impedance.
 
+use super::support::{limits_for, PySafetyLimits};
 use super::{output, state, state_args, twist_arg, PyControlOutput};
 use crate::convert::{out6, out_pose, per_joint, pose, scalar_or_vec, square_or_diag, vec_n};
 use crate::errors::IntoPy;
 use crate::model::PyModel;
 use impedance_core::control::{
-    self, ArmSetup, ClikGains, CooperativeConfig, ImpedanceParams, JointPidGains, TrajectoryPoint,
+    self, ArmSetup, ClikGains, ControlLaw, CooperativeConfig, DualArm, ImpedanceParams,
+    JointPidGains, TrajectoryPoint,
 };
 use impedance_core::spatial::Wrench;
-use impedance_core::{Data, Model, Vector6};
+use impedance_core::{Data, Vector6};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -20,7 +22,7 @@ use pyo3::types::PyDict;
 /// (linear first) or scalars; PID gains scalars or `(nv,)` (the same for both arms).
 #[pyclass(name = "CooperativeImpedance", module = "impedance._impedance")]
 pub struct PyCooperativeImpedance {
-    models: [Model; 2],
+    plant: DualArm,
     datas: [Data; 2],
     law: control::CooperativeImpedance,
 }
@@ -32,7 +34,7 @@ impl PyCooperativeImpedance {
         models, *, bases, grasps, kp, ki, kd, object_mass, object_inertia,
         external_damping, external_stiffness, internal_mass, internal_damping, internal_stiffness,
         alpha=(1.5, 1.5), integral_limit=None, clik=(150.0, 50.0, 192.0, 13.8),
-        gravity=None, external=true, internal=true
+        gravity=None, external=true, internal=true, limits=None
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -55,6 +57,7 @@ impl PyCooperativeImpedance {
         gravity: Option<&Bound<'_, PyAny>>,
         external: bool,
         internal: bool,
+        limits: Option<(PyRef<'_, PySafetyLimits>, PyRef<'_, PySafetyLimits>)>,
     ) -> PyResult<Self> {
         let ms = [models.0.model.clone(), models.1.model.clone()];
         let internal_params = ImpedanceParams {
@@ -109,12 +112,21 @@ impl PyCooperativeImpedance {
             external_on: external,
             internal_on: internal,
         };
-        let law =
+        let mut law =
             control::CooperativeImpedance::new([&ms[0], &ms[1]], [setup(0)?, setup(1)?], config)
                 .py()?;
+        if let Some((a, b)) = limits {
+            let (a, b) = (
+                limits_for(Some(a), ms[0].nv())?,
+                limits_for(Some(b), ms[1].nv())?,
+            );
+            if let (Some(a), Some(b)) = (a, b) {
+                law = law.with_limits([a, b]);
+            }
+        }
         Ok(PyCooperativeImpedance {
             datas: [Data::new(&ms[0]), Data::new(&ms[1])],
-            models: ms,
+            plant: DualArm { arms: ms },
             law,
         })
     }
@@ -138,8 +150,8 @@ impl PyCooperativeImpedance {
         object_twist: Option<&Bound<'_, PyAny>>,
         object_acceleration: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<(PyControlOutput, PyControlOutput)> {
-        let (q0, qd0) = state_args(&q.0, &qd.0, self.models[0].nv())?;
-        let (q1, qd1) = state_args(&q.1, &qd.1, self.models[1].nv())?;
+        let (q0, qd0) = state_args(&q.0, &qd.0, self.plant.arms[0].nv())?;
+        let (q1, qd1) = state_args(&q.1, &qd.1, self.plant.arms[1].nv())?;
         let w = [
             Wrench::from_vector6(&vec_n::<6>(&wrenches.0, "wrenches[0]")?),
             Wrench::from_vector6(&vec_n::<6>(&wrenches.1, "wrenches[1]")?),
@@ -149,16 +161,10 @@ impl PyCooperativeImpedance {
             twist: twist_arg(object_twist, "object_twist")?,
             acceleration: twist_arg(object_acceleration, "object_acceleration")?,
         };
-        let [d0, d1] = &mut self.datas;
+        let states = [state(&q0, &qd0, w[0]), state(&q1, &qd1, w[1])];
         let out = self
             .law
-            .update(
-                [&self.models[0], &self.models[1]],
-                [d0, d1],
-                [state(&q0, &qd0, w[0]), state(&q1, &qd1, w[1])],
-                &reference,
-                dt,
-            )
+            .update(&self.plant, &mut self.datas, &states, &reference, dt)
             .py()?;
         let arm = |k: usize| -> PyResult<PyControlOutput> {
             let terms = PyDict::new(py);

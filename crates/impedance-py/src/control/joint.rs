@@ -6,7 +6,7 @@ use super::{output, state, state_args, PyControlOutput};
 use crate::convert::{out_vec, per_joint, per_joint_or, vector};
 use crate::errors::IntoPy;
 use crate::model::PyModel;
-use impedance_core::control::{self, JointPidGains};
+use impedance_core::control::{self, ControlLaw, JointPidGains, JointReference};
 use impedance_core::spatial::Wrench;
 use impedance_core::{Data, JointVector, Model};
 use numpy::PyArray1;
@@ -106,14 +106,14 @@ impl PyJointPid {
         let (q, qd) = state_args(q, qd, nv)?;
         let q_d = vector(q_d, "q_d", Some(nv))?;
         let qd_d = per_joint_or(qd_d, "qd_d", nv, 0.0)?;
+        let reference = JointReference::new(q_d.as_slice(), qd_d.as_slice()).py()?;
         let out = self
             .law
             .update(
                 &self.model,
                 &mut self.data,
                 &state(&q, &qd, Wrench::default()),
-                q_d.as_slice(),
-                qd_d.as_slice(),
+                &reference,
                 dt,
             )
             .py()?;
@@ -245,50 +245,75 @@ pub struct PyNullspacePosture {
     model: Model,
     data: Data,
     inner: control::NullspacePosture,
+    posture: JointReference,
 }
 
 #[pymethods]
 impl PyNullspacePosture {
     #[new]
-    #[pyo3(signature = (model, *, posture, stiffness, damping, frame=None))]
+    #[pyo3(signature = (model, *, posture, stiffness, damping, frame=None, limits=None))]
     fn new(
         model: &PyModel,
         posture: &Bound<'_, PyAny>,
         stiffness: &Bound<'_, PyAny>,
         damping: &Bound<'_, PyAny>,
         frame: Option<&Bound<'_, PyAny>>,
+        limits: Option<PyRef<'_, PySafetyLimits>>,
     ) -> PyResult<Self> {
         let m = model.model.clone();
         let nv = m.nv();
         let frame = PyModel::frame_of(&m, frame)?;
-        let inner = control::NullspacePosture::new(
+        let mut inner = control::NullspacePosture::new(
             &m,
             frame,
-            vector(posture, "posture", Some(nv))?.as_slice(),
             per_joint(stiffness, "stiffness", nv)?.as_slice(),
             per_joint(damping, "damping", nv)?.as_slice(),
         )
         .py()?;
+        if let Some(l) = limits_for(limits, nv)? {
+            inner = inner.with_limits(l);
+        }
+        let posture =
+            JointReference::position(vector(posture, "posture", Some(nv))?.as_slice()).py()?;
         Ok(PyNullspacePosture {
             data: Data::new(&m),
             model: m,
             inner,
+            posture,
         })
     }
 
-    /// The projected posture torque `(nv,)` at `q`, `qd`.
-    fn update<'py>(
+    /// One step at `q`, `qd` `(nv,)`: the projected posture torque (`tau`, after the safety
+    /// layer; parts `stiffness` and `damping` are the projected spring and damper). Terms:
+    /// `raw` `(nv,)`, the posture torque before projection.
+    #[pyo3(signature = (q, qd, *, dt))]
+    fn update(
         &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (q, qd) = state_args(q, qd, self.model.nv())?;
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        dt: f64,
+    ) -> PyResult<PyControlOutput> {
+        let nv = self.model.nv();
+        let (q, qd) = state_args(q, qd, nv)?;
         let out = self
             .inner
-            .update(&self.model, &mut self.data, q.as_slice(), qd.as_slice())
+            .update(
+                &self.model,
+                &mut self.data,
+                &state(&q, &qd, Wrench::default()),
+                &self.posture,
+                dt,
+            )
             .py()?;
-        Ok(out_vec(py, &out.tau.as_slice()[..out.nv]))
+        let terms = PyDict::new(py);
+        terms.set_item("raw", out_vec(py, &out.raw.as_slice()[..nv]))?;
+        output(py, &out.torque, terms)
+    }
+
+    /// Forget the safety layer's memory.
+    fn reset(&mut self) {
+        self.inner.reset();
     }
 
     /// Project any joint torque `tau0` `(nv,)` into the null space at `q`.

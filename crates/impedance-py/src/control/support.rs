@@ -34,24 +34,13 @@ impl PySafetyLimits {
     ) -> PyResult<Self> {
         let nv = model.model.nv();
         let mut s = control::SafetyLimits::from_model(&model.model);
-        let positive = |v: &[f64], what: &str| -> PyResult<()> {
-            if v.iter().all(|x| *x > 0.0) {
-                Ok(())
-            } else {
-                Err(parameter(format!(
-                    "`{what}` must be positive (use inf for no limit)"
-                )))
-            }
-        };
         if let Some(e) = effort {
-            let e = per_joint(e, "effort", nv)?;
-            positive(e.as_slice(), "effort")?;
-            s.effort = e.joint();
+            s = s.with_effort(per_joint(e, "effort", nv)?.as_slice()).py()?;
         }
         if let Some(r) = max_rate {
-            let r = per_joint(r, "max_rate", nv)?;
-            positive(r.as_slice(), "max_rate")?;
-            s.max_rate = r.joint();
+            s = s
+                .with_rate_limits(per_joint(r, "max_rate", nv)?.as_slice())
+                .py()?;
         }
         if max_position_error.is_some() || max_orientation_error.is_some() {
             s = s
@@ -112,13 +101,13 @@ impl PySafetyLimits {
     /// Effort limits `(nv,)`.
     #[getter]
     fn effort<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        out_vec(py, &self.inner.effort.as_slice()[..self.inner.nv()])
+        out_vec(py, self.inner.effort())
     }
 
     /// Torque-rate limits `(nv,)` [N·m/s].
     #[getter]
     fn max_rate<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        out_vec(py, &self.inner.max_rate.as_slice()[..self.inner.nv()])
+        out_vec(py, self.inner.max_rate())
     }
 }
 

@@ -11,7 +11,8 @@ use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Controller, Observation, RunOptions};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{
-    ik_3dof, min_jerk, AdmittanceFilter, Elbow, JointPid, JointPidGains, PidOutput, RobotState,
+    ik_3dof, min_jerk, AdmittanceControl, AdmittanceFilter, AdmittanceOutput, ControlLaw, Elbow,
+    JointPid, JointPidGains, RobotState, ThreeDofIk,
 };
 use impedance_core::{crba, Data, Model};
 use nalgebra::{Isometry3, Vector3};
@@ -61,18 +62,14 @@ impl Motion {
 struct WallController {
     model: Model,
     data: Data,
-    pid: JointPid,
-    admittance: Option<AdmittanceFilter>,
+    law: AdmittanceControl,
     motion: Motion,
-    q_prev: Option<[f64; 3]>,
-    last: Option<PidOutput>,
-    x_adm: [f64; 3],
-    target: Isometry3<f64>,
+    last: Option<AdmittanceOutput>,
 }
 
 impl Controller for WallController {
     fn name(&self) -> &str {
-        if self.admittance.is_some() {
+        if self.law.has_admittance() {
             "c_ic"
         } else {
             "pid_gc"
@@ -82,27 +79,11 @@ impl Controller for WallController {
     fn control(&mut self, obs: &Observation, tau: &mut [Vec<f64>]) -> Result<()> {
         let r = &obs.robots[0];
         let (p_ref, _) = self.motion.at(obs.t);
-        let mut p_cmd = p_ref;
-        if let Some(a) = &mut self.admittance {
-            // The admittance is driven by the force acting on the robot: minus the wrench the
-            // tip exerts on the wall.
-            let f_on_robot = -r.wrist.force;
-            let x = a.update(f_on_robot.as_slice(), obs.dt)?;
-            self.x_adm = [x[0], x[1], x[2]];
-            p_cmd += Vector3::new(x[0], x[1], x[2]);
-        }
-        self.target = Isometry3::translation(p_cmd.x, p_cmd.y, p_cmd.z);
-        let q_d = ik_3dof(L.0, L.1, L.2, &p_cmd, Elbow::Up)?;
-        let qd_d = match self.q_prev {
-            Some(prev) => [0, 1, 2].map(|i| (q_d[i] - prev[i]) / obs.dt),
-            None => [0.0; 3],
-        };
-        self.q_prev = Some(q_d);
-        let state = RobotState::new(&r.q, &r.qd);
+        let state = RobotState::new(&r.q, &r.qd).with_wrench(r.wrist);
         let out = self
-            .pid
-            .update(&self.model, &mut self.data, &state, &q_d, &qd_d, obs.dt)?;
-        tau[0].copy_from_slice(out.torque.tau());
+            .law
+            .update(&self.model, &mut self.data, &state, &p_ref, obs.dt)?;
+        tau[0].copy_from_slice(out.pid.torque.tau());
         self.last = Some(out);
         Ok(())
     }
@@ -110,15 +91,16 @@ impl Controller for WallController {
     fn log_fields(&self) -> Option<serde_json::Value> {
         let o = self.last.as_ref()?;
         Some(json!({
-            "joint_error": &o.error.as_slice()[..3],
-            "integral": &o.integral.as_slice()[..3],
-            "admittance_displacement": self.x_adm,
-            "saturated": o.torque.flags.saturated,
+            "joint_error": &o.pid.error.as_slice()[..3],
+            "integral": &o.pid.integral.as_slice()[..3],
+            "admittance_displacement": o.displacement.as_slice(),
+            "saturated": o.pid.torque.flags.saturated,
         }))
     }
 
     fn target(&self, _k: usize) -> Option<Isometry3<f64>> {
-        Some(self.target)
+        let p = self.last.as_ref()?.commanded;
+        Some(Isometry3::translation(p.x, p.y, p.z))
     }
 }
 
@@ -186,16 +168,16 @@ fn one_run(p: &Params, o: &ScenarioOptions, zeta: Option<f64>, log: bool) -> Res
         )?),
         None => None,
     };
+    let ik = ThreeDofIk {
+        links: [L.0, L.1, L.2],
+        elbow: Elbow::Up,
+    };
     let mut ctl = WallController {
         model,
         data,
-        pid,
-        admittance,
+        law: AdmittanceControl::new(admittance, ik, pid)?,
         motion,
-        q_prev: None,
         last: None,
-        x_adm: [0.0; 3],
-        target: Isometry3::identity(),
     };
     let (mut t, mut force, mut z_err) = (Vec::new(), Vec::new(), Vec::new());
     let motion2 = Motion {
@@ -267,16 +249,17 @@ fn push_run(p: &Params, o: &ScenarioOptions, zeta: f64) -> Result<f64> {
         p1: p0,
         duration: 1.0,
     };
+    let pid = JointPid::new(&scene.robots[0].model, gains)?;
+    let ik = ThreeDofIk {
+        links: [L.0, L.1, L.2],
+        elbow: Elbow::Up,
+    };
     let mut ctl = WallController {
         model,
         data,
-        pid: JointPid::new(&scene.robots[0].model, gains)?,
-        admittance,
+        law: AdmittanceControl::new(admittance, ik, pid)?,
         motion,
-        q_prev: None,
         last: None,
-        x_adm: [0.0; 3],
-        target: Isometry3::identity(),
     };
     let x_start = scene.ee_pose(0).translation.x;
     let mut peak: f64 = 0.0;

@@ -16,7 +16,8 @@ use crate::robot::{Mount, RobotOptions};
 use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{
-    AdaptiveForceOutput, AdaptiveForceParams, AdaptiveForceTracking, RobotState,
+    AdaptiveForceOutput, AdaptiveForceParams, AdaptiveForceTracking, ControlLaw, ForceReference,
+    RobotState,
 };
 use impedance_core::spatial::Wrench;
 use impedance_core::{operational_space_inertia, Data, Model, ReferenceFrame};
@@ -105,12 +106,17 @@ impl Controller for Pusher {
                 &self.model,
                 &mut self.data,
                 &state,
-                &(self.r_bw * f_d_world),
+                &ForceReference::track(self.r_bw * f_d_world),
                 outer_dt,
             )?
         } else {
-            self.law
-                .update_held(&self.model, &mut self.data, &state, obs.dt)?
+            self.law.update(
+                &self.model,
+                &mut self.data,
+                &state,
+                &ForceReference::held(),
+                obs.dt,
+            )?
         };
         self.tick += 1;
         tau[0].copy_from_slice(out.torque.tau());

@@ -13,8 +13,8 @@ use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::grasp::decompose;
 use impedance_core::control::{
-    min_jerk, ArmSetup, ClikGains, CooperativeConfig, CooperativeImpedance, CooperativeOutput,
-    ImpedanceParams, JointPidGains, RobotState, TrajectoryPoint,
+    min_jerk, ArmSetup, ClikGains, ControlLaw, CooperativeConfig, CooperativeImpedance,
+    CooperativeOutput, DualArm, ImpedanceParams, JointPidGains, RobotState, TrajectoryPoint,
 };
 use impedance_core::spatial::Twist;
 use impedance_core::{Data, Model, Vector6};
@@ -167,7 +167,7 @@ impl Plan {
 }
 
 struct Cell {
-    models: [Model; 2],
+    plant: DualArm,
     datas: [Data; 2],
     law: CooperativeImpedance,
     plan: Plan,
@@ -185,14 +185,9 @@ impl Controller for Cell {
         let states = [0, 1].map(|k| {
             RobotState::new(&obs.robots[k].q, &obs.robots[k].qd).with_wrench(obs.robots[k].wrist)
         });
-        let [d0, d1] = &mut self.datas;
-        let out = self.law.update(
-            [&self.models[0], &self.models[1]],
-            [d0, d1],
-            states,
-            &reference,
-            obs.dt,
-        )?;
+        let out = self
+            .law
+            .update(&self.plant, &mut self.datas, &states, &reference, obs.dt)?;
         for (t, o) in tau.iter_mut().zip(&out.torques) {
             t.copy_from_slice(o.tau());
         }
@@ -355,7 +350,7 @@ fn one_run(
     };
     let mut cell = Cell {
         datas: [Data::new(&models[0]), Data::new(&models[1])],
-        models,
+        plant: DualArm { arms: models },
         law,
         plan,
         last: None,

@@ -11,7 +11,7 @@ use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{
-    CartesianImpedance, CartesianImpedanceGains, PoseReference, RobotState,
+    CartesianImpedance, CartesianImpedanceGains, ControlLaw, PoseReference, RobotState,
 };
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{

@@ -9,8 +9,8 @@ use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{
-    CartesianImpedance, CartesianImpedanceGains, CartesianOutput, DlsIk, JointPid, JointPidGains,
-    PoseReference, RobotState, TransformTrajectory,
+    CartesianImpedance, CartesianImpedanceGains, CartesianOutput, ControlLaw, DlsIk, JointPid,
+    JointPidGains, JointReference, PoseReference, RobotState, TransformTrajectory,
 };
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{frame_placement, Data, Matrix6, Model};
@@ -153,7 +153,8 @@ impl Controller for WallController {
                     .zip(q1.iter())
                     .map(|(a, b)| frac.1 * (b - a))
                     .collect();
-                let out = pid.update(&self.model, &mut self.data, &state, &q_d, &qd_d, obs.dt)?;
+                let reference = JointReference::new(&q_d, &qd_d)?;
+                let out = pid.update(&self.model, &mut self.data, &state, &reference, obs.dt)?;
                 tau[0].copy_from_slice(out.torque.tau());
             }
         }

@@ -10,7 +10,8 @@ use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{
-    min_jerk, DlsIk, HoganGains, HoganImpedance, HoganOutput, HoganReference, RobotState,
+    min_jerk, ControlLaw, DlsIk, HoganGains, HoganImpedance, HoganOutput, HoganReference,
+    RobotState,
 };
 use impedance_core::spatial::{Twist, Wrench};
 use impedance_core::{Data, Model, Vector6};

@@ -1,0 +1,161 @@
+//! Paper S2's position-based compliance/impedance control (C-IC) as one law: the admittance
+//! filter turns the force acting on the robot into a displacement of the Cartesian reference,
+//! inverse kinematics turns the displaced reference into `q_d` (with `q̇_d` by backward
+//! difference), and the joint PID with gravity compensation tracks it. Without an admittance
+//! filter it is S2's baseline, "PID + GC" on the IK of the reference.
+
+use super::admittance::AdmittanceFilter;
+use super::ik::{ik_3dof, Elbow};
+use super::law::{ControlLaw, JointReference, LawOutput};
+use super::pid::{JointPid, PidOutput};
+use super::{RobotState, SafetyLimits, TorqueParts};
+use crate::error::{Error, Result};
+use crate::model::{Data, Model};
+use nalgebra::Vector3;
+
+/// The inverse kinematics of [`AdmittanceControl`]: S2's closed form for its 3-DOF arm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThreeDofIk {
+    /// Link lengths `l₁, l₂, l₃` \[m\].
+    pub links: [f64; 3],
+    /// Which of the two solutions.
+    pub elbow: Elbow,
+}
+
+/// Output of [`AdmittanceControl`]: the PID's output and the outer loop's terms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdmittanceOutput {
+    /// The inner PID's torque, error and integral.
+    pub pid: PidOutput,
+    /// The admittance displacement `x` added to the reference \[m\] (zero without the filter).
+    pub displacement: Vector3<f64>,
+    /// The commanded tip position `p_ref + x` \[m\].
+    pub commanded: Vector3<f64>,
+}
+
+/// S2's C-IC (with an admittance filter) or PID + GC (without), tracking a tip position.
+#[derive(Debug, Clone)]
+pub struct AdmittanceControl {
+    admittance: Option<AdmittanceFilter>,
+    ik: ThreeDofIk,
+    pid: JointPid,
+    q_prev: Option<[f64; 3]>,
+}
+
+impl AdmittanceControl {
+    /// The law for a 3-joint arm: `admittance` (on 3 axes) over `ik` and `pid`.
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] unless the PID and the filter have 3 joints / axes.
+    pub fn new(
+        admittance: Option<AdmittanceFilter>,
+        ik: ThreeDofIk,
+        pid: JointPid,
+    ) -> Result<Self> {
+        if pid.gains().nv() != 3 {
+            return Err(Error::DimensionMismatch {
+                what: "C-IC joints",
+                expected: 3,
+                found: pid.gains().nv(),
+            });
+        }
+        if let Some(a) = &admittance {
+            if a.axes() != 3 {
+                return Err(Error::DimensionMismatch {
+                    what: "admittance axes",
+                    expected: 3,
+                    found: a.axes(),
+                });
+            }
+        }
+        Ok(AdmittanceControl {
+            admittance,
+            ik,
+            pid,
+            q_prev: None,
+        })
+    }
+
+    /// Replace the inner PID's safety limits.
+    #[must_use]
+    pub fn with_limits(mut self, limits: SafetyLimits) -> Self {
+        self.pid = self.pid.with_limits(limits);
+        self
+    }
+
+    /// `true` with the admittance outer loop (C-IC), `false` for PID + GC.
+    #[must_use]
+    pub fn has_admittance(&self) -> bool {
+        self.admittance.is_some()
+    }
+}
+
+impl LawOutput for AdmittanceOutput {
+    fn torques(&self) -> &[TorqueParts] {
+        core::slice::from_ref(&self.pid.torque)
+    }
+}
+
+impl ControlLaw for AdmittanceControl {
+    type Plant = Model;
+    /// The reference tip position \[m\] (world axes).
+    type Reference = Vector3<f64>;
+    type Output = AdmittanceOutput;
+    const NAME: &'static str = "admittance_control";
+
+    /// One step: `state.wrench.force` is the force the tip exerts on the environment; the
+    /// admittance is driven by its negative, the force acting on the robot.
+    fn update(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        reference: &Vector3<f64>,
+        dt: f64,
+    ) -> Result<AdmittanceOutput> {
+        if let Some(torque) = self.pid.screen(model, data, state, reference, dt)? {
+            let pid = PidOutput {
+                torque,
+                error: crate::JointVector::zeros(),
+                integral: crate::JointVector::zeros(),
+            };
+            return Ok(AdmittanceOutput {
+                pid,
+                displacement: Vector3::zeros(),
+                commanded: *reference,
+            });
+        }
+        let mut commanded = *reference;
+        let mut displacement = Vector3::zeros();
+        if let Some(a) = &mut self.admittance {
+            let f_on_robot = -state.wrench.force;
+            let x = a.update(f_on_robot.as_slice(), dt)?;
+            displacement = Vector3::new(x[0], x[1], x[2]);
+            commanded += displacement;
+        }
+        let [l1, l2, l3] = self.ik.links;
+        let q_d = ik_3dof(l1, l2, l3, &commanded, self.ik.elbow)?;
+        let qd_d = match self.q_prev {
+            Some(prev) => [0, 1, 2].map(|i| (q_d[i] - prev[i]) / dt),
+            None => [0.0; 3],
+        };
+        self.q_prev = Some(q_d);
+        let pid = self
+            .pid
+            .update(model, data, state, &JointReference::new(&q_d, &qd_d)?, dt)?;
+        Ok(AdmittanceOutput {
+            pid,
+            displacement,
+            commanded,
+        })
+    }
+
+    /// Filter at rest, PID integral cleared, no previous `q_d`.
+    fn reset(&mut self) {
+        if let Some(a) = &mut self.admittance {
+            a.reset();
+        }
+        self.pid.reset();
+        self.q_prev = None;
+    }
+}

@@ -1,0 +1,187 @@
+//! The guard every control law goes through: the one input screen before the law and the one
+//! finish after it.
+//!
+//! * [`Guard::screen`]: `dt`, the state's and the limits' lengths, the reference's dimensions,
+//!   then NaN/∞ anywhere in the state (q, q̇, measured wrench) or the reference. A non-finite
+//!   input follows the limits' [`NonFinitePolicy`]: the flagged safe torque, or
+//!   [`Error::NonFinite`] — the same for every input of every law.
+//! * [`Guard::finish`]: a non-finite requested torque is replaced by the safe fallback, then
+//!   the rate limit and the effort saturation are applied ([`SafetyLimits::apply`]).
+//!
+//! The safe fallback is `g(q) − D q̇` when the joint state is finite (zero otherwise), with the
+//! law's own damping `D`; a law that is an add-on to another (the null-space posture) falls
+//! back to `−D q̇` without gravity.
+
+use super::law::Screen;
+use super::output::{RobotState, TorqueParts};
+use super::safety::{NonFinitePolicy, SafetyLimits, SafetyState};
+use crate::error::{check_dt, check_len, Error, Result};
+use crate::model::{Data, Model};
+use crate::{gravity, JointVector};
+
+/// What a law falls back to when its inputs or its result are not finite.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Fallback<'a> {
+    /// Joint damping of the fallback [N·m·s/rad].
+    pub damping: &'a JointVector,
+    /// Add gravity compensation `g(q)`.
+    pub gravity: bool,
+}
+
+/// A law's safety limits and the safety layer's memory.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Guard {
+    limits: SafetyLimits,
+    memory: SafetyState,
+}
+
+impl Guard {
+    /// A guard applying `limits`.
+    #[must_use]
+    pub fn new(limits: SafetyLimits) -> Self {
+        Guard {
+            limits,
+            memory: SafetyState::default(),
+        }
+    }
+
+    /// The limits.
+    #[must_use]
+    pub fn limits(&self) -> &SafetyLimits {
+        &self.limits
+    }
+
+    /// Replace the limits (the rate-limit history is kept).
+    pub fn set_limits(&mut self, limits: SafetyLimits) {
+        self.limits = limits;
+    }
+
+    /// Forget the last torque (the next step is not rate limited).
+    pub fn reset(&mut self) {
+        self.memory.reset();
+    }
+
+    /// The input screen. `Ok(None)`: the inputs are fine, run the law. `Ok(Some(parts))`: an
+    /// input is not finite and the policy is the safe torque — return these parts.
+    ///
+    /// # Errors
+    /// Bad `dt`, wrong lengths, and [`Error::NonFinite`] under [`NonFinitePolicy::Error`].
+    pub(crate) fn screen<R: Screen + ?Sized>(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        reference: &R,
+        fallback: Fallback<'_>,
+        dt: f64,
+    ) -> Result<Option<TorqueParts>> {
+        check_dt(dt)?;
+        let nv = model.nv();
+        check_len("q", state.q, nv)?;
+        check_len("qd", state.qd, nv)?;
+        if self.limits.nv() != nv {
+            return Err(Error::DimensionMismatch {
+                what: "safety limits",
+                expected: nv,
+                found: self.limits.nv(),
+            });
+        }
+        reference.check_dimensions(nv)?;
+        let what = if !state.q.iter().chain(state.qd).all(|x| x.is_finite()) {
+            "state"
+        } else if !state.wrench.to_vector6().iter().all(|x| x.is_finite()) {
+            "measured wrench"
+        } else if !reference.is_finite() {
+            "reference"
+        } else {
+            return Ok(None);
+        };
+        self.reject(what, model, data, state, fallback, dt)
+            .map(Some)
+    }
+
+    /// The flagged, limited fallback torque for a non-finite input `what` (or the error, by
+    /// policy). For laws that screen an input of their own after [`screen`](Self::screen).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] under [`NonFinitePolicy::Error`].
+    pub(crate) fn reject(
+        &mut self,
+        what: &'static str,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        fallback: Fallback<'_>,
+        dt: f64,
+    ) -> Result<TorqueParts> {
+        if self.limits.policy() == NonFinitePolicy::Error {
+            return Err(Error::NonFinite { what });
+        }
+        let mut parts = TorqueParts::zeros(model.nv());
+        parts.flags.non_finite_input = true;
+        parts.flags.safe_torque = true;
+        let mut tau = fallback_torque(model, data, state, fallback);
+        self.limits
+            .apply(&mut self.memory, &mut tau, dt, &mut parts.flags);
+        parts.total = tau;
+        Ok(parts)
+    }
+
+    /// The finish of every law: replace a non-finite requested torque by the fallback, then
+    /// rate-limit and saturate. `parts.total` receives the result.
+    pub(crate) fn finish(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        fallback: Fallback<'_>,
+        parts: &mut TorqueParts,
+        dt: f64,
+    ) {
+        let mut tau = parts.requested();
+        if !tau.iter().all(|x| x.is_finite()) {
+            parts.flags.non_finite_output = true;
+            parts.flags.safe_torque = true;
+            tau = fallback_torque(model, data, state, fallback);
+        }
+        self.limits
+            .apply(&mut self.memory, &mut tau, dt, &mut parts.flags);
+        parts.total = tau;
+    }
+
+    /// Clip a linear-first Cartesian error to the limits; `true` if it clipped.
+    pub(crate) fn clip_error(&self, e: &mut crate::Vector6) -> bool {
+        self.limits.clip_error(e)
+    }
+}
+
+/// `g(q) − D q̇` (or `−D q̇` without gravity) when the joint state is finite, zero otherwise.
+fn fallback_torque(
+    model: &Model,
+    data: &mut Data,
+    state: &RobotState<'_>,
+    fallback: Fallback<'_>,
+) -> JointVector {
+    let nv = model.nv();
+    let (q, qd) = (state.q, state.qd);
+    let mut tau = JointVector::zeros();
+    let finite = q.len() == nv && qd.len() == nv && q.iter().chain(qd).all(|x| x.is_finite());
+    if finite {
+        let g = if fallback.gravity {
+            gravity(model, data, q).ok()
+        } else {
+            None
+        };
+        if fallback.gravity && g.is_none() {
+            return tau;
+        }
+        for i in 0..nv {
+            let gi = g.map_or(0.0, |g| g[i]);
+            tau[i] = gi - fallback.damping[i] * qd[i];
+        }
+    }
+    if !tau.iter().all(|x| x.is_finite()) {
+        tau = JointVector::zeros();
+    }
+    tau
+}

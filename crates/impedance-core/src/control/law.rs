@@ -1,0 +1,244 @@
+//! The one interface of every control law ([`ControlLaw`]), what it is driven with
+//! ([`Plant`], [`Screen`]) and what it returns ([`LawOutput`]).
+//!
+//! A consumer — the simulator, the Python bindings, a C ABI, a real-time loop — drives any law
+//! the same way: build it from its gains, then call [`ControlLaw::update`] once per period with
+//! the plant's model and workspace, the measured state, the law's reference and `dt`. Every
+//! law goes through the same [`Guard`](super::Guard): one input screen and one finish.
+
+use super::output::{RobotState, TorqueParts};
+use crate::error::{Error, Result};
+use crate::model::{Data, Model};
+use crate::JointVector;
+
+/// What a law drives: one arm ([`Model`]) or the two arms of paper S3 ([`DualArm`]).
+pub trait Plant {
+    /// The reusable workspace every algorithm writes into.
+    type Data;
+    /// The measured state of one control step.
+    type State<'a>;
+    /// Number of arms.
+    const ARMS: usize;
+    /// Degrees of freedom of arm `arm` (0 for an arm that does not exist).
+    fn arm_nv(&self, arm: usize) -> usize;
+    /// A fresh workspace for this plant.
+    fn new_data(&self) -> Self::Data;
+    /// The plant's state from one state per arm (`states.len() == ARMS`).
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] for another number of arms.
+    fn state<'a>(states: &[RobotState<'a>]) -> Result<Self::State<'a>>;
+}
+
+impl Plant for Model {
+    type Data = Data;
+    type State<'a> = RobotState<'a>;
+    const ARMS: usize = 1;
+
+    fn arm_nv(&self, arm: usize) -> usize {
+        if arm == 0 {
+            self.nv()
+        } else {
+            0
+        }
+    }
+
+    fn new_data(&self) -> Data {
+        Data::new(self)
+    }
+
+    fn state<'a>(states: &[RobotState<'a>]) -> Result<RobotState<'a>> {
+        match states {
+            [s] => Ok(*s),
+            _ => Err(Error::DimensionMismatch {
+                what: "arm states",
+                expected: 1,
+                found: states.len(),
+            }),
+        }
+    }
+}
+
+/// The two arms of a cooperative cell (paper S3), each model in its own base frame.
+#[derive(Debug, Clone)]
+pub struct DualArm {
+    /// Arm 1 and arm 2.
+    pub arms: [Model; 2],
+}
+
+impl Plant for DualArm {
+    type Data = [Data; 2];
+    type State<'a> = [RobotState<'a>; 2];
+    const ARMS: usize = 2;
+
+    fn arm_nv(&self, arm: usize) -> usize {
+        self.arms.get(arm).map_or(0, Model::nv)
+    }
+
+    fn new_data(&self) -> [Data; 2] {
+        [Data::new(&self.arms[0]), Data::new(&self.arms[1])]
+    }
+
+    fn state<'a>(states: &[RobotState<'a>]) -> Result<[RobotState<'a>; 2]> {
+        match states {
+            [a, b] => Ok([*a, *b]),
+            _ => Err(Error::DimensionMismatch {
+                what: "arm states",
+                expected: 2,
+                found: states.len(),
+            }),
+        }
+    }
+}
+
+/// What the input screen asks of a reference: its dimensions and whether it is finite.
+pub trait Screen {
+    /// `true` if every number the law will read is finite.
+    fn is_finite(&self) -> bool;
+    /// Check the reference's dimensions against a plant of `nv` joints (joint references).
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`].
+    fn check_dimensions(&self, _nv: usize) -> Result<()> {
+        Ok(())
+    }
+}
+
+impl Screen for f64 {
+    fn is_finite(&self) -> bool {
+        f64::is_finite(*self)
+    }
+}
+
+impl Screen for nalgebra::Vector3<f64> {
+    fn is_finite(&self) -> bool {
+        self.iter().all(|x| x.is_finite())
+    }
+}
+
+/// What every law's output offers: the torque parts of each arm it drives.
+pub trait LawOutput {
+    /// One entry per arm.
+    fn torques(&self) -> &[TorqueParts];
+}
+
+impl LawOutput for TorqueParts {
+    fn torques(&self) -> &[TorqueParts] {
+        core::slice::from_ref(self)
+    }
+}
+
+/// The one interface of every control law.
+///
+/// `update` screens the inputs (lengths, `dt`, NaN/∞ by the law's
+/// [`NonFinitePolicy`](super::NonFinitePolicy)), computes the law, and finishes through the
+/// safety layer (fallback torque for a non-finite result, rate limit, saturation); `reset`
+/// forgets the law's memory (integrators, filters, tank, rate-limit history).
+pub trait ControlLaw {
+    /// What the law drives: [`Model`] for one arm, [`DualArm`] for S3.
+    type Plant: Plant + ?Sized;
+    /// What the law tracks (a pose, a joint position, a force, an object trajectory).
+    type Reference: Screen;
+    /// What one step returns: the torques and the law's own terms.
+    type Output: LawOutput;
+    /// A short snake_case name (`"cartesian_impedance"`), for logs and foreign interfaces.
+    const NAME: &'static str;
+
+    /// One control step of `dt` \[s\].
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] for wrong lengths, [`Error::InvalidParameter`] for a bad
+    /// `dt`, [`Error::NonFinite`] for NaN/∞ inputs under [`NonFinitePolicy::Error`]
+    /// (otherwise a flagged safe torque is returned), model errors.
+    ///
+    /// [`NonFinitePolicy::Error`]: super::NonFinitePolicy::Error
+    fn update(
+        &mut self,
+        model: &Self::Plant,
+        data: &mut <Self::Plant as Plant>::Data,
+        state: &<Self::Plant as Plant>::State<'_>,
+        reference: &Self::Reference,
+        dt: f64,
+    ) -> Result<Self::Output>;
+
+    /// Forget everything the law remembers between steps.
+    fn reset(&mut self);
+}
+
+/// A joint-space reference: positions and velocities, `nv` entries each.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointReference {
+    nv: usize,
+    /// Desired positions `q_d` [rad or m].
+    pub q: JointVector,
+    /// Desired velocities `q̇_d` [rad/s or m/s].
+    pub qd: JointVector,
+}
+
+impl JointReference {
+    /// `q_d` and `q̇_d` (same length, at most [`crate::MAX_NV`]).
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`], [`Error::CapacityExceeded`].
+    pub fn new(q: &[f64], qd: &[f64]) -> Result<Self> {
+        if q.len() > crate::MAX_NV {
+            return Err(Error::CapacityExceeded {
+                what: "joints",
+                capacity: crate::MAX_NV,
+            });
+        }
+        crate::error::check_len("qd_d", qd, q.len())?;
+        let mut r = JointReference {
+            nv: q.len(),
+            q: JointVector::zeros(),
+            qd: JointVector::zeros(),
+        };
+        r.q.as_mut_slice()[..q.len()].copy_from_slice(q);
+        r.qd.as_mut_slice()[..q.len()].copy_from_slice(qd);
+        Ok(r)
+    }
+
+    /// `q_d` at rest (`q̇_d = 0`).
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub fn position(q: &[f64]) -> Result<Self> {
+        Self::new(q, &[0.0; crate::MAX_NV][..q.len().min(crate::MAX_NV)])
+    }
+
+    /// Number of joints.
+    #[must_use]
+    pub fn nv(&self) -> usize {
+        self.nv
+    }
+
+    /// Replace `q_d` and `q̇_d` in place (no allocation; same length as before).
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`].
+    pub fn set(&mut self, q: &[f64], qd: &[f64]) -> Result<()> {
+        crate::error::check_len("q_d", q, self.nv)?;
+        crate::error::check_len("qd_d", qd, self.nv)?;
+        self.q.as_mut_slice()[..self.nv].copy_from_slice(q);
+        self.qd.as_mut_slice()[..self.nv].copy_from_slice(qd);
+        Ok(())
+    }
+}
+
+impl Screen for JointReference {
+    fn is_finite(&self) -> bool {
+        self.q.iter().chain(self.qd.iter()).all(|x| x.is_finite())
+    }
+
+    fn check_dimensions(&self, nv: usize) -> Result<()> {
+        if self.nv == nv {
+            Ok(())
+        } else {
+            Err(Error::DimensionMismatch {
+                what: "joint reference",
+                expected: nv,
+                found: self.nv,
+            })
+        }
+    }
+}
