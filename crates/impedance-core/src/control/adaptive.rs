@@ -233,6 +233,7 @@ impl AdaptiveForceTracking {
     }
 
     /// One step that adapts: eqs. 4–6 give the new set-point, the inner impedance pulls to it.
+    #[inline]
     fn track(
         &mut self,
         model: &Model,
@@ -277,6 +278,7 @@ impl AdaptiveForceTracking {
     }
 
     /// One step of the inner impedance towards the last set-point, without adapting.
+    #[inline]
     fn held(
         &mut self,
         model: &Model,

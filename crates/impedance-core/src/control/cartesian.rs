@@ -291,6 +291,7 @@ impl CartesianImpedance {
 
     /// One step ([`ControlLaw::update`]), with the frame's world-aligned Jacobian at `state.q`
     /// given if the caller (an outer law that needed it first) has already computed it.
+    #[inline]
     pub(crate) fn update_with_jacobian(
         &mut self,
         model: &Model,
@@ -308,6 +309,7 @@ impl CartesianImpedance {
 
     /// The guard's input screen with this law's fallback (for S4, which screens its own
     /// reference with the inner law's limits).
+    #[inline]
     pub(crate) fn screen<R: Screen + ?Sized>(
         &mut self,
         model: &Model,
@@ -325,6 +327,7 @@ impl CartesianImpedance {
     }
 
     /// The law itself, on screened inputs.
+    #[inline]
     fn law(
         &mut self,
         model: &Model,

@@ -205,6 +205,7 @@ impl CooperativeImpedance {
     ///
     /// # Errors
     /// Dimension errors, bad `dt`, non-finite wrenches, model errors.
+    #[inline]
     fn law(
         &mut self,
         model: &DualArm,

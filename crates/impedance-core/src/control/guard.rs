@@ -66,6 +66,7 @@ impl Guard {
     ///
     /// # Errors
     /// Bad `dt`, wrong lengths, and [`Error::NonFinite`] under [`NonFinitePolicy::Error`].
+    #[inline]
     pub(crate) fn screen<R: Screen + ?Sized>(
         &mut self,
         model: &Model,
@@ -129,6 +130,7 @@ impl Guard {
 
     /// The finish of every law: replace a non-finite requested torque by the fallback, then
     /// rate-limit and saturate. `parts.total` receives the result.
+    #[inline]
     pub(crate) fn finish(
         &mut self,
         model: &Model,

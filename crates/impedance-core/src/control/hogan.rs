@@ -255,6 +255,7 @@ impl HoganImpedance {
     }
 
     /// The law on screened inputs.
+    #[inline]
     fn law(
         &mut self,
         model: &Model,

@@ -192,6 +192,7 @@ impl JointPid {
     }
 
     /// The guard's screen with this law's fallback (for S3, which drives two PIDs).
+    #[inline]
     pub(crate) fn screen<R: super::law::Screen + ?Sized>(
         &mut self,
         model: &Model,
@@ -224,6 +225,7 @@ impl JointPid {
     }
 
     /// The law on screened inputs (`q_d`, `q̇_d` of the reference).
+    #[inline]
     fn law(
         &mut self,
         model: &Model,

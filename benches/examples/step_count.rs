@@ -1,0 +1,95 @@
+//! A fixed number of control steps of S0, S1, S4 and the joint PID on the Kinova Gen3, for
+//! `valgrind --tool=callgrind` (instruction counts are repeatable on a loaded machine):
+//!
+//! ```text
+//! cargo build --release -p impedance-benches --example step_count
+//! valgrind --tool=callgrind target/release/examples/step_count s0 2000
+//! ```
+use impedance_benches::{gen3, GEN3_Q, GEN3_QD};
+use impedance_core::control::{
+    AdaptiveForceParams, AdaptiveForceTracking, CartesianImpedance, CartesianImpedanceGains,
+    ControlLaw, ForceReference, HoganGains, HoganImpedance, HoganReference, JointPid,
+    JointPidGains, JointReference, PoseReference, RobotState,
+};
+use impedance_core::spring::SpatialSpring;
+use impedance_core::{frame_placement, Data, Vector6};
+use nalgebra::{Isometry3, Vector3};
+use std::hint::black_box;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let which = args.get(1).map_or("s0", String::as_str).to_string();
+    let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(2000);
+    let model = gen3();
+    let mut data = Data::new(&model);
+    let ee = model.ee_frame();
+    let x0 = frame_placement(&model, &mut data, &GEN3_Q[0], ee).unwrap();
+    let target = PoseReference::from(x0 * Isometry3::translation(0.05, 0.0, 0.0));
+    let spring = SpatialSpring::diagonal(Vector3::repeat(500.0), Vector3::repeat(50.0)).unwrap();
+    let mut s0 = CartesianImpedance::new(
+        &model,
+        ee,
+        CartesianImpedanceGains::new(spring, &[0.3; 7]).unwrap(),
+    )
+    .unwrap();
+    let gains =
+        HoganGains::with_damping_ratio(Vector6::repeat(2.0), Vector6::repeat(300.0), 1.0).unwrap();
+    let mut s1 = HoganImpedance::new(&model, ee, gains).unwrap();
+    let r1 = HoganReference::from(impedance_core::control::TrajectoryPoint {
+        pose: target.pose,
+        twist: Default::default(),
+        acceleration: Default::default(),
+    });
+    let params = AdaptiveForceParams {
+        alpha: 0.1,
+        h0: 0.25,
+        omega_f: 12.56,
+        stiffness: Vector3::repeat(1000.0),
+        mass: Vector3::repeat(7.0),
+        damping_ratio: 0.5,
+        rotational_stiffness: Vector3::repeat(100.0),
+        rotational_damping: Vector3::repeat(5.0),
+        force_axes: [true, false, false],
+        min_force: 0.1,
+        joint_damping: 0.1,
+    };
+    let mut s4 = AdaptiveForceTracking::new(&model, ee, params).unwrap();
+    let f_d = ForceReference::track(Vector3::new(-15.0, 0.0, 0.0));
+    let mut pid = JointPid::new(
+        &model,
+        JointPidGains::new(&[50.0; 7], &[1.0; 7], &[2.0; 7]).unwrap(),
+    )
+    .unwrap();
+    let q_d = JointReference::position(&GEN3_Q[1]).unwrap();
+    let mut acc = 0.0;
+    for k in 0..n {
+        let st = RobotState::new(black_box(&GEN3_Q[k & 1]), &GEN3_QD);
+        acc += match which.as_str() {
+            "s0" => {
+                s0.update(&model, &mut data, &st, &target, 1e-3)
+                    .unwrap()
+                    .torque
+                    .total[0]
+            }
+            "s1" => {
+                s1.update(&model, &mut data, &st, &r1, 1e-3)
+                    .unwrap()
+                    .torque
+                    .total[0]
+            }
+            "s4" => {
+                s4.update(&model, &mut data, &st, &f_d, 1e-3)
+                    .unwrap()
+                    .torque
+                    .total[0]
+            }
+            _ => {
+                pid.update(&model, &mut data, &st, &q_d, 1e-3)
+                    .unwrap()
+                    .torque
+                    .total[0]
+            }
+        };
+    }
+    println!("{acc}");
+}
