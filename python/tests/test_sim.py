@@ -51,7 +51,7 @@ def test_scenario_list_and_description() -> None:
 def test_log_arrays_match_the_metrics(tmp_path: Path) -> None:
     out = tmp_path / "k.mcap"
     r = imp.run("kinova-wall", out=out, duration=2.5, joint_damping=5)
-    assert r.metrics["parameters"]["joint_damping"] == "5"
+    assert r.metrics["parameters"]["joint_damping"] == 5.0  # typed: the value the run used
     contact = r.log["/wrench/contact"]
     assert contact["normal_force"].shape == (2500,)
     assert contact["force"].shape == (2500, 3)

@@ -50,8 +50,52 @@ def test_cli_list_describe_run() -> None:
 
 def test_cli_errors_exit_nonzero() -> None:
     r = cli("run", "kinova-roof")
-    assert r.returncode == 1 and "kinova-wall" in r.stderr
+    assert r.returncode == 2 and "kinova-wall" in r.stderr
     r = cli("run", "kinova-wall", "--set", "nokey=1")
-    assert r.returncode == 1 and "nokey" in r.stderr
+    assert r.returncode == 2 and "nokey" in r.stderr and "wall_stiffness" in r.stderr  # lists the valid keys
     r = cli("run", "kinova-wall", "--set", "novalue")
     assert r.returncode == 2
+    r = cli("run", "kinova-wall", "--set", "k_t=-1")
+    assert r.returncode == 2 and "k_t" in r.stderr
+    # A run that fails (here: a non-converging start IK is not needed; an unstable gain) exits 1.
+    r = cli("run", "kinova-wall", "--duration", "0.5", "--set", "joint_damping=1e6")
+    assert r.returncode == 1 and "error" in r.stderr
+
+
+# The same inputs through both front ends: output and exit codes must be identical.
+SAME = [
+    ["list"],
+    ["--help"],
+    [],
+    ["list", "--help"],
+    ["describe", "kinova-wall"],
+    ["describe", "--help"],
+    ["describe"],
+    ["describe", "nowhere"],
+    ["run", "--help"],
+    ["run", "kinova-wall", "--help"],
+    ["run", "kinova-wall", "--set", "nokey=1"],
+    ["run", "kinova-wall", "--set", "k_t=abc"],
+    ["run", "kinova-wall", "--set", "controller=bogus"],
+    ["run", "kinova-wall", "--bogus"],
+    ["run", "kinova-wall", "--duration", "0"],
+    ["run"],
+    ["frobnicate"],
+    ["run", "one-dof", "--duration", "0.3", "--set", "k_c_sweep=50,100", "--set", "d_c_sweep=5"],
+    ["run", "kinova-wall", "--duration", "0.3", "--json", "--set", "k_t=200"],
+]
+
+
+@pytest.mark.parametrize("args", SAME, ids=lambda a: " ".join(a) or "(none)")
+def test_both_front_ends_agree(args: list[str]) -> None:
+    from test_sim import rust_cli
+
+    exe = rust_cli()
+    if exe is None:
+        pytest.skip("the Rust CLI is not built (cargo build --release -p impedance-sim); IMPEDANCE_CLI names it")
+    rust = subprocess.run([str(exe), *args], capture_output=True, text=True)
+    py = cli(*args)
+    assert (py.returncode, py.stdout, py.stderr) == (rust.returncode, rust.stdout, rust.stderr)
+    assert rust.returncode in (0, 1, 2)
+    if "--help" in args:
+        assert rust.returncode == 0 and "usage" in rust.stdout

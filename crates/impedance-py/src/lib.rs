@@ -38,5 +38,6 @@ fn _impedance(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim::describe, m)?)?;
     m.add_function(wrap_pyfunction!(sim::run_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(sim::read_log, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::cli, m)?)?;
     Ok(())
 }

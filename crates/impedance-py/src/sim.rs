@@ -2,17 +2,15 @@
 
 use crate::control::adaptive::PyAdaptiveForceTracking;
 use crate::control::cartesian::{PyCartesianImpedance, PyHoganImpedance};
-use crate::control::joint::PyJointPid;
+use crate::control::cooperative::PyCooperativeImpedance;
+use crate::control::joint::{PyJointPid, PyNullspacePosture};
+use crate::control::law::{run_in_sim, RunArgs};
 use crate::convert::{out3, out6, out_pose, pose, vec_n, vector};
 use crate::errors::{parameter, IntoPy};
 use crate::model::PyModel;
-use impedance_core::control::{
-    ControlLaw, ForceReference, HoganReference, JointReference, PoseReference, RobotState,
-};
-use impedance_core::spatial::Wrench;
 use impedance_sim::env::PenaltySurface;
 use impedance_sim::scenarios::{self, ScenarioOptions};
-use impedance_sim::{Controller, Observation, RobotOptions, RunOptions, Scene, SceneConfig};
+use impedance_sim::{Observation, RobotOptions, RunOptions, Scene, SceneConfig};
 use nalgebra::{Isometry3, Vector3};
 use numpy::ndarray::Array2;
 use numpy::IntoPyArray;
@@ -23,24 +21,24 @@ use std::path::PathBuf;
 /// Names of the papers' scenarios.
 #[pyfunction]
 pub fn scenarios_list() -> Vec<String> {
-    scenarios::list()
+    scenarios::registry()
         .iter()
-        .map(|i| i.name.to_string())
+        .map(|s| s.name().to_string())
         .collect()
 }
 
 /// A scenario's description: `name`, `paper`, `summary`, `duration` and `params` (a list of
-/// `{key, default, help}`).
+/// `{key, default, help}`, generated from the scenario's parameter struct).
 #[pyfunction]
 pub fn describe(py: Python<'_>, name: &str) -> PyResult<Py<PyDict>> {
-    let info = scenarios::info(name).py()?;
+    let s = scenarios::find(name).py()?;
     let d = PyDict::new(py);
-    d.set_item("name", info.name)?;
-    d.set_item("paper", info.paper)?;
-    d.set_item("summary", info.summary)?;
-    d.set_item("duration", info.duration)?;
+    d.set_item("name", s.name())?;
+    d.set_item("paper", s.paper())?;
+    d.set_item("summary", s.summary())?;
+    d.set_item("duration", s.duration())?;
     let params = PyList::empty(py);
-    for p in info.params {
+    for p in s.params() {
         let x = PyDict::new(py);
         x.set_item("key", p.key)?;
         x.set_item("default", p.default)?;
@@ -49,6 +47,26 @@ pub fn describe(py: Python<'_>, name: &str) -> PyResult<Py<PyDict>> {
     }
     d.set_item("params", params)?;
     Ok(d.unbind())
+}
+
+/// The `impedance` command line (the same code as the Rust binary): `argv` without the program
+/// name; writes to the process's standard output and error; returns the exit code (0 success,
+/// 1 run failure, 2 usage error). Ctrl-C stops a running scenario (the log is finalised).
+#[pyfunction]
+pub fn cli(py: Python<'_>, argv: Vec<String>) -> PyResult<u8> {
+    use std::io::IsTerminal;
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    Ok(py.detach(move || {
+        let (mut out, mut err) = (std::io::stdout(), std::io::stderr());
+        let progress = err.is_terminal();
+        let mut io = impedance_sim::cli::Io {
+            out: &mut out,
+            err: &mut err,
+            stop,
+            progress,
+        };
+        impedance_sim::cli::main(&argv, &mut io)
+    }))
 }
 
 /// Run scenario `name` with parameter overrides `params` (values as the CLI's `--set` takes
@@ -244,12 +262,15 @@ impl PySim {
         Ok(())
     }
 
-    /// Run `controller` (a `CartesianImpedance` or `HoganImpedance` towards `target` `(4, 4)`
-    /// with optional `desired_wrench` `(6,)`; a `JointPid` towards `q_d`; an
-    /// `AdaptiveForceTracking` with reference force `f_d` `(3,)`) for `steps` periods, in Rust.
-    /// Returns `t` (steps,), `q`, `qd`, `tau` (steps, nv), `wrist` (steps, 6), `ee_position`
-    /// (steps, 3) and `contact_force` (steps, 3: the sum over surfaces); `out` writes an MCAP
-    /// log. Raises `DivergedError` if the simulation blows up.
+    /// Run `controller` — any law: a `CartesianImpedance` or `HoganImpedance` towards `target`
+    /// `(4, 4)` (Hogan with optional `desired_wrench` `(6,)`), a `JointPid` towards `q_d`
+    /// `(nv,)`, an `AdaptiveForceTracking` with reference force `f_d` `(3,)`, a
+    /// `NullspacePosture` towards its posture — for `steps` periods, in Rust, through the
+    /// simulator's one law adapter. The law keeps its state afterwards. Returns `t` (steps,),
+    /// `q`, `qd`, `tau` (steps, nv), `wrist` (steps, 6), `ee_position` (steps, 3) and
+    /// `contact_force` (steps, 3: the sum over surfaces); `out` writes an MCAP log. Raises
+    /// `DivergedError` if the simulation blows up. A `CooperativeImpedance` needs two robots
+    /// and raises `ParameterError` here (a `Sim` holds one).
     #[pyo3(signature = (controller, steps, *, target=None, desired_wrench=None, q_d=None, f_d=None, out=None))]
     #[allow(clippy::too_many_arguments)]
     fn run<'py>(
@@ -264,41 +285,11 @@ impl PySim {
         out: Option<PathBuf>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let nv = self.scene.robots[0].nv();
-        fn need<'a, 'py>(
-            o: Option<&'a Bound<'py, PyAny>>,
-            what: &str,
-        ) -> PyResult<&'a Bound<'py, PyAny>> {
-            o.ok_or_else(|| parameter(format!("this controller needs `{what}`")))
-        }
-        let mut law: Box<dyn Controller + '_> = if let Ok(c) =
-            controller.cast::<PyCartesianImpedance>()
-        {
-            Box::new(BoundLaw::Cartesian(
-                c.borrow_mut(),
-                pose(need(target, "target")?, "target")?,
-            ))
-        } else if let Ok(c) = controller.cast::<PyHoganImpedance>() {
-            let w = crate::control::wrench_named(desired_wrench, "desired_wrench")?;
-            Box::new(BoundLaw::Hogan(
-                c.borrow_mut(),
-                pose(need(target, "target")?, "target")?,
-                w,
-            ))
-        } else if let Ok(c) = controller.cast::<PyJointPid>() {
-            Box::new(BoundLaw::Pid(
-                c.borrow_mut(),
-                vector(need(q_d, "q_d")?, "q_d", Some(nv))?
-                    .as_slice()
-                    .to_vec(),
-                vec![0.0; nv],
-            ))
-        } else if let Ok(c) = controller.cast::<PyAdaptiveForceTracking>() {
-            Box::new(BoundLaw::Adaptive(
-                c.borrow_mut(),
-                vec_n::<3>(need(f_d, "f_d")?, "f_d")?,
-            ))
-        } else {
-            return Err(parameter("`controller` must be a CartesianImpedance, HoganImpedance, JointPid or AdaptiveForceTracking"));
+        let args = RunArgs {
+            target,
+            desired_wrench,
+            q_d,
+            f_d,
         };
         let mut rec = Recording::default();
         let mut hook = |s: &Scene, _: &Observation, tau: &[Vec<f64>]| rec.push(s, tau);
@@ -307,72 +298,26 @@ impl PySim {
             log: out,
             ..RunOptions::default()
         };
-        impedance_sim::run(&mut self.scene, law.as_mut(), &opts, Some(&mut hook)).py()?;
-        drop(law);
+        let scene = &mut self.scene;
+        macro_rules! any_law {
+            ($($ty:ty),*) => {
+                $(if let Ok(c) = controller.cast::<$ty>() {
+                    run_in_sim(&mut *c.borrow_mut(), &args, scene, &opts, &mut hook)?;
+                } else)* if controller.cast::<PyCooperativeImpedance>().is_ok() {
+                    return Err(parameter("a CooperativeImpedance drives two robots; a Sim holds one"));
+                } else {
+                    return Err(parameter("`controller` must be one of the laws: CartesianImpedance, HoganImpedance, JointPid, AdaptiveForceTracking, NullspacePosture"));
+                }
+            };
+        }
+        any_law!(
+            PyCartesianImpedance,
+            PyHoganImpedance,
+            PyJointPid,
+            PyAdaptiveForceTracking,
+            PyNullspacePosture
+        );
         rec.into_dict(py, nv)
-    }
-}
-
-/// A bound law and its fixed reference, stepped by the runner.
-enum BoundLaw<'py> {
-    Cartesian(PyRefMut<'py, PyCartesianImpedance>, Isometry3<f64>),
-    Hogan(PyRefMut<'py, PyHoganImpedance>, Isometry3<f64>, Wrench),
-    /// Law, `q_d`, and `q̇_d = 0`.
-    Pid(PyRefMut<'py, PyJointPid>, Vec<f64>, Vec<f64>),
-    Adaptive(PyRefMut<'py, PyAdaptiveForceTracking>, Vector3<f64>),
-}
-
-impl Controller for BoundLaw<'_> {
-    fn control(&mut self, obs: &Observation, tau: &mut [Vec<f64>]) -> impedance_sim::Result<()> {
-        let r = &obs.robots[0];
-        let state = RobotState::new(&r.q, &r.qd).with_wrench(r.wrist);
-        let parts = match self {
-            BoundLaw::Cartesian(c, x) => {
-                let c = &mut **c;
-                c.law
-                    .update(
-                        &c.model,
-                        &mut c.data,
-                        &state,
-                        &PoseReference::from(*x),
-                        obs.dt,
-                    )?
-                    .torque
-            }
-            BoundLaw::Hogan(c, x, w) => {
-                let c = &mut **c;
-                let reference = HoganReference {
-                    pose: *x,
-                    twist: Default::default(),
-                    acceleration: Default::default(),
-                    force: *w,
-                };
-                c.law
-                    .update(&c.model, &mut c.data, &state, &reference, obs.dt)?
-                    .torque
-            }
-            BoundLaw::Pid(c, q_d, qd_d) => {
-                let c = &mut **c;
-                let reference = JointReference::new(q_d, qd_d)?;
-                c.law
-                    .update(&c.model, &mut c.data, &state, &reference, obs.dt)?
-                    .torque
-            }
-            BoundLaw::Adaptive(c, f) => {
-                let c = &mut **c;
-                c.law
-                    .update(
-                        &c.model,
-                        &mut c.data,
-                        &state,
-                        &ForceReference::track(*f),
-                        obs.dt,
-                    )?
-                    .torque
-            }
-        };
-        tau[0].copy_from_slice(parts.tau());
-        Ok(())
     }
 }
 

@@ -9,9 +9,11 @@
 // `!(x > 0.0)` is deliberate: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod cli;
 pub mod convert;
 pub mod env;
 pub mod error;
+pub mod law;
 pub mod log;
 pub mod robot;
 pub mod robots;
@@ -21,6 +23,7 @@ pub mod scene;
 
 pub use error::{Result, SimError};
 pub use impedance_core as core;
+pub use law::{LawController, LoggedLaw};
 pub use robot::{Mount, RobotOptions, SimRobot};
 pub use runner::{
     run, Controller, FnController, Observation, RobotObservation, RunOptions, RunReport,

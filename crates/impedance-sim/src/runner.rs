@@ -185,6 +185,25 @@ fn run_inner(
     let started = std::time::Instant::now();
     let mut last_report = started;
     let mut interrupted = false;
+    // Allocated once: the per-period path below allocates nothing of its own.
+    let mut obs = Observation {
+        t: scene.time(),
+        dt: scene.config.dt,
+        robots: scene
+            .robots
+            .iter()
+            .map(|r| RobotObservation {
+                q: vec![0.0; r.nv()],
+                qd: vec![0.0; r.nv()],
+                wrist: Wrench::default(),
+            })
+            .collect(),
+    };
+    let mut scratch: Vec<(Vec<f64>, Vec<f64>)> = scene
+        .robots
+        .iter()
+        .map(|r| (vec![0.0; r.nv()], vec![0.0; r.nv()]))
+        .collect();
     for step in 0..n {
         if options
             .stop
@@ -194,20 +213,10 @@ fn run_inner(
             interrupted = true;
             break;
         }
-        let mut obs = Observation {
-            t: scene.time(),
-            dt: scene.config.dt,
-            robots: Vec::with_capacity(scene.robots.len()),
-        };
-        for k in 0..scene.robots.len() {
-            let nv = scene.robots[k].nv();
-            let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
-            scene.sense(k, &mut q, &mut qd);
-            obs.robots.push(RobotObservation {
-                q,
-                qd,
-                wrist: scene.wrist_wrench(k),
-            });
+        obs.t = scene.time();
+        for (k, r) in obs.robots.iter_mut().enumerate() {
+            scene.sense(k, &mut r.q, &mut r.qd);
+            r.wrist = scene.wrist_wrench(k);
         }
         for t in &mut tau {
             t.iter_mut().for_each(|x| *x = 0.0);
@@ -225,7 +234,7 @@ fn run_inner(
             scene.set_torques(k, t)?;
         }
         scene.step();
-        check_divergence(scene, options.max_joint_velocity)?;
+        check_divergence(scene, options.max_joint_velocity, &mut scratch)?;
         if let Some(h) = hook.as_deref_mut() {
             h(scene, &obs, &tau);
         }
@@ -270,12 +279,10 @@ fn run_inner(
     })
 }
 
-fn check_divergence(scene: &Scene, max_v: f64) -> Result<()> {
-    for (k, r) in scene.robots.iter().enumerate() {
-        let nv = r.nv();
-        let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
-        r.read_state(&scene.world, &mut q, &mut qd);
-        if let Some(i) = q.iter().chain(&qd).position(|x| !x.is_finite()) {
+fn check_divergence(scene: &Scene, max_v: f64, scratch: &mut [(Vec<f64>, Vec<f64>)]) -> Result<()> {
+    for (k, (r, (q, qd))) in scene.robots.iter().zip(scratch.iter_mut()).enumerate() {
+        r.read_state(&scene.world, q, qd);
+        if let Some(i) = q.iter().chain(qd.iter()).position(|x| !x.is_finite()) {
             return Err(SimError::Diverged {
                 time: scene.time(),
                 what: format!("robot {k}: non-finite joint state (entry {i})"),

@@ -216,5 +216,11 @@ fn bad_configurations_are_typed_errors() {
         &short(),
     )
     .unwrap_err();
-    assert!(bad_choice.to_string().contains("impedance, joint-pd"));
+    let msg = bad_choice.to_string();
+    assert!(
+        matches!(bad_choice, SimError::InvalidValue { .. })
+            && msg.contains("`impedance`")
+            && msg.contains("`joint-pd`"),
+        "{msg}"
+    );
 }

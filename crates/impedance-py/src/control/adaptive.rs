@@ -1,7 +1,8 @@
 //! Paper S4's adaptive force tracking.
 
+use super::law::{step, PyLaw, RunArgs};
 use super::support::{limits_for, PySafetyLimits};
-use super::{output, state, state_args, wrench_arg, PyControlOutput};
+use super::{output, wrench_arg, PyControlOutput};
 use crate::convert::{out3, pose, scalar_or_vec, vec_n};
 use crate::errors::IntoPy;
 use crate::model::PyModel;
@@ -93,18 +94,15 @@ impl PyAdaptiveForceTracking {
         dt: f64,
         wrench: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyControlOutput> {
-        let (q, qd) = state_args(q, qd, self.model.nv())?;
         let f_d = vec_n::<3>(f_d, "f_d")?;
-        let out = self
-            .law
-            .update(
-                &self.model,
-                &mut self.data,
-                &state(&q, &qd, wrench_arg(wrench)?),
-                &ForceReference::track(f_d),
-                dt,
-            )
-            .py()?;
+        let out = step(
+            self,
+            q,
+            qd,
+            wrench_arg(wrench)?,
+            &ForceReference::track(f_d),
+            dt,
+        )?;
         adaptive_output(py, &out)
     }
 
@@ -119,17 +117,7 @@ impl PyAdaptiveForceTracking {
         qd: &Bound<'_, PyAny>,
         dt: f64,
     ) -> PyResult<PyControlOutput> {
-        let (q, qd) = state_args(q, qd, self.model.nv())?;
-        let out = self
-            .law
-            .update(
-                &self.model,
-                &mut self.data,
-                &state(&q, &qd, Wrench::default()),
-                &ForceReference::held(),
-                dt,
-            )
-            .py()?;
+        let out = step(self, q, qd, Wrench::default(), &ForceReference::held(), dt)?;
         adaptive_output(py, &out)
     }
 
@@ -162,4 +150,17 @@ fn adaptive_output(py: Python<'_>, out: &AdaptiveForceOutput) -> PyResult<PyCont
         terms.set_item(k, out3(py, v))?;
     }
     output(py, &out.torque, terms)
+}
+
+impl PyLaw for PyAdaptiveForceTracking {
+    type Law = control::AdaptiveForceTracking;
+    fn parts(&mut self) -> (&Model, &mut Data, &mut Self::Law) {
+        (&self.model, &mut self.data, &mut self.law)
+    }
+    fn run_reference(&self, args: &RunArgs<'_, '_>) -> PyResult<ForceReference> {
+        Ok(ForceReference::track(vec_n::<3>(
+            RunArgs::need(args.f_d, "f_d")?,
+            "f_d",
+        )?))
+    }
 }

@@ -1,7 +1,8 @@
 //! Cartesian laws: S0's spatial-spring impedance and S1's Hogan impedance.
 
+use super::law::{step, PyLaw, RunArgs};
 use super::support::{limits_for, PyEnergyTank, PySafetyLimits};
-use super::{output, state, state_args, twist_arg, wrench_arg, PyControlOutput};
+use super::{output, twist_arg, wrench_arg, PyControlOutput};
 use crate::convert::{out6, out_pose, per_joint_or, pose, scalar_or_vec, square_or_diag};
 use crate::errors::{parameter, IntoPy};
 use crate::model::PyModel;
@@ -94,21 +95,11 @@ impl PyCartesianImpedance {
         target_velocity: Option<&Bound<'_, PyAny>>,
         wrench: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyControlOutput> {
-        let (q, qd) = state_args(q, qd, self.model.nv())?;
         let reference = PoseReference {
             pose: pose(target, "target")?,
             twist: twist_arg(target_velocity, "target_velocity")?,
         };
-        let out = self
-            .law
-            .update(
-                &self.model,
-                &mut self.data,
-                &state(&q, &qd, wrench_arg(wrench)?),
-                &reference,
-                dt,
-            )
-            .py()?;
+        let out = step(self, q, qd, wrench_arg(wrench)?, &reference, dt)?;
         let terms = PyDict::new(py);
         terms.set_item("pose_error", out6(py, &out.pose_error))?;
         terms.set_item("spring_energy", out.spring_energy)?;
@@ -234,7 +225,6 @@ impl PyHoganImpedance {
         desired_wrench: Option<&Bound<'_, PyAny>>,
         wrench: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyControlOutput> {
-        let (q, qd) = state_args(q, qd, self.model.nv())?;
         let force = crate::control::wrench_named(desired_wrench, "desired_wrench")?;
         let reference = HoganReference {
             pose: pose(target, "target")?,
@@ -242,16 +232,7 @@ impl PyHoganImpedance {
             acceleration: twist_arg(target_acceleration, "target_acceleration")?,
             force,
         };
-        let out = self
-            .law
-            .update(
-                &self.model,
-                &mut self.data,
-                &state(&q, &qd, wrench_arg(wrench)?),
-                &reference,
-                dt,
-            )
-            .py()?;
+        let out = step(self, q, qd, wrench_arg(wrench)?, &reference, dt)?;
         let terms = PyDict::new(py);
         terms.set_item("task_acceleration", out6(py, &out.task_acceleration))?;
         terms.set_item("pose_error", out6(py, &out.pose_error))?;
@@ -265,5 +246,35 @@ impl PyHoganImpedance {
     /// Forget the safety layer's memory.
     fn reset(&mut self) {
         self.law.reset();
+    }
+}
+
+impl PyLaw for PyCartesianImpedance {
+    type Law = control::CartesianImpedance;
+    fn parts(&mut self) -> (&Model, &mut Data, &mut Self::Law) {
+        (&self.model, &mut self.data, &mut self.law)
+    }
+    fn run_reference(&self, args: &RunArgs<'_, '_>) -> PyResult<PoseReference> {
+        Ok(PoseReference::from(pose(
+            RunArgs::need(args.target, "target")?,
+            "target",
+        )?))
+    }
+}
+
+impl PyLaw for PyHoganImpedance {
+    type Law = control::HoganImpedance;
+    fn parts(&mut self) -> (&Model, &mut Data, &mut Self::Law) {
+        (&self.model, &mut self.data, &mut self.law)
+    }
+    fn run_reference(&self, args: &RunArgs<'_, '_>) -> PyResult<HoganReference> {
+        let force = crate::control::wrench_named(args.desired_wrench, "desired_wrench")?;
+        let pose = pose(RunArgs::need(args.target, "target")?, "target")?;
+        Ok(HoganReference {
+            pose,
+            twist: Default::default(),
+            acceleration: Default::default(),
+            force,
+        })
     }
 }

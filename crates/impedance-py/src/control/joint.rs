@@ -1,8 +1,9 @@
 //! Joint-level laws: S2's joint PID with gravity compensation and its admittance outer loop,
 //! and the null-space posture.
 
+use super::law::{step, PyLaw, RunArgs};
 use super::support::{limits_for, PySafetyLimits};
-use super::{output, state, state_args, PyControlOutput};
+use super::{output, PyControlOutput};
 use crate::convert::{out_vec, per_joint, per_joint_or, vector};
 use crate::errors::IntoPy;
 use crate::model::PyModel;
@@ -103,20 +104,10 @@ impl PyJointPid {
         qd_d: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyControlOutput> {
         let nv = self.model.nv();
-        let (q, qd) = state_args(q, qd, nv)?;
         let q_d = vector(q_d, "q_d", Some(nv))?;
         let qd_d = per_joint_or(qd_d, "qd_d", nv, 0.0)?;
         let reference = JointReference::new(q_d.as_slice(), qd_d.as_slice()).py()?;
-        let out = self
-            .law
-            .update(
-                &self.model,
-                &mut self.data,
-                &state(&q, &qd, Wrench::default()),
-                &reference,
-                dt,
-            )
-            .py()?;
+        let out = step(self, q, qd, Wrench::default(), &reference, dt)?;
         let terms = PyDict::new(py);
         terms.set_item("error", out_vec(py, &out.error.as_slice()[..nv]))?;
         terms.set_item("integral", out_vec(py, &out.integral.as_slice()[..nv]))?;
@@ -244,7 +235,7 @@ impl PyAdmittanceFilter {
 pub struct PyNullspacePosture {
     model: Model,
     data: Data,
-    inner: control::NullspacePosture,
+    law: control::NullspacePosture,
     posture: JointReference,
 }
 
@@ -263,7 +254,7 @@ impl PyNullspacePosture {
         let m = model.model.clone();
         let nv = m.nv();
         let frame = PyModel::frame_of(&m, frame)?;
-        let mut inner = control::NullspacePosture::new(
+        let mut law = control::NullspacePosture::new(
             &m,
             frame,
             per_joint(stiffness, "stiffness", nv)?.as_slice(),
@@ -271,14 +262,14 @@ impl PyNullspacePosture {
         )
         .py()?;
         if let Some(l) = limits_for(limits, nv)? {
-            inner = inner.with_limits(l);
+            law = law.with_limits(l);
         }
         let posture =
             JointReference::position(vector(posture, "posture", Some(nv))?.as_slice()).py()?;
         Ok(PyNullspacePosture {
             data: Data::new(&m),
             model: m,
-            inner,
+            law,
             posture,
         })
     }
@@ -295,17 +286,8 @@ impl PyNullspacePosture {
         dt: f64,
     ) -> PyResult<PyControlOutput> {
         let nv = self.model.nv();
-        let (q, qd) = state_args(q, qd, nv)?;
-        let out = self
-            .inner
-            .update(
-                &self.model,
-                &mut self.data,
-                &state(&q, &qd, Wrench::default()),
-                &self.posture,
-                dt,
-            )
-            .py()?;
+        let posture = self.posture;
+        let out = step(self, q, qd, Wrench::default(), &posture, dt)?;
         let terms = PyDict::new(py);
         terms.set_item("raw", out_vec(py, &out.raw.as_slice()[..nv]))?;
         output(py, &out.torque, terms)
@@ -313,7 +295,7 @@ impl PyNullspacePosture {
 
     /// Forget the safety layer's memory.
     fn reset(&mut self) {
-        self.inner.reset();
+        self.law.reset();
     }
 
     /// Project any joint torque `tau0` `(nv,)` into the null space at `q`.
@@ -333,9 +315,34 @@ impl PyNullspacePosture {
             ));
         }
         let out = self
-            .inner
+            .law
             .project(&self.model, &mut self.data, q.as_slice(), &t)
             .py()?;
         Ok(out_vec(py, &out.as_slice()[..nv]))
+    }
+}
+
+impl PyLaw for PyJointPid {
+    type Law = control::JointPid;
+    fn parts(&mut self) -> (&Model, &mut Data, &mut Self::Law) {
+        (&self.model, &mut self.data, &mut self.law)
+    }
+    fn run_reference(&self, args: &RunArgs<'_, '_>) -> PyResult<JointReference> {
+        let q_d = vector(
+            RunArgs::need(args.q_d, "q_d")?,
+            "q_d",
+            Some(self.model.nv()),
+        )?;
+        JointReference::position(q_d.as_slice()).py()
+    }
+}
+
+impl PyLaw for PyNullspacePosture {
+    type Law = control::NullspacePosture;
+    fn parts(&mut self) -> (&Model, &mut Data, &mut Self::Law) {
+        (&self.model, &mut self.data, &mut self.law)
+    }
+    fn run_reference(&self, _: &RunArgs<'_, '_>) -> PyResult<JointReference> {
+        Ok(self.posture)
     }
 }

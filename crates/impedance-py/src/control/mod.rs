@@ -4,6 +4,7 @@ pub mod adaptive;
 pub mod cartesian;
 pub mod cooperative;
 pub mod joint;
+pub mod law;
 pub mod support;
 
 use crate::convert::{out_vec, vector};

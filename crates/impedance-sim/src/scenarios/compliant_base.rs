@@ -7,53 +7,195 @@
 //! loop cannot hold (EXPERIMENTS.md shows the rate sweep; `--set dt=0.001` reproduces the limit
 //! cycle). `outer_every` runs the adaptive law slower than the inner impedance.
 
+use super::params::{list, non_negative, positive, to_json, ScenarioParams};
 use super::setup::{iiwa_ahead, r6, IiwaAhead};
 use super::signals::{step_bandwidth_hz, step_figures};
-use super::{Param, Params, ScenarioInfo, ScenarioOptions};
+use super::{ScenarioOptions, Spec};
 use crate::env::{BaseLaw, BaseSpring, PenaltySurface};
-use crate::error::{config, Result};
+use crate::error::Result;
+use crate::law::LawController;
 use crate::robot::{Mount, RobotOptions};
-use crate::runner::{run as run_sim, Controller, Observation};
+use crate::runner::{run as run_sim, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{
-    AdaptiveForceOutput, AdaptiveForceParams, AdaptiveForceTracking, ControlLaw, ForceReference,
-    RobotState,
+    AdaptiveForceOutput, AdaptiveForceParams, AdaptiveForceTracking, ForceReference,
 };
-use impedance_core::spatial::Wrench;
 use impedance_core::{operational_space_inertia, Data, Model, ReferenceFrame};
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::Vector3;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-pub(crate) const INFO: ScenarioInfo = ScenarioInfo {
+pub(crate) const SCENARIO: Spec<Params> = Spec {
     name: "compliant-base",
     paper: "S4 (Roveda et al. 2019, adaptive force tracking on a compliant base)",
     summary: "iiwa 14 on a compliant base pushes a compliant environment; f_d steps to −15 N; adaptive law vs fixed offset",
-    params: &[
-        Param { key: "bases", default: "linear,hardening,gap", help: "which bases to run: linear (S4 Fig. 5a), hardening (5b), gap (5c)" },
-        Param { key: "omega_f", default: "3.14,6.28,12.56", help: "reference-filter bandwidths ω_f [rad/s] (S4)" },
-        Param { key: "alpha", default: "0.1", help: "deformation gain α [m/(N²·s)] (S4: 0.1)" },
-        Param { key: "alpha_gap", default: "0.01", help: "the reduced α [m/(N²·s)] also run on the gap base (S4 Fig. 9: 0.01)" },
-        Param { key: "h0", default: "0.25", help: "target additional damping h₀ (S4: 0.25)" },
-        Param { key: "h_r", default: "0.5", help: "impedance damping ratio h_r (S4: 0.5)" },
-        Param { key: "force", default: "-15", help: "reference force f_d along world x, exerted on the environment [N] (S4: −15)" },
-        Param { key: "k_r", default: "2500", help: "impedance stiffness K_r on x, y, z [N/m] (S4 Table 1 middle value)" },
-        Param { key: "k_rot", default: "200", help: "rotational stiffness [N·m/rad] (orientation held)" },
-        Param { key: "d_rot", default: "20", help: "rotational damping [N·m·s/rad]" },
-        Param { key: "joint_damping", default: "1", help: "joint damping of the inner impedance [N·m·s/rad] (null space of the 7-DOF arm)" },
-        Param { key: "base_stiffness", default: "4000", help: "K_b [N/m] (S4: 4000)" },
-        Param { key: "base_mass", default: "10", help: "moving mass of the mount M_b [kg] (ours; the arm's links move with it)" },
-        Param { key: "base_damping_ratio", default: "0.1", help: "ζ_b of the base mode: D_b = 2 ζ_b √(K_b (M_b + arm mass)) (ours: a lightly damped structure)" },
-        Param { key: "hardening", default: "5.3e7", help: "cubic coefficient of the hardening base K₃ [N/m³] (ours)" },
-        Param { key: "gap", default: "0.002", help: "air gap before the steel stop [m] (< 15 N / K_b = 3.75 mm, so the stop is hit)" },
-        Param { key: "stop_stiffness", default: "1e6", help: "steel-stop stiffness [N/m] (ours)" },
-        Param { key: "env_stiffness", default: "10000", help: "environment stiffness K_e [N/m] (ours: S4 is silent)" },
-        Param { key: "env_damping", default: "10", help: "environment damping D_e [N·s/m] (ours)" },
-        Param { key: "t_step", default: "0.5", help: "time of the reference step [s]" },
-        Param { key: "dt", default: "0.00025", help: "control and physics period [s] (ours: S4's gains need ≥ 4 kHz, see EXPERIMENTS.md)" },
-        Param { key: "outer_every", default: "1", help: "the adaptive law (eqs. 4–6) updates the set-point every this many periods; the inner impedance runs every period" },
-    ],
     duration: 6.0,
+    run,
 };
+
+/// The bases of S4 Fig. 5.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum Base {
+    /// A linear spring (Fig. 5a).
+    Linear,
+    /// A hardening spring (Fig. 5b).
+    Hardening,
+    /// An air gap, then a steel stop (Fig. 5c).
+    Gap,
+}
+
+impl Base {
+    fn name(self) -> &'static str {
+        match self {
+            Base::Linear => "linear",
+            Base::Hardening => "hardening",
+            Base::Gap => "gap",
+        }
+    }
+}
+
+/// Parameters of `compliant-base` (defaults: paper S4 where it gives them).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct Params {
+    /// which bases to run: linear (S4 Fig. 5a), hardening (5b), gap (5c)
+    pub bases: Vec<Base>,
+    /// reference-filter bandwidths ω_f [rad/s] (S4)
+    pub omega_f: Vec<f64>,
+    /// deformation gain α [m/(N²·s)] (S4: 0.1)
+    pub alpha: f64,
+    /// the reduced α [m/(N²·s)] also run on the gap base (S4 Fig. 9: 0.01)
+    pub alpha_gap: f64,
+    /// target additional damping h₀ (S4: 0.25)
+    pub h0: f64,
+    /// impedance damping ratio h_r (S4: 0.5)
+    pub h_r: f64,
+    /// reference force f_d along world x, exerted on the environment [N] (S4: −15)
+    pub force: f64,
+    /// impedance stiffness K_r on x, y, z [N/m] (S4 Table 1 middle value)
+    pub k_r: f64,
+    /// rotational stiffness [N·m/rad] (orientation held)
+    pub k_rot: f64,
+    /// rotational damping [N·m·s/rad]
+    pub d_rot: f64,
+    /// joint damping of the inner impedance [N·m·s/rad] (null space of the 7-DOF arm)
+    pub joint_damping: f64,
+    /// K_b [N/m] (S4: 4000)
+    pub base_stiffness: f64,
+    /// moving mass of the mount M_b [kg] (ours; the arm's links move with it)
+    pub base_mass: f64,
+    /// ζ_b of the base mode: D_b = 2 ζ_b √(K_b (M_b + arm mass)) (ours: a lightly damped structure)
+    pub base_damping_ratio: f64,
+    /// cubic coefficient of the hardening base K₃ [N/m³] (ours)
+    pub hardening: f64,
+    /// air gap before the steel stop [m] (< 15 N / K_b = 3.75 mm, so the stop is hit)
+    pub gap: f64,
+    /// steel-stop stiffness [N/m] (ours)
+    pub stop_stiffness: f64,
+    /// environment stiffness K_e [N/m] (ours: S4 is silent)
+    pub env_stiffness: f64,
+    /// environment damping D_e [N·s/m] (ours)
+    pub env_damping: f64,
+    /// time of the reference step [s]
+    pub t_step: f64,
+    /// control and physics period [s] (ours: S4's gains need ≥ 4 kHz, see EXPERIMENTS.md)
+    pub dt: f64,
+    /// the adaptive law (eqs. 4–6) updates the set-point every this many periods; the inner impedance runs every period
+    pub outer_every: u64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            bases: vec![Base::Linear, Base::Hardening, Base::Gap],
+            omega_f: vec![3.14, 6.28, 12.56],
+            alpha: 0.1,
+            alpha_gap: 0.01,
+            h0: 0.25,
+            h_r: 0.5,
+            force: -15.0,
+            k_r: 2500.0,
+            k_rot: 200.0,
+            d_rot: 20.0,
+            joint_damping: 1.0,
+            base_stiffness: 4000.0,
+            base_mass: 10.0,
+            base_damping_ratio: 0.1,
+            hardening: 5.3e7,
+            gap: 0.002,
+            stop_stiffness: 1e6,
+            env_stiffness: 10000.0,
+            env_damping: 10.0,
+            t_step: 0.5,
+            dt: 0.00025,
+            outer_every: 1,
+        }
+    }
+}
+
+impl ScenarioParams for Params {
+    fn validate(&self) -> Result<()> {
+        list("omega_f", &self.omega_f, None, Some(true))?;
+        for (k, x) in [
+            ("k_r", self.k_r),
+            ("base_stiffness", self.base_stiffness),
+            ("base_mass", self.base_mass),
+            ("stop_stiffness", self.stop_stiffness),
+        ] {
+            positive(k, x)?;
+        }
+        positive("env_stiffness", self.env_stiffness)?;
+        positive("dt", self.dt)?;
+        for (k, x) in [
+            ("alpha", self.alpha),
+            ("alpha_gap", self.alpha_gap),
+            ("h0", self.h0),
+            ("h_r", self.h_r),
+            ("k_rot", self.k_rot),
+        ] {
+            non_negative(k, x)?;
+        }
+        for (k, x) in [
+            ("d_rot", self.d_rot),
+            ("joint_damping", self.joint_damping),
+            ("base_damping_ratio", self.base_damping_ratio),
+        ] {
+            non_negative(k, x)?;
+        }
+        for (k, x) in [
+            ("hardening", self.hardening),
+            ("gap", self.gap),
+            ("env_damping", self.env_damping),
+            ("t_step", self.t_step),
+        ] {
+            non_negative(k, x)?;
+        }
+        if self.force == 0.0 || !self.force.is_finite() {
+            return Err(crate::SimError::InvalidValue {
+                key: "force".into(),
+                value: self.force.to_string(),
+                reason: "a non-zero number [N]".into(),
+            });
+        }
+        if !(1..=1_000_000).contains(&self.outer_every) {
+            return Err(crate::SimError::InvalidValue {
+                key: "outer_every".into(),
+                value: self.outer_every.to_string(),
+                reason: "a whole number of periods from 1 to 10⁶".into(),
+            });
+        }
+        if self.bases.is_empty() {
+            return Err(crate::SimError::InvalidValue {
+                key: "bases".into(),
+                value: String::new(),
+                reason: "at least one base".into(),
+            });
+        }
+        Ok(())
+    }
+}
 
 /// Which controller a run uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -65,83 +207,9 @@ enum Law {
     Baseline,
 }
 
-struct Pusher {
-    model: Model,
-    data: Data,
-    law: AdaptiveForceTracking,
-    /// Rotation from world to base axes (the controller works in base axes).
-    r_bw: UnitQuaternion<f64>,
-    force: f64,
-    t_step: f64,
-    /// The outer law runs every `outer_every` control periods (counted by `tick`).
-    outer_every: u64,
-    tick: u64,
-    last: Option<AdaptiveForceOutput>,
-}
-
-impl Controller for Pusher {
-    fn name(&self) -> &str {
-        "adaptive_force_tracking"
-    }
-
-    fn control(&mut self, obs: &Observation, tau: &mut [Vec<f64>]) -> Result<()> {
-        let r = &obs.robots[0];
-        let w = Wrench {
-            force: self.r_bw * r.wrist.force,
-            torque: self.r_bw * r.wrist.torque,
-        };
-        let state = RobotState::new(&r.q, &r.qd).with_wrench(w);
-        let f_d_world = Vector3::new(
-            if obs.t >= self.t_step {
-                self.force
-            } else {
-                0.0
-            },
-            0.0,
-            0.0,
-        );
-        let out = if self.tick % self.outer_every == 0 {
-            let outer_dt = obs.dt * self.outer_every as f64;
-            self.law.update(
-                &self.model,
-                &mut self.data,
-                &state,
-                &ForceReference::track(self.r_bw * f_d_world),
-                outer_dt,
-            )?
-        } else {
-            self.law.update(
-                &self.model,
-                &mut self.data,
-                &state,
-                &ForceReference::held(),
-                obs.dt,
-            )?
-        };
-        self.tick += 1;
-        tau[0].copy_from_slice(out.torque.tau());
-        self.last = Some(out);
-        Ok(())
-    }
-
-    fn log_fields(&self) -> Option<serde_json::Value> {
-        let o = self.last.as_ref()?;
-        let world = |v: &Vector3<f64>| (self.r_bw.inverse() * v).as_slice().to_vec();
-        let t = &o.terms;
-        Some(json!({
-            "f_desired": world(&t.f_desired),
-            "f_filtered": world(&t.f_filtered),
-            "f_measured": world(&t.f_measured),
-            "g_pf": t.g_pf.as_slice(),
-            "g_h": t.g_h.as_slice(),
-            "setpoint_base": t.setpoint.as_slice(),
-        }))
-    }
-}
-
 #[derive(Debug, Clone, Copy)]
 struct RunSpec {
-    base: &'static str,
+    base: Base,
     omega_f: f64,
     alpha: f64,
     law: Law,
@@ -160,29 +228,23 @@ struct RunResult {
 }
 
 /// The base spring; `moving_mass` \[kg\] is everything the mount carries (its own mass and the arm's).
-fn base_law(p: &Params, name: &str, moving_mass: f64) -> Result<BaseLaw> {
-    let stiffness = p.f64_min("base_stiffness", 0.0, false)?;
-    let damping =
-        2.0 * p.f64_min("base_damping_ratio", 0.0, true)? * (stiffness * moving_mass).sqrt();
-    Ok(match name {
-        "linear" => BaseLaw::Linear { stiffness, damping },
-        "hardening" => BaseLaw::Hardening {
+fn base_law(p: &Params, base: Base, moving_mass: f64) -> BaseLaw {
+    let stiffness = p.base_stiffness;
+    let damping = 2.0 * p.base_damping_ratio * (stiffness * moving_mass).sqrt();
+    match base {
+        Base::Linear => BaseLaw::Linear { stiffness, damping },
+        Base::Hardening => BaseLaw::Hardening {
             stiffness,
-            cubic: p.f64_min("hardening", 0.0, true)?,
+            cubic: p.hardening,
             damping,
         },
-        "gap" => BaseLaw::Gap {
+        Base::Gap => BaseLaw::Gap {
             stiffness,
-            gap: p.f64_min("gap", 0.0, true)?,
-            stop_stiffness: p.f64_min("stop_stiffness", 0.0, false)?,
+            gap: p.gap,
+            stop_stiffness: p.stop_stiffness,
             damping,
         },
-        other => {
-            return Err(config(format!(
-                "unknown base {other:?}; expected linear, hardening or gap"
-            )))
-        }
-    })
+    }
 }
 
 /// What every run shares: the robot, its start pose (one IK solve) and its moving mass.
@@ -204,9 +266,6 @@ impl Cell {
     }
 }
 
-/// The bases of S4 Fig. 5, by name.
-const BASES: [&str; 3] = ["linear", "hardening", "gap"];
-
 fn one_run(
     p: &Params,
     o: &ScenarioOptions,
@@ -217,10 +276,10 @@ fn one_run(
     let (xml, s) = (cell.xml, &cell.start);
     let mut scene = Scene::new(SceneConfig {
         solver_iterations: 1,
-        dt: p.f64_min("dt", 0.0, false)?,
+        dt: p.dt,
         ..SceneConfig::default()
     })?;
-    let m_b = p.f64_min("base_mass", 0.0, false)?;
+    let m_b = p.base_mass;
     let mount = Mount::Prismatic {
         axis: Vector3::x(),
         mass: m_b,
@@ -234,7 +293,7 @@ fn one_run(
             ..RobotOptions::default()
         },
     )?;
-    let base = base_law(p, spec.base, m_b + cell.arm_mass)?;
+    let base = base_law(p, spec.base, m_b + cell.arm_mass);
     scene.bases.push(BaseSpring::new(r, base)?);
     // The environment's face passes through the start tip, facing the robot (+x).
     scene.add_surface(PenaltySurface::new(
@@ -242,8 +301,8 @@ fn one_run(
         s.tip,
         Vector3::x(),
         0.1,
-        p.f64_min("env_stiffness", 0.0, false)?,
-        p.f64_min("env_damping", 0.0, true)?,
+        p.env_stiffness,
+        p.env_damping,
     )?);
     let model = scene.robots[r].model.clone();
     let mut data = Data::new(&model);
@@ -254,9 +313,9 @@ fn one_run(
         model.ee_frame(),
         ReferenceFrame::WorldAligned,
     )?;
-    let k_r = p.f64_min("k_r", 0.0, false)?;
+    let k_r = p.k_r;
     let (h0, alpha) = match spec.law {
-        Law::Adaptive => (p.f64_min("h0", 0.0, true)?, spec.alpha),
+        Law::Adaptive => (p.h0, spec.alpha),
         Law::Baseline => (0.0, 0.0),
     };
     let params = AdaptiveForceParams {
@@ -266,42 +325,57 @@ fn one_run(
         stiffness: Vector3::repeat(k_r),
         // Apparent mass with the other Cartesian axes held stiff: the diagonal of Λ.
         mass: Vector3::new(lambda[(0, 0)], lambda[(1, 1)], lambda[(2, 2)]),
-        damping_ratio: p.f64_min("h_r", 0.0, true)?,
-        rotational_stiffness: Vector3::repeat(p.f64_min("k_rot", 0.0, true)?),
-        rotational_damping: Vector3::repeat(p.f64_min("d_rot", 0.0, true)?),
+        damping_ratio: p.h_r,
+        rotational_stiffness: Vector3::repeat(p.k_rot),
+        rotational_damping: Vector3::repeat(p.d_rot),
         force_axes: [true, false, false],
         min_force: 0.5,
-        joint_damping: p.f64_min("joint_damping", 0.0, true)?,
+        joint_damping: p.joint_damping,
     };
     let law = AdaptiveForceTracking::new(&model, model.ee_frame(), params)?;
-    let force = p.f64("force")?;
-    if force == 0.0 || !force.is_finite() {
-        return Err(config("force must be a non-zero number [N]"));
-    }
-    let t_step = p.f64_min("t_step", 0.0, true)?;
-    let outer_every = p.f64_min("outer_every", 1.0, true)?;
-    if outer_every.fract() != 0.0 || outer_every > 1e6 {
-        return Err(config("outer_every must be a whole number of periods ≥ 1"));
-    }
-    let outer_every = outer_every as u64;
-    let mut ctl = Pusher {
-        model,
-        data,
-        law,
-        r_bw: s.base.rotation.inverse(),
-        force,
-        t_step,
-        outer_every,
-        tick: 0,
-        last: None,
+    let (force, t_step, outer_every) = (p.force, p.t_step, p.outer_every);
+    // The law works in base axes: the reference force is rotated into them (the measured
+    // wrench is rotated by the adapter); the outer law adapts every `outer_every` periods over
+    // that many periods and holds its set-point in between.
+    let r_bw = s.base.rotation.inverse();
+    let step = |obs: &Observation| (obs.t / obs.dt).round() as u64;
+    let reference = move |obs: &Observation| {
+        if step(obs) % outer_every == 0 {
+            let f_d_world = Vector3::new(if obs.t >= t_step { force } else { 0.0 }, 0.0, 0.0);
+            Ok(ForceReference::track(r_bw * f_d_world))
+        } else {
+            Ok(ForceReference::held())
+        }
     };
+    let period = move |obs: &Observation| {
+        if step(obs) % outer_every == 0 {
+            obs.dt * outer_every as f64
+        } else {
+            obs.dt
+        }
+    };
+    let world = move |v: &Vector3<f64>| (r_bw.inverse() * v).as_slice().to_vec();
+    let fields = move |_: &ForceReference, o: &AdaptiveForceOutput| {
+        let t = &o.terms;
+        json!({
+            "f_desired": world(&t.f_desired),
+            "f_filtered": world(&t.f_filtered),
+            "f_measured": world(&t.f_measured),
+            "g_pf": t.g_pf.as_slice(),
+            "g_h": t.g_h.as_slice(),
+            "setpoint_base": t.setpoint.as_slice(),
+        })
+    };
+    let mut ctl = LawController::new(&scene, law, reference)?
+        .with_period(period)
+        .with_log(fields);
     let (mut t, mut f, mut deflection) = (Vec::new(), Vec::new(), Vec::new());
     let mut hook = |sc: &Scene, _: &Observation, _: &[Vec<f64>]| {
         t.push(sc.time());
         f.push(sc.surfaces[0].reading().force.x);
         deflection.push(sc.bases[0].state.0.abs());
     };
-    let opts = o.run_options(INFO.duration, if log { o.out.clone() } else { None });
+    let opts = o.run_options(SCENARIO.duration, if log { o.out.clone() } else { None });
     run_sim(&mut scene, &mut ctl, &opts, Some(&mut hook))?;
     let fig = step_figures(&t, &f, t_step, force);
     let peak = f.iter().map(|x| x * force.signum()).fold(0.0, f64::max);
@@ -322,23 +396,11 @@ fn one_run(
     })
 }
 
-pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
-    let omegas = p.list("omega_f")?;
-    if omegas.is_empty() || omegas.iter().any(|w| !(*w > 0.0)) {
-        return Err(config("omega_f must list positive bandwidths [rad/s]"));
-    }
-    let (alpha, alpha_gap) = (
-        p.f64_min("alpha", 0.0, true)?,
-        p.f64_min("alpha_gap", 0.0, true)?,
-    );
+fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
+    let (omegas, alpha, alpha_gap) = (&p.omega_f, p.alpha, p.alpha_gap);
     let mut specs = Vec::new();
-    for name in p.str("bases")?.split(',').map(str::trim) {
-        let base = BASES.iter().copied().find(|b| *b == name).ok_or_else(|| {
-            config(format!(
-                "unknown base {name:?}; expected linear, hardening or gap"
-            ))
-        })?;
-        for &omega_f in &omegas {
+    for base in p.bases.iter().copied() {
+        for &omega_f in omegas {
             specs.push(RunSpec {
                 base,
                 omega_f,
@@ -351,7 +413,7 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
                 alpha: 0.0,
                 law: Law::Baseline,
             });
-            if base == "gap" {
+            if base == Base::Gap {
                 specs.push(RunSpec {
                     base,
                     omega_f,
@@ -371,7 +433,7 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         .iter()
         .map(|r| {
             json!({
-                "base": r.spec.base,
+                "base": r.spec.base.name(),
                 "omega_f": r.spec.omega_f,
                 "alpha": if r.spec.law == Law::Adaptive { Some(r.spec.alpha) } else { None },
                 "controller": if r.spec.law == Law::Adaptive { "adaptive" } else { "baseline" },
@@ -388,7 +450,7 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         })
         .collect();
     Ok(json!({
-        "scenario": INFO.name,
+        "scenario": SCENARIO.name,
         "runs": runs,
         "paper": {
             "linear_overshoot": "none for every ω_f (Fig. 6)",
@@ -396,6 +458,6 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
             "hardening": "a limited overshoot only at ω_f = 12.56 (Fig. 7)",
             "gap": "overshoots with α = 0.1 (Fig. 8), reduced with α = 0.01 (Fig. 9)",
         },
-        "parameters": p.to_json(),
+        "parameters": to_json(p),
     }))
 }

@@ -4,101 +4,133 @@
 //! (position only, external impedance, internal impedance, both). The controllers' grasp
 //! geometry carries a calibration error so that position control squeezes the object.
 
+use super::params::{list, non_negative, positive, to_json, ScenarioParams};
 use super::setup::{ik, max, mean_after, r6, UR5_SEEDS};
-use super::{Param, Params, ScenarioInfo, ScenarioOptions};
+use super::{ScenarioOptions, Spec};
 use crate::env::{Grasp, PenaltySurface};
 use crate::error::Result;
+use crate::law::LawController;
 use crate::robot::RobotOptions;
-use crate::runner::{run as run_sim, Controller, Observation};
+use crate::runner::{run as run_sim, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::grasp::decompose;
 use impedance_core::control::{
-    min_jerk, ArmSetup, ClikGains, ControlLaw, CooperativeConfig, CooperativeImpedance,
-    CooperativeOutput, DualArm, ImpedanceParams, JointPidGains, RobotState, TrajectoryPoint,
+    min_jerk, ArmSetup, ClikGains, CooperativeConfig, CooperativeImpedance, ImpedanceParams,
+    JointPidGains, TrajectoryPoint,
 };
 use impedance_core::spatial::Twist;
-use impedance_core::{Data, Model, Vector6};
+use impedance_core::{Model, Vector6};
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-pub(crate) const INFO: ScenarioInfo = ScenarioInfo {
+pub(crate) const SCENARIO: Spec<Params> = Spec {
     name: "dual-arm",
     paper: "S3 (Caccavale et al., dual-arm six-DOF impedance)",
     summary: "two UR5 hold the S3 box against a compliant surface in the four configurations",
-    params: &[
-        Param {
-            key: "surface_stiffness",
-            default: "10000",
-            help: "compliant surface stiffness [N/m] (S3: a wooden plane; value ours)",
-        },
-        Param {
-            key: "surface_damping",
-            default: "200",
-            help: "surface damping [N·s/m]",
-        },
-        Param {
-            key: "surface_offset",
-            default: "0.005",
-            help: "how much higher the surface is than planned [m] (unknown to the controller)",
-        },
-        Param {
-            key: "push",
-            default: "0.011",
-            help: "extra push after contact [m] (S3: 0.011)",
-        },
-        Param {
-            key: "rotation",
-            default: "0.23",
-            help: "object rotation about y during the lift [rad] (S3: 0.23)",
-        },
-        Param {
-            key: "calibration_mm",
-            default: "2",
-            help: "grasp calibration error: arm 2's virtual stick is this much short [mm]",
-        },
-        Param {
-            key: "calibration_rad",
-            default: "0.01",
-            help: "grasp calibration error about x [rad]",
-        },
-        Param {
-            key: "alpha",
-            default: "1.5",
-            help: "α_p = α_o (S3: 1.5)",
-        },
-        Param {
-            key: "kp",
-            default: "4000,4000,2000,300,300,200",
-            help: "joint PID K_P per joint [N·m/rad] (re-tuned for torque control)",
-        },
-        Param {
-            key: "kd",
-            default: "150,150,80,10,10,6",
-            help: "joint PID K_D per joint [N·m·s/rad]",
-        },
-        Param {
-            key: "ki",
-            default: "2000,2000,1000,150,150,100",
-            help: "joint PID K_I per joint [N·m/(rad·s)]",
-        },
-        Param {
-            key: "force_filter_hz",
-            default: "0",
-            help: "first-order low-pass on the wrist F/T sensors [Hz] (0: none)",
-        },
-        Param {
-            key: "configs",
-            default: "position,external,internal,both",
-            help: "which of the four configurations to run (the MCAP log records the last)",
-        },
-        Param {
-            key: "dt",
-            default: "0.001",
-            help: "control and physics period [s]",
-        },
-    ],
     duration: 12.0,
+    run,
 };
+
+/// One of S3's four configurations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum Configuration {
+    /// Both impedances off.
+    Position,
+    /// External (object) impedance only.
+    External,
+    /// Internal impedance only.
+    Internal,
+    /// Both.
+    Both,
+}
+
+/// Parameters of `dual-arm` (defaults: paper S3 where it gives them).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct Params {
+    /// compliant surface stiffness [N/m] (S3: a wooden plane; value ours)
+    pub surface_stiffness: f64,
+    /// surface damping [N·s/m]
+    pub surface_damping: f64,
+    /// how much higher the surface is than planned [m] (unknown to the controller)
+    pub surface_offset: f64,
+    /// extra push after contact [m] (S3: 0.011)
+    pub push: f64,
+    /// object rotation about y during the lift [rad] (S3: 0.23)
+    pub rotation: f64,
+    /// grasp calibration error: arm 2's virtual stick is this much short [mm]
+    pub calibration_mm: f64,
+    /// grasp calibration error about x [rad]
+    pub calibration_rad: f64,
+    /// α_p = α_o (S3: 1.5)
+    pub alpha: f64,
+    /// joint PID K_P per joint [N·m/rad] (re-tuned for torque control)
+    pub kp: Vec<f64>,
+    /// joint PID K_D per joint [N·m·s/rad]
+    pub kd: Vec<f64>,
+    /// joint PID K_I per joint [N·m/(rad·s)]
+    pub ki: Vec<f64>,
+    /// first-order low-pass on the wrist F/T sensors [Hz] (0: none)
+    pub force_filter_hz: f64,
+    /// which of the four configurations to run: position, external, internal, both (the MCAP log records the last)
+    pub configs: Vec<Configuration>,
+    /// control and physics period [s]
+    pub dt: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            surface_stiffness: 10000.0,
+            surface_damping: 200.0,
+            surface_offset: 0.005,
+            push: 0.011,
+            rotation: 0.23,
+            calibration_mm: 2.0,
+            calibration_rad: 0.01,
+            alpha: 1.5,
+            kp: vec![4000.0, 4000.0, 2000.0, 300.0, 300.0, 200.0],
+            kd: vec![150.0, 150.0, 80.0, 10.0, 10.0, 6.0],
+            ki: vec![2000.0, 2000.0, 1000.0, 150.0, 150.0, 100.0],
+            force_filter_hz: 0.0,
+            configs: vec![
+                Configuration::Position,
+                Configuration::External,
+                Configuration::Internal,
+                Configuration::Both,
+            ],
+            dt: 0.001,
+        }
+    }
+}
+
+impl ScenarioParams for Params {
+    fn validate(&self) -> Result<()> {
+        positive("surface_stiffness", self.surface_stiffness)?;
+        positive("dt", self.dt)?;
+        for (k, x) in [
+            ("surface_damping", self.surface_damping),
+            ("push", self.push),
+            ("force_filter_hz", self.force_filter_hz),
+        ] {
+            non_negative(k, x)?;
+        }
+        for (k, v) in [("kp", &self.kp), ("kd", &self.kd), ("ki", &self.ki)] {
+            list(k, v, Some(6), None)?;
+        }
+        if self.configs.is_empty() {
+            return Err(crate::SimError::InvalidValue {
+                key: "configs".into(),
+                value: String::new(),
+                reason: "at least one configuration".into(),
+            });
+        }
+        Ok(())
+    }
+}
 
 /// Object size (x, y, z) \[m\], mass \[kg\] and inertia [kg·m²] from S3 §VI.
 const SIZE: [f64; 3] = [0.24, 0.24, 0.45];
@@ -166,51 +198,6 @@ impl Plan {
     }
 }
 
-struct Cell {
-    plant: DualArm,
-    datas: [Data; 2],
-    law: CooperativeImpedance,
-    plan: Plan,
-    last: Option<CooperativeOutput>,
-    desired: Option<TrajectoryPoint>,
-}
-
-impl Controller for Cell {
-    fn name(&self) -> &str {
-        "cooperative_impedance"
-    }
-
-    fn control(&mut self, obs: &Observation, tau: &mut [Vec<f64>]) -> Result<()> {
-        let reference = self.plan.at(obs.t);
-        let states = [0, 1].map(|k| {
-            RobotState::new(&obs.robots[k].q, &obs.robots[k].qd).with_wrench(obs.robots[k].wrist)
-        });
-        let out = self
-            .law
-            .update(&self.plant, &mut self.datas, &states, &reference, obs.dt)?;
-        for (t, o) in tau.iter_mut().zip(&out.torques) {
-            t.copy_from_slice(o.tau());
-        }
-        self.last = Some(out);
-        self.desired = Some(reference);
-        Ok(())
-    }
-
-    fn log_fields(&self) -> Option<serde_json::Value> {
-        let o = self.last.as_ref()?;
-        Some(json!({
-            "h_external": o.decomposition.external.as_slice(),
-            "h_internal": o.decomposition.internal.as_slice(),
-            "object_reference": o.object_reference.pose.translation.vector.as_slice(),
-            "object_desired": self.desired.map(|d| d.pose.translation.vector.as_slice().to_vec()),
-        }))
-    }
-
-    fn target(&self, k: usize) -> Option<Isometry3<f64>> {
-        self.last.map(|o| o.arm_references[k].pose)
-    }
-}
-
 #[derive(Debug, Default)]
 struct Outcome {
     external_force_peak: f64,
@@ -222,7 +209,7 @@ struct Outcome {
 }
 
 fn gains(p: &Params) -> Result<JointPidGains> {
-    let g = JointPidGains::new(&p.list("kp")?, &p.list("ki")?, &p.list("kd")?)?;
+    let g = JointPidGains::new(&p.kp, &p.ki, &p.kd)?;
     Ok(g.with_integral_limit(40.0)?)
 }
 
@@ -263,11 +250,11 @@ fn one_run(
     // Rapier's solver carries the grasp: 4 iterations keep the closed chain to ≈ 1e-6 m.
     let mut scene = Scene::new(SceneConfig {
         solver_iterations: 4,
-        dt: p.f64_min("dt", 0.0, false)?,
+        dt: p.dt,
         ..SceneConfig::default()
     })?;
     scene.set_sensors(crate::scene::SensorConfig {
-        force_filter_hz: p.f64_min("force_filter_hz", 0.0, true)?,
+        force_filter_hz: p.force_filter_hz,
         ..crate::scene::SensorConfig::default()
     });
     for k in 0..2 {
@@ -294,24 +281,24 @@ fn one_run(
     };
     scene.grasp = Some(grasp);
     // The plan lowers the rotated box until its lowest corner reaches the planned height.
-    let rotation = p.f64("rotation")?;
+    let rotation = p.rotation;
     let lift = 0.05;
     let lowest = 0.5 * (SIZE[0] * rotation.sin().abs() + SIZE[2] * rotation.cos());
     let planned_surface = 0.12;
     let descent = object.translation.z + lift - lowest - planned_surface;
-    let surface_z = planned_surface + p.f64("surface_offset")?;
+    let surface_z = planned_surface + p.surface_offset;
     scene.add_surface(PenaltySurface::new(
         "surface",
         Vector3::new(0.5, 0.0, surface_z),
         Vector3::z(),
         0.4,
-        p.f64_min("surface_stiffness", 0.0, false)?,
-        p.f64_min("surface_damping", 0.0, true)?,
+        p.surface_stiffness,
+        p.surface_damping,
     )?);
     let models = [scene.robots[0].model.clone(), scene.robots[1].model.clone()];
     // The controller's belief about the grasp: arm 2's stick short by the calibration error.
-    let cal_m = p.f64("calibration_mm")? * 1e-3;
-    let cal_r = p.f64("calibration_rad")?;
+    let cal_m = p.calibration_mm * 1e-3;
+    let cal_r = p.calibration_rad;
     let true_grasp = [object.inverse() * ee[0], object.inverse() * ee[1]];
     let believed = [
         true_grasp[0],
@@ -330,7 +317,7 @@ fn one_run(
             internal: internal_params(),
         })
     };
-    let alpha = p.f64("alpha")?;
+    let alpha = p.alpha;
     let config = CooperativeConfig {
         object_mass: MASS,
         object_inertia: inertia(),
@@ -346,17 +333,10 @@ fn one_run(
         rotation,
         lift,
         descent,
-        push: p.f64_min("push", 0.0, true)?,
+        push: p.push,
     };
-    let mut cell = Cell {
-        datas: [Data::new(&models[0]), Data::new(&models[1])],
-        plant: DualArm { arms: models },
-        law,
-        plan,
-        last: None,
-        desired: None,
-    };
-    let plan_copy = Plan { ..cell.plan };
+    let plan_copy = Plan { ..plan };
+    let mut cell = LawController::new(&scene, law, move |obs: &Observation| Ok(plan.at(obs.t)))?;
     let (mut t, mut f_env, mut m_env, mut f_int, mut m_int, mut e_pos) = (
         Vec::new(),
         Vec::new(),
@@ -389,7 +369,7 @@ fn one_run(
         m_int.push(d.internal.fixed_rows::<3>(3).norm());
         e_pos.push((plan_copy.at(s.time()).pose.translation.vector - g.translation.vector).norm());
     };
-    let opts = o.run_options(INFO.duration, if log { o.out.clone() } else { None });
+    let opts = o.run_options(SCENARIO.duration, if log { o.out.clone() } else { None });
     let report = run_sim(&mut scene, &mut cell, &opts, Some(&mut hook))?;
     // Ignore the first 0.5 s while the grasp settles.
     let settled = |v: &[f64]| max(&v[t.iter().position(|x| *x >= 0.5).unwrap_or(0)..]);
@@ -404,26 +384,18 @@ fn one_run(
     })
 }
 
-pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
+fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
+    use Configuration::{Both, External, Internal, Position};
     let all = [
-        ("position", false, false),
-        ("external", true, false),
-        ("internal", false, true),
-        ("both", true, true),
+        ("position", Position, false, false),
+        ("external", External, true, false),
+        ("internal", Internal, false, true),
+        ("both", Both, true, true),
     ];
-    let wanted: Vec<String> = p
-        .str("configs")?
-        .split(',')
-        .map(|w| w.trim().to_string())
-        .collect();
-    if let Some(bad) = wanted.iter().find(|w| !all.iter().any(|(n, _, _)| n == *w)) {
-        return Err(crate::error::config(format!(
-            "unknown configuration {bad:?}; expected position, external, internal or both"
-        )));
-    }
     let chosen: Vec<_> = all
         .iter()
-        .filter(|(n, _, _)| wanted.iter().any(|w| w == n))
+        .filter(|(_, c, _, _)| p.configs.contains(c))
+        .map(|(n, _, e, i)| (*n, *e, *i))
         .collect();
     let mut configs = serde_json::Map::new();
     for (i, (name, ext, int)) in chosen.iter().enumerate() {
@@ -447,13 +419,13 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         _ => None,
     };
     Ok(json!({
-        "scenario": INFO.name,
+        "scenario": SCENARIO.name,
         "configs": configs,
         "external_force_cut_pct": cut(get("position", "external_force_steady_n"), get("external", "external_force_steady_n")),
         "internal_force_cut_pct": cut(get("position", "internal_force_peak_n"), get("internal", "internal_force_peak_n")),
         "both_external_force_cut_pct": cut(get("position", "external_force_steady_n"), get("both", "external_force_steady_n")),
         "both_internal_force_cut_pct": cut(get("position", "internal_force_peak_n"), get("both", "internal_force_peak_n")),
         "paper": {"finding": "external impedance limits the contact force, internal impedance the squeeze; both together limit both"},
-        "parameters": p.to_json(),
+        "parameters": to_json(p),
     }))
 }

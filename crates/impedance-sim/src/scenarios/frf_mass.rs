@@ -3,136 +3,111 @@
 //! measured, the H1 estimate of `X/X⁰` is fitted with a mass–spring–damper, and
 //! `M_r = K_r/(2π f_N)²` is compared with the model's apparent mass at that pose.
 
+use super::params::{list, non_negative, positive, to_json, ScenarioParams};
 use super::setup::{iiwa_ahead, r6, IiwaAhead};
 use super::signals::{h1_estimate, low_frequency_gain, quadrature_frequency};
-use super::{Param, Params, ScenarioInfo, ScenarioOptions};
+use super::{ScenarioOptions, Spec};
 use crate::error::{config, Result};
+use crate::law::LawController;
 use crate::robot::RobotOptions;
-use crate::runner::{run as run_sim, Controller, Observation};
+use crate::runner::{run as run_sim, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{
-    CartesianImpedance, CartesianImpedanceGains, ControlLaw, PoseReference, RobotState,
+    CartesianImpedance, CartesianImpedanceGains, CartesianOutput, PoseReference,
 };
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{
     frame_placement, operational_space_inertia, Data, Matrix6, Model, ReferenceFrame,
 };
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::Vector3;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-pub(crate) const INFO: ScenarioInfo = ScenarioInfo {
+pub(crate) const SCENARIO: Spec<Params> = Spec {
     name: "frf-mass",
     paper: "S4 §II-A (Roveda et al. 2019, impedance mass identification)",
     summary: "chirp 0–5.5 Hz on the impedance set-point along x; H1 FRF → f_N → M_r = K_r/(2πf_N)²",
-    params: &[
-        Param {
-            key: "k_r",
-            default: "500,2500,5000",
-            help: "impedance stiffnesses K_r,x [N/m] (S4 Table 1)",
-        },
-        Param {
-            key: "h_r",
-            default: "0.5",
-            help: "damping ratio: D_r,x = 2 h_r √(K_r M_r) with M_r from the model (S4: 0.5)",
-        },
-        Param {
-            key: "f_max",
-            default: "5.5",
-            help: "chirp end frequency [Hz] (S4: 0–5.5 Hz)",
-        },
-        Param {
-            key: "chirp_time",
-            default: "40",
-            help: "chirp duration [s] (ours), followed by 3 s at rest",
-        },
-        Param {
-            key: "amplitude",
-            default: "0.005",
-            help: "chirp amplitude [m] (ours)",
-        },
-        Param {
-            key: "k_hold",
-            default: "20000",
-            help: "stiffness holding y and z [N/m] (ours: \"held stiff\")",
-        },
-        Param {
-            key: "k_rot",
-            default: "1000",
-            help: "rotational stiffness [N·m/rad] (ours)",
-        },
-        Param {
-            key: "d_hold",
-            default: "400",
-            help: "damping on y and z [N·s/m]",
-        },
-        Param {
-            key: "d_rot",
-            default: "20",
-            help: "rotational damping [N·m·s/rad]",
-        },
-        Param {
-            key: "joint_damping",
-            default: "0",
-            help: "joint damping [N·m·s/rad] (adds damping, not stiffness)",
-        },
-    ],
     duration: 43.0,
+    run,
 };
 
-const REST: f64 = 3.0;
-
-struct Shaker {
-    model: Model,
-    data: Data,
-    law: CartesianImpedance,
-    start: Isometry3<f64>,
-    amplitude: f64,
-    rate: f64,
-    chirp_time: f64,
-    /// `(set-point x⁰, measured x)` along base x per step \[m\].
-    record: Vec<(f64, f64)>,
+/// Parameters of `frf-mass` (defaults: paper S4 where it gives them).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct Params {
+    /// impedance stiffnesses K_r,x [N/m] (S4 Table 1)
+    pub k_r: Vec<f64>,
+    /// damping ratio: D_r,x = 2 h_r √(K_r M_r) with M_r from the model (S4: 0.5)
+    pub h_r: f64,
+    /// chirp end frequency [Hz] (S4: 0–5.5 Hz)
+    pub f_max: f64,
+    /// chirp duration [s] (ours), followed by 3 s at rest
+    pub chirp_time: f64,
+    /// chirp amplitude [m] (ours)
+    pub amplitude: f64,
+    /// stiffness holding y and z [N/m] (ours: "held stiff")
+    pub k_hold: f64,
+    /// rotational stiffness [N·m/rad] (ours)
+    pub k_rot: f64,
+    /// damping on y and z [N·s/m]
+    pub d_hold: f64,
+    /// rotational damping [N·m·s/rad]
+    pub d_rot: f64,
+    /// joint damping [N·m·s/rad] (adds damping, not stiffness)
+    pub joint_damping: f64,
 }
 
-impl Shaker {
-    fn setpoint(&self, t: f64) -> f64 {
-        if t < self.chirp_time {
-            self.amplitude * (core::f64::consts::PI * self.rate * t * t).sin()
-        } else {
-            0.0
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            k_r: vec![500.0, 2500.0, 5000.0],
+            h_r: 0.5,
+            f_max: 5.5,
+            chirp_time: 40.0,
+            amplitude: 0.005,
+            k_hold: 20000.0,
+            k_rot: 1000.0,
+            d_hold: 400.0,
+            d_rot: 20.0,
+            joint_damping: 0.0,
         }
     }
 }
 
-impl Controller for Shaker {
-    fn name(&self) -> &str {
-        "cartesian_impedance"
-    }
-
-    fn control(&mut self, obs: &Observation, tau: &mut [Vec<f64>]) -> Result<()> {
-        let r = &obs.robots[0];
-        let x0 = self.setpoint(obs.t);
-        let mut target = self.start;
-        target.translation.vector.x += x0;
-        let x = frame_placement(&self.model, &mut self.data, &r.q, self.model.ee_frame())?
-            .translation
-            .vector
-            .x
-            - self.start.translation.vector.x;
-        self.record.push((x0, x));
-        let out = self.law.update(
-            &self.model,
-            &mut self.data,
-            &RobotState::new(&r.q, &r.qd),
-            &PoseReference::from(target),
-            obs.dt,
-        )?;
-        tau[0].copy_from_slice(out.torque.tau());
+impl ScenarioParams for Params {
+    fn validate(&self) -> Result<()> {
+        list("k_r", &self.k_r, None, Some(true))?;
+        for (k, x) in [
+            ("f_max", self.f_max),
+            ("chirp_time", self.chirp_time),
+            ("amplitude", self.amplitude),
+        ] {
+            positive(k, x)?;
+        }
+        for (k, x) in [("k_hold", self.k_hold), ("k_rot", self.k_rot)] {
+            positive(k, x)?;
+        }
+        for (k, x) in [
+            ("h_r", self.h_r),
+            ("d_hold", self.d_hold),
+            ("d_rot", self.d_rot),
+            ("joint_damping", self.joint_damping),
+        ] {
+            non_negative(k, x)?;
+        }
         Ok(())
     }
+}
 
-    fn log_fields(&self) -> Option<serde_json::Value> {
-        let (x0, x) = self.record.last()?;
-        Some(json!({ "setpoint_x": x0, "x": x }))
+const REST: f64 = 3.0;
+
+/// The chirp on the set-point `x⁰` along x \[m\].
+fn setpoint(amplitude: f64, rate: f64, chirp_time: f64, t: f64) -> f64 {
+    if t < chirp_time {
+        amplitude * (core::f64::consts::PI * rate * t * t).sin()
+    } else {
+        0.0
     }
 }
 
@@ -152,7 +127,7 @@ fn identify(
     xml: &str,
     s: &IiwaAhead,
     k_r: f64,
-    log: bool,
+    log_run: bool,
 ) -> Result<Identified> {
     let mut scene = Scene::new(SceneConfig {
         solver_iterations: 1,
@@ -182,46 +157,50 @@ fn identify(
         ee,
         ReferenceFrame::WorldAligned,
     )?[(0, 0)];
-    let (k_hold, k_rot) = (
-        p.f64_min("k_hold", 0.0, false)?,
-        p.f64_min("k_rot", 0.0, false)?,
-    );
+    let (k_hold, k_rot) = (p.k_hold, p.k_rot);
     let spring =
         SpatialSpring::diagonal(Vector3::new(k_r, k_hold, k_hold), Vector3::repeat(k_rot))?;
     let mut d = Matrix6::zeros();
-    d[(0, 0)] = 2.0 * p.f64_min("h_r", 0.0, true)? * (k_r * m_held).sqrt();
-    let d_hold = p.f64_min("d_hold", 0.0, true)?;
+    d[(0, 0)] = 2.0 * p.h_r * (k_r * m_held).sqrt();
+    let d_hold = p.d_hold;
     (d[(1, 1)], d[(2, 2)]) = (d_hold, d_hold);
-    let d_rot = p.f64_min("d_rot", 0.0, true)?;
+    let d_rot = p.d_rot;
     for i in 3..6 {
         d[(i, i)] = d_rot;
     }
-    let gains = CartesianImpedanceGains::new(
-        spring,
-        &vec![p.f64_min("joint_damping", 0.0, true)?; model.nv()],
-    )?
-    .with_cartesian_damping(d)?;
+    let gains = CartesianImpedanceGains::new(spring, &vec![p.joint_damping; model.nv()])?
+        .with_cartesian_damping(d)?;
     let dt = scene.config.dt;
     let law = CartesianImpedance::new_checked(&model, &mut data, ee, gains, &s.q0, dt)?;
     let start = frame_placement(&model, &mut data, &s.q0, ee)?;
-    let (f_max, chirp_time) = (
-        p.f64_min("f_max", 0.0, false)?,
-        p.f64_min("chirp_time", 0.0, false)?,
-    );
-    let mut shaker = Shaker {
-        model,
-        data,
-        law,
-        start,
-        amplitude: p.f64_min("amplitude", 0.0, false)?,
-        rate: f_max / chirp_time,
-        chirp_time,
-        record: Vec::new(),
+    let (f_max, chirp_time, amplitude) = (p.f_max, p.chirp_time, p.amplitude);
+    let rate = f_max / chirp_time;
+    // `(set-point x⁰, measured x)` along base x per step [m].
+    let mut record: Vec<(f64, f64)> = Vec::new();
+    let rec = &mut record;
+    let reference = move |obs: &Observation| {
+        let x0 = setpoint(amplitude, rate, chirp_time, obs.t);
+        let mut target = start;
+        target.translation.vector.x += x0;
+        let q = &obs.robots[0].q;
+        let x = frame_placement(&model, &mut data, q, model.ee_frame())?
+            .translation
+            .vector
+            .x
+            - start.translation.vector.x;
+        rec.push((x0, x));
+        Ok(PoseReference::from(target))
     };
+    let log = move |r: &PoseReference, o: &CartesianOutput| {
+        let x0 = r.pose.translation.vector.x - start.translation.vector.x;
+        json!({ "setpoint_x": x0, "x": o.tip_pose.translation.vector.x - start.translation.vector.x })
+    };
+    let mut shaker = LawController::new(&scene, law, reference)?.with_log(log);
     let duration = o.duration.unwrap_or(chirp_time + REST);
-    let opts = o.run_options(duration, if log { o.out.clone() } else { None });
+    let opts = o.run_options(duration, if log_run { o.out.clone() } else { None });
     run_sim(&mut scene, &mut shaker, &opts, None)?;
-    let (u, y): (Vec<f64>, Vec<f64>) = shaker.record.iter().copied().unzip();
+    drop(shaker);
+    let (u, y): (Vec<f64>, Vec<f64>) = record.iter().copied().unzip();
     let frf = h1_estimate(&u, &y, dt, f_max);
     let f_n = quadrature_frequency(&frf).ok_or_else(|| {
         config(format!(
@@ -240,11 +219,8 @@ fn identify(
     })
 }
 
-pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
-    let ks = p.list("k_r")?;
-    if ks.is_empty() || ks.iter().any(|k| !(*k > 0.0)) {
-        return Err(config("k_r must list positive stiffnesses [N/m]"));
-    }
+fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
+    let ks = &p.k_r;
     let paper = |k: f64| match k as i64 {
         500 => Some((1.2, 8.8)),
         2500 => Some((3.0, 7.0)),
@@ -271,10 +247,10 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         }));
     }
     Ok(json!({
-        "scenario": INFO.name,
+        "scenario": SCENARIO.name,
         "runs": runs,
         "m_model_definition": "Λ_xx = [(J M⁻¹ Jᵀ)⁻¹]_xx: the other Cartesian axes are held stiff (k_hold, k_rot); m_model_free_kg = 1/(Λ⁻¹)_xx is the mass with them free",
         "paper": {"m_kg": [8.8, 7.0, 6.8], "f_n_hz": [1.2, 3.0, 4.3]},
-        "parameters": p.to_json(),
+        "parameters": to_json(p),
     }))
 }

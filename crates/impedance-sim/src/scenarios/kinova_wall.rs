@@ -1,182 +1,116 @@
 //! `kinova-wall` (paper S0): a Kinova Gen3 under the co-stiffness Cartesian impedance moves
 //! its tip 5 cm into a skin-like wall (500 N/m, 0.1 N·s/m) placed 10 cm beyond the home tip.
 
+use super::params::{non_negative, positive, to_json, ScenarioParams};
 use super::setup::{max, mean_after, r6};
-use super::{Param, Params, ScenarioInfo, ScenarioOptions};
+use super::{ScenarioOptions, Spec};
 use crate::env::PenaltySurface;
 use crate::error::{config, Result};
+use crate::law::LawController;
 use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{
-    CartesianImpedance, CartesianImpedanceGains, CartesianOutput, ControlLaw, DlsIk, JointPid,
-    JointPidGains, JointReference, PoseReference, RobotState, TransformTrajectory,
+    CartesianImpedance, CartesianImpedanceGains, DlsIk, JointPid, JointPidGains, JointReference,
+    PoseReference, TransformTrajectory,
 };
 use impedance_core::spring::SpatialSpring;
-use impedance_core::{frame_placement, Data, Matrix6, Model};
-use nalgebra::{Isometry3, Vector3};
+use impedance_core::{frame_placement, Data, Matrix6, MAX_NV};
+use nalgebra::Vector3;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-pub(crate) const INFO: ScenarioInfo = ScenarioInfo {
+pub(crate) const SCENARIO: Spec<Params> = Spec {
     name: "kinova-wall",
     paper: "S0 (MathWorks, Kinova Gen3 Cartesian impedance)",
     summary:
         "Gen3 tip driven 5 cm into a 500 N/m skin 10 cm beyond home; S0 reports ≈ 1 cm and < 6 N",
-    params: &[
-        Param {
-            key: "controller",
-            default: "impedance",
-            help: "impedance (S0's law) or joint-pd (stiff joint-position PD + gravity)",
-        },
-        Param {
-            key: "k_t",
-            default: "125",
-            help: "translational stiffness K_t [N/m] (isotropic)",
-        },
-        Param {
-            key: "k_o",
-            default: "10",
-            help: "rotational stiffness K_o [N·m/rad] (isotropic)",
-        },
-        Param {
-            key: "joint_damping",
-            default: "5",
-            help: "joint damping D_n [N·m·s/rad] on every joint (stable thanks to the armature)",
-        },
-        Param {
-            key: "cartesian_damping",
-            default: "0",
-            help: "translational Cartesian damping [N·s/m] (0: off)",
-        },
-        Param {
-            key: "wall_stiffness",
-            default: "500",
-            help: "skin stiffness [N/m] (S0: 500)",
-        },
-        Param {
-            key: "wall_damping",
-            default: "0.1",
-            help: "skin damping [N·s/m] (S0: 0.1)",
-        },
-        Param {
-            key: "wall_offset",
-            default: "0.10",
-            help: "wall distance beyond the home tip along x [m] (S0: 0.1)",
-        },
-        Param {
-            key: "ingress",
-            default: "0.05",
-            help: "goal depth inside the wall [m] (S0: depthOfIngress = 0.05)",
-        },
-        Param {
-            key: "t_start",
-            default: "0.5",
-            help: "trajectory start [s] (S0: 0.5)",
-        },
-        Param {
-            key: "t_end",
-            default: "2.0",
-            help: "trajectory end [s] (S0: 2)",
-        },
-        Param {
-            key: "pd_kp",
-            default: "400",
-            help: "joint-pd stiffness [N·m/rad]",
-        },
-        Param {
-            key: "pd_kd",
-            default: "20",
-            help: "joint-pd damping [N·m·s/rad]",
-        },
-        Param {
-            key: "solver_iterations",
-            default: "1",
-            help: "Rapier solver iterations (no rigid contact here)",
-        },
-    ],
     duration: 6.0,
+    run,
 };
 
-enum Law {
-    Impedance(Box<CartesianImpedance>),
-    JointPd {
-        pid: Box<JointPid>,
-        q0: Vec<f64>,
-        q1: Vec<f64>,
-    },
+/// Which law drives the arm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallLaw {
+    /// S0's Cartesian impedance.
+    Impedance,
+    /// A stiff joint-position PD + gravity along the IK of the same path.
+    JointPd,
 }
 
-struct WallController {
-    model: Model,
-    data: Data,
-    law: Law,
-    traj: TransformTrajectory,
-    last: Option<CartesianOutput>,
-    target: Isometry3<f64>,
+/// Parameters of `kinova-wall` (defaults: paper S0).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct Params {
+    /// impedance (S0's law) or joint-pd (stiff joint-position PD + gravity)
+    pub controller: WallLaw,
+    /// translational stiffness K_t [N/m] (isotropic)
+    pub k_t: f64,
+    /// rotational stiffness K_o [N·m/rad] (isotropic)
+    pub k_o: f64,
+    /// joint damping D_n [N·m·s/rad] on every joint (stable thanks to the armature)
+    pub joint_damping: f64,
+    /// translational Cartesian damping [N·s/m] (0: off)
+    pub cartesian_damping: f64,
+    /// skin stiffness [N/m] (S0: 500)
+    pub wall_stiffness: f64,
+    /// skin damping [N·s/m] (S0: 0.1)
+    pub wall_damping: f64,
+    /// wall distance beyond the home tip along x [m] (S0: 0.1)
+    pub wall_offset: f64,
+    /// goal depth inside the wall [m] (S0: depthOfIngress = 0.05)
+    pub ingress: f64,
+    /// trajectory start [s] (S0: 0.5)
+    pub t_start: f64,
+    /// trajectory end [s] (S0: 2)
+    pub t_end: f64,
+    /// joint-pd stiffness [N·m/rad]
+    pub pd_kp: f64,
+    /// joint-pd damping [N·m·s/rad]
+    pub pd_kd: f64,
+    /// Rapier solver iterations (no rigid contact here)
+    pub solver_iterations: u64,
 }
 
-impl Controller for WallController {
-    fn name(&self) -> &str {
-        match self.law {
-            Law::Impedance(_) => "cartesian_impedance",
-            Law::JointPd { .. } => "joint_pd",
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            controller: WallLaw::Impedance,
+            k_t: 125.0,
+            k_o: 10.0,
+            joint_damping: 5.0,
+            cartesian_damping: 0.0,
+            wall_stiffness: 500.0,
+            wall_damping: 0.1,
+            wall_offset: 0.10,
+            ingress: 0.05,
+            t_start: 0.5,
+            t_end: 2.0,
+            pd_kp: 400.0,
+            pd_kd: 20.0,
+            solver_iterations: 1,
         }
     }
+}
 
-    fn control(&mut self, obs: &Observation, tau: &mut [Vec<f64>]) -> Result<()> {
-        let r = &obs.robots[0];
-        let state = RobotState::new(&r.q, &r.qd).with_wrench(r.wrist);
-        let point = self.traj.sample(obs.t);
-        self.target = point.pose;
-        match &mut self.law {
-            Law::Impedance(c) => {
-                let out = c.update(
-                    &self.model,
-                    &mut self.data,
-                    &state,
-                    &PoseReference::from(point),
-                    obs.dt,
-                )?;
-                tau[0].copy_from_slice(out.torque.tau());
-                self.last = Some(out);
-            }
-            Law::JointPd { pid, q0, q1 } => {
-                // Joint-space interpolation with the same time scaling as the pose.
-                let frac = interpolation_fraction(&self.traj, obs.t);
-                let q_d: Vec<f64> = q0
-                    .iter()
-                    .zip(q1.iter())
-                    .map(|(a, b)| a + frac.0 * (b - a))
-                    .collect();
-                let qd_d: Vec<f64> = q0
-                    .iter()
-                    .zip(q1.iter())
-                    .map(|(a, b)| frac.1 * (b - a))
-                    .collect();
-                let reference = JointReference::new(&q_d, &qd_d)?;
-                let out = pid.update(&self.model, &mut self.data, &state, &reference, obs.dt)?;
-                tau[0].copy_from_slice(out.torque.tau());
-            }
+impl ScenarioParams for Params {
+    fn validate(&self) -> Result<()> {
+        for (k, x) in [
+            ("k_t", self.k_t),
+            ("k_o", self.k_o),
+            ("joint_damping", self.joint_damping),
+        ] {
+            non_negative(k, x)?;
         }
-        Ok(())
-    }
-
-    fn log_fields(&self) -> Option<serde_json::Value> {
-        let o = self.last.as_ref()?;
-        Some(json!({
-            "pose_error": o.pose_error.as_slice(),
-            "spring_energy": o.spring_energy,
-            "wrench_world": o.wrench_world.to_vector6().as_slice(),
-            "tau_stiffness": &o.torque.stiffness.as_slice()[..o.torque.nv],
-            "tau_damping": &o.torque.damping.as_slice()[..o.torque.nv],
-            "tau_gravity": &o.torque.gravity.as_slice()[..o.torque.nv],
-            "saturated": o.torque.flags.saturated,
-            "safe_torque": o.torque.flags.safe_torque,
-        }))
-    }
-
-    fn target(&self, _k: usize) -> Option<Isometry3<f64>> {
-        Some(self.target)
+        non_negative("cartesian_damping", self.cartesian_damping)?;
+        positive("wall_stiffness", self.wall_stiffness)?;
+        non_negative("wall_damping", self.wall_damping)?;
+        positive("wall_offset", self.wall_offset)?;
+        non_negative("ingress", self.ingress)?;
+        positive("pd_kp", self.pd_kp)?;
+        non_negative("pd_kd", self.pd_kd)
     }
 }
 
@@ -192,14 +126,14 @@ fn interpolation_fraction(traj: &TransformTrajectory, t: f64) -> (f64, f64) {
     )
 }
 
-pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
+fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
     let xml = crate::robots::urdf("kinova_gen3")?;
     let q_home: Vec<f64> = [0.0, 15.0, 180.0, -130.0, 0.0, 55.0, 90.0]
         .iter()
         .map(|d: &f64| d.to_radians())
         .collect();
     let cfg = SceneConfig {
-        solver_iterations: p.usize("solver_iterations")?.max(1),
+        solver_iterations: p.solver_iterations.max(1) as usize,
         ..SceneConfig::default()
     };
     let mut scene = Scene::new(cfg)?;
@@ -214,70 +148,61 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
     let ee = model.ee_frame();
     let mut data = Data::new(&model);
     let x_home = frame_placement(&model, &mut data, &q_home, ee)?;
-    let offset = p.f64_min("wall_offset", 0.0, false)?;
-    let ingress = p.f64_min("ingress", 0.0, true)?;
-    let k_wall = p.f64_min("wall_stiffness", 0.0, false)?;
-    let c_wall = p.f64_min("wall_damping", 0.0, true)?;
-    let wall_point = x_home.translation.vector + Vector3::new(offset, 0.0, 0.0);
+    let wall_point = x_home.translation.vector + Vector3::new(p.wall_offset, 0.0, 0.0);
     scene.add_surface(PenaltySurface::new(
         "skin",
         wall_point,
         -Vector3::x(),
         0.5,
-        k_wall,
-        c_wall,
+        p.wall_stiffness,
+        p.wall_damping,
     )?);
     let mut goal = x_home;
-    goal.translation.vector.x += offset + ingress;
-    let traj = TransformTrajectory::new(x_home, goal, p.f64("t_start")?, p.f64("t_end")?)?;
-    let controller_kind = p.choice("controller", &["impedance", "joint-pd"])?;
-    let law = if controller_kind == "impedance" {
-        let spring = SpatialSpring::diagonal(
-            Vector3::repeat(p.f64_min("k_t", 0.0, true)?),
-            Vector3::repeat(p.f64_min("k_o", 0.0, true)?),
-        )?;
-        let cd = p.f64_min("cartesian_damping", 0.0, true)?;
-        let mut dc = Matrix6::zeros();
-        for i in 0..3 {
-            dc[(i, i)] = cd;
+    goal.translation.vector.x += p.wall_offset + p.ingress;
+    let traj = TransformTrajectory::new(x_home, goal, p.t_start, p.t_end)?;
+    let mut controller: Box<dyn Controller> = match p.controller {
+        WallLaw::Impedance => {
+            let spring = SpatialSpring::diagonal(Vector3::repeat(p.k_t), Vector3::repeat(p.k_o))?;
+            let mut dc = Matrix6::zeros();
+            for i in 0..3 {
+                dc[(i, i)] = p.cartesian_damping;
+            }
+            let gains = CartesianImpedanceGains::new(spring, &vec![p.joint_damping; model.nv()])?
+                .with_cartesian_damping(dc)?;
+            let law =
+                CartesianImpedance::new_checked(&model, &mut data, ee, gains, &q_home, cfg.dt)?;
+            Box::new(LawController::new(
+                &scene,
+                law,
+                move |obs: &Observation| Ok(PoseReference::from(traj.sample(obs.t))),
+            )?)
         }
-        let gains = CartesianImpedanceGains::new(
-            spring,
-            &vec![p.f64_min("joint_damping", 0.0, true)?; model.nv()],
-        )?
-        .with_cartesian_damping(dc)?;
-        let c = CartesianImpedance::new_checked(&model, &mut data, ee, gains, &q_home, cfg.dt)?;
-        Law::Impedance(Box::new(c))
-    } else {
-        let ik = DlsIk {
-            max_iterations: 500,
-            ..DlsIk::default()
-        };
-        let sol = ik
-            .solve(&model, &mut data, ee, &goal, &q_home)
-            .map_err(|_| config("joint-pd: the goal pose has no IK solution"))?;
-        let (kp, kd) = (
-            p.f64_min("pd_kp", 0.0, false)?,
-            p.f64_min("pd_kd", 0.0, true)?,
-        );
-        let gains = JointPidGains::new(
-            &vec![kp; model.nv()],
-            &vec![0.0; model.nv()],
-            &vec![kd; model.nv()],
-        )?;
-        Law::JointPd {
-            pid: Box::new(JointPid::new(&model, gains)?),
-            q0: q_home.clone(),
-            q1: sol.q.as_slice()[..model.nv()].to_vec(),
+        WallLaw::JointPd => {
+            let ik = DlsIk {
+                max_iterations: 500,
+                ..DlsIk::default()
+            };
+            let sol = ik
+                .solve(&model, &mut data, ee, &goal, &q_home)
+                .map_err(|_| config("joint-pd: the goal pose has no IK solution"))?;
+            let nv = model.nv();
+            let gains = JointPidGains::new(&vec![p.pd_kp; nv], &vec![0.0; nv], &vec![p.pd_kd; nv])?;
+            let (q0, q1) = (q_home.clone(), sol.q);
+            // Joint-space interpolation with the same time scaling as the pose.
+            let reference = move |obs: &Observation| {
+                let frac = interpolation_fraction(&traj, obs.t);
+                let (mut q_d, mut qd_d) = ([0.0; MAX_NV], [0.0; MAX_NV]);
+                for i in 0..nv {
+                    q_d[i] = q0[i] + frac.0 * (q1[i] - q0[i]);
+                    qd_d[i] = frac.1 * (q1[i] - q0[i]);
+                }
+                Ok(JointReference::new(&q_d[..nv], &qd_d[..nv])?)
+            };
+            Box::new(
+                LawController::new(&scene, JointPid::new(&model, gains)?, reference)?
+                    .named("joint_pd"),
+            )
         }
-    };
-    let mut controller = WallController {
-        model: model.clone(),
-        data,
-        law,
-        traj,
-        last: None,
-        target: x_home,
     };
     let (mut t, mut force, mut depth) = (Vec::new(), Vec::new(), Vec::new());
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
@@ -286,10 +211,10 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         force.push(c.normal_force);
         depth.push(c.penetration);
     };
-    let duration = o.duration.unwrap_or(INFO.duration);
+    let duration = o.duration.unwrap_or(SCENARIO.duration);
     let report = run_sim(
         &mut scene,
-        &mut controller,
+        controller.as_mut(),
         &o.run_options(duration, o.out.clone()),
         Some(&mut hook),
     )?;
@@ -297,13 +222,13 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
     let f_ss = mean_after(&t, &force, from);
     let d_ss = mean_after(&t, &depth, from);
     let residual = if f_ss > 0.0 {
-        100.0 * (f_ss - k_wall * d_ss).abs() / f_ss
+        100.0 * (f_ss - p.wall_stiffness * d_ss).abs() / f_ss
     } else {
         f64::NAN
     };
     Ok(json!({
-        "scenario": INFO.name,
-        "controller": controller_kind,
+        "scenario": SCENARIO.name,
+        "controller": p.controller,
         "max_contact_force_n": r6(max(&force)),
         "steady_penetration_m": r6(d_ss),
         "steady_contact_force_n": r6(f_ss),
@@ -311,6 +236,6 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         "max_penetration_m": r6(max(&depth)),
         "duration_s": report.time,
         "paper": {"max_contact_force_n": "< 6", "steady_penetration_m": "≈ 0.01"},
-        "parameters": p.to_json(),
+        "parameters": to_json(p),
     }))
 }

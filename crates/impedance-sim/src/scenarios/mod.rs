@@ -1,9 +1,11 @@
 //! The papers' experiments as runnable scenarios (`impedance run NAME`).
 //!
-//! Each scenario declares its parameters (with defaults taken from its paper, documented in
-//! `EXPERIMENTS.md`), runs one or more simulations and returns a metrics object whose keys are
-//! stable. `--set key=value` overrides a parameter; unknown keys and bad values are errors that
-//! list what is valid.
+//! Each scenario is a [`Scenario`] object in [`registry`]: its parameters are one typed struct
+//! (serde, with a JSON schema) whose defaults are its paper's values (documented in
+//! `EXPERIMENTS.md`) and whose field docs carry the units; `describe` is generated from it. It
+//! runs one or more simulations and returns a metrics object whose keys are stable.
+//! `--set key=value` overrides a parameter ([`params::parse`], the one place that parses
+//! them); unknown keys and bad values are errors that list what is valid.
 
 mod beyhan_wall;
 mod compliant_base;
@@ -11,12 +13,12 @@ mod dual_arm;
 mod frf_mass;
 mod kinova_wall;
 mod one_dof;
-mod params;
+pub mod params;
 pub(crate) mod setup;
 pub mod signals;
 mod ur5_tracking;
 
-pub use params::{Param, Params};
+pub use params::{ParamDoc, ScenarioParams};
 
 use crate::error::{Result, SimError};
 use crate::runner::RunOptions;
@@ -24,19 +26,62 @@ use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-/// A scenario's description.
-#[derive(Debug, Clone, Copy)]
-pub struct ScenarioInfo {
+/// A scenario: what it reproduces, its typed parameters and how it runs.
+pub trait Scenario: Sync {
     /// Name on the command line.
-    pub name: &'static str,
+    fn name(&self) -> &'static str;
     /// Which paper it reproduces.
-    pub paper: &'static str,
+    fn paper(&self) -> &'static str;
     /// One line.
-    pub summary: &'static str,
-    /// Parameters and their defaults.
-    pub params: &'static [Param],
+    fn summary(&self) -> &'static str;
     /// Default simulated duration of each run \[s\].
+    fn duration(&self) -> f64;
+    /// Its parameters, defaults and help, generated from the parameter struct.
+    fn params(&self) -> Vec<ParamDoc>;
+    /// Run with the `--set` overrides `sets`; returns the metrics object.
+    ///
+    /// # Errors
+    /// Unknown keys, bad values, simulation errors.
+    fn run(
+        &self,
+        sets: &[(String, String)],
+        options: &ScenarioOptions,
+    ) -> Result<serde_json::Value>;
+}
+
+/// A scenario whose parameters are the struct `P`.
+pub(crate) struct Spec<P> {
+    pub name: &'static str,
+    pub paper: &'static str,
+    pub summary: &'static str,
     pub duration: f64,
+    pub run: fn(&P, &ScenarioOptions) -> Result<serde_json::Value>,
+}
+
+impl<P: ScenarioParams> Scenario for Spec<P> {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+    fn paper(&self) -> &'static str {
+        self.paper
+    }
+    fn summary(&self) -> &'static str {
+        self.summary
+    }
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+    fn params(&self) -> Vec<ParamDoc> {
+        params::describe::<P>()
+    }
+    fn run(
+        &self,
+        sets: &[(String, String)],
+        options: &ScenarioOptions,
+    ) -> Result<serde_json::Value> {
+        let p = params::parse::<P>(sets)?;
+        (self.run)(&p, options)
+    }
 }
 
 /// Options common to every scenario run.
@@ -67,38 +112,31 @@ impl ScenarioOptions {
     }
 }
 
-type Runner = fn(&Params, &ScenarioOptions) -> Result<serde_json::Value>;
-
-fn registry() -> Vec<(ScenarioInfo, Runner)> {
-    vec![
-        (one_dof::INFO, one_dof::run as Runner),
-        (kinova_wall::INFO, kinova_wall::run as Runner),
-        (ur5_tracking::INFO, ur5_tracking::run as Runner),
-        (beyhan_wall::INFO, beyhan_wall::run as Runner),
-        (dual_arm::INFO, dual_arm::run as Runner),
-        (compliant_base::INFO, compliant_base::run as Runner),
-        (frf_mass::INFO, frf_mass::run as Runner),
-    ]
-}
-
-/// Every scenario.
+/// Every scenario, in the order `list` shows them.
 #[must_use]
-pub fn list() -> Vec<ScenarioInfo> {
-    registry().into_iter().map(|(i, _)| i).collect()
+pub fn registry() -> [&'static dyn Scenario; 7] {
+    [
+        &one_dof::SCENARIO,
+        &kinova_wall::SCENARIO,
+        &ur5_tracking::SCENARIO,
+        &beyhan_wall::SCENARIO,
+        &dual_arm::SCENARIO,
+        &compliant_base::SCENARIO,
+        &frf_mass::SCENARIO,
+    ]
 }
 
 /// Look a scenario up by name.
 ///
 /// # Errors
 /// [`SimError::UnknownScenario`] listing the valid names.
-pub fn info(name: &str) -> Result<ScenarioInfo> {
+pub fn find(name: &str) -> Result<&'static dyn Scenario> {
     registry()
         .into_iter()
-        .map(|(i, _)| i)
-        .find(|i| i.name == name)
+        .find(|s| s.name() == name)
         .ok_or_else(|| SimError::UnknownScenario {
             name: name.into(),
-            valid: list().iter().map(|i| i.name.to_string()).collect(),
+            valid: registry().iter().map(|s| s.name().to_string()).collect(),
         })
 }
 
@@ -111,13 +149,5 @@ pub fn run(
     sets: &[(String, String)],
     options: &ScenarioOptions,
 ) -> Result<serde_json::Value> {
-    let (info, runner) = registry()
-        .into_iter()
-        .find(|(i, _)| i.name == name)
-        .ok_or_else(|| SimError::UnknownScenario {
-            name: name.into(),
-            valid: list().iter().map(|i| i.name.to_string()).collect(),
-        })?;
-    let params = Params::new(info.params, sets)?;
-    runner(&params, options)
+    find(name)?.run(sets, options)
 }

@@ -2,64 +2,76 @@
 //! `F_c = K_c (X_d − X_m) − D_c Ẋ_m` under a large seeded random disturbance; sweeps of `K_c`
 //! and `D_c` check S0's two claims (more stiffness, less error; less damping, more vibration).
 
+use super::params::{list, non_negative, positive, to_json, ScenarioParams};
 use super::setup::{mean_after, r6};
-use super::{Param, Params, ScenarioInfo, ScenarioOptions};
+use super::{ScenarioOptions, Spec};
 use crate::error::Result;
 use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, FnController, Observation};
 use crate::scene::{Scene, SceneConfig};
-use impedance_core::control::{OneDofImpedance, RandomDisturbance};
+use impedance_core::control::{ControlLaw, OneDofImpedance, RandomDisturbance, RobotState};
+use impedance_core::Data;
 use nalgebra::Vector3;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-pub(crate) const INFO: ScenarioInfo = ScenarioInfo {
+pub(crate) const SCENARIO: Spec<Params> = Spec {
     name: "one-dof",
     paper: "S0 (1-DOF impedance example)",
     summary: "mass–spring–damper impedance with a random disturbance: sweeps of K_c and D_c",
-    params: &[
-        Param {
-            key: "mass",
-            default: "1.0",
-            help: "moving mass m [kg] (S0 gives none)",
-        },
-        Param {
-            key: "k_c_sweep",
-            default: "25,50,100,200,400",
-            help: "stiffnesses of the K_c sweep [N/m]",
-        },
-        Param {
-            key: "d_c",
-            default: "10",
-            help: "damping during the K_c sweep [N·s/m]",
-        },
-        Param {
-            key: "d_c_sweep",
-            default: "20,10,5,2.5,1.25",
-            help: "dampings of the D_c sweep [N·s/m]",
-        },
-        Param {
-            key: "k_c",
-            default: "100",
-            help: "stiffness during the D_c sweep [N/m]",
-        },
-        Param {
-            key: "step",
-            default: "0.1",
-            help: "set-point step X_d [m] at t = 0.5 s",
-        },
-        Param {
-            key: "disturbance_std",
-            default: "5",
-            help: "disturbance standard deviation [N] (large against 1 kg)",
-        },
-        Param {
-            key: "disturbance_hold",
-            default: "0.01",
-            help: "disturbance hold time [s] (100 Hz band)",
-        },
-    ],
     duration: 10.0,
+    run,
 };
+
+/// Parameters of `one-dof` (defaults: paper S0's 1-DOF example where it gives them).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct Params {
+    /// moving mass m [kg] (S0 gives none)
+    pub mass: f64,
+    /// stiffnesses of the K_c sweep [N/m]
+    pub k_c_sweep: Vec<f64>,
+    /// damping during the K_c sweep [N·s/m]
+    pub d_c: f64,
+    /// dampings of the D_c sweep [N·s/m]
+    pub d_c_sweep: Vec<f64>,
+    /// stiffness during the D_c sweep [N/m]
+    pub k_c: f64,
+    /// set-point step X_d [m] at t = 0.5 s
+    pub step: f64,
+    /// disturbance standard deviation [N] (large against 1 kg)
+    pub disturbance_std: f64,
+    /// disturbance hold time [s] (100 Hz band)
+    pub disturbance_hold: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            mass: 1.0,
+            k_c_sweep: vec![25.0, 50.0, 100.0, 200.0, 400.0],
+            d_c: 10.0,
+            d_c_sweep: vec![20.0, 10.0, 5.0, 2.5, 1.25],
+            k_c: 100.0,
+            step: 0.1,
+            disturbance_std: 5.0,
+            disturbance_hold: 0.01,
+        }
+    }
+}
+
+impl ScenarioParams for Params {
+    fn validate(&self) -> Result<()> {
+        positive("mass", self.mass)?;
+        non_negative("disturbance_std", self.disturbance_std)?;
+        positive("disturbance_hold", self.disturbance_hold)?;
+        non_negative("d_c", self.d_c)?;
+        non_negative("k_c", self.k_c)?;
+        list("k_c_sweep", &self.k_c_sweep, None, None)?;
+        list("d_c_sweep", &self.d_c_sweep, None, None)
+    }
+}
 
 /// A 1-DOF slider for the mass: one prismatic joint along x (our own model).
 fn slider(mass: f64) -> String {
@@ -102,12 +114,17 @@ fn one_run(c: Cell, k: f64, d: f64, o: &ScenarioOptions, log: bool) -> Result<Ou
         ..SceneConfig::default()
     })?;
     scene.add_robot(&slider(mass), &RobotOptions::default())?;
-    let law = OneDofImpedance::new(k, d)?;
+    let model = scene.robots[0].model.clone();
+    let mut data = Data::new(&model);
+    let mut law = OneDofImpedance::new(k, d)?;
     let mut disturbance = RandomDisturbance::new(seed, std, hold)?;
     let x_d = |t: f64| if t >= 0.5 { step } else { 0.0 };
+    // The law through its one interface, plus the disturbance force on the same joint.
     let mut ctl = FnController(|obs: &Observation, tau: &mut [Vec<f64>]| {
         let r = &obs.robots[0];
-        tau[0][0] = law.force(x_d(obs.t), r.q[0], r.qd[0]) + disturbance.sample(obs.dt)?;
+        let state = RobotState::new(&r.q, &r.qd);
+        let f_c = law.update(&model, &mut data, &state, &x_d(obs.t), obs.dt)?;
+        tau[0][0] = f_c.tau()[0] + disturbance.sample(obs.dt)?;
         Ok(())
     });
     let (mut t, mut e) = (Vec::new(), Vec::new());
@@ -117,7 +134,7 @@ fn one_run(c: Cell, k: f64, d: f64, o: &ScenarioOptions, log: bool) -> Result<Ou
         t.push(s.time());
         e.push(x_d(s.time()) - q[0]);
     };
-    let opts = o.run_options(INFO.duration, if log { o.out.clone() } else { None });
+    let opts = o.run_options(SCENARIO.duration, if log { o.out.clone() } else { None });
     run_sim(&mut scene, &mut ctl, &opts, Some(&mut hook))?;
     let rms = (e.iter().map(|x| x * x).sum::<f64>() / e.len().max(1) as f64).sqrt();
     // Vibration: spread of the error once the step has settled (t > 2 s).
@@ -135,14 +152,10 @@ fn one_run(c: Cell, k: f64, d: f64, o: &ScenarioOptions, log: bool) -> Result<Ou
     })
 }
 
-pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
-    let mass = p.f64_min("mass", 0.0, false)?;
-    let step = p.f64("step")?;
-    let std = p.f64_min("disturbance_std", 0.0, true)?;
-    let hold = p.f64_min("disturbance_hold", 0.0, false)?;
+fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
+    let (mass, step, std, hold) = (p.mass, p.step, p.disturbance_std, p.disturbance_hold);
     let seed = o.seed.unwrap_or(1);
-    let d_fixed = p.f64_min("d_c", 0.0, true)?;
-    let k_fixed = p.f64_min("k_c", 0.0, true)?;
+    let (d_fixed, k_fixed) = (p.d_c, p.k_c);
     let cell = Cell {
         mass,
         step,
@@ -151,13 +164,13 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         seed,
     };
     let mut by_k = Vec::new();
-    for (i, k) in p.list("k_c_sweep")?.into_iter().enumerate() {
+    for (i, k) in p.k_c_sweep.iter().copied().enumerate() {
         // The same disturbance sequence in every run (same seed): only the gains change.
         let out = one_run(cell, k, d_fixed, o, i == 0)?;
         by_k.push(json!({"k_c": k, "rms_error_m": r6(out.rms_error)}));
     }
     let mut by_d = Vec::new();
-    for d in p.list("d_c_sweep")? {
+    for &d in &p.d_c_sweep {
         let out = one_run(cell, k_fixed, d, o, false)?;
         by_d.push(json!({"d_c": d, "oscillation_amplitude_m": r6(out.vibration)}));
     }
@@ -170,13 +183,13 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         .map(|v| v["oscillation_amplitude_m"].as_f64().unwrap_or(f64::NAN))
         .collect();
     Ok(json!({
-        "scenario": INFO.name,
+        "scenario": SCENARIO.name,
         "rms_error_by_kc": by_k,
         "vibration_by_dc": by_d,
         "rms_error_strictly_decreasing_in_kc": err.windows(2).all(|w| w[1] < w[0]),
         "vibration_increasing_as_dc_decreases": vib.windows(2).all(|w| w[1] > w[0]),
         "paper": {"claims": ["increasing K_c lowers the motion error", "decreasing D_c raises the vibration"]},
         "seed": seed,
-        "parameters": p.to_json(),
+        "parameters": to_json(p),
     }))
 }

@@ -2,42 +2,105 @@
 //! x and y references that vary continuously within 0.30–0.40 m (z and orientation held),
 //! then presses on a surface normal to x with a desired force of 10 N.
 
+use super::params::{non_negative, positive, to_json, ScenarioParams};
 use super::setup::{max, mean_after, r6};
-use super::{Param, Params, ScenarioInfo, ScenarioOptions};
+use super::{ScenarioOptions, Spec};
 use crate::env::PenaltySurface;
 use crate::error::{config, Result};
+use crate::law::LawController;
 use crate::robot::RobotOptions;
-use crate::runner::{run as run_sim, Controller, Observation};
+use crate::runner::{run as run_sim, Observation};
 use crate::scene::{Scene, SceneConfig};
-use impedance_core::control::{
-    min_jerk, ControlLaw, DlsIk, HoganGains, HoganImpedance, HoganOutput, HoganReference,
-    RobotState,
-};
+use impedance_core::control::{min_jerk, DlsIk, HoganGains, HoganImpedance, HoganReference};
 use impedance_core::spatial::{Twist, Wrench};
 use impedance_core::{Data, Model, Vector6};
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-pub(crate) const INFO: ScenarioInfo = ScenarioInfo {
+pub(crate) const SCENARIO: Spec<Params> = Spec {
     name: "ur5-tracking",
     paper: "S1 (Šumarac, Rodić & Jovanović, UR5 impedance control)",
     summary: "Hogan impedance over inverse dynamics: x/y tracking within 0.30–0.40 m, then f_d = 10 N on a surface normal to x",
-    params: &[
-        Param { key: "mass", default: "2", help: "desired inertia M_d, translational [kg] (rotational: mass/10 kg·m²)" },
-        Param { key: "stiffness", default: "500", help: "desired stiffness K_d, translational [N/m] (rotational: stiffness/5 N·m/rad)" },
-        Param { key: "damping_ratio", default: "1.0", help: "B_d = 2 ζ √(M_d K_d)" },
-        Param { key: "amplitude", default: "0.05", help: "half-range of the x/y references [m] (S1: 0.30–0.40 m)" },
-        Param { key: "period", default: "4", help: "period of the x reference [s] (y runs at twice the frequency)" },
-        Param { key: "center", default: "0.35", help: "centre of the x/y references [m]" },
-        Param { key: "z", default: "0.30", help: "constant z reference [m]" },
-        Param { key: "surface_x", default: "0.43", help: "surface position along x [m]" },
-        Param { key: "surface_stiffness", default: "50000", help: "surface stiffness [N/m] (rigid-ish)" },
-        Param { key: "surface_damping", default: "50", help: "surface damping [N·s/m]" },
-        Param { key: "surface_half_size", default: "0.05", help: "half-size of the square plate [m] (small, so only the tool touches it)" },
-        Param { key: "force", default: "10", help: "desired force f_d along +x [N] (S1: 10 N)" },
-    ],
     duration: 12.0,
+    run,
 };
+
+/// Parameters of `ur5-tracking` (defaults: paper S1 where it gives them).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct Params {
+    /// desired inertia M_d, translational [kg] (rotational: mass/10 kg·m²)
+    pub mass: f64,
+    /// desired stiffness K_d, translational [N/m] (rotational: stiffness/5 N·m/rad)
+    pub stiffness: f64,
+    /// B_d = 2 ζ √(M_d K_d)
+    pub damping_ratio: f64,
+    /// half-range of the x/y references [m] (S1: 0.30–0.40 m)
+    pub amplitude: f64,
+    /// period of the x reference [s] (y runs at twice the frequency)
+    pub period: f64,
+    /// centre of the x/y references [m]
+    pub center: f64,
+    /// constant z reference [m]
+    pub z: f64,
+    /// surface position along x [m]
+    pub surface_x: f64,
+    /// surface stiffness [N/m] (rigid-ish)
+    pub surface_stiffness: f64,
+    /// surface damping [N·s/m]
+    pub surface_damping: f64,
+    /// half-size of the square plate [m] (small, so only the tool touches it)
+    pub surface_half_size: f64,
+    /// desired force f_d along +x [N] (S1: 10 N)
+    pub force: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            mass: 2.0,
+            stiffness: 500.0,
+            damping_ratio: 1.0,
+            amplitude: 0.05,
+            period: 4.0,
+            center: 0.35,
+            z: 0.30,
+            surface_x: 0.43,
+            surface_stiffness: 50000.0,
+            surface_damping: 50.0,
+            surface_half_size: 0.05,
+            force: 10.0,
+        }
+    }
+}
+
+impl ScenarioParams for Params {
+    fn validate(&self) -> Result<()> {
+        for (k, x) in [
+            ("mass", self.mass),
+            ("stiffness", self.stiffness),
+            ("period", self.period),
+        ] {
+            positive(k, x)?;
+        }
+        for (k, x) in [
+            ("surface_half_size", self.surface_half_size),
+            ("surface_stiffness", self.surface_stiffness),
+        ] {
+            positive(k, x)?;
+        }
+        for (k, x) in [
+            ("damping_ratio", self.damping_ratio),
+            ("amplitude", self.amplitude),
+            ("force", self.force),
+        ] {
+            non_negative(k, x)?;
+        }
+        non_negative("surface_damping", self.surface_damping)
+    }
+}
 
 /// Timeline \[s\]: 0–6 free-space tracking (amplitude ramped in over 0–1 and out over 5–6),
 /// 6–8 approach to the surface, 8.5–9.5 desired force ramped in, 9.5–12 hold.
@@ -52,6 +115,20 @@ struct Reference {
     surface_x: f64,
     force: f64,
     rotation: UnitQuaternion<f64>,
+}
+
+impl Reference {
+    fn new(p: &Params, rotation: UnitQuaternion<f64>) -> Self {
+        Reference {
+            center: p.center,
+            amplitude: p.amplitude,
+            omega: std::f64::consts::TAU / p.period,
+            z: p.z,
+            surface_x: p.surface_x,
+            force: p.force,
+            rotation,
+        }
+    }
 }
 
 /// `(value, first, second derivative)` of a min-jerk ramp from 0 to 1 over `[t0, t1]`.
@@ -113,66 +190,14 @@ impl Reference {
     }
 }
 
-struct Tracking {
-    model: Model,
-    data: Data,
-    law: HoganImpedance,
-    reference: Reference,
-    last: Option<HoganOutput>,
-    target: Isometry3<f64>,
-}
-
-impl Controller for Tracking {
-    fn name(&self) -> &str {
-        "hogan_impedance"
-    }
-
-    fn control(&mut self, obs: &Observation, tau: &mut [Vec<f64>]) -> Result<()> {
-        let r = &obs.robots[0];
-        let state = RobotState::new(&r.q, &r.qd).with_wrench(r.wrist);
-        let reference = self.reference.at(obs.t);
-        self.target = reference.pose;
-        let out = self
-            .law
-            .update(&self.model, &mut self.data, &state, &reference, obs.dt)?;
-        tau[0].copy_from_slice(out.torque.tau());
-        self.last = Some(out);
-        Ok(())
-    }
-
-    fn log_fields(&self) -> Option<serde_json::Value> {
-        let o = self.last.as_ref()?;
-        Some(json!({
-            "pose_error": o.pose_error.as_slice(),
-            "velocity_error": o.velocity_error.as_slice(),
-            "task_acceleration": o.task_acceleration.as_slice(),
-            "inverse_damping": o.damping,
-            "min_singular_value": o.min_singular_value,
-            "saturated": o.torque.flags.saturated,
-        }))
-    }
-
-    fn target(&self, _k: usize) -> Option<Isometry3<f64>> {
-        Some(self.target)
-    }
-}
-
-pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
+fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
     let xml = crate::robots::urdf("ur5")?;
     let probe = Model::from_urdf_str(xml, Some("ee"))?;
     // Tool z along +x (towards the surface): R = [y_w, z_w, x_w].
     let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
         Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0),
     ));
-    let reference = Reference {
-        center: p.f64("center")?,
-        amplitude: p.f64_min("amplitude", 0.0, true)?,
-        omega: std::f64::consts::TAU / p.f64_min("period", 0.0, false)?,
-        z: p.f64("z")?,
-        surface_x: p.f64("surface_x")?,
-        force: p.f64_min("force", 0.0, true)?,
-        rotation,
-    };
+    let reference = Reference::new(p, rotation);
     let start = reference.at(0.0).pose;
     let mut data = Data::new(&probe);
     let ik = DlsIk {
@@ -207,29 +232,22 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         "surface",
         Vector3::new(reference.surface_x, reference.center, reference.z),
         -Vector3::x(),
-        p.f64_min("surface_half_size", 0.0, false)?,
-        p.f64_min("surface_stiffness", 0.0, false)?,
-        p.f64_min("surface_damping", 0.0, true)?,
+        p.surface_half_size,
+        p.surface_stiffness,
+        p.surface_damping,
     )?);
-    let (m, k, zeta) = (
-        p.f64_min("mass", 0.0, false)?,
-        p.f64_min("stiffness", 0.0, false)?,
-        p.f64_min("damping_ratio", 0.0, true)?,
-    );
+    let (m, k, zeta) = (p.mass, p.stiffness, p.damping_ratio);
     let gains = HoganGains::with_damping_ratio(
         Vector6::new(m, m, m, m / 10.0, m / 10.0, m / 10.0),
         Vector6::new(k, k, k, k / 5.0, k / 5.0, k / 5.0),
         zeta,
     )?;
     let law = HoganImpedance::new_checked(&model, model.ee_frame(), gains, scene.config.dt)?;
-    let mut ctl = Tracking {
-        model: model.clone(),
-        data: Data::new(&model),
+    let mut ctl = LawController::new(
+        &scene,
         law,
-        reference,
-        last: None,
-        target: start,
-    };
+        move |obs: &Observation| Ok(reference.at(obs.t)),
+    )?;
     let (mut t, mut e_pos, mut e_rot, mut fx, mut fn_) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
@@ -249,7 +267,7 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         fx.push(s.wrist_wrench(0).force.x);
         fn_.push(s.surfaces[0].reading().normal_force);
     };
-    let duration = o.duration.unwrap_or(INFO.duration);
+    let duration = o.duration.unwrap_or(SCENARIO.duration);
     let report = run_sim(
         &mut scene,
         &mut ctl,
@@ -262,7 +280,7 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
     let times: Vec<f64> = (1..=fx.len()).map(|i| i as f64 * scene.config.dt).collect();
     let from = (report.time - 2.0).max(APPROACH_END);
     Ok(json!({
-        "scenario": INFO.name,
+        "scenario": SCENARIO.name,
         "max_tracking_error_m": r6(max_e),
         "max_tracking_error_pct": r6(100.0 * max_e / 0.10),
         "max_orientation_error_rad": r6(max_o),
@@ -270,7 +288,7 @@ pub(crate) fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> 
         "steady_contact_force_transducer_n": r6(mean_after(&times, &fn_, from)),
         "max_contact_force_n": r6(max(&fn_)),
         "paper": {"max_tracking_error_pct": "< 2", "steady_contact_force_n": "10 (inferred from eq. 1, not measured)"},
-        "parameters": p.to_json(),
+        "parameters": to_json(p),
     }))
 }
 
@@ -279,14 +297,6 @@ fn ctl_reference(t: &f64, p: &Params) -> Option<HoganReference> {
     let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
         Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0),
     ));
-    let r = Reference {
-        center: p.f64("center").ok()?,
-        amplitude: p.f64("amplitude").ok()?,
-        omega: std::f64::consts::TAU / p.f64("period").ok()?,
-        z: p.f64("z").ok()?,
-        surface_x: p.f64("surface_x").ok()?,
-        force: p.f64("force").ok()?,
-        rotation,
-    };
+    let r = Reference::new(p, rotation);
     Some(r.at(*t))
 }

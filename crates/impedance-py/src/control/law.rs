@@ -1,0 +1,80 @@
+//! The one pattern every law's Python class follows: the class holds its model, a reusable
+//! `Data` and the core law; [`PyLaw`] exposes them, [`step`] runs one update through the core's
+//! [`ControlLaw`], and [`run_in_sim`] drives any of them in a `Sim` (through the simulator's one
+//! adapter, `LawController`).
+
+use super::state_args;
+use crate::errors::IntoPy;
+use impedance_core::control::{ControlLaw, RobotState};
+use impedance_core::spatial::Wrench;
+use impedance_core::{Data, Model};
+use impedance_sim::law::{constant, LawController, LoggedLaw};
+use pyo3::prelude::*;
+
+/// A Python class wrapping a single-arm core law.
+pub(crate) trait PyLaw {
+    /// The core law.
+    type Law: LoggedLaw<Plant = Model> + Clone;
+    /// Model, workspace and law.
+    fn parts(&mut self) -> (&Model, &mut Data, &mut Self::Law);
+    /// The reference a `Sim.run` holds it at, from `Sim.run`'s keyword arguments.
+    fn run_reference(
+        &self,
+        args: &RunArgs<'_, '_>,
+    ) -> PyResult<<Self::Law as ControlLaw>::Reference>;
+}
+
+/// `Sim.run`'s reference arguments.
+pub(crate) struct RunArgs<'a, 'py> {
+    pub target: Option<&'a Bound<'py, PyAny>>,
+    pub desired_wrench: Option<&'a Bound<'py, PyAny>>,
+    pub q_d: Option<&'a Bound<'py, PyAny>>,
+    pub f_d: Option<&'a Bound<'py, PyAny>>,
+}
+
+impl<'a, 'py> RunArgs<'a, 'py> {
+    /// The argument `what`, which this law needs.
+    pub fn need(o: Option<&'a Bound<'py, PyAny>>, what: &str) -> PyResult<&'a Bound<'py, PyAny>> {
+        o.ok_or_else(|| crate::errors::parameter(format!("this controller needs `{what}`")))
+    }
+}
+
+/// One update of `w`'s law at `q`, `qd` `(nv,)` with measured `wrench`.
+pub(crate) fn step<W: PyLaw>(
+    w: &mut W,
+    q: &Bound<'_, PyAny>,
+    qd: &Bound<'_, PyAny>,
+    wrench: Wrench,
+    reference: &<W::Law as ControlLaw>::Reference,
+    dt: f64,
+) -> PyResult<<W::Law as ControlLaw>::Output> {
+    let (model, data, law) = w.parts();
+    let (q, qd) = state_args(q, qd, model.nv())?;
+    let state = RobotState::new(q.as_slice(), qd.as_slice()).with_wrench(wrench);
+    law.update(model, data, &state, reference, dt).py()
+}
+
+/// Drive `sim`'s robot with `w`'s law (its own model, at a constant reference) for `options`;
+/// the law's state after the run is written back into `w`.
+pub(crate) fn run_in_sim<W: PyLaw>(
+    w: &mut W,
+    args: &RunArgs<'_, '_>,
+    scene: &mut impedance_sim::Scene,
+    options: &impedance_sim::RunOptions,
+    hook: &mut impedance_sim::runner::StepHook<'_>,
+) -> PyResult<()>
+where
+    <W::Law as ControlLaw>::Reference: Clone + 'static,
+    <W::Law as ControlLaw>::Output: Clone,
+{
+    let reference = w.run_reference(args)?;
+    let (model, _, law) = w.parts();
+    let (model, law) = (model.clone(), law.clone());
+    let mut ctl = LawController::new(scene, law, constant(reference))
+        .py()?
+        .with_plant(model)
+        .py()?;
+    let result = impedance_sim::run(scene, &mut ctl, options, Some(hook));
+    *w.parts().2 = ctl.into_law();
+    result.py().map(|_| ())
+}

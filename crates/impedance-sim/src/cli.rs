@@ -1,0 +1,253 @@
+//! The `impedance` command line, implemented once: the Rust binary and `python -m impedance`
+//! both call [`main`] (same output, same exit codes).
+//!
+//! ```text
+//! impedance list
+//! impedance describe <scenario>
+//! impedance run <scenario> [--out FILE.mcap] [--json] [--set key=value …] [--duration S] [--seed N]
+//! ```
+//!
+//! Exit codes: 0 success, 1 the run failed (divergence, a bad configuration found while
+//! running, an I/O error), 2 usage error (unknown command, scenario, option, key or value).
+//! `--help` works on every command and prints to standard output with exit code 0.
+
+use crate::scenarios::{self, Scenario, ScenarioOptions};
+use crate::SimError;
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+const USAGE: &str = "usage:
+  impedance list                     list the scenarios
+  impedance describe <scenario>      show a scenario's parameters and defaults
+  impedance run <scenario> [--out FILE.mcap] [--json] [--set key=value ...] [--duration S] [--seed N]
+  impedance <command> --help         help on one command";
+
+const RUN_USAGE: &str = "usage: impedance run <scenario> [options]
+  --out FILE.mcap     write the MCAP log of the scenario's primary run
+  --json              print the metrics as JSON
+  --set key=value     override a parameter (repeatable; `impedance describe <scenario>` lists them)
+  --duration S        simulated duration of each run [s]
+  --seed N            seed of the random sources";
+
+/// Where the command writes, and what stops a run.
+pub struct Io<'a> {
+    /// Standard output.
+    pub out: &'a mut dyn Write,
+    /// Standard error.
+    pub err: &'a mut dyn Write,
+    /// Set to stop a running scenario (Ctrl-C); the log is finalised.
+    pub stop: Arc<AtomicBool>,
+    /// Show progress on standard error.
+    pub progress: bool,
+}
+
+/// A failed command: exit code and message.
+struct Failure(u8, String);
+
+fn usage(message: &str) -> Failure {
+    Failure(2, format!("{message}\n{USAGE}"))
+}
+
+fn write_failed(e: std::io::Error) -> Failure {
+    Failure(1, format!("cannot write the output: {e}"))
+}
+
+/// Exit code of a scenario error: the user's input (2) or the run (1).
+fn code(e: &SimError) -> u8 {
+    match e {
+        SimError::UnknownScenario { .. }
+        | SimError::UnknownKey { .. }
+        | SimError::InvalidValue { .. } => 2,
+        _ => 1,
+    }
+}
+
+fn flatten(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>) {
+    match v {
+        serde_json::Value::Object(m) if prefix != "parameters" => {
+            for (k, x) in m {
+                let key = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                flatten(&key, x, out);
+            }
+        }
+        serde_json::Value::String(s) => out.push((prefix.to_string(), s.clone())),
+        other => out.push((prefix.to_string(), other.to_string())),
+    }
+}
+
+fn wants_help(args: &[String]) -> bool {
+    args.iter().any(|a| a == "--help" || a == "-h")
+}
+
+fn list(io: &mut Io<'_>) -> Result<(), Failure> {
+    for s in scenarios::registry() {
+        writeln!(
+            io.out,
+            "{}\n    {}\n    {}",
+            s.name(),
+            s.paper(),
+            s.summary()
+        )
+        .map_err(write_failed)?;
+    }
+    Ok(())
+}
+
+fn describe(io: &mut Io<'_>, s: &dyn Scenario) -> Result<(), Failure> {
+    let params = s.params();
+    let key_w = params.iter().map(|p| p.key.len()).max().unwrap_or(0);
+    let def_w = params
+        .iter()
+        .map(|p| p.default.chars().count())
+        .max()
+        .unwrap_or(0)
+        .min(24);
+    writeln!(
+        io.out,
+        "{} — {}\n{}\ndefault duration: {} s\nparameters (--set key=value):",
+        s.name(),
+        s.paper(),
+        s.summary(),
+        s.duration()
+    )
+    .map_err(write_failed)?;
+    for p in params {
+        writeln!(
+            io.out,
+            "  {:<key_w$} = {:<def_w$}  {}",
+            p.key, p.default, p.help
+        )
+        .map_err(write_failed)?;
+    }
+    Ok(())
+}
+
+fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
+    let name = args.first().filter(|a| !a.starts_with('-'));
+    if wants_help(args) {
+        writeln!(io.out, "{RUN_USAGE}").map_err(write_failed)?;
+        if let Some(s) = name.and_then(|n| scenarios::find(n).ok()) {
+            writeln!(io.out).map_err(write_failed)?;
+            describe(io, s)?;
+        }
+        return Ok(());
+    }
+    let name = name.ok_or_else(|| usage("run needs a scenario name"))?;
+    let scenario = scenarios::find(name).map_err(|e| Failure(2, e.to_string()))?;
+    let mut options = ScenarioOptions::default();
+    let mut sets = Vec::new();
+    let mut json = false;
+    let mut i = 1;
+    while i < args.len() {
+        let a = args[i].as_str();
+        let mut value = || -> Result<String, Failure> {
+            i += 1;
+            args.get(i)
+                .cloned()
+                .ok_or_else(|| usage(&format!("{a} needs a value")))
+        };
+        match a {
+            "--json" => json = true,
+            "--out" => options.out = Some(PathBuf::from(value()?)),
+            "--duration" => {
+                let v = value()?;
+                let d = v
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|d| *d > 0.0 && d.is_finite())
+                    .ok_or_else(|| {
+                        usage(&format!(
+                            "--duration: `{v}` is not a positive number of seconds"
+                        ))
+                    })?;
+                options.duration = Some(d);
+            }
+            "--seed" => {
+                let v = value()?;
+                options.seed =
+                    Some(v.parse::<u64>().map_err(|_| {
+                        usage(&format!("--seed: `{v}` is not a non-negative integer"))
+                    })?);
+            }
+            "--set" => {
+                let v = value()?;
+                let (k, x) = v
+                    .split_once('=')
+                    .ok_or_else(|| usage(&format!("--set expects key=value, got `{v}`")))?;
+                sets.push((k.trim().to_string(), x.trim().to_string()));
+            }
+            other => return Err(usage(&format!("unknown option `{other}`"))),
+        }
+        i += 1;
+    }
+    options.stop = Some(io.stop.clone());
+    options.progress = io.progress;
+    let metrics = scenario
+        .run(&sets, &options)
+        .map_err(|e| Failure(code(&e), e.to_string()))?;
+    if json {
+        let text = serde_json::to_string_pretty(&metrics).unwrap_or_default();
+        writeln!(io.out, "{text}").map_err(write_failed)?;
+    } else {
+        let mut rows = Vec::new();
+        flatten("", &metrics, &mut rows);
+        let w = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0).max(3);
+        for (k, v) in rows {
+            writeln!(io.out, "{k:<w$}  {v}").map_err(write_failed)?;
+        }
+        if let Some(p) = &options.out {
+            writeln!(io.out, "{:<w$}  {}", "log", p.display()).map_err(write_failed)?;
+        }
+    }
+    if io.stop.load(Ordering::SeqCst) {
+        let _ = writeln!(io.err, "interrupted: the log was finalised");
+    }
+    Ok(())
+}
+
+fn dispatch(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
+    let rest = args.get(1..).unwrap_or(&[]);
+    match args.first().map(String::as_str) {
+        None | Some("help" | "-h" | "--help") => writeln!(io.out, "{USAGE}").map_err(write_failed),
+        Some("list") if wants_help(rest) => writeln!(io.out, "usage: impedance list\n  every scenario: name, paper, summary").map_err(write_failed),
+        Some("list") if !rest.is_empty() => Err(usage(&format!("list takes no arguments, got `{}`", rest[0]))),
+        Some("list") => list(io),
+        Some("describe") if wants_help(rest) => {
+            writeln!(io.out, "usage: impedance describe <scenario>\n  its paper, summary, default duration and parameters (key, default, units)").map_err(write_failed)
+        }
+        Some("describe") => {
+            let name = rest.first().ok_or_else(|| usage("describe needs a scenario name"))?;
+            if rest.len() > 1 {
+                return Err(usage(&format!("describe takes one scenario name, got `{}` too", rest[1])));
+            }
+            let s = scenarios::find(name).map_err(|e| Failure(2, e.to_string()))?;
+            describe(io, s)
+        }
+        Some("run") => run(io, rest),
+        Some(other) => Err(usage(&format!("unknown command `{other}`"))),
+    }
+}
+
+/// Run the command line `args` (without the program name); returns the exit code.
+pub fn main(args: &[String], io: &mut Io<'_>) -> u8 {
+    match dispatch(io, args) {
+        Ok(()) => match io.out.flush() {
+            Ok(()) => 0,
+            Err(e) => {
+                let _ = writeln!(io.err, "error: cannot write the output: {e}");
+                1
+            }
+        },
+        Err(Failure(code, message)) => {
+            let _ = io.out.flush();
+            let _ = writeln!(io.err, "error: {message}");
+            code
+        }
+    }
+}
