@@ -521,7 +521,7 @@ fn joint_damping_stability_limit() {
         .is_ok());
 }
 
-/// S4's outer law at a lower rate than its inner impedance: `update_held` pulls the tip to the
+/// S4's outer law at a lower rate than its inner impedance: a held step (`ForceReference::held()`) pulls the tip to the
 /// set-point of the last `update` with exactly the inner Cartesian impedance (same gains), and
 /// leaves the adaptation (`G_pf`, the force filter) untouched.
 #[test]

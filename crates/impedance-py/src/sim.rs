@@ -242,7 +242,7 @@ impl PySim {
         d.set_item("wrist", out6(py, &self.scene.wrist_wrench(0).to_vector6()))?;
         d.set_item("ee_pose", out_pose(py, &self.scene.ee_pose(0)))?;
         let contacts = PyList::empty(py);
-        for s in &self.scene.surfaces {
+        for s in self.scene.elements_of::<PenaltySurface>() {
             let c = s.reading();
             let x = PyDict::new(py);
             x.set_item("force", out3(py, &c.force))?;
@@ -346,8 +346,7 @@ impl Recording {
         self.ee
             .extend_from_slice(s.ee_pose(0).translation.vector.as_slice());
         let f = s
-            .surfaces
-            .iter()
+            .elements_of::<PenaltySurface>()
             .fold(Vector3::zeros(), |a, x| a + x.reading().force);
         self.contact.extend_from_slice(f.as_slice());
     }

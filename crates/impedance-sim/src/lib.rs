@@ -20,6 +20,7 @@ pub mod robots;
 pub mod runner;
 pub mod scenarios;
 pub mod scene;
+pub mod sensors;
 
 pub use error::{Result, SimError};
 pub use impedance_core as core;

@@ -69,6 +69,29 @@ impl Default for RobotOptions {
     }
 }
 
+/// The sliding body of a [`Mount::Prismatic`] in Rapier.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct MountBody {
+    /// The body.
+    pub body: RigidBodyHandle,
+    /// Its link in the multibody.
+    pub link_id: usize,
+    /// Its DoF in the multibody's generalised coordinates.
+    pub dof: usize,
+    /// Sliding axis, world frame (unit).
+    pub axis: Vector3<f64>,
+}
+
+/// What [`SimRobot::build`] has placed in the world so far.
+struct Placed {
+    ground: RigidBodyHandle,
+    /// The body the arm hangs from: the ground, or the mount.
+    root: RigidBodyHandle,
+    mount: Option<MountBody>,
+    links: Vec<Link>,
+    handle: Option<MultibodyJointHandle>,
+}
+
 /// One moving joint of the robot in Rapier.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Link {
@@ -101,7 +124,7 @@ pub struct SimRobot {
     pub ee: FrameId,
     pub(crate) handle: MultibodyJointHandle,
     pub(crate) ground: RigidBodyHandle,
-    pub(crate) mount_body: Option<(RigidBodyHandle, usize, Vector3<f64>)>,
+    pub(crate) mount_body: Option<MountBody>,
     pub(crate) links: Vec<Link>,
     pub(crate) colliders: Vec<RobotCollider>,
     pub(crate) base: Isometry3<f64>,
@@ -144,195 +167,31 @@ fn iso(o: &impedance_core::urdf_rs::Pose) -> Isometry3<f64> {
 }
 
 impl SimRobot {
-    /// Build the robot described by URDF text `xml` into `world`.
+    /// Build the robot described by URDF text `xml` into `world`: load the core model, place
+    /// the ground and the optional mount, the links, the colliders, then set the joint state
+    /// and Rapier's per-DoF parameters.
     ///
     /// # Errors
     /// URDF and model errors, a `q0` of the wrong length, an invalid mount.
     pub fn build(world: &mut PhysicsWorld, xml: &str, options: &RobotOptions) -> Result<SimRobot> {
-        let (mut model, urdf) =
-            Model::from_urdf_str_with_robot(xml, options.ee_frame.as_deref().or(Some("ee")))
-                .or_else(|_| Model::from_urdf_str_with_robot(xml, options.ee_frame.as_deref()))?;
-        if let Some(name) = &options.ee_frame {
-            model = model.with_ee_frame(name)?;
-        }
-        let nv = model.nv();
-        let q0 = if options.q0.is_empty() {
-            vec![0.0; nv]
-        } else {
-            options.q0.clone()
-        };
-        if q0.len() != nv {
-            return Err(config(format!(
-                "q0 has {} entries, the robot {} has {nv} joints",
-                q0.len(),
-                model.name()
-            )));
-        }
+        let (model, urdf, q0) = load_model(xml, options)?;
         let mut data = Data::new(&model);
         forward_kinematics(&model, &mut data, &q0)?;
-        let ground = world.insert_body(RigidBodyBuilder::fixed().pose(pose_glam(&options.base)));
-        // Optional compliant mount: a sliding body between the ground and the arm.
-        let mut mount_body = None;
-        let mut root = ground;
-        if let Mount::Prismatic { axis, mass } = options.mount {
-            if !(mass > 0.0 && axis.norm() > 1e-9) {
-                return Err(config(
-                    "a prismatic mount needs a positive mass and a non-zero axis",
-                ));
-            }
-            let axis_w = axis.normalize();
-            let axis_local = options.base.rotation.inverse() * axis_w;
-            let i = mass * 0.01; // a 0.2 m-ish block; only the sliding DoF moves
-            let body = world.insert_body(
-                RigidBodyBuilder::dynamic()
-                    .pose(pose_glam(&options.base))
-                    .additional_mass_properties(MassProperties::new(
-                        rapier3d_f64::math::Vector::ZERO,
-                        mass,
-                        rapier3d_f64::math::Vector::new(i, i, i),
-                    ))
-                    .can_sleep(false),
-            );
-            let b = basis(&axis_local);
-            let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
-                .local_frame1(b)
-                .local_frame2(b)
-                .contacts_enabled(false);
-            world
-                .insert_multibody_joint(ground, body, joint)
-                .ok_or_else(|| config("the mount joint could not be inserted"))?;
-            mount_body = Some((body, 0, axis_w));
-            root = body;
-        }
-        let mut links: Vec<Link> = Vec::with_capacity(nv);
-        let mut handle = None;
-        for (i, j) in model.joints().iter().enumerate() {
-            let x_wb = options.base * data.body_pose(i)?;
-            let ine = j.inertia();
-            let body = world.insert_body(
-                RigidBodyBuilder::dynamic()
-                    .pose(pose_glam(&x_wb))
-                    .additional_mass_properties(MassProperties::with_inertia_matrix(
-                        vec_glam(&ine.com),
-                        ine.mass,
-                        mat_glam(&ine.rotational),
-                    ))
-                    .can_sleep(false),
-            );
-            let (parent_body, parent_dynamic) = match j.parent() {
-                Some(p) => (links[p].body, true),
-                None => (root, mount_body.is_some()),
-            };
-            let b = basis(&j.axis());
-            let (mask, axis_id) = match j.kind() {
-                JointKind::Prismatic => (JointAxesMask::LOCKED_PRISMATIC_AXES, JointAxis::LinX),
-                _ => (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX),
-            };
-            let mut builder = GenericJointBuilder::new(mask)
-                .local_frame1(pose_glam(&j.placement()) * b)
-                .local_frame2(b)
-                .contacts_enabled(false);
-            let l = j.limits();
-            if j.kind() != JointKind::Continuous && l.lower.is_finite() && l.upper.is_finite() {
-                builder = builder.limits(axis_id, [l.lower, l.upper]);
-            }
-            let h = world
-                .insert_multibody_joint(parent_body, body, builder)
-                .ok_or_else(|| {
-                    config(format!(
-                        "joint `{}` could not be inserted (loop?)",
-                        j.name()
-                    ))
-                })?;
-            handle.get_or_insert(h);
-            let (_, link_id) = world
-                .multibody_joints
-                .get(h)
-                .ok_or_else(|| config("multibody lost"))?;
-            links.push(Link {
-                body,
-                link_id,
-                dof: 0,
-                kind: j.kind(),
-                axis: j.axis(),
-                parent_body,
-                parent_dynamic,
-            });
-        }
-        let handle = handle.ok_or_else(|| config("a robot needs at least one moving joint"))?;
-        let mut colliders = Vec::new();
-        for link in &urdf.links {
-            let Ok(frame) = model.frame_id(&link.name) else {
-                continue;
-            };
-            let f = *model.frame(frame)?;
-            for c in &link.collision {
-                let Some((builder, pre)) = shape_of(&c.geometry) else {
-                    continue;
-                };
-                let local = f.placement() * iso(&c.origin) * pre;
-                let parent = match f.parent() {
-                    Some(b) => links[b].body,
-                    None => root,
-                };
-                let collider = builder
-                    .position(pose_glam(&local))
-                    .density(0.0)
-                    .friction(0.0)
-                    .collision_groups(InteractionGroups::new(
-                        ROBOT_GROUP,
-                        ENV_GROUP,
-                        InteractionTestMode::And,
-                    ));
-                let h = world.insert_collider(collider, Some(parent));
-                colliders.push(RobotCollider {
-                    handle: h,
-                    body: f.parent(),
-                    link: link.name.clone(),
-                });
-            }
-        }
-        // Joint state, DoF indices, and Rapier's defaults switched off.
-        {
-            let (mb, _) = world
-                .multibody_joints
-                .get_mut(handle)
-                .ok_or_else(|| config("multibody lost"))?;
-            mb.forward_kinematics(&world.bodies, true);
-            for l in &mut links {
-                l.dof = mb.link(l.link_id).map(|k| k.assembly_id()).unwrap_or(0);
-            }
-            if let Some((_, dof, _)) = &mut mount_body {
-                *dof = mb.link(1).map(|k| k.assembly_id()).unwrap_or(0);
-            }
-            let n = mb.ndofs();
-            let mut disp = vec![0.0; n];
-            for (l, q) in links.iter().zip(&q0) {
-                disp[l.dof] = *q;
-            }
-            mb.apply_displacements(&disp);
-            mb.forward_kinematics(&world.bodies, true);
-            mb.update_rigid_bodies(&mut world.bodies, true);
-            mb.damping_mut().fill(0.0);
-            for (l, j) in links.iter().zip(model.joints()) {
-                mb.armature_mut()[l.dof] = j.armature();
-                if options.urdf_damping {
-                    mb.damping_mut()[l.dof] = j.damping();
-                }
-                if options.urdf_friction {
-                    mb.frictions_mut()[l.dof] = j.friction();
-                }
-            }
-            mb.set_self_contacts_enabled(false);
-        }
-        let ee = model.ee_frame();
+        let mut placed = insert_mount(world, options)?;
+        insert_links(world, &model, &data, options, &mut placed)?;
+        let handle = placed
+            .handle
+            .ok_or_else(|| config("a robot needs at least one moving joint"))?;
+        let colliders = attach_colliders(world, &urdf, &model, &placed)?;
+        initialise_joints(world, handle, &model, options, &q0, &mut placed)?;
+        let (ee, nv) = (model.ee_frame(), model.nv());
         Ok(SimRobot {
             model,
             ee,
             handle,
-            ground,
-            mount_body,
-            links,
+            ground: placed.ground,
+            mount_body: placed.mount,
+            links: placed.links,
             colliders,
             base: options.base,
             tau: vec![0.0; nv],
@@ -368,7 +227,7 @@ impl SimRobot {
     pub fn ee_body(&self) -> RigidBodyHandle {
         match self.model.frame(self.ee).ok().and_then(|f| f.parent()) {
             Some(i) => self.links[i].body,
-            None => self.mount_body.map_or(self.ground, |m| m.0),
+            None => self.mount_body.map_or(self.ground, |m| m.body),
         }
     }
 
@@ -393,16 +252,19 @@ impl SimRobot {
     /// Position \[m\] and velocity [m/s] of the compliant mount along its axis, if any.
     #[must_use]
     pub fn mount_state(&self, world: &PhysicsWorld) -> Option<(f64, f64)> {
-        let (_, dof, _) = self.mount_body?;
+        let mount = self.mount_body?;
         let (mb, _) = world.multibody_joints.get(self.handle)?;
-        let link = mb.link(1)?;
-        Some((link.joint().coords()[0], mb.generalized_velocity()[dof]))
+        let link = mb.link(mount.link_id)?;
+        Some((
+            link.joint().coords()[0],
+            mb.generalized_velocity()[mount.dof],
+        ))
     }
 
     /// The mount body, its DoF and world axis.
     #[must_use]
     pub fn mount(&self) -> Option<(RigidBodyHandle, Vector3<f64>)> {
-        self.mount_body.map(|(b, _, a)| (b, a))
+        self.mount_body.map(|m| (m.body, m.axis))
     }
 
     /// Set the joint state (and zero the mount's).
@@ -503,7 +365,7 @@ impl SimRobot {
             b.reset_forces(true);
             b.reset_torques(true);
         }
-        if let Some((b, _, _)) = self.mount_body {
+        if let Some(MountBody { body: b, .. }) = self.mount_body {
             world.bodies[b].reset_forces(true);
             world.bodies[b].reset_torques(true);
         }
@@ -520,4 +382,237 @@ impl SimRobot {
         let com = vec_na(b.center_of_mass());
         vec_na(b.linvel()) + vec_na(b.angvel()).cross(&(p - com))
     }
+}
+
+/// The core model of `xml` with the requested end effector, the URDF, and `q0` (zeros if
+/// not given).
+fn load_model(
+    xml: &str,
+    options: &RobotOptions,
+) -> Result<(Model, impedance_core::urdf_rs::Robot, Vec<f64>)> {
+    let (mut model, urdf) =
+        Model::from_urdf_str_with_robot(xml, options.ee_frame.as_deref().or(Some("ee")))
+            .or_else(|_| Model::from_urdf_str_with_robot(xml, options.ee_frame.as_deref()))?;
+    if let Some(name) = &options.ee_frame {
+        model = model.with_ee_frame(name)?;
+    }
+    let nv = model.nv();
+    let q0 = if options.q0.is_empty() {
+        vec![0.0; nv]
+    } else {
+        options.q0.clone()
+    };
+    if q0.len() != nv {
+        return Err(config(format!(
+            "q0 has {} entries, the robot {} has {nv} joints",
+            q0.len(),
+            model.name()
+        )));
+    }
+    Ok((model, urdf, q0))
+}
+
+/// The fixed ground at the base pose and, for a compliant base, a sliding body between the
+/// ground and the arm.
+fn insert_mount(world: &mut PhysicsWorld, options: &RobotOptions) -> Result<Placed> {
+    let ground = world.insert_body(RigidBodyBuilder::fixed().pose(pose_glam(&options.base)));
+    let mut placed = Placed {
+        ground,
+        root: ground,
+        mount: None,
+        links: Vec::new(),
+        handle: None,
+    };
+    let Mount::Prismatic { axis, mass } = options.mount else {
+        return Ok(placed);
+    };
+    if !(mass > 0.0 && axis.norm() > 1e-9) {
+        return Err(config(
+            "a prismatic mount needs a positive mass and a non-zero axis",
+        ));
+    }
+    let axis_w = axis.normalize();
+    let axis_local = options.base.rotation.inverse() * axis_w;
+    let i = mass * 0.01; // a 0.2 m-ish block; only the sliding DoF moves
+    let body = world.insert_body(
+        RigidBodyBuilder::dynamic()
+            .pose(pose_glam(&options.base))
+            .additional_mass_properties(MassProperties::new(
+                rapier3d_f64::math::Vector::ZERO,
+                mass,
+                rapier3d_f64::math::Vector::new(i, i, i),
+            ))
+            .can_sleep(false),
+    );
+    let b = basis(&axis_local);
+    let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
+        .local_frame1(b)
+        .local_frame2(b)
+        .contacts_enabled(false);
+    let h = world
+        .insert_multibody_joint(ground, body, joint)
+        .ok_or_else(|| config("the mount joint could not be inserted"))?;
+    let (_, link_id) = world
+        .multibody_joints
+        .get(h)
+        .ok_or_else(|| config("multibody lost"))?;
+    placed.mount = Some(MountBody {
+        body,
+        link_id,
+        dof: 0,
+        axis: axis_w,
+    });
+    placed.root = body;
+    Ok(placed)
+}
+
+/// One dynamic body per moving joint at the core's forward kinematics, with the URDF
+/// inertias, joined to its parent by a multibody joint with the URDF limits.
+fn insert_links(
+    world: &mut PhysicsWorld,
+    model: &Model,
+    data: &Data,
+    options: &RobotOptions,
+    placed: &mut Placed,
+) -> Result<()> {
+    for (i, j) in model.joints().iter().enumerate() {
+        let x_wb = options.base * data.body_pose(i)?;
+        let ine = j.inertia();
+        let body = world.insert_body(
+            RigidBodyBuilder::dynamic()
+                .pose(pose_glam(&x_wb))
+                .additional_mass_properties(MassProperties::with_inertia_matrix(
+                    vec_glam(&ine.com),
+                    ine.mass,
+                    mat_glam(&ine.rotational),
+                ))
+                .can_sleep(false),
+        );
+        let (parent_body, parent_dynamic) = match j.parent() {
+            Some(p) => (placed.links[p].body, true),
+            None => (placed.root, placed.mount.is_some()),
+        };
+        let b = basis(&j.axis());
+        let (mask, axis_id) = match j.kind() {
+            JointKind::Prismatic => (JointAxesMask::LOCKED_PRISMATIC_AXES, JointAxis::LinX),
+            _ => (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX),
+        };
+        let mut builder = GenericJointBuilder::new(mask)
+            .local_frame1(pose_glam(&j.placement()) * b)
+            .local_frame2(b)
+            .contacts_enabled(false);
+        let l = j.limits();
+        if j.kind() != JointKind::Continuous && l.lower.is_finite() && l.upper.is_finite() {
+            builder = builder.limits(axis_id, [l.lower, l.upper]);
+        }
+        let h = world
+            .insert_multibody_joint(parent_body, body, builder)
+            .ok_or_else(|| {
+                config(format!(
+                    "joint `{}` could not be inserted (loop?)",
+                    j.name()
+                ))
+            })?;
+        placed.handle.get_or_insert(h);
+        let (_, link_id) = world
+            .multibody_joints
+            .get(h)
+            .ok_or_else(|| config("multibody lost"))?;
+        placed.links.push(Link {
+            body,
+            link_id,
+            dof: 0,
+            kind: j.kind(),
+            axis: j.axis(),
+            parent_body,
+            parent_dynamic,
+        });
+    }
+    Ok(())
+}
+
+/// The URDF collision primitives as massless, frictionless colliders on their link's body,
+/// in the robot interaction group (they touch the environment only).
+fn attach_colliders(
+    world: &mut PhysicsWorld,
+    urdf: &impedance_core::urdf_rs::Robot,
+    model: &Model,
+    placed: &Placed,
+) -> Result<Vec<RobotCollider>> {
+    let mut colliders = Vec::new();
+    for link in &urdf.links {
+        let Ok(frame) = model.frame_id(&link.name) else {
+            continue;
+        };
+        let f = *model.frame(frame)?;
+        for c in &link.collision {
+            let Some((builder, pre)) = shape_of(&c.geometry) else {
+                continue;
+            };
+            let local = f.placement() * iso(&c.origin) * pre;
+            let parent = match f.parent() {
+                Some(b) => placed.links[b].body,
+                None => placed.root,
+            };
+            let collider = builder
+                .position(pose_glam(&local))
+                .density(0.0)
+                .friction(0.0)
+                .collision_groups(InteractionGroups::new(
+                    ROBOT_GROUP,
+                    ENV_GROUP,
+                    InteractionTestMode::And,
+                ));
+            let h = world.insert_collider(collider, Some(parent));
+            colliders.push(RobotCollider {
+                handle: h,
+                body: f.parent(),
+                link: link.name.clone(),
+            });
+        }
+    }
+    Ok(colliders)
+}
+
+/// DoF indices, the joint state `q0`, armature (and optionally URDF damping and friction) per
+/// DoF; Rapier's default joint damping and self-contacts switched off.
+fn initialise_joints(
+    world: &mut PhysicsWorld,
+    handle: MultibodyJointHandle,
+    model: &Model,
+    options: &RobotOptions,
+    q0: &[f64],
+    placed: &mut Placed,
+) -> Result<()> {
+    let (mb, _) = world
+        .multibody_joints
+        .get_mut(handle)
+        .ok_or_else(|| config("multibody lost"))?;
+    mb.forward_kinematics(&world.bodies, true);
+    for l in &mut placed.links {
+        l.dof = mb.link(l.link_id).map(|k| k.assembly_id()).unwrap_or(0);
+    }
+    if let Some(m) = &mut placed.mount {
+        m.dof = mb.link(m.link_id).map(|k| k.assembly_id()).unwrap_or(0);
+    }
+    let n = mb.ndofs();
+    let mut disp = vec![0.0; n];
+    for (l, q) in placed.links.iter().zip(q0) {
+        disp[l.dof] = *q;
+    }
+    mb.apply_displacements(&disp);
+    mb.forward_kinematics(&world.bodies, true);
+    mb.update_rigid_bodies(&mut world.bodies, true);
+    mb.damping_mut().fill(0.0);
+    for (l, j) in placed.links.iter().zip(model.joints()) {
+        mb.armature_mut()[l.dof] = j.armature();
+        if options.urdf_damping {
+            mb.damping_mut()[l.dof] = j.damping();
+        }
+        if options.urdf_friction {
+            mb.frictions_mut()[l.dof] = j.friction();
+        }
+    }
+    mb.set_self_contacts_enabled(false);
+    Ok(())
 }

@@ -401,8 +401,7 @@ fn write_step(
         )?;
         if let Some((x, xd)) = r.mount_state(&scene.world) {
             let force = scene
-                .bases
-                .iter()
+                .elements_of::<crate::env::BaseSpring>()
                 .find(|b| b.robot == k)
                 .map_or(0.0, |b| b.force);
             log.write(
@@ -456,34 +455,18 @@ fn write_step(
         normal_force: r.normal_force,
         penetration: r.penetration,
     };
-    for s in &scene.surfaces {
-        log.write(
-            "/wrench/contact",
-            "impedance.Wrench",
-            WRENCH_SCHEMA,
-            t,
-            &contact(&s.name, s.reading()),
-        )?;
+    for e in &scene.elements {
+        if let Some(r) = e.reading() {
+            log.write(
+                "/wrench/contact",
+                "impedance.Wrench",
+                WRENCH_SCHEMA,
+                t,
+                &contact(e.name(), r),
+            )?;
+        }
     }
-    for s in &scene.rigid_surfaces {
-        log.write(
-            "/wrench/contact",
-            "impedance.Wrench",
-            WRENCH_SCHEMA,
-            t,
-            &contact(&s.name, s.reading()),
-        )?;
-    }
-    for p in &scene.plates {
-        log.write(
-            "/wrench/contact",
-            "impedance.Wrench",
-            WRENCH_SCHEMA,
-            t,
-            &contact("plate", p.reading()),
-        )?;
-    }
-    if let Some(g) = &scene.grasp {
+    if let Some(g) = scene.grasp() {
         let x = g.pose(&scene.world);
         log.write(
             "/object/pose",

@@ -2,10 +2,11 @@
 //! time (sense → control → actuate → step is the runner's loop; this is the "step").
 
 use crate::convert::vec_glam;
-use crate::env::{BaseSpring, Grasp, PenaltySurface, RigidSurface, SprungPlate};
+use crate::env::{ContactReading, Element, Grasp, PenaltySurface};
 use crate::error::{config, Result};
 use crate::robot::{RobotOptions, SimRobot};
-use impedance_core::random::SplitMix64;
+pub use crate::sensors::SensorConfig;
+use crate::sensors::Sensors;
 use impedance_core::spatial::Wrench;
 use nalgebra::Vector3;
 use rapier3d_f64::prelude::*;
@@ -39,60 +40,24 @@ impl Default for SceneConfig {
     }
 }
 
-/// Measurement noise and filtering of the simulated sensors (all off by default).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SensorConfig {
-    /// Standard deviation of encoder noise on q \[rad\].
-    pub encoder_noise: f64,
-    /// Standard deviation of force noise \[N\].
-    pub force_noise: f64,
-    /// Standard deviation of torque noise [N·m].
-    pub torque_noise: f64,
-    /// Cut-off of a first-order low-pass on the force/torque readings \[Hz\] (0: none).
-    pub force_filter_hz: f64,
-    /// Seed of the noise.
-    pub seed: u64,
-}
-
-impl Default for SensorConfig {
-    fn default() -> Self {
-        SensorConfig {
-            encoder_noise: 0.0,
-            force_noise: 0.0,
-            torque_noise: 0.0,
-            force_filter_hz: 0.0,
-            seed: 0,
-        }
-    }
-}
-
 /// The world and everything in it.
 pub struct Scene {
     /// Rapier's world (public for custom scenes; prefer the methods).
     pub world: PhysicsWorld,
     /// Timing and solver settings.
     pub config: SceneConfig,
-    /// Sensor settings.
-    pub sensors: SensorConfig,
     /// Robots, in insertion order.
     pub robots: Vec<SimRobot>,
-    /// Penalty (skin-like) surfaces.
-    pub surfaces: Vec<PenaltySurface>,
-    /// Rigid surfaces.
-    pub rigid_surfaces: Vec<RigidSurface>,
-    /// Sprung plates.
-    pub plates: Vec<SprungPlate>,
-    /// Compliant-base springs.
-    pub bases: Vec<BaseSpring>,
-    /// A held object.
-    pub grasp: Option<Grasp>,
+    /// Surfaces, bases, held objects: stepped in insertion order (see [`Element`]).
+    pub elements: Vec<Box<dyn Element>>,
+    sensors: Sensors,
     time: f64,
     steps: u64,
     wrist: Vec<Wrench>,
     wrist_filtered: Vec<Wrench>,
-    transducers: Vec<crate::env::ContactReading>,
+    transducers: Vec<ContactReading>,
     pushes: Vec<Vector3<f64>>,
-    rng: SplitMix64,
+    rigid_wrist: Vec<Wrench>,
 }
 
 impl Scene {
@@ -120,27 +85,28 @@ impl Scene {
         Ok(Scene {
             world,
             config,
-            sensors: SensorConfig::default(),
             robots: Vec::new(),
-            surfaces: Vec::new(),
-            rigid_surfaces: Vec::new(),
-            plates: Vec::new(),
-            bases: Vec::new(),
-            grasp: None,
+            elements: Vec::new(),
+            sensors: Sensors::new(SensorConfig::default()),
             time: 0.0,
             steps: 0,
             wrist: Vec::new(),
             wrist_filtered: Vec::new(),
             transducers: Vec::new(),
             pushes: Vec::new(),
-            rng: SplitMix64::new(0),
+            rigid_wrist: Vec::new(),
         })
+    }
+
+    /// The sensor settings.
+    #[must_use]
+    pub fn sensors(&self) -> &SensorConfig {
+        &self.sensors.config
     }
 
     /// Set the sensor noise and filter (and reseed the noise).
     pub fn set_sensors(&mut self, sensors: SensorConfig) {
-        self.sensors = sensors;
-        self.rng = SplitMix64::new(sensors.seed);
+        self.sensors = Sensors::new(sensors);
     }
 
     /// Add a robot from URDF text; returns its index.
@@ -149,23 +115,75 @@ impl Scene {
     /// As [`SimRobot::build`].
     pub fn add_robot(&mut self, xml: &str, options: &RobotOptions) -> Result<usize> {
         let r = SimRobot::build(&mut self.world, xml, options)?;
+        for e in &mut self.elements {
+            e.touch_robot(self.robots.len(), &r, &self.world);
+        }
         self.robots.push(r);
+        self.rigid_wrist.push(Wrench::default());
         self.wrist.push(Wrench::default());
         self.wrist_filtered.push(Wrench::default());
         self.pushes.push(Vector3::zeros());
         Ok(self.robots.len() - 1)
     }
 
-    /// Add a penalty surface that pushes every robot; returns its index.
-    pub fn add_surface(&mut self, mut surface: PenaltySurface) -> usize {
+    /// Add an element (it touches every robot and every object already there); returns its
+    /// index in [`elements`](Self::elements).
+    pub fn add<E: Element>(&mut self, mut element: E) -> usize {
         for (i, r) in self.robots.iter().enumerate() {
-            surface.touch_robot(i, r, &self.world);
+            element.touch_robot(i, r, &self.world);
         }
-        if let Some(g) = &self.grasp {
-            surface.touch_collider(g.collider, &self.world);
+        for other in &self.elements {
+            if let Some(c) = other.object_collider() {
+                element.touch_object(c, &self.world);
+            }
         }
-        self.surfaces.push(surface);
-        self.surfaces.len() - 1
+        if let Some(c) = element.object_collider() {
+            for other in &mut self.elements {
+                other.touch_object(c, &self.world);
+            }
+        }
+        self.elements.push(Box::new(element));
+        self.elements.len() - 1
+    }
+
+    /// Add a penalty surface that pushes every robot and object; returns its index.
+    pub fn add_surface(&mut self, surface: PenaltySurface) -> usize {
+        self.add(surface)
+    }
+
+    /// Element `index` as a `E`, if it is one.
+    #[must_use]
+    pub fn element<E: Element>(&self, index: usize) -> Option<&E> {
+        self.elements.get(index)?.as_any().downcast_ref()
+    }
+
+    /// Element `index` as a `E`, if it is one.
+    pub fn element_mut<E: Element>(&mut self, index: usize) -> Option<&mut E> {
+        self.elements.get_mut(index)?.as_any_mut().downcast_mut()
+    }
+
+    /// Every element that is a `E`, in insertion order.
+    pub fn elements_of<E: Element>(&self) -> impl Iterator<Item = &E> {
+        self.elements
+            .iter()
+            .filter_map(|e| e.as_any().downcast_ref())
+    }
+
+    /// The noise-free contact reading of element `index` over the last period (default if it
+    /// measures none).
+    #[must_use]
+    pub fn reading(&self, index: usize) -> ContactReading {
+        self.elements
+            .get(index)
+            .and_then(|e| e.reading())
+            .copied()
+            .unwrap_or_default()
+    }
+
+    /// The held object, if any.
+    #[must_use]
+    pub fn grasp(&self) -> Option<&Grasp> {
+        self.elements_of::<Grasp>().next()
     }
 
     /// Simulated time \[s\].
@@ -183,11 +201,7 @@ impl Scene {
     /// Joint state of robot `r` as the encoders read it (with noise if configured).
     pub fn sense(&mut self, r: usize, q: &mut [f64], qd: &mut [f64]) {
         self.robots[r].read_state(&self.world, q, qd);
-        if self.sensors.encoder_noise > 0.0 {
-            for x in q.iter_mut() {
-                *x += self.sensors.encoder_noise * self.rng.normal();
-            }
-        }
+        self.sensors.encoders(q);
     }
 
     /// The wrist force/torque sensor of robot `r`: the wrench its end-effector body exerts on
@@ -205,8 +219,8 @@ impl Scene {
         self.wrist[r]
     }
 
-    /// The environment's force transducers, in the order penalty surfaces, rigid surfaces,
-    /// sprung plates: the force on the environment over the last period, with the configured
+    /// The environment's force transducers, one per element that measures a contact, in
+    /// insertion order: the force on the environment over the last period, with the configured
     /// force noise and low-pass filter (the noise-free readings are on each element).
     #[must_use]
     pub fn transducers(&self) -> &[crate::env::ContactReading] {
@@ -248,33 +262,24 @@ impl Scene {
     /// Advance one control period.
     pub fn step(&mut self) {
         let sub_dt = self.world.integration_parameters.dt;
-        for s in &mut self.surfaces {
-            s.begin_period();
+        let iterations = self.config.solver_iterations;
+        for e in &mut self.elements {
+            e.begin_period();
         }
-        for s in &mut self.rigid_surfaces {
-            s.begin_period();
-        }
-        for p in &mut self.plates {
-            p.begin_period();
-        }
-        if let Some(g) = &mut self.grasp {
-            g.begin_period();
-        }
-        let mut rigid_wrist = vec![Wrench::default(); self.robots.len()];
+        self.rigid_wrist
+            .iter_mut()
+            .for_each(|w| *w = Wrench::default());
         for _ in 0..self.config.substeps {
             for r in &self.robots {
                 r.reset_forces(&mut self.world);
             }
-            // Objects: the held one and any other body a surface pushes (Rapier keeps user
-            // forces until they are reset).
-            let objects = self
-                .grasp
-                .iter()
-                .map(|g| g.body)
-                .chain(self.surfaces.iter().flat_map(PenaltySurface::object_bodies));
-            for body in objects {
-                self.world.bodies[body].reset_forces(true);
-                self.world.bodies[body].reset_torques(true);
+            // Objects that elements push or hold (Rapier keeps user forces until reset).
+            let bodies = &mut self.world.bodies;
+            for e in &self.elements {
+                e.pushed_bodies(&mut |body| {
+                    bodies[body].reset_forces(true);
+                    bodies[body].reset_torques(true);
+                });
             }
             for r in &self.robots {
                 r.apply_torques(&mut self.world);
@@ -284,59 +289,43 @@ impl Scene {
                     let p = self.ee_pose(i).translation.vector;
                     let body = self.robots[i].ee_body();
                     self.world.bodies[body].add_force_at_point(vec_glam(f), vec_glam(&p), true);
-                    rigid_wrist[i].force += f;
-                    rigid_wrist[i].torque += p.cross(f);
+                    self.rigid_wrist[i].force += f;
+                    self.rigid_wrist[i].torque += p.cross(f);
                 }
             }
-            for b in &mut self.bases {
-                b.apply(&self.robots[b.robot], &mut self.world);
-            }
-            for s in &mut self.surfaces {
-                s.apply(&mut self.world);
+            for e in &mut self.elements {
+                e.before_substep(&self.robots, &mut self.world);
             }
             self.world.step();
-            for s in &mut self.rigid_surfaces {
-                s.after_substep(&self.world, sub_dt);
-            }
-            for p in &mut self.plates {
-                p.after_substep(&self.world, sub_dt);
-            }
-            if let Some(g) = &mut self.grasp {
-                g.after_substep(&self.world, sub_dt, self.config.solver_iterations);
+            for e in &mut self.elements {
+                e.after_substep(&self.world, sub_dt, iterations);
             }
             for (i, r) in self.robots.iter().enumerate() {
-                rigid_wrist[i] = rigid_wrist[i] + rigid_contact_wrench(&self.world, r);
+                self.rigid_wrist[i] = self.rigid_wrist[i] + rigid_contact_wrench(&self.world, r);
             }
         }
-        for s in &mut self.surfaces {
-            s.end_period();
+        for e in &mut self.elements {
+            e.end_period(&self.world);
         }
-        for s in &mut self.rigid_surfaces {
-            s.end_period();
-        }
-        for p in &mut self.plates {
-            p.end_period(&self.world);
-        }
-        if let Some(g) = &mut self.grasp {
-            g.end_period();
-        }
-        self.update_wrist(&rigid_wrist);
+        self.update_wrist();
         self.update_transducers();
         self.time = (self.steps + 1) as f64 * self.config.dt;
         self.steps += 1;
     }
 
     /// Assemble every robot's wrist wrench from what touched its end-effector body.
-    fn update_wrist(&mut self, rigid: &[Wrench]) {
+    fn update_wrist(&mut self) {
         let n_sub = self.config.substeps as f64;
-        for (i, r) in self.robots.iter().enumerate() {
-            let body = r.ee_body();
+        for i in 0..self.robots.len() {
+            let body = self.robots[i].ee_body();
             // Force on the robot and its moment about the world origin.
             let mut on = Wrench::default();
-            for s in &self.surfaces {
-                on = on + s.wrench_on(body);
+            for e in &self.elements {
+                if let Some(w) = e.wrench_on(body) {
+                    on = on + w;
+                }
             }
-            on = on + rigid[i];
+            on = on + self.rigid_wrist[i];
             on.force /= n_sub;
             on.torque /= n_sub;
             let p_e = self.ee_pose(i).translation.vector;
@@ -345,72 +334,23 @@ impl Scene {
                 force: -on.force,
                 torque: -(on.torque - p_e.cross(&on.force)),
             };
-            if let Some(g) = &self.grasp {
-                if let Some(k) = g.joints.iter().position(|(ri, ..)| *ri == i) {
-                    let gr = g.readings()[k];
-                    w.force += gr.force;
-                    w.torque += gr.torque;
+            for e in &self.elements {
+                if let Some(held) = e.wrist_wrench(i) {
+                    w.force += held.force;
+                    w.torque += held.torque;
                 }
             }
             self.wrist[i] = w;
-            let mut noisy = w;
-            if self.sensors.force_noise > 0.0 || self.sensors.torque_noise > 0.0 {
-                for k in 0..3 {
-                    noisy.force[k] += self.sensors.force_noise * self.rng.normal();
-                    noisy.torque[k] += self.sensors.torque_noise * self.rng.normal();
-                }
-            }
-            let filtered = if self.sensors.force_filter_hz > 0.0 && self.steps > 0 {
-                let a = 1.0
-                    - (-core::f64::consts::TAU * self.sensors.force_filter_hz * self.config.dt)
-                        .exp();
-                let prev = self.wrist_filtered[i];
-                Wrench {
-                    force: prev.force + (noisy.force - prev.force) * a,
-                    torque: prev.torque + (noisy.torque - prev.torque) * a,
-                }
-            } else {
-                noisy
-            };
-            self.wrist_filtered[i] = filtered;
+            self.wrist_filtered[i] = self.sensors.wrist(i, w, self.config.dt);
         }
     }
-}
 
-impl Scene {
     fn update_transducers(&mut self) {
-        let truth: Vec<crate::env::ContactReading> = self
-            .surfaces
-            .iter()
-            .map(|s| *s.reading())
-            .chain(self.rigid_surfaces.iter().map(|s| *s.reading()))
-            .chain(self.plates.iter().map(|p| *p.reading()))
-            .collect();
-        let a = if self.sensors.force_filter_hz > 0.0 && self.steps > 1 {
-            1.0 - (-core::f64::consts::TAU * self.sensors.force_filter_hz * self.config.dt).exp()
-        } else {
-            1.0
-        };
-        let fresh = self.transducers.len() != truth.len();
-        let mut out = Vec::with_capacity(truth.len());
-        for (i, mut r) in truth.into_iter().enumerate() {
-            if self.sensors.force_noise > 0.0 {
-                let n = self.sensors.force_noise;
-                r.force += Vector3::new(
-                    n * self.rng.normal(),
-                    n * self.rng.normal(),
-                    n * self.rng.normal(),
-                );
-                r.normal_force += n * self.rng.normal();
-            }
-            if !fresh && a < 1.0 {
-                let p = self.transducers[i];
-                r.force = p.force + (r.force - p.force) * a;
-                r.normal_force = p.normal_force + (r.normal_force - p.normal_force) * a;
-            }
-            out.push(r);
-        }
-        self.transducers = out;
+        self.transducers.clear();
+        self.transducers
+            .extend(self.elements.iter().filter_map(|e| e.reading().copied()));
+        self.sensors
+            .transducers(&mut self.transducers, self.config.dt);
     }
 }
 

@@ -48,7 +48,7 @@ fn skin_pushed_with_5n_settles_at_10mm_and_reads_5n() {
         scene.set_torques(r, &[5.0]).unwrap();
         scene.step();
     }
-    let s = scene.surfaces[0].reading();
+    let s = scene.reading(0);
     assert!(
         (s.penetration - 0.010).abs() < 0.010 * 0.01,
         "δ = {} m",
@@ -82,7 +82,7 @@ fn impact_on_the_skin_has_no_spike() {
     for _ in 0..400 {
         scene.set_torques(r, &[0.0]).unwrap();
         scene.step();
-        let s = *scene.surfaces[0].reading();
+        let s = scene.reading(0);
         let model_force = (500.0 * s.penetration + 0.1 * s.penetration_rate).max(0.0);
         assert!(
             (s.normal_force - model_force).abs() < 1e-9,
@@ -107,7 +107,7 @@ fn impact_on_the_skin_has_no_spike() {
         0.1,
     )
     .unwrap();
-    scene.plates.push(plate);
+    scene.add(plate);
     scene.robots[r]
         .set_state(&mut scene.world, &[0.0], &[0.3])
         .unwrap();
@@ -116,7 +116,7 @@ fn impact_on_the_skin_has_no_spike() {
     for _ in 0..400 {
         scene.set_torques(r, &[0.0]).unwrap();
         scene.step();
-        let s = *scene.plates[0].reading();
+        let s = scene.reading(0);
         spike = spike.max(s.normal_force);
         spring_peak = spring_peak.max(500.0 * s.penetration);
     }
@@ -146,12 +146,12 @@ fn rigid_surface_reads_the_pushing_force() {
         0.5,
     )
     .unwrap();
-    scene.rigid_surfaces.push(s);
+    scene.add(s);
     for _ in 0..3000 {
         scene.set_torques(r, &[5.0]).unwrap();
         scene.step();
     }
-    let reading = scene.rigid_surfaces[0].reading();
+    let reading = scene.reading(0);
     assert!(
         (reading.normal_force - 5.0).abs() < 0.05,
         "F = {} N",
@@ -176,7 +176,7 @@ fn mounted(law: BaseLaw, gravity: f64) -> (f64, f64) {
         ..Default::default()
     };
     let r = scene.add_robot(&pusher(50.0), &opts).unwrap();
-    scene.bases.push(BaseSpring::new(r, law).unwrap());
+    scene.add(BaseSpring::new(r, law).unwrap());
     for _ in 0..8000 {
         scene.set_torques(r, &[0.0]).unwrap();
         scene.step();
@@ -255,7 +255,7 @@ fn box_on_surface(tilt_about_x: f64) -> (f64, f64, impedance_sim::env::ContactRe
     (
         (x * nalgebra::Point3::new(0.0, 0.0, -he.z)).z,
         up.angle(&Vector3::z()),
-        *scene.surfaces[0].reading(),
+        scene.reading(0),
     )
 }
 

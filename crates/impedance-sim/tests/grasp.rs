@@ -91,7 +91,7 @@ fn two_arms_hold_the_object_and_carry_its_weight() {
         )
         .unwrap()
     };
-    scene.grasp = Some(grasp);
+    scene.add(grasp);
     // Holding torques: gravity of the arm plus Jᵀ of each arm's share of the weight, shared
     // through the object point (W†).
     let sticks = [
@@ -150,13 +150,7 @@ fn two_arms_hold_the_object_and_carry_its_weight() {
         (h_e - Vector6::new(0.0, 0.0, weight, 0.0, 0.0, 0.0)).amax() < 0.01 * weight,
         "h_e = {h_e}"
     );
-    let drift = (scene
-        .grasp
-        .as_ref()
-        .unwrap()
-        .pose(&scene.world)
-        .translation
-        .vector
+    let drift = (scene.grasp().unwrap().pose(&scene.world).translation.vector
         - object.translation.vector)
         .norm();
     assert!(drift < 2e-3, "the object stays put: {drift} m");

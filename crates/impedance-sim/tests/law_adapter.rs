@@ -84,7 +84,7 @@ fn s0(scene: &Scene) -> (CartesianImpedance, Isometry3<f64>) {
         CartesianImpedanceGains::new(spring, &[1.0; 7]).unwrap(),
     )
     .unwrap();
-    let q = [0.0, 0.26, 3.14, -2.27, 0.0, 0.96, 1.57];
+    let q = [0.0, 0.26, 3.0, -2.27, 0.0, 0.96, 1.5];
     let x = frame_placement(model, &mut Data::new(model), &q, ee).unwrap();
     (law, x * Isometry3::translation(0.05, 0.0, 0.0))
 }

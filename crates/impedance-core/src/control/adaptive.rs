@@ -121,7 +121,7 @@ pub struct AdaptiveForceTracking {
     filter: FirstOrderFilter,
     g_pf: Vector3<f64>,
     hold: Option<Isometry3<f64>>,
-    /// The last set-point pose and terms, for [`AdaptiveForceTracking::update_held`].
+    /// The last set-point pose and terms, for held steps ([`ForceReference::held`]).
     last: Option<(Isometry3<f64>, AdaptiveTerms)>,
     jac: Jacobian,
 }

@@ -1,10 +1,12 @@
 //! The spring of a compliant robot base (paper S4, Fig. 5): linear, continuous non-linear
 //! (hardening) and discontinuous (an air gap, then a stiff stop).
 
+use super::element::Element;
 use crate::convert::vec_glam;
 use crate::error::{config, Result};
 use crate::robot::SimRobot;
 use rapier3d_f64::prelude::*;
+use std::any::Any;
 
 /// The force law of the base spring, `F(x, ẋ)` along the mount axis (restoring).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -116,7 +118,7 @@ impl BaseSpring {
         })
     }
 
-    pub(crate) fn apply(&mut self, robot: &SimRobot, world: &mut PhysicsWorld) {
+    fn apply(&mut self, robot: &SimRobot, world: &mut PhysicsWorld) {
         let (Some((x, v)), Some((body, axis))) = (robot.mount_state(world), robot.mount()) else {
             return;
         };
@@ -124,5 +126,25 @@ impl BaseSpring {
         self.force = self.law.force(x, v);
         let p = world.bodies[body].translation();
         world.bodies[body].add_force_at_point(vec_glam(&(axis * self.force)), p, true);
+    }
+}
+
+impl Element for BaseSpring {
+    fn name(&self) -> &str {
+        "base"
+    }
+
+    fn before_substep(&mut self, robots: &[SimRobot], world: &mut PhysicsWorld) {
+        if let Some(robot) = robots.get(self.robot) {
+            self.apply(robot, world);
+        }
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
     }
 }

@@ -2,11 +2,14 @@
 //! end effector by a fixed impulse joint (multibodies are trees; the closed chain is closed
 //! by the impulse joints).
 
+use super::element::Element;
 use crate::convert::{mat_glam, pose_glam, pose_na};
 use crate::error::{config, Result};
 use crate::robot::{SimRobot, ENV_GROUP};
+use impedance_core::spatial::Wrench;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 use rapier3d_f64::prelude::*;
+use std::any::Any;
 
 /// The wrench one end effector exerts on the object, world axes, moment about the end
 /// effector's frame origin (paper S3's `h_k`).
@@ -107,7 +110,7 @@ impl Grasp {
         pose_na(world.bodies[self.body].position())
     }
 
-    pub(crate) fn begin_period(&mut self) {
+    fn begin(&mut self) {
         self.acc
             .iter_mut()
             .for_each(|r| *r = GraspReading::default());
@@ -119,7 +122,7 @@ impl Grasp {
     /// joint's frame 1 (the anchor on the end-effector body). Rapier's impulse is the one the
     /// joint applies to body 1 (the end effector); the object receives its opposite (sign
     /// checked against the object's weight in `tests/grasp.rs`).
-    pub(crate) fn after_substep(&mut self, world: &PhysicsWorld, dt: f64, iterations: usize) {
+    fn read(&mut self, world: &PhysicsWorld, dt: f64, iterations: usize) {
         for (k, (_, h, ee_body, x_body_ee)) in self.joints.iter().enumerate() {
             let Some(j) = world.impulse_joints.get(*h) else {
                 continue;
@@ -141,7 +144,7 @@ impl Grasp {
         self.samples += 1;
     }
 
-    pub(crate) fn end_period(&mut self) {
+    fn end(&mut self) {
         let k = self.samples.max(1) as f64;
         for (r, a) in self.readings.iter_mut().zip(&self.acc) {
             *r = GraspReading {
@@ -149,5 +152,48 @@ impl Grasp {
                 torque: a.torque / k,
             };
         }
+    }
+}
+
+impl Element for Grasp {
+    fn name(&self) -> &str {
+        "object"
+    }
+
+    fn object_collider(&self) -> Option<ColliderHandle> {
+        Some(self.collider)
+    }
+
+    fn pushed_bodies(&self, out: &mut dyn FnMut(RigidBodyHandle)) {
+        out(self.body);
+    }
+
+    fn begin_period(&mut self) {
+        self.begin();
+    }
+
+    fn after_substep(&mut self, world: &PhysicsWorld, dt: f64, iterations: usize) {
+        self.read(world, dt, iterations);
+    }
+
+    fn end_period(&mut self, _world: &PhysicsWorld) {
+        self.end();
+    }
+
+    fn wrist_wrench(&self, robot: usize) -> Option<Wrench> {
+        let k = self.joints.iter().position(|(r, ..)| *r == robot)?;
+        let g = self.readings.get(k)?;
+        Some(Wrench {
+            force: g.force,
+            torque: g.torque,
+        })
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
     }
 }

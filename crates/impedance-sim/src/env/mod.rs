@@ -1,4 +1,4 @@
-//! Environments the robots touch or stand on.
+//! Environments the robots touch or stand on, each an [`Element`] of the scene's one list.
 //!
 //! * [`PenaltySurface`]: a massless penalty contact computed by us each step,
 //!   `F = k δ + c δ̇` along the surface normal (never pulling), with `δ` from a parry contact
@@ -13,11 +13,13 @@
 //! * [`Grasp`]: an object tied to end effectors by fixed impulse joints (paper S3).
 
 mod base;
+mod element;
 mod grasp;
 mod penalty;
 mod rigid;
 
 pub use base::{BaseLaw, BaseSpring};
+pub use element::Element;
 pub use grasp::{Grasp, GraspReading};
 pub use penalty::{ContactReading, PenaltySurface};
 pub use rigid::{RigidSurface, SprungPlate};

@@ -1,5 +1,6 @@
 //! Massless penalty contact: the skin of paper S0 and other soft surfaces.
 
+use super::element::Element;
 use crate::convert::{pose_glam, pose_na, vec_glam, vec_na};
 use crate::error::{config, Result};
 use crate::robot::SimRobot;
@@ -8,6 +9,7 @@ use nalgebra::{Isometry3, Vector3};
 use rapier3d_f64::parry::query;
 use rapier3d_f64::parry::shape::SharedShape;
 use rapier3d_f64::prelude::*;
+use std::any::Any;
 
 /// What a contact element measured during the last control period (averaged over substeps).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -171,14 +173,14 @@ impl PenaltySurface {
         &self.reading
     }
 
-    pub(crate) fn begin_period(&mut self) {
+    fn begin(&mut self) {
         self.acc = ContactReading::default();
         self.samples = 0;
         self.on_robot.clear();
     }
 
     /// Compute and apply the contact forces of one substep.
-    pub(crate) fn apply(&mut self, world: &mut PhysicsWorld) {
+    fn apply(&mut self, world: &mut PhysicsWorld) {
         let surface_pose = pose_glam(&self.pose);
         let n = self.normal;
         let mut total = Vector3::zeros();
@@ -268,7 +270,7 @@ impl PenaltySurface {
         }
     }
 
-    pub(crate) fn end_period(&mut self) {
+    fn end(&mut self) {
         let k = self.samples.max(1) as f64;
         self.reading = ContactReading {
             force: self.acc.force / k,
@@ -282,7 +284,7 @@ impl PenaltySurface {
 
     /// The wrench (force, moment about the world origin) this surface applied on `body`,
     /// summed over the substeps of the period.
-    pub(crate) fn wrench_on(&self, body: RigidBodyHandle) -> Wrench {
+    fn wrench_on_body(&self, body: RigidBodyHandle) -> Wrench {
         let mut w = Wrench::default();
         for (b, f, m) in &self.on_robot {
             if *b == body {
@@ -291,5 +293,51 @@ impl PenaltySurface {
             }
         }
         w
+    }
+}
+
+impl Element for PenaltySurface {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn touch_robot(&mut self, index: usize, robot: &SimRobot, world: &PhysicsWorld) {
+        PenaltySurface::touch_robot(self, index, robot, world);
+    }
+
+    fn touch_object(&mut self, collider: ColliderHandle, world: &PhysicsWorld) {
+        self.touch_collider(collider, world);
+    }
+
+    fn pushed_bodies(&self, out: &mut dyn FnMut(RigidBodyHandle)) {
+        self.object_bodies().for_each(out);
+    }
+
+    fn begin_period(&mut self) {
+        self.begin();
+    }
+
+    fn before_substep(&mut self, _robots: &[SimRobot], world: &mut PhysicsWorld) {
+        self.apply(world);
+    }
+
+    fn end_period(&mut self, _world: &PhysicsWorld) {
+        self.end();
+    }
+
+    fn reading(&self) -> Option<&ContactReading> {
+        Some(&self.reading)
+    }
+
+    fn wrench_on(&self, body: RigidBodyHandle) -> Option<Wrench> {
+        Some(self.wrench_on_body(body))
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
     }
 }

@@ -1,11 +1,13 @@
 //! Rigid contact through Rapier's own solver: a fixed surface, and a sprung plate.
 
+use super::element::Element;
 use super::penalty::ContactReading;
 use crate::convert::{pose_glam, vec_glam, vec_na};
 use crate::error::{config, Result};
 use crate::robot::{SimRobot, ENV_GROUP, ROBOT_GROUP};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
+use std::any::Any;
 
 fn slab(
     point: &Vector3<f64>,
@@ -110,34 +112,6 @@ impl RigidSurface {
     pub fn reading(&self) -> &ContactReading {
         &self.reading
     }
-
-    pub(crate) fn begin_period(&mut self) {
-        self.acc = Vector3::zeros();
-        self.any = false;
-        self.samples = 0;
-    }
-
-    pub(crate) fn after_substep(&mut self, world: &PhysicsWorld, dt: f64) {
-        let (f, p, any) = contact_force(world, self.collider, dt);
-        self.acc += f;
-        if any {
-            self.point = p;
-        }
-        self.any |= any;
-        self.samples += 1;
-    }
-
-    pub(crate) fn end_period(&mut self) {
-        let f = self.acc / self.samples.max(1) as f64;
-        self.reading = ContactReading {
-            force: f,
-            normal_force: -f.dot(&self.normal),
-            penetration: 0.0,
-            penetration_rate: 0.0,
-            point: self.point,
-            in_contact: self.any,
-        };
-    }
 }
 
 /// A light plate on a prismatic impulse joint whose motor is a spring–damper: the material
@@ -215,20 +189,75 @@ impl SprungPlate {
         &self.reading
     }
 
-    pub(crate) fn begin_period(&mut self) {
+    /// Let robot colliders touch the plate (they already do through the groups).
+    pub fn touch_robot(&mut self, _robot: &SimRobot) {}
+}
+
+impl Element for RigidSurface {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn begin_period(&mut self) {
+        self.acc = Vector3::zeros();
+        self.any = false;
+        self.samples = 0;
+    }
+
+    fn after_substep(&mut self, world: &PhysicsWorld, dt: f64, _iterations: usize) {
+        let (f, p, any) = contact_force(world, self.collider, dt);
+        self.acc += f;
+        if any {
+            self.point = p;
+        }
+        self.any |= any;
+        self.samples += 1;
+    }
+
+    fn end_period(&mut self, _world: &PhysicsWorld) {
+        let f = self.acc / self.samples.max(1) as f64;
+        self.reading = ContactReading {
+            force: f,
+            normal_force: -f.dot(&self.normal),
+            penetration: 0.0,
+            penetration_rate: 0.0,
+            point: self.point,
+            in_contact: self.any,
+        };
+    }
+
+    fn reading(&self) -> Option<&ContactReading> {
+        Some(&self.reading)
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}
+
+impl Element for SprungPlate {
+    fn name(&self) -> &str {
+        "plate"
+    }
+
+    fn begin_period(&mut self) {
         self.acc = Vector3::zeros();
         self.samples = 0;
         self.any = false;
     }
 
-    pub(crate) fn after_substep(&mut self, world: &PhysicsWorld, dt: f64) {
+    fn after_substep(&mut self, world: &PhysicsWorld, dt: f64, _iterations: usize) {
         let (f, _, any) = contact_force(world, self.collider, dt);
         self.acc += f;
         self.any |= any;
         self.samples += 1;
     }
 
-    pub(crate) fn end_period(&mut self, world: &PhysicsWorld) {
+    fn end_period(&mut self, world: &PhysicsWorld) {
         let f = self.acc / self.samples.max(1) as f64;
         let face = vec_na(world.bodies[self.body].translation()) + self.normal * 0.01;
         self.reading = ContactReading {
@@ -241,6 +270,15 @@ impl SprungPlate {
         };
     }
 
-    /// Let robot colliders touch the plate (they already do through the groups).
-    pub fn touch_robot(&mut self, _robot: &SimRobot) {}
+    fn reading(&self) -> Option<&ContactReading> {
+        Some(&self.reading)
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
 }

@@ -188,7 +188,7 @@ fn one_run(p: &Params, o: &ScenarioOptions, zeta: Option<f64>, log: bool) -> Res
         },
     )?;
     let wall_x = p.wall_x;
-    scene.add_surface(PenaltySurface::new(
+    let surface = scene.add_surface(PenaltySurface::new(
         "wall",
         Vector3::new(wall_x, 0.0, motion.p0.z),
         -Vector3::x(),
@@ -231,7 +231,7 @@ fn one_run(p: &Params, o: &ScenarioOptions, zeta: Option<f64>, log: bool) -> Res
                 .unwrap_or_else(|_| Isometry3::identity());
         let (p_ref, _) = motion2.at(s.time());
         t.push(s.time());
-        force.push(s.surfaces[0].reading().normal_force);
+        force.push(s.reading(surface).normal_force);
         z_err.push(x.translation.z - p_ref.z);
     };
     let opts = o.run_options(SCENARIO.duration, if log { o.out.clone() } else { None });

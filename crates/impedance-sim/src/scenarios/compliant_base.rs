@@ -110,6 +110,8 @@ impl Default for Params {
     fn default() -> Self {
         Params {
             bases: vec![Base::Linear, Base::Hardening, Base::Gap],
+            // S4's printed bandwidths, not π and 2π.
+            #[allow(clippy::approx_constant)]
             omega_f: vec![3.14, 6.28, 12.56],
             alpha: 0.1,
             alpha_gap: 0.01,
@@ -294,9 +296,9 @@ fn one_run(
         },
     )?;
     let base = base_law(p, spec.base, m_b + cell.arm_mass);
-    scene.bases.push(BaseSpring::new(r, base)?);
+    let base_id = scene.add(BaseSpring::new(r, base)?);
     // The environment's face passes through the start tip, facing the robot (+x).
-    scene.add_surface(PenaltySurface::new(
+    let surface = scene.add_surface(PenaltySurface::new(
         "environment",
         s.tip,
         Vector3::x(),
@@ -372,8 +374,11 @@ fn one_run(
     let (mut t, mut f, mut deflection) = (Vec::new(), Vec::new(), Vec::new());
     let mut hook = |sc: &Scene, _: &Observation, _: &[Vec<f64>]| {
         t.push(sc.time());
-        f.push(sc.surfaces[0].reading().force.x);
-        deflection.push(sc.bases[0].state.0.abs());
+        f.push(sc.reading(surface).force.x);
+        deflection.push(
+            sc.element::<BaseSpring>(base_id)
+                .map_or(0.0, |b| b.state.0.abs()),
+        );
     };
     let opts = o.run_options(SCENARIO.duration, if log { o.out.clone() } else { None });
     run_sim(&mut scene, &mut ctl, &opts, Some(&mut hook))?;

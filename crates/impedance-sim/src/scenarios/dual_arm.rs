@@ -279,7 +279,7 @@ fn one_run(
             object,
         )?
     };
-    scene.grasp = Some(grasp);
+    scene.add(grasp);
     // The plan lowers the rotated box until its lowest corner reaches the planned height.
     let rotation = p.rotation;
     let lift = 0.05;
@@ -287,7 +287,7 @@ fn one_run(
     let planned_surface = 0.12;
     let descent = object.translation.z + lift - lowest - planned_surface;
     let surface_z = planned_surface + p.surface_offset;
-    scene.add_surface(PenaltySurface::new(
+    let surface = scene.add_surface(PenaltySurface::new(
         "surface",
         Vector3::new(0.5, 0.0, surface_z),
         Vector3::z(),
@@ -347,11 +347,10 @@ fn one_run(
     );
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
         let g = s
-            .grasp
-            .as_ref()
+            .grasp()
             .map(|g| g.pose(&s.world))
             .unwrap_or_else(Isometry3::identity);
-        let c = s.surfaces[0].reading();
+        let c = s.reading(surface);
         t.push(s.time());
         f_env.push(c.force.norm());
         m_env.push(if c.in_contact {

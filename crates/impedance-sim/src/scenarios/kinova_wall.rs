@@ -149,7 +149,7 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
     let mut data = Data::new(&model);
     let x_home = frame_placement(&model, &mut data, &q_home, ee)?;
     let wall_point = x_home.translation.vector + Vector3::new(p.wall_offset, 0.0, 0.0);
-    scene.add_surface(PenaltySurface::new(
+    let surface = scene.add_surface(PenaltySurface::new(
         "skin",
         wall_point,
         -Vector3::x(),
@@ -206,7 +206,7 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
     };
     let (mut t, mut force, mut depth) = (Vec::new(), Vec::new(), Vec::new());
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
-        let c = s.surfaces[0].reading();
+        let c = s.reading(surface);
         t.push(s.time());
         force.push(c.normal_force);
         depth.push(c.penetration);

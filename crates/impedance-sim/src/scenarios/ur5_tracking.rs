@@ -228,7 +228,7 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
         },
     )?;
     let model = scene.robots[0].model.clone();
-    scene.add_surface(PenaltySurface::new(
+    let surface = scene.add_surface(PenaltySurface::new(
         "surface",
         Vector3::new(reference.surface_x, reference.center, reference.z),
         -Vector3::x(),
@@ -265,7 +265,7 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
             e_rot.push(d.pose.rotation.angle_to(&x.rotation));
         }
         fx.push(s.wrist_wrench(0).force.x);
-        fn_.push(s.surfaces[0].reading().normal_force);
+        fn_.push(s.reading(surface).normal_force);
     };
     let duration = o.duration.unwrap_or(SCENARIO.duration);
     let report = run_sim(

@@ -1,0 +1,70 @@
+//! The one interface of everything in a scene besides the robots: [`Element`].
+//!
+//! A [`crate::Scene`] holds one list of elements and steps them in insertion order through the
+//! same phases each control period: `begin_period`, then per physics substep
+//! `before_substep` (apply forces) and, after Rapier's step, `after_substep` (read impulses),
+//! then `end_period`. An element may measure a contact (`reading`, logged on
+//! `/wrench/contact`), push robot bodies (`wrench_on`, felt by the wrist sensor), hold a
+//! robot's end effector (`wrist_wrench`), or be an object other elements touch.
+
+use super::penalty::ContactReading;
+use crate::robot::SimRobot;
+use impedance_core::spatial::Wrench;
+use rapier3d_f64::prelude::*;
+use std::any::Any;
+
+/// An environment element: a surface, a base spring, a held object.
+pub trait Element: Any {
+    /// Name (the `source` of its `/wrench/contact` messages).
+    fn name(&self) -> &str;
+
+    /// Robot `index` was added to the scene (or was there when this element was added).
+    fn touch_robot(&mut self, _index: usize, _robot: &SimRobot, _world: &PhysicsWorld) {}
+
+    /// An object's collider that other elements may touch (a held object).
+    fn object_collider(&self) -> Option<ColliderHandle> {
+        None
+    }
+
+    /// Another element's object collider, to touch.
+    fn touch_object(&mut self, _collider: ColliderHandle, _world: &PhysicsWorld) {}
+
+    /// Dynamic non-robot bodies this element pushes or holds: their user forces are reset
+    /// before every substep (Rapier keeps them until they are).
+    fn pushed_bodies(&self, _out: &mut dyn FnMut(RigidBodyHandle)) {}
+
+    /// Start of a control period.
+    fn begin_period(&mut self) {}
+
+    /// Apply this element's forces for one substep.
+    fn before_substep(&mut self, _robots: &[SimRobot], _world: &mut PhysicsWorld) {}
+
+    /// Read what Rapier's substep did (`dt` \[s\] substep, solver iterations).
+    fn after_substep(&mut self, _world: &PhysicsWorld, _dt: f64, _iterations: usize) {}
+
+    /// End of a control period.
+    fn end_period(&mut self, _world: &PhysicsWorld) {}
+
+    /// The force transducer's reading of the last period, if it measures a contact.
+    fn reading(&self) -> Option<&ContactReading> {
+        None
+    }
+
+    /// The force this element put on `body` over the period's substeps and its moment about
+    /// the world origin (summed; penalty contact), if it pushes robots.
+    fn wrench_on(&self, _body: RigidBodyHandle) -> Option<Wrench> {
+        None
+    }
+
+    /// The wrench robot `robot`'s end effector exerts on this element, measured directly
+    /// (world axes, about the end effector), if it holds that robot.
+    fn wrist_wrench(&self, _robot: usize) -> Option<Wrench> {
+        None
+    }
+
+    /// For downcasting to the concrete element.
+    fn as_any(&self) -> &dyn Any;
+
+    /// For downcasting to the concrete element.
+    fn as_any_mut(&mut self) -> &mut dyn Any;
+}
