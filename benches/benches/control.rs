@@ -2,32 +2,20 @@
 //! Every iteration alternates between two configurations (no kinematics cache hit).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use impedance_benches::{gen3, ur5, GEN3_Q, GEN3_QD, UR5_Q};
+use impedance_benches::{gen3_s0, ur5, GEN3_Q, GEN3_QD, UR5_Q};
 use impedance_core::control::{
-    AdaptiveForceParams, AdaptiveForceTracking, ArmSetup, CartesianImpedance,
-    CartesianImpedanceGains, ClikGains, ControlLaw, CooperativeConfig, CooperativeImpedance,
-    DualArm, ForceReference, HoganGains, HoganImpedance, HoganReference, ImpedanceParams,
-    JointPidGains, PoseReference, RobotState, TrajectoryPoint,
+    AdaptiveForceParams, AdaptiveForceTracking, ArmSetup, ClikGains, ControlLaw, CooperativeConfig,
+    CooperativeImpedance, DualArm, ForceReference, HoganGains, HoganImpedance, HoganReference,
+    ImpedanceParams, JointPidGains, RobotState, TrajectoryPoint,
 };
 use impedance_core::spatial::{Twist, Wrench};
-use impedance_core::spring::SpatialSpring;
 use impedance_core::{frame_placement, Data, Vector6};
 use nalgebra::{Isometry3, Matrix3, Vector3};
 use std::hint::black_box;
 
 fn gen3_laws(c: &mut Criterion) {
-    let model = gen3();
-    let mut data = Data::new(&model);
+    let (model, mut data, mut s0, target) = gen3_s0();
     let ee = model.ee_frame();
-    let x0 = frame_placement(&model, &mut data, &GEN3_Q[0], ee).unwrap();
-    let target = PoseReference::from(x0 * Isometry3::translation(0.05, 0.0, 0.0));
-    let spring = SpatialSpring::diagonal(Vector3::repeat(500.0), Vector3::repeat(50.0)).unwrap();
-    let mut s0 = CartesianImpedance::new(
-        &model,
-        ee,
-        CartesianImpedanceGains::new(spring, &[0.3; 7]).unwrap(),
-    )
-    .unwrap();
     let mut g = c.benchmark_group("gen3_step");
     let mut k = 0usize;
     g.bench_function("s0_cartesian_impedance", |b| {

@@ -5,33 +5,21 @@
 //! cargo build --release -p impedance-benches --example step_count
 //! valgrind --tool=callgrind target/release/examples/step_count s0 2000
 //! ```
-use impedance_benches::{gen3, GEN3_Q, GEN3_QD};
+use impedance_benches::{gen3_s0, GEN3_Q, GEN3_QD};
 use impedance_core::control::{
-    AdaptiveForceParams, AdaptiveForceTracking, CartesianImpedance, CartesianImpedanceGains,
-    ControlLaw, ForceReference, HoganGains, HoganImpedance, HoganReference, JointPid,
-    JointPidGains, JointReference, PoseReference, RobotState,
+    AdaptiveForceParams, AdaptiveForceTracking, ControlLaw, ForceReference, HoganGains,
+    HoganImpedance, HoganReference, JointPid, JointPidGains, JointReference, RobotState,
 };
-use impedance_core::spring::SpatialSpring;
-use impedance_core::{frame_placement, Data, Vector6};
-use nalgebra::{Isometry3, Vector3};
+use impedance_core::Vector6;
+use nalgebra::Vector3;
 use std::hint::black_box;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let which = args.get(1).map_or("s0", String::as_str).to_string();
     let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(2000);
-    let model = gen3();
-    let mut data = Data::new(&model);
+    let (model, mut data, mut s0, target) = gen3_s0();
     let ee = model.ee_frame();
-    let x0 = frame_placement(&model, &mut data, &GEN3_Q[0], ee).unwrap();
-    let target = PoseReference::from(x0 * Isometry3::translation(0.05, 0.0, 0.0));
-    let spring = SpatialSpring::diagonal(Vector3::repeat(500.0), Vector3::repeat(50.0)).unwrap();
-    let mut s0 = CartesianImpedance::new(
-        &model,
-        ee,
-        CartesianImpedanceGains::new(spring, &[0.3; 7]).unwrap(),
-    )
-    .unwrap();
     let gains =
         HoganGains::with_damping_ratio(Vector6::repeat(2.0), Vector6::repeat(300.0), 1.0).unwrap();
     let mut s1 = HoganImpedance::new(&model, ee, gains).unwrap();

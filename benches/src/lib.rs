@@ -47,3 +47,29 @@ pub const UR5_Q: [[f64; 6]; 2] = [
     [0.0, -1.2, 1.5, -1.9, -1.57, 0.0],
     [0.2, -1.0, 1.3, -1.7, -1.4, 0.3],
 ];
+
+/// The Gen3 S0 step of the benches: a 500 N/m, 50 N·m/rad spring with 0.3 N·m·s/rad joint
+/// damping, towards a target 5 cm beyond the tip at `GEN3_Q[0]`. Returns model, workspace,
+/// law and reference.
+#[must_use]
+pub fn gen3_s0() -> (
+    Model,
+    impedance_core::Data,
+    impedance_core::control::CartesianImpedance,
+    impedance_core::control::PoseReference,
+) {
+    use impedance_core::control::{CartesianImpedance, CartesianImpedanceGains, PoseReference};
+    let model = gen3();
+    let mut data = impedance_core::Data::new(&model);
+    let ee = model.ee_frame();
+    let x0 = impedance_core::frame_placement(&model, &mut data, &GEN3_Q[0], ee).expect("home pose");
+    let target = PoseReference::from(x0 * nalgebra::Isometry3::translation(0.05, 0.0, 0.0));
+    let spring = impedance_core::spring::SpatialSpring::diagonal(
+        nalgebra::Vector3::repeat(500.0),
+        nalgebra::Vector3::repeat(50.0),
+    )
+    .expect("spring");
+    let gains = CartesianImpedanceGains::new(spring, &[0.3; 7]).expect("gains");
+    let s0 = CartesianImpedance::new(&model, ee, gains).expect("law");
+    (model, data, s0, target)
+}

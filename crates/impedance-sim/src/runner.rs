@@ -35,6 +35,37 @@ pub struct Observation {
     pub robots: Vec<RobotObservation>,
 }
 
+impl Observation {
+    /// An observation with room for every robot of `scene` (zero state), to be filled each
+    /// period without allocating.
+    #[must_use]
+    pub fn for_scene(scene: &Scene) -> Self {
+        let robots = scene
+            .robots
+            .iter()
+            .map(|r| RobotObservation {
+                q: vec![0.0; r.nv()],
+                qd: vec![0.0; r.nv()],
+                wrist: Wrench::default(),
+            })
+            .collect();
+        Observation {
+            t: scene.time(),
+            dt: scene.config.dt,
+            robots,
+        }
+    }
+
+    /// Read every robot's sensors from `scene` into this observation (no allocation).
+    pub fn sense(&mut self, scene: &mut Scene) {
+        self.t = scene.time();
+        for (k, r) in self.robots.iter_mut().enumerate() {
+            scene.sense(k, &mut r.q, &mut r.qd);
+            r.wrist = scene.wrist_wrench(k);
+        }
+    }
+}
+
 /// Anything that turns observations into joint torques: the core's laws (wrapped by the
 /// scenarios), Python callbacks, user code.
 pub trait Controller {
@@ -186,19 +217,7 @@ fn run_inner(
     let mut last_report = started;
     let mut interrupted = false;
     // Allocated once: the per-period path below allocates nothing of its own.
-    let mut obs = Observation {
-        t: scene.time(),
-        dt: scene.config.dt,
-        robots: scene
-            .robots
-            .iter()
-            .map(|r| RobotObservation {
-                q: vec![0.0; r.nv()],
-                qd: vec![0.0; r.nv()],
-                wrist: Wrench::default(),
-            })
-            .collect(),
-    };
+    let mut obs = Observation::for_scene(scene);
     let mut scratch: Vec<(Vec<f64>, Vec<f64>)> = scene
         .robots
         .iter()
@@ -213,11 +232,7 @@ fn run_inner(
             interrupted = true;
             break;
         }
-        obs.t = scene.time();
-        for (k, r) in obs.robots.iter_mut().enumerate() {
-            scene.sense(k, &mut r.q, &mut r.qd);
-            r.wrist = scene.wrist_wrench(k);
-        }
+        obs.sense(scene);
         for t in &mut tau {
             t.iter_mut().for_each(|x| *x = 0.0);
         }

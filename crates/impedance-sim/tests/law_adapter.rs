@@ -9,7 +9,7 @@ use impedance_core::control::{
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{frame_placement, Data};
 use impedance_sim::law::{constant, LawController};
-use impedance_sim::runner::{Controller, Observation, RobotObservation};
+use impedance_sim::runner::{Controller, Observation};
 use impedance_sim::{RobotOptions, Scene, SceneConfig};
 use nalgebra::{Isometry3, Vector3};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -59,19 +59,7 @@ fn gen3_scene() -> (Scene, Vec<f64>) {
 }
 
 fn observation(scene: &Scene) -> Observation {
-    Observation {
-        t: 0.0,
-        dt: scene.config.dt,
-        robots: scene
-            .robots
-            .iter()
-            .map(|r| RobotObservation {
-                q: vec![0.0; r.nv()],
-                qd: vec![0.0; r.nv()],
-                wrist: Default::default(),
-            })
-            .collect(),
-    }
+    Observation::for_scene(scene)
 }
 
 fn s0(scene: &Scene) -> (CartesianImpedance, Isometry3<f64>) {
@@ -98,11 +86,7 @@ fn the_control_path_allocates_nothing() {
     let mut tau = vec![vec![0.0; 7]];
     for step in 0..300 {
         let before = allocations();
-        obs.t = scene.time();
-        for (k, r) in obs.robots.iter_mut().enumerate() {
-            scene.sense(k, &mut r.q, &mut r.qd);
-            r.wrist = scene.wrist_wrench(k);
-        }
+        obs.sense(&mut scene);
         ctl.control(&obs, &mut tau).unwrap();
         scene.set_torques(0, &tau[0]).unwrap();
         let after = allocations();

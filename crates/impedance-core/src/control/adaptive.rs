@@ -18,11 +18,11 @@ use super::cartesian::{
     CartesianImpedance, CartesianImpedanceGains, CartesianOutput, PoseReference,
 };
 use super::filter::FirstOrderFilter;
-use super::law::{ControlLaw, LawOutput, Screen};
-use super::{RobotState, SafetyLimits};
+use super::guard::{Fallback, Guard};
+use super::law::{guarded_law, ControlLaw, Guarded, Screen, Step};
 use crate::control::TorqueParts;
 use crate::error::{check_dt, Error, Result};
-use crate::model::{Data, FrameId, Model};
+use crate::model::{FrameId, Model};
 use crate::spatial::{pose_from_parts, rotation_matrix};
 use crate::spring::SpatialSpring;
 use crate::{frame_jacobian, frame_placement, math, Jacobian, Matrix6, ReferenceFrame};
@@ -161,13 +161,6 @@ impl AdaptiveForceTracking {
         })
     }
 
-    /// Replace the inner loop's safety limits.
-    #[must_use]
-    pub fn with_limits(mut self, limits: SafetyLimits) -> Self {
-        self.inner = self.inner.with_limits(limits);
-        self
-    }
-
     /// Parameters.
     #[must_use]
     pub fn params(&self) -> &AdaptiveForceParams {
@@ -234,14 +227,9 @@ impl AdaptiveForceTracking {
 
     /// One step that adapts: eqs. 4–6 give the new set-point, the inner impedance pulls to it.
     #[inline]
-    fn track(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        f_d: &Vector3<f64>,
-        dt: f64,
-    ) -> Result<AdaptiveForceOutput> {
+    fn track(&mut self, step: Step<'_, '_, ForceReference>) -> Result<AdaptiveForceOutput> {
+        let (model, data, state, reference, dt) = step.parts();
+        let f_d = &reference.force;
         let nv = model.nv();
         let x_wt = frame_placement(model, data, state.q, self.frame)?;
         let hold = *self.hold.get_or_insert(x_wt);
@@ -267,9 +255,16 @@ impl AdaptiveForceTracking {
         let setpoint = pose_from_parts(&rotation_matrix(&hold), &p);
         self.last = Some((setpoint, terms));
         let reference = PoseReference::from(setpoint);
-        let inner =
-            self.inner
-                .update_with_jacobian(model, data, state, &reference, dt, Some(&self.jac))?;
+        let inner_step = Step {
+            model,
+            data,
+            state,
+            reference: &reference,
+            dt,
+        };
+        let inner = self
+            .inner
+            .update_with_jacobian(inner_step, Some(&self.jac))?;
         Ok(AdaptiveForceOutput {
             torque: inner.torque,
             terms,
@@ -279,13 +274,8 @@ impl AdaptiveForceTracking {
 
     /// One step of the inner impedance towards the last set-point, without adapting.
     #[inline]
-    fn held(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        dt: f64,
-    ) -> Result<AdaptiveForceOutput> {
+    fn held(&mut self, step: Step<'_, '_, ForceReference>) -> Result<AdaptiveForceOutput> {
+        let (model, data, state, _, dt) = step.parts();
         let (setpoint, terms) = match self.last {
             Some(l) => l,
             None => {
@@ -300,14 +290,15 @@ impl AdaptiveForceTracking {
                 )
             }
         };
-        let inner = self.inner.update_with_jacobian(
+        let reference = PoseReference::from(setpoint);
+        let inner_step = Step {
             model,
             data,
             state,
-            &PoseReference::from(setpoint),
+            reference: &reference,
             dt,
-            None,
-        )?;
+        };
+        let inner = self.inner.update_with_jacobian(inner_step, None)?;
         Ok(AdaptiveForceOutput {
             torque: inner.torque,
             terms,
@@ -361,44 +352,39 @@ impl Screen for ForceReference {
     }
 }
 
-impl LawOutput for AdaptiveForceOutput {
-    fn torques(&self) -> &[TorqueParts] {
-        core::slice::from_ref(&self.torque)
-    }
-}
-
-impl ControlLaw for AdaptiveForceTracking {
-    type Plant = Model;
+impl Guarded for AdaptiveForceTracking {
     type Reference = ForceReference;
     type Output = AdaptiveForceOutput;
-    const NAME: &'static str = "adaptive_force_tracking";
 
-    /// One step: `state.wrench.force` is the measured force the tip exerts on the environment.
-    fn update(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &ForceReference,
-        dt: f64,
-    ) -> Result<AdaptiveForceOutput> {
-        if let Some(torque) = self.inner.screen(model, data, state, reference, dt)? {
-            let inner = self.inner.rejected(torque);
-            return Ok(AdaptiveForceOutput {
-                torque: inner.torque,
-                terms: AdaptiveTerms::default(),
-                inner,
-            });
+    /// The inner impedance's guard and fallback.
+    fn guard(&mut self) -> (&mut Guard, Fallback<'_>) {
+        self.inner.guard()
+    }
+
+    fn guard_ref(&self) -> &Guard {
+        self.inner.guard_ref()
+    }
+
+    fn rejected(&self, torque: TorqueParts) -> AdaptiveForceOutput {
+        let inner = self.inner.rejected(torque);
+        AdaptiveForceOutput {
+            torque: inner.torque,
+            terms: AdaptiveTerms::default(),
+            inner,
         }
-        if reference.hold {
-            self.held(model, data, state, dt)
+    }
+
+    /// `state.wrench.force` is the measured force the tip exerts on the environment.
+    fn law(&mut self, step: Step<'_, '_, ForceReference>) -> Result<AdaptiveForceOutput> {
+        if step.reference.hold {
+            self.held(step)
         } else {
-            self.track(model, data, state, &reference.force, dt)
+            self.track(step)
         }
     }
 
     /// Restart: `G_pf = 0`, `f^f = 0`, hold pose taken again at the next update.
-    fn reset(&mut self) {
+    fn reset_law(&mut self) {
         self.g_pf = Vector3::zeros();
         let _ = self.filter.reset_to(&[0.0; 3]);
         self.hold = None;
@@ -406,3 +392,10 @@ impl ControlLaw for AdaptiveForceTracking {
         self.inner.reset();
     }
 }
+
+guarded_law!(
+    AdaptiveForceTracking,
+    ForceReference,
+    AdaptiveForceOutput,
+    "adaptive_force_tracking"
+);

@@ -2,11 +2,11 @@
 //! and joint damping, `τ = Jᵀ(q) W⁰ + g(q) − D_n q̇`.
 
 use super::guard::{Fallback, Guard};
-use super::law::{ControlLaw, LawOutput, Screen};
+use super::law::{guarded_law, pose_is_finite, twists_are_finite, Guarded, Screen, Step};
 use super::safety::SafetyLimits;
 use super::tank::{EnergyTank, TankReport};
 use super::trajectory::TrajectoryPoint;
-use super::{PoseFilter, RobotState, TorqueParts};
+use super::{PoseFilter, TorqueParts};
 use crate::algo::{ensure_kinematics, frame_pose};
 use crate::error::{Error, Result};
 use crate::model::pose::{mul3, mul3v};
@@ -89,7 +89,7 @@ impl From<TrajectoryPoint> for PoseReference {
     }
 }
 
-/// Everything [`CartesianImpedance::update`] computed.
+/// Everything one step of [`CartesianImpedance`] computed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CartesianOutput {
     /// Torque and its parts.
@@ -171,19 +171,6 @@ impl CartesianImpedance {
         Ok(c)
     }
 
-    /// Replace the safety limits.
-    #[must_use]
-    pub fn with_limits(mut self, limits: SafetyLimits) -> Self {
-        self.guard.set_limits(limits);
-        self
-    }
-
-    /// The safety limits.
-    #[must_use]
-    pub fn limits(&self) -> &SafetyLimits {
-        self.guard.limits()
-    }
-
     /// Guard stiffness changes with an energy tank.
     #[must_use]
     pub fn with_tank(mut self, tank: EnergyTank) -> Self {
@@ -220,17 +207,6 @@ impl CartesianImpedance {
     pub fn set_damping(&mut self, joint_damping: JointVector, cartesian_damping: Matrix6) {
         self.gains.joint_damping = joint_damping;
         self.gains.cartesian_damping = cartesian_damping;
-    }
-
-    /// Forget filter, tank and rate-limit history.
-    fn reset_all(&mut self) {
-        self.guard.reset();
-        if let Some(f) = &mut self.filter {
-            f.reset();
-        }
-        if let Some(t) = &mut self.tank {
-            t.reset();
-        }
     }
 
     /// Clip `X_DT` to the error bounds (position by norm, rotation by angle).
@@ -294,49 +270,31 @@ impl CartesianImpedance {
     #[inline]
     pub(crate) fn update_with_jacobian(
         &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &PoseReference,
-        dt: f64,
+        step: Step<'_, '_, PoseReference>,
         given: Option<&Jacobian>,
     ) -> Result<CartesianOutput> {
-        if let Some(torque) = self.screen(model, data, state, reference, dt)? {
+        let (guard, fallback) = self.guard();
+        if let Some(torque) = guard.screen(
+            step.model,
+            step.data,
+            step.state,
+            step.reference,
+            fallback,
+            step.dt,
+        )? {
             return Ok(self.rejected(torque));
         }
-        self.law(model, data, state, reference, dt, given)
-    }
-
-    /// The guard's input screen with this law's fallback (for S4, which screens its own
-    /// reference with the inner law's limits).
-    #[inline]
-    pub(crate) fn screen<R: Screen + ?Sized>(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &R,
-        dt: f64,
-    ) -> Result<Option<TorqueParts>> {
-        let fallback = Fallback {
-            damping: &self.gains.joint_damping,
-            gravity: self.gravity_compensation,
-        };
-        self.guard
-            .screen(model, data, state, reference, fallback, dt)
+        self.law_with(step, given)
     }
 
     /// The law itself, on screened inputs.
     #[inline]
-    fn law(
+    fn law_with(
         &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &PoseReference,
-        dt: f64,
+        step: Step<'_, '_, PoseReference>,
         given: Option<&Jacobian>,
     ) -> Result<CartesianOutput> {
+        let (model, data, state, reference, dt) = step.parts();
         let nv = model.nv();
         let d_n = self.gains.joint_damping;
         let x_wd = match &mut self.filter {
@@ -413,10 +371,7 @@ impl CartesianImpedance {
             }
             None => None,
         };
-        let fallback = Fallback {
-            damping: &d_n,
-            gravity: self.gravity_compensation,
-        };
+        let fallback = Fallback::per_joint(&d_n, self.gravity_compensation);
         self.guard
             .finish(model, data, state, fallback, &mut torque, dt);
         let e_p = p_wd - tip.p;
@@ -430,23 +385,6 @@ impl CartesianImpedance {
             tip_pose: tip.to_isometry(),
             tank,
         })
-    }
-
-    /// The output for screened-out inputs: the guard's safe torque, no law terms.
-    pub(crate) fn rejected(&self, torque: TorqueParts) -> CartesianOutput {
-        CartesianOutput {
-            torque,
-            wrench_tip: Wrench::default(),
-            wrench_world: Wrench::default(),
-            pose_error: Vector6::zeros(),
-            spring_energy: 0.0,
-            tip_pose: Isometry3::identity(),
-            tank: self.tank.map(|t| TankReport {
-                energy: t.energy(),
-                scale: 1.0,
-                ..Default::default()
-            }),
-        }
     }
 
     /// Check that the joint damping `D_n` is stable at time step `dt` for configuration `q`:
@@ -469,40 +407,60 @@ impl CartesianImpedance {
 
 impl Screen for PoseReference {
     fn is_finite(&self) -> bool {
-        self.pose
-            .translation
-            .vector
-            .iter()
-            .chain(self.pose.rotation.coords.iter())
-            .chain(self.twist.to_vector6().iter())
-            .all(|x| x.is_finite())
+        pose_is_finite(&self.pose) && twists_are_finite(&[&self.twist])
     }
 }
 
-impl LawOutput for CartesianOutput {
-    fn torques(&self) -> &[TorqueParts] {
-        core::slice::from_ref(&self.torque)
-    }
-}
-
-impl ControlLaw for CartesianImpedance {
-    type Plant = Model;
+impl Guarded for CartesianImpedance {
     type Reference = PoseReference;
     type Output = CartesianOutput;
-    const NAME: &'static str = "cartesian_impedance";
 
-    fn update(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &PoseReference,
-        dt: f64,
-    ) -> Result<CartesianOutput> {
-        self.update_with_jacobian(model, data, state, reference, dt, None)
+    fn guard(&mut self) -> (&mut Guard, Fallback<'_>) {
+        (
+            &mut self.guard,
+            Fallback::per_joint(&self.gains.joint_damping, self.gravity_compensation),
+        )
     }
 
-    fn reset(&mut self) {
-        self.reset_all();
+    fn guard_ref(&self) -> &Guard {
+        &self.guard
+    }
+
+    fn rejected(&self, torque: TorqueParts) -> CartesianOutput {
+        CartesianOutput {
+            torque,
+            wrench_tip: Wrench::default(),
+            wrench_world: Wrench::default(),
+            pose_error: Vector6::zeros(),
+            spring_energy: 0.0,
+            tip_pose: Isometry3::identity(),
+            tank: self.tank.map(|t| TankReport {
+                energy: t.energy(),
+                scale: 1.0,
+                ..Default::default()
+            }),
+        }
+    }
+
+    fn law(&mut self, step: Step<'_, '_, PoseReference>) -> Result<CartesianOutput> {
+        self.law_with(step, None)
+    }
+
+    /// Forget filter, tank and rate-limit history.
+    fn reset_law(&mut self) {
+        self.guard.reset();
+        if let Some(f) = &mut self.filter {
+            f.reset();
+        }
+        if let Some(t) = &mut self.tank {
+            t.reset();
+        }
     }
 }
+
+guarded_law!(
+    CartesianImpedance,
+    PoseReference,
+    CartesianOutput,
+    "cartesian_impedance"
+);

@@ -5,12 +5,12 @@
 //! filter it is S2's baseline, "PID + GC" on the IK of the reference.
 
 use super::admittance::AdmittanceFilter;
+use super::guard::{Fallback, Guard};
 use super::ik::{ik_3dof, Elbow};
-use super::law::{ControlLaw, JointReference, LawOutput};
+use super::law::{guarded_law, ControlLaw, Guarded, JointReference, Step};
 use super::pid::{JointPid, PidOutput};
-use super::{RobotState, SafetyLimits, TorqueParts};
+use super::TorqueParts;
 use crate::error::{Error, Result};
-use crate::model::{Data, Model};
 use nalgebra::Vector3;
 
 /// The inverse kinematics of [`AdmittanceControl`]: S2's closed form for its 3-DOF arm.
@@ -76,13 +76,6 @@ impl AdmittanceControl {
         })
     }
 
-    /// Replace the inner PID's safety limits.
-    #[must_use]
-    pub fn with_limits(mut self, limits: SafetyLimits) -> Self {
-        self.pid = self.pid.with_limits(limits);
-        self
-    }
-
     /// `true` with the admittance outer loop (C-IC), `false` for PID + GC.
     #[must_use]
     pub fn has_admittance(&self) -> bool {
@@ -90,41 +83,33 @@ impl AdmittanceControl {
     }
 }
 
-impl LawOutput for AdmittanceOutput {
-    fn torques(&self) -> &[TorqueParts] {
-        core::slice::from_ref(&self.pid.torque)
-    }
-}
-
-impl ControlLaw for AdmittanceControl {
-    type Plant = Model;
+impl Guarded for AdmittanceControl {
     /// The reference tip position \[m\] (world axes).
     type Reference = Vector3<f64>;
     type Output = AdmittanceOutput;
-    const NAME: &'static str = "admittance_control";
 
-    /// One step: `state.wrench.force` is the force the tip exerts on the environment; the
-    /// admittance is driven by its negative, the force acting on the robot.
-    fn update(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &Vector3<f64>,
-        dt: f64,
-    ) -> Result<AdmittanceOutput> {
-        if let Some(torque) = self.pid.screen(model, data, state, reference, dt)? {
-            let pid = PidOutput {
-                torque,
-                error: crate::JointVector::zeros(),
-                integral: crate::JointVector::zeros(),
-            };
-            return Ok(AdmittanceOutput {
-                pid,
-                displacement: Vector3::zeros(),
-                commanded: *reference,
-            });
+    /// The inner PID's guard and fallback.
+    fn guard(&mut self) -> (&mut Guard, Fallback<'_>) {
+        self.pid.guard()
+    }
+
+    fn guard_ref(&self) -> &Guard {
+        self.pid.guard_ref()
+    }
+
+    fn rejected(&self, torque: TorqueParts) -> AdmittanceOutput {
+        let pid = self.pid.rejected(torque);
+        AdmittanceOutput {
+            pid,
+            displacement: Vector3::zeros(),
+            commanded: Vector3::zeros(),
         }
+    }
+
+    /// `state.wrench.force` is the force the tip exerts on the environment; the admittance is
+    /// driven by its negative, the force acting on the robot.
+    fn law(&mut self, step: Step<'_, '_, Vector3<f64>>) -> Result<AdmittanceOutput> {
+        let (model, data, state, reference, dt) = step.parts();
         let mut commanded = *reference;
         let mut displacement = Vector3::zeros();
         if let Some(a) = &mut self.admittance {
@@ -151,7 +136,7 @@ impl ControlLaw for AdmittanceControl {
     }
 
     /// Filter at rest, PID integral cleared, no previous `q_d`.
-    fn reset(&mut self) {
+    fn reset_law(&mut self) {
         if let Some(a) = &mut self.admittance {
             a.reset();
         }
@@ -159,3 +144,10 @@ impl ControlLaw for AdmittanceControl {
         self.q_prev = None;
     }
 }
+
+guarded_law!(
+    AdmittanceControl,
+    Vector3<f64>,
+    AdmittanceOutput,
+    "admittance_control"
+);

@@ -10,7 +10,10 @@
 
 use super::clik::{Clik, ClikGains};
 use super::grasp::{decompose, end_effector_motion, Decomposition};
-use super::law::{ControlLaw, DualArm, JointReference, LawOutput, Screen};
+use super::law::{
+    pose_is_finite, twists_are_finite, ControlLaw, DualArm, Guarded, JointReference, LawOutput,
+    Screen,
+};
 use super::object_impedance::{ExternalImpedance, ImpedanceParams, InternalImpedance};
 use super::pid::{JointPid, JointPidGains};
 use super::trajectory::TrajectoryPoint;
@@ -172,10 +175,15 @@ impl CooperativeImpedance {
         check_dt(dt)?;
         let mut rejected = [None, None];
         for k in 0..2 {
-            rejected[k] =
-                self.arms[k]
-                    .pid
-                    .screen(&model.arms[k], &mut data[k], &states[k], reference, dt)?;
+            let (guard, fallback) = self.arms[k].pid.guard();
+            rejected[k] = guard.screen(
+                &model.arms[k],
+                &mut data[k],
+                &states[k],
+                reference,
+                fallback,
+                dt,
+            )?;
         }
         if rejected.iter().all(Option::is_none) {
             return Ok(None);
@@ -187,13 +195,11 @@ impl CooperativeImpedance {
         for k in 0..2 {
             torques[k] = match rejected[k] {
                 Some(t) => t,
-                None => self.arms[k].pid.reject(
-                    "the other arm's input",
-                    &model.arms[k],
-                    &mut data[k],
-                    &states[k],
-                    dt,
-                )?,
+                None => {
+                    let (guard, fallback) = self.arms[k].pid.guard();
+                    let what = "the other arm's input";
+                    guard.reject(what, &model.arms[k], &mut data[k], &states[k], fallback, dt)?
+                }
             };
         }
         Ok(Some(torques))
@@ -317,14 +323,7 @@ impl CooperativeImpedance {
 
 impl Screen for TrajectoryPoint {
     fn is_finite(&self) -> bool {
-        self.pose
-            .translation
-            .vector
-            .iter()
-            .chain(self.pose.rotation.coords.iter())
-            .chain(self.twist.to_vector6().iter())
-            .chain(self.acceleration.to_vector6().iter())
-            .all(|x| x.is_finite())
+        pose_is_finite(&self.pose) && twists_are_finite(&[&self.twist, &self.acceleration])
     }
 }
 

@@ -19,13 +19,47 @@ use crate::error::{check_dt, check_len, Error, Result};
 use crate::model::{Data, Model};
 use crate::{gravity, JointVector};
 
+/// The joint damping of a fallback [N·m·s/rad].
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Damping<'a> {
+    /// Per joint.
+    PerJoint(&'a JointVector),
+    /// The same on every joint.
+    Uniform(f64),
+}
+
 /// What a law falls back to when its inputs or its result are not finite.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Fallback<'a> {
-    /// Joint damping of the fallback [N·m·s/rad].
-    pub damping: &'a JointVector,
+    /// Joint damping of the fallback.
+    pub damping: Damping<'a>,
     /// Add gravity compensation `g(q)`.
     pub gravity: bool,
+}
+
+impl<'a> Fallback<'a> {
+    /// `g(q) − D q̇` (with `gravity`) or `−D q̇`, `D` per joint.
+    pub(crate) fn per_joint(damping: &'a JointVector, gravity: bool) -> Self {
+        Fallback {
+            damping: Damping::PerJoint(damping),
+            gravity,
+        }
+    }
+
+    /// The same with one damping on every joint.
+    pub(crate) fn uniform(damping: f64, gravity: bool) -> Self {
+        Fallback {
+            damping: Damping::Uniform(damping),
+            gravity,
+        }
+    }
+
+    fn damping(&self, i: usize) -> f64 {
+        match self.damping {
+            Damping::PerJoint(d) => d[i],
+            Damping::Uniform(d) => d,
+        }
+    }
 }
 
 /// A law's safety limits and the safety layer's memory.
@@ -179,7 +213,7 @@ fn fallback_torque(
         }
         for i in 0..nv {
             let gi = g.map_or(0.0, |g| g[i]);
-            tau[i] = gi - fallback.damping[i] * qd[i];
+            tau[i] = gi - fallback.damping(i) * qd[i];
         }
     }
     if !tau.iter().all(|x| x.is_finite()) {

@@ -14,14 +14,14 @@
 use super::dls::damped_pseudo_inverse;
 use super::gains::{check_gains, GainReport};
 use super::guard::{Fallback, Guard};
-use super::law::{ControlLaw, LawOutput, Screen};
+use super::law::{guarded_law, pose_is_finite, twists_are_finite, Guarded, Screen, Step};
 use super::safety::SafetyLimits;
 use super::tank::{EnergyTank, TankReport};
 use super::trajectory::TrajectoryPoint;
-use super::{RobotState, TorqueParts};
+use super::TorqueParts;
 use crate::algo::crba_into_data;
 use crate::error::{Error, Result};
-use crate::model::{Data, FrameId, Model};
+use crate::model::{FrameId, Model};
 use crate::spatial::{log_so3, rotation_matrix, Twist, Wrench};
 use crate::{
     coriolis, frame_jacobian, frame_jacobian_dot_times_v, frame_placement, gravity, Jacobian,
@@ -123,7 +123,7 @@ impl HoganReference {
     }
 }
 
-/// Everything [`HoganImpedance::update`] computed.
+/// Everything one step of [`HoganImpedance`] computed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HoganOutput {
     /// Torque and its parts (stiffness: `M J# M_d⁻¹ K_d e`; damping: `M J# M_d⁻¹ B_d ė`;
@@ -205,19 +205,6 @@ impl HoganImpedance {
         Self::new(model, frame, gains)
     }
 
-    /// Replace the safety limits.
-    #[must_use]
-    pub fn with_limits(mut self, limits: SafetyLimits) -> Self {
-        self.guard.set_limits(limits);
-        self
-    }
-
-    /// The safety limits.
-    #[must_use]
-    pub fn limits(&self) -> &SafetyLimits {
-        self.guard.limits()
-    }
-
     /// Pseudo-inverse damping: threshold on σ_min and maximal λ; null-space damping of
     /// redundant joints [N·m·s/rad].
     ///
@@ -256,16 +243,9 @@ impl HoganImpedance {
 
     /// The law on screened inputs.
     #[inline]
-    fn law(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &HoganReference,
-        dt: f64,
-    ) -> Result<HoganOutput> {
+    fn law_step(&mut self, step: Step<'_, '_, HoganReference>) -> Result<HoganOutput> {
+        let (model, data, state, reference, dt) = step.parts();
         let nv = model.nv();
-        let d_null = JointVector::repeat(self.nullspace_damping);
         let mut torque = TorqueParts::zeros(nv);
         let x = frame_placement(model, data, state.q, self.frame)?;
         frame_jacobian(
@@ -358,10 +338,7 @@ impl HoganImpedance {
             &f_d,
             &f_e,
         );
-        let fallback = Fallback {
-            damping: &d_null,
-            gravity: true,
-        };
+        let fallback = Fallback::uniform(self.nullspace_damping, true);
         self.guard
             .finish(model, data, state, fallback, &mut torque, dt);
         Ok(HoganOutput {
@@ -379,67 +356,56 @@ impl HoganImpedance {
 
 impl Screen for HoganReference {
     fn is_finite(&self) -> bool {
-        self.pose
-            .translation
-            .vector
-            .iter()
-            .chain(self.pose.rotation.coords.iter())
-            .chain(self.twist.to_vector6().iter())
-            .chain(self.acceleration.to_vector6().iter())
-            .chain(self.force.to_vector6().iter())
-            .all(|x| x.is_finite())
+        pose_is_finite(&self.pose)
+            && twists_are_finite(&[&self.twist, &self.acceleration])
+            && self.force.to_vector6().iter().all(|x| x.is_finite())
     }
 }
 
-impl LawOutput for HoganOutput {
-    fn torques(&self) -> &[TorqueParts] {
-        core::slice::from_ref(&self.torque)
-    }
-}
-
-impl ControlLaw for HoganImpedance {
-    type Plant = Model;
+impl Guarded for HoganImpedance {
     type Reference = HoganReference;
     type Output = HoganOutput;
-    const NAME: &'static str = "hogan_impedance";
 
-    /// One control step (errors also for a singular `J Jᵀ` without damping).
-    fn update(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &HoganReference,
-        dt: f64,
-    ) -> Result<HoganOutput> {
-        let d_null = JointVector::repeat(self.nullspace_damping);
-        let fallback = Fallback {
-            damping: &d_null,
-            gravity: true,
-        };
-        if let Some(torque) = self
-            .guard
-            .screen(model, data, state, reference, fallback, dt)?
-        {
-            return Ok(HoganOutput {
-                torque,
-                task_acceleration: Vector6::zeros(),
-                pose_error: Vector6::zeros(),
-                velocity_error: Vector6::zeros(),
-                damping: 0.0,
-                min_singular_value: 0.0,
-                tip_pose: Isometry3::identity(),
-                tank: None,
-            });
+    fn guard(&mut self) -> (&mut Guard, Fallback<'_>) {
+        (
+            &mut self.guard,
+            Fallback::uniform(self.nullspace_damping, true),
+        )
+    }
+
+    fn guard_ref(&self) -> &Guard {
+        &self.guard
+    }
+
+    fn rejected(&self, torque: TorqueParts) -> HoganOutput {
+        HoganOutput {
+            torque,
+            task_acceleration: Vector6::zeros(),
+            pose_error: Vector6::zeros(),
+            velocity_error: Vector6::zeros(),
+            damping: 0.0,
+            min_singular_value: 0.0,
+            tip_pose: Isometry3::identity(),
+            tank: None,
         }
-        self.law(model, data, state, reference, dt)
+    }
+
+    fn law(&mut self, step: Step<'_, '_, HoganReference>) -> Result<HoganOutput> {
+        self.law_step(step)
     }
 
     /// Forget rate-limit history and refill the tank.
-    fn reset(&mut self) {
+    fn reset_law(&mut self) {
         self.guard.reset();
         if let Some(t) = &mut self.tank {
             t.reset();
         }
     }
 }
+
+guarded_law!(
+    HoganImpedance,
+    HoganReference,
+    HoganOutput,
+    "hogan_impedance"
+);

@@ -6,10 +6,13 @@
 //! the plant's model and workspace, the measured state, the law's reference and `dt`. Every
 //! law goes through the same [`Guard`](super::Guard): one input screen and one finish.
 
+use super::guard::{Fallback, Guard};
 use super::output::{RobotState, TorqueParts};
 use crate::error::{Error, Result};
 use crate::model::{Data, Model};
+use crate::spatial::Twist;
 use crate::JointVector;
+use nalgebra::Isometry3;
 
 /// What a law drives: one arm ([`Model`]) or the two arms of paper S3 ([`DualArm`]).
 pub trait Plant {
@@ -104,6 +107,22 @@ pub trait Screen {
     }
 }
 
+/// `true` if every number of `pose` is finite.
+pub(crate) fn pose_is_finite(pose: &Isometry3<f64>) -> bool {
+    pose.translation
+        .vector
+        .iter()
+        .chain(pose.rotation.coords.iter())
+        .all(|x| x.is_finite())
+}
+
+/// `true` if every twist (or acceleration) is finite.
+pub(crate) fn twists_are_finite(twists: &[&Twist]) -> bool {
+    twists
+        .iter()
+        .all(|t| t.to_vector6().iter().all(|x| x.is_finite()))
+}
+
 impl Screen for f64 {
     fn is_finite(&self) -> bool {
         f64::is_finite(*self)
@@ -127,6 +146,135 @@ impl LawOutput for TorqueParts {
         core::slice::from_ref(self)
     }
 }
+
+/// `LawOutput` for the outputs of single-arm laws, from the path to their torque parts.
+macro_rules! single_arm_outputs {
+    ($($ty:ty => $($field:ident).+;)*) => {
+        $(impl LawOutput for $ty {
+            fn torques(&self) -> &[TorqueParts] {
+                core::slice::from_ref(&self.$($field).+)
+            }
+        })*
+    };
+}
+
+single_arm_outputs! {
+    super::CartesianOutput => torque;
+    super::HoganOutput => torque;
+    super::PidOutput => torque;
+    super::AdaptiveForceOutput => torque;
+    super::NullspaceOutput => torque;
+    super::AdmittanceOutput => pid.torque;
+}
+
+/// The inputs of one step on one arm.
+pub(crate) struct Step<'a, 'b, R> {
+    pub model: &'a Model,
+    pub data: &'a mut Data,
+    pub state: &'a RobotState<'b>,
+    pub reference: &'a R,
+    pub dt: f64,
+}
+
+impl<'a, 'b, R> Step<'a, 'b, R> {
+    /// `(model, data, state, reference, dt)`.
+    pub(crate) fn parts(self) -> (&'a Model, &'a mut Data, &'a RobotState<'b>, &'a R, f64) {
+        (self.model, self.data, self.state, self.reference, self.dt)
+    }
+}
+
+/// What a single-arm law gives the one guarded step ([`guarded_step`]); [`guarded_law!`]
+/// turns it into the law's [`ControlLaw`] implementation.
+pub(crate) trait Guarded {
+    /// As [`ControlLaw::Reference`].
+    type Reference: Screen;
+    /// As [`ControlLaw::Output`].
+    type Output: LawOutput;
+    /// The law's guard and what it falls back to.
+    fn guard(&mut self) -> (&mut Guard, Fallback<'_>);
+    /// The law's guard.
+    fn guard_ref(&self) -> &Guard;
+    /// The output for screened-out inputs: the guard's safe torque, no law terms.
+    fn rejected(&self, torque: TorqueParts) -> Self::Output;
+    /// The law on screened inputs (it ends in [`Guard::finish`]).
+    fn law(&mut self, step: Step<'_, '_, Self::Reference>) -> Result<Self::Output>;
+    /// As [`ControlLaw::reset`].
+    fn reset_law(&mut self);
+}
+
+/// Screen, then run the law or return its safe output: the one shape of every single-arm step.
+#[inline]
+pub(crate) fn guarded_step<L: Guarded>(
+    law: &mut L,
+    step: Step<'_, '_, L::Reference>,
+) -> Result<L::Output> {
+    let (guard, fallback) = law.guard();
+    if let Some(torque) = guard.screen(
+        step.model,
+        step.data,
+        step.state,
+        step.reference,
+        fallback,
+        step.dt,
+    )? {
+        return Ok(law.rejected(torque));
+    }
+    law.law(step)
+}
+
+/// `impl ControlLaw` for a single-arm [`Guarded`] law (with the same reference and output
+/// types) named `$name`, and its `with_limits` and `limits`.
+macro_rules! guarded_law {
+    ($ty:ty, $reference:ty, $output:ty, $name:literal) => {
+        impl $crate::control::ControlLaw for $ty {
+            type Plant = $crate::Model;
+            type Reference = $reference;
+            type Output = $output;
+            const NAME: &'static str = $name;
+
+            #[inline]
+            fn update(
+                &mut self,
+                model: &$crate::Model,
+                data: &mut $crate::Data,
+                state: &$crate::control::RobotState<'_>,
+                reference: &Self::Reference,
+                dt: f64,
+            ) -> $crate::Result<Self::Output> {
+                let step = $crate::control::law::Step {
+                    model,
+                    data,
+                    state,
+                    reference,
+                    dt,
+                };
+                $crate::control::law::guarded_step(self, step)
+            }
+
+            fn reset(&mut self) {
+                $crate::control::law::Guarded::reset_law(self);
+            }
+        }
+
+        impl $ty {
+            /// Replace the safety limits.
+            #[must_use]
+            pub fn with_limits(mut self, limits: $crate::control::SafetyLimits) -> Self {
+                $crate::control::law::Guarded::guard(&mut self)
+                    .0
+                    .set_limits(limits);
+                self
+            }
+
+            /// The safety limits.
+            #[must_use]
+            pub fn limits(&self) -> &$crate::control::SafetyLimits {
+                $crate::control::law::Guarded::guard_ref(self).limits()
+            }
+        }
+    };
+}
+pub(crate) use guarded_law;
 
 /// The one interface of every control law.
 ///

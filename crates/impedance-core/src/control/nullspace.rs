@@ -8,8 +8,8 @@
 //! gravity) on non-finite inputs, and its default limits are the model's effort limits.
 
 use super::guard::{Fallback, Guard};
-use super::law::{ControlLaw, JointReference, LawOutput};
-use super::{RobotState, SafetyLimits, TorqueParts};
+use super::law::{guarded_law, Guarded, JointReference, Step};
+use super::{SafetyLimits, TorqueParts};
 use crate::algo::crba_into_data;
 use crate::algo::linalg::{cholesky, solve_lower, solve_upper_transposed, Chol6};
 use crate::error::{check_len, Error, Result};
@@ -153,19 +153,6 @@ impl NullspacePosture {
         })
     }
 
-    /// Replace the safety limits.
-    #[must_use]
-    pub fn with_limits(mut self, limits: SafetyLimits) -> Self {
-        self.guard.set_limits(limits);
-        self
-    }
-
-    /// The safety limits.
-    #[must_use]
-    pub fn limits(&self) -> &SafetyLimits {
-        self.guard.limits()
-    }
-
     /// `K_n` [N·m/rad], `nv` entries.
     #[must_use]
     pub fn stiffness(&self) -> &[f64] {
@@ -196,40 +183,29 @@ impl NullspacePosture {
     }
 }
 
-impl LawOutput for NullspaceOutput {
-    fn torques(&self) -> &[TorqueParts] {
-        core::slice::from_ref(&self.torque)
-    }
-}
-
-impl ControlLaw for NullspacePosture {
-    type Plant = Model;
+impl Guarded for NullspacePosture {
     type Reference = JointReference;
     type Output = NullspaceOutput;
-    const NAME: &'static str = "nullspace_posture";
 
-    /// The projected posture torque towards the posture `q_n`, `q̇_n` of `reference`.
-    fn update(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &JointReference,
-        dt: f64,
-    ) -> Result<NullspaceOutput> {
-        let fallback = Fallback {
-            damping: &self.damping,
-            gravity: false,
-        };
-        if let Some(torque) = self
-            .guard
-            .screen(model, data, state, reference, fallback, dt)?
-        {
-            return Ok(NullspaceOutput {
-                torque,
-                raw: JointVector::zeros(),
-            });
+    /// An add-on falls back to `−D_n q̇`, no gravity.
+    fn guard(&mut self) -> (&mut Guard, Fallback<'_>) {
+        (&mut self.guard, Fallback::per_joint(&self.damping, false))
+    }
+
+    fn guard_ref(&self) -> &Guard {
+        &self.guard
+    }
+
+    fn rejected(&self, torque: TorqueParts) -> NullspaceOutput {
+        NullspaceOutput {
+            torque,
+            raw: JointVector::zeros(),
         }
+    }
+
+    /// The projected posture torque towards the posture `q_n`, `q̇_n` of the reference.
+    fn law(&mut self, step: Step<'_, '_, JointReference>) -> Result<NullspaceOutput> {
+        let (model, data, state, reference, dt) = step.parts();
         let nv = model.nv();
         let (mut spring, mut damper) = (JointVector::zeros(), JointVector::zeros());
         for i in 0..nv {
@@ -240,6 +216,7 @@ impl ControlLaw for NullspacePosture {
         let mut torque = TorqueParts::zeros(nv);
         torque.stiffness = projector.apply(&spring);
         torque.damping = projector.apply(&damper);
+        let fallback = Fallback::per_joint(&self.damping, false);
         self.guard
             .finish(model, data, state, fallback, &mut torque, dt);
         Ok(NullspaceOutput {
@@ -249,7 +226,14 @@ impl ControlLaw for NullspacePosture {
     }
 
     /// Forget the rate-limit history.
-    fn reset(&mut self) {
+    fn reset_law(&mut self) {
         self.guard.reset();
     }
 }
+
+guarded_law!(
+    NullspacePosture,
+    JointReference,
+    NullspaceOutput,
+    "nullspace_posture"
+);

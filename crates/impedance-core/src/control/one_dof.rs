@@ -2,16 +2,14 @@
 //! `F_c = K_c (X_d − X_m) − D_c Ẋ_m`, and the seeded random disturbance it is tested with.
 
 use super::guard::{Fallback, Guard};
-use super::law::ControlLaw;
-use super::{RobotState, SafetyLimits, TorqueParts};
+use super::law::{guarded_law, Guarded, Step};
+use super::{SafetyLimits, TorqueParts};
 use crate::error::{check_dt, Error, Result};
-use crate::model::{Data, Model};
 use crate::random::SplitMix64;
-use crate::JointVector;
 
 /// The 1-DOF impedance law.
 ///
-/// As a [`ControlLaw`] it drives a one-joint model: the reference is `X_d` \[m\], the state's
+/// As a [`ControlLaw`](super::ControlLaw) it drives a one-joint model: the reference is `X_d` \[m\], the state's
 /// `q[0]`, `qd[0]` are `X_m`, `Ẋ_m`, and the output's `stiffness` and `damping` parts are
 /// `K_c (X_d − X_m)` and `−D_c Ẋ_m` (no gravity compensation: S0's example has none).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,13 +54,6 @@ impl OneDofImpedance {
         Self::new(k_c, 2.0 * crate::math::sqrt(k_c * m))
     }
 
-    /// Replace the safety limits (default: none, for one joint).
-    #[must_use]
-    pub fn with_limits(mut self, limits: SafetyLimits) -> Self {
-        self.guard.set_limits(limits);
-        self
-    }
-
     /// `F_c = K_c (x_d − x_m) − D_c ẋ_m` \[N\]; non-finite inputs give 0 N.
     #[must_use]
     pub fn force(&self, x_d: f64, x_m: f64, v_m: f64) -> f64 {
@@ -75,46 +66,42 @@ impl OneDofImpedance {
     }
 }
 
-impl ControlLaw for OneDofImpedance {
-    type Plant = Model;
+impl Guarded for OneDofImpedance {
+    /// The set-point `X_d` \[m\].
     type Reference = f64;
     type Output = TorqueParts;
-    const NAME: &'static str = "one_dof_impedance";
 
-    /// One step towards the set-point `X_d` = `reference` \[m\].
-    fn update(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &f64,
-        dt: f64,
-    ) -> Result<TorqueParts> {
-        let mut damping = JointVector::zeros();
-        damping[0] = self.d_c;
-        let fallback = Fallback {
-            damping: &damping,
-            gravity: false,
-        };
-        if let Some(torque) = self
-            .guard
-            .screen(model, data, state, reference, fallback, dt)?
-        {
-            return Ok(torque);
-        }
+    /// Falls back to `−D_c Ẋ_m` (no gravity compensation in S0's example).
+    fn guard(&mut self) -> (&mut Guard, Fallback<'_>) {
+        (&mut self.guard, Fallback::uniform(self.d_c, false))
+    }
+
+    fn guard_ref(&self) -> &Guard {
+        &self.guard
+    }
+
+    fn rejected(&self, torque: TorqueParts) -> TorqueParts {
+        torque
+    }
+
+    fn law(&mut self, step: Step<'_, '_, f64>) -> Result<TorqueParts> {
+        let (model, data, state, reference, dt) = step.parts();
         let mut torque = TorqueParts::zeros(model.nv());
         torque.stiffness[0] = self.k_c * (reference - state.q[0]);
         torque.damping[0] = -(self.d_c * state.qd[0]);
+        let fallback = Fallback::uniform(self.d_c, false);
         self.guard
             .finish(model, data, state, fallback, &mut torque, dt);
         Ok(torque)
     }
 
     /// Forget the rate-limit history.
-    fn reset(&mut self) {
+    fn reset_law(&mut self) {
         self.guard.reset();
     }
 }
+
+guarded_law!(OneDofImpedance, f64, TorqueParts, "one_dof_impedance");
 
 /// A seeded, band-limited random force: Gaussian samples of standard deviation `std` \[N\],
 /// each held for `hold` \[s\] (MATLAB's Random Number block feeding a zero-order hold).

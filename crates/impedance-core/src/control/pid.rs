@@ -2,11 +2,11 @@
 //! `τ = K_P (q_d − q) + K_I ∫(q_d − q) dt + K_D (q̇_d − q̇) + g(q)`.
 
 use super::guard::{Fallback, Guard};
-use super::law::{ControlLaw, JointReference, LawOutput};
+use super::law::{guarded_law, Guarded, JointReference, Step};
 use super::safety::SafetyLimits;
-use super::{RobotState, TorqueParts};
+use super::TorqueParts;
 use crate::error::{check_len, Error, Result};
-use crate::model::{Data, Model};
+use crate::model::Model;
 use crate::{gravity, JointVector, MAX_NV};
 
 /// Gains of [`JointPid`], one entry per joint.
@@ -122,7 +122,7 @@ impl JointPidGains {
     }
 }
 
-/// Output of [`JointPid::update`]: `stiffness` = P, `damping` = D, `feedforward` = I,
+/// Output of a [`JointPid`] step: `stiffness` = P, `damping` = D, `feedforward` = I,
 /// `gravity` = g(q).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PidOutput {
@@ -164,76 +164,20 @@ impl JointPid {
         })
     }
 
-    /// Replace the safety limits.
-    #[must_use]
-    pub fn with_limits(mut self, limits: SafetyLimits) -> Self {
-        self.guard.set_limits(limits);
-        self
-    }
-
-    /// The safety limits.
-    #[must_use]
-    pub fn limits(&self) -> &SafetyLimits {
-        self.guard.limits()
-    }
-
     /// Gains.
     #[must_use]
     pub fn gains(&self) -> &JointPidGains {
         &self.gains
     }
 
-    /// Its fallback on non-finite inputs: gravity plus the derivative gain as damping.
-    fn fallback(gains: &JointPidGains) -> Fallback<'_> {
-        Fallback {
-            damping: &gains.kd,
-            gravity: true,
-        }
-    }
-
-    /// The guard's screen with this law's fallback (for S3, which drives two PIDs).
-    #[inline]
-    pub(crate) fn screen<R: super::law::Screen + ?Sized>(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &R,
-        dt: f64,
-    ) -> Result<Option<TorqueParts>> {
-        self.guard.screen(
-            model,
-            data,
-            state,
-            reference,
-            Self::fallback(&self.gains),
-            dt,
-        )
-    }
-
-    /// The guard's safe torque for a non-finite input `what` (or the error, by policy).
-    pub(crate) fn reject(
-        &mut self,
-        what: &'static str,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        dt: f64,
-    ) -> Result<TorqueParts> {
-        self.guard
-            .reject(what, model, data, state, Self::fallback(&self.gains), dt)
-    }
-
     /// The law on screened inputs (`q_d`, `q̇_d` of the reference).
+    ///
+    /// Anti-windup: the integral stops growing on a joint whose last torque was saturated in
+    /// the direction the error pushes (conditional integration), and `|K_I ∫e|` is clamped to
+    /// `integral_limit`.
     #[inline]
-    fn law(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &JointReference,
-        dt: f64,
-    ) -> Result<PidOutput> {
+    fn law_step(&mut self, step: Step<'_, '_, JointReference>) -> Result<PidOutput> {
+        let (model, data, state, reference, dt) = step.parts();
         let nv = model.nv();
         let (q_d, qd_d) = (&reference.q, &reference.qd);
         let g = &self.gains;
@@ -263,8 +207,14 @@ impl JointPid {
             let grav = gravity(model, data, state.q)?;
             torque.gravity.as_mut_slice()[..nv].copy_from_slice(grav);
         }
-        self.guard
-            .finish(model, data, state, Self::fallback(g), &mut torque, dt);
+        self.guard.finish(
+            model,
+            data,
+            state,
+            Fallback::per_joint(&g.kd, true),
+            &mut torque,
+            dt,
+        );
         let requested = torque.requested();
         for i in 0..nv {
             let diff = requested[i] - torque.total[i];
@@ -282,52 +232,37 @@ impl JointPid {
     }
 }
 
-impl LawOutput for PidOutput {
-    fn torques(&self) -> &[TorqueParts] {
-        core::slice::from_ref(&self.torque)
-    }
-}
-
-impl ControlLaw for JointPid {
-    type Plant = Model;
+impl Guarded for JointPid {
     type Reference = JointReference;
     type Output = PidOutput;
-    const NAME: &'static str = "joint_pid";
 
-    /// One step towards `q_d`, `q̇_d`.
-    ///
-    /// Anti-windup: the integral stops growing on a joint whose last torque was saturated in
-    /// the direction the error pushes (conditional integration), and `|K_I ∫e|` is clamped to
-    /// `integral_limit`.
-    fn update(
-        &mut self,
-        model: &Model,
-        data: &mut Data,
-        state: &RobotState<'_>,
-        reference: &JointReference,
-        dt: f64,
-    ) -> Result<PidOutput> {
-        if let Some(torque) = self.guard.screen(
-            model,
-            data,
-            state,
-            reference,
-            Self::fallback(&self.gains),
-            dt,
-        )? {
-            return Ok(PidOutput {
-                torque,
-                error: JointVector::zeros(),
-                integral: self.integral,
-            });
+    /// Falls back to gravity plus the derivative gain as damping.
+    fn guard(&mut self) -> (&mut Guard, Fallback<'_>) {
+        (&mut self.guard, Fallback::per_joint(&self.gains.kd, true))
+    }
+
+    fn guard_ref(&self) -> &Guard {
+        &self.guard
+    }
+
+    fn rejected(&self, torque: TorqueParts) -> PidOutput {
+        PidOutput {
+            torque,
+            error: JointVector::zeros(),
+            integral: self.integral,
         }
-        self.law(model, data, state, reference, dt)
+    }
+
+    fn law(&mut self, step: Step<'_, '_, JointReference>) -> Result<PidOutput> {
+        self.law_step(step)
     }
 
     /// Clear the integral and the rate-limit history.
-    fn reset(&mut self) {
+    fn reset_law(&mut self) {
         self.integral = JointVector::zeros();
         self.saturated_sign = JointVector::zeros();
         self.guard.reset();
     }
 }
+
+guarded_law!(JointPid, JointReference, PidOutput, "joint_pid");

@@ -168,43 +168,35 @@ struct Outcome {
     z_drift: f64,
 }
 
-fn one_run(p: &Params, o: &ScenarioOptions, zeta: Option<f64>, log: bool) -> Result<Outcome> {
-    let xml = crate::robots::urdf("beyhan_3dof")?;
-    let motion = Motion {
-        p0: Vector3::from(p.start),
-        p1: Vector3::from(p.end),
-        duration: p.t_move,
-    };
-    let q0 = ik_3dof(L.0, L.1, L.2, &motion.p0, Elbow::Up)?.to_vec();
+/// The 3-DOF arm with its tip at `start` (closed-form IK, elbow up), in a scene of its own.
+fn arm_at(start: &Vector3<f64>) -> Result<(Scene, Vec<f64>)> {
+    let q0 = ik_3dof(L.0, L.1, L.2, start, Elbow::Up)?.to_vec();
     let mut scene = Scene::new(SceneConfig {
         solver_iterations: 1,
         ..SceneConfig::default()
     })?;
     scene.add_robot(
-        xml,
+        crate::robots::urdf("beyhan_3dof")?,
         &RobotOptions {
             q0: q0.clone(),
             ..RobotOptions::default()
         },
     )?;
-    let wall_x = p.wall_x;
-    let surface = scene.add_surface(PenaltySurface::new(
-        "wall",
-        Vector3::new(wall_x, 0.0, motion.p0.z),
-        -Vector3::x(),
-        0.25,
-        p.wall_stiffness,
-        p.wall_damping,
-    )?);
-    let model = scene.robots[0].model.clone();
-    let mut data = Data::new(&model);
-    // Pole placement on our model: each joint as the inertia M_ii(q0) (armature included).
-    let m = crba(&model, &mut data, &q0)?.into_owned();
-    let inertia: Vec<f64> = (0..3).map(|i| m[(i, i)]).collect();
+    Ok((scene, q0))
+}
+
+/// The C-IC with damping ratio `zeta` (`None`: PID + GC alone) over the joint PID whose gains
+/// place each joint's poles on our model at `q0` (each joint as the inertia `M_ii(q0)`,
+/// armature included).
+fn c_ic(p: &Params, scene: &Scene, q0: &[f64], zeta: Option<f64>) -> Result<AdmittanceControl> {
+    let model = &scene.robots[0].model;
+    let m = crba(model, &mut Data::new(model), q0)?.into_owned();
     let poles = p.poles;
-    let gains = JointPidGains::pole_placement(&inertia, [poles[0], poles[1], poles[2]])?
-        .with_integral_limit(p.integral_limit)?;
-    let pid = JointPid::new(&model, gains)?;
+    let gains = JointPidGains::pole_placement(
+        &[m[(0, 0)], m[(1, 1)], m[(2, 2)]],
+        [poles[0], poles[1], poles[2]],
+    )?
+    .with_integral_limit(p.integral_limit)?;
     let admittance = match zeta {
         Some(z) => Some(AdmittanceFilter::from_natural_frequency(
             p.omega_n, z, p.mass, 3,
@@ -215,12 +207,36 @@ fn one_run(p: &Params, o: &ScenarioOptions, zeta: Option<f64>, log: bool) -> Res
         links: [L.0, L.1, L.2],
         elbow: Elbow::Up,
     };
+    Ok(AdmittanceControl::new(
+        admittance,
+        ik,
+        JointPid::new(model, gains)?,
+    )?)
+}
+
+fn one_run(p: &Params, o: &ScenarioOptions, zeta: Option<f64>, log: bool) -> Result<Outcome> {
+    let motion = Motion {
+        p0: Vector3::from(p.start),
+        p1: Vector3::from(p.end),
+        duration: p.t_move,
+    };
+    let (mut scene, q0) = arm_at(&motion.p0)?;
+    let wall_x = p.wall_x;
+    let surface = scene.add_surface(PenaltySurface::new(
+        "wall",
+        Vector3::new(wall_x, 0.0, motion.p0.z),
+        -Vector3::x(),
+        0.25,
+        p.wall_stiffness,
+        p.wall_damping,
+    )?);
+    let law = c_ic(p, &scene, &q0, zeta)?;
     let motion2 = Motion {
         p0: motion.p0,
         p1: motion.p1,
         duration: motion.duration,
     };
-    let mut ctl = controller(&scene, AdmittanceControl::new(admittance, ik, pid)?, motion)?;
+    let mut ctl = controller(&scene, law, motion)?;
     let (mut t, mut force, mut z_err) = (Vec::new(), Vec::new(), Vec::new());
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
         let r = &s.robots[0];
@@ -250,44 +266,15 @@ fn one_run(p: &Params, o: &ScenarioOptions, zeta: Option<f64>, log: bool) -> Res
 /// `push` acts on its tip along −x. The C-IC lets the tip give way by F/k; the overshoot of
 /// that displacement over F/k shows the damping ratio (S2 Fig. 11).
 fn push_run(p: &Params, o: &ScenarioOptions, zeta: f64) -> Result<f64> {
-    let xml = crate::robots::urdf("beyhan_3dof")?;
     let p0 = Vector3::from(p.start);
-    let q0 = ik_3dof(L.0, L.1, L.2, &p0, Elbow::Up)?.to_vec();
-    let mut scene = Scene::new(SceneConfig {
-        solver_iterations: 1,
-        ..SceneConfig::default()
-    })?;
-    scene.add_robot(
-        xml,
-        &RobotOptions {
-            q0: q0.clone(),
-            ..RobotOptions::default()
-        },
-    )?;
-    let model = scene.robots[0].model.clone();
-    let mut data = Data::new(&model);
-    let m = crba(&model, &mut data, &q0)?.into_owned();
-    let poles = p.poles;
-    let gains = JointPidGains::pole_placement(
-        &[m[(0, 0)], m[(1, 1)], m[(2, 2)]],
-        [poles[0], poles[1], poles[2]],
-    )?
-    .with_integral_limit(p.integral_limit)?;
+    let (mut scene, q0) = arm_at(&p0)?;
     let (omega, mass, push) = (p.omega_n, p.mass, p.push);
-    let admittance = Some(AdmittanceFilter::from_natural_frequency(
-        omega, zeta, mass, 3,
-    )?);
     let motion = Motion {
         p0,
         p1: p0,
         duration: 1.0,
     };
-    let pid = JointPid::new(&scene.robots[0].model, gains)?;
-    let ik = ThreeDofIk {
-        links: [L.0, L.1, L.2],
-        elbow: Elbow::Up,
-    };
-    let mut ctl = controller(&scene, AdmittanceControl::new(admittance, ik, pid)?, motion)?;
+    let mut ctl = controller(&scene, c_ic(p, &scene, &q0, Some(zeta))?, motion)?;
     let x_start = scene.ee_pose(0).translation.x;
     let mut peak: f64 = 0.0;
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
