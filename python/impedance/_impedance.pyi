@@ -37,6 +37,7 @@ __all__ = [
     "describe",
     "run_scenario",
     "read_log",
+    "cli",
 ]
 
 __version__: str
@@ -55,6 +56,7 @@ def run_scenario(
     seed: Optional[int] = None,
 ) -> str: ...
 def read_log(path: _StrPath) -> List[Tuple[str, float, str]]: ...
+def cli(argv: Sequence[str]) -> int: ...
 
 @final
 class Model:

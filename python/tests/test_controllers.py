@@ -231,3 +231,53 @@ def test_model_from_dh_is_the_planar_two_link_arm() -> None:
         imp.Model.from_dh(rows, joints="RR", masses=[m1, m2])
     with pytest.raises(imp.ParameterError):
         imp.Model.from_dh(rows, joints="RRX", masses=[m1, m2])
+
+
+def test_one_non_finite_policy_for_every_input(gen3: imp.Model) -> None:
+    """A NaN in the target, the target velocity or the measured wrench: the same flagged safe
+    torque under the default policy, a NonFiniteError under "error"."""
+    q, qd = Q_HOME_GEN3, np.full(7, 0.1)
+    target = gen3.forward_kinematics(q)
+    bad_target = target.copy()
+    bad_target[0, 3] = np.nan
+    cases = [
+        dict(target=bad_target),
+        dict(target=target, target_velocity=np.array([0.0, np.nan, 0, 0, 0, 0])),
+        dict(target=target, wrench=np.array([np.nan, 0, 0, 0, 0, 0])),
+    ]
+    ctl = imp.CartesianImpedance(gen3, k_t=100.0, k_o=10.0, joint_damping=1.0)
+    outs = [ctl.update(q, qd, c.pop("target"), dt=1e-3, **c) for c in [dict(x) for x in cases]]
+    for o in outs:
+        assert o.flags["non_finite_input"] and o.flags["safe_torque"]
+        np.testing.assert_array_equal(o.tau, outs[0].tau)
+    np.testing.assert_allclose(outs[0].tau, gen3.gravity(q) - 1.0 * qd, atol=1e-12)
+    strict = imp.CartesianImpedance(gen3, k_t=100.0, k_o=10.0, joint_damping=1.0, limits=imp.SafetyLimits(gen3, non_finite="error"))
+    for c in [dict(x) for x in cases]:
+        with pytest.raises(imp.NonFiniteError):
+            strict.update(q, qd, c.pop("target"), dt=1e-3, **c)
+
+
+def test_limits_are_validated(gen3: imp.Model) -> None:
+    for bad in (np.nan, -5.0, -np.inf):
+        with pytest.raises(imp.ParameterError):
+            imp.SafetyLimits(gen3, effort=bad)
+        with pytest.raises(imp.ParameterError):
+            imp.SafetyLimits(gen3, max_rate=bad)
+    assert np.all(np.isinf(imp.SafetyLimits(gen3, effort=np.inf).effort))
+
+
+def test_sim_run_accepts_every_single_arm_law(gen3: imp.Model) -> None:
+    q0 = Q_HOME_GEN3
+    laws = [
+        (imp.CartesianImpedance(gen3, k_t=100.0, k_o=10.0, joint_damping=1.0), dict(target=gen3.forward_kinematics(q0))),
+        (imp.HoganImpedance(gen3, mass=2.0, stiffness=300.0), dict(target=gen3.forward_kinematics(q0))),
+        (imp.JointPid(gen3, kp=50.0, ki=0.0, kd=3.0), dict(q_d=q0)),
+        (imp.NullspacePosture(gen3, posture=q0, stiffness=5.0, damping=1.0), dict()),
+        (imp.AdaptiveForceTracking(gen3, stiffness=1000.0, mass=5.0, alpha=1e-4, h0=0.25, omega_f=6.28), dict(f_d=np.zeros(3))),
+    ]
+    for law, refs in laws:
+        sim = imp.Sim("kinova_gen3", q0=q0)
+        r = sim.run(law, 50, **refs)
+        assert r["tau"].shape == (50, 7) and np.all(np.isfinite(r["tau"]))
+    with pytest.raises(imp.ParameterError):
+        imp.Sim("kinova_gen3", q0=q0).run(imp.JointPid(gen3, kp=1.0, ki=0.0, kd=0.0), 5)  # no q_d

@@ -204,6 +204,17 @@ pub fn pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Isometry3<f64>> {
     ))
 }
 
+/// A reference pose `(4, 4)`: as [`pose`], but NaN/∞ entries pass through (as a pose with a
+/// non-finite translation), so that the law's non-finite policy — the same for every input —
+/// decides what happens, not the conversion.
+pub fn reference_pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Isometry3<f64>> {
+    let m = matrix::<4, 4>(obj, name)?;
+    if m.iter().all(|x| x.is_finite()) {
+        return pose(obj, name);
+    }
+    Ok(Isometry3::translation(f64::NAN, f64::NAN, f64::NAN))
+}
+
 /// An `N`-vector argument given as a scalar (repeated) or `(N,)`.
 pub fn scalar_or_vec<const N: usize>(
     obj: &Bound<'_, PyAny>,

@@ -3,7 +3,9 @@
 use super::law::{step, PyLaw, RunArgs};
 use super::support::{limits_for, PyEnergyTank, PySafetyLimits};
 use super::{output, twist_arg, wrench_arg, PyControlOutput};
-use crate::convert::{out6, out_pose, per_joint_or, pose, scalar_or_vec, square_or_diag};
+use crate::convert::{
+    out6, out_pose, per_joint_or, pose, reference_pose, scalar_or_vec, square_or_diag,
+};
 use crate::errors::{parameter, IntoPy};
 use crate::model::PyModel;
 use impedance_core::control::{
@@ -96,7 +98,7 @@ impl PyCartesianImpedance {
         wrench: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyControlOutput> {
         let reference = PoseReference {
-            pose: pose(target, "target")?,
+            pose: reference_pose(target, "target")?,
             twist: twist_arg(target_velocity, "target_velocity")?,
         };
         let out = step(self, q, qd, wrench_arg(wrench)?, &reference, dt)?;
@@ -227,7 +229,7 @@ impl PyHoganImpedance {
     ) -> PyResult<PyControlOutput> {
         let force = crate::control::wrench_named(desired_wrench, "desired_wrench")?;
         let reference = HoganReference {
-            pose: pose(target, "target")?,
+            pose: reference_pose(target, "target")?,
             twist: twist_arg(target_velocity, "target_velocity")?,
             acceleration: twist_arg(target_acceleration, "target_acceleration")?,
             force,
