@@ -16,7 +16,7 @@ use impedance_core::control::{
 };
 use impedance_core::spatial::Wrench;
 use impedance_core::Model;
-use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, UnitQuaternion};
 use serde_json::{json, Value};
 
 /// Most arms one law drives.
@@ -426,10 +426,4 @@ fn to_base(r_wb: &UnitQuaternion<f64>, w: &Wrench) -> Wrench {
 /// A constant reference, for laws held at one set-point.
 pub fn constant<R: Clone>(reference: R) -> impl FnMut(&Observation) -> Result<R> {
     move |_| Ok(reference.clone())
-}
-
-/// Rotate a world-axes vector into a base frame (for references given in world axes).
-#[must_use]
-pub fn world_to_base(base: &Isometry3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
-    base.rotation.inverse() * v
 }

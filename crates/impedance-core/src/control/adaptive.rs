@@ -262,9 +262,7 @@ impl AdaptiveForceTracking {
             reference: &reference,
             dt,
         };
-        let inner = self
-            .inner
-            .update_with_jacobian(inner_step, Some(&self.jac))?;
+        let inner = self.inner.law_with(inner_step, Some(&self.jac))?;
         Ok(AdaptiveForceOutput {
             torque: inner.torque,
             terms,
@@ -298,7 +296,7 @@ impl AdaptiveForceTracking {
             reference: &reference,
             dt,
         };
-        let inner = self.inner.update_with_jacobian(inner_step, None)?;
+        let inner = self.inner.law_with(inner_step, None)?;
         Ok(AdaptiveForceOutput {
             torque: inner.torque,
             terms,

@@ -265,31 +265,10 @@ impl CartesianImpedance {
         Ok(beta < 1.0)
     }
 
-    /// One step ([`ControlLaw::update`]), with the frame's world-aligned Jacobian at `state.q`
+    /// The law itself, on screened inputs, with the frame's world-aligned Jacobian at `state.q`
     /// given if the caller (an outer law that needed it first) has already computed it.
     #[inline]
-    pub(crate) fn update_with_jacobian(
-        &mut self,
-        step: Step<'_, '_, PoseReference>,
-        given: Option<&Jacobian>,
-    ) -> Result<CartesianOutput> {
-        let (guard, fallback) = self.guard();
-        if let Some(torque) = guard.screen(
-            step.model,
-            step.data,
-            step.state,
-            step.reference,
-            fallback,
-            step.dt,
-        )? {
-            return Ok(self.rejected(torque));
-        }
-        self.law_with(step, given)
-    }
-
-    /// The law itself, on screened inputs.
-    #[inline]
-    fn law_with(
+    pub(crate) fn law_with(
         &mut self,
         step: Step<'_, '_, PoseReference>,
         given: Option<&Jacobian>,

@@ -125,9 +125,15 @@ impl Guarded for AdmittanceControl {
             None => [0.0; 3],
         };
         self.q_prev = Some(q_d);
-        let pid = self
-            .pid
-            .update(model, data, state, &JointReference::new(&q_d, &qd_d)?, dt)?;
+        // Screened already (the PID's guard is this law's): run the PID's own law.
+        let reference = JointReference::new(&q_d, &qd_d)?;
+        let pid = self.pid.law(Step {
+            model,
+            data,
+            state,
+            reference: &reference,
+            dt,
+        })?;
         Ok(AdmittanceOutput {
             pid,
             displacement,

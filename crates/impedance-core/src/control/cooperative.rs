@@ -12,7 +12,7 @@ use super::clik::{Clik, ClikGains};
 use super::grasp::{decompose, end_effector_motion, Decomposition};
 use super::law::{
     pose_is_finite, twists_are_finite, ControlLaw, DualArm, Guarded, JointReference, LawOutput,
-    Screen,
+    Screen, Step,
 };
 use super::object_impedance::{ExternalImpedance, ImpedanceParams, InternalImpedance};
 use super::pid::{JointPid, JointPidGains};
@@ -305,9 +305,15 @@ impl CooperativeImpedance {
                 Err(e) => return Err(e),
             };
             let joint_ref = JointReference::new(&qr[..nv], &qdr[..nv])?;
-            let out = arm
-                .pid
-                .update(models[k], data, &states[k], &joint_ref, dt)?;
+            // Both arms were screened with their PIDs' guards: run the PID's own law.
+            let step = Step {
+                model: models[k],
+                data,
+                state: &states[k],
+                reference: &joint_ref,
+                dt,
+            };
+            let out = arm.pid.law(step)?;
             torques[k] = out.torque;
             torques[k].flags.non_finite_output |= diverged;
         }

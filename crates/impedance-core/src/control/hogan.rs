@@ -240,10 +240,47 @@ impl HoganImpedance {
     pub fn gains(&self) -> &HoganGains {
         &self.gains
     }
+}
+
+impl Screen for HoganReference {
+    fn is_finite(&self) -> bool {
+        pose_is_finite(&self.pose)
+            && twists_are_finite(&[&self.twist, &self.acceleration])
+            && self.force.to_vector6().iter().all(|x| x.is_finite())
+    }
+}
+
+impl Guarded for HoganImpedance {
+    type Reference = HoganReference;
+    type Output = HoganOutput;
+
+    fn guard(&mut self) -> (&mut Guard, Fallback<'_>) {
+        (
+            &mut self.guard,
+            Fallback::uniform(self.nullspace_damping, true),
+        )
+    }
+
+    fn guard_ref(&self) -> &Guard {
+        &self.guard
+    }
+
+    fn rejected(&self, torque: TorqueParts) -> HoganOutput {
+        HoganOutput {
+            torque,
+            task_acceleration: Vector6::zeros(),
+            pose_error: Vector6::zeros(),
+            velocity_error: Vector6::zeros(),
+            damping: 0.0,
+            min_singular_value: 0.0,
+            tip_pose: Isometry3::identity(),
+            tank: None,
+        }
+    }
 
     /// The law on screened inputs.
     #[inline]
-    fn law_step(&mut self, step: Step<'_, '_, HoganReference>) -> Result<HoganOutput> {
+    fn law(&mut self, step: Step<'_, '_, HoganReference>) -> Result<HoganOutput> {
         let (model, data, state, reference, dt) = step.parts();
         let nv = model.nv();
         let mut torque = TorqueParts::zeros(nv);
@@ -351,47 +388,6 @@ impl HoganImpedance {
             tip_pose: x,
             tank,
         })
-    }
-}
-
-impl Screen for HoganReference {
-    fn is_finite(&self) -> bool {
-        pose_is_finite(&self.pose)
-            && twists_are_finite(&[&self.twist, &self.acceleration])
-            && self.force.to_vector6().iter().all(|x| x.is_finite())
-    }
-}
-
-impl Guarded for HoganImpedance {
-    type Reference = HoganReference;
-    type Output = HoganOutput;
-
-    fn guard(&mut self) -> (&mut Guard, Fallback<'_>) {
-        (
-            &mut self.guard,
-            Fallback::uniform(self.nullspace_damping, true),
-        )
-    }
-
-    fn guard_ref(&self) -> &Guard {
-        &self.guard
-    }
-
-    fn rejected(&self, torque: TorqueParts) -> HoganOutput {
-        HoganOutput {
-            torque,
-            task_acceleration: Vector6::zeros(),
-            pose_error: Vector6::zeros(),
-            velocity_error: Vector6::zeros(),
-            damping: 0.0,
-            min_singular_value: 0.0,
-            tip_pose: Isometry3::identity(),
-            tank: None,
-        }
-    }
-
-    fn law(&mut self, step: Step<'_, '_, HoganReference>) -> Result<HoganOutput> {
-        self.law_step(step)
     }
 
     /// Forget rate-limit history and refill the tank.

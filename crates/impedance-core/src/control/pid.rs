@@ -169,6 +169,28 @@ impl JointPid {
     pub fn gains(&self) -> &JointPidGains {
         &self.gains
     }
+}
+
+impl Guarded for JointPid {
+    type Reference = JointReference;
+    type Output = PidOutput;
+
+    /// Falls back to gravity plus the derivative gain as damping.
+    fn guard(&mut self) -> (&mut Guard, Fallback<'_>) {
+        (&mut self.guard, Fallback::per_joint(&self.gains.kd, true))
+    }
+
+    fn guard_ref(&self) -> &Guard {
+        &self.guard
+    }
+
+    fn rejected(&self, torque: TorqueParts) -> PidOutput {
+        PidOutput {
+            torque,
+            error: JointVector::zeros(),
+            integral: self.integral,
+        }
+    }
 
     /// The law on screened inputs (`q_d`, `q̇_d` of the reference).
     ///
@@ -176,7 +198,7 @@ impl JointPid {
     /// the direction the error pushes (conditional integration), and `|K_I ∫e|` is clamped to
     /// `integral_limit`.
     #[inline]
-    fn law_step(&mut self, step: Step<'_, '_, JointReference>) -> Result<PidOutput> {
+    fn law(&mut self, step: Step<'_, '_, JointReference>) -> Result<PidOutput> {
         let (model, data, state, reference, dt) = step.parts();
         let nv = model.nv();
         let (q_d, qd_d) = (&reference.q, &reference.qd);
@@ -229,32 +251,6 @@ impl JointPid {
             error,
             integral: self.integral,
         })
-    }
-}
-
-impl Guarded for JointPid {
-    type Reference = JointReference;
-    type Output = PidOutput;
-
-    /// Falls back to gravity plus the derivative gain as damping.
-    fn guard(&mut self) -> (&mut Guard, Fallback<'_>) {
-        (&mut self.guard, Fallback::per_joint(&self.gains.kd, true))
-    }
-
-    fn guard_ref(&self) -> &Guard {
-        &self.guard
-    }
-
-    fn rejected(&self, torque: TorqueParts) -> PidOutput {
-        PidOutput {
-            torque,
-            error: JointVector::zeros(),
-            integral: self.integral,
-        }
-    }
-
-    fn law(&mut self, step: Step<'_, '_, JointReference>) -> Result<PidOutput> {
-        self.law_step(step)
     }
 
     /// Clear the integral and the rate-limit history.
