@@ -77,20 +77,31 @@ pub use name::{Name, NAME_CAPACITY};
 #[cfg(feature = "urdf")]
 pub use urdf_rs;
 
-/// Largest number of joint degrees of freedom a [`Model`] can hold.
+/// Largest number of joint degrees of freedom a [`Model`] can hold: 64 with feature `std` (or
+/// `max-nv-64`), 32 with `max-nv-32`, otherwise 16 (a `no_std` build picks its capacity; the
+/// largest enabled feature wins, so the features stay additive).
 ///
 /// Every joint-space quantity is stored in fixed-capacity arrays of this size and the
 /// algorithms loop over the model's run-time `nv` only (see `ARCHITECTURE.md`: one
 /// implementation serves compile-time-known arms and URDFs loaded at run time).
+#[cfg(feature = "max-nv-64")]
+pub const MAX_NV: usize = 64;
+/// Largest number of joint degrees of freedom a [`Model`] can hold (feature `max-nv-32`).
+#[cfg(all(feature = "max-nv-32", not(feature = "max-nv-64")))]
+pub const MAX_NV: usize = 32;
+/// Largest number of joint degrees of freedom a [`Model`] can hold (no capacity feature).
+#[cfg(not(any(feature = "max-nv-32", feature = "max-nv-64")))]
 pub const MAX_NV: usize = 16;
 
-/// Largest number of frames (URDF links and extra frames) a [`Model`] can hold.
-pub const MAX_FRAMES: usize = 48;
+/// Largest number of frames (URDF links and extra frames) a [`Model`] can hold: three per
+/// joint of capacity (a body frame, and room for fixed links such as flanges and tools).
+pub const MAX_FRAMES: usize = 3 * MAX_NV;
 
 /// A joint-space vector with capacity [`MAX_NV`]; entries past `nv` are zero.
 pub type JointVector = nalgebra::SVector<f64, MAX_NV>;
 
-/// A 6 × [`MAX_NV`] Jacobian, linear rows first; columns past `nv` are zero.
+/// A 6 × [`MAX_NV`] Jacobian, linear rows first; algorithms write the first `nv` columns only
+/// (the rest stay as made: zero for `Jacobian::zeros()`).
 pub type Jacobian = nalgebra::SMatrix<f64, 6, MAX_NV>;
 
 /// A [`MAX_NV`] × [`MAX_NV`] joint-space matrix; only the leading `nv × nv` block is used.

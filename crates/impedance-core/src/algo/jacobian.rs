@@ -42,7 +42,8 @@ pub fn frame_jacobian(
     let x_wf = frame_pose(data, &f);
     let rt = x_wf.r.transpose();
     let out = jac.as_mut_slice();
-    out.fill(0.0);
+    // Only the model's columns: the rest of a law's Jacobian stays as made (zero).
+    out[..6 * model.nv].fill(0.0);
     let mut k = f.parent;
     while let Some(i) = k {
         let a = data.axis[i];

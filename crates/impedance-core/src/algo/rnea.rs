@@ -5,7 +5,7 @@ use super::spatial_inertia::{cross_force, cross_motion, join, SpatialInertia};
 use crate::error::{check_finite, check_len, Result};
 use crate::model::pose::mul3;
 use crate::model::{Data, JointKind, Model};
-use crate::{Vector6, MAX_NV};
+use crate::Vector6;
 use nalgebra::Vector3;
 
 /// Motion subspace of joint `i` in world coordinates at the world origin.
@@ -72,10 +72,9 @@ fn rnea_impl(
     } else {
         Vector6::zeros()
     };
-    let mut subspace = [Vector6::zeros(); MAX_NV];
     for i in 0..nv {
         let s = motion_subspace(model, data, i);
-        subspace[i] = s;
+        data.subspace[i] = s;
         let (v_p, a_p) = match model.joints[i].parent {
             Some(p) => (data.v[p], data.a[p]),
             None => (Vector6::zeros(), a0),
@@ -91,7 +90,7 @@ fn rnea_impl(
         data.a[i] = a;
     }
     for i in (0..nv).rev() {
-        let s = subspace[i];
+        let s = data.subspace[i];
         let qdd_i = qdd.map_or(0.0, |v| v[i]);
         data.tau[i] = s.dot(&data.f[i]) + model.joints[i].armature * qdd_i;
         if let Some(p) = model.joints[i].parent {

@@ -2,14 +2,17 @@
 
 use crate::algo::linalg::Chol6;
 use crate::error::{Error, Result};
-use crate::{math, Jacobian, Matrix6, Vector6, MAX_NV};
-use nalgebra::SMatrix;
+use crate::{math, Jacobian, Matrix6, Vector6};
 
 /// A damped inverse `J# = Jᵀ (J Jᵀ + λ² I)⁻¹` (`nv × 6`), and how much damping it used.
+///
+/// It keeps the 6 × 6 factor `(J Jᵀ + λ² I)⁻¹` and borrows `J`, so that making one costs
+/// nothing proportional to the joint capacity; [`apply`](Self::apply) forms `J# v`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DampedInverse {
-    /// `J#`; rows past `nv` are zero.
-    pub matrix: SMatrix<f64, MAX_NV, 6>,
+pub struct DampedInverse<'j> {
+    jac: &'j Jacobian,
+    /// `(J Jᵀ + λ² I)⁻¹`.
+    pub factor: Matrix6,
     /// Damping λ used [same units as J's singular values].
     pub damping: f64,
     /// Smallest singular value of J.
@@ -18,13 +21,14 @@ pub struct DampedInverse {
     pub nv: usize,
 }
 
-impl DampedInverse {
+impl DampedInverse<'_> {
     /// `J# v` (`nv` meaningful entries; the rest are zero).
     #[must_use]
     pub fn apply(&self, v: &Vector6) -> crate::JointVector {
+        let w = self.factor * v;
         let mut out = crate::JointVector::zeros();
         for r in 0..self.nv {
-            out[r] = (0..6).map(|c| self.matrix[(r, c)] * v[c]).sum();
+            out[r] = (0..6).map(|k| self.jac[(k, r)] * w[k]).sum();
         }
         out
     }
@@ -43,7 +47,7 @@ pub fn damped_pseudo_inverse(
     nv: usize,
     threshold: f64,
     max_damping: f64,
-) -> Result<DampedInverse> {
+) -> Result<DampedInverse<'_>> {
     if !(threshold >= 0.0 && max_damping >= 0.0) {
         return Err(Error::InvalidParameter {
             what: "damping",
@@ -72,7 +76,8 @@ pub fn damped_pseudo_inverse(
             .inverse(),
     };
     Ok(DampedInverse {
-        matrix: times_jt(jac, &inv, nv),
+        jac,
+        factor: inv,
         damping: math::sqrt(lambda2),
         min_singular_value: sigma_min,
         nv,
@@ -101,16 +106,6 @@ fn min_eigenvalue(a_inv: &Matrix6) -> f64 {
     }
 }
 
-fn times_jt(jac: &Jacobian, inv: &Matrix6, nv: usize) -> SMatrix<f64, MAX_NV, 6> {
-    let mut m = SMatrix::<f64, MAX_NV, 6>::zeros();
-    for r in 0..nv {
-        for c in 0..6 {
-            m[(r, c)] = (0..6).map(|k| jac[(k, r)] * inv[(k, c)]).sum();
-        }
-    }
-    m
-}
-
 /// `J J ᵀ` (6 × 6) of the first `nv` columns.
 pub(crate) fn jjt(jac: &Jacobian, nv: usize) -> Matrix6 {
     let mut a = Matrix6::zeros();
@@ -124,18 +119,24 @@ pub(crate) fn jjt(jac: &Jacobian, nv: usize) -> Matrix6 {
     a
 }
 
-/// `Jᵀ (J Jᵀ + λ² I)⁻¹` for a given `λ²`.
-pub(crate) fn inverse_with(
-    jac: &Jacobian,
+/// `Jᵀ (J Jᵀ + λ² I)⁻¹` for a given `λ²`, as a [`DampedInverse`].
+pub(crate) fn inverse_with<'j>(
+    jac: &'j Jacobian,
     jjt: &Matrix6,
     nv: usize,
     lambda2: f64,
-) -> Result<SMatrix<f64, MAX_NV, 6>> {
+) -> Result<DampedInverse<'j>> {
     let a = jjt + Matrix6::identity() * lambda2;
-    let inv = Chol6::new(&a)
+    let factor = Chol6::new(&a)
         .ok_or(Error::Singular {
             what: "J Jᵀ + λ² I",
         })?
         .inverse();
-    Ok(times_jt(jac, &inv, nv))
+    Ok(DampedInverse {
+        jac,
+        factor,
+        damping: math::sqrt(lambda2),
+        min_singular_value: f64::NAN,
+        nv,
+    })
 }

@@ -14,7 +14,7 @@ use crate::math;
 use core::fmt;
 
 /// Most axes one report holds.
-pub const MAX_AXES: usize = 16;
+pub const MAX_AXES: usize = crate::MAX_NV;
 const MAX_FINDINGS: usize = 3 * MAX_AXES;
 
 /// The analysis of one axis.
@@ -171,7 +171,7 @@ fn spectral_radius_2x2(a: f64, b: f64, c: f64, d: f64) -> f64 {
 /// kg·m²], damping [N·s/m or N·m·s/rad], stiffness [N/m or N·m/rad]) sampled every `dt` \[s\].
 ///
 /// # Errors
-/// [`Error::DimensionMismatch`] if the slices differ in length, more than 16 axes, bad `dt`.
+/// [`Error::DimensionMismatch`] if the slices differ in length, more than `MAX_AXES` axes, bad `dt`.
 pub fn check_gains(m: &[f64], d: &[f64], k: &[f64], dt: f64) -> Result<GainReport> {
     check_dt(dt)?;
     if d.len() != m.len() || k.len() != m.len() {

@@ -175,7 +175,7 @@ impl Guard {
         dt: f64,
     ) {
         let mut tau = parts.requested();
-        if !tau.iter().all(|x| x.is_finite()) {
+        if !tau.as_slice()[..model.nv()].iter().all(|x| x.is_finite()) {
             parts.flags.non_finite_output = true;
             parts.flags.safe_torque = true;
             tau = fallback_torque(model, data, state, fallback);

@@ -25,7 +25,7 @@ use crate::model::{FrameId, Model};
 use crate::spatial::{log_so3, rotation_matrix, Twist, Wrench};
 use crate::{
     coriolis, frame_jacobian, frame_jacobian_dot_times_v, frame_placement, gravity, Jacobian,
-    JointVector, ReferenceFrame, Vector6, MAX_NV,
+    JointVector, ReferenceFrame, Vector6,
 };
 use nalgebra::Isometry3;
 
@@ -319,7 +319,7 @@ impl Guarded for HoganImpedance {
         let a_b = m_inv(&self.gains.damping.component_mul(&e_dot));
         let ff_task = reference.acceleration.to_vector6() - jdqd - m_inv(&f_e);
         crba_into_data(model, data, state.q)?;
-        let mass = data.mass;
+        let mass = &data.mass;
         let times_mass = |x: &JointVector| -> JointVector {
             let mut out = JointVector::zeros();
             for r in 0..nv {
@@ -355,12 +355,8 @@ impl Guarded for HoganImpedance {
                 qdd_null[i] = -self.nullspace_damping * (state.qd[i] - back[i]);
             }
         }
-        let c_qd: [f64; MAX_NV] = {
-            let mut tmp = [0.0; MAX_NV];
-            tmp[..nv].copy_from_slice(coriolis(model, data, state.q, state.qd)?);
-            tmp
-        };
         let ff = joint(&ff_task) + times_mass(&qdd_null) + tau_fd;
+        let c_qd = coriolis(model, data, state.q, state.qd)?;
         for i in 0..nv {
             let jt_fe: f64 = self.jac.column(i).dot(&f_e);
             torque.feedforward[i] = ff[i] + c_qd[i] + jt_fe;

@@ -375,7 +375,10 @@ impl JointReference {
 
 impl Screen for JointReference {
     fn is_finite(&self) -> bool {
-        self.q.iter().chain(self.qd.iter()).all(|x| x.is_finite())
+        self.q.as_slice()[..self.nv]
+            .iter()
+            .chain(&self.qd.as_slice()[..self.nv])
+            .all(|x| x.is_finite())
     }
 
     fn check_dimensions(&self, nv: usize) -> Result<()> {

@@ -82,7 +82,11 @@ impl TorqueParts {
     /// Sum of the parts (the torque before the safety layer).
     #[must_use]
     pub fn requested(&self) -> JointVector {
-        self.stiffness + self.damping + self.gravity + self.feedforward
+        let mut sum = JointVector::zeros();
+        for i in 0..self.nv.min(crate::MAX_NV) {
+            sum[i] = self.stiffness[i] + self.damping[i] + self.gravity[i] + self.feedforward[i];
+        }
+        sum
     }
 
     /// The commanded torque as a slice of length `nv`.

@@ -64,10 +64,19 @@ pub struct SafetyLimits {
 }
 
 /// The safety layer's memory (the last commanded torque, for the rate limit).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SafetyState {
     previous: JointVector,
     has_previous: bool,
+}
+
+impl Default for SafetyState {
+    fn default() -> Self {
+        SafetyState {
+            previous: JointVector::zeros(),
+            has_previous: false,
+        }
+    }
 }
 
 impl SafetyState {

@@ -32,6 +32,8 @@ pub struct Data {
     pub(crate) a: [Vector6; MAX_NV],
     /// Spatial force transmitted across each joint (world frame, at the world origin).
     pub(crate) f: [Vector6; MAX_NV],
+    /// Motion subspace of every joint (world frame), RNEA's scratch.
+    pub(crate) subspace: [Vector6; MAX_NV],
     /// Body inertias in the world frame, and subtree (composite) inertias.
     pub(crate) inertia: [SpatialInertia; MAX_NV],
     pub(crate) composite: [SpatialInertia; MAX_NV],
@@ -65,6 +67,7 @@ impl Data {
             v: [Vector6::zeros(); MAX_NV],
             a: [Vector6::zeros(); MAX_NV],
             f: [Vector6::zeros(); MAX_NV],
+            subspace: [Vector6::zeros(); MAX_NV],
             inertia: [SpatialInertia::ZERO; MAX_NV],
             composite: [SpatialInertia::ZERO; MAX_NV],
             subtree_mass: [0.0; MAX_NV],
