@@ -150,6 +150,37 @@ pub enum Error {
         /// What is wrong.
         reason: &'static str,
     },
+    /// A model number outside what the algorithms can use (see [`crate::model::bounds`]).
+    OutOfRange {
+        /// Which quantity.
+        what: &'static str,
+        /// The joint, link or frame that holds it (empty for model-wide values).
+        name: Name,
+        /// The value.
+        value: f64,
+        /// The largest magnitude accepted.
+        bound: f64,
+    },
+    /// A result did not fit in a finite `f64` (the inputs are finite but too large).
+    Overflow {
+        /// Which result.
+        what: &'static str,
+    },
+    /// A URDF document nests elements deeper than [`crate::model::MAX_URDF_DEPTH`] or is
+    /// longer than [`crate::model::MAX_URDF_BYTES`].
+    #[cfg(feature = "std")]
+    UrdfTooLarge {
+        /// What limit was hit and where.
+        message: std::string::String,
+    },
+    /// A path that is not a regular file (a directory, a device, a pipe).
+    #[cfg(feature = "std")]
+    NotAFile {
+        /// The path.
+        path: std::string::String,
+        /// What it is.
+        kind: &'static str,
+    },
     /// A URDF file does not exist or cannot be read.
     #[cfg(feature = "std")]
     FileNotFound {
@@ -226,6 +257,28 @@ impl fmt::Display for Error {
                 "link `{link}` closes a kinematic loop (it has two parents or is its own ancestor)"
             ),
             Error::InvalidTree { reason } => write!(f, "invalid kinematic tree: {reason}"),
+            Error::OutOfRange {
+                what,
+                name,
+                value,
+                bound,
+            } => {
+                if name.as_str().is_empty() {
+                    write!(f, "{what} {value:e} is outside ±{bound:e}")
+                } else {
+                    write!(f, "`{name}`: {what} {value:e} is outside ±{bound:e}")
+                }
+            }
+            Error::Overflow { what } => write!(
+                f,
+                "`{what}` overflowed: the inputs are finite but too large for a finite result"
+            ),
+            #[cfg(feature = "std")]
+            Error::UrdfTooLarge { message } => write!(f, "URDF refused: {message}"),
+            #[cfg(feature = "std")]
+            Error::NotAFile { path, kind } => {
+                write!(f, "`{path}` is {kind}, not a regular file")
+            }
             #[cfg(feature = "std")]
             Error::FileNotFound { path, message } => {
                 write!(f, "cannot read `{path}`: {message}")
@@ -263,6 +316,16 @@ pub(crate) fn check_dt(dt: f64) -> Result<()> {
             what: "dt",
             reason: "must be positive and finite [s]",
         })
+    }
+}
+
+/// Check that every entry of a result is finite ([`Error::Overflow`] otherwise).
+#[inline]
+pub(crate) fn check_result(what: &'static str, s: &[f64]) -> Result<()> {
+    if s.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::Overflow { what })
     }
 }
 

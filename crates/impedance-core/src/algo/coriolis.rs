@@ -73,5 +73,8 @@ pub fn coriolis_matrix<'d>(
             k = model.joints[a].parent;
         }
     }
+    for c in 0..nv {
+        crate::error::check_result("Coriolis matrix", &data.coriolis.column(c).as_slice()[..nv])?;
+    }
     Ok(data.coriolis_matrix())
 }

@@ -3,9 +3,9 @@
 use super::kinematics::ensure_kinematics;
 use super::linalg::{cholesky, solve_lower, solve_upper_transposed};
 use super::rnea::{motion_subspace, nonlinear_effects, update_inertias};
-use crate::error::{check_finite, check_len, Result};
+use crate::error::{check_finite, check_len, check_result, Result};
 use crate::model::{Data, Model};
-use crate::{Vector6, MAX_NV};
+use crate::MAX_NV;
 use nalgebra::{Const, DMatrixView, U1};
 
 /// Joint-space mass matrix `M(q)` (`nv × nv`, full and symmetric), armature included.
@@ -36,10 +36,10 @@ pub(crate) fn compute_mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> 
             data.composite[p].add_assign(&c);
         }
     }
-    let mut s = [Vector6::zeros(); MAX_NV];
-    for (i, si) in s[..nv].iter_mut().enumerate() {
-        *si = motion_subspace(model, data, i);
+    for i in 0..nv {
+        data.subspace[i] = motion_subspace(model, data, i);
     }
+    let s = &data.subspace;
     for c in 0..nv {
         for r in 0..nv {
             data.mass[(r, c)] = 0.0;
@@ -55,6 +55,9 @@ pub(crate) fn compute_mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> 
             data.mass[(i, j)] = m;
             k = model.joints[j].parent;
         }
+    }
+    for c in 0..nv {
+        check_result("mass matrix", &data.mass.column(c).as_slice()[..nv])?;
     }
     Ok(())
 }
@@ -84,6 +87,7 @@ pub fn forward_dynamics<'d>(
     cholesky("mass matrix", mass, nv, chol)?;
     solve_lower(&data.chol, nv, &mut rhs[..nv]);
     solve_upper_transposed(&data.chol, nv, &mut rhs[..nv]);
+    check_result("forward dynamics", &rhs[..nv])?;
     data.qdd.as_mut_slice()[..nv].copy_from_slice(&rhs[..nv]);
     Ok(data.qdd())
 }

@@ -1,7 +1,7 @@
 //! Frame Jacobians and the Jacobian time derivative times `q̇`.
 
 use super::kinematics::{ensure_kinematics, frame_pose, origin};
-use crate::error::{check_finite, check_len, Result};
+use crate::error::{check_finite, check_len, check_result, Result};
 use crate::model::pose::mul3v;
 use crate::model::{Data, FrameId, JointKind, Model};
 use crate::{Jacobian, Vector6, MAX_NV};
@@ -64,7 +64,7 @@ pub fn frame_jacobian(
         col[5] = w.z;
         k = model.joints[i].parent;
     }
-    Ok(())
+    check_result("Jacobian", &out[..6 * model.nv])
 }
 
 /// `J̇(q, q̇)·q̇` of `frame`, linear first (`nv`-long `q`, `qd`).
@@ -129,12 +129,14 @@ pub fn frame_jacobian_dot_times_v(
         }
         k = model.joints[i].parent;
     }
-    Ok(match reference {
+    let out = match reference {
         ReferenceFrame::WorldAligned => Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z),
         ReferenceFrame::Local => {
             let l = x_wf.r.tr_mul(&(lin - omega[b].cross(&v_f)));
             let w = x_wf.r.tr_mul(&ang);
             Vector6::new(l.x, l.y, l.z, w.x, w.y, w.z)
         }
-    })
+    };
+    check_result("J̇ q̇", out.as_slice())?;
+    Ok(out)
 }

@@ -1,6 +1,6 @@
 //! Forward kinematics with a cache keyed on `q`.
 
-use crate::error::{check_finite, check_len, Result};
+use crate::error::{check_finite, check_len, Error, Result};
 use crate::model::pose::Pose;
 use crate::model::{Data, FrameId, JointKind, Model};
 use crate::model::{Frame, FrameKind};
@@ -71,6 +71,15 @@ pub(crate) fn ensure_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Re
         }
         data.axis[i] = crate::model::pose::mul3v(&x.r, &j.axis);
         data.body[i] = x;
+    }
+    if !data.body[..nv]
+        .iter()
+        .all(|b| b.p.iter().all(|x| x.is_finite()))
+    {
+        data.kinematics_valid = false;
+        return Err(Error::Overflow {
+            what: "forward kinematics",
+        });
     }
     data.q[..nv].copy_from_slice(q);
     data.q[nv..MAX_NV].fill(0.0);

@@ -52,5 +52,6 @@ pub fn operational_space_inertia(
         });
     }
     data.lambda = chol.inverse();
+    crate::error::check_result("operational-space inertia", data.lambda.as_slice())?;
     Ok(data.lambda)
 }

@@ -2,7 +2,7 @@
 
 use super::kinematics::{ensure_kinematics, origin};
 use super::spatial_inertia::{cross_force, cross_motion, join, SpatialInertia};
-use crate::error::{check_finite, check_len, Result};
+use crate::error::{check_finite, check_len, check_result, Result};
 use crate::model::pose::mul3;
 use crate::model::{Data, JointKind, Model};
 use crate::Vector6;
@@ -98,7 +98,7 @@ fn rnea_impl(
             data.f[p] += fi;
         }
     }
-    Ok(())
+    check_result("inverse dynamics", &data.tau.as_slice()[..nv])
 }
 
 /// Inverse dynamics `τ = M(q) q̈ + C(q, q̇) q̇ + g(q)` (all `nv`-long) [N·m or N].
@@ -172,5 +172,6 @@ pub fn gravity<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d [
             data.subtree_moment[p] += h;
         }
     }
+    check_result("gravity", &data.gravity.as_slice()[..nv])?;
     Ok(data.gravity_torque())
 }

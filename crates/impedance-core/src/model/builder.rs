@@ -315,7 +315,8 @@ impl ModelBuilder {
     ///
     /// # Errors
     /// [`Error::DuplicateName`], [`Error::UnknownFrame`] for an unknown end-effector name,
-    /// [`Error::CapacityExceeded`] for too many frames, inertia errors.
+    /// [`Error::CapacityExceeded`] for too many frames, inertia errors,
+    /// [`Error::OutOfRange`] for a number beyond [`bounds`](super::bounds).
     pub fn build(&self) -> Result<Model> {
         let nv = self.nv;
         let (order, len) = self.depth_first();
@@ -331,6 +332,7 @@ impl ModelBuilder {
             let ine = j.inertia;
             j.inertia = Inertia::new(ine.mass, ine.com, ine.rotational)
                 .map_err(|e| name_link(e, j.link))?;
+            super::bounds::check_joint(&j)?;
             joints[k] = j;
         }
         // Subtree ranges: in depth-first order a subtree is contiguous.
@@ -349,6 +351,9 @@ impl ModelBuilder {
                     });
                 }
             }
+        }
+        for f in &self.extra[..self.nextra] {
+            super::bounds::check_frame(f)?;
         }
         // Frames: root, root-welded frames, then each body and the frames welded to it.
         let total = 1 + nv + self.nextra;
@@ -407,6 +412,7 @@ impl ModelBuilder {
         if !self.gravity.iter().all(|x| x.is_finite()) {
             return Err(Error::NonFinite { what: "gravity" });
         }
+        super::bounds::check_gravity(&self.gravity)?;
         let mut model = Model {
             name: self.name,
             nv,

@@ -5,6 +5,7 @@
 //! child link kept as a [`Frame`]. Build one with [`ModelBuilder`], from a modified-DH table
 //! ([`Model::from_modified_dh`]) or from URDF (feature `urdf`, [`Model::from_urdf_file`]).
 
+pub mod bounds;
 mod builder;
 mod data;
 mod dh;
@@ -23,7 +24,7 @@ pub use inertia::Inertia;
 pub use joint::{Joint, JointKind, JointLimits};
 pub use pose::rpy_matrix;
 #[cfg(feature = "urdf")]
-pub use urdf::UrdfOptions;
+pub use urdf::{read_urdf_file, UrdfOptions, MAX_URDF_BYTES, MAX_URDF_DEPTH};
 
 use crate::error::{Error, Result};
 use crate::name::Name;

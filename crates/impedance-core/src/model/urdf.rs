@@ -18,6 +18,14 @@ use std::string::{String, ToString};
 use std::vec::Vec;
 use std::{format, vec};
 
+/// Longest URDF document accepted [bytes] (16 MiB; robot descriptions are kilobytes, a mesh-free
+/// humanoid well under 1 MiB). Longer input is refused before it is read in full.
+pub const MAX_URDF_BYTES: usize = 16 << 20;
+
+/// Deepest element nesting accepted (a URDF needs 4: robot, link, inertial, origin; vendor
+/// extensions a few more). Checked by a streaming scan before the document is parsed.
+pub const MAX_URDF_DEPTH: usize = 64;
+
 /// Options for [`Model::from_urdf_file_with`].
 #[derive(Debug, Clone, Copy, Default)]
 pub struct UrdfOptions<'a> {
@@ -79,6 +87,14 @@ fn scan_extras(xml: &str) -> Result<Extras> {
             }
         };
         let depth = stack.len();
+        if depth >= MAX_URDF_DEPTH {
+            return Err(Error::UrdfTooLarge {
+                message: format!(
+                    "elements nest deeper than {MAX_URDF_DEPTH} levels (at byte {})",
+                    reader.buffer_position()
+                ),
+            });
+        }
         let parent_is =
             |t: &[u8]| stack.last().is_some_and(|(p, _)| p.as_slice() == t) && depth == 2;
         if tag == b"inertial" && parent_is(b"link") {
@@ -129,11 +145,7 @@ impl Model {
         path: impl AsRef<std::path::Path>,
         options: UrdfOptions<'_>,
     ) -> Result<Model> {
-        let path = path.as_ref();
-        let xml = std::fs::read_to_string(path).map_err(|e| Error::FileNotFound {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let xml = read_urdf_file(path.as_ref())?;
         Self::from_urdf_str(&xml, options.ee_frame)
     }
 
@@ -154,6 +166,9 @@ impl Model {
         xml: &str,
         ee_frame: Option<&str>,
     ) -> Result<(Model, urdf_rs::Robot)> {
+        if xml.len() > MAX_URDF_BYTES {
+            return Err(too_long(xml.len()));
+        }
         let extras = scan_extras(xml)?;
         let robot = urdf_rs::read_from_string(xml).map_err(|e| Error::UrdfParse {
             message: e.to_string(),
@@ -163,9 +178,60 @@ impl Model {
     }
 }
 
+fn too_long(len: usize) -> Error {
+    Error::UrdfTooLarge {
+        message: format!("{len} bytes or more, longer than the {MAX_URDF_BYTES} accepted"),
+    }
+}
+
+/// The text of a URDF file: a regular file of at most [`MAX_URDF_BYTES`] (devices, pipes and
+/// directories are refused without reading them).
+///
+/// # Errors
+/// [`Error::FileNotFound`], [`Error::NotAFile`], [`Error::UrdfTooLarge`], and
+/// [`Error::UrdfParse`] for text that is not UTF-8.
+pub fn read_urdf_file(path: &std::path::Path) -> Result<String> {
+    use std::io::Read;
+    let unreadable = |e: std::io::Error| Error::FileNotFound {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    let meta = std::fs::metadata(path).map_err(unreadable)?;
+    let kind = if meta.is_dir() {
+        Some("a directory")
+    } else if !meta.is_file() {
+        Some("a device, pipe or socket")
+    } else {
+        None
+    };
+    if let Some(kind) = kind {
+        return Err(Error::NotAFile {
+            path: path.display().to_string(),
+            kind,
+        });
+    }
+    let file = std::fs::File::open(path).map_err(unreadable)?;
+    let mut bytes = Vec::new();
+    file.take(MAX_URDF_BYTES as u64 + 1)
+        .read_to_end(&mut bytes)
+        .map_err(unreadable)?;
+    if bytes.len() > MAX_URDF_BYTES {
+        return Err(too_long(bytes.len()));
+    }
+    String::from_utf8(bytes).map_err(|e| Error::UrdfParse {
+        message: format!("`{}` is not UTF-8 text: {e}", path.display()),
+    })
+}
+
 fn build(robot: &urdf_rs::Robot, extras: &Extras, ee_frame: Option<&str>) -> Result<Model> {
-    let links: HashMap<&str, &urdf_rs::Link> =
-        robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
+    let mut links: HashMap<&str, &urdf_rs::Link> = HashMap::new();
+    for l in &robot.links {
+        if links.insert(l.name.as_str(), l).is_some() {
+            return Err(Error::DuplicateName {
+                name: Name::truncated(&l.name),
+            });
+        }
+    }
     // Parent joint of every child link; a second parent closes a loop.
     let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
     for j in &robot.joints {
@@ -247,7 +313,7 @@ fn build(robot: &urdf_rs::Robot, extras: &Extras, ee_frame: Option<&str>) -> Res
             b.set_link_name(idx, child)?;
             let inertia = inertia.ok_or(Error::MissingInertial { link: nm(child)? })?;
             b.set_inertia(idx, inertia)?;
-            b.set_limits(idx, limits(j, kind))?;
+            b.set_limits(idx, limits(j, kind)?)?;
             if let Some(d) = &j.dynamics {
                 b.set_dynamics(idx, d.damping, d.friction)?;
             }
@@ -296,19 +362,34 @@ fn link_inertia(link: &urdf_rs::Link, extras: &Extras) -> Result<Option<Inertia>
 }
 
 /// Limits of a moving joint; a missing `<limit>` (all zero) or a zero effort/velocity mean
-/// "no limit" (a zero effort limit cannot be meant literally).
-fn limits(j: &urdf_rs::Joint, kind: JointKind) -> JointLimits {
+/// "no limit" (a zero effort limit cannot be meant literally), as does `+inf`. A negative or
+/// NaN effort or velocity, or NaN position limits, are errors: a limit is never dropped.
+fn limits(j: &urdf_rs::Joint, kind: JointKind) -> Result<JointLimits> {
     let l = &j.limit;
-    let positive_or_inf = |x: f64| if x > 0.0 { x } else { f64::INFINITY };
+    let invalid = || Error::InvalidLimits {
+        joint: Name::truncated(&j.name),
+    };
+    let bound = |x: f64| {
+        if x == 0.0 {
+            Ok(f64::INFINITY)
+        } else if x > 0.0 {
+            Ok(x)
+        } else {
+            Err(invalid())
+        }
+    };
     let (lower, upper) = match kind {
         JointKind::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
         _ if l.lower == 0.0 && l.upper == 0.0 => (f64::NEG_INFINITY, f64::INFINITY),
         _ => (l.lower, l.upper),
     };
-    JointLimits {
+    if lower.is_nan() || upper.is_nan() {
+        return Err(invalid());
+    }
+    Ok(JointLimits {
         lower,
         upper,
-        velocity: positive_or_inf(l.velocity),
-        effort: positive_or_inf(l.effort),
-    }
+        velocity: bound(l.velocity)?,
+        effort: bound(l.effort)?,
+    })
 }

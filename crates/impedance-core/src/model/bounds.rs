@@ -1,0 +1,92 @@
+//! The magnitudes a model may hold: large enough for any robot, small enough that every
+//! algorithm's arithmetic stays finite for joint states in range.
+//!
+//! Checked once, when a model is built ([`ModelBuilder::build`](super::ModelBuilder::build)),
+//! so a loaded model cannot turn finite inputs into NaN; results of algorithms are checked as
+//! well (a state that overflows gives [`Error::Overflow`]).
+
+use super::frame::Frame;
+use super::joint::Joint;
+use super::pose::Pose;
+use crate::error::{Error, Result};
+use crate::name::Name;
+use nalgebra::Vector3;
+
+/// Largest distance in a model (joint and frame placements, centres of mass) \[m\].
+pub const MAX_LENGTH: f64 = 1e4;
+/// Largest link mass \[kg\].
+pub const MAX_MASS: f64 = 1e7;
+/// Largest entry of a rotational inertia [kg·m²].
+pub const MAX_INERTIA: f64 = 1e9;
+/// Largest joint damping [N·m·s/rad], friction [N·m] and armature [kg·m²].
+pub const MAX_COEFFICIENT: f64 = 1e9;
+/// Largest gravity magnitude \[m/s²\].
+pub const MAX_GRAVITY: f64 = 1e3;
+/// Largest finite effort limit [N·m or N] and velocity limit [rad/s or m/s] (`+∞` means none).
+pub const MAX_LIMIT: f64 = 1e12;
+/// Largest finite position limit [rad or m] (`±∞` means none).
+pub const MAX_POSITION_LIMIT: f64 = 1e6;
+
+fn within(what: &'static str, name: Name, value: f64, bound: f64) -> Result<()> {
+    if value.abs() <= bound {
+        Ok(())
+    } else {
+        Err(Error::OutOfRange {
+            what,
+            name,
+            value,
+            bound,
+        })
+    }
+}
+
+fn largest(v: &Vector3<f64>) -> f64 {
+    v.iter().fold(0.0, |m: f64, x| m.max(x.abs()))
+}
+
+fn placement(what: &'static str, name: Name, p: &Pose) -> Result<()> {
+    within(what, name, largest(&p.p), MAX_LENGTH)
+}
+
+/// Every number of a joint and the body it moves.
+pub(crate) fn check_joint(j: &Joint) -> Result<()> {
+    placement("joint placement [m]", j.name, &j.placement)?;
+    within("link mass [kg]", j.link, j.inertia.mass, MAX_MASS)?;
+    within(
+        "centre of mass [m]",
+        j.link,
+        largest(&j.inertia.com),
+        MAX_LENGTH,
+    )?;
+    within(
+        "rotational inertia [kg·m²]",
+        j.link,
+        j.inertia.rotational.amax(),
+        MAX_INERTIA,
+    )?;
+    within("joint damping", j.name, j.damping, MAX_COEFFICIENT)?;
+    within("joint friction", j.name, j.friction, MAX_COEFFICIENT)?;
+    within("joint armature", j.name, j.armature, MAX_COEFFICIENT)?;
+    let l = &j.limits;
+    let finite_or = |x: f64, bound: f64, what| {
+        if x.is_infinite() {
+            Ok(())
+        } else {
+            within(what, j.name, x, bound)
+        }
+    };
+    finite_or(l.effort, MAX_LIMIT, "effort limit")?;
+    finite_or(l.velocity, MAX_LIMIT, "velocity limit")?;
+    finite_or(l.lower, MAX_POSITION_LIMIT, "lower position limit")?;
+    finite_or(l.upper, MAX_POSITION_LIMIT, "upper position limit")
+}
+
+/// A frame's placement.
+pub(crate) fn check_frame(f: &Frame) -> Result<()> {
+    placement("frame placement [m]", f.name, &f.placement)
+}
+
+/// The gravity vector.
+pub(crate) fn check_gravity(g: &Vector3<f64>) -> Result<()> {
+    within("gravity [m/s²]", Name::EMPTY, g.norm(), MAX_GRAVITY)
+}
