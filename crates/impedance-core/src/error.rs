@@ -292,6 +292,19 @@ impl fmt::Display for Error {
 #[cfg(feature = "std")]
 impl std::error::Error for Error {}
 
+impl Error {
+    /// An inertia error ([`Error::NegativeMass`], [`Error::InvalidInertia`]) naming `link`;
+    /// other errors unchanged.
+    #[must_use]
+    pub fn for_link(self, link: Name) -> Error {
+        match self {
+            Error::NegativeMass { mass, .. } => Error::NegativeMass { link, mass },
+            Error::InvalidInertia { reason, .. } => Error::InvalidInertia { link, reason },
+            other => other,
+        }
+    }
+}
+
 /// Check that a slice has the expected length.
 #[inline]
 pub(crate) fn check_len(what: &'static str, s: &[f64], expected: usize) -> Result<()> {

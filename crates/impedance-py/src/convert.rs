@@ -7,8 +7,8 @@ use impedance_core::{JointVector, Vector6, MAX_NV};
 use nalgebra::{Isometry3, Matrix3, Rotation3, SMatrix, Translation3, UnitQuaternion, Vector3};
 use numpy::ndarray::Array2;
 use numpy::{
-    IntoPyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray,
-    PyUntypedArrayMethods,
+    IntoPyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods,
+    PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 
@@ -55,31 +55,32 @@ fn shape_text(s: &[usize]) -> String {
     }
 }
 
-/// A numpy array of a real dtype as float64 (a converted copy for other dtypes), or an error
-/// naming `name`; `None` if `obj` is not a numpy array.
+/// A numpy array of a real dtype as a native-endian float64 array (a converted copy for other
+/// dtypes and byte orders), or an error naming `name`; `None` if `obj` is not a numpy array.
+/// The result always casts to `PyArrayDyn<f64>`, so callers never convert twice.
 fn as_f64_array<'py>(
     obj: &Bound<'py, PyAny>,
     name: &str,
-) -> PyResult<Option<Bound<'py, PyUntypedArray>>> {
+) -> PyResult<Option<Bound<'py, PyArrayDyn<f64>>>> {
     let Ok(arr) = obj.cast::<PyUntypedArray>() else {
         return Ok(None);
     };
-    let kind = arr.dtype().kind();
-    if kind == b'f' && arr.dtype().itemsize() == 8 {
-        return Ok(Some(arr.clone()));
+    if let Ok(native) = arr.cast::<PyArrayDyn<f64>>() {
+        return Ok(Some(native.clone()));
     }
-    if matches!(kind, b'f' | b'i' | b'u') {
-        let converted = arr.call_method1("astype", ("float64",))?;
-        return Ok(Some(
-            converted
-                .cast_into::<PyUntypedArray>()
-                .map_err(PyErr::from)?,
+    let kind = arr.dtype().kind();
+    if !matches!(kind, b'f' | b'i' | b'u') {
+        return Err(dtype_error(
+            name,
+            &format!("an array of dtype {}", arr.dtype().str()?),
         ));
     }
-    Err(dtype_error(
-        name,
-        &format!("an array of dtype {}", arr.dtype().str()?),
-    ))
+    // `float64` is native-endian: this also byte-swaps `>f8`/`<f8` arrays of the other order.
+    let converted = arr.call_method1("astype", ("float64",))?;
+    converted
+        .cast_into::<PyArrayDyn<f64>>()
+        .map(Some)
+        .map_err(|_| dtype_error(name, "an array numpy cannot convert to native float64"))
 }
 
 /// A 1-D argument of `expected` entries (any length up to `MAX_NV` if `None`).
@@ -93,23 +94,12 @@ pub fn vector(obj: &Bound<'_, PyAny>, name: &str, expected: Option<usize>) -> Py
             Some(e) if e != n => Err(shape(format!(
                 "`{name}` must have shape ({e},), got ({n},)"
             ))),
-            None if n > MAX_NV => Err(shape(format!(
+            _ if n > MAX_NV => Err(shape(format!(
                 "`{name}` has {n} entries, more than the {MAX_NV} supported"
             ))),
             _ => Ok(()),
         }
     };
-    if let Ok(a) = obj.cast::<PyArray1<f64>>() {
-        // SAFETY: the GIL is held and the numbers are copied out before any Python code can
-        // run, so nothing can mutate or free the buffer meanwhile; no numpy borrow is needed.
-        let view = unsafe { a.as_array() };
-        check(view.len())?;
-        for (d, s) in buf.data.iter_mut().zip(view.iter()) {
-            *d = *s;
-        }
-        buf.len = view.len();
-        return Ok(buf);
-    }
     if let Some(arr) = as_f64_array(obj, name)? {
         if arr.ndim() != 1 {
             let want = expected.map_or("(n,)".to_string(), |e| format!("({e},)"));
@@ -118,7 +108,16 @@ pub fn vector(obj: &Bound<'_, PyAny>, name: &str, expected: Option<usize>) -> Py
                 shape_text(arr.shape())
             )));
         }
-        return vector(arr.as_any(), name, expected);
+        // SAFETY: the GIL is held and the numbers are copied out before any Python code can
+        // run, so nothing can mutate or free the buffer meanwhile; no numpy borrow is needed.
+        // `as_array` handles any strides (negative too) and read-only arrays.
+        let view = unsafe { arr.as_array() };
+        check(view.len())?;
+        for (d, s) in buf.data.iter_mut().zip(view.iter()) {
+            *d = *s;
+        }
+        buf.len = view.len();
+        return Ok(buf);
     }
     if obj.is_instance_of::<pyo3::types::PyString>() || obj.is_instance_of::<pyo3::types::PyBytes>()
     {
@@ -150,19 +149,13 @@ pub fn matrix<const R: usize, const C: usize>(
     name: &str,
 ) -> PyResult<SMatrix<f64, R, C>> {
     let bad = |got: String| shape(format!("`{name}` must have shape ({R}, {C}), got {got}"));
-    if let Ok(a) = obj.cast::<PyArray2<f64>>() {
-        // SAFETY: as in `vector`: copied out under the GIL.
-        let view = unsafe { a.as_array() };
-        if view.dim() != (R, C) {
-            return Err(bad(shape_text(view.shape())));
-        }
-        return Ok(SMatrix::<f64, R, C>::from_fn(|i, j| view[(i, j)]));
-    }
     if let Some(arr) = as_f64_array(obj, name)? {
-        if arr.ndim() != 2 {
+        if arr.ndim() != 2 || arr.shape() != [R, C] {
             return Err(bad(shape_text(arr.shape())));
         }
-        return matrix::<R, C>(arr.as_any(), name);
+        // SAFETY: as in `vector`: copied out under the GIL.
+        let view = unsafe { arr.as_array() };
+        return Ok(SMatrix::<f64, R, C>::from_fn(|i, j| view[[i, j]]));
     }
     let rows: Vec<Vec<f64>> = obj
         .extract()

@@ -40,10 +40,13 @@ fn core_class(e: &CoreError) -> &'static str {
         CoreError::NonFinite { .. } => "NonFiniteError",
         CoreError::Singular { .. } => "SingularError",
         CoreError::FileNotFound { .. } => "MissingFileError",
+        CoreError::Overflow { .. } => "NonFiniteError",
         CoreError::UnsupportedJoint { .. }
         | CoreError::MissingInertial { .. }
         | CoreError::KinematicLoop { .. }
         | CoreError::InvalidTree { .. }
+        | CoreError::UrdfTooLarge { .. }
+        | CoreError::NotAFile { .. }
         | CoreError::UrdfParse { .. } => "UrdfError",
         CoreError::UnstableGains { .. } => "UnstableGainsError",
         _ => "ParameterError",
@@ -53,6 +56,15 @@ fn core_class(e: &CoreError) -> &'static str {
 /// Convert a core error.
 pub fn core(e: CoreError) -> PyErr {
     raise(core_class(&e), e.to_string())
+}
+
+/// Convert an error of loading a URDF: every problem with the document or the model it
+/// describes is a `UrdfError` (a missing file stays `MissingFileError`).
+pub fn urdf(e: CoreError) -> PyErr {
+    match e {
+        CoreError::FileNotFound { .. } => core(e),
+        other => raise("UrdfError", other.to_string()),
+    }
 }
 
 /// Convert a simulator error.

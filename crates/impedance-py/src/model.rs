@@ -68,14 +68,18 @@ impl PyModel {
     #[staticmethod]
     #[pyo3(signature = (path, *, ee_frame=None))]
     fn from_urdf(path: PathBuf, ee_frame: Option<&str>) -> PyResult<Self> {
-        Ok(Self::wrap(Model::from_urdf_file(&path, ee_frame).py()?))
+        Ok(Self::wrap(
+            Model::from_urdf_file(&path, ee_frame).map_err(crate::errors::urdf)?,
+        ))
     }
 
     /// Parse URDF text.
     #[staticmethod]
     #[pyo3(signature = (xml, *, ee_frame=None))]
     fn from_urdf_string(xml: &str, ee_frame: Option<&str>) -> PyResult<Self> {
-        Ok(Self::wrap(Model::from_urdf_str(xml, ee_frame).py()?))
+        Ok(Self::wrap(
+            Model::from_urdf_str(xml, ee_frame).map_err(crate::errors::urdf)?,
+        ))
     }
 
     /// One of our robots (`impedance.robots()` lists them), loaded from the URDF embedded in
@@ -139,6 +143,12 @@ impl PyModel {
             });
         }
         let moving = dh.iter().filter(|r| r.joint != DhJoint::Fixed).count();
+        if moving > impedance_core::MAX_NV {
+            return Err(crate::errors::core(impedance_core::Error::CapacityExceeded {
+                what: "joints",
+                capacity: impedance_core::MAX_NV,
+            }));
+        }
         let m = vector(masses, "masses", Some(moving))?;
         let coms: Vec<Vec<f64>> = match coms {
             Some(c) => c
@@ -164,11 +174,21 @@ impl PyModel {
                 "`inertias` must have shape ({moving}, 3, 3)"
             )));
         }
+        // Rows (1-based, as the links are named) of the moving links.
+        let rows_of_links = dh
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.joint != DhJoint::Fixed)
+            .map(|(i, _)| i + 1);
         let mut ines = Vec::with_capacity(moving);
-        for k in 0..moving {
+        for (k, row) in rows_of_links.enumerate() {
             let c = nalgebra::Vector3::new(coms[k][0], coms[k][1], coms[k][2]);
             let i = nalgebra::Matrix3::from_fn(|a, b| rot[k][a][b]);
-            ines.push(Inertia::new(m.as_slice()[k], c, i).py()?);
+            let link = impedance_core::Name::truncated(&format!("link_{row}"));
+            ines.push(
+                Inertia::new(m.as_slice()[k], c, i)
+                    .map_err(|e| crate::errors::core(e.for_link(link)))?,
+            );
         }
         Ok(Self::wrap(Model::from_modified_dh(name, &dh, &ines).py()?))
     }

@@ -112,9 +112,5 @@ impl Inertia {
 
 /// Attach a link name to an inertia error raised by [`Inertia::new`].
 pub(crate) fn name_link(e: Error, name: Name) -> Error {
-    match e {
-        Error::NegativeMass { mass, .. } => Error::NegativeMass { link: name, mass },
-        Error::InvalidInertia { reason, .. } => Error::InvalidInertia { link: name, reason },
-        other => other,
-    }
+    e.for_link(name)
 }
