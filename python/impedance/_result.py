@@ -6,6 +6,7 @@ import json
 import os
 import shutil
 import tempfile
+import warnings
 import weakref
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Union
@@ -13,6 +14,7 @@ from typing import Any, Dict, List, Optional, Union
 import numpy as np
 
 from . import _impedance
+from .errors import DivergedError, RunHealthWarning, TruncatedLogWarning
 
 __all__ = ["Result", "run", "scenarios", "describe", "read_log"]
 
@@ -40,8 +42,14 @@ def read_log(path: Union[str, os.PathLike[str]]) -> Log:
     Each topic has ``"log_time"`` (seconds) and one entry per JSON field of its messages:
     numbers become ``(n,)`` float64 arrays, equal-length number lists ``(n, k)`` arrays, booleans
     bool arrays; anything else (nested objects such as ``/tf``) stays a list.
+
+    A truncated file (a run killed before it finalised its log: ``<name>.partial-<pid>-<n>``)
+    gives every message of its complete chunks and a :class:`TruncatedLogWarning` saying how
+    many were recovered.
     """
-    messages = _impedance.read_log(os.fspath(path))
+    messages, note = _impedance.read_log(os.fspath(path))
+    if note is not None:
+        warnings.warn(f"{os.fspath(path)}: {note}", TruncatedLogWarning, stacklevel=2)
     grouped: Dict[str, List[Any]] = {}
     times: Dict[str, List[float]] = {}
     for topic, time, text in messages:
@@ -126,11 +134,17 @@ def run(
     sets = [(k, _cli_value(v)) for k, v in params.items()]
     try:
         text = _impedance.run_scenario(name, sets, out=None if path is None else os.fspath(path), duration=duration, seed=seed)
+    except DivergedError as e:
+        # The diverged run's log is finalised and kept (also a temporary one): it shows why.
+        e.log_path = path if path is not None and path.exists() else None
+        raise
     except BaseException:
         if tmpdir is not None:
             shutil.rmtree(tmpdir, ignore_errors=True)
         raise
     result = Result(json.loads(text), path)
+    for w in result.metrics.get("warnings", []):
+        warnings.warn(f"{name}: {w}", RunHealthWarning, stacklevel=2)
     if tmpdir is not None:
         weakref.finalize(result, shutil.rmtree, tmpdir, True)
     return result

@@ -7,6 +7,9 @@ would expect (``ValueError`` for bad values, ``TypeError`` for wrong types,
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Optional
+
 __all__ = [
     "ImpedanceError",
     "ShapeError",
@@ -19,6 +22,8 @@ __all__ = [
     "MissingFileError",
     "DivergedError",
     "LogError",
+    "TruncatedLogWarning",
+    "RunHealthWarning",
 ]
 
 
@@ -60,8 +65,21 @@ class MissingFileError(ImpedanceError, FileNotFoundError):
 
 
 class DivergedError(ImpedanceError, RuntimeError):
-    """A simulation blew up (non-finite or runaway state); its log, if any, is still readable."""
+    """A simulation blew up (non-finite or runaway state); its log, if any, is finalised and
+    kept: ``log_path`` (set by :func:`impedance.run`) is where it is, ``None`` without a log."""
+
+    log_path: "Optional[Path]" = None
 
 
 class LogError(ImpedanceError, OSError):
     """An MCAP log could not be written or read."""
+
+
+class TruncatedLogWarning(UserWarning):
+    """A log that ends early (its run was killed): what it holds up to its last complete
+    chunk was read; the message says how many messages were recovered."""
+
+
+class RunHealthWarning(UserWarning):
+    """A run whose metrics need care: most control periods commanded an effort limit (the
+    metrics' ``"health"`` entry has the numbers; ``impedance run --strict`` makes it an error)."""

@@ -332,10 +332,19 @@ pub(crate) fn check_dt(dt: f64) -> Result<()> {
     }
 }
 
+/// `true` if no entry is NaN or infinite (a branch-free scan of the exponent bits, which the
+/// compiler vectorises: it runs on every result of every algorithm).
+#[inline]
+pub(crate) fn all_finite(s: &[f64]) -> bool {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    !s.iter()
+        .fold(false, |bad, x| bad | (x.to_bits() & EXPONENT == EXPONENT))
+}
+
 /// Check that every entry of a result is finite ([`Error::Overflow`] otherwise).
 #[inline]
 pub(crate) fn check_result(what: &'static str, s: &[f64]) -> Result<()> {
-    if s.iter().all(|x| x.is_finite()) {
+    if all_finite(s) {
         Ok(())
     } else {
         Err(Error::Overflow { what })

@@ -61,6 +61,7 @@ pub mod spatial;
 pub mod spring;
 
 mod name;
+mod store;
 
 pub use algo::{
     coriolis, coriolis_matrix, crba, forward_dynamics, forward_kinematics, frame_jacobian,

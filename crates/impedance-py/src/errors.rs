@@ -69,6 +69,9 @@ pub fn urdf(e: CoreError) -> PyErr {
 
 /// Convert a simulator error.
 pub fn sim(e: SimError) -> PyErr {
+    if let SimError::Interrupted { .. } = e {
+        return pyo3::exceptions::PyKeyboardInterrupt::new_err(e.to_string());
+    }
     let class = match &e {
         SimError::Core(c) => core_class(c),
         SimError::Io { message, .. }

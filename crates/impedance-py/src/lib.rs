@@ -8,6 +8,7 @@
 mod control;
 mod convert;
 mod errors;
+mod interrupt;
 mod model;
 mod sim;
 mod springs;

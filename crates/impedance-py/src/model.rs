@@ -144,10 +144,12 @@ impl PyModel {
         }
         let moving = dh.iter().filter(|r| r.joint != DhJoint::Fixed).count();
         if moving > impedance_core::MAX_NV {
-            return Err(crate::errors::core(impedance_core::Error::CapacityExceeded {
-                what: "joints",
-                capacity: impedance_core::MAX_NV,
-            }));
+            return Err(crate::errors::core(
+                impedance_core::Error::CapacityExceeded {
+                    what: "joints",
+                    capacity: impedance_core::MAX_NV,
+                },
+            ));
         }
         let m = vector(masses, "masses", Some(moving))?;
         let coms: Vec<Vec<f64>> = match coms {

@@ -7,6 +7,7 @@ use crate::control::joint::{PyJointPid, PyNullspacePosture};
 use crate::control::law::{run_in_sim, RunArgs};
 use crate::convert::{out3, out6, out_pose, pose, vec_n, vector};
 use crate::errors::{parameter, IntoPy};
+use crate::interrupt::Watch;
 use crate::model::PyModel;
 use impedance_sim::env::PenaltySurface;
 use impedance_sim::scenarios::{self, ScenarioOptions};
@@ -56,17 +57,21 @@ pub fn describe(py: Python<'_>, name: &str) -> PyResult<Py<PyDict>> {
 pub fn cli(py: Python<'_>, argv: Vec<String>) -> PyResult<u8> {
     use std::io::IsTerminal;
     let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    Ok(py.detach(move || {
+    let watch = Watch::default();
+    let poll = watch.poll();
+    let code = py.detach(move || {
         let (mut out, mut err) = (std::io::stdout(), std::io::stderr());
         let progress = err.is_terminal();
         let mut io = impedance_sim::cli::Io {
             out: &mut out,
             err: &mut err,
             stop,
+            poll: Some(poll),
             progress,
         };
         impedance_sim::cli::main(&argv, &mut io)
-    }))
+    });
+    watch.finish(Ok(code))
 }
 
 /// Run scenario `name` with parameter overrides `params` (values as the CLI's `--set` takes
@@ -86,30 +91,40 @@ pub fn run_scenario(
             return Err(parameter("`duration` must be positive [s]"));
         }
     }
+    let watch = Watch::default();
     let options = ScenarioOptions {
         out,
         duration,
         seed,
+        poll: Some(watch.poll()),
         ..ScenarioOptions::default()
     };
     let name = name.to_string();
-    let metrics = py
-        .detach(move || scenarios::run(&name, &params, &options))
-        .py()?;
-    Ok(metrics.to_string())
+    let metrics = py.detach(move || scenarios::run(&name, &params, &options));
+    Ok(watch.finish(metrics.py())?.to_string())
 }
 
-/// The messages of an MCAP log written by the simulator: a list of `(topic, time [s], json)`.
+/// The messages of an MCAP log written by the simulator, `(topic, time [s], json)` each, and
+/// `None` or, for a truncated file (a killed run), a note on what was recovered.
 #[pyfunction]
-pub fn read_log(py: Python<'_>, path: PathBuf) -> PyResult<Vec<(String, f64, String)>> {
-    let msgs = py
-        .detach(|| impedance_sim::log::read_messages(&path))
-        .py()?;
-    Ok(msgs
-        .into_iter()
-        .map(|m| (m.topic, m.time, m.data.to_string()))
-        .collect())
+pub fn read_log(
+    py: Python<'_>,
+    path: PathBuf,
+) -> PyResult<(Vec<(String, f64, String)>, Option<String>)> {
+    let contents = py.detach(|| impedance_sim::log::read_log(&path)).py()?;
+    let note = contents.recovery_note();
+    Ok((
+        contents
+            .messages
+            .into_iter()
+            .map(|m| (m.topic, m.time, m.data.to_string()))
+            .collect(),
+        note,
+    ))
 }
+
+/// Most steps one `Sim.run` records (each is kept in memory: ≈ 0.2 kB for a 7-DOF arm).
+pub const MAX_RECORDED_STEPS: usize = 10_000_000;
 
 /// A simulated robot for custom loops: Rapier multibody built from our URDF (or `urdf` text),
 /// torque-driven, with penalty surfaces to touch. `dt` [s] is the control period.
@@ -285,6 +300,11 @@ impl PySim {
         out: Option<PathBuf>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let nv = self.scene.robots[0].nv();
+        if steps == 0 || steps > MAX_RECORDED_STEPS {
+            return Err(parameter(format!(
+                "`steps` must be 1 … {MAX_RECORDED_STEPS} (every step is recorded in memory), got {steps}"
+            )));
+        }
         let args = RunArgs {
             target,
             desired_wrench,
@@ -293,16 +313,19 @@ impl PySim {
         };
         let mut rec = Recording::default();
         let mut hook = |s: &Scene, _: &Observation, tau: &[Vec<f64>]| rec.push(s, tau);
+        let watch = Watch::default();
         let opts = RunOptions {
             duration: steps as f64 * self.scene.config.dt,
             log: out,
+            poll: Some(watch.poll()),
             ..RunOptions::default()
         };
         let scene = &mut self.scene;
         macro_rules! any_law {
             ($($ty:ty),*) => {
                 $(if let Ok(c) = controller.cast::<$ty>() {
-                    run_in_sim(&mut *c.borrow_mut(), &args, scene, &opts, &mut hook)?;
+                    let r = run_in_sim(&mut *c.borrow_mut(), &args, scene, &opts, &mut hook);
+                    watch.finish(r)?;
                 } else)* if controller.cast::<PyCooperativeImpedance>().is_ok() {
                     return Err(parameter("a CooperativeImpedance drives two robots; a Sim holds one"));
                 } else {

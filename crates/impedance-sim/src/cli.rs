@@ -4,7 +4,7 @@
 //! ```text
 //! impedance list
 //! impedance describe <scenario>
-//! impedance run <scenario> [--out FILE.mcap] [--json] [--set key=value …] [--duration S] [--seed N]
+//! impedance run <scenario> [--out FILE.mcap] [--json] [--strict] [--set key=value …] [--duration S] [--seed N]
 //! ```
 //!
 //! Exit codes: 0 success, 1 the run failed (divergence, a bad configuration found while
@@ -15,13 +15,13 @@ use crate::scenarios::{self, Scenario, ScenarioOptions};
 use crate::SimError;
 use std::io::Write;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 const USAGE: &str = "usage:
   impedance list                     list the scenarios
   impedance describe <scenario>      show a scenario's parameters and defaults
-  impedance run <scenario> [--out FILE.mcap] [--json] [--set key=value ...] [--duration S] [--seed N]
+  impedance run <scenario> [--out FILE.mcap] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
   impedance <command> --help         help on one command";
 
 const RUN_USAGE: &str = "usage: impedance run <scenario> [options]
@@ -29,7 +29,11 @@ const RUN_USAGE: &str = "usage: impedance run <scenario> [options]
   --json              print the metrics as JSON
   --set key=value     override a parameter (repeatable; `impedance describe <scenario>` lists them)
   --duration S        simulated duration of each run [s]
-  --seed N            seed of the random sources";
+  --seed N            seed of the random sources
+  --strict            exit 1 when the run has warnings (most control periods saturated, …)
+
+The log is written beside FILE and renamed onto it when the run ends, so FILE is never torn;
+a killed run leaves FILE.partial-<pid>-<n>, whose complete chunks `read_log` recovers.";
 
 /// Where the command writes, and what stops a run.
 pub struct Io<'a> {
@@ -39,6 +43,8 @@ pub struct Io<'a> {
     pub err: &'a mut dyn Write,
     /// Set to stop a running scenario (Ctrl-C); the log is finalised.
     pub stop: Arc<AtomicBool>,
+    /// Called about every 50 ms while a scenario runs; `true` stops it (Python's signal check).
+    pub poll: Option<crate::runner::Poll>,
     /// Show progress on standard error.
     pub progress: bool,
 }
@@ -60,6 +66,7 @@ fn code(e: &SimError) -> u8 {
         SimError::UnknownScenario { .. }
         | SimError::UnknownKey { .. }
         | SimError::InvalidValue { .. } => 2,
+        SimError::Interrupted { .. } => 130,
         _ => 1,
     }
 }
@@ -143,6 +150,7 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
     let mut options = ScenarioOptions::default();
     let mut sets = Vec::new();
     let mut json = false;
+    let mut strict = false;
     let mut i = 1;
     while i < args.len() {
         let a = args[i].as_str();
@@ -154,6 +162,7 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
         };
         match a {
             "--json" => json = true,
+            "--strict" => strict = true,
             "--out" => options.out = Some(PathBuf::from(value()?)),
             "--duration" => {
                 let v = value()?;
@@ -187,6 +196,7 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
         i += 1;
     }
     options.stop = Some(io.stop.clone());
+    options.poll = io.poll.clone();
     options.progress = io.progress;
     let metrics = scenario
         .run(&sets, &options)
@@ -198,15 +208,25 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
         let mut rows = Vec::new();
         flatten("", &metrics, &mut rows);
         let w = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0).max(3);
-        for (k, v) in rows {
+        for (k, v) in rows.iter().filter(|(k, _)| k != "warnings") {
             writeln!(io.out, "{k:<w$}  {v}").map_err(write_failed)?;
         }
         if let Some(p) = &options.out {
             writeln!(io.out, "{:<w$}  {}", "log", p.display()).map_err(write_failed)?;
         }
     }
-    if io.stop.load(Ordering::SeqCst) {
-        let _ = writeln!(io.err, "interrupted: the log was finalised");
+    let warnings: Vec<&str> = metrics["warnings"]
+        .as_array()
+        .map(|w| w.iter().filter_map(|x| x.as_str()).collect())
+        .unwrap_or_default();
+    for w in &warnings {
+        let _ = writeln!(io.err, "warning: {w}");
+    }
+    if strict && !warnings.is_empty() {
+        return Err(Failure(
+            1,
+            format!("{} warning(s) and --strict", warnings.len()),
+        ));
     }
     Ok(())
 }

@@ -50,6 +50,11 @@ pub enum SimError {
         /// What is wrong.
         what: String,
     },
+    /// The run was stopped (Ctrl-C); its log, if any, was finalised.
+    Interrupted {
+        /// The log of the primary run.
+        log: Option<std::path::PathBuf>,
+    },
     /// The simulation diverged.
     Diverged {
         /// Simulated time \[s\] at which it was detected.
@@ -82,6 +87,10 @@ impl fmt::Display for SimError {
                 write!(f, "invalid value `{value}` for `{key}`: {reason}")
             }
             SimError::InvalidConfig { what } => write!(f, "invalid configuration: {what}"),
+            SimError::Interrupted { log } => match log {
+                Some(p) => write!(f, "interrupted (the log `{}` was finalised)", p.display()),
+                None => f.write_str("interrupted"),
+            },
             SimError::Diverged { time, what } => {
                 write!(f, "simulation diverged at t = {time:.4} s: {what}")
             }

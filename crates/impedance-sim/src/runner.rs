@@ -101,6 +101,20 @@ impl<F: FnMut(&Observation, &mut [Vec<f64>]) -> Result<()>> Controller for FnCon
     }
 }
 
+/// Most control periods one run may step (10⁹: 11.6 days at 1 kHz).
+pub const MAX_STEPS: u64 = 1_000_000_000;
+
+/// A check the runner calls about every 50 ms of wall time; `true` stops the run as Ctrl-C
+/// does (Python passes one that runs the interpreter's signal handlers).
+#[derive(Clone)]
+pub struct Poll(pub Arc<dyn Fn() -> bool + Send + Sync>);
+
+impl std::fmt::Debug for Poll {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Poll(..)")
+    }
+}
+
 /// Options of [`run`].
 #[derive(Debug, Clone)]
 pub struct RunOptions {
@@ -116,6 +130,10 @@ pub struct RunOptions {
     pub max_joint_velocity: f64,
     /// Set to stop the run early (Ctrl-C); the log is finalised.
     pub stop: Option<Arc<AtomicBool>>,
+    /// Called about every 50 ms of wall time; `true` stops the run like `stop`.
+    pub poll: Option<Poll>,
+    /// Add this run's [`Health`](crate::health::Health) here (a scenario's runs share one).
+    pub health: Option<crate::health::HealthTally>,
     /// Print progress to stderr for runs longer than a second of wall time.
     pub progress: bool,
 }
@@ -129,6 +147,8 @@ impl Default for RunOptions {
             tf_every: 10,
             max_joint_velocity: 100.0,
             stop: None,
+            poll: None,
+            health: None,
             progress: false,
         }
     }
@@ -145,6 +165,8 @@ pub struct RunReport {
     pub interrupted: bool,
     /// Messages written to the log.
     pub log_messages: u64,
+    /// Saturation and peak effort use of the commanded torques.
+    pub health: crate::health::Health,
 }
 
 /// A step hook: called after every period with the scene (scenarios record their own
@@ -200,7 +222,21 @@ fn run_inner(
     mut hook: Option<&mut StepHook<'_>>,
     mut log: Option<&mut McapLog>,
 ) -> Result<RunReport> {
-    let n = (options.duration / scene.config.dt).round().max(0.0) as u64;
+    let steps = options.duration / scene.config.dt;
+    if !(steps.round() >= 1.0) {
+        return Err(crate::error::config(format!(
+            "the run would step no control period: duration {} s is shorter than half the period dt = {} s",
+            options.duration, scene.config.dt
+        )));
+    }
+    if steps.round() > MAX_STEPS as f64 {
+        return Err(crate::error::config(format!(
+            "the run would step {steps:.3e} control periods, more than the {MAX_STEPS} allowed (duration {} s, dt = {} s)",
+            options.duration, scene.config.dt
+        )));
+    }
+    let n = steps.round() as u64;
+    let mut last_poll = std::time::Instant::now();
     let mut tau: Vec<Vec<f64>> = scene.robots.iter().map(|r| vec![0.0; r.nv()]).collect();
     let names: Vec<Vec<String>> = scene
         .robots
@@ -216,6 +252,7 @@ fn run_inner(
     let started = std::time::Instant::now();
     let mut last_report = started;
     let mut interrupted = false;
+    let mut health = crate::health::Health::default();
     // Allocated once: the per-period path below allocates nothing of its own.
     let mut obs = Observation::for_scene(scene);
     let mut scratch: Vec<(Vec<f64>, Vec<f64>)> = scene
@@ -231,6 +268,18 @@ fn run_inner(
         {
             interrupted = true;
             break;
+        }
+        if let Some(p) = options.poll.as_ref().filter(|_| step % 64 == 0) {
+            if last_poll.elapsed().as_millis() >= 50 {
+                last_poll = std::time::Instant::now();
+                if (p.0)() {
+                    if let Some(s) = &options.stop {
+                        s.store(true, Ordering::SeqCst);
+                    }
+                    interrupted = true;
+                    break;
+                }
+            }
         }
         obs.sense(scene);
         for t in &mut tau {
@@ -248,6 +297,7 @@ fn run_inner(
             }
             scene.set_torques(k, t)?;
         }
+        health.observe(scene, &tau);
         scene.step();
         check_divergence(scene, options.max_joint_velocity, &mut scratch)?;
         if let Some(h) = hook.as_deref_mut() {
@@ -286,11 +336,17 @@ fn run_inner(
             started.elapsed().as_secs_f64()
         );
     }
+    if let Some(tally) = &options.health {
+        if let Ok(mut t) = tally.lock() {
+            t.merge(&health);
+        }
+    }
     Ok(RunReport {
         steps: scene.steps(),
         time: scene.time(),
         interrupted,
         log_messages: 0,
+        health,
     })
 }
 

@@ -60,19 +60,30 @@ pub struct Scene {
     rigid_wrist: Vec<Wrench>,
 }
 
+/// Most physics substeps per control period.
+pub const MAX_SUBSTEPS: usize = 1000;
+/// Most solver iterations per substep.
+pub const MAX_SOLVER_ITERATIONS: usize = 1000;
+/// Shortest control period \[s\] (1 µs; a 1 MHz loop is beyond any robot).
+pub const MIN_DT: f64 = 1e-6;
+
 impl Scene {
     /// An empty scene.
     ///
     /// # Errors
     /// Invalid timing or solver settings.
     pub fn new(config: SceneConfig) -> Result<Self> {
-        if !(config.dt > 0.0
+        if !(config.dt >= MIN_DT
             && config.dt.is_finite()
-            && config.substeps >= 1
-            && config.solver_iterations >= 1
-            && config.contact_frequency > 0.0)
+            && (1..=MAX_SUBSTEPS).contains(&config.substeps)
+            && (1..=MAX_SOLVER_ITERATIONS).contains(&config.solver_iterations)
+            && config.contact_frequency > 0.0
+            && config.contact_frequency.is_finite())
         {
-            return Err(config_err("dt > 0, substeps ≥ 1, solver_iterations ≥ 1 and contact_frequency > 0 are required"));
+            return Err(config_err(&format!(
+                "dt ≥ {MIN_DT:e} s and finite, 1 ≤ substeps ≤ {MAX_SUBSTEPS}, 1 ≤ solver_iterations ≤ {MAX_SOLVER_ITERATIONS} and a finite contact_frequency > 0 are required (got dt = {}, substeps = {}, solver_iterations = {}, contact_frequency = {})",
+                config.dt, config.substeps, config.solver_iterations, config.contact_frequency
+            )));
         }
         let mut world = PhysicsWorld {
             gravity: vec_glam(&config.gravity),

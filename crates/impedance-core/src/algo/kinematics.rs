@@ -1,11 +1,11 @@
 //! Forward kinematics with a cache keyed on `q`.
 
 use crate::error::{check_finite, check_len, Error, Result};
+use crate::math;
 use crate::model::pose::Pose;
 use crate::model::{Data, FrameId, JointKind, Model};
 use crate::model::{Frame, FrameKind};
 use crate::spatial::exp_so3;
-use crate::{math, MAX_NV};
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use crate::model::Joint;
@@ -82,7 +82,6 @@ pub(crate) fn ensure_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Re
         });
     }
     data.q[..nv].copy_from_slice(q);
-    data.q[nv..MAX_NV].fill(0.0);
     data.kinematics_valid = true;
     data.frames_valid = false;
     data.inertia_valid = false;

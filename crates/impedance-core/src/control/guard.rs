@@ -174,15 +174,14 @@ impl Guard {
         parts: &mut TorqueParts,
         dt: f64,
     ) {
-        let mut tau = parts.requested();
-        if !tau.as_slice()[..model.nv()].iter().all(|x| x.is_finite()) {
+        parts.sum_requested_into_total();
+        if !crate::error::all_finite(&parts.total.as_slice()[..model.nv()]) {
             parts.flags.non_finite_output = true;
             parts.flags.safe_torque = true;
-            tau = fallback_torque(model, data, state, fallback);
+            parts.total = fallback_torque(model, data, state, fallback);
         }
         self.limits
-            .apply(&mut self.memory, &mut tau, dt, &mut parts.flags);
-        parts.total = tau;
+            .apply(&mut self.memory, &mut parts.total, dt, &mut parts.flags);
     }
 
     /// Clip a linear-first Cartesian error to the limits; `true` if it clipped.

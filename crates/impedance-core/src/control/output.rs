@@ -89,6 +89,15 @@ impl TorqueParts {
         sum
     }
 
+    /// `total` ← the sum of the parts (first `nv` entries; the rest stay zero).
+    #[inline]
+    pub(crate) fn sum_requested_into_total(&mut self) {
+        for i in 0..self.nv.min(crate::MAX_NV) {
+            self.total[i] =
+                self.stiffness[i] + self.damping[i] + self.gravity[i] + self.feedforward[i];
+        }
+    }
+
     /// The commanded torque as a slice of length `nv`.
     #[must_use]
     pub fn tau(&self) -> &[f64] {

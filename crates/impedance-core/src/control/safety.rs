@@ -276,10 +276,8 @@ impl SafetyLimits {
                 flags.saturated = true;
             }
         }
-        for i in self.nv..tau.len() {
-            tau[i] = 0.0;
-        }
-        state.previous = *tau;
+        // Entries past `nv` are zero by construction (every torque starts from zeros).
+        state.previous.as_mut_slice()[..self.nv].copy_from_slice(&tau.as_slice()[..self.nv]);
         state.has_previous = true;
     }
 }

@@ -7,6 +7,7 @@ use super::pose::Pose;
 use super::Model;
 use crate::error::{Error, Result};
 use crate::name::Name;
+use crate::store::Store;
 use crate::{MAX_FRAMES, MAX_NV};
 use nalgebra::{Isometry3, Vector3};
 
@@ -20,9 +21,9 @@ pub struct ModelBuilder {
     name: Name,
     root: Name,
     nv: usize,
-    joints: [Joint; MAX_NV],
+    joints: Store<[Joint; MAX_NV]>,
     nextra: usize,
-    extra: [Frame; MAX_FRAMES],
+    extra: Store<[Frame; MAX_FRAMES]>,
     gravity: Vector3<f64>,
     ee: Option<Name>,
 }
@@ -41,9 +42,9 @@ impl ModelBuilder {
             name: Name::truncated(robot_name),
             root: Name::new("base").unwrap_or_default(),
             nv: 0,
-            joints: core::array::from_fn(|_| Joint::default()),
+            joints: Store::new(core::array::from_fn(|_| Joint::default())),
             nextra: 0,
-            extra: core::array::from_fn(|_| Frame::default()),
+            extra: Store::new(core::array::from_fn(|_| Frame::default())),
             gravity: Vector3::new(0.0, 0.0, -9.81),
             ee: None,
         }
@@ -325,7 +326,8 @@ impl ModelBuilder {
         for (k, &old) in order[..nv].iter().enumerate() {
             new_index[old] = k;
         }
-        let mut joints: [Joint; MAX_NV] = core::array::from_fn(|_| Joint::default());
+        let mut joints: Store<[Joint; MAX_NV]> =
+            Store::new(core::array::from_fn(|_| Joint::default()));
         for (k, &old) in order[..nv].iter().enumerate() {
             let mut j = self.joints[old];
             j.parent = j.parent.map(|p| new_index[p]);
@@ -363,7 +365,8 @@ impl ModelBuilder {
                 capacity: MAX_FRAMES,
             });
         }
-        let mut frames: [Frame; MAX_FRAMES] = core::array::from_fn(|_| Frame::default());
+        let mut frames: Store<[Frame; MAX_FRAMES]> =
+            Store::new(core::array::from_fn(|_| Frame::default()));
         frames[0] = Frame {
             name: self.root,
             parent: None,

@@ -4,10 +4,12 @@ use super::pose::Pose;
 use super::{FrameId, Model};
 use crate::algo::spatial_inertia::SpatialInertia;
 use crate::error::{Error, Result};
+use crate::store::Store;
 use crate::{JointMatrix, JointVector, Matrix6, Vector6, MAX_FRAMES, MAX_NV};
 use nalgebra::{DMatrixView, Isometry3, Vector3};
 
-/// Workspace for one [`Model`]: poses, velocities, forces, `M`, `C`, … (no heap).
+/// Workspace for one [`Model`]: poses, velocities, forces, `M`, `C`, … (its arrays are
+/// allocated once by [`Data::new`] with feature `alloc`, inline without; never per call).
 ///
 /// Create it once with [`Data::new`] and pass it to every algorithm; results are read back
 /// through the accessors. Kinematics are cached: calling several algorithms with the same
@@ -23,29 +25,29 @@ pub struct Data {
     pub(crate) frames_valid: bool,
     pub(crate) inertia_valid: bool,
     /// `X_W_i` of every body.
-    pub(crate) body: [Pose; MAX_NV],
+    pub(crate) body: Store<[Pose; MAX_NV]>,
     /// Joint axis of every body in world coordinates.
-    pub(crate) axis: [Vector3<f64>; MAX_NV],
-    pub(crate) frames: [Pose; MAX_FRAMES],
+    pub(crate) axis: Store<[Vector3<f64>; MAX_NV]>,
+    pub(crate) frames: Store<[Pose; MAX_FRAMES]>,
     /// Spatial velocity and acceleration of every body (world frame, at the world origin).
-    pub(crate) v: [Vector6; MAX_NV],
-    pub(crate) a: [Vector6; MAX_NV],
+    pub(crate) v: Store<[Vector6; MAX_NV]>,
+    pub(crate) a: Store<[Vector6; MAX_NV]>,
     /// Spatial force transmitted across each joint (world frame, at the world origin).
-    pub(crate) f: [Vector6; MAX_NV],
+    pub(crate) f: Store<[Vector6; MAX_NV]>,
     /// Motion subspace of every joint (world frame), RNEA's scratch.
-    pub(crate) subspace: [Vector6; MAX_NV],
+    pub(crate) subspace: Store<[Vector6; MAX_NV]>,
     /// Body inertias in the world frame, and subtree (composite) inertias.
-    pub(crate) inertia: [SpatialInertia; MAX_NV],
-    pub(crate) composite: [SpatialInertia; MAX_NV],
+    pub(crate) inertia: Store<[SpatialInertia; MAX_NV]>,
+    pub(crate) composite: Store<[SpatialInertia; MAX_NV]>,
     pub(crate) subtree_mass: [f64; MAX_NV],
-    pub(crate) subtree_moment: [Vector3<f64>; MAX_NV],
+    pub(crate) subtree_moment: Store<[Vector3<f64>; MAX_NV]>,
     pub(crate) tau: JointVector,
     pub(crate) gravity: JointVector,
     pub(crate) qdd: JointVector,
-    pub(crate) mass: JointMatrix,
-    pub(crate) chol: JointMatrix,
-    pub(crate) coriolis: JointMatrix,
-    pub(crate) b_composite: [Matrix6; MAX_NV],
+    pub(crate) mass: Store<JointMatrix>,
+    pub(crate) chol: Store<JointMatrix>,
+    pub(crate) coriolis: Store<JointMatrix>,
+    pub(crate) b_composite: Store<[Matrix6; MAX_NV]>,
     pub(crate) lambda: Matrix6,
 }
 
@@ -61,24 +63,24 @@ impl Data {
             kinematics_valid: false,
             frames_valid: false,
             inertia_valid: false,
-            body: [Pose::IDENTITY; MAX_NV],
-            axis: [Vector3::zeros(); MAX_NV],
-            frames: [Pose::IDENTITY; MAX_FRAMES],
-            v: [Vector6::zeros(); MAX_NV],
-            a: [Vector6::zeros(); MAX_NV],
-            f: [Vector6::zeros(); MAX_NV],
-            subspace: [Vector6::zeros(); MAX_NV],
-            inertia: [SpatialInertia::ZERO; MAX_NV],
-            composite: [SpatialInertia::ZERO; MAX_NV],
+            body: Store::new([Pose::IDENTITY; MAX_NV]),
+            axis: Store::new([Vector3::zeros(); MAX_NV]),
+            frames: Store::new([Pose::IDENTITY; MAX_FRAMES]),
+            v: Store::new([Vector6::zeros(); MAX_NV]),
+            a: Store::new([Vector6::zeros(); MAX_NV]),
+            f: Store::new([Vector6::zeros(); MAX_NV]),
+            subspace: Store::new([Vector6::zeros(); MAX_NV]),
+            inertia: Store::new([SpatialInertia::ZERO; MAX_NV]),
+            composite: Store::new([SpatialInertia::ZERO; MAX_NV]),
             subtree_mass: [0.0; MAX_NV],
-            subtree_moment: [Vector3::zeros(); MAX_NV],
+            subtree_moment: Store::new([Vector3::zeros(); MAX_NV]),
             tau: JointVector::zeros(),
             gravity: JointVector::zeros(),
             qdd: JointVector::zeros(),
-            mass: JointMatrix::zeros(),
-            chol: JointMatrix::zeros(),
-            coriolis: JointMatrix::zeros(),
-            b_composite: [Matrix6::zeros(); MAX_NV],
+            mass: Store::new(JointMatrix::zeros()),
+            chol: Store::new(JointMatrix::zeros()),
+            coriolis: Store::new(JointMatrix::zeros()),
+            b_composite: Store::new([Matrix6::zeros(); MAX_NV]),
             lambda: Matrix6::zeros(),
         }
     }

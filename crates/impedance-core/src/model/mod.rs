@@ -28,20 +28,22 @@ pub use urdf::{read_urdf_file, UrdfOptions, MAX_URDF_BYTES, MAX_URDF_DEPTH};
 
 use crate::error::{Error, Result};
 use crate::name::Name;
+use crate::store::Store;
 use crate::{JointVector, MAX_FRAMES, MAX_NV};
 use nalgebra::Vector3;
 
 /// An immutable robot model: joint tree, inertias, frames, limits, gravity.
 ///
-/// Sizes: `nv` joints (one DOF each, `nv ≤ MAX_NV`), `nframes ≤ MAX_FRAMES` frames. Stored
-/// inline (no heap), so a `Model` can live in a `static` on a microcontroller.
+/// Sizes: `nv` joints (one DOF each, `nv ≤ MAX_NV`), `nframes ≤ MAX_FRAMES` frames. Its
+/// arrays are boxed once when it is built (feature `alloc`), or stored inline without `alloc`
+/// (so a `no_std` target can keep one in a `static`).
 #[derive(Clone)]
 pub struct Model {
     pub(crate) name: Name,
     pub(crate) nv: usize,
-    pub(crate) joints: [joint::Joint; MAX_NV],
+    pub(crate) joints: Store<[joint::Joint; MAX_NV]>,
     pub(crate) nframes: usize,
-    pub(crate) frames: [Frame; MAX_FRAMES],
+    pub(crate) frames: Store<[Frame; MAX_FRAMES]>,
     pub(crate) gravity: Vector3<f64>,
     pub(crate) ee_frame: FrameId,
     pub(crate) fingerprint: u64,

@@ -30,6 +30,7 @@ fn main() -> ExitCode {
         out: &mut out,
         err: &mut err,
         stop,
+        poll: None,
         progress,
     };
     ExitCode::from(cli::main(&args, &mut io))

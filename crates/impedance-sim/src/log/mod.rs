@@ -6,11 +6,13 @@
 //! `/wrench/wrist`, `/base/state`, `/object/pose`, `/controller/<name>`, `/diagnostics`, and
 //! `/tf` with `foxglove.FrameTransforms` for every link so the 3D panel shows the arm.
 //!
-//! The file is chunked (uncompressed) and finalised on every exit path: explicitly by
+//! The file is chunked (uncompressed, 1 MiB chunks), written to a temporary file beside its
+//! path and renamed onto it when finalised, on every exit path: explicitly by
 //! [`McapLog::finish`], and by `Drop` on errors, panics and Ctrl-C (the runner stops the loop
-//! and returns).
+//! and returns). A killed run leaves `<name>.partial-<pid>-<n>`; [`read_log`] recovers every
+//! complete chunk of it and says how much it recovered.
 
 pub mod topics;
 mod writer;
 
-pub use writer::{read_messages, LoggedMessage, McapLog};
+pub use writer::{read_log, read_messages, LogContents, LoggedMessage, McapLog};

@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 fn log_err(e: impl std::fmt::Display) -> SimError {
     SimError::Log {
@@ -12,10 +13,14 @@ fn log_err(e: impl std::fmt::Display) -> SimError {
     }
 }
 
-/// An open MCAP file.
+/// An open MCAP log, written to a temporary file beside its path and renamed onto the path
+/// when it is finished, so a reader never sees a torn file and two runs writing the same path
+/// do not corrupt it (the last one to finish wins). A killed run leaves the temporary file
+/// (`<name>.partial-<pid>-<n>`), whose complete chunks [`read_log`] recovers.
 pub struct McapLog {
     writer: Option<mcap::Writer<BufWriter<File>>>,
     path: PathBuf,
+    partial: PathBuf,
     schemas: BTreeMap<String, u16>,
     channels: BTreeMap<String, u16>,
     sequence: u32,
@@ -32,13 +37,32 @@ impl std::fmt::Debug for McapLog {
 }
 
 impl McapLog {
-    /// Create (truncate) `path`.
+    /// Start a log that [`finish`](Self::finish) moves onto `path` (replacing it).
     ///
     /// # Errors
     /// [`SimError::Io`] if the file cannot be created.
     pub fn create(path: impl AsRef<Path>) -> Result<Self> {
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
         let path = path.as_ref().to_path_buf();
-        let file = File::create(&path).map_err(|e| SimError::Io {
+        let name = path
+            .file_name()
+            .ok_or_else(|| SimError::Io {
+                path: path.display().to_string(),
+                message: "not a file name".into(),
+            })?
+            .to_string_lossy()
+            .into_owned();
+        if let Ok(meta) = std::fs::metadata(&path) {
+            if !meta.is_file() {
+                return Err(SimError::Io {
+                    path: path.display().to_string(),
+                    message: "exists and is not a regular file (a log replaces a file)".into(),
+                });
+            }
+        }
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let partial = path.with_file_name(format!("{name}.partial-{}-{n}", std::process::id()));
+        let file = File::create_new(&partial).map_err(|e| SimError::Io {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
@@ -52,6 +76,7 @@ impl McapLog {
         Ok(McapLog {
             writer: Some(writer),
             path,
+            partial,
             schemas: BTreeMap::new(),
             channels: BTreeMap::new(),
             sequence: 0,
@@ -128,15 +153,26 @@ impl McapLog {
         Ok(())
     }
 
-    /// Write the summary and close the file.
+    /// Write the summary, flush, and rename the file onto its path.
     ///
     /// # Errors
-    /// [`SimError::Log`].
+    /// [`SimError::Log`] (the temporary file is kept for [`read_log`] to recover), and
+    /// [`SimError::Io`] if the rename fails.
     pub fn finish(&mut self) -> Result<()> {
-        if let Some(mut w) = self.writer.take() {
-            w.finish().map_err(log_err)?;
-        }
-        Ok(())
+        let Some(mut w) = self.writer.take() else {
+            return Ok(());
+        };
+        w.finish().map_err(log_err)?;
+        let file = w
+            .into_inner()
+            .into_inner()
+            .map_err(|e| log_err(e.error()))?;
+        file.sync_all().map_err(log_err)?;
+        drop(file);
+        std::fs::rename(&self.partial, &self.path).map_err(|e| SimError::Io {
+            path: self.path.display().to_string(),
+            message: e.to_string(),
+        })
     }
 }
 
@@ -157,25 +193,88 @@ pub struct LoggedMessage {
     pub data: serde_json::Value,
 }
 
-/// Read every message of an MCAP file (for tests and metric recomputation).
+/// What [`read_log`] read: the messages, and, for a file that ends early (a killed run),
+/// what was recovered.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogContents {
+    /// Every message of every complete chunk, in file order.
+    pub messages: Vec<LoggedMessage>,
+    /// `None` for a complete file; for a truncated or damaged one, why reading stopped.
+    pub truncated: Option<String>,
+    /// Size of the file [bytes].
+    pub bytes: u64,
+}
+
+impl LogContents {
+    /// One line on what was recovered from a truncated file (`None` if it was complete).
+    #[must_use]
+    pub fn recovery_note(&self) -> Option<String> {
+        self.truncated.as_ref().map(|why| {
+            format!(
+                "the log is truncated ({why}): recovered {} messages of every complete chunk in {} bytes",
+                self.messages.len(),
+                self.bytes
+            )
+        })
+    }
+}
+
+/// Read an MCAP log written by the simulator, recovering what a killed run left: reading
+/// stops at the first incomplete or damaged record and keeps every message before it.
 ///
 /// # Errors
-/// [`SimError::Io`], [`SimError::Log`] for a malformed file.
-pub fn read_messages(path: impl AsRef<Path>) -> Result<Vec<LoggedMessage>> {
+/// [`SimError::Io`]; [`SimError::Log`] when not even the file's header is readable.
+pub fn read_log(path: impl AsRef<Path>) -> Result<LogContents> {
     let path = path.as_ref();
     let bytes = std::fs::read(path).map_err(|e| SimError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
     })?;
-    let mut out = Vec::new();
-    for m in mcap::MessageStream::new(&bytes).map_err(log_err)? {
-        let m = m.map_err(log_err)?;
-        let data = serde_json::from_slice(&m.data).map_err(log_err)?;
-        out.push(LoggedMessage {
+    let mut messages = Vec::new();
+    let mut truncated = None;
+    let stream =
+        mcap::MessageStream::new_with_options(&bytes, mcap::read::Options::IgnoreEndMagic.into())
+            .map_err(log_err)?;
+    for m in stream {
+        let m = match m {
+            Ok(m) => m,
+            Err(e) => {
+                truncated = Some(e.to_string());
+                break;
+            }
+        };
+        let data = match serde_json::from_slice(&m.data) {
+            Ok(d) => d,
+            Err(e) => {
+                truncated = Some(format!("a message is not JSON: {e}"));
+                break;
+            }
+        };
+        messages.push(LoggedMessage {
             topic: m.channel.topic.clone(),
             time: m.log_time as f64 * 1e-9,
             data,
         });
     }
-    Ok(out)
+    if truncated.is_none() && !bytes.ends_with(mcap::MAGIC) {
+        truncated = Some("the file ends before its footer".into());
+    }
+    Ok(LogContents {
+        messages,
+        truncated,
+        bytes: bytes.len() as u64,
+    })
+}
+
+/// Every message of a complete MCAP log (for tests and metric recomputation).
+///
+/// # Errors
+/// As [`read_log`], and [`SimError::Log`] for a truncated file (use [`read_log`] to recover
+/// one).
+pub fn read_messages(path: impl AsRef<Path>) -> Result<Vec<LoggedMessage>> {
+    let contents = read_log(path)?;
+    match contents.recovery_note() {
+        Some(note) => Err(log_err(note)),
+        None => Ok(contents.messages),
+    }
 }

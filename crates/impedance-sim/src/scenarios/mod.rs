@@ -80,7 +80,29 @@ impl<P: ScenarioParams> Scenario for Spec<P> {
         options: &ScenarioOptions,
     ) -> Result<serde_json::Value> {
         let p = params::parse::<P>(sets)?;
-        (self.run)(&p, options)
+        // One stop flag for every run of the scenario, so a poll that fires in one run stops
+        // the rest; an interrupted scenario is an error, not metrics of a partial run.
+        let stop = options.stop.clone().unwrap_or_default();
+        let tally = crate::health::HealthTally::default();
+        let options = ScenarioOptions {
+            stop: Some(stop.clone()),
+            health: Some(tally.clone()),
+            ..options.clone()
+        };
+        let result = (self.run)(&p, &options);
+        if stop.load(std::sync::atomic::Ordering::SeqCst) {
+            return Err(SimError::Interrupted {
+                log: options.out.clone(),
+            });
+        }
+        // Every scenario's metrics end with the health of all its runs and its warnings.
+        let mut metrics = result?;
+        let health = tally.lock().map(|h| *h).unwrap_or_default();
+        if let Some(m) = metrics.as_object_mut() {
+            m.insert("health".into(), health.to_json());
+            m.insert("warnings".into(), serde_json::json!(health.warnings()));
+        }
+        Ok(metrics)
     }
 }
 
@@ -97,6 +119,10 @@ pub struct ScenarioOptions {
     pub progress: bool,
     /// Stop flag (Ctrl-C).
     pub stop: Option<Arc<AtomicBool>>,
+    /// Called about every 50 ms of wall time; `true` stops the scenario (see [`crate::runner::Poll`]).
+    pub poll: Option<crate::runner::Poll>,
+    /// Where the runs add their health (set by the scenario; see [`crate::health`]).
+    pub health: Option<crate::health::HealthTally>,
 }
 
 impl ScenarioOptions {
@@ -107,6 +133,8 @@ impl ScenarioOptions {
             log,
             progress: self.progress,
             stop: self.stop.clone(),
+            poll: self.poll.clone(),
+            health: self.health.clone(),
             ..RunOptions::default()
         }
     }
