@@ -80,7 +80,7 @@ fn gen3_laws(c: &mut Criterion) {
             black_box(
                 s4.update(&model, &mut data, &st, &f_d, 1e-3)
                     .unwrap()
-                    .torque
+                    .torque()
                     .total[0],
             )
         })

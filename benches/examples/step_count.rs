@@ -1,4 +1,5 @@
-//! A fixed number of control steps of S0, S1, S4 and the joint PID on the Kinova Gen3, for
+//! A fixed number of control steps of S0, S1, S4 and the joint PID (or forward kinematics:
+//! `fk`) on the Kinova Gen3, for
 //! `valgrind --tool=callgrind` (instruction counts are repeatable on a loaded machine):
 //!
 //! ```text
@@ -68,8 +69,19 @@ fn main() {
             "s4" => {
                 s4.update(&model, &mut data, &st, &f_d, 1e-3)
                     .unwrap()
-                    .torque
+                    .torque()
                     .total[0]
+            }
+            "fk" => {
+                impedance_core::frame_placement(
+                    &model,
+                    &mut data,
+                    black_box(&GEN3_Q[k & 1]),
+                    impedance_core::FrameId(0),
+                )
+                .unwrap()
+                .translation
+                .x
             }
             _ => {
                 pid.update(&model, &mut data, &st, &q_d, 1e-3)

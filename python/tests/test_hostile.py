@@ -117,3 +117,94 @@ def test_overflowing_inputs_raise_instead_of_returning_nan() -> None:
     with pytest.raises(imp.NonFiniteError, match="overflowed"):
         ur5.forward_dynamics(q, q, np.full(6, 1e308))
     assert np.isfinite(ur5.gravity(q)).all()
+
+
+CHILD_RUN = """
+import sys, time, impedance as imp
+print("start", flush=True)
+t0 = time.monotonic()
+try:
+    {call}
+except KeyboardInterrupt:
+    print("interrupted after", round(time.monotonic() - t0, 2), flush=True)
+    sys.exit(0)
+print("finished", flush=True)
+sys.exit(3)
+"""
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        'imp.run("kinova-wall", duration=1e5, log=False)',
+        'imp.Sim("kinova_gen3").run(imp.JointPid(imp.Model.builtin("kinova_gen3"), kp=10.0, ki=0.0, kd=1.0), 10_000_000, q_d=[0.0] * 7)',
+        'imp.cli(["run", "kinova-wall", "--duration", "100000"])',
+    ],
+)
+def test_ctrl_c_interrupts_long_calls_promptly(call: str) -> None:
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    code = CHILD_RUN.format(call=call.replace("imp.cli(", "imp._impedance.cli("))
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout is not None
+    assert p.stdout.readline().strip() == "start"
+    time.sleep(1.5)
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=30)
+    assert time.monotonic() - sent < 5, "KeyboardInterrupt came promptly"
+    assert p.returncode == 0, (out, err)
+    assert "interrupted" in out, (out, err)
+
+
+def test_a_killed_runs_log_is_recovered_by_read_log(tmp_path: Path) -> None:
+    import os
+    import signal
+    import subprocess
+    import time
+
+    cli = os.environ.get("IMPEDANCE_CLI")
+    if not cli or not Path(cli).exists():
+        pytest.skip("IMPEDANCE_CLI (the release binary) is not set")
+    out = tmp_path / "killed.mcap"
+    p = subprocess.Popen([cli, "run", "kinova-wall", "--duration", "100000", "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 60
+    partial: list[Path] = []
+    while time.monotonic() < deadline:
+        partial = list(tmp_path.glob("killed.mcap.partial-*"))
+        if partial and partial[0].stat().st_size > 3 << 20:
+            break
+        time.sleep(0.2)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    assert not out.exists(), "a killed run never leaves a torn file at the path"
+    assert len(partial) == 1
+    with pytest.warns(imp.TruncatedLogWarning, match="recovered"):
+        log = imp.read_log(partial[0])
+    assert len(log["/joint_states"]["log_time"]) > 1000
+    assert np.all(np.diff(log["/joint_states"]["log_time"]) > 0)
+
+
+def test_a_saturated_run_warns_and_reports_its_health() -> None:
+    with pytest.warns(imp.RunHealthWarning, match="effort limit"):
+        r = imp.run("kinova-wall", duration=1.0, log=False, k_t=1e9)
+    assert r.metrics["health"]["saturated_fraction"] > 0.9
+    assert r.metrics["health"]["peak_effort_use"] == pytest.approx(1.0)
+    healthy = imp.run("kinova-wall", duration=1.0, log=False)
+    assert healthy.metrics["warnings"] == []
+    assert healthy.metrics["health"]["saturated_fraction"] < 0.5
+
+
+def test_zero_step_and_unbounded_runs_are_errors() -> None:
+    with pytest.raises(imp.ParameterError, match="no control period"):
+        imp.run("compliant-base", log=False, dt=100)
+    with pytest.raises(imp.ParameterError):
+        imp.run("compliant-base", log=False, dt=1e-300)
+    with pytest.raises(imp.ParameterError):
+        imp.run("kinova-wall", log=False, solver_iterations=10**8)
+    sim = imp.Sim("ur5")
+    with pytest.raises(imp.ParameterError, match="steps"):
+        sim.run(imp.JointPid(imp.Model.builtin("ur5"), kp=10.0, ki=0.0, kd=1.0), 10**9, q_d=np.zeros(6))

@@ -573,7 +573,7 @@ fn s4_held_steps_run_the_inner_impedance_only() {
             dt,
         )
         .unwrap();
-    for (h, e) in same.torque.tau().iter().zip(first.torque.tau()) {
+    for (h, e) in same.torque().tau().iter().zip(first.torque().tau()) {
         assert!((h - e).abs() < 1e-12 * (1.0 + e.abs()), "{h} vs {e}");
     }
     let held = a
@@ -617,7 +617,7 @@ fn s4_held_steps_run_the_inner_impedance_only() {
             dt,
         )
         .unwrap();
-    for (h, e) in held.torque.tau().iter().zip(want.torque.tau()) {
+    for (h, e) in held.torque().tau().iter().zip(want.torque.tau()) {
         assert!((h - e).abs() < 1e-9 * (1.0 + e.abs()), "{h} vs {e}");
     }
 

@@ -152,7 +152,7 @@ fn run_all(
             )
             .map(|o| (o.torque.tau().to_vec(), o.torque.flags)),
         l.s4.update(m, data, &st, &Vector3::new(f, 0.0, 0.0).into(), 1e-3)
-            .map(|o| (o.torque.tau().to_vec(), o.torque.flags)),
+            .map(|o| (o.torque().tau().to_vec(), o.torque().flags)),
     ]
 }
 

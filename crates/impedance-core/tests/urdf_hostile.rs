@@ -157,7 +157,7 @@ fn duplicate_link_names_are_named_as_such() {
 
 #[test]
 fn capacity_holds_models_of_64_joints_and_refuses_more() {
-    assert!(MAX_NV >= 64);
+    const { assert!(MAX_NV >= 64) };
     let m = Model::from_urdf_str(&chain(MAX_NV, LIMIT, ORIGIN, INERTIAL), None).unwrap();
     assert_eq!(m.nv(), MAX_NV);
     let mut d = Data::new(&m);

@@ -104,13 +104,13 @@ pub fn run_scenario(
     Ok(watch.finish(metrics.py())?.to_string())
 }
 
+/// Messages as `(topic, time [s], json)`, and the note on a truncated file.
+type LogRead = (Vec<(String, f64, String)>, Option<String>);
+
 /// The messages of an MCAP log written by the simulator, `(topic, time [s], json)` each, and
 /// `None` or, for a truncated file (a killed run), a note on what was recovered.
 #[pyfunction]
-pub fn read_log(
-    py: Python<'_>,
-    path: PathBuf,
-) -> PyResult<(Vec<(String, f64, String)>, Option<String>)> {
+pub fn read_log(py: Python<'_>, path: PathBuf) -> PyResult<LogRead> {
     let contents = py.detach(|| impedance_sim::log::read_log(&path)).py()?;
     let note = contents.recovery_note();
     Ok((

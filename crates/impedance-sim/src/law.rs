@@ -157,7 +157,7 @@ impl LoggedLaw for AdaptiveForceTracking {
     fn log_fields(_: &Self::Reference, o: &Self::Output) -> Value {
         let t = &o.terms;
         with(
-            parts(&o.torque),
+            parts(o.torque()),
             json!({
                 "f_desired": t.f_desired.as_slice(),
                 "f_filtered": t.f_filtered.as_slice(),

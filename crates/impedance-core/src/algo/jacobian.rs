@@ -4,7 +4,7 @@ use super::kinematics::{ensure_kinematics, frame_pose, origin};
 use crate::error::{check_finite, check_len, check_result, Result};
 use crate::model::pose::mul3v;
 use crate::model::{Data, FrameId, JointKind, Model};
-use crate::{Jacobian, Vector6, MAX_NV};
+use crate::{Jacobian, Vector6};
 use nalgebra::Vector3;
 
 /// In which axes a frame Jacobian (or a frame velocity/acceleration) is expressed.
@@ -92,16 +92,20 @@ pub fn frame_jacobian_dot_times_v(
         return Ok(Vector6::zeros());
     };
     // Angular velocity and origin velocity of every body (forward pass).
-    let mut omega = [Vector3::zeros(); MAX_NV];
-    let mut vel = [Vector3::zeros(); MAX_NV];
+    let (omega, vel, body, axis) = (
+        &mut *data.omega,
+        &mut *data.origin_velocity,
+        &*data.body,
+        &*data.axis,
+    );
     for i in 0..=b {
         let j = &model.joints[i];
         let (w_p, v_p, o_p) = match j.parent {
-            Some(p) => (omega[p], vel[p], origin(data, p)),
-            None => (Vector3::zeros(), Vector3::zeros(), origin(data, i)),
+            Some(p) => (omega[p], vel[p], body[p].p),
+            None => (Vector3::zeros(), Vector3::zeros(), body[i].p),
         };
-        let a = data.axis[i];
-        let v_o = v_p + w_p.cross(&(origin(data, i) - o_p));
+        let a = axis[i];
+        let v_o = v_p + w_p.cross(&(body[i].p - o_p));
         match j.kind {
             JointKind::Prismatic => {
                 omega[i] = w_p;
@@ -113,17 +117,16 @@ pub fn frame_jacobian_dot_times_v(
             }
         }
     }
-    let v_f = vel[b] + omega[b].cross(&(x_wf.p - origin(data, b)));
+    let v_f = vel[b] + omega[b].cross(&(x_wf.p - body[b].p));
     let (mut lin, mut ang) = (Vector3::zeros(), Vector3::zeros());
     let mut k = Some(b);
     while let Some(i) = k {
-        let a = data.axis[i];
+        let a = axis[i];
         let a_dot = omega[i].cross(&a);
         match model.joints[i].kind {
             JointKind::Prismatic => lin += a_dot * qd[i],
             _ => {
-                lin +=
-                    (a_dot.cross(&(x_wf.p - origin(data, i))) + a.cross(&(v_f - vel[i]))) * qd[i];
+                lin += (a_dot.cross(&(x_wf.p - body[i].p)) + a.cross(&(v_f - vel[i]))) * qd[i];
                 ang += a_dot * qd[i];
             }
         }

@@ -104,12 +104,18 @@ pub struct AdaptiveTerms {
 /// Output of [`AdaptiveForceTracking::update`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdaptiveForceOutput {
-    /// Torque and its parts (from the inner impedance).
-    pub torque: TorqueParts,
     /// The adaptive terms.
     pub terms: AdaptiveTerms,
-    /// The inner impedance's output.
+    /// The inner impedance's output, whose `torque` is the law's torque and its parts.
     pub inner: CartesianOutput,
+}
+
+impl AdaptiveForceOutput {
+    /// Torque and its parts (those of the inner impedance).
+    #[must_use]
+    pub fn torque(&self) -> &TorqueParts {
+        &self.inner.torque
+    }
 }
 
 /// Paper S4's adaptive interaction controller.
@@ -263,11 +269,7 @@ impl AdaptiveForceTracking {
             dt,
         };
         let inner = self.inner.law_with(inner_step, Some(&self.jac))?;
-        Ok(AdaptiveForceOutput {
-            torque: inner.torque,
-            terms,
-            inner,
-        })
+        Ok(AdaptiveForceOutput { terms, inner })
     }
 
     /// One step of the inner impedance towards the last set-point, without adapting.
@@ -297,11 +299,7 @@ impl AdaptiveForceTracking {
             dt,
         };
         let inner = self.inner.law_with(inner_step, None)?;
-        Ok(AdaptiveForceOutput {
-            torque: inner.torque,
-            terms,
-            inner,
-        })
+        Ok(AdaptiveForceOutput { terms, inner })
     }
 }
 
@@ -366,7 +364,6 @@ impl Guarded for AdaptiveForceTracking {
     fn rejected(&self, torque: TorqueParts) -> AdaptiveForceOutput {
         let inner = self.inner.rejected(torque);
         AdaptiveForceOutput {
-            torque: inner.torque,
             terms: AdaptiveTerms::default(),
             inner,
         }

@@ -24,13 +24,20 @@ pub struct DampedInverse<'j> {
 impl DampedInverse<'_> {
     /// `J# v` (`nv` meaningful entries; the rest are zero).
     #[must_use]
+    #[inline]
     pub fn apply(&self, v: &Vector6) -> crate::JointVector {
-        let w = self.factor * v;
         let mut out = crate::JointVector::zeros();
-        for r in 0..self.nv {
-            out[r] = (0..6).map(|k| self.jac[(k, r)] * w[k]).sum();
-        }
+        self.apply_into(v, out.as_mut_slice());
         out
+    }
+
+    /// `J# v` into the first `nv` entries of `out` (nothing else is written).
+    #[inline]
+    pub fn apply_into(&self, v: &Vector6, out: &mut [f64]) {
+        let w = self.factor * v;
+        for (r, o) in out.iter_mut().take(self.nv).enumerate() {
+            *o = (0..6).map(|k| self.jac[(k, r)] * w[k]).sum();
+        }
     }
 }
 

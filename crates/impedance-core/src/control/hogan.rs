@@ -320,15 +320,20 @@ impl Guarded for HoganImpedance {
         let ff_task = reference.acceleration.to_vector6() - jdqd - m_inv(&f_e);
         crba_into_data(model, data, state.q)?;
         let mass = &data.mass;
-        let times_mass = |x: &JointVector| -> JointVector {
-            let mut out = JointVector::zeros();
+        // `out ← M x` and `out ← M J# a` on the first `nv` entries, through one scratch vector
+        // (no capacity-sized temporaries per call).
+        let times_mass = |x: &JointVector, out: &mut JointVector| {
             for r in 0..nv {
                 out[r] = (0..nv).map(|c| mass[(r, c)] * x[c]).sum();
             }
-            out
         };
-        let joint = |a: &Vector6| -> JointVector { times_mass(&inv.apply(a)) };
-        let mut tau_fd = joint(&m_inv(&f_d));
+        let mut scratch = JointVector::zeros();
+        let mut joint = |a: &Vector6, out: &mut JointVector| {
+            inv.apply_into(a, scratch.as_mut_slice());
+            times_mass(&scratch, out);
+        };
+        let mut tau_fd = JointVector::zeros();
+        joint(&m_inv(&f_d), &mut tau_fd);
         let tank = match &mut self.tank {
             Some(t) => {
                 let dissipated: f64 = (0..6)
@@ -341,25 +346,26 @@ impl Guarded for HoganImpedance {
             }
             None => None,
         };
-        torque.stiffness = joint(&a_k);
-        torque.damping = joint(&a_b);
+        joint(&a_k, &mut torque.stiffness);
+        joint(&a_b, &mut torque.damping);
+        joint(&ff_task, &mut torque.feedforward);
         // Null-space damping of redundant joints: (I − J#J)(−k q̇), through M.
-        let mut qdd_null = JointVector::zeros();
         if nv > 6 || inv.damping > 0.0 {
-            let mut jqd = Vector6::zeros();
-            for c in 0..nv {
-                jqd += self.jac.column(c) * state.qd[c];
-            }
-            let back = inv.apply(&jqd);
+            let mut back = JointVector::zeros();
+            inv.apply_into(&v, back.as_mut_slice());
             for i in 0..nv {
-                qdd_null[i] = -self.nullspace_damping * (state.qd[i] - back[i]);
+                back[i] = -self.nullspace_damping * (state.qd[i] - back[i]);
+            }
+            let mut m_qdd_null = JointVector::zeros();
+            times_mass(&back, &mut m_qdd_null);
+            for i in 0..nv {
+                torque.feedforward[i] += m_qdd_null[i];
             }
         }
-        let ff = joint(&ff_task) + times_mass(&qdd_null) + tau_fd;
         let c_qd = coriolis(model, data, state.q, state.qd)?;
         for i in 0..nv {
             let jt_fe: f64 = self.jac.column(i).dot(&f_e);
-            torque.feedforward[i] = ff[i] + c_qd[i] + jt_fe;
+            torque.feedforward[i] = torque.feedforward[i] + tau_fd[i] + c_qd[i] + jt_fe;
         }
         let g = gravity(model, data, state.q)?;
         torque.gravity.as_mut_slice()[..nv].copy_from_slice(g);

@@ -162,7 +162,7 @@ single_arm_outputs! {
     super::CartesianOutput => torque;
     super::HoganOutput => torque;
     super::PidOutput => torque;
-    super::AdaptiveForceOutput => torque;
+    super::AdaptiveForceOutput => inner.torque;
     super::NullspaceOutput => torque;
     super::AdmittanceOutput => pid.torque;
 }

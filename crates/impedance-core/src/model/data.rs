@@ -34,6 +34,9 @@ pub struct Data {
     pub(crate) a: Store<[Vector6; MAX_NV]>,
     /// Spatial force transmitted across each joint (world frame, at the world origin).
     pub(crate) f: Store<[Vector6; MAX_NV]>,
+    /// Angular velocity and origin velocity of every body (J̇ q̇'s scratch).
+    pub(crate) omega: Store<[Vector3<f64>; MAX_NV]>,
+    pub(crate) origin_velocity: Store<[Vector3<f64>; MAX_NV]>,
     /// Motion subspace of every joint (world frame), RNEA's scratch.
     pub(crate) subspace: Store<[Vector6; MAX_NV]>,
     /// Body inertias in the world frame, and subtree (composite) inertias.
@@ -70,6 +73,8 @@ impl Data {
             a: Store::new([Vector6::zeros(); MAX_NV]),
             f: Store::new([Vector6::zeros(); MAX_NV]),
             subspace: Store::new([Vector6::zeros(); MAX_NV]),
+            omega: Store::new([Vector3::zeros(); MAX_NV]),
+            origin_velocity: Store::new([Vector3::zeros(); MAX_NV]),
             inertia: Store::new([SpatialInertia::ZERO; MAX_NV]),
             composite: Store::new([SpatialInertia::ZERO; MAX_NV]),
             subtree_mass: [0.0; MAX_NV],

@@ -149,7 +149,7 @@ fn adaptive_output(py: Python<'_>, out: &AdaptiveForceOutput) -> PyResult<PyCont
     ] {
         terms.set_item(k, out3(py, v))?;
     }
-    output(py, &out.torque, terms)
+    output(py, out.torque(), terms)
 }
 
 impl PyLaw for PyAdaptiveForceTracking {
