@@ -208,3 +208,62 @@ def test_zero_step_and_unbounded_runs_are_errors() -> None:
     sim = imp.Sim("ur5")
     with pytest.raises(imp.ParameterError, match="steps"):
         sim.run(imp.JointPid(imp.Model.builtin("ur5"), kp=10.0, ki=0.0, kd=1.0), 10**9, q_d=np.zeros(6))
+
+
+def _cli() -> str:
+    import os
+
+    cli = os.environ.get("IMPEDANCE_CLI")
+    if not cli or not Path(cli).exists():
+        pytest.skip("IMPEDANCE_CLI (the release binary) is not set")
+    return cli
+
+
+def test_cli_write_errors_are_reported_not_panics(tmp_path: Path) -> None:
+    import subprocess
+
+    cli = _cli()
+    with open("/dev/full", "w") as full:
+        p = subprocess.run([cli, "describe", "kinova-wall"], stdout=full, stderr=subprocess.PIPE, text=True)
+    assert p.returncode == 1 and "No space left on device" in p.stderr, p.stderr
+    q = subprocess.Popen([cli, "list"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert q.stdout is not None and q.stderr is not None
+    q.stdout.close()
+    assert q.wait() == 1
+    assert b"Broken pipe" in q.stderr.read()
+    p = subprocess.run([cli, "run", "kinova-wall", "--duration", "0.1", "--out", "/dev/full"], capture_output=True, text=True)
+    assert p.returncode == 1 and "not a regular file" in p.stderr, p.stderr
+    p = subprocess.run([cli, "run", "kinova-wall", "--duration", "0.1", "--out", str(tmp_path)], capture_output=True, text=True)
+    assert p.returncode == 1 and "not a regular file" in p.stderr, p.stderr
+    p = subprocess.run([cli, b"run", b"\xff"], capture_output=True)
+    assert p.returncode == 2 and b"not valid UTF-8" in p.stderr
+
+
+def test_sigint_during_frf_mass_is_an_interruption_not_a_configuration_error(tmp_path: Path) -> None:
+    import signal
+    import subprocess
+    import time
+
+    cli = _cli()
+    out = tmp_path / "frf.mcap"
+    p = subprocess.Popen([cli, "run", "frf-mass", "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.5)
+    p.send_signal(signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=30)
+    assert p.returncode == 130, (stdout, stderr)
+    assert "interrupted" in stderr and "configuration" not in stderr, stderr
+    log = imp.read_log(out)
+    assert len(log["/joint_states"]["log_time"]) > 10
+
+
+def test_a_diverged_run_keeps_its_log_and_says_where(tmp_path: Path) -> None:
+    q0 = np.array([0.0, 0.26, 3.14, -2.27, 0.0, 0.96, 1.57])
+    sim = imp.Sim("kinova_gen3", q0=q0)
+    m = sim.model
+    wild = imp.CartesianImpedance(m, k_t=100.0, k_o=10.0, joint_damping=1e4, limits=imp.SafetyLimits(m, effort=np.inf))
+    out = tmp_path / "diverged.mcap"
+    with pytest.raises(imp.DivergedError, match="diverged") as info:
+        sim.run(wild, 2000, target=m.forward_kinematics(q0), out=out)
+    assert info.value.log_path == out
+    log = imp.read_log(out)
+    assert "/diagnostics" in log and len(log["/joint_states"]["log_time"]) > 0

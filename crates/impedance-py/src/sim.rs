@@ -314,6 +314,7 @@ impl PySim {
         let mut rec = Recording::default();
         let mut hook = |s: &Scene, _: &Observation, tau: &[Vec<f64>]| rec.push(s, tau);
         let watch = Watch::default();
+        let log_path = out.clone();
         let opts = RunOptions {
             duration: steps as f64 * self.scene.config.dt,
             log: out,
@@ -325,7 +326,7 @@ impl PySim {
             ($($ty:ty),*) => {
                 $(if let Ok(c) = controller.cast::<$ty>() {
                     let r = run_in_sim(&mut *c.borrow_mut(), &args, scene, &opts, &mut hook);
-                    watch.finish(r)?;
+                    watch.finish(r).map_err(|e| with_log_path(py, e, log_path.as_deref()))?;
                 } else)* if controller.cast::<PyCooperativeImpedance>().is_ok() {
                     return Err(parameter("a CooperativeImpedance drives two robots; a Sim holds one"));
                 } else {
@@ -342,6 +343,21 @@ impl PySim {
         );
         rec.into_dict(py, nv)
     }
+}
+
+/// `e` with attribute `log_path` (a `pathlib.Path`) when the run's log was written: a
+/// diverged run's log is finalised and kept, and the exception says where it is.
+fn with_log_path(py: Python<'_>, e: PyErr, path: Option<&std::path::Path>) -> PyErr {
+    if let Some(p) = path.filter(|p| p.exists()) {
+        let value = py
+            .import("pathlib")
+            .and_then(|m| m.getattr("Path"))
+            .and_then(|c| c.call1((p.to_path_buf(),)));
+        if let Ok(v) = value {
+            let _ = e.value(py).setattr("log_path", v);
+        }
+    }
+    e
 }
 
 #[derive(Default)]

@@ -74,7 +74,27 @@ where
         .py()?
         .with_plant(model)
         .py()?;
-    let result = impedance_sim::run(scene, &mut ctl, options, Some(hook));
+    // The run holds no Python object (the scene, the law and the hook are plain Rust), so it
+    // runs with the GIL released; Ctrl-C reaches it through `options.poll`.
+    let job = GilFree((&mut *scene, &mut ctl, &mut *hook));
+    let result = Python::attach(|py| {
+        py.detach(move || {
+            let job = job;
+            let GilFree((scene, ctl, hook)) = job;
+            impedance_sim::run(scene, ctl, options, Some(hook))
+        })
+    });
     *w.parts().2 = ctl.into_law();
     result.py().map(|_| ())
 }
+
+/// Rust values that hold no Python object, moved into `Python::detach` (which runs them on
+/// this same thread, without the GIL).
+struct GilFree<T>(T);
+
+// SAFETY: `detach` runs its closure synchronously on the calling thread, so nothing crosses a
+// thread; `Send` is asked for only to keep GIL-bound Python objects out of GIL-free code, and
+// the wrapped scene, controller and hook contain none (they are the simulator's Rust types and
+// the recording buffers).
+#[allow(unsafe_code)]
+unsafe impl<T> Send for GilFree<T> {}
