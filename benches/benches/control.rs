@@ -18,7 +18,19 @@ fn gen3_laws(c: &mut Criterion) {
     let ee = model.ee_frame();
     let mut g = c.benchmark_group("gen3_step");
     let mut k = 0usize;
+    // Each law twice: `update_into` with one reused output (the real-time form) and `update`
+    // returning its output by value (`_returned`: a copy of a few kB per step).
+    let mut o0 = s0.blank_output(&model);
     g.bench_function("s0_cartesian_impedance", |b| {
+        b.iter(|| {
+            k ^= 1;
+            let st = RobotState::new(black_box(&GEN3_Q[k]), &GEN3_QD);
+            s0.update_into(&model, &mut data, &st, &target, 1e-3, &mut o0)
+                .unwrap();
+            black_box(o0.torque.total[0])
+        })
+    });
+    g.bench_function("s0_cartesian_impedance_returned", |b| {
         b.iter(|| {
             k ^= 1;
             let st = RobotState::new(black_box(&GEN3_Q[k]), &GEN3_QD);
@@ -43,7 +55,17 @@ fn gen3_laws(c: &mut Criterion) {
         acceleration: Twist::default(),
         force: Wrench::default(),
     };
+    let mut o1 = s1.blank_output(&model);
     g.bench_function("s1_hogan_inverse_dynamics", |b| {
+        b.iter(|| {
+            k ^= 1;
+            let st = RobotState::new(black_box(&GEN3_Q[k]), &GEN3_QD);
+            s1.update_into(&model, &mut data, &st, &r1, 1e-3, &mut o1)
+                .unwrap();
+            black_box(o1.torque.total[0])
+        })
+    });
+    g.bench_function("s1_hogan_inverse_dynamics_returned", |b| {
         b.iter(|| {
             k ^= 1;
             let st = RobotState::new(black_box(&GEN3_Q[k]), &GEN3_QD);
@@ -70,13 +92,24 @@ fn gen3_laws(c: &mut Criterion) {
     };
     let mut s4 = AdaptiveForceTracking::new(&model, ee, params).unwrap();
     let f_d = ForceReference::track(Vector3::new(-15.0, 0.0, 0.0));
+    let mut o4 = s4.blank_output(&model);
+    let push = Wrench {
+        force: Vector3::new(-5.0, 0.0, 0.0),
+        torque: Vector3::zeros(),
+    };
     g.bench_function("s4_adaptive_force_tracking", |b| {
         b.iter(|| {
             k ^= 1;
-            let st = RobotState::new(black_box(&GEN3_Q[k]), &GEN3_QD).with_wrench(Wrench {
-                force: Vector3::new(-5.0, 0.0, 0.0),
-                torque: Vector3::zeros(),
-            });
+            let st = RobotState::new(black_box(&GEN3_Q[k]), &GEN3_QD).with_wrench(push);
+            s4.update_into(&model, &mut data, &st, &f_d, 1e-3, &mut o4)
+                .unwrap();
+            black_box(o4.torque().total[0])
+        })
+    });
+    g.bench_function("s4_adaptive_force_tracking_returned", |b| {
+        b.iter(|| {
+            k ^= 1;
+            let st = RobotState::new(black_box(&GEN3_Q[k]), &GEN3_QD).with_wrench(push);
             black_box(
                 s4.update(&model, &mut data, &st, &f_d, 1e-3)
                     .unwrap()

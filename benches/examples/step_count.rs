@@ -50,27 +50,27 @@ fn main() {
     )
     .unwrap();
     let q_d = JointReference::position(&GEN3_Q[1]).unwrap();
+    // One output per law, reused: the real-time form of a step (`update_into`).
+    let (mut o0, mut o1) = (s0.blank_output(&model), s1.blank_output(&model));
+    let (mut o4, mut op) = (s4.blank_output(&model), pid.blank_output(&model));
     let mut acc = 0.0;
     for k in 0..n {
         let st = RobotState::new(black_box(&GEN3_Q[k & 1]), &GEN3_QD);
         acc += match which.as_str() {
             "s0" => {
-                s0.update(&model, &mut data, &st, &target, 1e-3)
-                    .unwrap()
-                    .torque
-                    .total[0]
+                s0.update_into(&model, &mut data, &st, &target, 1e-3, &mut o0)
+                    .unwrap();
+                o0.torque.total[0]
             }
             "s1" => {
-                s1.update(&model, &mut data, &st, &r1, 1e-3)
-                    .unwrap()
-                    .torque
-                    .total[0]
+                s1.update_into(&model, &mut data, &st, &r1, 1e-3, &mut o1)
+                    .unwrap();
+                o1.torque.total[0]
             }
             "s4" => {
-                s4.update(&model, &mut data, &st, &f_d, 1e-3)
-                    .unwrap()
-                    .torque()
-                    .total[0]
+                s4.update_into(&model, &mut data, &st, &f_d, 1e-3, &mut o4)
+                    .unwrap();
+                o4.torque().total[0]
             }
             "fk" => {
                 impedance_core::frame_placement(
@@ -84,10 +84,9 @@ fn main() {
                 .x
             }
             _ => {
-                pid.update(&model, &mut data, &st, &q_d, 1e-3)
-                    .unwrap()
-                    .torque
-                    .total[0]
+                pid.update_into(&model, &mut data, &st, &q_d, 1e-3, &mut op)
+                    .unwrap();
+                op.torque.total[0]
             }
         };
     }

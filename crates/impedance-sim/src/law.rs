@@ -368,9 +368,21 @@ where
             Some(p) => p(obs),
             None => obs.dt,
         };
-        let out = self
-            .law
-            .update(&self.plant, &mut self.data, &state, &reference, dt)?;
+        // The output lives in `last` and is rewritten in place every period (`update_into`).
+        let (law, plant) = (&self.law, &self.plant);
+        let last = self
+            .last
+            .get_or_insert_with(|| (reference.clone(), law.blank_output(plant)));
+        self.law.update_into(
+            &self.plant,
+            &mut self.data,
+            &state,
+            &reference,
+            dt,
+            &mut last.1,
+        )?;
+        last.0.clone_from(&reference);
+        let out = &last.1;
         for (k, parts) in out.torques().iter().enumerate() {
             let t = tau
                 .get_mut(self.first + k)
@@ -384,13 +396,6 @@ where
                 )));
             }
             t.copy_from_slice(parts.tau());
-        }
-        match &mut self.last {
-            Some(last) => {
-                last.0.clone_from(&reference);
-                last.1.clone_from(&out);
-            }
-            None => self.last = Some((reference, out)),
         }
         Ok(())
     }

@@ -233,7 +233,11 @@ impl AdaptiveForceTracking {
 
     /// One step that adapts: eqs. 4–6 give the new set-point, the inner impedance pulls to it.
     #[inline]
-    fn track(&mut self, step: Step<'_, '_, ForceReference>) -> Result<AdaptiveForceOutput> {
+    fn track(
+        &mut self,
+        step: Step<'_, '_, ForceReference>,
+        out: &mut AdaptiveForceOutput,
+    ) -> Result<()> {
         let (model, data, state, reference, dt) = step.parts();
         let f_d = &reference.force;
         let nv = model.nv();
@@ -268,13 +272,19 @@ impl AdaptiveForceTracking {
             reference: &reference,
             dt,
         };
-        let inner = self.inner.law_with(inner_step, Some(&self.jac))?;
-        Ok(AdaptiveForceOutput { terms, inner })
+        self.inner
+            .law_with(inner_step, Some(&self.jac), &mut out.inner)?;
+        out.terms = terms;
+        Ok(())
     }
 
     /// One step of the inner impedance towards the last set-point, without adapting.
     #[inline]
-    fn held(&mut self, step: Step<'_, '_, ForceReference>) -> Result<AdaptiveForceOutput> {
+    fn held(
+        &mut self,
+        step: Step<'_, '_, ForceReference>,
+        out: &mut AdaptiveForceOutput,
+    ) -> Result<()> {
         let (model, data, state, _, dt) = step.parts();
         let (setpoint, terms) = match self.last {
             Some(l) => l,
@@ -298,8 +308,9 @@ impl AdaptiveForceTracking {
             reference: &reference,
             dt,
         };
-        let inner = self.inner.law_with(inner_step, None)?;
-        Ok(AdaptiveForceOutput { terms, inner })
+        self.inner.law_with(inner_step, None, &mut out.inner)?;
+        out.terms = terms;
+        Ok(())
     }
 }
 
@@ -370,11 +381,15 @@ impl Guarded for AdaptiveForceTracking {
     }
 
     /// `state.wrench.force` is the measured force the tip exerts on the environment.
-    fn law(&mut self, step: Step<'_, '_, ForceReference>) -> Result<AdaptiveForceOutput> {
+    fn law(
+        &mut self,
+        step: Step<'_, '_, ForceReference>,
+        out: &mut AdaptiveForceOutput,
+    ) -> Result<()> {
         if step.reference.hold {
-            self.held(step)
+            self.held(step, out)
         } else {
-            self.track(step)
+            self.track(step, out)
         }
     }
 

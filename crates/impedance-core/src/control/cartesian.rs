@@ -272,15 +272,16 @@ impl CartesianImpedance {
         &mut self,
         step: Step<'_, '_, PoseReference>,
         given: Option<&Jacobian>,
-    ) -> Result<CartesianOutput> {
+        out: &mut CartesianOutput,
+    ) -> Result<()> {
         let (model, data, state, reference, dt) = step.parts();
         let nv = model.nv();
-        let d_n = self.gains.joint_damping;
         let x_wd = match &mut self.filter {
             Some(f) => f.update(&reference.pose, dt)?,
             None => reference.pose,
         };
-        let mut torque = TorqueParts::zeros(nv);
+        out.torque.clear(nv);
+        let torque = &mut out.torque;
         let frame = *model.frame(self.frame)?;
         ensure_kinematics(model, data, state.q)?;
         let tip = frame_pose(data, &frame);
@@ -308,6 +309,7 @@ impl CartesianImpedance {
             )?;
         }
         let jac = given.unwrap_or(&self.jac);
+        let d_n = &self.gains.joint_damping;
         let w_tip = self.gains.spring.wrench_rp(&x_dt.r, &x_dt.p);
         let mut w_world = Wrench {
             force: mul3v(&tip.r, &w_tip.force),
@@ -350,20 +352,17 @@ impl CartesianImpedance {
             }
             None => None,
         };
-        let fallback = Fallback::per_joint(&d_n, self.gravity_compensation);
-        self.guard
-            .finish(model, data, state, fallback, &mut torque, dt);
+        let fallback = Fallback::per_joint(d_n, self.gravity_compensation);
+        self.guard.finish(model, data, state, fallback, torque, dt);
         let e_p = p_wd - tip.p;
         let e_o = log_so3(&mul3(&r_wd, &tip.r.transpose()));
-        Ok(CartesianOutput {
-            torque,
-            wrench_tip: w_tip,
-            wrench_world: w_world,
-            pose_error: Vector6::new(e_p.x, e_p.y, e_p.z, e_o.x, e_o.y, e_o.z),
-            spring_energy: self.gains.spring.energy_rp(&x_dt.r, &x_dt.p),
-            tip_pose: tip.to_isometry(),
-            tank,
-        })
+        out.wrench_tip = w_tip;
+        out.wrench_world = w_world;
+        out.pose_error = Vector6::new(e_p.x, e_p.y, e_p.z, e_o.x, e_o.y, e_o.z);
+        out.spring_energy = self.gains.spring.energy_rp(&x_dt.r, &x_dt.p);
+        out.tip_pose = tip.to_isometry();
+        out.tank = tank;
+        Ok(())
     }
 
     /// Check that the joint damping `D_n` is stable at time step `dt` for configuration `q`:
@@ -421,8 +420,8 @@ impl Guarded for CartesianImpedance {
         }
     }
 
-    fn law(&mut self, step: Step<'_, '_, PoseReference>) -> Result<CartesianOutput> {
-        self.law_with(step, None)
+    fn law(&mut self, step: Step<'_, '_, PoseReference>, out: &mut CartesianOutput) -> Result<()> {
+        self.law_with(step, None, out)
     }
 
     /// Forget filter, tank and rate-limit history.

@@ -108,7 +108,7 @@ impl Guarded for AdmittanceControl {
 
     /// `state.wrench.force` is the force the tip exerts on the environment; the admittance is
     /// driven by its negative, the force acting on the robot.
-    fn law(&mut self, step: Step<'_, '_, Vector3<f64>>) -> Result<AdmittanceOutput> {
+    fn law(&mut self, step: Step<'_, '_, Vector3<f64>>, out: &mut AdmittanceOutput) -> Result<()> {
         let (model, data, state, reference, dt) = step.parts();
         let mut commanded = *reference;
         let mut displacement = Vector3::zeros();
@@ -127,18 +127,19 @@ impl Guarded for AdmittanceControl {
         self.q_prev = Some(q_d);
         // Screened already (the PID's guard is this law's): run the PID's own law.
         let reference = JointReference::new(&q_d, &qd_d)?;
-        let pid = self.pid.law(Step {
-            model,
-            data,
-            state,
-            reference: &reference,
-            dt,
-        })?;
-        Ok(AdmittanceOutput {
-            pid,
-            displacement,
-            commanded,
-        })
+        self.pid.law(
+            Step {
+                model,
+                data,
+                state,
+                reference: &reference,
+                dt,
+            },
+            &mut out.pid,
+        )?;
+        out.displacement = displacement;
+        out.commanded = commanded;
+        Ok(())
     }
 
     /// Filter at rest, PID integral cleared, no previous `q_d`.

@@ -15,7 +15,7 @@ use super::law::{
     Screen, Step,
 };
 use super::object_impedance::{ExternalImpedance, ImpedanceParams, InternalImpedance};
-use super::pid::{JointPid, JointPidGains};
+use super::pid::{JointPid, JointPidGains, PidOutput};
 use super::trajectory::TrajectoryPoint;
 use super::SafetyLimits;
 use super::{RobotState, TorqueParts};
@@ -85,6 +85,8 @@ struct Arm {
     setup: ArmSetup,
     clik: Clik,
     pid: JointPid,
+    /// The PID's output, reused every step.
+    pid_out: PidOutput,
     internal: InternalImpedance,
 }
 
@@ -116,10 +118,12 @@ impl CooperativeImpedance {
             config.gravity,
         )?;
         let arm = |k: usize| -> Result<Arm> {
+            let pid = JointPid::new(models[k], setups[k].pid)?;
             Ok(Arm {
                 setup: setups[k],
                 clik: Clik::new(models[k], setups[k].frame, setups[k].clik)?,
-                pid: JointPid::new(models[k], setups[k].pid)?,
+                pid_out: pid.blank_output(models[k]),
+                pid,
                 internal: InternalImpedance::new(setups[k].internal)?,
             })
         };
@@ -219,7 +223,8 @@ impl CooperativeImpedance {
         states: &[RobotState<'_>; 2],
         reference: &ObjectReference,
         dt: f64,
-    ) -> Result<CooperativeOutput> {
+        out: &mut CooperativeOutput,
+    ) -> Result<()> {
         let models = [&model.arms[0], &model.arms[1]];
         // Measured end-effector poses in the world.
         let mut x_we = [Isometry3::identity(); 2];
@@ -250,10 +255,6 @@ impl CooperativeImpedance {
         } else {
             *reference
         };
-        let mut torques = [
-            TorqueParts::zeros(models[0].nv()),
-            TorqueParts::zeros(models[1].nv()),
-        ];
         let mut arm_references = [object_reference; 2];
         for (k, data) in datas.iter_mut().enumerate() {
             let arm = &mut self.arms[k];
@@ -313,17 +314,15 @@ impl CooperativeImpedance {
                 reference: &joint_ref,
                 dt,
             };
-            let out = arm.pid.law(step)?;
-            torques[k] = out.torque;
-            torques[k].flags.non_finite_output |= diverged;
+            arm.pid.law(step, &mut arm.pid_out)?;
+            out.torques[k] = arm.pid_out.torque;
+            out.torques[k].flags.non_finite_output |= diverged;
         }
-        Ok(CooperativeOutput {
-            torques,
-            decomposition,
-            object_reference,
-            arm_references,
-            object_pose,
-        })
+        out.decomposition = decomposition;
+        out.object_reference = object_reference;
+        out.arm_references = arm_references;
+        out.object_pose = object_pose;
+        Ok(())
     }
 }
 
@@ -347,24 +346,44 @@ impl ControlLaw for CooperativeImpedance {
 
     /// One control step. `state[k].wrench` is the wrench end effector `k` exerts on the
     /// object, **world axes**, moment about the end effector.
-    fn update(
+    fn update_into(
         &mut self,
         model: &DualArm,
         data: &mut [Data; 2],
         state: &[RobotState<'_>; 2],
         reference: &ObjectReference,
         dt: f64,
-    ) -> Result<CooperativeOutput> {
+        out: &mut CooperativeOutput,
+    ) -> Result<()> {
         if let Some(torques) = self.screen(model, data, state, reference, dt)? {
-            return Ok(CooperativeOutput {
+            *out = CooperativeOutput {
                 torques,
                 decomposition: super::grasp::Decomposition::zero(),
                 object_reference: *reference,
                 arm_references: [*reference; 2],
                 object_pose: Isometry3::identity(),
-            });
+            };
+            return Ok(());
         }
-        self.law(model, data, state, reference, dt)
+        self.law(model, data, state, reference, dt, out)
+    }
+
+    fn blank_output(&self, model: &DualArm) -> CooperativeOutput {
+        let point = TrajectoryPoint {
+            pose: Isometry3::identity(),
+            twist: Twist::default(),
+            acceleration: Twist::default(),
+        };
+        CooperativeOutput {
+            torques: [
+                TorqueParts::zeros(model.arms[0].nv()),
+                TorqueParts::zeros(model.arms[1].nv()),
+            ],
+            decomposition: super::grasp::Decomposition::zero(),
+            object_reference: point,
+            arm_references: [point; 2],
+            object_pose: Isometry3::identity(),
+        }
     }
 
     /// Restart everything at the next update.

@@ -280,10 +280,11 @@ impl Guarded for HoganImpedance {
 
     /// The law on screened inputs.
     #[inline]
-    fn law(&mut self, step: Step<'_, '_, HoganReference>) -> Result<HoganOutput> {
+    fn law(&mut self, step: Step<'_, '_, HoganReference>, out: &mut HoganOutput) -> Result<()> {
         let (model, data, state, reference, dt) = step.parts();
         let nv = model.nv();
-        let mut torque = TorqueParts::zeros(nv);
+        out.torque.clear(nv);
+        let torque = &mut out.torque;
         let x = frame_placement(model, data, state.q, self.frame)?;
         frame_jacobian(
             model,
@@ -322,15 +323,15 @@ impl Guarded for HoganImpedance {
         let mass = &data.mass;
         // `out ← M x` and `out ← M J# a` on the first `nv` entries, through one scratch vector
         // (no capacity-sized temporaries per call).
-        let times_mass = |x: &JointVector, out: &mut JointVector| {
+        let times_mass = |x: &JointVector, y: &mut JointVector| {
             for r in 0..nv {
-                out[r] = (0..nv).map(|c| mass[(r, c)] * x[c]).sum();
+                y[r] = (0..nv).map(|c| mass[(r, c)] * x[c]).sum();
             }
         };
         let mut scratch = JointVector::zeros();
-        let mut joint = |a: &Vector6, out: &mut JointVector| {
+        let mut joint = |a: &Vector6, y: &mut JointVector| {
             inv.apply_into(a, scratch.as_mut_slice());
-            times_mass(&scratch, out);
+            times_mass(&scratch, y);
         };
         let mut tau_fd = JointVector::zeros();
         joint(&m_inv(&f_d), &mut tau_fd);
@@ -378,18 +379,15 @@ impl Guarded for HoganImpedance {
             &f_e,
         );
         let fallback = Fallback::uniform(self.nullspace_damping, true);
-        self.guard
-            .finish(model, data, state, fallback, &mut torque, dt);
-        Ok(HoganOutput {
-            torque,
-            task_acceleration: xdd_r,
-            pose_error: e,
-            velocity_error: e_dot,
-            damping: inv.damping,
-            min_singular_value: inv.min_singular_value,
-            tip_pose: x,
-            tank,
-        })
+        self.guard.finish(model, data, state, fallback, torque, dt);
+        out.task_acceleration = xdd_r;
+        out.pose_error = e;
+        out.velocity_error = e_dot;
+        out.damping = inv.damping;
+        out.min_singular_value = inv.min_singular_value;
+        out.tip_pose = x;
+        out.tank = tank;
+        Ok(())
     }
 
     /// Forget rate-limit history and refill the tank.

@@ -194,20 +194,22 @@ pub(crate) trait Guarded {
     fn guard(&mut self) -> (&mut Guard, Fallback<'_>);
     /// The law's guard.
     fn guard_ref(&self) -> &Guard;
-    /// The output for screened-out inputs: the guard's safe torque, no law terms.
+    /// The output for screened-out inputs: the guard's safe torque, no law terms (with zero
+    /// torques, the blank output of [`ControlLaw::blank_output`]).
     fn rejected(&self, torque: TorqueParts) -> Self::Output;
-    /// The law on screened inputs (it ends in [`Guard::finish`]).
-    fn law(&mut self, step: Step<'_, '_, Self::Reference>) -> Result<Self::Output>;
+    /// The law on screened inputs, written into `out` (it ends in [`Guard::finish`]).
+    fn law(&mut self, step: Step<'_, '_, Self::Reference>, out: &mut Self::Output) -> Result<()>;
     /// As [`ControlLaw::reset`].
     fn reset_law(&mut self);
 }
 
-/// Screen, then run the law or return its safe output: the one shape of every single-arm step.
+/// Screen, then run the law or write its safe output: the one shape of every single-arm step.
 #[inline]
 pub(crate) fn guarded_step<L: Guarded>(
     law: &mut L,
     step: Step<'_, '_, L::Reference>,
-) -> Result<L::Output> {
+    out: &mut L::Output,
+) -> Result<()> {
     let (guard, fallback) = law.guard();
     if let Some(torque) = guard.screen(
         step.model,
@@ -217,9 +219,10 @@ pub(crate) fn guarded_step<L: Guarded>(
         fallback,
         step.dt,
     )? {
-        return Ok(law.rejected(torque));
+        *out = law.rejected(torque);
+        return Ok(());
     }
-    law.law(step)
+    law.law(step, out)
 }
 
 /// `impl ControlLaw` for a single-arm [`Guarded`] law (with the same reference and output
@@ -233,14 +236,15 @@ macro_rules! guarded_law {
             const NAME: &'static str = $name;
 
             #[inline]
-            fn update(
+            fn update_into(
                 &mut self,
                 model: &$crate::Model,
                 data: &mut $crate::Data,
                 state: &$crate::control::RobotState<'_>,
                 reference: &Self::Reference,
                 dt: f64,
-            ) -> $crate::Result<Self::Output> {
+                out: &mut Self::Output,
+            ) -> $crate::Result<()> {
                 let step = $crate::control::law::Step {
                     model,
                     data,
@@ -248,7 +252,14 @@ macro_rules! guarded_law {
                     reference,
                     dt,
                 };
-                $crate::control::law::guarded_step(self, step)
+                $crate::control::law::guarded_step(self, step, out)
+            }
+
+            fn blank_output(&self, model: &$crate::Model) -> Self::Output {
+                $crate::control::law::Guarded::rejected(
+                    self,
+                    $crate::control::TorqueParts::zeros(model.nv()),
+                )
             }
 
             fn reset(&mut self) {
@@ -292,7 +303,10 @@ pub trait ControlLaw {
     /// A short snake_case name (`"cartesian_impedance"`), for logs and foreign interfaces.
     const NAME: &'static str;
 
-    /// One control step of `dt` \[s\].
+    /// One control step of `dt` \[s\], written into `out`: the form for a real-time loop,
+    /// which keeps one output (from [`blank_output`](Self::blank_output)) and reuses it, so a
+    /// step neither allocates nor copies its few-kB output. Every field of `out` is rewritten;
+    /// after an error its contents are unspecified.
     ///
     /// # Errors
     /// [`Error::DimensionMismatch`] for wrong lengths, [`Error::InvalidParameter`] for a bad
@@ -300,6 +314,25 @@ pub trait ControlLaw {
     /// (otherwise a flagged safe torque is returned), model errors.
     ///
     /// [`NonFinitePolicy::Error`]: super::NonFinitePolicy::Error
+    fn update_into(
+        &mut self,
+        model: &Self::Plant,
+        data: &mut <Self::Plant as Plant>::Data,
+        state: &<Self::Plant as Plant>::State<'_>,
+        reference: &Self::Reference,
+        dt: f64,
+        out: &mut Self::Output,
+    ) -> Result<()>;
+
+    /// An output for `model` with zero torques and no law terms, for
+    /// [`update_into`](Self::update_into).
+    fn blank_output(&self, model: &Self::Plant) -> Self::Output;
+
+    /// One control step of `dt` \[s\], returning its output (by value: a copy of a few kB
+    /// at capacity 64; [`update_into`](Self::update_into) avoids it).
+    ///
+    /// # Errors
+    /// As [`update_into`](Self::update_into).
     fn update(
         &mut self,
         model: &Self::Plant,
@@ -307,7 +340,11 @@ pub trait ControlLaw {
         state: &<Self::Plant as Plant>::State<'_>,
         reference: &Self::Reference,
         dt: f64,
-    ) -> Result<Self::Output>;
+    ) -> Result<Self::Output> {
+        let mut out = self.blank_output(model);
+        self.update_into(model, data, state, reference, dt, &mut out)?;
+        Ok(out)
+    }
 
     /// Forget everything the law remembers between steps.
     fn reset(&mut self);

@@ -204,7 +204,7 @@ impl Guarded for NullspacePosture {
     }
 
     /// The projected posture torque towards the posture `q_n`, `q̇_n` of the reference.
-    fn law(&mut self, step: Step<'_, '_, JointReference>) -> Result<NullspaceOutput> {
+    fn law(&mut self, step: Step<'_, '_, JointReference>, out: &mut NullspaceOutput) -> Result<()> {
         let (model, data, state, reference, dt) = step.parts();
         let nv = model.nv();
         let (mut spring, mut damper) = (JointVector::zeros(), JointVector::zeros());
@@ -213,16 +213,14 @@ impl Guarded for NullspacePosture {
             damper[i] = self.damping[i] * (reference.qd[i] - state.qd[i]);
         }
         let projector = Projector::new(model, data, self.frame, state.q, self.regularization)?;
-        let mut torque = TorqueParts::zeros(nv);
-        torque.stiffness = projector.apply(&spring);
-        torque.damping = projector.apply(&damper);
+        out.torque.clear(nv);
+        out.torque.stiffness = projector.apply(&spring);
+        out.torque.damping = projector.apply(&damper);
         let fallback = Fallback::per_joint(&self.damping, false);
         self.guard
-            .finish(model, data, state, fallback, &mut torque, dt);
-        Ok(NullspaceOutput {
-            torque,
-            raw: spring + damper,
-        })
+            .finish(model, data, state, fallback, &mut out.torque, dt);
+        out.raw = spring + damper;
+        Ok(())
     }
 
     /// Forget the rate-limit history.

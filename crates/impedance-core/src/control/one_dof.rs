@@ -84,15 +84,14 @@ impl Guarded for OneDofImpedance {
         torque
     }
 
-    fn law(&mut self, step: Step<'_, '_, f64>) -> Result<TorqueParts> {
+    fn law(&mut self, step: Step<'_, '_, f64>, torque: &mut TorqueParts) -> Result<()> {
         let (model, data, state, reference, dt) = step.parts();
-        let mut torque = TorqueParts::zeros(model.nv());
+        torque.clear(model.nv());
         torque.stiffness[0] = self.k_c * (reference - state.q[0]);
         torque.damping[0] = -(self.d_c * state.qd[0]);
         let fallback = Fallback::uniform(self.d_c, false);
-        self.guard
-            .finish(model, data, state, fallback, &mut torque, dt);
-        Ok(torque)
+        self.guard.finish(model, data, state, fallback, torque, dt);
+        Ok(())
     }
 
     /// Forget the rate-limit history.

@@ -79,6 +79,24 @@ impl TorqueParts {
         }
     }
 
+    /// Start a step for `nv` joints in place: the first `nv` entries of every part and the
+    /// flags become zero (entries past `nv` are never written by a law, so they stay zero).
+    #[inline]
+    pub fn clear(&mut self, nv: usize) {
+        let n = nv.min(crate::MAX_NV);
+        self.nv = n;
+        for part in [
+            &mut self.total,
+            &mut self.stiffness,
+            &mut self.damping,
+            &mut self.gravity,
+            &mut self.feedforward,
+        ] {
+            part.as_mut_slice()[..n].fill(0.0);
+        }
+        self.flags = SafetyFlags::default();
+    }
+
     /// Sum of the parts (the torque before the safety layer).
     #[must_use]
     pub fn requested(&self) -> JointVector {

@@ -198,13 +198,13 @@ impl Guarded for JointPid {
     /// the direction the error pushes (conditional integration), and `|K_I ∫e|` is clamped to
     /// `integral_limit`.
     #[inline]
-    fn law(&mut self, step: Step<'_, '_, JointReference>) -> Result<PidOutput> {
+    fn law(&mut self, step: Step<'_, '_, JointReference>, out: &mut PidOutput) -> Result<()> {
         let (model, data, state, reference, dt) = step.parts();
         let nv = model.nv();
         let (q_d, qd_d) = (&reference.q, &reference.qd);
         let g = &self.gains;
-        let mut torque = TorqueParts::zeros(nv);
-        let mut error = JointVector::zeros();
+        out.torque.clear(nv);
+        let (torque, error) = (&mut out.torque, &mut out.error);
         for i in 0..nv {
             let e = q_d[i] - state.q[i];
             error[i] = e;
@@ -234,23 +234,21 @@ impl Guarded for JointPid {
             data,
             state,
             Fallback::per_joint(&g.kd, true),
-            &mut torque,
+            torque,
             dt,
         );
-        let requested = torque.requested();
         for i in 0..nv {
-            let diff = requested[i] - torque.total[i];
+            let requested =
+                torque.stiffness[i] + torque.damping[i] + torque.gravity[i] + torque.feedforward[i];
+            let diff = requested - torque.total[i];
             self.saturated_sign[i] = if diff.abs() > 1e-12 {
                 diff.signum()
             } else {
                 0.0
             };
         }
-        Ok(PidOutput {
-            torque,
-            error,
-            integral: self.integral,
-        })
+        out.integral.as_mut_slice()[..nv].copy_from_slice(&self.integral.as_slice()[..nv]);
+        Ok(())
     }
 
     /// Clear the integral and the rate-limit history.
