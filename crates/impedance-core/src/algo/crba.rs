@@ -56,8 +56,10 @@ pub(crate) fn compute_mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> 
             k = model.joints[j].parent;
         }
     }
-    for c in 0..nv {
-        check_result("mass matrix", &data.mass.column(c).as_slice()[..nv])?;
+    if model.prismatic {
+        for c in 0..nv {
+            check_result("mass matrix", &data.mass.column(c).as_slice()[..nv])?;
+        }
     }
     Ok(())
 }

@@ -64,7 +64,11 @@ pub fn frame_jacobian(
         col[5] = w.z;
         k = model.joints[i].parent;
     }
-    check_result("Jacobian", &out[..6 * model.nv])
+    if model.prismatic {
+        check_result("Jacobian", &out[..6 * model.nv])
+    } else {
+        Ok(())
+    }
 }
 
 /// `J̇(q, q̇)·q̇` of `frame`, linear first (`nv`-long `q`, `qd`).

@@ -72,9 +72,11 @@ pub(crate) fn ensure_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Re
         data.axis[i] = crate::model::pose::mul3v(&x.r, &j.axis);
         data.body[i] = x;
     }
-    if !data.body[..nv]
-        .iter()
-        .all(|b| b.p.iter().all(|x| x.is_finite()))
+    // Only a prismatic joint can carry a body out of range (see `model::bounds`).
+    if model.prismatic
+        && !data.body[..nv]
+            .iter()
+            .all(|b| b.p.iter().all(|x| x.is_finite()))
     {
         data.kinematics_valid = false;
         return Err(Error::Overflow {

@@ -172,6 +172,8 @@ pub fn gravity<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d [
             data.subtree_moment[p] += h;
         }
     }
-    check_result("gravity", &data.gravity.as_slice()[..nv])?;
+    if model.prismatic {
+        check_result("gravity", &data.gravity.as_slice()[..nv])?;
+    }
     Ok(data.gravity_torque())
 }

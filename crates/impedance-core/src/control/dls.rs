@@ -31,6 +31,21 @@ impl DampedInverse<'_> {
         out
     }
 
+    /// `J# v` formed row by row of `J#` (`J#_rc = Σ_k J_kr F_kc`, then `Σ_c J#_rc v_c`): the
+    /// association an iterative solver's results were computed with before the factor was
+    /// kept, so its converged solutions (start poses of the scenarios) stay bit for bit.
+    #[must_use]
+    pub(crate) fn apply_by_rows(&self, v: &Vector6) -> crate::JointVector {
+        let mut out = crate::JointVector::zeros();
+        for r in 0..self.nv {
+            let row = Vector6::from_fn(|c, _| {
+                (0..6).map(|k| self.jac[(k, r)] * self.factor[(k, c)]).sum()
+            });
+            out[r] = (0..6).map(|c| row[c] * v[c]).sum();
+        }
+        out
+    }
+
     /// `J# v` into the first `nv` entries of `out` (nothing else is written).
     #[inline]
     pub fn apply_into(&self, v: &Vector6, out: &mut [f64]) {

@@ -168,7 +168,7 @@ impl DlsIk {
                 }
             }
             let inv = inverse_with(&jac, &jjt(&jac, nv), nv, self.damping * self.damping)?;
-            let mut dq = inv.apply(&e);
+            let mut dq = inv.apply_by_rows(&e);
             let n = dq.norm();
             if n > self.max_step {
                 dq *= self.max_step / n;

@@ -4,6 +4,12 @@
 //! Checked once, when a model is built ([`ModelBuilder::build`](super::ModelBuilder::build)),
 //! so a loaded model cannot turn finite inputs into NaN; results of algorithms are checked as
 //! well (a state that overflows gives [`Error::Overflow`]).
+//!
+//! With revolute joints only, every body stays within `MAX_NV · √3 · MAX_LENGTH` (≈ 1.1e6 m)
+//! of the root whatever `q` is, so positions, Jacobians (≤ 2.2e6), `M` (≤ 64 · (MAX_INERTIA +
+//! MAX_MASS · (1.1e6)²) ≈ 1e21) and `g` cannot overflow and are not checked per call; with a
+//! prismatic joint a finite `q` can move a body arbitrarily far, and they are. Results that
+//! grow with `q̇`, `q̈` or `τ` (RNEA, C q̇, J̇ q̇, forward dynamics) are always checked.
 
 use super::frame::Frame;
 use super::joint::Joint;

@@ -416,6 +416,7 @@ impl ModelBuilder {
             return Err(Error::NonFinite { what: "gravity" });
         }
         super::bounds::check_gravity(&self.gravity)?;
+        let prismatic = joints[..nv].iter().any(|j| j.kind == JointKind::Prismatic);
         let mut model = Model {
             name: self.name,
             nv,
@@ -425,6 +426,7 @@ impl ModelBuilder {
             gravity: self.gravity,
             ee_frame: FrameId(ee),
             fingerprint: 0,
+            prismatic,
         };
         model.fingerprint = model.compute_fingerprint();
         Ok(model)

@@ -47,6 +47,10 @@ pub struct Model {
     pub(crate) gravity: Vector3<f64>,
     pub(crate) ee_frame: FrameId,
     pub(crate) fingerprint: u64,
+    /// Whether a joint is prismatic: only then can a finite `q` move a body arbitrarily far,
+    /// so only then do kinematics, Jacobians, `M` and `g` need an overflow check (see
+    /// [`bounds`]).
+    pub(crate) prismatic: bool,
 }
 
 impl core::fmt::Debug for Model {

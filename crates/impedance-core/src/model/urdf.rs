@@ -18,7 +18,7 @@ use std::string::{String, ToString};
 use std::vec::Vec;
 use std::{format, vec};
 
-/// Longest URDF document accepted [bytes] (16 MiB; robot descriptions are kilobytes, a mesh-free
+/// Longest URDF document accepted \[bytes\] (16 MiB; robot descriptions are kilobytes, a mesh-free
 /// humanoid well under 1 MiB). Longer input is refused before it is read in full.
 pub const MAX_URDF_BYTES: usize = 16 << 20;
 

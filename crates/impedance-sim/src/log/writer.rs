@@ -201,7 +201,7 @@ pub struct LogContents {
     pub messages: Vec<LoggedMessage>,
     /// `None` for a complete file; for a truncated or damaged one, why reading stopped.
     pub truncated: Option<String>,
-    /// Size of the file [bytes].
+    /// Size of the file \[bytes\].
     pub bytes: u64,
 }
 
