@@ -1,13 +1,13 @@
 """``python -m impedance``: the ``impedance`` command line.
 
 The commands are implemented once, in Rust (``impedance_sim::cli``); this calls them, so the
-output and the exit codes (0 success, 1 run failure, 2 usage error) are those of the Rust
-``impedance`` binary::
+output and the exit codes (0 success, 1 run failure or a warning under ``--strict``, 2 usage
+error, 130 interrupted by Ctrl-C) are those of the Rust ``impedance`` binary::
 
     python -m impedance list
     python -m impedance describe kinova-wall
-    python -m impedance run kinova-wall [--out k.mcap] [--json] [--set key=value ...]
-                                         [--duration S] [--seed N]
+    python -m impedance run kinova-wall [--out k.mcap] [--json] [--strict]
+                                         [--set key=value ...] [--duration S] [--seed N]
 """
 
 from __future__ import annotations
@@ -23,7 +23,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     # Rust writes to the same file descriptors: flush what Python buffered first.
     sys.stdout.flush()
     sys.stderr.flush()
-    return int(_impedance.cli(args))
+    try:
+        return int(_impedance.cli(args))
+    except KeyboardInterrupt:
+        # The CLI stopped the run, finalised its log and said so on stderr.
+        return 130
 
 
 if __name__ == "__main__":

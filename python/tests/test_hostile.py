@@ -267,3 +267,38 @@ def test_a_diverged_run_keeps_its_log_and_says_where(tmp_path: Path) -> None:
     assert info.value.log_path == out
     log = imp.read_log(out)
     assert "/diagnostics" in log and len(log["/joint_states"]["log_time"]) > 0
+
+
+def test_a_sims_bad_urdf_is_a_urdf_error() -> None:
+    for xml in [chain(2, effort="-10"), chain(2, m="-1"), chain(2).replace('name="l2"', 'name="l1"')]:
+        with pytest.raises(imp.UrdfError):
+            imp.Sim(urdf=xml)
+    assert imp.Sim(urdf=chain(3)).model.nv == 3
+
+
+def test_cli_warns_on_a_saturated_run_and_strict_fails() -> None:
+    import subprocess
+
+    cli = _cli()
+    args = [cli, "run", "kinova-wall", "--duration", "1", "--set", "k_t=1e9"]
+    p = subprocess.run(args, capture_output=True, text=True)
+    assert p.returncode == 0 and "warning:" in p.stderr and "saturated" in p.stderr, p.stderr
+    assert "health.saturated_fraction" in p.stdout
+    p = subprocess.run(args + ["--strict"], capture_output=True, text=True)
+    assert p.returncode == 1 and "--strict" in p.stderr, p.stderr
+    p = subprocess.run([cli, "run", "kinova-wall", "--duration", "1", "--strict"], capture_output=True, text=True)
+    assert p.returncode == 0 and "warning" not in p.stderr, p.stderr
+
+
+def test_python_m_impedance_exits_130_on_ctrl_c() -> None:
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    p = subprocess.Popen([sys.executable, "-m", "impedance", "run", "kinova-wall", "--duration", "100000"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(3.0)  # past the interpreter's start and imports, into the run
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=30)
+    assert p.returncode == 130, err
+    assert "interrupted" in err and "Traceback" not in err, err

@@ -179,6 +179,7 @@ impl PySim {
             Some(b) => pose(b, "base")?,
             None => Isometry3::identity(),
         };
+        let user_urdf = urdf.is_some();
         scene
             .add_robot(
                 &xml,
@@ -189,7 +190,11 @@ impl PySim {
                     ..RobotOptions::default()
                 },
             )
-            .py()?;
+            .map_err(|e| match e {
+                // Every problem with the given URDF's content is a `UrdfError`.
+                impedance_sim::SimError::Core(c) if user_urdf => crate::errors::urdf(c),
+                other => crate::errors::sim(other),
+            })?;
         Ok(PySim { scene })
     }
 
