@@ -302,3 +302,12 @@ def test_python_m_impedance_exits_130_on_ctrl_c() -> None:
     _, err = p.communicate(timeout=30)
     assert p.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err, err
+
+
+def test_a_diverged_scenario_keeps_its_temporary_log() -> None:
+    with pytest.raises(imp.DivergedError, match="diverged") as info:
+        imp.run("compliant-base", dt=0.02)
+    path = info.value.log_path
+    assert path is not None and path.exists()
+    log = imp.read_log(path)
+    assert "/diagnostics" in log and len(log["/joint_states"]["log_time"]) > 10

@@ -285,7 +285,14 @@ fn run_inner(
         for t in &mut tau {
             t.iter_mut().for_each(|x| *x = 0.0);
         }
-        controller.control(&obs, &mut tau)?;
+        controller.control(&obs, &mut tau).map_err(|e| match e {
+            // A law whose arithmetic overflowed is looking at a state that has blown up.
+            SimError::Core(impedance_core::Error::Overflow { what }) => SimError::Diverged {
+                time: scene.time(),
+                what: format!("the controller's `{what}` overflowed (the state ran away)"),
+            },
+            other => other,
+        })?;
         for (k, t) in tau.iter().enumerate() {
             if let Some(bad) = t.iter().position(|x| !x.is_finite()) {
                 return Err(SimError::Diverged {

@@ -181,3 +181,19 @@ fn a_poll_interrupts_every_run_of_a_scenario_and_it_says_so() {
         );
     }
 }
+
+#[test]
+fn a_law_that_overflows_on_a_runaway_state_is_reported_as_divergence() {
+    // At dt = 20 ms the dual-arm cell blows up; the CLIK's J̇ q̇ overflows before the joint
+    // speed check trips. That is the run diverging, not a bad input.
+    let e = scenarios::run(
+        "dual-arm",
+        &[("dt".into(), "0.02".into())],
+        &ScenarioOptions {
+            duration: Some(2.0),
+            ..ScenarioOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(e, SimError::Diverged { .. }), "{e}");
+}
