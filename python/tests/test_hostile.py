@@ -311,3 +311,17 @@ def test_a_diverged_scenario_keeps_its_temporary_log() -> None:
     assert path is not None and path.exists()
     log = imp.read_log(path)
     assert "/diagnostics" in log and len(log["/joint_states"]["log_time"]) > 10
+
+
+def test_sim_run_reports_its_health() -> None:
+    q0 = np.array([0.0, 0.26, 3.14, -2.27, 0.0, 0.96, 1.57])
+    sim = imp.Sim("kinova_gen3", q0=q0)
+    m = sim.model
+    soft = imp.JointPid(m, kp=10.0, ki=0.0, kd=1.0)
+    r = sim.run(soft, 200, q_d=q0)
+    assert r["saturated_fraction"].shape == () and float(r["saturated_fraction"]) == 0.0
+    assert 0.0 < float(r["peak_effort_use"]) < 1.0
+    hard = imp.JointPid(m, kp=1e7, ki=0.0, kd=0.0)
+    r = sim.run(hard, 200, q_d=q0 + 0.5)
+    assert float(r["saturated_fraction"]) > 0.5
+    assert float(r["peak_effort_use"]) == pytest.approx(1.0)

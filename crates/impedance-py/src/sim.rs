@@ -288,9 +288,13 @@ impl PySim {
     /// `NullspacePosture` towards its posture — for `steps` periods, in Rust, through the
     /// simulator's one law adapter. The law keeps its state afterwards. Returns `t` (steps,),
     /// `q`, `qd`, `tau` (steps, nv), `wrist` (steps, 6), `ee_position` (steps, 3) and
-    /// `contact_force` (steps, 3: the sum over surfaces); `out` writes an MCAP log. Raises
-    /// `DivergedError` if the simulation blows up. A `CooperativeImpedance` needs two robots
-    /// and raises `ParameterError` here (a `Sim` holds one).
+    /// `contact_force` (steps, 3: the sum over surfaces), and the run's health as 0-d arrays:
+    /// `saturated_fraction` (of the periods that commanded an effort limit) and
+    /// `peak_effort_use` (largest `|τ|/τ_max`); `out` writes an MCAP log. `steps` is at most
+    /// 10⁷ (every step is recorded); Ctrl-C raises `KeyboardInterrupt` (the GIL is released
+    /// while it runs). Raises `DivergedError` (with `log_path`) if the simulation blows up. A
+    /// `CooperativeImpedance` needs two robots and raises `ParameterError` here (a `Sim` holds
+    /// one).
     #[pyo3(signature = (controller, steps, *, target=None, desired_wrench=None, q_d=None, f_d=None, out=None))]
     #[allow(clippy::too_many_arguments)]
     fn run<'py>(
@@ -320,10 +324,12 @@ impl PySim {
         let mut hook = |s: &Scene, _: &Observation, tau: &[Vec<f64>]| rec.push(s, tau);
         let watch = Watch::default();
         let log_path = out.clone();
+        let health = impedance_sim::health::HealthTally::default();
         let opts = RunOptions {
             duration: steps as f64 * self.scene.config.dt,
             log: out,
             poll: Some(watch.poll()),
+            health: Some(health.clone()),
             ..RunOptions::default()
         };
         let scene = &mut self.scene;
@@ -346,7 +352,19 @@ impl PySim {
             PyAdaptiveForceTracking,
             PyNullspacePosture
         );
-        rec.into_dict(py, nv)
+        let d = rec.into_dict(py, nv)?;
+        // The run's health, as 0-d arrays (see `impedance_sim::health`).
+        let h = health.lock().map(|h| *h).unwrap_or_default();
+        let numpy = py.import("numpy")?;
+        d.set_item(
+            "saturated_fraction",
+            numpy.call_method1("asarray", (h.saturated_fraction(),))?,
+        )?;
+        d.set_item(
+            "peak_effort_use",
+            numpy.call_method1("asarray", (h.peak_effort_use,))?,
+        )?;
+        Ok(d)
     }
 }
 
