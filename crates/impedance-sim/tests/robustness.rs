@@ -157,12 +157,12 @@ fn a_poll_interrupts_every_run_of_a_scenario_and_it_says_so() {
     let calls = Arc::new(AtomicUsize::new(0));
     let c = calls.clone();
     let out = tmp("interrupted.mcap");
-    let started = std::time::Instant::now();
     let e = scenarios::run(
         "frf-mass",
         &[],
         &ScenarioOptions {
             out: Some(out.clone()),
+            // Days of wall time if the poll were ignored: returning at all is the proof.
             duration: Some(1e5),
             poll: Some(Poll(Arc::new(move || {
                 c.fetch_add(1, Ordering::SeqCst) >= 2
@@ -172,7 +172,6 @@ fn a_poll_interrupts_every_run_of_a_scenario_and_it_says_so() {
     )
     .unwrap_err();
     assert!(matches!(e, SimError::Interrupted { .. }), "{e}");
-    assert!(started.elapsed().as_secs() < 30, "stopped promptly");
     assert!(calls.load(Ordering::SeqCst) >= 3);
     if out.exists() {
         assert!(

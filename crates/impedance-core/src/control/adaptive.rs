@@ -20,11 +20,13 @@ use super::cartesian::{
 use super::filter::FirstOrderFilter;
 use super::guard::{Fallback, Guard};
 use super::law::{guarded_law, ControlLaw, Guarded, Screen, Step};
+use super::output::RobotState;
 use crate::control::TorqueParts;
 use crate::error::{check_dt, Error, Result};
 use crate::model::{FrameId, Model};
 use crate::spatial::{pose_from_parts, rotation_matrix};
 use crate::spring::SpatialSpring;
+use crate::Data;
 use crate::{frame_jacobian, frame_placement, math, Jacobian, Matrix6, ReferenceFrame};
 use nalgebra::{Isometry3, Vector3};
 
@@ -264,18 +266,35 @@ impl AdaptiveForceTracking {
         }
         let setpoint = pose_from_parts(&rotation_matrix(&hold), &p);
         self.last = Some((setpoint, terms));
+        self.inner_towards(model, data, state, setpoint, dt, true, out)?;
+        out.terms = terms;
+        Ok(())
+    }
+
+    /// The inner impedance's step towards `setpoint`, reusing this step's Jacobian if
+    /// `jacobian_is_current` (it was computed at `state.q`).
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn inner_towards(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        setpoint: Isometry3<f64>,
+        dt: f64,
+        jacobian_is_current: bool,
+        out: &mut AdaptiveForceOutput,
+    ) -> Result<()> {
         let reference = PoseReference::from(setpoint);
-        let inner_step = Step {
+        let step = Step {
             model,
             data,
             state,
             reference: &reference,
             dt,
         };
-        self.inner
-            .law_with(inner_step, Some(&self.jac), &mut out.inner)?;
-        out.terms = terms;
-        Ok(())
+        let given = jacobian_is_current.then_some(&self.jac);
+        self.inner.law_with(step, given, &mut out.inner)
     }
 
     /// One step of the inner impedance towards the last set-point, without adapting.
@@ -300,15 +319,7 @@ impl AdaptiveForceTracking {
                 )
             }
         };
-        let reference = PoseReference::from(setpoint);
-        let inner_step = Step {
-            model,
-            data,
-            state,
-            reference: &reference,
-            dt,
-        };
-        self.inner.law_with(inner_step, None, &mut out.inner)?;
+        self.inner_towards(model, data, state, setpoint, dt, false, out)?;
         out.terms = terms;
         Ok(())
     }

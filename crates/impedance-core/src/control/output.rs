@@ -102,17 +102,22 @@ impl TorqueParts {
     pub fn requested(&self) -> JointVector {
         let mut sum = JointVector::zeros();
         for i in 0..self.nv.min(crate::MAX_NV) {
-            sum[i] = self.stiffness[i] + self.damping[i] + self.gravity[i] + self.feedforward[i];
+            sum[i] = self.requested_at(i);
         }
         sum
+    }
+
+    /// The sum of the parts of joint `i` (`i < MAX_NV`).
+    #[inline]
+    pub(crate) fn requested_at(&self, i: usize) -> f64 {
+        self.stiffness[i] + self.damping[i] + self.gravity[i] + self.feedforward[i]
     }
 
     /// `total` ← the sum of the parts (first `nv` entries; the rest stay zero).
     #[inline]
     pub(crate) fn sum_requested_into_total(&mut self) {
         for i in 0..self.nv.min(crate::MAX_NV) {
-            self.total[i] =
-                self.stiffness[i] + self.damping[i] + self.gravity[i] + self.feedforward[i];
+            self.total[i] = self.requested_at(i);
         }
     }
 

@@ -238,9 +238,7 @@ impl Guarded for JointPid {
             dt,
         );
         for i in 0..nv {
-            let requested =
-                torque.stiffness[i] + torque.damping[i] + torque.gravity[i] + torque.feedforward[i];
-            let diff = requested - torque.total[i];
+            let diff = torque.requested_at(i) - torque.total[i];
             self.saturated_sign[i] = if diff.abs() > 1e-12 {
                 diff.signum()
             } else {

@@ -1,7 +1,7 @@
 //! Programmatic model construction.
 
 use super::frame::{Frame, FrameId, FrameKind};
-use super::inertia::{name_link, Inertia};
+use super::inertia::Inertia;
 use super::joint::{Joint, JointKind, JointLimits};
 use super::pose::Pose;
 use super::Model;
@@ -159,10 +159,8 @@ impl ModelBuilder {
         inertia: &Inertia,
     ) -> Result<()> {
         if let Some(p) = parent {
-            let link =
-                Inertia::new(inertia.mass, inertia.com, inertia.rotational).map_err(|e| {
-                    name_link(e, self.joints.get(p).map(|j| j.link).unwrap_or_default())
-                })?;
+            let link = Inertia::new(inertia.mass, inertia.com, inertia.rotational)
+                .map_err(|e| e.for_link(self.joints.get(p).map(|j| j.link).unwrap_or_default()))?;
             let moved = link.transformed(&Pose::from_isometry(x_bl));
             let j = self.joint_mut(p)?;
             j.inertia = j.inertia.merged(&moved);
@@ -332,8 +330,8 @@ impl ModelBuilder {
             let mut j = self.joints[old];
             j.parent = j.parent.map(|p| new_index[p]);
             let ine = j.inertia;
-            j.inertia = Inertia::new(ine.mass, ine.com, ine.rotational)
-                .map_err(|e| name_link(e, j.link))?;
+            j.inertia =
+                Inertia::new(ine.mass, ine.com, ine.rotational).map_err(|e| e.for_link(j.link))?;
             super::bounds::check_joint(&j)?;
             joints[k] = j;
         }

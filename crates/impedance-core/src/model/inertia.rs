@@ -109,8 +109,3 @@ impl Inertia {
         }
     }
 }
-
-/// Attach a link name to an inertia error raised by [`Inertia::new`].
-pub(crate) fn name_link(e: Error, name: Name) -> Error {
-    e.for_link(name)
-}

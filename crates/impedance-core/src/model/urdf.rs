@@ -7,7 +7,7 @@
 //! * fixed joints are merged: the child's inertia joins the parent body and the child link
 //!   stays as a frame; `<mimic>` is ignored (the joint stays independent, as in Pinocchio).
 
-use super::inertia::{name_link, Inertia};
+use super::inertia::Inertia;
 use super::pose::{rpy_matrix, Pose};
 use super::{JointKind, JointLimits, Model, ModelBuilder};
 use crate::error::{Error, Result};
@@ -358,7 +358,7 @@ fn link_inertia(link: &urdf_rs::Link, extras: &Extras) -> Result<Option<Inertia>
     let rotated = o.r * local * o.r.transpose();
     Inertia::new(i.mass.value, o.p, rotated)
         .map(Some)
-        .map_err(|e| name_link(e, Name::truncated(&link.name)))
+        .map_err(|e| e.for_link(Name::truncated(&link.name)))
 }
 
 /// Limits of a moving joint; a missing `<limit>` (all zero) or a zero effort/velocity mean
