@@ -70,7 +70,7 @@ pub use algo::{
 };
 pub use control::TorqueParts;
 pub use error::{Error, Result};
-pub use model::{Data, FrameId, Model};
+pub use model::{Data, FrameId, Model, Payload, PayloadGravity};
 pub use name::{Name, NAME_CAPACITY};
 
 /// The URDF parser our loader uses (feature `urdf`), re-exported so dependants parse with the

@@ -4,6 +4,7 @@ mod common;
 
 use common::random_model;
 use impedance_core::control::grasp::decompose;
+use impedance_core::control::StiffnessFrame;
 use impedance_core::control::{
     check_gains, AdaptiveForceTracking, AdmittanceFilter, ArmSetup, CartesianImpedance,
     CartesianImpedanceGains, Clik, ClikGains, CooperativeConfig, CooperativeImpedance, DlsIk,
@@ -16,7 +17,7 @@ use impedance_core::control::{
 };
 use impedance_core::spatial::Wrench;
 use impedance_core::spring::SpatialSpring;
-use impedance_core::{frame_placement, Data, Vector6};
+use impedance_core::{frame_placement, Data, Payload, PayloadGravity, Vector6};
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 #[global_allocator]
@@ -113,6 +114,18 @@ fn every_update_is_allocation_free() {
         arms: [model.clone(), model2.clone()],
     };
     let mut dual_data = Box::new([Data::new(&model), Data::new(&model2)]);
+    // What a robot changes between steps: payload, stiffness frame, posture, S1 stiffness.
+    let mut s0_posture = CartesianImpedance::new(
+        &model,
+        ee,
+        CartesianImpedanceGains::new(spring, &[0.5; 6]).unwrap(),
+    )
+    .unwrap()
+    .with_tank(EnergyTank::new(1.0, 0.1, 5.0, 0.2).unwrap())
+    .with_posture(&model, &[1.0; 6], &[0.1; 6], &[0.0; 6])
+    .unwrap();
+    let mut loaded = model.clone();
+    let payload = Payload::point_mass(0.5, Vector3::new(0.0, 0.0, 0.05));
     let before = common::allocations();
     for k in 0..5 {
         let t = 0.5 + 0.3 * k as f64;
@@ -120,6 +133,20 @@ fn every_update_is_allocation_free() {
         let st = RobotState::new(&q, &qd).with_wrench(w);
         s0.update(&model, &mut data, &st, &PoseReference::from(p), 1e-3)
             .unwrap();
+        let frame = if k % 2 == 0 {
+            StiffnessFrame::Base
+        } else {
+            StiffnessFrame::Tip
+        };
+        s0_posture.set_stiffness_frame(frame, 0.002).unwrap();
+        s0_posture.set_posture(&[0.01 * k as f64; 6]).unwrap();
+        loaded
+            .set_payload(ee, &payload, PayloadGravity::Compensated)
+            .unwrap();
+        s0_posture
+            .update(&loaded, &mut data, &st, &PoseReference::from(p), 1e-3)
+            .unwrap();
+        s1.set_stiffness(Vector6::repeat(100.0 + k as f64)).unwrap();
         s1.update(
             &model,
             &mut data,

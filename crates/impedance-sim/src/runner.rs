@@ -136,7 +136,12 @@ pub struct RunOptions {
     pub health: Option<crate::health::HealthTally>,
     /// Print progress to stderr for runs longer than a second of wall time.
     pub progress: bool,
+    /// Append every period's commanded torques here (all robots, in robot order).
+    pub record_torques: Option<TorqueRecord>,
 }
+
+/// Where a run appends its commanded torques (see [`RunOptions::record_torques`]).
+pub type TorqueRecord = Arc<std::sync::Mutex<Vec<f64>>>;
 
 impl Default for RunOptions {
     fn default() -> Self {
@@ -150,6 +155,7 @@ impl Default for RunOptions {
             poll: None,
             health: None,
             progress: false,
+            record_torques: None,
         }
     }
 }
@@ -213,6 +219,10 @@ pub fn run(
         r.log_messages = messages;
         r
     })
+}
+
+fn config_error(what: &str) -> SimError {
+    crate::error::config(what)
 }
 
 fn run_inner(
@@ -305,6 +315,12 @@ fn run_inner(
             scene.set_torques(k, t)?;
         }
         health.observe(scene, &tau);
+        if let Some(record) = &options.record_torques {
+            let mut v = record
+                .lock()
+                .map_err(|_| config_error("torque record poisoned"))?;
+            tau.iter().for_each(|t| v.extend_from_slice(t));
+        }
         scene.step();
         check_divergence(scene, options.max_joint_velocity, &mut scratch)?;
         if let Some(h) = hook.as_deref_mut() {
@@ -357,7 +373,16 @@ fn run_inner(
     })
 }
 
-fn check_divergence(scene: &Scene, max_v: f64, scratch: &mut [(Vec<f64>, Vec<f64>)]) -> Result<()> {
+/// [`SimError::Diverged`] if a robot's joint state is non-finite or a joint runs faster than
+/// `max_v` [rad/s or m/s]; `scratch` holds one `(q, q̇)` pair of buffers per robot.
+///
+/// # Errors
+/// [`SimError::Diverged`].
+pub fn check_divergence(
+    scene: &Scene,
+    max_v: f64,
+    scratch: &mut [(Vec<f64>, Vec<f64>)],
+) -> Result<()> {
     for (k, (r, (q, qd))) in scene.robots.iter().zip(scratch.iter_mut()).enumerate() {
         r.read_state(&scene.world, q, qd);
         if let Some(i) = q.iter().chain(qd.iter()).position(|x| !x.is_finite()) {

@@ -20,7 +20,7 @@ pub(crate) fn motion_subspace(model: &Model, data: &Data, i: usize) -> Vector6 {
 
 /// World-frame spatial inertia of every body (cached with the kinematics).
 pub(crate) fn update_inertias(model: &Model, data: &mut Data) {
-    if data.inertia_valid {
+    if data.inertia_valid && data.inertia_key == model.inertia_key {
         return;
     }
     for i in 0..model.nv {
@@ -31,6 +31,7 @@ pub(crate) fn update_inertias(model: &Model, data: &mut Data) {
         data.inertia[i] = SpatialInertia::from_com(ine.mass, &c, &i_c);
     }
     data.inertia_valid = true;
+    data.inertia_key = model.inertia_key;
 }
 
 /// `R I Rᵀ` for symmetric `I`, computing the six distinct entries only.
@@ -155,7 +156,7 @@ pub fn gravity<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d [
     ensure_kinematics(model, data, q)?;
     let nv = model.nv;
     for i in 0..nv {
-        let ine = &model.joints[i].inertia;
+        let ine = model.gravity_inertia(i);
         data.subtree_mass[i] = ine.mass;
         data.subtree_moment[i] = data.body[i].transform_point(&ine.com) * ine.mass;
     }

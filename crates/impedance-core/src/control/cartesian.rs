@@ -2,8 +2,11 @@
 //! and joint damping, `τ = Jᵀ(q) W⁰ + g(q) − D_n q̇`.
 
 use super::guard::{Fallback, Guard};
+use super::law::JointReference;
 use super::law::{guarded_law, pose_is_finite, twists_are_finite, Guarded, Screen, Step};
+use super::nullspace::NullspacePosture;
 use super::safety::SafetyLimits;
+use super::stiffness::{FrameSchedule, StiffnessFrame};
 use super::tank::{EnergyTank, TankReport};
 use super::trajectory::TrajectoryPoint;
 use super::{PoseFilter, TorqueParts};
@@ -126,6 +129,15 @@ pub struct CartesianImpedance {
     jac: Jacobian,
     tank: Option<EnergyTank>,
     filter: Option<PoseFilter>,
+    frames: FrameSchedule,
+    posture: Option<Posture>,
+}
+
+/// The optional null-space posture of [`CartesianImpedance`] and its target.
+#[derive(Debug, Clone)]
+struct Posture {
+    law: NullspacePosture,
+    reference: JointReference,
 }
 
 /// `R` and `p` of a relative pose, clipped to the error bounds.
@@ -150,6 +162,8 @@ impl CartesianImpedance {
             jac: Jacobian::zeros(),
             tank: None,
             filter: None,
+            frames: FrameSchedule::default(),
+            posture: None,
         })
     }
 
@@ -190,6 +204,84 @@ impl CartesianImpedance {
     pub fn with_gravity_compensation(mut self, on: bool) -> Self {
         self.gravity_compensation = on;
         self
+    }
+
+    /// Express the stiffness in `frame`'s axes from the start (default: the tip's).
+    #[must_use]
+    pub fn with_stiffness_frame(mut self, frame: StiffnessFrame) -> Self {
+        self.frames = FrameSchedule {
+            frame,
+            change: None,
+        };
+        self
+    }
+
+    /// Change the axes the stiffness is expressed in, blending the old spring into the new
+    /// one linearly over `duration` \[s\] (0: at the next step, which may step the torque)
+    /// and, with a tank, paying for the energy the change adds (the blend waits while the tank
+    /// is low). A request during a change starts when that change ends.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a negative or non-finite duration.
+    pub fn set_stiffness_frame(&mut self, frame: StiffnessFrame, duration: f64) -> Result<()> {
+        if !(duration.is_finite() && duration >= 0.0) {
+            return Err(Error::InvalidParameter {
+                what: "duration",
+                reason: "must be finite and ≥ 0 [s]",
+            });
+        }
+        self.frames.request(frame, duration);
+        Ok(())
+    }
+
+    /// The axes the stiffness is expressed in (the target of a change in progress).
+    #[must_use]
+    pub fn stiffness_frame(&self) -> StiffnessFrame {
+        self.frames.frame
+    }
+
+    /// Add a null-space posture (Khatib's dynamically consistent projector, see
+    /// [`NullspacePosture`]) with stiffness \[N·m/rad\] and damping \[N·m·s/rad\] per joint,
+    /// towards `q_n`; its torque joins the law's before the one safety finish.
+    ///
+    /// # Errors
+    /// As [`NullspacePosture::new`] and [`set_posture`](Self::set_posture).
+    pub fn with_posture(
+        mut self,
+        model: &Model,
+        stiffness: &[f64],
+        damping: &[f64],
+        q_n: &[f64],
+    ) -> Result<Self> {
+        let law = NullspacePosture::new(model, self.frame, stiffness, damping)?;
+        let reference = JointReference::position(q_n)?;
+        reference.check_dimensions(model.nv())?;
+        self.posture = Some(Posture { law, reference });
+        self.set_posture(q_n)?;
+        Ok(self)
+    }
+
+    /// Move the null-space posture target to `q_n` [rad] (no allocation).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] without a posture ([`with_posture`](Self::with_posture)),
+    /// [`Error::DimensionMismatch`], [`Error::NonFinite`].
+    pub fn set_posture(&mut self, q_n: &[f64]) -> Result<()> {
+        let p = self.posture.as_mut().ok_or(Error::InvalidParameter {
+            what: "posture",
+            reason: "this law has no null-space posture (build it with with_posture)",
+        })?;
+        crate::error::check_finite("posture", q_n)?;
+        let zeros = [0.0; crate::MAX_NV];
+        p.reference.set(q_n, &zeros[..q_n.len().min(crate::MAX_NV)])
+    }
+
+    /// The null-space posture target, if the law has one.
+    #[must_use]
+    pub fn posture(&self) -> Option<&[f64]> {
+        self.posture
+            .as_ref()
+            .map(|p| &p.reference.q.as_slice()[..p.reference.nv()])
     }
 
     /// Current gains.
@@ -236,12 +328,13 @@ impl CartesianImpedance {
     }
 
     /// Bring a pending spring in, as far as the tank allows (the spring energy is linear in K).
-    fn blend_spring(&mut self, x_dt: &Relative) -> Result<bool> {
+    fn blend_spring(&mut self, x_dt: &Relative, r_wd: &Matrix3<f64>) -> Result<bool> {
         let Some(new) = self.pending_spring else {
             return Ok(false);
         };
         let old = self.gains.spring;
-        let dv = new.energy_rp(&x_dt.r, &x_dt.p) - old.energy_rp(&x_dt.r, &x_dt.p);
+        let energy = |s: &SpatialSpring| self.frames.energy(s, r_wd, &x_dt.r, &x_dt.p);
+        let dv = energy(&new) - energy(&old);
         let beta = match &mut self.tank {
             Some(tank) if dv > 0.0 => tank.withdraw(dv) / dv,
             _ => 1.0,
@@ -297,7 +390,17 @@ impl CartesianImpedance {
             &mut clipped,
         );
         torque.flags.error_clipped = clipped;
-        torque.flags.tank_limited = self.blend_spring(&x_dt)?;
+        let spring_limited = self.blend_spring(&x_dt, &r_wd)?;
+        let frame_step = self.frames.step(
+            &self.gains.spring,
+            &r_wd,
+            &x_dt.r,
+            &x_dt.p,
+            self.tank.as_mut(),
+            dt,
+        );
+        torque.flags.tank_limited = spring_limited || frame_step.tank_limited;
+        let spring = frame_step.spring.as_ref().unwrap_or(&self.gains.spring);
         if given.is_none() {
             frame_jacobian(
                 model,
@@ -310,7 +413,7 @@ impl CartesianImpedance {
         }
         let jac = given.unwrap_or(&self.jac);
         let d_n = &self.gains.joint_damping;
-        let w_tip = self.gains.spring.wrench_rp(&x_dt.r, &x_dt.p);
+        let w_tip = spring.wrench_rp(&x_dt.r, &x_dt.p);
         let mut w_world = Wrench {
             force: mul3v(&tip.r, &w_tip.force),
             torque: mul3v(&tip.r, &w_tip.torque),
@@ -340,6 +443,10 @@ impl CartesianImpedance {
             w_world.force += Vector3::new(f_damp[0], f_damp[1], f_damp[2]);
             w_world.torque += Vector3::new(f_damp[3], f_damp[4], f_damp[5]);
         }
+        if let Some(p) = &self.posture {
+            p.law
+                .add_projected(model, data, state, &p.reference, torque)?;
+        }
         if self.gravity_compensation {
             let g = gravity(model, data, state.q)?;
             torque.gravity.as_mut_slice()[..nv].copy_from_slice(g);
@@ -359,7 +466,7 @@ impl CartesianImpedance {
         out.wrench_tip = w_tip;
         out.wrench_world = w_world;
         out.pose_error = Vector6::new(e_p.x, e_p.y, e_p.z, e_o.x, e_o.y, e_o.z);
-        out.spring_energy = self.gains.spring.energy_rp(&x_dt.r, &x_dt.p);
+        out.spring_energy = spring.energy_rp(&x_dt.r, &x_dt.p);
         out.tip_pose = tip.to_isometry();
         out.tank = tank;
         Ok(())
@@ -424,9 +531,11 @@ impl Guarded for CartesianImpedance {
         self.law_with(step, None, out)
     }
 
-    /// Forget filter, tank and rate-limit history.
+    /// Forget filter, tank and rate-limit history; a stiffness-frame change in progress is
+    /// completed.
     fn reset_law(&mut self) {
         self.guard.reset();
+        self.frames.change = None;
         if let Some(f) = &mut self.filter {
             f.reset();
         }

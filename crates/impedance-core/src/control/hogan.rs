@@ -173,6 +173,7 @@ pub struct HoganImpedance {
     max_damping: f64,
     nullspace_damping: f64,
     tank: Option<EnergyTank>,
+    pending_stiffness: Option<Vector6>,
 }
 
 impl HoganImpedance {
@@ -192,6 +193,7 @@ impl HoganImpedance {
             max_damping: 0.05,
             nullspace_damping: 1.0,
             tank: None,
+            pending_stiffness: None,
         })
     }
 
@@ -239,6 +241,43 @@ impl HoganImpedance {
     #[must_use]
     pub fn gains(&self) -> &HoganGains {
         &self.gains
+    }
+
+    /// Request a new stiffness `K_d` (≥ 0, finite); it takes effect at the next update. With
+    /// a tank, the energy an increase adds to the spring (`½ Σ ΔK_i e_i²` at that step's
+    /// error) is paid from the tank, and the change is spread over several steps when the
+    /// tank runs low (as [`CartesianImpedance::set_spring`](super::CartesianImpedance)).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] as [`HoganGains::new`].
+    pub fn set_stiffness(&mut self, stiffness: Vector6) -> Result<()> {
+        HoganGains::new(self.gains.mass, self.gains.damping, stiffness)?;
+        self.pending_stiffness = Some(stiffness);
+        Ok(())
+    }
+
+    /// Bring a pending stiffness in, as far as the tank allows; `true` if held back.
+    fn blend_stiffness(&mut self, e: &Vector6) -> bool {
+        let Some(new) = self.pending_stiffness else {
+            return false;
+        };
+        let old = self.gains.stiffness;
+        let dv: f64 = (0..6).map(|i| 0.5 * (new[i] - old[i]) * e[i] * e[i]).sum();
+        let beta = match &mut self.tank {
+            Some(tank) if dv > 0.0 => tank.withdraw(dv) / dv,
+            _ => 1.0,
+        };
+        if let (Some(tank), true) = (&mut self.tank, dv < 0.0) {
+            tank.deposit(-dv);
+        }
+        if beta >= 1.0 {
+            self.gains.stiffness = new;
+            self.pending_stiffness = None;
+            false
+        } else {
+            self.gains.stiffness = old + (new - old) * beta;
+            true
+        }
     }
 }
 
@@ -306,6 +345,7 @@ impl Guarded for HoganImpedance {
         let e_o = log_so3(&(rotation_matrix(&reference.pose) * rotation_matrix(&x).transpose()));
         let mut e = Vector6::new(e_p.x, e_p.y, e_p.z, e_o.x, e_o.y, e_o.z);
         torque.flags.error_clipped = self.guard.clip_error(&mut e);
+        let stiffness_limited = self.blend_stiffness(&e);
         let mut v = Vector6::zeros();
         for c in 0..nv {
             v += self.jac.column(c) * state.qd[c];
@@ -341,11 +381,14 @@ impl Guarded for HoganImpedance {
                     .map(|i| self.gains.damping[i] * e_dot[i] * e_dot[i])
                     .sum();
                 let r = t.regulate(state.qd, &mut tau_fd.as_mut_slice()[..nv], dissipated, dt)?;
-                torque.flags.tank_limited = r.scale < 1.0;
+                torque.flags.tank_limited = stiffness_limited || r.scale < 1.0;
                 f_d *= r.scale;
                 Some(r)
             }
-            None => None,
+            None => {
+                torque.flags.tank_limited = stiffness_limited;
+                None
+            }
         };
         joint(&a_k, &mut torque.stiffness);
         joint(&a_b, &mut torque.damping);

@@ -46,6 +46,7 @@ mod one_dof;
 mod output;
 mod pid;
 mod safety;
+mod stiffness;
 mod tank;
 mod trajectory;
 
@@ -72,5 +73,6 @@ pub use one_dof::{OneDofImpedance, RandomDisturbance};
 pub use output::{RobotState, TorqueParts};
 pub use pid::{JointPid, JointPidGains, PidOutput};
 pub use safety::{NonFinitePolicy, SafetyFlags, SafetyLimits, SafetyState};
+pub use stiffness::StiffnessFrame;
 pub use tank::{EnergyTank, TankReport};
 pub use trajectory::{min_jerk, TrajectoryPoint, TransformTrajectory};

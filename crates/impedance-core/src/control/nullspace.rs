@@ -9,7 +9,7 @@
 
 use super::guard::{Fallback, Guard};
 use super::law::{guarded_law, Guarded, JointReference, Step};
-use super::{SafetyLimits, TorqueParts};
+use super::{RobotState, SafetyLimits, TorqueParts};
 use crate::algo::crba_into_data;
 use crate::algo::linalg::{cholesky, solve_lower, solve_upper_transposed, Chol6};
 use crate::error::{check_len, Error, Result};
@@ -183,6 +183,31 @@ impl NullspacePosture {
     }
 }
 
+impl NullspacePosture {
+    /// Add the projected posture spring and damper towards `reference` to `torque`'s
+    /// stiffness and damping parts (no screen, no finish: the caller's law does both);
+    /// returns the unprojected `τ₀`.
+    pub(crate) fn add_projected(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        reference: &JointReference,
+        torque: &mut TorqueParts,
+    ) -> Result<JointVector> {
+        let nv = model.nv();
+        let (mut spring, mut damper) = (JointVector::zeros(), JointVector::zeros());
+        for i in 0..nv {
+            spring[i] = self.stiffness[i] * (reference.q[i] - state.q[i]);
+            damper[i] = self.damping[i] * (reference.qd[i] - state.qd[i]);
+        }
+        let projector = Projector::new(model, data, self.frame, state.q, self.regularization)?;
+        torque.stiffness += projector.apply(&spring);
+        torque.damping += projector.apply(&damper);
+        Ok(spring + damper)
+    }
+}
+
 impl Guarded for NullspacePosture {
     type Reference = JointReference;
     type Output = NullspaceOutput;
@@ -206,20 +231,11 @@ impl Guarded for NullspacePosture {
     /// The projected posture torque towards the posture `q_n`, `q̇_n` of the reference.
     fn law(&mut self, step: Step<'_, '_, JointReference>, out: &mut NullspaceOutput) -> Result<()> {
         let (model, data, state, reference, dt) = step.parts();
-        let nv = model.nv();
-        let (mut spring, mut damper) = (JointVector::zeros(), JointVector::zeros());
-        for i in 0..nv {
-            spring[i] = self.stiffness[i] * (reference.q[i] - state.q[i]);
-            damper[i] = self.damping[i] * (reference.qd[i] - state.qd[i]);
-        }
-        let projector = Projector::new(model, data, self.frame, state.q, self.regularization)?;
-        out.torque.clear(nv);
-        out.torque.stiffness = projector.apply(&spring);
-        out.torque.damping = projector.apply(&damper);
+        out.torque.clear(model.nv());
+        out.raw = self.add_projected(model, data, state, reference, &mut out.torque)?;
         let fallback = Fallback::per_joint(&self.damping, false);
         self.guard
             .finish(model, data, state, fallback, &mut out.torque, dt);
-        out.raw = spring + damper;
         Ok(())
     }
 

@@ -12,6 +12,7 @@
 //! grow with `q̇`, `q̈` or `τ` (RNEA, C q̇, J̇ q̇, forward dynamics) are always checked.
 
 use super::frame::Frame;
+use super::inertia::Inertia;
 use super::joint::Joint;
 use super::pose::Pose;
 use crate::error::{Error, Result};
@@ -57,19 +58,7 @@ fn placement(what: &'static str, name: Name, p: &Pose) -> Result<()> {
 /// Every number of a joint and the body it moves.
 pub(crate) fn check_joint(j: &Joint) -> Result<()> {
     placement("joint placement [m]", j.name, &j.placement)?;
-    within("link mass [kg]", j.link, j.inertia.mass, MAX_MASS)?;
-    within(
-        "centre of mass [m]",
-        j.link,
-        largest(&j.inertia.com),
-        MAX_LENGTH,
-    )?;
-    within(
-        "rotational inertia [kg·m²]",
-        j.link,
-        j.inertia.rotational.amax(),
-        MAX_INERTIA,
-    )?;
+    check_inertia(j.link, &j.inertia)?;
     within("joint damping", j.name, j.damping, MAX_COEFFICIENT)?;
     within("joint friction", j.name, j.friction, MAX_COEFFICIENT)?;
     within("joint armature", j.name, j.armature, MAX_COEFFICIENT)?;
@@ -85,6 +74,18 @@ pub(crate) fn check_joint(j: &Joint) -> Result<()> {
     finite_or(l.velocity, MAX_LIMIT, "velocity limit")?;
     finite_or(l.lower, MAX_POSITION_LIMIT, "lower position limit")?;
     finite_or(l.upper, MAX_POSITION_LIMIT, "upper position limit")
+}
+
+/// A body's inertia (a link, a payload, a link with its payload).
+pub(crate) fn check_inertia(link: Name, i: &Inertia) -> Result<()> {
+    within("link mass [kg]", link, i.mass, MAX_MASS)?;
+    within("centre of mass [m]", link, largest(&i.com), MAX_LENGTH)?;
+    within(
+        "rotational inertia [kg·m²]",
+        link,
+        i.rotational.amax(),
+        MAX_INERTIA,
+    )
 }
 
 /// A frame's placement.

@@ -424,6 +424,8 @@ impl ModelBuilder {
             gravity: self.gravity,
             ee_frame: FrameId(ee),
             fingerprint: 0,
+            payload: None,
+            inertia_key: 0,
             prismatic,
         };
         model.fingerprint = model.compute_fingerprint();

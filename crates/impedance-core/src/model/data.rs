@@ -24,6 +24,8 @@ pub struct Data {
     pub(crate) kinematics_valid: bool,
     pub(crate) frames_valid: bool,
     pub(crate) inertia_valid: bool,
+    /// The model's `inertia_key` the cached world inertias were computed with.
+    pub(crate) inertia_key: u64,
     /// `X_W_i` of every body.
     pub(crate) body: Store<[Pose; MAX_NV]>,
     /// Joint axis of every body in world coordinates.
@@ -66,6 +68,7 @@ impl Data {
             kinematics_valid: false,
             frames_valid: false,
             inertia_valid: false,
+            inertia_key: 0,
             body: Store::new([Pose::IDENTITY; MAX_NV]),
             axis: Store::new([Vector3::zeros(); MAX_NV]),
             frames: Store::new([Pose::IDENTITY; MAX_FRAMES]),

@@ -12,6 +12,7 @@ mod dh;
 mod frame;
 mod inertia;
 pub(crate) mod joint;
+mod payload;
 pub(crate) mod pose;
 #[cfg(feature = "urdf")]
 mod urdf;
@@ -22,6 +23,7 @@ pub use dh::{DhJoint, DhRow};
 pub use frame::{Frame, FrameId, FrameKind};
 pub use inertia::Inertia;
 pub use joint::{Joint, JointKind, JointLimits};
+pub use payload::{Payload, PayloadGravity};
 pub use pose::rpy_matrix;
 #[cfg(feature = "urdf")]
 pub use urdf::{read_urdf_file, UrdfOptions, MAX_URDF_BYTES, MAX_URDF_DEPTH};
@@ -51,6 +53,10 @@ pub struct Model {
     /// so only then do kinematics, Jacobians, `M` and `g` need an overflow check (see
     /// [`bounds`]).
     pub(crate) prismatic: bool,
+    /// The payload set at run time ([`Model::set_payload`]).
+    pub(crate) payload: Option<payload::PayloadSlot>,
+    /// Changes with the payload, so a `Data`'s cached world inertias are refreshed.
+    pub(crate) inertia_key: u64,
 }
 
 impl core::fmt::Debug for Model {
@@ -62,6 +68,7 @@ impl core::fmt::Debug for Model {
             .field("frames", &self.frames())
             .field("gravity", &self.gravity)
             .field("ee_frame", &self.ee_frame)
+            .field("payload", &self.payload())
             .finish()
     }
 }
@@ -277,7 +284,9 @@ impl Model {
         eat(self.nv as f64);
         eat(self.nframes as f64);
         self.gravity.iter().for_each(|x| eat(*x));
-        for j in self.joints() {
+        for (i, j) in self.joints().iter().enumerate() {
+            // Without the payload: a `Data` stays valid when one is set or changed.
+            let inertia = self.bare_inertia(i);
             eat(j.parent.map_or(-1.0, |p| p as f64));
             eat(j.kind as u8 as f64);
             j.axis
@@ -285,11 +294,11 @@ impl Model {
                 .chain(j.placement.r.iter())
                 .chain(j.placement.p.iter())
                 .for_each(|x| eat(*x));
-            eat(j.inertia.mass);
-            j.inertia
+            eat(inertia.mass);
+            inertia
                 .com
                 .iter()
-                .chain(j.inertia.rotational.iter())
+                .chain(inertia.rotational.iter())
                 .for_each(|x| eat(*x));
             eat(j.armature);
         }

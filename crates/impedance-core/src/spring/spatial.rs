@@ -91,6 +91,40 @@ impl SpatialSpring {
         k
     }
 
+    /// The same spring expressed in axes rotated by `r` (`r` maps the spring's axes to the
+    /// new ones): every block becomes `r K rᵀ`. Conjugation keeps symmetry and definiteness,
+    /// so no check is needed.
+    #[must_use]
+    pub fn rotated(&self, r: &Matrix3<f64>) -> SpatialSpring {
+        let rt = r.transpose();
+        let c = |k: &Matrix3<f64>| mul3(&mul3(r, k), &rt);
+        SpatialSpring {
+            k_t: c(&self.k_t),
+            k_o: c(&self.k_o),
+            k_c: c(&self.k_c),
+            g_t: c(&self.g_t),
+            g_o: c(&self.g_o),
+            g_c: c(&self.g_c),
+            coupled: self.coupled,
+        }
+    }
+
+    /// `(1 − s) a + s b` for `s` in [0, 1] (a convex blend of two springs is a spring; the
+    /// co-stiffnesses are linear in `K`, so they blend alike).
+    #[must_use]
+    pub(crate) fn lerp(a: &SpatialSpring, b: &SpatialSpring, s: f64) -> SpatialSpring {
+        let l = |x: &Matrix3<f64>, y: &Matrix3<f64>| x * (1.0 - s) + y * s;
+        SpatialSpring {
+            k_t: l(&a.k_t, &b.k_t),
+            k_o: l(&a.k_o, &b.k_o),
+            k_c: l(&a.k_c, &b.k_c),
+            g_t: l(&a.g_t, &b.g_t),
+            g_o: l(&a.g_o, &b.g_o),
+            g_c: l(&a.g_c, &b.g_c),
+            coupled: a.coupled || b.coupled,
+        }
+    }
+
     /// Translational block `K_t` [N/m].
     #[must_use]
     pub fn translational(&self) -> &Matrix3<f64> {

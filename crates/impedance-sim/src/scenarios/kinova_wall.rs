@@ -126,7 +126,29 @@ fn interpolation_fraction(traj: &TransformTrajectory, t: f64) -> (f64, f64) {
     )
 }
 
-fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
+/// The scene of `kinova-wall` before any controller: the Gen3 at home facing the skin, and
+/// the task (what a foreign controller, e.g. through the C ABI, needs to run it).
+pub struct WallScene {
+    /// The simulated world (robot 0: the Gen3).
+    pub scene: Scene,
+    /// Index of the skin element.
+    pub surface: usize,
+    /// The home configuration [rad].
+    pub q_home: Vec<f64>,
+    /// The tip pose at home, `X_WE`.
+    pub home: nalgebra::Isometry3<f64>,
+    /// The goal, `ingress` beyond the skin.
+    pub goal: nalgebra::Isometry3<f64>,
+    /// Home → goal between `t_start` and `t_end`.
+    pub trajectory: TransformTrajectory,
+}
+
+/// Build the scene and task of `kinova-wall` for `p` (the controller is the caller's).
+///
+/// # Errors
+/// Bad parameters, model errors.
+pub fn wall_scene(p: &Params) -> Result<WallScene> {
+    p.validate()?;
     let xml = crate::robots::urdf("kinova_gen3")?;
     let q_home: Vec<f64> = [0.0, 15.0, 180.0, -130.0, 0.0, 55.0, 90.0]
         .iter()
@@ -144,11 +166,10 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
             ..RobotOptions::default()
         },
     )?;
-    let model = scene.robots[r].model.clone();
-    let ee = model.ee_frame();
-    let mut data = Data::new(&model);
-    let x_home = frame_placement(&model, &mut data, &q_home, ee)?;
-    let wall_point = x_home.translation.vector + Vector3::new(p.wall_offset, 0.0, 0.0);
+    let model = &scene.robots[r].model;
+    let mut data = Data::new(model);
+    let home = frame_placement(model, &mut data, &q_home, model.ee_frame())?;
+    let wall_point = home.translation.vector + Vector3::new(p.wall_offset, 0.0, 0.0);
     let surface = scene.add_surface(PenaltySurface::new(
         "skin",
         wall_point,
@@ -157,9 +178,32 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
         p.wall_stiffness,
         p.wall_damping,
     )?);
-    let mut goal = x_home;
+    let mut goal = home;
     goal.translation.vector.x += p.wall_offset + p.ingress;
-    let traj = TransformTrajectory::new(x_home, goal, p.t_start, p.t_end)?;
+    let trajectory = TransformTrajectory::new(home, goal, p.t_start, p.t_end)?;
+    Ok(WallScene {
+        scene,
+        surface,
+        q_home,
+        home,
+        goal,
+        trajectory,
+    })
+}
+
+fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
+    let WallScene {
+        mut scene,
+        surface,
+        q_home,
+        goal,
+        trajectory: traj,
+        ..
+    } = wall_scene(p)?;
+    let cfg = scene.config;
+    let model = scene.robots[0].model.clone();
+    let ee = model.ee_frame();
+    let mut data = Data::new(&model);
     let mut controller: Box<dyn Controller> = match p.controller {
         WallLaw::Impedance => {
             let spring = SpatialSpring::diagonal(Vector3::repeat(p.k_t), Vector3::repeat(p.k_o))?;

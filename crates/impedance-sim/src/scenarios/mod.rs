@@ -11,7 +11,7 @@ mod beyhan_wall;
 mod compliant_base;
 mod dual_arm;
 mod frf_mass;
-mod kinova_wall;
+pub mod kinova_wall;
 mod one_dof;
 pub mod params;
 pub(crate) mod setup;
@@ -123,6 +123,9 @@ pub struct ScenarioOptions {
     pub poll: Option<crate::runner::Poll>,
     /// Where the runs add their health (set by the scenario; see [`crate::health`]).
     pub health: Option<crate::health::HealthTally>,
+    /// Append the commanded torques of every run here, run after run (see
+    /// [`RunOptions::record_torques`]; `kinova-wall` and `ur5-tracking` do one run).
+    pub record_torques: Option<crate::runner::TorqueRecord>,
 }
 
 impl ScenarioOptions {
@@ -135,6 +138,7 @@ impl ScenarioOptions {
             stop: self.stop.clone(),
             poll: self.poll.clone(),
             health: self.health.clone(),
+            record_torques: self.record_torques.clone(),
             ..RunOptions::default()
         }
     }
