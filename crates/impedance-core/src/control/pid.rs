@@ -169,6 +169,23 @@ impl JointPid {
     pub fn gains(&self) -> &JointPidGains {
         &self.gains
     }
+
+    /// Replace the gains from the next step on (the integral is kept; the law has no tank,
+    /// so a stiffer `K_P` takes effect at once).
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] for gains of another number of joints.
+    pub fn set_gains(&mut self, gains: JointPidGains) -> Result<()> {
+        if gains.nv != self.gains.nv {
+            return Err(Error::DimensionMismatch {
+                what: "PID gains",
+                expected: self.gains.nv,
+                found: gains.nv,
+            });
+        }
+        self.gains = gains;
+        Ok(())
+    }
 }
 
 impl Guarded for JointPid {

@@ -1,0 +1,91 @@
+//! The one generic handle every law of the ABI is: model, workspace, law, reused output and
+//! the current reference. Each `imp_<law>_*` function is a thin call into it, so the ABI has
+//! one update path (through [`ControlLaw::update_into`], the core's one safety path).
+
+use crate::status::{FfiError, FfiResult, ImpStatus};
+use crate::types::{check_len, deref, slice_mut, ImpState, ImpTorqueParts};
+use impedance_core::control::{ControlLaw, LawOutput};
+use impedance_core::{Data, Model};
+
+/// A single-arm law with everything one step needs.
+pub(crate) struct LawHandle<L: ControlLaw<Plant = Model>> {
+    pub(crate) model: Model,
+    pub(crate) data: Data,
+    pub(crate) law: L,
+    out: L::Output,
+    reference: Option<L::Reference>,
+}
+
+impl<L: ControlLaw<Plant = Model>> LawHandle<L> {
+    /// `law` on its own copy of `model`.
+    pub(crate) fn new(model: &Model, law: L) -> Self {
+        LawHandle {
+            data: Data::new(model),
+            out: law.blank_output(model),
+            model: model.clone(),
+            law,
+            reference: None,
+        }
+    }
+
+    /// Replace the reference the next updates use.
+    pub(crate) fn set_reference(&mut self, reference: L::Reference) {
+        self.reference = Some(reference);
+    }
+
+    /// One step: screen, law, safety layer; `tau` ← the commanded torque (`tau_len == nv`),
+    /// `*parts` ← its parts if `parts` is not null. Nothing is allocated on success; on an
+    /// error the law's state is as the core leaves it and `tau` is untouched.
+    ///
+    /// # Safety
+    /// `state` valid with `nv`-long arrays, `tau` `tau_len` writable numbers, `parts` null
+    /// or valid.
+    pub(crate) unsafe fn update(
+        &mut self,
+        state: *const ImpState,
+        reference: Option<L::Reference>,
+        dt: f64,
+        tau: *mut f64,
+        tau_len: usize,
+        parts: *mut ImpTorqueParts,
+    ) -> FfiResult {
+        let state = deref(state, "state")?.to_state()?;
+        check_len("tau", tau_len, self.model.nv())?;
+        let tau = slice_mut(tau, tau_len, "tau")?;
+        // A given reference is kept for later updates only if this one succeeds.
+        let current = match &reference {
+            Some(r) => r,
+            None => self.reference.as_ref().ok_or_else(no_reference)?,
+        };
+        self.law.update_into(
+            &self.model,
+            &mut self.data,
+            &state,
+            current,
+            dt,
+            &mut self.out,
+        )?;
+        if let Some(r) = reference {
+            self.reference = Some(r);
+        }
+        let torque = self
+            .out
+            .torques()
+            .first()
+            .ok_or_else(|| FfiError::new(ImpStatus::Internal, "the law returned no torque"))?;
+        tau.copy_from_slice(torque.tau());
+        if let Some(p) = parts.as_mut() {
+            p.write(torque);
+        }
+        Ok(())
+    }
+
+    /// The law's output of the last successful step.
+    pub(crate) fn output(&self) -> &L::Output {
+        &self.out
+    }
+}
+
+fn no_reference() -> FfiError {
+    FfiError::invalid("no reference: pass one to *_update or set one with *_set_reference first")
+}

@@ -1,0 +1,199 @@
+/* Bad inputs through the C ABI: every call returns its status code with a message, and
+ * nothing aborts. Usage: bad_inputs URDF */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "check.h"
+
+static int failures = 0;
+
+/* `call` must return `expected` and leave a message containing `needle`. */
+#define EXPECT(call, expected, needle)                                                   \
+  do {                                                                                   \
+    ImpStatus got_ = (call);                                                             \
+    const char *msg_ = imp_last_error_message();                                         \
+    if (got_ != (expected) || strstr(msg_, (needle)) == NULL) {                          \
+      fprintf(stderr, "%s:%d: %s returned %s (\"%s\"), expected %s with \"%s\"\n",       \
+              __FILE__, __LINE__, #call, imp_status_name(got_), msg_,                   \
+              imp_status_name(expected), (needle));                                     \
+      ++failures;                                                                        \
+    }                                                                                    \
+  } while (0)
+
+int main(int argc, char **argv) {
+  if (argc != 2) return 2;
+  ImpModel *model = NULL;
+  /* Models. */
+  EXPECT(imp_model_from_urdf_file(NULL, NULL, &model), IMP_STATUS_NULL_POINTER, "path");
+  EXPECT(imp_model_from_urdf_file(argv[1], NULL, NULL), IMP_STATUS_NULL_POINTER, "out");
+  EXPECT(imp_model_from_urdf_file("/no/such/robot.urdf", NULL, &model), IMP_STATUS_MODEL,
+         "robot.urdf");
+  EXPECT(imp_model_from_urdf_file("/", NULL, &model), IMP_STATUS_MODEL, "regular file");
+  const char broken[] = "<robot name=\"r\"><link name=\"a\"/><joint";
+  EXPECT(imp_model_from_urdf_string(broken, sizeof broken - 1, NULL, &model), IMP_STATUS_MODEL,
+         "");
+  const char not_utf8[] = "<robot \xff\xfe>";
+  EXPECT(imp_model_from_urdf_string(not_utf8, sizeof not_utf8 - 1, NULL, &model),
+         IMP_STATUS_MODEL, "UTF-8");
+  EXPECT(imp_model_from_urdf_file(argv[1], "no_such_link", &model), IMP_STATUS_INVALID_ARGUMENT,
+         "no_such_link");
+  if (model != NULL) {
+    fprintf(stderr, "a failed call wrote a handle\n");
+    ++failures;
+  }
+  CHECK(imp_model_from_urdf_file(argv[1], NULL, &model));
+  size_t nv = imp_model_nv(model);
+  if (imp_model_nv(NULL) != 0) ++failures;
+  size_t frame = 0;
+  EXPECT(imp_model_frame(model, "nowhere", &frame), IMP_STATUS_INVALID_ARGUMENT, "nowhere");
+
+  /* Building laws. */
+  ImpCartesianConfig config;
+  CHECK(imp_cartesian_config_default(&config));
+  for (int i = 0; i < 3; ++i) {
+    config.stiffness.translational[4 * i] = 300.0;
+    config.stiffness.rotational[4 * i] = 20.0;
+  }
+  ImpCartesian *law = NULL;
+  EXPECT(imp_cartesian_new(model, NULL, &law), IMP_STATUS_NULL_POINTER, "config");
+  EXPECT(imp_cartesian_new(NULL, &config, &law), IMP_STATUS_NULL_POINTER, "model");
+  double damping[IMP_MAX_NV] = {0};
+  damping[2] = -1.0;
+  config.joint_damping = damping;
+  config.nv = nv;
+  EXPECT(imp_cartesian_new(model, &config, &law), IMP_STATUS_INVALID_ARGUMENT, "damping");
+  damping[2] = 0.5;
+  config.nv = nv - 1;
+  EXPECT(imp_cartesian_new(model, &config, &law), IMP_STATUS_DIMENSION_MISMATCH,
+         "joint_damping");
+  config.nv = nv;
+  config.stiffness.translational[1] = 50.0; /* not symmetric */
+  EXPECT(imp_cartesian_new(model, &config, &law), IMP_STATUS_INVALID_ARGUMENT, "K_t");
+  config.stiffness.translational[1] = 0.0;
+  config.stiffness_frame.kind = 7;
+  EXPECT(imp_cartesian_new(model, &config, &law), IMP_STATUS_INVALID_ARGUMENT, "kind 7");
+  config.stiffness_frame.kind = IMP_STIFFNESS_FRAME_TIP;
+  config.frame = 100000;
+  EXPECT(imp_cartesian_new(model, &config, &law), IMP_STATUS_INVALID_ARGUMENT, "frame");
+  config.frame = IMP_EE_FRAME;
+  ImpSafetyLimits limits = {NULL, NULL, 0, 0.0, 0.0, 5};
+  config.limits = &limits;
+  EXPECT(imp_cartesian_new(model, &config, &law), IMP_STATUS_INVALID_ARGUMENT, "nan_policy");
+  double effort[IMP_MAX_NV];
+  for (size_t i = 0; i < nv; ++i) effort[i] = 30.0;
+  effort[0] = NAN;
+  limits.effort = effort;
+  limits.nv = nv;
+  limits.nan_policy = IMP_NAN_POLICY_ERROR;
+  EXPECT(imp_cartesian_new(model, &config, &law), IMP_STATUS_INVALID_ARGUMENT, "effort");
+  effort[0] = 30.0;
+  CHECK(imp_cartesian_new(model, &config, &law));
+
+  /* Updates. */
+  double q[IMP_MAX_NV] = {0}, qd[IMP_MAX_NV] = {0}, tau[IMP_MAX_NV];
+  ImpState state = {q, qd, nv, {{0, 0, 0}, {0, 0, 0}}};
+  ImpPoseReference reference;
+  CHECK(imp_model_frame_pose(model, q, nv, IMP_EE_FRAME, &reference.pose));
+  memset(&reference.twist, 0, sizeof reference.twist);
+  EXPECT(imp_cartesian_update(law, &state, NULL, 1e-3, tau, nv, NULL), IMP_STATUS_INVALID_ARGUMENT,
+         "no reference");
+  EXPECT(imp_cartesian_update(NULL, &state, &reference, 1e-3, tau, nv, NULL),
+         IMP_STATUS_NULL_POINTER, "law");
+  EXPECT(imp_cartesian_update(law, NULL, &reference, 1e-3, tau, nv, NULL),
+         IMP_STATUS_NULL_POINTER, "state");
+  EXPECT(imp_cartesian_update(law, &state, &reference, 1e-3, NULL, nv, NULL),
+         IMP_STATUS_NULL_POINTER, "tau");
+  EXPECT(imp_cartesian_update(law, &state, &reference, 1e-3, tau, nv + 1, NULL),
+         IMP_STATUS_DIMENSION_MISMATCH, "tau");
+  state.nv = nv - 1;
+  EXPECT(imp_cartesian_update(law, &state, &reference, 1e-3, tau, nv, NULL),
+         IMP_STATUS_DIMENSION_MISMATCH, "");
+  state.nv = 1000;
+  EXPECT(imp_cartesian_update(law, &state, &reference, 1e-3, tau, nv, NULL),
+         IMP_STATUS_DIMENSION_MISMATCH, "IMP_MAX_NV");
+  state.nv = nv;
+  state.q = NULL;
+  EXPECT(imp_cartesian_update(law, &state, &reference, 1e-3, tau, nv, NULL),
+         IMP_STATUS_NULL_POINTER, "state.q");
+  state.q = q;
+  EXPECT(imp_cartesian_update(law, &state, &reference, 0.0, tau, nv, NULL),
+         IMP_STATUS_INVALID_ARGUMENT, "dt");
+  EXPECT(imp_cartesian_update(law, &state, &reference, NAN, tau, nv, NULL),
+         IMP_STATUS_INVALID_ARGUMENT, "dt");
+  ImpPoseReference zero = reference;
+  memset(zero.pose.quaternion, 0, sizeof zero.pose.quaternion);
+  EXPECT(imp_cartesian_update(law, &state, &zero, 1e-3, tau, nv, NULL),
+         IMP_STATUS_INVALID_ARGUMENT, "quaternion");
+  q[3] = NAN; /* under IMP_NAN_POLICY_ERROR */
+  EXPECT(imp_cartesian_update(law, &state, &reference, 1e-3, tau, nv, NULL),
+         IMP_STATUS_NON_FINITE, "");
+  q[3] = 0.0;
+  EXPECT(imp_cartesian_set_posture(law, q, nv), IMP_STATUS_INVALID_ARGUMENT, "posture");
+  EXPECT(imp_cartesian_set_stiffness_frame(law, &config.stiffness_frame, -1.0),
+         IMP_STATUS_INVALID_ARGUMENT, "duration");
+  ImpPayload payload = {IMP_EE_FRAME, -2.0, {0, 0, 0.05}, {0}, false};
+  EXPECT(imp_cartesian_set_payload(law, &payload), IMP_STATUS_MODEL, "mass");
+  payload.mass = 1e9;
+  EXPECT(imp_cartesian_set_payload(law, &payload), IMP_STATUS_MODEL, "mass");
+  CHECK(imp_cartesian_update(law, &state, &reference, 1e-3, tau, nv, NULL));
+  for (size_t i = 0; i < nv; ++i) {
+    if (!isfinite(tau[i])) {
+      fprintf(stderr, "non-finite torque\n");
+      ++failures;
+    }
+  }
+  imp_cartesian_free(law);
+
+  /* The default policy answers NaN with a flagged safe torque. */
+  config.limits = NULL;
+  CHECK(imp_cartesian_new(model, &config, &law));
+  ImpTorqueParts parts;
+  qd[1] = NAN;
+  CHECK(imp_cartesian_update(law, &state, &reference, 1e-3, tau, nv, &parts));
+  if (!parts.flags.safe_torque || !parts.flags.non_finite_input) {
+    fprintf(stderr, "a NaN state was not flagged\n");
+    ++failures;
+  }
+  for (size_t i = 0; i < nv; ++i) {
+    if (!isfinite(tau[i])) ++failures;
+  }
+  qd[1] = 0.0;
+  imp_cartesian_free(law);
+
+  /* Other laws, the simulator, trajectories. */
+  ImpJointPid *pid = NULL;
+  ImpJointPidGains gains = {damping, damping, NULL, nv, INFINITY, false, true};
+  EXPECT(imp_joint_pid_new(model, &gains, NULL, &pid), IMP_STATUS_NULL_POINTER, "gains.kd");
+  ImpHoganConfig hogan;
+  CHECK(imp_hogan_config_default(&hogan));
+  hogan.mass[0] = 0.0;
+  ImpHogan *s1 = NULL;
+  EXPECT(imp_hogan_new(model, &hogan, &s1), IMP_STATUS_INVALID_ARGUMENT, "M_d");
+  ImpTrajectory *trajectory = NULL;
+  EXPECT(imp_trajectory_new(&reference.pose, &reference.pose, 2.0, 1.0, &trajectory),
+         IMP_STATUS_INVALID_ARGUMENT, "");
+  ImpSim *sim = NULL;
+  CHECK(imp_sim_new_kinova_wall(&sim, NULL));
+  EXPECT(imp_sim_read_state(sim, q, qd, nv + 2, NULL), IMP_STATUS_DIMENSION_MISMATCH, "q");
+  tau[0] = NAN;
+  EXPECT(imp_sim_set_torques(sim, tau, nv), IMP_STATUS_SIMULATOR, "non-finite");
+  EXPECT(imp_sim_new_robot("/no/such.urdf", q, nv, 0.0, &sim), IMP_STATUS_MODEL, "such.urdf");
+  imp_sim_free(sim);
+  imp_model_free(model);
+
+  /* Freeing null is a no-op; unknown codes have a name. */
+  imp_model_free(NULL);
+  imp_cartesian_free(NULL);
+  imp_hogan_free(NULL);
+  imp_joint_pid_free(NULL);
+  imp_adaptive_force_free(NULL);
+  imp_trajectory_free(NULL);
+  imp_sim_free(NULL);
+  if (strcmp(imp_status_name(999), "IMP_STATUS_UNKNOWN") != 0) ++failures;
+  if (failures) {
+    fprintf(stderr, "%d failures\n", failures);
+    return 1;
+  }
+  printf("all bad inputs refused\n");
+  return 0;
+}

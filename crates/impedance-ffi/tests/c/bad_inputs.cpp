@@ -1,0 +1,58 @@
+// The C++ wrapper turns bad inputs into impedance::Error with the status and message, and
+// try_update reports them without throwing. Usage: bad_inputs URDF
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "impedance.hpp"
+
+static int failures = 0;
+
+template <class F>
+void expect_error(ImpStatus expected, const char *needle, F &&f) {
+  try {
+    f();
+    std::fprintf(stderr, "no error, expected %s\n", imp_status_name(expected));
+    ++failures;
+  } catch (const impedance::Error &e) {
+    if (e.status() != expected || std::string(e.what()).find(needle) == std::string::npos) {
+      std::fprintf(stderr, "got \"%s\", expected %s with \"%s\"\n", e.what(),
+                   imp_status_name(expected), needle);
+      ++failures;
+    }
+  }
+}
+
+int main(int argc, char **argv) {
+  if (argc != 2) return 2;
+  expect_error(IMP_STATUS_MODEL, "missing.urdf",
+               [] { impedance::Model::from_urdf_file("/missing.urdf"); });
+  expect_error(IMP_STATUS_MODEL, "", [] { impedance::Model::from_urdf_string("<robot"); });
+  auto model = impedance::Model::from_urdf_file(argv[1]);
+  const std::size_t nv = model.nv();
+  auto config = impedance::Cartesian::default_config();
+  config.stiffness = impedance::diagonal_stiffness({300, 300, 300}, {20, 20, 20});
+  impedance::Cartesian law(model, config);
+  std::vector<double> q(nv, 0.0), qd(nv, 0.0), tau(nv), short_tau(nv - 1);
+  impedance::State state{q, qd, {}};
+  ImpPoseReference reference{model.frame_pose(q), {}};
+  expect_error(IMP_STATUS_DIMENSION_MISMATCH, "tau",
+               [&] { law.update(state, reference, 1e-3, short_tau); });
+  expect_error(IMP_STATUS_INVALID_ARGUMENT, "dt", [&] { law.update(state, reference, -1.0, tau); });
+  expect_error(IMP_STATUS_INVALID_ARGUMENT, "posture", [&] { law.set_posture(q); });
+  if (law.try_update(state, nullptr, 1e-3, tau) != IMP_STATUS_INVALID_ARGUMENT) ++failures;
+  law.set_reference(reference);
+  if (law.try_update(state, nullptr, 1e-3, tau) != IMP_STATUS_OK) ++failures;
+  for (double t : tau) {
+    if (!std::isfinite(t)) ++failures;
+  }
+  auto sim = impedance::Sim::kinova_wall();
+  expect_error(IMP_STATUS_DIMENSION_MISMATCH, "", [&] { sim.set_torques(short_tau); });
+  if (failures) {
+    std::fprintf(stderr, "%d failures\n", failures);
+    return 1;
+  }
+  std::printf("all C++ errors raised\n");
+  return 0;
+}

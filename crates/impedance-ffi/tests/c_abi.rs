@@ -1,0 +1,171 @@
+//! C and C++ programs compiled with the system `cc`/`c++` against `include/impedance.h`
+//! (and `impedance.hpp`) and this crate's static library, run here:
+//! * S0's kinova-wall task for 5 s through the ABI, whose torques must equal the Rust
+//!   scenario's bit for bit;
+//! * bad inputs through the ABI: status codes and messages, never an abort.
+
+use impedance_sim::scenarios::{self, ScenarioOptions};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::{Arc, Mutex};
+
+const SECONDS: f64 = 5.0;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The static library cargo built with this test (same profile, `deps/`).
+fn static_lib() -> PathBuf {
+    let exe = std::env::current_exe().expect("test executable");
+    let deps = exe.parent().expect("deps directory");
+    let lib = deps.join("libimpedance_ffi.a");
+    assert!(
+        lib.is_file(),
+        "{} is missing: cargo builds it with the crate",
+        lib.display()
+    );
+    lib
+}
+
+/// A scratch directory of this test run.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("impedance-ffi-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).expect("scratch directory");
+    d
+}
+
+/// Compile `sources` with `compiler` and `flags` into `out`, linking the library.
+pub fn compile(compiler: &str, flags: &[&str], sources: &[PathBuf], out: &Path) {
+    let include = root().join("include");
+    let status = Command::new(compiler)
+        .args(flags)
+        .arg("-I")
+        .arg(&include)
+        .arg("-I")
+        .arg(root().join("crates/impedance-ffi/tests/c"))
+        .args(sources)
+        .arg(static_lib())
+        .args(["-lpthread", "-ldl", "-lm", "-lrt", "-lgcc_s", "-lutil"])
+        .arg("-o")
+        .arg(out)
+        .status()
+        .unwrap_or_else(|e| panic!("{compiler} could not be run: {e}"));
+    assert!(status.success(), "{compiler} failed on {sources:?}");
+}
+
+fn run(program: &Path, args: &[&str]) -> String {
+    let out = Command::new(program)
+        .args(args)
+        .output()
+        .expect("the program runs");
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "{} {args:?} failed ({}):\n{stdout}\n{}",
+        program.display(),
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stdout
+}
+
+fn read_doubles(path: &Path) -> Vec<f64> {
+    std::fs::read(path)
+        .expect("torque file")
+        .chunks_exact(8)
+        .map(|b| f64::from_ne_bytes(b.try_into().expect("8 bytes")))
+        .collect()
+}
+
+/// The Rust scenario's commanded torques over the same seconds.
+fn rust_torques() -> Vec<f64> {
+    let record = Arc::new(Mutex::new(Vec::new()));
+    let options = ScenarioOptions {
+        duration: Some(SECONDS),
+        record_torques: Some(record.clone()),
+        ..ScenarioOptions::default()
+    };
+    let metrics = scenarios::run("kinova-wall", &[], &options).expect("the scenario runs");
+    assert!(
+        metrics["max_contact_force_n"].as_f64().unwrap() > 1.0,
+        "contact happened"
+    );
+    let torques = record.lock().unwrap().clone();
+    torques
+}
+
+fn assert_bitwise(what: &str, ours: &[f64], rust: &[f64]) {
+    assert_eq!(ours.len(), rust.len(), "{what}: number of torques");
+    assert_eq!(rust.len(), 7 * (SECONDS * 1000.0) as usize);
+    if let Some(i) = ours
+        .iter()
+        .zip(rust)
+        .position(|(a, b)| a.to_bits() != b.to_bits())
+    {
+        panic!(
+            "{what}: torque {} of step {} differs: {:e} vs the Rust scenario's {:e}",
+            i % 7,
+            i / 7,
+            ours[i],
+            rust[i]
+        );
+    }
+}
+
+#[test]
+fn c_and_cpp_run_kinova_wall_through_the_abi_bit_for_bit() {
+    let dir = scratch("wall");
+    let urdf = root().join("urdf/kinova_gen3.urdf");
+    let c = dir.join("kinova_wall_c");
+    compile(
+        "cc",
+        &["-std=c11", "-Wall", "-Wextra", "-Werror", "-pedantic"],
+        &[root().join("crates/impedance-ffi/tests/c/kinova_wall.c")],
+        &c,
+    );
+    let cpp = dir.join("kinova_wall_cpp");
+    compile(
+        "c++",
+        &["-std=c++17", "-Wall", "-Wextra", "-Werror", "-pedantic"],
+        &[root().join("crates/impedance-ffi/tests/c/kinova_wall.cpp")],
+        &cpp,
+    );
+    let rust = rust_torques();
+    for (name, program) in [("C", &c), ("C++", &cpp)] {
+        let out = dir.join(format!("{name}.bin"));
+        let seconds = SECONDS.to_string();
+        let stdout = run(
+            program,
+            &[urdf.to_str().unwrap(), out.to_str().unwrap(), &seconds],
+        );
+        assert!(stdout.contains("steps 5000"), "{name}: {stdout}");
+        assert_bitwise(name, &read_doubles(&out), &rust);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_inputs_through_the_abi_are_status_codes_with_messages() {
+    let dir = scratch("bad");
+    let program = dir.join("bad_inputs");
+    compile(
+        "cc",
+        &["-std=c11", "-Wall", "-Wextra", "-Werror", "-pedantic"],
+        &[root().join("crates/impedance-ffi/tests/c/bad_inputs.c")],
+        &program,
+    );
+    let urdf = root().join("urdf/kinova_gen3.urdf");
+    let stdout = run(&program, &[urdf.to_str().unwrap()]);
+    assert!(stdout.contains("all bad inputs refused"), "{stdout}");
+    let cpp = dir.join("bad_inputs_cpp");
+    compile(
+        "c++",
+        &["-std=c++17", "-Wall", "-Wextra", "-Werror", "-pedantic"],
+        &[root().join("crates/impedance-ffi/tests/c/bad_inputs.cpp")],
+        &cpp,
+    );
+    let stdout = run(&cpp, &[urdf.to_str().unwrap()]);
+    assert!(stdout.contains("all C++ errors raised"), "{stdout}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,39 @@
+//! The committed C header is what cbindgen generates from this crate now.
+//! `IMPEDANCE_BLESS=1 cargo test -p impedance-ffi --test header` rewrites it.
+
+use std::path::Path;
+
+#[test]
+fn the_committed_header_is_generated_from_the_crate() {
+    let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let config = cbindgen::Config::from_file(crate_dir.join("cbindgen.toml")).expect("config");
+    let bindings = cbindgen::Builder::new()
+        .with_crate(crate_dir)
+        .with_config(config)
+        .generate()
+        .expect("cbindgen generates the header");
+    let mut fresh = Vec::new();
+    bindings.write(&mut fresh);
+    let fresh = String::from_utf8(fresh).expect("UTF-8 header");
+    let path = crate_dir.join("../../include/impedance.h");
+    if std::env::var_os("IMPEDANCE_BLESS").is_some() {
+        std::fs::write(&path, &fresh).expect("write the header");
+        return;
+    }
+    let committed = std::fs::read_to_string(&path).unwrap_or_default();
+    if committed != fresh {
+        let line = committed
+            .lines()
+            .zip(fresh.lines())
+            .position(|(a, b)| a != b)
+            .map_or_else(
+                || committed.lines().count().min(fresh.lines().count()),
+                |i| i,
+            );
+        panic!(
+            "include/impedance.h is out of date (first difference at line {}); regenerate it with \
+             IMPEDANCE_BLESS=1 cargo test -p impedance-ffi --test header",
+            line + 1
+        );
+    }
+}
