@@ -157,7 +157,7 @@ pub unsafe extern "C" fn imp_adaptive_force_set_hold_pose(
     pose: *const ImpPose,
 ) -> ImpStatus {
     ffi_call(|| {
-        let x = deref(pose, "pose")?.to_isometry()?;
+        let x = deref(pose, "pose")?.isometry()?;
         deref_mut(law, "law")?.0.law.set_hold_pose(x);
         Ok(())
     })

@@ -101,7 +101,7 @@ pub struct ImpPoseReference {
 impl ImpPoseReference {
     pub(crate) fn to_reference(self) -> FfiResult<PoseReference> {
         Ok(PoseReference {
-            pose: self.pose.to_isometry()?,
+            pose: self.pose.isometry()?,
             twist: self.twist.to_twist(),
         })
     }
@@ -111,7 +111,7 @@ impl ImpPoseReference {
 pub struct ImpCartesian(pub(crate) LawHandle<CartesianImpedance>);
 
 impl ImpStiffness {
-    pub(crate) fn to_spring(&self) -> FfiResult<SpatialSpring> {
+    pub(crate) fn spring(&self) -> FfiResult<SpatialSpring> {
         let m = |a: &[f64; 9]| Matrix3::from_row_slice(a);
         Ok(SpatialSpring::new(
             m(&self.translational),
@@ -187,8 +187,8 @@ unsafe fn build(model: &ImpModel, c: &ImpCartesianConfig) -> FfiResult<Cartesian
         slice(c.joint_damping, nv, "config.joint_damping")?
     };
     let dc = Matrix6::from_diagonal(&impedance_core::Vector6::from(c.cartesian_damping));
-    let gains = CartesianImpedanceGains::new(c.stiffness.to_spring()?, damping)?
-        .with_cartesian_damping(dc)?;
+    let gains =
+        CartesianImpedanceGains::new(c.stiffness.spring()?, damping)?.with_cartesian_damping(dc)?;
     let frame = ImpModel::frame(m, c.frame)?;
     let mut law = CartesianImpedance::new(m, frame, gains)?
         .with_limits(safety_limits(m, c.limits)?)
@@ -292,7 +292,7 @@ pub unsafe extern "C" fn imp_cartesian_set_stiffness(
     stiffness: *const ImpStiffness,
 ) -> ImpStatus {
     ffi_call(|| {
-        let spring = deref(stiffness, "stiffness")?.to_spring()?;
+        let spring = deref(stiffness, "stiffness")?.spring()?;
         deref_mut(law, "law")?.0.law.set_spring(spring);
         Ok(())
     })

@@ -49,7 +49,7 @@ impl<L: ControlLaw<Plant = Model>> LawHandle<L> {
         tau_len: usize,
         parts: *mut ImpTorqueParts,
     ) -> FfiResult {
-        let state = deref(state, "state")?.to_state()?;
+        let state = deref(state, "state")?.robot_state()?;
         check_len("tau", tau_len, self.model.nv())?;
         let tau = slice_mut(tau, tau_len, "tau")?;
         // A given reference is kept for later updates only if this one succeeds.

@@ -55,7 +55,7 @@ pub struct ImpHoganReference {
 impl ImpHoganReference {
     fn to_reference(self) -> FfiResult<HoganReference> {
         Ok(HoganReference {
-            pose: self.pose.to_isometry()?,
+            pose: self.pose.isometry()?,
             twist: self.twist.to_twist(),
             acceleration: self.acceleration.to_twist(),
             force: self.force.to_wrench(),

@@ -23,8 +23,8 @@ pub unsafe extern "C" fn imp_trajectory_new(
 ) -> ImpStatus {
     ffi_call(|| {
         deref(out.cast_const(), "out")?;
-        let a = deref(start, "start")?.to_isometry()?;
-        let b = deref(goal, "goal")?.to_isometry()?;
+        let a = deref(start, "start")?.isometry()?;
+        let b = deref(goal, "goal")?.isometry()?;
         give(
             out,
             ImpTrajectory(TransformTrajectory::new(a, b, t_start, t_end)?),

@@ -198,7 +198,7 @@ impl ImpPose {
     /// The pose as an isometry. A quaternion of unit norm (within 1e-12) is taken as it is,
     /// bit for bit; another finite non-zero one is normalised; a non-finite one is kept so
     /// that the law's NaN policy sees it; a zero one is an error.
-    pub(crate) fn to_isometry(&self) -> FfiResult<Isometry3<f64>> {
+    pub(crate) fn isometry(&self) -> FfiResult<Isometry3<f64>> {
         let [x, y, z, w] = self.quaternion;
         let q = Quaternion::new(w, x, y, z);
         let n2 = q.norm_squared();
@@ -273,7 +273,7 @@ impl ImpState {
     ///
     /// # Safety
     /// `q` and `qd` must point to `nv` numbers each.
-    pub(crate) unsafe fn to_state(&self) -> FfiResult<RobotState<'_>> {
+    pub(crate) unsafe fn robot_state(&self) -> FfiResult<RobotState<'_>> {
         if self.nv > IMP_MAX_NV {
             return Err(FfiError::new(
                 crate::ImpStatus::DimensionMismatch,
