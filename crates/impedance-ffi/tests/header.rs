@@ -26,10 +26,7 @@ fn the_committed_header_is_generated_from_the_crate() {
             .lines()
             .zip(fresh.lines())
             .position(|(a, b)| a != b)
-            .map_or_else(
-                || committed.lines().count().min(fresh.lines().count()),
-                |i| i,
-            );
+            .unwrap_or_else(|| committed.lines().count().min(fresh.lines().count()));
         panic!(
             "include/impedance.h is out of date (first difference at line {}); regenerate it with \
              IMPEDANCE_BLESS=1 cargo test -p impedance-ffi --test header",
