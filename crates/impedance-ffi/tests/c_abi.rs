@@ -169,3 +169,30 @@ fn bad_inputs_through_the_abi_are_status_codes_with_messages() {
     assert!(stdout.contains("all C++ errors raised"), "{stdout}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_torque_callback_example_builds_and_prints_its_latency_table() {
+    let dir = scratch("callback");
+    let program = dir.join("torque_callback");
+    compile(
+        "c++",
+        &["-std=c++17", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic"],
+        &[root().join("examples/cpp/torque_callback.cpp")],
+        &program,
+    );
+    let urdf = root().join("urdf/kinova_gen3.urdf");
+    let urdf = urdf.to_str().unwrap();
+    // Unpaced, the whole scenario; paced at 1 kHz, a short while (timings are printed, never
+    // asserted: this machine is shared).
+    let fast = run(&program, &["--fast", "--urdf", urdf]);
+    assert!(fast.contains("unpaced loop, 6000 ticks"), "{fast}");
+    let paced = run(&program, &["--seconds", "0.3", "--urdf", urdf]);
+    assert!(paced.contains("paced 1 kHz loop, 300 ticks"), "{paced}");
+    for out in [&fast, &paced] {
+        assert!(out.contains("p50") && out.contains("p99.9") && out.contains("max"));
+        assert!(out.contains("imp_cartesian_update (ABI call)"));
+        assert!(out.contains("missed deadlines:"));
+    }
+    println!("{fast}{paced}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,143 @@
+// A control loop with libfranka's torque-callback shape, driving paper S0's Cartesian
+// impedance through the C ABI, with our simulator standing in for the robot (kinova-wall:
+// the tip pushes 5 cm into a soft skin). Paced at 1 kHz by a real-time clock, or as fast as
+// possible with --fast. Prints the latency of the control call through the ABI (p50, p99,
+// p99.9, max) and the missed deadlines.
+//
+// Build and run from the repository's root (docs/deploy.md has the CMake way):
+//   cargo build --release -p impedance-ffi
+//   c++ -std=c++17 -O2 -I include examples/cpp/torque_callback.cpp
+//       target/release/libimpedance_ffi.a -lpthread -ldl -lm -o torque_callback
+//   ./torque_callback [--fast] [--seconds S] [--urdf urdf/kinova_gen3.urdf] [--realtime]
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "franka_like.hpp"
+#include "impedance.hpp"
+
+namespace {
+
+struct Options {
+  bool fast = false;
+  bool realtime = false;
+  double seconds = 6.0;
+  std::string urdf = "urdf/kinova_gen3.urdf";
+};
+
+Options parse(int argc, char **argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--fast") {
+      o.fast = true;
+    } else if (a == "--realtime") {
+      o.realtime = true;
+    } else if (a == "--seconds" && i + 1 < argc) {
+      o.seconds = std::atof(argv[++i]);
+    } else if (a == "--urdf" && i + 1 < argc) {
+      o.urdf = argv[++i];
+    } else {
+      std::fprintf(stderr, "usage: %s [--fast] [--seconds S] [--urdf PATH] [--realtime]\n",
+                   argv[0]);
+      std::exit(2);
+    }
+  }
+  if (!(o.seconds > 0.0)) {
+    std::fprintf(stderr, "--seconds must be positive\n");
+    std::exit(2);
+  }
+  return o;
+}
+
+/// SCHED_FIFO and locked memory, as a real robot loop runs (needs the privilege).
+void request_realtime() {
+  sched_param p{};
+  p.sched_priority = 80;
+  const bool fifo = sched_setscheduler(0, SCHED_FIFO, &p) == 0;
+  const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+  std::printf("realtime: SCHED_FIFO %s, memory %s\n", fifo ? "on" : "refused",
+              locked ? "locked" : "not locked");
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return NAN;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+}  // namespace
+
+int main(int argc, char **argv) try {
+  const Options options = parse(argc, argv);
+  if (options.realtime) request_realtime();
+
+  auto model = impedance::Model::from_urdf_file(options.urdf);
+  ImpWallTask task;
+  franka_like::Robot robot(impedance::Sim::kinova_wall(&task));
+  const std::size_t nv = model.nv();
+  if (nv != franka_like::kJoints) throw std::runtime_error("the example drives a 7-joint arm");
+
+  auto config = impedance::Cartesian::default_config();
+  config.stiffness = impedance::diagonal_stiffness({task.k_t, task.k_t, task.k_t},
+                                                   {task.k_o, task.k_o, task.k_o});
+  std::vector<double> damping(nv, task.joint_damping);
+  config.joint_damping = damping.data();
+  config.nv = nv;
+  impedance::Cartesian law(model, config);
+  impedance::Trajectory trajectory(task.home, task.goal, task.t_start, task.t_end);
+
+  // Everything the callback touches is made before the loop: it allocates nothing.
+  std::vector<double> call_us;
+  call_us.reserve(static_cast<std::size_t>(options.seconds / task.dt) + 1);
+  ImpStatus failure = IMP_STATUS_OK;
+  auto callback = [&](const franka_like::RobotState &s, franka_like::Duration period) {
+    franka_like::Torques out;
+    impedance::State state{s.q, s.dq, {}};
+    for (int i = 0; i < 3; ++i) {
+      state.wrench.force[i] = s.O_F_ext_hat_K[i];
+      state.wrench.torque[i] = s.O_F_ext_hat_K[i + 3];
+    }
+    const ImpPoseReference reference = trajectory.sample(s.time);
+    const double t0 = franka_like::now_seconds();
+    const ImpStatus status = law.try_update(state, &reference, period.toSec(), out.tau_J);
+    call_us.push_back(1e6 * (franka_like::now_seconds() - t0));
+    if (status != IMP_STATUS_OK) {
+      failure = status;
+      out.tau_J.fill(0.0);
+      out.motion_finished = true;  // libfranka would stop the robot
+    }
+    return out;
+  };
+  const auto report = robot.control(callback, !options.fast, options.seconds);
+  if (failure != IMP_STATUS_OK) {
+    std::fprintf(stderr, "control stopped: %s: %s\n", imp_status_name(failure),
+                 imp_last_error_message());
+    return 1;
+  }
+  const auto contact = robot.sim().contact();
+  std::printf("%s loop, %ld ticks of %.1f ms (%.2f s simulated), contact force at the end %.3f N\n",
+              options.fast ? "unpaced" : "paced 1 kHz", report.ticks, 1e3 * task.dt,
+              robot.sim().time(), contact.first);
+  std::printf("%-34s %8s %8s %8s %8s\n", "latency [us]", "p50", "p99", "p99.9", "max");
+  const auto row = [](const char *name, const std::vector<double> &v) {
+    std::printf("%-34s %8.2f %8.2f %8.2f %8.2f\n", name, percentile(v, 0.5), percentile(v, 0.99),
+                percentile(v, 0.999), *std::max_element(v.begin(), v.end()));
+  };
+  row("imp_cartesian_update (ABI call)", call_us);
+  row("whole callback (+ reference)", report.callback_us);
+  std::printf("missed deadlines: %ld of %ld ticks%s\n", report.missed_deadlines, report.ticks,
+              options.fast ? " (unpaced: not applicable)" : "");
+  return 0;
+} catch (const std::exception &e) {
+  std::fprintf(stderr, "%s\n", e.what());
+  return 1;
+}
