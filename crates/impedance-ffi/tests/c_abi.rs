@@ -4,71 +4,14 @@
 //!   scenario's bit for bit;
 //! * bad inputs through the ABI: status codes and messages, never an abort.
 
+mod common;
+
+use common::{compile, root, run, scratch};
 use impedance_sim::scenarios::{self, ScenarioOptions};
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 use std::sync::{Arc, Mutex};
 
 const SECONDS: f64 = 5.0;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-/// The static library cargo built with this test (same profile, `deps/`).
-fn static_lib() -> PathBuf {
-    let exe = std::env::current_exe().expect("test executable");
-    let deps = exe.parent().expect("deps directory");
-    let lib = deps.join("libimpedance_ffi.a");
-    assert!(
-        lib.is_file(),
-        "{} is missing: cargo builds it with the crate",
-        lib.display()
-    );
-    lib
-}
-
-/// A scratch directory of this test run.
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("impedance-ffi-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).expect("scratch directory");
-    d
-}
-
-/// Compile `sources` with `compiler` and `flags` into `out`, linking the library.
-pub fn compile(compiler: &str, flags: &[&str], sources: &[PathBuf], out: &Path) {
-    let include = root().join("include");
-    let status = Command::new(compiler)
-        .args(flags)
-        .arg("-I")
-        .arg(&include)
-        .arg("-I")
-        .arg(root().join("crates/impedance-ffi/tests/c"))
-        .args(sources)
-        .arg(static_lib())
-        .args(["-lpthread", "-ldl", "-lm", "-lrt", "-lgcc_s", "-lutil"])
-        .arg("-o")
-        .arg(out)
-        .status()
-        .unwrap_or_else(|e| panic!("{compiler} could not be run: {e}"));
-    assert!(status.success(), "{compiler} failed on {sources:?}");
-}
-
-fn run(program: &Path, args: &[&str]) -> String {
-    let out = Command::new(program)
-        .args(args)
-        .output()
-        .expect("the program runs");
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(
-        out.status.success(),
-        "{} {args:?} failed ({}):\n{stdout}\n{}",
-        program.display(),
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
-    stdout
-}
 
 fn read_doubles(path: &Path) -> Vec<f64> {
     std::fs::read(path)
@@ -176,7 +119,14 @@ fn the_torque_callback_example_builds_and_prints_its_latency_table() {
     let program = dir.join("torque_callback");
     compile(
         "c++",
-        &["-std=c++17", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic"],
+        &[
+            "-std=c++17",
+            "-O2",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+        ],
         &[root().join("examples/cpp/torque_callback.cpp")],
         &program,
     );
