@@ -8,6 +8,9 @@ use nalgebra::{Matrix3, Vector3};
 
 const URDF: &str = include_str!("../../../urdf/kinova_gen3.urdf");
 
+/// Which error a bad payload must give.
+type Expected = fn(&Error) -> bool;
+
 fn payload() -> Payload {
     Payload {
         mass: 1.7,
@@ -174,7 +177,7 @@ fn bad_payloads_are_typed_errors_and_leave_the_model_unchanged() {
     heavy.mass = 1e8;
     let mut asymmetric = payload();
     asymmetric.inertia[(0, 1)] = 0.5;
-    let cases: [(FrameId, Payload, fn(&Error) -> bool); 5] = [
+    let cases: [(FrameId, Payload, Expected); 5] = [
         (
             ee,
             Payload {

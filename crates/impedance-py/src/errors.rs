@@ -28,6 +28,11 @@ pub fn shape(message: impl Into<String>) -> PyErr {
     raise("ShapeError", message)
 }
 
+/// `NonFiniteError`.
+pub fn non_finite(message: impl Into<String>) -> PyErr {
+    raise("NonFiniteError", message)
+}
+
 /// `ParameterError`.
 pub fn parameter(message: impl Into<String>) -> PyErr {
     raise("ParameterError", message)

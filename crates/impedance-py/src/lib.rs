@@ -10,6 +10,7 @@ mod convert;
 mod errors;
 mod interrupt;
 mod model;
+mod realtime;
 mod sim;
 mod springs;
 
@@ -35,6 +36,8 @@ fn _impedance(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<control::cooperative::PyCooperativeImpedance>()?;
     m.add_class::<control::adaptive::PyAdaptiveForceTracking>()?;
     m.add_class::<sim::PySim>()?;
+    m.add_class::<realtime::PyRealtimeLoop>()?;
+    m.add_class::<control::runtime::PyPayload>()?;
     m.add_function(wrap_pyfunction!(sim::scenarios_list, m)?)?;
     m.add_function(wrap_pyfunction!(sim::describe, m)?)?;
     m.add_function(wrap_pyfunction!(sim::run_scenario, m)?)?;

@@ -63,6 +63,17 @@ pub(crate) fn reference_of(reference: &str) -> PyResult<ReferenceFrame> {
 
 #[pymethods]
 impl PyModel {
+    /// Attach a `Payload` (`None`: remove it); every algorithm sees it (its weight leaves
+    /// `gravity` if the firmware compensates it).
+    #[pyo3(signature = (payload))]
+    fn set_payload(
+        &mut self,
+        py: Python<'_>,
+        payload: Option<PyRef<'_, crate::control::runtime::PyPayload>>,
+    ) -> PyResult<()> {
+        crate::control::runtime::set_payload(py, &mut self.model, payload)
+    }
+
     /// Load a URDF file. `ee_frame` names the end-effector frame (default: `ee` if present,
     /// else the last frame of the deepest chain).
     #[staticmethod]

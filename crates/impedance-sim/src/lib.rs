@@ -16,6 +16,7 @@ pub mod error;
 pub mod health;
 pub mod law;
 pub mod log;
+pub mod realtime;
 pub mod robot;
 pub mod robots;
 pub mod runner;

@@ -1,6 +1,7 @@
 //! Paper S4's adaptive force tracking.
 
 use super::law::{step, PyLaw, RunArgs};
+use super::runtime::PyPayload;
 use super::support::{limits_for, PySafetyLimits};
 use super::{output, wrench_arg, PyControlOutput};
 use crate::convert::{out3, pose, scalar_or_vec, vec_n};
@@ -125,6 +126,16 @@ impl PyAdaptiveForceTracking {
     fn set_hold_pose(&mut self, hold: &Bound<'_, PyAny>) -> PyResult<()> {
         self.law.set_hold_pose(pose(hold, "hold")?);
         Ok(())
+    }
+
+    /// Attach a `Payload` to the law's model (`None`: remove it).
+    #[pyo3(signature = (payload))]
+    fn set_payload(
+        &mut self,
+        py: Python<'_>,
+        payload: Option<PyRef<'_, PyPayload>>,
+    ) -> PyResult<()> {
+        super::runtime::set_payload(py, &mut self.model, payload)
     }
 
     /// Restart the adaptation (`G_pf = 0`, filter at 0, hold pose taken again).

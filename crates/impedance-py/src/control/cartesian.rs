@@ -1,10 +1,12 @@
 //! Cartesian laws: S0's spatial-spring impedance and S1's Hogan impedance.
 
 use super::law::{step, PyLaw, RunArgs};
+use super::runtime::{self, PyPayload};
 use super::support::{limits_for, PyEnergyTank, PySafetyLimits};
 use super::{output, twist_arg, wrench_arg, PyControlOutput};
 use crate::convert::{
-    out6, out_pose, per_joint_or, pose, reference_pose, scalar_or_vec, square_or_diag,
+    out6, out_pose, per_joint_or, pose, reference_pose, scalar_or_vec, square_or_diag, vec_n,
+    vector,
 };
 use crate::errors::{parameter, IntoPy};
 use crate::model::PyModel;
@@ -31,7 +33,7 @@ pub struct PyCartesianImpedance {
 #[pymethods]
 impl PyCartesianImpedance {
     #[new]
-    #[pyo3(signature = (model, *, k_t, k_o, k_c=None, joint_damping=None, cartesian_damping=None, frame=None, gravity_compensation=true, limits=None, tank=None))]
+    #[pyo3(signature = (model, *, k_t, k_o, k_c=None, joint_damping=None, cartesian_damping=None, frame=None, gravity_compensation=true, limits=None, tank=None, stiffness_frame=None, posture=None, posture_stiffness=None, posture_damping=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         model: &PyModel,
@@ -44,19 +46,14 @@ impl PyCartesianImpedance {
         gravity_compensation: bool,
         limits: Option<PyRef<'_, PySafetyLimits>>,
         tank: Option<PyRef<'_, PyEnergyTank>>,
+        stiffness_frame: Option<&Bound<'_, PyAny>>,
+        posture: Option<&Bound<'_, PyAny>>,
+        posture_stiffness: Option<&Bound<'_, PyAny>>,
+        posture_damping: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let m = model.model.clone();
         let nv = m.nv();
-        let kc = match k_c {
-            Some(k) => square_or_diag::<3>(k, "k_c")?,
-            None => Matrix3::zeros(),
-        };
-        let spring = SpatialSpring::new(
-            square_or_diag::<3>(k_t, "k_t")?,
-            square_or_diag::<3>(k_o, "k_o")?,
-            kc,
-        )
-        .py()?;
+        let spring = spring(k_t, k_o, k_c)?;
         let dn = per_joint_or(joint_damping, "joint_damping", nv, 0.0)?;
         let mut gains = CartesianImpedanceGains::new(spring, dn.as_slice()).py()?;
         if let Some(d) = cartesian_damping {
@@ -73,6 +70,21 @@ impl PyCartesianImpedance {
         }
         if let Some(t) = tank {
             law = law.with_tank(t.inner);
+        }
+        if let Some(f) = stiffness_frame {
+            law = law.with_stiffness_frame(runtime::stiffness_frame(f)?);
+        }
+        if let Some(q_n) = posture {
+            let q_n = vector(q_n, "posture", Some(nv))?;
+            let k = per_joint_or(posture_stiffness, "posture_stiffness", nv, 0.0)?;
+            let d = per_joint_or(posture_damping, "posture_damping", nv, 0.0)?;
+            law = law
+                .with_posture(&m, k.as_slice(), d.as_slice(), q_n.as_slice())
+                .py()?;
+        } else if posture_stiffness.is_some() || posture_damping.is_some() {
+            return Err(parameter(
+                "`posture_stiffness`/`posture_damping` need a `posture`",
+            ));
         }
         Ok(PyCartesianImpedance {
             data: Data::new(&m),
@@ -115,6 +127,32 @@ impl PyCartesianImpedance {
         output(py, &out.torque, terms)
     }
 
+    /// Express the stiffness in `frame`'s axes: `"tip"` (S0's, the default), `"base"`, or a
+    /// user frame's orientation in the base (`(3, 3)` rotation or `(4, 4)` pose), blended from
+    /// the current axes over `duration` [s] (paid by the tank if any; 0: at the next step).
+    #[pyo3(signature = (frame, *, duration=0.0))]
+    fn set_stiffness_frame(&mut self, frame: &Bound<'_, PyAny>, duration: f64) -> PyResult<()> {
+        self.law
+            .set_stiffness_frame(runtime::stiffness_frame(frame)?, duration)
+            .py()
+    }
+
+    /// Move the null-space posture target to `q` `(nv,)` [rad] (the law needs a `posture`).
+    fn set_posture(&mut self, q: &Bound<'_, PyAny>) -> PyResult<()> {
+        let q = vector(q, "q", Some(self.model.nv()))?;
+        self.law.set_posture(q.as_slice()).py()
+    }
+
+    /// Attach a `Payload` to the law's model (`None`: remove it).
+    #[pyo3(signature = (payload))]
+    fn set_payload(
+        &mut self,
+        py: Python<'_>,
+        payload: Option<PyRef<'_, PyPayload>>,
+    ) -> PyResult<()> {
+        runtime::set_payload(py, &mut self.model, payload)
+    }
+
     /// Change the stiffness (applied at the next step; paid from the tank if there is one).
     #[pyo3(signature = (*, k_t, k_o, k_c=None))]
     fn set_stiffness(
@@ -123,18 +161,7 @@ impl PyCartesianImpedance {
         k_o: &Bound<'_, PyAny>,
         k_c: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
-        let kc = match k_c {
-            Some(k) => square_or_diag::<3>(k, "k_c")?,
-            None => Matrix3::zeros(),
-        };
-        self.law.set_spring(
-            SpatialSpring::new(
-                square_or_diag::<3>(k_t, "k_t")?,
-                square_or_diag::<3>(k_o, "k_o")?,
-                kc,
-            )
-            .py()?,
-        );
+        self.law.set_spring(spring(k_t, k_o, k_c)?);
         Ok(())
     }
 
@@ -245,6 +272,24 @@ impl PyHoganImpedance {
         output(py, &out.torque, terms)
     }
 
+    /// Request a new stiffness `K_d` `(6,)` (≥ 0, linear first), from the next step on;
+    /// with a tank, an increase is paid from it.
+    fn set_stiffness(&mut self, stiffness: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.law
+            .set_stiffness(vec_n::<6>(stiffness, "stiffness")?)
+            .py()
+    }
+
+    /// Attach a `Payload` to the law's model (`None`: remove it).
+    #[pyo3(signature = (payload))]
+    fn set_payload(
+        &mut self,
+        py: Python<'_>,
+        payload: Option<PyRef<'_, PyPayload>>,
+    ) -> PyResult<()> {
+        runtime::set_payload(py, &mut self.model, payload)
+    }
+
     /// Forget the safety layer's memory.
     fn reset(&mut self) {
         self.law.reset();
@@ -279,4 +324,22 @@ impl PyLaw for PyHoganImpedance {
             force,
         })
     }
+}
+
+/// A spatial spring from `k_t`, `k_o` and optional `k_c` (each `(3,)` diagonal or `(3, 3)`).
+pub(crate) fn spring(
+    k_t: &Bound<'_, PyAny>,
+    k_o: &Bound<'_, PyAny>,
+    k_c: Option<&Bound<'_, PyAny>>,
+) -> PyResult<SpatialSpring> {
+    let kc = match k_c {
+        Some(k) => square_or_diag::<3>(k, "k_c")?,
+        None => Matrix3::zeros(),
+    };
+    SpatialSpring::new(
+        square_or_diag::<3>(k_t, "k_t")?,
+        square_or_diag::<3>(k_o, "k_o")?,
+        kc,
+    )
+    .py()
 }

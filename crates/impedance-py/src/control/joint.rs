@@ -2,6 +2,7 @@
 //! and the null-space posture.
 
 use super::law::{step, PyLaw, RunArgs};
+use super::runtime::PyPayload;
 use super::support::{limits_for, PySafetyLimits};
 use super::{output, PyControlOutput};
 use crate::convert::{out_vec, per_joint, per_joint_or, vector};
@@ -121,6 +122,16 @@ impl PyJointPid {
         let nv = self.model.nv();
         let v = |x: &JointVector| out_vec(py, &x.as_slice()[..nv]);
         (v(&g.kp), v(&g.ki), v(&g.kd))
+    }
+
+    /// Attach a `Payload` to the law's model (`None`: remove it).
+    #[pyo3(signature = (payload))]
+    fn set_payload(
+        &mut self,
+        py: Python<'_>,
+        payload: Option<PyRef<'_, PyPayload>>,
+    ) -> PyResult<()> {
+        super::runtime::set_payload(py, &mut self.model, payload)
     }
 
     /// Zero the integral and the safety layer's memory.

@@ -5,6 +5,7 @@ pub mod cartesian;
 pub mod cooperative;
 pub mod joint;
 pub mod law;
+pub mod runtime;
 pub mod support;
 
 use crate::convert::{out_vec, vector};

@@ -14,7 +14,7 @@ use rapier3d_f64::prelude::*;
 use std::any::Any;
 
 /// An environment element: a surface, a base spring, a held object.
-pub trait Element: Any {
+pub trait Element: Any + Send {
     /// Name (the `source` of its `/wrench/contact` messages).
     fn name(&self) -> &str;
 

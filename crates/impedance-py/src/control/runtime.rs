@@ -1,0 +1,113 @@
+//! What a robot changes at run time, shared by the law classes: a payload on the law's model
+//! and the axes of a Cartesian stiffness.
+
+use crate::convert::{square_or_diag, vec_n};
+use crate::errors::{parameter, IntoPy};
+use crate::model::PyModel;
+use impedance_core::control::StiffnessFrame;
+use impedance_core::model::{Payload, PayloadGravity};
+use impedance_core::Model;
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion};
+use pyo3::prelude::*;
+use pyo3::types::PyString;
+
+/// A tool or payload: `mass` [kg], centre of mass `com` `(3,)` [m] and `inertia` `(3,)`
+/// diagonal or `(3, 3)` about it [kg·m²] (default zero), in the axes of `frame` (a frame name
+/// or index; default: the end effector). `firmware_compensates_gravity=True` for robots whose
+/// controller compensates a configured load (libfranka's `setLoad`, Kortex): the payload stays
+/// in the model's inertia but its weight leaves our gravity compensation. Give it to a law's
+/// or a model's `set_payload`.
+#[pyclass(name = "Payload", module = "impedance._impedance", frozen)]
+pub struct PyPayload {
+    payload: Payload,
+    frame: Option<Py<PyAny>>,
+    gravity: PayloadGravity,
+}
+
+#[pymethods]
+impl PyPayload {
+    #[new]
+    #[pyo3(signature = (*, mass, com, inertia=None, frame=None, firmware_compensates_gravity=false))]
+    fn new(
+        mass: f64,
+        com: &Bound<'_, PyAny>,
+        inertia: Option<&Bound<'_, PyAny>>,
+        frame: Option<Bound<'_, PyAny>>,
+        firmware_compensates_gravity: bool,
+    ) -> PyResult<Self> {
+        Ok(PyPayload {
+            payload: Payload {
+                mass,
+                com: vec_n::<3>(com, "com")?,
+                inertia: match inertia {
+                    Some(i) => square_or_diag::<3>(i, "inertia")?,
+                    None => Matrix3::zeros(),
+                },
+            },
+            frame: frame.map(Bound::unbind),
+            gravity: if firmware_compensates_gravity {
+                PayloadGravity::Firmware
+            } else {
+                PayloadGravity::Compensated
+            },
+        })
+    }
+
+    /// Mass [kg].
+    #[getter]
+    fn mass(&self) -> f64 {
+        self.payload.mass
+    }
+
+    /// Whether the robot's firmware compensates the payload's weight.
+    #[getter]
+    fn firmware_compensates_gravity(&self) -> bool {
+        self.gravity == PayloadGravity::Firmware
+    }
+}
+
+/// Set `payload` on `model` (`None`: remove any payload); the model is unchanged on error.
+pub(crate) fn set_payload(
+    py: Python<'_>,
+    model: &mut Model,
+    payload: Option<PyRef<'_, PyPayload>>,
+) -> PyResult<()> {
+    let Some(p) = payload else {
+        model.clear_payload();
+        return Ok(());
+    };
+    let frame = PyModel::frame_of(model, p.frame.as_ref().map(|f| f.bind(py)))?;
+    model.set_payload(frame, &p.payload, p.gravity).py()
+}
+
+/// A stiffness frame from `"tip"`, `"base"`, or a user frame's orientation in the base: a
+/// `(3, 3)` rotation matrix or a `(4, 4)` pose (its rotation is used).
+pub(crate) fn stiffness_frame(obj: &Bound<'_, PyAny>) -> PyResult<StiffnessFrame> {
+    if obj.is_instance_of::<PyString>() {
+        let s: String = obj.extract()?;
+        return match s.as_str() {
+            "tip" => Ok(StiffnessFrame::Tip),
+            "base" => Ok(StiffnessFrame::Base),
+            other => Err(parameter(format!(
+                "stiffness frame {other:?}: expected \"tip\", \"base\" or a (3, 3) rotation"
+            ))),
+        };
+    }
+    let r: Matrix3<f64> = match square_or_diag::<3>(obj, "stiffness_frame") {
+        Ok(r) => r,
+        Err(_) => crate::convert::pose(obj, "stiffness_frame")?
+            .rotation
+            .to_rotation_matrix()
+            .into_inner(),
+    };
+    let orthonormal =
+        (r.transpose() * r - Matrix3::identity()).amax() < 1e-6 && r.determinant() > 0.0;
+    if !orthonormal {
+        return Err(parameter(
+            "`stiffness_frame` must be a rotation matrix (orthonormal, determinant +1)",
+        ));
+    }
+    Ok(StiffnessFrame::User(UnitQuaternion::from_rotation_matrix(
+        &Rotation3::from_matrix_unchecked(r),
+    )))
+}

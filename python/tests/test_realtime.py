@@ -1,0 +1,120 @@
+"""impedance.RealtimeLoop: law + simulator in a Rust thread while Python steers it."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import impedance
+
+WALL_TIMEOUT = 60.0  # [s] only guards against a hang; nothing here asserts a speed
+
+
+def wait_for_sim_time(loop: impedance.RealtimeLoop, t: float) -> dict:
+    """Poll telemetry until the simulated time reaches `t` [s]."""
+    deadline = time.monotonic() + WALL_TIMEOUT
+    while time.monotonic() < deadline:
+        tel = loop.telemetry()
+        if tel["t"] >= t or not tel["running"]:
+            return tel
+        time.sleep(0.005)
+    raise AssertionError(f"the loop did not reach t = {t} s")
+
+
+def test_the_loop_follows_a_target_set_from_python() -> None:
+    with impedance.RealtimeLoop(paced=False) as loop:
+        start = wait_for_sim_time(loop, 0.2)
+        target = loop.home.copy()
+        target[2, 3] += 0.02
+        loop.set_target(target)
+        t_set = start["t"]
+        end = wait_for_sim_time(loop, t_set + 2.0)
+        np.testing.assert_allclose(end["target_position"], target[:3, 3])
+        moved = end["tip_position"][2] - start["tip_position"][2]
+        assert 0.01 < moved < 0.025, moved
+        assert end["steps"] > start["steps"]
+        assert end["q"].shape == (7,) and end["tau"].shape == (7,)
+
+
+def test_a_stiffer_spring_set_from_python_tracks_closer() -> None:
+    def error_after_step(k_t: float | None) -> float:
+        with impedance.RealtimeLoop(paced=False, max_steps=20_000) as loop:
+            if k_t is not None:
+                loop.set_stiffness(k_t=k_t, k_o=10.0)
+            wait_for_sim_time(loop, 0.1)
+            target = loop.home.copy()
+            target[2, 3] += 0.02
+            loop.set_target(target)
+            tel = wait_for_sim_time(loop, 0.6)
+            return float(np.linalg.norm(tel["tip_position"] - tel["target_position"]))
+
+    soft, stiff = error_after_step(None), error_after_step(1000.0)
+    assert stiff < 0.5 * soft, (soft, stiff)
+
+
+def test_the_loop_runs_while_python_holds_the_gil() -> None:
+    with impedance.RealtimeLoop(paced=True) as loop:
+        wait_for_sim_time(loop, 0.05)
+        before = loop.telemetry()["steps"]
+        # Pure-Python work holds the GIL the whole time (no sleeps, no C calls releasing it).
+        end = time.perf_counter() + 0.3
+        x = 0
+        while time.perf_counter() < end:
+            x += sum(i * i for i in range(1000))
+        after = loop.telemetry()["steps"]
+        assert after > before, "the loop stopped while Python held the GIL"
+        stats = loop.stop()
+    assert stats["steps"] >= after
+    for key in ("period_jitter_us", "lateness_us", "control_us"):
+        assert set(stats[key]) == {"p50", "p99", "p999", "max", "count"}
+        assert stats[key]["p50"] <= stats[key]["p99"] <= stats[key]["max"] + 1.0
+    assert loop.stop() == stats, "stop() twice returns the same statistics"
+    assert loop.telemetry()["running"] is False
+
+
+def test_bad_input_and_a_diverging_law_raise_typed_errors() -> None:
+    with impedance.RealtimeLoop(paced=False, max_steps=1000) as loop:
+        with pytest.raises(impedance.ShapeError):
+            loop.set_target(np.zeros(3))
+        bad = loop.home.copy()
+        bad[0, 3] = np.nan
+        with pytest.raises(impedance.NonFiniteError):
+            loop.set_target(bad)
+        with pytest.raises(impedance.ImpedanceError):
+            loop.set_stiffness(k_t=-1.0, k_o=1.0)
+    with pytest.raises(impedance.ParameterError):
+        impedance.RealtimeLoop(max_steps=0)
+    ur5 = impedance.Model.builtin("ur5")
+    with pytest.raises(impedance.ParameterError):
+        impedance.RealtimeLoop(controller=impedance.CartesianImpedance(ur5, k_t=1.0, k_o=1.0))
+    gen3 = impedance.Model.builtin("kinova_gen3")
+    unlimited = impedance.SafetyLimits(gen3, effort=np.full(7, np.inf))
+    wild = impedance.CartesianImpedance(gen3, k_t=1e8, k_o=1e5, limits=unlimited)
+    loop = impedance.RealtimeLoop(controller=wild, paced=False, max_steps=20_000)
+    target = loop.home.copy()
+    target[0, 3] += 0.05
+    loop.set_target(target)
+    with pytest.raises(impedance.DivergedError):
+        wait_for_sim_time(loop, 10.0)
+        loop.stop()
+    with pytest.raises(impedance.DivergedError):
+        loop.stop()
+
+
+def test_the_policy_example_runs_and_prints_its_table() -> None:
+    script = Path(__file__).resolve().parents[1] / "examples" / "realtime_policy.py"
+    out = subprocess.run(
+        [sys.executable, str(script), "--seconds", "0.6"],
+        capture_output=True,
+        text=True,
+        timeout=WALL_TIMEOUT,
+    )
+    assert out.returncode == 0, out.stderr
+    assert "idle Python" in out.stdout and "allocating Python" in out.stdout
+    assert "jitter p50" in out.stdout
+    print(out.stdout)
