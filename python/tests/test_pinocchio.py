@@ -126,3 +126,38 @@ def test_builtin_models_equal_the_files(urdf_name: str) -> None:
     q = np.linspace(-0.5, 0.5, a.nv)
     assert a.joint_names == b.joint_names
     np.testing.assert_array_equal(a.mass_matrix(q), b.mass_matrix(q))
+
+
+def test_payload_against_pinocchio(pair: tuple, urdf_name: str, rng: np.random.Generator) -> None:
+    """A payload set at run time is Pinocchio's model with the same inertia added to the
+    joint that carries the frame; with the firmware switch, our gravity is the bare arm's."""
+    ours, pm, pd = pair
+    com = np.array([0.01, -0.02, 0.07])
+    inertia = np.array([[0.004, 0.0002, 0.0], [0.0002, 0.005, 0.0003], [0.0, 0.0003, 0.003]])
+    bare_pm, bare_pd = pm.copy(), pm.createData()
+    frame = pm.frames[pm.getFrameId("ee")]
+    pm.inertias[frame.parentJoint] += frame.placement.act(pin.Inertia(1.3, com, inertia))
+    pd = pm.createData()
+    ours.set_payload(imp.Payload(mass=1.3, com=com, inertia=inertia, frame="ee"))
+    firmware = imp.Model.from_urdf(urdf_path(urdf_name), ee_frame="ee").with_armature(np.zeros(ours.nv))
+    firmware.set_payload(
+        imp.Payload(mass=1.3, com=com, inertia=inertia, frame="ee", firmware_compensates_gravity=True)
+    )
+    for _ in range(N_CONFIGS):
+        q, v, a = random_q(ours, rng), rng.uniform(-1, 1, ours.nv), rng.uniform(-2, 2, ours.nv)
+        qp = to_pin_q(pm, q)
+        g = pin.computeGeneralizedGravity(pm, pd, qp)
+        close(ours.gravity(q), g, np.max(np.abs(g)))
+        tau = pin.rnea(pm, pd, qp, v, a)
+        close(ours.rnea(q, v, a), tau, np.max(np.abs(tau)))
+        m = pin.crba(pm, pd, qp)
+        m = np.triu(m) + np.triu(m, 1).T
+        close(ours.mass_matrix(q), m, np.max(np.abs(m)))
+        close(firmware.mass_matrix(q), m, np.max(np.abs(m)))
+        g0 = pin.computeGeneralizedGravity(bare_pm, bare_pd, qp)
+        close(firmware.gravity(q), g0, np.max(np.abs(g0)))
+    ours.set_payload(None)
+    q = random_q(ours, rng)
+    qp = to_pin_q(pm, q)
+    g0 = pin.computeGeneralizedGravity(bare_pm, bare_pd, qp)
+    close(ours.gravity(q), g0, np.max(np.abs(g0)))
