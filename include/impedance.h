@@ -186,7 +186,8 @@ typedef struct ImpSafetyFlags {
   bool tank_limited;
 } ImpSafetyFlags;
 
-// The commanded torque and its parts, `nv` meaningful entries each [N·m or N].
+// The commanded torque and its parts, `nv` meaningful entries each [N·m or N] (entries past
+// `nv` are never written: zero the struct once if you read them).
 typedef struct ImpTorqueParts {
   // Number of meaningful entries.
   size_t nv;
@@ -436,7 +437,8 @@ ImpStatus imp_adaptive_force_update(struct ImpAdaptiveForce *law,
                                     size_t tau_len,
                                     struct ImpTorqueParts *parts);
 
-// Set the reference later updates use when given none.
+// Set the reference of the updates that are given none (a reference given to an update is
+// used for that update only).
 //
 // # Safety
 // `law` and `reference` valid.
@@ -487,7 +489,8 @@ ImpStatus imp_cartesian_new(const struct ImpModel *model,
 void imp_cartesian_free(struct ImpCartesian *law);
 
 // One control period: `tau` (`tau_len` = nv) ← the commanded torque towards `reference`
-// (null: the last one given), `*parts` ← its parts (if `parts` is not null). Allocation-free.
+// (null: the one set by `imp_cartesian_set_reference`), `*parts` ← its parts (if `parts`
+// is not null). Allocation-free.
 //
 // # Safety
 // Pointers valid as documented.
@@ -499,7 +502,8 @@ ImpStatus imp_cartesian_update(struct ImpCartesian *law,
                                size_t tau_len,
                                struct ImpTorqueParts *parts);
 
-// Set the reference later updates use when given none.
+// Set the reference of the updates that are given none (a reference given to an update is
+// used for that update only).
 //
 // # Safety
 // `law` and `reference` valid.
@@ -591,7 +595,8 @@ ImpStatus imp_hogan_update(struct ImpHogan *law,
                            size_t tau_len,
                            struct ImpTorqueParts *parts);
 
-// Set the reference later updates use when given none.
+// Set the reference of the updates that are given none (a reference given to an update is
+// used for that update only).
 //
 // # Safety
 // `law` and `reference` valid.
@@ -643,7 +648,8 @@ ImpStatus imp_joint_pid_update(struct ImpJointPid *law,
                                size_t tau_len,
                                struct ImpTorqueParts *parts);
 
-// Set the reference later updates use when given none.
+// Set the reference of the updates that are given none (a reference given to an update is
+// used for that update only).
 //
 // # Safety
 // `law` and `reference` valid.

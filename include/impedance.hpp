@@ -143,7 +143,8 @@ class Law {
  public:
   using Reference = R;
 
-  /// One period: `tau` ← the torque towards `reference` (null: the last one set); `parts`
+  /// One period: `tau` ← the torque towards `reference` (null: the one set_reference set);
+  /// `parts`
   /// ← its parts if not null. Allocation-free and noexcept: returns the status.
   ImpStatus try_update(const State &state, const R *reference, double dt, Span<double> tau,
                        ImpTorqueParts *parts = nullptr) noexcept {

@@ -1,5 +1,5 @@
 //! A fixed number of control steps of S0, S1, S4 and the joint PID (or forward kinematics:
-//! `fk`) on the Kinova Gen3, for
+//! `fk`, or S0 through the C ABI: `abi`) on the Kinova Gen3, for
 //! `valgrind --tool=callgrind` (instruction counts are repeatable on a loaded machine):
 //!
 //! ```text
@@ -53,6 +53,8 @@ fn main() {
     // One output per law, reused: the real-time form of a step (`update_into`).
     let (mut o0, mut o1) = (s0.blank_output(&model), s1.blank_output(&model));
     let (mut o4, mut op) = (s4.blank_output(&model), pid.blank_output(&model));
+    let abi = impedance_benches::AbiS0::new();
+    let mut tau = [0.0; 7];
     let mut acc = 0.0;
     for k in 0..n {
         let st = RobotState::new(black_box(&GEN3_Q[k & 1]), &GEN3_QD);
@@ -71,6 +73,36 @@ fn main() {
                 s4.update_into(&model, &mut data, &st, &f_d, 1e-3, &mut o4)
                     .unwrap();
                 o4.torque().total[0]
+            }
+            "s0slice" => {
+                // As `s0`, with slices of run-time length (what the ABI gets from C).
+                let st = RobotState::new(black_box(&GEN3_Q[k & 1][..]), black_box(&GEN3_QD[..]));
+                s0.update_into(&model, &mut data, &st, &target, 1e-3, &mut o0)
+                    .unwrap();
+                o0.torque.total[0]
+            }
+            "abi" => {
+                let state = impedance_ffi::ImpState {
+                    q: GEN3_Q[k & 1].as_ptr(),
+                    qd: GEN3_QD.as_ptr(),
+                    nv: 7,
+                    wrench: Default::default(),
+                };
+                let update = black_box(impedance_ffi::imp_cartesian_update);
+                // SAFETY: valid handle and arrays of 7.
+                let s = unsafe {
+                    update(
+                        abi.law,
+                        &state,
+                        &abi.reference,
+                        1e-3,
+                        tau.as_mut_ptr(),
+                        7,
+                        std::ptr::null_mut(),
+                    )
+                };
+                assert_eq!(s, impedance_ffi::ImpStatus::Ok);
+                tau[0]
             }
             "fk" => {
                 impedance_core::frame_placement(

@@ -73,3 +73,76 @@ pub fn gen3_s0() -> (
     let s0 = CartesianImpedance::new(&model, ee, gains).expect("law");
     (model, data, s0, target)
 }
+
+/// The same S0 step as [`gen3_s0`] built through the C ABI: the law's handle, the reference
+/// as C passes it, and the state arrays (call `imp_cartesian_update` with them).
+pub struct AbiS0 {
+    /// The law (free it with `imp_cartesian_free`; [`Drop`] does).
+    pub law: *mut impedance_ffi::ImpCartesian,
+    /// The target of [`gen3_s0`].
+    pub reference: impedance_ffi::ImpPoseReference,
+}
+
+impl AbiS0 {
+    /// Build it from `urdf/kinova_gen3.urdf`, as a C program would.
+    ///
+    /// # Panics
+    /// If a call fails.
+    #[must_use]
+    pub fn new() -> Self {
+        use impedance_ffi::*;
+        let path = std::ffi::CString::new(urdf("kinova_gen3.urdf").to_str().expect("UTF-8 path"))
+            .expect("no NUL");
+        let ee = c"ee";
+        let (_, _, _, target) = gen3_s0();
+        let mut model = std::ptr::null_mut();
+        let mut law = std::ptr::null_mut();
+        // SAFETY: valid pointers; the handles are freed in `drop`.
+        unsafe {
+            assert_eq!(
+                imp_model_from_urdf_file(path.as_ptr(), ee.as_ptr(), &mut model),
+                ImpStatus::Ok
+            );
+            let mut config = std::mem::MaybeUninit::<ImpCartesianConfig>::uninit();
+            assert_eq!(
+                imp_cartesian_config_default(config.as_mut_ptr()),
+                ImpStatus::Ok
+            );
+            let mut config = config.assume_init();
+            for i in 0..3 {
+                config.stiffness.translational[4 * i] = 500.0;
+                config.stiffness.rotational[4 * i] = 50.0;
+            }
+            let damping = [0.3; 7];
+            config.joint_damping = damping.as_ptr();
+            config.nv = 7;
+            assert_eq!(imp_cartesian_new(model, &config, &mut law), ImpStatus::Ok);
+            imp_model_free(model);
+        }
+        let p = target.pose.translation.vector;
+        let r = target.pose.rotation.coords;
+        AbiS0 {
+            law,
+            reference: ImpPoseReference {
+                pose: ImpPose {
+                    position: [p.x, p.y, p.z],
+                    quaternion: [r.x, r.y, r.z, r.w],
+                },
+                twist: ImpTwist::default(),
+            },
+        }
+    }
+}
+
+impl Default for AbiS0 {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Drop for AbiS0 {
+    fn drop(&mut self) {
+        // SAFETY: made by `imp_cartesian_new`, freed once.
+        unsafe { impedance_ffi::imp_cartesian_free(self.law) };
+    }
+}

@@ -130,7 +130,8 @@ pub unsafe extern "C" fn imp_adaptive_force_update(
     })
 }
 
-/// Set the reference later updates use when given none.
+/// Set the reference of the updates that are given none (a reference given to an update is
+/// used for that update only).
 ///
 /// # Safety
 /// `law` and `reference` valid.

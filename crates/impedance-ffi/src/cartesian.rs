@@ -241,7 +241,8 @@ pub unsafe extern "C" fn imp_cartesian_free(law: *mut ImpCartesian) {
 }
 
 /// One control period: `tau` (`tau_len` = nv) ← the commanded torque towards `reference`
-/// (null: the last one given), `*parts` ← its parts (if `parts` is not null). Allocation-free.
+/// (null: the one set by `imp_cartesian_set_reference`), `*parts` ← its parts (if `parts`
+/// is not null). Allocation-free.
 ///
 /// # Safety
 /// Pointers valid as documented.
@@ -265,7 +266,8 @@ pub unsafe extern "C" fn imp_cartesian_update(
     })
 }
 
-/// Set the reference later updates use when given none.
+/// Set the reference of the updates that are given none (a reference given to an update is
+/// used for that update only).
 ///
 /// # Safety
 /// `law` and `reference` valid.

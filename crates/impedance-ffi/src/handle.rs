@@ -33,7 +33,9 @@ impl<L: ControlLaw<Plant = Model>> LawHandle<L> {
         self.reference = Some(reference);
     }
 
-    /// One step: screen, law, safety layer; `tau` ← the commanded torque (`tau_len == nv`),
+    /// One step towards `reference`, or without one towards the reference last given to
+    /// [`set_reference`](Self::set_reference): screen, law, safety layer; `tau` ← the
+    /// commanded torque (`tau_len == nv`),
     /// `*parts` ← its parts if `parts` is not null. Nothing is allocated on success; on an
     /// error the law's state is as the core leaves it and `tau` is untouched.
     ///
@@ -52,7 +54,6 @@ impl<L: ControlLaw<Plant = Model>> LawHandle<L> {
         let state = deref(state, "state")?.robot_state()?;
         check_len("tau", tau_len, self.model.nv())?;
         let tau = slice_mut(tau, tau_len, "tau")?;
-        // A given reference is kept for later updates only if this one succeeds.
         let current = match &reference {
             Some(r) => r,
             None => self.reference.as_ref().ok_or_else(no_reference)?,
@@ -65,15 +66,14 @@ impl<L: ControlLaw<Plant = Model>> LawHandle<L> {
             dt,
             &mut self.out,
         )?;
-        if let Some(r) = reference {
-            self.reference = Some(r);
-        }
         let torque = self
             .out
             .torques()
             .first()
             .ok_or_else(|| FfiError::new(ImpStatus::Internal, "the law returned no torque"))?;
-        tau.copy_from_slice(torque.tau());
+        for (t, x) in tau.iter_mut().zip(torque.tau()) {
+            *t = *x;
+        }
         if let Some(p) = parts.as_mut() {
             p.write(torque);
         }

@@ -20,7 +20,10 @@
 //! owns its law; hand references to it through your own lock-free buffer, e.g.
 //! `realtime_tools::RealtimeBuffer` in ros2_control). Different handles may be used on
 //! different threads at once. The last-error message is thread-local.
-#![allow(clippy::missing_safety_doc)] // every unsafe function documents its contract in `# Safety`
+#![allow(clippy::missing_safety_doc)]
+// every unsafe function documents its contract in `# Safety`
+// The doc comments are also the C header's comments: units stay in plain [brackets].
+#![allow(rustdoc::broken_intra_doc_links)]
 
 mod adaptive;
 mod cartesian;

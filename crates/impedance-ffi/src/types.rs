@@ -79,7 +79,8 @@ pub struct ImpSafetyFlags {
     pub tank_limited: bool,
 }
 
-/// The commanded torque and its parts, `nv` meaningful entries each [N·m or N].
+/// The commanded torque and its parts, `nv` meaningful entries each [N·m or N] (entries past
+/// `nv` are never written: zero the struct once if you read them).
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
 pub struct ImpTorqueParts {
@@ -298,7 +299,6 @@ impl ImpTorqueParts {
             (&mut self.feedforward, &t.feedforward),
         ] {
             dst[..n].copy_from_slice(&src.as_slice()[..n]);
-            dst[n..].fill(0.0);
         }
         let f = &t.flags;
         self.flags = ImpSafetyFlags {

@@ -66,7 +66,7 @@ impl Histogram {
         self.n
     }
 
-    /// The `p`-quantile (0 … 1) [µs], to the 1 µs bin's upper edge; `NAN` when empty.
+    /// The `p`-quantile (0 … 1) \[µs\], to the 1 µs bin's upper edge; `NAN` when empty.
     #[must_use]
     pub fn quantile(&self, p: f64) -> f64 {
         if self.n == 0 {
@@ -87,7 +87,7 @@ impl Histogram {
         self.max_us
     }
 
-    /// The largest sample [µs].
+    /// The largest sample \[µs\].
     #[must_use]
     pub fn max(&self) -> f64 {
         self.max_us
@@ -99,11 +99,11 @@ impl Histogram {
 pub struct LoopStats {
     /// Periods stepped.
     pub steps: u64,
-    /// `|actual period − dt|` between consecutive period starts [µs].
+    /// `|actual period − dt|` between consecutive period starts \[µs\].
     pub jitter: Histogram,
-    /// How late each period started after its deadline [µs] (paced loops).
+    /// How late each period started after its deadline \[µs\] (paced loops).
     pub lateness: Histogram,
-    /// Duration of the law's update [µs].
+    /// Duration of the law's update \[µs\].
     pub control: Histogram,
     /// Periods whose start came after the next period's deadline (paced loops).
     pub missed_deadlines: u64,
@@ -112,27 +112,27 @@ pub struct LoopStats {
 /// The loop's state as last published (fixed-size: no allocation to publish it).
 #[derive(Debug, Clone, Copy)]
 pub struct Telemetry {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub t: f64,
     /// Periods stepped.
     pub steps: u64,
     /// Joints.
     pub nv: usize,
-    /// Joint positions [rad].
+    /// Joint positions \[rad\].
     pub q: [f64; MAX_NV],
     /// Joint velocities [rad/s].
     pub qd: [f64; MAX_NV],
     /// Commanded torques [N·m].
     pub tau: [f64; MAX_NV],
-    /// Tip position `p_WE` [m].
+    /// Tip position `p_WE` \[m\].
     pub tip: [f64; 3],
-    /// The target the law tracks, position [m].
+    /// The target the law tracks, position \[m\].
     pub target: [f64; 3],
     /// Wrist wrench, linear first (world axes) [N, N·m].
     pub wrench: [f64; 6],
     /// Periods whose start missed the next deadline so far.
     pub missed_deadlines: u64,
-    /// Largest period jitter so far [µs].
+    /// Largest period jitter so far \[µs\].
     pub max_jitter_us: f64,
     /// Whether the loop still runs.
     pub running: bool,

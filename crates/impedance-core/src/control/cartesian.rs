@@ -261,7 +261,7 @@ impl CartesianImpedance {
         Ok(self)
     }
 
-    /// Move the null-space posture target to `q_n` [rad] (no allocation).
+    /// Move the null-space posture target to `q_n` \[rad\] (no allocation).
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] without a posture ([`with_posture`](Self::with_posture)),

@@ -58,13 +58,13 @@ pub struct Params {
     pub wall_stiffness: f64,
     /// skin damping [N·s/m] (S0: 0.1)
     pub wall_damping: f64,
-    /// wall distance beyond the home tip along x [m] (S0: 0.1)
+    /// wall distance beyond the home tip along x \[m\] (S0: 0.1)
     pub wall_offset: f64,
-    /// goal depth inside the wall [m] (S0: depthOfIngress = 0.05)
+    /// goal depth inside the wall \[m\] (S0: depthOfIngress = 0.05)
     pub ingress: f64,
-    /// trajectory start [s] (S0: 0.5)
+    /// trajectory start \[s\] (S0: 0.5)
     pub t_start: f64,
-    /// trajectory end [s] (S0: 2)
+    /// trajectory end \[s\] (S0: 2)
     pub t_end: f64,
     /// joint-pd stiffness [N·m/rad]
     pub pd_kp: f64,
@@ -133,7 +133,7 @@ pub struct WallScene {
     pub scene: Scene,
     /// Index of the skin element.
     pub surface: usize,
-    /// The home configuration [rad].
+    /// The home configuration \[rad\].
     pub q_home: Vec<f64>,
     /// The tip pose at home, `X_WE`.
     pub home: nalgebra::Isometry3<f64>,
