@@ -83,7 +83,9 @@ fn build_and_run(b: &Block, dir: &Path, k: usize) -> String {
 fn shell(b: &Block, dir: &Path) -> Option<String> {
     let compile_line = b.text.lines().find(|l| l.starts_with("c++ "))?;
     let exe = dir.join("torque_callback");
-    let release = root().join("target/release/libimpedance_ffi.a");
+    let target =
+        std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root().join("target"), PathBuf::from);
+    let release = target.join("release/libimpedance_ffi.a");
     // scripts/test builds the release library first (the block before); plain `cargo test`
     // links the library built with the tests instead.
     let lib = if std::env::var_os("IMPEDANCE_DOCS_RELEASE").is_some() {
