@@ -1,0 +1,227 @@
+//! The ABI computes what the Rust laws compute, bit for bit — with a payload, a stiffness
+//! frame, a posture, and run-time stiffness changes — and its setters take effect.
+
+use impedance_core::control::{
+    CartesianImpedance, CartesianImpedanceGains, ControlLaw, HoganGains, HoganImpedance,
+    HoganReference, PoseReference, RobotState, StiffnessFrame,
+};
+use impedance_core::model::{Payload, PayloadGravity};
+use impedance_core::spatial::Twist;
+use impedance_core::spring::SpatialSpring;
+use impedance_core::{frame_placement, Data, Model, Vector6};
+use impedance_ffi::*;
+use nalgebra::{Isometry3, Matrix3, Vector3};
+
+const URDF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../urdf/kinova_gen3.urdf");
+const Q: [f64; 7] = [0.3, 0.5, 2.9, -2.0, 0.4, 0.7, 1.2];
+const QD: [f64; 7] = [0.1, -0.2, 0.3, 0.0, 0.1, -0.1, 0.2];
+
+fn ok(s: ImpStatus) {
+    assert_eq!(s, ImpStatus::Ok, "{:?}", unsafe {
+        std::ffi::CStr::from_ptr(imp_last_error_message())
+    });
+}
+
+fn abi_model() -> *mut ImpModel {
+    let path = std::ffi::CString::new(URDF).unwrap();
+    let mut m = std::ptr::null_mut();
+    ok(unsafe { imp_model_from_urdf_file(path.as_ptr(), std::ptr::null(), &mut m) });
+    m
+}
+
+/// A target 3 cm off the tip at `Q`, turned 0.4 rad about z.
+fn target(model: &Model) -> Isometry3<f64> {
+    let x = frame_placement(model, &mut Data::new(model), &Q, model.ee_frame()).unwrap();
+    let turn = nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, 0.4);
+    Isometry3::from_parts(
+        (x.translation.vector + Vector3::new(0.03, -0.01, 0.02)).into(),
+        turn * x.rotation,
+    )
+}
+
+fn pose(x: &Isometry3<f64>) -> ImpPose {
+    let (p, r) = (x.translation.vector, x.rotation.coords);
+    ImpPose {
+        position: [p.x, p.y, p.z],
+        quaternion: [r.x, r.y, r.z, r.w],
+    }
+}
+
+fn state() -> ImpState {
+    ImpState {
+        q: Q.as_ptr(),
+        qd: QD.as_ptr(),
+        nv: 7,
+        wrench: ImpWrench::default(),
+    }
+}
+
+fn bits(a: &[f64]) -> Vec<u64> {
+    a.iter().map(|x| x.to_bits()).collect()
+}
+
+#[test]
+fn s0_with_payload_base_frame_and_posture_is_the_rust_law_bit_for_bit() {
+    let mut model = Model::from_urdf_file(URDF, None).unwrap();
+    let x_wd = target(&model);
+    let k = (Vector3::new(300.0, 500.0, 200.0), Vector3::repeat(20.0));
+    let payload = Payload {
+        mass: 0.8,
+        com: Vector3::new(0.0, 0.01, 0.06),
+        inertia: Matrix3::from_diagonal(&Vector3::new(0.002, 0.002, 0.001)),
+    };
+    model
+        .set_payload(model.ee_frame(), &payload, PayloadGravity::Compensated)
+        .unwrap();
+    let gains = CartesianImpedanceGains::new(SpatialSpring::diagonal(k.0, k.1).unwrap(), &[1.5; 7])
+        .unwrap();
+    let mut rust = CartesianImpedance::new(&model, model.ee_frame(), gains)
+        .unwrap()
+        .with_stiffness_frame(StiffnessFrame::Base)
+        .with_posture(&model, &[5.0; 7], &[0.5; 7], &[0.0; 7])
+        .unwrap();
+    let mut data = Data::new(&model);
+    let rs = RobotState::new(&Q, &QD);
+    let expected = rust
+        .update(&model, &mut data, &rs, &PoseReference::from(x_wd), 1e-3)
+        .unwrap();
+
+    let m = abi_model();
+    let mut tau = [0.0; 7];
+    unsafe {
+        let mut c = std::mem::zeroed::<ImpCartesianConfig>();
+        ok(imp_cartesian_config_default(&mut c));
+        for i in 0..3 {
+            c.stiffness.translational[4 * i] = k.0[i];
+            c.stiffness.rotational[4 * i] = k.1[i];
+        }
+        let (damping, ks, ds, qn) = ([1.5; 7], [5.0; 7], [0.5; 7], [0.0; 7]);
+        c.joint_damping = damping.as_ptr();
+        c.nv = 7;
+        c.stiffness_frame.kind = IMP_STIFFNESS_FRAME_BASE;
+        let posture = ImpPosture {
+            stiffness: ks.as_ptr(),
+            damping: ds.as_ptr(),
+            q: qn.as_ptr(),
+            nv: 7,
+        };
+        c.posture = &posture;
+        let mut law = std::ptr::null_mut();
+        ok(imp_cartesian_new(m, &c, &mut law));
+        let p = ImpPayload {
+            frame: IMP_EE_FRAME,
+            mass: 0.8,
+            com: [0.0, 0.01, 0.06],
+            inertia: [0.002, 0.0, 0.0, 0.0, 0.002, 0.0, 0.0, 0.0, 0.001],
+            firmware_compensates_gravity: false,
+        };
+        ok(imp_cartesian_set_payload(law, &p));
+        let r = ImpPoseReference {
+            pose: pose(&x_wd),
+            twist: ImpTwist::default(),
+        };
+        ok(imp_cartesian_update(
+            law,
+            &state(),
+            &r,
+            1e-3,
+            tau.as_mut_ptr(),
+            7,
+            std::ptr::null_mut(),
+        ));
+        assert_eq!(bits(&tau), bits(expected.torque.tau()));
+        // Removing the payload changes the gravity part back.
+        ok(imp_cartesian_set_payload(law, std::ptr::null()));
+        let mut parts = Box::new(std::mem::zeroed::<ImpTorqueParts>());
+        ok(imp_cartesian_update(
+            law,
+            &state(),
+            &r,
+            1e-3,
+            tau.as_mut_ptr(),
+            7,
+            &mut *parts,
+        ));
+        let bare = Model::from_urdf_file(URDF, None).unwrap();
+        let g = impedance_core::gravity(&bare, &mut Data::new(&bare), &Q)
+            .unwrap()
+            .to_vec();
+        assert_eq!(bits(&parts.gravity[..7]), bits(&g));
+        imp_cartesian_free(law);
+        imp_model_free(m);
+    }
+}
+
+#[test]
+fn s1_stiffness_set_through_the_abi_is_the_rust_set_stiffness() {
+    let model = Model::from_urdf_file(URDF, None).unwrap();
+    let x_wd = target(&model);
+    let gains = HoganGains::new(
+        Vector6::repeat(2.0),
+        Vector6::repeat(40.0),
+        Vector6::repeat(200.0),
+    )
+    .unwrap();
+    let mut rust = HoganImpedance::new(&model, model.ee_frame(), gains).unwrap();
+    let mut data = Data::new(&model);
+    let rs = RobotState::new(&Q, &QD);
+    let reference = HoganReference {
+        pose: x_wd,
+        twist: Twist::default(),
+        acceleration: Twist::default(),
+        force: Default::default(),
+    };
+    let first = rust
+        .update(&model, &mut data, &rs, &reference, 1e-3)
+        .unwrap();
+    rust.set_stiffness(Vector6::repeat(600.0)).unwrap();
+    let second = rust
+        .update(&model, &mut data, &rs, &reference, 1e-3)
+        .unwrap();
+    let m = abi_model();
+    let mut tau = [0.0; 7];
+    unsafe {
+        let mut c = std::mem::zeroed::<ImpHoganConfig>();
+        ok(imp_hogan_config_default(&mut c));
+        c.mass = [2.0; 6];
+        c.damping = [40.0; 6];
+        c.stiffness = [200.0; 6];
+        let mut law = std::ptr::null_mut();
+        ok(imp_hogan_new(m, &c, &mut law));
+        let r = ImpHoganReference {
+            pose: pose(&x_wd),
+            twist: ImpTwist::default(),
+            acceleration: ImpTwist::default(),
+            force: ImpWrench::default(),
+        };
+        ok(imp_hogan_set_reference(law, &r));
+        ok(imp_hogan_update(
+            law,
+            &state(),
+            std::ptr::null(),
+            1e-3,
+            tau.as_mut_ptr(),
+            7,
+            std::ptr::null_mut(),
+        ));
+        assert_eq!(bits(&tau), bits(first.torque.tau()));
+        ok(imp_hogan_set_stiffness(law, [600.0; 6].as_ptr()));
+        ok(imp_hogan_update(
+            law,
+            &state(),
+            std::ptr::null(),
+            1e-3,
+            tau.as_mut_ptr(),
+            7,
+            std::ptr::null_mut(),
+        ));
+        assert_eq!(bits(&tau), bits(second.torque.tau()));
+        assert_ne!(bits(first.torque.tau()), bits(second.torque.tau()));
+        assert_eq!(
+            imp_hogan_set_stiffness(law, [-1.0; 6].as_ptr()),
+            ImpStatus::InvalidArgument
+        );
+        imp_hogan_free(law);
+        imp_model_free(m);
+    }
+}

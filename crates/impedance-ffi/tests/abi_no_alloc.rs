@@ -1,0 +1,234 @@
+//! A counting allocator proves that a control period through the ABI allocates nothing:
+//! every law's `imp_*_update`, and the run-time setters a loop calls between updates.
+
+use impedance_ffi::*;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn ok(s: ImpStatus) {
+    assert_eq!(s, ImpStatus::Ok, "{:?}", unsafe {
+        std::ffi::CStr::from_ptr(imp_last_error_message())
+    });
+}
+
+#[test]
+fn updates_and_setters_through_the_abi_do_not_allocate() {
+    let path = std::ffi::CString::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../urdf/kinova_gen3.urdf"
+    ))
+    .unwrap();
+    let q = [0.0, 0.26, 3.14, -2.27, 0.0, 0.96, 1.57];
+    let qd = [0.1, -0.2, 0.3, 0.0, 0.1, -0.1, 0.2];
+    let damping = [1.0; 7];
+    let (mut tau, mut parts) = (
+        [0.0; 7],
+        Box::new(unsafe { std::mem::zeroed::<ImpTorqueParts>() }),
+    );
+    unsafe {
+        let mut model = std::ptr::null_mut();
+        ok(imp_model_from_urdf_file(
+            path.as_ptr(),
+            std::ptr::null(),
+            &mut model,
+        ));
+        let mut x = std::mem::zeroed::<ImpPose>();
+        ok(imp_model_frame_pose(
+            model,
+            q.as_ptr(),
+            7,
+            IMP_EE_FRAME,
+            &mut x,
+        ));
+        let reference = ImpPoseReference {
+            pose: x,
+            twist: ImpTwist::default(),
+        };
+        // S0 with tank and posture.
+        let mut c = std::mem::zeroed::<ImpCartesianConfig>();
+        ok(imp_cartesian_config_default(&mut c));
+        for i in 0..3 {
+            c.stiffness.translational[4 * i] = 300.0;
+            c.stiffness.rotational[4 * i] = 20.0;
+        }
+        c.joint_damping = damping.as_ptr();
+        c.nv = 7;
+        let tank = ImpTank {
+            initial: 1.0,
+            floor: 0.1,
+            max: 5.0,
+            fade: 0.2,
+        };
+        c.tank = &tank;
+        let posture = ImpPosture {
+            stiffness: damping.as_ptr(),
+            damping: damping.as_ptr(),
+            q: q.as_ptr(),
+            nv: 7,
+        };
+        c.posture = &posture;
+        let mut s0 = std::ptr::null_mut();
+        ok(imp_cartesian_new(model, &c, &mut s0));
+        let mut h = std::mem::zeroed::<ImpHoganConfig>();
+        ok(imp_hogan_config_default(&mut h));
+        h.stiffness = [200.0; 6];
+        h.damping = [20.0; 6];
+        let mut s1 = std::ptr::null_mut();
+        ok(imp_hogan_new(model, &h, &mut s1));
+        let gains = ImpJointPidGains {
+            kp: damping.as_ptr(),
+            ki: damping.as_ptr(),
+            kd: damping.as_ptr(),
+            nv: 7,
+            integral_limit: f64::INFINITY,
+            derivative_on_measurement: false,
+            gravity_compensation: true,
+        };
+        let mut pid = std::ptr::null_mut();
+        ok(imp_joint_pid_new(model, &gains, std::ptr::null(), &mut pid));
+        let a = ImpAdaptiveForceConfig {
+            frame: IMP_EE_FRAME,
+            alpha: 1e-4,
+            h0: 0.25,
+            omega_f: 6.28,
+            stiffness: [2000.0; 3],
+            mass: [5.0; 3],
+            damping_ratio: 0.5,
+            rotational_stiffness: [50.0; 3],
+            rotational_damping: [2.0; 3],
+            force_axes: [true, false, false],
+            min_force: 0.1,
+            joint_damping: 0.1,
+            limits: std::ptr::null(),
+        };
+        let mut s4 = std::ptr::null_mut();
+        ok(imp_adaptive_force_new(model, &a, &mut s4));
+        let state = ImpState {
+            q: q.as_ptr(),
+            qd: qd.as_ptr(),
+            nv: 7,
+            wrench: ImpWrench {
+                force: [1.0, 0.0, -2.0],
+                torque: [0.0; 3],
+            },
+        };
+        let hogan_ref = ImpHoganReference {
+            pose: x,
+            twist: ImpTwist::default(),
+            acceleration: ImpTwist::default(),
+            force: ImpWrench::default(),
+        };
+        let joint_ref = ImpJointReference {
+            q: q.as_ptr(),
+            qd: std::ptr::null(),
+            nv: 7,
+        };
+        let force_ref = ImpForceReference {
+            force: [-5.0, 0.0, 0.0],
+            hold: false,
+        };
+        let payload = ImpPayload {
+            frame: IMP_EE_FRAME,
+            mass: 0.5,
+            com: [0.0, 0.0, 0.05],
+            inertia: [0.0; 9],
+            firmware_compensates_gravity: false,
+        };
+        let stiffer = {
+            let mut k = c.stiffness;
+            k.translational[0] = 400.0;
+            k
+        };
+        let base = ImpStiffnessFrame {
+            kind: IMP_STIFFNESS_FRAME_BASE,
+            quaternion: [0.0, 0.0, 0.0, 1.0],
+        };
+        // Warm up once (nothing is lazily made later, but be fair to first calls).
+        ok(imp_cartesian_update(
+            s0,
+            &state,
+            &reference,
+            1e-3,
+            tau.as_mut_ptr(),
+            7,
+            &mut *parts,
+        ));
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        for k in 0..20 {
+            ok(imp_cartesian_set_payload(s0, &payload));
+            ok(imp_cartesian_set_stiffness(s0, &stiffer));
+            if k == 5 {
+                ok(imp_cartesian_set_stiffness_frame(s0, &base, 0.005));
+            }
+            ok(imp_cartesian_set_posture(s0, q.as_ptr(), 7));
+            ok(imp_cartesian_set_reference(s0, &reference));
+            ok(imp_cartesian_update(
+                s0,
+                &state,
+                std::ptr::null(),
+                1e-3,
+                tau.as_mut_ptr(),
+                7,
+                &mut *parts,
+            ));
+            ok(imp_hogan_set_stiffness(s1, [250.0; 6].as_ptr()));
+            ok(imp_hogan_update(
+                s1,
+                &state,
+                &hogan_ref,
+                1e-3,
+                tau.as_mut_ptr(),
+                7,
+                &mut *parts,
+            ));
+            ok(imp_joint_pid_update(
+                pid,
+                &state,
+                &joint_ref,
+                1e-3,
+                tau.as_mut_ptr(),
+                7,
+                std::ptr::null_mut(),
+            ));
+            ok(imp_adaptive_force_update(
+                s4,
+                &state,
+                &force_ref,
+                1e-3,
+                tau.as_mut_ptr(),
+                7,
+                &mut *parts,
+            ));
+        }
+        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        assert_eq!(
+            after - before,
+            0,
+            "{} allocations in 20 periods",
+            after - before
+        );
+        assert!(tau.iter().all(|t| t.is_finite()));
+        imp_cartesian_free(s0);
+        imp_hogan_free(s1);
+        imp_joint_pid_free(pid);
+        imp_adaptive_force_free(s4);
+        imp_model_free(model);
+    }
+}
