@@ -35,7 +35,7 @@ fn updates_and_setters_through_the_abi_do_not_allocate() {
         "/../../urdf/kinova_gen3.urdf"
     ))
     .unwrap();
-    let q = [0.0, 0.26, 3.14, -2.27, 0.0, 0.96, 1.57];
+    let q = [0.0, 0.26, 3.1, -2.27, 0.0, 0.96, 1.5];
     let qd = [0.1, -0.2, 0.3, 0.0, 0.1, -0.1, 0.2];
     let damping = [1.0; 7];
     let (mut tau, mut parts) = (
