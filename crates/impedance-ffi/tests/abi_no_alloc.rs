@@ -107,7 +107,7 @@ fn updates_and_setters_through_the_abi_do_not_allocate() {
             frame: IMP_EE_FRAME,
             alpha: 1e-4,
             h0: 0.25,
-            omega_f: 6.28,
+            omega_f: 6.0,
             stiffness: [2000.0; 3],
             mass: [5.0; 3],
             damping_ratio: 0.5,
