@@ -1,9 +1,9 @@
 //! `ImpAdaptiveForce`: paper S4's adaptive force tracking over a Cartesian impedance.
 
-use crate::handle::LawHandle;
+use crate::handle::{self, LawHandle};
 use crate::model::{free, give, ImpModel};
 use crate::runtime::ImpPayload;
-use crate::status::{ffi_call, ImpStatus};
+use crate::status::{ffi_call, FfiResult, ImpStatus};
 use crate::types::{
     deref, deref_mut, safety_limits, ImpPose, ImpSafetyLimits, ImpState, ImpTorqueParts,
 };
@@ -66,6 +66,19 @@ impl ImpForceReference {
 /// S4's adaptive force tracking (opaque).
 pub struct ImpAdaptiveForce(pub(crate) LawHandle<AdaptiveForceTracking>);
 
+impl handle::FfiLaw for ImpAdaptiveForce {
+    type Law = AdaptiveForceTracking;
+    type CReference = ImpForceReference;
+    fn handle(&mut self) -> &mut LawHandle<AdaptiveForceTracking> {
+        &mut self.0
+    }
+    fn reference(
+        r: &ImpForceReference,
+    ) -> FfiResult<<AdaptiveForceTracking as impedance_core::control::ControlLaw>::Reference> {
+        Ok(r.to_reference())
+    }
+}
+
 /// Build an S4 law for `model` (copied) from `config`.
 ///
 /// # Safety
@@ -123,11 +136,7 @@ pub unsafe extern "C" fn imp_adaptive_force_update(
     tau_len: usize,
     parts: *mut ImpTorqueParts,
 ) -> ImpStatus {
-    ffi_call(|| {
-        let law = &mut deref_mut(law, "law")?.0;
-        let reference = reference.as_ref().map(|r| r.to_reference());
-        law.update(state, reference, dt, tau, tau_len, parts)
-    })
+    handle::update(law, state, reference, dt, tau, tau_len, parts)
 }
 
 /// Set the reference of the updates that are given none (a reference given to an update is
@@ -140,11 +149,7 @@ pub unsafe extern "C" fn imp_adaptive_force_set_reference(
     law: *mut ImpAdaptiveForce,
     reference: *const ImpForceReference,
 ) -> ImpStatus {
-    ffi_call(|| {
-        let r = deref(reference, "reference")?.to_reference();
-        deref_mut(law, "law")?.0.set_reference(r);
-        Ok(())
-    })
+    handle::set_reference(law, reference)
 }
 
 /// Hold this pose on the axes that do not track force (default: the pose at the first
@@ -173,7 +178,7 @@ pub unsafe extern "C" fn imp_adaptive_force_set_payload(
     law: *mut ImpAdaptiveForce,
     payload: *const ImpPayload,
 ) -> ImpStatus {
-    ffi_call(|| deref_mut(law, "law")?.0.set_payload(payload.as_ref()))
+    handle::set_payload(law, payload)
 }
 
 /// Forget the law's memory (filter, set-point, rate-limit history).
@@ -182,8 +187,5 @@ pub unsafe extern "C" fn imp_adaptive_force_set_payload(
 /// `law` valid.
 #[no_mangle]
 pub unsafe extern "C" fn imp_adaptive_force_reset(law: *mut ImpAdaptiveForce) -> ImpStatus {
-    ffi_call(|| {
-        impedance_core::control::ControlLaw::reset(&mut deref_mut(law, "law")?.0.law);
-        Ok(())
-    })
+    handle::reset(law)
 }

@@ -1,7 +1,7 @@
 //! `ImpCartesian`: paper S0's Cartesian impedance, with its optional null-space posture,
 //! energy tank and set-point filter.
 
-use crate::handle::LawHandle;
+use crate::handle::{self, LawHandle};
 use crate::model::{free, give, ImpModel};
 use crate::runtime::ImpPayload;
 use crate::status::{ffi_call, FfiError, FfiResult, ImpStatus};
@@ -109,6 +109,19 @@ impl ImpPoseReference {
 
 /// S0's Cartesian impedance law (opaque).
 pub struct ImpCartesian(pub(crate) LawHandle<CartesianImpedance>);
+
+impl handle::FfiLaw for ImpCartesian {
+    type Law = CartesianImpedance;
+    type CReference = ImpPoseReference;
+    fn handle(&mut self) -> &mut LawHandle<CartesianImpedance> {
+        &mut self.0
+    }
+    fn reference(
+        r: &ImpPoseReference,
+    ) -> FfiResult<<CartesianImpedance as impedance_core::control::ControlLaw>::Reference> {
+        r.to_reference()
+    }
+}
 
 impl ImpStiffness {
     pub(crate) fn spring(&self) -> FfiResult<SpatialSpring> {
@@ -256,14 +269,7 @@ pub unsafe extern "C" fn imp_cartesian_update(
     tau_len: usize,
     parts: *mut ImpTorqueParts,
 ) -> ImpStatus {
-    ffi_call(|| {
-        let law = &mut deref_mut(law, "law")?.0;
-        let reference = match reference.as_ref() {
-            Some(r) => Some(r.to_reference()?),
-            None => None,
-        };
-        law.update(state, reference, dt, tau, tau_len, parts)
-    })
+    handle::update(law, state, reference, dt, tau, tau_len, parts)
 }
 
 /// Set the reference of the updates that are given none (a reference given to an update is
@@ -276,11 +282,7 @@ pub unsafe extern "C" fn imp_cartesian_set_reference(
     law: *mut ImpCartesian,
     reference: *const ImpPoseReference,
 ) -> ImpStatus {
-    ffi_call(|| {
-        let r = deref(reference, "reference")?.to_reference()?;
-        deref_mut(law, "law")?.0.set_reference(r);
-        Ok(())
-    })
+    handle::set_reference(law, reference)
 }
 
 /// Request a new stiffness (in the law's stiffness frame); it takes effect at the next
@@ -374,7 +376,7 @@ pub unsafe extern "C" fn imp_cartesian_set_payload(
     law: *mut ImpCartesian,
     payload: *const ImpPayload,
 ) -> ImpStatus {
-    ffi_call(|| deref_mut(law, "law")?.0.set_payload(payload.as_ref()))
+    handle::set_payload(law, payload)
 }
 
 /// Forget the law's memory (filter, tank level, rate-limit history).
@@ -383,10 +385,7 @@ pub unsafe extern "C" fn imp_cartesian_set_payload(
 /// `law` valid.
 #[no_mangle]
 pub unsafe extern "C" fn imp_cartesian_reset(law: *mut ImpCartesian) -> ImpStatus {
-    ffi_call(|| {
-        impedance_core::control::ControlLaw::reset(&mut deref_mut(law, "law")?.0.law);
-        Ok(())
-    })
+    handle::reset(law)
 }
 
 /// Energy in the tank after the last update [J], or `NAN` without a tank.

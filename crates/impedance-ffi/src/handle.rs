@@ -89,3 +89,84 @@ impl<L: ControlLaw<Plant = Model>> LawHandle<L> {
 fn no_reference() -> FfiError {
     FfiError::invalid("no reference: pass one to *_update or set one with *_set_reference first")
 }
+
+/// An opaque law type of the ABI: its handle and how its C reference converts. The
+/// `imp_<law>_update` / `_set_reference` / `_set_payload` / `_reset` functions are one line
+/// each into the generic bodies below.
+pub(crate) trait FfiLaw {
+    /// The core law.
+    type Law: ControlLaw<Plant = Model>;
+    /// The reference as C passes it.
+    type CReference;
+    /// The handle.
+    fn handle(&mut self) -> &mut LawHandle<Self::Law>;
+    /// The core's reference from C's.
+    fn reference(r: &Self::CReference) -> FfiResult<<Self::Law as ControlLaw>::Reference>;
+}
+
+/// The body of every `imp_<law>_update`.
+///
+/// # Safety
+/// As the exported functions document.
+pub(crate) unsafe fn update<H: FfiLaw>(
+    law: *mut H,
+    state: *const ImpState,
+    reference: *const H::CReference,
+    dt: f64,
+    tau: *mut f64,
+    tau_len: usize,
+    parts: *mut ImpTorqueParts,
+) -> ImpStatus {
+    crate::status::ffi_call(|| {
+        let reference = match reference.as_ref() {
+            Some(r) => Some(H::reference(r)?),
+            None => None,
+        };
+        crate::types::deref_mut(law, "law")?
+            .handle()
+            .update(state, reference, dt, tau, tau_len, parts)
+    })
+}
+
+/// The body of every `imp_<law>_set_reference`.
+///
+/// # Safety
+/// `law` and `reference` null or valid.
+pub(crate) unsafe fn set_reference<H: FfiLaw>(
+    law: *mut H,
+    reference: *const H::CReference,
+) -> ImpStatus {
+    crate::status::ffi_call(|| {
+        let r = H::reference(deref(reference, "reference")?)?;
+        crate::types::deref_mut(law, "law")?
+            .handle()
+            .set_reference(r);
+        Ok(())
+    })
+}
+
+/// The body of every `imp_<law>_set_payload`.
+///
+/// # Safety
+/// `law` and `payload` null or valid.
+pub(crate) unsafe fn set_payload<H: FfiLaw>(
+    law: *mut H,
+    payload: *const crate::runtime::ImpPayload,
+) -> ImpStatus {
+    crate::status::ffi_call(|| {
+        crate::types::deref_mut(law, "law")?
+            .handle()
+            .set_payload(payload.as_ref())
+    })
+}
+
+/// The body of every `imp_<law>_reset`.
+///
+/// # Safety
+/// `law` null or valid.
+pub(crate) unsafe fn reset<H: FfiLaw>(law: *mut H) -> ImpStatus {
+    crate::status::ffi_call(|| {
+        crate::types::deref_mut(law, "law")?.handle().law.reset();
+        Ok(())
+    })
+}

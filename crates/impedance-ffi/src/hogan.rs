@@ -1,7 +1,7 @@
 //! `ImpHogan`: paper S1's Hogan impedance over inverse dynamics, with its optional tank on
 //! the desired force.
 
-use crate::handle::LawHandle;
+use crate::handle::{self, LawHandle};
 use crate::model::{free, give, ImpModel};
 use crate::runtime::ImpPayload;
 use crate::status::{ffi_call, FfiResult, ImpStatus};
@@ -65,6 +65,19 @@ impl ImpHoganReference {
 
 /// S1's Hogan impedance law (opaque).
 pub struct ImpHogan(pub(crate) LawHandle<HoganImpedance>);
+
+impl handle::FfiLaw for ImpHogan {
+    type Law = HoganImpedance;
+    type CReference = ImpHoganReference;
+    fn handle(&mut self) -> &mut LawHandle<HoganImpedance> {
+        &mut self.0
+    }
+    fn reference(
+        r: &ImpHoganReference,
+    ) -> FfiResult<<HoganImpedance as impedance_core::control::ControlLaw>::Reference> {
+        r.to_reference()
+    }
+}
 
 /// Defaults: end effector, unit mass, zero damping and stiffness, the core's pseudo-inverse
 /// damping, no check, no tank, the model's limits.
@@ -145,14 +158,7 @@ pub unsafe extern "C" fn imp_hogan_update(
     tau_len: usize,
     parts: *mut ImpTorqueParts,
 ) -> ImpStatus {
-    ffi_call(|| {
-        let law = &mut deref_mut(law, "law")?.0;
-        let reference = match reference.as_ref() {
-            Some(r) => Some(r.to_reference()?),
-            None => None,
-        };
-        law.update(state, reference, dt, tau, tau_len, parts)
-    })
+    handle::update(law, state, reference, dt, tau, tau_len, parts)
 }
 
 /// Set the reference of the updates that are given none (a reference given to an update is
@@ -165,11 +171,7 @@ pub unsafe extern "C" fn imp_hogan_set_reference(
     law: *mut ImpHogan,
     reference: *const ImpHoganReference,
 ) -> ImpStatus {
-    ffi_call(|| {
-        let r = deref(reference, "reference")?.to_reference()?;
-        deref_mut(law, "law")?.0.set_reference(r);
-        Ok(())
-    })
+    handle::set_reference(law, reference)
 }
 
 /// Request a new stiffness `K_d` (6 numbers, ≥ 0), from the next update on, paid by the tank
@@ -201,7 +203,7 @@ pub unsafe extern "C" fn imp_hogan_set_payload(
     law: *mut ImpHogan,
     payload: *const ImpPayload,
 ) -> ImpStatus {
-    ffi_call(|| deref_mut(law, "law")?.0.set_payload(payload.as_ref()))
+    handle::set_payload(law, payload)
 }
 
 /// Forget the law's memory (tank level, rate-limit history).
@@ -210,8 +212,5 @@ pub unsafe extern "C" fn imp_hogan_set_payload(
 /// `law` valid.
 #[no_mangle]
 pub unsafe extern "C" fn imp_hogan_reset(law: *mut ImpHogan) -> ImpStatus {
-    ffi_call(|| {
-        impedance_core::control::ControlLaw::reset(&mut deref_mut(law, "law")?.0.law);
-        Ok(())
-    })
+    handle::reset(law)
 }

@@ -1,6 +1,6 @@
 //! `ImpJointPid`: joint PID with gravity compensation and anti-windup.
 
-use crate::handle::LawHandle;
+use crate::handle::{self, LawHandle};
 use crate::model::{free, give, ImpModel};
 use crate::runtime::ImpPayload;
 use crate::status::{ffi_call, FfiResult, ImpStatus};
@@ -44,6 +44,20 @@ pub struct ImpJointReference {
 
 /// The joint PID (opaque).
 pub struct ImpJointPid(pub(crate) LawHandle<JointPid>);
+
+impl handle::FfiLaw for ImpJointPid {
+    type Law = JointPid;
+    type CReference = ImpJointReference;
+    fn handle(&mut self) -> &mut LawHandle<JointPid> {
+        &mut self.0
+    }
+    fn reference(
+        r: &ImpJointReference,
+    ) -> FfiResult<<JointPid as impedance_core::control::ControlLaw>::Reference> {
+        // SAFETY: the caller passes arrays of `r.nv`.
+        unsafe { joint_reference(r) }
+    }
+}
 
 unsafe fn gains(model: &Model, g: &ImpJointPidGains) -> FfiResult<JointPidGains> {
     let nv = model.nv();
@@ -113,14 +127,7 @@ pub unsafe extern "C" fn imp_joint_pid_update(
     tau_len: usize,
     parts: *mut ImpTorqueParts,
 ) -> ImpStatus {
-    ffi_call(|| {
-        let law = &mut deref_mut(law, "law")?.0;
-        let reference = match reference.as_ref() {
-            Some(r) => Some(joint_reference(r)?),
-            None => None,
-        };
-        law.update(state, reference, dt, tau, tau_len, parts)
-    })
+    handle::update(law, state, reference, dt, tau, tau_len, parts)
 }
 
 /// Set the reference of the updates that are given none (a reference given to an update is
@@ -133,11 +140,7 @@ pub unsafe extern "C" fn imp_joint_pid_set_reference(
     law: *mut ImpJointPid,
     reference: *const ImpJointReference,
 ) -> ImpStatus {
-    ffi_call(|| {
-        let r = joint_reference(deref(reference, "reference")?)?;
-        deref_mut(law, "law")?.0.set_reference(r);
-        Ok(())
-    })
+    handle::set_reference(law, reference)
 }
 
 /// Replace the gains (the stiffness `K_P` among them) from the next update on.
@@ -166,7 +169,7 @@ pub unsafe extern "C" fn imp_joint_pid_set_payload(
     law: *mut ImpJointPid,
     payload: *const ImpPayload,
 ) -> ImpStatus {
-    ffi_call(|| deref_mut(law, "law")?.0.set_payload(payload.as_ref()))
+    handle::set_payload(law, payload)
 }
 
 /// Forget the integral and rate-limit history.
@@ -175,8 +178,5 @@ pub unsafe extern "C" fn imp_joint_pid_set_payload(
 /// `law` valid.
 #[no_mangle]
 pub unsafe extern "C" fn imp_joint_pid_reset(law: *mut ImpJointPid) -> ImpStatus {
-    ffi_call(|| {
-        impedance_core::control::ControlLaw::reset(&mut deref_mut(law, "law")?.0.law);
-        Ok(())
-    })
+    handle::reset(law)
 }

@@ -221,10 +221,6 @@ pub fn run(
     })
 }
 
-fn config_error(what: &str) -> SimError {
-    crate::error::config(what)
-}
-
 fn run_inner(
     scene: &mut Scene,
     controller: &mut dyn Controller,
@@ -318,7 +314,7 @@ fn run_inner(
         if let Some(record) = &options.record_torques {
             let mut v = record
                 .lock()
-                .map_err(|_| config_error("torque record poisoned"))?;
+                .map_err(|_| crate::error::config("torque record poisoned"))?;
             tau.iter().for_each(|t| v.extend_from_slice(t));
         }
         scene.step();
