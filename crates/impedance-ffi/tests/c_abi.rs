@@ -101,15 +101,18 @@ fn bad_inputs_through_the_abi_are_status_codes_with_messages() {
     let urdf = root().join("urdf/kinova_gen3.urdf");
     let stdout = run(&program, &[urdf.to_str().unwrap()]);
     assert!(stdout.contains("all bad inputs refused"), "{stdout}");
-    let cpp = dir.join("bad_inputs_cpp");
-    compile(
-        "c++",
-        &["-std=c++17", "-Wall", "-Wextra", "-Werror", "-pedantic"],
-        &[root().join("crates/impedance-ffi/tests/c/bad_inputs.cpp")],
-        &cpp,
-    );
-    let stdout = run(&cpp, &[urdf.to_str().unwrap()]);
-    assert!(stdout.contains("all C++ errors raised"), "{stdout}");
+    // The wrapper's own Span (C++17) and std::span (C++20).
+    for std in ["-std=c++17", "-std=c++20"] {
+        let cpp = dir.join(format!("bad_inputs_cpp{}", &std[8..]));
+        compile(
+            "c++",
+            &[std, "-Wall", "-Wextra", "-Werror", "-pedantic"],
+            &[root().join("crates/impedance-ffi/tests/c/bad_inputs.cpp")],
+            &cpp,
+        );
+        let stdout = run(&cpp, &[urdf.to_str().unwrap()]);
+        assert!(stdout.contains("all C++ errors raised"), "{std}: {stdout}");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 
