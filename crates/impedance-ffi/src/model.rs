@@ -61,10 +61,11 @@ pub(crate) unsafe fn give<T>(out: *mut *mut T, value: T) -> FfiResult {
     Ok(())
 }
 
-/// Free a handle made by [`give`] (null is a no-op).
+/// Free a handle made by [`give`] (null is a no-op); a panic while dropping it stays here.
 pub(crate) unsafe fn free<T>(handle: *mut T) {
     if !handle.is_null() {
-        drop(Box::from_raw(handle));
+        let boxed = std::panic::AssertUnwindSafe(Box::from_raw(handle));
+        let _ = std::panic::catch_unwind(move || drop(boxed));
     }
 }
 
@@ -103,6 +104,15 @@ pub unsafe extern "C" fn imp_model_from_urdf_string(
         deref(out.cast_const(), "out")?;
         if xml.is_null() {
             return Err(FfiError::null("xml"));
+        }
+        if len > impedance_core::model::MAX_URDF_BYTES {
+            return Err(FfiError::new(
+                ImpStatus::Model,
+                format!(
+                    "the URDF text has {len} bytes, more than the {} allowed",
+                    impedance_core::model::MAX_URDF_BYTES
+                ),
+            ));
         }
         let bytes = std::slice::from_raw_parts(xml.cast::<u8>(), len);
         let text = std::str::from_utf8(bytes)

@@ -32,6 +32,9 @@ int main(int argc, char **argv) {
   const char broken[] = "<robot name=\"r\"><link name=\"a\"/><joint";
   EXPECT(imp_model_from_urdf_string(broken, sizeof broken - 1, NULL, &model), IMP_STATUS_MODEL,
          "");
+  /* A length beyond the limit is refused before a byte is read. */
+  EXPECT(imp_model_from_urdf_string(broken, (size_t)17 << 20, NULL, &model), IMP_STATUS_MODEL,
+         "bytes");
   const char not_utf8[] = "<robot \xff\xfe>";
   EXPECT(imp_model_from_urdf_string(not_utf8, sizeof not_utf8 - 1, NULL, &model),
          IMP_STATUS_MODEL, "UTF-8");
