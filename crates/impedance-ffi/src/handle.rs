@@ -45,7 +45,7 @@ impl<L: ControlLaw<Plant = Model>> LawHandle<L> {
     pub(crate) unsafe fn update(
         &mut self,
         state: *const ImpState,
-        reference: Option<L::Reference>,
+        reference: Option<&L::Reference>,
         dt: f64,
         tau: *mut f64,
         tau_len: usize,
@@ -54,7 +54,7 @@ impl<L: ControlLaw<Plant = Model>> LawHandle<L> {
         let state = deref(state, "state")?.robot_state()?;
         check_len("tau", tau_len, self.model.nv())?;
         let tau = slice_mut(tau, tau_len, "tau")?;
-        let current = match &reference {
+        let current = match reference {
             Some(r) => r,
             None => self.reference.as_ref().ok_or_else(no_reference)?,
         };
@@ -118,13 +118,14 @@ pub(crate) unsafe fn update<H: FfiLaw>(
     parts: *mut ImpTorqueParts,
 ) -> ImpStatus {
     crate::status::ffi_call(|| {
-        let reference = match reference.as_ref() {
-            Some(r) => Some(H::reference(r)?),
-            None => None,
-        };
-        crate::types::deref_mut(law, "law")?
-            .handle()
-            .update(state, reference, dt, tau, tau_len, parts)
+        let handle = crate::types::deref_mut(law, "law")?.handle();
+        match reference.as_ref() {
+            Some(r) => {
+                let r = H::reference(r)?;
+                handle.update(state, Some(&r), dt, tau, tau_len, parts)
+            }
+            None => handle.update(state, None, dt, tau, tau_len, parts),
+        }
     })
 }
 

@@ -3,15 +3,24 @@
 
 use impedance_ffi::*;
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Count this thread's allocations only: the test harness's own thread allocates now and
+    /// then while a test runs.
+    static ARMED: Cell<bool> = const { Cell::new(false) };
+}
+
 // SAFETY: forwards to the system allocator.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if ARMED.try_with(Cell::get).unwrap_or(false) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -170,6 +179,7 @@ fn updates_and_setters_through_the_abi_do_not_allocate() {
             7,
             &mut *parts,
         ));
+        ARMED.with(|a| a.set(true));
         let before = ALLOCATIONS.load(Ordering::SeqCst);
         for k in 0..20 {
             ok(imp_cartesian_set_payload(s0, &payload));
@@ -218,6 +228,7 @@ fn updates_and_setters_through_the_abi_do_not_allocate() {
             ));
         }
         let after = ALLOCATIONS.load(Ordering::SeqCst);
+        ARMED.with(|a| a.set(false));
         assert_eq!(
             after - before,
             0,

@@ -6,7 +6,6 @@ use impedance_core::random::SplitMix64;
 use impedance_core::Model;
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Central-difference step on the configuration (error O(h²) ≈ 1e-12 relative).
 pub const H: f64 = 1e-6;
@@ -144,16 +143,19 @@ pub fn urdf_models() -> Vec<Model> {
 /// `#[global_allocator] static GLOBAL: common::Counting = common::Counting;`.
 pub struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Per thread: the test harness's own thread allocates now and then while a test runs.
+    static ALLOCATIONS: core::cell::Cell<usize> = const { core::cell::Cell::new(0) };
+}
 
-/// Allocations so far (with [`Counting`] installed).
+/// Allocations so far on the calling thread (with [`Counting`] installed).
 pub fn allocations() -> usize {
-    ALLOCATIONS.load(Ordering::SeqCst)
+    ALLOCATIONS.with(core::cell::Cell::get)
 }
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
