@@ -1,10 +1,11 @@
 //! The ABI's cost per call measured in pairs: rounds of N direct Rust S0 steps and N steps
 //! through `imp_cartesian_update` (via a function pointer), alternating which goes first, so
 //! slow drifts of a shared machine hit both sides alike; prints the median and quartiles of
-//! the per-round difference per call [ns].
+//! the per-round difference per call [ns]. With `set-reference` the ABI's reference is set once
+//! and every update passes NULL (no pose conversion per call).
 //!
 //! ```text
-//! cargo run --release -p impedance-benches --example abi_paired [rounds] [steps per round]
+//! cargo run --release -p impedance-benches --example abi_paired [rounds] [steps per round] [set-reference]
 //! ```
 use impedance_benches::{gen3_s0, AbiS0, GEN3_Q, GEN3_QD};
 use impedance_core::control::{ControlLaw, RobotState};
@@ -33,6 +34,17 @@ fn main() {
         t0.elapsed().as_secs_f64() / n as f64
     };
     let mut tau_abi = [0.0; 7];
+    // `set-reference`: the reference is set once and updates pass NULL (no conversion per call).
+    let null_reference = args.get(3).is_some_and(|a| a == "set-reference");
+    if null_reference {
+        // SAFETY: valid handle and reference.
+        unsafe { impedance_ffi::imp_cartesian_set_reference(abi.law, &abi.reference) };
+    }
+    let reference: *const impedance_ffi::ImpPoseReference = if null_reference {
+        std::ptr::null()
+    } else {
+        &abi.reference
+    };
     let mut through = |n: usize| {
         let t0 = Instant::now();
         for k in 0..n {
@@ -48,7 +60,7 @@ fn main() {
                 update(
                     abi.law,
                     &state,
-                    &abi.reference,
+                    reference,
                     1e-3,
                     tau_abi.as_mut_ptr(),
                     7,
