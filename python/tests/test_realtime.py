@@ -118,3 +118,26 @@ def test_the_policy_example_runs_and_prints_its_table() -> None:
     assert "idle Python" in out.stdout and "allocating Python" in out.stdout
     assert "jitter p50" in out.stdout
     print(out.stdout)
+
+
+def test_a_loop_over_your_own_sim_takes_its_scene() -> None:
+    panda = impedance.Model.builtin("franka_panda")
+    q0 = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
+    sim = impedance.Sim("franka_panda", q0=q0)
+    law = impedance.CartesianImpedance(panda, k_t=400.0, k_o=30.0, joint_damping=2.0)
+    with pytest.raises(impedance.ParameterError):
+        impedance.RealtimeLoop(sim=sim)  # needs the controller for its robot
+    ur5 = impedance.Model.builtin("ur5")
+    with pytest.raises(impedance.ParameterError):
+        impedance.RealtimeLoop(sim=sim, controller=impedance.CartesianImpedance(ur5, k_t=1.0, k_o=1.0))
+    assert sim.time == 0.0, "a refused loop leaves the Sim as it was"
+    with impedance.RealtimeLoop(sim=sim, controller=law, paced=False) as loop:
+        assert loop.goal is None
+        np.testing.assert_allclose(loop.home, panda.forward_kinematics(q0), atol=1e-9)
+        target = loop.home.copy()
+        target[0, 3] += 0.03
+        loop.set_target(target)
+        tel = wait_for_sim_time(loop, 2.0)
+        assert abs(tel["tip_position"][0] - target[0, 3]) < 0.01, tel["tip_position"]
+    with pytest.raises(impedance.ParameterError):
+        sim.state()  # the loop owns the scene now

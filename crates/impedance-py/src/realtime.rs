@@ -5,29 +5,44 @@
 use crate::control::cartesian::{spring, PyCartesianImpedance};
 use crate::convert::{out_pose, out_vec, pose};
 use crate::errors::{non_finite, parameter, IntoPy};
+use crate::sim::PySim;
 use impedance_core::control::{CartesianImpedance, CartesianImpedanceGains, PoseReference};
 use impedance_core::spring::SpatialSpring;
+use impedance_core::Data;
 use impedance_sim::realtime::{Histogram, LoopStats, RealtimeLoop};
 use impedance_sim::scenarios::kinova_wall::{wall_scene, Params, WallScene};
 use nalgebra::{Isometry3, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// Paper S0's kinova-wall scene (the Gen3 before a soft skin) driven by a Cartesian impedance
-/// in a Rust thread, paced at the scene's 1 kHz (`paced=True`) or as fast as possible, until
-/// `stop()` or `max_steps` periods. `controller` is a `CartesianImpedance` for the Gen3 (it
-/// is copied; default: the scenario's gains, K_t = 125 N/m, K_o = 10 N·m/rad, D = 5). The
-/// target starts at `home` (`(4, 4)`); `set_target` and `set_stiffness` take effect at the
-/// next period; `telemetry()` reads the last one. The loop holds no GIL: Python may compute,
+/// A Cartesian impedance and a simulated robot in a Rust thread, paced at the scene's period
+/// (`paced=True`) or as fast as possible, until `stop()` or `max_steps` periods. Without
+/// `sim`, the scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller`
+/// a `CartesianImpedance` for the Gen3 (default: the scenario's gains, K_t = 125 N/m,
+/// K_o = 10 N·m/rad, D = 5). With `sim` (your own `Sim`; the loop takes its scene, so the
+/// `Sim` cannot be used afterwards), `controller` is required, for that robot. The law is
+/// copied. The target starts at `home` (`(4, 4)`, the controlled frame's pose at the start, in
+/// the robot's base frame, like targets and telemetry); `set_target` and `set_stiffness`
+/// take effect at the next period; `telemetry()` reads the last one. The loop holds no GIL: Python may compute,
 /// allocate and collect garbage at any rate meanwhile. Use it as a context manager, or call
 /// `stop()`, which returns the loop's period statistics.
 #[pyclass(name = "RealtimeLoop", module = "impedance._impedance")]
 pub struct PyRealtimeLoop {
     inner: RealtimeLoop,
     home: Isometry3<f64>,
-    goal: Isometry3<f64>,
+    goal: Option<Isometry3<f64>>,
     dt: f64,
     result: Option<LoopStats>,
+}
+
+fn check_joints(law: usize, robot: usize) -> PyResult<()> {
+    if law == robot {
+        Ok(())
+    } else {
+        Err(parameter(format!(
+            "the controller is for {law} joints, the robot has {robot}"
+        )))
+    }
 }
 
 fn scenario_law(w: &WallScene, p: &Params) -> PyResult<CartesianImpedance> {
@@ -40,9 +55,10 @@ fn scenario_law(w: &WallScene, p: &Params) -> PyResult<CartesianImpedance> {
 #[pymethods]
 impl PyRealtimeLoop {
     #[new]
-    #[pyo3(signature = (*, controller=None, paced=true, max_steps=None))]
+    #[pyo3(signature = (*, controller=None, sim=None, paced=true, max_steps=None))]
     fn new(
         controller: Option<PyRef<'_, PyCartesianImpedance>>,
+        sim: Option<PyRefMut<'_, PySim>>,
         paced: bool,
         max_steps: Option<u64>,
     ) -> PyResult<Self> {
@@ -51,24 +67,36 @@ impl PyRealtimeLoop {
                 "`max_steps` must be positive (or None: until stop())",
             ));
         }
-        let p = Params::default();
-        let w = wall_scene(&p).py()?;
-        let law = match controller {
-            Some(c) => {
-                if c.model.nv() != w.scene.robots[0].nv() {
-                    return Err(parameter(format!(
-                        "the controller is for {} joints, the Gen3 has {}",
-                        c.model.nv(),
-                        w.scene.robots[0].nv()
-                    )));
-                }
-                c.law.clone()
+        let (mut scene, law, goal) = match sim {
+            Some(mut sim) => {
+                let c = controller.ok_or_else(|| {
+                    parameter("a RealtimeLoop over your own Sim needs its `controller`")
+                })?;
+                let nv = sim.nv()?;
+                check_joints(c.model.nv(), nv)?;
+                (sim.take_scene()?, c.law.clone(), None)
             }
-            None => scenario_law(&w, &p)?,
+            None => {
+                let p = Params::default();
+                let w = wall_scene(&p).py()?;
+                let law = match controller {
+                    Some(c) => {
+                        check_joints(c.model.nv(), w.scene.robots[0].nv())?;
+                        c.law.clone()
+                    }
+                    None => scenario_law(&w, &p)?,
+                };
+                (w.scene, law, Some(w.goal))
+            }
         };
-        let (home, goal, dt) = (w.home, w.goal, w.scene.config.dt);
+        let model = scene.robots[0].model.clone();
+        let (mut q, mut qd) = (vec![0.0; model.nv()], vec![0.0; model.nv()]);
+        scene.sense(0, &mut q, &mut qd);
+        let home = impedance_core::frame_placement(&model, &mut Data::new(&model), &q, law.frame())
+            .py()?;
+        let dt = scene.config.dt;
         let inner =
-            RealtimeLoop::start(w.scene, law, PoseReference::from(home), paced, max_steps).py()?;
+            RealtimeLoop::start(scene, law, PoseReference::from(home), paced, max_steps).py()?;
         Ok(PyRealtimeLoop {
             inner,
             home,
@@ -84,10 +112,11 @@ impl PyRealtimeLoop {
         out_pose(py, &self.home)
     }
 
-    /// The scenario's goal, 5 cm inside the skin `(4, 4)`.
+    /// The kinova-wall scenario's goal, 5 cm inside the skin `(4, 4)` (`None` for your own
+    /// `Sim`).
     #[getter]
-    fn goal<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
-        out_pose(py, &self.goal)
+    fn goal<'py>(&self, py: Python<'py>) -> Option<Bound<'py, numpy::PyArray2<f64>>> {
+        self.goal.as_ref().map(|g| out_pose(py, g))
     }
 
     /// The control period [s].

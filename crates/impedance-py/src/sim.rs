@@ -130,7 +130,32 @@ pub const MAX_RECORDED_STEPS: usize = 10_000_000;
 /// torque-driven, with penalty surfaces to touch. `dt` [s] is the control period.
 #[pyclass(name = "Sim", module = "impedance._impedance", unsendable)]
 pub struct PySim {
-    scene: Scene,
+    /// `None` once given to a `RealtimeLoop`.
+    scene: Option<Scene>,
+}
+
+impl PySim {
+    fn scene(&self) -> PyResult<&Scene> {
+        self.scene.as_ref().ok_or_else(given_away)
+    }
+
+    fn scene_mut(&mut self) -> PyResult<&mut Scene> {
+        self.scene.as_mut().ok_or_else(given_away)
+    }
+
+    /// Joints of the simulated robot.
+    pub(crate) fn nv(&self) -> PyResult<usize> {
+        Ok(self.scene()?.robots[0].nv())
+    }
+
+    /// The scene, taken out (a `RealtimeLoop` runs it in its thread; this `Sim` is then empty).
+    pub(crate) fn take_scene(&mut self) -> PyResult<Scene> {
+        self.scene.take().ok_or_else(given_away)
+    }
+}
+
+fn given_away() -> PyErr {
+    parameter("this Sim was given to a RealtimeLoop, which owns its scene now: make a new Sim")
 }
 
 #[pymethods]
@@ -195,25 +220,25 @@ impl PySim {
                 impedance_sim::SimError::Core(c) if user_urdf => crate::errors::urdf(c),
                 other => crate::errors::sim(other),
             })?;
-        Ok(PySim { scene })
+        Ok(PySim { scene: Some(scene) })
     }
 
     /// The robot's model (a new `Model`, in its base frame).
     #[getter]
-    fn model(&self) -> PyModel {
-        PyModel::wrap(self.scene.robots[0].model.clone())
+    fn model(&self) -> PyResult<PyModel> {
+        Ok(PyModel::wrap(self.scene()?.robots[0].model.clone()))
     }
 
     /// Simulated time [s].
     #[getter]
-    fn time(&self) -> f64 {
-        self.scene.time()
+    fn time(&self) -> PyResult<f64> {
+        Ok(self.scene()?.time())
     }
 
     /// Control period [s].
     #[getter]
-    fn dt(&self) -> f64 {
-        self.scene.config.dt
+    fn dt(&self) -> PyResult<f64> {
+        Ok(self.scene()?.config.dt)
     }
 
     /// Add a penalty surface (massless spring–damper) through `point` with outward `normal`
@@ -238,13 +263,13 @@ impl PySim {
             damping,
         )
         .py()?;
-        Ok(self.scene.add_surface(s))
+        Ok(self.scene_mut()?.add_surface(s))
     }
 
     /// Push the end effector with `force` `(3,)` [N] (world) from now on.
     fn set_external_force(&mut self, force: &Bound<'_, PyAny>) -> PyResult<()> {
-        self.scene
-            .set_external_force(0, vec_n::<3>(force, "force")?);
+        let f = vec_n::<3>(force, "force")?;
+        self.scene_mut()?.set_external_force(0, f);
         Ok(())
     }
 
@@ -252,17 +277,18 @@ impl PySim {
     /// exerts, world axes, about the end effector), `ee_pose` `(4, 4)`, `contacts` (per
     /// surface: `force` (3,) on the surface, `penetration` [m], `in_contact`).
     fn state<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let nv = self.scene.robots[0].nv();
+        let scene = self.scene_mut()?;
+        let nv = scene.robots[0].nv();
         let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
-        self.scene.sense(0, &mut q, &mut qd);
+        scene.sense(0, &mut q, &mut qd);
         let d = PyDict::new(py);
-        d.set_item("t", self.scene.time())?;
+        d.set_item("t", scene.time())?;
         d.set_item("q", crate::convert::out_vec(py, &q))?;
         d.set_item("qd", crate::convert::out_vec(py, &qd))?;
-        d.set_item("wrist", out6(py, &self.scene.wrist_wrench(0).to_vector6()))?;
-        d.set_item("ee_pose", out_pose(py, &self.scene.ee_pose(0)))?;
+        d.set_item("wrist", out6(py, &scene.wrist_wrench(0).to_vector6()))?;
+        d.set_item("ee_pose", out_pose(py, &scene.ee_pose(0)))?;
         let contacts = PyList::empty(py);
-        for s in self.scene.elements_of::<PenaltySurface>() {
+        for s in scene.elements_of::<PenaltySurface>() {
             let c = s.reading();
             let x = PyDict::new(py);
             x.set_item("force", out3(py, &c.force))?;
@@ -276,9 +302,10 @@ impl PySim {
 
     /// Apply `tau` `(nv,)` [N·m or N] for one control period.
     fn step(&mut self, tau: &Bound<'_, PyAny>) -> PyResult<()> {
-        let t = vector(tau, "tau", Some(self.scene.robots[0].nv()))?;
-        self.scene.set_torques(0, t.as_slice()).py()?;
-        self.scene.step();
+        let scene = self.scene_mut()?;
+        let t = vector(tau, "tau", Some(scene.robots[0].nv()))?;
+        scene.set_torques(0, t.as_slice()).py()?;
+        scene.step();
         Ok(())
     }
 
@@ -308,7 +335,7 @@ impl PySim {
         f_d: Option<&Bound<'py, PyAny>>,
         out: Option<PathBuf>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let nv = self.scene.robots[0].nv();
+        let nv = self.scene()?.robots[0].nv();
         if steps == 0 || steps > MAX_RECORDED_STEPS {
             return Err(parameter(format!(
                 "`steps` must be 1 … {MAX_RECORDED_STEPS} (every step is recorded in memory), got {steps}"
@@ -326,13 +353,13 @@ impl PySim {
         let log_path = out.clone();
         let health = impedance_sim::health::HealthTally::default();
         let opts = RunOptions {
-            duration: steps as f64 * self.scene.config.dt,
+            duration: steps as f64 * self.scene()?.config.dt,
             log: out,
             poll: Some(watch.poll()),
             health: Some(health.clone()),
             ..RunOptions::default()
         };
-        let scene = &mut self.scene;
+        let scene = self.scene_mut()?;
         macro_rules! any_law {
             ($($ty:ty),*) => {
                 $(if let Ok(c) = controller.cast::<$ty>() {

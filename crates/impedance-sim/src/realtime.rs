@@ -128,7 +128,7 @@ pub struct Telemetry {
     pub tip: [f64; 3],
     /// The target the law tracks, position \[m\].
     pub target: [f64; 3],
-    /// Wrist wrench, linear first (world axes) [N, N·m].
+    /// Wrist wrench, linear first (base axes) [N, N·m].
     pub wrench: [f64; 6],
     /// Periods whose start missed the next deadline so far.
     pub missed_deadlines: u64,
@@ -161,7 +161,9 @@ struct Plant {
     max_steps: Option<u64>,
 }
 
-/// S0's law and a simulated robot (robot 0 of the scene) in a thread of their own.
+/// S0's law and a simulated robot (robot 0 of the scene) in a thread of their own. Targets and
+/// telemetry are in the robot's base frame (the world frame for a robot at the origin); the
+/// wrist wrench is rotated into base axes for the law.
 pub struct RealtimeLoop {
     shared: Arc<Shared>,
     thread: Option<JoinHandle<Result<LoopStats>>>,
@@ -314,6 +316,9 @@ fn run(mut p: Plant, shared: &Shared) -> Result<LoopStats> {
         .iter()
         .map(|r| (vec![0.0; r.nv()], vec![0.0; r.nv()]))
         .collect();
+    // The law works in the robot's base frame (targets, telemetry); the wrist sensor reads in
+    // world axes.
+    let r_bw = p.scene.robots[0].base_pose().rotation.inverse();
     let mut stats = LoopStats::default();
     let start = Instant::now();
     let mut previous: Option<Instant> = None;
@@ -353,7 +358,11 @@ fn run(mut p: Plant, shared: &Shared) -> Result<LoopStats> {
             }
         }
         p.scene.sense(0, &mut q, &mut qd);
-        let wrench = p.scene.wrist_wrench(0);
+        let w = p.scene.wrist_wrench(0);
+        let wrench = impedance_core::spatial::Wrench {
+            force: r_bw * w.force,
+            torque: r_bw * w.torque,
+        };
         let state = RobotState::new(&q, &qd).with_wrench(wrench);
         let t0 = Instant::now();
         p.law

@@ -284,6 +284,12 @@ impl CartesianImpedance {
             .map(|p| &p.reference.q.as_slice()[..p.reference.nv()])
     }
 
+    /// The controlled frame.
+    #[must_use]
+    pub fn frame(&self) -> FrameId {
+        self.frame
+    }
+
     /// Current gains.
     #[must_use]
     pub fn gains(&self) -> &CartesianImpedanceGains {
