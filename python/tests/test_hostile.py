@@ -4,6 +4,7 @@ byte order or dtype gives the right numbers or a typed error; URDF content probl
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -225,11 +226,15 @@ def test_cli_write_errors_are_reported_not_panics(tmp_path: Path) -> None:
     with open("/dev/full", "w") as full:
         p = subprocess.run([cli, "describe", "kinova-wall"], stdout=full, stderr=subprocess.PIPE, text=True)
     assert p.returncode == 1 and "No space left on device" in p.stderr, p.stderr
-    q = subprocess.Popen([cli, "list"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    assert q.stdout is not None and q.stderr is not None
-    q.stdout.close()
-    assert q.wait() == 1
-    assert b"Broken pipe" in q.stderr.read()
+    # A pipe whose reading end is closed before the program starts: its first write fails
+    # (closing it after the start raced with a short output that fits the pipe's buffer).
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        q = subprocess.run([cli, "list"], stdout=write_end, stderr=subprocess.PIPE)
+    finally:
+        os.close(write_end)
+    assert q.returncode == 1 and b"Broken pipe" in q.stderr, q.stderr
     p = subprocess.run([cli, "run", "kinova-wall", "--duration", "0.1", "--out", "/dev/full"], capture_output=True, text=True)
     assert p.returncode == 1 and "not a regular file" in p.stderr, p.stderr
     p = subprocess.run([cli, "run", "kinova-wall", "--duration", "0.1", "--out", str(tmp_path)], capture_output=True, text=True)
