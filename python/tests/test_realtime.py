@@ -61,10 +61,10 @@ def test_the_loop_runs_while_python_holds_the_gil() -> None:
     with impedance.RealtimeLoop(paced=True) as loop:
         wait_for_sim_time(loop, 0.05)
         before = loop.telemetry()["steps"]
-        # Pure-Python work holds the GIL the whole time (no sleeps, no C calls releasing it).
-        end = time.perf_counter() + 0.3
+        # A fixed amount of pure-Python work holds the GIL the whole time (no sleeps, no C
+        # calls releasing it; tenths of a second in CPython, nothing is timed).
         x = 0
-        while time.perf_counter() < end:
+        for _ in range(3000):
             x += sum(i * i for i in range(1000))
         after = loop.telemetry()["steps"]
         assert after > before, "the loop stopped while Python held the GIL"
