@@ -146,8 +146,10 @@
       <mass value="0"/>
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
+    <!-- The probe tool: a 2 cm sphere seated on the flange face, its apex 4 cm beyond it
+         (frame `tip`), so that it and nothing else of the arm touches a surface ahead. -->
     <collision>
-      <origin xyz="0 0 -0.02" rpy="0 0 0"/>
+      <origin xyz="0 0 0.02" rpy="0 0 0"/>
       <geometry><sphere radius="0.02"/></geometry>
     </collision>
   </link>
@@ -155,5 +157,17 @@
     <parent link="link_6"/>
     <child link="ee"/>
     <origin xyz="0 0.0823 0" rpy="-1.57079632679 0 0"/>
+  </joint>
+  <link name="tip">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
+    </inertial>
+  </link>
+  <joint name="tip_fixed" type="fixed">
+    <parent link="ee"/>
+    <child link="tip"/>
+    <origin xyz="0 0 0.04" rpy="0 0 0"/>
   </joint>
 </robot>

@@ -13,6 +13,7 @@ pub mod cli;
 pub mod convert;
 pub mod env;
 pub mod error;
+pub mod flange;
 pub mod health;
 pub mod law;
 pub mod log;

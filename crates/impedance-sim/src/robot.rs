@@ -54,6 +54,10 @@ pub struct RobotOptions {
     pub urdf_damping: bool,
     /// Apply the URDF `<dynamics friction>` as Coulomb friction (default off).
     pub urdf_friction: bool,
+    /// The actuators deliver at most the URDF `<limit effort>` of each joint: a larger command
+    /// is clipped in the plant (logged as `tau_applied` beside `tau_cmd`). Default on; off
+    /// gives the ideal actuator that applies any finite torque.
+    pub actuator_saturation: bool,
 }
 
 impl Default for RobotOptions {
@@ -65,6 +69,7 @@ impl Default for RobotOptions {
             mount: Mount::Fixed,
             urdf_damping: false,
             urdf_friction: false,
+            actuator_saturation: true,
         }
     }
 }
@@ -128,7 +133,12 @@ pub struct SimRobot {
     pub(crate) links: Vec<Link>,
     pub(crate) colliders: Vec<RobotCollider>,
     pub(crate) base: Isometry3<f64>,
+    /// Torques the actuators apply (the command, clipped at `tau_max`).
     pub(crate) tau: Vec<f64>,
+    /// Torques last commanded.
+    pub(crate) tau_cmd: Vec<f64>,
+    /// Per joint, the largest torque the actuator delivers (`+∞`: unlimited).
+    pub(crate) tau_max: Vec<f64>,
 }
 
 fn basis(axis: &Vector3<f64>) -> Pose {
@@ -186,7 +196,6 @@ impl SimRobot {
         initialise_joints(world, handle, &model, options, &q0, &mut placed)?;
         let (ee, nv) = (model.ee_frame(), model.nv());
         Ok(SimRobot {
-            model,
             ee,
             handle,
             ground: placed.ground,
@@ -195,6 +204,16 @@ impl SimRobot {
             colliders,
             base: options.base,
             tau: vec![0.0; nv],
+            tau_cmd: vec![0.0; nv],
+            tau_max: model
+                .joints()
+                .iter()
+                .map(|j| match j.limits().effort {
+                    e if options.actuator_saturation && e > 0.0 => e,
+                    _ => f64::INFINITY,
+                })
+                .collect(),
+            model,
         })
     }
 
@@ -318,14 +337,24 @@ impl SimRobot {
         if !tau.iter().all(|t| t.is_finite()) {
             return Err(config("non-finite joint torque"));
         }
-        self.tau.copy_from_slice(tau);
+        self.tau_cmd.copy_from_slice(tau);
+        for ((applied, t), max) in self.tau.iter_mut().zip(tau).zip(&self.tau_max) {
+            *applied = t.clamp(-max, *max);
+        }
         Ok(())
     }
 
-    /// The torques that will be applied.
+    /// The torques that will be applied: the command clipped at the actuators' effort limits
+    /// (see [`RobotOptions::actuator_saturation`]).
     #[must_use]
     pub fn torques(&self) -> &[f64] {
         &self.tau
+    }
+
+    /// The torques last commanded (before the actuators' saturation).
+    #[must_use]
+    pub fn commanded_torques(&self) -> &[f64] {
+        &self.tau_cmd
     }
 
     /// Apply the stored torques: τ·a on each child body and −τ·a on its parent (Rapier has no

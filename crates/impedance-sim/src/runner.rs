@@ -329,6 +329,7 @@ fn run_inner(
                     l,
                     scene,
                     controller,
+                    obs.t,
                     &names,
                     &tau,
                     logged % options.tf_every.max(1) as u64 == 0,
@@ -418,10 +419,15 @@ fn suffix(k: usize, n: usize) -> String {
     }
 }
 
+/// Log one period. `t_obs` is the time of the observation the controller computed from (the
+/// start of the period): its target and internal terms are stamped with it, the state after
+/// the step with `scene.time()` (see the topic table in `crate::log`).
+#[allow(clippy::too_many_arguments)]
 fn write_step(
     log: &mut McapLog,
     scene: &Scene,
     controller: &dyn Controller,
+    t_obs: f64,
     names: &[Vec<String>],
     tau: &[Vec<f64>],
     tf: bool,
@@ -472,32 +478,44 @@ fn write_step(
                 &format!("/ee/target{sfx}"),
                 "impedance.Pose",
                 POSE_SCHEMA,
-                t,
+                t_obs,
                 &PoseMsg {
-                    t,
+                    t: t_obs,
                     frame_id: "world".into(),
                     position: pos(&target),
                     orientation: quat(&target),
                 },
             )?;
         }
-        let w = scene.wrist_wrench(k);
-        let f = [w.force.x, w.force.y, w.force.z];
-        let m = [w.torque.x, w.torque.y, w.torque.z];
-        log.write(
-            &format!("/wrench/wrist{sfx}"),
-            "impedance.Wrench",
-            WRENCH_SCHEMA,
-            t,
-            &WrenchMsg {
+        let p_e = pos(&ee);
+        for (topic, source, w) in [
+            (
+                "/wrench/ideal_contact",
+                "ideal contact wrench",
+                scene.wrist_wrench(k),
+            ),
+            (
+                "/wrench/flange",
+                "flange F/T sensor",
+                scene.flange_wrench(k),
+            ),
+        ] {
+            log.write(
+                &format!("{topic}{sfx}"),
+                "impedance.Wrench",
+                WRENCH_SCHEMA,
                 t,
-                source: format!("wrist{k}"),
-                force: f,
-                torque: m,
-                normal_force: 0.0,
-                penetration: 0.0,
-            },
-        )?;
+                &WrenchMsg {
+                    t,
+                    source: format!("{source} {k}"),
+                    force: [w.force.x, w.force.y, w.force.z],
+                    torque: [w.torque.x, w.torque.y, w.torque.z],
+                    normal_force: 0.0,
+                    penetration: 0.0,
+                    point: p_e,
+                },
+            )?;
+        }
         if let Some((x, xd)) = r.mount_state(&scene.world) {
             let force = scene
                 .elements_of::<crate::env::BaseSpring>()
@@ -553,6 +571,7 @@ fn write_step(
         torque: [0.0; 3],
         normal_force: r.normal_force,
         penetration: r.penetration,
+        point: [r.point.x, r.point.y, r.point.z],
     };
     for e in &scene.elements {
         if let Some(r) = e.reading() {
@@ -562,6 +581,28 @@ fn write_step(
                 WRENCH_SCHEMA,
                 t,
                 &contact(e.name(), r),
+            )?;
+        }
+        let mut contacts = Vec::new();
+        e.collider_contacts(&mut |c| {
+            contacts.push(ColliderContactMsg {
+                collider: c.label.clone(),
+                force: [c.force.x, c.force.y, c.force.z],
+                point: [c.point.x, c.point.y, c.point.z],
+                penetration: c.penetration,
+            });
+        });
+        if !contacts.is_empty() {
+            log.write(
+                "/contact/colliders",
+                "impedance.ColliderContacts",
+                COLLIDER_CONTACTS_SCHEMA,
+                t,
+                &ColliderContacts {
+                    t,
+                    surface: e.name(),
+                    contacts,
+                },
             )?;
         }
     }
@@ -582,13 +623,13 @@ fn write_step(
     }
     if let Some(mut fields) = controller.log_fields() {
         if let Some(o) = fields.as_object_mut() {
-            o.insert("t".into(), serde_json::json!(t));
+            o.insert("t".into(), serde_json::json!(t_obs));
         }
         log.write(
             &format!("/controller/{}", controller.name()),
             "impedance.Controller",
             CONTROLLER_SCHEMA,
-            t,
+            t_obs,
             &fields,
         )?;
     }

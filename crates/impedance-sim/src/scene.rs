@@ -58,6 +58,9 @@ pub struct Scene {
     transducers: Vec<ContactReading>,
     pushes: Vec<Vector3<f64>>,
     rigid_wrist: Vec<Wrench>,
+    /// The end-effector bodies' motion at the start of the period, and the flange sensors.
+    flange_before: Vec<crate::flange::BodyMotion>,
+    flange: Vec<Wrench>,
 }
 
 /// Most physics substeps per control period.
@@ -106,6 +109,8 @@ impl Scene {
             transducers: Vec::new(),
             pushes: Vec::new(),
             rigid_wrist: Vec::new(),
+            flange_before: Vec::new(),
+            flange: Vec::new(),
         })
     }
 
@@ -133,6 +138,8 @@ impl Scene {
         self.rigid_wrist.push(Wrench::default());
         self.wrist.push(Wrench::default());
         self.wrist_filtered.push(Wrench::default());
+        self.flange_before.push(Default::default());
+        self.flange.push(Wrench::default());
         self.pushes.push(Vector3::zeros());
         Ok(self.robots.len() - 1)
     }
@@ -215,19 +222,32 @@ impl Scene {
         self.sensors.encoders(q);
     }
 
-    /// The wrist force/torque sensor of robot `r`: the wrench its end-effector body exerts on
-    /// whatever it touches (world axes, moment about the end-effector frame origin), averaged
-    /// over the last control period, with noise and filtering if configured. This is the
-    /// `wrench` the core's laws expect.
+    /// The ideal contact wrench of robot `r`, the wrist reading the scenarios' laws get: the
+    /// wrench its end-effector body exerts on whatever it touches, summed from the contact
+    /// forces the simulator applied (world axes, moment about the end-effector frame origin),
+    /// averaged over the last control period, with noise and filtering if configured. This is
+    /// the `wrench` the core's laws expect; it is not a measurement (no weight, no inertia of
+    /// the link beyond a sensor): [`flange_wrench`](Self::flange_wrench) is.
     #[must_use]
     pub fn wrist_wrench(&self, r: usize) -> Wrench {
         self.wrist_filtered[r]
     }
 
-    /// The noise-free wrist wrench (ground truth).
+    /// The noise-free ideal contact wrench (what [`wrist_wrench`](Self::wrist_wrench) reads
+    /// before noise and filtering).
     #[must_use]
     pub fn wrist_wrench_true(&self, r: usize) -> Wrench {
         self.wrist[r]
+    }
+
+    /// The measuring wrist force/torque sensor of robot `r` over the last period: the wrench
+    /// the last joint passes into the end-effector body, from that body's Newton–Euler balance
+    /// on Rapier's motion (see [`crate::flange`]); world axes, moment about the end-effector
+    /// origin, noise-free. It reads the ideal contact wrench plus the weight and the inertial
+    /// forces of the last link (logged on `/wrench/flange`).
+    #[must_use]
+    pub fn flange_wrench(&self, r: usize) -> Wrench {
+        self.flange[r]
     }
 
     /// The environment's force transducers, one per element that measures a contact, in
@@ -280,6 +300,9 @@ impl Scene {
         self.rigid_wrist
             .iter_mut()
             .for_each(|w| *w = Wrench::default());
+        for (before, r) in self.flange_before.iter_mut().zip(&self.robots) {
+            *before = crate::flange::motion(r, &self.world);
+        }
         for _ in 0..self.config.substeps {
             for r in &self.robots {
                 r.reset_forces(&mut self.world);
@@ -349,8 +372,20 @@ impl Scene {
                 if let Some(held) = e.wrist_wrench(i) {
                     w.force += held.force;
                     w.torque += held.torque;
+                    // On the body, moment about the world origin.
+                    on.force -= held.force;
+                    on.torque -= held.torque + p_e.cross(&held.force);
                 }
             }
+            self.flange[i] = crate::flange::cut_wrench(
+                &self.robots[i],
+                &self.world,
+                &self.flange_before[i],
+                &on,
+                &self.config.gravity,
+                &p_e,
+                self.config.dt,
+            );
             self.wrist[i] = w;
             self.wrist_filtered[i] = self.sensors.wrist(i, w, self.config.dt);
         }

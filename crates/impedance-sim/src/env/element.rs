@@ -7,7 +7,7 @@
 //! `/wrench/contact`), push robot bodies (`wrench_on`, felt by the wrist sensor), hold a
 //! robot's end effector (`wrist_wrench`), or be an object other elements touch.
 
-use super::penalty::ContactReading;
+use super::penalty::{ColliderContact, ContactReading};
 use crate::robot::SimRobot;
 use impedance_core::spatial::Wrench;
 use rapier3d_f64::prelude::*;
@@ -49,6 +49,10 @@ pub trait Element: Any + Send {
     fn reading(&self) -> Option<&ContactReading> {
         None
     }
+
+    /// Each collider that touched this element during the last period, with its own force,
+    /// point and depth (logged on `/contact/colliders`), if it resolves contacts per collider.
+    fn collider_contacts(&self, _out: &mut dyn FnMut(&ColliderContact)) {}
 
     /// The force this element put on `body` over the period's substeps and its moment about
     /// the world origin (summed; penalty contact), if it pushes robots.

@@ -21,5 +21,5 @@ mod rigid;
 pub use base::{BaseLaw, BaseSpring};
 pub use element::Element;
 pub use grasp::{Grasp, GraspReading};
-pub use penalty::{ContactReading, PenaltySurface};
+pub use penalty::{ColliderContact, ContactReading, PenaltySurface};
 pub use rigid::{RigidSurface, SprungPlate};

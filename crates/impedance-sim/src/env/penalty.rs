@@ -28,13 +28,51 @@ pub struct ContactReading {
     pub in_contact: bool,
 }
 
-/// A target collider of a robot that the surface pushes.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// What one collider met on a surface over the last control period.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColliderContact {
+    /// `arm<k>/<URDF link>` for a robot's collider, `object` for anything else.
+    pub label: String,
+    /// Force on the environment through this collider, averaged over the period, world \[N\].
+    pub force: Vector3<f64>,
+    /// Force-weighted contact point, world \[m\].
+    pub point: Vector3<f64>,
+    /// Largest penetration depth of this collider during the period \[m\].
+    pub penetration: f64,
+}
+
+/// A target collider of a robot that the surface pushes, with what it met this period.
+#[derive(Debug, Clone, PartialEq)]
 struct Target {
     /// Owning robot, or `None` (an object).
     robot: Option<usize>,
     collider: ColliderHandle,
     body: RigidBodyHandle,
+    /// Summed over the period's substeps: its contact, `point` weighted by the normal force.
+    met: ColliderContact,
+    touched: bool,
+}
+
+impl Target {
+    fn new(
+        robot: Option<usize>,
+        collider: ColliderHandle,
+        body: RigidBodyHandle,
+        label: String,
+    ) -> Self {
+        Target {
+            robot,
+            collider,
+            body,
+            met: ColliderContact {
+                label,
+                force: Vector3::zeros(),
+                point: Vector3::zeros(),
+                penetration: 0.0,
+            },
+            touched: false,
+        }
+    }
 }
 
 /// A massless penalty surface: a shape fixed in the world (a slab), an outward normal, and
@@ -138,11 +176,9 @@ impl PenaltySurface {
     pub fn touch_robot(&mut self, index: usize, robot: &SimRobot, world: &PhysicsWorld) {
         for c in robot.colliders() {
             if let Some(parent) = world.colliders[c.handle].parent() {
-                self.targets.push(Target {
-                    robot: Some(index),
-                    collider: c.handle,
-                    body: parent,
-                });
+                let label = format!("arm{index}/{}", c.link);
+                self.targets
+                    .push(Target::new(Some(index), c.handle, parent, label));
             }
         }
     }
@@ -151,11 +187,8 @@ impl PenaltySurface {
     /// vertices (see the type's docs).
     pub fn touch_collider(&mut self, collider: ColliderHandle, world: &PhysicsWorld) {
         if let Some(parent) = world.colliders[collider].parent() {
-            self.targets.push(Target {
-                robot: None,
-                collider,
-                body: parent,
-            });
+            self.targets
+                .push(Target::new(None, collider, parent, "object".into()));
         }
     }
 
@@ -173,10 +206,22 @@ impl PenaltySurface {
         &self.reading
     }
 
+    /// Every collider that touched the surface during the last control period, in the order
+    /// they were added (forces and points averaged over the period's substeps).
+    pub fn collider_contacts(&self) -> impl Iterator<Item = &ColliderContact> + '_ {
+        self.targets.iter().filter(|t| t.touched).map(|t| &t.met)
+    }
+
     fn begin(&mut self) {
         self.acc = ContactReading::default();
         self.samples = 0;
         self.on_robot.clear();
+        for t in &mut self.targets {
+            t.met.force = Vector3::zeros();
+            t.met.point = Vector3::zeros();
+            t.met.penetration = 0.0;
+            t.touched = false;
+        }
     }
 
     /// Compute and apply the contact forces of one substep.
@@ -187,7 +232,8 @@ impl PenaltySurface {
         let mut weighted_point = Vector3::zeros();
         let (mut depth, mut rate, mut any) = (0.0f64, 0.0, false);
         let mut points = core::mem::take(&mut self.scratch);
-        for t in &self.targets {
+        let mut targets = core::mem::take(&mut self.targets);
+        for t in &mut targets {
             let col = &world.colliders[t.collider];
             points.clear();
             // Objects that are cuboids: every penetrating vertex; anything else: the deepest point.
@@ -228,9 +274,14 @@ impl PenaltySurface {
                 any = true;
                 let moment = p.cross(&f);
                 self.on_robot.push((t.body, f, moment));
+                t.met.force -= f;
+                t.met.point += p * f_n;
+                t.met.penetration = t.met.penetration.max(delta);
+                t.touched = true;
             }
         }
         self.scratch = points;
+        self.targets = targets;
         let f_normal = -total.dot(&n);
         self.acc.force += total;
         self.acc.normal_force += f_normal;
@@ -272,6 +323,15 @@ impl PenaltySurface {
 
     fn end(&mut self) {
         let k = self.samples.max(1) as f64;
+        for t in &mut self.targets {
+            let f_n = -t.met.force.dot(&self.normal);
+            t.met.point = if f_n > 0.0 {
+                t.met.point / f_n
+            } else {
+                Vector3::zeros()
+            };
+            t.met.force /= k;
+        }
         self.reading = ContactReading {
             force: self.acc.force / k,
             normal_force: self.acc.normal_force / k,
@@ -331,6 +391,10 @@ impl Element for PenaltySurface {
 
     fn wrench_on(&self, body: RigidBodyHandle) -> Option<Wrench> {
         Some(self.wrench_on_body(body))
+    }
+
+    fn collider_contacts(&self, out: &mut dyn FnMut(&ColliderContact)) {
+        PenaltySurface::collider_contacts(self).for_each(out);
     }
 
     fn as_any(&self) -> &dyn Any {

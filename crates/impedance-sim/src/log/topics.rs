@@ -38,8 +38,10 @@ pub struct PoseMsg {
 /// Schema of [`PoseMsg`].
 pub const POSE_SCHEMA: &str = r#"{"type":"object","title":"impedance.Pose","properties":{"t":{"type":"number"},"frame_id":{"type":"string"},"position":{"type":"array","items":{"type":"number"},"minItems":3,"maxItems":3},"orientation":{"type":"array","items":{"type":"number"},"minItems":4,"maxItems":4}},"required":["t","position","orientation"]}"#;
 
-/// A wrench: `/wrench/contact` (force on the environment), `/wrench/wrist` (exerted by the
-/// tool on what it touches).
+/// A wrench: `/wrench/contact` (force on the environment, per surface), `/wrench/ideal_contact`
+/// (the ideal contact wrench the laws read: exerted by the tool on what it touches, summed from
+/// the applied contact forces) and `/wrench/flange` (the measuring wrist sensor: the wrench
+/// across the last joint from the end-effector body's Newton–Euler balance).
 #[derive(Debug, Clone, Serialize)]
 pub struct WrenchMsg {
     /// Time \[s\].
@@ -54,10 +56,40 @@ pub struct WrenchMsg {
     pub normal_force: f64,
     /// Penetration depth (contact sensors) \[m\].
     pub penetration: f64,
+    /// Point of application, world \[m\]: the force-weighted contact point (contact sensors),
+    /// the end-effector origin the moment is taken about (wrist wrenches).
+    pub point: [f64; 3],
 }
 
 /// Schema of [`WrenchMsg`].
-pub const WRENCH_SCHEMA: &str = r#"{"type":"object","title":"impedance.Wrench","properties":{"t":{"type":"number"},"source":{"type":"string"},"force":{"type":"array","items":{"type":"number"}},"torque":{"type":"array","items":{"type":"number"}},"normal_force":{"type":"number"},"penetration":{"type":"number"}},"required":["t","force","torque"]}"#;
+pub const WRENCH_SCHEMA: &str = r#"{"type":"object","title":"impedance.Wrench","properties":{"t":{"type":"number"},"source":{"type":"string"},"force":{"type":"array","items":{"type":"number"}},"torque":{"type":"array","items":{"type":"number"}},"normal_force":{"type":"number"},"penetration":{"type":"number"},"point":{"type":"array","items":{"type":"number"},"minItems":3,"maxItems":3}},"required":["t","force","torque"]}"#;
+
+/// One collider's share of a surface's contact (in [`ColliderContacts`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct ColliderContactMsg {
+    /// `arm<k>/<URDF link>` or `object`.
+    pub collider: String,
+    /// Force on the environment through this collider, world \[N\].
+    pub force: [f64; 3],
+    /// Force-weighted contact point, world \[m\].
+    pub point: [f64; 3],
+    /// Largest penetration depth in the period \[m\].
+    pub penetration: f64,
+}
+
+/// `/contact/colliders`: per surface, every collider that touched it in the period.
+#[derive(Debug, Clone, Serialize)]
+pub struct ColliderContacts<'a> {
+    /// Time \[s\].
+    pub t: f64,
+    /// The surface.
+    pub surface: &'a str,
+    /// What touched it.
+    pub contacts: Vec<ColliderContactMsg>,
+}
+
+/// Schema of [`ColliderContacts`].
+pub const COLLIDER_CONTACTS_SCHEMA: &str = r#"{"type":"object","title":"impedance.ColliderContacts","properties":{"t":{"type":"number"},"surface":{"type":"string"},"contacts":{"type":"array","items":{"type":"object","properties":{"collider":{"type":"string"},"force":{"type":"array","items":{"type":"number"}},"point":{"type":"array","items":{"type":"number"}},"penetration":{"type":"number"}},"required":["collider","force","point","penetration"]}}},"required":["t","surface","contacts"]}"#;
 
 /// `/base/state`: the compliant base.
 #[derive(Debug, Clone, Serialize)]

@@ -51,7 +51,7 @@ pub struct Params {
     pub surface_stiffness: f64,
     /// surface damping [N·s/m]
     pub surface_damping: f64,
-    /// half-size of the square plate [m] (small, so only the tool touches it)
+    /// half-size of the square plate [m]
     pub surface_half_size: f64,
     /// desired force f_d along +x [N] (S1: 10 N)
     pub force: f64,
@@ -105,6 +105,8 @@ impl ScenarioParams for Params {
 /// Timeline \[s\]: 0–6 free-space tracking (amplitude ramped in over 0–1 and out over 5–6),
 /// 6–8 approach to the surface, 8.5–9.5 desired force ramped in, 9.5–12 hold.
 const FREE_END: f64 = 6.0;
+/// The UR5 frame the law controls: the apex of the probe sphere.
+const TOOL_FRAME: &str = "tip";
 const APPROACH_END: f64 = 8.0;
 
 struct Reference {
@@ -192,7 +194,9 @@ impl Reference {
 
 fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
     let xml = crate::robots::urdf("ur5")?;
-    let probe = Model::from_urdf_str(xml, Some("ee"))?;
+    // The controlled point is the probe's apex (`tip`, 4 cm beyond the flange): the probe
+    // sphere is the only part of the arm that reaches the plate.
+    let probe = Model::from_urdf_str(xml, Some(TOOL_FRAME))?;
     // Tool z along +x (towards the surface): R = [y_w, z_w, x_w].
     let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
         Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0),
@@ -224,6 +228,7 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
         xml,
         &RobotOptions {
             q0,
+            ee_frame: Some(TOOL_FRAME.into()),
             ..RobotOptions::default()
         },
     )?;
