@@ -4,7 +4,7 @@
 //! ```text
 //! impedance list
 //! impedance describe <scenario>
-//! impedance run <scenario> [--out FILE.mcap] [--json] [--strict] [--set key=value …] [--duration S] [--seed N]
+//! impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--json] [--strict] [--set key=value …] [--duration S] [--seed N]
 //! ```
 //!
 //! Exit codes: 0 success, 1 the run failed (divergence, a bad configuration found while
@@ -21,11 +21,14 @@ use std::sync::Arc;
 const USAGE: &str = "usage:
   impedance list                     list the scenarios
   impedance describe <scenario>      show a scenario's parameters and defaults
-  impedance run <scenario> [--out FILE.mcap] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
+  impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
   impedance <command> --help         help on one command";
 
 const RUN_USAGE: &str = "usage: impedance run <scenario> [options]
+  --variant NAME      start from a named parameter set (`impedance describe <scenario>` lists them)
   --out FILE.mcap     write the MCAP log of the scenario's primary run
+  --out-dir DIR       write every run's log (DIR/<run id>.mcap) and DIR/manifest.json
+                      (run id -> log -> parameters -> metrics)
   --json              print the metrics as JSON
   --set key=value     override a parameter (repeatable; `impedance describe <scenario>` lists them)
   --duration S        simulated duration of each run [s]
@@ -132,6 +135,14 @@ fn describe(io: &mut Io<'_>, s: &dyn Scenario) -> Result<(), Failure> {
         )
         .map_err(write_failed)?;
     }
+    if !s.variants().is_empty() {
+        writeln!(io.out, "variants (--variant NAME):").map_err(write_failed)?;
+    }
+    for v in s.variants() {
+        let sets: Vec<String> = v.sets.iter().map(|(k, x)| format!("{k}={x}")).collect();
+        writeln!(io.out, "  {}  {}\n      {}", v.name, v.summary, sets.join(" "))
+            .map_err(write_failed)?;
+    }
     Ok(())
 }
 
@@ -164,6 +175,8 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
             "--json" => json = true,
             "--strict" => strict = true,
             "--out" => options.out = Some(PathBuf::from(value()?)),
+            "--out-dir" => options.out_dir = Some(PathBuf::from(value()?)),
+            "--variant" => options.variant = Some(value()?),
             "--duration" => {
                 let v = value()?;
                 let d = v
@@ -213,6 +226,10 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
         }
         if let Some(p) = &options.out {
             writeln!(io.out, "{:<w$}  {}", "log", p.display()).map_err(write_failed)?;
+        }
+        if let Some(p) = &options.out_dir {
+            let manifest = p.join("manifest.json");
+            writeln!(io.out, "{:<w$}  {}", "manifest", manifest.display()).map_err(write_failed)?;
         }
     }
     let warnings: Vec<&str> = metrics["warnings"]

@@ -56,7 +56,8 @@ pub struct Scene {
     wrist: Vec<Wrench>,
     wrist_filtered: Vec<Wrench>,
     transducers: Vec<ContactReading>,
-    pushes: Vec<Vector3<f64>>,
+    /// Per robot: the push on its end effector and the time it starts \[s\].
+    pushes: Vec<(Vector3<f64>, f64)>,
     rigid_wrist: Vec<Wrench>,
     /// The end-effector bodies' motion at the start of the period, and the flange sensors.
     flange_before: Vec<crate::flange::BodyMotion>,
@@ -140,7 +141,7 @@ impl Scene {
         self.wrist_filtered.push(Wrench::default());
         self.flange_before.push(Default::default());
         self.flange.push(Wrench::default());
-        self.pushes.push(Vector3::zeros());
+        self.pushes.push((Vector3::zeros(), 0.0));
         Ok(self.robots.len() - 1)
     }
 
@@ -261,8 +262,14 @@ impl Scene {
     /// Push robot `r`'s end-effector frame origin with `force` \[N\] (world axes) from now on
     /// (a hand, a test rig); the wrist sensor feels it like a contact.
     pub fn set_external_force(&mut self, r: usize, force: Vector3<f64>) {
+        self.schedule_external_force(r, force, self.time);
+    }
+
+    /// Push robot `r`'s end-effector frame origin with `force` \[N\] (world axes) from the
+    /// period that starts at `from` \[s\] on (a step input inside one run).
+    pub fn schedule_external_force(&mut self, r: usize, force: Vector3<f64>, from: f64) {
         if let Some(p) = self.pushes.get_mut(r) {
-            *p = force;
+            *p = (force, from);
         }
     }
 
@@ -318,8 +325,10 @@ impl Scene {
             for r in &self.robots {
                 r.apply_torques(&mut self.world);
             }
-            for (i, f) in self.pushes.iter().enumerate() {
-                if *f != Vector3::zeros() {
+            // A push applies from the period whose start is within half a period of `from`.
+            let now = self.time + 0.5 * self.config.dt;
+            for (i, (f, from)) in self.pushes.iter().enumerate() {
+                if *f != Vector3::zeros() && now >= *from {
                     let p = self.ee_pose(i).translation.vector;
                     let body = self.robots[i].ee_body();
                     self.world.bodies[body].add_force_at_point(vec_glam(f), vec_glam(&p), true);

@@ -10,7 +10,7 @@ use crate::env::PenaltySurface;
 use crate::error::Result;
 use crate::law::LawController;
 use crate::robot::RobotOptions;
-use crate::runner::{run as run_sim, Observation, RunOptions};
+use crate::runner::{run as run_sim, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{
     ik_3dof, min_jerk, AdmittanceControl, AdmittanceFilter, Elbow, JointPid, JointPidGains,
@@ -27,6 +27,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
     paper: "S2 (Beyhan & Adar, 3-DOF C-IC against a wall)",
     summary: "PID+GC vs position-based C-IC pushing past a wall at x = 0.42 m; S2 reports 4.954 N vs 3.881 N (−21.66 %)",
     duration: 14.0,
+    variants: &[],
     run,
 };
 
@@ -214,7 +215,13 @@ fn c_ic(p: &Params, scene: &Scene, q0: &[f64], zeta: Option<f64>) -> Result<Admi
     )?)
 }
 
-fn one_run(p: &Params, o: &ScenarioOptions, zeta: Option<f64>, log: bool) -> Result<Outcome> {
+fn one_run(
+    p: &Params,
+    o: &ScenarioOptions,
+    zeta: Option<f64>,
+    id: &str,
+    primary: bool,
+) -> Result<Outcome> {
     let motion = Motion {
         p0: Vector3::from(p.start),
         p1: Vector3::from(p.end),
@@ -250,12 +257,17 @@ fn one_run(p: &Params, o: &ScenarioOptions, zeta: Option<f64>, log: bool) -> Res
         force.push(s.reading(surface).normal_force);
         z_err.push(x.translation.z - p_ref.z);
     };
-    let opts = o.run_options(SCENARIO.duration, if log { o.out.clone() } else { None });
+    let opts = o.run_options(SCENARIO.duration, o.run_log(id, primary));
     run_sim(&mut scene, &mut ctl, &opts, Some(&mut hook))?;
     let contact = force.iter().position(|f| *f > 0.05).unwrap_or(force.len());
     let z_drift = z_err[contact.min(z_err.len())..]
         .iter()
         .fold(0.0f64, |a, b| a.max(b.abs()));
+    o.record_run(
+        id,
+        json!({"controller": if zeta.is_some() { "c_ic" } else { "pid_gc" }, "zeta": zeta}),
+        json!({"peak_force_n": r6(max(&force)), "z_drift_after_contact_m": r6(z_drift)}),
+    );
     Ok(Outcome {
         peak_force: max(&force),
         z_drift,
@@ -278,41 +290,36 @@ fn push_run(p: &Params, o: &ScenarioOptions, zeta: f64) -> Result<f64> {
     let x_start = scene.ee_pose(0).translation.x;
     let mut peak: f64 = 0.0;
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
-        peak = peak.max(x_start - s.ee_pose(0).translation.x);
+        if s.time() > PUSH_AT {
+            peak = peak.max(x_start - s.ee_pose(0).translation.x);
+        }
     };
-    let opts = o.run_options(8.0, None);
-    // Apply the push from t = 1 s through the step hook of a first 1-s run, then continue.
-    run_sim(
-        &mut scene,
-        &mut ctl,
-        &RunOptions {
-            duration: 1.0,
-            ..opts.clone()
-        },
-        None,
-    )?;
-    scene.set_external_force(0, Vector3::new(-push, 0.0, 0.0));
-    run_sim(
-        &mut scene,
-        &mut ctl,
-        &RunOptions {
-            duration: 7.0,
-            ..opts
-        },
-        Some(&mut hook),
-    )?;
+    // One run: the push (logged in the ideal contact wrench) acts from t = 1 s.
+    scene.schedule_external_force(0, Vector3::new(-push, 0.0, 0.0), PUSH_AT);
+    let id = format!("push-zeta={zeta}");
+    let opts = o.run_options(8.0, o.run_log(&id, false));
+    run_sim(&mut scene, &mut ctl, &opts, Some(&mut hook))?;
     let expected = push / (omega * omega * mass);
-    Ok(100.0 * ((peak - expected) / expected).max(0.0))
+    let overshoot = 100.0 * ((peak - expected) / expected).max(0.0);
+    o.record_run(
+        &id,
+        json!({"zeta": zeta, "push_n": push, "push_at_s": PUSH_AT}),
+        json!({"peak_displacement_m": r6(peak), "expected_displacement_m": r6(expected), "overshoot_pct": r6(overshoot)}),
+    );
+    Ok(overshoot)
 }
+
+/// When the step force of the ζ runs starts \[s\].
+const PUSH_AT: f64 = 1.0;
 
 fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
     let log_pid = p.log_run == LogRun::Pid;
-    let pid = one_run(p, o, None, log_pid)?;
+    let pid = one_run(p, o, None, "pid_gc", log_pid)?;
     let zeta = p.zeta;
-    let cic = one_run(p, o, Some(zeta), !log_pid)?;
+    let cic = one_run(p, o, Some(zeta), "c_ic", !log_pid)?;
     let mut by_zeta = Vec::new();
     for &z in &p.zeta_sweep {
-        let wall = one_run(p, o, Some(z), false)?;
+        let wall = one_run(p, o, Some(z), &format!("wall-zeta={z}"), false)?;
         by_zeta.push(json!({"zeta": z, "overshoot_pct": r6(push_run(p, o, z)?), "peak_force_n": r6(wall.peak_force)}));
     }
     let reduction = 100.0 * (pid.peak_force - cic.peak_force) / pid.peak_force;

@@ -31,6 +31,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
     paper: "S4 (Roveda et al. 2019, adaptive force tracking on a compliant base)",
     summary: "iiwa 14 on a compliant base pushes a compliant environment; f_d steps to −15 N; adaptive law vs fixed offset",
     duration: 6.0,
+    variants: &[],
     run,
 };
 
@@ -217,6 +218,25 @@ struct RunSpec {
     law: Law,
 }
 
+impl RunSpec {
+    fn law_name(&self) -> &'static str {
+        if self.law == Law::Adaptive {
+            "adaptive"
+        } else {
+            "baseline"
+        }
+    }
+
+    /// `<base>-omega_f=<ω_f>-<law>[-alpha=<α>]`.
+    fn id(&self) -> String {
+        let mut id = format!("{}-omega_f={}-{}", self.base.name(), self.omega_f, self.law_name());
+        if self.law == Law::Adaptive {
+            id.push_str(&format!("-alpha={}", self.alpha));
+        }
+        id
+    }
+}
+
 struct RunResult {
     spec: RunSpec,
     overshoot_pct: f64,
@@ -273,7 +293,7 @@ fn one_run(
     o: &ScenarioOptions,
     cell: &Cell,
     spec: RunSpec,
-    log: bool,
+    log: Option<std::path::PathBuf>,
 ) -> Result<RunResult> {
     let (xml, s) = (cell.xml, &cell.start);
     let mut scene = Scene::new(SceneConfig {
@@ -380,7 +400,7 @@ fn one_run(
                 .map_or(0.0, |b| b.state.0.abs()),
         );
     };
-    let opts = o.run_options(SCENARIO.duration, if log { o.out.clone() } else { None });
+    let opts = o.run_options(SCENARIO.duration, log);
     run_sim(&mut scene, &mut ctl, &opts, Some(&mut hook))?;
     let fig = step_figures(&t, &f, t_step, force);
     let peak = f.iter().map(|x| x * force.signum()).fold(0.0, f64::max);
@@ -430,14 +450,15 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
     }
     let cell = Cell::new()?;
     let mut results = Vec::new();
-    // The MCAP log (--out) records the first run (first base, first ω_f, adaptive).
+    // `--out` records the first run (first base, first ω_f, adaptive); `--out-dir` every one.
     for (i, spec) in specs.iter().enumerate() {
-        results.push(one_run(p, o, &cell, *spec, i == 0)?);
+        let log = o.run_log(&spec.id(), i == 0);
+        results.push(one_run(p, o, &cell, *spec, log)?);
     }
     let runs: Vec<serde_json::Value> = results
         .iter()
         .map(|r| {
-            json!({
+            let row = json!({
                 "base": r.spec.base.name(),
                 "omega_f": r.spec.omega_f,
                 "alpha": if r.spec.law == Law::Adaptive { Some(r.spec.alpha) } else { None },
@@ -451,7 +472,9 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
                 "reference_bandwidth_hz": r6(r.spec.omega_f / (2.0 * core::f64::consts::PI)),
                 "apparent_mass_kg": r6(r.apparent_mass_kg),
                 "base_damping_nsm": r6(r.base_damping),
-            })
+            });
+            o.record_run(&r.spec.id(), json!({"base": r.spec.base.name(), "omega_f": r.spec.omega_f, "alpha": r.spec.alpha, "controller": r.spec.law_name()}), row.clone());
+            row
         })
         .collect();
     Ok(json!({

@@ -30,6 +30,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
     paper: "S3 (Caccavale et al., dual-arm six-DOF impedance)",
     summary: "two UR5 hold the S3 box against a compliant surface in the four configurations",
     duration: 12.0,
+    variants: &[],
     run,
 };
 
@@ -218,7 +219,7 @@ fn one_run(
     o: &ScenarioOptions,
     external: bool,
     internal: bool,
-    log: bool,
+    log: Option<std::path::PathBuf>,
 ) -> Result<Outcome> {
     let xml = crate::robots::urdf("ur5")?;
     let probe = Model::from_urdf_str(xml, Some("ee"))?;
@@ -368,7 +369,7 @@ fn one_run(
         m_int.push(d.internal.fixed_rows::<3>(3).norm());
         e_pos.push((plan_copy.at(s.time()).pose.translation.vector - g.translation.vector).norm());
     };
-    let opts = o.run_options(SCENARIO.duration, if log { o.out.clone() } else { None });
+    let opts = o.run_options(SCENARIO.duration, log);
     let report = run_sim(&mut scene, &mut cell, &opts, Some(&mut hook))?;
     // Ignore the first 0.5 s while the grasp settles.
     let settled = |v: &[f64]| max(&v[t.iter().position(|x| *x >= 0.5).unwrap_or(0)..]);
@@ -398,19 +399,23 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
         .collect();
     let mut configs = serde_json::Map::new();
     for (i, (name, ext, int)) in chosen.iter().enumerate() {
-        // The MCAP log (--out) records the last configuration run.
-        let out = one_run(p, o, *ext, *int, i + 1 == chosen.len())?;
-        configs.insert(
-            (*name).into(),
-            json!({
-                "external_force_peak_n": r6(out.external_force_peak),
-                "external_force_steady_n": r6(out.external_force_steady),
-                "external_moment_peak_nm": r6(out.external_moment_peak),
-                "internal_force_peak_n": r6(out.internal_force_peak),
-                "internal_moment_peak_nm": r6(out.internal_moment_peak),
-                "object_position_error_m": r6(out.position_error),
-            }),
+        // `--out` records the last configuration run; `--out-dir` every one.
+        let log = o.run_log(name, i + 1 == chosen.len());
+        let out = one_run(p, o, *ext, *int, log)?;
+        let metrics = json!({
+            "external_force_peak_n": r6(out.external_force_peak),
+            "external_force_steady_n": r6(out.external_force_steady),
+            "external_moment_peak_nm": r6(out.external_moment_peak),
+            "internal_force_peak_n": r6(out.internal_force_peak),
+            "internal_moment_peak_nm": r6(out.internal_moment_peak),
+            "object_position_error_m": r6(out.position_error),
+        });
+        o.record_run(
+            name,
+            json!({"external_impedance": ext, "internal_impedance": int}),
+            metrics.clone(),
         );
+        configs.insert((*name).into(), metrics);
     }
     let get = |c: &str, k: &str| configs.get(c).and_then(|v| v[k].as_f64());
     let cut = |a: Option<f64>, b: Option<f64>| match (a, b) {

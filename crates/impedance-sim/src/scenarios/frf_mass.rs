@@ -29,6 +29,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
     paper: "S4 §II-A (Roveda et al. 2019, impedance mass identification)",
     summary: "chirp 0–5.5 Hz on the impedance set-point along x; H1 FRF → f_N → M_r = K_r/(2πf_N)²",
     duration: 43.0,
+    variants: &[],
     run,
 };
 
@@ -127,7 +128,7 @@ fn identify(
     xml: &str,
     s: &IiwaAhead,
     k_r: f64,
-    log_run: bool,
+    log_path: Option<std::path::PathBuf>,
 ) -> Result<Identified> {
     let mut scene = Scene::new(SceneConfig {
         solver_iterations: 1,
@@ -197,7 +198,7 @@ fn identify(
     };
     let mut shaker = LawController::new(&scene, law, reference)?.with_log(log);
     let duration = o.duration.unwrap_or(chirp_time + REST);
-    let opts = o.run_options(duration, if log_run { o.out.clone() } else { None });
+    let opts = o.run_options(duration, log_path);
     run_sim(&mut scene, &mut shaker, &opts, None)?;
     drop(shaker);
     let (u, y): (Vec<f64>, Vec<f64>) = record.iter().copied().unzip();
@@ -231,9 +232,10 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
     let start = iiwa_ahead(&Model::from_urdf_str(xml, Some("ee"))?)?;
     let mut runs = Vec::new();
     for (i, k) in ks.iter().enumerate() {
-        // The MCAP log (--out) records the first stiffness.
-        let id = identify(p, o, xml, &start, *k, i == 0)?;
-        runs.push(json!({
+        // `--out` records the first stiffness; `--out-dir` every one.
+        let run_id = format!("k_r={k}");
+        let id = identify(p, o, xml, &start, *k, o.run_log(&run_id, i == 0))?;
+        let row = json!({
             "k_r": id.k_r,
             "f_n_hz": r6(id.f_n),
             "m_est_kg": r6(id.m_est),
@@ -244,7 +246,9 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
             "dc_gain": r6(id.dc_gain),
             "paper_f_n_hz": paper(*k).map(|x| x.0),
             "paper_m_kg": paper(*k).map(|x| x.1),
-        }));
+        });
+        o.record_run(&run_id, json!({"k_r": k}), row.clone());
+        runs.push(row);
     }
     Ok(json!({
         "scenario": SCENARIO.name,

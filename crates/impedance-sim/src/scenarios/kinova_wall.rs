@@ -27,6 +27,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
     summary:
         "Gen3 tip driven 5 cm into a 500 N/m skin 10 cm beyond home; S0 reports ≈ 1 cm and < 6 N",
     duration: 6.0,
+    variants: &[],
     run,
 };
 
@@ -248,38 +249,58 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
             )
         }
     };
-    let (mut t, mut force, mut depth) = (Vec::new(), Vec::new(), Vec::new());
+    // The wall's plane, for the depth of the tip from its pose (the tool sphere's far surface
+    // is the end-effector origin): independent of the contact law's own reading.
+    let (wall_point, wall_normal) = scene
+        .element::<crate::env::PenaltySurface>(surface)
+        .map(|w| (w.point(), w.normal()))
+        .ok_or_else(|| config("kinova-wall: the wall is missing"))?;
+    let (mut t, mut force, mut depth, mut depth_pose) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
         let c = s.reading(surface);
         t.push(s.time());
         force.push(c.normal_force);
         depth.push(c.penetration);
+        let tip = s.ee_pose(0).translation.vector;
+        depth_pose.push((-(tip - wall_point).dot(&wall_normal)).max(0.0));
     };
     let duration = o.duration.unwrap_or(SCENARIO.duration);
     let report = run_sim(
         &mut scene,
         controller.as_mut(),
-        &o.run_options(duration, o.out.clone()),
+        &o.run_options(duration, o.run_log(RUN_ID, true)),
         Some(&mut hook),
     )?;
     let from = (report.time - 0.5).max(0.0);
     let f_ss = mean_after(&t, &force, from);
     let d_ss = mean_after(&t, &depth, from);
+    let d_pose = mean_after(&t, &depth_pose, from);
+    // The force law checked with the depth from the tip's pose, not the law's own reading.
     let residual = if f_ss > 0.0 {
-        100.0 * (f_ss - p.wall_stiffness * d_ss).abs() / f_ss
+        100.0 * (f_ss - p.wall_stiffness * d_pose).abs() / f_ss
     } else {
         f64::NAN
     };
-    Ok(json!({
-        "scenario": SCENARIO.name,
-        "controller": p.controller,
+    let metrics = json!({
         "max_contact_force_n": r6(max(&force)),
         "steady_penetration_m": r6(d_ss),
+        "steady_penetration_from_pose_m": r6(d_pose),
         "steady_contact_force_n": r6(f_ss),
         "force_model_residual_pct": r6(residual),
         "max_penetration_m": r6(max(&depth)),
+    });
+    o.record_run(RUN_ID, json!({}), metrics.clone());
+    let mut out = json!({
+        "scenario": SCENARIO.name,
+        "controller": p.controller,
         "duration_s": report.time,
         "paper": {"max_contact_force_n": "< 6", "steady_penetration_m": "≈ 0.01"},
         "parameters": to_json(p),
-    }))
+    });
+    super::runs::merge(&mut out, metrics);
+    Ok(out)
 }
+
+/// The id of the scenario's one run.
+const RUN_ID: &str = "main";

@@ -14,11 +14,13 @@ mod frf_mass;
 pub mod kinova_wall;
 mod one_dof;
 pub mod params;
+pub mod runs;
 pub(crate) mod setup;
 pub mod signals;
 mod ur5_tracking;
 
 pub use params::{ParamDoc, ScenarioParams};
+pub use runs::{RunBook, RunEntry};
 
 use crate::error::{Result, SimError};
 use crate::runner::RunOptions;
@@ -38,6 +40,8 @@ pub trait Scenario: Sync {
     fn duration(&self) -> f64;
     /// Its parameters, defaults and help, generated from the parameter struct.
     fn params(&self) -> Vec<ParamDoc>;
+    /// Its named parameter sets (`--variant NAME`), e.g. closer to a paper's set-up.
+    fn variants(&self) -> &'static [Variant];
     /// Run with the `--set` overrides `sets`; returns the metrics object.
     ///
     /// # Errors
@@ -49,12 +53,24 @@ pub trait Scenario: Sync {
     ) -> Result<serde_json::Value>;
 }
 
+/// A named parameter set of a scenario: `--set` overrides applied before the user's own.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Variant {
+    /// Name (`--variant NAME`).
+    pub name: &'static str,
+    /// What it is for, in one line.
+    pub summary: &'static str,
+    /// Its overrides, as `--set key=value` would give them.
+    pub sets: &'static [(&'static str, &'static str)],
+}
+
 /// A scenario whose parameters are the struct `P`.
 pub(crate) struct Spec<P> {
     pub name: &'static str,
     pub paper: &'static str,
     pub summary: &'static str,
     pub duration: f64,
+    pub variants: &'static [Variant],
     pub run: fn(&P, &ScenarioOptions) -> Result<serde_json::Value>,
 }
 
@@ -74,12 +90,47 @@ impl<P: ScenarioParams> Scenario for Spec<P> {
     fn params(&self) -> Vec<ParamDoc> {
         params::describe::<P>()
     }
+    fn variants(&self) -> &'static [Variant] {
+        self.variants
+    }
     fn run(
         &self,
         sets: &[(String, String)],
         options: &ScenarioOptions,
     ) -> Result<serde_json::Value> {
-        let p = params::parse::<P>(sets)?;
+        let mut all: Vec<(String, String)> = Vec::new();
+        if let Some(name) = &options.variant {
+            let v = self.variants.iter().find(|v| v.name == name).ok_or_else(|| {
+                SimError::InvalidValue {
+                    key: "--variant".into(),
+                    value: name.clone(),
+                    reason: format!(
+                        "a variant of {} ({})",
+                        self.name,
+                        if self.variants.is_empty() {
+                            "it has none".to_string()
+                        } else {
+                            self.variants.iter().map(|v| v.name).collect::<Vec<_>>().join(", ")
+                        }
+                    ),
+                }
+            })?;
+            all.extend(v.sets.iter().map(|(k, x)| (k.to_string(), x.to_string())));
+        }
+        all.extend(sets.iter().cloned());
+        let p = params::parse::<P>(&all)?;
+        let runs = match (&options.out, &options.out_dir) {
+            (Some(_), Some(_)) => {
+                return Err(crate::error::config(
+                    "give one of `--out FILE.mcap` (the primary run) and `--out-dir DIR` (every run), not both",
+                ))
+            }
+            (_, Some(dir)) => {
+                runs::prepare_dir(dir)?;
+                Some(RunBook::default())
+            }
+            _ => None,
+        };
         // One stop flag for every run of the scenario, so a poll that fires in one run stops
         // the rest; an interrupted scenario is an error, not metrics of a partial run.
         let stop = options.stop.clone().unwrap_or_default();
@@ -87,22 +138,28 @@ impl<P: ScenarioParams> Scenario for Spec<P> {
         let options = ScenarioOptions {
             stop: Some(stop.clone()),
             health: Some(tally.clone()),
+            runs: runs.clone(),
             ..options.clone()
         };
-        let result = (self.run)(&p, &options);
-        if stop.load(std::sync::atomic::Ordering::SeqCst) {
-            return Err(SimError::Interrupted {
-                log: options.out.clone(),
-            });
+        let result = (self.run)(&p, &options).and_then(|mut metrics| {
+            if stop.load(std::sync::atomic::Ordering::SeqCst) {
+                return Err(SimError::Interrupted {
+                    log: options.out.clone().or_else(|| options.out_dir.clone()),
+                });
+            }
+            // Every scenario's metrics end with the health of all its runs and its warnings.
+            let health = tally.lock().map(|h| *h).unwrap_or_default();
+            if let Some(m) = metrics.as_object_mut() {
+                m.insert("variant".into(), serde_json::json!(options.variant));
+                m.insert("health".into(), health.to_json());
+                m.insert("warnings".into(), serde_json::json!(health.warnings()));
+            }
+            Ok(metrics)
+        });
+        if let (Some(dir), Some(book)) = (&options.out_dir, &runs) {
+            runs::write_manifest(dir, self.name, &params::to_json(&p), book, result.as_ref())?;
         }
-        // Every scenario's metrics end with the health of all its runs and its warnings.
-        let mut metrics = result?;
-        let health = tally.lock().map(|h| *h).unwrap_or_default();
-        if let Some(m) = metrics.as_object_mut() {
-            m.insert("health".into(), health.to_json());
-            m.insert("warnings".into(), serde_json::json!(health.warnings()));
-        }
-        Ok(metrics)
+        result
     }
 }
 
@@ -111,6 +168,13 @@ impl<P: ScenarioParams> Scenario for Spec<P> {
 pub struct ScenarioOptions {
     /// MCAP log of the scenario's primary run.
     pub out: Option<PathBuf>,
+    /// Folder for the logs of every run (`<run id>.mcap`) and `manifest.json` (see
+    /// [`runs`]); exclusive with `out`.
+    pub out_dir: Option<PathBuf>,
+    /// Where the runs are recorded for the manifest (set by the scenario runner).
+    pub runs: Option<RunBook>,
+    /// A named parameter set of the scenario ([`Scenario::variants`]) to start from.
+    pub variant: Option<String>,
     /// Override the duration of each run \[s\].
     pub duration: Option<f64>,
     /// Seed of the random sources (disturbances, noise).

@@ -7,7 +7,7 @@ use super::setup::{mean_after, r6};
 use super::{ScenarioOptions, Spec};
 use crate::error::Result;
 use crate::robot::RobotOptions;
-use crate::runner::{run as run_sim, FnController, Observation};
+use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{ControlLaw, OneDofImpedance, RandomDisturbance, RobotState};
 use impedance_core::Data;
@@ -21,6 +21,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
     paper: "S0 (1-DOF impedance example)",
     summary: "mass–spring–damper impedance with a random disturbance: sweeps of K_c and D_c",
     duration: 10.0,
+    variants: &[],
     run,
 };
 
@@ -100,7 +101,53 @@ struct Cell {
     seed: u64,
 }
 
-fn one_run(c: Cell, k: f64, d: f64, o: &ScenarioOptions, log: bool) -> Result<Outcome> {
+/// The law through its one interface plus the disturbance force on the same joint; both are
+/// logged on `/controller/one_dof` (`f_c_n`, `disturbance_n`, `x_d_m`).
+struct Pulled<'a> {
+    model: &'a impedance_core::Model,
+    data: Data,
+    law: OneDofImpedance,
+    disturbance: RandomDisturbance,
+    step: f64,
+    last: (f64, f64, f64),
+}
+
+impl Pulled<'_> {
+    fn x_d(&self, t: f64) -> f64 {
+        if t >= 0.5 {
+            self.step
+        } else {
+            0.0
+        }
+    }
+}
+
+impl Controller for Pulled<'_> {
+    fn name(&self) -> &str {
+        "one_dof"
+    }
+
+    fn control(&mut self, obs: &Observation, tau: &mut [Vec<f64>]) -> Result<()> {
+        let r = &obs.robots[0];
+        let state = RobotState::new(&r.q, &r.qd);
+        let x_d = self.x_d(obs.t);
+        let f_c = self
+            .law
+            .update(self.model, &mut self.data, &state, &x_d, obs.dt)?
+            .tau()[0];
+        let f_dist = self.disturbance.sample(obs.dt)?;
+        tau[0][0] = f_c + f_dist;
+        self.last = (f_c, f_dist, x_d);
+        Ok(())
+    }
+
+    fn log_fields(&self) -> Option<serde_json::Value> {
+        let (f_c, d, x_d) = self.last;
+        Some(json!({"f_c_n": f_c, "disturbance_n": d, "x_d_m": x_d}))
+    }
+}
+
+fn one_run(c: Cell, k: f64, d: f64, o: &ScenarioOptions, id: &str, primary: bool) -> Result<Outcome> {
     let Cell {
         mass,
         step,
@@ -115,18 +162,15 @@ fn one_run(c: Cell, k: f64, d: f64, o: &ScenarioOptions, log: bool) -> Result<Ou
     })?;
     scene.add_robot(&slider(mass), &RobotOptions::default())?;
     let model = scene.robots[0].model.clone();
-    let mut data = Data::new(&model);
-    let mut law = OneDofImpedance::new(k, d)?;
-    let mut disturbance = RandomDisturbance::new(seed, std, hold)?;
+    let mut ctl = Pulled {
+        model: &model,
+        data: Data::new(&model),
+        law: OneDofImpedance::new(k, d)?,
+        disturbance: RandomDisturbance::new(seed, std, hold)?,
+        step,
+        last: (0.0, 0.0, 0.0),
+    };
     let x_d = |t: f64| if t >= 0.5 { step } else { 0.0 };
-    // The law through its one interface, plus the disturbance force on the same joint.
-    let mut ctl = FnController(|obs: &Observation, tau: &mut [Vec<f64>]| {
-        let r = &obs.robots[0];
-        let state = RobotState::new(&r.q, &r.qd);
-        let f_c = law.update(&model, &mut data, &state, &x_d(obs.t), obs.dt)?;
-        tau[0][0] = f_c.tau()[0] + disturbance.sample(obs.dt)?;
-        Ok(())
-    });
     let (mut t, mut e) = (Vec::new(), Vec::new());
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
         let (mut q, mut qd) = ([0.0], [0.0]);
@@ -134,7 +178,7 @@ fn one_run(c: Cell, k: f64, d: f64, o: &ScenarioOptions, log: bool) -> Result<Ou
         t.push(s.time());
         e.push(x_d(s.time()) - q[0]);
     };
-    let opts = o.run_options(SCENARIO.duration, if log { o.out.clone() } else { None });
+    let opts = o.run_options(SCENARIO.duration, o.run_log(id, primary));
     run_sim(&mut scene, &mut ctl, &opts, Some(&mut hook))?;
     let rms = (e.iter().map(|x| x * x).sum::<f64>() / e.len().max(1) as f64).sqrt();
     // Vibration: spread of the error once the step has settled (t > 2 s).
@@ -146,6 +190,11 @@ fn one_run(c: Cell, k: f64, d: f64, o: &ScenarioOptions, log: bool) -> Result<Ou
         .map(|(_, x)| (x - mean) * (x - mean))
         .collect();
     let vibration = (late.iter().sum::<f64>() / late.len().max(1) as f64).sqrt();
+    o.record_run(
+        id,
+        json!({"k_c": k, "d_c": d}),
+        json!({"rms_error_m": r6(rms), "oscillation_amplitude_m": r6(vibration)}),
+    );
     Ok(Outcome {
         rms_error: rms,
         vibration,
@@ -166,12 +215,12 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
     let mut by_k = Vec::new();
     for (i, k) in p.k_c_sweep.iter().copied().enumerate() {
         // The same disturbance sequence in every run (same seed): only the gains change.
-        let out = one_run(cell, k, d_fixed, o, i == 0)?;
+        let out = one_run(cell, k, d_fixed, o, &format!("k_c_sweep-{k}"), i == 0)?;
         by_k.push(json!({"k_c": k, "rms_error_m": r6(out.rms_error)}));
     }
     let mut by_d = Vec::new();
     for &d in &p.d_c_sweep {
-        let out = one_run(cell, k_fixed, d, o, false)?;
+        let out = one_run(cell, k_fixed, d, o, &format!("d_c_sweep-{d}"), false)?;
         by_d.push(json!({"d_c": d, "oscillation_amplitude_m": r6(out.vibration)}));
     }
     let err: Vec<f64> = by_k

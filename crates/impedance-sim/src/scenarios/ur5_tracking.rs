@@ -24,6 +24,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
     paper: "S1 (Šumarac, Rodić & Jovanović, UR5 impedance control)",
     summary: "Hogan impedance over inverse dynamics: x/y tracking within 0.30–0.40 m, then f_d = 10 N on a surface normal to x",
     duration: 12.0,
+    variants: &[],
     run,
 };
 
@@ -253,8 +254,14 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
         law,
         move |obs: &Observation| Ok(reference.at(obs.t)),
     )?;
-    let (mut t, mut e_pos, mut e_rot, mut fx, mut fn_) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut t, mut e_pos, mut e_rot, mut fx, mut fn_, mut f_flange) = (
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+    );
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
         let r = &s.robots[0];
         let body = crate::convert::pose_na(s.world.bodies[r.ee_body()].position());
@@ -270,13 +277,14 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
             e_rot.push(d.pose.rotation.angle_to(&x.rotation));
         }
         fx.push(s.wrist_wrench(0).force.x);
+        f_flange.push(s.flange_wrench(0).force.x);
         fn_.push(s.reading(surface).normal_force);
     };
     let duration = o.duration.unwrap_or(SCENARIO.duration);
     let report = run_sim(
         &mut scene,
         &mut ctl,
-        &o.run_options(duration, o.out.clone()),
+        &o.run_options(duration, o.run_log(RUN_ID, true)),
         Some(&mut hook),
     )?;
     let free: Vec<usize> = (0..t.len()).filter(|&i| t[i] <= FREE_END).collect();
@@ -284,18 +292,27 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
     let max_o = free.iter().map(|&i| e_rot[i]).fold(0.0, f64::max);
     let times: Vec<f64> = (1..=fx.len()).map(|i| i as f64 * scene.config.dt).collect();
     let from = (report.time - 2.0).max(APPROACH_END);
-    Ok(json!({
-        "scenario": SCENARIO.name,
+    let metrics = json!({
         "max_tracking_error_m": r6(max_e),
         "max_tracking_error_pct": r6(100.0 * max_e / 0.10),
         "max_orientation_error_rad": r6(max_o),
         "steady_contact_force_n": r6(mean_after(&times, &fx, from)),
         "steady_contact_force_transducer_n": r6(mean_after(&times, &fn_, from)),
+        "steady_flange_force_n": r6(mean_after(&times, &f_flange, from)),
         "max_contact_force_n": r6(max(&fn_)),
+    });
+    o.record_run(RUN_ID, json!({}), metrics.clone());
+    let mut out = json!({
+        "scenario": SCENARIO.name,
         "paper": {"max_tracking_error_pct": "< 2", "steady_contact_force_n": "10 (inferred from eq. 1, not measured)"},
         "parameters": to_json(p),
-    }))
+    });
+    super::runs::merge(&mut out, metrics);
+    Ok(out)
 }
+
+/// The id of the scenario's one run.
+const RUN_ID: &str = "main";
 
 /// The reference at time `t` (rebuilt from the parameters for the metrics hook).
 fn ctl_reference(t: &f64, p: &Params) -> Option<HoganReference> {
