@@ -179,6 +179,7 @@ impl LoggedLaw for CooperativeImpedance {
             "h_internal": o.decomposition.internal.as_slice(),
             "object_reference": o.object_reference.pose.translation.vector.as_slice(),
             "object_desired": r.pose.translation.vector.as_slice(),
+            "object_desired_orientation": r.pose.rotation.coords.as_slice(),
         })
     }
 

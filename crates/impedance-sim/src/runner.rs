@@ -266,6 +266,9 @@ fn run_inner(
         .iter()
         .map(|r| (vec![0.0; r.nv()], vec![0.0; r.nv()]))
         .collect();
+    if let Some(l) = log.as_deref_mut() {
+        write_initial(l, scene, &names)?;
+    }
     for step in 0..n {
         if options
             .stop
@@ -417,6 +420,64 @@ fn suffix(k: usize, n: usize) -> String {
     } else {
         String::new()
     }
+}
+
+/// Log what the run starts from, stamped with its start time: the scene's elements
+/// (`/scene/elements`: each surface's plane, size and material) and every robot's state
+/// (`/joint_states`, nothing commanded yet, and `/ee/pose`).
+fn write_initial(log: &mut McapLog, scene: &Scene, names: &[Vec<String>]) -> Result<()> {
+    let t = scene.time();
+    for e in &scene.elements {
+        if let Some(mut d) = e.describe() {
+            if let Some(o) = d.as_object_mut() {
+                o.insert("t".into(), serde_json::json!(t));
+                o.insert("name".into(), serde_json::json!(e.name()));
+            }
+            log.write(
+                "/scene/elements",
+                "impedance.SceneElement",
+                SCENE_ELEMENT_SCHEMA,
+                t,
+                &d,
+            )?;
+        }
+    }
+    let nr = scene.robots.len();
+    for (k, r) in scene.robots.iter().enumerate() {
+        let sfx = suffix(k, nr);
+        let nv = r.nv();
+        let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
+        r.read_state(&scene.world, &mut q, &mut qd);
+        let zeros = vec![0.0; nv];
+        log.write(
+            &format!("/joint_states{sfx}"),
+            "impedance.JointStates",
+            JOINT_STATES_SCHEMA,
+            t,
+            &JointStates {
+                t,
+                name: &names[k],
+                q: &q,
+                qd: &qd,
+                tau_cmd: &zeros,
+                tau_applied: &zeros,
+            },
+        )?;
+        let ee = scene.ee_pose(k);
+        log.write(
+            &format!("/ee/pose{sfx}"),
+            "impedance.Pose",
+            POSE_SCHEMA,
+            t,
+            &PoseMsg {
+                t,
+                frame_id: "world".into(),
+                position: pos(&ee),
+                orientation: quat(&ee),
+            },
+        )?;
+    }
+    Ok(())
 }
 
 /// Log one period. `t_obs` is the time of the observation the controller computed from (the

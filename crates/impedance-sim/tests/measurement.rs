@@ -284,7 +284,15 @@ fn ee_target_is_stamped_with_the_time_of_the_observation_it_was_computed_from() 
         assert!((m.time - x).abs() < 1e-9 && (m.data["t"].as_f64().unwrap() - x).abs() < 1e-12);
     }
     assert_eq!(targets[0].time, 0.0);
-    // The state after the step is stamped with the end of the period.
-    let first_pose = log.messages.iter().find(|m| m.topic == "/ee/pose").unwrap();
-    assert!((first_pose.time - 1e-3).abs() < 1e-12);
+    // The initial state is stamped 0, the state after each step with the end of its period.
+    let poses: Vec<f64> = log
+        .messages
+        .iter()
+        .filter(|m| m.topic == "/ee/pose")
+        .map(|m| m.time)
+        .collect();
+    assert_eq!(poses.len(), 21);
+    for (i, t) in poses.iter().enumerate() {
+        assert!((t - i as f64 * 1e-3).abs() < 1e-12, "pose {i} at {t}");
+    }
 }

@@ -45,6 +45,12 @@ pub trait Element: Any + Send {
     /// End of a control period.
     fn end_period(&mut self, _world: &PhysicsWorld) {}
 
+    /// What it is, for the log's `/scene/elements` (a JSON object with `kind` and its
+    /// geometry and material), if it has a description.
+    fn describe(&self) -> Option<serde_json::Value> {
+        None
+    }
+
     /// The force transducer's reading of the last period, if it measures a contact.
     fn reading(&self) -> Option<&ContactReading> {
         None

@@ -393,6 +393,19 @@ impl Element for PenaltySurface {
         Some(self.wrench_on_body(body))
     }
 
+    fn describe(&self) -> Option<serde_json::Value> {
+        let (p, n) = (self.point(), self.normal);
+        Some(serde_json::json!({
+            "kind": "penalty_surface",
+            "point": [p.x, p.y, p.z],
+            "normal": [n.x, n.y, n.z],
+            "half_size": self.shape.as_cuboid().map(|c| c.half_extents.x),
+            "stiffness": self.stiffness,
+            "damping": self.damping,
+            "tangential_damping": self.tangential_damping,
+        }))
+    }
+
     fn collider_contacts(&self, out: &mut dyn FnMut(&ColliderContact)) {
         PenaltySurface::collider_contacts(self).for_each(out);
     }

@@ -107,6 +107,11 @@ pub struct BaseMsg {
 /// Schema of [`BaseMsg`].
 pub const BASE_SCHEMA: &str = r#"{"type":"object","title":"impedance.BaseState","properties":{"t":{"type":"number"},"x":{"type":"number"},"xd":{"type":"number"},"force":{"type":"number"}},"required":["t","x","xd","force"]}"#;
 
+/// Schema of `/scene/elements` (one message per element at the start of a run: `name`,
+/// `kind`, and its geometry and material, e.g. a surface's `point`, outward `normal` \[m\],
+/// `half_size` \[m\], `stiffness` \[N/m\], `damping` \[N·s/m\]).
+pub const SCENE_ELEMENT_SCHEMA: &str = r#"{"type":"object","title":"impedance.SceneElement","additionalProperties":true,"properties":{"t":{"type":"number"},"name":{"type":"string"},"kind":{"type":"string"}},"required":["t","name","kind"]}"#;
+
 /// Schema of `/controller/<name>` (free-form numbers and arrays).
 pub const CONTROLLER_SCHEMA: &str = r#"{"type":"object","title":"impedance.Controller","additionalProperties":true,"properties":{"t":{"type":"number"}}}"#;
 

@@ -5,7 +5,7 @@
 
 use super::params::{list, non_negative, positive, to_json, ScenarioParams};
 use super::setup::{max, r6};
-use super::{ScenarioOptions, Spec};
+use super::{ScenarioOptions, Spec, Variant};
 use crate::env::PenaltySurface;
 use crate::error::Result;
 use crate::law::LawController;
@@ -27,7 +27,18 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
     paper: "S2 (Beyhan & Adar, 3-DOF C-IC against a wall)",
     summary: "PID+GC vs position-based C-IC pushing past a wall at x = 0.42 m; S2 reports 4.954 N vs 3.881 N (−21.66 %)",
     duration: 14.0,
-    variants: &[],
+    variants: &[
+        Variant {
+            name: "s2-poles",
+            summary: "each joint's PID placed at S2's own closed-loop poles s = −0.23, −5.4, −16.5 (S2 eq. 23), on our model",
+            sets: &[("poles", "-0.23,-5.4,-16.5")],
+        },
+        Variant {
+            name: "s2-poles-no-integral",
+            summary: "S2's poles as in s2-poles, with the integral action held at zero (integral_limit = 0)",
+            sets: &[("poles", "-0.23,-5.4,-16.5"), ("integral_limit", "0")],
+        },
+    ],
     run,
 };
 

@@ -10,7 +10,7 @@
 use super::params::{list, non_negative, positive, to_json, ScenarioParams};
 use super::setup::{iiwa_ahead, r6, IiwaAhead};
 use super::signals::{step_bandwidth_hz, step_figures};
-use super::{ScenarioOptions, Spec};
+use super::{ScenarioOptions, Spec, Variant};
 use crate::env::{BaseLaw, BaseSpring, PenaltySurface};
 use crate::error::Result;
 use crate::law::LawController;
@@ -31,7 +31,17 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
     paper: "S4 (Roveda et al. 2019, adaptive force tracking on a compliant base)",
     summary: "iiwa 14 on a compliant base pushes a compliant environment; f_d steps to −15 N; adaptive law vs fixed offset",
     duration: 6.0,
-    variants: &[],
+    variants: &[Variant {
+        name: "s4-1khz",
+        summary: "S4's 1 kHz robot interface with a noisy, filtered wrist force sensor (0.1 N, 50 Hz: ours) and the largest α of our sweep that keeps the overshoot ≤ 1 % at ω_f = 3.14 and 6.28 (EXPERIMENTS.md)",
+        sets: &[
+            ("dt", "0.001"),
+            ("force_noise", "0.1"),
+            ("force_filter_hz", "50"),
+            ("alpha", "0.0005"),
+            ("alpha_gap", "0.00005"),
+        ],
+    }],
     run,
 };
 
@@ -105,6 +115,10 @@ pub struct Params {
     pub dt: f64,
     /// the adaptive law (eqs. 4–6) updates the set-point every this many periods; the inner impedance runs every period
     pub outer_every: u64,
+    /// standard deviation of the wrist force sensor's noise [N] (0: ideal)
+    pub force_noise: f64,
+    /// cut-off of the wrist force sensor's first-order low-pass [Hz] (0: none)
+    pub force_filter_hz: f64,
 }
 
 impl Default for Params {
@@ -134,6 +148,8 @@ impl Default for Params {
             t_step: 0.5,
             dt: 0.00025,
             outer_every: 1,
+            force_noise: 0.0,
+            force_filter_hz: 0.0,
         }
     }
 }
@@ -172,6 +188,8 @@ impl ScenarioParams for Params {
             ("gap", self.gap),
             ("env_damping", self.env_damping),
             ("t_step", self.t_step),
+            ("force_noise", self.force_noise),
+            ("force_filter_hz", self.force_filter_hz),
         ] {
             non_negative(k, x)?;
         }
@@ -301,6 +319,12 @@ fn one_run(
         dt: p.dt,
         ..SceneConfig::default()
     })?;
+    scene.set_sensors(crate::scene::SensorConfig {
+        force_noise: p.force_noise,
+        force_filter_hz: p.force_filter_hz,
+        seed: o.seed.unwrap_or(1),
+        ..crate::scene::SensorConfig::default()
+    });
     let m_b = p.base_mass;
     let mount = Mount::Prismatic {
         axis: Vector3::x(),

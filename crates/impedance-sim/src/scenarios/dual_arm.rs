@@ -207,6 +207,13 @@ struct Outcome {
     internal_force_peak: f64,
     internal_moment_peak: f64,
     position_error: f64,
+    /// Object orientation error ∠(R_d, R) over the last second, mean and largest \[rad\].
+    orientation_error: f64,
+    orientation_error_max: f64,
+    /// `|f_e|` of S3's `h_e = W h`, the arms' resultant force on the object (gravity
+    /// included): largest and over the last second \[N\].
+    h_e_force_peak: f64,
+    h_e_force_steady: f64,
 }
 
 fn gains(p: &Params) -> Result<JointPidGains> {
@@ -346,6 +353,7 @@ fn one_run(
         Vec::new(),
         Vec::new(),
     );
+    let (mut e_rot, mut h_e) = (Vec::new(), Vec::new());
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
         let g = s
             .grasp()
@@ -367,7 +375,10 @@ fn one_run(
         let d = decompose(&r[0], &r[1], &a.to_vector6(), &b.to_vector6());
         f_int.push(d.internal.fixed_rows::<3>(0).norm());
         m_int.push(d.internal.fixed_rows::<3>(3).norm());
-        e_pos.push((plan_copy.at(s.time()).pose.translation.vector - g.translation.vector).norm());
+        let desired = plan_copy.at(s.time()).pose;
+        e_pos.push((desired.translation.vector - g.translation.vector).norm());
+        e_rot.push(desired.rotation.angle_to(&g.rotation));
+        h_e.push(d.external.fixed_rows::<3>(0).norm());
     };
     let opts = o.run_options(SCENARIO.duration, log);
     let report = run_sim(&mut scene, &mut cell, &opts, Some(&mut hook))?;
@@ -381,6 +392,10 @@ fn one_run(
         internal_force_peak: settled(&f_int),
         internal_moment_peak: settled(&m_int),
         position_error: mean_after(&t, &e_pos, from),
+        orientation_error: mean_after(&t, &e_rot, from),
+        orientation_error_max: settled(&e_rot),
+        h_e_force_peak: settled(&h_e),
+        h_e_force_steady: mean_after(&t, &h_e, from),
     })
 }
 
@@ -409,6 +424,10 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
             "internal_force_peak_n": r6(out.internal_force_peak),
             "internal_moment_peak_nm": r6(out.internal_moment_peak),
             "object_position_error_m": r6(out.position_error),
+            "object_orientation_error_rad": r6(out.orientation_error),
+            "object_orientation_error_max_rad": r6(out.orientation_error_max),
+            "h_e_force_peak_n": r6(out.h_e_force_peak),
+            "h_e_force_steady_n": r6(out.h_e_force_steady),
         });
         o.record_run(
             name,

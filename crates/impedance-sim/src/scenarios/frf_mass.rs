@@ -6,7 +6,7 @@
 use super::params::{list, non_negative, positive, to_json, ScenarioParams};
 use super::setup::{iiwa_ahead, r6, IiwaAhead};
 use super::signals::{h1_estimate, low_frequency_gain, quadrature_frequency};
-use super::{ScenarioOptions, Spec};
+use super::{ScenarioOptions, Spec, Variant};
 use crate::error::{config, Result};
 use crate::law::LawController;
 use crate::robot::RobotOptions;
@@ -29,7 +29,11 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
     paper: "S4 §II-A (Roveda et al. 2019, impedance mass identification)",
     summary: "chirp 0–5.5 Hz on the impedance set-point along x; H1 FRF → f_N → M_r = K_r/(2πf_N)²",
     duration: 43.0,
-    variants: &[],
+    variants: &[Variant {
+        name: "kuka-hold",
+        summary: "the other axes held as a KUKA's Cartesian impedance would: 2500 N/m and 200 N·m/rad instead of 20000 and 1000",
+        sets: &[("k_hold", "2500"), ("k_rot", "200")],
+    }],
     run,
 };
 
