@@ -140,8 +140,14 @@ fn describe(io: &mut Io<'_>, s: &dyn Scenario) -> Result<(), Failure> {
     }
     for v in s.variants() {
         let sets: Vec<String> = v.sets.iter().map(|(k, x)| format!("{k}={x}")).collect();
-        writeln!(io.out, "  {}  {}\n      {}", v.name, v.summary, sets.join(" "))
-            .map_err(write_failed)?;
+        writeln!(
+            io.out,
+            "  {}  {}\n      {}",
+            v.name,
+            v.summary,
+            sets.join(" ")
+        )
+        .map_err(write_failed)?;
     }
     Ok(())
 }

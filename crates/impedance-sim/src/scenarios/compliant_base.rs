@@ -247,7 +247,12 @@ impl RunSpec {
 
     /// `<base>-omega_f=<ω_f>-<law>[-alpha=<α>]`.
     fn id(&self) -> String {
-        let mut id = format!("{}-omega_f={}-{}", self.base.name(), self.omega_f, self.law_name());
+        let mut id = format!(
+            "{}-omega_f={}-{}",
+            self.base.name(),
+            self.omega_f,
+            self.law_name()
+        );
         if self.law == Law::Adaptive {
             id.push_str(&format!("-alpha={}", self.alpha));
         }

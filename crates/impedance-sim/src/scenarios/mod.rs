@@ -100,8 +100,11 @@ impl<P: ScenarioParams> Scenario for Spec<P> {
     ) -> Result<serde_json::Value> {
         let mut all: Vec<(String, String)> = Vec::new();
         if let Some(name) = &options.variant {
-            let v = self.variants.iter().find(|v| v.name == name).ok_or_else(|| {
-                SimError::InvalidValue {
+            let v = self
+                .variants
+                .iter()
+                .find(|v| v.name == name)
+                .ok_or_else(|| SimError::InvalidValue {
                     key: "--variant".into(),
                     value: name.clone(),
                     reason: format!(
@@ -110,11 +113,14 @@ impl<P: ScenarioParams> Scenario for Spec<P> {
                         if self.variants.is_empty() {
                             "it has none".to_string()
                         } else {
-                            self.variants.iter().map(|v| v.name).collect::<Vec<_>>().join(", ")
+                            self.variants
+                                .iter()
+                                .map(|v| v.name)
+                                .collect::<Vec<_>>()
+                                .join(", ")
                         }
                     ),
-                }
-            })?;
+                })?;
             all.extend(v.sets.iter().map(|(k, x)| (k.to_string(), x.to_string())));
         }
         all.extend(sets.iter().cloned());

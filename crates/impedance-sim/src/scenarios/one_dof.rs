@@ -147,7 +147,14 @@ impl Controller for Pulled<'_> {
     }
 }
 
-fn one_run(c: Cell, k: f64, d: f64, o: &ScenarioOptions, id: &str, primary: bool) -> Result<Outcome> {
+fn one_run(
+    c: Cell,
+    k: f64,
+    d: f64,
+    o: &ScenarioOptions,
+    id: &str,
+    primary: bool,
+) -> Result<Outcome> {
     let Cell {
         mass,
         step,

@@ -1,0 +1,86 @@
+"""python/verify: every summary number of EXPERIMENTS.md recomputed from the logs alone, and
+the checks it makes can fail."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "python"))
+
+from verify import mcap_reader, summary  # noqa: E402
+
+
+def cli() -> str:
+    env = os.environ.get("IMPEDANCE_CLI")
+    path = Path(env) if env else REPO / "target" / "release" / "impedance"
+    if not path.exists():
+        pytest.skip("the Rust CLI is not built (cargo build --release -p impedance-sim); IMPEDANCE_CLI names it")
+    return str(path)
+
+
+def test_every_summary_number_recomputes_from_the_logs() -> None:
+    done = subprocess.run(
+        [sys.executable, "-m", "verify", "--cli", cli()],
+        cwd=REPO / "python",
+        capture_output=True,
+        text=True,
+        timeout=1800,
+    )
+    assert done.returncode == 0, done.stdout[-4000:] + done.stderr[-2000:]
+    assert "every summary row of EXPERIMENTS.md agrees with the logs" in done.stdout
+
+
+def _doc(tmp_path: Path, ours: str) -> Path:
+    doc = tmp_path / "E.md"
+    doc.write_text(
+        "# x\n\n## Summary\n\n| scenario | quantity | paper | ours | t |\n|---|---|---|---|---|\n"
+        f"| `kinova-wall` | peak contact force | < 6 N | {ours} | < 6 N |\n\n## next\n",
+        encoding="utf-8",
+    )
+    return doc
+
+
+def test_the_table_check_fails_on_a_wrong_number_and_passes_on_the_rounded_one(tmp_path: Path) -> None:
+    row = next(r for r in summary.ROWS if r.quantity == "peak contact force")
+    results = {"kinova-wall": {"max_contact_force_n": 5.1194}}
+    original = summary.ROWS
+    try:
+        summary.ROWS = [row]
+        assert summary.check(_doc(tmp_path, "5.12 N"), results) == []
+        wrong = summary.check(_doc(tmp_path, "5.15 N"), results)
+        assert len(wrong) == 1 and "5.15" in wrong[0]
+    finally:
+        summary.ROWS = original
+
+
+def test_the_table_check_reports_a_missing_row(tmp_path: Path) -> None:
+    doc = tmp_path / "E.md"
+    doc.write_text("## Summary\n\n| scenario | quantity | paper | ours |\n|---|---|---|---|\n", encoding="utf-8")
+    problems = summary.check(doc, {f: {} for f in summary.FOLDERS})
+    assert len(problems) == len(summary.ROWS) and all("no such row" in p for p in problems)
+
+
+def test_the_reader_refuses_a_torn_file_and_reads_a_whole_one(tmp_path: Path) -> None:
+    out = tmp_path / "k"
+    subprocess.run(
+        [cli(), "run", "kinova-wall", "--duration", "0.05", "--out-dir", str(out)],
+        check=True,
+        capture_output=True,
+    )
+    log = out / "main.mcap"
+    msgs = mcap_reader.read_messages(log, ["/ee/pose", "/ee/target"])
+    poses = [m for m in msgs if m.topic == "/ee/pose"]
+    targets = [m for m in msgs if m.topic == "/ee/target"]
+    # The initial state and one per period; targets at the observation instants.
+    assert len(poses) == 51 and len(targets) == 50
+    assert [m.ns for m in targets] == [m.ns for m in poses[:-1]]
+    torn = tmp_path / "torn.mcap"
+    torn.write_bytes(log.read_bytes()[: log.stat().st_size // 2])
+    with pytest.raises(mcap_reader.McapFormatError):
+        mcap_reader.read_messages(torn)
