@@ -54,6 +54,8 @@ def run_scenario(
     params: Sequence[Tuple[str, str]],
     *,
     out: Optional[_StrPath] = None,
+    out_dir: Optional[_StrPath] = None,
+    variant: Optional[str] = None,
     duration: Optional[float] = None,
     seed: Optional[int] = None,
 ) -> str: ...

@@ -73,10 +73,35 @@ class Result:
     """The outcome of :func:`run`: ``metrics`` (the same dict as ``impedance run NAME --json``)
     and ``log`` (the primary run's MCAP log as arrays, read on first access)."""
 
-    def __init__(self, metrics: Dict[str, Any], log_path: Optional[Path] = None, log: Optional[Log] = None) -> None:
+    def __init__(
+        self,
+        metrics: Dict[str, Any],
+        log_path: Optional[Path] = None,
+        log: Optional[Log] = None,
+        out_dir: Optional[Path] = None,
+    ) -> None:
         self.metrics: Dict[str, Any] = metrics
         self.log_path: Optional[Path] = log_path
+        self.out_dir: Optional[Path] = out_dir
         self._log: Optional[Log] = log
+
+    @property
+    def manifest(self) -> Dict[str, Any]:
+        """``out_dir/manifest.json``: ``runs`` (each ``id``, ``log``, ``parameters``,
+        ``metrics``), the scenario's ``parameters`` and ``metrics``."""
+        if self.out_dir is None:
+            raise ValueError("this result has no output folder (run with out_dir=...)")
+        with open(self.out_dir / "manifest.json", encoding="utf-8") as f:
+            data: Dict[str, Any] = json.load(f)
+        return data
+
+    def run_log(self, run_id: str) -> Log:
+        """The log of run ``run_id`` of the output folder (see :attr:`manifest`)."""
+        ids = [r["id"] for r in self.manifest["runs"]]
+        if run_id not in ids:
+            raise KeyError(f"no run {run_id!r}; runs: {', '.join(ids)}")
+        assert self.out_dir is not None
+        return read_log(self.out_dir / f"{run_id}.mcap")
 
     @property
     def log(self) -> Log:
@@ -111,6 +136,8 @@ def run(
     name: str,
     *,
     out: Optional[Union[str, os.PathLike[str]]] = None,
+    out_dir: Optional[Union[str, os.PathLike[str]]] = None,
+    variant: Optional[str] = None,
     duration: Optional[float] = None,
     seed: Optional[int] = None,
     log: bool = True,
@@ -119,12 +146,20 @@ def run(
     """Run one of the papers' scenarios (``impedance.scenarios()``) with parameter overrides.
 
     ``params`` are the scenario's parameters (``describe(name)["params"]``); lists become the
-    CLI's comma-separated values. ``out`` keeps the MCAP log there; otherwise, with ``log=True``,
-    it goes to a temporary file that lives as long as the result.
+    CLI's comma-separated values; ``variant`` starts from a named parameter set
+    (``describe(name)["variants"]``). ``out`` keeps the primary run's MCAP log there;
+    ``out_dir`` keeps every run's log and ``manifest.json`` in that folder
+    (:attr:`Result.manifest`, :meth:`Result.run_log`); otherwise, with ``log=True``, the
+    primary run's log goes to a temporary file that lives as long as the result.
     """
+    if out is not None and out_dir is not None:
+        raise ValueError("give one of out= (the primary run's log) and out_dir= (every run's), not both")
     tmpdir: Optional[str] = None
     path: Optional[Path]
-    if out is not None:
+    folder = Path(out_dir) if out_dir is not None else None
+    if folder is not None:
+        path = None
+    elif out is not None:
         path = Path(out)
     elif log:
         tmpdir = tempfile.mkdtemp(prefix="impedance-")
@@ -133,7 +168,15 @@ def run(
         path = None
     sets = [(k, _cli_value(v)) for k, v in params.items()]
     try:
-        text = _impedance.run_scenario(name, sets, out=None if path is None else os.fspath(path), duration=duration, seed=seed)
+        text = _impedance.run_scenario(
+            name,
+            sets,
+            out=None if path is None else os.fspath(path),
+            out_dir=None if folder is None else os.fspath(folder),
+            variant=variant,
+            duration=duration,
+            seed=seed,
+        )
     except DivergedError as e:
         # The diverged run's log is finalised and kept (also a temporary one): it shows why.
         e.log_path = path if path is not None and path.exists() else None
@@ -142,7 +185,7 @@ def run(
         if tmpdir is not None:
             shutil.rmtree(tmpdir, ignore_errors=True)
         raise
-    result = Result(json.loads(text), path)
+    result = Result(json.loads(text), path, out_dir=folder)
     for w in result.metrics.get("warnings", []):
         warnings.warn(f"{name}: {w}", RunHealthWarning, stacklevel=2)
     if tmpdir is not None:

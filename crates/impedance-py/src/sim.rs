@@ -47,6 +47,19 @@ pub fn describe(py: Python<'_>, name: &str) -> PyResult<Py<PyDict>> {
         params.append(x)?;
     }
     d.set_item("params", params)?;
+    let variants = PyList::empty(py);
+    for v in s.variants() {
+        let x = PyDict::new(py);
+        x.set_item("name", v.name)?;
+        x.set_item("summary", v.summary)?;
+        let sets = PyDict::new(py);
+        for (k, val) in v.sets {
+            sets.set_item(*k, *val)?;
+        }
+        x.set_item("params", sets)?;
+        variants.append(x)?;
+    }
+    d.set_item("variants", variants)?;
     Ok(d.unbind())
 }
 
@@ -75,14 +88,19 @@ pub fn cli(py: Python<'_>, argv: Vec<String>) -> PyResult<u8> {
 }
 
 /// Run scenario `name` with parameter overrides `params` (values as the CLI's `--set` takes
-/// them); returns the metrics as JSON text. The GIL is released while it runs.
+/// them), from its named parameter set `variant` if given; logs the primary run to `out` or
+/// every run to the folder `out_dir` (with `manifest.json`); returns the metrics as JSON text.
+/// The GIL is released while it runs.
 #[pyfunction]
-#[pyo3(signature = (name, params, *, out=None, duration=None, seed=None))]
+#[pyo3(signature = (name, params, *, out=None, out_dir=None, variant=None, duration=None, seed=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn run_scenario(
     py: Python<'_>,
     name: &str,
     params: Vec<(String, String)>,
     out: Option<PathBuf>,
+    out_dir: Option<PathBuf>,
+    variant: Option<String>,
     duration: Option<f64>,
     seed: Option<u64>,
 ) -> PyResult<String> {
@@ -94,6 +112,8 @@ pub fn run_scenario(
     let watch = Watch::default();
     let options = ScenarioOptions {
         out,
+        out_dir,
+        variant,
         duration,
         seed,
         poll: Some(watch.poll()),

@@ -177,7 +177,7 @@ fn the_plant_saturates_at_the_effort_limit_and_the_log_shows_both_torques() {
     let js = log
         .messages
         .iter()
-        .find(|m| m.topic == "/joint_states")
+        .find(|m| m.topic == "/joint_states" && m.time > 0.0)
         .unwrap();
     assert_eq!(js.data["tau_cmd"][0].as_f64(), Some(10.0 * limit));
     assert_eq!(js.data["tau_applied"][0].as_f64(), Some(limit));

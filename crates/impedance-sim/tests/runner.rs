@@ -66,7 +66,8 @@ fn the_log_reads_back_and_matches_the_metrics() {
     .unwrap();
     let msgs = read_messages(&path).unwrap();
     let count = |t: &str| msgs.iter().filter(|m| m.topic == t).count();
-    assert_eq!(count("/joint_states"), 2500);
+    // The initial state (t = 0) and one per period.
+    assert_eq!(count("/joint_states"), 2501);
     assert_eq!(count("/wrench/contact"), 2500);
     assert_eq!(count("/tf"), 250);
     assert_eq!(count("/diagnostics"), 1);
@@ -95,7 +96,7 @@ fn the_log_reads_back_and_matches_the_metrics() {
         .output()
     {
         Ok(out) if out.status.success() => {
-            assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "2500 2500 250");
+            assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "2501 2500 250");
         }
         _ => eprintln!(
             "skipping the Python mcap check: python3 with the `mcap` package is not available"

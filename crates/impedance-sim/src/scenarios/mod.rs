@@ -147,21 +147,24 @@ impl<P: ScenarioParams> Scenario for Spec<P> {
             runs: runs.clone(),
             ..options.clone()
         };
-        let result = (self.run)(&p, &options).and_then(|mut metrics| {
-            if stop.load(std::sync::atomic::Ordering::SeqCst) {
-                return Err(SimError::Interrupted {
-                    log: options.out.clone().or_else(|| options.out_dir.clone()),
-                });
-            }
-            // Every scenario's metrics end with the health of all its runs and its warnings.
-            let health = tally.lock().map(|h| *h).unwrap_or_default();
-            if let Some(m) = metrics.as_object_mut() {
-                m.insert("variant".into(), serde_json::json!(options.variant));
-                m.insert("health".into(), health.to_json());
-                m.insert("warnings".into(), serde_json::json!(health.warnings()));
-            }
-            Ok(metrics)
-        });
+        let result = (self.run)(&p, &options);
+        // A stopped scenario is an interruption, whatever its runs returned.
+        let result = if stop.load(std::sync::atomic::Ordering::SeqCst) {
+            Err(SimError::Interrupted {
+                log: options.out.clone().or_else(|| options.out_dir.clone()),
+            })
+        } else {
+            result.map(|mut metrics| {
+                // Every scenario's metrics end with the health of all its runs and its warnings.
+                let health = tally.lock().map(|h| *h).unwrap_or_default();
+                if let Some(m) = metrics.as_object_mut() {
+                    m.insert("variant".into(), serde_json::json!(options.variant));
+                    m.insert("health".into(), health.to_json());
+                    m.insert("warnings".into(), serde_json::json!(health.warnings()));
+                }
+                metrics
+            })
+        };
         if let (Some(dir), Some(book)) = (&options.out_dir, &runs) {
             runs::write_manifest(dir, self.name, &params::to_json(&p), book, result.as_ref())?;
         }
