@@ -1,0 +1,154 @@
+//! Every run of a scenario logged (`--out-dir`) with a manifest that matches the files and
+//! the metrics; named variants.
+
+use impedance_sim::log::read_messages;
+use impedance_sim::scenarios::{self, ScenarioOptions};
+use impedance_sim::SimError;
+use std::path::PathBuf;
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("impedance-runs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn manifest(dir: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn every_run_of_beyhan_wall_has_its_log_and_its_manifest_entry() {
+    let dir = tmp("beyhan");
+    let metrics = scenarios::run(
+        "beyhan-wall",
+        &[("zeta_sweep".into(), "0.7,2.2".into())],
+        &ScenarioOptions {
+            out_dir: Some(dir.clone()),
+            ..ScenarioOptions::default()
+        },
+    )
+    .unwrap();
+    let m = manifest(&dir);
+    let ids: Vec<&str> = m["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["id"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        ids,
+        [
+            "pid_gc",
+            "c_ic",
+            "wall-zeta=0.7",
+            "push-zeta=0.7",
+            "wall-zeta=2.2",
+            "push-zeta=2.2"
+        ]
+    );
+    for r in m["runs"].as_array().unwrap() {
+        let log = dir.join(r["log"].as_str().unwrap());
+        let msgs = read_messages(&log).unwrap();
+        assert!(msgs.iter().any(|x| x.topic == "/joint_states"), "{log:?}");
+        // A push run carries its push (−x on the tip, so the tool "exerts" +x): the ideal
+        // contact wrench reads it from the period that starts at t = 1 s.
+        if r["id"].as_str().unwrap().starts_with("push-") {
+            let pushed = msgs
+                .iter()
+                .filter(|x| x.topic == "/wrench/ideal_contact")
+                .find(|x| x.data["force"][0].as_f64().unwrap() > 0.4)
+                .unwrap();
+            assert!((pushed.time - 1.001).abs() < 1e-9, "{}", pushed.time);
+        }
+    }
+    // The manifest's numbers are the scenario's (serde_json's default parser may be one ulp
+    // off on unrounded numbers such as the health's fractions: those are compared apart).
+    let strip = |v: &serde_json::Value| {
+        let mut v = v.clone();
+        v.as_object_mut().unwrap().remove("health");
+        v
+    };
+    assert_eq!(strip(&m["metrics"]), strip(&metrics));
+    let f = |v: &serde_json::Value| v["health"]["saturated_fraction"].as_f64().unwrap();
+    assert!((f(&m["metrics"]) - f(&metrics)).abs() < 1e-15);
+    assert_eq!(
+        m["runs"][1]["metrics"]["peak_force_n"],
+        metrics["peak_force_cic_n"]
+    );
+    assert_eq!(
+        m["runs"][3]["metrics"]["overshoot_pct"],
+        metrics["overshoot_by_zeta"][0]["overshoot_pct"]
+    );
+    assert!(m["error"].is_null());
+}
+
+#[test]
+fn a_failing_scenario_still_leaves_a_manifest_with_its_error() {
+    let dir = tmp("diverged");
+    let e = scenarios::run(
+        "compliant-base",
+        &[
+            ("dt".into(), "0.02".into()),
+            ("bases".into(), "linear".into()),
+        ],
+        &ScenarioOptions {
+            out_dir: Some(dir.clone()),
+            ..ScenarioOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(e, SimError::Diverged { .. }), "{e}");
+    let m = manifest(&dir);
+    assert!(m["error"].as_str().unwrap().contains("diverged"), "{m}");
+    assert!(m["metrics"].is_null());
+}
+
+#[test]
+fn out_and_out_dir_together_are_refused() {
+    let e = scenarios::run(
+        "kinova-wall",
+        &[],
+        &ScenarioOptions {
+            out: Some(tmp("a.mcap")),
+            out_dir: Some(tmp("b")),
+            duration: Some(0.01),
+            ..ScenarioOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("not both"), "{e}");
+}
+
+#[test]
+fn a_variant_applies_its_parameters_and_the_user_overrides_win() {
+    let opts = |v: &str| ScenarioOptions {
+        variant: Some(v.into()),
+        duration: Some(0.05),
+        ..ScenarioOptions::default()
+    };
+    let m = scenarios::run("frf-mass", &[], &opts("kuka-hold"));
+    // A 0.05 s chirp identifies nothing (an error), so the parameters are read elsewhere.
+    assert!(m.is_err());
+    let m = scenarios::run("beyhan-wall", &[], &opts("s2-poles-no-integral")).unwrap();
+    assert_eq!(m["variant"], "s2-poles-no-integral");
+    assert_eq!(m["parameters"]["integral_limit"], 0.0);
+    assert_eq!(
+        m["parameters"]["poles"],
+        serde_json::json!([-0.23, -5.4, -16.5])
+    );
+    let m = scenarios::run(
+        "beyhan-wall",
+        &[("integral_limit".into(), "1".into())],
+        &opts("s2-poles-no-integral"),
+    )
+    .unwrap();
+    assert_eq!(m["parameters"]["integral_limit"], 1.0);
+    let e = scenarios::run("frf-mass", &[], &opts("nope")).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.contains("nope") && text.contains("kuka-hold"),
+        "{text}"
+    );
+    let e = scenarios::run("kinova-wall", &[], &opts("x")).unwrap_err();
+    assert!(e.to_string().contains("it has none"), "{e}");
+}
