@@ -774,7 +774,9 @@ double imp_sim_dt(const struct ImpSim *sim);
 double imp_sim_time(const struct ImpSim *sim);
 
 // The encoders (`q`, `qd`: `nv` numbers each) and the wrist wrench (world axes, at the end
-// effector; may be null), as the robot reports them before a control period.
+// effector; may be null), as the robot reports them before a control period. The wrench is
+// the simulator's ideal contact wrench (the contact forces it applied to the end effector,
+// summed), not a sensor model.
 //
 // # Safety
 // `sim` valid, `q` and `qd` `nv` writable numbers, `wrench` null or valid.

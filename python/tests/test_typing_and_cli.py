@@ -22,6 +22,9 @@ def test_mypy_strict() -> None:
     pytest.importorskip("mypy")
     r = subprocess.run([sys.executable, "-m", "mypy", "--strict", str(REPO / "python" / "impedance")], capture_output=True, text=True, cwd=REPO)
     assert r.returncode == 0, r.stdout + r.stderr
+    # The verifier, a package of its own beside it.
+    r = subprocess.run([sys.executable, "-m", "mypy", "--strict", "verify"], capture_output=True, text=True, cwd=REPO / "python")
+    assert r.returncode == 0, r.stdout + r.stderr
 
 
 def test_py_typed_is_installed() -> None:

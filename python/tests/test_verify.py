@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "python"))
+sys.path.append(str(REPO / "python"))
 
 from verify import mcap_reader, summary  # noqa: E402
 
@@ -84,3 +84,22 @@ def test_the_reader_refuses_a_torn_file_and_reads_a_whole_one(tmp_path: Path) ->
     torn.write_bytes(log.read_bytes()[: log.stat().st_size // 2])
     with pytest.raises(mcap_reader.McapFormatError):
         mcap_reader.read_messages(torn)
+
+
+def test_run_keeps_every_runs_log_and_the_manifest_from_python(tmp_path: Path) -> None:
+    import impedance as imp
+
+    r = imp.run("beyhan-wall", out_dir=tmp_path / "b", variant="s2-poles-no-integral", zeta_sweep=[0.7], duration=0.2)
+    assert r.out_dir == tmp_path / "b" and r.log_path is None
+    ids = [x["id"] for x in r.manifest["runs"]]
+    assert ids == ["pid_gc", "c_ic", "wall-zeta=0.7", "push-zeta=0.7"]
+    assert r.metrics["variant"] == "s2-poles-no-integral" and r.metrics["parameters"]["integral_limit"] == 0.0
+    assert len(r.run_log("c_ic")["/joint_states"]["log_time"]) == 201
+    with pytest.raises(KeyError):
+        r.run_log("nope")
+    variants = {v["name"]: v for v in imp.describe("beyhan-wall")["variants"]}
+    assert variants["s2-poles"]["params"] == {"poles": "-0.23,-5.4,-16.5"}
+    with pytest.raises(imp.ImpedanceError, match="kuka-hold"):
+        imp.run("frf-mass", variant="nope", log=False)
+    with pytest.raises(ValueError, match="not both"):
+        imp.run("kinova-wall", out=tmp_path / "a.mcap", out_dir=tmp_path / "c")

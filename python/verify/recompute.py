@@ -221,7 +221,10 @@ def internal_force(r1: np.ndarray, r2: np.ndarray, h: np.ndarray) -> np.ndarray:
 def dual_arm_run(folder: Folder, run_id: str) -> Quantities:
     """Contact force with the surface (largest, mean over the last second); the internal force
     of the two wrist wrenches after the grasp settles (t ≥ 0.5 s); S3's h_e = W h."""
+    # The noise-free wrist wrenches (the scenario's own definition): `_true` when the run had
+    # sensor noise or a filter, else the laws' input is already noise-free.
     names = ["/wrench/contact", "/object/pose"] + [f"/wrench/ideal_contact/arm{k}" for k in (0, 1)]
+    names += [f"/wrench/ideal_contact_true/arm{k}" for k in (0, 1)]
     names += [f"/ee/pose/arm{k}" for k in (0, 1)] + ["/controller/cooperative_impedance"]
     got = topics(folder, run_id, names)
     quat = {m.ns: np.array(m.data["orientation"]) for m in got["/object/pose"]}
@@ -237,7 +240,11 @@ def dual_arm_run(folder: Folder, run_id: str) -> Quantities:
     t, fc = series(got["/wrench/contact"], lambda d: float(np.linalg.norm(d["force"])))
     obj = {m.ns: np.array(m.data["position"]) for m in got["/object/pose"]}
     ee = [{m.ns: np.array(m.data["position"]) for m in got[f"/ee/pose/arm{k}"]} for k in (0, 1)]
-    wr = [{m.ns: np.array(m.data["force"] + m.data["torque"]) for m in got[f"/wrench/ideal_contact/arm{k}"]} for k in (0, 1)]
+    def wrist(k: int) -> List[Message]:
+        true = got[f"/wrench/ideal_contact_true/arm{k}"]
+        return true if true else got[f"/wrench/ideal_contact/arm{k}"]
+
+    wr = [{m.ns: np.array(m.data["force"] + m.data["torque"]) for m in wrist(k)} for k in (0, 1)]
     f_int, h_e, ts = [], [], []
     for ns in sorted(wr[0]):
         g = obj[ns]

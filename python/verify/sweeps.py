@@ -14,11 +14,11 @@ import json
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
-from typing import Any, Dict, List, Sequence
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 from .__main__ import find_cli
 
-POLES = [
+POLES: List[Tuple[str, str, Optional[str]]] = [
     ("ours (default)", "-8,-16,-24", None),
     ("S2's", "-0.23,-5.4,-16.5", None),
     ("S2's, no integral", "-0.23,-5.4,-16.5", "0"),
@@ -39,7 +39,7 @@ def metrics(cli: str, args: Sequence[str]) -> Dict[str, Any]:
 def s2_table(cli: str) -> List[str]:
     cells = [(name, poles, integral, wall) for name, poles, integral in POLES for wall in WALLS]
 
-    def one(c: tuple) -> Dict[str, Any]:
+    def one(c: Tuple[str, str, Optional[str], str]) -> Dict[str, Any]:
         name, poles, integral, wall = c
         args = ["beyhan-wall", "--set", f"poles={poles}", "--set", f"wall_stiffness={wall}", "--set", "zeta_sweep=11.2"]
         if integral is not None:

@@ -149,7 +149,8 @@ impl PyRealtimeLoop {
     }
 
     /// The last published state: `t` [s], `steps`, `q`, `qd`, `tau` `(nv,)`,
-    /// `tip_position` and `target_position` `(3,)`, `wrist` `(6,)`, `missed_deadlines`,
+    /// `tip_position` and `target_position` `(3,)`, `wrist` `(6,)` (the ideal contact
+    /// wrench the law read, base axes), `missed_deadlines`,
     /// `max_jitter_us`, `running`. Raises the loop's error (e.g. `DivergedError`) if one
     /// stopped it.
     fn telemetry<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

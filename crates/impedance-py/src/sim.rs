@@ -293,9 +293,13 @@ impl PySim {
         Ok(())
     }
 
-    /// The current state: `t`, `q`, `qd` `(nv,)`, `wrist` `(6,)` (wrench the end effector
-    /// exerts, world axes, about the end effector), `ee_pose` `(4, 4)`, `contacts` (per
-    /// surface: `force` (3,) on the surface, `penetration` [m], `in_contact`).
+    /// The current state: `t`, `q`, `qd` `(nv,)`, `wrist` `(6,)` (the ideal contact wrench
+    /// the laws read: the wrench the end effector exerts, summed from the contact forces the
+    /// simulator applied — not a measurement; world axes, about the end effector), `flange`
+    /// `(6,)` (the measuring wrist F/T sensor: the wrench across the last joint from the
+    /// end-effector body's Newton–Euler balance, with the last link's weight and inertia),
+    /// `ee_pose` `(4, 4)`, `contacts` (per surface: `force` (3,) on the surface,
+    /// `penetration` [m], `in_contact`).
     fn state<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let scene = self.scene_mut()?;
         let nv = scene.robots[0].nv();
@@ -306,6 +310,7 @@ impl PySim {
         d.set_item("q", crate::convert::out_vec(py, &q))?;
         d.set_item("qd", crate::convert::out_vec(py, &qd))?;
         d.set_item("wrist", out6(py, &scene.wrist_wrench(0).to_vector6()))?;
+        d.set_item("flange", out6(py, &scene.flange_wrench(0).to_vector6()))?;
         d.set_item("ee_pose", out_pose(py, &scene.ee_pose(0)))?;
         let contacts = PyList::empty(py);
         for s in scene.elements_of::<PenaltySurface>() {
@@ -334,7 +339,8 @@ impl PySim {
     /// `(nv,)`, an `AdaptiveForceTracking` with reference force `f_d` `(3,)`, a
     /// `NullspacePosture` towards its posture — for `steps` periods, in Rust, through the
     /// simulator's one law adapter. The law keeps its state afterwards. Returns `t` (steps,),
-    /// `q`, `qd`, `tau` (steps, nv), `wrist` (steps, 6), `ee_position` (steps, 3) and
+    /// `q`, `qd`, `tau` (steps, nv), `wrist` (steps, 6: the ideal contact wrench, as in
+    /// `state`), `ee_position` (steps, 3) and
     /// `contact_force` (steps, 3: the sum over surfaces), and the run's health as 0-d arrays:
     /// `saturated_fraction` (of the periods that commanded an effort limit) and
     /// `peak_effort_use` (largest `|τ|/τ_max`); `out` writes an MCAP log. `steps` is at most

@@ -128,7 +128,8 @@ pub struct Telemetry {
     pub tip: [f64; 3],
     /// The target the law tracks, position \[m\].
     pub target: [f64; 3],
-    /// Wrist wrench, linear first (base axes) [N, N·m].
+    /// The ideal contact wrench the law read ([`Scene::wrist_wrench`]), linear first (base
+    /// axes) [N, N·m].
     pub wrench: [f64; 6],
     /// Periods whose start missed the next deadline so far.
     pub missed_deadlines: u64,

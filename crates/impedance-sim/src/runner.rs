@@ -549,7 +549,7 @@ fn write_step(
             )?;
         }
         let p_e = pos(&ee);
-        for (topic, source, w) in [
+        let mut wrenches = vec![
             (
                 "/wrench/ideal_contact",
                 "ideal contact wrench",
@@ -560,7 +560,15 @@ fn write_step(
                 "flange F/T sensor",
                 scene.flange_wrench(k),
             ),
-        ] {
+        ];
+        if *scene.sensors() != crate::scene::SensorConfig::default() {
+            wrenches.push((
+                "/wrench/ideal_contact_true",
+                "ideal contact wrench, noise-free",
+                scene.wrist_wrench_true(k),
+            ));
+        }
+        for (topic, source, w) in wrenches {
             log.write(
                 &format!("{topic}{sfx}"),
                 "impedance.Wrench",

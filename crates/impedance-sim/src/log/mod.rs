@@ -1,10 +1,14 @@
 //! MCAP logging: JSON-encoded channels with JSON-Schema schemas, readable by Foxglove and by
 //! the Python `mcap` package.
 //!
-//! Topics (names are stable; see [`topics`]): `/joint_states` (one per robot, suffixed
-//! `/arm<k>` when there are several), `/ee/pose`, `/ee/target`, `/wrench/contact`,
-//! `/wrench/wrist`, `/base/state`, `/object/pose`, `/controller/<name>`, `/diagnostics`, and
-//! `/tf` with `foxglove.FrameTransforms` for every link so the 3D panel shows the arm.
+//! Topics (names are stable; see [`topics`]): `/scene/elements`, `/joint_states` (one per
+//! robot, suffixed `/arm<k>` when there are several), `/ee/pose`, `/ee/target`,
+//! `/wrench/ideal_contact` (the laws' wrist input), `/wrench/flange` (the measuring F/T
+//! sensor), `/wrench/contact`, `/contact/colliders`, `/base/state`, `/object/pose`,
+//! `/controller/<name>`, `/diagnostics`, and `/tf` with `foxglove.FrameTransforms` for every
+//! link. Which instant each samples (before or after the period's physics step) and its log
+//! time: the table in `docs/logs.md`. In short, `/ee/target` and `/controller/<name>` carry
+//! the observation time they were computed from, the state the time after the step.
 //!
 //! The file is chunked (uncompressed, 1 MiB chunks), written to a temporary file beside its
 //! path and renamed onto it when finalised, on every exit path: explicitly by
