@@ -16,6 +16,7 @@
 //! and returns). A killed run leaves `<name>.partial-<pid>-<n>`; [`read_log`] recovers every
 //! complete chunk of it and says how much it recovered.
 
+pub(crate) mod record;
 pub mod topics;
 mod writer;
 

@@ -2,8 +2,8 @@
 //! writes `DIR/<run id>.mcap` and `DIR/manifest.json` lists them: run id → log file → the
 //! run's own parameters → its metrics, then the scenario's parameters and metrics.
 //!
-//! A scenario names each of its runs ([`ScenarioOptions::run_log`]) and records what it
-//! measured in it ([`ScenarioOptions::record_run`]); [`write_manifest`] is called once by the
+//! A scenario names each of its runs (`ScenarioOptions::run_log`) and records what it
+//! measured in it (`ScenarioOptions::record_run`); the manifest is written once by the
 //! scenario runner, also when a run fails (the manifest then lists the runs that completed and
 //! the error), so a folder is never left without one.
 

@@ -1,0 +1,320 @@
+//! What the runner logs: the initial state of a run and each period's state, targets,
+//! wrenches, contacts and controller terms (the topics and their instants: `docs/logs.md`).
+
+use super::topics::*;
+use super::McapLog;
+use crate::convert::pose_na;
+use crate::error::Result;
+use crate::runner::Controller;
+use crate::scene::Scene;
+use nalgebra::Isometry3;
+
+fn quat(x: &Isometry3<f64>) -> [f64; 4] {
+    let q = x.rotation.coords;
+    [q.x, q.y, q.z, q.w]
+}
+
+fn pos(x: &Isometry3<f64>) -> [f64; 3] {
+    let p = x.translation.vector;
+    [p.x, p.y, p.z]
+}
+
+fn suffix(k: usize, n: usize) -> String {
+    if n > 1 {
+        format!("/arm{k}")
+    } else {
+        String::new()
+    }
+}
+
+/// Log what the run starts from, stamped with its start time: the scene's elements
+/// (`/scene/elements`: each surface's plane, size and material) and every robot's state
+/// (`/joint_states`, nothing commanded yet, and `/ee/pose`).
+pub(crate) fn write_initial(log: &mut McapLog, scene: &Scene, names: &[Vec<String>]) -> Result<()> {
+    let t = scene.time();
+    for e in &scene.elements {
+        if let Some(mut d) = e.describe() {
+            if let Some(o) = d.as_object_mut() {
+                o.insert("t".into(), serde_json::json!(t));
+                o.insert("name".into(), serde_json::json!(e.name()));
+            }
+            log.write(
+                "/scene/elements",
+                "impedance.SceneElement",
+                SCENE_ELEMENT_SCHEMA,
+                t,
+                &d,
+            )?;
+        }
+    }
+    let nr = scene.robots.len();
+    for (k, r) in scene.robots.iter().enumerate() {
+        let sfx = suffix(k, nr);
+        let nv = r.nv();
+        let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
+        r.read_state(&scene.world, &mut q, &mut qd);
+        let zeros = vec![0.0; nv];
+        log.write(
+            &format!("/joint_states{sfx}"),
+            "impedance.JointStates",
+            JOINT_STATES_SCHEMA,
+            t,
+            &JointStates {
+                t,
+                name: &names[k],
+                q: &q,
+                qd: &qd,
+                tau_cmd: &zeros,
+                tau_applied: &zeros,
+            },
+        )?;
+        let ee = scene.ee_pose(k);
+        log.write(
+            &format!("/ee/pose{sfx}"),
+            "impedance.Pose",
+            POSE_SCHEMA,
+            t,
+            &PoseMsg {
+                t,
+                frame_id: "world".into(),
+                position: pos(&ee),
+                orientation: quat(&ee),
+            },
+        )?;
+    }
+    Ok(())
+}
+
+/// Log one period. `t_obs` is the time of the observation the controller computed from (the
+/// start of the period): its target and internal terms are stamped with it, the state after
+/// the step with `scene.time()` (see the topic table in `crate::log`).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn write_step(
+    log: &mut McapLog,
+    scene: &Scene,
+    controller: &dyn Controller,
+    t_obs: f64,
+    names: &[Vec<String>],
+    tau: &[Vec<f64>],
+    tf: bool,
+) -> Result<()> {
+    let t = scene.time();
+    let nr = scene.robots.len();
+    let mut transforms = Vec::new();
+    for (k, r) in scene.robots.iter().enumerate() {
+        let sfx = suffix(k, nr);
+        let nv = r.nv();
+        let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
+        r.read_state(&scene.world, &mut q, &mut qd);
+        log.write(
+            &format!("/joint_states{sfx}"),
+            "impedance.JointStates",
+            JOINT_STATES_SCHEMA,
+            t,
+            &JointStates {
+                t,
+                name: &names[k],
+                q: &q,
+                qd: &qd,
+                tau_cmd: &tau[k],
+                tau_applied: r.torques(),
+            },
+        )?;
+        let body = pose_na(scene.world.bodies[r.ee_body()].position());
+        let x_body_ee = r
+            .model
+            .frame(r.ee)
+            .map(|f| f.placement())
+            .unwrap_or_else(|_| Isometry3::identity());
+        let ee = body * x_body_ee;
+        log.write(
+            &format!("/ee/pose{sfx}"),
+            "impedance.Pose",
+            POSE_SCHEMA,
+            t,
+            &PoseMsg {
+                t,
+                frame_id: "world".into(),
+                position: pos(&ee),
+                orientation: quat(&ee),
+            },
+        )?;
+        if let Some(target) = controller.target(k) {
+            log.write(
+                &format!("/ee/target{sfx}"),
+                "impedance.Pose",
+                POSE_SCHEMA,
+                t_obs,
+                &PoseMsg {
+                    t: t_obs,
+                    frame_id: "world".into(),
+                    position: pos(&target),
+                    orientation: quat(&target),
+                },
+            )?;
+        }
+        let p_e = pos(&ee);
+        let mut wrenches = vec![
+            (
+                "/wrench/ideal_contact",
+                "ideal contact wrench",
+                scene.wrist_wrench(k),
+            ),
+            (
+                "/wrench/flange",
+                "flange F/T sensor",
+                scene.flange_wrench(k),
+            ),
+        ];
+        if *scene.sensors() != crate::scene::SensorConfig::default() {
+            wrenches.push((
+                "/wrench/ideal_contact_true",
+                "ideal contact wrench, noise-free",
+                scene.wrist_wrench_true(k),
+            ));
+        }
+        for (topic, source, w) in wrenches {
+            log.write(
+                &format!("{topic}{sfx}"),
+                "impedance.Wrench",
+                WRENCH_SCHEMA,
+                t,
+                &WrenchMsg {
+                    t,
+                    source: format!("{source} {k}"),
+                    force: [w.force.x, w.force.y, w.force.z],
+                    torque: [w.torque.x, w.torque.y, w.torque.z],
+                    normal_force: 0.0,
+                    penetration: 0.0,
+                    point: p_e,
+                },
+            )?;
+        }
+        if let Some((x, xd)) = r.mount_state(&scene.world) {
+            let force = scene
+                .elements_of::<crate::env::BaseSpring>()
+                .find(|b| b.robot == k)
+                .map_or(0.0, |b| b.force);
+            log.write(
+                &format!("/base/state{sfx}"),
+                "impedance.BaseState",
+                BASE_SCHEMA,
+                t,
+                &BaseMsg { t, x, xd, force },
+            )?;
+        }
+        if tf {
+            let stamp = FoxgloveTime::from_secs(t);
+            for i in 0..nv {
+                let x = r.body_pose(&scene.world, i);
+                let name = format!(
+                    "{}{}",
+                    if nr > 1 {
+                        format!("arm{k}/")
+                    } else {
+                        String::new()
+                    },
+                    r.model.joints()[i].link_name()
+                );
+                transforms.push(FrameTransform {
+                    timestamp: stamp,
+                    parent_frame_id: "world".into(),
+                    child_frame_id: name,
+                    translation: FoxgloveVector3 {
+                        x: x.translation.x,
+                        y: x.translation.y,
+                        z: x.translation.z,
+                    },
+                    rotation: {
+                        let q = x.rotation.coords;
+                        FoxgloveQuaternion {
+                            x: q.x,
+                            y: q.y,
+                            z: q.z,
+                            w: q.w,
+                        }
+                    },
+                });
+            }
+        }
+    }
+    let contact = |source: &str, r: &crate::env::ContactReading| WrenchMsg {
+        t,
+        source: source.to_string(),
+        force: [r.force.x, r.force.y, r.force.z],
+        torque: [0.0; 3],
+        normal_force: r.normal_force,
+        penetration: r.penetration,
+        point: [r.point.x, r.point.y, r.point.z],
+    };
+    for e in &scene.elements {
+        if let Some(r) = e.reading() {
+            log.write(
+                "/wrench/contact",
+                "impedance.Wrench",
+                WRENCH_SCHEMA,
+                t,
+                &contact(e.name(), r),
+            )?;
+        }
+        let mut contacts = Vec::new();
+        e.collider_contacts(&mut |c| {
+            contacts.push(ColliderContactMsg {
+                collider: c.label.clone(),
+                force: [c.force.x, c.force.y, c.force.z],
+                point: [c.point.x, c.point.y, c.point.z],
+                penetration: c.penetration,
+            });
+        });
+        if !contacts.is_empty() {
+            log.write(
+                "/contact/colliders",
+                "impedance.ColliderContacts",
+                COLLIDER_CONTACTS_SCHEMA,
+                t,
+                &ColliderContacts {
+                    t,
+                    surface: e.name(),
+                    contacts,
+                },
+            )?;
+        }
+    }
+    if let Some(g) = scene.grasp() {
+        let x = g.pose(&scene.world);
+        log.write(
+            "/object/pose",
+            "impedance.Pose",
+            POSE_SCHEMA,
+            t,
+            &PoseMsg {
+                t,
+                frame_id: "world".into(),
+                position: pos(&x),
+                orientation: quat(&x),
+            },
+        )?;
+    }
+    if let Some(mut fields) = controller.log_fields() {
+        if let Some(o) = fields.as_object_mut() {
+            o.insert("t".into(), serde_json::json!(t_obs));
+        }
+        log.write(
+            &format!("/controller/{}", controller.name()),
+            "impedance.Controller",
+            CONTROLLER_SCHEMA,
+            t_obs,
+            &fields,
+        )?;
+    }
+    if tf && !transforms.is_empty() {
+        log.write(
+            "/tf",
+            "foxglove.FrameTransforms",
+            FRAME_TRANSFORMS_SCHEMA,
+            t,
+            &FrameTransforms { transforms },
+        )?;
+    }
+    Ok(())
+}
