@@ -23,7 +23,10 @@ def make(out: Path) -> None:
         obj = r.log["/object/pose"]
         axes[0].plot(contact["t"], np.linalg.norm(contact["force"], axis=1), label=c)
         axes[1].plot(ctl["t"], np.linalg.norm(ctl["h_internal"][:, :3], axis=1), label=c)
-        axes[2].plot(obj["t"], 1000 * np.linalg.norm(ctl["object_desired"] - obj["position"], axis=1), label=c)
+        # The desired pose is stamped with the observation it was computed for: pair by time.
+        _, i_ctl, i_obj = np.intersect1d(np.round(ctl["log_time"], 9), np.round(obj["log_time"], 9), return_indices=True)
+        error = ctl["object_desired"][i_ctl] - obj["position"][i_obj]
+        axes[2].plot(obj["t"][i_obj], 1000 * np.linalg.norm(error, axis=1), label=c)
     axes[0].set_ylabel("|external (contact) force| [N]")
     axes[0].set_yscale("symlog", linthresh=5.0)
     axes[1].set_ylabel("|internal force| [N]\n(controller's decomposition)")

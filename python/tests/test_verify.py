@@ -103,3 +103,22 @@ def test_run_keeps_every_runs_log_and_the_manifest_from_python(tmp_path: Path) -
         imp.run("frf-mass", variant="nope", log=False)
     with pytest.raises(ValueError, match="not both"):
         imp.run("kinova-wall", out=tmp_path / "a.mcap", out_dir=tmp_path / "c")
+
+
+def test_sim_state_has_the_measuring_flange_sensor_beside_the_ideal_contact_wrench() -> None:
+    import numpy as np
+
+    import impedance as imp
+
+    model = imp.Model.builtin("kinova_gen3")
+    q0 = np.radians([0.0, 15.0, 180.0, -130.0, 0.0, 55.0, 90.0])
+    sim = imp.Sim("kinova_gen3", q0=q0)
+    for _ in range(50):
+        s = sim.state()
+        sim.step(model.gravity(s["q"]))
+    s = sim.state()
+    assert s["flange"].shape == (6,) and s["wrist"].shape == (6,)
+    # Nothing touches the tool: no ideal contact wrench, but the sensor carries the last
+    # link's weight (upwards through the joint).
+    assert np.all(s["wrist"] == 0.0)
+    assert s["flange"][2] > 0.1 and abs(s["flange"][0]) < 1e-3 and abs(s["flange"][1]) < 1e-3
