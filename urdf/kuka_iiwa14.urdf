@@ -147,9 +147,11 @@
     <limit lower="-3.05432619099" upper="3.05432619099" effort="40" velocity="2.356194490192345"/>
     <dynamics armature="0.1" damping="0.5"/>
   </joint>
+  <!-- The probe tool: a 2 cm sphere seated on the flange face, its apex 4 cm beyond it
+       (frame `tip`), so that it and nothing else of the arm touches a surface ahead. -->
   <link name="ee">
     <collision>
-      <origin xyz="-0.02 0 0" rpy="0 0 0"/>
+      <origin xyz="0.02 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.02"/></geometry>
     </collision>
   </link>
@@ -157,6 +159,13 @@
     <parent link="link_7"/>
     <child link="ee"/>
     <origin xyz="0 0 0.045" rpy="0 -1.570796326794897 0"/>
+  </joint>
+  <link name="tip">
+  </link>
+  <joint name="tip_fixed" type="fixed">
+    <parent link="ee"/>
+    <child link="tip"/>
+    <origin xyz="0.04 0 0" rpy="0 0 0"/>
   </joint>
   <link name="ee_kuka">
   </link>

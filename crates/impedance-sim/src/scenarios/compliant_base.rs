@@ -38,8 +38,8 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
             ("dt", "0.001"),
             ("force_noise", "0.1"),
             ("force_filter_hz", "50"),
-            ("alpha", "0.0005"),
-            ("alpha_gap", "0.00005"),
+            ("alpha", "0.001"),
+            ("alpha_gap", "0.0001"),
         ],
     }],
     run,
@@ -302,7 +302,9 @@ struct Cell {
 impl Cell {
     fn new() -> Result<Self> {
         let xml = crate::robots::urdf("kuka_iiwa14")?;
-        let probe = Model::from_urdf_str(xml, Some("ee"))?;
+        // The controlled point is the probe's apex (`tip`, 4 cm beyond the flange): the probe
+        // sphere is the only part of the arm that reaches the environment.
+        let probe = Model::from_urdf_str(xml, Some("tip"))?;
         Ok(Cell {
             xml,
             start: iiwa_ahead(&probe)?,
@@ -341,6 +343,7 @@ fn one_run(
             base: s.base,
             q0: s.q0.to_vec(),
             mount,
+            ee_frame: Some("tip".into()),
             ..RobotOptions::default()
         },
     )?;
