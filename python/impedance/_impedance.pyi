@@ -390,6 +390,7 @@ class Sim:
         contact_frequency: float = 300.0,
         gravity: Optional[_ArrayLike] = None,
         urdf_damping: bool = False,
+        actuator_saturation: bool = True,
     ) -> Sim: ...
     @property
     def model(self) -> Model: ...

@@ -262,7 +262,8 @@ def test_sigint_during_frf_mass_is_an_interruption_not_a_configuration_error(tmp
 
 def test_a_diverged_run_keeps_its_log_and_says_where(tmp_path: Path) -> None:
     q0 = np.array([0.0, 0.26, 3.14, -2.27, 0.0, 0.96, 1.57])
-    sim = imp.Sim("kinova_gen3", q0=q0)
+    # Ideal actuators (no effort limit in the plant either): the damping term runs away.
+    sim = imp.Sim("kinova_gen3", q0=q0, actuator_saturation=False)
     m = sim.model
     wild = imp.CartesianImpedance(m, k_t=100.0, k_o=10.0, joint_damping=1e4, limits=imp.SafetyLimits(m, effort=np.inf))
     out = tmp_path / "diverged.mcap"

@@ -58,14 +58,15 @@ def test_log_arrays_match_the_metrics(tmp_path: Path) -> None:
     assert np.max(contact["normal_force"]) == pytest.approx(r.metrics["max_contact_force_n"], rel=1e-5)
     np.testing.assert_allclose(contact["log_time"], contact["t"])
     js = r.log["/joint_states"]
-    assert js["q"].shape == (2500, 7)
+    # The initial state at t = 0, then one per period.
+    assert js["q"].shape == (2501, 7) and js["log_time"][0] == 0.0
     again = imp.Result.from_mcap(out)
     np.testing.assert_array_equal(again.log["/joint_states"]["q"], js["q"])
     assert isinstance(r.log["/tf"]["transforms"], list)
     # A temporary log lives as long as its result.
     tmp = imp.run("kinova-wall", duration=0.2)
     assert tmp.log_path is not None and tmp.log_path.exists()
-    assert tmp.log["/joint_states"]["q"].shape == (200, 7)
+    assert tmp.log["/joint_states"]["q"].shape == (201, 7)
     assert imp.run("kinova-wall", duration=0.2, log=False).log_path is None
 
 
@@ -106,9 +107,10 @@ def test_python_and_rust_stepped_loops_agree_bitwise() -> None:
 
 
 def test_divergence_and_bad_sim_input() -> None:
-    sim = imp.Sim("kinova_gen3", q0=Q_HOME_GEN3)
+    sim = imp.Sim("kinova_gen3", q0=Q_HOME_GEN3, actuator_saturation=False)
     m = sim.model
-    # Explicit joint damping far above 2 M/dt, no effort limit: the loop must blow up.
+    # Explicit joint damping far above 2 M/dt, no effort limit in the law nor in the plant
+    # (ideal actuators): the loop must blow up.
     wild = imp.CartesianImpedance(m, k_t=100.0, k_o=10.0, joint_damping=1e4, limits=imp.SafetyLimits(m, effort=np.inf))
     with pytest.raises(imp.DivergedError, match="diverged"):
         sim.run(wild, 2000, target=m.forward_kinematics(Q_HOME_GEN3))

@@ -147,7 +147,9 @@ pub fn read_log(py: Python<'_>, path: PathBuf) -> PyResult<LogRead> {
 pub const MAX_RECORDED_STEPS: usize = 10_000_000;
 
 /// A simulated robot for custom loops: Rapier multibody built from our URDF (or `urdf` text),
-/// torque-driven, with penalty surfaces to touch. `dt` [s] is the control period.
+/// torque-driven, with penalty surfaces to touch. `dt` [s] is the control period. The
+/// actuators deliver at most the URDF effort limits (`actuator_saturation=False`: any finite
+/// torque).
 #[pyclass(name = "Sim", module = "impedance._impedance", unsendable)]
 pub struct PySim {
     /// `None` once given to a `RealtimeLoop`.
@@ -181,7 +183,7 @@ fn given_away() -> PyErr {
 #[pymethods]
 impl PySim {
     #[new]
-    #[pyo3(signature = (robot=None, *, urdf=None, q0=None, base=None, dt=0.001, substeps=1, solver_iterations=4, contact_frequency=300.0, gravity=None, urdf_damping=false))]
+    #[pyo3(signature = (robot=None, *, urdf=None, q0=None, base=None, dt=0.001, substeps=1, solver_iterations=4, contact_frequency=300.0, gravity=None, urdf_damping=false, actuator_saturation=true))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         robot: Option<&str>,
@@ -194,6 +196,7 @@ impl PySim {
         contact_frequency: f64,
         gravity: Option<&Bound<'_, PyAny>>,
         urdf_damping: bool,
+        actuator_saturation: bool,
     ) -> PyResult<Self> {
         let xml = match (robot, urdf) {
             (Some(name), None) => impedance_sim::robots::urdf(name).py()?.to_string(),
@@ -232,6 +235,7 @@ impl PySim {
                     q0,
                     base,
                     urdf_damping,
+                    actuator_saturation,
                     ..RobotOptions::default()
                 },
             )
