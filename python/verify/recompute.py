@@ -204,12 +204,19 @@ def _skew(r: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
 
 
+def grasp_matrix(r1: np.ndarray, r2: np.ndarray) -> np.ndarray:
+    """S3's W (eq. 3): h_e = W [h₁; h₂], the arms' resultant wrench on the object."""
+    eye, zero = np.eye(3), np.zeros((3, 3))
+    out: np.ndarray = np.block([[eye, zero, eye, zero], [_skew(r1), eye, _skew(r2), eye]])
+    return out
+
+
 def internal_force(r1: np.ndarray, r2: np.ndarray, h: np.ndarray) -> np.ndarray:
     """S3's internal wrench coordinates ``V†(I − W†W) h`` (eqs. 3–6) for the two end-effector
     wrenches ``h`` (12, world, moments about each end effector), with the load-sharing right
     inverse W† and the "equal and opposite about the object point" null-space basis V."""
     eye, zero = np.eye(3), np.zeros((3, 3))
-    w = np.block([[eye, zero, eye, zero], [_skew(r1), eye, _skew(r2), eye]])
+    w = grasp_matrix(r1, r2)
     w_inv = 0.5 * np.block([[eye, zero], [-_skew(r1), eye], [eye, zero], [-_skew(r2), eye]])
     v = np.block([[eye, zero], [zero, eye], [-eye, zero], [_skew(r2) - _skew(r1), -eye]])
     proj = np.eye(12) - w_inv @ w
@@ -251,9 +258,7 @@ def dual_arm_run(folder: Folder, run_id: str) -> Quantities:
         r1, r2 = ee[0][ns] - g, ee[1][ns] - g
         h = np.concatenate([wr[0][ns], wr[1][ns]])
         f_int.append(float(np.linalg.norm(internal_force(r1, r2, h)[:3])))
-        eye, zero = np.eye(3), np.zeros((3, 3))
-        w = np.block([[eye, zero, eye, zero], [_skew(r1), eye, _skew(r2), eye]])
-        h_e.append(float(np.linalg.norm((w @ h)[:3])))
+        h_e.append(float(np.linalg.norm((grasp_matrix(r1, r2) @ h)[:3])))
         ts.append(ns * 1e-9)
     tt, fi, he = np.array(ts), np.array(f_int), np.array(h_e)
     t_end = t[-1]

@@ -43,10 +43,14 @@ fn last_inertia(robot: &SimRobot) -> impedance_core::model::Inertia {
 /// The motion of robot `robot`'s end-effector body now.
 pub(crate) fn motion(robot: &SimRobot, world: &PhysicsWorld) -> BodyMotion {
     let (_, c) = ee_body(robot, world);
-    let body = &world.bodies[robot.ee_body()];
+    motion_of(robot, world, &c)
+}
+
+/// The motion of the end-effector body whose centre of mass is at `c` (world).
+fn motion_of(robot: &SimRobot, world: &PhysicsWorld, c: &Vector3<f64>) -> BodyMotion {
     BodyMotion {
-        v_c: SimRobot::point_velocity(world, robot.ee_body(), &c),
-        omega: crate::convert::vec_na(body.angvel()),
+        v_c: SimRobot::point_velocity(world, robot.ee_body(), c),
+        omega: crate::convert::vec_na(world.bodies[robot.ee_body()].angvel()),
     }
 }
 
@@ -67,8 +71,8 @@ pub(crate) fn cut_wrench(
     dt: f64,
 ) -> Wrench {
     let inertia = last_inertia(robot);
-    let now = motion(robot, world);
     let (x, c) = ee_body(robot, world);
+    let now = motion_of(robot, world, &c);
     let r = x.rotation.to_rotation_matrix();
     let i_world = r * inertia.rotational * r.transpose();
     let a_c = (now.v_c - before.v_c) / dt;

@@ -3,7 +3,6 @@
 
 use super::topics::*;
 use super::McapLog;
-use crate::convert::pose_na;
 use crate::error::Result;
 use crate::runner::Controller;
 use crate::scene::Scene;
@@ -25,6 +24,52 @@ fn suffix(k: usize, n: usize) -> String {
     } else {
         String::new()
     }
+}
+
+/// `/joint_states` and `/ee/pose` of robot `k` at `t`; returns the end-effector pose.
+#[allow(clippy::too_many_arguments)]
+fn write_robot_state(
+    log: &mut McapLog,
+    scene: &Scene,
+    k: usize,
+    sfx: &str,
+    t: f64,
+    names: &[String],
+    tau_cmd: &[f64],
+    tau_applied: &[f64],
+) -> Result<Isometry3<f64>> {
+    let r = &scene.robots[k];
+    let nv = r.nv();
+    let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
+    r.read_state(&scene.world, &mut q, &mut qd);
+    log.write(
+        &format!("/joint_states{sfx}"),
+        "impedance.JointStates",
+        JOINT_STATES_SCHEMA,
+        t,
+        &JointStates {
+            t,
+            name: names,
+            q: &q,
+            qd: &qd,
+            tau_cmd,
+            tau_applied,
+        },
+    )?;
+    let ee = scene.ee_pose(k);
+    log.write(
+        &format!("/ee/pose{sfx}"),
+        "impedance.Pose",
+        POSE_SCHEMA,
+        t,
+        &PoseMsg {
+            t,
+            frame_id: "world".into(),
+            position: pos(&ee),
+            orientation: quat(&ee),
+        },
+    )?;
+    Ok(ee)
 }
 
 /// Log what the run starts from, stamped with its start time: the scene's elements
@@ -49,38 +94,8 @@ pub(crate) fn write_initial(log: &mut McapLog, scene: &Scene, names: &[Vec<Strin
     }
     let nr = scene.robots.len();
     for (k, r) in scene.robots.iter().enumerate() {
-        let sfx = suffix(k, nr);
-        let nv = r.nv();
-        let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
-        r.read_state(&scene.world, &mut q, &mut qd);
-        let zeros = vec![0.0; nv];
-        log.write(
-            &format!("/joint_states{sfx}"),
-            "impedance.JointStates",
-            JOINT_STATES_SCHEMA,
-            t,
-            &JointStates {
-                t,
-                name: &names[k],
-                q: &q,
-                qd: &qd,
-                tau_cmd: &zeros,
-                tau_applied: &zeros,
-            },
-        )?;
-        let ee = scene.ee_pose(k);
-        log.write(
-            &format!("/ee/pose{sfx}"),
-            "impedance.Pose",
-            POSE_SCHEMA,
-            t,
-            &PoseMsg {
-                t,
-                frame_id: "world".into(),
-                position: pos(&ee),
-                orientation: quat(&ee),
-            },
-        )?;
+        let zeros = vec![0.0; r.nv()];
+        write_robot_state(log, scene, k, &suffix(k, nr), t, &names[k], &zeros, &zeros)?;
     }
     Ok(())
 }
@@ -104,41 +119,7 @@ pub(crate) fn write_step(
     for (k, r) in scene.robots.iter().enumerate() {
         let sfx = suffix(k, nr);
         let nv = r.nv();
-        let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
-        r.read_state(&scene.world, &mut q, &mut qd);
-        log.write(
-            &format!("/joint_states{sfx}"),
-            "impedance.JointStates",
-            JOINT_STATES_SCHEMA,
-            t,
-            &JointStates {
-                t,
-                name: &names[k],
-                q: &q,
-                qd: &qd,
-                tau_cmd: &tau[k],
-                tau_applied: r.torques(),
-            },
-        )?;
-        let body = pose_na(scene.world.bodies[r.ee_body()].position());
-        let x_body_ee = r
-            .model
-            .frame(r.ee)
-            .map(|f| f.placement())
-            .unwrap_or_else(|_| Isometry3::identity());
-        let ee = body * x_body_ee;
-        log.write(
-            &format!("/ee/pose{sfx}"),
-            "impedance.Pose",
-            POSE_SCHEMA,
-            t,
-            &PoseMsg {
-                t,
-                frame_id: "world".into(),
-                position: pos(&ee),
-                orientation: quat(&ee),
-            },
-        )?;
+        let ee = write_robot_state(log, scene, k, &sfx, t, &names[k], &tau[k], r.torques())?;
         if let Some(target) = controller.target(k) {
             log.write(
                 &format!("/ee/target{sfx}"),
