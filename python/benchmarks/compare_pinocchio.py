@@ -19,7 +19,7 @@ from typing import Callable, Dict, List
 
 import numpy as np
 
-import impedance as imp
+import impedance_control as imp
 
 REPO = Path(__file__).resolve().parents[2]
 

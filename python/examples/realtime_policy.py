@@ -1,5 +1,5 @@
 """A Python "policy" at 20 Hz steering paper S0's target while a Rust thread runs the law and
-the simulator at 1 kHz (impedance.RealtimeLoop), and what Python's own load does to the loop.
+the simulator at 1 kHz (impedance_control.RealtimeLoop), and what Python's own load does to the loop.
 
 The loop is run twice for the same time: once with Python idle between policy ticks, once
 with the policy allocating heavily (lists, dicts, numpy arrays, garbage collections). It
@@ -18,7 +18,7 @@ import time
 
 import numpy as np
 
-import impedance
+import impedance_control
 
 
 def busy_allocating(until: float) -> int:
@@ -37,7 +37,7 @@ def run(seconds: float, rate: float, load: bool) -> dict:
     """One session of `seconds` with the policy at `rate` Hz; the loop's statistics."""
     errors = []
     made = 0
-    with impedance.RealtimeLoop(paced=True) as loop:
+    with impedance_control.RealtimeLoop(paced=True) as loop:
         home = loop.home
         start = time.perf_counter()
         tick = 0

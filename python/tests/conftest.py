@@ -8,7 +8,7 @@ from typing import Iterator
 import numpy as np
 import pytest
 
-import impedance as imp
+import impedance_control as imp
 
 REPO = Path(__file__).resolve().parents[2]
 URDF_DIR = REPO / "urdf"

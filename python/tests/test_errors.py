@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import impedance as imp
+import impedance_control as imp
 
 from conftest import Q_HOME_GEN3
 

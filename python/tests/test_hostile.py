@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import impedance as imp
+import impedance_control as imp
 
 JOINT = (
     '<link name="l{i}"><inertial><origin xyz="0 0 0.1" rpy="0 0 0"/><mass value="{m}"/>'
@@ -121,7 +121,7 @@ def test_overflowing_inputs_raise_instead_of_returning_nan() -> None:
 
 
 CHILD_RUN = """
-import sys, time, impedance as imp
+import sys, time, impedance_control as imp
 print("start", flush=True)
 t0 = time.monotonic()
 try:
@@ -301,7 +301,7 @@ def test_python_m_impedance_exits_130_on_ctrl_c() -> None:
     import sys
     import time
 
-    p = subprocess.Popen([sys.executable, "-m", "impedance", "run", "kinova-wall", "--duration", "100000"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen([sys.executable, "-m", "impedance_control", "run", "kinova-wall", "--duration", "100000"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(3.0)  # past the interpreter's start and imports, into the run
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=30)

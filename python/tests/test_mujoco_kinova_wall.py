@@ -22,7 +22,7 @@ from typing import Tuple
 import numpy as np
 import pytest
 
-import impedance as imp
+import impedance_control as imp
 
 mujoco = pytest.importorskip("mujoco", reason="MuJoCo is not installed (pip install mujoco)")
 

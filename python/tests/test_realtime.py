@@ -1,4 +1,4 @@
-"""impedance.RealtimeLoop: law + simulator in a Rust thread while Python steers it."""
+"""impedance_control.RealtimeLoop: law + simulator in a Rust thread while Python steers it."""
 
 from __future__ import annotations
 
@@ -10,12 +10,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import impedance
+import impedance_control
 
 WALL_TIMEOUT = 60.0  # [s] only guards against a hang; nothing here asserts a speed
 
 
-def wait_for_sim_time(loop: impedance.RealtimeLoop, t: float) -> dict:
+def wait_for_sim_time(loop: impedance_control.RealtimeLoop, t: float) -> dict:
     """Poll telemetry until the simulated time reaches `t` [s]."""
     deadline = time.monotonic() + WALL_TIMEOUT
     while time.monotonic() < deadline:
@@ -27,7 +27,7 @@ def wait_for_sim_time(loop: impedance.RealtimeLoop, t: float) -> dict:
 
 
 def test_the_loop_follows_a_target_set_from_python() -> None:
-    with impedance.RealtimeLoop(paced=False) as loop:
+    with impedance_control.RealtimeLoop(paced=False) as loop:
         start = wait_for_sim_time(loop, 0.2)
         target = loop.home.copy()
         target[2, 3] += 0.02
@@ -43,7 +43,7 @@ def test_the_loop_follows_a_target_set_from_python() -> None:
 
 def test_a_stiffer_spring_set_from_python_tracks_closer() -> None:
     def error_after_step(k_t: float | None) -> float:
-        with impedance.RealtimeLoop(paced=False, max_steps=20_000) as loop:
+        with impedance_control.RealtimeLoop(paced=False, max_steps=20_000) as loop:
             if k_t is not None:
                 loop.set_stiffness(k_t=k_t, k_o=10.0)
             wait_for_sim_time(loop, 0.1)
@@ -58,7 +58,7 @@ def test_a_stiffer_spring_set_from_python_tracks_closer() -> None:
 
 
 def test_the_loop_runs_while_python_holds_the_gil() -> None:
-    with impedance.RealtimeLoop(paced=True) as loop:
+    with impedance_control.RealtimeLoop(paced=True) as loop:
         wait_for_sim_time(loop, 0.05)
         before = loop.telemetry()["steps"]
         # A fixed amount of pure-Python work holds the GIL the whole time (no sleeps, no C
@@ -78,31 +78,31 @@ def test_the_loop_runs_while_python_holds_the_gil() -> None:
 
 
 def test_bad_input_and_a_diverging_law_raise_typed_errors() -> None:
-    with impedance.RealtimeLoop(paced=False, max_steps=1000) as loop:
-        with pytest.raises(impedance.ShapeError):
+    with impedance_control.RealtimeLoop(paced=False, max_steps=1000) as loop:
+        with pytest.raises(impedance_control.ShapeError):
             loop.set_target(np.zeros(3))
         bad = loop.home.copy()
         bad[0, 3] = np.nan
-        with pytest.raises(impedance.NonFiniteError):
+        with pytest.raises(impedance_control.NonFiniteError):
             loop.set_target(bad)
-        with pytest.raises(impedance.ImpedanceError):
+        with pytest.raises(impedance_control.ImpedanceError):
             loop.set_stiffness(k_t=-1.0, k_o=1.0)
-    with pytest.raises(impedance.ParameterError):
-        impedance.RealtimeLoop(max_steps=0)
-    ur5 = impedance.Model.builtin("ur5")
-    with pytest.raises(impedance.ParameterError):
-        impedance.RealtimeLoop(controller=impedance.CartesianImpedance(ur5, k_t=1.0, k_o=1.0))
-    gen3 = impedance.Model.builtin("kinova_gen3")
-    unlimited = impedance.SafetyLimits(gen3, effort=np.full(7, np.inf))
-    wild = impedance.CartesianImpedance(gen3, k_t=1e8, k_o=1e5, limits=unlimited)
-    loop = impedance.RealtimeLoop(controller=wild, paced=False, max_steps=20_000)
+    with pytest.raises(impedance_control.ParameterError):
+        impedance_control.RealtimeLoop(max_steps=0)
+    ur5 = impedance_control.Model.builtin("ur5")
+    with pytest.raises(impedance_control.ParameterError):
+        impedance_control.RealtimeLoop(controller=impedance_control.CartesianImpedance(ur5, k_t=1.0, k_o=1.0))
+    gen3 = impedance_control.Model.builtin("kinova_gen3")
+    unlimited = impedance_control.SafetyLimits(gen3, effort=np.full(7, np.inf))
+    wild = impedance_control.CartesianImpedance(gen3, k_t=1e8, k_o=1e5, limits=unlimited)
+    loop = impedance_control.RealtimeLoop(controller=wild, paced=False, max_steps=20_000)
     target = loop.home.copy()
     target[0, 3] += 0.05
     loop.set_target(target)
-    with pytest.raises(impedance.DivergedError):
+    with pytest.raises(impedance_control.DivergedError):
         wait_for_sim_time(loop, 10.0)
         loop.stop()
-    with pytest.raises(impedance.DivergedError):
+    with pytest.raises(impedance_control.DivergedError):
         loop.stop()
 
 
@@ -121,17 +121,17 @@ def test_the_policy_example_runs_and_prints_its_table() -> None:
 
 
 def test_a_loop_over_your_own_sim_takes_its_scene() -> None:
-    panda = impedance.Model.builtin("franka_panda")
+    panda = impedance_control.Model.builtin("franka_panda")
     q0 = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
-    sim = impedance.Sim("franka_panda", q0=q0)
-    law = impedance.CartesianImpedance(panda, k_t=400.0, k_o=30.0, joint_damping=2.0)
-    with pytest.raises(impedance.ParameterError):
-        impedance.RealtimeLoop(sim=sim)  # needs the controller for its robot
-    ur5 = impedance.Model.builtin("ur5")
-    with pytest.raises(impedance.ParameterError):
-        impedance.RealtimeLoop(sim=sim, controller=impedance.CartesianImpedance(ur5, k_t=1.0, k_o=1.0))
+    sim = impedance_control.Sim("franka_panda", q0=q0)
+    law = impedance_control.CartesianImpedance(panda, k_t=400.0, k_o=30.0, joint_damping=2.0)
+    with pytest.raises(impedance_control.ParameterError):
+        impedance_control.RealtimeLoop(sim=sim)  # needs the controller for its robot
+    ur5 = impedance_control.Model.builtin("ur5")
+    with pytest.raises(impedance_control.ParameterError):
+        impedance_control.RealtimeLoop(sim=sim, controller=impedance_control.CartesianImpedance(ur5, k_t=1.0, k_o=1.0))
     assert sim.time == 0.0, "a refused loop leaves the Sim as it was"
-    with impedance.RealtimeLoop(sim=sim, controller=law, paced=False) as loop:
+    with impedance_control.RealtimeLoop(sim=sim, controller=law, paced=False) as loop:
         assert loop.goal is None
         np.testing.assert_allclose(loop.home, panda.forward_kinematics(q0), atol=1e-9)
         target = loop.home.copy()
@@ -139,5 +139,5 @@ def test_a_loop_over_your_own_sim_takes_its_scene() -> None:
         loop.set_target(target)
         tel = wait_for_sim_time(loop, 2.0)
         assert abs(tel["tip_position"][0] - target[0, 3]) < 0.01, tel["tip_position"]
-    with pytest.raises(impedance.ParameterError):
+    with pytest.raises(impedance_control.ParameterError):
         sim.state()  # the loop owns the scene now

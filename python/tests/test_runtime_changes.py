@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import impedance as imp
+import impedance_control as imp
 
 
 @pytest.fixture

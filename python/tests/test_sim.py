@@ -13,7 +13,7 @@ from typing import Optional
 import numpy as np
 import pytest
 
-import impedance as imp
+import impedance_control as imp
 
 from conftest import Q_HOME_GEN3, REPO
 
@@ -31,7 +31,7 @@ def rust_cli() -> Optional[Path]:
 @pytest.mark.parametrize("name", imp.scenarios())
 def test_metrics_equal_the_clis(name: str) -> None:
     ours = imp.run(name, log=False).metrics
-    py_cli = subprocess.run([sys.executable, "-m", "impedance", "run", name, "--json"], capture_output=True, text=True, check=True)
+    py_cli = subprocess.run([sys.executable, "-m", "impedance_control", "run", name, "--json"], capture_output=True, text=True, check=True)
     assert json.loads(py_cli.stdout) == ours
     cli = rust_cli()
     if cli is None:

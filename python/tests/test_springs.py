@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-import impedance as imp
+import impedance_control as imp
 
 
 def exp_se3(xi: np.ndarray) -> np.ndarray:

@@ -1,5 +1,5 @@
 """The stubs match the extension (mypy.stubtest), the package type-checks strictly, and
-`python -m impedance` behaves like the Rust CLI."""
+`python -m impedance_control` behaves like the Rust CLI."""
 
 from __future__ import annotations
 
@@ -14,13 +14,13 @@ from conftest import REPO
 
 def test_stubtest() -> None:
     pytest.importorskip("mypy")
-    r = subprocess.run([sys.executable, "-m", "mypy.stubtest", "impedance._impedance"], capture_output=True, text=True, cwd="/")
+    r = subprocess.run([sys.executable, "-m", "mypy.stubtest", "impedance_control._impedance"], capture_output=True, text=True, cwd="/")
     assert r.returncode == 0, r.stdout + r.stderr
 
 
 def test_mypy_strict() -> None:
     pytest.importorskip("mypy")
-    r = subprocess.run([sys.executable, "-m", "mypy", "--strict", str(REPO / "python" / "impedance")], capture_output=True, text=True, cwd=REPO)
+    r = subprocess.run([sys.executable, "-m", "mypy", "--strict", str(REPO / "python" / "impedance_control")], capture_output=True, text=True, cwd=REPO)
     assert r.returncode == 0, r.stdout + r.stderr
     # The verifier, a package of its own beside it.
     r = subprocess.run([sys.executable, "-m", "mypy", "--strict", "verify"], capture_output=True, text=True, cwd=REPO / "python")
@@ -28,16 +28,16 @@ def test_mypy_strict() -> None:
 
 
 def test_py_typed_is_installed() -> None:
-    import impedance
+    import impedance_control
 
     from pathlib import Path
 
-    root = Path(impedance.__file__).parent
+    root = Path(impedance_control.__file__).parent
     assert (root / "py.typed").exists() and (root / "_impedance.pyi").exists()
 
 
 def cli(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "impedance", *args], capture_output=True, text=True)
+    return subprocess.run([sys.executable, "-m", "impedance_control", *args], capture_output=True, text=True)
 
 
 def test_cli_list_describe_run() -> None:

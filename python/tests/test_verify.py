@@ -87,7 +87,7 @@ def test_the_reader_refuses_a_torn_file_and_reads_a_whole_one(tmp_path: Path) ->
 
 
 def test_run_keeps_every_runs_log_and_the_manifest_from_python(tmp_path: Path) -> None:
-    import impedance as imp
+    import impedance_control as imp
 
     r = imp.run("beyhan-wall", out_dir=tmp_path / "b", variant="s2-poles-no-integral", zeta_sweep=[0.7], duration=0.2)
     assert r.out_dir == tmp_path / "b" and r.log_path is None
@@ -108,7 +108,7 @@ def test_run_keeps_every_runs_log_and_the_manifest_from_python(tmp_path: Path) -
 def test_sim_state_has_the_measuring_flange_sensor_beside_the_ideal_contact_wrench() -> None:
     import numpy as np
 
-    import impedance as imp
+    import impedance_control as imp
 
     model = imp.Model.builtin("kinova_gen3")
     q0 = np.radians([0.0, 15.0, 180.0, -130.0, 0.0, 55.0, 90.0])

@@ -1,4 +1,4 @@
-//! Rust errors → the exception classes of `impedance.errors` (defined in Python so that they
+//! Rust errors → the exception classes of `impedance_control.errors` (defined in Python so that they
 //! can inherit from both `ImpedanceError` and the matching built-in exception).
 
 use impedance_core::Error as CoreError;
@@ -6,13 +6,13 @@ use impedance_sim::SimError;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
-/// An exception of class `impedance.errors.<class>` with `message`; a plain `ValueError` if the
+/// An exception of class `impedance_control.errors.<class>` with `message`; a plain `ValueError` if the
 /// package is not importable (the extension used on its own).
 pub fn raise(class: &str, message: impl Into<String>) -> PyErr {
     let message = message.into();
     Python::attach(|py| {
         let made = py
-            .import("impedance.errors")
+            .import("impedance_control.errors")
             .and_then(|m| m.getattr(class))
             .and_then(|c| c.call1((message.clone(),)));
         match made {

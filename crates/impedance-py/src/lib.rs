@@ -1,6 +1,6 @@
-//! `impedance._impedance`: the Python extension of the impedance toolkit (pyo3, abi3).
+//! `impedance_control._impedance`: the Python extension of the impedance toolkit (pyo3, abi3).
 //!
-//! The public Python API is the pure-Python package `impedance` (in `python/`), which
+//! The public Python API is the pure-Python package `impedance_control` (in `python/`), which
 //! re-exports these classes and adds `run`, `Result` and the exceptions. Conventions: numpy
 //! float64 arrays in and out (other real dtypes and sequences are converted; results are new
 //! arrays, never views of internal buffers), linear-first 6-vectors, SI units.

@@ -1,4 +1,4 @@
-//! `impedance.Model`: an immutable robot model with its own reusable workspace.
+//! `impedance_control.Model`: an immutable robot model with its own reusable workspace.
 
 use crate::convert::{out6, out_mat, out_pose, out_vec, vec_n, vector};
 use crate::errors::{parameter, shape, IntoPy};
@@ -13,7 +13,7 @@ use std::path::PathBuf;
 ///
 /// Every method takes joint positions `q` of shape `(nv,)` [rad or m] and returns new numpy
 /// arrays (copies). Spatial 6-vectors are linear first: `[v; ω]`, `[f; τ]`.
-#[pyclass(name = "Model", module = "impedance._impedance")]
+#[pyclass(name = "Model", module = "impedance_control._impedance")]
 pub struct PyModel {
     pub(crate) model: Model,
     pub(crate) data: Data,
@@ -93,7 +93,7 @@ impl PyModel {
         ))
     }
 
-    /// One of our robots (`impedance.robots()` lists them), loaded from the URDF embedded in
+    /// One of our robots (`impedance_control.robots()` lists them), loaded from the URDF embedded in
     /// the extension.
     #[staticmethod]
     #[pyo3(signature = (name, *, ee_frame=None))]

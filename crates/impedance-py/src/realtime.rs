@@ -26,7 +26,7 @@ use pyo3::types::PyDict;
 /// take effect at the next period; `telemetry()` reads the last one. The loop holds no GIL: Python may compute,
 /// allocate and collect garbage at any rate meanwhile. Use it as a context manager, or call
 /// `stop()`, which returns the loop's period statistics.
-#[pyclass(name = "RealtimeLoop", module = "impedance._impedance")]
+#[pyclass(name = "RealtimeLoop", module = "impedance_control._impedance")]
 pub struct PyRealtimeLoop {
     inner: RealtimeLoop,
     home: Isometry3<f64>,

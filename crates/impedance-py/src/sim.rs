@@ -150,7 +150,7 @@ pub const MAX_RECORDED_STEPS: usize = 10_000_000;
 /// torque-driven, with penalty surfaces to touch. `dt` [s] is the control period. The
 /// actuators deliver at most the URDF effort limits (`actuator_saturation=False`: any finite
 /// torque).
-#[pyclass(name = "Sim", module = "impedance._impedance", unsendable)]
+#[pyclass(name = "Sim", module = "impedance_control._impedance", unsendable)]
 pub struct PySim {
     /// `None` once given to a `RealtimeLoop`.
     scene: Option<Scene>,

@@ -12,7 +12,11 @@ use pyo3::prelude::*;
 /// `k_t`, `k_o`, `k_c`: translational [N/m], rotational [N·m/rad] and coupling blocks, each a
 /// scalar, a `(3,)` diagonal or a `(3, 3)` matrix; `K = [[K_o, K_c], [K_cᵀ, K_t]]` must be
 /// symmetric positive semi-definite.
-#[pyclass(name = "SpatialSpring", module = "impedance._impedance", frozen)]
+#[pyclass(
+    name = "SpatialSpring",
+    module = "impedance_control._impedance",
+    frozen
+)]
 pub struct PySpatialSpring {
     pub(crate) inner: spring::SpatialSpring,
 }
@@ -68,7 +72,11 @@ impl PySpatialSpring {
 /// Paper S3's geometrically consistent spring (eqs. 14–19, with `K″_p` built on `R_r`; see
 /// NOTATION.md): translational `k_p` [N/m] and rotational `k_o` [N·m/rad], each a scalar, a
 /// `(3,)` diagonal or a `(3, 3)` matrix, symmetric positive semi-definite.
-#[pyclass(name = "GeometricSpring", module = "impedance._impedance", frozen)]
+#[pyclass(
+    name = "GeometricSpring",
+    module = "impedance_control._impedance",
+    frozen
+)]
 pub struct PyGeometricSpring {
     inner: spring::GeometricSpring,
 }

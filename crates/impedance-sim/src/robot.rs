@@ -197,6 +197,12 @@ impl SimRobot {
         &self.base
     }
 
+    /// The body the first joint hangs on: the mount's sliding body, or the fixed ground.
+    #[must_use]
+    pub fn root_body(&self) -> RigidBodyHandle {
+        self.mount_body.map_or(self.ground, |m| m.body)
+    }
+
     /// The robot's colliders.
     #[must_use]
     pub fn colliders(&self) -> &[RobotCollider] {

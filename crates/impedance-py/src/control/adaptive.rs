@@ -24,7 +24,10 @@ use pyo3::types::PyDict;
 /// `force_axes` picks the axes that track force (the others hold the first pose seen);
 /// the orientation is held with `rotational_stiffness` (default 100 N·m/rad) and
 /// `rotational_damping` (default 10 N·m·s/rad).
-#[pyclass(name = "AdaptiveForceTracking", module = "impedance._impedance")]
+#[pyclass(
+    name = "AdaptiveForceTracking",
+    module = "impedance_control._impedance"
+)]
 pub struct PyAdaptiveForceTracking {
     pub(crate) model: Model,
     pub(crate) data: Data,

@@ -23,7 +23,7 @@ use pyo3::types::PyDict;
 /// spatial spring of stiffnesses `k_t` [N/m], `k_o` [N·m/rad], `k_c` (scalars, `(3,)` or
 /// `(3, 3)`), joint damping `joint_damping` [N·m·s/rad] (scalar or `(nv,)`) and an optional
 /// Cartesian damping `(6,)`/`(6, 6)` on the tip twist relative to the reference twist.
-#[pyclass(name = "CartesianImpedance", module = "impedance._impedance")]
+#[pyclass(name = "CartesianImpedance", module = "impedance_control._impedance")]
 pub struct PyCartesianImpedance {
     pub(crate) model: Model,
     pub(crate) data: Data,
@@ -185,7 +185,7 @@ impl PyCartesianImpedance {
 /// Paper S1's Hogan impedance over inverse dynamics, closing
 /// `M_d ë + B_d ė + K_d e = f_d − f_e`: `mass` [kg, kg·m²], `stiffness` [N/m, N·m/rad] and
 /// either `damping` [N·s/m, N·m·s/rad] or `damping_ratio` (scalars or `(6,)`, linear first).
-#[pyclass(name = "HoganImpedance", module = "impedance._impedance")]
+#[pyclass(name = "HoganImpedance", module = "impedance_control._impedance")]
 pub struct PyHoganImpedance {
     pub(crate) model: Model,
     pub(crate) data: Data,

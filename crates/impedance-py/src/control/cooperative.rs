@@ -20,7 +20,7 @@ use pyo3::types::PyDict;
 /// compensation. Each arm's model is in its own base frame; `bases` are `X_WB` and `grasps`
 /// `X_OE` (the controllers' belief, `(4, 4)` each). Impedance parameters are `(6,)` diagonals
 /// (linear first) or scalars; PID gains scalars or `(nv,)` (the same for both arms).
-#[pyclass(name = "CooperativeImpedance", module = "impedance._impedance")]
+#[pyclass(name = "CooperativeImpedance", module = "impedance_control._impedance")]
 pub struct PyCooperativeImpedance {
     plant: DualArm,
     datas: [Data; 2],

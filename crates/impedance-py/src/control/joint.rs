@@ -21,7 +21,7 @@ type Array<'py> = Bound<'py, PyArray1<f64>>;
 /// Joint PID with gravity compensation and anti-windup (paper S2's inner loop):
 /// `τ = K_P e + K_I ∫e + K_D ė + g(q)`, gains [N·m/rad], [N·m/(rad·s)], [N·m·s/rad] as scalars
 /// or `(nv,)`; `integral_limit` bounds `|K_I ∫e|` [N·m].
-#[pyclass(name = "JointPid", module = "impedance._impedance")]
+#[pyclass(name = "JointPid", module = "impedance_control._impedance")]
 pub struct PyJointPid {
     pub(crate) model: Model,
     pub(crate) data: Data,
@@ -144,7 +144,7 @@ impl PyJointPid {
 /// discretisation): `m` [kg], `b` [N·s/m], `k` [N/m] as `(n,)` arrays (n ≤ 6) or scalars with
 /// `axes`. `f` is the force acting *on the robot*; `x` the compliant displacement to add to
 /// the reference position.
-#[pyclass(name = "AdmittanceFilter", module = "impedance._impedance")]
+#[pyclass(name = "AdmittanceFilter", module = "impedance_control._impedance")]
 pub struct PyAdmittanceFilter {
     inner: control::AdmittanceFilter,
 }
@@ -242,7 +242,7 @@ impl PyAdmittanceFilter {
 
 /// A joint posture spring–damper `τ₀ = K_n (q_n − q) − D_n q̇` projected into the null space
 /// of a task frame with the dynamically consistent projector `I − Jᵀ Λ J M⁻¹`.
-#[pyclass(name = "NullspacePosture", module = "impedance._impedance")]
+#[pyclass(name = "NullspacePosture", module = "impedance_control._impedance")]
 pub struct PyNullspacePosture {
     model: Model,
     data: Data,

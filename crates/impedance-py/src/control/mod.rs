@@ -20,7 +20,11 @@ use pyo3::types::PyDict;
 ///
 /// `tau` is after the safety layer; `stiffness + damping + gravity + feedforward` is what the
 /// law asked for before saturation and rate limiting.
-#[pyclass(name = "ControlOutput", module = "impedance._impedance", frozen)]
+#[pyclass(
+    name = "ControlOutput",
+    module = "impedance_control._impedance",
+    frozen
+)]
 pub struct PyControlOutput {
     /// Commanded torque `(nv,)` [N·m or N].
     #[pyo3(get)]

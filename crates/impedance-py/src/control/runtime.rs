@@ -17,7 +17,7 @@ use pyo3::types::PyString;
 /// controller compensates a configured load (libfranka's `setLoad`, Kortex): the payload stays
 /// in the model's inertia but its weight leaves our gravity compensation. Give it to a law's
 /// or a model's `set_payload`.
-#[pyclass(name = "Payload", module = "impedance._impedance", frozen)]
+#[pyclass(name = "Payload", module = "impedance_control._impedance", frozen)]
 pub struct PyPayload {
     payload: Payload,
     frame: Option<Py<PyAny>>,

@@ -13,7 +13,7 @@ use pyo3::types::{PyDict, PyList};
 /// Cartesian error clipping [m, rad], and the NaN policy (`"safe_torque"`: gravity plus joint
 /// damping, flagged; `"error"`: raise `NonFiniteError`). Defaults: the model's effort limits,
 /// nothing else.
-#[pyclass(name = "SafetyLimits", module = "impedance._impedance")]
+#[pyclass(name = "SafetyLimits", module = "impedance_control._impedance")]
 #[derive(Clone)]
 pub struct PySafetyLimits {
     pub(crate) inner: control::SafetyLimits,
@@ -128,7 +128,7 @@ pub(crate) fn limits_for(
 
 /// An energy tank guarding non-passive torque terms: starts at `initial` [J], never below
 /// `floor` nor above `max`; the guarded terms fade out over the `fade` [J] above the floor.
-#[pyclass(name = "EnergyTank", module = "impedance._impedance")]
+#[pyclass(name = "EnergyTank", module = "impedance_control._impedance")]
 #[derive(Clone)]
 pub struct PyEnergyTank {
     pub(crate) inner: control::EnergyTank,

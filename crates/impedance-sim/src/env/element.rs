@@ -29,6 +29,16 @@ pub trait Element: Any + Send {
     /// Another element's object collider, to touch.
     fn touch_object(&mut self, _collider: ColliderHandle, _world: &PhysicsWorld) {}
 
+    /// Its geometry for viewers, each part as (shape, world pose): logged on
+    /// `/scene/environment` and as a `/tf` frame named after the element (the first part's
+    /// pose; a surface's slab has its z axis along the outward normal). Default: nothing.
+    fn shapes(
+        &self,
+        _world: &PhysicsWorld,
+        _out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &nalgebra::Isometry3<f64>),
+    ) {
+    }
+
     /// Dynamic non-robot bodies this element pushes or holds: their user forces are reset
     /// before every substep (Rapier keeps them until they are).
     fn pushed_bodies(&self, _out: &mut dyn FnMut(RigidBodyHandle)) {}

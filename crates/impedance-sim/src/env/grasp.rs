@@ -156,6 +156,15 @@ impl Grasp {
 }
 
 impl Element for Grasp {
+    fn shapes(
+        &self,
+        world: &PhysicsWorld,
+        out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &Isometry3<f64>),
+    ) {
+        let c = &world.colliders[self.collider];
+        out(c.shape(), &pose_na(c.position()));
+    }
+
     fn name(&self) -> &str {
         "object"
     }

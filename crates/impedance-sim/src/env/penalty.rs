@@ -357,6 +357,14 @@ impl PenaltySurface {
 }
 
 impl Element for PenaltySurface {
+    fn shapes(
+        &self,
+        _world: &PhysicsWorld,
+        out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &Isometry3<f64>),
+    ) {
+        out(&*self.shape, &self.pose);
+    }
+
     fn name(&self) -> &str {
         &self.name
     }

@@ -2,7 +2,7 @@
 
 use super::element::Element;
 use super::penalty::ContactReading;
-use crate::convert::{pose_glam, vec_glam, vec_na};
+use crate::convert::{pose_glam, pose_na, vec_glam, vec_na};
 use crate::error::{config, Result};
 use crate::robot::{SimRobot, ENV_GROUP, ROBOT_GROUP};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
@@ -194,6 +194,15 @@ impl SprungPlate {
 }
 
 impl Element for RigidSurface {
+    fn shapes(
+        &self,
+        world: &PhysicsWorld,
+        out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &Isometry3<f64>),
+    ) {
+        let c = &world.colliders[self.collider];
+        out(c.shape(), &pose_na(c.position()));
+    }
+
     fn name(&self) -> &str {
         &self.name
     }
@@ -240,6 +249,15 @@ impl Element for RigidSurface {
 }
 
 impl Element for SprungPlate {
+    fn shapes(
+        &self,
+        world: &PhysicsWorld,
+        out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &Isometry3<f64>),
+    ) {
+        let c = &world.colliders[self.collider];
+        out(c.shape(), &pose_na(c.position()));
+    }
+
     fn name(&self) -> &str {
         "plate"
     }

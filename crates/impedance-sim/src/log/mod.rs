@@ -16,8 +16,10 @@
 //! and returns). A killed run leaves `<name>.partial-<pid>-<n>`; [`read_log`] recovers every
 //! complete chunk of it and says how much it recovered.
 
+pub mod foxglove;
 pub(crate) mod record;
 pub mod topics;
+pub(crate) mod viz;
 mod writer;
 
 pub use writer::{read_log, read_messages, LogContents, LoggedMessage, McapLog};

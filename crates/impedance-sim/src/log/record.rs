@@ -1,21 +1,60 @@
 //! What the runner logs: the initial state of a run and each period's state, targets,
 //! wrenches, contacts and controller terms (the topics and their instants: `docs/logs.md`).
 
+use super::foxglove::{self, FrameTransforms, PoseInFrame, SceneUpdate};
 use super::topics::*;
-use super::McapLog;
+use super::{viz, McapLog};
 use crate::error::Result;
 use crate::runner::Controller;
 use crate::scene::Scene;
 use nalgebra::Isometry3;
 
-fn quat(x: &Isometry3<f64>) -> [f64; 4] {
-    let q = x.rotation.coords;
-    [q.x, q.y, q.z, q.w]
-}
-
 fn pos(x: &Isometry3<f64>) -> [f64; 3] {
     let p = x.translation.vector;
     [p.x, p.y, p.z]
+}
+
+/// Log a pose on `topic` as `foxglove.PoseInFrame` (with our flat columns).
+fn write_pose(log: &mut McapLog, topic: &str, t: f64, x: &Isometry3<f64>) -> Result<()> {
+    log.write(
+        topic,
+        "foxglove.PoseInFrame",
+        foxglove::pose_in_frame_schema(),
+        t,
+        &PoseInFrame::new(t, "world", x),
+    )
+}
+
+/// Log Foxglove's view of the scene at `t`: the `/tf` tree, the elements' geometry and the
+/// contact-force arrows.
+fn write_view(log: &mut McapLog, scene: &Scene, t: f64) -> Result<()> {
+    log.write(
+        "/tf",
+        "foxglove.FrameTransforms",
+        foxglove::frame_transforms_schema(),
+        t,
+        &FrameTransforms {
+            transforms: viz::transforms(scene, t),
+        },
+    )?;
+    for (topic, entities) in [
+        ("/scene/environment", viz::environment_entities(scene, t)),
+        ("/scene/forces", viz::force_entities(scene, t)),
+    ] {
+        if !entities.is_empty() {
+            log.write(
+                topic,
+                "foxglove.SceneUpdate",
+                foxglove::scene_update_schema(),
+                t,
+                &SceneUpdate {
+                    deletions: [],
+                    entities,
+                },
+            )?;
+        }
+    }
+    Ok(())
 }
 
 fn suffix(k: usize, n: usize) -> String {
@@ -57,24 +96,14 @@ fn write_robot_state(
         },
     )?;
     let ee = scene.ee_pose(k);
-    log.write(
-        &format!("/ee/pose{sfx}"),
-        "impedance.Pose",
-        POSE_SCHEMA,
-        t,
-        &PoseMsg {
-            t,
-            frame_id: "world".into(),
-            position: pos(&ee),
-            orientation: quat(&ee),
-        },
-    )?;
+    write_pose(log, &format!("/ee/pose{sfx}"), t, &ee)?;
     Ok(ee)
 }
 
 /// Log what the run starts from, stamped with its start time: the scene's elements
-/// (`/scene/elements`: each surface's plane, size and material) and every robot's state
-/// (`/joint_states`, nothing commanded yet, and `/ee/pose`).
+/// (`/scene/elements`: each surface's plane, size and material), the robots' geometry
+/// (`/scene/robot`) and Foxglove's view (`/tf`, `/scene/environment`, `/scene/forces`), and
+/// every robot's state (`/joint_states`, nothing commanded yet, and `/ee/pose`).
 pub(crate) fn write_initial(log: &mut McapLog, scene: &Scene, names: &[Vec<String>]) -> Result<()> {
     let t = scene.time();
     for e in &scene.elements {
@@ -92,6 +121,17 @@ pub(crate) fn write_initial(log: &mut McapLog, scene: &Scene, names: &[Vec<Strin
             )?;
         }
     }
+    log.write(
+        "/scene/robot",
+        "foxglove.SceneUpdate",
+        foxglove::scene_update_schema(),
+        t,
+        &SceneUpdate {
+            deletions: [],
+            entities: viz::robot_entities(scene, t),
+        },
+    )?;
+    write_view(log, scene, t)?;
     let nr = scene.robots.len();
     for (k, r) in scene.robots.iter().enumerate() {
         let zeros = vec![0.0; r.nv()];
@@ -115,24 +155,11 @@ pub(crate) fn write_step(
 ) -> Result<()> {
     let t = scene.time();
     let nr = scene.robots.len();
-    let mut transforms = Vec::new();
     for (k, r) in scene.robots.iter().enumerate() {
         let sfx = suffix(k, nr);
-        let nv = r.nv();
         let ee = write_robot_state(log, scene, k, &sfx, t, &names[k], &tau[k], r.torques())?;
         if let Some(target) = controller.target(k) {
-            log.write(
-                &format!("/ee/target{sfx}"),
-                "impedance.Pose",
-                POSE_SCHEMA,
-                t_obs,
-                &PoseMsg {
-                    t: t_obs,
-                    frame_id: "world".into(),
-                    position: pos(&target),
-                    orientation: quat(&target),
-                },
-            )?;
+            write_pose(log, &format!("/ee/target{sfx}"), t_obs, &target)?;
         }
         let p_e = pos(&ee);
         let mut wrenches = vec![
@@ -184,40 +211,6 @@ pub(crate) fn write_step(
                 &BaseMsg { t, x, xd, force },
             )?;
         }
-        if tf {
-            let stamp = FoxgloveTime::from_secs(t);
-            for i in 0..nv {
-                let x = r.body_pose(&scene.world, i);
-                let name = format!(
-                    "{}{}",
-                    if nr > 1 {
-                        format!("arm{k}/")
-                    } else {
-                        String::new()
-                    },
-                    r.model.joints()[i].link_name()
-                );
-                transforms.push(FrameTransform {
-                    timestamp: stamp,
-                    parent_frame_id: "world".into(),
-                    child_frame_id: name,
-                    translation: FoxgloveVector3 {
-                        x: x.translation.x,
-                        y: x.translation.y,
-                        z: x.translation.z,
-                    },
-                    rotation: {
-                        let q = x.rotation.coords;
-                        FoxgloveQuaternion {
-                            x: q.x,
-                            y: q.y,
-                            z: q.z,
-                            w: q.w,
-                        }
-                    },
-                });
-            }
-        }
     }
     let contact = |source: &str, r: &crate::env::ContactReading| WrenchMsg {
         t,
@@ -262,19 +255,7 @@ pub(crate) fn write_step(
         }
     }
     if let Some(g) = scene.grasp() {
-        let x = g.pose(&scene.world);
-        log.write(
-            "/object/pose",
-            "impedance.Pose",
-            POSE_SCHEMA,
-            t,
-            &PoseMsg {
-                t,
-                frame_id: "world".into(),
-                position: pos(&x),
-                orientation: quat(&x),
-            },
-        )?;
+        write_pose(log, "/object/pose", t, &g.pose(&scene.world))?;
     }
     if let Some(mut fields) = controller.log_fields() {
         if let Some(o) = fields.as_object_mut() {
@@ -288,14 +269,8 @@ pub(crate) fn write_step(
             &fields,
         )?;
     }
-    if tf && !transforms.is_empty() {
-        log.write(
-            "/tf",
-            "foxglove.FrameTransforms",
-            FRAME_TRANSFORMS_SCHEMA,
-            t,
-            &FrameTransforms { transforms },
-        )?;
+    if tf {
+        write_view(log, scene, t)?;
     }
     Ok(())
 }

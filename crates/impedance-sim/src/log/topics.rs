@@ -22,22 +22,6 @@ pub struct JointStates<'a> {
 /// Schema of [`JointStates`].
 pub const JOINT_STATES_SCHEMA: &str = r#"{"type":"object","title":"impedance.JointStates","properties":{"t":{"type":"number"},"name":{"type":"array","items":{"type":"string"}},"q":{"type":"array","items":{"type":"number"}},"qd":{"type":"array","items":{"type":"number"}},"tau_cmd":{"type":"array","items":{"type":"number"}},"tau_applied":{"type":"array","items":{"type":"number"}}},"required":["t","q","qd","tau_cmd","tau_applied"]}"#;
 
-/// A pose: `/ee/pose`, `/ee/target`, `/object/pose`.
-#[derive(Debug, Clone, Serialize)]
-pub struct PoseMsg {
-    /// Time \[s\].
-    pub t: f64,
-    /// Reference frame name.
-    pub frame_id: String,
-    /// Position \[m\].
-    pub position: [f64; 3],
-    /// Orientation quaternion `[x, y, z, w]`.
-    pub orientation: [f64; 4],
-}
-
-/// Schema of [`PoseMsg`].
-pub const POSE_SCHEMA: &str = r#"{"type":"object","title":"impedance.Pose","properties":{"t":{"type":"number"},"frame_id":{"type":"string"},"position":{"type":"array","items":{"type":"number"},"minItems":3,"maxItems":3},"orientation":{"type":"array","items":{"type":"number"},"minItems":4,"maxItems":4}},"required":["t","position","orientation"]}"#;
-
 /// A wrench: `/wrench/contact` (force on the environment, per surface), `/wrench/ideal_contact`
 /// (the ideal contact wrench the laws read: exerted by the tool on what it touches, summed from
 /// the applied contact forces) and `/wrench/flange` (the measuring wrist sensor: the wrench
@@ -128,73 +112,3 @@ pub struct Diagnostic {
 
 /// Schema of [`Diagnostic`].
 pub const DIAGNOSTIC_SCHEMA: &str = r#"{"type":"object","title":"impedance.Diagnostic","properties":{"t":{"type":"number"},"level":{"type":"string"},"message":{"type":"string"}},"required":["t","level","message"]}"#;
-
-/// A Foxglove time.
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct FoxgloveTime {
-    /// Seconds.
-    pub sec: u32,
-    /// Nanoseconds.
-    pub nsec: u32,
-}
-
-impl FoxgloveTime {
-    /// From seconds.
-    #[must_use]
-    pub fn from_secs(t: f64) -> Self {
-        let ns = (t.max(0.0) * 1e9).round() as u64;
-        FoxgloveTime {
-            sec: (ns / 1_000_000_000) as u32,
-            nsec: (ns % 1_000_000_000) as u32,
-        }
-    }
-}
-
-/// A Foxglove vector.
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct FoxgloveVector3 {
-    /// x.
-    pub x: f64,
-    /// y.
-    pub y: f64,
-    /// z.
-    pub z: f64,
-}
-
-/// A Foxglove quaternion.
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct FoxgloveQuaternion {
-    /// x.
-    pub x: f64,
-    /// y.
-    pub y: f64,
-    /// z.
-    pub z: f64,
-    /// w.
-    pub w: f64,
-}
-
-/// `foxglove.FrameTransform`.
-#[derive(Debug, Clone, Serialize)]
-pub struct FrameTransform {
-    /// Time.
-    pub timestamp: FoxgloveTime,
-    /// Parent frame.
-    pub parent_frame_id: String,
-    /// Child frame.
-    pub child_frame_id: String,
-    /// Translation of the child in the parent \[m\].
-    pub translation: FoxgloveVector3,
-    /// Rotation of the child in the parent.
-    pub rotation: FoxgloveQuaternion,
-}
-
-/// `foxglove.FrameTransforms` on `/tf`.
-#[derive(Debug, Clone, Serialize)]
-pub struct FrameTransforms {
-    /// Every link's transform.
-    pub transforms: Vec<FrameTransform>,
-}
-
-/// JSON Schema of `foxglove.FrameTransforms` (the shape Foxglove's 3D panel reads).
-pub const FRAME_TRANSFORMS_SCHEMA: &str = r#"{"title":"foxglove.FrameTransforms","description":"An array of FrameTransform messages","$comment":"Generated to match the Foxglove schema","type":"object","properties":{"transforms":{"type":"array","items":{"title":"foxglove.FrameTransform","type":"object","properties":{"timestamp":{"type":"object","title":"time","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}}},"parent_frame_id":{"type":"string"},"child_frame_id":{"type":"string"},"translation":{"title":"foxglove.Vector3","type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},"rotation":{"title":"foxglove.Quaternion","type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}}}}}"#;

@@ -1,4 +1,4 @@
-"""impedance: robot-arm impedance control with a Rust core.
+"""impedance_control: robot-arm impedance control with a Rust core.
 
 Kinematics and dynamics that agree with Pinocchio to round-off (:class:`Model`), the spatial
 springs of papers S0 and S3, the control laws of five papers (S0 :class:`CartesianImpedance`,
@@ -9,7 +9,7 @@ S3 :class:`CooperativeImpedance`, S4 :class:`AdaptiveForceTracking`), and a Rapi
 Conventions: numpy float64 arrays in and out (other real dtypes and sequences are converted;
 every returned array is a new copy), spatial 6-vectors linear first (``[v; ω]``, ``[f; τ]``),
 SI units, poses as ``(4, 4)`` homogeneous transforms. Errors derive from
-:class:`ImpedanceError` (see :mod:`impedance.errors`).
+:class:`ImpedanceError` (see :mod:`impedance_control.errors`).
 """
 
 from __future__ import annotations

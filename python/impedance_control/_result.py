@@ -143,7 +143,7 @@ def run(
     log: bool = True,
     **params: Any,
 ) -> Result:
-    """Run one of the papers' scenarios (``impedance.scenarios()``) with parameter overrides.
+    """Run one of the papers' scenarios (``impedance_control.scenarios()``) with parameter overrides.
 
     ``params`` are the scenario's parameters (``describe(name)["params"]``); lists become the
     CLI's comma-separated values; ``variant`` starts from a named parameter set

@@ -66,7 +66,7 @@ class MissingFileError(ImpedanceError, FileNotFoundError):
 
 class DivergedError(ImpedanceError, RuntimeError):
     """A simulation blew up (non-finite or runaway state); its log, if any, is finalised and
-    kept: ``log_path`` (set by :func:`impedance.run`) is where it is, ``None`` without a log."""
+    kept: ``log_path`` (set by :func:`impedance_control.run`) is where it is, ``None`` without a log."""
 
     log_path: "Optional[Path]" = None
 

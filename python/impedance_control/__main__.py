@@ -1,12 +1,12 @@
-"""``python -m impedance``: the ``impedance`` command line.
+"""``python -m impedance_control``: the ``impedance`` command line.
 
 The commands are implemented once, in Rust (``impedance_sim::cli``); this calls them, so the
 output and the exit codes (0 success, 1 run failure or a warning under ``--strict``, 2 usage
 error, 130 interrupted by Ctrl-C) are those of the Rust ``impedance`` binary::
 
-    python -m impedance list
-    python -m impedance describe kinova-wall
-    python -m impedance run kinova-wall [--out k.mcap] [--json] [--strict]
+    python -m impedance_control list
+    python -m impedance_control describe kinova-wall
+    python -m impedance_control run kinova-wall [--out k.mcap] [--json] [--strict]
                                          [--set key=value ...] [--duration S] [--seed N]
 """
 
