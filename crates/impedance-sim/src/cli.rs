@@ -21,7 +21,7 @@ use std::sync::Arc;
 const USAGE: &str = "usage:
   impedance list                     list the scenarios
   impedance describe <scenario>      show a scenario's parameters and defaults
-  impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
+  impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--live] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
   impedance <command> --help         help on one command";
 
 const RUN_USAGE: &str = "usage: impedance run <scenario> [options]
@@ -29,6 +29,10 @@ const RUN_USAGE: &str = "usage: impedance run <scenario> [options]
   --out FILE.mcap     write the MCAP log of the scenario's primary run
   --out-dir DIR       write every run's log (DIR/<run id>.mcap) and DIR/manifest.json
                       (run id -> log -> parameters -> metrics)
+  --live              serve the run to Foxglove over its WebSocket protocol on
+                      ws://127.0.0.1:8765 (waits for a client, then runs in real time;
+                      in Foxglove: Open connection -> Foxglove WebSocket)
+  --live-port N       the same on port N (0: any free port, printed on stderr)
   --json              print the metrics as JSON
   --set key=value     override a parameter (repeatable; `impedance describe <scenario>` lists them)
   --duration S        simulated duration of each run [s]
@@ -168,6 +172,7 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
     let mut sets = Vec::new();
     let mut json = false;
     let mut strict = false;
+    let mut live_port: Option<u16> = None;
     let mut i = 1;
     while i < args.len() {
         let a = args[i].as_str();
@@ -183,6 +188,16 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
             "--out" => options.out = Some(PathBuf::from(value()?)),
             "--out-dir" => options.out_dir = Some(PathBuf::from(value()?)),
             "--variant" => options.variant = Some(value()?),
+            "--live" => {
+                live_port.get_or_insert(8765);
+            }
+            "--live-port" => {
+                let v = value()?;
+                live_port = Some(
+                    v.parse::<u16>()
+                        .map_err(|_| usage(&format!("--live-port: `{v}` is not a port number")))?,
+                );
+            }
             "--duration" => {
                 let v = value()?;
                 let d = v
@@ -217,9 +232,17 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
     options.stop = Some(io.stop.clone());
     options.poll = io.poll.clone();
     options.progress = io.progress;
+    if let Some(port) = live_port {
+        options.live = Some(wait_for_live_client(io, port)?);
+    }
     let metrics = scenario
         .run(&sets, &options)
-        .map_err(|e| Failure(code(&e), e.to_string()))?;
+        .map_err(|e| Failure(code(&e), e.to_string()));
+    if options.live.is_some() {
+        // Let the clients' threads send what is queued before the process ends.
+        std::thread::sleep(std::time::Duration::from_millis(300));
+    }
+    let metrics = metrics?;
     if json {
         let text = serde_json::to_string_pretty(&metrics).unwrap_or_default();
         writeln!(io.out, "{text}").map_err(write_failed)?;
@@ -252,6 +275,35 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
         ));
     }
     Ok(())
+}
+
+/// Start the live server on `port` and wait until a client connects (or the command is
+/// stopped).
+fn wait_for_live_client(io: &mut Io<'_>, port: u16) -> Result<crate::live::LiveServer, Failure> {
+    let live = crate::live::LiveServer::start(port).map_err(|e| Failure(1, e.to_string()))?;
+    let _ = writeln!(
+        io.err,
+        "live view on {} — waiting for a client (Foxglove: Open connection → Foxglove WebSocket)",
+        live.url()
+    );
+    let _ = io.err.flush();
+    let mut last_poll = std::time::Instant::now();
+    while live.clients() == 0 {
+        let polled = last_poll.elapsed().as_millis() >= 50
+            && io.poll.as_ref().is_some_and(|p| {
+                last_poll = std::time::Instant::now();
+                (p.0)()
+            });
+        if polled || io.stop.load(std::sync::atomic::Ordering::SeqCst) {
+            return Err(Failure(
+                130,
+                "interrupted while waiting for a live client".into(),
+            ));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let _ = writeln!(io.err, "live client connected: running in real time");
+    Ok(live)
 }
 
 fn dispatch(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {

@@ -16,6 +16,7 @@ pub mod error;
 pub mod flange;
 pub mod health;
 pub mod law;
+pub mod live;
 pub mod log;
 pub mod realtime;
 pub mod robot;

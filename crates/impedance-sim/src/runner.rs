@@ -137,6 +137,9 @@ pub struct RunOptions {
     pub progress: bool,
     /// Append every period's commanded torques here (all robots, in robot order).
     pub record_torques: Option<TorqueRecord>,
+    /// Serve every logged message to this live view too (with or without a log file) and
+    /// pace the run to real time (see [`crate::live`]).
+    pub live: Option<crate::live::LiveServer>,
 }
 
 /// Where a run appends its commanded torques (see [`RunOptions::record_torques`]).
@@ -155,6 +158,7 @@ impl Default for RunOptions {
             health: None,
             progress: false,
             record_torques: None,
+            live: None,
         }
     }
 }
@@ -189,9 +193,10 @@ pub fn run(
     options: &RunOptions,
     hook: Option<&mut StepHook<'_>>,
 ) -> Result<RunReport> {
-    let mut log = match &options.log {
-        Some(p) => Some(McapLog::create(p)?),
-        None => None,
+    let mut log = match (&options.log, &options.live) {
+        (Some(p), live) => Some(McapLog::create(p)?.with_live(live.clone())),
+        (None, Some(live)) => Some(McapLog::live_only(live.clone())),
+        (None, None) => None,
     };
     let result = run_inner(scene, controller, options, hook, log.as_mut());
     if let Some(l) = &mut log {
@@ -255,6 +260,7 @@ fn run_inner(
         })
         .collect();
     let started = std::time::Instant::now();
+    let t_start = scene.time();
     let mut last_report = started;
     let mut interrupted = false;
     let mut health = crate::health::Health::default();
@@ -336,6 +342,14 @@ fn run_inner(
                     &tau,
                     logged % options.tf_every.max(1) as u64 == 0,
                 )?;
+            }
+        }
+        if let Some(live) = &options.live {
+            // Real time: no faster than the wall clock.
+            live.set_time(scene.time());
+            let ahead = (scene.time() - t_start) - started.elapsed().as_secs_f64();
+            if ahead > 0.0 {
+                std::thread::sleep(std::time::Duration::from_secs_f64(ahead));
             }
         }
         if options.progress

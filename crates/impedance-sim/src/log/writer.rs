@@ -19,6 +19,9 @@ fn log_err(e: impl std::fmt::Display) -> SimError {
 /// (`<name>.partial-<pid>-<n>`), whose complete chunks [`read_log`] recovers.
 pub struct McapLog {
     writer: Option<mcap::Writer<BufWriter<File>>>,
+    /// Also (or only, without a file) send every message to a live view.
+    live: Option<crate::live::LiveServer>,
+    finished: bool,
     path: PathBuf,
     partial: PathBuf,
     schemas: BTreeMap<String, u16>,
@@ -75,6 +78,8 @@ impl McapLog {
             .map_err(log_err)?;
         Ok(McapLog {
             writer: Some(writer),
+            live: None,
+            finished: false,
             path,
             partial,
             schemas: BTreeMap::new(),
@@ -84,7 +89,36 @@ impl McapLog {
         })
     }
 
-    /// The file's path.
+    /// A log without a file: every message goes to the live view `live` only.
+    #[must_use]
+    pub fn live_only(live: crate::live::LiveServer) -> Self {
+        McapLog {
+            writer: None,
+            live: Some(live),
+            finished: false,
+            path: PathBuf::new(),
+            partial: PathBuf::new(),
+            schemas: BTreeMap::new(),
+            channels: BTreeMap::new(),
+            sequence: 0,
+            messages: 0,
+        }
+    }
+
+    /// Also send every message to the live view `live`.
+    #[must_use]
+    pub fn with_live(mut self, live: Option<crate::live::LiveServer>) -> Self {
+        self.live = live;
+        self
+    }
+
+    /// The live view this log feeds, if any.
+    #[must_use]
+    pub fn live(&self) -> Option<&crate::live::LiveServer> {
+        self.live.as_ref()
+    }
+
+    /// The file's path (empty for a live-only log).
     #[must_use]
     pub fn path(&self) -> &Path {
         &self.path
@@ -103,7 +137,7 @@ impl McapLog {
         let w = self
             .writer
             .as_mut()
-            .ok_or_else(|| log_err("log already finished"))?;
+            .ok_or_else(|| log_err("the log has no file"))?;
         let sid = match self.schemas.get(schema_name) {
             Some(id) => *id,
             None => {
@@ -134,21 +168,27 @@ impl McapLog {
         t: f64,
         message: &impl serde::Serialize,
     ) -> Result<()> {
-        let id = self.channel(topic, schema_name, schema)?;
+        if self.finished {
+            return Err(log_err("log already finished"));
+        }
         let data = serde_json::to_vec(message).map_err(log_err)?;
         let ns = (t.max(0.0) * 1e9).round() as u64;
-        self.sequence = self.sequence.wrapping_add(1);
-        let header = mcap::records::MessageHeader {
-            channel_id: id,
-            sequence: self.sequence,
-            log_time: ns,
-            publish_time: ns,
-        };
-        let w = self
-            .writer
-            .as_mut()
-            .ok_or_else(|| log_err("log already finished"))?;
-        w.write_to_known_channel(&header, &data).map_err(log_err)?;
+        if let Some(live) = &self.live {
+            live.publish(topic, schema_name, schema, ns, &data);
+        }
+        if self.writer.is_some() {
+            let id = self.channel(topic, schema_name, schema)?;
+            self.sequence = self.sequence.wrapping_add(1);
+            let header = mcap::records::MessageHeader {
+                channel_id: id,
+                sequence: self.sequence,
+                log_time: ns,
+                publish_time: ns,
+            };
+            if let Some(w) = self.writer.as_mut() {
+                w.write_to_known_channel(&header, &data).map_err(log_err)?;
+            }
+        }
         self.messages += 1;
         Ok(())
     }
@@ -159,6 +199,7 @@ impl McapLog {
     /// [`SimError::Log`] (the temporary file is kept for [`read_log`] to recover), and
     /// [`SimError::Io`] if the rename fails.
     pub fn finish(&mut self) -> Result<()> {
+        self.finished = true;
         let Some(mut w) = self.writer.take() else {
             return Ok(());
         };

@@ -199,6 +199,8 @@ pub struct ScenarioOptions {
     /// Append the commanded torques of every run here, run after run (see
     /// [`RunOptions::record_torques`]; `kinova-wall` and `ur5-tracking` do one run).
     pub record_torques: Option<crate::runner::TorqueRecord>,
+    /// Serve every run live (real-time paced) to Foxglove (see [`crate::live`]).
+    pub live: Option<crate::live::LiveServer>,
 }
 
 impl ScenarioOptions {
@@ -212,6 +214,7 @@ impl ScenarioOptions {
             poll: self.poll.clone(),
             health: self.health.clone(),
             record_torques: self.record_torques.clone(),
+            live: self.live.clone(),
             ..RunOptions::default()
         }
     }
