@@ -9,7 +9,7 @@ use impedance_core::{
 use std::path::Path;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../urdf/kinova_gen3.urdf");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/kinova_gen3.urdf");
     let model = Model::from_urdf_file(&path, Some("ee"))?;
     let mut data = Data::new(&model);
     let q_home: Vec<f64> = [0.0, 15.0, 180.0, -130.0, 0.0, 55.0, 90.0]

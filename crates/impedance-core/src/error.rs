@@ -53,6 +53,11 @@ pub enum Error {
         /// The missing link.
         name: Name,
     },
+    /// No built-in robot has this name (feature `builtin`; see `builtin::ROBOTS`).
+    UnknownRobot {
+        /// The name asked for.
+        name: Name,
+    },
     /// A frame or joint index is out of range for this model.
     InvalidIndex {
         /// What kind of index.
@@ -215,6 +220,10 @@ impl fmt::Display for Error {
             Error::UnknownFrame { name } => write!(f, "no frame named `{name}`"),
             Error::UnknownJoint { name } => write!(f, "no joint named `{name}`"),
             Error::UnknownLink { name } => write!(f, "no link named `{name}`"),
+            Error::UnknownRobot { name } => write!(
+                f,
+                "no built-in robot named `{name}` (built in: kinova_gen3, ur5, kuka_iiwa14, franka_panda, beyhan_3dof)"
+            ),
             Error::InvalidIndex { what, index, count } => {
                 write!(f, "{what} index {index} is out of range (the model has {count})")
             }

@@ -52,6 +52,8 @@ extern crate alloc;
 extern crate std;
 
 pub mod algo;
+#[cfg(feature = "builtin")]
+pub mod builtin;
 pub mod control;
 pub mod error;
 pub mod math;
@@ -72,6 +74,12 @@ pub use control::TorqueParts;
 pub use error::{Error, Result};
 pub use model::{Data, FrameId, Model, Payload, PayloadGravity};
 pub use name::{Name, NAME_CAPACITY};
+
+/// The workspace README's Rust blocks, compiled and run as doctests (they use feature
+/// `builtin`).
+#[cfg(all(doctest, feature = "builtin"))]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
 
 /// The URDF parser our loader uses (feature `urdf`), re-exported so dependants parse with the
 /// same version.
@@ -102,11 +110,26 @@ pub const MAX_FRAMES: usize = 3 * MAX_NV;
 pub type JointVector = nalgebra::SVector<f64, MAX_NV>;
 
 /// A 6 × [`MAX_NV`] Jacobian, linear rows first; algorithms write the first `nv` columns only
-/// (the rest stay as made: zero for `Jacobian::zeros()`).
+/// (the rest stay as made: zero for `Jacobian::zeros()`). [`Model::jacobian_view`] is the
+/// 6 × `nv` part, to print or multiply.
 pub type Jacobian = nalgebra::SMatrix<f64, 6, MAX_NV>;
+
+/// The model's 6 × `nv` columns of a [`Jacobian`] (a view, no copy).
+pub type JacobianView<'a> =
+    nalgebra::MatrixView<'a, f64, nalgebra::U6, nalgebra::Dyn, nalgebra::U1, nalgebra::U6>;
 
 /// A [`MAX_NV`] × [`MAX_NV`] joint-space matrix; only the leading `nv × nv` block is used.
 pub type JointMatrix = nalgebra::SMatrix<f64, MAX_NV, MAX_NV>;
+
+/// The model's `nv × nv` block of a [`JointMatrix`] (a view, no copy).
+pub type JointMatrixView<'a> = nalgebra::MatrixView<
+    'a,
+    f64,
+    nalgebra::Dyn,
+    nalgebra::Dyn,
+    nalgebra::U1,
+    nalgebra::Const<MAX_NV>,
+>;
 
 /// Spatial 6-vector, linear part first.
 pub type Vector6 = nalgebra::Vector6<f64>;

@@ -111,7 +111,7 @@ fn dh_model_equals_urdf_model() {
         .unwrap()
         .with_armature(&[0.005; 3])
         .unwrap();
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../urdf/beyhan_3dof.urdf");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/beyhan_3dof.urdf");
     let urdf = Model::from_urdf_file(path, Some("ee")).unwrap();
     let (mut d1, mut d2) = (Data::new(&dh), Data::new(&urdf));
     let mut r = SplitMix64::new(9);

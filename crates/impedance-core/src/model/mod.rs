@@ -86,6 +86,20 @@ impl Model {
         self.nv
     }
 
+    /// The 6 × `nv` columns of `jac` that this model's algorithms write (what to print: the
+    /// columns past `nv` of a [`Jacobian`](crate::Jacobian) are capacity, not joints).
+    #[must_use]
+    pub fn jacobian_view<'a>(&self, jac: &'a crate::Jacobian) -> crate::JacobianView<'a> {
+        jac.columns(0, self.nv)
+    }
+
+    /// The leading `nv × nv` block of a joint-space matrix (e.g. the mass matrix of
+    /// `Data::mass_matrix_full`).
+    #[must_use]
+    pub fn joint_matrix_view<'a>(&self, m: &'a crate::JointMatrix) -> crate::JointMatrixView<'a> {
+        m.view((0, 0), (self.nv, self.nv))
+    }
+
     /// The moving joints in depth-first order (the order of every joint-space vector).
     #[must_use]
     pub fn joints(&self) -> &[Joint] {

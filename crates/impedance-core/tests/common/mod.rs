@@ -126,7 +126,7 @@ pub fn max_abs(a: impl IntoIterator<Item = f64>) -> f64 {
 /// Our URDF robots (only with feature `urdf`).
 #[cfg(feature = "urdf")]
 pub fn urdf_models() -> Vec<Model> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../urdf");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf");
     [
         "kinova_gen3.urdf",
         "ur5.urdf",
@@ -146,6 +146,12 @@ pub struct Counting;
 thread_local! {
     /// Per thread: the test harness's own thread allocates now and then while a test runs.
     static ALLOCATIONS: core::cell::Cell<usize> = const { core::cell::Cell::new(0) };
+    static BYTES: core::cell::Cell<usize> = const { core::cell::Cell::new(0) };
+}
+
+/// Bytes allocated so far on the calling thread (with [`Counting`] installed).
+pub fn allocated_bytes() -> usize {
+    BYTES.with(core::cell::Cell::get)
 }
 
 /// Allocations so far on the calling thread (with [`Counting`] installed).
@@ -156,6 +162,7 @@ pub fn allocations() -> usize {
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        let _ = BYTES.try_with(|n| n.set(n.get() + layout.size()));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {

@@ -1,0 +1,51 @@
+//! The memory footprint of `Model` and `Data` stated in the crate README (for microcontroller
+//! users sizing a build): inline bytes (`size_of`) and, with feature `alloc` (which `std`
+//! implies), the bytes of the arrays they box once when made. A change of layout must update
+//! the README's table and this one.
+
+mod common;
+
+use impedance_core::{Data, MAX_NV};
+
+#[global_allocator]
+static GLOBAL: common::Counting = common::Counting;
+
+/// `(MAX_NV, alloc, Model inline, Model boxed, Data inline, Data boxed)` [bytes], as in the
+/// README's table.
+const DOCUMENTED: [(usize, bool, usize, usize, usize, usize); 5] = [
+    (16, false, 16_368, 0, 25_800, 0),
+    (32, false, 32_368, 0, 63_560, 0),
+    (64, false, 64_368, 0, 175_944, 0),
+    (16, true, 384, 16_000, 1_096, 24_832),
+    (64, true, 384, 64_000, 3_016, 173_056),
+];
+
+#[test]
+fn model_and_data_take_the_documented_bytes() {
+    let model = common::random_chain(1, 7);
+    let before = common::allocated_bytes();
+    let copy = model.clone();
+    let model_boxed = common::allocated_bytes() - before;
+    let before = common::allocated_bytes();
+    let data = Data::new(&copy);
+    let data_boxed = common::allocated_bytes() - before;
+    drop(data);
+    let alloc = cfg!(feature = "alloc");
+    let got = (
+        MAX_NV,
+        alloc,
+        core::mem::size_of_val(&model),
+        model_boxed,
+        core::mem::size_of::<Data>(),
+        data_boxed,
+    );
+    println!("{got:?}");
+    let row = DOCUMENTED
+        .iter()
+        .find(|r| r.0 == MAX_NV && r.1 == alloc)
+        .expect("a documented configuration");
+    assert_eq!(
+        *row, got,
+        "update README.md's footprint table and this test"
+    );
+}
