@@ -45,10 +45,23 @@ __all__ = [
 __version__: str
 MAX_NV: int
 
-def robots() -> List[str]: ...
-def check_gains(m: _ArrayLike, d: _ArrayLike, k: _ArrayLike, *, dt: float) -> Dict[str, Any]: ...
-def scenarios_list() -> List[str]: ...
-def describe(name: str) -> Dict[str, Any]: ...
+def robots() -> List[str]:
+    """The names of our built-in robots (`Model.builtin(name)`, `Sim(robot=name)`)."""
+def check_gains(m: _ArrayLike, d: _ArrayLike, k: _ArrayLike, *, dt: float) -> Dict[str, Any]:
+    """Stability and passivity of the sampled diagonal impedance `m ẍ + d ẋ + k x = f` (one entry
+    per axis: `m` [kg], `d` [N·s/m], `k` [N/m], each `(n,)` or a scalar) at step `dt` [s].
+
+    Returns a dict: `stable`, `passive` (Colgate's `d > k·dt/2` on every axis),
+    `spectral_radius`, `axes` (one dict per axis: `natural_frequency`, `damping_ratio`,
+    `spectral_radius`, `passivity_bound`, `passive`, `samples_per_period`) and `findings`
+    (sentences, most important first).
+    """
+def scenarios_list() -> List[str]:
+    """Names of the papers' scenarios."""
+def describe(name: str) -> Dict[str, Any]:
+    """A scenario's description: `name`, `paper`, `summary`, `duration` and `params` (a list of
+    `{key, default, help}`, generated from the scenario's parameter struct).
+    """
 def run_scenario(
     name: str,
     params: Sequence[Tuple[str, str]],
@@ -58,12 +71,31 @@ def run_scenario(
     variant: Optional[str] = None,
     duration: Optional[float] = None,
     seed: Optional[int] = None,
-) -> str: ...
-def read_log(path: _StrPath) -> Tuple[List[Tuple[str, float, str]], Optional[str]]: ...
-def cli(argv: Sequence[str]) -> int: ...
+) -> str:
+    """Run scenario `name` with parameter overrides `params` (values as the CLI's `--set` takes
+    them), from its named parameter set `variant` if given; logs the primary run to `out` or
+    every run to the folder `out_dir` (with `manifest.json`); returns the metrics as JSON text.
+    The GIL is released while it runs.
+    """
+def read_log(path: _StrPath) -> Tuple[List[Tuple[str, float, str]], Optional[str]]:
+    """The messages of an MCAP log written by the simulator, `(topic, time [s], json)` each, and
+    `None` or, for a truncated file (a killed run), a note on what was recovered.
+    """
+def cli(argv: Sequence[str]) -> int:
+    """The `impedance` command line (the same code as the Rust binary): `argv` without the program
+    name; writes to the process's standard output and error; returns the exit code (0 success,
+    1 run failure, 2 usage error). Ctrl-C stops a running scenario (the log is finalised).
+    """
 
 @final
 class Payload:
+    """A tool or payload: `mass` [kg], centre of mass `com` `(3,)` [m] and `inertia` `(3,)`
+    diagonal or `(3, 3)` about it [kg·m²] (default zero), in the axes of `frame` (a frame name
+    or index; default: the end effector). `firmware_compensates_gravity=True` for robots whose
+    controller compensates a configured load (libfranka's `setLoad`, Kortex): the payload stays
+    in the model's inertia but its weight leaves our gravity compensation. Give it to a law's
+    or a model's `set_payload`.
+    """
     def __new__(
         cls,
         *,
@@ -72,21 +104,45 @@ class Payload:
         inertia: Optional[_ArrayLike] = None,
         frame: _Frame = None,
         firmware_compensates_gravity: bool = False,
-    ) -> Payload: ...
+    ) -> Payload:
+        """A tool or payload: `mass` [kg], centre of mass `com` `(3,)` [m] and `inertia` `(3,)`
+        diagonal or `(3, 3)` about it [kg·m²] (default zero), in the axes of `frame` (a frame name
+        or index; default: the end effector). `firmware_compensates_gravity=True` for robots whose
+        controller compensates a configured load (libfranka's `setLoad`, Kortex): the payload stays
+        in the model's inertia but its weight leaves our gravity compensation. Give it to a law's
+        or a model's `set_payload`.
+        """
     @property
-    def mass(self) -> float: ...
+    def mass(self) -> float:
+        """Mass [kg]."""
     @property
-    def firmware_compensates_gravity(self) -> bool: ...
+    def firmware_compensates_gravity(self) -> bool:
+        """Whether the robot's firmware compensates the payload's weight."""
 
 @final
 class Model:
-    def set_payload(self, payload: Optional[Payload]) -> None: ...
+    """A robot model (URDF, modified DH or one of our built-in robots) and its workspace.
+
+    Every method takes joint positions `q` of shape `(nv,)` [rad or m] and returns new numpy
+    arrays (copies). Spatial 6-vectors are linear first: `[v; ω]`, `[f; τ]`.
+    """
+    def set_payload(self, payload: Optional[Payload]) -> None:
+        """Attach a `Payload` (`None`: remove it); every algorithm sees it (its weight leaves
+        `gravity` if the firmware compensates it).
+        """
     @staticmethod
-    def from_urdf(path: _StrPath, *, ee_frame: Optional[str] = None) -> Model: ...
+    def from_urdf(path: _StrPath, *, ee_frame: Optional[str] = None) -> Model:
+        """Load a URDF file. `ee_frame` names the end-effector frame (default: `ee` if present,
+        else the last frame of the deepest chain).
+        """
     @staticmethod
-    def from_urdf_string(xml: str, *, ee_frame: Optional[str] = None) -> Model: ...
+    def from_urdf_string(xml: str, *, ee_frame: Optional[str] = None) -> Model:
+        """Parse URDF text."""
     @staticmethod
-    def builtin(name: str, *, ee_frame: Optional[str] = None) -> Model: ...
+    def builtin(name: str, *, ee_frame: Optional[str] = None) -> Model:
+        """One of our robots (`impedance_control.robots()` lists them), loaded from the URDF embedded in
+        the extension.
+        """
     @staticmethod
     def from_dh(
         rows: _ArrayLike,
@@ -96,78 +152,164 @@ class Model:
         coms: Optional[_ArrayLike] = None,
         inertias: Optional[_ArrayLike] = None,
         name: str = "dh_arm",
-    ) -> Model: ...
-    def with_ee_frame(self, name: str) -> Model: ...
-    def with_armature(self, armature: _ArrayLike) -> Model: ...
-    def with_gravity(self, g: _ArrayLike) -> Model: ...
+    ) -> Model:
+        """A serial chain from a modified-DH table (Craig; paper S2 eq. 1).
+
+        `rows`: `(n, 4)` of `[α_{i−1}, a_{i−1}, d_i, θ_i]` [rad, m]; `joints`: one letter per row,
+        `R` revolute, `P` prismatic, `F` fixed (default all `R`); `masses`: `(m,)` [kg] for the
+        m moving rows; `coms`: `(m, 3)` [m] in each DH frame (default zeros); `inertias`:
+        `(m, 3, 3)` [kg·m²] about the centre of mass (default zeros).
+        """
+    def with_ee_frame(self, name: str) -> Model:
+        """The same robot with another end-effector frame."""
+    def with_armature(self, armature: _ArrayLike) -> Model:
+        """The same robot with armature (reflected rotor inertia) `(nv,)` [kg·m²]."""
+    def with_gravity(self, g: _ArrayLike) -> Model:
+        """The same robot under another gravity `(3,)` [m/s²] (root axes)."""
     @property
-    def name(self) -> str: ...
+    def name(self) -> str:
+        """Robot name."""
     @property
-    def nv(self) -> int: ...
+    def nv(self) -> int:
+        """Number of joints (velocity dimension)."""
     @property
-    def joint_names(self) -> List[str]: ...
+    def joint_names(self) -> List[str]:
+        """Joint names, in tree order."""
     @property
-    def frame_names(self) -> List[str]: ...
+    def frame_names(self) -> List[str]:
+        """Frame names (links, fixed children, the end effector)."""
     @property
-    def ee_frame(self) -> str: ...
+    def ee_frame(self) -> str:
+        """Name of the end-effector frame."""
     @property
-    def lower(self) -> _FloatArray: ...
+    def lower(self) -> _FloatArray:
+        """Lower joint limits `(nv,)` (−inf where none)."""
     @property
-    def upper(self) -> _FloatArray: ...
+    def upper(self) -> _FloatArray:
+        """Upper joint limits `(nv,)` (+inf where none)."""
     @property
-    def effort_limit(self) -> _FloatArray: ...
+    def effort_limit(self) -> _FloatArray:
+        """Effort limits `(nv,)` [N·m or N] (+inf where none)."""
     @property
-    def velocity_limit(self) -> _FloatArray: ...
+    def velocity_limit(self) -> _FloatArray:
+        """Velocity limits `(nv,)` [rad/s or m/s] (+inf where none)."""
     @property
-    def armature(self) -> _FloatArray: ...
+    def armature(self) -> _FloatArray:
+        """Armature per joint `(nv,)` [kg·m²]."""
     @property
-    def total_mass(self) -> float: ...
+    def total_mass(self) -> float:
+        """Total mass of the moving links [kg]."""
     @property
-    def gravity_vector(self) -> _FloatArray: ...
-    def forward_kinematics(self, q: _ArrayLike, frame: _Frame = None) -> _FloatArray: ...
-    def jacobian(self, q: _ArrayLike, frame: _Frame = None, reference: str = "world_aligned") -> _FloatArray: ...
-    def jacobian_dot_times_v(self, q: _ArrayLike, qd: _ArrayLike, frame: _Frame = None, reference: str = "world_aligned") -> _FloatArray: ...
-    def gravity(self, q: _ArrayLike) -> _FloatArray: ...
-    def rnea(self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike) -> _FloatArray: ...
-    def coriolis(self, q: _ArrayLike, qd: _ArrayLike) -> _FloatArray: ...
-    def coriolis_matrix(self, q: _ArrayLike, qd: _ArrayLike) -> _FloatArray: ...
-    def mass_matrix(self, q: _ArrayLike) -> _FloatArray: ...
-    def forward_dynamics(self, q: _ArrayLike, qd: _ArrayLike, tau: _ArrayLike) -> _FloatArray: ...
-    def operational_space_inertia(self, q: _ArrayLike, frame: _Frame = None, reference: str = "world_aligned") -> _FloatArray: ...
+    def gravity_vector(self) -> _FloatArray:
+        """Gravity acceleration `(3,)` [m/s²] in root axes."""
+    def forward_kinematics(self, q: _ArrayLike, frame: _Frame = None) -> _FloatArray:
+        """Pose `X_WF` `(4, 4)` of `frame` (name or index; default the end effector)."""
+    def jacobian(self, q: _ArrayLike, frame: _Frame = None, reference: str = "world_aligned") -> _FloatArray:
+        """Frame Jacobian `(6, nv)`, linear rows first; `reference` is `"world_aligned"` (origin of
+        the frame, world axes: Pinocchio's LOCAL_WORLD_ALIGNED) or `"local"` (frame axes).
+        """
+    def jacobian_dot_times_v(self, q: _ArrayLike, qd: _ArrayLike, frame: _Frame = None, reference: str = "world_aligned") -> _FloatArray:
+        """`J̇ q̇` `(6,)`, linear first: for `"world_aligned"` the classical acceleration of the
+        frame origin and the angular acceleration at `q̈ = 0` (world axes); for `"local"`
+        `d/dt(J_local) q̇`, i.e. `R_WFᵀ (a − ω × v; α)`.
+        """
+    def gravity(self, q: _ArrayLike) -> _FloatArray:
+        """Gravity torques `g(q)` `(nv,)` [N·m or N]."""
+    def rnea(self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike) -> _FloatArray:
+        """Inverse dynamics `τ = M q̈ + C q̇ + g` `(nv,)` (RNEA)."""
+    def coriolis(self, q: _ArrayLike, qd: _ArrayLike) -> _FloatArray:
+        """Coriolis and centrifugal torques `C(q, q̇) q̇` `(nv,)`."""
+    def coriolis_matrix(self, q: _ArrayLike, qd: _ArrayLike) -> _FloatArray:
+        """Coriolis matrix `C(q, q̇)` `(nv, nv)` with `Ṁ − 2C` skew-symmetric (Pinocchio's)."""
+    def mass_matrix(self, q: _ArrayLike) -> _FloatArray:
+        """Joint-space mass matrix `M(q)` `(nv, nv)`, symmetric (CRBA; armature included)."""
+    def forward_dynamics(self, q: _ArrayLike, qd: _ArrayLike, tau: _ArrayLike) -> _FloatArray:
+        """Forward dynamics `q̈ = M⁻¹ (τ − C q̇ − g)` `(nv,)`."""
+    def operational_space_inertia(self, q: _ArrayLike, frame: _Frame = None, reference: str = "world_aligned") -> _FloatArray:
+        """Operational-space inertia `Λ = (J M⁻¹ Jᵀ)⁻¹` `(6, 6)` of `frame`."""
 
 @final
 class SpatialSpring:
-    def __new__(cls, *, k_t: _ArrayLike, k_o: _ArrayLike, k_c: Optional[_ArrayLike] = None) -> SpatialSpring: ...
-    def wrench(self, x_dt: _ArrayLike) -> _FloatArray: ...
-    def energy(self, x_dt: _ArrayLike) -> float: ...
+    """Paper S0's spatial spring with co-stiffness (Stramigioli / Fasse–Broenink).
+
+    `k_t`, `k_o`, `k_c`: translational [N/m], rotational [N·m/rad] and coupling blocks, each a
+    scalar, a `(3,)` diagonal or a `(3, 3)` matrix; `K = [[K_o, K_c], [K_cᵀ, K_t]]` must be
+    symmetric positive semi-definite.
+    """
+    def __new__(cls, *, k_t: _ArrayLike, k_o: _ArrayLike, k_c: Optional[_ArrayLike] = None) -> SpatialSpring:
+        """Paper S0's spatial spring with co-stiffness (Stramigioli / Fasse–Broenink).
+
+        `k_t`, `k_o`, `k_c`: translational [N/m], rotational [N·m/rad] and coupling blocks, each a
+        scalar, a `(3,)` diagonal or a `(3, 3)` matrix; `K = [[K_o, K_c], [K_cᵀ, K_t]]` must be
+        symmetric positive semi-definite.
+        """
+    def wrench(self, x_dt: _ArrayLike) -> _FloatArray:
+        """The wrench `[f; τ]` `(6,)` [N, N·m] on the tip T, in T coordinates (moment about T's
+        origin), for the tip pose `x_dt` `(4, 4)` seen from the desired frame D.
+        """
+    def energy(self, x_dt: _ArrayLike) -> float:
+        """Potential energy [J] for tip pose `x_dt` `(4, 4)`; zero when the frames coincide."""
     @property
-    def stiffness(self) -> _FloatArray: ...
+    def stiffness(self) -> _FloatArray:
+        """The stiffness `(6, 6)`, linear first: `[[K_t, K_cᵀ], [K_c, K_o]]`."""
 
 @final
 class GeometricSpring:
-    def __new__(cls, *, k_p: _ArrayLike, k_o: _ArrayLike) -> GeometricSpring: ...
-    def wrench(self, x_wr: _ArrayLike, x_wd: _ArrayLike) -> _FloatArray: ...
-    def energy(self, x_wr: _ArrayLike, x_wd: _ArrayLike) -> float: ...
+    """Paper S3's geometrically consistent spring (eqs. 14–19, with `K″_p` built on `R_r`; see
+    NOTATION.md): translational `k_p` [N/m] and rotational `k_o` [N·m/rad], each a scalar, a
+    `(3,)` diagonal or a `(3, 3)` matrix, symmetric positive semi-definite.
+    """
+    def __new__(cls, *, k_p: _ArrayLike, k_o: _ArrayLike) -> GeometricSpring:
+        """Paper S3's geometrically consistent spring (eqs. 14–19, with `K″_p` built on `R_r`; see
+        NOTATION.md): translational `k_p` [N/m] and rotational `k_o` [N·m/rad], each a scalar, a
+        `(3,)` diagonal or a `(3, 3)` matrix, symmetric positive semi-definite.
+        """
+    def wrench(self, x_wr: _ArrayLike, x_wd: _ArrayLike) -> _FloatArray:
+        """Elastic wrench `[f; μ]` `(6,)` on Σ_r (pose `x_wr`) pulled towards Σ_d (`x_wd`), both
+        `(4, 4)` in the base frame; base coordinates, moment about Σ_r's origin.
+        """
+    def energy(self, x_wr: _ArrayLike, x_wd: _ArrayLike) -> float:
+        """Potential energy `V_p + V_o` [J]."""
 
 @final
 class ControlOutput:
+    """What a controller's `update` returns: the commanded torque, its parts and the law's own
+    terms (all new numpy arrays).
+
+    `tau` is after the safety layer; `stiffness + damping + gravity + feedforward` is what the
+    law asked for before saturation and rate limiting.
+    """
     @property
-    def tau(self) -> _FloatArray: ...
+    def tau(self) -> _FloatArray:
+        """Commanded torque `(nv,)` [N·m or N]."""
     @property
-    def stiffness(self) -> _FloatArray: ...
+    def stiffness(self) -> _FloatArray:
+        """Elastic part `(nv,)`."""
     @property
-    def damping(self) -> _FloatArray: ...
+    def damping(self) -> _FloatArray:
+        """Damping part `(nv,)`."""
     @property
-    def gravity(self) -> _FloatArray: ...
+    def gravity(self) -> _FloatArray:
+        """Gravity compensation `(nv,)`."""
     @property
-    def feedforward(self) -> _FloatArray: ...
+    def feedforward(self) -> _FloatArray:
+        """Feed-forward part `(nv,)` (desired force, inertial terms, PID integral, …)."""
     @property
-    def flags(self) -> Dict[str, bool]: ...
+    def flags(self) -> Dict[str, bool]:
+        """Safety flags: `saturated`, `rate_limited`, `error_clipped`, `non_finite_input`,
+        `non_finite_output`, `safe_torque`, `tank_limited`.
+        """
     @property
-    def terms(self) -> Dict[str, Any]: ...
+    def terms(self) -> Dict[str, Any]:
+        """The law's own terms (pose error, spring energy, adaptive gains, …)."""
 
 @final
 class SafetyLimits:
+    """Limits applied after every law: effort saturation [N·m or N], torque-rate limit [N·m/s],
+    Cartesian error clipping [m, rad], and the NaN policy (`"safe_torque"`: gravity plus joint
+    damping, flagged; `"error"`: raise `NonFiniteError`). Defaults: the model's effort limits,
+    nothing else.
+    """
     def __new__(
         cls,
         model: Model,
@@ -177,24 +319,52 @@ class SafetyLimits:
         max_position_error: Optional[float] = None,
         max_orientation_error: Optional[float] = None,
         non_finite: str = "safe_torque",
-    ) -> SafetyLimits: ...
-    def apply(self, tau: _ArrayLike, *, dt: float) -> Tuple[_FloatArray, Dict[str, bool]]: ...
-    def reset(self) -> None: ...
+    ) -> SafetyLimits:
+        """Limits applied after every law: effort saturation [N·m or N], torque-rate limit [N·m/s],
+        Cartesian error clipping [m, rad], and the NaN policy (`"safe_torque"`: gravity plus joint
+        damping, flagged; `"error"`: raise `NonFiniteError`). Defaults: the model's effort limits,
+        nothing else.
+        """
+    def apply(self, tau: _ArrayLike, *, dt: float) -> Tuple[_FloatArray, Dict[str, bool]]:
+        """Rate-limit then saturate `tau` `(nv,)` (remembering it for the next call); returns the
+        limited torque and the flags.
+        """
+    def reset(self) -> None:
+        """Forget the previous torque (rate limit)."""
     @property
-    def effort(self) -> _FloatArray: ...
+    def effort(self) -> _FloatArray:
+        """Effort limits `(nv,)`."""
     @property
-    def max_rate(self) -> _FloatArray: ...
+    def max_rate(self) -> _FloatArray:
+        """Torque-rate limits `(nv,)` [N·m/s]."""
 
 @final
 class EnergyTank:
-    def __new__(cls, *, initial: float, floor: float, max: float, fade: float = 0.0) -> EnergyTank: ...
+    """An energy tank guarding non-passive torque terms: starts at `initial` [J], never below
+    `floor` nor above `max`; the guarded terms fade out over the `fade` [J] above the floor.
+    """
+    def __new__(cls, *, initial: float, floor: float, max: float, fade: float = 0.0) -> EnergyTank:
+        """An energy tank guarding non-passive torque terms: starts at `initial` [J], never below
+        `floor` nor above `max`; the guarded terms fade out over the `fade` [J] above the floor.
+        """
     @property
-    def energy(self) -> float: ...
-    def regulate(self, qd: _ArrayLike, tau_np: _ArrayLike, *, dissipated: float, dt: float) -> Tuple[_FloatArray, Dict[str, float]]: ...
-    def reset(self) -> None: ...
+    def energy(self) -> float:
+        """Current level [J]."""
+    def regulate(self, qd: _ArrayLike, tau_np: _ArrayLike, *, dissipated: float, dt: float) -> Tuple[_FloatArray, Dict[str, float]]:
+        """Scale the non-passive torque `tau_np` `(n,)` so that its power `q̇ᵀτ` never drains the
+        tank below the floor, after adding `dissipated` [W]. Returns the scaled torque and a
+        report (`energy`, `scale`, `power_out`, `power_in`).
+        """
+    def reset(self) -> None:
+        """Back to the initial level."""
 
 @final
 class CartesianImpedance:
+    """Paper S0's Cartesian impedance: `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c V)`, with the
+    spatial spring of stiffnesses `k_t` [N/m], `k_o` [N·m/rad], `k_c` (scalars, `(3,)` or
+    `(3, 3)`), joint damping `joint_damping` [N·m·s/rad] (scalar or `(nv,)`) and an optional
+    Cartesian damping `(6,)`/`(6, 6)` on the tip twist relative to the reference twist.
+    """
     def __new__(
         cls,
         model: Model,
@@ -212,7 +382,12 @@ class CartesianImpedance:
         posture: Optional[_ArrayLike] = None,
         posture_stiffness: Optional[_ArrayLike] = None,
         posture_damping: Optional[_ArrayLike] = None,
-    ) -> CartesianImpedance: ...
+    ) -> CartesianImpedance:
+        """Paper S0's Cartesian impedance: `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c V)`, with the
+        spatial spring of stiffnesses `k_t` [N/m], `k_o` [N·m/rad], `k_c` (scalars, `(3,)` or
+        `(3, 3)`), joint damping `joint_damping` [N·m·s/rad] (scalar or `(nv,)`) and an optional
+        Cartesian damping `(6,)`/`(6, 6)` on the tip twist relative to the reference twist.
+        """
     def update(
         self,
         q: _ArrayLike,
@@ -222,16 +397,37 @@ class CartesianImpedance:
         dt: float,
         target_velocity: Optional[_ArrayLike] = None,
         wrench: Optional[_ArrayLike] = None,
-    ) -> ControlOutput: ...
-    def set_stiffness(self, *, k_t: _ArrayLike, k_o: _ArrayLike, k_c: Optional[_ArrayLike] = None) -> None: ...
-    def set_stiffness_frame(self, frame: Union[str, _ArrayLike], *, duration: float = 0.0) -> None: ...
-    def set_posture(self, q: _ArrayLike) -> None: ...
-    def set_payload(self, payload: Optional[Payload]) -> None: ...
-    def check_joint_damping(self, q: _ArrayLike, *, dt: float) -> float: ...
-    def reset(self) -> None: ...
+    ) -> ControlOutput:
+        """One step: joint state `q`, `qd` `(nv,)`, desired pose `target` `(4, 4)` (`X_WD`),
+        optional `target_velocity` `(6,)` `[v; ω]` (used by the Cartesian damping) and measured
+        `wrench` `(6,)` (logged only by this law). Terms: `pose_error` (6,), `spring_energy`,
+        `tip_pose` (4, 4), `wrench_tip` (6,), `wrench_world` (6,).
+        """
+    def set_stiffness(self, *, k_t: _ArrayLike, k_o: _ArrayLike, k_c: Optional[_ArrayLike] = None) -> None:
+        """Change the stiffness (applied at the next step; paid from the tank if there is one)."""
+    def set_stiffness_frame(self, frame: Union[str, _ArrayLike], *, duration: float = 0.0) -> None:
+        """Express the stiffness in `frame`'s axes: `"tip"` (S0's, the default), `"base"`, or a
+        user frame's orientation in the base (`(3, 3)` rotation or `(4, 4)` pose), blended from
+        the current axes over `duration` [s] (paid by the tank if any; 0: at the next step).
+        """
+    def set_posture(self, q: _ArrayLike) -> None:
+        """Move the null-space posture target to `q` `(nv,)` [rad] (the law needs a `posture`)."""
+    def set_payload(self, payload: Optional[Payload]) -> None:
+        """Attach a `Payload` to the law's model (`None`: remove it)."""
+    def check_joint_damping(self, q: _ArrayLike, *, dt: float) -> float:
+        """The largest stable joint damping margin check at `q` for step `dt`: raises
+        `UnstableGainsError` if the explicit joint damping would diverge, else returns the
+        largest damping [N·m·s/rad] that stays stable there.
+        """
+    def reset(self) -> None:
+        """Forget the safety layer's memory, the set-point filter and pending stiffness."""
 
 @final
 class HoganImpedance:
+    """Paper S1's Hogan impedance over inverse dynamics, closing
+    `M_d ë + B_d ė + K_d e = f_d − f_e`: `mass` [kg, kg·m²], `stiffness` [N/m, N·m/rad] and
+    either `damping` [N·s/m, N·m·s/rad] or `damping_ratio` (scalars or `(6,)`, linear first).
+    """
     def __new__(
         cls,
         model: Model,
@@ -243,7 +439,11 @@ class HoganImpedance:
         frame: _Frame = None,
         limits: Optional[SafetyLimits] = None,
         dt: Optional[float] = None,
-    ) -> HoganImpedance: ...
+    ) -> HoganImpedance:
+        """Paper S1's Hogan impedance over inverse dynamics, closing
+        `M_d ë + B_d ė + K_d e = f_d − f_e`: `mass` [kg, kg·m²], `stiffness` [N/m, N·m/rad] and
+        either `damping` [N·s/m, N·m·s/rad] or `damping_ratio` (scalars or `(6,)`, linear first).
+        """
     def update(
         self,
         q: _ArrayLike,
@@ -255,13 +455,28 @@ class HoganImpedance:
         target_acceleration: Optional[_ArrayLike] = None,
         desired_wrench: Optional[_ArrayLike] = None,
         wrench: Optional[_ArrayLike] = None,
-    ) -> ControlOutput: ...
-    def set_stiffness(self, stiffness: _ArrayLike) -> None: ...
-    def set_payload(self, payload: Optional[Payload]) -> None: ...
-    def reset(self) -> None: ...
+    ) -> ControlOutput:
+        """One step: `q`, `qd` `(nv,)`, desired pose `target` `(4, 4)`, optional
+        `target_velocity` and `target_acceleration` `(6,)` (world axes), the desired wrench
+        `desired_wrench` and the measured `wrench` `(6,)` the tip exerts on the environment.
+        Terms: `task_acceleration`, `pose_error`, `velocity_error` (6,), `inverse_damping`,
+        `min_singular_value`, `tip_pose` (4, 4).
+        """
+    def set_stiffness(self, stiffness: _ArrayLike) -> None:
+        """Request a new stiffness `K_d` `(6,)` (≥ 0, linear first), from the next step on;
+        with a tank, an increase is paid from it.
+        """
+    def set_payload(self, payload: Optional[Payload]) -> None:
+        """Attach a `Payload` to the law's model (`None`: remove it)."""
+    def reset(self) -> None:
+        """Forget the safety layer's memory."""
 
 @final
 class JointPid:
+    """Joint PID with gravity compensation and anti-windup (paper S2's inner loop):
+    `τ = K_P e + K_I ∫e + K_D ė + g(q)`, gains [N·m/rad], [N·m/(rad·s)], [N·m·s/rad] as scalars
+    or `(nv,)`; `integral_limit` bounds `|K_I ∫e|` [N·m].
+    """
     def __new__(
         cls,
         model: Model,
@@ -271,7 +486,11 @@ class JointPid:
         kd: _ArrayLike,
         integral_limit: Optional[float] = None,
         limits: Optional[SafetyLimits] = None,
-    ) -> JointPid: ...
+    ) -> JointPid:
+        """Joint PID with gravity compensation and anti-windup (paper S2's inner loop):
+        `τ = K_P e + K_I ∫e + K_D ė + g(q)`, gains [N·m/rad], [N·m/(rad·s)], [N·m·s/rad] as scalars
+        or `(nv,)`; `integral_limit` bounds `|K_I ∫e|` [N·m].
+        """
     @staticmethod
     def pole_placement(
         model: Model,
@@ -280,37 +499,81 @@ class JointPid:
         poles: Tuple[float, float, float],
         integral_limit: Optional[float] = None,
         limits: Optional[SafetyLimits] = None,
-    ) -> JointPid: ...
-    def update(self, q: _ArrayLike, qd: _ArrayLike, q_d: _ArrayLike, *, dt: float, qd_d: Optional[_ArrayLike] = None) -> ControlOutput: ...
+    ) -> JointPid:
+        """Gains by pole placement: each joint as the inertia `M_ii(q)` (armature included) gets
+        the closed-loop poles `poles` (three negative reals [1/s]).
+        """
+    def update(self, q: _ArrayLike, qd: _ArrayLike, q_d: _ArrayLike, *, dt: float, qd_d: Optional[_ArrayLike] = None) -> ControlOutput:
+        """One step towards `q_d` (and `qd_d`, default zero) `(nv,)`. Parts: `stiffness` = P,
+        `damping` = D, `feedforward` = I, `gravity` = g(q). Terms: `error`, `integral` `(nv,)`.
+        """
     @property
-    def gains(self) -> Tuple[_FloatArray, _FloatArray, _FloatArray]: ...
-    def set_payload(self, payload: Optional[Payload]) -> None: ...
-    def reset(self) -> None: ...
+    def gains(self) -> Tuple[_FloatArray, _FloatArray, _FloatArray]:
+        """`(kp, ki, kd)` arrays `(nv,)`."""
+    def set_payload(self, payload: Optional[Payload]) -> None:
+        """Attach a `Payload` to the law's model (`None`: remove it)."""
+    def reset(self) -> None:
+        """Zero the integral and the safety layer's memory."""
 
 @final
 class AdmittanceFilter:
-    def __new__(cls, *, m: _ArrayLike, b: _ArrayLike, k: _ArrayLike, axes: Optional[int] = None) -> AdmittanceFilter: ...
+    """Paper S2's C-IC admittance filter `m ẍ + b ẋ + k x = f` per axis (exact zero-order-hold
+    discretisation): `m` [kg], `b` [N·s/m], `k` [N/m] as `(n,)` arrays (n ≤ 6) or scalars with
+    `axes`. `f` is the force acting *on the robot*; `x` the compliant displacement to add to
+    the reference position.
+    """
+    def __new__(cls, *, m: _ArrayLike, b: _ArrayLike, k: _ArrayLike, axes: Optional[int] = None) -> AdmittanceFilter:
+        """Paper S2's C-IC admittance filter `m ẍ + b ẋ + k x = f` per axis (exact zero-order-hold
+        discretisation): `m` [kg], `b` [N·s/m], `k` [N/m] as `(n,)` arrays (n ≤ 6) or scalars with
+        `axes`. `f` is the force acting *on the robot*; `x` the compliant displacement to add to
+        the reference position.
+        """
     @staticmethod
-    def from_natural_frequency(*, omega_n: float, zeta: float, m: float = 1.0, axes: int = 3) -> AdmittanceFilter: ...
-    def update(self, f: _ArrayLike, *, dt: float) -> _FloatArray: ...
+    def from_natural_frequency(*, omega_n: float, zeta: float, m: float = 1.0, axes: int = 3) -> AdmittanceFilter:
+        """S2's parametrisation: `k = ω_n² m`, `b = 2 m ω_n ζ` on `axes` axes."""
+    def update(self, f: _ArrayLike, *, dt: float) -> _FloatArray:
+        """Advance by `dt` under the force `f` `(n,)`; returns the displacement `x` `(n,)`."""
     @property
-    def position(self) -> _FloatArray: ...
+    def position(self) -> _FloatArray:
+        """Displacement `(n,)`."""
     @property
-    def velocity(self) -> _FloatArray: ...
+    def velocity(self) -> _FloatArray:
+        """Velocity `(n,)`."""
     @property
-    def axes(self) -> int: ...
-    def set_state(self, x: _ArrayLike, v: _ArrayLike) -> None: ...
-    def reset(self) -> None: ...
+    def axes(self) -> int:
+        """Number of axes."""
+    def set_state(self, x: _ArrayLike, v: _ArrayLike) -> None:
+        """Set the state `x`, `v` `(n,)`."""
+    def reset(self) -> None:
+        """Back to rest at zero."""
 
 @final
 class NullspacePosture:
-    def __new__(cls, model: Model, *, posture: _ArrayLike, stiffness: _ArrayLike, damping: _ArrayLike, frame: _Frame = None, limits: Optional[SafetyLimits] = None) -> NullspacePosture: ...
-    def update(self, q: _ArrayLike, qd: _ArrayLike, *, dt: float) -> ControlOutput: ...
-    def project(self, q: _ArrayLike, tau0: _ArrayLike) -> _FloatArray: ...
-    def reset(self) -> None: ...
+    """A joint posture spring–damper `τ₀ = K_n (q_n − q) − D_n q̇` projected into the null space
+    of a task frame with the dynamically consistent projector `I − Jᵀ Λ J M⁻¹`.
+    """
+    def __new__(cls, model: Model, *, posture: _ArrayLike, stiffness: _ArrayLike, damping: _ArrayLike, frame: _Frame = None, limits: Optional[SafetyLimits] = None) -> NullspacePosture:
+        """A joint posture spring–damper `τ₀ = K_n (q_n − q) − D_n q̇` projected into the null space
+        of a task frame with the dynamically consistent projector `I − Jᵀ Λ J M⁻¹`.
+        """
+    def update(self, q: _ArrayLike, qd: _ArrayLike, *, dt: float) -> ControlOutput:
+        """One step at `q`, `qd` `(nv,)`: the projected posture torque (`tau`, after the safety
+        layer; parts `stiffness` and `damping` are the projected spring and damper). Terms:
+        `raw` `(nv,)`, the posture torque before projection.
+        """
+    def project(self, q: _ArrayLike, tau0: _ArrayLike) -> _FloatArray:
+        """Project any joint torque `tau0` `(nv,)` into the null space at `q`."""
+    def reset(self) -> None:
+        """Forget the safety layer's memory."""
 
 @final
 class CooperativeImpedance:
+    """Paper S3's controller for two arms holding one object: external (object) impedance
+    eq. (22), internal impedance eq. (24) per arm, second-order CLIK and joint PID with gravity
+    compensation. Each arm's model is in its own base frame; `bases` are `X_WB` and `grasps`
+    `X_OE` (the controllers' belief, `(4, 4)` each). Impedance parameters are `(6,)` diagonals
+    (linear first) or scalars; PID gains scalars or `(nv,)` (the same for both arms).
+    """
     def __new__(
         cls,
         models: Tuple[Model, Model],
@@ -334,7 +597,13 @@ class CooperativeImpedance:
         external: bool = True,
         internal: bool = True,
         limits: Optional[Tuple[SafetyLimits, SafetyLimits]] = None,
-    ) -> CooperativeImpedance: ...
+    ) -> CooperativeImpedance:
+        """Paper S3's controller for two arms holding one object: external (object) impedance
+        eq. (22), internal impedance eq. (24) per arm, second-order CLIK and joint PID with gravity
+        compensation. Each arm's model is in its own base frame; `bases` are `X_WB` and `grasps`
+        `X_OE` (the controllers' belief, `(4, 4)` each). Impedance parameters are `(6,)` diagonals
+        (linear first) or scalars; PID gains scalars or `(nv,)` (the same for both arms).
+        """
     def update(
         self,
         q: Tuple[_ArrayLike, _ArrayLike],
@@ -345,12 +614,30 @@ class CooperativeImpedance:
         dt: float,
         object_twist: Optional[_ArrayLike] = None,
         object_acceleration: Optional[_ArrayLike] = None,
-    ) -> Tuple[ControlOutput, ControlOutput]: ...
-    def set_impedances(self, *, external: bool, internal: bool) -> None: ...
-    def reset(self) -> None: ...
+    ) -> Tuple[ControlOutput, ControlOutput]:
+        """One step. `q`, `qd`, `wrenches`: pairs (one per arm) of `(nv,)`, `(nv,)` and `(6,)` —
+        the wrench each end effector exerts on the object, world axes, moment about the end
+        effector. `object_pose` `(4, 4)` (and optional `object_twist`, `object_acceleration`
+        `(6,)`) is the desired object trajectory. Returns one output per arm; both carry the
+        shared terms `h_external`, `h_internal` (6,), `object_reference`, `object_pose` (4, 4),
+        and their own `arm_reference` (4, 4).
+        """
+    def set_impedances(self, *, external: bool, internal: bool) -> None:
+        """Switch the external and internal impedances on or off."""
+    def reset(self) -> None:
+        """Restart at the next update."""
 
 @final
 class AdaptiveForceTracking:
+    """Paper S4's adaptive interaction controller (eqs. 4–6) over a Cartesian impedance.
+
+    `stiffness` `K_r` [N/m] and `mass` `M_r` [kg] per translational axis (scalars or `(3,)`),
+    `damping_ratio` `h_r` (`D_r = 2 h_r √(K_r M_r)`), `alpha` [m/(N²·s)] (SI: S4's α = 0.1 is
+    1e-4 here if read in millimetres, see EXPERIMENTS.md), `h0`, `omega_f` [rad/s];
+    `force_axes` picks the axes that track force (the others hold the first pose seen);
+    the orientation is held with `rotational_stiffness` (default 100 N·m/rad) and
+    `rotational_damping` (default 10 N·m·s/rad).
+    """
     def __new__(
         cls,
         model: Model,
@@ -368,15 +655,40 @@ class AdaptiveForceTracking:
         joint_damping: float = 0.0,
         frame: _Frame = None,
         limits: Optional[SafetyLimits] = None,
-    ) -> AdaptiveForceTracking: ...
-    def update(self, q: _ArrayLike, qd: _ArrayLike, f_d: _ArrayLike, *, dt: float, wrench: Optional[_ArrayLike] = None) -> ControlOutput: ...
-    def update_held(self, q: _ArrayLike, qd: _ArrayLike, *, dt: float) -> ControlOutput: ...
-    def set_hold_pose(self, hold: _ArrayLike) -> None: ...
-    def set_payload(self, payload: Optional[Payload]) -> None: ...
-    def reset(self) -> None: ...
+    ) -> AdaptiveForceTracking:
+        """Paper S4's adaptive interaction controller (eqs. 4–6) over a Cartesian impedance.
+
+        `stiffness` `K_r` [N/m] and `mass` `M_r` [kg] per translational axis (scalars or `(3,)`),
+        `damping_ratio` `h_r` (`D_r = 2 h_r √(K_r M_r)`), `alpha` [m/(N²·s)] (SI: S4's α = 0.1 is
+        1e-4 here if read in millimetres, see EXPERIMENTS.md), `h0`, `omega_f` [rad/s];
+        `force_axes` picks the axes that track force (the others hold the first pose seen);
+        the orientation is held with `rotational_stiffness` (default 100 N·m/rad) and
+        `rotational_damping` (default 10 N·m·s/rad).
+        """
+    def update(self, q: _ArrayLike, qd: _ArrayLike, f_d: _ArrayLike, *, dt: float, wrench: Optional[_ArrayLike] = None) -> ControlOutput:
+        """One step: `q`, `qd` `(nv,)`, reference force `f_d` `(3,)` [N] the tip should exert on
+        the environment (model root axes), measured `wrench` `(6,)`. Terms (`(3,)` each):
+        `f_desired`, `f_filtered`, `f_measured`, `e_f`, `g_pf`, `g_h`, `g_d`, `setpoint`.
+        """
+    def update_held(self, q: _ArrayLike, qd: _ArrayLike, *, dt: float) -> ControlOutput:
+        """One step of the inner impedance towards the last `update`'s set-point, without adapting
+        (`G_pf`, the force filter and the set-point stay): for an inner loop that runs faster
+        than the outer law. `q`, `qd` `(nv,)`; the terms are those of the last `update`.
+        """
+    def set_hold_pose(self, hold: _ArrayLike) -> None:
+        """Hold the pose `hold` `(4, 4)` on the axes that do not track force."""
+    def set_payload(self, payload: Optional[Payload]) -> None:
+        """Attach a `Payload` to the law's model (`None`: remove it)."""
+    def reset(self) -> None:
+        """Restart the adaptation (`G_pf = 0`, filter at 0, hold pose taken again)."""
 
 @final
 class Sim:
+    """A simulated robot for custom loops: Rapier multibody built from our URDF (or `urdf` text),
+    torque-driven, with penalty surfaces to touch. `dt` [s] is the control period. The
+    actuators deliver at most the URDF effort limits (`actuator_saturation=False`: any finite
+    torque).
+    """
     def __new__(
         cls,
         robot: Optional[str] = None,
@@ -391,13 +703,21 @@ class Sim:
         gravity: Optional[_ArrayLike] = None,
         urdf_damping: bool = False,
         actuator_saturation: bool = True,
-    ) -> Sim: ...
+    ) -> Sim:
+        """A simulated robot for custom loops: Rapier multibody built from our URDF (or `urdf` text),
+        torque-driven, with penalty surfaces to touch. `dt` [s] is the control period. The
+        actuators deliver at most the URDF effort limits (`actuator_saturation=False`: any finite
+        torque).
+        """
     @property
-    def model(self) -> Model: ...
+    def model(self) -> Model:
+        """The robot's model (a new `Model`, in its base frame)."""
     @property
-    def time(self) -> float: ...
+    def time(self) -> float:
+        """Simulated time [s]."""
     @property
-    def dt(self) -> float: ...
+    def dt(self) -> float:
+        """Control period [s]."""
     def add_surface(
         self,
         *,
@@ -406,11 +726,37 @@ class Sim:
         stiffness: float,
         damping: float = 0.0,
         half_size: float = 0.5,
+        thickness: float = 0.05,
+        pushes: Optional[List[str]] = None,
+        max_initial_penetration: float = 0.01,
         name: str = "surface",
-    ) -> int: ...
-    def set_external_force(self, force: _ArrayLike) -> None: ...
-    def state(self) -> Dict[str, Any]: ...
-    def step(self, tau: _ArrayLike) -> None: ...
+    ) -> int:
+        """Add a penalty surface (massless spring–damper) through `point` with outward `normal`
+        (world) `(3,)`, `stiffness` [N/m], `damping` [N·s/m]: a square slab of half-size
+        `half_size` [m] and depth `thickness` [m] behind its face. It pushes the colliders of
+        the links in `pushes` (URDF link names; default every collider of the robot:
+        `collider_links()` lists them). Returns its index. Raises `ParameterError` for an
+        unknown link, and when a collider it pushes starts more than `max_initial_penetration`
+        [m] inside it (a scene mistake that would fling the arm out: move the surface, make it
+        smaller or thinner, or choose `pushes`).
+        """
+    def collider_links(self) -> List[str]:
+        """The URDF links that have colliders (what a surface can push), in the robot's order."""
+    def set_external_force(self, force: _ArrayLike) -> None:
+        """Push the end effector with `force` `(3,)` [N] (world) from now on."""
+    def state(self) -> Dict[str, Any]:
+        """The current state: `t`, `q`, `qd` `(nv,)`, `wrist` `(6,)` (the ideal contact wrench
+        the laws read: the wrench the end effector exerts, summed from the contact forces the
+        simulator applied — not a measurement; world axes, about the end effector), `flange`
+        `(6,)` (the measuring wrist F/T sensor: the wrench across the last joint from the
+        end-effector body's Newton–Euler balance, with the last link's weight and inertia),
+        `ee_pose` `(4, 4)`, `contacts` (per surface, last period: `name`, `force` `(3,)` [N] on
+        the surface, `normal_force` [N], `point` `(3,)` [m] (force-weighted contact point),
+        `penetration` [m] (deepest), `in_contact`, and `colliders`: each collider that touched
+        it, with its `link`, `force`, `point` and `penetration`).
+        """
+    def step(self, tau: _ArrayLike) -> None:
+        """Apply `tau` `(nv,)` [N·m or N] for one control period."""
     def run(
         self,
         controller: Union[CartesianImpedance, HoganImpedance, JointPid, AdaptiveForceTracking],
@@ -421,10 +767,37 @@ class Sim:
         q_d: Optional[_ArrayLike] = None,
         f_d: Optional[_ArrayLike] = None,
         out: Optional[_StrPath] = None,
-    ) -> Dict[str, _FloatArray]: ...
+    ) -> Dict[str, _FloatArray]:
+        """Run `controller` — any law: a `CartesianImpedance` or `HoganImpedance` towards `target`
+        `(4, 4)` (Hogan with optional `desired_wrench` `(6,)`), a `JointPid` towards `q_d`
+        `(nv,)`, an `AdaptiveForceTracking` with reference force `f_d` `(3,)`, a
+        `NullspacePosture` towards its posture — for `steps` periods, in Rust, through the
+        simulator's one law adapter. The law keeps its state afterwards. Returns `t` (steps,),
+        `q`, `qd`, `tau` (steps, nv), `wrist` (steps, 6: the ideal contact wrench, as in
+        `state`), `ee_position` (steps, 3) and
+        `contact_force` (steps, 3: the sum over surfaces), and the run's health as 0-d arrays:
+        `saturated_fraction` (of the periods that commanded an effort limit) and
+        `peak_effort_use` (largest `|τ|/τ_max`); `out` writes an MCAP log. `steps` is at most
+        10⁷ (every step is recorded); Ctrl-C raises `KeyboardInterrupt` (the GIL is released
+        while it runs). Raises `DivergedError` (with `log_path`) if the simulation blows up. A
+        `CooperativeImpedance` needs two robots and raises `ParameterError` here (a `Sim` holds
+        one).
+        """
 
 @final
 class RealtimeLoop:
+    """A Cartesian impedance and a simulated robot in a Rust thread, paced at the scene's period
+    (`paced=True`) or as fast as possible, until `stop()` or `max_steps` periods. Without
+    `sim`, the scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller`
+    a `CartesianImpedance` for the Gen3 (default: the scenario's gains, K_t = 125 N/m,
+    K_o = 10 N·m/rad, D = 5). With `sim` (your own `Sim`; the loop takes its scene, so the
+    `Sim` cannot be used afterwards), `controller` is required, for that robot. The law is
+    copied. The target starts at `home` (`(4, 4)`, the controlled frame's pose at the start, in
+    the robot's base frame, like targets and telemetry); `set_target` and `set_stiffness`
+    take effect at the next period; `telemetry()` reads the last one. The loop holds no GIL: Python may compute,
+    allocate and collect garbage at any rate meanwhile. Use it as a context manager, or call
+    `stop()`, which returns the loop's period statistics.
+    """
     def __new__(
         cls,
         *,
@@ -432,16 +805,50 @@ class RealtimeLoop:
         sim: Optional[Sim] = None,
         paced: bool = True,
         max_steps: Optional[int] = None,
-    ) -> RealtimeLoop: ...
+    ) -> RealtimeLoop:
+        """A Cartesian impedance and a simulated robot in a Rust thread, paced at the scene's period
+        (`paced=True`) or as fast as possible, until `stop()` or `max_steps` periods. Without
+        `sim`, the scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller`
+        a `CartesianImpedance` for the Gen3 (default: the scenario's gains, K_t = 125 N/m,
+        K_o = 10 N·m/rad, D = 5). With `sim` (your own `Sim`; the loop takes its scene, so the
+        `Sim` cannot be used afterwards), `controller` is required, for that robot. The law is
+        copied. The target starts at `home` (`(4, 4)`, the controlled frame's pose at the start, in
+        the robot's base frame, like targets and telemetry); `set_target` and `set_stiffness`
+        take effect at the next period; `telemetry()` reads the last one. The loop holds no GIL: Python may compute,
+        allocate and collect garbage at any rate meanwhile. Use it as a context manager, or call
+        `stop()`, which returns the loop's period statistics.
+        """
     @property
-    def home(self) -> _FloatArray: ...
+    def home(self) -> _FloatArray:
+        """The tip pose at home `(4, 4)` (the first target)."""
     @property
-    def goal(self) -> Optional[_FloatArray]: ...
+    def goal(self) -> Optional[_FloatArray]:
+        """The kinova-wall scenario's goal, 5 cm inside the skin `(4, 4)` (`None` for your own
+        `Sim`).
+        """
     @property
-    def dt(self) -> float: ...
-    def set_target(self, target: _ArrayLike) -> None: ...
-    def set_stiffness(self, *, k_t: _ArrayLike, k_o: _ArrayLike, k_c: Optional[_ArrayLike] = None) -> None: ...
-    def telemetry(self) -> Dict[str, Any]: ...
-    def stop(self) -> Dict[str, Any]: ...
-    def __enter__(self) -> RealtimeLoop: ...
-    def __exit__(self, *args: Any) -> bool: ...
+    def dt(self) -> float:
+        """The control period [s]."""
+    def set_target(self, target: _ArrayLike) -> None:
+        """Track `target` (`(4, 4)` homogeneous transform, finite) from the next period on."""
+    def set_stiffness(self, *, k_t: _ArrayLike, k_o: _ArrayLike, k_c: Optional[_ArrayLike] = None) -> None:
+        """Change the stiffness: `k_t` [N/m], `k_o` [N·m/rad], optional `k_c` [N/rad], each `(3,)`
+        diagonal or `(3, 3)`; paid by the controller's energy tank if it has one.
+        """
+    def telemetry(self) -> Dict[str, Any]:
+        """The last published state: `t` [s], `steps`, `q`, `qd`, `tau` `(nv,)`,
+        `tip_position` and `target_position` `(3,)`, `wrist` `(6,)` (the ideal contact
+        wrench the law read, base axes), `missed_deadlines`,
+        `max_jitter_us`, `running`. Raises the loop's error (e.g. `DivergedError`) if one
+        stopped it.
+        """
+    def stop(self) -> Dict[str, Any]:
+        """Stop the loop and return its statistics: `steps`, `missed_deadlines`, and
+        `period_jitter_us` (`|period − dt|`), `lateness_us` (start after the deadline) and
+        `control_us` (the law's update), each a dict of `p50`, `p99`, `p999`, `max` [µs].
+        Raises the error that stopped the loop, if any. Calling it again returns the same.
+        """
+    def __enter__(self) -> RealtimeLoop:
+        """The running loop (`with RealtimeLoop() as loop:`)."""
+    def __exit__(self, *args: Any) -> bool:
+        """Stop the loop and join its thread when the `with` block ends (also on an exception)."""

@@ -18,6 +18,13 @@ def test_stubtest() -> None:
     assert r.returncode == 0, r.stdout + r.stderr
 
 
+def test_every_public_item_of_the_stub_has_the_extensions_docstring() -> None:
+    # Editors show the stub's docstrings on hover: scripts/stub_docs.py copies the Rust doc
+    # comments into it; --check fails on an item without one or out of date.
+    r = subprocess.run([sys.executable, str(REPO / "scripts" / "stub_docs.py"), "--check"], capture_output=True, text=True, cwd="/")
+    assert r.returncode == 0, r.stdout + r.stderr
+
+
 def test_mypy_strict() -> None:
     pytest.importorskip("mypy")
     r = subprocess.run([sys.executable, "-m", "mypy", "--strict", str(REPO / "python" / "impedance_control")], capture_output=True, text=True, cwd=REPO)

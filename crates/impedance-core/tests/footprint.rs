@@ -1,4 +1,4 @@
-//! The memory footprint of `Model` and `Data` stated in the crate README (for microcontroller
+//! The memory footprint of `Model` and `Data` stated in crates/impedance-core/README.md (for microcontroller
 //! users sizing a build): inline bytes (`size_of`) and, with feature `alloc` (which `std`
 //! implies), the bytes of the arrays they box once when made. A change of layout must update
 //! the README's table and this one.
@@ -46,6 +46,6 @@ fn model_and_data_take_the_documented_bytes() {
         .expect("a documented configuration");
     assert_eq!(
         *row, got,
-        "update README.md's footprint table and this test"
+        "update crates/impedance-core/README.md's footprint table and this test"
     );
 }

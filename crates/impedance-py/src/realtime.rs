@@ -188,10 +188,12 @@ impl PyRealtimeLoop {
         Ok(d)
     }
 
+    /// The running loop (`with RealtimeLoop() as loop:`).
     fn __enter__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
         slf
     }
 
+    /// Stop the loop and join its thread when the `with` block ends (also on an exception).
     #[pyo3(signature = (*_args))]
     fn __exit__(
         &mut self,

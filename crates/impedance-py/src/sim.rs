@@ -219,9 +219,11 @@ impl PySim {
             gravity: g,
         })
         .py()?;
-        let q0 = match q0 {
-            Some(q) => vector(q, "q0", None)?.as_slice().to_vec(),
-            None => Vec::new(),
+        let q0 = match (q0, robot) {
+            (Some(q), _) => vector(q, "q0", None)?.as_slice().to_vec(),
+            // A built-in robot starts at its ready pose (inside its joint limits).
+            (None, Some(name)) => impedance_sim::robots::ready_pose(name).py()?.to_vec(),
+            (None, None) => Vec::new(),
         };
         let base = match base {
             Some(b) => pose(b, "base")?,
@@ -266,9 +268,15 @@ impl PySim {
     }
 
     /// Add a penalty surface (massless spring–damper) through `point` with outward `normal`
-    /// (world), `stiffness` [N/m], `damping` [N·s/m], square of half-size `half_size` [m];
-    /// returns its index.
-    #[pyo3(signature = (*, point, normal, stiffness, damping=0.0, half_size=0.5, name="surface"))]
+    /// (world) `(3,)`, `stiffness` [N/m], `damping` [N·s/m]: a square slab of half-size
+    /// `half_size` [m] and depth `thickness` [m] behind its face. It pushes the colliders of
+    /// the links in `pushes` (URDF link names; default every collider of the robot:
+    /// `collider_links()` lists them). Returns its index. Raises `ParameterError` for an
+    /// unknown link, and when a collider it pushes starts more than `max_initial_penetration`
+    /// [m] inside it (a scene mistake that would fling the arm out: move the surface, make it
+    /// smaller or thinner, or choose `pushes`).
+    #[pyo3(signature = (*, point, normal, stiffness, damping=0.0, half_size=0.5, thickness=0.05, pushes=None, max_initial_penetration=0.01, name="surface"))]
+    #[allow(clippy::too_many_arguments)]
     fn add_surface(
         &mut self,
         point: &Bound<'_, PyAny>,
@@ -276,9 +284,12 @@ impl PySim {
         stiffness: f64,
         damping: f64,
         half_size: f64,
+        thickness: f64,
+        pushes: Option<Vec<String>>,
+        max_initial_penetration: f64,
         name: &str,
     ) -> PyResult<usize> {
-        let s = PenaltySurface::new(
+        let mut s = PenaltySurface::new(
             name,
             vec_n::<3>(point, "point")?,
             vec_n::<3>(normal, "normal")?,
@@ -286,8 +297,51 @@ impl PySim {
             stiffness,
             damping,
         )
+        .and_then(|s| s.with_thickness(thickness))
         .py()?;
-        Ok(self.scene_mut()?.add_surface(s))
+        let links = self.collider_links()?;
+        if let Some(p) = pushes {
+            if let Some(bad) = p.iter().find(|l| !links.contains(l)) {
+                return Err(parameter(format!(
+                    "surface `{name}`: link `{bad}` has no collider (links with colliders: {})",
+                    links.join(", ")
+                )));
+            }
+            s = s.pushing(p);
+        }
+        if !(max_initial_penetration >= 0.0) {
+            return Err(parameter("`max_initial_penetration` must be ≥ 0"));
+        }
+        let scene = self.scene_mut()?;
+        let i = scene.add_surface(s);
+        let deep: Vec<String> = scene
+            .element::<PenaltySurface>(i)
+            .map(|s| s.penetrations(&scene.world))
+            .unwrap_or_default()
+            .into_iter()
+            .filter(|(_, d)| *d > max_initial_penetration)
+            .map(|(c, d)| format!("{c} {:.1} mm", d * 1e3))
+            .collect();
+        if !deep.is_empty() {
+            scene.elements.pop();
+            return Err(parameter(format!(
+                "surface `{name}` starts with colliders deep inside it ({}; more than max_initial_penetration = {} m): move it, make it smaller or thinner, or choose `pushes`",
+                deep.join(", "),
+                max_initial_penetration
+            )));
+        }
+        Ok(i)
+    }
+
+    /// The URDF links that have colliders (what a surface can push), in the robot's order.
+    fn collider_links(&self) -> PyResult<Vec<String>> {
+        let mut out: Vec<String> = Vec::new();
+        for c in self.scene()?.robots[0].colliders() {
+            if !out.contains(&c.link) {
+                out.push(c.link.clone());
+            }
+        }
+        Ok(out)
     }
 
     /// Push the end effector with `force` `(3,)` [N] (world) from now on.
@@ -302,8 +356,10 @@ impl PySim {
     /// simulator applied — not a measurement; world axes, about the end effector), `flange`
     /// `(6,)` (the measuring wrist F/T sensor: the wrench across the last joint from the
     /// end-effector body's Newton–Euler balance, with the last link's weight and inertia),
-    /// `ee_pose` `(4, 4)`, `contacts` (per surface: `force` (3,) on the surface,
-    /// `penetration` [m], `in_contact`).
+    /// `ee_pose` `(4, 4)`, `contacts` (per surface, last period: `name`, `force` `(3,)` [N] on
+    /// the surface, `normal_force` [N], `point` `(3,)` [m] (force-weighted contact point),
+    /// `penetration` [m] (deepest), `in_contact`, and `colliders`: each collider that touched
+    /// it, with its `link`, `force`, `point` and `penetration`).
     fn state<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let scene = self.scene_mut()?;
         let nv = scene.robots[0].nv();
@@ -320,9 +376,24 @@ impl PySim {
         for s in scene.elements_of::<PenaltySurface>() {
             let c = s.reading();
             let x = PyDict::new(py);
+            x.set_item("name", &s.name)?;
             x.set_item("force", out3(py, &c.force))?;
+            x.set_item("normal_force", c.normal_force)?;
+            x.set_item("point", out3(py, &c.point))?;
             x.set_item("penetration", c.penetration)?;
             x.set_item("in_contact", c.in_contact)?;
+            let per = PyList::empty(py);
+            for m in s.collider_contacts() {
+                let y = PyDict::new(py);
+                // `arm0/<link>` for the robot's colliders.
+                let link = m.label.split_once('/').map_or(m.label.as_str(), |(_, l)| l);
+                y.set_item("link", link)?;
+                y.set_item("force", out3(py, &m.force))?;
+                y.set_item("point", out3(py, &m.point))?;
+                y.set_item("penetration", m.penetration)?;
+                per.append(y)?;
+            }
+            x.set_item("colliders", per)?;
             contacts.append(x)?;
         }
         d.set_item("contacts", contacts)?;

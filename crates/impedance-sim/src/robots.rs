@@ -16,3 +16,13 @@ pub fn urdf(name: &str) -> Result<&'static str> {
         valid: ROBOTS.iter().map(|(n, _)| n.to_string()).collect(),
     })
 }
+
+/// The ready pose of robot `name` \[rad\] (inside its joint limits; see
+/// `impedance_core::builtin::READY`).
+///
+/// # Errors
+/// [`SimError::UnknownRobot`].
+pub fn ready_pose(name: &str) -> Result<&'static [f64]> {
+    urdf(name)?;
+    impedance_core::builtin::ready_pose(name).map_err(SimError::from)
+}

@@ -105,6 +105,8 @@ pub struct PenaltySurface {
     pub(crate) on_robot: Vec<(RigidBodyHandle, Vector3<f64>, Vector3<f64>)>,
     /// Contact points (world) and depths of one target, reused across substeps.
     scratch: Vec<(Vector3<f64>, f64)>,
+    /// The robot links whose colliders it pushes (`None`: every collider of every robot).
+    pushes: Option<Vec<String>>,
 }
 
 impl PenaltySurface {
@@ -148,7 +150,67 @@ impl PenaltySurface {
             samples: 0,
             on_robot: Vec::new(),
             scratch: Vec::with_capacity(8),
+            pushes: None,
         })
+    }
+
+    /// The same surface with its slab `thickness` \[m\] deep behind the face (default 0.5 m):
+    /// a robot collider deeper behind the face than that is not pushed (a thin surface does not
+    /// reach links far behind it).
+    ///
+    /// # Errors
+    /// A thickness that is not positive and finite.
+    pub fn with_thickness(mut self, thickness: f64) -> Result<Self> {
+        if !(thickness > 0.0 && thickness.is_finite()) {
+            return Err(config(format!(
+                "surface `{}`: thickness must be > 0, got {thickness}",
+                self.name
+            )));
+        }
+        let (point, half_size) = (
+            self.point(),
+            self.shape.as_cuboid().map_or(0.5, |c| c.half_extents.x),
+        );
+        self.shape = SharedShape::cuboid(half_size, half_size, thickness / 2.0);
+        self.pose.translation.vector = point - self.normal * (thickness / 2.0);
+        Ok(self)
+    }
+
+    /// The same surface pushing only the colliders of these robot links (URDF link names;
+    /// every collider of every robot by default). Objects it touches are not affected.
+    #[must_use]
+    pub fn pushing(mut self, links: Vec<String>) -> Self {
+        self.pushes = Some(links);
+        self
+    }
+
+    /// Every collider it pushes: `arm<k>/<link>` or `object`.
+    pub fn pushed_colliders(&self) -> impl Iterator<Item = &str> + '_ {
+        self.targets.iter().map(|t| t.met.label.as_str())
+    }
+
+    /// How deep each collider it pushes is inside it now \[m\] (0 when clear): a collider that
+    /// starts deep inside is a scene mistake (the surface would fling it out).
+    #[must_use]
+    pub fn penetrations(&self, world: &PhysicsWorld) -> Vec<(String, f64)> {
+        let surface_pose = pose_glam(&self.pose);
+        self.targets
+            .iter()
+            .map(|t| {
+                let col = &world.colliders[t.collider];
+                let depth = match query::contact(
+                    col.position(),
+                    col.shape(),
+                    &surface_pose,
+                    &*self.shape,
+                    0.0,
+                ) {
+                    Ok(Some(c)) if c.dist < 0.0 => -c.dist,
+                    _ => 0.0,
+                };
+                (t.met.label.clone(), depth)
+            })
+            .collect()
     }
 
     /// Paper S0's skin-like material: 500 N/m, 0.1 N·s/m.
@@ -175,6 +237,13 @@ impl PenaltySurface {
     /// Let the surface push the colliders of robot `index`.
     pub fn touch_robot(&mut self, index: usize, robot: &SimRobot, world: &PhysicsWorld) {
         for c in robot.colliders() {
+            if self
+                .pushes
+                .as_ref()
+                .is_some_and(|links| !links.iter().any(|l| *l == c.link))
+            {
+                continue;
+            }
             if let Some(parent) = world.colliders[c.handle].parent() {
                 let label = format!("arm{index}/{}", c.link);
                 self.targets
@@ -408,6 +477,8 @@ impl Element for PenaltySurface {
             "point": [p.x, p.y, p.z],
             "normal": [n.x, n.y, n.z],
             "half_size": self.shape.as_cuboid().map(|c| c.half_extents.x),
+            "thickness": self.shape.as_cuboid().map(|c| 2.0 * c.half_extents.z),
+            "pushes": self.pushed_colliders().collect::<Vec<_>>(),
             "stiffness": self.stiffness,
             "damping": self.damping,
             "tangential_damping": self.tangential_damping,

@@ -64,6 +64,23 @@ pub(super) fn load_model(
             model.name()
         )));
     }
+    for (j, x) in model.joints().iter().zip(&q0) {
+        let l = j.limits();
+        if !(x.is_finite() && l.lower - 1e-9 <= *x && *x <= l.upper + 1e-9) {
+            return Err(config(format!(
+                "q0 = {x} for joint `{}` of {} is outside its limits [{}, {}]{}",
+                j.name(),
+                model.name(),
+                l.lower,
+                l.upper,
+                if options.q0.is_empty() {
+                    " (q0 was not given, so it was zeros: give a start pose inside the limits, e.g. impedance_core::builtin::ready_pose for a built-in robot)"
+                } else {
+                    ""
+                }
+            )));
+        }
+    }
     Ok((model, urdf, q0))
 }
 
