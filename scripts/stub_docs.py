@@ -87,9 +87,14 @@ def rewrite(source: str, module: Any) -> Tuple[str, List[str]]:
             else:
                 # `def f(...) -> T: ...` : the ellipsis becomes the docstring on its own line.
                 edits.append((first.lineno, first.col_offset, first.end_lineno, first.end_col_offset, f"\n{indent}{literal(doc, indent)}"))
+    def chars(line: int, col: int) -> int:
+        # ast's column offsets count UTF-8 bytes; the text is indexed by characters.
+        text = lines[line - 1] if line - 1 < len(lines) else ""
+        return len(text.encode("utf-8")[:col].decode("utf-8"))
+
     for line, col, end_line, end_col, text in sorted(edits, key=lambda e: (e[0], e[1]), reverse=True):
-        start = sum(len(x) for x in lines[: line - 1]) + col
-        end = sum(len(x) for x in lines[: end_line - 1]) + end_col
+        start = sum(len(x) for x in lines[: line - 1]) + chars(line, col)
+        end = sum(len(x) for x in lines[: end_line - 1]) + chars(end_line, end_col)
         joined = "".join(lines)
         joined = joined[:start] + text + joined[end:]
         lines = joined.splitlines(keepends=True)

@@ -35,6 +35,7 @@ from ._impedance import (
     SpatialSpring,
     __version__,
     check_gains,
+    ready_pose,
     robots,
 )
 from ._result import Result, describe, read_log, run, scenarios
@@ -91,6 +92,7 @@ __all__ = [
     "describe",
     "errors",
     "read_log",
+    "ready_pose",
     "robots",
     "run",
     "scenarios",

@@ -20,6 +20,7 @@ __all__ = [
     "Model",
     "Payload",
     "RealtimeLoop",
+    "ready_pose",
     "robots",
     "SpatialSpring",
     "GeometricSpring",
@@ -45,6 +46,10 @@ __all__ = [
 __version__: str
 MAX_NV: int
 
+def ready_pose(name: str) -> _FloatArray:
+    """The ready pose `(nv,)` [rad] of built-in robot `name`: inside its joint limits, where
+    `Sim(robot=name)` starts by default.
+    """
 def robots() -> List[str]:
     """The names of our built-in robots (`Model.builtin(name)`, `Sim(robot=name)`)."""
 def check_gains(m: _ArrayLike, d: _ArrayLike, k: _ArrayLike, *, dt: float) -> Dict[str, Any]:
@@ -725,7 +730,7 @@ class Sim:
         normal: _ArrayLike,
         stiffness: float,
         damping: float = 0.0,
-        half_size: float = 0.5,
+        half_size: float = 0.2,
         thickness: float = 0.05,
         pushes: Optional[List[str]] = None,
         max_initial_penetration: float = 0.01,

@@ -22,6 +22,7 @@ fn _impedance(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MAX_NV", impedance_core::MAX_NV)?;
     m.add_class::<model::PyModel>()?;
     m.add_function(wrap_pyfunction!(model::robots, m)?)?;
+    m.add_function(wrap_pyfunction!(model::ready_pose, m)?)?;
     m.add_class::<springs::PySpatialSpring>()?;
     m.add_class::<springs::PyGeometricSpring>()?;
     m.add_class::<control::PyControlOutput>()?;

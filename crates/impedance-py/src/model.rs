@@ -524,3 +524,11 @@ pub fn robots() -> Vec<String> {
         .map(|(n, _)| (*n).to_string())
         .collect()
 }
+
+/// The ready pose `(nv,)` [rad] of built-in robot `name`: inside its joint limits, where
+/// `Sim(robot=name)` starts by default.
+#[pyfunction]
+pub fn ready_pose<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+    let q = impedance_sim::robots::ready_pose(name).py()?;
+    Ok(crate::convert::out_vec(py, q))
+}

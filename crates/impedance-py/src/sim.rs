@@ -275,7 +275,7 @@ impl PySim {
     /// unknown link, and when a collider it pushes starts more than `max_initial_penetration`
     /// [m] inside it (a scene mistake that would fling the arm out: move the surface, make it
     /// smaller or thinner, or choose `pushes`).
-    #[pyo3(signature = (*, point, normal, stiffness, damping=0.0, half_size=0.5, thickness=0.05, pushes=None, max_initial_penetration=0.01, name="surface"))]
+    #[pyo3(signature = (*, point, normal, stiffness, damping=0.0, half_size=0.2, thickness=0.05, pushes=None, max_initial_penetration=0.01, name="surface"))]
     #[allow(clippy::too_many_arguments)]
     fn add_surface(
         &mut self,
