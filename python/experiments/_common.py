@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import sys
 import tempfile
+import time
 from pathlib import Path
 from typing import Any, Callable
 
@@ -20,14 +22,21 @@ _TMP = tempfile.TemporaryDirectory(prefix="impedance-figures-")
 
 
 def run(name: str, tag: str, **params: Any) -> imp.Result:
-    """Run scenario `name` with `params`, keeping its MCAP log in a temporary folder."""
-    return imp.run(name, out=Path(_TMP.name) / f"{name}-{tag}.mcap", **params)
+    """Run scenario `name` with `params`, keeping its MCAP log in a temporary folder; says what
+    it runs and how long it took (some take a minute)."""
+    shown = ", ".join(f"{k}={v}" for k, v in params.items())
+    print(f"    {name} ({shown or 'defaults'}) …", end="", flush=True, file=sys.stderr)
+    t0 = time.perf_counter()
+    r = imp.run(name, out=Path(_TMP.name) / f"{name}-{tag}.mcap", **params)
+    print(f" {time.perf_counter() - t0:.1f} s", flush=True, file=sys.stderr)
+    return r
 
 
-def save(fig: "plt.Figure", out: Path, name: str) -> Path:
+def save(fig: "plt.Figure", out: Path, name: str, tight: bool = True) -> Path:
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"{name}.png"
-    fig.tight_layout()
+    if tight:
+        fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
     print(f"wrote {path}")

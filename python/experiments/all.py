@@ -23,10 +23,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="folder for the PNG files (default: figures/)")
     out = parser.parse_args().out
-    for mod in (s0_kinova_wall, s1_ur5_tracking, s2_beyhan_wall, s3_dual_arm, s4_compliant_base, s4_frf_mass):
+    modules = (s0_kinova_wall, s1_ur5_tracking, s2_beyhan_wall, s3_dual_arm, s4_compliant_base, s4_frf_mass)
+    started = time.perf_counter()
+    for k, mod in enumerate(modules, 1):
+        print(f"[{k}/{len(modules)}] {mod.__name__}: {(mod.make.__doc__ or '').strip()}", flush=True)
         t0 = time.perf_counter()
         mod.make(out)
-        print(f"  {mod.__name__}: {time.perf_counter() - t0:.1f} s")
+        print(f"  {mod.__name__}: {time.perf_counter() - t0:.1f} s", flush=True)
+    print(f"all figures in {out} ({time.perf_counter() - started:.0f} s)")
 
 
 if __name__ == "__main__":

@@ -29,7 +29,7 @@ def make(out: Path) -> None:
             ax.plot(ctl["t"], ctl["f_filtered"][:, 0], "--", color="k", lw=1, label="f_f")
             ax.plot(ctl["t"], ctl["f_measured"][:, 0], color="C0", label="f (adaptive)")
             ax.set_title(
-                f"{base}, ω_f = {w}, α = {alpha}\novershoot {first['overshoot_pct']:.1f} % (fixed offset {base_run['overshoot_pct']:.1f} %), "
+                f"{base}, ω_f = {w} rad/s, α = {alpha}\novershoot {first['overshoot_pct']:.1f} % (fixed offset {base_run['overshoot_pct']:.1f} %), "
                 f"BW {first['bandwidth_hz']:.2f} Hz",
                 fontsize=8,
             )

@@ -58,6 +58,19 @@ def test_cli_list_describe_run() -> None:
     assert json.loads(r.stdout)["scenario"] == "kinova-wall"
 
 
+def test_cli_tables_are_readable() -> None:
+    # `list` wraps under its names; `run` prints one row per parameter and per record of a
+    # table (no raw JSON objects).
+    r = cli("list")
+    assert max(len(line) for line in r.stdout.splitlines()) <= 90
+    r = cli("run", "one-dof", "--duration", "0.3")
+    assert r.returncode == 0, r.stderr
+    rows = dict(line.split(None, 1) for line in r.stdout.splitlines() if line.strip())
+    assert rows["parameters.k_c"].strip() == "100.0"
+    assert rows["rms_error_by_kc[0]"].startswith("k_c=25.0, rms_error_m=")
+    assert not any(v.lstrip().startswith(("{", "[{")) for v in rows.values())
+
+
 def test_cli_errors_exit_nonzero() -> None:
     r = cli("run", "kinova-roof")
     assert r.returncode == 2 and "kinova-wall" in r.stderr

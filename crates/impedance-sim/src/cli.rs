@@ -80,7 +80,7 @@ fn code(e: &SimError) -> u8 {
 
 fn flatten(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>) {
     match v {
-        serde_json::Value::Object(m) if prefix != "parameters" => {
+        serde_json::Value::Object(m) => {
             for (k, x) in m {
                 let key = if prefix.is_empty() {
                     k.clone()
@@ -88,6 +88,21 @@ fn flatten(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>)
                     format!("{prefix}.{k}")
                 };
                 flatten(&key, x, out);
+            }
+        }
+        // A table (a list of records): one row per record, `key=value` pairs.
+        serde_json::Value::Array(a) if !a.is_empty() && a.iter().all(|x| x.is_object()) => {
+            for (i, x) in a.iter().enumerate() {
+                let pairs: Vec<String> = x
+                    .as_object()
+                    .into_iter()
+                    .flatten()
+                    .map(|(k, v)| match v {
+                        serde_json::Value::String(s) => format!("{k}={s}"),
+                        v => format!("{k}={v}"),
+                    })
+                    .collect();
+                out.push((format!("{prefix}[{i}]"), pairs.join(", ")));
             }
         }
         serde_json::Value::String(s) => out.push((prefix.to_string(), s.clone())),
@@ -99,14 +114,38 @@ fn wants_help(args: &[String]) -> bool {
     args.iter().any(|a| a == "--help" || a == "-h")
 }
 
+/// `text` in lines of at most `width` characters (words kept whole), each after `indent`.
+fn wrap(text: &str, indent: &str, width: usize) -> String {
+    let mut out = String::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            out.push_str(indent);
+            out.push_str(&line);
+            out.push('\n');
+            line.clear();
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.is_empty() {
+        out.push_str(indent);
+        out.push_str(&line);
+        out.push('\n');
+    }
+    out
+}
+
 fn list(io: &mut Io<'_>) -> Result<(), Failure> {
     for s in scenarios::registry() {
-        writeln!(
+        write!(
             io.out,
-            "{}\n    {}\n    {}",
+            "{}\n{}{}",
             s.name(),
-            s.paper(),
-            s.summary()
+            wrap(s.paper(), "    ", 84),
+            wrap(s.summary(), "    ", 84)
         )
         .map_err(write_failed)?;
     }
