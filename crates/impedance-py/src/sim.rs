@@ -309,27 +309,10 @@ impl PySim {
             }
             s = s.pushing(p);
         }
-        if !(max_initial_penetration >= 0.0) {
-            return Err(parameter("`max_initial_penetration` must be ≥ 0"));
-        }
-        let scene = self.scene_mut()?;
-        let i = scene.add_surface(s);
-        let deep: Vec<String> = scene
-            .element::<PenaltySurface>(i)
-            .map(|s| s.penetrations(&scene.world))
-            .unwrap_or_default()
-            .into_iter()
-            .filter(|(_, d)| *d > max_initial_penetration)
-            .map(|(c, d)| format!("{c} {:.1} mm", d * 1e3))
-            .collect();
-        if !deep.is_empty() {
-            scene.elements.pop();
-            return Err(parameter(format!(
-                "surface `{name}` starts with colliders deep inside it ({}; more than max_initial_penetration = {} m): move it, make it smaller or thinner, or choose `pushes`",
-                deep.join(", "),
-                max_initial_penetration
-            )));
-        }
+        let i = self
+            .scene_mut()?
+            .add_surface_checked(s, max_initial_penetration)
+            .py()?;
         Ok(i)
     }
 

@@ -170,6 +170,40 @@ impl Scene {
         self.add(surface)
     }
 
+    /// [`add_surface`](Self::add_surface), refused when a collider it pushes starts more than
+    /// `max_penetration` \[m\] inside it (a surface that swallows links would fling them out
+    /// at the first step); the scene is then left as it was.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidConfig`](crate::SimError::InvalidConfig) naming each such collider and its depth.
+    pub fn add_surface_checked(
+        &mut self,
+        surface: PenaltySurface,
+        max_penetration: f64,
+    ) -> Result<usize> {
+        if !(max_penetration >= 0.0) {
+            return Err(config("the largest initial penetration must be ≥ 0 m"));
+        }
+        let name = surface.name.clone();
+        let i = self.add(surface);
+        let deep: Vec<String> = self
+            .element::<PenaltySurface>(i)
+            .map(|s| s.penetrations(&self.world))
+            .unwrap_or_default()
+            .into_iter()
+            .filter(|(_, d)| *d > max_penetration)
+            .map(|(c, d)| format!("{c} {:.1} mm", d * 1e3))
+            .collect();
+        if deep.is_empty() {
+            return Ok(i);
+        }
+        self.elements.pop();
+        Err(config(format!(
+            "surface `{name}` starts with colliders deep inside it ({}; more than {max_penetration} m): move it, make it smaller or thinner, or choose the links it pushes",
+            deep.join(", ")
+        )))
+    }
+
     /// Element `index` as a `E`, if it is one.
     #[must_use]
     pub fn element<E: Element>(&self, index: usize) -> Option<&E> {

@@ -288,3 +288,56 @@ fn a_box_rests_level_on_its_four_corners() {
         s.normal_force
     );
 }
+
+#[test]
+fn a_surface_says_what_it_pushes_and_refuses_to_start_with_links_inside() {
+    use impedance_sim::robots;
+    let mut scene = Scene::new(SceneConfig::default()).unwrap();
+    let opts = RobotOptions {
+        q0: robots::ready_pose("franka_panda").unwrap().to_vec(),
+        ..RobotOptions::default()
+    };
+    scene
+        .add_robot(robots::urdf("franka_panda").unwrap(), &opts)
+        .unwrap();
+    let tool = scene.ee_pose(0).translation.vector;
+    let floor = |half: f64, thick: f64| {
+        PenaltySurface::new(
+            "floor",
+            tool - Vector3::z() * 0.02,
+            Vector3::z(),
+            half,
+            2000.0,
+            0.0,
+        )
+        .unwrap()
+        .with_thickness(thick)
+        .unwrap()
+    };
+    // 1 m square and 0.5 m deep: the base and the shoulder start inside it.
+    let err = scene
+        .add_surface_checked(floor(0.5, 0.5), 0.01)
+        .unwrap_err();
+    let text = err.to_string();
+    assert!(
+        text.contains("arm0/base") && text.contains("arm0/link_2"),
+        "{text}"
+    );
+    assert!(scene.elements.is_empty());
+    // A smaller, thinner one is clear of them; pushing the tool link only.
+    let i = scene
+        .add_surface_checked(floor(0.2, 0.05).pushing(vec!["ee".into()]), 0.01)
+        .unwrap();
+    let s = scene.element::<PenaltySurface>(i).unwrap();
+    assert_eq!(s.pushed_colliders().collect::<Vec<_>>(), ["arm0/ee"]);
+    assert!(s.penetrations(&scene.world).iter().all(|(_, d)| *d == 0.0));
+}
+
+#[test]
+fn a_start_outside_the_joint_limits_is_an_error() {
+    let mut scene = Scene::new(SceneConfig::default()).unwrap();
+    let xml = impedance_sim::robots::urdf("franka_panda").unwrap();
+    let err = scene.add_robot(xml, &RobotOptions::default()).unwrap_err();
+    assert!(err.to_string().contains("joint_4"), "{err}");
+    assert!(scene.robots.is_empty());
+}

@@ -189,11 +189,7 @@ fn dual_arm_log_has_one_tree_per_arm_and_the_object() {
         .collect();
     assert!(frames.iter().any(|f| f.starts_with("arm0/")));
     assert!(frames.iter().any(|f| f.starts_with("arm1/")));
-    let obj = msgs
-        .iter()
-        .filter(|m| m.topic == "/object/pose")
-        .last()
-        .unwrap();
+    let obj = msgs.iter().rfind(|m| m.topic == "/object/pose").unwrap();
     assert_eq!(obj.data["frame_id"], "world");
     assert!(obj.data["pose"]["position"]["z"].is_number());
 }

@@ -69,7 +69,8 @@ fn the_log_reads_back_and_matches_the_metrics() {
     // The initial state (t = 0) and one per period.
     assert_eq!(count("/joint_states"), 2501);
     assert_eq!(count("/wrench/contact"), 2500);
-    assert_eq!(count("/tf"), 250);
+    // And the initial view at t = 0.
+    assert_eq!(count("/tf"), 251);
     assert_eq!(count("/diagnostics"), 1);
     let max_force = msgs
         .iter()
@@ -84,7 +85,15 @@ fn the_log_reads_back_and_matches_the_metrics() {
     let js = msgs.iter().find(|m| m.topic == "/joint_states").unwrap();
     assert_eq!(js.data["q"].as_array().unwrap().len(), 7);
     let tf = msgs.iter().find(|m| m.topic == "/tf").unwrap();
-    assert_eq!(tf.data["transforms"].as_array().unwrap().len(), 7);
+    let children: Vec<&str> = tf.data["transforms"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x["child_frame_id"].as_str().unwrap())
+        .collect();
+    for f in ["base", "link_1", "link_7", "ee", "skin"] {
+        assert!(children.contains(&f), "{f} in {children:?}");
+    }
     // The Python reader, if available, sees the same counts.
     let script = format!(
         "from mcap.reader import make_reader\nimport collections\nc=collections.Counter()\nwith open(r'{}','rb') as f:\n    for s,ch,m in make_reader(f).iter_messages(): c[ch.topic]+=1\nprint(c['/joint_states'], c['/wrench/contact'], c['/tf'])",
@@ -96,7 +105,7 @@ fn the_log_reads_back_and_matches_the_metrics() {
         .output()
     {
         Ok(out) if out.status.success() => {
-            assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "2501 2500 250");
+            assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "2501 2500 251");
         }
         _ => eprintln!(
             "skipping the Python mcap check: python3 with the `mcap` package is not available"

@@ -240,7 +240,7 @@ impl PenaltySurface {
             if self
                 .pushes
                 .as_ref()
-                .is_some_and(|links| !links.iter().any(|l| *l == c.link))
+                .is_some_and(|links| !links.contains(&c.link))
             {
                 continue;
             }
