@@ -39,6 +39,7 @@ from ._impedance import (
     robots,
 )
 from ._result import Result, describe, read_log, run, scenarios
+from ._sweep import SweepTable, sweep
 from .errors import (
     DivergedError,
     DtypeError,
@@ -85,6 +86,7 @@ __all__ = [
     "Sim",
     "SingularError",
     "SpatialSpring",
+    "SweepTable",
     "UnstableGainsError",
     "UrdfError",
     "__version__",
@@ -96,4 +98,5 @@ __all__ = [
     "robots",
     "run",
     "scenarios",
+    "sweep",
 ]

@@ -22,6 +22,7 @@ __all__ = [
     "RealtimeLoop",
     "ready_pose",
     "robots",
+    "sweep",
     "SpatialSpring",
     "GeometricSpring",
     "ControlOutput",
@@ -46,6 +47,23 @@ __all__ = [
 __version__: str
 MAX_NV: int
 
+def sweep(
+    name: str,
+    axes: List[Tuple[str, List[str]]],
+    *,
+    params: List[Tuple[str, str]] = ...,
+    jobs: int = 0,
+    seed: Optional[int] = None,
+    duration: Optional[float] = None,
+    variant: Optional[str] = None,
+    log_dir: Optional[str] = None,
+    progress: bool = False,
+) -> Tuple[List[str], str]:
+    """Run every combination of `axes` of scenario `name` on `jobs` threads (0: every core), each
+    with `seed` and the fixed `params`; returns the table as `(columns, rows as JSON text)`.
+    The GIL is released while it runs; Ctrl-C stops the runs in flight and raises
+    `KeyboardInterrupt`. A failing run is a row (`status`, `error`), never an exception.
+    """
 def ready_pose(name: str) -> _FloatArray:
     """The ready pose `(nv,)` [rad] of built-in robot `name`: inside its joint limits, where
     `Sim(robot=name)` starts by default.

@@ -11,6 +11,7 @@ mod errors;
 mod interrupt;
 mod model;
 mod realtime;
+mod scenarios;
 mod sim;
 mod springs;
 
@@ -39,10 +40,11 @@ fn _impedance(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sim::PySim>()?;
     m.add_class::<realtime::PyRealtimeLoop>()?;
     m.add_class::<control::runtime::PyPayload>()?;
-    m.add_function(wrap_pyfunction!(sim::scenarios_list, m)?)?;
-    m.add_function(wrap_pyfunction!(sim::describe, m)?)?;
-    m.add_function(wrap_pyfunction!(sim::run_scenario, m)?)?;
-    m.add_function(wrap_pyfunction!(sim::read_log, m)?)?;
-    m.add_function(wrap_pyfunction!(sim::cli, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios::scenarios_list, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios::describe, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios::run_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios::read_log, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios::cli, m)?)?;
     Ok(())
 }

@@ -1,4 +1,4 @@
-//! The simulator from Python: the papers' scenarios, MCAP logs, and `Sim` for custom loops.
+//! The simulator from Python: `Sim` for custom loops (the scenarios: `scenarios.rs`).
 
 use crate::control::adaptive::PyAdaptiveForceTracking;
 use crate::control::cartesian::{PyCartesianImpedance, PyHoganImpedance};
@@ -10,7 +10,6 @@ use crate::errors::{parameter, IntoPy};
 use crate::interrupt::Watch;
 use crate::model::PyModel;
 use impedance_sim::env::PenaltySurface;
-use impedance_sim::scenarios::{self, ScenarioOptions};
 use impedance_sim::{Observation, RobotOptions, RunOptions, Scene, SceneConfig};
 use nalgebra::{Isometry3, Vector3};
 use numpy::ndarray::Array2;
@@ -18,130 +17,6 @@ use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::path::PathBuf;
-
-/// Names of the papers' scenarios.
-#[pyfunction]
-pub fn scenarios_list() -> Vec<String> {
-    scenarios::registry()
-        .iter()
-        .map(|s| s.name().to_string())
-        .collect()
-}
-
-/// A scenario's description: `name`, `paper`, `summary`, `duration` and `params` (a list of
-/// `{key, default, help}`, generated from the scenario's parameter struct).
-#[pyfunction]
-pub fn describe(py: Python<'_>, name: &str) -> PyResult<Py<PyDict>> {
-    let s = scenarios::find(name).py()?;
-    let d = PyDict::new(py);
-    d.set_item("name", s.name())?;
-    d.set_item("paper", s.paper())?;
-    d.set_item("summary", s.summary())?;
-    d.set_item("duration", s.duration())?;
-    let params = PyList::empty(py);
-    for p in s.params() {
-        let x = PyDict::new(py);
-        x.set_item("key", p.key)?;
-        x.set_item("default", p.default)?;
-        x.set_item("help", p.help)?;
-        params.append(x)?;
-    }
-    d.set_item("params", params)?;
-    let variants = PyList::empty(py);
-    for v in s.variants() {
-        let x = PyDict::new(py);
-        x.set_item("name", v.name)?;
-        x.set_item("summary", v.summary)?;
-        let sets = PyDict::new(py);
-        for (k, val) in v.sets {
-            sets.set_item(*k, *val)?;
-        }
-        x.set_item("params", sets)?;
-        variants.append(x)?;
-    }
-    d.set_item("variants", variants)?;
-    Ok(d.unbind())
-}
-
-/// The `impedance` command line (the same code as the Rust binary): `argv` without the program
-/// name; writes to the process's standard output and error; returns the exit code (0 success,
-/// 1 run failure, 2 usage error). Ctrl-C stops a running scenario (the log is finalised).
-#[pyfunction]
-pub fn cli(py: Python<'_>, argv: Vec<String>) -> PyResult<u8> {
-    use std::io::IsTerminal;
-    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let watch = Watch::default();
-    let poll = watch.poll();
-    let code = py.detach(move || {
-        let (mut out, mut err) = (std::io::stdout(), std::io::stderr());
-        let progress = err.is_terminal();
-        let mut io = impedance_sim::cli::Io {
-            out: &mut out,
-            err: &mut err,
-            stop,
-            poll: Some(poll),
-            progress,
-        };
-        impedance_sim::cli::main(&argv, &mut io)
-    });
-    watch.finish(Ok(code))
-}
-
-/// Run scenario `name` with parameter overrides `params` (values as the CLI's `--set` takes
-/// them), from its named parameter set `variant` if given; logs the primary run to `out` or
-/// every run to the folder `out_dir` (with `manifest.json`); returns the metrics as JSON text.
-/// The GIL is released while it runs.
-#[pyfunction]
-#[pyo3(signature = (name, params, *, out=None, out_dir=None, variant=None, duration=None, seed=None))]
-#[allow(clippy::too_many_arguments)]
-pub fn run_scenario(
-    py: Python<'_>,
-    name: &str,
-    params: Vec<(String, String)>,
-    out: Option<PathBuf>,
-    out_dir: Option<PathBuf>,
-    variant: Option<String>,
-    duration: Option<f64>,
-    seed: Option<u64>,
-) -> PyResult<String> {
-    if let Some(d) = duration {
-        if !(d > 0.0 && d.is_finite()) {
-            return Err(parameter("`duration` must be positive [s]"));
-        }
-    }
-    let watch = Watch::default();
-    let options = ScenarioOptions {
-        out,
-        out_dir,
-        variant,
-        duration,
-        seed,
-        poll: Some(watch.poll()),
-        ..ScenarioOptions::default()
-    };
-    let name = name.to_string();
-    let metrics = py.detach(move || scenarios::run(&name, &params, &options));
-    Ok(watch.finish(metrics.py())?.to_string())
-}
-
-/// Messages as `(topic, time [s], json)`, and the note on a truncated file.
-type LogRead = (Vec<(String, f64, String)>, Option<String>);
-
-/// The messages of an MCAP log written by the simulator, `(topic, time [s], json)` each, and
-/// `None` or, for a truncated file (a killed run), a note on what was recovered.
-#[pyfunction]
-pub fn read_log(py: Python<'_>, path: PathBuf) -> PyResult<LogRead> {
-    let contents = py.detach(|| impedance_sim::log::read_log(&path)).py()?;
-    let note = contents.recovery_note();
-    Ok((
-        contents
-            .messages
-            .into_iter()
-            .map(|m| (m.topic, m.time, m.data.to_string()))
-            .collect(),
-        note,
-    ))
-}
 
 /// Most steps one `Sim.run` records (each is kept in memory: ≈ 0.2 kB for a 7-DOF arm).
 pub const MAX_RECORDED_STEPS: usize = 10_000_000;

@@ -22,7 +22,24 @@ const USAGE: &str = "usage:
   impedance list                     list the scenarios
   impedance describe <scenario>      show a scenario's parameters and defaults
   impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--live] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
+  impedance sweep <scenario> --grid key=start:stop:step|key=a,b,c ... [--jobs N] [--out FILE.csv] [--set key=value ...] [--seed N] [--duration S] [--variant NAME] [--log-dir DIR]
   impedance <command> --help         help on one command";
+
+const SWEEP_USAGE: &str =
+    "usage: impedance sweep <scenario> --grid AXIS [--grid AXIS ...] [options]
+  --grid key=start:stop:step   a parameter over a range (stop included when on the grid)
+  --grid key=a,b,c             a parameter over a list; several --grid: every combination
+  --jobs N            threads (default: every core)
+  --out FILE.csv      write the table here (default: standard output)
+  --set key=value     a parameter fixed for every run
+  --seed N            the seed of every run (default: the scenario's; the same for all runs)
+  --duration S        simulated duration of each run [s]
+  --variant NAME      every run starts from this named parameter set
+  --log-dir DIR       also log each run (DIR/run-<index>.mcap; default: metrics only)
+
+One row per run: the grid's parameters, the scalar metrics, `status` (ok, invalid, diverged,
+interrupted, failed) and `error`. A failing run is a row, not a failed sweep; exit 0 unless the
+sweep itself could not run (2: usage, 130: interrupted). Progress and ETA on standard error.";
 
 const RUN_USAGE: &str = "usage: impedance run <scenario> [options]
   --variant NAME      start from a named parameter set (`impedance describe <scenario>` lists them)
@@ -316,6 +333,122 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
     Ok(())
 }
 
+fn sweep(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
+    use crate::scenarios::batch::{run_batch, BatchOptions, Grid};
+    let name = args
+        .first()
+        .ok_or_else(|| usage("sweep needs a scenario name"))?;
+    scenarios::find(name).map_err(|e| Failure(2, e.to_string()))?;
+    let (mut specs, mut sets, mut out, mut seed) = (Vec::new(), Vec::new(), None, None);
+    let mut options = BatchOptions::default();
+    let mut i = 1;
+    while i < args.len() {
+        let a = args[i].as_str();
+        let mut value = || -> Result<String, Failure> {
+            i += 1;
+            args.get(i)
+                .cloned()
+                .ok_or_else(|| usage(&format!("{a} needs a value")))
+        };
+        match a {
+            "--grid" => specs.push(value()?),
+            "--set" => {
+                let v = value()?;
+                let (k, x) = v
+                    .split_once('=')
+                    .ok_or_else(|| usage(&format!("--set expects key=value, got `{v}`")))?;
+                sets.push((k.trim().to_string(), x.trim().to_string()));
+            }
+            "--out" => out = Some(PathBuf::from(value()?)),
+            "--log-dir" => options.out_dir = Some(PathBuf::from(value()?)),
+            "--variant" => options.variant = Some(value()?),
+            "--jobs" => {
+                let v = value()?;
+                options.jobs =
+                    v.parse::<usize>().ok().filter(|n| *n > 0).ok_or_else(|| {
+                        usage(&format!("--jobs: `{v}` is not a positive integer"))
+                    })?;
+            }
+            "--seed" => {
+                let v = value()?;
+                seed =
+                    Some(v.parse::<u64>().map_err(|_| {
+                        usage(&format!("--seed: `{v}` is not a non-negative integer"))
+                    })?);
+            }
+            "--duration" => {
+                let v = value()?;
+                options.duration = Some(
+                    v.parse::<f64>()
+                        .ok()
+                        .filter(|d| *d > 0.0 && d.is_finite())
+                        .ok_or_else(|| {
+                            usage(&format!(
+                                "--duration: `{v}` is not a positive number of seconds"
+                            ))
+                        })?,
+                );
+            }
+            other => return Err(usage(&format!("unknown option `{other}`"))),
+        }
+        i += 1;
+    }
+    if specs.is_empty() {
+        return Err(usage("sweep needs at least one --grid"));
+    }
+    let grid = Grid::parse(&specs).map_err(|e| Failure(2, e.to_string()))?;
+    let mut runs = grid.runs(seed);
+    for r in &mut runs {
+        r.parameters.splice(0..0, sets.iter().cloned());
+    }
+    options.stop = Some(io.stop.clone());
+    options.poll = io.poll.clone();
+    let started = std::time::Instant::now();
+    if io.progress {
+        options.progress = Some(std::sync::Arc::new(move |done: usize, total: usize| {
+            let elapsed = started.elapsed().as_secs_f64();
+            let rate = done as f64 / elapsed.max(1e-9);
+            let eta = (total - done) as f64 / rate.max(1e-9);
+            let filled = 30 * done / total.max(1);
+            eprint!(
+                "\r  [{}{}] {done}/{total} runs  {rate:.1} runs/s  ETA {eta:.0} s   ",
+                "#".repeat(filled),
+                ".".repeat(30 - filled)
+            );
+            if done == total {
+                eprintln!();
+            }
+        }));
+    }
+    let results = run_batch(name, &runs, &options).map_err(|e| Failure(code(&e), e.to_string()))?;
+    let table = crate::scenarios::sweep::SweepTable::new(&grid, &results);
+    let csv = table.to_csv();
+    match &out {
+        Some(p) => std::fs::write(p, &csv)
+            .map_err(|e| Failure(1, format!("cannot write {}: {e}", p.display())))?,
+        None => write!(io.out, "{csv}").map_err(write_failed)?,
+    }
+    let ok = results.iter().filter(|r| r.is_ok()).count();
+    let secs = started.elapsed().as_secs_f64();
+    let _ = writeln!(
+        io.err,
+        "{} runs ({ok} ok, {} failed) in {secs:.1} s: {:.2} runs/s on {} threads{}",
+        results.len(),
+        results.len() - ok,
+        results.len() as f64 / secs.max(1e-9),
+        crate::scenarios::batch::threads(options.jobs, results.len()),
+        out.as_ref()
+            .map_or(String::new(), |p| format!("; wrote {}", p.display()))
+    );
+    if io.stop.load(std::sync::atomic::Ordering::SeqCst) {
+        return Err(Failure(
+            130,
+            "interrupted: the table lists the runs that completed".into(),
+        ));
+    }
+    Ok(())
+}
+
 /// Start the live server on `port` and wait until a client connects (or the command is
 /// stopped).
 fn wait_for_live_client(io: &mut Io<'_>, port: u16) -> Result<crate::live::LiveServer, Failure> {
@@ -364,6 +497,8 @@ fn dispatch(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
             describe(io, s)
         }
         Some("run") => run(io, rest),
+        Some("sweep") if wants_help(rest) => writeln!(io.out, "{SWEEP_USAGE}").map_err(write_failed),
+        Some("sweep") => sweep(io, rest),
         Some(other) => Err(usage(&format!("unknown command `{other}`"))),
     }
 }

@@ -7,6 +7,7 @@
 //! `--set key=value` overrides a parameter ([`params::parse`], the one place that parses
 //! them); unknown keys and bad values are errors that list what is valid.
 
+pub mod batch;
 mod beyhan_wall;
 mod compliant_base;
 mod dual_arm;
@@ -17,6 +18,7 @@ pub mod params;
 pub mod runs;
 pub(crate) mod setup;
 pub mod signals;
+pub mod sweep;
 mod ur5_tracking;
 
 pub use params::{ParamDoc, ScenarioParams};

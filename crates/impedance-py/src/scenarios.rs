@@ -1,0 +1,226 @@
+//! The papers' scenarios from Python: list, describe, the CLI, runs, sweeps, and MCAP logs.
+
+use crate::errors::{parameter, IntoPy};
+use crate::interrupt::Watch;
+use impedance_sim::scenarios::{self, ScenarioOptions};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::path::PathBuf;
+
+/// Names of the papers' scenarios.
+#[pyfunction]
+pub fn scenarios_list() -> Vec<String> {
+    scenarios::registry()
+        .iter()
+        .map(|s| s.name().to_string())
+        .collect()
+}
+
+/// A scenario's description: `name`, `paper`, `summary`, `duration` and `params` (a list of
+/// `{key, default, help}`, generated from the scenario's parameter struct).
+#[pyfunction]
+pub fn describe(py: Python<'_>, name: &str) -> PyResult<Py<PyDict>> {
+    let s = scenarios::find(name).py()?;
+    let d = PyDict::new(py);
+    d.set_item("name", s.name())?;
+    d.set_item("paper", s.paper())?;
+    d.set_item("summary", s.summary())?;
+    d.set_item("duration", s.duration())?;
+    let params = PyList::empty(py);
+    for p in s.params() {
+        let x = PyDict::new(py);
+        x.set_item("key", p.key)?;
+        x.set_item("default", p.default)?;
+        x.set_item("help", p.help)?;
+        params.append(x)?;
+    }
+    d.set_item("params", params)?;
+    let variants = PyList::empty(py);
+    for v in s.variants() {
+        let x = PyDict::new(py);
+        x.set_item("name", v.name)?;
+        x.set_item("summary", v.summary)?;
+        let sets = PyDict::new(py);
+        for (k, val) in v.sets {
+            sets.set_item(*k, *val)?;
+        }
+        x.set_item("params", sets)?;
+        variants.append(x)?;
+    }
+    d.set_item("variants", variants)?;
+    Ok(d.unbind())
+}
+
+/// The `impedance` command line (the same code as the Rust binary): `argv` without the program
+/// name; writes to the process's standard output and error; returns the exit code (0 success,
+/// 1 run failure, 2 usage error). Ctrl-C stops a running scenario (the log is finalised).
+#[pyfunction]
+pub fn cli(py: Python<'_>, argv: Vec<String>) -> PyResult<u8> {
+    use std::io::IsTerminal;
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let watch = Watch::default();
+    let poll = watch.poll();
+    let code = py.detach(move || {
+        let (mut out, mut err) = (std::io::stdout(), std::io::stderr());
+        let progress = err.is_terminal();
+        let mut io = impedance_sim::cli::Io {
+            out: &mut out,
+            err: &mut err,
+            stop,
+            poll: Some(poll),
+            progress,
+        };
+        impedance_sim::cli::main(&argv, &mut io)
+    });
+    watch.finish(Ok(code))
+}
+
+/// Run scenario `name` with parameter overrides `params` (values as the CLI's `--set` takes
+/// them), from its named parameter set `variant` if given; logs the primary run to `out` or
+/// every run to the folder `out_dir` (with `manifest.json`); returns the metrics as JSON text.
+/// The GIL is released while it runs.
+#[pyfunction]
+#[pyo3(signature = (name, params, *, out=None, out_dir=None, variant=None, duration=None, seed=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn run_scenario(
+    py: Python<'_>,
+    name: &str,
+    params: Vec<(String, String)>,
+    out: Option<PathBuf>,
+    out_dir: Option<PathBuf>,
+    variant: Option<String>,
+    duration: Option<f64>,
+    seed: Option<u64>,
+) -> PyResult<String> {
+    if let Some(d) = duration {
+        if !(d > 0.0 && d.is_finite()) {
+            return Err(parameter("`duration` must be positive [s]"));
+        }
+    }
+    let watch = Watch::default();
+    let options = ScenarioOptions {
+        out,
+        out_dir,
+        variant,
+        duration,
+        seed,
+        poll: Some(watch.poll()),
+        ..ScenarioOptions::default()
+    };
+    let name = name.to_string();
+    let metrics = py.detach(move || scenarios::run(&name, &params, &options));
+    Ok(watch.finish(metrics.py())?.to_string())
+}
+
+/// Messages as `(topic, time [s], json)`, and the note on a truncated file.
+type LogRead = (Vec<(String, f64, String)>, Option<String>);
+
+/// The messages of an MCAP log written by the simulator, `(topic, time [s], json)` each, and
+/// `None` or, for a truncated file (a killed run), a note on what was recovered.
+#[pyfunction]
+pub fn read_log(py: Python<'_>, path: PathBuf) -> PyResult<LogRead> {
+    let contents = py.detach(|| impedance_sim::log::read_log(&path)).py()?;
+    let note = contents.recovery_note();
+    Ok((
+        contents
+            .messages
+            .into_iter()
+            .map(|m| (m.topic, m.time, m.data.to_string()))
+            .collect(),
+        note,
+    ))
+}
+
+/// A sweep's axes: `(key, values)` each, values as `--set` text; or `(key, [spec])` with
+/// `spec` = `"start:stop:step"` (see `impedance sweep --help`).
+type Axes = Vec<(String, Vec<String>)>;
+
+/// Run every combination of `axes` of scenario `name` on `jobs` threads (0: every core), each
+/// with `seed` and the fixed `params`; returns the table as `(columns, rows as JSON text)`.
+/// The GIL is released while it runs; Ctrl-C stops the runs in flight and raises
+/// `KeyboardInterrupt`. A failing run is a row (`status`, `error`), never an exception.
+#[pyfunction]
+#[pyo3(signature = (name, axes, *, params=Vec::new(), jobs=0, seed=None, duration=None, variant=None, log_dir=None, progress=false))]
+#[allow(clippy::too_many_arguments)]
+pub fn sweep(
+    py: Python<'_>,
+    name: &str,
+    axes: Axes,
+    params: Vec<(String, String)>,
+    jobs: usize,
+    seed: Option<u64>,
+    duration: Option<f64>,
+    variant: Option<String>,
+    log_dir: Option<PathBuf>,
+    progress: bool,
+) -> PyResult<(Vec<String>, String)> {
+    use impedance_sim::scenarios::batch::{run_batch, Axis, BatchOptions, Grid};
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
+    if let Some(d) = duration {
+        if !(d > 0.0 && d.is_finite()) {
+            return Err(parameter("`duration` must be positive [s]"));
+        }
+    }
+    scenarios::find(name).py()?;
+    let mut parsed = Vec::new();
+    for (key, values) in axes {
+        let axis = match values.as_slice() {
+            [spec] if spec.contains(':') => Axis::parse(&format!("{key}={spec}")).py()?,
+            _ => Axis { key, values },
+        };
+        parsed.push(axis);
+    }
+    let grid = Grid::from_axes(parsed).py()?;
+    let mut runs = grid.runs(seed);
+    for r in &mut runs {
+        r.parameters.splice(0..0, params.iter().cloned());
+    }
+    let stop = Arc::new(AtomicBool::new(false));
+    let started = std::time::Instant::now();
+    let options = BatchOptions {
+        jobs,
+        out_dir: log_dir,
+        variant,
+        duration,
+        stop: Some(stop.clone()),
+        progress: progress.then(|| {
+            Arc::new(move |done: usize, total: usize| {
+                let rate = done as f64 / started.elapsed().as_secs_f64().max(1e-9);
+                eprint!(
+                    "\r  {done}/{total} runs  {rate:.1} runs/s  ETA {:.0} s   {}",
+                    (total - done) as f64 / rate.max(1e-9),
+                    if done == total { "\n" } else { "" }
+                );
+            }) as impedance_sim::scenarios::batch::Progress
+        }),
+        ..BatchOptions::default()
+    };
+    let name = name.to_string();
+    // The batch runs on its own threads; this (the calling) thread waits with the GIL
+    // released and checks Python's signals every 50 ms, as only it can.
+    let worker = std::thread::spawn(move || run_batch(&name, &runs, &options));
+    loop {
+        py.detach(|| {
+            let until = std::time::Instant::now() + std::time::Duration::from_millis(50);
+            while !worker.is_finished() && std::time::Instant::now() < until {
+                std::thread::sleep(std::time::Duration::from_millis(2));
+            }
+        });
+        if let Err(e) = py.check_signals() {
+            stop.store(true, Ordering::SeqCst);
+            let _ = py.detach(|| worker.join());
+            return Err(e);
+        }
+        if worker.is_finished() {
+            break;
+        }
+    }
+    let results = worker
+        .join()
+        .map_err(|_| parameter("a sweep worker panicked"))?
+        .py()?;
+    let table = impedance_sim::scenarios::sweep::SweepTable::new(&grid, &results);
+    let rows = serde_json::to_string(&table.rows).map_err(|e| parameter(e.to_string()))?;
+    Ok((table.columns, rows))
+}
