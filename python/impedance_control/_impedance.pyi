@@ -23,6 +23,9 @@ __all__ = [
     "ready_pose",
     "robots",
     "sweep",
+    "sweep_points",
+    "sweep_table",
+    "batch",
     "SpatialSpring",
     "GeometricSpring",
     "ControlOutput",
@@ -63,6 +66,31 @@ def sweep(
     with `seed` and the fixed `params`; returns the table as `(columns, rows as JSON text)`.
     The GIL is released while it runs; Ctrl-C stops the runs in flight and raises
     `KeyboardInterrupt`. A failing run is a row (`status`, `error`), never an exception.
+    """
+def sweep_points(axes: List[Tuple[str, List[str]]], *, params: List[Tuple[str, str]] = ...) -> List[List[Tuple[str, str]]]:
+    """Every run's parameters of the grid `axes` (the first axis slowest), each after the fixed
+    `params`: what `batch` takes, for splitting a sweep into chunks.
+    """
+def batch(
+    name: str,
+    runs: List[List[Tuple[str, str]]],
+    *,
+    jobs: int = 0,
+    seed: Optional[int] = None,
+    duration: Optional[float] = None,
+    variant: Optional[str] = None,
+    log_dir: Optional[str] = None,
+    first_index: int = 0,
+) -> List[Tuple[Optional[str], Optional[str], Optional[str]]]:
+    """Run `runs` (parameter lists) of scenario `name` on `jobs` threads, each with `seed`;
+    returns per run `(metrics JSON, None, None)` or `(None, status, error)`. Logs, with
+    `log_dir`, are named from `first_index` on. One chunk of a distributed sweep.
+    """
+def sweep_table(
+    axes: List[Tuple[str, List[str]]], outcomes: List[Tuple[Optional[str], Optional[str], Optional[str]]]
+) -> Tuple[List[str], str]:
+    """The table of the grid `axes` from its runs' `outcomes` (as `batch` returns them, in grid
+    order): `(columns, rows as JSON text)`.
     """
 def ready_pose(name: str) -> _FloatArray:
     """The ready pose `(nv,)` [rad] of built-in robot `name`: inside its joint limits, where

@@ -1,12 +1,17 @@
 """Sweeps from Python: :func:`sweep` runs every combination of a parameter grid of one of the
-papers' scenarios on a pool of Rust threads and returns a :class:`SweepTable`."""
+papers' scenarios on a pool of Rust threads (``backend="threads"``) or as chunks of runs on a
+Ray cluster (``backend="ray"``), and returns a :class:`SweepTable`."""
 
 from __future__ import annotations
 
 import csv
 import json
+import logging
+import math
 import os
-from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Union
+import sys
+import time
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -83,6 +88,7 @@ def sweep(
     scenario: str,
     grid: Mapping[str, GridValues],
     *,
+    backend: str = "threads",
     jobs: Optional[int] = None,
     seed: Optional[int] = 0,
     duration: Optional[float] = None,
@@ -96,15 +102,23 @@ def sweep(
     ``grid`` maps a parameter to its values: a sequence (``[1, 2, 5]``, any values ``--set``
     takes) or a ``"start:stop:step"`` range (stop included when on the grid). ``params`` are
     fixed for every run; every run uses ``seed`` (``None``: the scenario's default), so runs
-    differ by their parameters only and the table is the same for any ``jobs`` (threads;
-    ``None``: every core). ``log_dir`` also logs each run (``run-<index>.mcap``). The GIL is
-    released while the Rust pool runs; Ctrl-C stops it and raises ``KeyboardInterrupt``. A run
-    that fails (an invalid value, a divergence) is a row with its ``status`` and ``error``;
-    an unknown scenario or a malformed grid raises ``ParameterError``.
-    """
-    if not grid:
-        from .errors import ParameterError
+    differ by their parameters only and the table is the same for any ``jobs`` and backend.
+    ``log_dir`` also logs each run (``run-<index>.mcap``; with Ray, on the node that ran it).
 
+    ``backend="threads"``: the Rust pool in this process, ``jobs`` threads (``None``: every
+    core), the GIL released. ``backend="ray"``: chunks of runs as Ray tasks (each chunk at
+    least ≈ 100 ms of work, run by the Rust pool of the worker, one thread per task's CPU); on
+    the cluster of an earlier ``ray.init(address=...)``, or a local one started here; ``jobs``
+    is then the number of chunks in flight (``None``: the cluster's CPUs). Workers need this
+    package: ``ray.init(runtime_env={"pip": ["impedance-control"]})`` (or the wheel's path).
+
+    Ctrl-C stops the sweep (Ray: cancels its tasks) and raises ``KeyboardInterrupt``. A run
+    that fails (an invalid value, a divergence) is a row with its ``status`` and ``error``; an
+    unknown scenario, backend or a malformed grid raises ``ParameterError``.
+    """
+    from .errors import ParameterError
+
+    if not grid:
         raise ParameterError("a sweep needs at least one grid parameter")
     axes = []
     for key, values in grid.items():
@@ -113,15 +127,95 @@ def sweep(
         else:
             axes.append((str(key), [_text(v) for v in values]))
     fixed = [(str(k), _text(v)) for k, v in (params or {}).items()]
-    columns, rows = _impedance.sweep(
-        scenario,
-        axes,
-        params=fixed,
-        jobs=0 if jobs is None else int(jobs),
-        seed=seed,
-        duration=duration,
-        variant=variant,
-        log_dir=None if log_dir is None else os.fspath(log_dir),
-        progress=progress,
-    )
+    if duration is not None and not (duration > 0 and math.isfinite(duration)):
+        raise ParameterError("`duration` must be positive [s]")
+    if backend == "threads":
+        columns, rows = _impedance.sweep(
+            scenario,
+            axes,
+            params=fixed,
+            jobs=0 if jobs is None else int(jobs),
+            seed=seed,
+            duration=duration,
+            variant=variant,
+            log_dir=None if log_dir is None else os.fspath(log_dir),
+            progress=progress,
+        )
+    elif backend == "ray":
+        columns, rows = _ray_sweep(scenario, axes, fixed, jobs, seed, duration, variant, log_dir, progress)
+    else:
+        raise ParameterError(f"backend must be 'threads' or 'ray', got {backend!r}")
     return SweepTable(columns, json.loads(rows))
+
+
+Outcome = Tuple[Optional[str], Optional[str], Optional[str]]
+
+
+def _chunk(scenario: str, runs: List[List[Tuple[str, str]]], seed: Optional[int], duration: Optional[float], variant: Optional[str], log_dir: Optional[str], first: int) -> List[Outcome]:
+    """One Ray task: a chunk of runs on this worker's Rust pool (one thread per CPU it holds)."""
+    import ray  # type: ignore[import-not-found,unused-ignore]
+
+    from impedance_control import _impedance as ext
+
+    held = ray.get_runtime_context().get_assigned_resources()  # type: ignore[no-untyped-call,unused-ignore]
+    cpus = max(1, int(held.get("CPU", 1)))
+    return list(ext.batch(scenario, runs, jobs=cpus, seed=seed, duration=duration, variant=variant, log_dir=log_dir, first_index=first))
+
+
+def _ray_sweep(
+    scenario: str,
+    axes: List[Tuple[str, List[str]]],
+    fixed: List[Tuple[str, str]],
+    jobs: Optional[int],
+    seed: Optional[int],
+    duration: Optional[float],
+    variant: Optional[str],
+    log_dir: Optional[Union[str, "os.PathLike[str]"]],
+    progress: bool,
+) -> Tuple[List[str], str]:
+    try:
+        import ray  # type: ignore[import-not-found,unused-ignore]
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        from .errors import ParameterError
+
+        raise ParameterError("backend='ray' needs Ray: pip install 'ray>=2.9'") from e
+    points = _impedance.sweep_points(axes, params=fixed)
+    # One run here first: it checks the scenario and sizes the chunks (≥ ~100 ms of work each).
+    t0 = time.perf_counter()
+    first = _impedance.batch(scenario, points[:1], jobs=1, seed=seed, duration=duration, variant=variant, log_dir=None if log_dir is None else os.fspath(log_dir), first_index=0)
+    per_run = max(time.perf_counter() - t0, 1e-4)
+    if not ray.is_initialized():
+        ray.init(logging_level=logging.ERROR, log_to_driver=False)
+    cpus = max(1, int(ray.cluster_resources().get("CPU", 1)))
+    rest = points[1:]
+    size = max(1, math.ceil(0.1 / per_run), math.ceil(len(rest) / (4 * cpus)) if rest else 1)
+    chunks = [(1 + i, rest[i : i + size]) for i in range(0, len(rest), size)]
+    task = ray.remote(num_cpus=1)(_chunk)
+    in_flight = cpus if jobs is None else max(1, int(jobs))
+    outcomes: Dict[int, List[Outcome]] = {0: list(first)}
+    pending: Dict[Any, int] = {}
+    queue = list(chunks)
+    done_runs = 1
+    started = time.perf_counter()
+    logs = None if log_dir is None else os.fspath(log_dir)
+    try:
+        while queue or pending:
+            while queue and len(pending) < in_flight:
+                start, runs = queue.pop(0)
+                pending[task.remote(scenario, runs, seed, duration, variant, logs, start)] = start
+            ready, _ = ray.wait(list(pending), num_returns=1)
+            for ref in ready:
+                start = pending.pop(ref)
+                outcomes[start] = ray.get(ref)
+                done_runs += len(outcomes[start])
+            if progress:
+                rate = done_runs / max(time.perf_counter() - started, 1e-9)
+                print(f"\r  {done_runs}/{len(points)} runs  {rate:.1f} runs/s  ETA {(len(points) - done_runs) / max(rate, 1e-9):.0f} s   ", end="", flush=True, file=sys.stderr)
+    except KeyboardInterrupt:
+        for ref in pending:
+            ray.cancel(ref, force=True)
+        raise
+    if progress:
+        print(file=sys.stderr)
+    ordered: List[Outcome] = [o for start in sorted(outcomes) for o in outcomes[start]]
+    return _impedance.sweep_table(axes, ordered)

@@ -79,3 +79,25 @@ def test_ctrl_c_stops_a_sweep_quickly() -> None:
     assert p.returncode != 0 and "KeyboardInterrupt" in err, err[-2000:]
     # Stopped within a run's current period, not after the whole grid (100 runs).
     assert time.monotonic() - t0 < 30
+
+
+def test_the_ray_backend_gives_the_threads_table_on_a_local_cluster() -> None:
+    ray = pytest.importorskip("ray", reason="pip install 'ray>=2.9'")
+    ray.init(num_cpus=2, include_dashboard=False, logging_level="ERROR", log_to_driver=False)
+    try:
+        grid = {"k_t": [100, 200, 300], "joint_damping": [2, 5], "wall_stiffness": [500, -1]}
+        threads = imp.sweep("kinova-wall", grid, seed=3, duration=1.0)
+        on_ray = imp.sweep("kinova-wall", grid, backend="ray", seed=3, duration=1.0)
+        assert on_ray.columns == threads.columns
+        assert json_rows(on_ray) == json_rows(threads)
+        assert [r["status"] for r in on_ray].count("invalid") == 6
+    finally:
+        ray.shutdown()
+    with pytest.raises(imp.ParameterError):
+        imp.sweep("kinova-wall", {"k_t": [1]}, backend="dask")
+
+
+def json_rows(t: imp.SweepTable) -> str:
+    import json
+
+    return json.dumps(t.rows, sort_keys=True, default=str)

@@ -44,6 +44,9 @@ fn _impedance(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenarios::describe, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios::run_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios::sweep_points, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios::sweep_table, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios::batch, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios::read_log, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios::cli, m)?)?;
     Ok(())

@@ -135,6 +135,86 @@ pub fn read_log(py: Python<'_>, path: PathBuf) -> PyResult<LogRead> {
 /// `spec` = `"start:stop:step"` (see `impedance sweep --help`).
 type Axes = Vec<(String, Vec<String>)>;
 
+/// One run's outcome across the boundary: (metrics as JSON text, status, error message).
+type RunOutcome = (Option<String>, Option<String>, Option<String>);
+
+fn grid_of(axes: Axes) -> PyResult<impedance_sim::scenarios::batch::Grid> {
+    use impedance_sim::scenarios::batch::{Axis, Grid};
+    let mut parsed = Vec::new();
+    for (key, values) in axes {
+        parsed.push(match values.as_slice() {
+            [spec] if spec.contains(':') => Axis::parse(&format!("{key}={spec}")).py()?,
+            _ => Axis { key, values },
+        });
+    }
+    Grid::from_axes(parsed).py()
+}
+
+fn check_duration(duration: Option<f64>) -> PyResult<()> {
+    match duration {
+        Some(d) if !(d > 0.0 && d.is_finite()) => Err(parameter("`duration` must be positive [s]")),
+        _ => Ok(()),
+    }
+}
+
+/// Run `runs` of scenario `name` on the Rust pool in a thread of its own while this (the
+/// calling) thread waits with the GIL released and checks Python's signals every 50 ms, as
+/// only it can; Ctrl-C stops the runs in flight and raises `KeyboardInterrupt`.
+fn wait_for_batch(
+    py: Python<'_>,
+    name: &str,
+    runs: Vec<impedance_sim::scenarios::batch::BatchRun>,
+    mut options: impedance_sim::scenarios::batch::BatchOptions,
+) -> PyResult<Vec<impedance_sim::Result<serde_json::Value>>> {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    scenarios::find(name).py()?;
+    let stop = std::sync::Arc::new(AtomicBool::new(false));
+    options.stop = Some(stop.clone());
+    let name = name.to_string();
+    let worker = std::thread::spawn(move || {
+        impedance_sim::scenarios::batch::run_batch(&name, &runs, &options)
+    });
+    loop {
+        py.detach(|| {
+            let until = std::time::Instant::now() + std::time::Duration::from_millis(50);
+            while !worker.is_finished() && std::time::Instant::now() < until {
+                std::thread::sleep(std::time::Duration::from_millis(2));
+            }
+        });
+        if let Err(e) = py.check_signals() {
+            stop.store(true, Ordering::SeqCst);
+            let _ = py.detach(|| worker.join());
+            return Err(e);
+        }
+        if worker.is_finished() {
+            break;
+        }
+    }
+    worker
+        .join()
+        .map_err(|_| parameter("a sweep worker panicked"))?
+        .py()
+}
+
+fn progress_bar() -> impedance_sim::scenarios::batch::Progress {
+    let started = std::time::Instant::now();
+    std::sync::Arc::new(move |done: usize, total: usize| {
+        let rate = done as f64 / started.elapsed().as_secs_f64().max(1e-9);
+        eprint!(
+            "\r  {done}/{total} runs  {rate:.1} runs/s  ETA {:.0} s   {}",
+            (total - done) as f64 / rate.max(1e-9),
+            if done == total { "\n" } else { "" }
+        );
+    })
+}
+
+fn table_text(
+    table: &impedance_sim::scenarios::sweep::SweepTable,
+) -> PyResult<(Vec<String>, String)> {
+    let rows = serde_json::to_string(&table.rows).map_err(|e| parameter(e.to_string()))?;
+    Ok((table.columns.clone(), rows))
+}
+
 /// Run every combination of `axes` of scenario `name` on `jobs` threads (0: every core), each
 /// with `seed` and the fixed `params`; returns the table as `(columns, rows as JSON text)`.
 /// The GIL is released while it runs; Ctrl-C stops the runs in flight and raises
@@ -154,73 +234,110 @@ pub fn sweep(
     log_dir: Option<PathBuf>,
     progress: bool,
 ) -> PyResult<(Vec<String>, String)> {
-    use impedance_sim::scenarios::batch::{run_batch, Axis, BatchOptions, Grid};
-    use std::sync::atomic::{AtomicBool, Ordering};
-    use std::sync::Arc;
-    if let Some(d) = duration {
-        if !(d > 0.0 && d.is_finite()) {
-            return Err(parameter("`duration` must be positive [s]"));
-        }
-    }
+    use impedance_sim::scenarios::batch::BatchOptions;
+    check_duration(duration)?;
     scenarios::find(name).py()?;
-    let mut parsed = Vec::new();
-    for (key, values) in axes {
-        let axis = match values.as_slice() {
-            [spec] if spec.contains(':') => Axis::parse(&format!("{key}={spec}")).py()?,
-            _ => Axis { key, values },
-        };
-        parsed.push(axis);
-    }
-    let grid = Grid::from_axes(parsed).py()?;
+    let grid = grid_of(axes)?;
     let mut runs = grid.runs(seed);
     for r in &mut runs {
         r.parameters.splice(0..0, params.iter().cloned());
     }
-    let stop = Arc::new(AtomicBool::new(false));
-    let started = std::time::Instant::now();
     let options = BatchOptions {
         jobs,
         out_dir: log_dir,
         variant,
         duration,
-        stop: Some(stop.clone()),
-        progress: progress.then(|| {
-            Arc::new(move |done: usize, total: usize| {
-                let rate = done as f64 / started.elapsed().as_secs_f64().max(1e-9);
-                eprint!(
-                    "\r  {done}/{total} runs  {rate:.1} runs/s  ETA {:.0} s   {}",
-                    (total - done) as f64 / rate.max(1e-9),
-                    if done == total { "\n" } else { "" }
-                );
-            }) as impedance_sim::scenarios::batch::Progress
-        }),
+        progress: progress.then(progress_bar),
         ..BatchOptions::default()
     };
-    let name = name.to_string();
-    // The batch runs on its own threads; this (the calling) thread waits with the GIL
-    // released and checks Python's signals every 50 ms, as only it can.
-    let worker = std::thread::spawn(move || run_batch(&name, &runs, &options));
-    loop {
-        py.detach(|| {
-            let until = std::time::Instant::now() + std::time::Duration::from_millis(50);
-            while !worker.is_finished() && std::time::Instant::now() < until {
-                std::thread::sleep(std::time::Duration::from_millis(2));
-            }
-        });
-        if let Err(e) = py.check_signals() {
-            stop.store(true, Ordering::SeqCst);
-            let _ = py.detach(|| worker.join());
-            return Err(e);
-        }
-        if worker.is_finished() {
-            break;
-        }
+    let results = wait_for_batch(py, name, runs, options)?;
+    table_text(&impedance_sim::scenarios::sweep::SweepTable::new(
+        &grid, &results,
+    ))
+}
+
+/// Every run's parameters of the grid `axes` (the first axis slowest), each after the fixed
+/// `params`: what `batch` takes, for splitting a sweep into chunks.
+#[pyfunction]
+#[pyo3(signature = (axes, *, params=Vec::new()))]
+pub fn sweep_points(
+    axes: Axes,
+    params: Vec<(String, String)>,
+) -> PyResult<Vec<Vec<(String, String)>>> {
+    Ok(grid_of(axes)?
+        .points()
+        .into_iter()
+        .map(|mut p| {
+            p.splice(0..0, params.iter().cloned());
+            p
+        })
+        .collect())
+}
+
+/// Run `runs` (parameter lists) of scenario `name` on `jobs` threads, each with `seed`;
+/// returns per run `(metrics JSON, None, None)` or `(None, status, error)`. Logs, with
+/// `log_dir`, are named from `first_index` on. One chunk of a distributed sweep.
+#[pyfunction]
+#[pyo3(signature = (name, runs, *, jobs=0, seed=None, duration=None, variant=None, log_dir=None, first_index=0))]
+#[allow(clippy::too_many_arguments)]
+pub fn batch(
+    py: Python<'_>,
+    name: &str,
+    runs: Vec<Vec<(String, String)>>,
+    jobs: usize,
+    seed: Option<u64>,
+    duration: Option<f64>,
+    variant: Option<String>,
+    log_dir: Option<PathBuf>,
+    first_index: usize,
+) -> PyResult<Vec<RunOutcome>> {
+    use impedance_sim::scenarios::batch::{BatchOptions, BatchRun};
+    check_duration(duration)?;
+    let runs = runs
+        .into_iter()
+        .map(|parameters| BatchRun { parameters, seed })
+        .collect();
+    let options = BatchOptions {
+        jobs,
+        out_dir: log_dir,
+        variant,
+        duration,
+        first_index,
+        ..BatchOptions::default()
+    };
+    let results = wait_for_batch(py, name, runs, options)?;
+    Ok(results
+        .iter()
+        .map(|r| match impedance_sim::scenarios::sweep::outcome(r) {
+            Ok(v) => (Some(v.to_string()), None, None),
+            Err((status, message)) => (None, Some(status), Some(message)),
+        })
+        .collect())
+}
+
+/// The table of the grid `axes` from its runs' `outcomes` (as `batch` returns them, in grid
+/// order): `(columns, rows as JSON text)`.
+#[pyfunction]
+pub fn sweep_table(axes: Axes, outcomes: Vec<RunOutcome>) -> PyResult<(Vec<String>, String)> {
+    let grid = grid_of(axes)?;
+    if outcomes.len() != grid.len() {
+        return Err(parameter(format!(
+            "{} outcomes for a grid of {} runs",
+            outcomes.len(),
+            grid.len()
+        )));
     }
-    let results = worker
-        .join()
-        .map_err(|_| parameter("a sweep worker panicked"))?
-        .py()?;
-    let table = impedance_sim::scenarios::sweep::SweepTable::new(&grid, &results);
-    let rows = serde_json::to_string(&table.rows).map_err(|e| parameter(e.to_string()))?;
-    Ok((table.columns, rows))
+    let mut parsed = Vec::with_capacity(outcomes.len());
+    for (metrics, status, error) in outcomes {
+        parsed.push(match metrics {
+            Some(text) => Ok(serde_json::from_str(&text).map_err(|e| parameter(e.to_string()))?),
+            None => Err((
+                status.unwrap_or_else(|| "failed".into()),
+                error.unwrap_or_default(),
+            )),
+        });
+    }
+    table_text(&impedance_sim::scenarios::sweep::SweepTable::from_outcomes(
+        &grid, &parsed,
+    ))
 }

@@ -172,3 +172,18 @@ fn the_sweep_command_writes_its_csv() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
 }
+
+#[test]
+fn metrics_survive_a_json_round_trip_to_the_last_bit() {
+    // A Ray worker sends its chunk's metrics as JSON text; the table must equal the threads'.
+    for x in [
+        0.20855962249000898_f64,
+        1.0 / 3.0,
+        6.02214076e23,
+        5e-324,
+        -2.2250738585072014e-308,
+    ] {
+        let v: Value = serde_json::from_str(&serde_json::json!({ "x": x }).to_string()).unwrap();
+        assert_eq!(v["x"].as_f64().unwrap().to_bits(), x.to_bits(), "{x:e}");
+    }
+}

@@ -47,6 +47,8 @@ pub struct BatchOptions {
     pub poll: Option<crate::runner::Poll>,
     /// Told after every completed run.
     pub progress: Option<Progress>,
+    /// Index of the first run, for the log names (a chunk of a larger sweep).
+    pub first_index: usize,
 }
 
 impl std::fmt::Debug for BatchOptions {
@@ -100,7 +102,7 @@ pub fn run_batch(
             out: options
                 .out_dir
                 .as_ref()
-                .map(|d| d.join(format!("run-{i}.mcap"))),
+                .map(|d| d.join(format!("run-{}.mcap", options.first_index + i))),
             variant: options.variant.clone(),
             duration: options.duration,
             seed: run.seed,

@@ -46,12 +46,32 @@ fn leaves(prefix: &str, v: &Value, out: &mut Vec<(String, Value)>) {
     }
 }
 
+/// One run's outcome as a row takes it: its metrics, or its `status` and error message.
+pub type Outcome = std::result::Result<Value, (String, String)>;
+
+/// The [`Outcome`] of a run's result.
+#[must_use]
+pub fn outcome(r: &Result<Value>) -> Outcome {
+    match r {
+        Ok(v) => Ok(v.clone()),
+        Err(e) => Err((status(e).to_string(), e.to_string())),
+    }
+}
+
 impl SweepTable {
     /// The table of `grid`'s runs and their `results` (as [`super::batch::run_batch`]
     /// returns them). A run's `parameters` and `paper` entries are left out (the grid's
     /// columns say what varied; the rest is the scenario's `describe`).
     #[must_use]
     pub fn new(grid: &Grid, results: &[Result<Value>]) -> SweepTable {
+        let outcomes: Vec<Outcome> = results.iter().map(outcome).collect();
+        SweepTable::from_outcomes(grid, &outcomes)
+    }
+
+    /// [`new`](Self::new) from outcomes gathered elsewhere (e.g. from a cluster's tasks), in
+    /// grid order.
+    #[must_use]
+    pub fn from_outcomes(grid: &Grid, results: &[Outcome]) -> SweepTable {
         let points = grid.points();
         let mut columns: Vec<String> = grid.axes.iter().map(|a| a.key.clone()).collect();
         let n_params = columns.len();
@@ -95,9 +115,9 @@ impl SweepTable {
                 let n = columns.len();
                 match r {
                     Ok(_) => row[n - 2] = Value::String("ok".into()),
-                    Err(e) => {
-                        row[n - 2] = Value::String(status(e).into());
-                        row[n - 1] = Value::String(e.to_string());
+                    Err((status, message)) => {
+                        row[n - 2] = Value::String(status.clone());
+                        row[n - 1] = Value::String(message.clone());
                     }
                 }
                 row
