@@ -1,5 +1,6 @@
 """Draw every paper figure into figures/ (or --out DIR): S0 Kinova wall and 1-DOF sweeps, S1
-UR5 tracking, S2 PID vs C-IC, S3 dual-arm configurations, S4 compliant base and FRF mass."""
+UR5 tracking, S2 PID vs C-IC, S3 dual-arm configurations, S4 compliant base and FRF mass, and
+the maps drawn from sweeps (kinova-wall's stiffness map, S4's α × ω_f overshoot map)."""
 
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ import s2_beyhan_wall  # noqa: E402
 import s3_dual_arm  # noqa: E402
 import s4_compliant_base  # noqa: E402
 import s4_frf_mass  # noqa: E402
+import sweep_maps  # noqa: E402
 from _common import DEFAULT_OUT  # noqa: E402
 
 
@@ -23,7 +25,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="folder for the PNG files (default: figures/)")
     out = parser.parse_args().out
-    modules = (s0_kinova_wall, s1_ur5_tracking, s2_beyhan_wall, s3_dual_arm, s4_compliant_base, s4_frf_mass)
+    modules = (s0_kinova_wall, s1_ur5_tracking, s2_beyhan_wall, s3_dual_arm, s4_compliant_base, s4_frf_mass, sweep_maps)
     started = time.perf_counter()
     for k, mod in enumerate(modules, 1):
         print(f"[{k}/{len(modules)}] {mod.__name__}: {(mod.make.__doc__ or '').strip()}", flush=True)

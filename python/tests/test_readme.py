@@ -60,7 +60,7 @@ def test_every_shell_line_runs(tmp_path: Path) -> None:
     env = dict(os.environ)
     env["PATH"] = f"{cli_dir()}{os.pathsep}{Path(sys.executable).parent}{os.pathsep}{env['PATH']}"
     env.setdefault("CARGO_TARGET_DIR", str(REPO / "target"))
-    made = [REPO / "k.mcap", REPO / "torque_callback"]
+    made = [REPO / "k.mcap", REPO / "torque_callback", REPO / "sweep.csv"]
     ran: List[Tuple[str, str]] = []
     try:
         for line in shell_lines():
@@ -77,6 +77,7 @@ def test_every_shell_line_runs(tmp_path: Path) -> None:
         assert (REPO / "k.mcap").stat().st_size > 100_000
         assert (tmp_path / "root" / "bin" / "impedance").exists()
         assert "kinova-wall" in out["impedance list"]
+        assert len((REPO / "sweep.csv").read_text().splitlines()) == 1 + 46 * 3
         assert "max_contact_force_n" in out["python -m impedance_control run kinova-wall"]
         assert "p99" in out["./torque_callback"]
         assert "0.45667" in out["cargo run --release -p impedance-core --features urdf --example kinova_gen3"]

@@ -57,7 +57,10 @@ pub fn describe<P: ScenarioParams>() -> Vec<ParamDoc> {
                 .get("description")
                 .and_then(Value::as_str)
                 .unwrap_or("")
-                .replace('\n', " ");
+                .replace('\n', " ")
+                // Doc comments escape rustdoc's link brackets (`\[m\]`); the help shows units.
+                .replace("\\[", "[")
+                .replace("\\]", "]");
             let default = defaults.get(key).map(render).unwrap_or_default();
             out.push(ParamDoc {
                 key: key.clone(),
