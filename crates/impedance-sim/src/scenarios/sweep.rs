@@ -50,7 +50,6 @@ fn leaves(prefix: &str, v: &Value, out: &mut Vec<(String, Value)>) {
 pub type Outcome = std::result::Result<Value, (String, String)>;
 
 /// The [`Outcome`] of a run's result.
-#[must_use]
 pub fn outcome(r: &Result<Value>) -> Outcome {
     match r {
         Ok(v) => Ok(v.clone()),
