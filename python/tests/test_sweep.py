@@ -45,12 +45,16 @@ def test_an_invalid_point_is_a_row_with_its_error() -> None:
     assert t.rows[0]["error"] is None
 
 
-def test_csv_and_pandas(tmp_path: Path) -> None:
+def test_csv(tmp_path: Path) -> None:
     t = imp.sweep("kinova-wall", {"joint_damping": [1, 2]}, duration=0.5)
     t.to_csv(tmp_path / "s.csv")
     lines = (tmp_path / "s.csv").read_text().splitlines()
     assert lines[0].split(",")[0] == "joint_damping" and len(lines) == 3
-    pd = pytest.importorskip("pandas")
+
+
+def test_pandas() -> None:
+    pd = pytest.importorskip("pandas", reason="to_pandas() needs pandas, which the package does not require")
+    t = imp.sweep("kinova-wall", {"joint_damping": [1, 2]}, duration=0.5)
     df = t.to_pandas()
     assert isinstance(df, pd.DataFrame) and list(df["joint_damping"]) == [1.0, 2.0]
 
