@@ -309,6 +309,24 @@ def test_python_m_impedance_exits_130_on_ctrl_c() -> None:
     assert "interrupted" in err and "Traceback" not in err, err
 
 
+def test_python_m_impedance_sweep_stops_on_ctrl_c() -> None:
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    args = ["sweep", "compliant-base", "--grid", "alpha=0.0001:0.01:0.0001", "--jobs", "2"]
+    p = subprocess.Popen([sys.executable, "-m", "impedance_control", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(3.0)  # into the sweep's 100 runs
+    p.send_signal(signal.SIGINT)
+    t0 = time.monotonic()
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 130, err
+    assert "interrupted" in err and "Traceback" not in err, err
+    # Within the runs in flight, not after the whole grid.
+    assert time.monotonic() - t0 < 30
+
+
 def test_a_diverged_scenario_keeps_its_temporary_log() -> None:
     with pytest.raises(imp.DivergedError, match="diverged") as info:
         imp.run("compliant-base", dt=0.02)

@@ -420,7 +420,22 @@ fn sweep(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
             }
         }));
     }
-    let results = run_batch(name, &runs, &options).map_err(|e| Failure(code(&e), e.to_string()))?;
+    // The pool runs on threads of its own; this (the calling) thread polls, because a poll such
+    // as Python's signal check only sees Ctrl-C from the thread that called us.
+    let poll = options.poll.take();
+    let stop = io.stop.clone();
+    let results = std::thread::scope(|s| {
+        let pool = s.spawn(|| run_batch(name, &runs, &options));
+        while !pool.is_finished() {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+            if poll.as_ref().is_some_and(|p| (p.0)()) {
+                stop.store(true, std::sync::atomic::Ordering::SeqCst);
+            }
+        }
+        pool.join()
+    })
+    .map_err(|_| Failure(1, "a sweep worker panicked".into()))?
+    .map_err(|e| Failure(code(&e), e.to_string()))?;
     let table = crate::scenarios::sweep::SweepTable::new(&grid, &results);
     let csv = table.to_csv();
     match &out {
