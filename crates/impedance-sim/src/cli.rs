@@ -254,26 +254,8 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
                         .map_err(|_| usage(&format!("--live-port: `{v}` is not a port number")))?,
                 );
             }
-            "--duration" => {
-                let v = value()?;
-                let d = v
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|d| *d > 0.0 && d.is_finite())
-                    .ok_or_else(|| {
-                        usage(&format!(
-                            "--duration: `{v}` is not a positive number of seconds"
-                        ))
-                    })?;
-                options.duration = Some(d);
-            }
-            "--seed" => {
-                let v = value()?;
-                options.seed =
-                    Some(v.parse::<u64>().map_err(|_| {
-                        usage(&format!("--seed: `{v}` is not a non-negative integer"))
-                    })?);
-            }
+            "--duration" => options.duration = Some(duration_arg(&value()?)?),
+            "--seed" => options.seed = Some(seed_arg(&value()?)?),
             "--set" => {
                 let v = value()?;
                 let (k, x) = v
@@ -333,6 +315,24 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
     Ok(())
 }
 
+/// `--duration`'s value: a positive, finite number of seconds.
+fn duration_arg(v: &str) -> Result<f64, Failure> {
+    v.parse::<f64>()
+        .ok()
+        .filter(|d| *d > 0.0 && d.is_finite())
+        .ok_or_else(|| {
+            usage(&format!(
+                "--duration: `{v}` is not a positive number of seconds"
+            ))
+        })
+}
+
+/// `--seed`'s value: a non-negative integer.
+fn seed_arg(v: &str) -> Result<u64, Failure> {
+    v.parse::<u64>()
+        .map_err(|_| usage(&format!("--seed: `{v}` is not a non-negative integer")))
+}
+
 fn sweep(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
     use crate::scenarios::batch::{run_batch, BatchOptions, Grid};
     let name = args
@@ -369,26 +369,8 @@ fn sweep(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
                         usage(&format!("--jobs: `{v}` is not a positive integer"))
                     })?;
             }
-            "--seed" => {
-                let v = value()?;
-                seed =
-                    Some(v.parse::<u64>().map_err(|_| {
-                        usage(&format!("--seed: `{v}` is not a non-negative integer"))
-                    })?);
-            }
-            "--duration" => {
-                let v = value()?;
-                options.duration = Some(
-                    v.parse::<f64>()
-                        .ok()
-                        .filter(|d| *d > 0.0 && d.is_finite())
-                        .ok_or_else(|| {
-                            usage(&format!(
-                                "--duration: `{v}` is not a positive number of seconds"
-                            ))
-                        })?,
-                );
-            }
+            "--seed" => seed = Some(seed_arg(&value()?)?),
+            "--duration" => options.duration = Some(duration_arg(&value()?)?),
             other => return Err(usage(&format!("unknown option `{other}`"))),
         }
         i += 1;

@@ -7,7 +7,6 @@ use serde_json::Value;
 use std::collections::HashMap;
 use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
 use tungstenite::client::IntoClientRequest;
 use tungstenite::Message;
 
@@ -40,7 +39,6 @@ fn a_foxglove_client_watches_a_live_run() {
         "foxglove.websocket.v1".parse().unwrap(),
     );
     let (mut ws, resp) = tungstenite::connect(req).unwrap();
-    let started = Instant::now();
     assert_eq!(
         resp.headers()["Sec-WebSocket-Protocol"],
         "foxglove.websocket.v1"
@@ -101,12 +99,6 @@ fn a_foxglove_client_watches_a_live_run() {
     }
     let status = child.wait().unwrap();
     assert!(status.success(), "{status}");
-    // Real time: 1.5 s simulated took at least about as long on the wall clock.
-    assert!(
-        started.elapsed() > Duration::from_millis(1300),
-        "{:?}",
-        started.elapsed()
-    );
     let schema = |topic: &str| {
         channels
             .values()

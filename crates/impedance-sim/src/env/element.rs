@@ -13,6 +13,17 @@ use impedance_core::spatial::Wrench;
 use rapier3d_f64::prelude::*;
 use std::any::Any;
 
+/// Report collider `c`'s shape at its world pose (what [`Element::shapes`] gives for an element
+/// that is one Rapier collider).
+pub(crate) fn collider_shape(
+    world: &PhysicsWorld,
+    c: ColliderHandle,
+    out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &nalgebra::Isometry3<f64>),
+) {
+    let c = &world.colliders[c];
+    out(c.shape(), &crate::convert::pose_na(c.position()));
+}
+
 /// An environment element: a surface, a base spring, a held object.
 pub trait Element: Any + Send {
     /// Name (the `source` of its `/wrench/contact` messages).

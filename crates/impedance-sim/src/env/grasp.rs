@@ -161,8 +161,7 @@ impl Element for Grasp {
         world: &PhysicsWorld,
         out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &Isometry3<f64>),
     ) {
-        let c = &world.colliders[self.collider];
-        out(c.shape(), &pose_na(c.position()));
+        super::element::collider_shape(world, self.collider, out);
     }
 
     fn name(&self) -> &str {

@@ -2,7 +2,7 @@
 
 use super::element::Element;
 use super::penalty::ContactReading;
-use crate::convert::{pose_glam, pose_na, vec_glam, vec_na};
+use crate::convert::{pose_glam, vec_glam, vec_na};
 use crate::error::{config, Result};
 use crate::robot::{SimRobot, ENV_GROUP, ROBOT_GROUP};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
@@ -199,8 +199,7 @@ impl Element for RigidSurface {
         world: &PhysicsWorld,
         out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &Isometry3<f64>),
     ) {
-        let c = &world.colliders[self.collider];
-        out(c.shape(), &pose_na(c.position()));
+        super::element::collider_shape(world, self.collider, out);
     }
 
     fn name(&self) -> &str {
@@ -254,8 +253,7 @@ impl Element for SprungPlate {
         world: &PhysicsWorld,
         out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &Isometry3<f64>),
     ) {
-        let c = &world.colliders[self.collider];
-        out(c.shape(), &pose_na(c.position()));
+        super::element::collider_shape(world, self.collider, out);
     }
 
     fn name(&self) -> &str {
