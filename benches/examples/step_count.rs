@@ -1,5 +1,5 @@
 //! A fixed number of control steps of S0, S1, S4 and the joint PID (or forward kinematics:
-//! `fk`, or S0 through the C ABI: `abi`) on the Kinova Gen3, for
+//! `fk`, the dynamics `crba`, `rnea`, `fd`, or S0 through the C ABI: `abi`) on the Kinova Gen3, for
 //! `valgrind --tool=callgrind` (instruction counts are repeatable on a loaded machine):
 //!
 //! ```text
@@ -114,6 +114,19 @@ fn main() {
                 .unwrap()
                 .translation
                 .x
+            }
+            "crba" => {
+                impedance_core::crba(&model, &mut data, black_box(&GEN3_Q[k & 1])).unwrap()[(0, 0)]
+            }
+            "rnea" => {
+                let a = [0.1, 0.2, -0.3, 0.4, -0.5, 0.6, -0.7];
+                impedance_core::rnea(&model, &mut data, black_box(&GEN3_Q[k & 1]), &GEN3_QD, &a)
+                    .unwrap()[0]
+            }
+            "fd" => {
+                let tau = [0.1, 0.2, -0.3, 0.4, -0.5, 0.6, -0.7];
+                let q = black_box(&GEN3_Q[k & 1]);
+                impedance_core::forward_dynamics(&model, &mut data, q, &GEN3_QD, &tau).unwrap()[0]
             }
             _ => {
                 pid.update_into(&model, &mut data, &st, &q_d, 1e-3, &mut op)

@@ -2,7 +2,7 @@
 
 use super::crba::compute_mass_matrix;
 use super::kinematics::ensure_kinematics;
-use super::rnea::{motion_subspace, update_inertias};
+use super::rnea::update_inertias;
 use super::spatial_inertia::{
     cross_force_bar_matrix, cross_force_matrix, cross_motion, cross_motion_matrix,
 };
@@ -35,18 +35,18 @@ pub fn coriolis_matrix<'d>(
     check_len("qd", qd, nv)?;
     check_finite("qd", qd)?;
     update_inertias(model, data);
-    // Composite inertias (shared with CRBA) and body velocities.
+    // Composite inertias and motion subspaces (shared with CRBA) and body velocities.
     compute_mass_matrix(model, data, q)?;
     let mut s = [Vector6::zeros(); MAX_NV];
     let mut s_dot = [Vector6::zeros(); MAX_NV];
     for i in 0..nv {
-        s[i] = motion_subspace(model, data, i);
+        s[i] = data.subspace[i];
         let v_p = model.joints[i]
             .parent
             .map_or(Vector6::zeros(), |p| data.v[p]);
         data.v[i] = v_p + s[i] * qd[i];
         s_dot[i] = cross_motion(&data.v[i], &s[i]);
-        let ine = data.inertia[i];
+        let ine = data.inertia[i].spatial();
         let im = ine.matrix();
         let iv = ine.apply(&data.v[i]);
         data.b_composite[i] = 0.5

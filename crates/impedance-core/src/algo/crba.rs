@@ -3,6 +3,7 @@
 use super::kinematics::ensure_kinematics;
 use super::linalg::{cholesky, solve_lower, solve_upper_transposed};
 use super::rnea::{motion_subspace, nonlinear_effects, update_inertias};
+use super::spatial_inertia::SpatialInertia;
 use crate::error::{check_finite, check_len, check_result, Result};
 use crate::model::{Data, Model};
 use crate::MAX_NV;
@@ -28,32 +29,58 @@ pub fn crba<'d>(
 pub(crate) fn compute_mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
     ensure_kinematics(model, data, q)?;
     update_inertias(model, data);
-    let nv = model.nv;
-    data.composite[..nv].copy_from_slice(&data.inertia[..nv]);
-    for i in (0..nv).rev() {
-        if let Some(p) = model.joints[i].parent {
-            let c = data.composite[i];
-            data.composite[p].add_assign(&c);
-        }
-    }
+    let nv = model.nv.min(MAX_NV);
+    let joints = &model.joints[..nv];
+    let Data {
+        body,
+        axis,
+        inertia,
+        composite,
+        subspace,
+        mass,
+        ..
+    } = data;
     for i in 0..nv {
-        data.subspace[i] = motion_subspace(model, data, i);
+        subspace[i] = motion_subspace(joints[i].kind, &axis[i], &body[i].p);
     }
-    let s = &data.subspace;
-    for c in 0..nv {
-        for r in 0..nv {
-            data.mass[(r, c)] = 0.0;
+    let s = &subspace[..nv];
+    let m = mass.as_mut_slice();
+    if model.chain {
+        // Every joint before `i` is its ancestor: the subtree inertia is a running sum and
+        // column `i` above the diagonal is one contiguous range.
+        let mut c = SpatialInertia::ZERO;
+        for i in (0..nv).rev() {
+            c.add_assign(&inertia[i].spatial());
+            composite[i] = c;
+            let f = c.apply(&s[i]);
+            m[i * MAX_NV + i] = s[i].dot(&f) + joints[i].armature;
+            for (j, sj) in s[..i].iter().enumerate() {
+                let mji = sj.dot(&f);
+                m[i * MAX_NV + j] = mji;
+                m[j * MAX_NV + i] = mji;
+            }
         }
-    }
-    for i in 0..nv {
-        let f = data.composite[i].apply(&s[i]);
-        data.mass[(i, i)] = s[i].dot(&f) + model.joints[i].armature;
-        let mut k = model.joints[i].parent;
-        while let Some(j) = k {
-            let m = s[j].dot(&f);
-            data.mass[(j, i)] = m;
-            data.mass[(i, j)] = m;
-            k = model.joints[j].parent;
+    } else {
+        for c in 0..nv {
+            m[c * MAX_NV..c * MAX_NV + nv].fill(0.0);
+        }
+        for (ci, bi) in composite[..nv].iter_mut().zip(&inertia[..nv]) {
+            *ci = bi.spatial();
+        }
+        for i in (0..nv).rev() {
+            let c = composite[i];
+            let f = c.apply(&s[i]);
+            m[i * MAX_NV + i] = s[i].dot(&f) + joints[i].armature;
+            let mut k = joints[i].parent;
+            while let Some(j) = k {
+                let mji = s[j].dot(&f);
+                m[i * MAX_NV + j] = mji;
+                m[j * MAX_NV + i] = mji;
+                k = joints[j].parent;
+            }
+            if let Some(p) = joints[i].parent {
+                composite[p].add_assign(&c);
+            }
         }
     }
     if model.prismatic {

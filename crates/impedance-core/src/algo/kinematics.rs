@@ -6,18 +6,18 @@ use crate::model::pose::Pose;
 use crate::model::{Data, FrameId, JointKind, Model};
 use crate::model::{Frame, FrameKind};
 use crate::spatial::exp_so3;
+use crate::MAX_NV;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use crate::model::Joint;
 
 /// `R · R_axis(θ)` for a joint, using the unit-axis shortcuts.
 #[inline(always)]
-fn rotate(r: &Matrix3<f64>, j: &Joint, q: f64) -> Matrix3<f64> {
+fn rotate(r: &Matrix3<f64>, j: &Joint, q: f64, sc: (f64, f64)) -> Matrix3<f64> {
     use crate::model::joint::AxisKind;
-    let theta = j.axis_sign * q;
     match j.axis_kind {
         AxisKind::Z => {
-            let (s, c) = math::sin_cos(theta);
+            let (s, c) = sc;
             let (c0, c1) = (r.column(0).into_owned(), r.column(1).into_owned());
             let mut out = *r;
             out.set_column(0, &(c0 * c + c1 * s));
@@ -25,7 +25,7 @@ fn rotate(r: &Matrix3<f64>, j: &Joint, q: f64) -> Matrix3<f64> {
             out
         }
         AxisKind::X => {
-            let (s, c) = math::sin_cos(theta);
+            let (s, c) = sc;
             let (c1, c2) = (r.column(1).into_owned(), r.column(2).into_owned());
             let mut out = *r;
             out.set_column(1, &(c1 * c + c2 * s));
@@ -33,7 +33,7 @@ fn rotate(r: &Matrix3<f64>, j: &Joint, q: f64) -> Matrix3<f64> {
             out
         }
         AxisKind::Y => {
-            let (s, c) = math::sin_cos(theta);
+            let (s, c) = sc;
             let (c0, c2) = (r.column(0).into_owned(), r.column(2).into_owned());
             let mut out = *r;
             out.set_column(0, &(c0 * c - c2 * s));
@@ -41,6 +41,18 @@ fn rotate(r: &Matrix3<f64>, j: &Joint, q: f64) -> Matrix3<f64> {
             out
         }
         AxisKind::General => r * exp_so3(&(j.axis * q)),
+    }
+}
+
+/// The joint axis in world coordinates, `R_WB · axis` (a column of `R_WB` for a unit axis).
+#[inline(always)]
+fn world_axis(r: &Matrix3<f64>, j: &Joint) -> Vector3<f64> {
+    use crate::model::joint::AxisKind;
+    match j.axis_kind {
+        AxisKind::X => r.column(0) * j.axis_sign,
+        AxisKind::Y => r.column(1) * j.axis_sign,
+        AxisKind::Z => r.column(2) * j.axis_sign,
+        AxisKind::General => crate::model::pose::mul3v(r, &j.axis),
     }
 }
 
@@ -58,18 +70,21 @@ pub(crate) fn ensure_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Re
         return Ok(());
     }
     check_finite("q", q)?;
+    let mut sc = [(0.0, 1.0); MAX_NV];
+    for i in 0..nv {
+        sc[i] = math::sin_cos(model.joints[i].axis_sign * q[i]);
+    }
     for i in 0..nv {
         let j = &model.joints[i];
-        let parent = match j.parent {
-            Some(p) => data.body[p],
-            None => Pose::IDENTITY,
+        let mut x = match j.parent {
+            Some(p) => data.body[p].compose(&j.placement),
+            None => j.placement,
         };
-        let mut x = parent.compose(&j.placement);
         match j.kind {
-            JointKind::Revolute | JointKind::Continuous => x.r = rotate(&x.r, j, q[i]),
+            JointKind::Revolute | JointKind::Continuous => x.r = rotate(&x.r, j, q[i], sc[i]),
             JointKind::Prismatic => x.p += x.r * (j.axis * q[i]),
         }
-        data.axis[i] = crate::model::pose::mul3v(&x.r, &j.axis);
+        data.axis[i] = world_axis(&x.r, j);
         data.body[i] = x;
     }
     // Only a prismatic joint can carry a body out of range (see `model::bounds`).

@@ -1,24 +1,25 @@
 //! Recursive Newton–Euler: inverse dynamics, gravity, Coriolis/centrifugal terms.
 
 use super::kinematics::{ensure_kinematics, origin};
-use super::spatial_inertia::{cross_force, cross_motion, join, SpatialInertia};
+use super::spatial_inertia::{cross_motion, join, CentroidalInertia};
 use crate::error::{check_finite, check_len, check_result, Result};
 use crate::model::pose::mul3;
 use crate::model::{Data, JointKind, Model};
 use crate::Vector6;
 use nalgebra::Vector3;
 
-/// Motion subspace of joint `i` in world coordinates at the world origin.
+/// Motion subspace of a joint with world axis `a` through the world point `o`, in world
+/// coordinates at the world origin: `[o × a; a]` (revolute) or `[a; 0]` (prismatic).
 #[inline(always)]
-pub(crate) fn motion_subspace(model: &Model, data: &Data, i: usize) -> Vector6 {
-    let a = data.axis[i];
-    match model.joints[i].kind {
-        JointKind::Prismatic => join(&a, &Vector3::zeros()),
-        _ => join(&origin(data, i).cross(&a), &a),
+pub(crate) fn motion_subspace(kind: JointKind, a: &Vector3<f64>, o: &Vector3<f64>) -> Vector6 {
+    match kind {
+        JointKind::Prismatic => join(a, &Vector3::zeros()),
+        _ => join(&o.cross(a), a),
     }
 }
 
-/// World-frame spatial inertia of every body (cached with the kinematics).
+/// Every body's mass, world centre of mass and world-axes inertia (cached with the
+/// kinematics).
 pub(crate) fn update_inertias(model: &Model, data: &mut Data) {
     if data.inertia_valid && data.inertia_key == model.inertia_key {
         return;
@@ -26,9 +27,11 @@ pub(crate) fn update_inertias(model: &Model, data: &mut Data) {
     for i in 0..model.nv {
         let ine = &model.joints[i].inertia;
         let x = &data.body[i];
-        let c = x.transform_point(&ine.com);
-        let i_c = rotate_symmetric(&x.r, &ine.rotational);
-        data.inertia[i] = SpatialInertia::from_com(ine.mass, &c, &i_c);
+        data.inertia[i] = CentroidalInertia {
+            m: ine.mass,
+            c: x.transform_point(&ine.com),
+            i: rotate_symmetric(&x.r, &ine.rotational),
+        };
     }
     data.inertia_valid = true;
     data.inertia_key = model.inertia_key;
@@ -74,7 +77,7 @@ fn rnea_impl(
         Vector6::zeros()
     };
     for i in 0..nv {
-        let s = motion_subspace(model, data, i);
+        let s = motion_subspace(model.joints[i].kind, &data.axis[i], &data.body[i].p);
         data.subspace[i] = s;
         let (v_p, a_p) = match model.joints[i].parent {
             Some(p) => (data.v[p], data.a[p]),
@@ -85,8 +88,7 @@ fn rnea_impl(
         let sv = s * qd_i;
         let v = v_p + sv;
         let a = a_p + s * qdd_i + cross_motion(&v, &sv);
-        let iv = data.inertia[i].apply(&v);
-        data.f[i] = data.inertia[i].apply(&a) + cross_force(&v, &iv);
+        data.f[i] = data.inertia[i].force(&v, &a);
         data.v[i] = v;
         data.a[i] = a;
     }

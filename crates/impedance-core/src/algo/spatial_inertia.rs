@@ -29,14 +29,6 @@ pub(crate) fn cross_motion(v: &Vector6, w: &Vector6) -> Vector6 {
     join(&(vw.cross(&wv) + vv.cross(&ww)), &vw.cross(&ww))
 }
 
-/// Force cross product `V ×* F = [ω×f; ω×n + v×f]`.
-#[inline(always)]
-pub(crate) fn cross_force(v: &Vector6, f: &Vector6) -> Vector6 {
-    let (vv, vw) = (lin(v), ang(v));
-    let (ff, fn_) = (lin(f), ang(f));
-    join(&vw.cross(&ff), &(vw.cross(&fn_) + vv.cross(&ff)))
-}
-
 fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     crate::spatial::skew(v)
 }
@@ -64,6 +56,46 @@ pub(crate) fn cross_force_bar_matrix(f: &Vector6) -> Matrix6 {
     m.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-sf));
     m.fixed_view_mut::<3, 3>(3, 3).copy_from(&(-sn));
     m
+}
+
+/// A body's inertia in world axes: mass `m`, world centre of mass `c`, rotational inertia
+/// `i` about the centre of mass — what the per-configuration cache holds (rotated once per
+/// `q`); [`CentroidalInertia::spatial`] gives the spatial inertia about the world origin.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CentroidalInertia {
+    pub m: f64,
+    pub c: Vector3<f64>,
+    pub i: Matrix3<f64>,
+}
+
+impl CentroidalInertia {
+    pub const ZERO: CentroidalInertia = CentroidalInertia {
+        m: 0.0,
+        c: Vector3::new(0.0, 0.0, 0.0),
+        i: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
+
+    /// The spatial inertia about the world origin.
+    #[inline(always)]
+    pub fn spatial(&self) -> SpatialInertia {
+        SpatialInertia::from_com(self.m, &self.c, &self.i)
+    }
+
+    /// The spatial force `I a + v ×* I v` (world origin) that gives the body spatial
+    /// acceleration `a` at spatial velocity `v`, by Newton and Euler at the centre of mass:
+    /// `f = m (a_O + α × c + ω × v_c)` with `v_c = v_O + ω × c`, and
+    /// `n = c × f + I α + ω × I ω` — fewer operations than the spatial product about the
+    /// origin.
+    #[inline(always)]
+    pub fn force(&self, v: &Vector6, a: &Vector6) -> Vector6 {
+        let (v_o, w) = (lin(v), ang(v));
+        let (a_o, alpha) = (lin(a), ang(a));
+        let v_c = v_o + w.cross(&self.c);
+        let f = (a_o + alpha.cross(&self.c) + w.cross(&v_c)) * self.m;
+        let iw = crate::model::pose::mul3v(&self.i, &w);
+        let n = self.c.cross(&f) + crate::model::pose::mul3v(&self.i, &alpha) + w.cross(&iw);
+        join(&f, &n)
+    }
 }
 
 /// Spatial inertia about the world origin: mass `m`, first moment `h = m c`, rotational

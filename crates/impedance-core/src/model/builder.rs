@@ -415,6 +415,7 @@ impl ModelBuilder {
         }
         super::bounds::check_gravity(&self.gravity)?;
         let prismatic = joints[..nv].iter().any(|j| j.kind == JointKind::Prismatic);
+        let chain = (0..nv).all(|i| joints[i].parent == i.checked_sub(1));
         let mut model = Model {
             name: self.name,
             nv,
@@ -427,6 +428,7 @@ impl ModelBuilder {
             payload: None,
             inertia_key: 0,
             prismatic,
+            chain,
         };
         model.fingerprint = model.compute_fingerprint();
         Ok(model)

@@ -2,7 +2,7 @@
 
 use super::pose::Pose;
 use super::{FrameId, Model};
-use crate::algo::spatial_inertia::SpatialInertia;
+use crate::algo::spatial_inertia::{CentroidalInertia, SpatialInertia};
 use crate::error::{Error, Result};
 use crate::store::Store;
 use crate::{JointMatrix, JointVector, Matrix6, Vector6, MAX_FRAMES, MAX_NV};
@@ -41,8 +41,9 @@ pub struct Data {
     pub(crate) origin_velocity: Store<[Vector3<f64>; MAX_NV]>,
     /// Motion subspace of every joint (world frame), RNEA's scratch.
     pub(crate) subspace: Store<[Vector6; MAX_NV]>,
-    /// Body inertias in the world frame, and subtree (composite) inertias.
-    pub(crate) inertia: Store<[SpatialInertia; MAX_NV]>,
+    /// Body inertias in world axes about their centres of mass, and subtree (composite)
+    /// spatial inertias about the world origin.
+    pub(crate) inertia: Store<[CentroidalInertia; MAX_NV]>,
     pub(crate) composite: Store<[SpatialInertia; MAX_NV]>,
     pub(crate) subtree_mass: [f64; MAX_NV],
     pub(crate) subtree_moment: Store<[Vector3<f64>; MAX_NV]>,
@@ -78,7 +79,7 @@ impl Data {
             subspace: Store::new([Vector6::zeros(); MAX_NV]),
             omega: Store::new([Vector3::zeros(); MAX_NV]),
             origin_velocity: Store::new([Vector3::zeros(); MAX_NV]),
-            inertia: Store::new([SpatialInertia::ZERO; MAX_NV]),
+            inertia: Store::new([CentroidalInertia::ZERO; MAX_NV]),
             composite: Store::new([SpatialInertia::ZERO; MAX_NV]),
             subtree_mass: [0.0; MAX_NV],
             subtree_moment: Store::new([Vector3::zeros(); MAX_NV]),

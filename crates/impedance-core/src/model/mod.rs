@@ -53,6 +53,9 @@ pub struct Model {
     /// so only then do kinematics, Jacobians, `M` and `g` need an overflow check (see
     /// [`bounds`]).
     pub(crate) prismatic: bool,
+    /// Whether the joints form one chain (joint `i`'s parent is `i − 1`), so the algorithms
+    /// can walk ancestors as a range.
+    pub(crate) chain: bool,
     /// The payload set at run time ([`Model::set_payload`]).
     pub(crate) payload: Option<payload::PayloadSlot>,
     /// Changes with the payload, so a `Data`'s cached world inertias are refreshed.
