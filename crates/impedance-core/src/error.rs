@@ -363,7 +363,7 @@ pub(crate) fn check_result(what: &'static str, s: &[f64]) -> Result<()> {
 /// Check that every entry is finite.
 #[inline]
 pub(crate) fn check_finite(what: &'static str, s: &[f64]) -> Result<()> {
-    if s.iter().all(|x| x.is_finite()) {
+    if all_finite(s) {
         Ok(())
     } else {
         Err(Error::NonFinite { what })

@@ -1,6 +1,6 @@
 //! Both spatial springs: wrench = −∇V on SE(3) (central differences), small-displacement
 //! limit −K δx, port symmetry, V = 0 at coincidence and V > 0 near it, and the S0/S3
-//! comparison for K_c = 0.
+//! comparison for K_c = 0, and S0's wrench and energy against the paper's formulas written out.
 
 // 3.14 below is a rotation just short of π on purpose, not an approximation of π.
 #![allow(clippy::approx_constant)]
@@ -9,7 +9,7 @@ mod common;
 
 use common::random_unit;
 use impedance_core::random::SplitMix64;
-use impedance_core::spatial::{exp_so3, skew, transform_wrench, Wrench};
+use impedance_core::spatial::{exp_so3, skew, skew_part, transform_wrench, vee, Wrench};
 use impedance_core::spring::{GeometricSpring, SpatialSpring};
 use impedance_core::Error;
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
@@ -85,8 +85,51 @@ fn assert_neg_grad(w: &Wrench, g: &[f64; 6], scale: f64, what: &str) {
     }
 }
 
+/// Paper S0's wrench and energy written out literally with full 3 × 3 products, from the
+/// spring's `K` blocks (`G = ½ tr(K) 1 − K`): what the library's shared-product form must equal.
+fn s0_literal(s: &SpatialSpring, x: &Isometry3<f64>) -> (Wrench, f64) {
+    let k = s.stiffness();
+    let g = |a: usize, b: usize| {
+        let m: Matrix3<f64> = k.fixed_view::<3, 3>(a, b).into_owned();
+        Matrix3::identity() * (0.5 * m.trace()) - m
+    };
+    let (g_t, g_o, g_c) = (g(0, 0), g(3, 3), g(0, 3));
+    let r = *x.rotation.to_rotation_matrix().matrix();
+    let p = skew(&x.translation.vector);
+    let rt = r.transpose();
+    let m = -2.0 * skew_part(&(g_o * r))
+        - skew_part(&(g_t * rt * p * p * r))
+        - 2.0 * skew_part(&(g_c * p * r));
+    let f = -(rt * skew_part(&(g_t * p)) * r)
+        - skew_part(&(g_t * rt * p * r))
+        - 2.0 * skew_part(&(g_c * r));
+    let v = -0.25 * (p * g_t * p).trace() - 0.25 * (p * r * g_t * rt * p).trace() + g_o.trace()
+        - (g_o * r).trace()
+        + (g_c * rt * p).trace();
+    (
+        Wrench {
+            force: vee(&f),
+            torque: vee(&m),
+        },
+        v,
+    )
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn s0_wrench_and_energy_equal_the_literal_formulas(seed in any::<u64>(), coupled in any::<bool>()) {
+        let mut r = SplitMix64::new(seed);
+        let s = s0_spring(&mut r, coupled);
+        let x = pose(&mut r, 0.4, 3.0);
+        let (w, v) = s0_literal(&s, &x);
+        let got = s.wrench(&x);
+        let scale = 1.0 + w.force.norm() + w.torque.norm();
+        prop_assert!((got.force - w.force).norm() < 1e-12 * scale, "{:?} vs {:?}", got, w);
+        prop_assert!((got.torque - w.torque).norm() < 1e-12 * scale, "{:?} vs {:?}", got, w);
+        prop_assert!((s.energy(&x) - v).abs() < 1e-12 * (1.0 + v.abs()), "{} vs {}", s.energy(&x), v);
+    }
 
     #[test]
     fn s0_wrench_is_minus_gradient(seed in any::<u64>()) {

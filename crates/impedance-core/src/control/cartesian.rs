@@ -419,7 +419,7 @@ impl CartesianImpedance {
         }
         let jac = given.unwrap_or(&self.jac);
         let d_n = &self.gains.joint_damping;
-        let w_tip = spring.wrench_rp(&x_dt.r, &x_dt.p);
+        let (w_tip, spring_energy) = spring.wrench_energy_rp(&x_dt.r, &x_dt.p);
         let mut w_world = Wrench {
             force: mul3v(&tip.r, &w_tip.force),
             torque: mul3v(&tip.r, &w_tip.torque),
@@ -472,7 +472,7 @@ impl CartesianImpedance {
         out.wrench_tip = w_tip;
         out.wrench_world = w_world;
         out.pose_error = Vector6::new(e_p.x, e_p.y, e_p.z, e_o.x, e_o.y, e_o.z);
-        out.spring_energy = spring.energy_rp(&x_dt.r, &x_dt.p);
+        out.spring_energy = spring_energy;
         out.tip_pose = tip.to_isometry();
         out.tank = tank;
         Ok(())

@@ -109,18 +109,15 @@ pub trait Screen {
 
 /// `true` if every number of `pose` is finite.
 pub(crate) fn pose_is_finite(pose: &Isometry3<f64>) -> bool {
-    pose.translation
-        .vector
-        .iter()
-        .chain(pose.rotation.coords.iter())
-        .all(|x| x.is_finite())
+    let (p, q) = (&pose.translation.vector, &pose.rotation.coords);
+    crate::error::all_finite(&[p.x, p.y, p.z, q.x, q.y, q.z, q.w])
 }
 
 /// `true` if every twist (or acceleration) is finite.
 pub(crate) fn twists_are_finite(twists: &[&Twist]) -> bool {
     twists
         .iter()
-        .all(|t| t.to_vector6().iter().all(|x| x.is_finite()))
+        .all(|t| crate::error::all_finite(t.to_vector6().as_slice()))
 }
 
 impl Screen for f64 {

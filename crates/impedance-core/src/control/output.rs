@@ -85,14 +85,13 @@ impl TorqueParts {
     pub fn clear(&mut self, nv: usize) {
         let n = nv.min(crate::MAX_NV);
         self.nv = n;
-        for part in [
-            &mut self.total,
-            &mut self.stiffness,
-            &mut self.damping,
-            &mut self.gravity,
-            &mut self.feedforward,
-        ] {
-            part.as_mut_slice()[..n].fill(0.0);
+        // One pass over the five parts (a `fill` each would be five `memset` calls).
+        for i in 0..n {
+            self.total[i] = 0.0;
+            self.stiffness[i] = 0.0;
+            self.damping[i] = 0.0;
+            self.gravity[i] = 0.0;
+            self.feedforward[i] = 0.0;
         }
         self.flags = SafetyFlags::default();
     }

@@ -3,7 +3,7 @@
 use super::{check_psd3, check_psd6};
 use crate::error::{Error, Result};
 use crate::model::pose::mul3;
-use crate::spatial::{rotation_matrix, skew, skew_part, vee, Wrench};
+use crate::spatial::{rotation_matrix, skew, Wrench};
 use crate::Matrix6;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
@@ -147,22 +147,36 @@ impl SpatialSpring {
     /// [`wrench`](Self::wrench) from `R_DT` and `p_DT` directly.
     #[must_use]
     pub(crate) fn wrench_rp(&self, r: &Matrix3<f64>, p_dt: &Vector3<f64>) -> Wrench {
-        let rt = r.transpose();
+        self.wrench_energy_rp(r, p_dt).0
+    }
+
+    /// [`wrench`](Self::wrench) and [`energy`](Self::energy) together from `R_DT` and
+    /// `p_DT`, sharing their products. With `P = [p]×`:
+    /// `m = −2 as(G_o R) − as(G_t Rᵀ P P R)`, `f = −Rᵀ as(G_t P) R − as(G_t Rᵀ P R)` (and
+    /// `−2 as(G_c P R)`, `−2 as(G_c R)` when coupled), each `as(·)` taken from the six
+    /// off-diagonal entries of its product and `Rᵀ [w]× R = [Rᵀ w]×`; `V` from traces of
+    /// products (nine products each).
+    pub(crate) fn wrench_energy_rp(&self, r: &Matrix3<f64>, p_dt: &Vector3<f64>) -> (Wrench, f64) {
         let p = skew(p_dt);
-        let gt_rt = mul3(&self.g_t, &rt);
+        let gt_rt = mul3(&self.g_t, &r.transpose());
         let p_r = mul3(&p, r);
-        let mut m =
-            -2.0 * skew_part(&mul3(&self.g_o, r)) - skew_part(&mul3(&mul3(&gt_rt, &p), &p_r));
-        let mut f =
-            -mul3(&mul3(&rt, &skew_part(&mul3(&self.g_t, &p))), r) - skew_part(&mul3(&gt_rt, &p_r));
+        let gt_rt_p = mul3(&gt_rt, &p);
+        let mut torque = -2.0 * vee_of_product(&self.g_o, r) - vee_of_product(&gt_rt_p, &p_r);
+        let mut force =
+            -(r.transpose() * vee_of_product(&self.g_t, &p)) - vee_of_product(&gt_rt, &p_r);
+        // V = −¼ tr(P G_t P) − ¼ tr(P R G_t Rᵀ P) + tr(G_o) − tr(G_o R) [+ tr(G_c Rᵀ P)],
+        // with tr(P G_t P) = tr(G_t P P) and tr(P R G_t Rᵀ P) = tr(G_t Rᵀ P · P R).
+        let mut energy = -0.25 * trace_of_product(&self.g_t, &mul3(&p, &p))
+            - 0.25 * trace_of_product(&gt_rt_p, &p_r)
+            + self.g_o.trace()
+            - trace_of_product(&self.g_o, r);
         if self.coupled {
-            m -= 2.0 * skew_part(&mul3(&self.g_c, &p_r));
-            f -= 2.0 * skew_part(&mul3(&self.g_c, r));
+            torque -= 2.0 * vee_of_product(&self.g_c, &p_r);
+            force -= 2.0 * vee_of_product(&self.g_c, r);
+            // tr(G_c Rᵀ P) = tr(G_c (Pᵀ R)ᵀ) = −tr(G_c (P R)ᵀ).
+            energy -= self.g_c.component_mul(&p_r).sum();
         }
-        Wrench {
-            force: vee(&f),
-            torque: vee(&m),
-        }
+        (Wrench { force, torque }, energy)
     }
 
     /// Potential energy \[J\] stored for tip pose `x_dt = X_DT`; zero when the frames coincide.
@@ -174,15 +188,20 @@ impl SpatialSpring {
     /// [`energy`](Self::energy) from `R_DT` and `p_DT` directly.
     #[must_use]
     pub(crate) fn energy_rp(&self, r: &Matrix3<f64>, p_dt: &Vector3<f64>) -> f64 {
-        let p = skew(p_dt);
-        let pr = mul3(&p, r);
-        let mut v = -0.25 * mul3(&mul3(&p, &self.g_t), &p).trace()
-            - 0.25 * mul3(&mul3(&pr, &self.g_t), &mul3(&r.transpose(), &p)).trace()
-            + self.g_o.trace()
-            - mul3(&self.g_o, r).trace();
-        if self.coupled {
-            v += mul3(&mul3(&self.g_c, &r.transpose()), &p).trace();
-        }
-        v
+        self.wrench_energy_rp(r, p_dt).1
     }
+}
+
+/// `vee(as(a · b))` from the six off-diagonal entries of `a · b` only.
+#[inline(always)]
+fn vee_of_product(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Vector3<f64> {
+    let e =
+        |i: usize, j: usize| a[(i, 0)] * b[(0, j)] + a[(i, 1)] * b[(1, j)] + a[(i, 2)] * b[(2, j)];
+    0.5 * Vector3::new(e(2, 1) - e(1, 2), e(0, 2) - e(2, 0), e(1, 0) - e(0, 1))
+}
+
+/// `tr(a · b) = Σ a_ij b_ji`.
+#[inline(always)]
+fn trace_of_product(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
+    a.component_mul(&b.transpose()).sum()
 }
