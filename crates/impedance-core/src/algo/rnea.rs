@@ -3,7 +3,6 @@
 use super::kinematics::{ensure_kinematics, origin};
 use super::spatial_inertia::{cross_motion, join, CentroidalInertia};
 use crate::error::{check_finite, check_len, check_result, Result};
-use crate::model::pose::mul3;
 use crate::model::{Data, JointKind, Model};
 use crate::Vector6;
 use nalgebra::Vector3;
@@ -30,25 +29,11 @@ pub(crate) fn update_inertias(model: &Model, data: &mut Data) {
         data.inertia[i] = CentroidalInertia {
             m: ine.mass,
             c: x.transform_point(&ine.com),
-            i: rotate_symmetric(&x.r, &ine.rotational),
+            i: model.joints[i].inertia_factor.rotated(&x.r),
         };
     }
     data.inertia_valid = true;
     data.inertia_key = model.inertia_key;
-}
-
-/// `R I Rᵀ` for symmetric `I`, computing the six distinct entries only.
-#[inline(always)]
-fn rotate_symmetric(
-    r: &nalgebra::Matrix3<f64>,
-    i: &nalgebra::Matrix3<f64>,
-) -> nalgebra::Matrix3<f64> {
-    let ri = mul3(r, i);
-    let e = |a: usize, b: usize| {
-        ri[(a, 0)] * r[(b, 0)] + ri[(a, 1)] * r[(b, 1)] + ri[(a, 2)] * r[(b, 2)]
-    };
-    let (xx, xy, xz, yy, yz, zz) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
-    nalgebra::Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
 }
 
 /// The RNEA passes. `qdd = None` means zero acceleration.

@@ -3,6 +3,7 @@
 //! A motion vector `V = [v; ω]` (v: velocity of the point at the world origin), a force
 //! vector `F = [f; n]` (n: moment about the world origin).
 
+use crate::model::inertia::InertiaFactor;
 use crate::{Matrix6, Vector6};
 use nalgebra::{Matrix3, Vector3};
 
@@ -59,26 +60,27 @@ pub(crate) fn cross_force_bar_matrix(f: &Vector6) -> Matrix6 {
 }
 
 /// A body's inertia in world axes: mass `m`, world centre of mass `c`, rotational inertia
-/// `i` about the centre of mass — what the per-configuration cache holds (rotated once per
-/// `q`); [`CentroidalInertia::spatial`] gives the spatial inertia about the world origin.
+/// about the centre of mass `i` (factored, [`InertiaFactor`]) — what the per-configuration
+/// cache holds (rotated once per `q`); [`CentroidalInertia::spatial`] gives the spatial
+/// inertia about the world origin.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct CentroidalInertia {
     pub m: f64,
     pub c: Vector3<f64>,
-    pub i: Matrix3<f64>,
+    pub i: InertiaFactor,
 }
 
 impl CentroidalInertia {
     pub const ZERO: CentroidalInertia = CentroidalInertia {
         m: 0.0,
         c: Vector3::new(0.0, 0.0, 0.0),
-        i: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        i: InertiaFactor::ZERO,
     };
 
     /// The spatial inertia about the world origin.
     #[inline(always)]
     pub fn spatial(&self) -> SpatialInertia {
-        SpatialInertia::from_com(self.m, &self.c, &self.i)
+        SpatialInertia::from_com(self.m, &self.c, &self.i.matrix())
     }
 
     /// The spatial force `I a + v ×* I v` (world origin) that gives the body spatial
@@ -92,8 +94,7 @@ impl CentroidalInertia {
         let (a_o, alpha) = (lin(a), ang(a));
         let v_c = v_o + w.cross(&self.c);
         let f = (a_o + alpha.cross(&self.c) + w.cross(&v_c)) * self.m;
-        let iw = crate::model::pose::mul3v(&self.i, &w);
-        let n = self.c.cross(&f) + crate::model::pose::mul3v(&self.i, &alpha) + w.cross(&iw);
+        let n = self.c.cross(&f) + self.i.apply(&alpha) + w.cross(&self.i.apply(&w));
         join(&f, &n)
     }
 }

@@ -330,8 +330,9 @@ impl ModelBuilder {
             let mut j = self.joints[old];
             j.parent = j.parent.map(|p| new_index[p]);
             let ine = j.inertia;
-            j.inertia =
-                Inertia::new(ine.mass, ine.com, ine.rotational).map_err(|e| e.for_link(j.link))?;
+            j.set_inertia(
+                Inertia::new(ine.mass, ine.com, ine.rotational).map_err(|e| e.for_link(j.link))?,
+            );
             super::bounds::check_joint(&j)?;
             joints[k] = j;
         }

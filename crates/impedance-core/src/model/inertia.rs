@@ -109,3 +109,118 @@ impl Inertia {
         }
     }
 }
+
+/// A rotational inertia written as `iso · 1 + u uᵀ + w wᵀ` (`iso` its smallest principal
+/// moment; `u`, `w` the other two principal axes scaled by the square roots of their excess),
+/// so a rotation `R I Rᵀ = iso · 1 + (R u)(R u)ᵀ + (R w)(R w)ᵀ` costs two vector rotations
+/// instead of two matrix products. Computed once per body when the model is made or its
+/// payload changes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct InertiaFactor {
+    pub iso: f64,
+    pub u: Vector3<f64>,
+    pub w: Vector3<f64>,
+}
+
+impl InertiaFactor {
+    pub const ZERO: InertiaFactor = InertiaFactor {
+        iso: 0.0,
+        u: Vector3::new(0.0, 0.0, 0.0),
+        w: Vector3::new(0.0, 0.0, 0.0),
+    };
+
+    /// The factor of a symmetric positive semi-definite `i`.
+    pub fn of(i: &Matrix3<f64>) -> InertiaFactor {
+        if *i == Matrix3::zeros() {
+            return InertiaFactor::ZERO;
+        }
+        let e = SymmetricEigen::new(*i);
+        let mut k = [0usize, 1, 2];
+        k.sort_unstable_by(|&a, &b| e.eigenvalues[a].total_cmp(&e.eigenvalues[b]));
+        let iso = e.eigenvalues[k[0]];
+        let axis = |n: usize| {
+            let excess = e.eigenvalues[k[n]] - iso;
+            e.eigenvectors.column(k[n]) * crate::math::sqrt(excess.max(0.0))
+        };
+        InertiaFactor {
+            iso,
+            u: axis(1),
+            w: axis(2),
+        }
+    }
+
+    /// The matrix `iso · 1 + u uᵀ + w wᵀ`.
+    #[inline(always)]
+    pub fn matrix(&self) -> Matrix3<f64> {
+        let (u, w) = (&self.u, &self.w);
+        let e = |a: usize, b: usize| u[a] * u[b] + w[a] * w[b];
+        let (xy, xz, yz) = (e(0, 1), e(0, 2), e(1, 2));
+        Matrix3::new(
+            self.iso + e(0, 0),
+            xy,
+            xz,
+            xy,
+            self.iso + e(1, 1),
+            yz,
+            xz,
+            yz,
+            self.iso + e(2, 2),
+        )
+    }
+
+    /// `(iso · 1 + u uᵀ + w wᵀ) x`.
+    #[inline(always)]
+    pub fn apply(&self, x: &Vector3<f64>) -> Vector3<f64> {
+        x * self.iso + self.u * self.u.dot(x) + self.w * self.w.dot(x)
+    }
+
+    /// The same inertia in axes rotated by `r` (`R I Rᵀ`).
+    #[inline(always)]
+    pub fn rotated(&self, r: &Matrix3<f64>) -> InertiaFactor {
+        InertiaFactor {
+            iso: self.iso,
+            u: super::pose::mul3v(r, &self.u),
+            w: super::pose::mul3v(r, &self.w),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::SplitMix64;
+
+    /// The factor rebuilds the tensor, and its rotation equals `R I Rᵀ`, for degenerate
+    /// (zero, isotropic, a rod, two equal moments) and random inertias.
+    #[test]
+    fn factor_rebuilds_and_rotates_the_tensor() {
+        let mut rng = SplitMix64::new(7);
+        let fixed = [
+            Matrix3::zeros(),
+            Matrix3::identity() * 0.3,
+            Matrix3::from_diagonal(&Vector3::new(0.0, 2.0, 2.0)),
+            Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 1.5)),
+        ];
+        for k in 0..204 {
+            let i = if k < fixed.len() {
+                fixed[k]
+            } else {
+                let a = Matrix3::from_fn(|_, _| rng.normal());
+                a * a.transpose() * rng.range(1e-4, 10.0)
+            };
+            let f = InertiaFactor::of(&i);
+            let scale = i.amax().max(1e-300);
+            assert!(
+                (f.matrix() - i).amax() <= 1e-14 * scale,
+                "{i} vs {}",
+                f.matrix()
+            );
+            let w = Vector3::new(rng.normal(), rng.normal(), rng.normal());
+            let r = crate::spatial::exp_so3(&w);
+            let want = r * i * r.transpose();
+            assert!((f.rotated(&r).matrix() - want).amax() <= 1e-14 * scale);
+            let x = Vector3::new(rng.normal(), rng.normal(), rng.normal());
+            assert!((f.apply(&x) - i * x).amax() <= 1e-14 * scale * x.amax());
+        }
+    }
+}

@@ -1,6 +1,6 @@
 //! Joints (one degree of freedom each) and the bodies they move.
 
-use super::inertia::Inertia;
+use super::inertia::{Inertia, InertiaFactor};
 use super::pose::Pose;
 use crate::name::Name;
 use nalgebra::{Isometry3, Vector3};
@@ -79,6 +79,8 @@ pub struct Joint {
     pub(crate) axis_sign: f64,
     pub(crate) placement: Pose,
     pub(crate) inertia: Inertia,
+    /// `inertia.rotational` factored for cheap rotation ([`Joint::set_inertia`] keeps it).
+    pub(crate) inertia_factor: InertiaFactor,
     pub(crate) limits: JointLimits,
     pub(crate) damping: f64,
     pub(crate) friction: f64,
@@ -99,6 +101,7 @@ impl Default for Joint {
             axis_sign: 1.0,
             placement: Pose::IDENTITY,
             inertia: Inertia::ZERO,
+            inertia_factor: InertiaFactor::ZERO,
             limits: JointLimits::UNLIMITED,
             damping: 0.0,
             friction: 0.0,
@@ -164,6 +167,12 @@ impl Joint {
     #[must_use]
     pub fn armature(&self) -> f64 {
         self.armature
+    }
+
+    /// Set the body's inertia and its rotation factor together.
+    pub(crate) fn set_inertia(&mut self, inertia: Inertia) {
+        self.inertia = inertia;
+        self.inertia_factor = InertiaFactor::of(&inertia.rotational);
     }
 
     pub(crate) fn classify_axis(axis: &Vector3<f64>) -> (AxisKind, f64) {

@@ -10,7 +10,7 @@ mod builder;
 mod data;
 mod dh;
 mod frame;
-mod inertia;
+pub(crate) mod inertia;
 pub(crate) mod joint;
 mod payload;
 pub(crate) mod pose;

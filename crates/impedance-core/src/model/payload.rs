@@ -88,7 +88,7 @@ impl Model {
         let bare = self.bare_inertia(body);
         let merged = bare.merged(&checked.transformed(&f.placement));
         super::bounds::check_inertia(link, &merged)?;
-        self.joints[body].inertia = merged;
+        self.joints[body].set_inertia(merged);
         self.payload = Some(PayloadSlot {
             frame,
             payload: *payload,
@@ -103,7 +103,7 @@ impl Model {
     /// Remove the payload (no-op without one).
     pub fn clear_payload(&mut self) {
         if let Some(slot) = self.payload.take() {
-            self.joints[slot.body].inertia = slot.bare;
+            self.joints[slot.body].set_inertia(slot.bare);
         }
         self.inertia_key = 0;
     }
