@@ -36,6 +36,26 @@ pub(crate) fn update_inertias(model: &Model, data: &mut Data) {
     data.inertia_key = model.inertia_key;
 }
 
+/// Body `i` of RNEA's forward pass from its parent's spatial velocity and acceleration:
+/// stores its motion subspace and the force its motion takes, returns its own `(v, a)`.
+#[inline(always)]
+fn forward_step(
+    model: &Model,
+    data: &mut Data,
+    i: usize,
+    v_p: &Vector6,
+    a_p: &Vector6,
+    (qd_i, qdd_i): (f64, f64),
+) -> (Vector6, Vector6) {
+    let s = motion_subspace(model.joints[i].kind, &data.axis[i], &data.body[i].p);
+    data.subspace[i] = s;
+    let sv = s * qd_i;
+    let v = v_p + sv;
+    let a = a_p + s * qdd_i + cross_motion(&v, &sv);
+    data.f[i] = data.inertia[i].force(&v, &a);
+    (v, a)
+}
+
 /// The RNEA passes. `qdd = None` means zero acceleration.
 fn rnea_impl(
     model: &Model,
@@ -61,29 +81,35 @@ fn rnea_impl(
     } else {
         Vector6::zeros()
     };
-    for i in 0..nv {
-        let s = motion_subspace(model.joints[i].kind, &data.axis[i], &data.body[i].p);
-        data.subspace[i] = s;
-        let (v_p, a_p) = match model.joints[i].parent {
-            Some(p) => (data.v[p], data.a[p]),
-            None => (Vector6::zeros(), a0),
-        };
-        let qd_i = qd.map_or(0.0, |v| v[i]);
-        let qdd_i = qdd.map_or(0.0, |v| v[i]);
-        let sv = s * qd_i;
-        let v = v_p + sv;
-        let a = a_p + s * qdd_i + cross_motion(&v, &sv);
-        data.f[i] = data.inertia[i].force(&v, &a);
-        data.v[i] = v;
-        data.a[i] = a;
-    }
-    for i in (0..nv).rev() {
-        let s = data.subspace[i];
-        let qdd_i = qdd.map_or(0.0, |v| v[i]);
-        data.tau[i] = s.dot(&data.f[i]) + model.joints[i].armature * qdd_i;
-        if let Some(p) = model.joints[i].parent {
-            let fi = data.f[i];
-            data.f[p] += fi;
+    let joint_rates = |i: usize| (qd.map_or(0.0, |v| v[i]), qdd.map_or(0.0, |v| v[i]));
+    if model.chain {
+        // A chain's parent is the previous body: velocity and acceleration carry over in
+        // registers, and the transmitted force is a running sum.
+        let (mut v, mut a) = (Vector6::zeros(), a0);
+        for i in 0..nv {
+            (v, a) = forward_step(model, data, i, &v, &a, joint_rates(i));
+        }
+        let mut f = Vector6::zeros();
+        for i in (0..nv).rev() {
+            f += data.f[i];
+            let qdd_i = joint_rates(i).1;
+            data.tau[i] = data.subspace[i].dot(&f) + model.joints[i].armature * qdd_i;
+        }
+    } else {
+        for i in 0..nv {
+            let (v_p, a_p) = match model.joints[i].parent {
+                Some(p) => (data.v[p], data.a[p]),
+                None => (Vector6::zeros(), a0),
+            };
+            (data.v[i], data.a[i]) = forward_step(model, data, i, &v_p, &a_p, joint_rates(i));
+        }
+        for i in (0..nv).rev() {
+            let qdd_i = joint_rates(i).1;
+            data.tau[i] = data.subspace[i].dot(&data.f[i]) + model.joints[i].armature * qdd_i;
+            if let Some(p) = model.joints[i].parent {
+                let fi = data.f[i];
+                data.f[p] += fi;
+            }
         }
     }
     check_result("inverse dynamics", &data.tau.as_slice()[..nv])
