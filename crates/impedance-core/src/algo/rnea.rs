@@ -168,22 +168,39 @@ pub fn coriolis<'d>(model: &Model, data: &'d mut Data, q: &[f64], qd: &[f64]) ->
 pub fn gravity<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d [f64]> {
     ensure_kinematics(model, data, q)?;
     let nv = model.nv;
-    for i in 0..nv {
-        let ine = model.gravity_inertia(i);
-        data.subtree_mass[i] = ine.mass;
-        data.subtree_moment[i] = data.body[i].transform_point(&ine.com) * ine.mass;
-    }
     let minus_g = -model.gravity;
-    for i in (0..nv).rev() {
-        let (m, h) = (data.subtree_mass[i], data.subtree_moment[i]);
+    // g_i from the subtree's mass m and first moment h.
+    let torque = |data: &Data, i: usize, m: f64, h: &Vector3<f64>| {
         let a = data.axis[i];
-        data.gravity[i] = match model.joints[i].kind {
+        match model.joints[i].kind {
             JointKind::Prismatic => a.dot(&minus_g) * m,
             _ => a.dot(&(h - origin(data, i) * m).cross(&minus_g)),
-        };
-        if let Some(p) = model.joints[i].parent {
-            data.subtree_mass[p] += m;
-            data.subtree_moment[p] += h;
+        }
+    };
+    let moment = |data: &Data, i: usize| {
+        let ine = model.gravity_inertia(i);
+        (ine.mass, data.body[i].transform_point(&ine.com) * ine.mass)
+    };
+    if model.chain {
+        // The subtree of a chain's body is the bodies after it: running sums.
+        let (mut m, mut h) = (0.0, Vector3::zeros());
+        for i in (0..nv).rev() {
+            let (m_i, h_i) = moment(data, i);
+            m += m_i;
+            h += h_i;
+            data.gravity[i] = torque(data, i, m, &h);
+        }
+    } else {
+        for i in 0..nv {
+            (data.subtree_mass[i], data.subtree_moment[i]) = moment(data, i);
+        }
+        for i in (0..nv).rev() {
+            let (m, h) = (data.subtree_mass[i], data.subtree_moment[i]);
+            data.gravity[i] = torque(data, i, m, &h);
+            if let Some(p) = model.joints[i].parent {
+                data.subtree_mass[p] += m;
+                data.subtree_moment[p] += h;
+            }
         }
     }
     if model.prismatic {
