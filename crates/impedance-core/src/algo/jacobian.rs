@@ -37,9 +37,9 @@ pub fn frame_jacobian(
     reference: ReferenceFrame,
     jac: &mut Jacobian,
 ) -> Result<()> {
-    let f = *model.frame(frame)?;
+    let f = model.frame(frame)?;
     ensure_kinematics(model, data, q)?;
-    let x_wf = frame_pose(data, &f);
+    let x_wf = frame_pose(data, f);
     let rt = x_wf.r.transpose();
     let out = jac.as_mut_slice();
     // Only the model's columns: the rest of a law's Jacobian stays as made (zero).
@@ -87,11 +87,11 @@ pub fn frame_jacobian_dot_times_v(
     frame: FrameId,
     reference: ReferenceFrame,
 ) -> Result<Vector6> {
-    let f = *model.frame(frame)?;
+    let f = model.frame(frame)?;
     ensure_kinematics(model, data, q)?;
     check_len("qd", qd, model.nv)?;
     check_finite("qd", qd)?;
-    let x_wf = frame_pose(data, &f);
+    let x_wf = frame_pose(data, f);
     let Some(b) = f.parent else {
         return Ok(Vector6::zeros());
     };

@@ -143,9 +143,9 @@ pub fn frame_placement(
     q: &[f64],
     frame: FrameId,
 ) -> Result<Isometry3<f64>> {
-    let f = *model.frame(frame)?;
+    let f = model.frame(frame)?;
     ensure_kinematics(model, data, q)?;
-    Ok(frame_pose(data, &f).to_isometry())
+    Ok(frame_pose(data, f).to_isometry())
 }
 
 /// World position of the origin of body `i` (cached kinematics).

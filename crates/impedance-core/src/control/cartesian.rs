@@ -381,9 +381,9 @@ impl CartesianImpedance {
         };
         out.torque.clear(nv);
         let torque = &mut out.torque;
-        let frame = *model.frame(self.frame)?;
+        let frame = model.frame(self.frame)?;
         ensure_kinematics(model, data, state.q)?;
-        let tip = frame_pose(data, &frame);
+        let tip = frame_pose(data, frame);
         let r_wd = rotation_matrix(&x_wd);
         let p_wd = x_wd.translation.vector;
         let r_dw = r_wd.transpose();
