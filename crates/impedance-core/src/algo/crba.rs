@@ -3,7 +3,7 @@
 use super::kinematics::ensure_kinematics;
 use super::linalg::{cholesky, solve_lower, solve_upper_transposed};
 use super::rnea::{motion_subspace, nonlinear_effects, update_inertias};
-use super::spatial_inertia::SpatialInertia;
+use super::spatial_inertia::{dot6, SpatialInertia};
 use crate::error::{check_finite, check_len, check_result, Result};
 use crate::model::{Data, Model};
 use crate::MAX_NV;
@@ -53,9 +53,9 @@ pub(crate) fn compute_mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> 
             c.add_assign(&inertia[i].spatial());
             composite[i] = c;
             let f = c.apply(&s[i]);
-            m[i * MAX_NV + i] = s[i].dot(&f) + joints[i].armature;
+            m[i * MAX_NV + i] = dot6(&s[i], &f) + joints[i].armature;
             for (j, sj) in s[..i].iter().enumerate() {
-                let mji = sj.dot(&f);
+                let mji = dot6(sj, &f);
                 m[i * MAX_NV + j] = mji;
                 m[j * MAX_NV + i] = mji;
             }
@@ -70,10 +70,10 @@ pub(crate) fn compute_mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> 
         for i in (0..nv).rev() {
             let c = composite[i];
             let f = c.apply(&s[i]);
-            m[i * MAX_NV + i] = s[i].dot(&f) + joints[i].armature;
+            m[i * MAX_NV + i] = dot6(&s[i], &f) + joints[i].armature;
             let mut k = joints[i].parent;
             while let Some(j) = k {
-                let mji = s[j].dot(&f);
+                let mji = dot6(&s[j], &f);
                 m[i * MAX_NV + j] = mji;
                 m[j * MAX_NV + i] = mji;
                 k = joints[j].parent;

@@ -1,7 +1,7 @@
 //! Recursive Newton–Euler: inverse dynamics, gravity, Coriolis/centrifugal terms.
 
 use super::kinematics::{ensure_kinematics, origin};
-use super::spatial_inertia::{cross_motion, join, CentroidalInertia};
+use super::spatial_inertia::{cross_motion, dot6, join, CentroidalInertia};
 use crate::error::{check_finite, check_len, check_result, Result};
 use crate::model::{Data, JointKind, Model};
 use crate::Vector6;
@@ -93,7 +93,7 @@ fn rnea_impl(
         for i in (0..nv).rev() {
             f += data.f[i];
             let qdd_i = joint_rates(i).1;
-            data.tau[i] = data.subspace[i].dot(&f) + model.joints[i].armature * qdd_i;
+            data.tau[i] = dot6(&data.subspace[i], &f) + model.joints[i].armature * qdd_i;
         }
     } else {
         for i in 0..nv {
@@ -105,7 +105,7 @@ fn rnea_impl(
         }
         for i in (0..nv).rev() {
             let qdd_i = joint_rates(i).1;
-            data.tau[i] = data.subspace[i].dot(&data.f[i]) + model.joints[i].armature * qdd_i;
+            data.tau[i] = dot6(&data.subspace[i], &data.f[i]) + model.joints[i].armature * qdd_i;
             if let Some(p) = model.joints[i].parent {
                 let fi = data.f[i];
                 data.f[p] += fi;

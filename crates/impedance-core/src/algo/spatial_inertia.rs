@@ -17,6 +17,12 @@ pub(crate) fn ang(v: &Vector6) -> Vector3<f64> {
     Vector3::new(v[3], v[4], v[5])
 }
 
+/// `a · b` for 6-vectors, summed pairwise (three dependent additions instead of five).
+#[inline(always)]
+pub(crate) fn dot6(a: &Vector6, b: &Vector6) -> f64 {
+    ((a[0] * b[0] + a[1] * b[1]) + (a[2] * b[2] + a[3] * b[3])) + (a[4] * b[4] + a[5] * b[5])
+}
+
 #[inline(always)]
 pub(crate) fn join(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6 {
     Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
