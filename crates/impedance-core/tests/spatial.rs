@@ -2,7 +2,8 @@
 //! adjoint identities.
 
 use impedance_core::spatial::{
-    adjoint, adjoint_dual, exp_se3, exp_so3, log_se3, log_so3, transform_twist, Twist, Wrench,
+    adjoint, adjoint_dual, exp_se3, exp_so3, log_se3, log_so3, quaternion_from_matrix,
+    transform_twist, Twist, Wrench,
 };
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3, Vector6};
 use proptest::prelude::*;
@@ -18,6 +19,20 @@ fn iso() -> impl Strategy<Value = Isometry3<f64>> {
 }
 
 proptest! {
+    /// Shepperd's method against nalgebra's own quaternion, on rotations of every angle up to
+    /// π about any axis (so each of its four branches is taken: near π about x, y or z the
+    /// largest component is not the scalar one), unit and with a non-negative scalar part.
+    #[test]
+    fn quaternion_from_matrix_matches_nalgebra(axis in vec3(), angle in 0.0..std::f64::consts::PI) {
+        prop_assume!(axis.norm() > 1e-3);
+        let q = UnitQuaternion::from_scaled_axis(axis.normalize() * angle);
+        let q = if q.w < 0.0 { UnitQuaternion::new_unchecked(-q.into_inner()) } else { q };
+        let got = quaternion_from_matrix(q.to_rotation_matrix().matrix());
+        prop_assert!(got.w >= 0.0);
+        prop_assert!((got.into_inner().norm() - 1.0).abs() < 1e-15);
+        prop_assert!((got.coords - q.coords).amax() < 1e-14, "{got:?} vs {q:?}");
+    }
+
     #[test]
     fn so3_exp_log_round_trip(w in vec3()) {
         // Keep |w| < π so the logarithm returns w itself.
@@ -49,5 +64,28 @@ proptest! {
         let fa: Vector6<f64> = adjoint_dual(&a) * f.to_vector6();
         prop_assert!((ta.dot(&fa) - p_b).abs() < 1e-10 * (1.0 + p_b.abs()));
         prop_assert!((transform_twist(&a, &t).to_vector6() - ta).amax() < 1e-12 * 10.0);
+    }
+}
+
+/// Half turns (and just short of them) about each axis: the branches whose largest component
+/// is x, y or z.
+#[test]
+fn quaternion_from_matrix_of_half_turns() {
+    for axis in [
+        Vector3::x(),
+        Vector3::y(),
+        Vector3::z(),
+        Vector3::new(1.0, -2.0, 0.5),
+    ] {
+        for angle in [std::f64::consts::PI, std::f64::consts::PI - 1e-3] {
+            let q = UnitQuaternion::from_scaled_axis(axis.normalize() * angle);
+            let got = quaternion_from_matrix(q.to_rotation_matrix().matrix());
+            // q and −q are the same rotation; ours has w ≥ 0.
+            let d = (got.coords - q.coords)
+                .amax()
+                .min((got.coords + q.coords).amax());
+            assert!(d < 1e-14, "{axis} {angle}: {got:?} vs {q:?}");
+            assert!(got.w >= 0.0);
+        }
     }
 }

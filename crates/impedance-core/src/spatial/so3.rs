@@ -54,39 +54,35 @@ pub fn exp_so3(w: &Vector3<f64>) -> Matrix3<f64> {
 /// The result has a non-negative scalar part.
 #[must_use]
 pub fn quaternion_from_matrix(r: &Matrix3<f64>) -> UnitQuaternion<f64> {
+    // Each branch gives the quaternion times 4·(its largest component): the largest is then
+    // normalised away, so one square root and one division serve (instead of a root for the
+    // scale, three divisions, and the normalisation's root and divisions).
     let tr = r[(0, 0)] + r[(1, 1)] + r[(2, 2)];
     let (w, x, y, z);
     if tr >= r[(0, 0)] && tr >= r[(1, 1)] && tr >= r[(2, 2)] {
-        let s = math::sqrt(1.0 + tr) * 2.0;
-        w = 0.25 * s;
-        x = (r[(2, 1)] - r[(1, 2)]) / s;
-        y = (r[(0, 2)] - r[(2, 0)]) / s;
-        z = (r[(1, 0)] - r[(0, 1)]) / s;
+        w = 1.0 + tr;
+        x = r[(2, 1)] - r[(1, 2)];
+        y = r[(0, 2)] - r[(2, 0)];
+        z = r[(1, 0)] - r[(0, 1)];
     } else if r[(0, 0)] >= r[(1, 1)] && r[(0, 0)] >= r[(2, 2)] {
-        let s = math::sqrt(1.0 + r[(0, 0)] - r[(1, 1)] - r[(2, 2)]) * 2.0;
-        w = (r[(2, 1)] - r[(1, 2)]) / s;
-        x = 0.25 * s;
-        y = (r[(0, 1)] + r[(1, 0)]) / s;
-        z = (r[(0, 2)] + r[(2, 0)]) / s;
+        w = r[(2, 1)] - r[(1, 2)];
+        x = 1.0 + r[(0, 0)] - r[(1, 1)] - r[(2, 2)];
+        y = r[(0, 1)] + r[(1, 0)];
+        z = r[(0, 2)] + r[(2, 0)];
     } else if r[(1, 1)] >= r[(2, 2)] {
-        let s = math::sqrt(1.0 + r[(1, 1)] - r[(0, 0)] - r[(2, 2)]) * 2.0;
-        w = (r[(0, 2)] - r[(2, 0)]) / s;
-        x = (r[(0, 1)] + r[(1, 0)]) / s;
-        y = 0.25 * s;
-        z = (r[(1, 2)] + r[(2, 1)]) / s;
+        w = r[(0, 2)] - r[(2, 0)];
+        x = r[(0, 1)] + r[(1, 0)];
+        y = 1.0 + r[(1, 1)] - r[(0, 0)] - r[(2, 2)];
+        z = r[(1, 2)] + r[(2, 1)];
     } else {
-        let s = math::sqrt(1.0 + r[(2, 2)] - r[(0, 0)] - r[(1, 1)]) * 2.0;
-        w = (r[(1, 0)] - r[(0, 1)]) / s;
-        x = (r[(0, 2)] + r[(2, 0)]) / s;
-        y = (r[(1, 2)] + r[(2, 1)]) / s;
-        z = 0.25 * s;
+        w = r[(1, 0)] - r[(0, 1)];
+        x = r[(0, 2)] + r[(2, 0)];
+        y = r[(1, 2)] + r[(2, 1)];
+        z = 1.0 + r[(2, 2)] - r[(0, 0)] - r[(1, 1)];
     }
-    let q = if w < 0.0 {
-        Quaternion::new(-w, -x, -y, -z)
-    } else {
-        Quaternion::new(w, x, y, z)
-    };
-    UnitQuaternion::new_normalize(q)
+    let n = math::sqrt(w * w + x * x + y * y + z * z);
+    let s = if w < 0.0 { -1.0 / n } else { 1.0 / n };
+    UnitQuaternion::new_unchecked(Quaternion::new(w * s, x * s, y * s, z * s))
 }
 
 /// Rotation vector ω with `exp_so3(ω) == r`, |ω| ∈ [0, π].
