@@ -39,7 +39,8 @@ pub struct Data {
     /// Angular velocity and origin velocity of every body (J̇ q̇'s scratch).
     pub(crate) omega: Store<[Vector3<f64>; MAX_NV]>,
     pub(crate) origin_velocity: Store<[Vector3<f64>; MAX_NV]>,
-    /// Motion subspace of every joint (world frame), RNEA's scratch.
+    /// Motion subspace of every joint (world frame), written by RNEA and CRBA (the Coriolis
+    /// matrix reads CRBA's).
     pub(crate) subspace: Store<[Vector6; MAX_NV]>,
     /// Body inertias in world axes about their centres of mass, and subtree (composite)
     /// spatial inertias about the world origin.
