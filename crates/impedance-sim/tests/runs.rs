@@ -85,10 +85,13 @@ fn every_run_of_beyhan_wall_has_its_log_and_its_manifest_entry() {
 #[test]
 fn a_failing_scenario_still_leaves_a_manifest_with_its_error() {
     let dir = tmp("diverged");
+    // A control period 160 × the scenario's 0.25 ms: the loop is unstable and runs away within a
+    // second (0.02 s is already unstable but only saturates on some roundings, and 0.025 s
+    // runs away after 4 s: too near the edge for a fixture).
     let e = scenarios::run(
         "compliant-base",
         &[
-            ("dt".into(), "0.02".into()),
+            ("dt".into(), "0.04".into()),
             ("bases".into(), "linear".into()),
         ],
         &ScenarioOptions {
