@@ -3,10 +3,8 @@
 //! Each iteration alternates between two configurations so the kinematics cache never hits.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use impedance_benches::{gen3, GEN3_Q, GEN3_QD};
-use impedance_core::{
-    crba, forward_kinematics, frame_jacobian, gravity, rnea, Data, Jacobian, ReferenceFrame,
-};
+use impedance_benches::{fk_plus_frame_jacobian, gen3, GEN3_Q, GEN3_QD};
+use impedance_core::{crba, frame_jacobian, gravity, rnea, Data, Jacobian, ReferenceFrame};
 use std::hint::black_box;
 
 fn algorithms(c: &mut Criterion) {
@@ -19,17 +17,7 @@ fn algorithms(c: &mut Criterion) {
     g.bench_function("fk_plus_frame_jacobian", |b| {
         b.iter(|| {
             k ^= 1;
-            let q = black_box(&GEN3_Q[k]);
-            forward_kinematics(&model, &mut data, q).unwrap();
-            frame_jacobian(
-                &model,
-                &mut data,
-                q,
-                ee,
-                ReferenceFrame::WorldAligned,
-                &mut jac,
-            )
-            .unwrap();
+            fk_plus_frame_jacobian(&model, &mut data, black_box(&GEN3_Q[k]), ee, &mut jac);
             black_box(&jac);
         })
     });

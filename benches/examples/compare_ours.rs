@@ -7,10 +7,7 @@
 //! cargo run --release -p impedance-benches --example compare_ours -- <urdf> <frame> <calls> <repeats>
 //! ```
 
-use impedance_core::{
-    crba, forward_dynamics, forward_kinematics, frame_jacobian, gravity, rnea, Data, Jacobian,
-    Model, ReferenceFrame,
-};
+use impedance_core::{crba, forward_dynamics, gravity, rnea, Data, Jacobian, Model};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -51,17 +48,13 @@ fn main() {
     report(
         "fk_jacobian",
         time_us(calls, repeats, |k| {
-            let q = black_box(&q[k & 1]);
-            forward_kinematics(&model, &mut data, q).unwrap();
-            frame_jacobian(
+            impedance_benches::fk_plus_frame_jacobian(
                 &model,
                 &mut data,
-                q,
+                black_box(&q[k & 1]),
                 ee,
-                ReferenceFrame::WorldAligned,
                 &mut jac,
-            )
-            .unwrap();
+            );
             sink += jac[(0, 0)];
         }),
     );

@@ -12,6 +12,28 @@ pub fn urdf(name: &str) -> PathBuf {
         .join(name)
 }
 
+/// Forward kinematics of every body and frame, then `frame`'s world-aligned Jacobian into
+/// `jac`: the "FK + frame Jacobian" call that the criterion bench and the Pinocchio
+/// comparison both time.
+pub fn fk_plus_frame_jacobian(
+    model: &Model,
+    data: &mut impedance_core::Data,
+    q: &[f64],
+    frame: impedance_core::FrameId,
+    jac: &mut impedance_core::Jacobian,
+) {
+    impedance_core::forward_kinematics(model, data, q).unwrap();
+    impedance_core::frame_jacobian(
+        model,
+        data,
+        q,
+        frame,
+        impedance_core::ReferenceFrame::WorldAligned,
+        jac,
+    )
+    .unwrap();
+}
+
 /// The Kinova Gen3 model.
 #[must_use]
 pub fn gen3() -> Model {
