@@ -56,6 +56,7 @@ pub mod algo;
 pub mod builtin;
 pub mod control;
 pub mod error;
+mod eval;
 pub mod math;
 pub mod model;
 pub mod random;

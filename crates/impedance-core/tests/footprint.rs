@@ -13,11 +13,11 @@ static GLOBAL: common::Counting = common::Counting;
 /// `(MAX_NV, alloc, Model inline, Model boxed, Data inline, Data boxed)` [bytes], as in the
 /// README's table.
 const DOCUMENTED: [(usize, bool, usize, usize, usize, usize); 5] = [
-    (16, false, 17_264, 0, 25_544, 0),
-    (32, false, 34_160, 0, 63_048, 0),
-    (64, false, 67_952, 0, 174_920, 0),
-    (16, true, 384, 16_896, 1_096, 24_576),
-    (64, true, 384, 67_584, 3_016, 172_032),
+    (16, false, 17_264, 0, 25_160, 0),
+    (32, false, 34_160, 0, 62_280, 0),
+    (64, false, 67_952, 0, 173_384, 0),
+    (16, true, 384, 16_896, 1_096, 24_192),
+    (64, true, 384, 67_584, 3_016, 170_496),
 ];
 
 #[test]

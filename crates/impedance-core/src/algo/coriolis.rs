@@ -1,6 +1,6 @@
 //! The Coriolis matrix `C(q, q̇)` with `Ṁ − 2C` skew-symmetric.
 
-use super::crba::compute_mass_matrix;
+use super::crba::{composite_inertias, compute_mass_matrix};
 use super::kinematics::ensure_kinematics;
 use super::rnea::update_inertias;
 use super::spatial_inertia::{
@@ -35,8 +35,10 @@ pub fn coriolis_matrix<'d>(
     check_len("qd", qd, nv)?;
     check_finite("qd", qd)?;
     update_inertias(model, data);
-    // Composite inertias and motion subspaces (shared with CRBA) and body velocities.
+    // Motion subspaces (shared with CRBA), composite inertias and body velocities.
     compute_mass_matrix(model, data, q)?;
+    let joints = &model.joints[..nv];
+    composite_inertias(joints, &data.inertia[..nv], &mut data.composite[..nv]);
     let mut s = [Vector6::zeros(); MAX_NV];
     let mut s_dot = [Vector6::zeros(); MAX_NV];
     for i in 0..nv {

@@ -1,44 +1,38 @@
 //! Forward kinematics with a cache keyed on `q`.
 
 use crate::error::{check_finite, check_len, Error, Result};
-use crate::math;
+use crate::eval::Eval;
 use crate::model::pose::Pose;
 use crate::model::{Data, FrameId, JointKind, Model};
 use crate::model::{Frame, FrameKind};
 use crate::spatial::exp_so3;
-use crate::MAX_NV;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use crate::model::Joint;
 
-/// `R · R_axis(θ)` for a joint, using the unit-axis shortcuts.
+/// `R · R_axis(θ)` for a joint, using the unit-axis shortcuts: the two columns `a`, `b`
+/// spanning the plane of rotation become `a c + b s` and `b c − a s`.
 #[inline(always)]
-fn rotate(r: &Matrix3<f64>, j: &Joint, q: f64, sc: (f64, f64)) -> Matrix3<f64> {
+fn rotate<M: Eval>(r: &Matrix3<f64>, j: &Joint, q: f64, (s, c): (f64, f64)) -> Matrix3<f64> {
     use crate::model::joint::AxisKind;
+    let turn = |a: usize, b: usize| {
+        let (ca, cb) = (r.column(a), r.column(b));
+        let na = Vector3::from_fn(|k, _| M::mad(cb[k], s, ca[k] * c));
+        let nb = Vector3::from_fn(|k, _| M::mad(-ca[k], s, cb[k] * c));
+        (na, nb)
+    };
     match j.axis_kind {
         AxisKind::Z => {
-            let (s, c) = sc;
-            let (c0, c1) = (r.column(0).into_owned(), r.column(1).into_owned());
-            let mut out = *r;
-            out.set_column(0, &(c0 * c + c1 * s));
-            out.set_column(1, &(c1 * c - c0 * s));
-            out
+            let (x, y) = turn(0, 1);
+            Matrix3::from_columns(&[x, y, r.column(2).into_owned()])
         }
         AxisKind::X => {
-            let (s, c) = sc;
-            let (c1, c2) = (r.column(1).into_owned(), r.column(2).into_owned());
-            let mut out = *r;
-            out.set_column(1, &(c1 * c + c2 * s));
-            out.set_column(2, &(c2 * c - c1 * s));
-            out
+            let (y, z) = turn(1, 2);
+            Matrix3::from_columns(&[r.column(0).into_owned(), y, z])
         }
         AxisKind::Y => {
-            let (s, c) = sc;
-            let (c0, c2) = (r.column(0).into_owned(), r.column(2).into_owned());
-            let mut out = *r;
-            out.set_column(0, &(c0 * c - c2 * s));
-            out.set_column(2, &(c0 * s + c2 * c));
-            out
+            let (z, x) = turn(2, 0);
+            Matrix3::from_columns(&[x, r.column(1).into_owned(), z])
         }
         AxisKind::General => r * exp_so3(&(j.axis * q)),
     }
@@ -70,25 +64,7 @@ pub(crate) fn ensure_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Re
         return Ok(());
     }
     check_finite("q", q)?;
-    // The sines in a pass of their own, before the chain of dependent products: fewer
-    // instructions inline, but ≈ 7 % slower measured (the calls then wait on the chain).
-    let mut sc = [(0.0, 1.0); MAX_NV];
-    for i in 0..nv {
-        sc[i] = math::sin_cos(model.joints[i].axis_sign * q[i]);
-    }
-    for i in 0..nv {
-        let j = &model.joints[i];
-        let mut x = match j.parent {
-            Some(p) => data.body[p].compose(&j.placement),
-            None => j.placement,
-        };
-        match j.kind {
-            JointKind::Revolute | JointKind::Continuous => x.r = rotate(&x.r, j, q[i], sc[i]),
-            JointKind::Prismatic => x.p += x.r * (j.axis * q[i]),
-        }
-        data.axis[i] = world_axis(&x.r, j);
-        data.body[i] = x;
-    }
+    body_poses_dispatch(model, data, q);
     // Only a prismatic joint can carry a body out of range (see `model::bounds`).
     if model.prismatic
         && !data.body[..nv]
@@ -105,6 +81,48 @@ pub(crate) fn ensure_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Re
     data.frames_valid = false;
     data.inertia_valid = false;
     Ok(())
+}
+
+/// Every body's pose and world joint axis, parents first.
+#[inline(always)]
+pub(super) fn body_poses<M: Eval>(model: &Model, data: &mut Data, q: &[f64]) {
+    let nv = model.nv;
+    let mut prev = Pose::IDENTITY;
+    // Four joints' sines at a time, each block before its chain of dependent products.
+    for (b, (js, qs)) in model.joints[..nv].chunks(4).zip(q.chunks(4)).enumerate() {
+        let mut angle = [0.0; 4];
+        for ((a, j), q) in angle.iter_mut().zip(js).zip(qs) {
+            *a = j.axis_sign * q;
+        }
+        let (sin, cos) = M::sin_cos4(&angle, js.len());
+        for (l, j) in js.iter().enumerate() {
+            let i = 4 * b + l;
+            // A chain's parent is the previous body, still in registers: reading it back
+            // from `data` would wait on the store.
+            let mut x = match j.parent {
+                Some(p) if p + 1 == i => prev.compose_with::<M>(&j.placement),
+                Some(p) => data.body[p].compose_with::<M>(&j.placement),
+                None => j.placement,
+            };
+            match j.kind {
+                JointKind::Revolute | JointKind::Continuous => {
+                    x.r = rotate::<M>(&x.r, j, q[i], (sin[l], cos[l]));
+                }
+                JointKind::Prismatic => x.p += x.r * (j.axis * q[i]),
+            }
+            data.axis[i] = world_axis(&x.r, j);
+            data.body[i] = x;
+            prev = x;
+        }
+    }
+}
+
+crate::eval::eval_dispatch! {
+    fn body_poses_dispatch(
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+    ) = body_poses;
 }
 
 /// Pose of `frame` from the cached body poses.

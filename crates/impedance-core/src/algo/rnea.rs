@@ -1,8 +1,9 @@
 //! Recursive Newton–Euler: inverse dynamics, gravity, Coriolis/centrifugal terms.
 
 use super::kinematics::{ensure_kinematics, origin};
-use super::spatial_inertia::{cross_motion, dot6, join, CentroidalInertia};
+use super::spatial_inertia::{cross_motion, cross_with, dot6, join, CentroidalInertia};
 use crate::error::{check_finite, check_len, check_result, Result};
+use crate::eval::{Eval, Plain};
 use crate::model::{Data, JointKind, Model};
 use crate::Vector6;
 use nalgebra::Vector3;
@@ -11,9 +12,19 @@ use nalgebra::Vector3;
 /// coordinates at the world origin: `[o × a; a]` (revolute) or `[a; 0]` (prismatic).
 #[inline(always)]
 pub(crate) fn motion_subspace(kind: JointKind, a: &Vector3<f64>, o: &Vector3<f64>) -> Vector6 {
+    motion_subspace_with::<Plain>(kind, a, o)
+}
+
+/// [`motion_subspace`] with its cross product evaluated by `M`.
+#[inline(always)]
+pub(crate) fn motion_subspace_with<M: Eval>(
+    kind: JointKind,
+    a: &Vector3<f64>,
+    o: &Vector3<f64>,
+) -> Vector6 {
     match kind {
         JointKind::Prismatic => join(a, &Vector3::zeros()),
-        _ => join(&o.cross(a), a),
+        _ => join(&cross_with::<M>(o, a), a),
     }
 }
 
@@ -23,17 +34,26 @@ pub(crate) fn update_inertias(model: &Model, data: &mut Data) {
     if data.inertia_valid && data.inertia_key == model.inertia_key {
         return;
     }
+    rotate_inertias(model, data);
+    data.inertia_valid = true;
+    data.inertia_key = model.inertia_key;
+}
+
+#[inline(always)]
+pub(super) fn world_inertias<M: Eval>(model: &Model, data: &mut Data) {
     for i in 0..model.nv {
         let ine = &model.joints[i].inertia;
         let x = &data.body[i];
         data.inertia[i] = CentroidalInertia {
             m: ine.mass,
-            c: x.transform_point(&ine.com),
-            i: model.joints[i].inertia_factor.rotated(&x.r),
+            c: x.transform_point_with::<M>(&ine.com),
+            i: model.joints[i].inertia_factor.rotated_with::<M>(&x.r),
         };
     }
-    data.inertia_valid = true;
-    data.inertia_key = model.inertia_key;
+}
+
+crate::eval::eval_dispatch! {
+    fn rotate_inertias(model: &Model, data: &mut Data) = world_inertias;
 }
 
 /// Body `i` of RNEA's forward pass from its parent's spatial velocity and acceleration:

@@ -3,6 +3,7 @@
 //! A motion vector `V = [v; ω]` (v: velocity of the point at the world origin), a force
 //! vector `F = [f; n]` (n: moment about the world origin).
 
+use crate::eval::{Eval, Plain};
 use crate::model::inertia::InertiaFactor;
 use crate::{Matrix6, Vector6};
 use nalgebra::{Matrix3, Vector3};
@@ -20,7 +21,24 @@ pub(crate) fn ang(v: &Vector6) -> Vector3<f64> {
 /// `a · b` for 6-vectors, summed pairwise (three dependent additions instead of five).
 #[inline(always)]
 pub(crate) fn dot6(a: &Vector6, b: &Vector6) -> f64 {
-    ((a[0] * b[0] + a[1] * b[1]) + (a[2] * b[2] + a[3] * b[3])) + (a[4] * b[4] + a[5] * b[5])
+    dot6_with::<Plain>(a, b)
+}
+
+/// [`dot6`] with each product added by `M`.
+#[inline(always)]
+pub(crate) fn dot6_with<M: Eval>(a: &Vector6, b: &Vector6) -> f64 {
+    let pair = |k: usize| M::mad(a[k + 1], b[k + 1], a[k] * b[k]);
+    (pair(0) + pair(2)) + pair(4)
+}
+
+/// `a × b` with each component's difference taken by `M`.
+#[inline(always)]
+pub(crate) fn cross_with<M: Eval>(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(
+        M::mad(a.y, b.z, -(a.z * b.y)),
+        M::mad(a.z, b.x, -(a.x * b.z)),
+        M::mad(a.x, b.y, -(a.y * b.x)),
+    )
 }
 
 #[inline(always)]
@@ -86,7 +104,13 @@ impl CentroidalInertia {
     /// The spatial inertia about the world origin.
     #[inline(always)]
     pub fn spatial(&self) -> SpatialInertia {
-        SpatialInertia::from_com(self.m, &self.c, &self.i.matrix())
+        self.spatial_with::<Plain>()
+    }
+
+    /// [`CentroidalInertia::spatial`] with its sums of products evaluated by `M`.
+    #[inline(always)]
+    pub fn spatial_with<M: Eval>(&self) -> SpatialInertia {
+        SpatialInertia::from_com_with::<M>(self.m, &self.c, &self.i.sym_with::<M>())
     }
 
     /// The spatial force `I a + v ×* I v` (world origin) that gives the body spatial
@@ -105,45 +129,64 @@ impl CentroidalInertia {
     }
 }
 
+/// A symmetric 3 × 3 matrix as its distinct entries `[xx, yy, zz, xy, xz, yz]`.
+pub(crate) type Sym3 = [f64; 6];
+
 /// Spatial inertia about the world origin: mass `m`, first moment `h = m c`, rotational
-/// inertia about the origin `I_O = I_c + m (|c|² 1 − c cᵀ)`.
+/// inertia about the origin `I_O = I_c + m (|c|² 1 − c cᵀ)` (symmetric, [`Sym3`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct SpatialInertia {
     pub m: f64,
     pub h: Vector3<f64>,
-    pub i: Matrix3<f64>,
+    pub i: Sym3,
 }
 
 impl SpatialInertia {
     pub const ZERO: SpatialInertia = SpatialInertia {
         m: 0.0,
         h: Vector3::new(0.0, 0.0, 0.0),
-        i: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        i: [0.0; 6],
     };
 
-    /// From mass, world centre of mass and world-axes rotational inertia about the CoM.
-    #[inline]
-    pub fn from_com(m: f64, c: &Vector3<f64>, i_c: &Matrix3<f64>) -> Self {
+    /// From mass, world centre of mass and world-axes rotational inertia about the CoM,
+    /// each sum of products evaluated by `M`.
+    #[inline(always)]
+    pub fn from_com_with<M: Eval>(m: f64, c: &Vector3<f64>, i_c: &Sym3) -> Self {
         let h = c * m;
-        // I_O = I_c + m (|c|² 1 − c cᵀ), written out on the symmetric entries.
+        // I_O = I_c + m (|c|² 1 − c cᵀ), on the distinct entries.
         let (x, y, z) = (c.x, c.y, c.z);
-        let xx = i_c[(0, 0)] + m * (y * y + z * z);
-        let yy = i_c[(1, 1)] + m * (x * x + z * z);
-        let zz = i_c[(2, 2)] + m * (x * x + y * y);
-        let xy = i_c[(0, 1)] - h.x * y;
-        let xz = i_c[(0, 2)] - h.x * z;
-        let yz = i_c[(1, 2)] - h.y * z;
-        let i = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
+        let i = [
+            M::mad(m, M::mad(y, y, z * z), i_c[0]),
+            M::mad(m, M::mad(x, x, z * z), i_c[1]),
+            M::mad(m, M::mad(x, x, y * y), i_c[2]),
+            M::mad(-h.x, y, i_c[3]),
+            M::mad(-h.x, z, i_c[4]),
+            M::mad(-h.y, z, i_c[5]),
+        ];
         SpatialInertia { m, h, i }
     }
 
     /// Momentum `I V = [m v − h × ω; h × v + I_O ω]`.
     #[inline(always)]
     pub fn apply(&self, v: &Vector6) -> Vector6 {
+        self.apply_with::<Plain>(v)
+    }
+
+    /// [`SpatialInertia::apply`] with its sums of products evaluated by `M`.
+    #[inline(always)]
+    pub fn apply_with<M: Eval>(&self, v: &Vector6) -> Vector6 {
         let (vv, vw) = (lin(v), ang(v));
-        join(
-            &(vv * self.m - self.h.cross(&vw)),
-            &(self.h.cross(&vv) + self.i * vw),
+        let f = cross_with::<M>(&vw, &self.h);
+        let n = cross_with::<M>(&self.h, &vv);
+        let [xx, yy, zz, xy, xz, yz] = self.i;
+        let row = |a: f64, b: f64, c: f64| M::mad(c, vw.z, M::mad(b, vw.y, a * vw.x));
+        Vector6::new(
+            M::mad(vv.x, self.m, f.x),
+            M::mad(vv.y, self.m, f.y),
+            M::mad(vv.z, self.m, f.z),
+            n.x + row(xx, xy, xz),
+            n.y + row(xy, yy, yz),
+            n.z + row(xz, yz, zz),
         )
     }
 
@@ -151,7 +194,9 @@ impl SpatialInertia {
     pub fn add_assign(&mut self, o: &SpatialInertia) {
         self.m += o.m;
         self.h += o.h;
-        self.i += o.i;
+        for (a, b) in self.i.iter_mut().zip(&o.i) {
+            *a += b;
+        }
     }
 
     /// As a 6 × 6 matrix `[[m 1, −\[h\]×], [\[h\]×, I_O]]`.
@@ -162,7 +207,9 @@ impl SpatialInertia {
             .copy_from(&(Matrix3::identity() * self.m));
         m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-sh));
         m.fixed_view_mut::<3, 3>(3, 0).copy_from(&sh);
-        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.i);
+        let [xx, yy, zz, xy, xz, yz] = self.i;
+        m.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz));
         m
     }
 }

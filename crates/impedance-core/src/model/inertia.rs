@@ -2,6 +2,7 @@
 
 use super::pose::Pose;
 use crate::error::{Error, Result};
+use crate::eval::Eval;
 use crate::name::Name;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
@@ -149,23 +150,27 @@ impl InertiaFactor {
         }
     }
 
-    /// The matrix `iso · 1 + u uᵀ + w wᵀ`.
-    #[inline(always)]
+    /// The matrix `iso · 1 + u uᵀ + w wᵀ` (the unit test's reference).
+    #[cfg(test)]
     pub fn matrix(&self) -> Matrix3<f64> {
+        let [xx, yy, zz, xy, xz, yz] = self.sym_with::<crate::eval::Plain>();
+        Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
+    }
+
+    /// The matrix's distinct entries `[xx, yy, zz, xy, xz, yz]`, each sum of products
+    /// evaluated by `M`.
+    #[inline(always)]
+    pub fn sym_with<M: Eval>(&self) -> [f64; 6] {
         let (u, w) = (&self.u, &self.w);
-        let e = |a: usize, b: usize| u[a] * u[b] + w[a] * w[b];
-        let (xy, xz, yz) = (e(0, 1), e(0, 2), e(1, 2));
-        Matrix3::new(
+        let e = |a: usize, b: usize| M::mad(w[a], w[b], u[a] * u[b]);
+        [
             self.iso + e(0, 0),
-            xy,
-            xz,
-            xy,
             self.iso + e(1, 1),
-            yz,
-            xz,
-            yz,
             self.iso + e(2, 2),
-        )
+            e(0, 1),
+            e(0, 2),
+            e(1, 2),
+        ]
     }
 
     /// `(iso · 1 + u uᵀ + w wᵀ) x`.
@@ -174,13 +179,14 @@ impl InertiaFactor {
         x * self.iso + self.u * self.u.dot(x) + self.w * self.w.dot(x)
     }
 
-    /// The same inertia in axes rotated by `r` (`R I Rᵀ`).
+    /// The same inertia in axes rotated by `r` (`R I Rᵀ`), each sum of products evaluated
+    /// by `M`.
     #[inline(always)]
-    pub fn rotated(&self, r: &Matrix3<f64>) -> InertiaFactor {
+    pub fn rotated_with<M: Eval>(&self, r: &Matrix3<f64>) -> InertiaFactor {
         InertiaFactor {
             iso: self.iso,
-            u: super::pose::mul3v(r, &self.u),
-            w: super::pose::mul3v(r, &self.w),
+            u: super::pose::mul3v_with::<M>(r, &self.u),
+            w: super::pose::mul3v_with::<M>(r, &self.w),
         }
     }
 }
@@ -188,6 +194,9 @@ impl InertiaFactor {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(feature = "std")]
+    use crate::eval::Fused;
+    use crate::eval::Plain;
     use crate::random::SplitMix64;
 
     /// The factor rebuilds the tensor, and its rotation equals `R I Rᵀ`, for degenerate
@@ -218,7 +227,16 @@ mod tests {
             let w = Vector3::new(rng.normal(), rng.normal(), rng.normal());
             let r = crate::spatial::exp_so3(&w);
             let want = r * i * r.transpose();
-            assert!((f.rotated(&r).matrix() - want).amax() <= 1e-14 * scale);
+            assert!((f.rotated_with::<Plain>(&r).matrix() - want).amax() <= 1e-14 * scale);
+            #[cfg(feature = "std")]
+            {
+                let (plain, fused) = (f.sym_with::<Plain>(), f.sym_with::<Fused>());
+                assert!(plain
+                    .iter()
+                    .zip(&fused)
+                    .all(|(a, b)| (a - b).abs() <= 1e-14 * scale));
+                assert!((f.rotated_with::<Fused>(&r).matrix() - want).amax() <= 1e-14 * scale);
+            }
             let x = Vector3::new(rng.normal(), rng.normal(), rng.normal());
             assert!((f.apply(&x) - i * x).amax() <= 1e-14 * scale * x.amax());
         }

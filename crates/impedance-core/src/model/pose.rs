@@ -1,6 +1,7 @@
 //! A rotation-matrix rigid transform used inside the algorithms (cheaper to compose than
 //! quaternions when axes are read off as columns).
 
+use crate::eval::{Eval, Plain};
 use crate::spatial::{quaternion_from_matrix, rotation_matrix};
 use nalgebra::{Isometry3, Matrix3, Translation3, Vector3};
 
@@ -37,9 +38,15 @@ impl Pose {
     /// `X_AC = X_AB * X_BC`.
     #[inline(always)]
     pub fn compose(&self, b: &Pose) -> Pose {
+        self.compose_with::<Plain>(b)
+    }
+
+    /// [`Pose::compose`] with each sum of products evaluated by `M`.
+    #[inline(always)]
+    pub fn compose_with<M: Eval>(&self, b: &Pose) -> Pose {
         Pose {
-            r: mul3(&self.r, &b.r),
-            p: self.p + mul3v(&self.r, &b.p),
+            r: mul3_with::<M>(&self.r, &b.r),
+            p: self.p + mul3v_with::<M>(&self.r, &b.p),
         }
     }
 
@@ -47,6 +54,12 @@ impl Pose {
     #[inline(always)]
     pub fn transform_point(&self, p: &Vector3<f64>) -> Vector3<f64> {
         self.p + self.r * p
+    }
+
+    /// [`Pose::transform_point`] with each sum of products evaluated by `M`.
+    #[inline(always)]
+    pub fn transform_point_with<M: Eval>(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.p + mul3v_with::<M>(&self.r, p)
     }
 }
 
@@ -73,12 +86,18 @@ pub fn rpy_matrix(roll: f64, pitch: f64, yaw: f64) -> Matrix3<f64> {
 /// `a · b` for 3 × 3 matrices, written out (nalgebra's generic product is slower at this size).
 #[inline(always)]
 pub(crate) fn mul3(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
+    mul3_with::<Plain>(a, b)
+}
+
+/// [`mul3`] with each sum of products evaluated by `M`.
+#[inline(always)]
+pub(crate) fn mul3_with<M: Eval>(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
     let (a, b) = (a.as_slice(), b.as_slice()); // column-major
     let mut c = [0.0; 9];
     for j in 0..3 {
         let (b0, b1, b2) = (b[3 * j], b[3 * j + 1], b[3 * j + 2]);
         for i in 0..3 {
-            c[3 * j + i] = a[i] * b0 + a[3 + i] * b1 + a[6 + i] * b2;
+            c[3 * j + i] = M::mad(a[6 + i], b2, M::mad(a[3 + i], b1, a[i] * b0));
         }
     }
     Matrix3::from_column_slice(&c)
@@ -87,10 +106,13 @@ pub(crate) fn mul3(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
 /// `a · v` for a 3 × 3 matrix and a 3-vector, written out.
 #[inline(always)]
 pub(crate) fn mul3v(a: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    mul3v_with::<Plain>(a, v)
+}
+
+/// [`mul3v`] with each sum of products evaluated by `M`.
+#[inline(always)]
+pub(crate) fn mul3v_with<M: Eval>(a: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
     let a = a.as_slice();
-    Vector3::new(
-        a[0] * v.x + a[3] * v.y + a[6] * v.z,
-        a[1] * v.x + a[4] * v.y + a[7] * v.z,
-        a[2] * v.x + a[5] * v.y + a[8] * v.z,
-    )
+    let row = |i: usize| M::mad(a[6 + i], v.z, M::mad(a[3 + i], v.y, a[i] * v.x));
+    Vector3::new(row(0), row(1), row(2))
 }
