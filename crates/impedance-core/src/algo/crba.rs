@@ -185,20 +185,21 @@ mod tests {
     use std::format;
     use std::vec::Vec;
 
-    /// A 7-joint chain with every axis kind (x, −y, z, general), random placements and
-    /// inertias.
-    fn chain(r: &mut SplitMix64) -> Model {
+    /// A 7-joint chain with every axis kind (x, −y, z, general), or all about +z (the
+    /// kinematics' z-chain path), random placements and inertias.
+    fn chain(r: &mut SplitMix64, all_z: bool) -> Model {
         let mut b = ModelBuilder::new("chain");
         let unit = |r: &mut SplitMix64| {
             Vector3::new(r.normal(), r.normal(), r.normal()).normalize() * r.range(0.2, 3.0)
         };
         for i in 0..7 {
-            let axis = [
+            let mixed = [
                 Vector3::x(),
                 -Vector3::y(),
                 Vector3::z(),
                 unit(r).normalize(),
-            ][i % 4];
+            ];
+            let axis = if all_z { Vector3::z() } else { mixed[i % 4] };
             let t = Translation3::new(r.range(-0.3, 0.3), r.range(-0.3, 0.3), r.range(-0.3, 0.3));
             let place = Isometry3::from_parts(t, UnitQuaternion::from_scaled_axis(unit(r)));
             let parent = i.checked_sub(1);
@@ -240,7 +241,8 @@ mod tests {
     fn dispatch_runs_the_cpus_kernel_and_both_kernels_agree() {
         let mut r = SplitMix64::new(11);
         for case in 0..50 {
-            let model = chain(&mut r);
+            let model = chain(&mut r, case % 2 == 0);
+            assert!(model.chain && model.z_chain == (case % 2 == 0));
             let spread = if case % 10 == 9 { 3.0e5 } else { 4.0 };
             let q: Vec<f64> = (0..7).map(|_| r.range(-spread, spread)).collect();
             let (plain, fused) = (

@@ -10,15 +10,23 @@ use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use crate::model::Joint;
 
-/// `R · R_axis(θ)` for a joint, using the unit-axis shortcuts: the two columns `a`, `b`
-/// spanning the plane of rotation become `a c + b s` and `b c − a s`.
+/// Columns `a`, `b` of `R` (those spanning the plane of a unit-axis rotation) after turning
+/// by the angle of sine `s` and cosine `c`: `a c + b s` and `b c − a s`.
 #[inline(always)]
-fn rotate<M: Eval>(r: &Matrix3<f64>, j: &Joint, q: f64, (s, c): (f64, f64)) -> Matrix3<f64> {
+fn turn<M: Eval>(r: &Matrix3<f64>, a: usize, b: usize, (s, c): (f64, f64)) -> [Vector3<f64>; 2] {
+    let (ca, cb) = (r.column(a), r.column(b));
+    [
+        Vector3::from_fn(|k, _| M::mad(cb[k], s, ca[k] * c)),
+        Vector3::from_fn(|k, _| M::mad(-ca[k], s, cb[k] * c)),
+    ]
+}
+
+/// `R · R_axis(θ)` for a joint, using the unit-axis shortcuts ([`turn`]).
+#[inline(always)]
+fn rotate<M: Eval>(r: &Matrix3<f64>, j: &Joint, q: f64, sc: (f64, f64)) -> Matrix3<f64> {
     use crate::model::joint::AxisKind;
     let turn = |a: usize, b: usize| {
-        let (ca, cb) = (r.column(a), r.column(b));
-        let na = Vector3::from_fn(|k, _| M::mad(cb[k], s, ca[k] * c));
-        let nb = Vector3::from_fn(|k, _| M::mad(-ca[k], s, cb[k] * c));
+        let [na, nb] = turn::<M>(r, a, b, sc);
         (na, nb)
     };
     match j.axis_kind {
@@ -86,6 +94,9 @@ pub(crate) fn ensure_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Re
 /// Every body's pose and world joint axis, parents first.
 #[inline(always)]
 pub(super) fn body_poses<M: Eval>(model: &Model, data: &mut Data, q: &[f64]) {
+    if model.z_chain {
+        return z_chain_poses::<M>(model, data, q);
+    }
     let nv = model.nv;
     let mut prev = Pose::IDENTITY;
     // Four joints' sines at a time, each block before its chain of dependent products.
@@ -111,6 +122,35 @@ pub(super) fn body_poses<M: Eval>(model: &Model, data: &mut Data, q: &[f64]) {
                 JointKind::Prismatic => x.p += x.r * (j.axis * q[i]),
             }
             data.axis[i] = world_axis(&x.r, j);
+            data.body[i] = x;
+            prev = x;
+        }
+    }
+}
+
+/// [`body_poses`] of a chain of revolute joints about +z: each body is its parent's pose, the
+/// joint's placement and a turn of the first two columns.
+#[inline(always)]
+fn z_chain_poses<M: Eval>(model: &Model, data: &mut Data, q: &[f64]) {
+    let nv = model.nv;
+    let mut prev = Pose::IDENTITY;
+    for (b, (js, qs)) in model.joints[..nv].chunks(4).zip(q.chunks(4)).enumerate() {
+        // A full block is one load; the last may be short.
+        let angle: [f64; 4] = qs
+            .try_into()
+            .unwrap_or_else(|_| core::array::from_fn(|l| qs.get(l).copied().unwrap_or(0.0)));
+        let (sin, cos) = M::sin_cos4(&angle, js.len());
+        for (l, j) in js.iter().enumerate() {
+            let i = 4 * b + l;
+            let x = if i == 0 {
+                j.placement
+            } else {
+                prev.compose_with::<M>(&j.placement)
+            };
+            let [c0, c1] = turn::<M>(&x.r, 0, 1, (sin[l], cos[l]));
+            let r = Matrix3::from_columns(&[c0, c1, x.r.column(2).into_owned()]);
+            let x = Pose { r, p: x.p };
+            data.axis[i] = r.column(2).into_owned();
             data.body[i] = x;
             prev = x;
         }

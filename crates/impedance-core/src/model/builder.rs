@@ -2,7 +2,7 @@
 
 use super::frame::{Frame, FrameId, FrameKind};
 use super::inertia::Inertia;
-use super::joint::{Joint, JointKind, JointLimits};
+use super::joint::{AxisKind, Joint, JointKind, JointLimits};
 use super::pose::Pose;
 use super::Model;
 use crate::error::{Error, Result};
@@ -417,6 +417,10 @@ impl ModelBuilder {
         super::bounds::check_gravity(&self.gravity)?;
         let prismatic = joints[..nv].iter().any(|j| j.kind == JointKind::Prismatic);
         let chain = (0..nv).all(|i| joints[i].parent == i.checked_sub(1));
+        let z_chain = chain
+            && joints[..nv].iter().all(|j| {
+                j.kind != JointKind::Prismatic && j.axis_kind == AxisKind::Z && j.axis_sign == 1.0
+            });
         let mut model = Model {
             name: self.name,
             nv,
@@ -430,6 +434,7 @@ impl ModelBuilder {
             inertia_key: 0,
             prismatic,
             chain,
+            z_chain,
         };
         model.fingerprint = model.compute_fingerprint();
         Ok(model)

@@ -56,6 +56,9 @@ pub struct Model {
     /// Whether the joints form one chain (joint `i`'s parent is `i − 1`), so the algorithms
     /// can walk ancestors as a range.
     pub(crate) chain: bool,
+    /// Whether that chain turns every joint about its own +z (most manufacturers' URDFs), so
+    /// forward kinematics needs no per-joint dispatch.
+    pub(crate) z_chain: bool,
     /// The payload set at run time ([`Model::set_payload`]).
     pub(crate) payload: Option<payload::PayloadSlot>,
     /// Changes with the payload, so a `Data`'s cached world inertias are refreshed.
