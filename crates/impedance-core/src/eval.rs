@@ -1,16 +1,25 @@
 //! How the kernels that dominate a control step evaluate their arithmetic: forward
 //! kinematics, the world inertias and the chain mass matrix are written once over [`Eval`]
 //! and compiled twice — [`Plain`] (every target) and [`Fused`] (one rounding per
-//! multiply-add, the angles' sines four at a time) — and [`eval_dispatch!`] picks one per
+//! multiply-add, the joints' sines a block at a time, vectorised) — and [`eval_dispatch!`] picks one per
 //! call from the CPU. The two differ only by rounding (a few units in the last place).
+
+/// How many joints' sines a kernel takes at once, before their chain of products: all of a
+/// 7-joint arm's (the platform's `sin_cos` calls then do not wait on the chain; the lanes fill
+/// two AVX registers).
+pub(crate) const BLOCK: usize = 8;
 
 /// The arithmetic of a kernel.
 pub(crate) trait Eval: Copy {
+    /// Whether forward kinematics keeps a chain's parent pose in registers (faster fused:
+    /// reading it back waits on its store) or reads it back (faster plain, measured).
+    const PARENT_IN_REGISTERS: bool;
+
     /// `a · b + c`.
     fn mad(a: f64, b: f64, c: f64) -> f64;
 
-    /// `(sin, cos)` of the first `n ≤ 4` angles of `x` (the other lanes are unspecified).
-    fn sin_cos4(x: &[f64; 4], n: usize) -> ([f64; 4], [f64; 4]);
+    /// `(sin, cos)` of the first `n ≤ BLOCK` angles of `x` (the other lanes unspecified).
+    fn sin_cos_block(x: &[f64; BLOCK], n: usize) -> ([f64; BLOCK], [f64; BLOCK]);
 }
 
 /// Two roundings per multiply-add and the platform's `sin_cos` (every target).
@@ -18,15 +27,17 @@ pub(crate) trait Eval: Copy {
 pub(crate) struct Plain;
 
 impl Eval for Plain {
+    const PARENT_IN_REGISTERS: bool = false;
+
     #[inline(always)]
     fn mad(a: f64, b: f64, c: f64) -> f64 {
         a * b + c
     }
 
     #[inline(always)]
-    fn sin_cos4(x: &[f64; 4], n: usize) -> ([f64; 4], [f64; 4]) {
-        let (mut sin, mut cos) = ([0.0; 4], [1.0; 4]);
-        for l in 0..n.min(4) {
+    fn sin_cos_block(x: &[f64; BLOCK], n: usize) -> ([f64; BLOCK], [f64; BLOCK]) {
+        let (mut sin, mut cos) = ([0.0; BLOCK], [1.0; BLOCK]);
+        for l in 0..n.min(BLOCK) {
             (sin[l], cos[l]) = crate::math::sin_cos(x[l]);
         }
         (sin, cos)
@@ -34,21 +45,23 @@ impl Eval for Plain {
 }
 
 /// One rounding per multiply-add (one instruction inside a function compiled for FMA), and
-/// sines and cosines four at a time by [`lanes::sin_cos4`], which vectorises.
+/// sines and cosines by [`lanes::sin_cos_block`], which vectorises (two AVX registers).
 #[derive(Clone, Copy)]
 #[cfg(feature = "std")]
 pub(crate) struct Fused;
 
 #[cfg(feature = "std")]
 impl Eval for Fused {
+    const PARENT_IN_REGISTERS: bool = true;
+
     #[inline(always)]
     fn mad(a: f64, b: f64, c: f64) -> f64 {
         a.mul_add(b, c)
     }
 
     #[inline(always)]
-    fn sin_cos4(x: &[f64; 4], _n: usize) -> ([f64; 4], [f64; 4]) {
-        lanes::sin_cos4(x)
+    fn sin_cos_block(x: &[f64; BLOCK], _n: usize) -> ([f64; BLOCK], [f64; BLOCK]) {
+        lanes::sin_cos_block(x)
     }
 }
 

@@ -1,7 +1,7 @@
 //! Forward kinematics with a cache keyed on `q`.
 
 use crate::error::{check_finite, check_len, Error, Result};
-use crate::eval::Eval;
+use crate::eval::{Eval, BLOCK};
 use crate::model::pose::Pose;
 use crate::model::{Data, FrameId, JointKind, Model};
 use crate::model::{Frame, FrameKind};
@@ -99,19 +99,25 @@ pub(super) fn body_poses<M: Eval>(model: &Model, data: &mut Data, q: &[f64]) {
     }
     let nv = model.nv;
     let mut prev = Pose::IDENTITY;
-    // Four joints' sines at a time, each block before its chain of dependent products.
-    for (b, (js, qs)) in model.joints[..nv].chunks(4).zip(q.chunks(4)).enumerate() {
-        let mut angle = [0.0; 4];
+    // A block of joints' sines at a time, before the block's chain of dependent products.
+    for (b, (js, qs)) in model.joints[..nv]
+        .chunks(BLOCK)
+        .zip(q.chunks(BLOCK))
+        .enumerate()
+    {
+        let mut angle = [0.0; BLOCK];
         for ((a, j), q) in angle.iter_mut().zip(js).zip(qs) {
             *a = j.axis_sign * q;
         }
-        let (sin, cos) = M::sin_cos4(&angle, js.len());
+        let (sin, cos) = M::sin_cos_block(&angle, js.len());
         for (l, j) in js.iter().enumerate() {
-            let i = 4 * b + l;
+            let i = BLOCK * b + l;
             // A chain's parent is the previous body, still in registers: reading it back
             // from `data` would wait on the store.
             let mut x = match j.parent {
-                Some(p) if p + 1 == i => prev.compose_with::<M>(&j.placement),
+                Some(p) if M::PARENT_IN_REGISTERS && p + 1 == i => {
+                    prev.compose_with::<M>(&j.placement)
+                }
                 Some(p) => data.body[p].compose_with::<M>(&j.placement),
                 None => j.placement,
             };
@@ -134,18 +140,24 @@ pub(super) fn body_poses<M: Eval>(model: &Model, data: &mut Data, q: &[f64]) {
 fn z_chain_poses<M: Eval>(model: &Model, data: &mut Data, q: &[f64]) {
     let nv = model.nv;
     let mut prev = Pose::IDENTITY;
-    for (b, (js, qs)) in model.joints[..nv].chunks(4).zip(q.chunks(4)).enumerate() {
+    for (b, (js, qs)) in model.joints[..nv]
+        .chunks(BLOCK)
+        .zip(q.chunks(BLOCK))
+        .enumerate()
+    {
         // A full block is one load; the last may be short.
-        let angle: [f64; 4] = qs
+        let angle: [f64; BLOCK] = qs
             .try_into()
             .unwrap_or_else(|_| core::array::from_fn(|l| qs.get(l).copied().unwrap_or(0.0)));
-        let (sin, cos) = M::sin_cos4(&angle, js.len());
+        let (sin, cos) = M::sin_cos_block(&angle, js.len());
         for (l, j) in js.iter().enumerate() {
-            let i = 4 * b + l;
+            let i = BLOCK * b + l;
             let x = if i == 0 {
                 j.placement
-            } else {
+            } else if M::PARENT_IN_REGISTERS {
                 prev.compose_with::<M>(&j.placement)
+            } else {
+                data.body[i - 1].compose_with::<M>(&j.placement)
             };
             let [c0, c1] = turn::<M>(&x.r, 0, 1, (sin[l], cos[l]));
             let r = Matrix3::from_columns(&[c0, c1, x.r.column(2).into_owned()]);

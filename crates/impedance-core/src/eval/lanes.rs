@@ -1,5 +1,5 @@
 //! Sines and cosines of several angles at once, branch-free per lane so that the compiler
-//! vectorises four lanes at a time (inside a function compiled for FMA: AVX registers).
+//! vectorises them four at a time (inside a function compiled for FMA: AVX registers).
 //!
 //! Each angle is reduced against π/2 by Cody and Waite's method, the multiple of π/2 taken in
 //! three parts each exact for `|n| < 2²⁰` (fdlibm's second-iteration split), and the
@@ -7,6 +7,8 @@
 //! sine and cosine (coefficients of Sun's `k_sin.c` and `k_cos.c`). The result is within one
 //! unit in the last place of the correctly rounded value (tested against `std`). Angles
 //! beyond [`LIMIT`] — never a joint angle in practice — take the platform's `sin_cos`.
+
+use super::BLOCK;
 
 /// Largest `|x|` [rad] the lane reduction takes (well inside `|n| < 2²⁰`).
 pub(crate) const LIMIT: f64 = 1.0e5;
@@ -64,17 +66,17 @@ fn lane(x: f64) -> (f64, f64) {
     (sin, cos)
 }
 
-/// `(sin, cos)` of four angles: the lanes vectorise, an angle beyond [`LIMIT`] takes the
-/// platform's `sin_cos`.
+/// `(sin, cos)` of a block of angles: the lanes vectorise, an angle beyond [`LIMIT`] takes
+/// the platform's `sin_cos`.
 #[inline(always)]
-pub(crate) fn sin_cos4(x: &[f64; 4]) -> ([f64; 4], [f64; 4]) {
-    let (mut sin, mut cos) = ([0.0; 4], [0.0; 4]);
-    for l in 0..4 {
+pub(crate) fn sin_cos_block(x: &[f64; BLOCK]) -> ([f64; BLOCK], [f64; BLOCK]) {
+    let (mut sin, mut cos) = ([0.0; BLOCK], [0.0; BLOCK]);
+    for l in 0..BLOCK {
         (sin[l], cos[l]) = lane(x[l]);
     }
-    // One comparison for the four lanes (NaN never reaches here: q is screened).
+    // One comparison for the block (NaN never reaches here: q is screened).
     if x.iter().fold(0.0_f64, |m, a| m.max(a.abs())) > LIMIT {
-        for l in 0..4 {
+        for l in 0..BLOCK {
             if x[l].abs() > LIMIT {
                 (sin[l], cos[l]) = crate::math::sin_cos(x[l]);
             }
@@ -123,10 +125,10 @@ mod tests {
             cases.push(rng.range(-10.0, 10.0));
             cases.push(rng.range(-LIMIT, LIMIT));
         }
-        for chunk in cases.chunks(4) {
-            let mut x = [0.0; 4];
+        for chunk in cases.chunks(BLOCK - 1) {
+            let mut x = [0.0; BLOCK];
             x[..chunk.len()].copy_from_slice(chunk);
-            let (s, c) = sin_cos4(&x);
+            let (s, c) = sin_cos_block(&x);
             for (i, &a) in chunk.iter().enumerate() {
                 let (ws, wc) = a.sin_cos();
                 for (got, want) in [(s[i], ws), (c[i], wc)] {
