@@ -11,9 +11,11 @@ pub(crate) const BLOCK: usize = 8;
 
 /// The arithmetic of a kernel.
 pub(crate) trait Eval: Copy {
-    /// Whether forward kinematics keeps a chain's parent pose in registers (faster fused:
-    /// reading it back waits on its store) or reads it back (faster plain, measured).
-    const PARENT_IN_REGISTERS: bool;
+    /// Whether forward kinematics carries a chain's parent pose in registers, and takes the
+    /// z-chain path, or reads each parent back from `Data` on the general path. Measured on
+    /// the Gen3: the first is faster fused (reading back waits on the store), the second
+    /// plain (the z-chain path there stalls on its own stores).
+    const CHAIN_IN_REGISTERS: bool;
 
     /// `a · b + c`.
     fn mad(a: f64, b: f64, c: f64) -> f64;
@@ -27,7 +29,7 @@ pub(crate) trait Eval: Copy {
 pub(crate) struct Plain;
 
 impl Eval for Plain {
-    const PARENT_IN_REGISTERS: bool = false;
+    const CHAIN_IN_REGISTERS: bool = false;
 
     #[inline(always)]
     fn mad(a: f64, b: f64, c: f64) -> f64 {
@@ -52,7 +54,7 @@ pub(crate) struct Fused;
 
 #[cfg(feature = "std")]
 impl Eval for Fused {
-    const PARENT_IN_REGISTERS: bool = true;
+    const CHAIN_IN_REGISTERS: bool = true;
 
     #[inline(always)]
     fn mad(a: f64, b: f64, c: f64) -> f64 {

@@ -94,7 +94,7 @@ pub(crate) fn ensure_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Re
 /// Every body's pose and world joint axis, parents first.
 #[inline(always)]
 pub(super) fn body_poses<M: Eval>(model: &Model, data: &mut Data, q: &[f64]) {
-    if model.z_chain {
+    if model.z_chain && M::CHAIN_IN_REGISTERS {
         return z_chain_poses::<M>(model, data, q);
     }
     let nv = model.nv;
@@ -115,7 +115,7 @@ pub(super) fn body_poses<M: Eval>(model: &Model, data: &mut Data, q: &[f64]) {
             // A chain's parent is the previous body, still in registers: reading it back
             // from `data` would wait on the store.
             let mut x = match j.parent {
-                Some(p) if M::PARENT_IN_REGISTERS && p + 1 == i => {
+                Some(p) if M::CHAIN_IN_REGISTERS && p + 1 == i => {
                     prev.compose_with::<M>(&j.placement)
                 }
                 Some(p) => data.body[p].compose_with::<M>(&j.placement),
@@ -134,8 +134,8 @@ pub(super) fn body_poses<M: Eval>(model: &Model, data: &mut Data, q: &[f64]) {
     }
 }
 
-/// [`body_poses`] of a chain of revolute joints about +z: each body is its parent's pose, the
-/// joint's placement and a turn of the first two columns.
+/// [`body_poses`] of a chain of revolute joints about +z (kernels with `CHAIN_IN_REGISTERS`):
+/// each body is its parent's pose, the joint's placement and a turn of the first two columns.
 #[inline(always)]
 fn z_chain_poses<M: Eval>(model: &Model, data: &mut Data, q: &[f64]) {
     let nv = model.nv;
@@ -154,10 +154,8 @@ fn z_chain_poses<M: Eval>(model: &Model, data: &mut Data, q: &[f64]) {
             let i = BLOCK * b + l;
             let x = if i == 0 {
                 j.placement
-            } else if M::PARENT_IN_REGISTERS {
-                prev.compose_with::<M>(&j.placement)
             } else {
-                data.body[i - 1].compose_with::<M>(&j.placement)
+                prev.compose_with::<M>(&j.placement)
             };
             let [c0, c1] = turn::<M>(&x.r, 0, 1, (sin[l], cos[l]));
             let r = Matrix3::from_columns(&[c0, c1, x.r.column(2).into_owned()]);
