@@ -1,8 +1,9 @@
 //! How the kernels that dominate a control step evaluate their arithmetic: forward
 //! kinematics, the world inertias and the chain mass matrix are written once over [`Eval`]
 //! and compiled twice — [`Plain`] (every target) and [`Fused`] (one rounding per
-//! multiply-add, the joints' sines a block at a time, vectorised) — and [`eval_dispatch!`] picks one per
-//! call from the CPU. The two differ only by rounding (a few units in the last place).
+//! multiply-add, the joints' sines a block at a time, vectorised) — and [`eval_dispatch!`]
+//! picks one per call from the CPU. The two differ only by rounding (a few units in the last
+//! place).
 
 /// How many joints' sines a kernel takes at once, before their chain of products: all of a
 /// 7-joint arm's (the platform's `sin_cos` calls then do not wait on the chain; the lanes fill
