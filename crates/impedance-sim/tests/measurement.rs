@@ -26,10 +26,8 @@ fn gen3(q0: &[f64]) -> Scene {
     scene
 }
 
-fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("impedance-measure-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+fn tmp(name: &str) -> common::Tmp {
+    common::Tmp::new("measure", name)
 }
 
 const Q: [f64; 7] = [0.1, 0.4, 3.0, -2.0, 0.3, 0.9, 1.2];

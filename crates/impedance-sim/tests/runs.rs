@@ -4,12 +4,13 @@
 use impedance_sim::log::read_messages;
 use impedance_sim::scenarios::{self, ScenarioOptions};
 use impedance_sim::SimError;
-use std::path::PathBuf;
 
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("impedance-runs-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+mod common;
+
+use common::Tmp;
+
+fn tmp(name: &str) -> Tmp {
+    Tmp::new("runs", name)
 }
 
 fn manifest(dir: &std::path::Path) -> serde_json::Value {
@@ -23,7 +24,7 @@ fn every_run_of_beyhan_wall_has_its_log_and_its_manifest_entry() {
         "beyhan-wall",
         &[("zeta_sweep".into(), "0.7,2.2".into())],
         &ScenarioOptions {
-            out_dir: Some(dir.clone()),
+            out_dir: Some(dir.to_path_buf()),
             ..ScenarioOptions::default()
         },
     )
@@ -95,7 +96,7 @@ fn a_failing_scenario_still_leaves_a_manifest_with_its_error() {
             ("bases".into(), "linear".into()),
         ],
         &ScenarioOptions {
-            out_dir: Some(dir.clone()),
+            out_dir: Some(dir.to_path_buf()),
             ..ScenarioOptions::default()
         },
     )
@@ -112,8 +113,8 @@ fn out_and_out_dir_together_are_refused() {
         "kinova-wall",
         &[],
         &ScenarioOptions {
-            out: Some(tmp("a.mcap")),
-            out_dir: Some(tmp("b")),
+            out: Some(tmp("a.mcap").to_path_buf()),
+            out_dir: Some(tmp("b").to_path_buf()),
             duration: Some(0.01),
             ..ScenarioOptions::default()
         },

@@ -17,3 +17,36 @@ pub fn urdf(name: &str) -> String {
         .join(name);
     std::fs::read_to_string(p).expect("URDF readable")
 }
+
+/// A test's own path under the temporary directory (`impedance-<what>-<pid>-<name>`), removed
+/// with what it holds when the test ends — logs run to hundreds of megabytes — and kept when
+/// the test fails, to look at.
+pub struct Tmp(PathBuf);
+
+impl Tmp {
+    pub fn new(what: &str, name: &str) -> Tmp {
+        let pid = std::process::id();
+        Tmp(std::env::temp_dir().join(format!("impedance-{what}-{pid}-{name}")))
+    }
+}
+
+impl AsRef<std::path::Path> for Tmp {
+    fn as_ref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl std::ops::Deref for Tmp {
+    type Target = PathBuf;
+    fn deref(&self) -> &PathBuf {
+        &self.0
+    }
+}
+
+impl Drop for Tmp {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            let _ = std::fs::remove_dir_all(&self.0).or_else(|_| std::fs::remove_file(&self.0));
+        }
+    }
+}
