@@ -25,21 +25,17 @@ fn turn<M: Eval>(r: &Matrix3<f64>, a: usize, b: usize, (s, c): (f64, f64)) -> [V
 #[inline(always)]
 fn rotate<M: Eval>(r: &Matrix3<f64>, j: &Joint, q: f64, sc: (f64, f64)) -> Matrix3<f64> {
     use crate::model::joint::AxisKind;
-    let turn = |a: usize, b: usize| {
-        let [na, nb] = turn::<M>(r, a, b, sc);
-        (na, nb)
-    };
     match j.axis_kind {
         AxisKind::Z => {
-            let (x, y) = turn(0, 1);
+            let [x, y] = turn::<M>(r, 0, 1, sc);
             Matrix3::from_columns(&[x, y, r.column(2).into_owned()])
         }
         AxisKind::X => {
-            let (y, z) = turn(1, 2);
+            let [y, z] = turn::<M>(r, 1, 2, sc);
             Matrix3::from_columns(&[r.column(0).into_owned(), y, z])
         }
         AxisKind::Y => {
-            let (z, x) = turn(2, 0);
+            let [z, x] = turn::<M>(r, 2, 0, sc);
             Matrix3::from_columns(&[x, r.column(1).into_owned(), z])
         }
         AxisKind::General => r * exp_so3(&(j.axis * q)),
