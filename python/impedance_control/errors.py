@@ -22,6 +22,7 @@ __all__ = [
     "MissingFileError",
     "DivergedError",
     "LogError",
+    "RobotError",
     "TruncatedLogWarning",
     "RunHealthWarning",
 ]
@@ -73,6 +74,18 @@ class DivergedError(ImpedanceError, RuntimeError):
 
 class LogError(ImpedanceError, OSError):
     """An MCAP log could not be written or read."""
+
+
+class RobotError(ImpedanceError, RuntimeError):
+    """A robot refused, aborted or lost a run, or its state broke a limit. ``fault`` says which
+    (``"connection"``, ``"connection_lost"``, ``"refused"``, ``"reflex"``,
+    ``"limit_exceeded"``, ``"protocol"``); the message is what the robot or its client said."""
+
+    fault: str = ""
+
+    def __init__(self, message: str = "", fault: str = "") -> None:
+        super().__init__(message)
+        self.fault = fault
 
 
 class TruncatedLogWarning(UserWarning):

@@ -35,7 +35,7 @@ def test_metrics_equal_the_clis(name: str) -> None:
     assert json.loads(py_cli.stdout) == ours
     cli = rust_cli()
     if cli is None:
-        pytest.skip("the Rust CLI is not built (cargo build --release -p impedance-sim); IMPEDANCE_CLI names it")
+        pytest.skip("the Rust CLI is not built (cargo build --release -p impedance-cli); IMPEDANCE_CLI names it")
     assert cli.exists(), f"IMPEDANCE_CLI={cli} does not exist"
     out = subprocess.run([str(cli), "run", name, "--json"], capture_output=True, text=True, check=True)
     assert json.loads(out.stdout) == ours

@@ -115,7 +115,7 @@ def test_both_front_ends_agree(args: list[str]) -> None:
 
     exe = rust_cli()
     if exe is None:
-        pytest.skip("the Rust CLI is not built (cargo build --release -p impedance-sim); IMPEDANCE_CLI names it")
+        pytest.skip("the Rust CLI is not built (cargo build --release -p impedance-cli); IMPEDANCE_CLI names it")
     rust = subprocess.run([str(exe), *args], capture_output=True, text=True)
     py = cli(*args)
     assert (py.returncode, py.stdout, py.stderr) == (rust.returncode, rust.stdout, rust.stderr)

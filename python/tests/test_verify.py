@@ -20,7 +20,7 @@ def cli() -> str:
     env = os.environ.get("IMPEDANCE_CLI")
     path = Path(env) if env else REPO / "target" / "release" / "impedance"
     if not path.exists():
-        pytest.skip("the Rust CLI is not built (cargo build --release -p impedance-sim); IMPEDANCE_CLI names it")
+        pytest.skip("the Rust CLI is not built (cargo build --release -p impedance-cli); IMPEDANCE_CLI names it")
     return str(path)
 
 

@@ -30,7 +30,7 @@ def find_cli(given: str | None) -> str:
     for c in (given, os.environ.get("IMPEDANCE_CLI"), str(REPO / "target" / "release" / "impedance"), shutil.which("impedance")):
         if c and Path(c).exists():
             return c
-    sys.exit("verify: no `impedance` CLI found (build it: cargo build --release -p impedance-sim; or --cli PATH)")
+    sys.exit("verify: no `impedance` CLI found (build it: cargo build --release -p impedance-cli; or --cli PATH)")
 
 
 def run_folder(cli: str, logs: Path, folder: str) -> None:

@@ -9,12 +9,23 @@ use pyo3::prelude::*;
 /// An exception of class `impedance_control.errors.<class>` with `message`; a plain `ValueError` if the
 /// package is not importable (the extension used on its own).
 pub fn raise(class: &str, message: impl Into<String>) -> PyErr {
+    raise_with(class, message, "")
+}
+
+/// As [`raise`], with a second argument for the class (`RobotError`'s `fault`) when not empty.
+fn raise_with(class: &str, message: impl Into<String>, detail: &str) -> PyErr {
     let message = message.into();
     Python::attach(|py| {
         let made = py
             .import("impedance_control.errors")
             .and_then(|m| m.getattr(class))
-            .and_then(|c| c.call1((message.clone(),)));
+            .and_then(|c| {
+                if detail.is_empty() {
+                    c.call1((message.clone(),))
+                } else {
+                    c.call1((message.clone(), detail))
+                }
+            });
         match made {
             Ok(obj) => PyErr::from_value(obj),
             Err(_) if class == "DtypeError" => PyTypeError::new_err(message),
@@ -76,6 +87,9 @@ pub fn urdf(e: CoreError) -> PyErr {
 pub fn sim(e: SimError) -> PyErr {
     if let SimError::Interrupted { .. } = e {
         return pyo3::exceptions::PyKeyboardInterrupt::new_err(e.to_string());
+    }
+    if let SimError::Robot { fault, .. } = &e {
+        return raise_with("RobotError", e.to_string(), fault.name());
     }
     let class = match &e {
         SimError::Core(c) => core_class(c),

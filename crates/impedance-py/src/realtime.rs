@@ -9,7 +9,7 @@ use crate::sim::PySim;
 use impedance_core::control::{CartesianImpedance, CartesianImpedanceGains, PoseReference};
 use impedance_core::spring::SpatialSpring;
 use impedance_core::Data;
-use impedance_sim::realtime::{Histogram, LoopStats, RealtimeLoop};
+use impedance_sim::realtime::{Histogram, LoopOptions, LoopStats, RealtimeLoop, SimArm};
 use impedance_sim::scenarios::kinova_wall::{wall_scene, Params, WallScene};
 use nalgebra::{Isometry3, Vector3};
 use pyo3::prelude::*;
@@ -28,7 +28,7 @@ use pyo3::types::PyDict;
 /// `stop()`, which returns the loop's period statistics.
 #[pyclass(name = "RealtimeLoop", module = "impedance_control._impedance")]
 pub struct PyRealtimeLoop {
-    inner: RealtimeLoop,
+    inner: RealtimeLoop<CartesianImpedance>,
     home: Isometry3<f64>,
     goal: Option<Isometry3<f64>>,
     dt: f64,
@@ -95,8 +95,12 @@ impl PyRealtimeLoop {
         let home = impedance_core::frame_placement(&model, &mut Data::new(&model), &q, law.frame())
             .py()?;
         let dt = scene.config.dt;
-        let inner =
-            RealtimeLoop::start(scene, law, PoseReference::from(home), paced, max_steps).py()?;
+        let options = LoopOptions {
+            max_steps,
+            ..LoopOptions::default()
+        };
+        let robot = SimArm::new(scene, paced).py()?;
+        let inner = RealtimeLoop::start(robot, law, PoseReference::from(home), options).py()?;
         Ok(PyRealtimeLoop {
             inner,
             home,
@@ -131,7 +135,7 @@ impl PyRealtimeLoop {
         if !x.to_homogeneous().iter().all(|v| v.is_finite()) {
             return Err(non_finite("`target` must be finite"));
         }
-        self.inner.set_target(PoseReference::from(x));
+        self.inner.set_reference(PoseReference::from(x));
         Ok(())
     }
 
@@ -144,7 +148,7 @@ impl PyRealtimeLoop {
         k_o: &Bound<'_, PyAny>,
         k_c: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
-        self.inner.set_spring(spring(k_t, k_o, k_c)?);
+        self.inner.set_stiffness(spring(k_t, k_o, k_c)?);
         Ok(())
     }
 

@@ -70,7 +70,7 @@ pub fn cli(py: Python<'_>, argv: Vec<String>) -> PyResult<u8> {
             poll: Some(poll),
             progress,
         };
-        impedance_sim::cli::main(&argv, &mut io)
+        impedance_franka::cli::main(&argv, &mut io)
     });
     watch.finish(Ok(code))
 }

@@ -475,10 +475,36 @@ fn wait_for_live_client(io: &mut Io<'_>, port: u16) -> Result<crate::live::LiveS
     Ok(live)
 }
 
-fn dispatch(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
+/// What an added [`Command`] returns: `Err((exit code, message))` on failure.
+pub type CommandResult = std::result::Result<(), (u8, String)>;
+
+/// A command another crate adds to this command line (`impedance robot …` from
+/// `impedance-franka`, which the core and the simulator do not depend on).
+pub struct Command {
+    /// Its name (`"robot"`).
+    pub name: &'static str,
+    /// Its line in the usage text.
+    pub usage: &'static str,
+    /// Run it on the arguments after its name: `Err((exit code, message))` on failure.
+    pub run: fn(&[String], &mut Io<'_>) -> CommandResult,
+}
+
+fn dispatch(io: &mut Io<'_>, args: &[String], extra: &[Command]) -> Result<(), Failure> {
     let rest = args.get(1..).unwrap_or(&[]);
+    if let Some(c) = extra
+        .iter()
+        .find(|c| Some(c.name) == args.first().map(String::as_str))
+    {
+        return (c.run)(rest, io).map_err(|(code, m)| Failure(code, m));
+    }
     match args.first().map(String::as_str) {
-        None | Some("help" | "-h" | "--help") => writeln!(io.out, "{USAGE}").map_err(write_failed),
+        None | Some("help" | "-h" | "--help") => {
+            writeln!(io.out, "{USAGE}").map_err(write_failed)?;
+            extra
+                .iter()
+                .try_for_each(|c| writeln!(io.out, "  {}", c.usage))
+                .map_err(write_failed)
+        }
         Some("list") if wants_help(rest) => writeln!(io.out, "usage: impedance list\n  every scenario: name, paper, summary").map_err(write_failed),
         Some("list") if !rest.is_empty() => Err(usage(&format!("list takes no arguments, got `{}`", rest[0]))),
         Some("list") => list(io),
@@ -502,7 +528,12 @@ fn dispatch(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
 
 /// Run the command line `args` (without the program name); returns the exit code.
 pub fn main(args: &[String], io: &mut Io<'_>) -> u8 {
-    match dispatch(io, args) {
+    main_with(args, io, &[])
+}
+
+/// As [`main`], with commands of other crates.
+pub fn main_with(args: &[String], io: &mut Io<'_>, extra: &[Command]) -> u8 {
+    match dispatch(io, args, extra) {
         Ok(()) => match io.out.flush() {
             Ok(()) => 0,
             Err(e) => {

@@ -67,6 +67,47 @@ pub enum SimError {
         /// The writer's message.
         message: String,
     },
+    /// A robot (real or simulated behind a robot protocol) refused, aborted or lost the run,
+    /// or the state it reported broke a limit; `message` is what the robot or its client said.
+    Robot {
+        /// What kind of failure.
+        fault: RobotFault,
+        /// The robot's (or its client's) own words.
+        message: String,
+    },
+}
+
+/// What went wrong with a robot ([`SimError::Robot`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum RobotFault {
+    /// Nothing listens at the address, or the connection was refused or timed out.
+    Connection,
+    /// The connection was lost during the run.
+    ConnectionLost,
+    /// The robot refused the command (wrong mode, another motion running, bad version).
+    Refused,
+    /// The robot stopped the motion itself (a reflex: collision, limit, discontinuity).
+    Reflex,
+    /// The robot's joint state left its position or velocity limits; the loop stopped calmly.
+    LimitExceeded,
+    /// The robot's answer could not be understood (protocol, model).
+    Protocol,
+}
+
+impl RobotFault {
+    /// A short snake_case name (`"reflex"`), for logs, JSON and Python.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            RobotFault::Connection => "connection",
+            RobotFault::ConnectionLost => "connection_lost",
+            RobotFault::Refused => "refused",
+            RobotFault::Reflex => "reflex",
+            RobotFault::LimitExceeded => "limit_exceeded",
+            RobotFault::Protocol => "protocol",
+        }
+    }
 }
 
 impl fmt::Display for SimError {
@@ -95,6 +136,9 @@ impl fmt::Display for SimError {
                 write!(f, "simulation diverged at t = {time:.4} s: {what}")
             }
             SimError::Log { message } => write!(f, "log: {message}"),
+            SimError::Robot { fault, message } => {
+                write!(f, "robot error ({}): {message}", fault.name())
+            }
         }
     }
 }
@@ -111,6 +155,6 @@ impl From<impedance_core::Error> for SimError {
 pub type Result<T> = std::result::Result<T, SimError>;
 
 /// An invalid-configuration error.
-pub(crate) fn config(what: impl Into<String>) -> SimError {
+pub fn config(what: impl Into<String>) -> SimError {
     SimError::InvalidConfig { what: what.into() }
 }

@@ -169,6 +169,12 @@ impl AdaptiveForceTracking {
         })
     }
 
+    /// The controlled frame.
+    #[must_use]
+    pub fn frame(&self) -> FrameId {
+        self.frame
+    }
+
     /// Parameters.
     #[must_use]
     pub fn params(&self) -> &AdaptiveForceParams {

@@ -237,6 +237,12 @@ impl HoganImpedance {
         self
     }
 
+    /// The controlled frame.
+    #[must_use]
+    pub fn frame(&self) -> FrameId {
+        self.frame
+    }
+
     /// Gains.
     #[must_use]
     pub fn gains(&self) -> &HoganGains {

@@ -153,6 +153,12 @@ impl NullspacePosture {
         })
     }
 
+    /// The controlled frame.
+    #[must_use]
+    pub fn frame(&self) -> FrameId {
+        self.frame
+    }
+
     /// `K_n` [N·m/rad], `nv` entries.
     #[must_use]
     pub fn stiffness(&self) -> &[f64] {

@@ -15,7 +15,7 @@ fn pos(x: &Isometry3<f64>) -> [f64; 3] {
 }
 
 /// Log a pose on `topic` as `foxglove.PoseInFrame` (with our flat columns).
-fn write_pose(log: &mut McapLog, topic: &str, t: f64, x: &Isometry3<f64>) -> Result<()> {
+pub(crate) fn write_pose(log: &mut McapLog, topic: &str, t: f64, x: &Isometry3<f64>) -> Result<()> {
     log.write(
         topic,
         "foxglove.PoseInFrame",

@@ -1,7 +1,8 @@
-//! `impedance`: run the papers' experiments from the command line (see
-//! [`impedance_sim::cli`], which `python -m impedance` calls too).
+//! `impedance`: run the papers' experiments and drive real robots from the command line (see
+//! [`impedance_franka::cli`], which `python -m impedance_control` calls too).
 
-use impedance_sim::cli::{self, Io};
+use impedance_franka::cli;
+use impedance_sim::cli::Io;
 use std::io::IsTerminal;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};

@@ -1,0 +1,135 @@
+//! `impedance robot franka HOST[:PORT] …`: a law moving a Franka from the command line; the
+//! `impedance` binary and `python -m impedance_control` run [`main`], which adds this command
+//! to the simulator's (`impedance_sim::cli`).
+
+use crate::{Franka, FrankaOptions, MoveLaw, MoveOptions, Realtime};
+use impedance_sim::cli::{Command, Io};
+use impedance_sim::SimError;
+use nalgebra::Vector3;
+use std::path::PathBuf;
+
+/// The usage text of `impedance robot`.
+pub const ROBOT_USAGE: &str = "usage: impedance robot franka HOST[:PORT] [options]
+  --law NAME          cartesian (S0, default), hogan (S1), joint (PID holding the start posture)
+  --move DX,DY,DZ     a relative move of the end-effector in the base frame [m], ramped
+  --duration S        control time (robot time) [s] (default 4)
+  --ramp S            time over which the target moves, minimum jerk [s] (default 1)
+  --k-t N_PER_M       translational stiffness [N/m] (default 500)
+  --k-o NM_PER_RAD    rotational stiffness [N·m/rad] (default 50)
+  --urdf FILE         use this URDF instead of the one the robot serves
+  --realtime MODE     auto (default: ignore on loopback, enforce elsewhere), enforce, ignore
+  --out FILE.mcap     write the run's log (the topics of a simulated run)
+  --json              print the metrics as JSON
+
+Ctrl-C, an error or the end of the run ramp into a damping-only torque and finish when the
+arm is still. Exit codes: 0 done, 1 the robot or the run failed, 2 usage, 130 Ctrl-C.";
+
+/// `impedance robot`, for [`impedance_sim::cli::main_with`].
+pub const ROBOT: Command = Command {
+    name: "robot",
+    usage: "impedance robot franka HOST[:PORT] [--law cartesian|hogan|joint] [--move DX,DY,DZ] [--duration S] [--json] [--out FILE.mcap]",
+    run: robot,
+};
+
+/// The whole command line: the simulator's commands and `robot`.
+pub fn main(args: &[String], io: &mut Io<'_>) -> u8 {
+    impedance_sim::cli::main_with(args, io, &[ROBOT])
+}
+
+fn usage(m: impl std::fmt::Display) -> (u8, String) {
+    (2, format!("{m}\n{ROBOT_USAGE}"))
+}
+
+fn number(flag: &str, v: &str) -> Result<f64, (u8, String)> {
+    v.parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| usage(format!("{flag} needs a finite number, got `{v}`")))
+}
+
+fn robot(args: &[String], io: &mut Io<'_>) -> Result<(), (u8, String)> {
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        return writeln!(io.out, "{ROBOT_USAGE}").map_err(|e| (1, e.to_string()));
+    }
+    match args.first().map(String::as_str) {
+        Some("franka") => {}
+        Some(other) => return Err(usage(format!("unknown robot `{other}` (known: franka)"))),
+        None => return Err(usage("robot needs a kind (franka) and an address")),
+    }
+    let host = args
+        .get(1)
+        .ok_or_else(|| usage("robot franka needs HOST[:PORT]"))?;
+    let mut o = MoveOptions {
+        stop: io.stop.clone(),
+        poll: io.poll.clone(),
+        ..MoveOptions::default()
+    };
+    let mut connect = FrankaOptions::default();
+    let mut json = false;
+    let mut it = args[2..].iter();
+    while let Some(a) = it.next() {
+        let mut value = || it.next().ok_or_else(|| usage(format!("{a} needs a value")));
+        match a.as_str() {
+            "--json" => json = true,
+            "--law" => o.law = MoveLaw::parse(value()?).map_err(usage)?,
+            "--move" => {
+                let v = value()?;
+                let parts: Vec<f64> = v
+                    .split(',')
+                    .map(|x| number("--move", x.trim()))
+                    .collect::<Result<_, _>>()?;
+                if parts.len() != 3 {
+                    return Err(usage(format!("--move needs DX,DY,DZ, got `{v}`")));
+                }
+                o.offset = Vector3::new(parts[0], parts[1], parts[2]);
+            }
+            "--duration" => o.duration = number(a, value()?)?,
+            "--ramp" => o.ramp = number(a, value()?)?,
+            "--k-t" => o.k_t = number(a, value()?)?,
+            "--k-o" => o.k_o = number(a, value()?)?,
+            "--out" => o.out = Some(PathBuf::from(value()?)),
+            "--urdf" => {
+                let path = value()?;
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| (2, format!("cannot read `{path}`: {e}")))?;
+                connect.urdf = Some(text);
+            }
+            "--realtime" => {
+                connect.realtime = match value()?.as_str() {
+                    "auto" => Realtime::Auto,
+                    "enforce" => Realtime::Enforce,
+                    "ignore" => Realtime::Ignore,
+                    other => {
+                        return Err(usage(format!(
+                            "--realtime: auto, enforce or ignore, not `{other}`"
+                        )))
+                    }
+                }
+            }
+            other => return Err(usage(format!("unknown option `{other}`"))),
+        }
+    }
+    let fail = |e: SimError| match e {
+        SimError::InvalidValue { .. } | SimError::InvalidConfig { .. } => (2, e.to_string()),
+        other => (1, other.to_string()),
+    };
+    let franka = Franka::connect(host, &connect).map_err(fail)?;
+    let report = crate::run_move(franka, &o).map_err(fail)?;
+    let written = if json {
+        serde_json::to_string_pretty(&report)
+            .map_err(|e| (1, e.to_string()))
+            .and_then(|s| writeln!(io.out, "{s}").map_err(|e| (1, e.to_string())))
+    } else {
+        let v = serde_json::to_value(&report).map_err(|e| (1, e.to_string()))?;
+        v.as_object()
+            .into_iter()
+            .flatten()
+            .try_for_each(|(k, x)| writeln!(io.out, "{k:<24} {x}"))
+            .map_err(|e| (1, e.to_string()))
+    };
+    written?;
+    if report.interrupted {
+        return Err((130, "interrupted: the arm was brought to rest".into()));
+    }
+    Ok(())
+}

@@ -1,0 +1,333 @@
+//! A relative move of the end-effector on any robot of the real-time loop, with its metrics:
+//! what `impedance robot franka … --move DX,DY,DZ` runs, and what the tests and the side-by-side
+//! script measure. The same function drives our simulator ([`SimArm`]) and a Franka.
+//!
+//! [`SimArm`]: impedance_sim::realtime::SimArm
+
+use impedance_core::control::{
+    CartesianImpedance, CartesianImpedanceGains, HoganGains, HoganImpedance, HoganReference,
+    JointPid, JointPidGains, JointReference, PoseReference,
+};
+use impedance_core::spatial::{Twist, Wrench};
+use impedance_core::spring::SpatialSpring;
+use impedance_core::{frame_placement, Data, Matrix6, Model, Vector6};
+use impedance_sim::error::config;
+use impedance_sim::realtime::{
+    LogWriter, LoopLaw, LoopOptions, LoopStats, Reading, RealtimeLoop, RealtimeRobot, Sample,
+};
+use impedance_sim::{Result, SimError};
+use nalgebra::{Isometry3, Vector3};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+/// Which law moves the arm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MoveLaw {
+    /// S0: the co-stiffness spatial spring with Cartesian and joint damping.
+    Cartesian,
+    /// S1: Hogan's impedance over inverse dynamics (critically damped, 2 kg / 0.2 kg·m² apparent).
+    Hogan,
+    /// Joint PID holding the start posture (no Cartesian move).
+    Joint,
+}
+
+impl MoveLaw {
+    /// From its CLI name.
+    ///
+    /// # Errors
+    /// An unknown name.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "cartesian" => Ok(MoveLaw::Cartesian),
+            "hogan" => Ok(MoveLaw::Hogan),
+            "joint" => Ok(MoveLaw::Joint),
+            other => Err(SimError::InvalidValue {
+                key: "--law".into(),
+                value: other.into(),
+                reason: "one of cartesian, hogan, joint".into(),
+            }),
+        }
+    }
+}
+
+/// A relative move.
+#[derive(Debug, Clone)]
+pub struct MoveOptions {
+    /// The law.
+    pub law: MoveLaw,
+    /// The move of the end-effector in the base frame \[m\].
+    pub offset: Vector3<f64>,
+    /// Control-phase duration, robot time \[s\].
+    pub duration: f64,
+    /// Time over which the target moves (minimum jerk) \[s\].
+    pub ramp: f64,
+    /// Translational stiffness [N/m].
+    pub k_t: f64,
+    /// Rotational stiffness [N·m/rad].
+    pub k_o: f64,
+    /// Write the run's MCAP log here.
+    pub out: Option<PathBuf>,
+    /// Set to stop the run early (Ctrl-C): the calm stop follows.
+    pub stop: Arc<AtomicBool>,
+    /// Called every few ms while the run goes on; `true` stops it like `stop` (Python's
+    /// signal check).
+    pub poll: Option<impedance_sim::runner::Poll>,
+}
+
+impl Default for MoveOptions {
+    fn default() -> Self {
+        MoveOptions {
+            law: MoveLaw::Cartesian,
+            offset: Vector3::zeros(),
+            duration: 4.0,
+            ramp: 1.0,
+            k_t: 500.0,
+            k_o: 50.0,
+            out: None,
+            stop: Arc::new(AtomicBool::new(false)),
+            poll: None,
+        }
+    }
+}
+
+/// What a move measured, from the loop's own samples (robot time).
+#[derive(Debug, Clone, Default, serde::Serialize)]
+pub struct MoveReport {
+    /// `|p_E − p_goal|` at the end of the control phase \[m\].
+    pub final_position_error_m: f64,
+    /// The largest `|p_E − p_D|` from the moving target during the control phase \[m\].
+    pub max_position_error_m: f64,
+    /// The largest travel past the goal along the move (0 when it never passes it) \[m\].
+    pub overshoot_m: f64,
+    /// Robot time from the start after which `|p_E − p_goal|` stays within 5 % of the move
+    /// (NaN if it never settles; 0 for a zero move that never leaves the band) \[s\].
+    pub settling_time_s: f64,
+    /// Periods stepped (control and calm stop).
+    pub periods: u64,
+    /// Periods the robot's clock skipped.
+    pub missed_periods: u64,
+    /// The largest torque change between consecutive commands [N·m/s].
+    pub peak_torque_rate_nm_s: f64,
+    /// Periods whose command the robot's limits changed.
+    pub limited_periods: u64,
+    /// Periods of the calm stop.
+    pub stop_periods: u64,
+    /// Whether the calm stop ended with the arm still.
+    pub stopped_still: bool,
+    /// Robot time of the control phase \[s\].
+    pub control_time_s: f64,
+    /// Whether the run was stopped early (Ctrl-C).
+    pub interrupted: bool,
+    /// Where the log was written.
+    pub log: Option<String>,
+}
+
+/// Minimum jerk from 0 to 1 over `[0, 1]`.
+fn min_jerk(s: f64) -> f64 {
+    let s = s.clamp(0.0, 1.0);
+    s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+}
+
+#[derive(Default)]
+struct Track {
+    start: Option<f64>,
+    end_error: f64,
+    max_error: f64,
+    overshoot: f64,
+    last_outside: f64,
+    end_t: f64,
+}
+
+/// Run `options`' move on `robot`; the metrics, after the calm stop.
+///
+/// # Errors
+/// Robot faults, law errors, a limit broken (after the calm stop), log errors.
+pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result<MoveReport> {
+    if !(options.duration > 0.0 && options.duration.is_finite() && options.ramp >= 0.0) {
+        return Err(config(
+            "the duration must be positive and the ramp non-negative",
+        ));
+    }
+    if options.law == MoveLaw::Joint && options.offset.norm() > 0.0 {
+        return Err(config(
+            "the joint law holds the start posture: give no --move",
+        ));
+    }
+    let model = robot.model().clone();
+    let nv = model.nv();
+    let mut now = Reading::new(nv);
+    robot.read_now(&mut now)?;
+    let q0 = &now.q[..nv];
+    let start = frame_placement(&model, &mut Data::new(&model), q0, model.ee_frame())?;
+    let goal = Isometry3::from_parts(
+        (start.translation.vector + options.offset).into(),
+        start.rotation,
+    );
+    let steps = (options.duration / robot.dt()).round() as u64;
+    let loop_options = LoopOptions {
+        max_steps: Some(steps.max(1)),
+        ..LoopOptions::default()
+    };
+    let track = Arc::new(Mutex::new(Track::default()));
+    let names: Vec<String> = model
+        .joint_names()
+        .iter()
+        .map(|n| (*n).to_string())
+        .collect();
+    let (writer, sink) = {
+        let track = track.clone();
+        let (p0, g) = (start.translation.vector, goal.translation.vector);
+        let band = 0.05 * options.offset.norm();
+        LogWriter::tapped(options.out.as_deref(), names, move |s: &Sample| {
+            if s.stopping {
+                return;
+            }
+            if let Ok(mut k) = track.lock() {
+                let t0 = *k.start.get_or_insert(s.t);
+                let p = s.tip.translation.vector;
+                let target = s.target.map_or(g, |x| x.translation.vector);
+                k.max_error = k.max_error.max((p - target).norm());
+                k.end_error = (p - g).norm();
+                let dir = g - p0;
+                if dir.norm() > 0.0 {
+                    let past = (p - g).dot(&dir.normalize());
+                    k.overshoot = k.overshoot.max(past);
+                }
+                if (p - g).norm() > band {
+                    k.last_outside = s.t - t0;
+                }
+                k.end_t = s.t - t0;
+            }
+        })?
+    };
+    let stats = match options.law {
+        MoveLaw::Cartesian => drive(
+            robot,
+            cartesian(&model, options)?,
+            sink,
+            loop_options,
+            options,
+            &start,
+            &goal,
+            PoseReference::from,
+        ),
+        MoveLaw::Hogan => drive(
+            robot,
+            hogan(&model, options)?,
+            sink,
+            loop_options,
+            options,
+            &start,
+            &goal,
+            hogan_reference,
+        ),
+        MoveLaw::Joint => {
+            let law = JointPid::new(&model, joint_gains(nv)?)?;
+            let reference = JointReference::position(q0)?;
+            drive(
+                robot,
+                law,
+                sink,
+                loop_options,
+                options,
+                &start,
+                &goal,
+                move |_| reference,
+            )
+        }
+    };
+    let written = writer.finish();
+    let stats = stats?;
+    written?;
+    let k = track
+        .lock()
+        .map_err(|_| config("the metrics thread panicked"))?;
+    let settled = k.last_outside < k.end_t;
+    Ok(MoveReport {
+        final_position_error_m: k.end_error,
+        max_position_error_m: k.max_error,
+        overshoot_m: k.overshoot,
+        settling_time_s: if settled { k.last_outside } else { f64::NAN },
+        periods: stats.steps,
+        missed_periods: stats.missed_deadlines,
+        peak_torque_rate_nm_s: stats.peak_torque_rate,
+        limited_periods: stats.limited_steps,
+        stop_periods: stats.stop_steps,
+        stopped_still: stats.stopped_still,
+        control_time_s: k.end_t,
+        interrupted: options.stop.load(Ordering::SeqCst),
+        log: options.out.as_ref().map(|p| p.display().to_string()),
+    })
+}
+
+/// Start `law`, move its target along the ramp from this thread, wait for the loop.
+#[allow(clippy::too_many_arguments)]
+fn drive<R: RealtimeRobot, L: LoopLaw>(
+    robot: R,
+    law: L,
+    sink: std::sync::mpsc::SyncSender<Sample>,
+    loop_options: LoopOptions,
+    options: &MoveOptions,
+    start: &Isometry3<f64>,
+    goal: &Isometry3<f64>,
+    reference: impl Fn(Isometry3<f64>) -> L::Target,
+) -> Result<LoopStats> {
+    let mut rt =
+        RealtimeLoop::start_recorded(robot, law, reference(*start), loop_options, Some(sink))?;
+    let mut t0: Option<f64> = None;
+    while !rt.is_finished() {
+        if options.poll.as_ref().is_some_and(|p| (p.0)()) {
+            options.stop.store(true, Ordering::SeqCst);
+        }
+        if options.stop.load(Ordering::SeqCst) {
+            rt.request_stop();
+        }
+        let (tel, _) = rt.telemetry();
+        if tel.steps > 0 {
+            let t = tel.t - *t0.get_or_insert(tel.t);
+            let s = if options.ramp > 0.0 {
+                min_jerk(t / options.ramp)
+            } else {
+                1.0
+            };
+            let p = start.translation.vector.lerp(&goal.translation.vector, s);
+            rt.set_reference(reference(Isometry3::from_parts(p.into(), start.rotation)));
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    rt.join()
+}
+
+fn cartesian(model: &Model, o: &MoveOptions) -> Result<CartesianImpedance> {
+    let spring = SpatialSpring::diagonal(Vector3::repeat(o.k_t), Vector3::repeat(o.k_o))?;
+    // Critically damped for ≈ 2 kg and 0.2 kg·m² at the tip, plus a little joint damping.
+    let (dt, dr) = (2.0 * (o.k_t * 2.0).sqrt(), 2.0 * (o.k_o * 0.2).sqrt());
+    let d = Matrix6::from_diagonal(&Vector6::new(dt, dt, dt, dr, dr, dr));
+    let gains =
+        CartesianImpedanceGains::new(spring, &vec![0.5; model.nv()])?.with_cartesian_damping(d)?;
+    Ok(CartesianImpedance::new(model, model.ee_frame(), gains)?)
+}
+
+fn hogan(model: &Model, o: &MoveOptions) -> Result<HoganImpedance> {
+    let mass = Vector6::new(2.0, 2.0, 2.0, 0.2, 0.2, 0.2);
+    let k = Vector6::new(o.k_t, o.k_t, o.k_t, o.k_o, o.k_o, o.k_o);
+    let gains = HoganGains::with_damping_ratio(mass, k, 1.0)?;
+    Ok(HoganImpedance::new(model, model.ee_frame(), gains)?)
+}
+
+fn hogan_reference(x: Isometry3<f64>) -> HoganReference {
+    HoganReference {
+        pose: x,
+        twist: Twist::default(),
+        acceleration: Twist::default(),
+        force: Wrench::default(),
+    }
+}
+
+fn joint_gains(nv: usize) -> Result<JointPidGains> {
+    let kp: Vec<f64> = (0..nv).map(|i| if i < 4 { 300.0 } else { 60.0 }).collect();
+    let kd: Vec<f64> = (0..nv).map(|i| if i < 4 { 30.0 } else { 6.0 }).collect();
+    Ok(JointPidGains::new(&kp, &vec![0.0; nv], &kd)?)
+}

@@ -1,0 +1,162 @@
+//! What the real-time loop needs of a single-arm law beyond [`ControlLaw`]: the frame it
+//! controls (for telemetry), the Cartesian target its reference stands for, and a run-time
+//! stiffness change. Implemented for every single-arm law of the core: S0, S1, joint PID, S4
+//! and the null-space posture.
+
+use impedance_core::control::{
+    AdaptiveForceTracking, CartesianImpedance, ControlLaw, ForceReference, HoganImpedance,
+    HoganReference, JointPid, JointPidGains, JointReference, NullspacePosture, PoseReference,
+};
+use impedance_core::spring::SpatialSpring;
+use impedance_core::{frame_placement, Data, FrameId, Model, Result, Vector6};
+use nalgebra::Isometry3;
+
+/// A single-arm law the real-time loop can run ([`RealtimeLoop`](super::RealtimeLoop)).
+pub trait LoopLaw: ControlLaw<Plant = Model, Reference = Self::Target> + Send + 'static {
+    /// The law's reference (the mailbox carries the latest one).
+    type Target: Copy + Send + 'static;
+    /// What [`set_stiffness`](Self::set_stiffness) takes (`Infallible` for laws without a
+    /// run-time stiffness).
+    type Stiffness: Send + 'static;
+    /// The frame the law controls (the model's end-effector for joint-space laws).
+    fn controlled_frame(&self, model: &Model) -> FrameId;
+    /// The pose `reference` asks of the controlled frame, where it names one (joint
+    /// references: the frame's pose at `q_d`).
+    ///
+    /// # Errors
+    /// Model errors.
+    fn target_pose(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        reference: &Self::Target,
+    ) -> Result<Option<Isometry3<f64>>>;
+    /// Change the stiffness between periods (without allocation).
+    ///
+    /// # Errors
+    /// A stiffness the law refuses.
+    fn set_stiffness(&mut self, stiffness: Self::Stiffness) -> Result<()>;
+}
+
+/// The controlled frame's pose at `q_d`.
+fn pose_at(
+    model: &Model,
+    data: &mut Data,
+    frame: FrameId,
+    r: &JointReference,
+) -> Result<Option<Isometry3<f64>>> {
+    frame_placement(model, data, &r.q.as_slice()[..r.nv()], frame).map(Some)
+}
+
+impl LoopLaw for CartesianImpedance {
+    type Target = PoseReference;
+    type Stiffness = SpatialSpring;
+
+    fn controlled_frame(&self, _model: &Model) -> FrameId {
+        self.frame()
+    }
+
+    fn target_pose(
+        &self,
+        _model: &Model,
+        _data: &mut Data,
+        r: &PoseReference,
+    ) -> Result<Option<Isometry3<f64>>> {
+        Ok(Some(r.pose))
+    }
+
+    fn set_stiffness(&mut self, spring: SpatialSpring) -> Result<()> {
+        self.set_spring(spring);
+        Ok(())
+    }
+}
+
+impl LoopLaw for HoganImpedance {
+    type Target = HoganReference;
+    /// The diagonal stiffness, linear first [N/m, N·m/rad] (through the law's tank if it has one).
+    type Stiffness = Vector6;
+
+    fn controlled_frame(&self, _model: &Model) -> FrameId {
+        self.frame()
+    }
+
+    fn target_pose(
+        &self,
+        _model: &Model,
+        _data: &mut Data,
+        r: &HoganReference,
+    ) -> Result<Option<Isometry3<f64>>> {
+        Ok(Some(r.pose))
+    }
+
+    fn set_stiffness(&mut self, stiffness: Vector6) -> Result<()> {
+        HoganImpedance::set_stiffness(self, stiffness)
+    }
+}
+
+impl LoopLaw for JointPid {
+    type Target = JointReference;
+    type Stiffness = JointPidGains;
+
+    fn controlled_frame(&self, model: &Model) -> FrameId {
+        model.ee_frame()
+    }
+
+    fn target_pose(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        r: &JointReference,
+    ) -> Result<Option<Isometry3<f64>>> {
+        pose_at(model, data, model.ee_frame(), r)
+    }
+
+    fn set_stiffness(&mut self, gains: JointPidGains) -> Result<()> {
+        self.set_gains(gains)
+    }
+}
+
+impl LoopLaw for NullspacePosture {
+    type Target = JointReference;
+    type Stiffness = core::convert::Infallible;
+
+    fn controlled_frame(&self, _model: &Model) -> FrameId {
+        self.frame()
+    }
+
+    fn target_pose(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        r: &JointReference,
+    ) -> Result<Option<Isometry3<f64>>> {
+        pose_at(model, data, self.frame(), r)
+    }
+
+    fn set_stiffness(&mut self, never: core::convert::Infallible) -> Result<()> {
+        match never {}
+    }
+}
+
+impl LoopLaw for AdaptiveForceTracking {
+    type Target = ForceReference;
+    type Stiffness = core::convert::Infallible;
+
+    fn controlled_frame(&self, _model: &Model) -> FrameId {
+        self.frame()
+    }
+
+    /// S4 tracks a force; its set-point is its own state, not the reference's.
+    fn target_pose(
+        &self,
+        _model: &Model,
+        _data: &mut Data,
+        _r: &ForceReference,
+    ) -> Result<Option<Isometry3<f64>>> {
+        Ok(None)
+    }
+
+    fn set_stiffness(&mut self, never: core::convert::Infallible) -> Result<()> {
+        match never {}
+    }
+}
