@@ -10,7 +10,8 @@
 //! command is held to the robot's limits (effort, torque rate) before it is sent.
 //!
 //! **The calm stop.** When the control phase ends — [`RealtimeLoop::stop`], the period budget,
-//! a law error, a joint outside its position or velocity limits — the loop does not cut the
+//! a law error, a joint outside its position or velocity limits on a robot that asks for it
+//! ([`RealtimeRobot::stops_at_state_limits`]) — the loop does not cut the
 //! torque: it blends the last command into `g(q) − D q̇` (damping only on a robot whose
 //! firmware compensates gravity, whose model has none) over [`StopOptions::ramp`], keeps it
 //! until every joint is slower than [`StopOptions::still_speed`], and only then finishes the
@@ -364,6 +365,7 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
 ) -> Result<LoopStats> {
     let model = robot.model().clone();
     let limits = robot.limits();
+    let check_limits = robot.stops_at_state_limits();
     let nv = model.nv();
     let frame = law.controlled_frame(&model);
     let mut data = Data::new(&model);
@@ -399,7 +401,10 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
                 Some(StopCause::Requested)
             } else if options.max_steps.is_some_and(|m| stats.steps >= m) {
                 Some(StopCause::Finished)
-            } else if let Some(e) = limit_violation(&model, q, qd) {
+            } else if let Some(e) = check_limits
+                .then(|| limit_violation(&model, q, qd))
+                .flatten()
+            {
                 failure = Some(e);
                 Some(StopCause::Error)
             } else {

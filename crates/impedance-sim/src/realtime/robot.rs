@@ -79,11 +79,17 @@ pub trait RealtimeRobot: Send + 'static {
     /// The nominal control period \[s\].
     fn dt(&self) -> f64;
     /// The limits every command is held to before it is sent: effort [N·m] and torque rate
-    /// [N·m/s]. The loop also stops calmly, with [`RobotFault::LimitExceeded`], when a joint
-    /// leaves the model's position or velocity limits.
+    /// [N·m/s].
+    fn limits(&self) -> SafetyLimits;
+    /// Whether the loop ends the run (calmly, with [`RobotFault::LimitExceeded`]) when a joint
+    /// leaves the model's position or velocity limits: `true` for a real robot; the
+    /// simulator returns `false` (its physics holds the limits and its own divergence check
+    /// stops a runaway).
     ///
     /// [`RobotFault::LimitExceeded`]: crate::error::RobotFault::LimitExceeded
-    fn limits(&self) -> SafetyLimits;
+    fn stops_at_state_limits(&self) -> bool {
+        true
+    }
     /// Read the robot's state now, outside a session (to set a first target).
     ///
     /// # Errors
@@ -182,6 +188,10 @@ impl RealtimeRobot for SimArm {
 
     fn limits(&self) -> SafetyLimits {
         SafetyLimits::from_model(&self.model)
+    }
+
+    fn stops_at_state_limits(&self) -> bool {
+        false
     }
 
     fn read_now(&mut self, out: &mut Reading) -> Result<()> {
