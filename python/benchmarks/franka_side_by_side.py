@@ -19,14 +19,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import signal
-import socket
 import subprocess
 import sys
-import tempfile
-import time
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from _franka_sim import franka_sim  # noqa: E402  (the tests' server helper)
 
 PORT = 1337
 MOVE = 0.05
@@ -77,35 +75,9 @@ def metrics(p0, goal, samples):
     }
 
 
-def wait_port(port, proc, timeout=120.0):
-    begun = time.monotonic()
-    while time.monotonic() - begun < timeout:
-        if proc.poll() is not None:
-            raise RuntimeError("franka-sim exited before listening")
-        try:
-            socket.create_connection(("127.0.0.1", port), timeout=0.5).close()
-            time.sleep(1.5)
-            return
-        except OSError:
-            time.sleep(0.1)
-    raise RuntimeError("franka-sim never listened")
-
-
-def with_server(venv: Path, mjcf: Path, run):
-    log = tempfile.TemporaryFile()
-    server = subprocess.Popen(
-        [str(venv / "bin" / "run-franka-sim-server"), "--no-gripper", "--port", str(PORT)],
-        env={**os.environ, "FR3_MJCF": str(mjcf)},
-        stdout=log,
-        stderr=subprocess.STDOUT,
-        start_new_session=True,
-    )
-    try:
-        wait_port(PORT, server)
+def with_server(venv: Path, run):
+    with franka_sim(venv / "bin" / "run-franka-sim-server", port=PORT):
         return run()
-    finally:
-        os.killpg(server.pid, signal.SIGKILL)
-        server.wait()
 
 
 def main() -> None:
@@ -114,14 +86,6 @@ def main() -> None:
     ap.add_argument("--cli", type=Path, required=True)
     a = ap.parse_args()
     py = a.venv / "bin" / "python"
-    where = subprocess.check_output(
-        [str(py), "-c", "import importlib.util as u, os; print(os.path.dirname(u.find_spec('franky_sim').origin))"],
-        text=True,
-    ).strip()
-    assets = Path(where) / "assets"
-    tmp = Path(tempfile.mkdtemp())
-    mjcf = tmp / "fr3.xml"
-    mjcf.write_text((assets / "fr3.xml").read_text().replace('meshdir="assets"', f'meshdir="{assets / "meshes"}"', 1))
 
     def franky():
         out = subprocess.run([str(py), "-c", FRANKY % {"move": MOVE, "duration": DURATION}],
@@ -142,8 +106,8 @@ def main() -> None:
         return {k: r[k] if r[k] is not None else float("nan")
                 for k in ("final_position_error_m", "overshoot_m", "settling_time_s", "periods")}
 
-    rows = {"franky-control 2.0 CartesianImpedanceMotion": with_server(a.venv, mjcf, franky),
-            "impedance S0 (robot franka --law cartesian)": with_server(a.venv, mjcf, ours)}
+    rows = {"franky-control 2.0 CartesianImpedanceMotion": with_server(a.venv, franky),
+            "impedance S0 (robot franka --law cartesian)": with_server(a.venv, ours)}
     print("| controller | final error [mm] | overshoot [mm] | settling (5 %) [s] | periods |")
     print("|---|---|---|---|---|")
     for name, m in rows.items():

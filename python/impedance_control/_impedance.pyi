@@ -20,6 +20,7 @@ __all__ = [
     "Model",
     "Payload",
     "RealtimeLoop",
+    "Franka",
     "ready_pose",
     "robots",
     "sweep",
@@ -836,38 +837,86 @@ class Sim:
         """
 
 @final
+class Franka:
+    """A connected Franka at `address` (`"HOST"` or `"HOST:PORT"`; FCI's port is 1337). Its
+    `model` is the robot's own (the URDF it serves, or `urdf`, a path, with the frame
+    `impedance_ee` at the flange's `F_T_EE`), without gravity: the robot compensates it, so a
+    law built on this model never adds it twice. `realtime`: `"auto"` (ignore real-time
+    scheduling on loopback, enforce it elsewhere), `"enforce"` or `"ignore"`. Connection and
+    robot errors raise `RobotError` (its `fault` says which). Give it to
+    `RealtimeLoop(robot=..., controller=...)`, which then owns the connection.
+    """
+    def __new__(
+        cls,
+        address: str,
+        *,
+        realtime: str = "auto",
+        urdf: Optional[Union[str, "PathLike[str]"]] = None,
+    ) -> Franka:
+        """A connected Franka at `address` (`"HOST"` or `"HOST:PORT"`; FCI's port is 1337). Its
+        `model` is the robot's own (the URDF it serves, or `urdf`, a path, with the frame
+        `impedance_ee` at the flange's `F_T_EE`), without gravity: the robot compensates it, so a
+        law built on this model never adds it twice. `realtime`: `"auto"` (ignore real-time
+        scheduling on loopback, enforce it elsewhere), `"enforce"` or `"ignore"`. Connection and
+        robot errors raise `RobotError` (its `fault` says which). Give it to
+        `RealtimeLoop(robot=..., controller=...)`, which then owns the connection.
+        """
+    @property
+    def address(self) -> str:
+        """The address connected to."""
+    @property
+    def model(self) -> Model:
+        """The robot's model, without gravity (build the controller on it)."""
+    @property
+    def dt(self) -> float:
+        """The control period [s]."""
+
+@final
 class RealtimeLoop:
-    """A Cartesian impedance and a simulated robot in a Rust thread, paced at the scene's period
-    (`paced=True`) or as fast as possible, until `stop()` or `max_steps` periods. Without
-    `sim`, the scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller`
-    a `CartesianImpedance` for the Gen3 (default: the scenario's gains, K_t = 125 N/m,
+    """A Cartesian impedance and a robot in a Rust thread, one law step per robot period, until
+    `stop()` or `max_steps` periods. The robot is simulated — paced at the scene's period
+    (`paced=True`) or as fast as possible — or a real one (`robot`, a `Franka`, whose own
+    1 kHz clock paces the loop; the loop takes its connection). Without `sim` or `robot`, the
+    scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller` a
+    `CartesianImpedance` for the Gen3 (default: the scenario's gains, K_t = 125 N/m,
     K_o = 10 N·m/rad, D = 5). With `sim` (your own `Sim`; the loop takes its scene, so the
-    `Sim` cannot be used afterwards), `controller` is required, for that robot. The law is
-    copied. The target starts at `home` (`(4, 4)`, the controlled frame's pose at the start, in
-    the robot's base frame, like targets and telemetry); `set_target` and `set_stiffness`
-    take effect at the next period; `telemetry()` reads the last one. The loop holds no GIL: Python may compute,
-    allocate and collect garbage at any rate meanwhile. Use it as a context manager, or call
-    `stop()`, which returns the loop's period statistics.
+    `Sim` cannot be used afterwards) or `robot`, `controller` is required, for that robot (for
+    a Franka, built on `robot.model`). The law is copied. The target starts at `home` (`(4, 4)`,
+    the controlled frame's pose at the start, in the robot's base frame, like targets and
+    telemetry); `set_target` and `set_stiffness` take effect at the next period; `telemetry()`
+    reads the last one. Every command is held to the robot's limits (a Franka's: effort and
+    1000 N·m/s). `stop()`, the end of `max_steps` or an error end in a calm stop: the torque
+    blends into damping only (plus gravity for a simulated robot) and the loop finishes when
+    the arm is still. The loop holds no GIL: Python may compute, allocate and collect garbage
+    at any rate meanwhile. Use it as a context manager, or call `stop()`, which returns the
+    loop's statistics.
     """
     def __new__(
         cls,
         *,
         controller: Optional[CartesianImpedance] = None,
         sim: Optional[Sim] = None,
+        robot: Optional[Franka] = None,
         paced: bool = True,
         max_steps: Optional[int] = None,
     ) -> RealtimeLoop:
-        """A Cartesian impedance and a simulated robot in a Rust thread, paced at the scene's period
-        (`paced=True`) or as fast as possible, until `stop()` or `max_steps` periods. Without
-        `sim`, the scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller`
-        a `CartesianImpedance` for the Gen3 (default: the scenario's gains, K_t = 125 N/m,
+        """A Cartesian impedance and a robot in a Rust thread, one law step per robot period, until
+        `stop()` or `max_steps` periods. The robot is simulated — paced at the scene's period
+        (`paced=True`) or as fast as possible — or a real one (`robot`, a `Franka`, whose own
+        1 kHz clock paces the loop; the loop takes its connection). Without `sim` or `robot`, the
+        scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller` a
+        `CartesianImpedance` for the Gen3 (default: the scenario's gains, K_t = 125 N/m,
         K_o = 10 N·m/rad, D = 5). With `sim` (your own `Sim`; the loop takes its scene, so the
-        `Sim` cannot be used afterwards), `controller` is required, for that robot. The law is
-        copied. The target starts at `home` (`(4, 4)`, the controlled frame's pose at the start, in
-        the robot's base frame, like targets and telemetry); `set_target` and `set_stiffness`
-        take effect at the next period; `telemetry()` reads the last one. The loop holds no GIL: Python may compute,
-        allocate and collect garbage at any rate meanwhile. Use it as a context manager, or call
-        `stop()`, which returns the loop's period statistics.
+        `Sim` cannot be used afterwards) or `robot`, `controller` is required, for that robot (for
+        a Franka, built on `robot.model`). The law is copied. The target starts at `home` (`(4, 4)`,
+        the controlled frame's pose at the start, in the robot's base frame, like targets and
+        telemetry); `set_target` and `set_stiffness` take effect at the next period; `telemetry()`
+        reads the last one. Every command is held to the robot's limits (a Franka's: effort and
+        1000 N·m/s). `stop()`, the end of `max_steps` or an error end in a calm stop: the torque
+        blends into damping only (plus gravity for a simulated robot) and the loop finishes when
+        the arm is still. The loop holds no GIL: Python may compute, allocate and collect garbage
+        at any rate meanwhile. Use it as a context manager, or call `stop()`, which returns the
+        loop's statistics.
         """
     @property
     def home(self) -> _FloatArray:

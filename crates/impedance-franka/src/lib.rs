@@ -25,6 +25,7 @@
 
 pub mod cli;
 mod metrics;
+pub mod sim_server;
 
 pub use metrics::{run_move, MoveLaw, MoveOptions, MoveReport};
 

@@ -202,40 +202,20 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
             }
         })?
     };
+    let plan = Plan {
+        sink,
+        loop_options,
+        options,
+        start,
+        goal,
+    };
     let stats = match options.law {
-        MoveLaw::Cartesian => drive(
-            robot,
-            cartesian(&model, options)?,
-            sink,
-            loop_options,
-            options,
-            &start,
-            &goal,
-            PoseReference::from,
-        ),
-        MoveLaw::Hogan => drive(
-            robot,
-            hogan(&model, options)?,
-            sink,
-            loop_options,
-            options,
-            &start,
-            &goal,
-            hogan_reference,
-        ),
+        MoveLaw::Cartesian => plan.drive(robot, cartesian(&model, options)?, PoseReference::from),
+        MoveLaw::Hogan => plan.drive(robot, hogan(&model, options)?, hogan_reference),
         MoveLaw::Joint => {
             let law = JointPid::new(&model, joint_gains(nv)?)?;
             let reference = JointReference::position(q0)?;
-            drive(
-                robot,
-                law,
-                sink,
-                loop_options,
-                options,
-                &start,
-                &goal,
-                move |_| reference,
-            )
+            plan.drive(robot, law, move |_| reference)
         }
     };
     let written = writer.finish();
@@ -262,42 +242,54 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
     })
 }
 
-/// Start `law`, move its target along the ramp from this thread, wait for the loop.
-#[allow(clippy::too_many_arguments)]
-fn drive<R: RealtimeRobot, L: LoopLaw>(
-    robot: R,
-    law: L,
+/// What every law's run shares: where its samples go, the loop's options, the move.
+struct Plan<'a> {
     sink: std::sync::mpsc::SyncSender<Sample>,
     loop_options: LoopOptions,
-    options: &MoveOptions,
-    start: &Isometry3<f64>,
-    goal: &Isometry3<f64>,
-    reference: impl Fn(Isometry3<f64>) -> L::Target,
-) -> Result<LoopStats> {
-    let mut rt =
-        RealtimeLoop::start_recorded(robot, law, reference(*start), loop_options, Some(sink))?;
-    let mut t0: Option<f64> = None;
-    while !rt.is_finished() {
-        if options.poll.as_ref().is_some_and(|p| (p.0)()) {
-            options.stop.store(true, Ordering::SeqCst);
+    options: &'a MoveOptions,
+    start: Isometry3<f64>,
+    goal: Isometry3<f64>,
+}
+
+impl Plan<'_> {
+    /// Start `law`, move its target along the ramp from this thread, wait for the loop.
+    fn drive<R: RealtimeRobot, L: LoopLaw>(
+        self,
+        robot: R,
+        law: L,
+        reference: impl Fn(Isometry3<f64>) -> L::Target,
+    ) -> Result<LoopStats> {
+        let (start, goal, options) = (self.start, self.goal, self.options);
+        let mut rt = RealtimeLoop::start_recorded(
+            robot,
+            law,
+            reference(start),
+            self.loop_options,
+            Some(self.sink),
+        )?;
+        let mut t0: Option<f64> = None;
+        while !rt.is_finished() {
+            if options.poll.as_ref().is_some_and(|p| (p.0)()) {
+                options.stop.store(true, Ordering::SeqCst);
+            }
+            if options.stop.load(Ordering::SeqCst) {
+                rt.request_stop();
+            }
+            let (tel, _) = rt.telemetry();
+            if tel.steps > 0 {
+                let t = tel.t - *t0.get_or_insert(tel.t);
+                let s = if options.ramp > 0.0 {
+                    min_jerk(t / options.ramp)
+                } else {
+                    1.0
+                };
+                let p = start.translation.vector.lerp(&goal.translation.vector, s);
+                rt.set_reference(reference(Isometry3::from_parts(p.into(), start.rotation)));
+            }
+            std::thread::sleep(Duration::from_millis(2));
         }
-        if options.stop.load(Ordering::SeqCst) {
-            rt.request_stop();
-        }
-        let (tel, _) = rt.telemetry();
-        if tel.steps > 0 {
-            let t = tel.t - *t0.get_or_insert(tel.t);
-            let s = if options.ramp > 0.0 {
-                min_jerk(t / options.ramp)
-            } else {
-                1.0
-            };
-            let p = start.translation.vector.lerp(&goal.translation.vector, s);
-            rt.set_reference(reference(Isometry3::from_parts(p.into(), start.rotation)));
-        }
-        std::thread::sleep(Duration::from_millis(2));
+        rt.join()
     }
-    rt.join()
 }
 
 fn cartesian(model: &Model, o: &MoveOptions) -> Result<CartesianImpedance> {

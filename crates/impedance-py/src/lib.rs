@@ -8,6 +8,7 @@
 mod control;
 mod convert;
 mod errors;
+mod franka;
 mod interrupt;
 mod model;
 mod realtime;
@@ -39,6 +40,7 @@ fn _impedance(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<control::adaptive::PyAdaptiveForceTracking>()?;
     m.add_class::<sim::PySim>()?;
     m.add_class::<realtime::PyRealtimeLoop>()?;
+    m.add_class::<franka::PyFranka>()?;
     m.add_class::<control::runtime::PyPayload>()?;
     m.add_function(wrap_pyfunction!(scenarios::scenarios_list, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios::describe, m)?)?;

@@ -5,27 +5,36 @@
 use crate::control::cartesian::{spring, PyCartesianImpedance};
 use crate::convert::{out_pose, out_vec, pose};
 use crate::errors::{non_finite, parameter, IntoPy};
+use crate::franka::PyFranka;
 use crate::sim::PySim;
 use impedance_core::control::{CartesianImpedance, CartesianImpedanceGains, PoseReference};
 use impedance_core::spring::SpatialSpring;
 use impedance_core::Data;
-use impedance_sim::realtime::{Histogram, LoopOptions, LoopStats, RealtimeLoop, SimArm};
+use impedance_sim::realtime::{
+    Histogram, LoopOptions, LoopStats, Reading, RealtimeLoop, RealtimeRobot, SimArm, StopCause,
+};
 use impedance_sim::scenarios::kinova_wall::{wall_scene, Params, WallScene};
 use nalgebra::{Isometry3, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// A Cartesian impedance and a simulated robot in a Rust thread, paced at the scene's period
-/// (`paced=True`) or as fast as possible, until `stop()` or `max_steps` periods. Without
-/// `sim`, the scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller`
-/// a `CartesianImpedance` for the Gen3 (default: the scenario's gains, K_t = 125 N/m,
+/// A Cartesian impedance and a robot in a Rust thread, one law step per robot period, until
+/// `stop()` or `max_steps` periods. The robot is simulated — paced at the scene's period
+/// (`paced=True`) or as fast as possible — or a real one (`robot`, a `Franka`, whose own
+/// 1 kHz clock paces the loop; the loop takes its connection). Without `sim` or `robot`, the
+/// scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller` a
+/// `CartesianImpedance` for the Gen3 (default: the scenario's gains, K_t = 125 N/m,
 /// K_o = 10 N·m/rad, D = 5). With `sim` (your own `Sim`; the loop takes its scene, so the
-/// `Sim` cannot be used afterwards), `controller` is required, for that robot. The law is
-/// copied. The target starts at `home` (`(4, 4)`, the controlled frame's pose at the start, in
-/// the robot's base frame, like targets and telemetry); `set_target` and `set_stiffness`
-/// take effect at the next period; `telemetry()` reads the last one. The loop holds no GIL: Python may compute,
-/// allocate and collect garbage at any rate meanwhile. Use it as a context manager, or call
-/// `stop()`, which returns the loop's period statistics.
+/// `Sim` cannot be used afterwards) or `robot`, `controller` is required, for that robot (for
+/// a Franka, built on `robot.model`). The law is copied. The target starts at `home` (`(4, 4)`,
+/// the controlled frame's pose at the start, in the robot's base frame, like targets and
+/// telemetry); `set_target` and `set_stiffness` take effect at the next period; `telemetry()`
+/// reads the last one. Every command is held to the robot's limits (a Franka's: effort and
+/// 1000 N·m/s). `stop()`, the end of `max_steps` or an error end in a calm stop: the torque
+/// blends into damping only (plus gravity for a simulated robot) and the loop finishes when
+/// the arm is still. The loop holds no GIL: Python may compute, allocate and collect garbage
+/// at any rate meanwhile. Use it as a context manager, or call `stop()`, which returns the
+/// loop's statistics.
 #[pyclass(name = "RealtimeLoop", module = "impedance_control._impedance")]
 pub struct PyRealtimeLoop {
     inner: RealtimeLoop<CartesianImpedance>,
@@ -55,10 +64,12 @@ fn scenario_law(w: &WallScene, p: &Params) -> PyResult<CartesianImpedance> {
 #[pymethods]
 impl PyRealtimeLoop {
     #[new]
-    #[pyo3(signature = (*, controller=None, sim=None, paced=true, max_steps=None))]
+    #[pyo3(signature = (*, controller=None, sim=None, robot=None, paced=true, max_steps=None))]
     fn new(
+        py: Python<'_>,
         controller: Option<PyRef<'_, PyCartesianImpedance>>,
         sim: Option<PyRefMut<'_, PySim>>,
+        robot: Option<PyRefMut<'_, PyFranka>>,
         paced: bool,
         max_steps: Option<u64>,
     ) -> PyResult<Self> {
@@ -67,16 +78,36 @@ impl PyRealtimeLoop {
                 "`max_steps` must be positive (or None: until stop())",
             ));
         }
-        let (mut scene, law, goal) = match sim {
-            Some(mut sim) => {
+        let options = LoopOptions {
+            max_steps,
+            ..LoopOptions::default()
+        };
+        match (sim, robot) {
+            (Some(_), Some(_)) => Err(parameter("give a RealtimeLoop `sim` or `robot`, not both")),
+            (None, Some(mut robot)) => {
+                let c = controller.ok_or_else(|| {
+                    parameter(
+                        "a RealtimeLoop on a robot needs its `controller` (built on `robot.model`)",
+                    )
+                })?;
+                check_joints(
+                    c.model.nv(),
+                    robot.robot.as_ref().map_or(0, |r| r.model().nv()),
+                )?;
+                let law = c.law.clone();
+                let franka = robot.take()?;
+                py.detach(|| begin(franka, law, None, options)).py()
+            }
+            (Some(mut sim), None) => {
                 let c = controller.ok_or_else(|| {
                     parameter("a RealtimeLoop over your own Sim needs its `controller`")
                 })?;
                 let nv = sim.nv()?;
                 check_joints(c.model.nv(), nv)?;
-                (sim.take_scene()?, c.law.clone(), None)
+                let arm = SimArm::new(sim.take_scene()?, paced).py()?;
+                begin(arm, c.law.clone(), None, options).py()
             }
-            None => {
+            (None, None) => {
                 let p = Params::default();
                 let w = wall_scene(&p).py()?;
                 let law = match controller {
@@ -86,28 +117,10 @@ impl PyRealtimeLoop {
                     }
                     None => scenario_law(&w, &p)?,
                 };
-                (w.scene, law, Some(w.goal))
+                let arm = SimArm::new(w.scene, paced).py()?;
+                begin(arm, law, Some(w.goal), options).py()
             }
-        };
-        let model = scene.robots[0].model.clone();
-        let (mut q, mut qd) = (vec![0.0; model.nv()], vec![0.0; model.nv()]);
-        scene.sense(0, &mut q, &mut qd);
-        let home = impedance_core::frame_placement(&model, &mut Data::new(&model), &q, law.frame())
-            .py()?;
-        let dt = scene.config.dt;
-        let options = LoopOptions {
-            max_steps,
-            ..LoopOptions::default()
-        };
-        let robot = SimArm::new(scene, paced).py()?;
-        let inner = RealtimeLoop::start(robot, law, PoseReference::from(home), options).py()?;
-        Ok(PyRealtimeLoop {
-            inner,
-            home,
-            goal,
-            dt,
-            result: None,
-        })
+        }
     }
 
     /// The tip pose at home `(4, 4)` (the first target).
@@ -173,6 +186,7 @@ impl PyRealtimeLoop {
         d.set_item("wrist", out_vec(py, &t.wrench))?;
         d.set_item("missed_deadlines", t.missed_deadlines)?;
         d.set_item("max_jitter_us", t.max_jitter_us)?;
+        d.set_item("stopping", t.stopping)?;
         d.set_item("running", t.running)?;
         Ok(d)
     }
@@ -186,6 +200,19 @@ impl PyRealtimeLoop {
         let d = PyDict::new(py);
         d.set_item("steps", stats.steps)?;
         d.set_item("missed_deadlines", stats.missed_deadlines)?;
+        d.set_item("stop_steps", stats.stop_steps)?;
+        d.set_item("stopped_still", stats.stopped_still)?;
+        d.set_item(
+            "cause",
+            match stats.cause {
+                StopCause::Running => "running",
+                StopCause::Requested => "requested",
+                StopCause::Finished => "finished",
+                StopCause::Error => "error",
+            },
+        )?;
+        d.set_item("limited_steps", stats.limited_steps)?;
+        d.set_item("peak_torque_rate_nm_s", stats.peak_torque_rate)?;
         d.set_item("period_jitter_us", quantiles(py, &stats.jitter)?)?;
         d.set_item("lateness_us", quantiles(py, &stats.lateness)?)?;
         d.set_item("control_us", quantiles(py, &stats.control)?)?;
@@ -207,6 +234,30 @@ impl PyRealtimeLoop {
         self.stop_inner(py)?;
         Ok(false)
     }
+}
+
+/// Start `law` on `robot` from where it is now (the first target: its tip pose).
+fn begin<R: RealtimeRobot>(
+    mut robot: R,
+    law: CartesianImpedance,
+    goal: Option<Isometry3<f64>>,
+    options: LoopOptions,
+) -> impedance_sim::Result<PyRealtimeLoop> {
+    let model = robot.model().clone();
+    let nv = model.nv();
+    let mut now = Reading::new(nv);
+    robot.read_now(&mut now)?;
+    let home =
+        impedance_core::frame_placement(&model, &mut Data::new(&model), &now.q[..nv], law.frame())?;
+    let dt = robot.dt();
+    let inner = RealtimeLoop::start(robot, law, PoseReference::from(home), options)?;
+    Ok(PyRealtimeLoop {
+        inner,
+        home,
+        goal,
+        dt,
+        result: None,
+    })
 }
 
 impl PyRealtimeLoop {

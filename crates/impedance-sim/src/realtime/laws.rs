@@ -48,51 +48,48 @@ fn pose_at(
     frame_placement(model, data, &r.q.as_slice()[..r.nv()], frame).map(Some)
 }
 
-impl LoopLaw for CartesianImpedance {
-    type Target = PoseReference;
-    type Stiffness = SpatialSpring;
+/// `LoopLaw` for a law whose reference carries the target pose (`pose`) and whose frame is
+/// its own.
+macro_rules! pose_law {
+    ($law:ty, $target:ty, $stiffness:ty, |$l:ident, $k:ident| $set:expr) => {
+        impl LoopLaw for $law {
+            type Target = $target;
+            type Stiffness = $stiffness;
 
-    fn controlled_frame(&self, _model: &Model) -> FrameId {
-        self.frame()
-    }
+            fn controlled_frame(&self, _model: &Model) -> FrameId {
+                self.frame()
+            }
 
-    fn target_pose(
-        &self,
-        _model: &Model,
-        _data: &mut Data,
-        r: &PoseReference,
-    ) -> Result<Option<Isometry3<f64>>> {
-        Ok(Some(r.pose))
-    }
+            fn target_pose(
+                &self,
+                _model: &Model,
+                _data: &mut Data,
+                r: &$target,
+            ) -> Result<Option<Isometry3<f64>>> {
+                Ok(Some(r.pose))
+            }
 
-    fn set_stiffness(&mut self, spring: SpatialSpring) -> Result<()> {
-        self.set_spring(spring);
+            fn set_stiffness(&mut self, $k: $stiffness) -> Result<()> {
+                let $l = self;
+                $set
+            }
+        }
+    };
+}
+
+pose_law!(
+    CartesianImpedance,
+    PoseReference,
+    SpatialSpring,
+    |law, spring| {
+        law.set_spring(spring);
         Ok(())
     }
-}
-
-impl LoopLaw for HoganImpedance {
-    type Target = HoganReference;
-    /// The diagonal stiffness, linear first [N/m, N·m/rad] (through the law's tank if it has one).
-    type Stiffness = Vector6;
-
-    fn controlled_frame(&self, _model: &Model) -> FrameId {
-        self.frame()
-    }
-
-    fn target_pose(
-        &self,
-        _model: &Model,
-        _data: &mut Data,
-        r: &HoganReference,
-    ) -> Result<Option<Isometry3<f64>>> {
-        Ok(Some(r.pose))
-    }
-
-    fn set_stiffness(&mut self, stiffness: Vector6) -> Result<()> {
-        HoganImpedance::set_stiffness(self, stiffness)
-    }
-}
+);
+// S1's stiffness: the diagonal, linear first [N/m, N·m/rad] (through its tank if it has one).
+pose_law!(HoganImpedance, HoganReference, Vector6, |law, k| {
+    HoganImpedance::set_stiffness(law, k)
+});
 
 impl LoopLaw for JointPid {
     type Target = JointReference;
@@ -116,13 +113,24 @@ impl LoopLaw for JointPid {
     }
 }
 
+/// The items of a `LoopLaw` without a run-time stiffness, controlling its own frame.
+macro_rules! without_stiffness {
+    () => {
+        type Stiffness = core::convert::Infallible;
+
+        fn controlled_frame(&self, _model: &Model) -> FrameId {
+            self.frame()
+        }
+
+        fn set_stiffness(&mut self, never: core::convert::Infallible) -> Result<()> {
+            match never {}
+        }
+    };
+}
+
 impl LoopLaw for NullspacePosture {
     type Target = JointReference;
-    type Stiffness = core::convert::Infallible;
-
-    fn controlled_frame(&self, _model: &Model) -> FrameId {
-        self.frame()
-    }
+    without_stiffness!();
 
     fn target_pose(
         &self,
@@ -132,19 +140,11 @@ impl LoopLaw for NullspacePosture {
     ) -> Result<Option<Isometry3<f64>>> {
         pose_at(model, data, self.frame(), r)
     }
-
-    fn set_stiffness(&mut self, never: core::convert::Infallible) -> Result<()> {
-        match never {}
-    }
 }
 
 impl LoopLaw for AdaptiveForceTracking {
     type Target = ForceReference;
-    type Stiffness = core::convert::Infallible;
-
-    fn controlled_frame(&self, _model: &Model) -> FrameId {
-        self.frame()
-    }
+    without_stiffness!();
 
     /// S4 tracks a force; its set-point is its own state, not the reference's.
     fn target_pose(
@@ -154,9 +154,5 @@ impl LoopLaw for AdaptiveForceTracking {
         _r: &ForceReference,
     ) -> Result<Option<Isometry3<f64>>> {
         Ok(None)
-    }
-
-    fn set_stiffness(&mut self, never: core::convert::Infallible) -> Result<()> {
-        match never {}
     }
 }

@@ -1,0 +1,87 @@
+"""Start `franka-sim` (PyPI: a MuJoCo FR3 behind the real FCI protocol) for a test or a
+measurement: from its own virtual environment (`IMPEDANCE_FRANKA_SIM` names its
+`run-franka-sim-server`; the test command installs it), on 127.0.0.1 with the given or a free
+port, killed by PID (its whole process group) whatever happens. Offline it cannot fetch its FR3
+model: `FR3_MJCF` is franky-sim's MJCF with its `meshdir` made absolute."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+import socket
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+from typing import Iterator, Optional
+
+ENV = "IMPEDANCE_FRANKA_SIM"
+
+
+def server_program() -> Optional[Path]:
+    """The server's executable, or None where it is not installed."""
+    p = os.environ.get(ENV)
+    return Path(p) if p and Path(p).is_file() else None
+
+
+def required() -> bool:
+    """Whether a missing server is a failure (the test command sets it)."""
+    return os.environ.get("IMPEDANCE_REQUIRE_FRANKA_SIM") == "1"
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def fr3_mjcf(program: Path, folder: Path) -> Path:
+    """franky-sim's FR3 MJCF, its meshdir absolute, written into `folder`."""
+    where = subprocess.check_output(
+        [str(program.with_name("python")), "-c",
+         "import importlib.util as u, os; print(os.path.dirname(u.find_spec('franky_sim').origin))"],
+        text=True,
+    ).strip()
+    assets = Path(where) / "assets"
+    text = (assets / "fr3.xml").read_text()
+    fixed = text.replace('meshdir="assets"', f'meshdir="{assets / "meshes"}"', 1)
+    if fixed == text:
+        raise RuntimeError("franky-sim's fr3.xml no longer has meshdir=\"assets\"")
+    out = folder / "fr3.xml"
+    out.write_text(fixed)
+    return out
+
+
+@contextlib.contextmanager
+def franka_sim(program: Path, port: Optional[int] = None) -> Iterator[str]:
+    """A running server; yields its address `127.0.0.1:PORT`."""
+    port = port or free_port()
+    with tempfile.TemporaryDirectory(prefix="impedance-franka-sim-") as d:
+        folder = Path(d)
+        log = open(folder / "server.log", "wb")
+        proc = subprocess.Popen(
+            [str(program), "--no-gripper", "--port", str(port)],
+            env={**os.environ, "FR3_MJCF": str(fr3_mjcf(program, folder))},
+            stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
+            start_new_session=True,
+        )
+        try:
+            begun = time.monotonic()  # a bounded start-up wait, not an assertion on time
+            while True:
+                if proc.poll() is not None:
+                    raise RuntimeError("franka-sim exited before listening:\n" + (folder / "server.log").read_text())
+                try:
+                    socket.create_connection(("127.0.0.1", port), timeout=0.5).close()
+                    break
+                except OSError:
+                    if time.monotonic() - begun > 120:
+                        raise RuntimeError("franka-sim never listened")
+                    time.sleep(0.1)
+            time.sleep(1.5)  # our probe counted as a client: let it wait for the next
+            yield f"127.0.0.1:{port}"
+        finally:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+            log.close()

@@ -1,0 +1,113 @@
+"""impedance_control.Franka: the same Python script drives our simulator and a Franka server we
+did not write (`franka-sim`, started here per test on a free loopback port, killed by PID), by
+swapping the robot handle; Ctrl-C ends in the calm stop; bad addresses are RobotErrors.
+Assertions are on robot (simulated) time."""
+
+from __future__ import annotations
+
+import time
+from typing import Any, Dict, Iterator
+
+import numpy as np
+import pytest
+
+import impedance_control as imp
+from _franka_sim import franka_sim, free_port, required, server_program
+
+WALL_TIMEOUT = 120.0  # [s] only guards against a hang
+
+
+@pytest.fixture
+def franka_address() -> Iterator[str]:
+    program = server_program()
+    if program is None:
+        why = "franka-sim is not installed (IMPEDANCE_FRANKA_SIM); ./scripts/test installs it in its own venv"
+        if required():
+            pytest.fail(why)
+        pytest.skip(why)
+    with franka_sim(program) as address:
+        yield address
+
+
+def follow(loop: imp.RealtimeLoop, offset: np.ndarray, seconds: float) -> Dict[str, Any]:
+    """A 20 Hz Python policy: the target slides `offset` [m] over 1 s of robot time, then stays;
+    returns the telemetry after `seconds` of robot time."""
+    start = loop.telemetry()
+    while start["steps"] == 0:
+        time.sleep(0.005)
+        start = loop.telemetry()
+    begun = time.monotonic()
+    home = loop.home
+    while True:
+        tel = loop.telemetry()
+        t = tel["t"] - start["t"]
+        if t >= seconds:
+            return tel
+        target = home.copy()
+        target[:3, 3] += offset * min(1.0, t)
+        loop.set_target(target)
+        assert time.monotonic() - begun < WALL_TIMEOUT, "the loop stopped advancing"
+        time.sleep(0.05)
+
+
+def the_script(loop: imp.RealtimeLoop) -> Dict[str, Any]:
+    """What a user writes once and runs on either robot."""
+    offset = np.array([0.03, 0.0, 0.0])
+    with loop:
+        tel = follow(loop, offset, seconds=3.0)
+        moved = tel["tip_position"] - loop.home[:3, 3]
+        np.testing.assert_allclose(tel["target_position"], loop.home[:3, 3] + offset, atol=1e-9)
+        stats = loop.stop()
+    return {"moved": moved, "stats": stats}
+
+
+def test_the_same_script_drives_the_simulator_and_the_franka(franka_address: str) -> None:
+    panda = imp.Model.builtin("franka_panda")
+    q0 = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
+    sim = imp.Sim("franka_panda", q0=q0)
+    simulated = the_script(imp.RealtimeLoop(
+        sim=sim, controller=imp.CartesianImpedance(panda, k_t=500.0, k_o=50.0, joint_damping=3.0), paced=False))
+    robot = imp.Franka(franka_address)
+    assert robot.dt == pytest.approx(1e-3)
+    # The robot compensates gravity: its model has none, so the law adds none.
+    law = imp.CartesianImpedance(robot.model, k_t=500.0, k_o=50.0, joint_damping=3.0)
+    q = np.zeros(7)
+    assert np.allclose(law.update(q, q, robot.model.forward_kinematics(q), dt=1e-3).gravity, 0.0)
+    real = the_script(imp.RealtimeLoop(robot=robot, controller=law))
+    for name, r in (("simulator", simulated), ("franka-sim", real)):
+        # 3 cm along x; franka-sim's joint friction holds a spring short of it (EXPERIMENTS.md).
+        assert r["moved"][0] > 0.015, (name, r)
+        assert abs(r["moved"][0]) < 0.035 and np.abs(r["moved"][1:]).max() < 0.01, (name, r)
+        assert r["stats"]["cause"] == "requested" and r["stats"]["stopped_still"], (name, r)
+        assert r["stats"]["peak_torque_rate_nm_s"] <= 1000.0 + 1e-6 or name == "simulator", (name, r)
+    with pytest.raises(imp.ParameterError):
+        robot.model  # the loop owns the connection now
+
+
+def test_ctrl_c_during_a_franka_run_ends_in_the_calm_stop(franka_address: str) -> None:
+    robot = imp.Franka(franka_address)
+    loop = imp.RealtimeLoop(robot=robot, controller=imp.CartesianImpedance(robot.model, k_t=400.0, k_o=40.0))
+    with pytest.raises(KeyboardInterrupt):
+        with loop:
+            target = loop.home.copy()
+            target[2, 3] += 0.05
+            loop.set_target(target)
+            begun = time.monotonic()
+            while loop.telemetry()["steps"] < 500:  # half a second of robot time
+                assert time.monotonic() - begun < WALL_TIMEOUT, "the loop stopped advancing"
+                time.sleep(0.01)
+            raise KeyboardInterrupt  # what Ctrl-C raises in the main thread
+    stats = loop.stop()
+    assert stats["cause"] == "requested", stats
+    assert stats["stop_steps"] > 0 and stats["stopped_still"], stats
+    assert loop.telemetry()["running"] is False
+
+
+def test_a_refused_connection_and_a_bad_option_are_typed_errors() -> None:
+    with pytest.raises(imp.RobotError) as e:
+        imp.Franka(f"127.0.0.1:{free_port()}")
+    assert e.value.fault == "connection", e.value
+    with pytest.raises(imp.ParameterError):
+        imp.Franka("127.0.0.1", realtime="sometimes")
+    with pytest.raises(imp.ParameterError):
+        imp.RealtimeLoop(sim=imp.Sim("franka_panda"), robot=None, controller=None)
