@@ -873,17 +873,20 @@ class Franka:
 
 @final
 class RealtimeLoop:
-    """A Cartesian impedance and a robot in a Rust thread, one law step per robot period, until
-    `stop()` or `max_steps` periods. The robot is simulated — paced at the scene's period
+    """A control law and a robot in a Rust thread, one law step per robot period, until
+    `stop()` or `max_steps` periods. `controller` is any single-arm law: `CartesianImpedance`
+    or `HoganImpedance` (steered with `set_target`, a pose, and `set_stiffness`), `JointPid` or
+    `NullspacePosture` (`set_joint_target`), `AdaptiveForceTracking` (`set_force_target`). The robot is simulated — paced at the scene's period
     (`paced=True`) or as fast as possible — or a real one (`robot`, a `Franka`, whose own
     1 kHz clock paces the loop; the loop takes its connection). Without `sim` or `robot`, the
-    scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller` a
-    `CartesianImpedance` for the Gen3 (default: the scenario's gains, K_t = 125 N/m,
+    scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller` a law for
+    the Gen3 (default: a `CartesianImpedance` with the scenario's gains, K_t = 125 N/m,
     K_o = 10 N·m/rad, D = 5). With `sim` (your own `Sim`; the loop takes its scene, so the
     `Sim` cannot be used afterwards) or `robot`, `controller` is required, for that robot (for
-    a Franka, built on `robot.model`). The law is copied. The target starts at `home` (`(4, 4)`,
-    the controlled frame's pose at the start, in the robot's base frame, like targets and
-    telemetry); `set_target` and `set_stiffness` take effect at the next period; `telemetry()`
+    a Franka, built on `robot.model`). The law is copied. The reference starts where the robot
+    is (`home`, `(4, 4)`, the controlled frame's pose at the start, in the robot's base frame,
+    like targets and telemetry; joint laws: the joint positions there, the posture law: its
+    posture; S4: a held set-point); the setters take effect at the next period; `telemetry()`
     reads the last one. Every command is held to the robot's limits (a Franka's: effort and
     1000 N·m/s). `stop()`, the end of `max_steps` or an error end in a calm stop: the torque
     blends into damping only (plus gravity for a simulated robot) and the loop finishes when
@@ -894,23 +897,28 @@ class RealtimeLoop:
     def __new__(
         cls,
         *,
-        controller: Optional[CartesianImpedance] = None,
+        controller: Optional[
+            Union[CartesianImpedance, HoganImpedance, JointPid, NullspacePosture, AdaptiveForceTracking]
+        ] = None,
         sim: Optional[Sim] = None,
         robot: Optional[Franka] = None,
         paced: bool = True,
         max_steps: Optional[int] = None,
     ) -> RealtimeLoop:
-        """A Cartesian impedance and a robot in a Rust thread, one law step per robot period, until
-        `stop()` or `max_steps` periods. The robot is simulated — paced at the scene's period
+        """A control law and a robot in a Rust thread, one law step per robot period, until
+        `stop()` or `max_steps` periods. `controller` is any single-arm law: `CartesianImpedance`
+        or `HoganImpedance` (steered with `set_target`, a pose, and `set_stiffness`), `JointPid` or
+        `NullspacePosture` (`set_joint_target`), `AdaptiveForceTracking` (`set_force_target`). The robot is simulated — paced at the scene's period
         (`paced=True`) or as fast as possible — or a real one (`robot`, a `Franka`, whose own
         1 kHz clock paces the loop; the loop takes its connection). Without `sim` or `robot`, the
-        scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller` a
-        `CartesianImpedance` for the Gen3 (default: the scenario's gains, K_t = 125 N/m,
+        scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller` a law for
+        the Gen3 (default: a `CartesianImpedance` with the scenario's gains, K_t = 125 N/m,
         K_o = 10 N·m/rad, D = 5). With `sim` (your own `Sim`; the loop takes its scene, so the
         `Sim` cannot be used afterwards) or `robot`, `controller` is required, for that robot (for
-        a Franka, built on `robot.model`). The law is copied. The target starts at `home` (`(4, 4)`,
-        the controlled frame's pose at the start, in the robot's base frame, like targets and
-        telemetry); `set_target` and `set_stiffness` take effect at the next period; `telemetry()`
+        a Franka, built on `robot.model`). The law is copied. The reference starts where the robot
+        is (`home`, `(4, 4)`, the controlled frame's pose at the start, in the robot's base frame,
+        like targets and telemetry; joint laws: the joint positions there, the posture law: its
+        posture; S4: a held set-point); the setters take effect at the next period; `telemetry()`
         reads the last one. Every command is held to the robot's limits (a Franka's: effort and
         1000 N·m/s). `stop()`, the end of `max_steps` or an error end in a calm stop: the torque
         blends into damping only (plus gravity for a simulated robot) and the loop finishes when
@@ -930,10 +938,22 @@ class RealtimeLoop:
     def dt(self) -> float:
         """The control period [s]."""
     def set_target(self, target: _ArrayLike) -> None:
-        """Track `target` (`(4, 4)` homogeneous transform, finite) from the next period on."""
+        """Track `target` (`(4, 4)` homogeneous transform, finite) from the next period on
+        (`CartesianImpedance`, `HoganImpedance`: at rest there, no desired force).
+        """
+    def set_joint_target(self, q_d: _ArrayLike, *, qd_d: Optional[_ArrayLike] = None) -> None:
+        """Track joint positions `q_d` `(nv,)` [rad] (and velocities `qd_d`, default zero) from the
+        next period on (`JointPid`, `NullspacePosture`).
+        """
+    def set_force_target(self, f_d: _ArrayLike) -> None:
+        """Track the contact force `f_d` `(3,)` [N] from the next period on
+        (`AdaptiveForceTracking`).
+        """
     def set_stiffness(self, *, k_t: _ArrayLike, k_o: _ArrayLike, k_c: Optional[_ArrayLike] = None) -> None:
-        """Change the stiffness: `k_t` [N/m], `k_o` [N·m/rad], optional `k_c` [N/rad], each `(3,)`
-        diagonal or `(3, 3)`; paid by the controller's energy tank if it has one.
+        """Change the stiffness: `k_t` [N/m], `k_o` [N·m/rad], each `(3,)` diagonal or `(3, 3)`,
+        and for `CartesianImpedance` an optional coupling `k_c` [N/rad]; paid by the
+        controller's energy tank if it has one. `HoganImpedance` takes diagonals only (`(3,)`
+        or a scalar each).
         """
     def telemetry(self) -> Dict[str, Any]:
         """The last published state: `t` [s], `steps`, `q`, `qd`, `tau` `(nv,)`,

@@ -6,7 +6,7 @@ Assertions are on robot (simulated) time."""
 from __future__ import annotations
 
 import time
-from typing import Any, Dict, Iterator
+from typing import Any, Callable, Dict, Iterator, Optional
 
 import numpy as np
 import pytest
@@ -29,25 +29,36 @@ def franka_address() -> Iterator[str]:
         yield address
 
 
-def follow(loop: imp.RealtimeLoop, offset: np.ndarray, seconds: float) -> Dict[str, Any]:
-    """A 20 Hz Python policy: the target slides `offset` [m] over 1 s of robot time, then stays;
-    returns the telemetry after `seconds` of robot time."""
+def run_for(loop: imp.RealtimeLoop, seconds: float, policy: Optional[Callable[[float], None]] = None) -> Dict[str, Any]:
+    """Call `policy(t)` at 20 Hz (t: robot time since the loop's first period) until `seconds`
+    of robot time have passed; the telemetry then."""
     start = loop.telemetry()
+    begun = time.monotonic()
     while start["steps"] == 0:
+        assert time.monotonic() - begun < WALL_TIMEOUT, "the loop never started"
         time.sleep(0.005)
         start = loop.telemetry()
-    begun = time.monotonic()
-    home = loop.home
     while True:
         tel = loop.telemetry()
         t = tel["t"] - start["t"]
         if t >= seconds:
             return tel
+        if policy is not None:
+            policy(t)
+        assert time.monotonic() - begun < WALL_TIMEOUT, "the loop stopped advancing"
+        time.sleep(0.05)
+
+
+def follow(loop: imp.RealtimeLoop, offset: np.ndarray, seconds: float) -> Dict[str, Any]:
+    """A 20 Hz Python policy: the target slides `offset` [m] over 1 s of robot time, then stays."""
+    home = loop.home
+
+    def policy(t: float) -> None:
         target = home.copy()
         target[:3, 3] += offset * min(1.0, t)
         loop.set_target(target)
-        assert time.monotonic() - begun < WALL_TIMEOUT, "the loop stopped advancing"
-        time.sleep(0.05)
+
+    return run_for(loop, seconds, policy)
 
 
 def the_script(loop: imp.RealtimeLoop) -> Dict[str, Any]:
@@ -111,3 +122,33 @@ def test_a_refused_connection_and_a_bad_option_are_typed_errors() -> None:
         imp.Franka("127.0.0.1", realtime="sometimes")
     with pytest.raises(imp.ParameterError):
         imp.RealtimeLoop(sim=imp.Sim("franka_panda"), robot=None, controller=None)
+
+
+def test_every_single_arm_law_runs_in_the_loop_on_the_simulator() -> None:
+    panda = imp.Model.builtin("franka_panda")
+    q0 = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
+    # S1 follows a pose.
+    law = imp.HoganImpedance(panda, mass=2.0, stiffness=[400, 400, 400, 40, 40, 40], damping_ratio=1.0)
+    with imp.RealtimeLoop(sim=imp.Sim("franka_panda", q0=q0), controller=law, paced=False) as loop:
+        target = loop.home.copy()
+        target[1, 3] += 0.02
+        loop.set_target(target)
+        loop.set_stiffness(k_t=500.0, k_o=50.0)
+        with pytest.raises(imp.ParameterError):
+            loop.set_joint_target(q0)
+        tel = run_for(loop, 2.0)
+        assert abs(tel["tip_position"][1] - target[1, 3]) < 0.005, tel
+    # A joint PID follows joint positions.
+    pid = imp.JointPid(panda, kp=[300] * 4 + [60] * 3, ki=[0.0] * 7, kd=[30] * 4 + [6] * 3)
+    with imp.RealtimeLoop(sim=imp.Sim("franka_panda", q0=q0), controller=pid, paced=False) as loop:
+        q_d = q0 + np.array([0.1, 0, 0, 0, 0, 0, 0])
+        loop.set_joint_target(q_d)
+        with pytest.raises(imp.ParameterError):
+            loop.set_target(loop.home)
+        with pytest.raises(imp.ShapeError):
+            loop.set_joint_target(q0[:3])
+        tel = run_for(loop, 2.0)
+        assert abs(tel["q"][0] - q_d[0]) < 0.01, tel["q"]
+    # S4 takes a force target; without contact it holds its set-point.
+    with pytest.raises(imp.ParameterError):
+        imp.RealtimeLoop(sim=imp.Sim("franka_panda", q0=q0), controller=object())

@@ -166,3 +166,29 @@ fn a_port_that_is_not_fci_is_a_typed_error() {
         Ok(_) => panic!("took an HTTP server for a Franka"),
     }
 }
+
+#[test]
+fn s1_and_the_joint_pid_run_on_the_franka_too() {
+    let _one = serial();
+    let Some(server) = FrankaSim::start(None) else {
+        return;
+    };
+    for (law, offset) in [
+        (MoveLaw::Joint, Vector3::zeros()),
+        (MoveLaw::Hogan, Vector3::new(0.0, 0.0, 0.03)),
+    ] {
+        let options = MoveOptions {
+            law,
+            offset,
+            duration: 3.0,
+            ..MoveOptions::default()
+        };
+        let r = run_move(connect(&server), &options)
+            .unwrap_or_else(|e| panic!("{law:?}: {e}\n{}", server.logs()));
+        // Friction holds S1 short of its goal too; it must cover most of the move.
+        assert!(r.final_position_error_m < 0.02, "{law:?}: {r:?}");
+        assert!(r.peak_torque_rate_nm_s <= 1000.0 + 1e-6, "{law:?}: {r:?}");
+        assert!(r.stopped_still, "{law:?}: {r:?}");
+        std::thread::sleep(Duration::from_millis(1500)); // the server takes the next client
+    }
+}

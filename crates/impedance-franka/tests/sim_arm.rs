@@ -43,3 +43,80 @@ fn a_joint_law_refuses_a_cartesian_move() {
     };
     assert!(run_move(arm(), &options).is_err());
 }
+
+/// The two laws `run_move` does not drive, through the loop directly: S4 holding its
+/// set-point (a held reference, no contact) and the null-space posture pulling joint 0 to its
+/// posture (on a free arm its projector leaves the task frame unconstrained only where the
+/// arm is redundant; here it must at least run, stay finite and stop calmly).
+#[test]
+fn s4_and_the_null_space_posture_run_in_the_loop() {
+    use impedance_core::control::{
+        AdaptiveForceParams, AdaptiveForceTracking, ForceReference, JointReference,
+        NullspacePosture,
+    };
+    use impedance_sim::realtime::{LoopOptions, RealtimeLoop, RealtimeRobot};
+    let options = LoopOptions {
+        max_steps: Some(2000),
+        ..LoopOptions::default()
+    };
+    let robot = arm();
+    let model = robot.model().clone();
+    let params = AdaptiveForceParams {
+        alpha: 0.1,
+        h0: 0.25,
+        omega_f: std::f64::consts::TAU,
+        stiffness: Vector3::repeat(500.0),
+        mass: Vector3::repeat(3.0),
+        damping_ratio: 0.7,
+        rotational_stiffness: Vector3::repeat(30.0),
+        rotational_damping: Vector3::repeat(3.0),
+        force_axes: [false, false, true],
+        min_force: 0.1,
+        joint_damping: 2.0,
+    };
+    let s4 = AdaptiveForceTracking::new(&model, model.ee_frame(), params).unwrap();
+    let start = tip_now(&mut arm(), &model);
+    let mut rt = RealtimeLoop::start(robot, s4, ForceReference::held(), options).unwrap();
+    let stats = rt.join().unwrap();
+    let (end, _) = rt.telemetry();
+    assert!(
+        stats.stopped_still && stats.steps >= 2000,
+        "S4: {}",
+        stats.steps
+    );
+    let moved = (Vector3::from(end.tip) - start).norm();
+    assert!(moved < 0.01, "S4 held its set-point: moved {moved}");
+
+    let robot = arm();
+    let model = robot.model().clone();
+    let nv = model.nv();
+    let posture =
+        NullspacePosture::new(&model, model.ee_frame(), &vec![20.0; nv], &vec![2.0; nv]).unwrap();
+    let mut reading = impedance_sim::realtime::Reading::new(nv);
+    arm().read_now(&mut reading).unwrap();
+    let q = reading.q[..nv].to_vec();
+    let mut rt = RealtimeLoop::start(
+        robot,
+        posture,
+        JointReference::position(&q).unwrap(),
+        options,
+    )
+    .unwrap();
+    let stats = rt.join().unwrap();
+    let (end, _) = rt.telemetry();
+    assert!(stats.stopped_still, "null space: {}", stats.steps);
+    assert!(end.q[..nv].iter().all(|x| x.is_finite()));
+}
+
+/// The end-effector position of a fresh arm.
+fn tip_now(robot: &mut SimArm, model: &impedance_core::Model) -> Vector3<f64> {
+    use impedance_sim::realtime::RealtimeRobot;
+    let nv = model.nv();
+    let mut reading = impedance_sim::realtime::Reading::new(nv);
+    robot.read_now(&mut reading).unwrap();
+    let mut data = impedance_core::Data::new(model);
+    impedance_core::frame_placement(model, &mut data, &reading.q[..nv], model.ee_frame())
+        .unwrap()
+        .translation
+        .vector
+}

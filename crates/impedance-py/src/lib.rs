@@ -12,6 +12,7 @@ mod franka;
 mod interrupt;
 mod model;
 mod realtime;
+mod realtime_laws;
 mod scenarios;
 mod sim;
 mod springs;

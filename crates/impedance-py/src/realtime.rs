@@ -1,34 +1,40 @@
-//! `RealtimeLoop`: S0's law and the simulator stepping in a Rust thread at 1 kHz while
-//! Python sets the target and the stiffness and reads telemetry; the loop never takes the
-//! GIL (see `impedance_sim::realtime`).
+//! `RealtimeLoop`: any single-arm law and a robot (our simulator or a Franka) stepping in a
+//! Rust thread while Python sets the reference and the stiffness and reads telemetry; the loop
+//! never takes the GIL (see `impedance_sim::realtime`; which law runs: `realtime_laws`).
 
-use crate::control::cartesian::{spring, PyCartesianImpedance};
-use crate::convert::{out_pose, out_vec, pose};
+use crate::control::cartesian::spring;
+use crate::convert::{out_pose, out_vec, pose, scalar_or_vec, vector};
 use crate::errors::{non_finite, parameter, IntoPy};
 use crate::franka::PyFranka;
+use crate::realtime_laws::{begin, each, hogan_at, law_of, Law, Running};
 use crate::sim::PySim;
-use impedance_core::control::{CartesianImpedance, CartesianImpedanceGains, PoseReference};
+use impedance_core::control::{
+    CartesianImpedance, CartesianImpedanceGains, ForceReference, JointReference, PoseReference,
+};
 use impedance_core::spring::SpatialSpring;
-use impedance_core::Data;
+use impedance_core::Vector6;
 use impedance_sim::realtime::{
-    Histogram, LoopOptions, LoopStats, Reading, RealtimeLoop, RealtimeRobot, SimArm, StopCause,
+    Histogram, LoopOptions, LoopStats, RealtimeRobot, SimArm, StopCause,
 };
 use impedance_sim::scenarios::kinova_wall::{wall_scene, Params, WallScene};
 use nalgebra::{Isometry3, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// A Cartesian impedance and a robot in a Rust thread, one law step per robot period, until
-/// `stop()` or `max_steps` periods. The robot is simulated — paced at the scene's period
+/// A control law and a robot in a Rust thread, one law step per robot period, until
+/// `stop()` or `max_steps` periods. `controller` is any single-arm law: `CartesianImpedance`
+/// or `HoganImpedance` (steered with `set_target`, a pose, and `set_stiffness`), `JointPid` or
+/// `NullspacePosture` (`set_joint_target`), `AdaptiveForceTracking` (`set_force_target`). The robot is simulated — paced at the scene's period
 /// (`paced=True`) or as fast as possible — or a real one (`robot`, a `Franka`, whose own
 /// 1 kHz clock paces the loop; the loop takes its connection). Without `sim` or `robot`, the
-/// scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller` a
-/// `CartesianImpedance` for the Gen3 (default: the scenario's gains, K_t = 125 N/m,
+/// scene is paper S0's kinova-wall (the Gen3 before a soft skin) and `controller` a law for
+/// the Gen3 (default: a `CartesianImpedance` with the scenario's gains, K_t = 125 N/m,
 /// K_o = 10 N·m/rad, D = 5). With `sim` (your own `Sim`; the loop takes its scene, so the
 /// `Sim` cannot be used afterwards) or `robot`, `controller` is required, for that robot (for
-/// a Franka, built on `robot.model`). The law is copied. The target starts at `home` (`(4, 4)`,
-/// the controlled frame's pose at the start, in the robot's base frame, like targets and
-/// telemetry); `set_target` and `set_stiffness` take effect at the next period; `telemetry()`
+/// a Franka, built on `robot.model`). The law is copied. The reference starts where the robot
+/// is (`home`, `(4, 4)`, the controlled frame's pose at the start, in the robot's base frame,
+/// like targets and telemetry; joint laws: the joint positions there, the posture law: its
+/// posture; S4: a held set-point); the setters take effect at the next period; `telemetry()`
 /// reads the last one. Every command is held to the robot's limits (a Franka's: effort and
 /// 1000 N·m/s). `stop()`, the end of `max_steps` or an error end in a calm stop: the torque
 /// blends into damping only (plus gravity for a simulated robot) and the loop finishes when
@@ -37,7 +43,7 @@ use pyo3::types::PyDict;
 /// loop's statistics.
 #[pyclass(name = "RealtimeLoop", module = "impedance_control._impedance")]
 pub struct PyRealtimeLoop {
-    inner: RealtimeLoop<CartesianImpedance>,
+    inner: Running,
     home: Isometry3<f64>,
     goal: Option<Isometry3<f64>>,
     dt: f64,
@@ -67,7 +73,7 @@ impl PyRealtimeLoop {
     #[pyo3(signature = (*, controller=None, sim=None, robot=None, paced=true, max_steps=None))]
     fn new(
         py: Python<'_>,
-        controller: Option<PyRef<'_, PyCartesianImpedance>>,
+        controller: Option<&Bound<'_, PyAny>>,
         sim: Option<PyRefMut<'_, PySim>>,
         robot: Option<PyRefMut<'_, PyFranka>>,
         paced: bool,
@@ -82,45 +88,53 @@ impl PyRealtimeLoop {
             max_steps,
             ..LoopOptions::default()
         };
-        match (sim, robot) {
-            (Some(_), Some(_)) => Err(parameter("give a RealtimeLoop `sim` or `robot`, not both")),
+        let law = controller.map(law_of).transpose()?;
+        let ((inner, home), goal, dt) = match (sim, robot) {
+            (Some(_), Some(_)) => {
+                return Err(parameter("give a RealtimeLoop `sim` or `robot`, not both"))
+            }
             (None, Some(mut robot)) => {
-                let c = controller.ok_or_else(|| {
+                let (law, nv) = law.ok_or_else(|| {
                     parameter(
                         "a RealtimeLoop on a robot needs its `controller` (built on `robot.model`)",
                     )
                 })?;
-                check_joints(
-                    c.model.nv(),
-                    robot.robot.as_ref().map_or(0, |r| r.model().nv()),
-                )?;
-                let law = c.law.clone();
+                check_joints(nv, robot.robot.as_ref().map_or(0, |r| r.model().nv()))?;
                 let franka = robot.take()?;
-                py.detach(|| begin(franka, law, None, options)).py()
+                let dt = franka.dt();
+                (py.detach(|| begin(franka, law, options)).py()?, None, dt)
             }
             (Some(mut sim), None) => {
-                let c = controller.ok_or_else(|| {
+                let (law, nv) = law.ok_or_else(|| {
                     parameter("a RealtimeLoop over your own Sim needs its `controller`")
                 })?;
-                let nv = sim.nv()?;
-                check_joints(c.model.nv(), nv)?;
+                check_joints(nv, sim.nv()?)?;
                 let arm = SimArm::new(sim.take_scene()?, paced).py()?;
-                begin(arm, c.law.clone(), None, options).py()
+                let dt = arm.scene().config.dt;
+                (begin(arm, law, options).py()?, None, dt)
             }
             (None, None) => {
                 let p = Params::default();
                 let w = wall_scene(&p).py()?;
-                let law = match controller {
-                    Some(c) => {
-                        check_joints(c.model.nv(), w.scene.robots[0].nv())?;
-                        c.law.clone()
+                let law = match law {
+                    Some((law, nv)) => {
+                        check_joints(nv, w.scene.robots[0].nv())?;
+                        law
                     }
-                    None => scenario_law(&w, &p)?,
+                    None => Law::Cartesian(scenario_law(&w, &p)?),
                 };
                 let arm = SimArm::new(w.scene, paced).py()?;
-                begin(arm, law, Some(w.goal), options).py()
+                let dt = arm.scene().config.dt;
+                (begin(arm, law, options).py()?, Some(w.goal), dt)
             }
-        }
+        };
+        Ok(PyRealtimeLoop {
+            inner,
+            home,
+            goal,
+            dt,
+            result: None,
+        })
     }
 
     /// The tip pose at home `(4, 4)` (the first target).
@@ -142,18 +156,66 @@ impl PyRealtimeLoop {
         self.dt
     }
 
-    /// Track `target` (`(4, 4)` homogeneous transform, finite) from the next period on.
+    /// Track `target` (`(4, 4)` homogeneous transform, finite) from the next period on
+    /// (`CartesianImpedance`, `HoganImpedance`: at rest there, no desired force).
     fn set_target(&self, target: &Bound<'_, PyAny>) -> PyResult<()> {
         let x = pose(target, "target")?;
         if !x.to_homogeneous().iter().all(|v| v.is_finite()) {
             return Err(non_finite("`target` must be finite"));
         }
-        self.inner.set_reference(PoseReference::from(x));
+        match &self.inner {
+            Running::Cartesian(l) => l.set_reference(PoseReference::from(x)),
+            Running::Hogan(l) => l.set_reference(hogan_at(x)),
+            _ => return Err(wrong_setter("set_target")),
+        }
         Ok(())
     }
 
-    /// Change the stiffness: `k_t` [N/m], `k_o` [N·m/rad], optional `k_c` [N/rad], each `(3,)`
-    /// diagonal or `(3, 3)`; paid by the controller's energy tank if it has one.
+    /// Track joint positions `q_d` `(nv,)` [rad] (and velocities `qd_d`, default zero) from the
+    /// next period on (`JointPid`, `NullspacePosture`).
+    #[pyo3(signature = (q_d, *, qd_d=None))]
+    fn set_joint_target(
+        &self,
+        q_d: &Bound<'_, PyAny>,
+        qd_d: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let nv = each!(&self.inner, l => l.model().nv());
+        let q = vector(q_d, "q_d", Some(nv))?;
+        let qd = match qd_d {
+            Some(v) => vector(v, "qd_d", Some(nv))?.as_slice().to_vec(),
+            None => vec![0.0; nv],
+        };
+        if !q.as_slice().iter().chain(&qd).all(|v| v.is_finite()) {
+            return Err(non_finite("`q_d` and `qd_d` must be finite"));
+        }
+        let r = JointReference::new(q.as_slice(), &qd).py()?;
+        match &self.inner {
+            Running::Pid(l) => l.set_reference(r),
+            Running::Posture(l) => l.set_reference(r),
+            _ => return Err(wrong_setter("set_joint_target")),
+        }
+        Ok(())
+    }
+
+    /// Track the contact force `f_d` `(3,)` [N] from the next period on
+    /// (`AdaptiveForceTracking`).
+    fn set_force_target(&self, f_d: &Bound<'_, PyAny>) -> PyResult<()> {
+        let f = vector(f_d, "f_d", Some(3))?;
+        let f = Vector3::from_column_slice(f.as_slice());
+        if !f.iter().all(|v| v.is_finite()) {
+            return Err(non_finite("`f_d` must be finite"));
+        }
+        match &self.inner {
+            Running::Force(l) => l.set_reference(ForceReference::track(f)),
+            _ => return Err(wrong_setter("set_force_target")),
+        }
+        Ok(())
+    }
+
+    /// Change the stiffness: `k_t` [N/m], `k_o` [N·m/rad], each `(3,)` diagonal or `(3, 3)`,
+    /// and for `CartesianImpedance` an optional coupling `k_c` [N/rad]; paid by the
+    /// controller's energy tank if it has one. `HoganImpedance` takes diagonals only (`(3,)`
+    /// or a scalar each).
     #[pyo3(signature = (*, k_t, k_o, k_c=None))]
     fn set_stiffness(
         &self,
@@ -161,7 +223,24 @@ impl PyRealtimeLoop {
         k_o: &Bound<'_, PyAny>,
         k_c: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
-        self.inner.set_stiffness(spring(k_t, k_o, k_c)?);
+        match &self.inner {
+            Running::Cartesian(l) => l.set_stiffness(spring(k_t, k_o, k_c)?),
+            Running::Hogan(l) => {
+                if k_c.is_some() {
+                    return Err(parameter("HoganImpedance has no coupling stiffness `k_c`"));
+                }
+                let (t, o) = (
+                    scalar_or_vec::<3>(k_t, "k_t")?,
+                    scalar_or_vec::<3>(k_o, "k_o")?,
+                );
+                let d = Vector6::new(t[0], t[1], t[2], o[0], o[1], o[2]);
+                if !d.iter().all(|k| k.is_finite() && *k >= 0.0) {
+                    return Err(parameter("stiffness must be finite and non-negative"));
+                }
+                l.set_stiffness(d);
+            }
+            _ => return Err(wrong_setter("set_stiffness")),
+        }
         Ok(())
     }
 
@@ -171,7 +250,7 @@ impl PyRealtimeLoop {
     /// `max_jitter_us`, `running`. Raises the loop's error (e.g. `DivergedError`) if one
     /// stopped it.
     fn telemetry<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let (t, error) = self.inner.telemetry();
+        let (t, error) = each!(&self.inner, l => l.telemetry());
         if error.is_some() {
             self.stop_inner(py)?;
         }
@@ -236,28 +315,12 @@ impl PyRealtimeLoop {
     }
 }
 
-/// Start `law` on `robot` from where it is now (the first target: its tip pose).
-fn begin<R: RealtimeRobot>(
-    mut robot: R,
-    law: CartesianImpedance,
-    goal: Option<Isometry3<f64>>,
-    options: LoopOptions,
-) -> impedance_sim::Result<PyRealtimeLoop> {
-    let model = robot.model().clone();
-    let nv = model.nv();
-    let mut now = Reading::new(nv);
-    robot.read_now(&mut now)?;
-    let home =
-        impedance_core::frame_placement(&model, &mut Data::new(&model), &now.q[..nv], law.frame())?;
-    let dt = robot.dt();
-    let inner = RealtimeLoop::start(robot, law, PoseReference::from(home), options)?;
-    Ok(PyRealtimeLoop {
-        inner,
-        home,
-        goal,
-        dt,
-        result: None,
-    })
+/// The error for a setter the running law does not take.
+fn wrong_setter(name: &str) -> PyErr {
+    parameter(format!(
+        "this controller is not steered with `{name}` (poses: set_target; joint laws: \
+         set_joint_target; AdaptiveForceTracking: set_force_target)"
+    ))
 }
 
 impl PyRealtimeLoop {
@@ -266,7 +329,7 @@ impl PyRealtimeLoop {
             return Ok(s.clone());
         }
         let inner = &mut self.inner;
-        let stats = py.detach(|| inner.stop()).py()?;
+        let stats = py.detach(|| each!(inner, l => l.stop())).py()?;
         self.result = Some(stats.clone());
         Ok(stats)
     }

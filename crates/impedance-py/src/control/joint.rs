@@ -244,10 +244,10 @@ impl PyAdmittanceFilter {
 /// of a task frame with the dynamically consistent projector `I − Jᵀ Λ J M⁻¹`.
 #[pyclass(name = "NullspacePosture", module = "impedance_control._impedance")]
 pub struct PyNullspacePosture {
-    model: Model,
+    pub(crate) model: Model,
     data: Data,
-    law: control::NullspacePosture,
-    posture: JointReference,
+    pub(crate) law: control::NullspacePosture,
+    pub(crate) posture: JointReference,
 }
 
 #[pymethods]
