@@ -6,8 +6,9 @@
 //! robot handle.
 //!
 //! What the Franka asks of us, and what [`Franka`] does about it:
-//! * **The model.** The robot's own URDF (`GetRobotModel`, FCI v10) or a URDF the caller
-//!   names, with a fixed frame `impedance_ee` added at the flange's `F_T_EE` (the
+//! * **The model.** The robot's own URDF (`GetRobotModel`, FCI v10; a Panda on FCI v5 serves
+//!   none, so our `urdf/franka_panda.urdf`) or a URDF the caller names, with a fixed frame
+//!   `impedance_ee` added at the flange's `F_T_EE` (the
 //!   flange-to-end-effector transform the robot reports, set in Desk or by `set_ee`). The laws
 //!   control that frame with **our** forward kinematics; the robot's `O_T_EE` is not used
 //!   (`EE_T_K`, the stiffness frame, only matters for the robot's own wrench estimate
@@ -128,13 +129,14 @@ fn urdf_origin(m: &[f64; 16]) -> Result<String> {
     ))
 }
 
-/// The robot's URDF with the frame [`EE_FRAME`] at `F_T_EE` of its flange (`link8`, or
-/// `<prefix>link8`), as a model without gravity (the robot compensates it).
+/// The robot's URDF with the frame [`EE_FRAME`] at `F_T_EE` of its flange (`link8`,
+/// `<prefix>link8`, or our Panda model's `flange`), as a model without gravity (the robot
+/// compensates it).
 ///
 /// # Errors
 /// A URDF without a flange link, or one the core cannot load.
 pub fn franka_model(urdf: &str, f_t_ee: &[f64; 16]) -> Result<Model> {
-    let flange = ["link8", "fr3_link8", "panda_link8"]
+    let flange = ["link8", "fr3_link8", "panda_link8", "flange"]
         .into_iter()
         .find(|l| urdf.contains(&format!("name=\"{l}\"")))
         .ok_or_else(|| SimError::Robot {
@@ -173,9 +175,13 @@ impl Franka {
             Realtime::Auto => RealtimeConfig::Enforce,
         };
         let robot = franka::Robot::new(address, realtime).map_err(fr)?;
-        let urdf = match &options.urdf {
-            Some(u) => u.clone(),
-            None => robot.robot_model().map_err(fr)?,
+        let urdf = match (&options.urdf, robot.fci_version()) {
+            (Some(u), _) => u.clone(),
+            (None, franka::FciVersion::V10) => robot.robot_model().map_err(fr)?,
+            // FCI v5 (a Panda) serves no URDF: our own Panda model.
+            (None, franka::FciVersion::V5) => {
+                impedance_sim::robots::urdf("franka_panda")?.to_string()
+            }
         };
         let state = robot.read_once().map_err(fr)?;
         let model = franka_model(&urdf, &state.F_T_EE)?;
@@ -299,6 +305,22 @@ impl RobotSession for FrankaSession<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn our_panda_model_takes_the_frame_for_fci_v5() {
+        let identity = [
+            1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+        ];
+        let urdf = impedance_sim::robots::urdf("franka_panda").unwrap();
+        let model = franka_model(urdf, &identity).unwrap();
+        assert_eq!(model.nv(), 7);
+        let flange = model.frame_id("flange").unwrap();
+        let q = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+        let mut data = impedance_core::Data::new(&model);
+        let a = impedance_core::frame_placement(&model, &mut data, &q, flange).unwrap();
+        let b = impedance_core::frame_placement(&model, &mut data, &q, model.ee_frame()).unwrap();
+        assert!((a.to_homogeneous() - b.to_homogeneous()).norm() < 1e-12);
+    }
 
     #[test]
     fn loopback_addresses() {
