@@ -15,6 +15,8 @@ from typing import Dict, List, Tuple
 
 import pytest
 
+from _franka_sim import franka_sim, required, server_program
+
 REPO = Path(__file__).resolve().parents[2]
 README = (REPO / "README.md").read_text(encoding="utf-8")
 
@@ -42,6 +44,11 @@ NOT_RUN: Dict[str, str] = {
 }
 
 
+# Lines that drive a robot: run against a franka-sim started here (its address replacing the
+# README's), or counted as not run, saying so, where franka-sim is not installed.
+ROBOT_ADDRESS = "127.0.0.1:11337"
+
+
 def cli_dir() -> Path:
     env = os.environ.get("IMPEDANCE_CLI")
     path = Path(env) if env else REPO / "target" / "release" / "impedance"
@@ -62,6 +69,7 @@ def test_every_shell_line_runs(tmp_path: Path) -> None:
     env.setdefault("CARGO_TARGET_DIR", str(REPO / "target"))
     made = [REPO / "k.mcap", REPO / "torque_callback", REPO / "sweep.csv"]
     ran: List[Tuple[str, str]] = []
+    skipped_robot: List[str] = []
     try:
         for line in shell_lines():
             if line in NOT_RUN:
@@ -72,6 +80,16 @@ def test_every_shell_line_runs(tmp_path: Path) -> None:
                 command = f"{line} --root {tmp_path / 'root'}"
             elif line.startswith("python "):
                 command = f"{sys.executable} {line[len('python '):]}"
+            if ROBOT_ADDRESS in line:
+                program = server_program()
+                if program is None:
+                    assert not required(), "franka-sim is required (IMPEDANCE_REQUIRE_FRANKA_SIM) but not installed"
+                    print(f"not run (franka-sim is not installed): {line}")
+                    skipped_robot.append(line)
+                    continue
+                with franka_sim(program) as address:
+                    ran.append((line, run(command.replace(ROBOT_ADDRESS, address), env)))
+                continue
             ran.append((line, run(command, env)))
         out = dict(ran)
         assert (REPO / "k.mcap").stat().st_size > 100_000
@@ -81,7 +99,11 @@ def test_every_shell_line_runs(tmp_path: Path) -> None:
         assert "max_contact_force_n" in out["python -m impedance_control run kinova-wall"]
         assert "p99" in out["./torque_callback"]
         assert "0.45667" in out["cargo run --release -p impedance-core --features urdf --example kinova_gen3"]
-        assert len(ran) + len(NOT_RUN) == len(shell_lines()), "a README line is neither run nor listed in NOT_RUN"
+        robot_lines = [line for line in out if ROBOT_ADDRESS in line]
+        for line in robot_lines:
+            assert '"final_position_error_m"' in out[line] and '"missed_periods"' in out[line], out[line]
+        assert robot_lines or skipped_robot, "the README's robot line went missing"
+        assert len(ran) + len(skipped_robot) + len(NOT_RUN) == len(shell_lines()), "a README line is neither run nor listed in NOT_RUN"
     finally:
         for p in made:
             p.unlink(missing_ok=True)
