@@ -152,3 +152,33 @@ def test_every_single_arm_law_runs_in_the_loop_on_the_simulator() -> None:
     # S4 takes a force target; without contact it holds its set-point.
     with pytest.raises(imp.ParameterError):
         imp.RealtimeLoop(sim=imp.Sim("franka_panda", q0=q0), controller=object())
+
+
+def test_python_m_impedance_control_drives_the_franka_and_verify_reads_its_log(franka_address: str, tmp_path) -> None:
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    sys.path.append(str(Path(__file__).resolve().parents[1]))
+    from verify import mcap_reader
+
+    log = tmp_path / "robot.mcap"
+    r = subprocess.run(
+        [sys.executable, "-m", "impedance_control", "robot", "franka", franka_address, "--move", "0.03,0,0",
+         "--duration", "2", "--json", "--out", str(log)],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert r.returncode == 0, r.stderr
+    metrics = json.loads(r.stdout)
+    assert metrics["final_position_error_m"] < 0.02 and metrics["stopped_still"], metrics
+    # The log opens with python/verify's own MCAP reader: the topics of a simulated run.
+    messages = mcap_reader.read_messages(log)
+    by_topic: Dict[str, int] = {}
+    for m in messages:
+        by_topic[m.topic] = by_topic.get(m.topic, 0) + 1
+    for topic in ("/joint_states", "/ee/pose", "/ee/target", "/wrench/ideal_contact"):
+        assert by_topic.get(topic) == metrics["periods"], (topic, by_topic)
+    poses = [m.data for m in messages if m.topic == "/ee/pose"]
+    x = [p["pose"]["position"]["x"] for p in poses]
+    assert x[-1] - x[0] > 0.01, (x[0], x[-1])
