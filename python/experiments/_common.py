@@ -7,7 +7,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-from typing import Any, Callable
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any, Callable, Dict, List, Sequence, Tuple
 
 import matplotlib
 
@@ -30,6 +31,19 @@ def run(name: str, tag: str, **params: Any) -> imp.Result:
     r = imp.run(name, out=Path(_TMP.name) / f"{name}-{tag}.mcap", **params)
     print(f" {time.perf_counter() - t0:.1f} s", flush=True, file=sys.stderr)
     return r
+
+
+def run_all(name: str, runs: Sequence[Tuple[str, Dict[str, Any]]], jobs: int = 2) -> List[imp.Result]:
+    """`run(name, tag, **params)` for each `(tag, params)`, `jobs` at a time (a run releases the
+    GIL), in the order given; each log is read in the worker too."""
+
+    def one(job: Tuple[str, Dict[str, Any]]) -> imp.Result:
+        r = run(name, job[0], **job[1])
+        r.log  # read here, in parallel, not later one by one
+        return r
+
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        return list(pool.map(one, runs))
 
 
 def save(fig: "plt.Figure", out: Path, name: str, tight: bool = True) -> Path:

@@ -9,7 +9,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.ticker import FixedLocator, NullLocator, ScalarFormatter
 
-from _common import main, run, save
+from _common import main, run_all, save
 
 CONFIGS = ["position", "external", "internal", "both"]
 
@@ -17,8 +17,7 @@ CONFIGS = ["position", "external", "internal", "both"]
 def make(out: Path) -> None:
     """Draw figures/s3_dual_arm.png."""
     fig, axes = plt.subplots(3, 1, figsize=(8, 8.5), sharex=True)
-    for c in CONFIGS:
-        r = run("dual-arm", c, configs=c)
+    for c, r in zip(CONFIGS, run_all("dual-arm", [(c, {"configs": c}) for c in CONFIGS])):
         contact = r.log["/wrench/contact"]
         ctl = r.log["/controller/cooperative_impedance"]
         obj = r.log["/object/pose"]

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 
-from _common import main, run, save
+from _common import main, run_all, save
 
 OMEGAS = [3.14, 6.28, 12.56]
 ROWS = [("linear", 0.1), ("hardening", 0.1), ("gap", 0.1), ("gap", 0.01)]
@@ -17,10 +17,12 @@ ROWS = [("linear", 0.1), ("hardening", 0.1), ("gap", 0.1), ("gap", 0.01)]
 def make(out: Path) -> None:
     """Draw figures/s4_compliant_base.png."""
     fig, axes = plt.subplots(len(ROWS), len(OMEGAS), figsize=(12, 10), sharex=True, sharey=True)
+    cells = [(base, alpha, w) for base, alpha in ROWS for w in OMEGAS]
+    results = run_all("compliant-base", [(f"{b}-{w}-{a}", {"bases": b, "omega_f": w, "alpha": a}) for b, a, w in cells])
     for i, (base, alpha) in enumerate(ROWS):
         for j, w in enumerate(OMEGAS):
             # The log records the first run: the adaptive law on this base at this ω_f and α.
-            r = run("compliant-base", f"{base}-{w}-{alpha}", bases=base, omega_f=w, alpha=alpha)
+            r = results[i * len(OMEGAS) + j]
             ctl = r.log["/controller/adaptive_force_tracking"]
             first = r.metrics["runs"][0]
             base_run = next(x for x in r.metrics["runs"] if x["controller"] == "baseline")

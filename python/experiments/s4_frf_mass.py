@@ -9,7 +9,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from _common import main, run, save
+from _common import main, run_all, save
 
 STIFFNESSES = [500, 2500, 5000]
 
@@ -17,8 +17,7 @@ STIFFNESSES = [500, 2500, 5000]
 def make(out: Path) -> None:
     """Draw figures/s4_frf_mass.png."""
     fig, (ax_m, ax_p) = plt.subplots(2, 1, figsize=(7, 6.5), sharex=True)
-    for k in STIFFNESSES:
-        r = run("frf-mass", f"k{k}", k_r=k)
+    for k, r in zip(STIFFNESSES, run_all("frf-mass", [(f"k{k}", {"k_r": k}) for k in STIFFNESSES])):
         row = r.metrics["runs"][0]
         ctl = r.log["/controller/cartesian_impedance"]
         u, y = ctl["setpoint_x"], ctl["x"]

@@ -129,9 +129,10 @@ def run_scenario(
     every run to the folder `out_dir` (with `manifest.json`); returns the metrics as JSON text.
     The GIL is released while it runs.
     """
-def read_log(path: _StrPath) -> Tuple[List[Tuple[str, float, str]], Optional[str]]:
-    """The messages of an MCAP log written by the simulator, `(topic, time [s], json)` each, and
-    `None` or, for a truncated file (a killed run), a note on what was recovered.
+def read_log(path: _StrPath) -> Tuple[List[Tuple[str, List[float], str]], Optional[str]]:
+    """The messages of an MCAP log written by the simulator, grouped by topic, and `None` or, for
+    a truncated file (a killed run), a note on what was recovered. One JSON array per topic
+    lets Python decode a topic in one call, and only the topics it looks up.
     """
 def cli(argv: Sequence[str]) -> int:
     """The `impedance` command line (the same code as the Rust binary): `argv` without the program

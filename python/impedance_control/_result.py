@@ -9,7 +9,7 @@ import tempfile
 import warnings
 import weakref
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Union
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
@@ -18,7 +18,7 @@ from .errors import DivergedError, RunHealthWarning, TruncatedLogWarning
 
 __all__ = ["Result", "run", "scenarios", "describe", "read_log"]
 
-Log = Dict[str, Dict[str, Any]]
+Log = Mapping[str, Dict[str, Any]]
 
 
 def _column(values: List[Any]) -> Any:
@@ -36,37 +36,54 @@ def _column(values: List[Any]) -> Any:
     return values
 
 
+class LazyLog(Mapping[str, Dict[str, Any]]):
+    """A log's topics, each decoded into its arrays on first access (a run's log holds tens
+    of topics; a figure or a check reads a few of them)."""
+
+    def __init__(self, raw: Dict[str, Tuple[List[float], str]]) -> None:
+        self._raw = raw
+        self._decoded: Dict[str, Dict[str, Any]] = {}
+
+    def __getitem__(self, topic: str) -> Dict[str, Any]:
+        table = self._decoded.get(topic)
+        if table is None:
+            times, text = self._raw[topic]
+            rows: List[Dict[str, Any]] = json.loads(text)
+            keys: Dict[str, None] = {}
+            for r in rows:
+                keys.update(dict.fromkeys(r))
+            table = {"log_time": np.array(times, dtype=np.float64)}
+            for k in keys:
+                table[k] = _column([r.get(k) for r in rows])
+            self._decoded[topic] = table
+        return table
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._raw)
+
+    def __len__(self) -> int:
+        return len(self._raw)
+
+    def __repr__(self) -> str:
+        return f"LazyLog({', '.join(self._raw)})"
+
+
 def read_log(path: Union[str, os.PathLike[str]]) -> Log:
     """Read an MCAP log written by the simulator into ``{topic: {field: array}}``.
 
     Each topic has ``"log_time"`` (seconds) and one entry per JSON field of its messages:
     numbers become ``(n,)`` float64 arrays, equal-length number lists ``(n, k)`` arrays, booleans
-    bool arrays; anything else (nested objects such as ``/tf``) stays a list.
+    bool arrays; anything else (nested objects such as ``/tf``) stays a list. The file is read
+    at once; a topic's arrays are built when it is first looked up.
 
     A truncated file (a run killed before it finalised its log: ``<name>.partial-<pid>-<n>``)
     gives every message of its complete chunks and a :class:`TruncatedLogWarning` saying how
     many were recovered.
     """
-    messages, note = _impedance.read_log(os.fspath(path))
+    topics, note = _impedance.read_log(os.fspath(path))
     if note is not None:
         warnings.warn(f"{os.fspath(path)}: {note}", TruncatedLogWarning, stacklevel=2)
-    grouped: Dict[str, List[Any]] = {}
-    times: Dict[str, List[float]] = {}
-    for topic, time, text in messages:
-        grouped.setdefault(topic, []).append(json.loads(text))
-        times.setdefault(topic, []).append(time)
-    out: Log = {}
-    for topic, rows in grouped.items():
-        keys: List[str] = []
-        for r in rows:
-            for k in r:
-                if k not in keys:
-                    keys.append(k)
-        table: Dict[str, Any] = {"log_time": np.array(times[topic], dtype=np.float64)}
-        for k in keys:
-            table[k] = _column([r.get(k) for r in rows])
-        out[topic] = table
-    return out
+    return LazyLog({topic: (times, text) for topic, times, text in topics})
 
 
 class Result:

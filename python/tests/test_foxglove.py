@@ -50,12 +50,13 @@ POSES = ("/ee/pose", "/ee/target", "/object/pose")
 def test_foxglove_channels_parse_as_foxglove_messages(tmp_path: Path, scenario: str, duration: float) -> None:
     out = tmp_path / "run.mcap"
     imp.run(scenario, out=out, duration=duration)
-    messages, note = _impedance.read_log(str(out))
+    topics, note = _impedance.read_log(str(out))
     assert note is None
     counts: Dict[str, int] = {}
-    for topic, _time, text in messages:
+    messages = [(topic, data) for topic, times, text in topics for data in json.loads(text)]
+    assert sum(len(times) for _, times, _ in topics) == len(messages)
+    for topic, data in messages:
         base = topic.split("/arm")[0] if topic.startswith(POSES) else topic
-        data = json.loads(text)
         if base in POSES:
             # Ours beside Foxglove's: the flat columns equal the nested pose.
             flat = {k: data.pop(k) for k in ("t", "position", "orientation")}

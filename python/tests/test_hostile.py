@@ -12,6 +12,8 @@ import pytest
 
 import impedance_control as imp
 
+from _child import spawn, wait_for_file
+
 JOINT = (
     '<link name="l{i}"><inertial><origin xyz="0 0 0.1" rpy="0 0 0"/><mass value="{m}"/>'
     '<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>'
@@ -149,13 +151,13 @@ def test_ctrl_c_interrupts_long_calls_promptly(call: str) -> None:
     import time
 
     code = CHILD_RUN.format(call=call.replace("imp.cli(", "imp._impedance.cli("))
-    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert p.stdout is not None
-    assert p.stdout.readline().strip() == "start"
-    time.sleep(1.5)
-    p.send_signal(signal.SIGINT)
-    # Each call would run for hours if Ctrl-C were ignored; the timeout only guards a hang.
-    out, err = p.communicate(timeout=60)
+    with spawn([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) as p:
+        assert p.stdout is not None
+        assert p.stdout.readline().strip() == "start"
+        time.sleep(1.5)
+        p.send_signal(signal.SIGINT)
+        # Each call would run for hours if Ctrl-C were ignored; the timeout only guards a hang.
+        out, err = p.communicate(timeout=60)
     assert p.returncode == 0, (out, err)
     assert "interrupted" in out, (out, err)
 
@@ -164,22 +166,16 @@ def test_a_killed_runs_log_is_recovered_by_read_log(tmp_path: Path) -> None:
     import os
     import signal
     import subprocess
-    import time
 
     cli = os.environ.get("IMPEDANCE_CLI")
     if not cli or not Path(cli).exists():
         pytest.skip("IMPEDANCE_CLI (the release binary) is not set")
     out = tmp_path / "killed.mcap"
-    p = subprocess.Popen([cli, "run", "kinova-wall", "--duration", "100000", "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 60
-    partial: list[Path] = []
-    while time.monotonic() < deadline:
-        partial = list(tmp_path.glob("killed.mcap.partial-*"))
-        if partial and partial[0].stat().st_size > 3 << 20:
-            break
-        time.sleep(0.2)
-    p.send_signal(signal.SIGKILL)
-    p.wait()
+    with spawn([cli, "run", "kinova-wall", "--duration", "100000", "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) as p:
+        wait_for_file("killed.mcap.partial-*", tmp_path, 8 << 20)
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+    partial = list(tmp_path.glob("killed.mcap.partial-*"))
     assert not out.exists(), "a killed run never leaves a torn file at the path"
     assert len(partial) == 1
     with pytest.warns(imp.TruncatedLogWarning, match="recovered"):
@@ -250,10 +246,10 @@ def test_sigint_during_frf_mass_is_an_interruption_not_a_configuration_error(tmp
 
     cli = _cli()
     out = tmp_path / "frf.mcap"
-    p = subprocess.Popen([cli, "run", "frf-mass", "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(1.5)
-    p.send_signal(signal.SIGINT)
-    stdout, stderr = p.communicate(timeout=30)
+    with spawn([cli, "run", "frf-mass", "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) as p:
+        wait_for_file("frf.mcap.partial-*", tmp_path, 1)
+        p.send_signal(signal.SIGINT)
+        stdout, stderr = p.communicate(timeout=30)
     assert p.returncode == 130, (stdout, stderr)
     assert "interrupted" in stderr and "configuration" not in stderr, stderr
     log = imp.read_log(out)
@@ -295,32 +291,32 @@ def test_cli_warns_on_a_saturated_run_and_strict_fails() -> None:
     assert p.returncode == 0 and "warning" not in p.stderr, p.stderr
 
 
-def test_python_m_impedance_exits_130_on_ctrl_c() -> None:
+def test_python_m_impedance_exits_130_on_ctrl_c(tmp_path: Path) -> None:
     import signal
     import subprocess
     import sys
-    import time
 
-    p = subprocess.Popen([sys.executable, "-m", "impedance_control", "run", "kinova-wall", "--duration", "100000"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(3.0)  # past the interpreter's start and imports, into the run
-    p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=30)
+    args = [sys.executable, "-m", "impedance_control", "run", "kinova-wall", "--duration", "100000", "--out", str(tmp_path / "k.mcap")]
+    with spawn(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) as p:
+        wait_for_file("k.mcap.partial-*", tmp_path, 1)  # past the interpreter's start and imports, into the run
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=30)
     assert p.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err, err
 
 
-def test_python_m_impedance_sweep_stops_on_ctrl_c() -> None:
+def test_python_m_impedance_sweep_stops_on_ctrl_c(tmp_path: Path) -> None:
     import signal
     import subprocess
     import sys
     import time
 
-    args = ["sweep", "compliant-base", "--grid", "alpha=0.0001:0.01:0.0001", "--jobs", "2"]
-    p = subprocess.Popen([sys.executable, "-m", "impedance_control", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(3.0)  # into the sweep's 100 runs
-    p.send_signal(signal.SIGINT)
-    t0 = time.monotonic()
-    _, err = p.communicate(timeout=60)
+    args = ["sweep", "compliant-base", "--grid", "alpha=0.0001:0.01:0.0001", "--jobs", "2", "--log-dir", str(tmp_path)]
+    with spawn([sys.executable, "-m", "impedance_control", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) as p:
+        wait_for_file("*", tmp_path, 1)  # into the sweep's 100 runs
+        p.send_signal(signal.SIGINT)
+        t0 = time.monotonic()
+        _, err = p.communicate(timeout=60)
     assert p.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err, err
     # Within the runs in flight, not after the whole grid.

@@ -28,16 +28,23 @@ def rust_cli() -> Optional[Path]:
     return None
 
 
+# The three front ends share one code path whatever the duration; 1.5 s of each scenario keeps
+# the check to seconds (python/verify runs every scenario for its full duration through the
+# CLI). frf-mass identifies its model from the whole chirp, so it runs in full.
+SHORT = {name: ["--duration", "1.5"] for name in imp.scenarios() if name != "frf-mass"}
+
+
 @pytest.mark.parametrize("name", imp.scenarios())
 def test_metrics_equal_the_clis(name: str) -> None:
-    ours = imp.run(name, log=False).metrics
-    py_cli = subprocess.run([sys.executable, "-m", "impedance_control", "run", name, "--json"], capture_output=True, text=True, check=True)
+    short = SHORT.get(name, [])
+    ours = imp.run(name, log=False, duration=float(short[1]) if short else None).metrics
+    py_cli = subprocess.run([sys.executable, "-m", "impedance_control", "run", name, "--json", *short], capture_output=True, text=True, check=True)
     assert json.loads(py_cli.stdout) == ours
     cli = rust_cli()
     if cli is None:
         pytest.skip("the Rust CLI is not built (cargo build --release -p impedance-cli); IMPEDANCE_CLI names it")
     assert cli.exists(), f"IMPEDANCE_CLI={cli} does not exist"
-    out = subprocess.run([str(cli), "run", name, "--json"], capture_output=True, text=True, check=True)
+    out = subprocess.run([str(cli), "run", name, "--json", *short], capture_output=True, text=True, check=True)
     assert json.loads(out.stdout) == ours
 
 

@@ -15,6 +15,8 @@ import pytest
 
 import impedance_control as imp
 
+from _child import spawn, wait_for_file
+
 GRID = {"k_t": "100:300:100", "joint_damping": [2, 5], "wall_stiffness": [500, -1]}
 
 
@@ -70,16 +72,13 @@ def test_a_malformed_grid_or_scenario_raises() -> None:
         imp.sweep("kinova-wall", {"k_t": []})
 
 
-def test_ctrl_c_stops_a_sweep_quickly() -> None:
-    code = "import impedance_control as imp\nimp.sweep('compliant-base', {'alpha': '0.0001:0.01:0.0001'}, jobs=2)\n"
-    p = subprocess.Popen([sys.executable, "-c", code], stderr=subprocess.PIPE, text=True)
-    time.sleep(3.0)
-    p.send_signal(signal.SIGINT)
-    t0 = time.monotonic()
-    try:
+def test_ctrl_c_stops_a_sweep_quickly(tmp_path: Path) -> None:
+    code = f"import impedance_control as imp\nimp.sweep('compliant-base', {{'alpha': '0.0001:0.01:0.0001'}}, jobs=2, log_dir={str(tmp_path)!r})\n"
+    with spawn([sys.executable, "-c", code], stderr=subprocess.PIPE, text=True) as p:
+        wait_for_file("*", tmp_path, 1)  # into the sweep's 100 runs
+        p.send_signal(signal.SIGINT)
+        t0 = time.monotonic()
         _, err = p.communicate(timeout=60)
-    finally:
-        p.kill()
     assert p.returncode != 0 and "KeyboardInterrupt" in err, err[-2000:]
     # Stopped within a run's current period, not after the whole grid (100 runs).
     assert time.monotonic() - t0 < 30

@@ -112,23 +112,39 @@ pub fn run_scenario(
     Ok(watch.finish(metrics.py())?.to_string())
 }
 
-/// Messages as `(topic, time [s], json)`, and the note on a truncated file.
-type LogRead = (Vec<(String, f64, String)>, Option<String>);
+/// Topics in the order they first appear, each `(topic, log times [s], its messages as one
+/// JSON array)`, and the note on a truncated file.
+type LogRead = (Vec<(String, Vec<f64>, String)>, Option<String>);
 
-/// The messages of an MCAP log written by the simulator, `(topic, time [s], json)` each, and
-/// `None` or, for a truncated file (a killed run), a note on what was recovered.
+/// The messages of an MCAP log written by the simulator, grouped by topic, and `None` or, for
+/// a truncated file (a killed run), a note on what was recovered. One JSON array per topic
+/// lets Python decode a topic in one call, and only the topics it looks up.
 #[pyfunction]
 pub fn read_log(py: Python<'_>, path: PathBuf) -> PyResult<LogRead> {
     let contents = py.detach(|| impedance_sim::log::read_log(&path)).py()?;
     let note = contents.recovery_note();
-    Ok((
-        contents
-            .messages
-            .into_iter()
-            .map(|m| (m.topic, m.time, m.data.to_string()))
-            .collect(),
-        note,
-    ))
+    Ok((py.detach(move || by_topic(contents.messages)), note))
+}
+
+fn by_topic(messages: Vec<impedance_sim::log::LoggedMessage>) -> Vec<(String, Vec<f64>, String)> {
+    let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+    let mut topics: Vec<(String, Vec<f64>, String)> = Vec::new();
+    for m in messages {
+        let k = *index.entry(m.topic).or_insert_with_key(|topic| {
+            topics.push((topic.clone(), Vec::new(), String::from("[")));
+            topics.len() - 1
+        });
+        let (_, times, text) = &mut topics[k];
+        if !times.is_empty() {
+            text.push(',');
+        }
+        times.push(m.time);
+        text.push_str(&m.data.to_string());
+    }
+    for (_, _, text) in &mut topics {
+        text.push(']');
+    }
+    topics
 }
 
 /// A sweep's axes: `(key, values)` each, values as `--set` text; or `(key, [spec])` with
