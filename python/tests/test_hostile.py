@@ -242,7 +242,6 @@ def test_cli_write_errors_are_reported_not_panics(tmp_path: Path) -> None:
 def test_sigint_during_frf_mass_is_an_interruption_not_a_configuration_error(tmp_path: Path) -> None:
     import signal
     import subprocess
-    import time
 
     cli = _cli()
     out = tmp_path / "frf.mcap"
@@ -309,18 +308,17 @@ def test_python_m_impedance_sweep_stops_on_ctrl_c(tmp_path: Path) -> None:
     import signal
     import subprocess
     import sys
-    import time
 
     args = ["sweep", "compliant-base", "--grid", "alpha=0.0001:0.01:0.0001", "--jobs", "2", "--log-dir", str(tmp_path)]
     with spawn([sys.executable, "-m", "impedance_control", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) as p:
         wait_for_file("*", tmp_path, 1)  # into the sweep's 100 runs
         p.send_signal(signal.SIGINT)
-        t0 = time.monotonic()
         _, err = p.communicate(timeout=60)
     assert p.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err, err
-    # Within the runs in flight, not after the whole grid.
-    assert time.monotonic() - t0 < 30
+    # Within the runs in flight: most of the grid's 100 runs never started (each writes
+    # run-<index>.mcap, or its partial file while it runs). The timeout only guards a hang.
+    assert len({f.name.split('.')[0] for f in tmp_path.glob('run-*')}) < 50
 
 
 def test_a_diverged_scenario_keeps_its_temporary_log() -> None:

@@ -95,12 +95,16 @@ def test_bad_input_and_a_diverging_law_raise_typed_errors() -> None:
     gen3 = impedance_control.Model.builtin("kinova_gen3")
     unlimited = impedance_control.SafetyLimits(gen3, effort=np.full(7, np.inf))
     wild = impedance_control.CartesianImpedance(gen3, k_t=1e8, k_o=1e5, limits=unlimited)
-    loop = impedance_control.RealtimeLoop(controller=wild, paced=False, max_steps=20_000)
+    # Unpaced, the loop would run through a short budget before a loaded machine lets this
+    # thread set the target (and the held home pose never diverges): a budget far beyond the
+    # wait, and the wait counted from the simulated time at which the target went in.
+    loop = impedance_control.RealtimeLoop(controller=wild, paced=False, max_steps=100_000_000)
     target = loop.home.copy()
     target[0, 3] += 0.05
     loop.set_target(target)
+    t_set = loop.telemetry()["t"]
     with pytest.raises(impedance_control.DivergedError):
-        wait_for_sim_time(loop, 10.0)
+        wait_for_sim_time(loop, t_set + 10.0)
         loop.stop()
     with pytest.raises(impedance_control.DivergedError):
         loop.stop()

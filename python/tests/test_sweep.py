@@ -7,7 +7,6 @@ import math
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -77,11 +76,11 @@ def test_ctrl_c_stops_a_sweep_quickly(tmp_path: Path) -> None:
     with spawn([sys.executable, "-c", code], stderr=subprocess.PIPE, text=True) as p:
         wait_for_file("*", tmp_path, 1)  # into the sweep's 100 runs
         p.send_signal(signal.SIGINT)
-        t0 = time.monotonic()
         _, err = p.communicate(timeout=60)
     assert p.returncode != 0 and "KeyboardInterrupt" in err, err[-2000:]
-    # Stopped within a run's current period, not after the whole grid (100 runs).
-    assert time.monotonic() - t0 < 30
+    # Stopped with the runs in flight: most of the grid's 100 runs never started (each writes
+    # run-<index>.mcap, or its partial file while it runs). The timeout only guards a hang.
+    assert len({f.name.split('.')[0] for f in tmp_path.glob('run-*')}) < 50
 
 
 def test_the_ray_backend_gives_the_threads_table_on_a_local_cluster() -> None:

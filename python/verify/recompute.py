@@ -293,6 +293,39 @@ def dual_arm(folder: Folder) -> Quantities:
 # ---------------------------------------------------------------------- compliant-base
 
 
+def _dtft_magnitude(ts: np.ndarray, x: np.ndarray, freqs: np.ndarray) -> np.ndarray:
+    """|Σ_k x_k e^{−j2πf t_k}| at each of ``freqs`` (a grid from 0 with step df).
+
+    Samples on a uniform grid t_k = n_k·dt (our logs) with 1/(df·dt) a whole number N ≥ the
+    span: the sum is bin f/df of the N-point DFT of x placed at the n_k, computed by one FFT
+    (the phases differ from the direct sum by 2πf·|t_k − n_k·dt| < 1e−9 rad). Otherwise the
+    direct sum, in blocks."""
+    df = freqs[1] - freqs[0] if freqs.size > 1 else 0.0
+    if ts.size > 1 and df > 0.0:
+        step = float(np.median(np.diff(ts)))
+        n = np.rint(ts / step) if step > 0.0 else ts
+        # The period as a least-squares fit of t_k = n_k·dt (no drift from one rounded step).
+        dt = float(np.dot(n, ts) / np.dot(n, n)) if step > 0.0 and np.any(n) else 0.0
+        size = round(1.0 / (df * dt)) if dt > 0.0 else 0
+        if (
+            dt > 0.0
+            and np.max(np.abs(ts - n * dt)) < 1e-9 / (2.0 * np.pi * max(freqs[-1], 1.0))
+            and abs(size * df * dt - 1.0) < 1e-9
+            and n[0] >= 0
+            and n[-1] < size
+            and freqs.size <= size // 2 + 1
+            and np.allclose(freqs, np.arange(freqs.size) * df, rtol=0.0, atol=1e-12)
+        ):
+            placed = np.zeros(size)
+            np.add.at(placed, n.astype(np.int64), x)
+            return np.abs(np.fft.rfft(placed)[: freqs.size])
+    out = np.empty_like(freqs)
+    for i in range(0, freqs.size, 256):
+        f = freqs[i : i + 256, None]
+        out[i : i + 256] = np.abs(np.exp(-2j * np.pi * f * ts[None, :]) @ x)
+    return out
+
+
 def step_bandwidth_hz(t: np.ndarray, y: np.ndarray, t0: float, target: float, f_max: float = 20.0) -> float:
     """−3 dB frequency of the system whose step response (step ``target`` at ``t0``) is y:
     |H(f)| = |Σ Δy_k e^{−j2πf(t_k − t0)}| / |target| from the response's increments, first
@@ -303,10 +336,7 @@ def step_bandwidth_hz(t: np.ndarray, y: np.ndarray, t0: float, target: float, f_
     ys, ts = y[sel], t[sel] - t0
     dy = np.diff(np.concatenate([[prev], ys]))
     freqs = np.arange(0.0, f_max + 1e-12, 0.005)
-    gains = np.empty_like(freqs)
-    for i in range(0, freqs.size, 256):
-        f = freqs[i : i + 256, None]
-        gains[i : i + 256] = np.abs(np.exp(-2j * np.pi * f * ts[None, :]) @ dy) / abs(target)
+    gains = _dtft_magnitude(ts, dy, freqs) / abs(target)
     limit = gains[0] / np.sqrt(2.0)
     below = np.nonzero(gains[1:] < limit)[0]
     if below.size == 0:
