@@ -38,7 +38,7 @@ def shell_lines() -> List[str]:
 NOT_RUN: Dict[str, str] = {
     "./scripts/test": "this test runs inside it",
     "./scripts/test --quick": "the inner-loop subset of the command this test runs inside",
-    "impedance run kinova-wall --live": "waits for a Foxglove client: crates/impedance-sim/tests/live.rs runs it with one",
+    "impedance run kinova-wall --live": "waits for a Foxglove client: crates/impedance-cli/tests/suite/live.rs runs it with one",
     "pip install .": "the test command installed the package under test this way just before pytest",
     'pip install ".[figures]"': "the test command installs matplotlib itself (reinstalling here would replace the package under test)",
     "python python/experiments/all.py": "the test command runs it right after pytest (into target/figures-ci, not over figures/)",

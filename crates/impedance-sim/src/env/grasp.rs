@@ -121,7 +121,7 @@ impl Grasp {
     /// impulse only; the force over the step is `impulses × iterations / dt`, expressed in the
     /// joint's frame 1 (the anchor on the end-effector body). Rapier's impulse is the one the
     /// joint applies to body 1 (the end effector); the object receives its opposite (sign
-    /// checked against the object's weight in `tests/grasp.rs`).
+    /// checked against the object's weight in `tests/suite/grasp.rs`).
     fn read(&mut self, world: &PhysicsWorld, dt: f64, iterations: usize) {
         for (k, (_, h, ee_body, x_body_ee)) in self.joints.iter().enumerate() {
             let Some(j) = world.impulse_joints.get(*h) else {

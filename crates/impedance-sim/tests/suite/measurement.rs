@@ -3,7 +3,7 @@
 //! last link and against the joint's actuator torque; actuator saturation in the plant; which
 //! colliders touch a surface; the instant `/ee/target` samples.
 
-mod common;
+use crate::common;
 
 use impedance_core::{gravity, Data};
 use impedance_sim::log::read_log;

@@ -2,7 +2,7 @@
 //! the internal impedance's steady state (eq. 25), CLIK convergence, and the four
 //! configurations' pass-through when a filter is off.
 
-mod common;
+use crate::common;
 
 use common::{random_chain, random_model, random_q, random_unit};
 use impedance_core::control::grasp::{

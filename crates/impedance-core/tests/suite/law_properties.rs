@@ -3,7 +3,7 @@
 //! and far, occasional NaN/∞), every step either returns a typed error or torques that are
 //! finite and within their effort limits.
 
-mod common;
+use crate::common;
 
 use common::random_model;
 use impedance_core::control::{

@@ -1,5 +1,5 @@
 //! The committed C header is what cbindgen generates from this crate now.
-//! `IMPEDANCE_BLESS=1 cargo test -p impedance-ffi --test header` rewrites it.
+//! `IMPEDANCE_BLESS=1 cargo test -p impedance-ffi --test suite header` rewrites it.
 
 use std::path::Path;
 
@@ -29,7 +29,7 @@ fn the_committed_header_is_generated_from_the_crate() {
             .unwrap_or_else(|| committed.lines().count().min(fresh.lines().count()));
         panic!(
             "include/impedance.h is out of date (first difference at line {}); regenerate it with \
-             IMPEDANCE_BLESS=1 cargo test -p impedance-ffi --test header",
+             IMPEDANCE_BLESS=1 cargo test -p impedance-ffi --test suite header",
             line + 1
         );
     }

@@ -5,7 +5,7 @@ use impedance_sim::log::read_messages;
 use impedance_sim::scenarios::{self, ScenarioOptions};
 use impedance_sim::SimError;
 
-mod common;
+use crate::common;
 
 use common::Tmp;
 

@@ -2,7 +2,7 @@
 //! its change without a torque jump (ramp, tank), the null-space posture joined to the law,
 //! and S1's stiffness through its tank.
 
-mod common;
+use crate::common;
 
 use common::{random_model, random_q};
 use impedance_core::control::{

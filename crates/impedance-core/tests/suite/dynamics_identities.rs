@@ -4,7 +4,7 @@
 //! J q̇ and J̇ q̇ against finite differences of FK; Ṁ − 2C skew-symmetric; gravity = RNEA(q,0,0);
 //! forward dynamics inverts RNEA; Λ = (J M⁻¹ Jᵀ)⁻¹.
 
-mod common;
+use crate::common;
 
 use common::*;
 use impedance_core::random::SplitMix64;

@@ -3,8 +3,6 @@
 //! compliant base deflects F/K_b and the air-gap base stiffens at the gap; a box rests level on
 //! its four corners (objects are pushed at their vertices).
 
-mod common;
-
 use impedance_sim::env::{BaseLaw, BaseSpring, PenaltySurface, RigidSurface, SprungPlate};
 use impedance_sim::{Mount, RobotOptions, Scene, SceneConfig};
 use nalgebra::{Isometry3, Vector3};

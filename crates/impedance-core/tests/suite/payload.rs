@@ -6,7 +6,7 @@ use impedance_core::model::{Payload, PayloadGravity};
 use impedance_core::{crba, gravity, rnea, Data, Error, FrameId, Model};
 use nalgebra::{Matrix3, Vector3};
 
-const URDF: &str = include_str!("../urdf/kinova_gen3.urdf");
+const URDF: &str = include_str!("../../urdf/kinova_gen3.urdf");
 
 /// Which error a bad payload must give.
 type Expected = fn(&Error) -> bool;

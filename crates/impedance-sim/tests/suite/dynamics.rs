@@ -1,7 +1,7 @@
 //! Rapier and the core agree: link poses (≤ 1e-9), accelerations under random torques
 //! (≤ 1e-6), and gravity compensation holds every arm still (< 1e-6 rad over 5 s).
 
-mod common;
+use crate::common;
 
 use common::{urdf, ROBOTS};
 use impedance_core::random::SplitMix64;

@@ -3,7 +3,7 @@
 //! NaN torque never leaves the library, the energy tank never drops below its floor, and
 //! Cartesian errors are clipped.
 
-mod common;
+use crate::common;
 
 use common::random_model;
 use impedance_core::control::{

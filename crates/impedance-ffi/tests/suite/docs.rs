@@ -3,7 +3,7 @@
 //! simulator), the plain-flags build line, and the CMake project (with `cmake`, which
 //! `scripts/test` installs; set `IMPEDANCE_REQUIRE_CMAKE=1` to fail without it).
 
-mod common;
+use crate::common;
 
 use common::{compile, root, run_in, scratch, static_lib};
 use std::path::{Path, PathBuf};

@@ -4,7 +4,7 @@
 //!   scenario's bit for bit;
 //! * bad inputs through the ABI: status codes and messages, never an abort.
 
-mod common;
+use crate::common;
 
 use common::{compile, root, run, scratch};
 use impedance_sim::scenarios::{self, ScenarioOptions};

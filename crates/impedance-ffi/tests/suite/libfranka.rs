@@ -9,7 +9,7 @@
 //! Skips, saying so, without `../shared` (a user's clone has their own libfranka) or without
 //! franka-sim (unless `IMPEDANCE_REQUIRE_FRANKA_SIM=1`).
 
-mod common;
+use crate::common;
 
 use common::{compile, root, run_in, scratch};
 use impedance_franka::sim_server::FrankaSim;

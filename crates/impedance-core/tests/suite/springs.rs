@@ -5,7 +5,7 @@
 // 3.14 below is a rotation just short of π on purpose, not an approximation of π.
 #![allow(clippy::approx_constant)]
 
-mod common;
+use crate::common;
 
 use common::random_unit;
 use impedance_core::random::SplitMix64;

@@ -1,7 +1,7 @@
 //! Two UR5 arms holding the S3 box still: the vertical wrist forces sum to the object's
 //! weight (± 1 %).
 
-mod common;
+use crate::common;
 
 use common::urdf;
 use impedance_core::control::grasp::grasp_inverse;

@@ -2,7 +2,7 @@
 //! does negative work; gravity compensation is RNEA(q, 0, 0); S1's inverse dynamics realises
 //! ẍ_r exactly; the null-space torque causes no task acceleration; IK round trips.
 
-mod common;
+use crate::common;
 
 use common::{random_chain, random_model, random_q};
 use impedance_core::control::{

@@ -1,0 +1,5 @@
+//! impedance-cli's integration tests, one binary for the modules below (one link instead of one
+//! per file).
+
+mod live;
+mod sweep_command;

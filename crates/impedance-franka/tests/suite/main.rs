@@ -1,0 +1,5 @@
+//! impedance-franka's integration tests (franka-sim and `SimArm`), one binary for the modules
+//! below (one link instead of one per file).
+
+mod franka_sim;
+mod sim_arm;

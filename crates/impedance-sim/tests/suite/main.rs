@@ -1,0 +1,16 @@
+//! impedance-sim's integration tests, one binary for all the modules below (one link instead of
+//! one per file). `law_adapter` installs a counting global allocator, so it stays a binary of
+//! its own.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod contact;
+mod dynamics;
+mod foxglove_view;
+mod grasp;
+mod measurement;
+mod robustness;
+mod runner;
+mod runs;
+mod sweep;
