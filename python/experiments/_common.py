@@ -21,10 +21,18 @@ REPO = Path(__file__).resolve().parents[2]
 DEFAULT_OUT = REPO / "figures"
 _TMP = tempfile.TemporaryDirectory(prefix="impedance-figures-")
 
+# Durations [s] that replace a scenario's default in `all.py --check`, the test command's check
+# that every script still draws: compliant-base's 75 runs (the figure's 12 and the map's 63, 6 s
+# each) are most of the figures' time; 1.5 s keeps the reference step at 0.5 s and one second of
+# the response. The committed figures come from full-length runs (`all.py` without --check).
+CHECK_DURATIONS: Dict[str, float] = {}
+
 
 def run(name: str, tag: str, **params: Any) -> imp.Result:
     """Run scenario `name` with `params`, keeping its MCAP log in a temporary folder; says what
     it runs and how long it took (some take a minute)."""
+    if name in CHECK_DURATIONS:
+        params.setdefault("duration", CHECK_DURATIONS[name])
     shown = ", ".join(f"{k}={v}" for k, v in params.items())
     print(f"    {name} ({shown or 'defaults'}) …", end="", flush=True, file=sys.stderr)
     t0 = time.perf_counter()

@@ -18,13 +18,23 @@ import s3_dual_arm  # noqa: E402
 import s4_compliant_base  # noqa: E402
 import s4_frf_mass  # noqa: E402
 import sweep_maps  # noqa: E402
+import _common  # noqa: E402
 from _common import DEFAULT_OUT  # noqa: E402
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="folder for the PNG files (default: figures/)")
-    out = parser.parse_args().out
+    parser.add_argument(
+        "--check",
+        action="store_true",
+        help="the test command's check that every script draws: compliant-base's runs last 1.5 s instead of 6 s "
+        "(the committed figures come from full-length runs)",
+    )
+    args = parser.parse_args()
+    out = args.out
+    if args.check:
+        _common.CHECK_DURATIONS["compliant-base"] = 1.5
     modules = (s0_kinova_wall, s1_ur5_tracking, s2_beyhan_wall, s3_dual_arm, s4_compliant_base, s4_frf_mass, sweep_maps)
     started = time.perf_counter()
     for k, mod in enumerate(modules, 1):
