@@ -39,7 +39,7 @@ NOT_RUN: Dict[str, str] = {
     "./scripts/test": "this test runs inside it",
     "./scripts/test --quick": "the inner-loop subset of the command this test runs inside",
     "impedance run kinova-wall --live": "waits for a Foxglove client: crates/impedance-cli/tests/suite/live.rs runs it with one",
-    "pip install .": "the test command installed the package under test this way just before pytest",
+    "pip install .": "the test command installed the package under test (the wheel it built) just before pytest",
     'pip install ".[figures]"': "the test command installs matplotlib itself (reinstalling here would replace the package under test)",
     "python python/experiments/all.py": "the test command runs it right after pytest (into target/figures-ci, not over figures/)",
 }
@@ -59,7 +59,12 @@ def cli_dir() -> Path:
 
 
 def run(command: str, env: Dict[str, str], cwd: Path = REPO, timeout: float = 900) -> str:
+    import time as _t  # TEMPORARY-DIAG
+
+    _t0 = _t.time()  # TEMPORARY-DIAG
     r = subprocess.run(command, shell=True, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+    with open("/tmp/readme-times.txt", "a") as _f:  # TEMPORARY-DIAG
+        _f.write(f"{_t.time() - _t0:8.1f} s  {command}\n")  # TEMPORARY-DIAG
     assert r.returncode == 0, f"`{command}` exited {r.returncode}:\n{r.stdout[-2000:]}\n{r.stderr[-3000:]}"
     return r.stdout
 
