@@ -59,12 +59,7 @@ def cli_dir() -> Path:
 
 
 def run(command: str, env: Dict[str, str], cwd: Path = REPO, timeout: float = 900) -> str:
-    import time as _t  # TEMPORARY-DIAG
-
-    _t0 = _t.time()  # TEMPORARY-DIAG
     r = subprocess.run(command, shell=True, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
-    with open("/tmp/readme-times.txt", "a") as _f:  # TEMPORARY-DIAG
-        _f.write(f"{_t.time() - _t0:8.1f} s  {command}\n")  # TEMPORARY-DIAG
     assert r.returncode == 0, f"`{command}` exited {r.returncode}:\n{r.stdout[-2000:]}\n{r.stderr[-3000:]}"
     return r.stdout
 

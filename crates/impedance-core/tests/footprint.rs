@@ -26,10 +26,11 @@ fn model_and_data_take_the_documented_bytes() {
     let before = common::allocated_bytes();
     let copy = model.clone();
     let model_boxed = common::allocated_bytes() - before;
-    let before = common::allocated_bytes();
-    let data = Data::new(&copy);
-    let data_boxed = common::allocated_bytes() - before;
-    drop(data);
+    let data_boxed = {
+        let before = common::allocated_bytes();
+        let _data = Data::new(&copy);
+        common::allocated_bytes() - before
+    };
     let alloc = cfg!(feature = "alloc");
     let got = (
         MAX_NV,
