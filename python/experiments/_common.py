@@ -28,11 +28,18 @@ _TMP = tempfile.TemporaryDirectory(prefix="impedance-figures-")
 CHECK_DURATIONS: Dict[str, float] = {}
 
 
+def check_duration(name: str, params: Dict[str, Any]) -> Dict[str, Any]:
+    """`params` with scenario `name`'s duration of `all.py --check` where it has one and
+    `params` names none."""
+    if name in CHECK_DURATIONS:
+        params.setdefault("duration", CHECK_DURATIONS[name])
+    return params
+
+
 def run(name: str, tag: str, **params: Any) -> imp.Result:
     """Run scenario `name` with `params`, keeping its MCAP log in a temporary folder; says what
     it runs and how long it took (some take a minute)."""
-    if name in CHECK_DURATIONS:
-        params.setdefault("duration", CHECK_DURATIONS[name])
+    check_duration(name, params)
     shown = ", ".join(f"{k}={v}" for k, v in params.items())
     print(f"    {name} ({shown or 'defaults'}) …", end="", flush=True, file=sys.stderr)
     t0 = time.perf_counter()

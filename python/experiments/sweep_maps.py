@@ -20,7 +20,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import LogNorm
 
-from _common import CHECK_DURATIONS, main, save
+from _common import check_duration, main, save
 
 import impedance_control as imp
 
@@ -36,9 +36,7 @@ def _sweep(scenario: str, grid: Dict[str, Any], **kw: Any) -> imp.SweepTable:
     n = int(np.prod([len(v) for v in grid.values()]))
     print(f"    sweep {scenario}: {n} runs …", end="", flush=True, file=sys.stderr)
     t0 = time.perf_counter()
-    if scenario in CHECK_DURATIONS:
-        kw.setdefault("duration", CHECK_DURATIONS[scenario])
-    t = imp.sweep(scenario, grid, **kw)
+    t = imp.sweep(scenario, grid, **check_duration(scenario, kw))
     print(f" {time.perf_counter() - t0:.1f} s", flush=True, file=sys.stderr)
     return t
 
