@@ -123,11 +123,12 @@ def run_scenario(
     variant: Optional[str] = None,
     duration: Optional[float] = None,
     seed: Optional[int] = None,
+    topics: Optional[Sequence[str]] = None,
 ) -> str:
     """Run scenario `name` with parameter overrides `params` (values as the CLI's `--set` takes
     them), from its named parameter set `variant` if given; logs the primary run to `out` or
-    every run to the folder `out_dir` (with `manifest.json`); returns the metrics as JSON text.
-    The GIL is released while it runs.
+    every run to the folder `out_dir` (with `manifest.json`), only the topics `topics` and those
+    below them if given; returns the metrics as JSON text. The GIL is released while it runs.
     """
 def read_log(path: _StrPath) -> Tuple[List[Tuple[str, List[float], str]], Optional[str]]:
     """The messages of an MCAP log written by the simulator, grouped by topic, and `None` or, for

@@ -9,7 +9,7 @@ import tempfile
 import warnings
 import weakref
 from pathlib import Path
-from typing import Any, Dict, Iterator, List, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -158,6 +158,7 @@ def run(
     duration: Optional[float] = None,
     seed: Optional[int] = None,
     log: bool = True,
+    topics: Optional[Sequence[str]] = None,
     **params: Any,
 ) -> Result:
     """Run one of the papers' scenarios (``impedance_control.scenarios()``) with parameter overrides.
@@ -167,8 +168,13 @@ def run(
     (``describe(name)["variants"]``). ``out`` keeps the primary run's MCAP log there;
     ``out_dir`` keeps every run's log and ``manifest.json`` in that folder
     (:attr:`Result.manifest`, :meth:`Result.run_log`); otherwise, with ``log=True``, the
-    primary run's log goes to a temporary file that lives as long as the result.
+    primary run's log goes to a temporary file that lives as long as the result. ``topics``
+    logs only those topics and the ones below each (``["/ee/pose", "/wrench/contact"]``;
+    ``/ee/pose`` includes ``/ee/pose/arm1``; ``docs/logs.md``): the run is the same, its logs
+    smaller. A name that is no topic of the log raises :class:`ParameterError`.
     """
+    if isinstance(topics, str):
+        raise TypeError("topics= is a list of topic names, e.g. ['/ee/pose'], not one string")
     if out is not None and out_dir is not None:
         raise ValueError("give one of out= (the primary run's log) and out_dir= (every run's), not both")
     tmpdir: Optional[str] = None
@@ -193,6 +199,7 @@ def run(
             variant=variant,
             duration=duration,
             seed=seed,
+            topics=None if topics is None else list(topics),
         )
     except DivergedError as e:
         # The diverged run's log is finalised and kept (also a temporary one): it shows why.

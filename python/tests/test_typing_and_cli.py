@@ -80,6 +80,11 @@ def test_cli_errors_exit_nonzero() -> None:
     assert r.returncode == 2
     r = cli("run", "kinova-wall", "--set", "k_t=-1")
     assert r.returncode == 2 and "k_t" in r.stderr
+    # A misspelt topic would log nothing of it: refused, with the topics there are.
+    r = cli("run", "kinova-wall", "--topics", "/ee/pose,/wrench/contacts")
+    assert r.returncode == 2 and "/wrench/contacts" in r.stderr and "/joint_states" in r.stderr
+    r = cli("run", "kinova-wall", "--topics", "/ee/pose,")
+    assert r.returncode == 2 and "empty topic" in r.stderr
     # A run that fails (here: a non-converging start IK is not needed; an unstable gain) exits 1.
     r = cli("run", "kinova-wall", "--duration", "0.5", "--set", "joint_damping=1e6")
     assert r.returncode == 1 and "error" in r.stderr
@@ -101,6 +106,7 @@ SAME = [
     ["run", "kinova-wall", "--set", "k_t=abc"],
     ["run", "kinova-wall", "--set", "controller=bogus"],
     ["run", "kinova-wall", "--bogus"],
+    ["run", "kinova-wall", "--topics", "/tf/"],
     ["run", "kinova-wall", "--duration", "0"],
     ["run"],
     ["frobnicate"],

@@ -13,7 +13,7 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 sys.path.append(str(REPO / "python"))
 
-from verify import mcap_reader, summary  # noqa: E402
+from verify import mcap_reader, recompute, summary  # noqa: E402
 
 
 def cli() -> str:
@@ -86,6 +86,19 @@ def test_the_reader_refuses_a_torn_file_and_reads_a_whole_one(tmp_path: Path) ->
         mcap_reader.read_messages(torn)
 
 
+def test_the_recomputation_refuses_a_topic_its_logs_left_out(tmp_path: Path) -> None:
+    # An empty list would read as a run without contact; the manifest says what was logged.
+    out = tmp_path / "k"
+    subprocess.run(
+        [cli(), "run", "kinova-wall", "--duration", "0.05", "--out-dir", str(out), "--topics", "/ee/pose,/scene"],
+        check=True,
+        capture_output=True,
+    )
+    assert len(recompute.topics(out, "main", ["/ee/pose", "/scene/elements"])["/ee/pose"]) == 51
+    with pytest.raises(ValueError, match="/wrench/contact"):
+        recompute.topics(out, "main", ["/ee/pose", "/wrench/contact"])
+
+
 def test_run_keeps_every_runs_log_and_the_manifest_from_python(tmp_path: Path) -> None:
     import impedance_control as imp
 
@@ -103,6 +116,24 @@ def test_run_keeps_every_runs_log_and_the_manifest_from_python(tmp_path: Path) -
         imp.run("frf-mass", variant="nope", log=False)
     with pytest.raises(ValueError, match="not both"):
         imp.run("kinova-wall", out=tmp_path / "a.mcap", out_dir=tmp_path / "c")
+
+
+def test_run_logs_only_the_topics_asked_for_and_refuses_one_that_is_not_logged(tmp_path: Path) -> None:
+    import impedance_control as imp
+
+    full = imp.run("beyhan-wall", out_dir=tmp_path / "all", zeta_sweep=[0.7], duration=0.2)
+    some = imp.run("beyhan-wall", out_dir=tmp_path / "some", zeta_sweep=[0.7], duration=0.2, topics=["/ee/pose", "/wrench"])
+    assert some.metrics == full.metrics
+    assert some.manifest["topics"] == ["/ee/pose", "/wrench"] and full.manifest["topics"] is None
+    kept = set(some.run_log("c_ic"))
+    assert kept == {"/ee/pose", "/wrench/contact", "/wrench/ideal_contact", "/wrench/flange", "/diagnostics"}, kept
+    assert {"/joint_states", "/tf"} <= set(full.run_log("c_ic"))
+    for topic in kept:
+        assert some.run_log("c_ic")[topic]["log_time"].tolist() == full.run_log("c_ic")[topic]["log_time"].tolist()
+    with pytest.raises(imp.ParameterError, match="/ee/poses"):
+        imp.run("kinova-wall", duration=0.01, topics=["/ee/poses"])
+    with pytest.raises(TypeError, match="list of topic names"):
+        imp.run("kinova-wall", duration=0.01, topics="/ee/pose")
 
 
 def test_sim_state_has_the_measuring_flange_sensor_beside_the_ideal_contact_wrench() -> None:

@@ -2,9 +2,12 @@
 ``--out-dir``, recompute each number from the logs alone, check every run against its
 manifest entry and the summary table of EXPERIMENTS.md against the logs.
 
-    cd python && python -m verify                      # run, recompute, check (≈ 3 min)
-    python -m verify --logs /tmp/logs --keep           # keep the logs (≈ 2.5 GB) for a look
+    cd python && python -m verify                      # run, recompute, check (≈ 2 min)
+    python -m verify --logs /tmp/logs --keep           # keep the logs for a look
     python -m verify --logs /tmp/logs --reuse          # recompute from logs already there
+
+The runs log only the topics the recomputation reads (``recompute.TOPICS``; ≈ 0.3 GB
+instead of 4.1 GB); ``--all-topics`` logs every topic (for a look in Foxglove).
 
 Exit status 0 when everything agrees, 1 with a list of what does not.
 """
@@ -33,11 +36,13 @@ def find_cli(given: str | None) -> str:
     sys.exit("verify: no `impedance` CLI found (build it: cargo build --release -p impedance-cli; or --cli PATH)")
 
 
-def run_folder(cli: str, logs: Path, folder: str) -> None:
+def run_folder(cli: str, logs: Path, folder: str, all_topics: bool = False) -> None:
     out = logs / folder
     if out.exists():
         shutil.rmtree(out)
     cmd = [cli, "run", *summary.folder_args(folder), "--out-dir", str(out)]
+    if not all_topics:
+        cmd += ["--topics", ",".join(recompute.TOPICS[folder.partition("@")[0]])]
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed ({done.returncode}): {done.stderr.strip()}")
@@ -76,6 +81,7 @@ def main(argv: List[str] | None = None) -> int:
     ap.add_argument("--logs", type=Path, help="folder for the scenarios' output folders (default: a temporary one)")
     ap.add_argument("--reuse", action="store_true", help="recompute from the output folders already in --logs")
     ap.add_argument("--keep", action="store_true", help="keep the logs")
+    ap.add_argument("--all-topics", action="store_true", help="log every topic, not only those the recomputation reads")
     ap.add_argument("--doc", type=Path, default=REPO / "EXPERIMENTS.md", help="the document whose summary table is checked")
     ap.add_argument("--jobs", type=int, default=2, help="scenarios run at once (default 2)")
     args = ap.parse_args(argv)
@@ -86,7 +92,7 @@ def main(argv: List[str] | None = None) -> int:
             cli = find_cli(args.cli)
             print(f"verify: running {len(summary.FOLDERS)} scenario set-ups into {logs}", flush=True)
             with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-                list(pool.map(lambda f: run_folder(cli, logs, f), summary.FOLDERS))
+                list(pool.map(lambda f: run_folder(cli, logs, f, args.all_topics), summary.FOLDERS))
         results: Dict[str, Dict[str, float]] = {}
         problems: List[str] = []
         with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:

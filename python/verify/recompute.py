@@ -9,9 +9,10 @@ The definitions follow EXPERIMENTS.md (written out again here from the text, in 
 
 from __future__ import annotations
 
+import functools
 import json
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Tuple
+from typing import Any, Callable, Dict, List, Tuple, Union
 
 import numpy as np
 
@@ -36,8 +37,33 @@ def run_params(folder: Folder, run_id: str) -> Dict[str, Any]:
     raise KeyError(f"{folder}: no run `{run_id}` in the manifest")
 
 
+def _once(run: Callable[..., Quantities]) -> Callable[..., Quantities]:
+    """One recomputation per run and process: a scenario's numbers and the check of its runs
+    against the manifest read the same log once (each caller gets its own copy)."""
+    cached = functools.lru_cache(maxsize=None)(run)
+
+    @functools.wraps(run)
+    def once(*args: Any) -> Quantities:
+        return dict(cached(*args))
+
+    return once
+
+
+def _within(topic: str, name: str) -> bool:
+    """``topic`` is ``name`` or below it (as ``impedance run --topics`` reads its list)."""
+    return topic == name or topic.startswith(name + "/")
+
+
 def topics(folder: Folder, run_id: str, names: List[str]) -> Dict[str, List[Message]]:
-    """The messages of ``names`` in run ``run_id``'s log (each list in file order)."""
+    """The messages of ``names`` in run ``run_id``'s log (each list in file order).
+
+    Raises ``ValueError`` for a name the folder's logs do not record (its manifest's
+    ``topics``): an empty list would look like a run without such messages."""
+    recorded = manifest(folder).get("topics")
+    if recorded is not None:
+        missing = [n for n in names if not any(_within(n, r) for r in recorded)]
+        if missing:
+            raise ValueError(f"{folder.name}: its logs record only {recorded}, not {missing} (see TOPICS)")
     got = by_topic(read_messages(folder / f"{run_id}.mcap", names))
     return {n: got.get(n, []) for n in names}
 
@@ -63,6 +89,7 @@ def mean_from(t: np.ndarray, v: np.ndarray, t0: float) -> float:
 # ----------------------------------------------------------------------------- one-dof
 
 
+@_once
 def one_dof_run(folder: Folder, run_id: str) -> Quantities:
     """RMS of the error x_d − x over the run; its standard deviation after t = 2 s."""
     p = manifest(folder)["parameters"]
@@ -99,6 +126,7 @@ def _num(x: float) -> str:
 # ------------------------------------------------------------------------- kinova-wall
 
 
+@_once
 def kinova_wall_run(folder: Folder, run_id: str = "main") -> Quantities:
     """Peak and steady (last 0.5 s) contact force and penetration; F = k·δ checked with δ from
     the tip's logged pose and the wall's logged plane."""
@@ -131,6 +159,7 @@ def kinova_wall(folder: Folder) -> Quantities:
 # ------------------------------------------------------------------------ ur5-tracking
 
 
+@_once
 def ur5_tracking_run(folder: Folder, run_id: str = "main") -> Quantities:
     """Largest |p_d − p| over the free-space phase (t ≤ 6 s), pairing /ee/target and /ee/pose
     by their stamps; the wrist's ideal contact force and the plate's over the last 2 s."""
@@ -164,6 +193,7 @@ def ur5_tracking(folder: Folder) -> Quantities:
 # ------------------------------------------------------------------------- beyhan-wall
 
 
+@_once
 def beyhan_wall_run(folder: Folder, run_id: str) -> Quantities:
     if run_id.startswith("push-"):
         p = manifest(folder)["parameters"]
@@ -201,30 +231,46 @@ def beyhan_wall(folder: Folder) -> Quantities:
 
 
 def _skew(r: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+    """The cross-product matrices ``[r]×`` of ``r`` (..., 3): shape (..., 3, 3)."""
+    x, y, z = r[..., 0], r[..., 1], r[..., 2]
+    o = np.zeros_like(x)
+    return np.stack([np.stack([o, -z, y], -1), np.stack([z, o, -x], -1), np.stack([-y, x, o], -1)], -2)
+
+
+def _blocks(rows: List[List[Union[int, np.ndarray]]], lead: Tuple[int, ...]) -> np.ndarray:
+    """A block matrix of 3 × 3 blocks for every sample: each block is 0, ±1 (times the
+    identity) or an array (..., 3, 3)."""
+    out = np.zeros(lead + (3 * len(rows), 3 * len(rows[0])))
+    for i, row in enumerate(rows):
+        for j, b in enumerate(row):
+            out[..., 3 * i : 3 * i + 3, 3 * j : 3 * j + 3] = float(b) * np.eye(3) if isinstance(b, int) else b
+    return out
 
 
 def grasp_matrix(r1: np.ndarray, r2: np.ndarray) -> np.ndarray:
-    """S3's W (eq. 3): h_e = W [h₁; h₂], the arms' resultant wrench on the object."""
-    eye, zero = np.eye(3), np.zeros((3, 3))
-    out: np.ndarray = np.block([[eye, zero, eye, zero], [_skew(r1), eye, _skew(r2), eye]])
-    return out
+    """S3's W (eq. 3): h_e = W [h₁; h₂], the arms' resultant wrench on the object; ``r1``,
+    ``r2`` (..., 3) from the object point to each end effector, W (..., 6, 12)."""
+    return _blocks([[1, 0, 1, 0], [_skew(r1), 1, _skew(r2), 1]], r1.shape[:-1])
 
 
 def internal_force(r1: np.ndarray, r2: np.ndarray, h: np.ndarray) -> np.ndarray:
     """S3's internal wrench coordinates ``V†(I − W†W) h`` (eqs. 3–6) for the two end-effector
-    wrenches ``h`` (12, world, moments about each end effector), with the load-sharing right
-    inverse W† and the "equal and opposite about the object point" null-space basis V."""
-    eye, zero = np.eye(3), np.zeros((3, 3))
+    wrenches ``h`` (..., 12; world, moments about each end effector), with the load-sharing
+    right inverse W† and the "equal and opposite about the object point" null-space basis V;
+    shape (..., 6)."""
+    lead = r1.shape[:-1]
+    s1, s2 = _skew(r1), _skew(r2)
     w = grasp_matrix(r1, r2)
-    w_inv = 0.5 * np.block([[eye, zero], [-_skew(r1), eye], [eye, zero], [-_skew(r2), eye]])
-    v = np.block([[eye, zero], [zero, eye], [-eye, zero], [_skew(r2) - _skew(r1), -eye]])
+    w_inv = 0.5 * _blocks([[1, 0], [-s1, 1], [1, 0], [-s2, 1]], lead)
+    v = _blocks([[1, 0], [0, 1], [-1, 0], [s2 - s1, -1]], lead)
     proj = np.eye(12) - w_inv @ w
-    v_pinv = np.linalg.solve(v.T @ v, v.T)
-    out: np.ndarray = v_pinv @ proj @ h
+    v_t = np.swapaxes(v, -1, -2)
+    v_pinv = np.linalg.solve(v_t @ v, v_t)
+    out: np.ndarray = (v_pinv @ proj @ h[..., None])[..., 0]
     return out
 
 
+@_once
 def dual_arm_run(folder: Folder, run_id: str) -> Quantities:
     """Contact force with the surface (largest, mean over the last second); the internal force
     of the two wrist wrenches after the grasp settles (t ≥ 0.5 s); S3's h_e = W h."""
@@ -252,15 +298,14 @@ def dual_arm_run(folder: Folder, run_id: str) -> Quantities:
         return true if true else got[f"/wrench/ideal_contact/arm{k}"]
 
     wr = [{m.ns: np.array(m.data["force"] + m.data["torque"]) for m in wrist(k)} for k in (0, 1)]
-    f_int, h_e, ts = [], [], []
-    for ns in sorted(wr[0]):
-        g = obj[ns]
-        r1, r2 = ee[0][ns] - g, ee[1][ns] - g
-        h = np.concatenate([wr[0][ns], wr[1][ns]])
-        f_int.append(float(np.linalg.norm(internal_force(r1, r2, h)[:3])))
-        h_e.append(float(np.linalg.norm((grasp_matrix(r1, r2) @ h)[:3])))
-        ts.append(ns * 1e-9)
-    tt, fi, he = np.array(ts), np.array(f_int), np.array(h_e)
+    stamps = sorted(wr[0])
+    g = np.array([obj[ns] for ns in stamps])
+    r1 = np.array([ee[0][ns] for ns in stamps]) - g
+    r2 = np.array([ee[1][ns] for ns in stamps]) - g
+    h = np.array([np.concatenate([wr[0][ns], wr[1][ns]]) for ns in stamps])
+    fi = np.linalg.norm(internal_force(r1, r2, h)[:, :3], axis=1)
+    he = np.linalg.norm((grasp_matrix(r1, r2) @ h[..., None])[:, :3, 0], axis=1)
+    tt = np.array(stamps, dtype=np.int64) * 1e-9
     t_end = t[-1]
     return {
         "external_force_peak_n": float(fc.max()),
@@ -345,6 +390,7 @@ def step_bandwidth_hz(t: np.ndarray, y: np.ndarray, t0: float, target: float, f_
     return float(freqs[k - 1] + (gains[k - 1] - limit) / (gains[k - 1] - gains[k]) * (freqs[k] - freqs[k - 1]))
 
 
+@_once
 def compliant_base_run(folder: Folder, run_id: str) -> Quantities:
     """Overshoot of the contact force's step response (along the step's sign) and its −3 dB
     bandwidth."""
@@ -372,6 +418,7 @@ def compliant_base(folder: Folder) -> Quantities:
 # ---------------------------------------------------------------------------- frf-mass
 
 
+@_once
 def frf_mass_run(folder: Folder, run_id: str) -> Quantities:
     """The H1 estimate S_uy/S_uu (one average, rectangular window) from the logged set-point
     to the logged tip position along x, its −90° crossing f_n, and m = K_r/(2π f_n)²."""
@@ -402,6 +449,26 @@ def frf_mass(folder: Folder) -> Quantities:
         out[f"{r['id']}/m_est_kg"] = frf_mass_run(folder, r["id"])["m_est_kg"]
     return out
 
+
+# The topics each scenario's recomputation reads (each with those below it, `/ee/pose` also
+# `/ee/pose/arm1`): `python -m verify` logs only these (`impedance run --topics`), a few
+# percent of a full log.
+TOPICS: Dict[str, List[str]] = {
+    "one-dof": ["/joint_states"],
+    "kinova-wall": ["/wrench/contact", "/ee/pose", "/scene/elements"],
+    "ur5-tracking": ["/ee/pose", "/ee/target", "/wrench/ideal_contact", "/wrench/contact", "/wrench/flange"],
+    "beyhan-wall": ["/ee/pose", "/wrench/contact"],
+    "dual-arm": [
+        "/wrench/contact",
+        "/object/pose",
+        "/wrench/ideal_contact",
+        "/wrench/ideal_contact_true",
+        "/ee/pose",
+        "/controller/cooperative_impedance",
+    ],
+    "compliant-base": ["/wrench/contact"],
+    "frf-mass": ["/controller/cartesian_impedance"],
+}
 
 SCENARIOS: Dict[str, Callable[[Folder], Quantities]] = {
     "one-dof": one_dof,

@@ -77,10 +77,10 @@ pub fn cli(py: Python<'_>, argv: Vec<String>) -> PyResult<u8> {
 
 /// Run scenario `name` with parameter overrides `params` (values as the CLI's `--set` takes
 /// them), from its named parameter set `variant` if given; logs the primary run to `out` or
-/// every run to the folder `out_dir` (with `manifest.json`); returns the metrics as JSON text.
-/// The GIL is released while it runs.
+/// every run to the folder `out_dir` (with `manifest.json`), only the topics `topics` and those
+/// below them if given; returns the metrics as JSON text. The GIL is released while it runs.
 #[pyfunction]
-#[pyo3(signature = (name, params, *, out=None, out_dir=None, variant=None, duration=None, seed=None))]
+#[pyo3(signature = (name, params, *, out=None, out_dir=None, variant=None, duration=None, seed=None, topics=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn run_scenario(
     py: Python<'_>,
@@ -91,7 +91,12 @@ pub fn run_scenario(
     variant: Option<String>,
     duration: Option<f64>,
     seed: Option<u64>,
+    topics: Option<Vec<String>>,
 ) -> PyResult<String> {
+    let topics = topics
+        .map(|t| impedance_sim::log::TopicFilter::new(&t))
+        .transpose()
+        .py()?;
     if let Some(d) = duration {
         if !(d > 0.0 && d.is_finite()) {
             return Err(parameter("`duration` must be positive [s]"));
@@ -104,6 +109,7 @@ pub fn run_scenario(
         variant,
         duration,
         seed,
+        topics,
         poll: Some(watch.poll()),
         ..ScenarioOptions::default()
     };

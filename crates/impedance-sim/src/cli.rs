@@ -4,7 +4,7 @@
 //! ```text
 //! impedance list
 //! impedance describe <scenario>
-//! impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--json] [--strict] [--set key=value …] [--duration S] [--seed N]
+//! impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--json] [--strict] [--set key=value …] [--duration S] [--seed N]
 //! ```
 //!
 //! Exit codes: 0 success, 1 the run failed (divergence, a bad configuration found while
@@ -21,7 +21,7 @@ use std::sync::Arc;
 const USAGE: &str = "usage:
   impedance list                     list the scenarios
   impedance describe <scenario>      show a scenario's parameters and defaults
-  impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--live] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
+  impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--live] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
   impedance sweep <scenario> --grid key=start:stop:step|key=a,b,c ... [--jobs N] [--out FILE.csv] [--set key=value ...] [--seed N] [--duration S] [--variant NAME] [--log-dir DIR]
   impedance <command> --help         help on one command";
 
@@ -46,6 +46,9 @@ const RUN_USAGE: &str = "usage: impedance run <scenario> [options]
   --out FILE.mcap     write the MCAP log of the scenario's primary run
   --out-dir DIR       write every run's log (DIR/<run id>.mcap) and DIR/manifest.json
                       (run id -> log -> parameters -> metrics)
+  --topics LIST       log only these topics and those below them, comma-separated
+                      (`/ee/pose,/wrench/contact`; `/ee/pose` includes `/ee/pose/arm1`);
+                      what is simulated is the same, the logs are smaller
   --live              serve the run to Foxglove over its WebSocket protocol on
                       ws://127.0.0.1:8765 (waits for a client, then runs in real time;
                       in Foxglove: Open connection -> Foxglove WebSocket)
@@ -244,6 +247,12 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
             "--out" => options.out = Some(PathBuf::from(value()?)),
             "--out-dir" => options.out_dir = Some(PathBuf::from(value()?)),
             "--variant" => options.variant = Some(value()?),
+            "--topics" => {
+                let list = value()?;
+                let filter = crate::log::TopicFilter::parse(&list)
+                    .map_err(|e| usage(&format!("--topics: {e}")))?;
+                options.topics = Some(filter);
+            }
             "--live" => {
                 live_port.get_or_insert(8765);
             }

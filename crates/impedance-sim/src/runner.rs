@@ -125,6 +125,9 @@ pub struct RunOptions {
     pub log_every: usize,
     /// Log `/tf` every n-th logged period (default 10: 100 Hz at 1 kHz).
     pub tf_every: usize,
+    /// Log only these topics and those below them (default: every topic; see
+    /// [`TopicFilter`](crate::log::TopicFilter)).
+    pub topics: Option<crate::log::TopicFilter>,
     /// Joint speed beyond which the run is declared diverged [rad/s or m/s] (default 100).
     pub max_joint_velocity: f64,
     /// Set to stop the run early (Ctrl-C); the log is finalised.
@@ -152,6 +155,7 @@ impl Default for RunOptions {
             log: None,
             log_every: 1,
             tf_every: 10,
+            topics: None,
             max_joint_velocity: 100.0,
             stop: None,
             poll: None,
@@ -197,7 +201,8 @@ pub fn run(
         (Some(p), live) => Some(McapLog::create(p)?.with_live(live.clone())),
         (None, Some(live)) => Some(McapLog::live_only(live.clone())),
         (None, None) => None,
-    };
+    }
+    .map(|l| l.with_topics(options.topics.clone()));
     let result = run_inner(scene, controller, options, hook, log.as_mut());
     if let Some(l) = &mut log {
         let (level, message) = match &result {

@@ -13,7 +13,8 @@
 //! period's physics step) and its log time: the table in `docs/logs.md`. In short,
 //! `/ee/target` and `/controller/<name>` carry the observation time they were computed from,
 //! the state the time after the step. A log may also feed a live view
-//! ([`McapLog::with_live`], [`McapLog::live_only`]; see [`crate::live`]).
+//! ([`McapLog::with_live`], [`McapLog::live_only`]; see [`crate::live`]), and record only some
+//! topics ([`McapLog::with_topics`], [`TopicFilter`]).
 //!
 //! The file is chunked (uncompressed, 1 MiB chunks), written to a temporary file beside its
 //! path and renamed onto it when finalised, on every exit path: explicitly by
@@ -21,10 +22,12 @@
 //! and returns). A killed run leaves `<name>.partial-<pid>-<n>`; [`read_log`] recovers every
 //! complete chunk of it and says how much it recovered.
 
+mod filter;
 pub mod foxglove;
 pub(crate) mod record;
 pub mod topics;
 pub(crate) mod viz;
 mod writer;
 
+pub use filter::{TopicFilter, TOPICS};
 pub use writer::{read_log, read_messages, LogContents, LoggedMessage, McapLog};

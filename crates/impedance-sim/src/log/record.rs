@@ -27,20 +27,29 @@ pub(crate) fn write_pose(log: &mut McapLog, topic: &str, t: f64, x: &Isometry3<f
 
 /// Log Foxglove's view of the scene at `t`: the `/tf` tree, the elements' geometry and the
 /// contact-force arrows.
+/// (Each built only when the log records its topic.)
 fn write_view(log: &mut McapLog, scene: &Scene, t: f64) -> Result<()> {
-    log.write(
-        "/tf",
-        "foxglove.FrameTransforms",
-        foxglove::frame_transforms_schema(),
-        t,
-        &FrameTransforms {
-            transforms: viz::transforms(scene, t),
-        },
-    )?;
-    for (topic, entities) in [
-        ("/scene/environment", viz::environment_entities(scene, t)),
-        ("/scene/forces", viz::force_entities(scene, t)),
-    ] {
+    if log.wants("/tf") {
+        log.write(
+            "/tf",
+            "foxglove.FrameTransforms",
+            foxglove::frame_transforms_schema(),
+            t,
+            &FrameTransforms {
+                transforms: viz::transforms(scene, t),
+            },
+        )?;
+    }
+    type Entities = fn(&Scene, f64) -> Vec<foxglove::SceneEntity>;
+    let views: [(&str, Entities); 2] = [
+        ("/scene/environment", viz::environment_entities),
+        ("/scene/forces", viz::force_entities),
+    ];
+    for (topic, entities) in views {
+        if !log.wants(topic) {
+            continue;
+        }
+        let entities = entities(scene, t);
         if !entities.is_empty() {
             log.write(
                 topic,

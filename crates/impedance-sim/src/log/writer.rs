@@ -21,6 +21,8 @@ pub struct McapLog {
     writer: Option<mcap::Writer<BufWriter<File>>>,
     /// Also (or only, without a file) send every message to a live view.
     live: Option<crate::live::LiveServer>,
+    /// Record only these topics (all when `None`).
+    topics: Option<super::TopicFilter>,
     finished: bool,
     path: PathBuf,
     partial: PathBuf,
@@ -79,6 +81,7 @@ impl McapLog {
         Ok(McapLog {
             writer: Some(writer),
             live: None,
+            topics: None,
             finished: false,
             path,
             partial,
@@ -95,6 +98,7 @@ impl McapLog {
         McapLog {
             writer: None,
             live: Some(live),
+            topics: None,
             finished: false,
             path: PathBuf::new(),
             partial: PathBuf::new(),
@@ -112,6 +116,21 @@ impl McapLog {
         self
     }
 
+    /// Record only the topics `topics` names (and those below them), in the file and the
+    /// live view alike; `None` records every topic.
+    #[must_use]
+    pub fn with_topics(mut self, topics: Option<super::TopicFilter>) -> Self {
+        self.topics = topics;
+        self
+    }
+
+    /// Whether a message on `topic` is recorded ([`write`](Self::write) skips the others
+    /// before encoding them; a caller may skip building one).
+    #[must_use]
+    pub fn wants(&self, topic: &str) -> bool {
+        self.topics.as_ref().is_none_or(|f| f.wants(topic))
+    }
+
     /// The live view this log feeds, if any.
     #[must_use]
     pub fn live(&self) -> Option<&crate::live::LiveServer> {
@@ -124,7 +143,7 @@ impl McapLog {
         &self.path
     }
 
-    /// Messages written so far.
+    /// Messages written so far (on the topics recorded).
     #[must_use]
     pub fn messages(&self) -> u64 {
         self.messages
@@ -156,7 +175,8 @@ impl McapLog {
     }
 
     /// Write one JSON message on `topic` (schema `schema_name`, JSON Schema `schema`) at
-    /// simulated time `t` \[s\].
+    /// simulated time `t` \[s\]; nothing for a topic the log does not record
+    /// ([`with_topics`](Self::with_topics)).
     ///
     /// # Errors
     /// [`SimError::Log`].
@@ -170,6 +190,9 @@ impl McapLog {
     ) -> Result<()> {
         if self.finished {
             return Err(log_err("log already finished"));
+        }
+        if !self.wants(topic) {
+            return Ok(());
         }
         let data = serde_json::to_vec(message).map_err(log_err)?;
         let ns = (t.max(0.0) * 1e9).round() as u64;

@@ -168,7 +168,14 @@ impl<P: ScenarioParams> Scenario for Spec<P> {
             })
         };
         if let (Some(dir), Some(book)) = (&options.out_dir, &runs) {
-            runs::write_manifest(dir, self.name, &params::to_json(&p), book, result.as_ref())?;
+            runs::write_manifest(
+                dir,
+                self.name,
+                &params::to_json(&p),
+                options.topics.as_ref(),
+                book,
+                result.as_ref(),
+            )?;
         }
         result
     }
@@ -203,6 +210,8 @@ pub struct ScenarioOptions {
     pub record_torques: Option<crate::runner::TorqueRecord>,
     /// Serve every run live (real-time paced) to Foxglove (see [`crate::live`]).
     pub live: Option<crate::live::LiveServer>,
+    /// Log only these topics and those below them (default: every topic).
+    pub topics: Option<crate::log::TopicFilter>,
 }
 
 impl ScenarioOptions {
@@ -217,6 +226,7 @@ impl ScenarioOptions {
             health: self.health.clone(),
             record_torques: self.record_torques.clone(),
             live: self.live.clone(),
+            topics: self.topics.clone(),
             ..RunOptions::default()
         }
     }

@@ -64,11 +64,13 @@ impl ScenarioOptions {
 }
 
 /// Write `dir/manifest.json` (through a temporary file, renamed onto it): the scenario, its
-/// parameters, every recorded run, and its metrics or the error that stopped it.
+/// parameters, the topics its logs record (`null`: every topic), every recorded run, and its
+/// metrics or the error that stopped it.
 pub(crate) fn write_manifest(
     dir: &Path,
     scenario: &str,
     parameters: &Value,
+    topics: Option<&crate::log::TopicFilter>,
     book: &RunBook,
     outcome: std::result::Result<&Value, &SimError>,
 ) -> Result<()> {
@@ -94,6 +96,7 @@ pub(crate) fn write_manifest(
     let manifest = json!({
         "scenario": scenario,
         "parameters": parameters,
+        "topics": topics.map(crate::log::TopicFilter::names),
         "runs": runs,
         "metrics": metrics,
         "error": error,

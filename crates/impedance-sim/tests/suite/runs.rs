@@ -156,3 +156,51 @@ fn a_variant_applies_its_parameters_and_the_user_overrides_win() {
     let e = scenarios::run("kinova-wall", &[], &opts("x")).unwrap_err();
     assert!(e.to_string().contains("it has none"), "{e}");
 }
+
+#[test]
+fn a_topic_list_logs_those_topics_only_and_simulates_the_same() {
+    let run = |dir: &std::path::Path, topics: Option<&str>| {
+        scenarios::run(
+            "dual-arm",
+            &[],
+            &ScenarioOptions {
+                out_dir: Some(dir.to_path_buf()),
+                duration: Some(0.3),
+                topics: topics.map(|t| impedance_sim::log::TopicFilter::parse(t).unwrap()),
+                ..ScenarioOptions::default()
+            },
+        )
+        .unwrap()
+    };
+    let (all, some) = (tmp("topics-all"), tmp("topics-some"));
+    let metrics_all = run(&all, None);
+    let metrics_some = run(&some, Some("/ee/pose,/wrench/contact,/controller"));
+    assert_eq!(metrics_all, metrics_some);
+    let (m_all, m_some) = (manifest(&all), manifest(&some));
+    assert!(m_all["topics"].is_null());
+    assert_eq!(
+        m_some["topics"],
+        serde_json::json!(["/ee/pose", "/wrench/contact", "/controller"])
+    );
+    let kept = |t: &str| {
+        t.starts_with("/ee/pose/")
+            || t == "/wrench/contact"
+            || t.starts_with("/controller/")
+            || t == "/diagnostics"
+    };
+    for r in m_some["runs"].as_array().unwrap() {
+        let file = r["log"].as_str().unwrap();
+        let full = read_messages(all.join(file)).unwrap();
+        let filtered = read_messages(some.join(file)).unwrap();
+        // The same messages, bit for bit, less the topics left out (kept: both arms' poses, the
+        // controller's terms, the surface's wrench, and how the run ended).
+        let expected: Vec<_> = full.iter().filter(|m| kept(&m.topic)).collect();
+        assert!(expected.len() > 100, "{file}: {}", expected.len());
+        assert_eq!(filtered.iter().collect::<Vec<_>>(), expected, "{file}");
+        for t in ["/ee/pose/arm0", "/ee/pose/arm1", "/wrench/contact"] {
+            assert!(filtered.iter().any(|m| m.topic == t), "{file}: no {t}");
+        }
+        let size = |d: &std::path::Path| std::fs::metadata(d.join(file)).unwrap().len();
+        assert!(size(&some) * 3 < size(&all), "{file}");
+    }
+}
