@@ -99,7 +99,7 @@ def test_every_shell_line_runs(tmp_path: Path) -> None:
         assert len((REPO / "sweep.csv").read_text().splitlines()) == 1 + 46 * 3
         assert "max_contact_force_n" in out["python -m impedance_control run kinova-wall"]
         assert "p99" in out["./torque_callback"]
-        assert "0.45667" in out["cargo run --release -p impedance-core --features urdf --example kinova_gen3"]
+        assert "0.45667" in out["cargo run --release -p impedance-core --features builtin --example kinova_gen3"]
         robot_lines = [line for line in out if ROBOT_ADDRESS in line]
         for line in robot_lines:
             assert '"final_position_error_m"' in out[line] and '"missed_periods"' in out[line], out[line]

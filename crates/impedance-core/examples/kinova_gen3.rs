@@ -1,7 +1,9 @@
 //! Load our Kinova Gen3 URDF and print the end-effector pose, Jacobian, gravity torques and
 //! mass-matrix diagonal at the home configuration q_home = [0, 15, 180, −130, 0, 55, 90]°.
 //!
-//! `cargo run --release -p impedance-core --features urdf --example kinova_gen3`
+//! `cargo run --release -p impedance-core --features builtin --example kinova_gen3` (`urdf` is
+//! all it needs; `builtin`, which implies it, is what the rest of the workspace gives the core,
+//! so in a clone this reuses the workspace's release build).
 
 use impedance_core::{
     crba, forward_kinematics, frame_jacobian, gravity, Data, Jacobian, Model, ReferenceFrame,
