@@ -20,9 +20,9 @@ import shutil
 import subprocess
 import sys
 import tempfile
-from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
-from typing import Dict, List, Tuple
+from typing import Dict, List, Optional, Tuple
 
 from . import recompute, summary
 
@@ -68,11 +68,25 @@ def check_runs(folder: Path, scenario: str) -> List[str]:
     return problems
 
 
-def recompute_folder(folder: Path) -> Tuple[Dict[str, float], List[str]]:
-    """One output folder's summary quantities and its run check."""
+def recompute_folder(folder: Path, remove: bool = False) -> Tuple[Dict[str, float], List[str]]:
+    """One output folder's summary quantities and its run check; the folder is removed after
+    (``remove``), so the logs on disk are those of the folders still being recomputed."""
     scenario = folder.name.partition("@")[0]
     print(f"verify: recomputing {folder.name} from its logs", flush=True)
-    return recompute.SCENARIOS[scenario](folder), check_runs(folder, scenario)
+    try:
+        return recompute.SCENARIOS[scenario](folder), check_runs(folder, scenario)
+    finally:
+        if remove:
+            shutil.rmtree(folder, ignore_errors=True)
+
+
+def verify_folder(cli: Optional[str], logs: Path, folder: str, all_topics: bool, remove: bool) -> Tuple[Dict[str, float], List[str]]:
+    """Run one output folder's scenario (unless ``cli`` is ``None``: reuse its logs), then
+    recompute it (and remove it, ``remove``): each worker runs a folder and recomputes it while
+    the other runs the next."""
+    if cli is not None:
+        run_folder(cli, logs, folder, all_topics)
+    return recompute_folder(logs / folder, remove)
 
 
 def main(argv: List[str] | None = None) -> int:
@@ -88,15 +102,15 @@ def main(argv: List[str] | None = None) -> int:
     logs = args.logs or Path(tempfile.mkdtemp(prefix="impedance-verify-"))
     logs.mkdir(parents=True, exist_ok=True)
     try:
-        if not args.reuse:
-            cli = find_cli(args.cli)
+        cli = None if args.reuse else find_cli(args.cli)
+        if cli is not None:
             print(f"verify: running {len(summary.FOLDERS)} scenario set-ups into {logs}", flush=True)
-            with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-                list(pool.map(lambda f: run_folder(cli, logs, f, args.all_topics), summary.FOLDERS))
         results: Dict[str, Dict[str, float]] = {}
         problems: List[str] = []
+        remove = not args.keep and not args.reuse and args.logs is None
+        n = len(summary.FOLDERS)
         with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-            done = pool.map(recompute_folder, [logs / f for f in summary.FOLDERS])
+            done = pool.map(verify_folder, [cli] * n, [logs] * n, summary.FOLDERS, [args.all_topics] * n, [remove] * n)
             for folder, (quantities, found) in zip(summary.FOLDERS, done):
                 results[folder] = quantities
                 problems += found
