@@ -28,13 +28,14 @@ def main() -> None:
     parser.add_argument(
         "--check",
         action="store_true",
-        help="the test command's check that every script draws: compliant-base's runs last 1.5 s instead of 6 s "
-        "(the committed figures come from full-length runs)",
+        help="the test command's check that every script draws: compliant-base's and kinova-wall's runs (the "
+        "stiffness map's too) last 1.5 s instead of 6 s (the committed figures come from full-length runs)",
     )
     args = parser.parse_args()
     out = args.out
     if args.check:
         _common.CHECK_DURATIONS["compliant-base"] = 1.5
+        _common.CHECK_DURATIONS["kinova-wall"] = 1.5
     modules = (s0_kinova_wall, s1_ur5_tracking, s2_beyhan_wall, s3_dual_arm, s4_compliant_base, s4_frf_mass, sweep_maps)
     started = time.perf_counter()
     for k, mod in enumerate(modules, 1):

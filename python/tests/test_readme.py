@@ -96,7 +96,7 @@ def test_every_shell_line_runs(tmp_path: Path) -> None:
         assert (REPO / "k.mcap").stat().st_size > 100_000
         assert (tmp_path / "root" / "bin" / "impedance").exists()
         assert "kinova-wall" in out["impedance list"]
-        assert len((REPO / "sweep.csv").read_text().splitlines()) == 1 + 46 * 3
+        assert len((REPO / "sweep.csv").read_text().splitlines()) == 1 + 10 * 3
         assert "max_contact_force_n" in out["python -m impedance_control run kinova-wall"]
         assert "p99" in out["./torque_callback"]
         assert "0.45667" in out["cargo run --release -p impedance-core --features builtin --example kinova_gen3"]

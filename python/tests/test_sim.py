@@ -30,8 +30,9 @@ def rust_cli() -> Optional[Path]:
 
 # The three front ends share one code path whatever the duration; 1.5 s of each scenario keeps
 # the check to seconds (python/verify runs every scenario for its full duration through the
-# CLI). frf-mass identifies its model from the whole chirp, so it runs in full.
-SHORT = {name: ["--duration", "1.5"] for name in imp.scenarios() if name != "frf-mass"}
+# CLI), 0.5 s of each of compliant-base's 21 runs. frf-mass identifies its model from the
+# whole chirp, so it runs in full.
+SHORT = {name: ["--duration", "0.5" if name == "compliant-base" else "1.5"] for name in imp.scenarios() if name != "frf-mass"}
 
 
 @pytest.mark.parametrize("name", imp.scenarios())

@@ -2,12 +2,13 @@
 ``--out-dir``, recompute each number from the logs alone, check every run against its
 manifest entry and the summary table of EXPERIMENTS.md against the logs.
 
-    cd python && python -m verify                      # run, recompute, check (≈ 2 min)
+    cd python && python -m verify                      # run, recompute, check (≈ 40 s on 2 cores)
     python -m verify --logs /tmp/logs --keep           # keep the logs for a look
     python -m verify --logs /tmp/logs --reuse          # recompute from logs already there
 
-The runs log only the topics the recomputation reads (``recompute.TOPICS``; ≈ 0.3 GB
-instead of 4.1 GB); ``--all-topics`` logs every topic (for a look in Foxglove).
+The runs log only the topics the recomputation reads (``recompute.TOPICS``; 0.55 GB instead
+of 4.1 GB; ``--all-topics`` logs every topic, for a look in Foxglove). Each folder is removed
+once it is recomputed, unless ``--logs`` or ``--keep`` asks to keep it.
 
 Exit status 0 when everything agrees, 1 with a list of what does not.
 """
