@@ -153,7 +153,7 @@ def kinova_wall_run(folder: Folder, run_id: str = "main") -> Quantities:
 
 
 def kinova_wall(folder: Folder) -> Quantities:
-    return kinova_wall_run(folder)
+    return kinova_wall_run(folder, "main")  # the run id as the run check passes it: one recomputation
 
 
 # ------------------------------------------------------------------------ ur5-tracking
@@ -187,7 +187,7 @@ def ur5_tracking_run(folder: Folder, run_id: str = "main") -> Quantities:
 
 
 def ur5_tracking(folder: Folder) -> Quantities:
-    return ur5_tracking_run(folder)
+    return ur5_tracking_run(folder, "main")  # the run id as the run check passes it: one recomputation
 
 
 # ------------------------------------------------------------------------- beyhan-wall
@@ -451,8 +451,8 @@ def frf_mass(folder: Folder) -> Quantities:
 
 
 # The topics each scenario's recomputation reads (each with those below it, `/ee/pose` also
-# `/ee/pose/arm1`): `python -m verify` logs only these (`impedance run --topics`), a few
-# percent of a full log.
+# `/ee/pose/arm1`): `python -m verify` logs only these (`impedance run --topics`), about a
+# seventh of a full log's bytes.
 TOPICS: Dict[str, List[str]] = {
     "one-dof": ["/joint_states"],
     "kinova-wall": ["/wrench/contact", "/ee/pose", "/scene/elements"],

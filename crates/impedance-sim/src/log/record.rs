@@ -26,8 +26,7 @@ pub(crate) fn write_pose(log: &mut McapLog, topic: &str, t: f64, x: &Isometry3<f
 }
 
 /// Log Foxglove's view of the scene at `t`: the `/tf` tree, the elements' geometry and the
-/// contact-force arrows.
-/// (Each built only when the log records its topic.)
+/// contact-force arrows, each built only when the log records its topic.
 fn write_view(log: &mut McapLog, scene: &Scene, t: f64) -> Result<()> {
     if log.wants("/tf") {
         log.write(

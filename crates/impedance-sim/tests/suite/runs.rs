@@ -194,6 +194,14 @@ fn a_topic_list_logs_those_topics_only_and_simulates_the_same() {
         let filtered = read_messages(some.join(file)).unwrap();
         // The same messages, bit for bit, less the topics left out (kept: both arms' poses, the
         // controller's terms, the surface's wrench, and how the run ended).
+        // The filter's list of topics names every topic a full log has (a topic it missed
+        // could not be asked for).
+        for m in &full {
+            let named = impedance_sim::log::TOPICS
+                .iter()
+                .any(|t| m.topic == *t || m.topic.starts_with(&format!("{t}/")));
+            assert!(named, "{file}: {} is not in log::TOPICS", m.topic);
+        }
         let expected: Vec<_> = full.iter().filter(|m| kept(&m.topic)).collect();
         assert!(expected.len() > 100, "{file}: {}", expected.len());
         assert_eq!(filtered.iter().collect::<Vec<_>>(), expected, "{file}");
