@@ -95,6 +95,8 @@ struct State {
   Span<const double> qd;
   ImpWrench wrench{};
 
+  /// True when `q` and `qd` have the same length (the C struct carries one length for both).
+  bool consistent() const noexcept { return q.size() == qd.size(); }
   ImpState c() const noexcept { return ImpState{q.data(), qd.data(), q.size(), wrench}; }
 };
 
@@ -145,15 +147,20 @@ class Law {
 
   /// One period: `tau` ← the torque towards `reference` (null: the one set_reference set);
   /// `parts`
-  /// ← its parts if not null. Allocation-free and noexcept: returns the status.
+  /// ← its parts if not null. Allocation-free and noexcept: returns the status
+  /// (IMP_STATUS_DIMENSION_MISMATCH, without touching `tau`, when `state.q` and `state.qd`
+  /// differ in length: the C call would read `qd` past its end).
   ImpStatus try_update(const State &state, const R *reference, double dt, Span<double> tau,
                        ImpTorqueParts *parts = nullptr) noexcept {
+    if (!state.consistent()) return IMP_STATUS_DIMENSION_MISMATCH;
     const ImpState s = state.c();
     return Update(h_.get(), &s, reference, dt, tau.data(), tau.size(), parts);
   }
   /// As try_update, throwing on failure.
   void update(const State &state, const R &reference, double dt, Span<double> tau,
               ImpTorqueParts *parts = nullptr) {
+    if (!state.consistent())
+      throw Error(IMP_STATUS_DIMENSION_MISMATCH, "state.q and state.qd differ in length");
     check(try_update(state, &reference, dt, tau, parts));
   }
   void set_reference(const R &reference) { check(SetReference(h_.get(), &reference)); }

@@ -112,7 +112,8 @@ def scenarios_list() -> List[str]:
     """Names of the papers' scenarios."""
 def describe(name: str) -> Dict[str, Any]:
     """A scenario's description: `name`, `paper`, `summary`, `duration` and `params` (a list of
-    `{key, default, help}`, generated from the scenario's parameter struct).
+    `{key, default, help}`, generated from the scenario's parameter struct), and `variants`
+    (each `name`, `summary`, `params`: its overrides) — `impedance describe NAME --json`.
     """
 def run_scenario(
     name: str,
@@ -941,7 +942,8 @@ class RealtimeLoop:
         """The control period [s]."""
     def set_target(self, target: _ArrayLike) -> None:
         """Track `target` (`(4, 4)` homogeneous transform, finite) from the next period on
-        (`CartesianImpedance`, `HoganImpedance`: at rest there, no desired force).
+        (`CartesianImpedance`, `HoganImpedance`: at rest there, no desired force). Every
+        setter raises `ParameterError` once the loop has stopped (nothing would apply it).
         """
     def set_joint_target(self, q_d: _ArrayLike, *, qd_d: Optional[_ArrayLike] = None) -> None:
         """Track joint positions `q_d` `(nv,)` [rad] (and velocities `qd_d`, default zero) from the
@@ -960,15 +962,17 @@ class RealtimeLoop:
     def telemetry(self) -> Dict[str, Any]:
         """The last published state: `t` [s], `steps`, `q`, `qd`, `tau` `(nv,)`,
         `tip_position` and `target_position` `(3,)`, `wrist` `(6,)` (the ideal contact
-        wrench the law read, base axes), `missed_deadlines`,
+        wrench the law read, base axes), `missed_deadlines`, `safe_torque_steps` (periods
+        in which the law commanded its safe fallback torque instead of its own),
         `max_jitter_us`, `running`. Raises the loop's error (e.g. `DivergedError`) if one
         stopped it.
         """
     def stop(self) -> Dict[str, Any]:
         """Stop the loop and return its statistics: `steps`, `missed_deadlines`, and
         `period_jitter_us` (`|period − dt|`), `lateness_us` (start after the deadline) and
-        `control_us` (the law's update), each a dict of `p50`, `p99`, `p999`, `max` [µs].
-        Raises the error that stopped the loop, if any. Calling it again returns the same.
+        `control_us` (the law's update), each a dict of `p50`, `p99`, `p999`, `max` [µs],
+        and `safe_torque_steps`. Raises the error that stopped the loop, if any. Calling it
+        again returns the same.
         """
     def __enter__(self) -> RealtimeLoop:
         """The running loop (`with RealtimeLoop() as loop:`)."""

@@ -14,7 +14,7 @@ from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _impedance
-from .errors import DivergedError, RunHealthWarning, TruncatedLogWarning
+from .errors import DivergedError, LogError, RunHealthWarning, TruncatedLogWarning
 
 __all__ = ["Result", "run", "scenarios", "describe", "read_log"]
 
@@ -48,13 +48,18 @@ class LazyLog(Mapping[str, Dict[str, Any]]):
         table = self._decoded.get(topic)
         if table is None:
             times, text = self._raw[topic]
-            rows: List[Dict[str, Any]] = json.loads(text)
+            rows: List[Any] = json.loads(text)
+            if not all(isinstance(r, dict) for r in rows):
+                raise LogError(f"topic {topic!r}: a message is not a JSON object")
             keys: Dict[str, None] = {}
             for r in rows:
                 keys.update(dict.fromkeys(r))
             table = {"log_time": np.array(times, dtype=np.float64)}
             for k in keys:
-                table[k] = _column([r.get(k) for r in rows])
+                # A field of the message named like a column of ours keeps its value under
+                # "message.<name>"; the column stays the log's own time.
+                name = f"message.{k}" if k == "log_time" else k
+                table[name] = _column([r.get(k) for r in rows])
             self._decoded[topic] = table
         return table
 
@@ -71,7 +76,8 @@ class LazyLog(Mapping[str, Dict[str, Any]]):
 def read_log(path: Union[str, os.PathLike[str]]) -> Log:
     """Read an MCAP log written by the simulator into ``{topic: {field: array}}``.
 
-    Each topic has ``"log_time"`` (seconds) and one entry per JSON field of its messages:
+    Each topic has ``"log_time"`` (seconds; a message field of that name is kept as
+    ``"message.log_time"``) and one entry per JSON field of its messages:
     numbers become ``(n,)`` float64 arrays, equal-length number lists ``(n, k)`` arrays, booleans
     bool arrays; anything else (nested objects such as ``/tf``) stays a list. The file is read
     at once; a topic's arrays are built when it is first looked up.

@@ -129,12 +129,16 @@ def sweep(
     fixed = [(str(k), _text(v)) for k, v in (params or {}).items()]
     if duration is not None and not (duration > 0 and math.isfinite(duration)):
         raise ParameterError("`duration` must be positive [s]")
+    if jobs is not None and not (isinstance(jobs, int) and not isinstance(jobs, bool) and jobs > 0):
+        raise ParameterError(f"`jobs` must be a positive integer or None (every core), got {jobs!r}")
+    if seed is not None and not (isinstance(seed, int) and not isinstance(seed, bool) and 0 <= seed < 2**64):
+        raise ParameterError(f"`seed` must be an integer from 0 to 2**64 - 1 or None, got {seed!r}")
     if backend == "threads":
         columns, rows = _impedance.sweep(
             scenario,
             axes,
             params=fixed,
-            jobs=0 if jobs is None else int(jobs),
+            jobs=0 if jobs is None else jobs,
             seed=seed,
             duration=duration,
             variant=variant,

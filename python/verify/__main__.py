@@ -126,6 +126,9 @@ def main(argv: List[str] | None = None) -> int:
             return 1
         print(f"\nevery run agrees with its manifest; every summary row of {args.doc.name} agrees with the logs")
         return 0
+    except recompute.VerifyError as e:
+        print(f"verify: {e}", file=sys.stderr)
+        return 2
     finally:
         if not args.keep and not args.reuse and args.logs is None:
             shutil.rmtree(logs, ignore_errors=True)

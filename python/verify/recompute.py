@@ -22,11 +22,25 @@ Folder = Path
 Quantities = Dict[str, float]
 
 
+class VerifyError(Exception):
+    """An output folder that cannot be checked: a missing, unreadable or malformed manifest."""
+
+
 def manifest(folder: Folder) -> Dict[str, Any]:
-    """The folder's manifest.json."""
-    with open(folder / "manifest.json", encoding="utf-8") as f:
-        data: Dict[str, Any] = json.load(f)
-    return data
+    """The folder's manifest.json (an object with ``runs`` and ``parameters``).
+
+    Raises :class:`VerifyError` when it is missing, not JSON, or not of that shape."""
+    path = folder / "manifest.json"
+    try:
+        with open(path, encoding="utf-8") as f:
+            data = json.load(f)
+    except (OSError, UnicodeDecodeError, ValueError) as e:
+        raise VerifyError(f"{path}: cannot be read as JSON ({e})") from None
+    runs = data.get("runs") if isinstance(data, dict) else None
+    if not (isinstance(runs, list) and all(isinstance(r, dict) and "id" in r for r in runs) and isinstance(data.get("parameters"), dict)):
+        raise VerifyError(f"{path}: not a manifest (expected an object with `runs`, each with an `id`, and `parameters`)")
+    checked: Dict[str, Any] = data
+    return checked
 
 
 def run_params(folder: Folder, run_id: str) -> Dict[str, Any]:

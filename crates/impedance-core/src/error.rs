@@ -328,17 +328,10 @@ pub(crate) fn check_len(what: &'static str, s: &[f64], expected: usize) -> Resul
     }
 }
 
-/// Check that a time step is positive and finite.
+/// Check that a time step is valid ([`crate::valid::check_dt`]: positive, finite, at most 1 s).
 #[inline]
 pub(crate) fn check_dt(dt: f64) -> Result<()> {
-    if dt.is_finite() && dt > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::InvalidParameter {
-            what: "dt",
-            reason: "must be positive and finite [s]",
-        })
-    }
+    crate::valid::check_dt(dt)
 }
 
 /// `true` if no entry is NaN or infinite (a branch-free scan of the exponent bits, which the

@@ -62,6 +62,7 @@ pub mod model;
 pub mod random;
 pub mod spatial;
 pub mod spring;
+pub mod valid;
 
 mod name;
 mod store;

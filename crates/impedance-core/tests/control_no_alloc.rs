@@ -129,7 +129,7 @@ fn every_update_is_allocation_free() {
     let before = common::allocations();
     for k in 0..5 {
         let t = 0.5 + 0.3 * k as f64;
-        let p = traj.sample(t);
+        let p = traj.sample(t).unwrap();
         let st = RobotState::new(&q, &qd).with_wrench(w);
         s0.update(&model, &mut data, &st, &PoseReference::from(p), 1e-3)
             .unwrap();

@@ -164,8 +164,7 @@ pub unsafe extern "C" fn imp_adaptive_force_set_hold_pose(
 ) -> ImpStatus {
     ffi_call(|| {
         let x = deref(pose, "pose")?.isometry()?;
-        deref_mut(law, "law")?.0.law.set_hold_pose(x);
-        Ok(())
+        Ok(deref_mut(law, "law")?.0.law.set_hold_pose(x)?)
     })
 }
 

@@ -13,8 +13,9 @@ use impedance_core::control::{
     CartesianImpedance, CartesianImpedanceGains, PoseFilter, PoseReference, StiffnessFrame,
 };
 use impedance_core::spring::SpatialSpring;
+use impedance_core::valid;
 use impedance_core::Matrix6;
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion};
+use nalgebra::Matrix3;
 
 /// The stiffness is expressed in the desired (tip) frame's axes (paper S0).
 pub const IMP_STIFFNESS_FRAME_TIP: i32 = 0;
@@ -140,14 +141,8 @@ impl ImpStiffnessFrame {
             IMP_STIFFNESS_FRAME_TIP => Ok(StiffnessFrame::Tip),
             IMP_STIFFNESS_FRAME_BASE => Ok(StiffnessFrame::Base),
             IMP_STIFFNESS_FRAME_USER => {
-                let [x, y, z, w] = self.quaternion;
-                let q = Quaternion::new(w, x, y, z);
-                if !(q.norm().is_finite() && q.norm() > 1e-9) {
-                    return Err(FfiError::invalid(
-                        "stiffness frame: the user frame's quaternion must be finite and non-zero",
-                    ));
-                }
-                Ok(StiffnessFrame::User(UnitQuaternion::from_quaternion(q)))
+                let q = valid::unit_quaternion("stiffness frame quaternion", self.quaternion)?;
+                Ok(StiffnessFrame::User(q))
             }
             other => Err(FfiError::invalid(format!(
                 "stiffness frame kind {other}: expected IMP_STIFFNESS_FRAME_TIP (0), _BASE (1) or _USER (2)"
@@ -344,7 +339,7 @@ pub unsafe extern "C" fn imp_cartesian_set_damping(
             Matrix6::from_diagonal(&impedance_core::Vector6::from_column_slice(c)),
         )?;
         h.law
-            .set_damping(gains.joint_damping, gains.cartesian_damping);
+            .set_damping(gains.joint_damping, gains.cartesian_damping)?;
         Ok(())
     })
 }

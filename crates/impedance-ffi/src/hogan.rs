@@ -121,7 +121,8 @@ pub unsafe extern "C" fn imp_hogan_new(
         let v = |a: [f64; 6]| Vector6::from(a);
         let gains = HoganGains::new(v(c.mass), v(c.damping), v(c.stiffness))?;
         let frame = ImpModel::frame(m, c.frame)?;
-        let mut law = if c.check_dt > 0.0 {
+        // 0 means no check; anything else (NaN and negative too) is checked as a `dt`.
+        let mut law = if c.check_dt != 0.0 {
             HoganImpedance::new_checked(m, frame, gains, c.check_dt)?
         } else {
             HoganImpedance::new(m, frame, gains)?

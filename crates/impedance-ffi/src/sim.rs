@@ -128,6 +128,10 @@ pub unsafe extern "C" fn imp_sim_new_robot(
         if dt != 0.0 {
             config.dt = dt;
         }
+        // `nv` is checked against the model before `q0` is read (a wrong `nv` must never make
+        // us read past the caller's array).
+        let model_nv = impedance_core::Model::from_urdf_str(&xml, None)?.nv();
+        check_len("q0", nv, model_nv)?;
         let mut scene = Scene::new(config)?;
         let options = RobotOptions {
             q0: slice(q0, nv, "q0")?.to_vec(),

@@ -54,7 +54,7 @@ pub unsafe extern "C" fn imp_trajectory_sample(
     acceleration: *mut ImpTwist,
 ) -> ImpStatus {
     ffi_call(|| {
-        let p = deref(trajectory, "trajectory")?.0.sample(t);
+        let p = deref(trajectory, "trajectory")?.0.sample(t)?;
         *deref_mut(reference, "reference")? = ImpPoseReference {
             pose: ImpPose::from_isometry(&p.pose),
             twist: ImpTwist::from_twist(&p.twist),

@@ -3,7 +3,7 @@
 use crate::status::{FfiError, FfiResult};
 use impedance_core::control::{EnergyTank, NonFinitePolicy, RobotState, SafetyLimits, TorqueParts};
 use impedance_core::spatial::{Twist, Wrench};
-use impedance_core::Model;
+use impedance_core::{valid, Model};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 /// Largest number of joints a model may have (the core's capacity).
@@ -196,21 +196,16 @@ pub(crate) unsafe fn deref_mut<'a, T>(ptr: *mut T, what: &str) -> FfiResult<&'a 
 }
 
 impl ImpPose {
-    /// The pose as an isometry. A quaternion of unit norm (within 1e-12) is taken as it is,
-    /// bit for bit; another finite non-zero one is normalised; a non-finite one is kept so
-    /// that the law's NaN policy sees it; a zero one is an error.
+    /// The pose as an isometry. A finite quaternion follows the one rule
+    /// ([`valid::unit_quaternion`]: of unit norm within 1e-12 it is taken bit for bit, another
+    /// non-zero one is normalised without overflow, a zero one is an error); a non-finite one
+    /// is kept so that the law's NaN policy sees it.
     pub(crate) fn isometry(&self) -> FfiResult<Isometry3<f64>> {
         let [x, y, z, w] = self.quaternion;
-        let q = Quaternion::new(w, x, y, z);
-        let n2 = q.norm_squared();
-        let rotation = if !n2.is_finite() || (n2 - 1.0).abs() <= 1e-12 {
-            UnitQuaternion::new_unchecked(q)
-        } else if n2 > 1e-12 {
-            UnitQuaternion::from_quaternion(q)
+        let rotation = if self.quaternion.iter().all(|c| c.is_finite()) {
+            valid::unit_quaternion("pose quaternion", self.quaternion)?
         } else {
-            return Err(FfiError::invalid(
-                "a pose's quaternion is zero (expected a unit quaternion x, y, z, w)",
-            ));
+            UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z))
         };
         let [px, py, pz] = self.position;
         Ok(Isometry3::from_parts(
@@ -338,11 +333,9 @@ pub(crate) unsafe fn safety_limits(
     if !l.max_rate.is_null() {
         out = out.with_rate_limits(slice(l.max_rate, nv, "limits.max_rate")?)?;
     }
+    // 0 and +∞ mean no clipping; NaN, −∞ and negative bounds are refused by the core.
     let clip = |x: f64| if x == 0.0 { f64::INFINITY } else { x };
-    let (p, o) = (clip(l.max_position_error), clip(l.max_orientation_error));
-    if p.is_finite() || o.is_finite() {
-        out = out.with_error_clipping(p, o)?;
-    }
+    out = out.with_error_clipping(clip(l.max_position_error), clip(l.max_orientation_error))?;
     out = out.with_policy(match l.nan_policy {
         IMP_NAN_POLICY_SAFE_TORQUE => NonFinitePolicy::SafeTorque,
         IMP_NAN_POLICY_ERROR => NonFinitePolicy::Error,

@@ -284,7 +284,18 @@ impl Plan<'_> {
                     1.0
                 };
                 let p = start.translation.vector.lerp(&goal.translation.vector, s);
-                rt.set_reference(reference(Isometry3::from_parts(p.into(), start.rotation)));
+                let target = reference(Isometry3::from_parts(p.into(), start.rotation));
+                if let Err(e) = rt.set_reference(target) {
+                    // Refused once the control phase is over (the loop ended or a stop was
+                    // requested): `join` reports how it ended. Refused while it runs: a bad
+                    // reference, returned after a calm stop.
+                    let (tel, _) = rt.telemetry();
+                    if tel.running && !tel.stopping && !options.stop.load(Ordering::SeqCst) {
+                        rt.request_stop();
+                        rt.join()?;
+                        return Err(e);
+                    }
+                }
             }
             std::thread::sleep(Duration::from_millis(2));
         }

@@ -184,7 +184,7 @@ pub fn pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Isometry3<f64>> {
     let ortho = (r.transpose() * r - Matrix3::identity()).amax();
     let last =
         (m[(3, 0)].abs() + m[(3, 1)].abs() + m[(3, 2)].abs() + (m[(3, 3)] - 1.0).abs()) > 1e-9;
-    if ortho > 1e-6 || r.determinant() < 0.0 || last {
+    if ortho.is_nan() || ortho > 1e-6 || r.determinant() < 0.0 || last {
         return Err(raise(
             "ParameterError",
             format!("`{name}` must be a homogeneous transform: orthonormal rotation block with det +1 and last row [0, 0, 0, 1] (|RᵀR − I| = {ortho:.2e})"),

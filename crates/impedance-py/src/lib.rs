@@ -5,6 +5,7 @@
 //! float64 arrays in and out (other real dtypes and sequences are converted; results are new
 //! arrays, never views of internal buffers), linear-first 6-vectors, SI units.
 
+mod args;
 mod control;
 mod convert;
 mod errors;

@@ -69,7 +69,9 @@ impl PyModel {
     fn set_payload(
         &mut self,
         py: Python<'_>,
-        payload: Option<PyRef<'_, crate::control::runtime::PyPayload>>,
+        #[pyo3(from_py_with = crate::args::payload)] payload: Option<
+            PyRef<'_, crate::control::runtime::PyPayload>,
+        >,
     ) -> PyResult<()> {
         crate::control::runtime::set_payload(py, &mut self.model, payload)
     }

@@ -76,8 +76,8 @@ impl PyRealtimeLoop {
         controller: Option<&Bound<'_, PyAny>>,
         sim: Option<PyRefMut<'_, PySim>>,
         robot: Option<PyRefMut<'_, PyFranka>>,
-        paced: bool,
-        max_steps: Option<u64>,
+        #[pyo3(from_py_with = crate::args::flag)] paced: bool,
+        #[pyo3(from_py_with = crate::args::optional_count)] max_steps: Option<u64>,
     ) -> PyResult<Self> {
         if max_steps == Some(0) {
             return Err(parameter(
@@ -157,7 +157,8 @@ impl PyRealtimeLoop {
     }
 
     /// Track `target` (`(4, 4)` homogeneous transform, finite) from the next period on
-    /// (`CartesianImpedance`, `HoganImpedance`: at rest there, no desired force).
+    /// (`CartesianImpedance`, `HoganImpedance`: at rest there, no desired force). Every
+    /// setter raises `ParameterError` once the loop has stopped (nothing would apply it).
     fn set_target(&self, target: &Bound<'_, PyAny>) -> PyResult<()> {
         let x = pose(target, "target")?;
         if !x.to_homogeneous().iter().all(|v| v.is_finite()) {
@@ -168,7 +169,7 @@ impl PyRealtimeLoop {
             Running::Hogan(l) => l.set_reference(hogan_at(x)),
             _ => return Err(wrong_setter("set_target")),
         }
-        Ok(())
+        .py()
     }
 
     /// Track joint positions `q_d` `(nv,)` [rad] (and velocities `qd_d`, default zero) from the
@@ -194,7 +195,7 @@ impl PyRealtimeLoop {
             Running::Posture(l) => l.set_reference(r),
             _ => return Err(wrong_setter("set_joint_target")),
         }
-        Ok(())
+        .py()
     }
 
     /// Track the contact force `f_d` `(3,)` [N] from the next period on
@@ -209,7 +210,7 @@ impl PyRealtimeLoop {
             Running::Force(l) => l.set_reference(ForceReference::track(f)),
             _ => return Err(wrong_setter("set_force_target")),
         }
-        Ok(())
+        .py()
     }
 
     /// Change the stiffness: `k_t` [N/m], `k_o` [N·m/rad], each `(3,)` diagonal or `(3, 3)`,
@@ -237,16 +238,17 @@ impl PyRealtimeLoop {
                 if !d.iter().all(|k| k.is_finite() && *k >= 0.0) {
                     return Err(parameter("stiffness must be finite and non-negative"));
                 }
-                l.set_stiffness(d);
+                l.set_stiffness(d)
             }
             _ => return Err(wrong_setter("set_stiffness")),
         }
-        Ok(())
+        .py()
     }
 
     /// The last published state: `t` [s], `steps`, `q`, `qd`, `tau` `(nv,)`,
     /// `tip_position` and `target_position` `(3,)`, `wrist` `(6,)` (the ideal contact
-    /// wrench the law read, base axes), `missed_deadlines`,
+    /// wrench the law read, base axes), `missed_deadlines`, `safe_torque_steps` (periods
+    /// in which the law commanded its safe fallback torque instead of its own),
     /// `max_jitter_us`, `running`. Raises the loop's error (e.g. `DivergedError`) if one
     /// stopped it.
     fn telemetry<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
@@ -264,6 +266,7 @@ impl PyRealtimeLoop {
         d.set_item("target_position", out_vec(py, &t.target))?;
         d.set_item("wrist", out_vec(py, &t.wrench))?;
         d.set_item("missed_deadlines", t.missed_deadlines)?;
+        d.set_item("safe_torque_steps", t.safe_torque_steps)?;
         d.set_item("max_jitter_us", t.max_jitter_us)?;
         d.set_item("stopping", t.stopping)?;
         d.set_item("running", t.running)?;
@@ -272,8 +275,9 @@ impl PyRealtimeLoop {
 
     /// Stop the loop and return its statistics: `steps`, `missed_deadlines`, and
     /// `period_jitter_us` (`|period − dt|`), `lateness_us` (start after the deadline) and
-    /// `control_us` (the law's update), each a dict of `p50`, `p99`, `p999`, `max` [µs].
-    /// Raises the error that stopped the loop, if any. Calling it again returns the same.
+    /// `control_us` (the law's update), each a dict of `p50`, `p99`, `p999`, `max` [µs],
+    /// and `safe_torque_steps`. Raises the error that stopped the loop, if any. Calling it
+    /// again returns the same.
     fn stop<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let stats = self.stop_inner(py)?;
         let d = PyDict::new(py);
@@ -291,6 +295,7 @@ impl PyRealtimeLoop {
             },
         )?;
         d.set_item("limited_steps", stats.limited_steps)?;
+        d.set_item("safe_torque_steps", stats.safe_torque_steps)?;
         d.set_item("peak_torque_rate_nm_s", stats.peak_torque_rate)?;
         d.set_item("period_jitter_us", quantiles(py, &stats.jitter)?)?;
         d.set_item("lateness_us", quantiles(py, &stats.lateness)?)?;

@@ -4,7 +4,6 @@ use crate::errors::{parameter, IntoPy};
 use crate::interrupt::Watch;
 use impedance_sim::scenarios::{self, ScenarioOptions};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
 use std::path::PathBuf;
 
 /// Names of the papers' scenarios.
@@ -17,38 +16,13 @@ pub fn scenarios_list() -> Vec<String> {
 }
 
 /// A scenario's description: `name`, `paper`, `summary`, `duration` and `params` (a list of
-/// `{key, default, help}`, generated from the scenario's parameter struct).
+/// `{key, default, help}`, generated from the scenario's parameter struct), and `variants`
+/// (each `name`, `summary`, `params`: its overrides) — `impedance describe NAME --json`.
 #[pyfunction]
-pub fn describe(py: Python<'_>, name: &str) -> PyResult<Py<PyDict>> {
+pub fn describe<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
     let s = scenarios::find(name).py()?;
-    let d = PyDict::new(py);
-    d.set_item("name", s.name())?;
-    d.set_item("paper", s.paper())?;
-    d.set_item("summary", s.summary())?;
-    d.set_item("duration", s.duration())?;
-    let params = PyList::empty(py);
-    for p in s.params() {
-        let x = PyDict::new(py);
-        x.set_item("key", p.key)?;
-        x.set_item("default", p.default)?;
-        x.set_item("help", p.help)?;
-        params.append(x)?;
-    }
-    d.set_item("params", params)?;
-    let variants = PyList::empty(py);
-    for v in s.variants() {
-        let x = PyDict::new(py);
-        x.set_item("name", v.name)?;
-        x.set_item("summary", v.summary)?;
-        let sets = PyDict::new(py);
-        for (k, val) in v.sets {
-            sets.set_item(*k, *val)?;
-        }
-        x.set_item("params", sets)?;
-        variants.append(x)?;
-    }
-    d.set_item("variants", variants)?;
-    Ok(d.unbind())
+    let text = scenarios::description(s).to_string();
+    py.import("json")?.call_method1("loads", (text,))
 }
 
 /// The `impedance` command line (the same code as the Rust binary): `argv` without the program
@@ -90,7 +64,7 @@ pub fn run_scenario(
     out_dir: Option<PathBuf>,
     variant: Option<String>,
     duration: Option<f64>,
-    seed: Option<u64>,
+    #[pyo3(from_py_with = crate::args::optional_count)] seed: Option<u64>,
     topics: Option<Vec<String>>,
 ) -> PyResult<String> {
     let topics = topics
@@ -249,21 +223,18 @@ pub fn sweep(
     name: &str,
     axes: Axes,
     params: Vec<(String, String)>,
-    jobs: usize,
-    seed: Option<u64>,
+    #[pyo3(from_py_with = crate::args::size)] jobs: usize,
+    #[pyo3(from_py_with = crate::args::optional_count)] seed: Option<u64>,
     duration: Option<f64>,
     variant: Option<String>,
     log_dir: Option<PathBuf>,
-    progress: bool,
+    #[pyo3(from_py_with = crate::args::flag)] progress: bool,
 ) -> PyResult<(Vec<String>, String)> {
     use impedance_sim::scenarios::batch::BatchOptions;
     check_duration(duration)?;
     scenarios::find(name).py()?;
     let grid = grid_of(axes)?;
-    let mut runs = grid.runs(seed);
-    for r in &mut runs {
-        r.parameters.splice(0..0, params.iter().cloned());
-    }
+    let runs = grid.runs_with(&params, seed).py()?;
     let options = BatchOptions {
         jobs,
         out_dir: log_dir,
@@ -286,14 +257,7 @@ pub fn sweep_points(
     axes: Axes,
     params: Vec<(String, String)>,
 ) -> PyResult<Vec<Vec<(String, String)>>> {
-    Ok(grid_of(axes)?
-        .points()
-        .into_iter()
-        .map(|mut p| {
-            p.splice(0..0, params.iter().cloned());
-            p
-        })
-        .collect())
+    grid_of(axes)?.points_with(&params).py()
 }
 
 /// Run `runs` (parameter lists) of scenario `name` on `jobs` threads, each with `seed`;
@@ -306,12 +270,12 @@ pub fn batch(
     py: Python<'_>,
     name: &str,
     runs: Vec<Vec<(String, String)>>,
-    jobs: usize,
-    seed: Option<u64>,
+    #[pyo3(from_py_with = crate::args::size)] jobs: usize,
+    #[pyo3(from_py_with = crate::args::optional_count)] seed: Option<u64>,
     duration: Option<f64>,
     variant: Option<String>,
     log_dir: Option<PathBuf>,
-    first_index: usize,
+    #[pyo3(from_py_with = crate::args::size)] first_index: usize,
 ) -> PyResult<Vec<RunOutcome>> {
     use impedance_sim::scenarios::batch::{BatchOptions, BatchRun};
     check_duration(duration)?;

@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! impedance list
-//! impedance describe <scenario>
+//! impedance describe <scenario> [--json]
 //! impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--json] [--strict] [--set key=value …] [--duration S] [--seed N]
 //! ```
 //!
@@ -20,7 +20,7 @@ use std::sync::Arc;
 
 const USAGE: &str = "usage:
   impedance list                     list the scenarios
-  impedance describe <scenario>      show a scenario's parameters and defaults
+  impedance describe <scenario> [--json]  show a scenario's parameters and defaults
   impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--live] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
   impedance sweep <scenario> --grid key=start:stop:step|key=a,b,c ... [--jobs N] [--out FILE.csv] [--set key=value ...] [--seed N] [--duration S] [--variant NAME] [--log-dir DIR]
   impedance <command> --help         help on one command";
@@ -387,11 +387,14 @@ fn sweep(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
     if specs.is_empty() {
         return Err(usage("sweep needs at least one --grid"));
     }
-    let grid = Grid::parse(&specs).map_err(|e| Failure(2, e.to_string()))?;
-    let mut runs = grid.runs(seed);
-    for r in &mut runs {
-        r.parameters.splice(0..0, sets.iter().cloned());
+    // Refused before the runs rather than after them.
+    if let Some(p) = &out {
+        crate::log::check_replaceable(p).map_err(|e| Failure(1, e.to_string()))?;
     }
+    let grid = Grid::parse(&specs).map_err(|e| Failure(2, e.to_string()))?;
+    let runs = grid
+        .runs_with(&sets, seed)
+        .map_err(|e| Failure(2, e.to_string()))?;
     options.stop = Some(io.stop.clone());
     options.poll = io.poll.clone();
     let started = std::time::Instant::now();
@@ -430,8 +433,8 @@ fn sweep(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
     let table = crate::scenarios::sweep::SweepTable::new(&grid, &results);
     let csv = table.to_csv();
     match &out {
-        Some(p) => std::fs::write(p, &csv)
-            .map_err(|e| Failure(1, format!("cannot write {}: {e}", p.display())))?,
+        Some(p) => crate::log::replace_file(p, csv.as_bytes())
+            .map_err(|e| Failure(1, format!("cannot write the table: {e}")))?,
         None => write!(io.out, "{csv}").map_err(write_failed)?,
     }
     let ok = results.iter().filter(|r| r.is_ok()).count();
@@ -518,15 +521,25 @@ fn dispatch(io: &mut Io<'_>, args: &[String], extra: &[Command]) -> Result<(), F
         Some("list") if !rest.is_empty() => Err(usage(&format!("list takes no arguments, got `{}`", rest[0]))),
         Some("list") => list(io),
         Some("describe") if wants_help(rest) => {
-            writeln!(io.out, "usage: impedance describe <scenario>\n  its paper, summary, default duration and parameters (key, default, units)").map_err(write_failed)
+            writeln!(io.out, "usage: impedance describe <scenario> [--json]\n  its paper, summary, default duration, parameters (key, default, units) and variants\n  --json  the same as JSON (name, paper, summary, duration, params, variants)").map_err(write_failed)
         }
         Some("describe") => {
-            let name = rest.first().ok_or_else(|| usage("describe needs a scenario name"))?;
-            if rest.len() > 1 {
-                return Err(usage(&format!("describe takes one scenario name, got `{}` too", rest[1])));
+            let json = rest.iter().any(|a| a == "--json");
+            let names: Vec<&String> = rest.iter().filter(|a| *a != "--json").collect();
+            if let Some(other) = names.iter().find(|a| a.starts_with('-')) {
+                return Err(usage(&format!("unknown option `{other}`")));
+            }
+            let name = names.first().ok_or_else(|| usage("describe needs a scenario name"))?;
+            if names.len() > 1 {
+                return Err(usage(&format!("describe takes one scenario name, got `{}` too", names[1])));
             }
             let s = scenarios::find(name).map_err(|e| Failure(2, e.to_string()))?;
-            describe(io, s)
+            if json {
+                let text = serde_json::to_string_pretty(&scenarios::description(s)).unwrap_or_default();
+                writeln!(io.out, "{text}").map_err(write_failed)
+            } else {
+                describe(io, s)
+            }
         }
         Some("run") => run(io, rest),
         Some("sweep") if wants_help(rest) => writeln!(io.out, "{SWEEP_USAGE}").map_err(write_failed),

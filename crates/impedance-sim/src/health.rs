@@ -1,7 +1,8 @@
 //! Run health: how often the commanded torques sat at the robots' effort limits, and how close
 //! to them they came. A run whose numbers come from a saturated loop is not the law's response
-//! (`kinova-wall --set k_t=1e9` saturates almost every step), so every run reports it and the
-//! CLI warns.
+//! (`kinova-wall --set k_t=1e9` saturates almost every step), nor is one in which the law
+//! fell back to its safe torque (a reference or a measurement that was not finite), so every
+//! run reports both and the CLI warns (`--strict` turns a warning into exit status 1).
 
 use crate::scene::Scene;
 use std::sync::{Arc, Mutex};
@@ -21,11 +22,15 @@ pub struct Health {
     pub saturated_steps: u64,
     /// Largest `|τ_i| / τ_max,i` over the periods and joints with a finite limit (0 without).
     pub peak_effort_use: f64,
+    /// Periods in which a law commanded its safe fallback torque instead of its own (an input
+    /// or a result that was not finite): the law did not run in these periods.
+    pub safe_torque_steps: u64,
 }
 
 impl Health {
-    /// Count one period's commanded torques `tau` (one slice per robot of `scene`).
-    pub fn observe(&mut self, scene: &Scene, tau: &[Vec<f64>]) {
+    /// Count one period's commanded torques `tau` (one slice per robot of `scene`), and
+    /// whether they were a law's safe fallback (`safe_torque`).
+    pub fn observe(&mut self, scene: &Scene, tau: &[Vec<f64>], safe_torque: bool) {
         let mut saturated = false;
         for (robot, t) in scene.robots.iter().zip(tau) {
             for (joint, x) in robot.model.joints().iter().zip(t) {
@@ -39,12 +44,14 @@ impl Health {
         }
         self.steps += 1;
         self.saturated_steps += u64::from(saturated);
+        self.safe_torque_steps += u64::from(safe_torque);
     }
 
     /// Add another run's counts.
     pub fn merge(&mut self, other: &Health) {
         self.steps += other.steps;
         self.saturated_steps += other.saturated_steps;
+        self.safe_torque_steps += other.safe_torque_steps;
         self.peak_effort_use = self.peak_effort_use.max(other.peak_effort_use);
     }
 
@@ -69,6 +76,12 @@ impl Health {
                 self.steps
             ));
         }
+        if self.safe_torque_steps > 0 {
+            w.push(format!(
+                "{} of the {} control periods commanded the law's safe fallback torque instead of the law's own (an input or a result was not finite): the metrics do not describe the law",
+                self.safe_torque_steps, self.steps
+            ));
+        }
         w
     }
 
@@ -79,6 +92,7 @@ impl Health {
             "steps": self.steps,
             "saturated_fraction": self.saturated_fraction(),
             "peak_effort_use": self.peak_effort_use,
+            "safe_torque_steps": self.safe_torque_steps,
         })
     }
 }

@@ -409,6 +409,12 @@ where
         })
     }
 
+    fn safe_torque(&self) -> bool {
+        self.last
+            .as_ref()
+            .is_some_and(|(_, o)| o.torques().iter().any(|t| t.flags.safe_torque))
+    }
+
     fn target(&self, k: usize) -> Option<Isometry3<f64>> {
         let (r, o) = self.last.as_ref()?;
         let arm = k.checked_sub(self.first)?;

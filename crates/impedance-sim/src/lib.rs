@@ -18,6 +18,7 @@ pub mod health;
 pub mod law;
 pub mod live;
 pub mod log;
+mod quiet_panic;
 pub mod realtime;
 pub mod robot;
 pub mod robots;

@@ -10,12 +10,24 @@
 //! server also sends the simulated time (the protocol's `time` capability). A slow client
 //! loses messages (a bounded queue per client) rather than slowing the run. Runs with a live
 //! server are paced to real time ([`crate::runner::RunOptions::live`]).
+//!
+//! # Limits
+//! A slow or hostile client cannot grow the server's memory or threads without bound:
+//! * at most [`MAX_CLIENTS`] connections at once, handshaking or served (one thread each);
+//!   more are closed as they arrive;
+//! * a handshake must complete within [`HANDSHAKE_TIMEOUT`];
+//! * a message from a client is at most [`MAX_CLIENT_MESSAGE`] bytes (a larger one ends the
+//!   connection before it is buffered);
+//! * a client subscribes to advertised channels only, at most [`MAX_SUBSCRIPTIONS`];
+//! * the server pings every [`PING_EVERY`]; a client from which nothing (not even the pong
+//!   every WebSocket client sends by itself) arrives for [`IDLE_TIMEOUT`] is dropped, and a
+//!   write that blocks for that long (a client that stopped reading) drops it too.
 
 use crate::error::{Result, SimError};
 use std::collections::HashMap;
 use std::io::ErrorKind;
 use std::net::{SocketAddr, TcpListener, TcpStream};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender, TrySendError};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
@@ -26,6 +38,24 @@ pub const SUBPROTOCOL: &str = "foxglove.websocket.v1";
 
 /// Messages a client may have queued before it loses the newest ones.
 const QUEUE: usize = 4096;
+
+/// Connections served at once (each holds one thread).
+pub const MAX_CLIENTS: usize = 16;
+
+/// Longest a client may take to complete the WebSocket handshake.
+pub const HANDSHAKE_TIMEOUT: Duration = Duration::from_secs(5);
+
+/// Largest message a client may send \[bytes\] (a subscribe of a few hundred channels).
+pub const MAX_CLIENT_MESSAGE: usize = 64 * 1024;
+
+/// Most subscriptions one client may hold.
+pub const MAX_SUBSCRIPTIONS: usize = 1024;
+
+/// How often the server pings each client.
+pub const PING_EVERY: Duration = Duration::from_secs(5);
+
+/// Silence (nor even a pong) after which a client is dropped.
+pub const IDLE_TIMEOUT: Duration = Duration::from_secs(20);
 
 #[derive(Debug, Clone)]
 struct Channel {
@@ -81,6 +111,8 @@ struct Inner {
     addr: SocketAddr,
     state: Arc<Mutex<State>>,
     stop: Arc<AtomicBool>,
+    /// Connections with a thread now (handshaking or served).
+    threads: Arc<AtomicUsize>,
 }
 
 impl Drop for Inner {
@@ -118,13 +150,19 @@ impl LiveServer {
         let addr = listener.local_addr().map_err(|e| io_err(&what, e))?;
         let state = Arc::new(Mutex::new(State::default()));
         let stop = Arc::new(AtomicBool::new(false));
-        let (s, st) = (state.clone(), stop.clone());
+        let threads = Arc::new(AtomicUsize::new(0));
+        let (s, st, th) = (state.clone(), stop.clone(), threads.clone());
         std::thread::Builder::new()
             .name("impedance-live".into())
-            .spawn(move || accept_loop(&listener, &s, &st))
+            .spawn(move || accept_loop(&listener, &s, &st, &th))
             .map_err(|e| io_err(&what, e))?;
         Ok(LiveServer {
-            inner: Arc::new(Inner { addr, state, stop }),
+            inner: Arc::new(Inner {
+                addr,
+                state,
+                stop,
+                threads,
+            }),
         })
     }
 
@@ -144,6 +182,12 @@ impl LiveServer {
     #[must_use]
     pub fn clients(&self) -> usize {
         self.inner.state.lock().map_or(0, |s| s.connected)
+    }
+
+    /// Connections holding a thread now (handshaking or served; at most [`MAX_CLIENTS`]).
+    #[must_use]
+    pub fn connections(&self) -> usize {
+        self.inner.threads.load(Ordering::SeqCst)
     }
 
     /// Send one logged message (`data`: its JSON) on `topic` to the clients subscribed to it,
@@ -184,14 +228,35 @@ impl LiveServer {
     }
 }
 
-fn accept_loop(listener: &TcpListener, state: &Arc<Mutex<State>>, stop: &Arc<AtomicBool>) {
+/// Counts a connection's thread while it lives.
+struct Slot(Arc<AtomicUsize>);
+
+impl Drop for Slot {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
+fn accept_loop(
+    listener: &TcpListener,
+    state: &Arc<Mutex<State>>,
+    stop: &Arc<AtomicBool>,
+    threads: &Arc<AtomicUsize>,
+) {
     while !stop.load(Ordering::SeqCst) {
         match listener.accept() {
             Ok((stream, _)) => {
+                if threads.fetch_add(1, Ordering::SeqCst) >= MAX_CLIENTS {
+                    // Full: closed at once (dropping the stream), no thread started.
+                    threads.fetch_sub(1, Ordering::SeqCst);
+                    continue;
+                }
+                let slot = Slot(threads.clone());
                 let (s, st) = (state.clone(), stop.clone());
                 let _ = std::thread::Builder::new()
                     .name("impedance-live-client".into())
                     .spawn(move || {
+                        let _slot = slot;
                         // A client that fails the handshake or hangs up just ends its thread.
                         let _ = serve_client(stream, &s, &st);
                     });
@@ -204,11 +269,19 @@ fn accept_loop(listener: &TcpListener, state: &Arc<Mutex<State>>, stop: &Arc<Ato
     }
 }
 
-fn handshake(stream: TcpStream) -> std::result::Result<WebSocket<TcpStream>, String> {
+fn handshake(stream: TcpStream) -> std::result::Result<WebSocket<Deadline>, String> {
     use tungstenite::handshake::server::{ErrorResponse, Request, Response};
+    use tungstenite::protocol::WebSocketConfig;
     stream.set_nonblocking(false).map_err(|e| e.to_string())?;
+    // The whole handshake within HANDSHAKE_TIMEOUT: every read waits at most what is left.
+    let deadline = std::time::Instant::now() + HANDSHAKE_TIMEOUT;
+    let stream = Deadline {
+        stream,
+        deadline: Some(deadline),
+    };
     stream
-        .set_read_timeout(Some(Duration::from_secs(5)))
+        .stream
+        .set_write_timeout(Some(IDLE_TIMEOUT))
         .map_err(|e| e.to_string())?;
     let callback =
         |req: &Request, mut resp: Response| -> std::result::Result<Response, ErrorResponse> {
@@ -227,11 +300,50 @@ fn handshake(stream: TcpStream) -> std::result::Result<WebSocket<TcpStream>, Str
             }
             Ok(resp)
         };
-    let ws = tungstenite::accept_hdr(stream, callback).map_err(|e| e.to_string())?;
+    let config = WebSocketConfig::default()
+        .max_message_size(Some(MAX_CLIENT_MESSAGE))
+        .max_frame_size(Some(MAX_CLIENT_MESSAGE))
+        .read_buffer_size(16 * 1024);
+    let ws = tungstenite::accept_hdr_with_config(stream, callback, Some(config))
+        .map_err(|e| e.to_string())?;
+    let mut ws = ws;
+    ws.get_mut().deadline = None;
     ws.get_ref()
+        .stream
         .set_read_timeout(Some(Duration::from_millis(5)))
         .map_err(|e| e.to_string())?;
     Ok(ws)
+}
+
+/// A client's socket; during the handshake its reads give up at `deadline` (a read timeout
+/// alone restarts with every byte a slow client trickles in).
+struct Deadline {
+    stream: TcpStream,
+    deadline: Option<std::time::Instant>,
+}
+
+impl std::io::Read for Deadline {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        if let Some(deadline) = self.deadline {
+            let left = deadline
+                .checked_duration_since(std::time::Instant::now())
+                .filter(|d| !d.is_zero())
+                .ok_or_else(|| {
+                    std::io::Error::new(ErrorKind::TimedOut, "the handshake took too long")
+                })?;
+            self.stream.set_read_timeout(Some(left))?;
+        }
+        self.stream.read(buf)
+    }
+}
+
+impl std::io::Write for Deadline {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.stream.write(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.stream.flush()
+    }
 }
 
 fn data_frame(op: u8, fields: &[&[u8]]) -> Vec<u8> {
@@ -269,7 +381,7 @@ fn serve_client(
 }
 
 fn client_loop(
-    ws: &mut WebSocket<TcpStream>,
+    ws: &mut WebSocket<Deadline>,
     rx: &Receiver<Outgoing>,
     state: &Arc<Mutex<State>>,
     stop: &Arc<AtomicBool>,
@@ -279,8 +391,21 @@ fn client_loop(
         .map_err(|e| e.to_string())?;
     // Subscription id per channel id.
     let mut subscribed: HashMap<u32, u32> = HashMap::new();
+    let (mut heard, mut pinged) = (std::time::Instant::now(), std::time::Instant::now());
     while !stop.load(Ordering::SeqCst) {
-        match ws.read() {
+        if heard.elapsed() > IDLE_TIMEOUT {
+            return Err("the client went silent".into());
+        }
+        if pinged.elapsed() >= PING_EVERY {
+            ws.send(Message::Ping(Vec::new().into()))
+                .map_err(|e| e.to_string())?;
+            pinged = std::time::Instant::now();
+        }
+        let read = ws.read();
+        if read.is_ok() {
+            heard = std::time::Instant::now();
+        }
+        match read {
             Ok(Message::Text(text)) => {
                 let Ok(v) = serde_json::from_str::<serde_json::Value>(text.as_str()) else {
                     continue;
@@ -288,21 +413,29 @@ fn client_loop(
                 match v["op"].as_str() {
                     Some("subscribe") => {
                         for sub in v["subscriptions"].as_array().into_iter().flatten() {
-                            let (Some(id), Some(ch)) =
-                                (sub["id"].as_u64(), sub["channelId"].as_u64())
-                            else {
+                            let (Some(id), Some(ch)) = (
+                                sub["id"].as_u64().and_then(|x| u32::try_from(x).ok()),
+                                sub["channelId"]
+                                    .as_u64()
+                                    .and_then(|x| u32::try_from(x).ok()),
+                            ) else {
                                 continue;
                             };
-                            subscribed.insert(ch as u32, id as u32);
-                            let latest = state
+                            // Advertised channels only, and a bounded number of them.
+                            let known = state
                                 .lock()
-                                .ok()
-                                .and_then(|s| s.latest.get(&(ch as u32)).cloned());
+                                .is_ok_and(|s| (1..=s.channels.len() as u32).contains(&ch));
+                            if !known
+                                || (subscribed.len() >= MAX_SUBSCRIPTIONS
+                                    && !subscribed.contains_key(&ch))
+                            {
+                                continue;
+                            }
+                            subscribed.insert(ch, id);
+                            let latest = state.lock().ok().and_then(|s| s.latest.get(&ch).cloned());
                             if let Some((t, data)) = latest {
-                                let frame = data_frame(
-                                    1,
-                                    &[&(id as u32).to_le_bytes(), &t.to_le_bytes(), &data],
-                                );
+                                let frame =
+                                    data_frame(1, &[&id.to_le_bytes(), &t.to_le_bytes(), &data]);
                                 ws.send(Message::binary(frame)).map_err(|e| e.to_string())?;
                             }
                         }

@@ -89,6 +89,13 @@ pub trait Controller {
     fn target(&self, _k: usize) -> Option<Isometry3<f64>> {
         None
     }
+
+    /// `true` if the last [`control`](Self::control) commanded a law's safe fallback torque
+    /// instead of the law's own (an input or a result that was not finite); the run's
+    /// [`Health`](crate::health::Health) counts these periods.
+    fn safe_torque(&self) -> bool {
+        false
+    }
 }
 
 /// A controller from a closure.
@@ -323,7 +330,7 @@ fn run_inner(
             }
             scene.set_torques(k, t)?;
         }
-        health.observe(scene, &tau);
+        health.observe(scene, &tau, controller.safe_torque());
         if let Some(record) = &options.record_torques {
             let mut v = record
                 .lock()

@@ -1,5 +1,6 @@
 //! impedance-cli's integration tests, one binary for the modules below (one link instead of one
 //! per file).
 
+mod hostile_cli;
 mod live;
 mod sweep_command;

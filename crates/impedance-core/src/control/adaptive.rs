@@ -59,26 +59,22 @@ pub struct AdaptiveForceParams {
 
 impl AdaptiveForceParams {
     fn check(&self) -> Result<()> {
-        let pos = |v: &Vector3<f64>| v.iter().all(|x| *x > 0.0 && x.is_finite());
-        let nonneg = |v: &Vector3<f64>| v.iter().all(|x| *x >= 0.0 && x.is_finite());
-        let ok = self.alpha >= 0.0
-            && self.h0 >= 0.0
-            && self.omega_f > 0.0
-            && self.damping_ratio >= 0.0
-            && self.min_force > 0.0
-            && self.joint_damping >= 0.0
-            && pos(&self.stiffness)
-            && pos(&self.mass)
-            && nonneg(&self.rotational_stiffness)
-            && nonneg(&self.rotational_damping);
-        if ok {
-            Ok(())
-        } else {
-            Err(Error::InvalidParameter {
-                what: "adaptive force tracking",
-                reason: "need α, h₀, h_r ≥ 0, ω_f > 0, K_r > 0, M_r > 0, min_force > 0",
-            })
-        }
+        use crate::valid::{check_divisors, check_gains};
+        let what = "adaptive force tracking: α, h₀, ζ, joint damping, K_r and D_r of rotation";
+        check_gains(
+            what,
+            [self.alpha, self.h0, self.damping_ratio, self.joint_damping]
+                .iter()
+                .chain(self.rotational_stiffness.iter())
+                .chain(self.rotational_damping.iter()),
+        )?;
+        check_divisors(
+            "adaptive force tracking: ω_f, min_force, K_r, M_r",
+            [self.omega_f, self.min_force]
+                .iter()
+                .chain(self.stiffness.iter())
+                .chain(self.mass.iter()),
+        )
     }
 }
 
@@ -182,15 +178,23 @@ impl AdaptiveForceTracking {
     }
 
     /// Hold this pose on the axes that do not track force (default: the pose at the first update).
-    pub fn set_hold_pose(&mut self, pose: Isometry3<f64>) {
+    ///
+    /// # Errors
+    /// A pose that is not valid ([`crate::valid::check_pose`]); the held pose is then unchanged.
+    pub fn set_hold_pose(&mut self, pose: Isometry3<f64>) -> Result<()> {
+        crate::valid::check_pose("hold pose", &pose)?;
         self.hold = Some(pose);
+        Ok(())
     }
 
     /// Eqs. (4)–(6) alone: from the measured tip position `x` \[m\], velocity `xd` [m/s],
     /// force `f` \[N\] and reference force `f_d` \[N\] (world axes), the new set-point.
     ///
+    /// A step that is refused leaves the adaptation (force filter, `G_pf`) unchanged.
+    ///
     /// # Errors
-    /// Bad `dt`, non-finite inputs.
+    /// Bad `dt`, non-finite inputs, a reference force beyond [`crate::valid::MAX_REFERENCE`],
+    /// [`Error::Overflow`] for a step whose numbers do not fit in `f64`.
     pub fn adapt(
         &mut self,
         x: &Vector3<f64>,
@@ -211,8 +215,12 @@ impl AdaptiveForceTracking {
                 what: "adaptive force inputs",
             });
         }
+        crate::valid::check_magnitude("reference force", f_d.as_slice())?;
         let p = &self.params;
-        let ff = self.filter.update(f_d.as_slice(), dt)?;
+        // Into copies first: a step whose numbers overflow leaves the adaptation as it was.
+        let mut filter = self.filter;
+        let mut g_pf = self.g_pf;
+        let ff = filter.update(f_d.as_slice(), dt)?;
         let f_filtered = Vector3::new(ff[0], ff[1], ff[2]);
         let mut t = AdaptiveTerms {
             f_desired: *f_d,
@@ -223,19 +231,23 @@ impl AdaptiveForceTracking {
         for i in 0..3 {
             let guarded = math::abs(f_d[i]) < p.min_force;
             if !guarded {
-                self.g_pf[i] += p.alpha
+                g_pf[i] += p.alpha
                     * (1.0 - math::abs(f[i]) / math::abs(f_d[i]))
                     * math::abs(f_filtered[i])
                     * dt;
-                self.g_pf[i] = self.g_pf[i].max(0.0);
+                g_pf[i] = g_pf[i].max(0.0);
             }
             t.g_h[i] = if guarded { p.h0 } else { p.h0 * f[i] / f_d[i] };
             t.g_d[i] = 2.0 * math::sqrt(p.stiffness[i] * p.mass[i]) * t.g_h[i];
             t.e_f[i] = f_filtered[i] - f[i];
-            t.setpoint[i] = x[i] + self.g_pf[i] * t.e_f[i] - t.g_d[i] * xd[i] / p.stiffness[i]
+            t.setpoint[i] = x[i] + g_pf[i] * t.e_f[i] - t.g_d[i] * xd[i] / p.stiffness[i]
                 + f_filtered[i] / p.stiffness[i];
         }
-        t.g_pf = self.g_pf;
+        crate::error::check_result("adaptive force set-point", t.setpoint.as_slice())?;
+        crate::error::check_result("adaptive force gains", g_pf.as_slice())?;
+        self.filter = filter;
+        self.g_pf = g_pf;
+        t.g_pf = g_pf;
         Ok(t)
     }
 
@@ -373,6 +385,13 @@ impl From<Vector3<f64>> for ForceReference {
 impl Screen for ForceReference {
     fn is_finite(&self) -> bool {
         self.hold || self.force.iter().all(|x| x.is_finite())
+    }
+
+    fn check_shape(&self) -> Result<()> {
+        if self.hold {
+            return Ok(());
+        }
+        crate::valid::check_magnitude("reference force", self.force.as_slice())
     }
 }
 

@@ -3,7 +3,9 @@
 
 use super::guard::{Fallback, Guard};
 use super::law::JointReference;
-use super::law::{guarded_law, pose_is_finite, twists_are_finite, Guarded, Screen, Step};
+use super::law::{
+    check_pose_and, guarded_law, pose_is_finite, twists_are_finite, Guarded, Screen, Step,
+};
 use super::nullspace::NullspacePosture;
 use super::safety::SafetyLimits;
 use super::stiffness::{FrameSchedule, StiffnessFrame};
@@ -37,14 +39,13 @@ impl CartesianImpedanceGains {
     /// # Errors
     /// [`Error::InvalidParameter`] for negative or non-finite damping.
     pub fn new(spring: SpatialSpring, joint_damping: &[f64]) -> Result<Self> {
-        if joint_damping.len() > crate::MAX_NV
-            || joint_damping.iter().any(|d| !(d.is_finite() && *d >= 0.0))
-        {
-            return Err(Error::InvalidParameter {
+        if joint_damping.len() > crate::MAX_NV {
+            return Err(Error::CapacityExceeded {
                 what: "joint_damping",
-                reason: "must be finite and non-negative [N·m·s/rad]",
+                capacity: crate::MAX_NV,
             });
         }
+        crate::valid::check_gains("joint_damping", joint_damping)?;
         let mut d = JointVector::zeros();
         d.as_mut_slice()[..joint_damping.len()].copy_from_slice(joint_damping);
         Ok(CartesianImpedanceGains {
@@ -272,6 +273,7 @@ impl CartesianImpedance {
             reason: "this law has no null-space posture (build it with with_posture)",
         })?;
         crate::error::check_finite("posture", q_n)?;
+        crate::valid::check_magnitude("posture", q_n)?;
         let zeros = [0.0; crate::MAX_NV];
         p.reference.set(q_n, &zeros[..q_n.len().min(crate::MAX_NV)])
     }
@@ -302,9 +304,21 @@ impl CartesianImpedance {
     }
 
     /// Replace the joint and Cartesian damping immediately (damping is passive).
-    pub fn set_damping(&mut self, joint_damping: JointVector, cartesian_damping: Matrix6) {
+    ///
+    /// # Errors
+    /// The rules of [`CartesianImpedanceGains::new`] and
+    /// [`with_cartesian_damping`](CartesianImpedanceGains::with_cartesian_damping) (the law is
+    /// unchanged on error).
+    pub fn set_damping(
+        &mut self,
+        joint_damping: JointVector,
+        cartesian_damping: Matrix6,
+    ) -> Result<()> {
+        crate::valid::check_gains("joint_damping", joint_damping.iter())?;
+        crate::valid::check_psd6("cartesian_damping", &cartesian_damping)?;
         self.gains.joint_damping = joint_damping;
         self.gains.cartesian_damping = cartesian_damping;
+        Ok(())
     }
 
     /// Clip `X_DT` to the error bounds (position by norm, rotation by angle).
@@ -499,6 +513,10 @@ impl CartesianImpedance {
 impl Screen for PoseReference {
     fn is_finite(&self) -> bool {
         pose_is_finite(&self.pose) && twists_are_finite(&[&self.twist])
+    }
+
+    fn check_shape(&self) -> Result<()> {
+        check_pose_and(&self.pose, &[self.twist.to_vector6()])
     }
 }
 

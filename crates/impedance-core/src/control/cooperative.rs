@@ -330,6 +330,13 @@ impl Screen for TrajectoryPoint {
     fn is_finite(&self) -> bool {
         pose_is_finite(&self.pose) && twists_are_finite(&[&self.twist, &self.acceleration])
     }
+
+    fn check_shape(&self) -> Result<()> {
+        super::law::check_pose_and(
+            &self.pose,
+            &[self.twist.to_vector6(), self.acceleration.to_vector6()],
+        )
+    }
 }
 
 impl LawOutput for CooperativeOutput {

@@ -90,10 +90,12 @@ impl FirstOrderFilter {
         self.y = JointVector::zeros();
     }
 
-    /// Filter one sample; returns the output (`n` entries).
+    /// Filter one sample; returns the output (`n` entries). A sample that is refused leaves
+    /// the state unchanged.
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`], [`Error::NonFinite`], bad `dt`.
+    /// [`Error::DimensionMismatch`], [`Error::NonFinite`], bad `dt`, [`Error::Overflow`] for
+    /// a step that does not fit in `f64`.
     pub fn update(&mut self, u: &[f64], dt: f64) -> Result<&[f64]> {
         check_dt(dt)?;
         crate::error::check_len("u", u, self.n)?;
@@ -102,10 +104,14 @@ impl FirstOrderFilter {
             self.y.as_mut_slice()[..self.n].copy_from_slice(u);
             self.initialized = true;
         } else {
+            // Into a copy first: a sample whose step overflows leaves the state as it was.
             let a = blend(self.time_constant, dt);
+            let mut y = self.y;
             for i in 0..self.n {
-                self.y[i] += a * (u[i] - self.y[i]);
+                y[i] += a * (u[i] - y[i]);
             }
+            crate::error::check_result("filter state", &y.as_slice()[..self.n])?;
+            self.y = y;
         }
         Ok(&self.y.as_slice()[..self.n])
     }
@@ -145,23 +151,15 @@ impl PoseFilter {
         self.initialized = false;
     }
 
-    /// Filter one pose sample.
+    /// Filter one pose sample. A sample that is refused leaves the state unchanged, so the
+    /// next valid sample is filtered as if the refused ones had not come.
     ///
     /// # Errors
-    /// Bad `dt`, [`Error::NonFinite`].
+    /// Bad `dt`; a set-point that is not a valid pose ([`crate::valid::check_pose`]:
+    /// [`Error::NonFinite`], [`Error::InvalidParameter`]); [`Error::Overflow`].
     pub fn update(&mut self, target: &Isometry3<f64>, dt: f64) -> Result<Isometry3<f64>> {
         check_dt(dt)?;
-        if !target
-            .translation
-            .vector
-            .iter()
-            .chain(target.rotation.coords.iter())
-            .all(|x| x.is_finite())
-        {
-            return Err(Error::NonFinite {
-                what: "pose set-point",
-            });
-        }
+        crate::valid::check_pose("pose set-point", target)?;
         if !self.initialized {
             self.x = *target;
             self.initialized = true;
@@ -173,7 +171,11 @@ impl PoseFilter {
         let r = rotation_matrix(&self.x);
         let rel = log_so3(&(r.transpose() * rotation_matrix(target)));
         let r_new = r * exp_so3(&(rel * a));
-        self.x = pose_from_parts(&r_new, &p);
+        let x = pose_from_parts(&r_new, &p);
+        crate::valid::check_pose("filtered pose set-point", &x).map_err(|_| Error::Overflow {
+            what: "pose set-point filter",
+        })?;
+        self.x = x;
         Ok(self.x)
     }
 }

@@ -248,8 +248,9 @@ pub fn check_gains(m: &[f64], d: &[f64], k: &[f64], dt: f64) -> Result<GainRepor
             passive,
             samples_per_period: samples,
         };
-        // Marginal stability (ρ = 1, e.g. k = 0 with an integrator) counts as stable.
-        if rho > 1.0 + 1e-12 {
+        // Marginal stability (ρ = 1, e.g. k = 0 with an integrator) counts as stable; a ρ
+        // that overflowed (NaN) does not.
+        if !(rho <= 1.0 + 1e-12) {
             r.stable = false;
             push(
                 &mut r,
@@ -318,9 +319,11 @@ pub fn check_joint_damping(
         }
     }
     let b = c * c.transpose();
+    crate::error::check_result("joint damping", b.as_slice())?;
     let lambda_max = nalgebra::SymmetricEigen::new(b).eigenvalues.max();
     let margin = 2.0 - lambda_max * dt;
-    if margin < 0.0 {
+    // NaN (an eigenvalue that did not converge) is refused like a negative margin.
+    if !(margin >= 0.0) {
         return Err(Error::UnstableGains {
             what: "joint damping",
             spectral_radius: (1.0 - lambda_max * dt).abs(),

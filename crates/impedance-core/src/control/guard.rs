@@ -1,10 +1,12 @@
 //! The guard every control law goes through: the one input screen before the law and the one
 //! finish after it.
 //!
-//! * [`Guard::screen`]: `dt`, the state's and the limits' lengths, the reference's dimensions,
-//!   then NaN/∞ anywhere in the state (q, q̇, measured wrench) or the reference. A non-finite
-//!   input follows the limits' [`NonFinitePolicy`]: the flagged safe torque, or
-//!   [`Error::NonFinite`] — the same for every input of every law.
+//! * [`Guard::screen`]: `dt`, the state's and the limits' lengths, the reference's dimensions
+//!   and shape ([`Screen::check_shape`]: a unit quaternion, every number within
+//!   [`crate::valid::MAX_REFERENCE`] — a typed error, the law untouched), then NaN/∞ anywhere
+//!   in the state (q, q̇, measured wrench) or the reference. A non-finite input follows the
+//!   limits' [`NonFinitePolicy`]: the flagged safe torque, or [`Error::NonFinite`] — the same
+//!   for every input of every law.
 //! * [`Guard::finish`]: a non-finite requested torque is replaced by the safe fallback, then
 //!   the rate limit and the effort saturation are applied ([`SafetyLimits::apply`]).
 //!
@@ -122,6 +124,7 @@ impl Guard {
             });
         }
         reference.check_dimensions(nv)?;
+        reference.check_shape()?;
         let what = if !state.q.iter().chain(state.qd).all(|x| x.is_finite()) {
             "state"
         } else if !state.wrench.to_vector6().iter().all(|x| x.is_finite()) {

@@ -14,13 +14,15 @@
 use super::dls::damped_pseudo_inverse;
 use super::gains::{check_gains, GainReport};
 use super::guard::{Fallback, Guard};
-use super::law::{guarded_law, pose_is_finite, twists_are_finite, Guarded, Screen, Step};
+use super::law::{
+    check_pose_and, guarded_law, pose_is_finite, twists_are_finite, Guarded, Screen, Step,
+};
 use super::safety::SafetyLimits;
 use super::tank::{EnergyTank, TankReport};
 use super::trajectory::TrajectoryPoint;
 use super::TorqueParts;
 use crate::algo::crba_into_data;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::model::{FrameId, Model};
 use crate::spatial::{log_so3, rotation_matrix, Twist, Wrench};
 use crate::{
@@ -47,18 +49,11 @@ impl HoganGains {
     /// # Errors
     /// [`Error::InvalidParameter`] unless `M_d > 0`, `B_d ≥ 0`, `K_d ≥ 0`, all finite.
     pub fn new(mass: Vector6, damping: Vector6, stiffness: Vector6) -> Result<Self> {
-        let ok = (0..6).all(|i| mass[i] > 0.0 && damping[i] >= 0.0 && stiffness[i] >= 0.0)
-            && mass
-                .iter()
-                .chain(damping.iter())
-                .chain(stiffness.iter())
-                .all(|x| x.is_finite());
-        if !ok {
-            return Err(Error::InvalidParameter {
-                what: "Hogan gains",
-                reason: "need M_d > 0, B_d ≥ 0, K_d ≥ 0 (diagonal, finite)",
-            });
-        }
+        crate::valid::check_divisors("Hogan gains: M_d", mass.iter())?;
+        crate::valid::check_gains(
+            "Hogan gains: B_d, K_d",
+            damping.iter().chain(stiffness.iter()),
+        )?;
         Ok(HoganGains {
             mass,
             damping,
@@ -218,12 +213,10 @@ impl HoganImpedance {
         max_damping: f64,
         nullspace_damping: f64,
     ) -> Result<Self> {
-        if !(threshold >= 0.0 && max_damping >= 0.0 && nullspace_damping >= 0.0) {
-            return Err(Error::InvalidParameter {
-                what: "inverse damping",
-                reason: "must be non-negative",
-            });
-        }
+        crate::valid::check_gains(
+            "inverse damping (threshold, max_damping, nullspace_damping)",
+            [threshold, max_damping, nullspace_damping].iter(),
+        )?;
         self.threshold = threshold;
         self.max_damping = max_damping;
         self.nullspace_damping = nullspace_damping;
@@ -292,6 +285,17 @@ impl Screen for HoganReference {
         pose_is_finite(&self.pose)
             && twists_are_finite(&[&self.twist, &self.acceleration])
             && self.force.to_vector6().iter().all(|x| x.is_finite())
+    }
+
+    fn check_shape(&self) -> Result<()> {
+        check_pose_and(
+            &self.pose,
+            &[
+                self.twist.to_vector6(),
+                self.acceleration.to_vector6(),
+                self.force.to_vector6(),
+            ],
+        )
     }
 }
 

@@ -105,6 +105,25 @@ pub trait Screen {
     fn check_dimensions(&self, _nv: usize) -> Result<()> {
         Ok(())
     }
+    /// Check the reference's finite numbers against the rules of [`crate::valid`]: unit
+    /// quaternions, magnitudes within [`crate::valid::MAX_REFERENCE`]. (A non-finite number
+    /// is left to the NaN policy.)
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`].
+    fn check_shape(&self) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// The shape rule of a reference made of a pose and twists (or accelerations, wrenches as
+/// 6-vectors): [`crate::valid::check_pose_shape`] and [`crate::valid::check_magnitude`].
+pub(crate) fn check_pose_and(pose: &Isometry3<f64>, sixes: &[crate::Vector6]) -> Result<()> {
+    crate::valid::check_pose_shape("reference pose", pose)?;
+    for v in sixes {
+        crate::valid::check_magnitude("reference", v.as_slice())?;
+    }
+    Ok(())
 }
 
 /// `true` if every number of `pose` is finite.
@@ -124,11 +143,19 @@ impl Screen for f64 {
     fn is_finite(&self) -> bool {
         f64::is_finite(*self)
     }
+
+    fn check_shape(&self) -> Result<()> {
+        crate::valid::check_magnitude("reference", &[*self])
+    }
 }
 
 impl Screen for nalgebra::Vector3<f64> {
     fn is_finite(&self) -> bool {
         self.iter().all(|x| x.is_finite())
+    }
+
+    fn check_shape(&self) -> Result<()> {
+        crate::valid::check_magnitude("reference", self.as_slice())
     }
 }
 
@@ -425,5 +452,10 @@ impl Screen for JointReference {
                 found: self.nv,
             })
         }
+    }
+
+    fn check_shape(&self) -> Result<()> {
+        crate::valid::check_magnitude("joint reference", &self.q.as_slice()[..self.nv])?;
+        crate::valid::check_magnitude("joint reference", &self.qd.as_slice()[..self.nv])
     }
 }

@@ -128,16 +128,7 @@ impl NullspacePosture {
         let nv = model.nv();
         check_len("stiffness", stiffness, nv)?;
         check_len("damping", damping, nv)?;
-        if stiffness
-            .iter()
-            .chain(damping)
-            .any(|g| !(g.is_finite() && *g >= 0.0))
-        {
-            return Err(Error::InvalidParameter {
-                what: "posture gains",
-                reason: "must be non-negative and finite",
-            });
-        }
+        crate::valid::check_gains("posture gains", stiffness.iter().chain(damping))?;
         let v = |s: &[f64]| {
             let mut x = JointVector::zeros();
             x.as_mut_slice()[..nv].copy_from_slice(s);

@@ -27,12 +27,7 @@ impl OneDofImpedance {
     /// # Errors
     /// [`Error::InvalidParameter`] for negative or non-finite gains.
     pub fn new(k_c: f64, d_c: f64) -> Result<Self> {
-        if !(k_c >= 0.0 && d_c >= 0.0 && k_c.is_finite() && d_c.is_finite()) {
-            return Err(Error::InvalidParameter {
-                what: "k_c, d_c",
-                reason: "must be finite and non-negative",
-            });
-        }
+        crate::valid::check_gains("k_c, d_c", [k_c, d_c].iter())?;
         Ok(OneDofImpedance {
             k_c,
             d_c,

@@ -43,17 +43,7 @@ impl JointPidGains {
         }
         check_len("ki", ki, nv)?;
         check_len("kd", kd, nv)?;
-        if kp
-            .iter()
-            .chain(ki)
-            .chain(kd)
-            .any(|g| !(g.is_finite() && *g >= 0.0))
-        {
-            return Err(Error::InvalidParameter {
-                what: "PID gains",
-                reason: "must be finite and non-negative",
-            });
-        }
+        crate::valid::check_gains("PID gains", kp.iter().chain(ki).chain(kd))?;
         let v = |s: &[f64]| {
             let mut x = JointVector::zeros();
             x.as_mut_slice()[..nv].copy_from_slice(s);

@@ -159,12 +159,7 @@ impl SafetyLimits {
     /// # Errors
     /// [`Error::InvalidParameter`] if `rate` is not positive.
     pub fn with_rate_limit(mut self, rate: f64) -> Result<Self> {
-        if !(rate > 0.0) {
-            return Err(Error::InvalidParameter {
-                what: "max_rate",
-                reason: "must be positive [N·m/s]",
-            });
-        }
+        crate::valid::check_bound("max_rate", rate)?;
         self.max_rate = JointVector::repeat(rate);
         Ok(self)
     }
@@ -174,12 +169,8 @@ impl SafetyLimits {
     /// # Errors
     /// [`Error::InvalidParameter`] if a bound is not positive.
     pub fn with_error_clipping(mut self, position: f64, orientation: f64) -> Result<Self> {
-        if !(position > 0.0 && orientation > 0.0) {
-            return Err(Error::InvalidParameter {
-                what: "error clipping",
-                reason: "bounds must be positive",
-            });
-        }
+        crate::valid::check_bound("max_position_error", position)?;
+        crate::valid::check_bound("max_orientation_error", orientation)?;
         self.max_position_error = position;
         self.max_orientation_error = orientation;
         Ok(self)

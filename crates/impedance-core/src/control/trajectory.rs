@@ -53,13 +53,16 @@ impl TransformTrajectory {
     /// From `start` to `end` between `t_start` and `t_end` \[s\].
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] unless `t_end > t_start`, both finite.
+    /// [`Error::InvalidParameter`] unless `t_end > t_start`, both finite; a pose that is not
+    /// valid ([`crate::valid::check_pose`]).
     pub fn new(
         start: Isometry3<f64>,
         end: Isometry3<f64>,
         t_start: f64,
         t_end: f64,
     ) -> Result<Self> {
+        crate::valid::check_pose("trajectory start", &start)?;
+        crate::valid::check_pose("trajectory end", &end)?;
         if !(t_start.is_finite() && t_end.is_finite() && t_end > t_start) {
             return Err(Error::InvalidParameter {
                 what: "trajectory times",
@@ -76,9 +79,15 @@ impl TransformTrajectory {
         })
     }
 
-    /// The pose, twist and acceleration at time `t` \[s\].
-    #[must_use]
-    pub fn sample(&self, t: f64) -> TrajectoryPoint {
+    /// The pose, twist and acceleration at time `t` \[s\] (held at the ends before
+    /// `t_start` and after `t_end`).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a NaN `t`.
+    pub fn sample(&self, t: f64) -> Result<TrajectoryPoint> {
+        if t.is_nan() {
+            return Err(Error::NonFinite { what: "t" });
+        }
         let duration = self.t_end - self.t_start;
         let (s, ds, dds) = min_jerk((t - self.t_start) / duration);
         let (sd, sdd) = (ds / duration, dds / (duration * duration));
@@ -87,7 +96,7 @@ impl TransformTrajectory {
         let p = self.start.translation.vector + dp * s;
         let r = r0 * exp_so3(&(self.rotation * s));
         let w_world = r0 * self.rotation;
-        TrajectoryPoint {
+        Ok(TrajectoryPoint {
             pose: pose_from_parts(&r, &p),
             twist: Twist {
                 linear: dp * sd,
@@ -97,7 +106,7 @@ impl TransformTrajectory {
                 linear: dp * sdd,
                 angular: w_world * sdd,
             },
-        }
+        })
     }
 
     /// Start pose.

@@ -17,36 +17,4 @@ mod spatial;
 pub use geometric::GeometricSpring;
 pub use spatial::SpatialSpring;
 
-use crate::error::{Error, Result};
-use nalgebra::{Matrix3, Matrix6, SymmetricEigen};
-
-/// Relative tolerance used for symmetry and semi-definiteness checks.
-pub(crate) const STIFFNESS_TOL: f64 = 1e-9;
-
-macro_rules! check_psd_fn {
-    ($name:ident, $ty:ty) => {
-        /// Check that `k` is finite, symmetric and positive semi-definite.
-        pub(crate) fn $name(what: &'static str, k: &$ty) -> Result<()> {
-            if !k.iter().all(|x| x.is_finite()) {
-                return Err(Error::NonFinite { what });
-            }
-            let scale = k.amax().max(1.0);
-            if (k - k.transpose()).amax() > STIFFNESS_TOL * scale {
-                return Err(Error::NotSymmetric { what });
-            }
-            let min = SymmetricEigen::new(0.5 * (k + k.transpose()))
-                .eigenvalues
-                .min();
-            if min < -STIFFNESS_TOL * scale {
-                return Err(Error::NotPositiveSemidefinite {
-                    what,
-                    min_eigenvalue: min,
-                });
-            }
-            Ok(())
-        }
-    };
-}
-
-check_psd_fn!(check_psd3, Matrix3<f64>);
-check_psd_fn!(check_psd6, Matrix6<f64>);
+pub(crate) use crate::valid::{check_psd3, check_psd6};

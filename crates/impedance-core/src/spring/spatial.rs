@@ -1,7 +1,7 @@
 //! The co-stiffness spatial spring of paper S0 (Stramigioli; Fasse & Broenink).
 
 use super::{check_psd3, check_psd6};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::model::pose::mul3;
 use crate::spatial::{rotation_matrix, skew, Wrench};
 use crate::Matrix6;
@@ -48,12 +48,7 @@ impl SpatialSpring {
     pub fn new(k_t: Matrix3<f64>, k_o: Matrix3<f64>, k_c: Matrix3<f64>) -> Result<Self> {
         check_psd3("K_t", &k_t)?;
         check_psd3("K_o", &k_o)?;
-        if !k_c.iter().all(|x| x.is_finite()) {
-            return Err(Error::NonFinite { what: "K_c" });
-        }
-        if (k_c - k_c.transpose()).amax() > super::STIFFNESS_TOL * k_c.amax().max(1.0) {
-            return Err(Error::NotSymmetric { what: "K_c" });
-        }
+        crate::valid::check_symmetric("K_c", &k_c)?;
         let s = SpatialSpring {
             k_t,
             k_o,
@@ -64,6 +59,9 @@ impl SpatialSpring {
             coupled: k_c.iter().any(|x| *x != 0.0),
         };
         check_psd6("K", &s.stiffness())?;
+        for g in [&s.g_t, &s.g_o, &s.g_c] {
+            crate::error::check_result("co-stiffness", g.as_slice())?;
+        }
         Ok(s)
     }
 

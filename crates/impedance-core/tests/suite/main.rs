@@ -13,6 +13,7 @@ mod control_runtime_changes;
 mod control_safety;
 mod dh;
 mod dynamics_identities;
+mod hostile_values;
 mod law_properties;
 mod payload;
 mod spatial;

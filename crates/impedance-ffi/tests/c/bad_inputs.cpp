@@ -40,6 +40,12 @@ int main(int argc, char **argv) {
   expect_error(IMP_STATUS_DIMENSION_MISMATCH, "tau",
                [&] { law.update(state, reference, 1e-3, short_tau); });
   expect_error(IMP_STATUS_INVALID_ARGUMENT, "dt", [&] { law.update(state, reference, -1.0, tau); });
+  // A qd shorter than q: refused before the C call could read past its end.
+  std::vector<double> short_qd(nv - 1, 0.0);
+  impedance::State torn{q, short_qd, {}};
+  expect_error(IMP_STATUS_DIMENSION_MISMATCH, "qd",
+               [&] { law.update(torn, reference, 1e-3, tau); });
+  if (law.try_update(torn, &reference, 1e-3, tau) != IMP_STATUS_DIMENSION_MISMATCH) ++failures;
   expect_error(IMP_STATUS_INVALID_ARGUMENT, "posture", [&] { law.set_posture(q); });
   if (law.try_update(state, nullptr, 1e-3, tau) != IMP_STATUS_INVALID_ARGUMENT) ++failures;
   law.set_reference(reference);

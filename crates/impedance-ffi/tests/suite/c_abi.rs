@@ -2,7 +2,8 @@
 //! (and `impedance.hpp`) and this crate's static library, run here:
 //! * S0's kinova-wall task for 5 s through the ABI, whose torques must equal the Rust
 //!   scenario's bit for bit;
-//! * bad inputs through the ABI: status codes and messages, never an abort.
+//! * bad inputs through the ABI: status codes and messages, never an abort;
+//! * the C++ wrapper under AddressSanitizer and UndefinedBehaviorSanitizer.
 
 use crate::common;
 
@@ -113,6 +114,46 @@ fn bad_inputs_through_the_abi_are_status_codes_with_messages() {
         let stdout = run(&cpp, &[urdf.to_str().unwrap()]);
         assert!(stdout.contains("all C++ errors raised"), "{std}: {stdout}");
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_cpp_header_is_clean_under_address_and_undefined_behaviour_sanitizers() {
+    // The wrapper and its callers compiled with ASan + UBSan (any report aborts the program):
+    // the error paths (among them a `qd` shorter than `q`, refused before the C call could
+    // read past it) and half a second of the kinova-wall loop.
+    let dir = scratch("sanitized");
+    let flags = [
+        "-std=c++17",
+        "-g",
+        "-fsanitize=address,undefined",
+        "-fno-sanitize-recover=all",
+        "-fno-omit-frame-pointer",
+        "-Wall",
+        "-Wextra",
+        "-Werror",
+    ];
+    let urdf = root().join("urdf/kinova_gen3.urdf");
+    let urdf = urdf.to_str().unwrap();
+    let bad = dir.join("bad_inputs_asan");
+    compile(
+        "c++",
+        &flags,
+        &[root().join("crates/impedance-ffi/tests/c/bad_inputs.cpp")],
+        &bad,
+    );
+    let stdout = run(&bad, &[urdf]);
+    assert!(stdout.contains("all C++ errors raised"), "{stdout}");
+    let wall = dir.join("kinova_wall_asan");
+    compile(
+        "c++",
+        &flags,
+        &[root().join("crates/impedance-ffi/tests/c/kinova_wall.cpp")],
+        &wall,
+    );
+    let out = dir.join("asan.bin");
+    let stdout = run(&wall, &[urdf, out.to_str().unwrap(), "0.5"]);
+    assert!(stdout.contains("steps 500"), "{stdout}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

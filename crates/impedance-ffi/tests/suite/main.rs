@@ -9,5 +9,6 @@ mod common;
 mod abi_equals_rust;
 mod c_abi;
 mod docs;
+mod fuzz;
 mod header;
 mod libfranka;

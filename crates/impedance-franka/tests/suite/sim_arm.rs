@@ -120,3 +120,72 @@ fn tip_now(robot: &mut SimArm, model: &impedance_core::Model) -> Vector3<f64> {
         .translation
         .vector
 }
+
+/// A NaN target through the real-time loop: the law commands its safe torque in those
+/// periods and the loop's telemetry and statistics count them; a clean target resumes the
+/// law; once stopped, the loop refuses new targets.
+#[test]
+fn the_loop_counts_safe_torque_periods_and_refuses_targets_once_stopped() {
+    use impedance_core::control::{CartesianImpedance, CartesianImpedanceGains, PoseReference};
+    use impedance_core::spring::SpatialSpring;
+    use impedance_sim::realtime::{LoopOptions, RealtimeLoop, RealtimeRobot};
+    let robot = arm();
+    let model = robot.model().clone();
+    let spring = SpatialSpring::diagonal(Vector3::repeat(300.0), Vector3::repeat(30.0)).unwrap();
+    let gains = CartesianImpedanceGains::new(spring, &vec![2.0; model.nv()]).unwrap();
+    let law = CartesianImpedance::new(&model, model.ee_frame(), gains).unwrap();
+    let tip = tip_now(&mut arm(), &model);
+    let home = nalgebra::Isometry3::from_parts(tip.into(), tip_rotation(&model));
+    let mut rt = RealtimeLoop::start(
+        robot,
+        law,
+        PoseReference::from(home),
+        LoopOptions::default(),
+    )
+    .unwrap();
+    let wait = |rt: &RealtimeLoop<_>, what: &str, cond: &dyn Fn(u64, u64) -> bool| {
+        let end = std::time::Instant::now() + std::time::Duration::from_secs(60);
+        loop {
+            let (t, e) = rt.telemetry();
+            assert!(e.is_none(), "{e:?}");
+            if cond(t.steps, t.safe_torque_steps) {
+                return (t.steps, t.safe_torque_steps);
+            }
+            assert!(std::time::Instant::now() < end, "{what}: {} steps", t.steps);
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+    };
+    wait(&rt, "start", &|steps, _| steps > 50);
+    let mut nan = PoseReference::from(home);
+    nan.pose.translation.vector.x = f64::NAN;
+    rt.set_reference(nan).unwrap();
+    let (_, safe) = wait(&rt, "safe torque", &|_, safe| safe >= 10);
+    rt.set_reference(PoseReference::from(home)).unwrap();
+    // Clean periods after the NaN ones: the count stops growing.
+    let (at, safe_then) = wait(&rt, "resume", &|_, _| true);
+    wait(&rt, "clean periods", &|steps, _| steps > at + 200);
+    let stats = rt.stop().unwrap();
+    assert!(stats.safe_torque_steps >= safe);
+    assert!(
+        stats.safe_torque_steps <= safe_then + 2,
+        "{} safe-torque periods after a clean target (had {safe_then})",
+        stats.safe_torque_steps
+    );
+    assert!(rt.set_reference(PoseReference::from(home)).is_err());
+}
+
+/// The end-effector orientation of a fresh arm.
+fn tip_rotation(model: &impedance_core::Model) -> nalgebra::UnitQuaternion<f64> {
+    use impedance_sim::realtime::RealtimeRobot;
+    let mut robot = arm();
+    let mut reading = impedance_sim::realtime::Reading::new(model.nv());
+    robot.read_now(&mut reading).unwrap();
+    impedance_core::frame_placement(
+        model,
+        &mut impedance_core::Data::new(model),
+        &reading.q[..model.nv()],
+        model.ee_frame(),
+    )
+    .unwrap()
+    .rotation
+}

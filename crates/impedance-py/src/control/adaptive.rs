@@ -127,8 +127,7 @@ impl PyAdaptiveForceTracking {
 
     /// Hold the pose `hold` `(4, 4)` on the axes that do not track force.
     fn set_hold_pose(&mut self, hold: &Bound<'_, PyAny>) -> PyResult<()> {
-        self.law.set_hold_pose(pose(hold, "hold")?);
-        Ok(())
+        self.law.set_hold_pose(pose(hold, "hold")?).py()
     }
 
     /// Attach a `Payload` to the law's model (`None`: remove it).
@@ -136,7 +135,7 @@ impl PyAdaptiveForceTracking {
     fn set_payload(
         &mut self,
         py: Python<'_>,
-        payload: Option<PyRef<'_, PyPayload>>,
+        #[pyo3(from_py_with = crate::args::payload)] payload: Option<PyRef<'_, PyPayload>>,
     ) -> PyResult<()> {
         super::runtime::set_payload(py, &mut self.model, payload)
     }

@@ -148,7 +148,7 @@ impl PyCartesianImpedance {
     fn set_payload(
         &mut self,
         py: Python<'_>,
-        payload: Option<PyRef<'_, PyPayload>>,
+        #[pyo3(from_py_with = crate::args::payload)] payload: Option<PyRef<'_, PyPayload>>,
     ) -> PyResult<()> {
         runtime::set_payload(py, &mut self.model, payload)
     }
@@ -285,7 +285,7 @@ impl PyHoganImpedance {
     fn set_payload(
         &mut self,
         py: Python<'_>,
-        payload: Option<PyRef<'_, PyPayload>>,
+        #[pyo3(from_py_with = crate::args::payload)] payload: Option<PyRef<'_, PyPayload>>,
     ) -> PyResult<()> {
         runtime::set_payload(py, &mut self.model, payload)
     }

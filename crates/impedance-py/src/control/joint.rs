@@ -129,7 +129,7 @@ impl PyJointPid {
     fn set_payload(
         &mut self,
         py: Python<'_>,
-        payload: Option<PyRef<'_, PyPayload>>,
+        #[pyo3(from_py_with = crate::args::payload)] payload: Option<PyRef<'_, PyPayload>>,
     ) -> PyResult<()> {
         super::runtime::set_payload(py, &mut self.model, payload)
     }

@@ -29,11 +29,11 @@ impl PyPayload {
     #[new]
     #[pyo3(signature = (*, mass, com, inertia=None, frame=None, firmware_compensates_gravity=false))]
     fn new(
-        mass: f64,
+        #[pyo3(from_py_with = crate::args::real)] mass: f64,
         com: &Bound<'_, PyAny>,
         inertia: Option<&Bound<'_, PyAny>>,
         frame: Option<Bound<'_, PyAny>>,
-        firmware_compensates_gravity: bool,
+        #[pyo3(from_py_with = crate::args::flag)] firmware_compensates_gravity: bool,
     ) -> PyResult<Self> {
         Ok(PyPayload {
             payload: Payload {

@@ -30,4 +30,6 @@ pub(crate) mod viz;
 mod writer;
 
 pub use filter::{TopicFilter, TOPICS};
-pub use writer::{read_log, read_messages, LogContents, LoggedMessage, McapLog};
+pub use writer::{
+    check_replaceable, read_log, read_messages, replace_file, LogContents, LoggedMessage, McapLog,
+};

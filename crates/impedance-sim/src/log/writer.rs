@@ -1,6 +1,7 @@
 //! The MCAP writer and a small reader (for tests and for recomputing metrics from a log).
 
 use crate::error::{Result, SimError};
+use serde_json::Value;
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
@@ -47,26 +48,8 @@ impl McapLog {
     /// # Errors
     /// [`SimError::Io`] if the file cannot be created.
     pub fn create(path: impl AsRef<Path>) -> Result<Self> {
-        static COUNTER: AtomicU64 = AtomicU64::new(0);
         let path = path.as_ref().to_path_buf();
-        let name = path
-            .file_name()
-            .ok_or_else(|| SimError::Io {
-                path: path.display().to_string(),
-                message: "not a file name".into(),
-            })?
-            .to_string_lossy()
-            .into_owned();
-        if let Ok(meta) = std::fs::metadata(&path) {
-            if !meta.is_file() {
-                return Err(SimError::Io {
-                    path: path.display().to_string(),
-                    message: "exists and is not a regular file (a log replaces a file)".into(),
-                });
-            }
-        }
-        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        let partial = path.with_file_name(format!("{name}.partial-{}-{n}", std::process::id()));
+        let partial = partial_path(&path)?;
         let file = File::create_new(&partial).map_err(|e| SimError::Io {
             path: path.display().to_string(),
             message: e.to_string(),
@@ -283,21 +266,120 @@ impl LogContents {
     }
 }
 
-/// Read an MCAP log written by the simulator, recovering what a killed run left: reading
-/// stops at the first incomplete or damaged record and keeps every message before it.
+/// Refuse to write over `path` when it exists and is not a regular file (a FIFO would block
+/// the writer, a device would be overwritten): what a log or a table replaces is a file.
 ///
 /// # Errors
-/// [`SimError::Io`]; [`SimError::Log`] when not even the file's header is readable.
-pub fn read_log(path: impl AsRef<Path>) -> Result<LogContents> {
-    let path = path.as_ref();
-    let bytes = std::fs::read(path).map_err(|e| SimError::Io {
+/// [`SimError::Io`].
+pub fn check_replaceable(path: &Path) -> Result<()> {
+    if path.as_os_str().is_empty() {
+        return Err(SimError::Io {
+            path: String::new(),
+            message: "an empty path: give a file name".into(),
+        });
+    }
+    match std::fs::metadata(path) {
+        Ok(meta) if !meta.is_file() => Err(SimError::Io {
+            path: path.display().to_string(),
+            message: "exists and is not a regular file (a log replaces a file)".into(),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// Write `bytes` to `path` whole or not at all: beside it under a temporary name, then
+/// renamed onto it (never a torn file; never a FIFO or a device, see [`check_replaceable`]).
+///
+/// # Errors
+/// [`SimError::Io`].
+pub fn replace_file(path: &Path, bytes: &[u8]) -> Result<()> {
+    let io = |e: std::io::Error| SimError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
-    })?;
+    };
+    let tmp = partial_path(path)?;
+    let written = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written.map_err(io)
+}
+
+/// The temporary file beside `path` to write before renaming onto it ([`partial_name`]),
+/// after [`check_replaceable`].
+fn partial_path(path: &Path) -> Result<PathBuf> {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    check_replaceable(path)?;
+    let name = path
+        .file_name()
+        .ok_or_else(|| SimError::Io {
+            path: path.display().to_string(),
+            message: "not a file name".into(),
+        })?
+        .to_string_lossy()
+        .into_owned();
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    Ok(path.with_file_name(partial_name(&name, std::process::id(), n)))
+}
+
+/// Longest file name most file systems take \[bytes\].
+const NAME_MAX: usize = 255;
+
+/// The temporary name beside a log `name`: `<name>.partial-<pid>-<n>`, with `name` cut (on a
+/// character boundary) so that the whole fits in [`NAME_MAX`] bytes — a log whose own name
+/// fits can always be written.
+fn partial_name(name: &str, pid: u32, n: u64) -> String {
+    let suffix = format!(".partial-{pid}-{n}");
+    let mut keep = name.len().min(NAME_MAX.saturating_sub(suffix.len()));
+    while !name.is_char_boundary(keep) {
+        keep -= 1;
+    }
+    format!("{}{suffix}", &name[..keep])
+}
+
+/// Read an MCAP log written by the simulator, recovering what a killed run left: reading
+/// stops at the first incomplete or damaged record (or a message that is not a JSON object)
+/// and keeps every message before it. Only a regular file is opened (a FIFO or a device
+/// would block or never end).
+///
+/// # Errors
+/// [`SimError::Io`] (also for a path that is not a regular file); [`SimError::Log`] when not
+/// even the file's header is readable.
+pub fn read_log(path: impl AsRef<Path>) -> Result<LogContents> {
+    let path = path.as_ref();
+    let io = |message: String| SimError::Io {
+        path: path.display().to_string(),
+        message,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| io(e.to_string()))?;
+    if !meta.is_file() {
+        return Err(io("not a regular file (a log is a file)".into()));
+    }
+    let bytes = std::fs::read(path).map_err(|e| io(e.to_string()))?;
     let mut messages = Vec::new();
+    // The mcap crate's reader panics on some damaged records (a record length near 2⁶⁴):
+    // such a panic is caught here and reported as the damage it is.
+    let read = crate::quiet_panic::catch(|| read_records(&bytes, &mut messages));
+    let mut truncated = match read {
+        Ok(r) => r?,
+        Err(what) => Some(format!("a damaged record (the MCAP reader failed: {what})")),
+    };
+    if truncated.is_none() && !bytes.ends_with(mcap::MAGIC) {
+        truncated = Some("the file ends before its footer".into());
+    }
+    Ok(LogContents {
+        messages,
+        truncated,
+        bytes: bytes.len() as u64,
+    })
+}
+
+/// The messages of `bytes` into `messages`, up to the first damaged one; why reading
+/// stopped early, if it did.
+fn read_records(bytes: &[u8], messages: &mut Vec<LoggedMessage>) -> Result<Option<String>> {
     let mut truncated = None;
     let stream =
-        mcap::MessageStream::new_with_options(&bytes, mcap::read::Options::IgnoreEndMagic.into())
+        mcap::MessageStream::new_with_options(bytes, mcap::read::Options::IgnoreEndMagic.into())
             .map_err(log_err)?;
     for m in stream {
         let m = match m {
@@ -307,27 +389,27 @@ pub fn read_log(path: impl AsRef<Path>) -> Result<LogContents> {
                 break;
             }
         };
-        let data = match serde_json::from_slice(&m.data) {
+        let data: Value = match serde_json::from_slice(&m.data) {
             Ok(d) => d,
             Err(e) => {
                 truncated = Some(format!("a message is not JSON: {e}"));
                 break;
             }
         };
+        if !data.is_object() {
+            truncated = Some(format!(
+                "a message on `{}` is not a JSON object",
+                m.channel.topic
+            ));
+            break;
+        }
         messages.push(LoggedMessage {
             topic: m.channel.topic.clone(),
             time: m.log_time as f64 * 1e-9,
             data,
         });
     }
-    if truncated.is_none() && !bytes.ends_with(mcap::MAGIC) {
-        truncated = Some("the file ends before its footer".into());
-    }
-    Ok(LogContents {
-        messages,
-        truncated,
-        bytes: bytes.len() as u64,
-    })
+    Ok(truncated)
 }
 
 /// Every message of a complete MCAP log (for tests and metric recomputation).

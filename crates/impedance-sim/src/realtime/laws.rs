@@ -6,6 +6,7 @@
 use impedance_core::control::{
     AdaptiveForceTracking, CartesianImpedance, ControlLaw, ForceReference, HoganImpedance,
     HoganReference, JointPid, JointPidGains, JointReference, NullspacePosture, PoseReference,
+    Screen,
 };
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{frame_placement, Data, FrameId, Model, Result, Vector6};
@@ -14,7 +15,7 @@ use nalgebra::Isometry3;
 /// A single-arm law the real-time loop can run ([`RealtimeLoop`](super::RealtimeLoop)).
 pub trait LoopLaw: ControlLaw<Plant = Model, Reference = Self::Target> + Send + 'static {
     /// The law's reference (the mailbox carries the latest one).
-    type Target: Copy + Send + 'static;
+    type Target: Copy + Send + Screen + 'static;
     /// What [`set_stiffness`](Self::set_stiffness) takes (`Infallible` for laws without a
     /// run-time stiffness).
     type Stiffness: Send + 'static;

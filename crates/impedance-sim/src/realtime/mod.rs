@@ -30,7 +30,7 @@ pub use robot::{Reading, RealtimeRobot, RobotSession, SimArm, SimSession, Tick};
 pub use stats::{Histogram, LoopStats, StopCause};
 
 use crate::error::{config, Result, RobotFault, SimError};
-use impedance_core::control::{LawOutput, RobotState, SafetyFlags, SafetyState};
+use impedance_core::control::{LawOutput, RobotState, SafetyFlags, SafetyState, Screen};
 use impedance_core::{frame_placement, gravity, Data, JointVector, Model, MAX_NV};
 use nalgebra::Isometry3;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -99,6 +99,9 @@ pub struct Telemetry {
     pub wrench: [f64; 6],
     /// Periods missed so far ([`LoopStats::missed_deadlines`]).
     pub missed_deadlines: u64,
+    /// Periods so far in which the law commanded its safe fallback torque instead of its own
+    /// ([`LoopStats::safe_torque_steps`]).
+    pub safe_torque_steps: u64,
     /// Largest period jitter so far \[µs\].
     pub max_jitter_us: f64,
     /// Whether the control phase is over and the calm stop runs.
@@ -120,6 +123,7 @@ impl Telemetry {
             target: [f64::NAN; 3],
             wrench: [0.0; 6],
             missed_deadlines: 0,
+            safe_torque_steps: 0,
             max_jitter_us: 0.0,
             stopping: false,
             running: true,
@@ -247,18 +251,48 @@ impl<L: LoopLaw> RealtimeLoop<L> {
     }
 
     /// Track `reference` from the next period on.
-    pub fn set_reference(&self, reference: L::Target) {
+    ///
+    /// # Errors
+    /// The loop's control phase is over (stopped, finished or failed); a reference whose
+    /// finite numbers break the rules of [`impedance_core::valid`] (a quaternion not of unit
+    /// norm, a number beyond `MAX_REFERENCE`): refused here rather than by the law in the
+    /// loop, which would stop it. (A NaN or infinite number follows the law's NaN policy.)
+    pub fn set_reference(&self, reference: L::Target) -> Result<()> {
+        self.check_running()?;
+        reference.check_shape()?;
         if let Ok(mut m) = self.shared.mailbox.lock() {
             m.reference = Some(reference);
         }
+        Ok(())
     }
 
     /// Change the law's stiffness at the next period (an error the law returns for it stops
     /// the run calmly and is returned by [`stop`](Self::stop)).
-    pub fn set_stiffness(&self, stiffness: L::Stiffness) {
+    ///
+    /// # Errors
+    /// The loop's control phase is over.
+    pub fn set_stiffness(&self, stiffness: L::Stiffness) -> Result<()> {
+        self.check_running()?;
         if let Ok(mut m) = self.shared.mailbox.lock() {
             m.stiffness = Some(stiffness);
         }
+        Ok(())
+    }
+
+    /// An error once the control phase is over (a new reference would never be used).
+    fn check_running(&self) -> Result<()> {
+        let stopping = self.shared.stop.load(Ordering::SeqCst);
+        let running = self
+            .shared
+            .telemetry
+            .lock()
+            .map_or(true, |t| t.running && !t.stopping);
+        if stopping || !running || self.outcome.is_some() {
+            return Err(config(
+                "the loop's control phase is over (stopped, finished or failed): nothing more can be set",
+            ));
+        }
+        Ok(())
     }
 
     /// The last published state, and the error that ended the run, if any.
@@ -427,6 +461,7 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
                 match step {
                     Err(e) => failure = Some(e.into()),
                     Ok(()) => {
+                        stats.safe_torque_steps += u64::from(out.torques()[0].flags.safe_torque);
                         let commanded = out.torques()[0].tau();
                         match commanded.iter().position(|x| !x.is_finite()) {
                             Some(bad) => {
@@ -539,6 +574,7 @@ fn publish<L: LoopLaw>(
         t.wrench
             .copy_from_slice(reading.wrench.to_vector6().as_slice());
         t.missed_deadlines = stats.missed_deadlines;
+        t.safe_torque_steps = stats.safe_torque_steps;
         t.max_jitter_us = stats.jitter.max();
         t.stopping = stopping;
     }

@@ -105,6 +105,9 @@ pub struct LoopStats {
     pub missed_deadlines: u64,
     /// Periods whose command the robot's limits changed (saturated or rate-limited).
     pub limited_steps: u64,
+    /// Periods in which the law commanded its safe fallback torque instead of its own (an
+    /// input or a result that was not finite).
+    pub safe_torque_steps: u64,
     /// The largest torque change between consecutive commands, over `dt` \[N·m/s\].
     pub peak_torque_rate: f64,
     /// Samples a full recording channel dropped.

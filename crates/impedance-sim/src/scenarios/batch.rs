@@ -83,10 +83,7 @@ pub fn run_batch(
 ) -> Result<Vec<Result<Value>>> {
     super::find(name)?;
     if let Some(dir) = &options.out_dir {
-        std::fs::create_dir_all(dir).map_err(|e| SimError::Io {
-            path: dir.display().to_string(),
-            message: e.to_string(),
-        })?;
+        super::runs::prepare_dir(dir)?;
     }
     let stop = options.stop.clone().unwrap_or_default();
     let next = AtomicUsize::new(0);
@@ -285,6 +282,47 @@ impl Grid {
                 .collect();
         }
         out
+    }
+
+    /// [`points`](Self::points), each after the `fixed` parameters (`--set`).
+    ///
+    /// # Errors
+    /// A fixed parameter that is also an axis of the grid (which value wins would be a guess).
+    pub fn points_with(&self, fixed: &[(String, String)]) -> Result<Vec<Vec<(String, String)>>> {
+        if let Some((k, _)) = fixed
+            .iter()
+            .find(|(k, _)| self.axes.iter().any(|a| a.key == *k))
+        {
+            return Err(bad(
+                k,
+                "a parameter either fixed (--set) or swept (--grid), not both",
+            ));
+        }
+        Ok(self
+            .points()
+            .into_iter()
+            .map(|mut p| {
+                p.splice(0..0, fixed.iter().cloned());
+                p
+            })
+            .collect())
+    }
+
+    /// Every run of the grid, after the `fixed` parameters, with the same `seed` (common
+    /// random numbers: runs differ by their parameters only).
+    ///
+    /// # Errors
+    /// As [`points_with`](Self::points_with).
+    pub fn runs_with(
+        &self,
+        fixed: &[(String, String)],
+        seed: Option<u64>,
+    ) -> Result<Vec<BatchRun>> {
+        Ok(self
+            .points_with(fixed)?
+            .into_iter()
+            .map(|parameters| BatchRun { parameters, seed })
+            .collect())
     }
 
     /// Every run of the grid with the same `seed` (common random numbers: runs differ by their

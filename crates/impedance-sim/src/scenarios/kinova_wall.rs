@@ -119,12 +119,14 @@ impl ScenarioParams for Params {
 /// along a straight line, so the fraction of the way is the same for every coordinate).
 fn interpolation_fraction(traj: &TransformTrajectory, t: f64) -> (f64, f64) {
     let d = traj.end().translation.vector - traj.start().translation.vector;
-    let p = traj.sample(t);
     let n2 = d.norm_squared().max(1e-300);
-    (
-        (p.pose.translation.vector - traj.start().translation.vector).dot(&d) / n2,
-        p.twist.linear.dot(&d) / n2,
-    )
+    // Only a NaN time fails; the runner's times are finite.
+    traj.sample(t).map_or((f64::NAN, f64::NAN), |p| {
+        (
+            (p.pose.translation.vector - traj.start().translation.vector).dot(&d) / n2,
+            p.twist.linear.dot(&d) / n2,
+        )
+    })
 }
 
 /// The scene of `kinova-wall` before any controller: the Gen3 at home facing the skin, and
@@ -219,7 +221,7 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
             Box::new(LawController::new(
                 &scene,
                 law,
-                move |obs: &Observation| Ok(PoseReference::from(traj.sample(obs.t))),
+                move |obs: &Observation| Ok(PoseReference::from(traj.sample(obs.t)?)),
             )?)
         }
         WallLaw::JointPd => {

@@ -260,6 +260,34 @@ pub fn find(name: &str) -> Result<&'static dyn Scenario> {
         })
 }
 
+/// A scenario's description as JSON (`impedance describe NAME --json`, Python's
+/// `describe`): `name`, `paper`, `summary`, `duration` [s], `params` (each `key`, `default`,
+/// `help`) and `variants` (each `name`, `summary`, `params`: its `--set` overrides).
+#[must_use]
+pub fn description(s: &dyn Scenario) -> serde_json::Value {
+    let params: Vec<_> = s
+        .params()
+        .into_iter()
+        .map(|p| serde_json::json!({"key": p.key, "default": p.default, "help": p.help}))
+        .collect();
+    let variants: Vec<_> = s
+        .variants()
+        .iter()
+        .map(|v| {
+            let sets: serde_json::Map<String, serde_json::Value> = v
+                .sets
+                .iter()
+                .map(|(k, x)| ((*k).to_string(), (*x).into()))
+                .collect();
+            serde_json::json!({"name": v.name, "summary": v.summary, "params": sets})
+        })
+        .collect();
+    serde_json::json!({
+        "name": s.name(), "paper": s.paper(), "summary": s.summary(),
+        "duration": s.duration(), "params": params, "variants": variants,
+    })
+}
+
 /// Run scenario `name` with `--set` overrides `sets`; returns its metrics object.
 ///
 /// # Errors

@@ -110,6 +110,7 @@ struct Pulled<'a> {
     disturbance: RandomDisturbance,
     step: f64,
     last: (f64, f64, f64),
+    safe_torque: bool,
 }
 
 impl Pulled<'_> {
@@ -131,10 +132,11 @@ impl Controller for Pulled<'_> {
         let r = &obs.robots[0];
         let state = RobotState::new(&r.q, &r.qd);
         let x_d = self.x_d(obs.t);
-        let f_c = self
+        let out = self
             .law
-            .update(self.model, &mut self.data, &state, &x_d, obs.dt)?
-            .tau()[0];
+            .update(self.model, &mut self.data, &state, &x_d, obs.dt)?;
+        let f_c = out.tau()[0];
+        self.safe_torque = out.flags.safe_torque;
         let f_dist = self.disturbance.sample(obs.dt)?;
         tau[0][0] = f_c + f_dist;
         self.last = (f_c, f_dist, x_d);
@@ -144,6 +146,10 @@ impl Controller for Pulled<'_> {
     fn log_fields(&self) -> Option<serde_json::Value> {
         let (f_c, d, x_d) = self.last;
         Some(json!({"f_c_n": f_c, "disturbance_n": d, "x_d_m": x_d}))
+    }
+
+    fn safe_torque(&self) -> bool {
+        self.safe_torque
     }
 }
 
@@ -176,6 +182,7 @@ fn one_run(
         disturbance: RandomDisturbance::new(seed, std, hold)?,
         step,
         last: (0.0, 0.0, 0.0),
+        safe_torque: false,
     };
     let x_d = |t: f64| if t >= 0.5 { step } else { 0.0 };
     let (mut t, mut e) = (Vec::new(), Vec::new());

@@ -101,21 +101,21 @@ pub(crate) fn write_manifest(
         "metrics": metrics,
         "error": error,
     });
-    let io = |e: std::io::Error| SimError::Io {
-        path: dir.display().to_string(),
-        message: e.to_string(),
-    };
     let text = serde_json::to_string_pretty(&manifest).map_err(|e| SimError::Io {
         path: dir.display().to_string(),
         message: e.to_string(),
     })?;
-    let tmp = dir.join(format!("manifest.json.partial-{}", std::process::id()));
-    std::fs::write(&tmp, text + "\n").map_err(io)?;
-    std::fs::rename(&tmp, dir.join("manifest.json")).map_err(io)
+    crate::log::replace_file(&dir.join("manifest.json"), (text + "\n").as_bytes())
 }
 
-/// Create the output folder (and its parents) if it is missing.
+/// Create the output folder (and its parents) if it is missing; an empty path is refused
+/// (it would mean the current directory, which nobody asks for by giving nothing).
 pub(crate) fn prepare_dir(dir: &Path) -> Result<()> {
+    if dir.as_os_str().is_empty() {
+        return Err(crate::error::config(
+            "the output directory is empty: give a directory (`.` for the current one)",
+        ));
+    }
     std::fs::create_dir_all(dir).map_err(|e| SimError::Io {
         path: dir.display().to_string(),
         message: e.to_string(),

@@ -9,6 +9,7 @@ mod contact;
 mod dynamics;
 mod foxglove_view;
 mod grasp;
+mod live_abuse;
 mod measurement;
 mod robustness;
 mod runner;

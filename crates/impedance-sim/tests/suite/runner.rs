@@ -234,3 +234,62 @@ fn bad_configurations_are_typed_errors() {
         "{msg}"
     );
 }
+
+#[test]
+fn safe_torque_periods_count_in_the_run_health_and_warn() {
+    use impedance_core::control::{CartesianImpedance, CartesianImpedanceGains, PoseReference};
+    use impedance_core::spring::SpatialSpring;
+    use impedance_core::{frame_placement, Data};
+    use impedance_sim::law::LawController;
+    let mut scene = Scene::new(SceneConfig::default()).unwrap();
+    let q0 = vec![0.0, 0.26, 3.0, -2.27, 0.0, 0.96, 1.5];
+    scene
+        .add_robot(
+            robots::urdf("kinova_gen3").unwrap(),
+            &RobotOptions {
+                q0: q0.clone(),
+                ..RobotOptions::default()
+            },
+        )
+        .unwrap();
+    let model = scene.robots[0].model.clone();
+    let ee = model.ee_frame();
+    let spring = SpatialSpring::diagonal(Vector3::repeat(300.0), Vector3::repeat(20.0)).unwrap();
+    let gains = CartesianImpedanceGains::new(spring, &[1.0; 7]).unwrap();
+    let law = CartesianImpedance::new(&model, ee, gains).unwrap();
+    let x = frame_placement(&model, &mut Data::new(&model), &q0, ee).unwrap();
+    // A reference that is NaN for 0.1 s of simulated time: the law commands its safe torque
+    // in those periods (its NaN policy), and the run says so.
+    let reference = move |obs: &Observation| {
+        let mut r = PoseReference::from(x);
+        if (0.1..0.2).contains(&obs.t) {
+            r.pose.translation.vector.x = f64::NAN;
+        }
+        Ok(r)
+    };
+    let mut ctl = LawController::new(&scene, law, reference).unwrap();
+    let report = run(
+        &mut scene,
+        &mut ctl,
+        &RunOptions {
+            duration: 0.5,
+            ..RunOptions::default()
+        },
+        None,
+    )
+    .unwrap();
+    let h = report.health;
+    assert!(
+        (99..=101).contains(&h.safe_torque_steps),
+        "{} safe-torque periods of {}",
+        h.safe_torque_steps,
+        h.steps
+    );
+    assert!(h.steps >= 500);
+    let warnings = h.warnings();
+    assert!(
+        warnings.iter().any(|w| w.contains("safe fallback torque")),
+        "{warnings:?}"
+    );
+    assert_eq!(h.to_json()["safe_torque_steps"], h.safe_torque_steps);
+}
