@@ -328,12 +328,6 @@ pub(crate) fn check_len(what: &'static str, s: &[f64], expected: usize) -> Resul
     }
 }
 
-/// Check that a time step is valid ([`crate::valid::check_dt`]: positive, finite, at most 1 s).
-#[inline]
-pub(crate) fn check_dt(dt: f64) -> Result<()> {
-    crate::valid::check_dt(dt)
-}
-
 /// `true` if no entry is NaN or infinite (a branch-free scan of the exponent bits, which the
 /// compiler vectorises: it runs on every result of every algorithm).
 #[inline]

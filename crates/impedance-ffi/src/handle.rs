@@ -155,9 +155,8 @@ pub(crate) unsafe fn set_payload<H: FfiLaw>(
     payload: *const crate::runtime::ImpPayload,
 ) -> ImpStatus {
     crate::status::ffi_call(|| {
-        crate::types::deref_mut(law, "law")?
-            .handle()
-            .set_payload(payload.as_ref())
+        let handle = crate::types::deref_mut(law, "law")?.handle();
+        crate::runtime::set_payload(&mut handle.model, payload.as_ref())
     })
 }
 

@@ -1,9 +1,8 @@
-//! What every law handle accepts at run time besides its reference: a payload on its model.
+//! What every law handle accepts at run time besides its reference: a payload on its model
+//! (`handle.rs`'s `set_payload` calls [`set_payload`] on the law's model).
 
-use crate::handle::LawHandle;
 use crate::status::FfiResult;
 use crate::types::IMP_EE_FRAME;
-use impedance_core::control::ControlLaw;
 use impedance_core::model::{Payload, PayloadGravity};
 use impedance_core::{FrameId, Model};
 use nalgebra::{Matrix3, Vector3};
@@ -49,11 +48,4 @@ pub(crate) fn set_payload(model: &mut Model, payload: Option<&ImpPayload>) -> Ff
     };
     model.set_payload(frame, &payload, gravity)?;
     Ok(())
-}
-
-impl<L: ControlLaw<Plant = Model>> LawHandle<L> {
-    /// Set the payload of this law's model (null: remove it).
-    pub(crate) fn set_payload(&mut self, payload: Option<&ImpPayload>) -> FfiResult {
-        set_payload(&mut self.model, payload)
-    }
 }

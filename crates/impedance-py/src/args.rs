@@ -1,14 +1,14 @@
-//! Plain Python arguments — counts, seeds, flags, reals, a payload — converted with our
+//! Plain Python arguments — counts, seeds, flags, reals, a frame — converted with our
 //! errors: a value of the wrong type or out of range is a `ParameterError` (pyo3 adds a note
 //! naming the argument), never pyo3's own `OverflowError` or `TypeError`. Used with
 //! `#[pyo3(from_py_with = …)]`.
 
-use crate::control::runtime::PyPayload;
-use crate::errors::parameter;
+use crate::errors::{parameter, IntoPy};
+use impedance_core::{FrameId, Model};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyFloat, PyInt};
+use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
 
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
+pub(crate) fn type_name(obj: &Bound<'_, PyAny>) -> String {
     obj.get_type()
         .name()
         .map_or_else(|_| "?".into(), |n| n.to_string())
@@ -76,17 +76,23 @@ pub fn real(obj: &Bound<'_, PyAny>) -> PyResult<f64> {
     }
 }
 
-/// A [`PyPayload`], or `None` for no payload.
-pub fn payload<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Option<PyRef<'py, PyPayload>>> {
-    if obj.is_none() {
-        return Ok(None);
+/// A frame of `model` from a name (`str`) or an index (`int`); `None`: the end effector.
+pub fn frame(model: &Model, frame: Option<&Bound<'_, PyAny>>) -> PyResult<FrameId> {
+    let Some(f) = frame else {
+        return Ok(model.ee_frame());
+    };
+    if f.is_instance_of::<PyString>() {
+        let name: String = f.extract()?;
+        return model.frame_id(&name).py();
     }
-    obj.extract::<PyRef<'py, PyPayload>>()
-        .map(Some)
-        .map_err(|_| {
-            parameter(format!(
-                "expected a Payload or None, got {}",
-                type_name(obj)
-            ))
-        })
+    let i: usize = f
+        .extract()
+        .map_err(|_| parameter("`frame` must be a frame name (str) or index (int)"))?;
+    if i >= model.frames().len() {
+        return Err(parameter(format!(
+            "frame index {i} out of range: the model has {} frames",
+            model.frames().len()
+        )));
+    }
+    Ok(FrameId(i))
 }

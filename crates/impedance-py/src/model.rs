@@ -3,10 +3,9 @@
 use crate::convert::{out6, out_mat, out_pose, out_vec, vec_n, vector};
 use crate::errors::{parameter, shape, IntoPy};
 use impedance_core::model::{DhJoint, DhRow, Inertia};
-use impedance_core::{Data, FrameId, Jacobian, Model, ReferenceFrame};
+use impedance_core::{Data, Jacobian, Model, ReferenceFrame};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::PyString;
 use std::path::PathBuf;
 
 /// A robot model (URDF, modified DH or one of our built-in robots) and its workspace.
@@ -26,26 +25,6 @@ impl PyModel {
     }
 
     /// A frame given as a name or an index; the end-effector frame for `None`.
-    pub(crate) fn frame_of(model: &Model, frame: Option<&Bound<'_, PyAny>>) -> PyResult<FrameId> {
-        let Some(f) = frame else {
-            return Ok(model.ee_frame());
-        };
-        if f.is_instance_of::<PyString>() {
-            let name: String = f.extract()?;
-            return model.frame_id(&name).py();
-        }
-        let i: usize = f
-            .extract()
-            .map_err(|_| parameter("`frame` must be a frame name (str) or index (int)"))?;
-        if i >= model.frames().len() {
-            return Err(parameter(format!(
-                "frame index {i} out of range: the model has {} frames",
-                model.frames().len()
-            )));
-        }
-        Ok(FrameId(i))
-    }
-
     fn q(&self, q: &Bound<'_, PyAny>, name: &str) -> PyResult<crate::convert::Buf> {
         vector(q, name, Some(self.model.nv()))
     }
@@ -69,7 +48,7 @@ impl PyModel {
     fn set_payload(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::args::payload)] payload: Option<
+        #[pyo3(from_py_with = crate::control::runtime::payload_arg)] payload: Option<
             PyRef<'_, crate::control::runtime::PyPayload>,
         >,
     ) -> PyResult<()> {
@@ -326,7 +305,7 @@ impl PyModel {
         frame: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.q(q, "q")?;
-        let f = Self::frame_of(&self.model, frame)?;
+        let f = crate::args::frame(&self.model, frame)?;
         let x =
             impedance_core::frame_placement(&self.model, &mut self.data, q.as_slice(), f).py()?;
         Ok(out_pose(py, &x))
@@ -343,7 +322,7 @@ impl PyModel {
         reference: &str,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.q(q, "q")?;
-        let f = Self::frame_of(&self.model, frame)?;
+        let f = crate::args::frame(&self.model, frame)?;
         let mut jac = Jacobian::zeros();
         impedance_core::frame_jacobian(
             &self.model,
@@ -370,7 +349,7 @@ impl PyModel {
         reference: &str,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd) = (self.q(q, "q")?, self.q(qd, "qd")?);
-        let f = Self::frame_of(&self.model, frame)?;
+        let f = crate::args::frame(&self.model, frame)?;
         let a = impedance_core::frame_jacobian_dot_times_v(
             &self.model,
             &mut self.data,
@@ -496,7 +475,7 @@ impl PyModel {
         reference: &str,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.q(q, "q")?;
-        let f = Self::frame_of(&self.model, frame)?;
+        let f = crate::args::frame(&self.model, frame)?;
         let l = impedance_core::operational_space_inertia(
             &self.model,
             &mut self.data,

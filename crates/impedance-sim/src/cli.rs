@@ -51,7 +51,8 @@ const RUN_USAGE: &str = "usage: impedance run <scenario> [options]
                       what is simulated is the same, the logs are smaller
   --live              serve the run to Foxglove over its WebSocket protocol on
                       ws://127.0.0.1:8765 (waits for a client, then runs in real time;
-                      in Foxglove: Open connection -> Foxglove WebSocket)
+                      in Foxglove: Open connection -> Foxglove WebSocket; at most 16
+                      clients, each dropped after 20 s of silence)
   --live-port N       the same on port N (0: any free port, printed on stderr)
   --json              print the metrics as JSON
   --set key=value     override a parameter (repeatable; `impedance describe <scenario>` lists them)

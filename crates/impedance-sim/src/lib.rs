@@ -10,6 +10,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod cli;
+pub mod controller;
 pub mod convert;
 pub mod env;
 pub mod error;

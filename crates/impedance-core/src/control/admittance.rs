@@ -5,7 +5,8 @@
 //! exponential of `[[A, B], [0, 0]] dt`), so a held force gives the exact solution at every
 //! sample whatever `dt` is.
 
-use crate::error::{check_dt, check_len, Error, Result};
+use crate::error::{check_len, Error, Result};
+use crate::valid::check_dt;
 use nalgebra::Matrix3;
 
 /// Most axes one filter holds (a full 6-DOF admittance).

@@ -3,9 +3,10 @@
 
 use super::dls::damped_pseudo_inverse;
 use super::trajectory::TrajectoryPoint;
-use crate::error::{check_dt, check_len, Error, Result};
+use crate::error::{check_len, Error, Result};
 use crate::model::{Data, FrameId, Model};
 use crate::spatial::quaternion_error;
+use crate::valid::check_dt;
 use crate::{
     frame_jacobian, frame_jacobian_dot_times_v, frame_placement, Jacobian, JointVector,
     ReferenceFrame, Vector6,

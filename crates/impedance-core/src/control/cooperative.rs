@@ -19,10 +19,11 @@ use super::pid::{JointPid, JointPidGains, PidOutput};
 use super::trajectory::TrajectoryPoint;
 use super::SafetyLimits;
 use super::{RobotState, TorqueParts};
-use crate::error::{check_dt, Result};
+use crate::error::Result;
 use crate::frame_placement;
 use crate::model::{Data, FrameId, Model};
 use crate::spatial::Twist;
+use crate::valid::check_dt;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 /// How one arm is set up in the cell, as the controller believes it.

@@ -4,8 +4,9 @@
 //! `y ← y + (1 − e^{−dt/τ}) (u − y)`. Running it at 1 kHz or 10 kHz gives the same response
 //! at the same times (tested), unlike the common `y += k (u − y)` with a per-sample `k`.
 
-use crate::error::{check_dt, Error, Result};
+use crate::error::{Error, Result};
 use crate::spatial::{exp_so3, log_so3, pose_from_parts, rotation_matrix};
+use crate::valid::check_dt;
 use crate::{math, JointVector, MAX_NV};
 use nalgebra::Isometry3;
 

@@ -9,8 +9,9 @@
 //! Colgate & Schenkel (1997): a sampled spring `k` is passive only if the damping exceeds
 //! `k dt / 2` (the energy the zero-order hold generates per sample).
 
-use crate::error::{check_dt, Error, Result};
+use crate::error::{Error, Result};
 use crate::math;
+use crate::valid::check_dt;
 use core::fmt;
 
 /// Most axes one report holds.

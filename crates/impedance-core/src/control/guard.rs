@@ -14,12 +14,34 @@
 //! law's own damping `D`; a law that is an add-on to another (the null-space posture) falls
 //! back to `−D q̇` without gravity.
 
-use super::law::Screen;
 use super::output::{RobotState, TorqueParts};
 use super::safety::{NonFinitePolicy, SafetyLimits, SafetyState};
-use crate::error::{check_dt, check_len, Error, Result};
+use crate::error::{check_len, Error, Result};
 use crate::model::{Data, Model};
+use crate::valid::check_dt;
 use crate::{gravity, JointVector};
+
+/// What the input screen asks of a reference: its dimensions and whether it is finite.
+pub trait Screen {
+    /// `true` if every number the law will read is finite.
+    fn is_finite(&self) -> bool;
+    /// Check the reference's dimensions against a plant of `nv` joints (joint references).
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`].
+    fn check_dimensions(&self, _nv: usize) -> Result<()> {
+        Ok(())
+    }
+    /// Check the reference's finite numbers against the rules of [`crate::valid`]: unit
+    /// quaternions, magnitudes within [`crate::valid::MAX_REFERENCE`]. (A non-finite number
+    /// is left to the NaN policy.)
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`].
+    fn check_shape(&self) -> Result<()> {
+        Ok(())
+    }
+}
 
 /// The joint damping of a fallback [N·m·s/rad].
 #[derive(Debug, Clone, Copy)]

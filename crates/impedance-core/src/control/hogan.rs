@@ -22,6 +22,8 @@ use super::tank::{EnergyTank, TankReport};
 use super::trajectory::TrajectoryPoint;
 use super::TorqueParts;
 use crate::algo::crba_into_data;
+#[cfg(doc)]
+use crate::error::Error;
 use crate::error::Result;
 use crate::model::{FrameId, Model};
 use crate::spatial::{log_so3, rotation_matrix, Twist, Wrench};

@@ -6,6 +6,7 @@
 //! the plant's model and workspace, the measured state, the law's reference and `dt`. Every
 //! law goes through the same [`Guard`](super::Guard): one input screen and one finish.
 
+pub use super::guard::Screen;
 use super::guard::{Fallback, Guard};
 use super::output::{RobotState, TorqueParts};
 use crate::error::{Error, Result};
@@ -91,28 +92,6 @@ impl Plant for DualArm {
                 found: states.len(),
             }),
         }
-    }
-}
-
-/// What the input screen asks of a reference: its dimensions and whether it is finite.
-pub trait Screen {
-    /// `true` if every number the law will read is finite.
-    fn is_finite(&self) -> bool;
-    /// Check the reference's dimensions against a plant of `nv` joints (joint references).
-    ///
-    /// # Errors
-    /// [`Error::DimensionMismatch`].
-    fn check_dimensions(&self, _nv: usize) -> Result<()> {
-        Ok(())
-    }
-    /// Check the reference's finite numbers against the rules of [`crate::valid`]: unit
-    /// quaternions, magnitudes within [`crate::valid::MAX_REFERENCE`]. (A non-finite number
-    /// is left to the NaN policy.)
-    ///
-    /// # Errors
-    /// [`Error::InvalidParameter`].
-    fn check_shape(&self) -> Result<()> {
-        Ok(())
     }
 }
 

@@ -9,9 +9,10 @@
 //! the paper's first-order-in-displacement derivation does).
 
 use super::trajectory::TrajectoryPoint;
-use crate::error::{check_dt, Error, Result};
+use crate::error::{Error, Result};
 use crate::spatial::{exp_so3, pose_from_parts, rotation_matrix, Twist};
 use crate::spring::GeometricSpring;
+use crate::valid::check_dt;
 use crate::Vector6;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 

@@ -4,8 +4,9 @@
 use super::guard::{Fallback, Guard};
 use super::law::{guarded_law, Guarded, Step};
 use super::{SafetyLimits, TorqueParts};
-use crate::error::{check_dt, Error, Result};
+use crate::error::{Error, Result};
 use crate::random::SplitMix64;
+use crate::valid::check_dt;
 
 /// The 1-DOF impedance law.
 ///

@@ -7,8 +7,9 @@
 //! drops below the floor: the controlled robot then cannot generate energy it did not
 //! dissipate first (Ferraguti et al. 2013; Shahriari et al. 2017).
 
-use crate::error::{check_dt, Error, Result};
+use crate::error::{Error, Result};
 use crate::math;
+use crate::valid::check_dt;
 
 /// Energy-tank state and parameters \[J\].
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,6 +1,8 @@
 //! The co-stiffness spatial spring of paper S0 (Stramigioli; Fasse & Broenink).
 
 use super::{check_psd3, check_psd6};
+#[cfg(doc)]
+use crate::error::Error;
 use crate::error::Result;
 use crate::model::pose::mul3;
 use crate::spatial::{rotation_matrix, skew, Wrench};

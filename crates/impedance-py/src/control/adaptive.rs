@@ -73,7 +73,7 @@ impl PyAdaptiveForceTracking {
             min_force,
             joint_damping,
         };
-        let frame = PyModel::frame_of(&m, frame)?;
+        let frame = crate::args::frame(&m, frame)?;
         let mut law = control::AdaptiveForceTracking::new(&m, frame, params).py()?;
         if let Some(l) = limits_for(limits, m.nv())? {
             law = law.with_limits(l);
@@ -135,7 +135,9 @@ impl PyAdaptiveForceTracking {
     fn set_payload(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::args::payload)] payload: Option<PyRef<'_, PyPayload>>,
+        #[pyo3(from_py_with = crate::control::runtime::payload_arg)] payload: Option<
+            PyRef<'_, PyPayload>,
+        >,
     ) -> PyResult<()> {
         super::runtime::set_payload(py, &mut self.model, payload)
     }

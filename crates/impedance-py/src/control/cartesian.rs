@@ -61,7 +61,7 @@ impl PyCartesianImpedance {
                 .with_cartesian_damping(square_or_diag::<6>(d, "cartesian_damping")?)
                 .py()?;
         }
-        let frame = PyModel::frame_of(&m, frame)?;
+        let frame = crate::args::frame(&m, frame)?;
         let mut law = control::CartesianImpedance::new(&m, frame, gains)
             .py()?
             .with_gravity_compensation(gravity_compensation);
@@ -148,7 +148,9 @@ impl PyCartesianImpedance {
     fn set_payload(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::args::payload)] payload: Option<PyRef<'_, PyPayload>>,
+        #[pyo3(from_py_with = crate::control::runtime::payload_arg)] payload: Option<
+            PyRef<'_, PyPayload>,
+        >,
     ) -> PyResult<()> {
         runtime::set_payload(py, &mut self.model, payload)
     }
@@ -220,7 +222,7 @@ impl PyHoganImpedance {
                 return Err(parameter("give `damping` or `damping_ratio`, not both"))
             }
         };
-        let frame = PyModel::frame_of(&m, frame)?;
+        let frame = crate::args::frame(&m, frame)?;
         let mut law = match dt {
             Some(dt) => control::HoganImpedance::new_checked(&m, frame, gains, dt).py()?,
             None => control::HoganImpedance::new(&m, frame, gains).py()?,
@@ -285,7 +287,9 @@ impl PyHoganImpedance {
     fn set_payload(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::args::payload)] payload: Option<PyRef<'_, PyPayload>>,
+        #[pyo3(from_py_with = crate::control::runtime::payload_arg)] payload: Option<
+            PyRef<'_, PyPayload>,
+        >,
     ) -> PyResult<()> {
         runtime::set_payload(py, &mut self.model, payload)
     }

@@ -129,7 +129,9 @@ impl PyJointPid {
     fn set_payload(
         &mut self,
         py: Python<'_>,
-        #[pyo3(from_py_with = crate::args::payload)] payload: Option<PyRef<'_, PyPayload>>,
+        #[pyo3(from_py_with = crate::control::runtime::payload_arg)] payload: Option<
+            PyRef<'_, PyPayload>,
+        >,
     ) -> PyResult<()> {
         super::runtime::set_payload(py, &mut self.model, payload)
     }
@@ -264,7 +266,7 @@ impl PyNullspacePosture {
     ) -> PyResult<Self> {
         let m = model.model.clone();
         let nv = m.nv();
-        let frame = PyModel::frame_of(&m, frame)?;
+        let frame = crate::args::frame(&m, frame)?;
         let mut law = control::NullspacePosture::new(
             &m,
             frame,

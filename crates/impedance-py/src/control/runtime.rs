@@ -3,7 +3,6 @@
 
 use crate::convert::{square_or_diag, vec_n};
 use crate::errors::{parameter, IntoPy};
-use crate::model::PyModel;
 use impedance_core::control::StiffnessFrame;
 use impedance_core::model::{Payload, PayloadGravity};
 use impedance_core::Model;
@@ -76,7 +75,7 @@ pub(crate) fn set_payload(
         model.clear_payload();
         return Ok(());
     };
-    let frame = PyModel::frame_of(model, p.frame.as_ref().map(|f| f.bind(py)))?;
+    let frame = crate::args::frame(model, p.frame.as_ref().map(|f| f.bind(py)))?;
     model.set_payload(frame, &p.payload, p.gravity).py()
 }
 
@@ -110,4 +109,19 @@ pub(crate) fn stiffness_frame(obj: &Bound<'_, PyAny>) -> PyResult<StiffnessFrame
     Ok(StiffnessFrame::User(UnitQuaternion::from_rotation_matrix(
         &Rotation3::from_matrix_unchecked(r),
     )))
+}
+
+/// A [`PyPayload`] argument, or `None` for no payload (`#[pyo3(from_py_with = …)]`).
+pub fn payload_arg<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Option<PyRef<'py, PyPayload>>> {
+    if obj.is_none() {
+        return Ok(None);
+    }
+    obj.extract::<PyRef<'py, PyPayload>>()
+        .map(Some)
+        .map_err(|_| {
+            parameter(format!(
+                "expected a Payload or None, got {}",
+                crate::args::type_name(obj)
+            ))
+        })
 }

@@ -19,7 +19,7 @@ mod penalty;
 mod rigid;
 
 pub use base::{BaseLaw, BaseSpring};
-pub use element::Element;
+pub use element::{ColliderContact, ContactReading, Element};
 pub use grasp::{Grasp, GraspReading};
-pub use penalty::{ColliderContact, ContactReading, PenaltySurface};
+pub use penalty::PenaltySurface;
 pub use rigid::{RigidSurface, SprungPlate};

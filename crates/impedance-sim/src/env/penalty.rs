@@ -1,6 +1,6 @@
 //! Massless penalty contact: the skin of paper S0 and other soft surfaces.
 
-use super::element::Element;
+use super::element::{ColliderContact, ContactReading, Element};
 use crate::convert::{pose_glam, pose_na, vec_glam, vec_na};
 use crate::error::{config, Result};
 use crate::robot::SimRobot;
@@ -10,36 +10,6 @@ use rapier3d_f64::parry::query;
 use rapier3d_f64::parry::shape::SharedShape;
 use rapier3d_f64::prelude::*;
 use std::any::Any;
-
-/// What a contact element measured during the last control period (averaged over substeps).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ContactReading {
-    /// Force the robots exert on the environment, world axes \[N\].
-    pub force: Vector3<f64>,
-    /// Normal component of `force` (along the surface's inward normal) \[N\].
-    pub normal_force: f64,
-    /// Largest penetration depth `δ` \[m\] (0 when not touching).
-    pub penetration: f64,
-    /// Its rate `δ̇` [m/s].
-    pub penetration_rate: f64,
-    /// Force-weighted contact point, world \[m\].
-    pub point: Vector3<f64>,
-    /// Whether anything touched.
-    pub in_contact: bool,
-}
-
-/// What one collider met on a surface over the last control period.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ColliderContact {
-    /// `arm<k>/<URDF link>` for a robot's collider, `object` for anything else.
-    pub label: String,
-    /// Force on the environment through this collider, averaged over the period, world \[N\].
-    pub force: Vector3<f64>,
-    /// Force-weighted contact point, world \[m\].
-    pub point: Vector3<f64>,
-    /// Largest penetration depth of this collider during the period \[m\].
-    pub penetration: f64,
-}
 
 /// A target collider of a robot that the surface pushes, with what it met this period.
 #[derive(Debug, Clone, PartialEq)]

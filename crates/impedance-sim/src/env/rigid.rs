@@ -1,7 +1,7 @@
 //! Rigid contact through Rapier's own solver: a fixed surface, and a sprung plate.
 
+use super::element::ContactReading;
 use super::element::Element;
-use super::penalty::ContactReading;
 use crate::convert::{pose_glam, vec_glam, vec_na};
 use crate::error::{config, Result};
 use crate::robot::{SimRobot, ENV_GROUP, ROBOT_GROUP};

@@ -4,8 +4,8 @@
 use super::foxglove::{self, FrameTransforms, PoseInFrame, SceneUpdate};
 use super::topics::*;
 use super::{viz, McapLog};
+use crate::controller::Controller;
 use crate::error::Result;
-use crate::runner::Controller;
 use crate::scene::Scene;
 use nalgebra::Isometry3;
 

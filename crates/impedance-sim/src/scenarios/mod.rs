@@ -261,7 +261,7 @@ pub fn find(name: &str) -> Result<&'static dyn Scenario> {
 }
 
 /// A scenario's description as JSON (`impedance describe NAME --json`, Python's
-/// `describe`): `name`, `paper`, `summary`, `duration` [s], `params` (each `key`, `default`,
+/// `describe`): `name`, `paper`, `summary`, `duration` \[s\], `params` (each `key`, `default`,
 /// `help`) and `variants` (each `name`, `summary`, `params`: its `--set` overrides).
 #[must_use]
 pub fn description(s: &dyn Scenario) -> serde_json::Value {
