@@ -4,7 +4,9 @@
 //! must return `IMP_STATUS_OK` or a typed status with a message (never `INTERNAL`, the mark of
 //! a caught panic); every torque returned with OK is finite and within the effort limit in
 //! force; and once clean inputs resume (clean setters, reference and state) the first
-//! update is OK, finite and not the safe torque — no law stays stuck.
+//! update is OK, finite and not the safe torque — no law stays stuck. The simulator's `q0`,
+//! time step and commanded torques get the same values: OK or typed (`DIVERGED`), a state
+//! read back with OK finite.
 //!
 //! `planted_violations_are_reported` shows the fuzz can fail: its detectors, fed what a broken
 //! law would return, report every kind of violation.
@@ -227,4 +229,77 @@ fn the_reported_abi_cases_are_typed_errors() {
         imp_sim_free(sim);
     }
     unsafe { imp_model_free(model) };
+}
+
+/// The simulator through the ABI: every joint of `q0`, the time step and every commanded
+/// torque at every extreme value. Each call is OK or typed (a non-finite or runaway state is
+/// `IMP_STATUS_DIVERGED`, never a panic), and a state read back with OK is finite.
+#[test]
+fn the_simulator_takes_every_extreme_typed_or_ok() {
+    let path = std::ffi::CString::new(URDF).unwrap();
+    let mut problems = Vec::new();
+    let mut probe = Probe {
+        what: "sim",
+        problems: &mut problems,
+    };
+    let mut cases = 0;
+    // (q0, dt, torque) with one of them extreme at a time.
+    let mut inputs = Vec::new();
+    for v in VALUES {
+        inputs.push((Some((0usize, v)), 1e-3, None));
+        inputs.push((Some((NV - 1, v)), 1e-3, None));
+        inputs.push((None, v, None));
+        for j in 0..NV {
+            inputs.push((None, 1e-3, Some((j, v))));
+        }
+    }
+    for (q_bad, dt, tau_bad) in inputs {
+        cases += 1;
+        let mut q0 = Q;
+        if let Some((j, v)) = q_bad {
+            q0[j] = v;
+        }
+        let mut sim = std::ptr::null_mut();
+        let s = unsafe { imp_sim_new_robot(path.as_ptr(), q0.as_ptr(), NV, dt, &mut sim) };
+        if !probe.call(&format!("imp_sim_new_robot(q0 {q_bad:?}, dt {dt:e})"), s) {
+            continue;
+        }
+        let mut tau = [0.0; NV];
+        if let Some((j, v)) = tau_bad {
+            tau[j] = v;
+        }
+        let what = format!("q0 {q_bad:?}, dt {dt:e}, tau {tau_bad:?}");
+        let s = unsafe { imp_sim_set_torques(sim, tau.as_ptr(), NV) };
+        probe.call(&format!("imp_sim_set_torques({what})"), s);
+        for _ in 0..5 {
+            let s = unsafe { imp_sim_step(sim) };
+            if s == ImpStatus::Diverged {
+                assert!(!message().is_empty());
+                break;
+            }
+            if !probe.call(&format!("imp_sim_step({what})"), s) {
+                break;
+            }
+            let (mut q, mut qd) = ([0.0; NV], [0.0; NV]);
+            let s = unsafe {
+                imp_sim_read_state(
+                    sim,
+                    q.as_mut_ptr(),
+                    qd.as_mut_ptr(),
+                    NV,
+                    std::ptr::null_mut(),
+                )
+            };
+            if probe.call(&format!("imp_sim_read_state({what})"), s)
+                && !q.iter().chain(&qd).all(|x| x.is_finite())
+            {
+                probe
+                    .problems
+                    .push(format!("sim {what}: a non-finite state after an OK step"));
+            }
+        }
+        unsafe { imp_sim_free(sim) };
+    }
+    assert!(cases > 80, "{cases}");
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
