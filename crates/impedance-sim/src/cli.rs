@@ -20,7 +20,7 @@ use std::sync::Arc;
 
 const USAGE: &str = "usage:
   impedance list                     list the scenarios
-  impedance describe <scenario> [--json]  show a scenario's parameters and defaults
+  impedance describe <scenario>      show a scenario's parameters and defaults (--json: as JSON)
   impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--live] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
   impedance sweep <scenario> --grid key=start:stop:step|key=a,b,c ... [--jobs N] [--out FILE.csv] [--set key=value ...] [--seed N] [--duration S] [--variant NAME] [--log-dir DIR]
   impedance <command> --help         help on one command";
@@ -233,23 +233,16 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
     let mut json = false;
     let mut strict = false;
     let mut live_port: Option<u16> = None;
-    let mut i = 1;
-    while i < args.len() {
-        let a = args[i].as_str();
-        let mut value = || -> Result<String, Failure> {
-            i += 1;
-            args.get(i)
-                .cloned()
-                .ok_or_else(|| usage(&format!("{a} needs a value")))
-        };
+    let mut o = Options { args, i: 1 };
+    while let Some(a) = o.next() {
         match a {
             "--json" => json = true,
             "--strict" => strict = true,
-            "--out" => options.out = Some(PathBuf::from(value()?)),
-            "--out-dir" => options.out_dir = Some(PathBuf::from(value()?)),
-            "--variant" => options.variant = Some(value()?),
+            "--out" => options.out = Some(PathBuf::from(o.value(a)?)),
+            "--out-dir" => options.out_dir = Some(PathBuf::from(o.value(a)?)),
+            "--variant" => options.variant = Some(o.value(a)?),
             "--topics" => {
-                let list = value()?;
+                let list = o.value(a)?;
                 let filter = crate::log::TopicFilter::parse(&list)
                     .map_err(|e| usage(&format!("--topics: {e}")))?;
                 options.topics = Some(filter);
@@ -258,24 +251,17 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
                 live_port.get_or_insert(8765);
             }
             "--live-port" => {
-                let v = value()?;
+                let v = o.value(a)?;
                 live_port = Some(
                     v.parse::<u16>()
                         .map_err(|_| usage(&format!("--live-port: `{v}` is not a port number")))?,
                 );
             }
-            "--duration" => options.duration = Some(duration_arg(&value()?)?),
-            "--seed" => options.seed = Some(seed_arg(&value()?)?),
-            "--set" => {
-                let v = value()?;
-                let (k, x) = v
-                    .split_once('=')
-                    .ok_or_else(|| usage(&format!("--set expects key=value, got `{v}`")))?;
-                sets.push((k.trim().to_string(), x.trim().to_string()));
-            }
+            "--duration" => options.duration = Some(duration_arg(&o.value(a)?)?),
+            "--seed" => options.seed = Some(seed_arg(&o.value(a)?)?),
+            "--set" => sets.push(set_arg(&o.value(a)?)?),
             other => return Err(usage(&format!("unknown option `{other}`"))),
         }
-        i += 1;
     }
     options.stop = Some(io.stop.clone());
     options.poll = io.poll.clone();
@@ -338,6 +324,40 @@ fn duration_arg(v: &str) -> Result<f64, Failure> {
 }
 
 /// `--seed`'s value: a non-negative integer.
+/// A command's arguments after its name, one option at a time.
+struct Options<'a> {
+    args: &'a [String],
+    i: usize,
+}
+
+impl<'a> Options<'a> {
+    /// The next option.
+    fn next(&mut self) -> Option<&'a str> {
+        let a = self.args.get(self.i)?;
+        self.i += 1;
+        Some(a.as_str())
+    }
+
+    /// The value of `option` (the argument after it).
+    fn value(&mut self, option: &str) -> Result<String, Failure> {
+        let v = self
+            .args
+            .get(self.i)
+            .cloned()
+            .ok_or_else(|| usage(&format!("{option} needs a value")))?;
+        self.i += 1;
+        Ok(v)
+    }
+}
+
+/// `--set key=value`.
+fn set_arg(v: &str) -> Result<(String, String), Failure> {
+    let (k, x) = v
+        .split_once('=')
+        .ok_or_else(|| usage(&format!("--set expects key=value, got `{v}`")))?;
+    Ok((k.trim().to_string(), x.trim().to_string()))
+}
+
 fn seed_arg(v: &str) -> Result<u64, Failure> {
     v.parse::<u64>()
         .map_err(|_| usage(&format!("--seed: `{v}` is not a non-negative integer")))
@@ -351,39 +371,25 @@ fn sweep(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
     scenarios::find(name).map_err(|e| Failure(2, e.to_string()))?;
     let (mut specs, mut sets, mut out, mut seed) = (Vec::new(), Vec::new(), None, None);
     let mut options = BatchOptions::default();
-    let mut i = 1;
-    while i < args.len() {
-        let a = args[i].as_str();
-        let mut value = || -> Result<String, Failure> {
-            i += 1;
-            args.get(i)
-                .cloned()
-                .ok_or_else(|| usage(&format!("{a} needs a value")))
-        };
+    let mut o = Options { args, i: 1 };
+    while let Some(a) = o.next() {
         match a {
-            "--grid" => specs.push(value()?),
-            "--set" => {
-                let v = value()?;
-                let (k, x) = v
-                    .split_once('=')
-                    .ok_or_else(|| usage(&format!("--set expects key=value, got `{v}`")))?;
-                sets.push((k.trim().to_string(), x.trim().to_string()));
-            }
-            "--out" => out = Some(PathBuf::from(value()?)),
-            "--log-dir" => options.out_dir = Some(PathBuf::from(value()?)),
-            "--variant" => options.variant = Some(value()?),
+            "--grid" => specs.push(o.value(a)?),
+            "--set" => sets.push(set_arg(&o.value(a)?)?),
+            "--out" => out = Some(PathBuf::from(o.value(a)?)),
+            "--log-dir" => options.out_dir = Some(PathBuf::from(o.value(a)?)),
+            "--variant" => options.variant = Some(o.value(a)?),
             "--jobs" => {
-                let v = value()?;
+                let v = o.value(a)?;
                 options.jobs =
                     v.parse::<usize>().ok().filter(|n| *n > 0).ok_or_else(|| {
                         usage(&format!("--jobs: `{v}` is not a positive integer"))
                     })?;
             }
-            "--seed" => seed = Some(seed_arg(&value()?)?),
-            "--duration" => options.duration = Some(duration_arg(&value()?)?),
+            "--seed" => seed = Some(seed_arg(&o.value(a)?)?),
+            "--duration" => options.duration = Some(duration_arg(&o.value(a)?)?),
             other => return Err(usage(&format!("unknown option `{other}`"))),
         }
-        i += 1;
     }
     if specs.is_empty() {
         return Err(usage("sweep needs at least one --grid"));

@@ -14,7 +14,7 @@ use crate::spatial::{exp_so3, pose_from_parts, rotation_matrix, Twist};
 use crate::spring::GeometricSpring;
 use crate::valid::check_dt;
 use crate::Vector6;
-use nalgebra::{Isometry3, Matrix3, Vector3};
+use nalgebra::{Isometry3, Matrix3, UnitQuaternion, Vector3};
 
 /// Diagonal impedance parameters, linear first (mass [kg, kg·m²], damping, stiffness).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -148,6 +148,55 @@ pub struct ExternalImpedance {
     state: Option<Reference>,
 }
 
+/// What both filters compute first, in the reference frame Σ_r's axes: the reference (the
+/// desired point on the first step), `R_rᵀ`, the desired twist and acceleration, the elastic
+/// wrench, and the measured wrench `h` (force `f`, moment `m`).
+struct Begin {
+    s: Reference,
+    rt: UnitQuaternion<f64>,
+    v_d: Vector6,
+    a_d: Vector6,
+    h_delta: Vector6,
+    f: Vector3<f64>,
+    m: Vector3<f64>,
+}
+
+/// The first part of a filter step (see [`Begin`]).
+///
+/// # Errors
+/// Bad `dt`; a non-finite `h` (named `what`).
+fn begin(
+    state: Option<Reference>,
+    spring: &GeometricSpring,
+    desired: &TrajectoryPoint,
+    h: &Vector6,
+    what: &'static str,
+    dt: f64,
+) -> Result<Begin> {
+    check_dt(dt)?;
+    if !h.iter().all(|x| x.is_finite()) {
+        return Err(Error::NonFinite { what });
+    }
+    let s = state.unwrap_or_else(|| Reference::from_point(desired));
+    let rt = s.pose.rotation.inverse();
+    let v_d = in_frame(&s.pose, &desired.twist);
+    let a_d = in_frame(&s.pose, &desired.acceleration);
+    let h_delta = elastic(spring, &s.pose, &desired.pose);
+    let (f, m) = (
+        rt * Vector3::new(h[0], h[1], h[2]),
+        rt * Vector3::new(h[3], h[4], h[5]),
+    );
+    Ok(Begin {
+        s,
+        rt,
+        v_d,
+        a_d,
+        h_delta,
+        f,
+        m,
+    })
+}
+
 impl ExternalImpedance {
     /// Object mass `m_e` \[kg\] and inertia `J_e` (object frame) [kg·m²], scaling factors
     /// `α_p, α_o ≥ 1`, damping `D_e` and stiffness `K_e` (diagonal in `params`, its `mass`
@@ -218,19 +267,15 @@ impl ExternalImpedance {
         h_e: &Vector6,
         dt: f64,
     ) -> Result<TrajectoryPoint> {
-        check_dt(dt)?;
-        if !h_e.iter().all(|x| x.is_finite()) {
-            return Err(Error::NonFinite { what: "h_e" });
-        }
-        let mut s = self.state.unwrap_or_else(|| Reference::from_point(desired));
-        let rt = s.pose.rotation.inverse();
-        let v_d = in_frame(&s.pose, &desired.twist);
-        let a_d = in_frame(&s.pose, &desired.acceleration);
-        let h_delta = elastic(&self.spring, &s.pose, &desired.pose);
-        let (fe, me) = (
-            rt * Vector3::new(h_e[0], h_e[1], h_e[2]),
-            rt * Vector3::new(h_e[3], h_e[4], h_e[5]),
-        );
+        let Begin {
+            mut s,
+            rt,
+            v_d,
+            a_d,
+            h_delta,
+            f: fe,
+            m: me,
+        } = begin(self.state, &self.spring, desired, h_e, "h_e", dt)?;
         let g = rt * (-self.gravity * self.mass);
         let (vl, w) = (
             Vector3::new(s.v[0], s.v[1], s.v[2]),
@@ -318,19 +363,15 @@ impl InternalImpedance {
         h_i: &Vector6,
         dt: f64,
     ) -> Result<TrajectoryPoint> {
-        check_dt(dt)?;
-        if !h_i.iter().all(|x| x.is_finite()) {
-            return Err(Error::NonFinite { what: "h_I" });
-        }
-        let mut s = self.state.unwrap_or_else(|| Reference::from_point(desired));
-        let rt = s.pose.rotation.inverse();
-        let v_d = in_frame(&s.pose, &desired.twist);
-        let a_d = in_frame(&s.pose, &desired.acceleration);
-        let h_delta = elastic(&self.spring, &s.pose, &desired.pose);
-        let (f, m) = (
-            rt * Vector3::new(h_i[0], h_i[1], h_i[2]),
-            rt * Vector3::new(h_i[3], h_i[4], h_i[5]),
-        );
+        let Begin {
+            mut s,
+            v_d,
+            a_d,
+            h_delta,
+            f,
+            m,
+            ..
+        } = begin(self.state, &self.spring, desired, h_i, "h_I", dt)?;
         let h = Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
         let p = &self.params;
         // Implicit in the damping: M_I Δv̇ = h_I − D_I (Δv + Δv̇ dt) − h_Δ.
