@@ -8,6 +8,7 @@ import csv
 import json
 import logging
 import math
+import operator
 import os
 import sys
 import time
@@ -84,6 +85,24 @@ def _text(value: Any) -> str:
     return str(value)
 
 
+
+def _integer(name: str, value: Any, low: int, high: Optional[int], expected: str) -> Optional[int]:
+    """``value`` as an ``int`` within ``[low, high]`` (numpy integers too), ``None`` kept;
+    anything else raises ``ParameterError`` naming ``name``."""
+    from .errors import ParameterError
+
+    if value is None:
+        return None
+    try:
+        if isinstance(value, bool) or type(value).__name__ == "bool_":
+            raise TypeError
+        n = operator.index(value)
+    except TypeError:
+        raise ParameterError(f"`{name}` must be {expected}, got {value!r}") from None
+    if n < low or (high is not None and n > high):
+        raise ParameterError(f"`{name}` must be {expected}, got {value!r}")
+    return n
+
 def sweep(
     scenario: str,
     grid: Mapping[str, GridValues],
@@ -129,10 +148,8 @@ def sweep(
     fixed = [(str(k), _text(v)) for k, v in (params or {}).items()]
     if duration is not None and not (duration > 0 and math.isfinite(duration)):
         raise ParameterError("`duration` must be positive [s]")
-    if jobs is not None and not (isinstance(jobs, int) and not isinstance(jobs, bool) and jobs > 0):
-        raise ParameterError(f"`jobs` must be a positive integer or None (every core), got {jobs!r}")
-    if seed is not None and not (isinstance(seed, int) and not isinstance(seed, bool) and 0 <= seed < 2**64):
-        raise ParameterError(f"`seed` must be an integer from 0 to 2**64 - 1 or None, got {seed!r}")
+    jobs = _integer("jobs", jobs, 1, None, "a positive integer or None (every core)")
+    seed = _integer("seed", seed, 0, 2**64 - 1, "an integer from 0 to 2**64 - 1 or None")
     if backend == "threads":
         columns, rows = _impedance.sweep(
             scenario,

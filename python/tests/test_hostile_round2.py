@@ -42,6 +42,19 @@ def test_plain_arguments_of_the_wrong_type_or_range_are_parameter_errors(call) -
         call()
 
 
+def test_numpy_scalars_are_taken_where_python_numbers_are() -> None:
+    p = imp.Payload(mass=np.float32(0.5), com=[0, 0, 0])
+    assert p.mass == 0.5
+    assert imp.Payload(mass=np.int64(2), com=[0, 0, 0]).mass == 2.0
+    table = imp.sweep("kinova-wall", {"k_t": [100]}, jobs=1, seed=0, duration=0.01)
+    assert len(table) == 1
+    imp._impedance.sweep("kinova-wall", [("k_t", ["100"])], jobs=np.int64(1), seed=np.uint64(3), duration=0.01)
+    with pytest.raises(imp.ParameterError):
+        imp.Payload(mass=np.bool_(True), com=[0, 0, 0])  # type: ignore[arg-type]
+    with pytest.raises(imp.ParameterError):
+        imp.Payload(mass=True, com=[0, 0, 0])
+
+
 def test_set_payload_of_a_non_payload_is_a_parameter_error() -> None:
     gen3 = imp.Model.builtin("kinova_gen3")
     law = imp.CartesianImpedance(gen3, k_t=300.0, k_o=20.0)

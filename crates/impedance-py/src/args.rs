@@ -14,8 +14,10 @@ pub(crate) fn type_name(obj: &Bound<'_, PyAny>) -> String {
         .map_or_else(|_| "?".into(), |n| n.to_string())
 }
 
+/// An integer: a Python `int` or anything with `__index__` (numpy's integers), not a `bool`.
 fn integer(obj: &Bound<'_, PyAny>) -> PyResult<()> {
-    if obj.is_instance_of::<PyInt>() && !obj.is_instance_of::<PyBool>() {
+    let is_bool = obj.is_instance_of::<PyBool>() || type_name(obj) == "bool_";
+    if !is_bool && (obj.is_instance_of::<PyInt>() || obj.hasattr("__index__").unwrap_or(false)) {
         Ok(())
     } else {
         Err(parameter(format!(
@@ -62,12 +64,16 @@ pub fn flag(obj: &Bound<'_, PyAny>) -> PyResult<bool> {
     }
 }
 
-/// A real number: a `float` or an `int` (not a `bool`, not a string).
+/// A real number: a `float`, an `int` or a numpy scalar of either (anything with
+/// `__float__` that is not a `bool` or a string).
 pub fn real(obj: &Bound<'_, PyAny>) -> PyResult<f64> {
-    let number = (obj.is_instance_of::<PyFloat>() || obj.is_instance_of::<PyInt>())
-        && !obj.is_instance_of::<PyBool>();
-    if number {
+    let is_bool = obj.is_instance_of::<PyBool>() || type_name(obj) == "bool_";
+    let number = obj.is_instance_of::<PyFloat>()
+        || obj.is_instance_of::<PyInt>()
+        || obj.hasattr("__float__").unwrap_or(false);
+    if number && !is_bool {
         obj.extract()
+            .map_err(|_| parameter(format!("expected a real number, got {}", type_name(obj))))
     } else {
         Err(parameter(format!(
             "expected a real number, got {}",
