@@ -61,12 +61,14 @@ def sweep(
     duration: Optional[float] = None,
     variant: Optional[str] = None,
     log_dir: Optional[str] = None,
+    topics: Optional[List[str]] = None,
     progress: bool = False,
 ) -> Tuple[List[str], str]:
     """Run every combination of `axes` of scenario `name` on `jobs` threads (0: every core), each
     with `seed` and the fixed `params`; returns the table as `(columns, rows as JSON text)`.
     The GIL is released while it runs; Ctrl-C stops the runs in flight and raises
     `KeyboardInterrupt`. A failing run is a row (`status`, `error`), never an exception.
+    `log_dir` logs each run (`topics`: only those topics and those below them).
     """
 def sweep_points(axes: List[Tuple[str, List[str]]], *, params: List[Tuple[str, str]] = ...) -> List[List[Tuple[str, str]]]:
     """Every run's parameters of the grid `axes` (the first axis slowest), each after the fixed
@@ -81,11 +83,13 @@ def batch(
     duration: Optional[float] = None,
     variant: Optional[str] = None,
     log_dir: Optional[str] = None,
+    topics: Optional[List[str]] = None,
     first_index: int = 0,
 ) -> List[Tuple[Optional[str], Optional[str], Optional[str]]]:
     """Run `runs` (parameter lists) of scenario `name` on `jobs` threads, each with `seed`;
     returns per run `(metrics JSON, None, None)` or `(None, status, error)`. Logs, with
-    `log_dir`, are named from `first_index` on. One chunk of a distributed sweep.
+    `log_dir` (`topics`: only those and those below them), are named from `first_index` on.
+    One chunk of a distributed sweep.
     """
 def sweep_table(
     axes: List[Tuple[str, List[str]]], outcomes: List[Tuple[Optional[str], Optional[str], Optional[str]]]

@@ -94,7 +94,7 @@ def _integer(name: str, value: Any, low: int, high: Optional[int], expected: str
     if value is None:
         return None
     try:
-        if isinstance(value, bool) or type(value).__name__ == "bool_":
+        if isinstance(value, bool) or type(value).__name__ in ("bool", "bool_"):
             raise TypeError
         n = operator.index(value)
     except TypeError:
@@ -114,6 +114,7 @@ def sweep(
     variant: Optional[str] = None,
     params: Optional[Mapping[str, Any]] = None,
     log_dir: Optional[Union[str, "os.PathLike[str]"]] = None,
+    topics: Optional[Sequence[str]] = None,
     progress: bool = False,
 ) -> SweepTable:
     """Run scenario ``scenario`` at every combination of ``grid`` and return the table.
@@ -122,7 +123,8 @@ def sweep(
     takes) or a ``"start:stop:step"`` range (stop included when on the grid). ``params`` are
     fixed for every run; every run uses ``seed`` (``None``: the scenario's default), so runs
     differ by their parameters only and the table is the same for any ``jobs`` and backend.
-    ``log_dir`` also logs each run (``run-<index>.mcap``; with Ray, on the node that ran it).
+    ``log_dir`` also logs each run (``run-<index>.mcap``; with Ray, on the node that ran it),
+    ``topics`` only those topics and those below them (``["/ee/pose", "/wrench"]``).
 
     ``backend="threads"``: the Rust pool in this process, ``jobs`` threads (``None``: every
     core), the GIL released. ``backend="ray"``: chunks of runs as Ray tasks (each chunk at
@@ -160,10 +162,13 @@ def sweep(
             duration=duration,
             variant=variant,
             log_dir=None if log_dir is None else os.fspath(log_dir),
+            topics=None if topics is None else list(topics),
             progress=progress,
         )
     elif backend == "ray":
-        columns, rows = _ray_sweep(scenario, axes, fixed, jobs, seed, duration, variant, log_dir, progress)
+        if topics is not None and log_dir is None:
+            raise ParameterError("`topics` chooses what `log_dir` logs: give `log_dir` too")
+        columns, rows = _ray_sweep(scenario, axes, fixed, jobs, seed, duration, variant, log_dir, None if topics is None else list(topics), progress)
     else:
         raise ParameterError(f"backend must be 'threads' or 'ray', got {backend!r}")
     return SweepTable(columns, json.loads(rows))
@@ -172,7 +177,7 @@ def sweep(
 Outcome = Tuple[Optional[str], Optional[str], Optional[str]]
 
 
-def _chunk(scenario: str, runs: List[List[Tuple[str, str]]], seed: Optional[int], duration: Optional[float], variant: Optional[str], log_dir: Optional[str], first: int) -> List[Outcome]:
+def _chunk(scenario: str, runs: List[List[Tuple[str, str]]], seed: Optional[int], duration: Optional[float], variant: Optional[str], log_dir: Optional[str], topics: Optional[List[str]], first: int) -> List[Outcome]:
     """One Ray task: a chunk of runs on this worker's Rust pool (one thread per CPU it holds)."""
     import ray  # type: ignore[import-not-found,unused-ignore]
 
@@ -180,7 +185,7 @@ def _chunk(scenario: str, runs: List[List[Tuple[str, str]]], seed: Optional[int]
 
     held = ray.get_runtime_context().get_assigned_resources()  # type: ignore[no-untyped-call,unused-ignore]
     cpus = max(1, int(held.get("CPU", 1)))
-    return list(ext.batch(scenario, runs, jobs=cpus, seed=seed, duration=duration, variant=variant, log_dir=log_dir, first_index=first))
+    return list(ext.batch(scenario, runs, jobs=cpus, seed=seed, duration=duration, variant=variant, log_dir=log_dir, topics=topics, first_index=first))
 
 
 def _ray_sweep(
@@ -192,6 +197,7 @@ def _ray_sweep(
     duration: Optional[float],
     variant: Optional[str],
     log_dir: Optional[Union[str, "os.PathLike[str]"]],
+    topics: Optional[List[str]],
     progress: bool,
 ) -> Tuple[List[str], str]:
     try:
@@ -203,7 +209,7 @@ def _ray_sweep(
     points = _impedance.sweep_points(axes, params=fixed)
     # One run here first: it checks the scenario and sizes the chunks (≥ ~100 ms of work each).
     t0 = time.perf_counter()
-    first = _impedance.batch(scenario, points[:1], jobs=1, seed=seed, duration=duration, variant=variant, log_dir=None if log_dir is None else os.fspath(log_dir), first_index=0)
+    first = _impedance.batch(scenario, points[:1], jobs=1, seed=seed, duration=duration, variant=variant, log_dir=None if log_dir is None else os.fspath(log_dir), topics=topics, first_index=0)
     per_run = max(time.perf_counter() - t0, 1e-4)
     if not ray.is_initialized():
         ray.init(logging_level=logging.ERROR, log_to_driver=False)
@@ -223,7 +229,7 @@ def _ray_sweep(
         while queue or pending:
             while queue and len(pending) < in_flight:
                 start, runs = queue.pop(0)
-                pending[task.remote(scenario, runs, seed, duration, variant, logs, start)] = start
+                pending[task.remote(scenario, runs, seed, duration, variant, logs, topics, start)] = start
             ready, _ = ray.wait(list(pending), num_returns=1)
             for ref in ready:
                 start = pending.pop(ref)

@@ -157,3 +157,12 @@ def test_python_m_verify_on_a_corrupt_manifest_is_a_clean_error(tmp_path: Path) 
 def test_a_key_both_swept_and_fixed_is_refused() -> None:
     with pytest.raises(imp.ParameterError, match="not both"):
         imp.sweep("kinova-wall", {"k_t": [100, 200]}, params={"k_t": 300})
+
+
+def test_a_sweep_logs_only_the_topics_asked_for(tmp_path: Path) -> None:
+    imp.sweep("kinova-wall", {"k_t": [100, 200]}, jobs=1, duration=0.02, log_dir=tmp_path, topics=["/ee/pose"])
+    for i in range(2):
+        log = imp.read_log(tmp_path / f"run-{i}.mcap")
+        assert len(log) > 0 and all(t.startswith("/ee/pose") or t == "/diagnostics" for t in log), list(log)
+    with pytest.raises(imp.ParameterError, match="log_dir"):
+        imp.sweep("kinova-wall", {"k_t": [100]}, topics=["/ee/pose"])

@@ -16,7 +16,8 @@ pub(crate) fn type_name(obj: &Bound<'_, PyAny>) -> String {
 
 /// An integer: a Python `int` or anything with `__index__` (numpy's integers), not a `bool`.
 fn integer(obj: &Bound<'_, PyAny>) -> PyResult<()> {
-    let is_bool = obj.is_instance_of::<PyBool>() || type_name(obj) == "bool_";
+    let is_bool =
+        obj.is_instance_of::<PyBool>() || matches!(type_name(obj).as_str(), "bool" | "bool_");
     if !is_bool && (obj.is_instance_of::<PyInt>() || obj.hasattr("__index__").unwrap_or(false)) {
         Ok(())
     } else {
@@ -67,7 +68,8 @@ pub fn flag(obj: &Bound<'_, PyAny>) -> PyResult<bool> {
 /// A real number: a `float`, an `int` or a numpy scalar of either (anything with
 /// `__float__` that is not a `bool` or a string).
 pub fn real(obj: &Bound<'_, PyAny>) -> PyResult<f64> {
-    let is_bool = obj.is_instance_of::<PyBool>() || type_name(obj) == "bool_";
+    let is_bool =
+        obj.is_instance_of::<PyBool>() || matches!(type_name(obj).as_str(), "bool" | "bool_");
     let number = obj.is_instance_of::<PyFloat>()
         || obj.is_instance_of::<PyInt>()
         || obj.hasattr("__float__").unwrap_or(false);

@@ -127,6 +127,20 @@ fn by_topic(messages: Vec<impedance_sim::log::LoggedMessage>) -> Vec<(String, Ve
     topics
 }
 
+/// A sweep's or batch's `topics` (only with a `log_dir`).
+fn log_topics(
+    topics: Option<Vec<String>>,
+    logged: bool,
+) -> PyResult<Option<impedance_sim::log::TopicFilter>> {
+    match topics {
+        Some(_) if !logged => Err(crate::errors::parameter(
+            "`topics` chooses what `log_dir` logs: give `log_dir` too",
+        )),
+        Some(t) => impedance_sim::log::TopicFilter::new(&t).map(Some).py(),
+        None => Ok(None),
+    }
+}
+
 /// A sweep's axes: `(key, values)` each, values as `--set` text; or `(key, [spec])` with
 /// `spec` = `"start:stop:step"` (see `impedance sweep --help`).
 type Axes = Vec<(String, Vec<String>)>;
@@ -215,8 +229,9 @@ fn table_text(
 /// with `seed` and the fixed `params`; returns the table as `(columns, rows as JSON text)`.
 /// The GIL is released while it runs; Ctrl-C stops the runs in flight and raises
 /// `KeyboardInterrupt`. A failing run is a row (`status`, `error`), never an exception.
+/// `log_dir` logs each run (`topics`: only those topics and those below them).
 #[pyfunction]
-#[pyo3(signature = (name, axes, *, params=Vec::new(), jobs=0, seed=None, duration=None, variant=None, log_dir=None, progress=false))]
+#[pyo3(signature = (name, axes, *, params=Vec::new(), jobs=0, seed=None, duration=None, variant=None, log_dir=None, topics=None, progress=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep(
     py: Python<'_>,
@@ -228,6 +243,7 @@ pub fn sweep(
     duration: Option<f64>,
     variant: Option<String>,
     log_dir: Option<PathBuf>,
+    topics: Option<Vec<String>>,
     #[pyo3(from_py_with = crate::args::flag)] progress: bool,
 ) -> PyResult<(Vec<String>, String)> {
     use impedance_sim::scenarios::batch::BatchOptions;
@@ -237,6 +253,7 @@ pub fn sweep(
     let runs = grid.runs_with(&params, seed).py()?;
     let options = BatchOptions {
         jobs,
+        topics: log_topics(topics, log_dir.is_some())?,
         out_dir: log_dir,
         variant,
         duration,
@@ -262,9 +279,10 @@ pub fn sweep_points(
 
 /// Run `runs` (parameter lists) of scenario `name` on `jobs` threads, each with `seed`;
 /// returns per run `(metrics JSON, None, None)` or `(None, status, error)`. Logs, with
-/// `log_dir`, are named from `first_index` on. One chunk of a distributed sweep.
+/// `log_dir` (`topics`: only those and those below them), are named from `first_index` on.
+/// One chunk of a distributed sweep.
 #[pyfunction]
-#[pyo3(signature = (name, runs, *, jobs=0, seed=None, duration=None, variant=None, log_dir=None, first_index=0))]
+#[pyo3(signature = (name, runs, *, jobs=0, seed=None, duration=None, variant=None, log_dir=None, topics=None, first_index=0))]
 #[allow(clippy::too_many_arguments)]
 pub fn batch(
     py: Python<'_>,
@@ -275,6 +293,7 @@ pub fn batch(
     duration: Option<f64>,
     variant: Option<String>,
     log_dir: Option<PathBuf>,
+    topics: Option<Vec<String>>,
     #[pyo3(from_py_with = crate::args::size)] first_index: usize,
 ) -> PyResult<Vec<RunOutcome>> {
     use impedance_sim::scenarios::batch::{BatchOptions, BatchRun};
@@ -285,6 +304,7 @@ pub fn batch(
         .collect();
     let options = BatchOptions {
         jobs,
+        topics: log_topics(topics, log_dir.is_some())?,
         out_dir: log_dir,
         variant,
         duration,

@@ -22,7 +22,7 @@ const USAGE: &str = "usage:
   impedance list                     list the scenarios
   impedance describe <scenario>      show a scenario's parameters and defaults (--json: as JSON)
   impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--live] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
-  impedance sweep <scenario> --grid key=start:stop:step|key=a,b,c ... [--jobs N] [--out FILE.csv] [--set key=value ...] [--seed N] [--duration S] [--variant NAME] [--log-dir DIR]
+  impedance sweep <scenario> --grid key=start:stop:step|key=a,b,c ... [--jobs N] [--out FILE.csv] [--set key=value ...] [--seed N] [--duration S] [--variant NAME] [--log-dir DIR [--topics LIST]]
   impedance <command> --help         help on one command";
 
 const SWEEP_USAGE: &str =
@@ -36,6 +36,7 @@ const SWEEP_USAGE: &str =
   --duration S        simulated duration of each run [s]
   --variant NAME      every run starts from this named parameter set
   --log-dir DIR       also log each run (DIR/run-<index>.mcap; default: metrics only)
+  --topics LIST       with --log-dir: log only these topics and those below them
 
 One row per run: the grid's parameters, the scalar metrics, `status` (ok, invalid, diverged,
 interrupted, failed) and `error`. A failing run is a row, not a failed sweep; exit 0 unless the
@@ -241,12 +242,7 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
             "--out" => options.out = Some(PathBuf::from(o.value(a)?)),
             "--out-dir" => options.out_dir = Some(PathBuf::from(o.value(a)?)),
             "--variant" => options.variant = Some(o.value(a)?),
-            "--topics" => {
-                let list = o.value(a)?;
-                let filter = crate::log::TopicFilter::parse(&list)
-                    .map_err(|e| usage(&format!("--topics: {e}")))?;
-                options.topics = Some(filter);
-            }
+            "--topics" => options.topics = Some(topics_arg(&o.value(a)?)?),
             "--live" => {
                 live_port.get_or_insert(8765);
             }
@@ -350,6 +346,11 @@ impl<'a> Options<'a> {
     }
 }
 
+/// `--topics LIST`.
+fn topics_arg(list: &str) -> Result<crate::log::TopicFilter, Failure> {
+    crate::log::TopicFilter::parse(list).map_err(|e| usage(&format!("--topics: {e}")))
+}
+
 /// `--set key=value`.
 fn set_arg(v: &str) -> Result<(String, String), Failure> {
     let (k, x) = v
@@ -378,6 +379,7 @@ fn sweep(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
             "--set" => sets.push(set_arg(&o.value(a)?)?),
             "--out" => out = Some(PathBuf::from(o.value(a)?)),
             "--log-dir" => options.out_dir = Some(PathBuf::from(o.value(a)?)),
+            "--topics" => options.topics = Some(topics_arg(&o.value(a)?)?),
             "--variant" => options.variant = Some(o.value(a)?),
             "--jobs" => {
                 let v = o.value(a)?;
@@ -393,6 +395,11 @@ fn sweep(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
     }
     if specs.is_empty() {
         return Err(usage("sweep needs at least one --grid"));
+    }
+    if options.topics.is_some() && options.out_dir.is_none() {
+        return Err(usage(
+            "--topics chooses what --log-dir logs: give --log-dir too",
+        ));
     }
     // Refused before the runs rather than after them.
     if let Some(p) = &out {

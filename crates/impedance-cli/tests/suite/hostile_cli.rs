@@ -144,3 +144,48 @@ fn describe_json_is_the_description_as_json() {
     let bad = impedance(&["describe", "kinova-wall", "--yaml"]);
     assert_eq!(bad.status.code(), Some(2));
 }
+
+#[test]
+fn a_sweep_logs_only_the_topics_asked_for() {
+    let dir = scratch("sweep-topics");
+    let o = impedance(&[
+        "sweep",
+        "kinova-wall",
+        "--grid",
+        "k_t=100,200",
+        "--duration",
+        "0.02",
+        "--log-dir",
+        dir.to_str().unwrap(),
+        "--topics",
+        "/ee/pose",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for i in 0..2 {
+        let log = dir.join(format!("run-{i}.mcap"));
+        let topics: std::collections::BTreeSet<String> = impedance_sim::log::read_messages(&log)
+            .unwrap()
+            .into_iter()
+            .map(|m| m.topic)
+            .collect();
+        assert!(!topics.is_empty());
+        // `/diagnostics` is always logged (how the run ended).
+        assert!(
+            topics
+                .iter()
+                .all(|t| t.starts_with("/ee/pose") || t == "/diagnostics"),
+            "{topics:?}"
+        );
+    }
+    // A filter without logs to filter is a usage error, not silently dropped.
+    let o = impedance(&[
+        "sweep",
+        "kinova-wall",
+        "--grid",
+        "k_t=100",
+        "--topics",
+        "/ee/pose",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -37,6 +37,8 @@ pub struct BatchOptions {
     pub jobs: usize,
     /// Log each run here as `run-<index>.mcap` (`None`: metrics only).
     pub out_dir: Option<PathBuf>,
+    /// With `out_dir`: log only these topics and those below them (default: every topic).
+    pub topics: Option<crate::log::TopicFilter>,
     /// A named parameter set every run starts from.
     pub variant: Option<String>,
     /// Override each run's duration \[s\].
@@ -56,6 +58,7 @@ impl std::fmt::Debug for BatchOptions {
         f.debug_struct("BatchOptions")
             .field("jobs", &self.jobs)
             .field("out_dir", &self.out_dir)
+            .field("topics", &self.topics)
             .field("variant", &self.variant)
             .field("duration", &self.duration)
             .finish_non_exhaustive()
@@ -101,6 +104,7 @@ pub fn run_batch(
                 .as_ref()
                 .map(|d| d.join(format!("run-{}.mcap", options.first_index + i))),
             variant: options.variant.clone(),
+            topics: options.topics.clone(),
             duration: options.duration,
             seed: run.seed,
             stop: Some(stop.clone()),
