@@ -106,9 +106,11 @@ typedef struct ImpSafetyLimits {
   const double *max_rate;
   // Length of `effort` / `max_rate` when given.
   size_t nv;
-  // Largest position error the spring sees [m] (`INFINITY` or 0 = no clipping).
+  // Largest position error the spring sees [m] (`INFINITY` or 0 = no clipping; NaN, −∞
+  // and negative values are refused).
   double max_position_error;
-  // Largest orientation error [rad] (`INFINITY` or 0 = no clipping).
+  // Largest orientation error [rad] (`INFINITY` or 0 = no clipping; NaN, −∞ and negative
+  // values are refused).
   double max_orientation_error;
   // `IMP_NAN_POLICY_SAFE_TORQUE` or `IMP_NAN_POLICY_ERROR`.
   int32_t nan_policy;

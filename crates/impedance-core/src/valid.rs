@@ -233,9 +233,19 @@ fn check_unit(what: &'static str, pose: &Isometry3<f64>) -> Result<()> {
 /// # Errors
 /// [`Error::InvalidParameter`].
 pub fn check_magnitude(what: &'static str, s: &[f64]) -> Result<()> {
-    if s.iter()
-        .any(|x| math::abs(*x) > MAX_REFERENCE && x.is_finite())
-    {
+    // On the magnitude's bits (sign cleared), a finite number beyond MAX_REFERENCE lies
+    // strictly between MAX_REFERENCE's bits and +∞'s: a branch-free scan the compiler
+    // vectorises (it runs on every reference of every control period).
+    // One unsigned comparison per number: m ∈ (limit, ∞) ⇔ m − (limit + 1) < ∞ − (limit + 1)
+    // (wrapping).
+    const SIGN: u64 = 1 << 63;
+    const INFINITY: u64 = 0x7ff0_0000_0000_0000;
+    let low = MAX_REFERENCE.to_bits() + 1;
+    let beyond = s.iter().fold(false, |any, x| {
+        let m = x.to_bits() & !SIGN;
+        any | (m.wrapping_sub(low) < INFINITY - low)
+    });
+    if beyond {
         return Err(Error::InvalidParameter {
             what,
             reason: "an entry is larger than 1e6 in SI units (valid::MAX_REFERENCE)",

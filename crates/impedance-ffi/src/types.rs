@@ -116,9 +116,11 @@ pub struct ImpSafetyLimits {
     pub max_rate: *const f64,
     /// Length of `effort` / `max_rate` when given.
     pub nv: usize,
-    /// Largest position error the spring sees [m] (`INFINITY` or 0 = no clipping).
+    /// Largest position error the spring sees [m] (`INFINITY` or 0 = no clipping; NaN, −∞
+    /// and negative values are refused).
     pub max_position_error: f64,
-    /// Largest orientation error [rad] (`INFINITY` or 0 = no clipping).
+    /// Largest orientation error [rad] (`INFINITY` or 0 = no clipping; NaN, −∞ and negative
+    /// values are refused).
     pub max_orientation_error: f64,
     /// `IMP_NAN_POLICY_SAFE_TORQUE` or `IMP_NAN_POLICY_ERROR`.
     pub nan_policy: i32,

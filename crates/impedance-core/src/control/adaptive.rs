@@ -218,10 +218,11 @@ impl AdaptiveForceTracking {
         }
         crate::valid::check_magnitude("reference force", f_d.as_slice())?;
         let p = &self.params;
-        // Into copies first: a step whose numbers overflow leaves the adaptation as it was.
-        let mut filter = self.filter;
+        // Previewed and copied first: a step whose numbers overflow leaves the adaptation as
+        // it was.
+        let mut ff = [0.0; 3];
+        self.filter.preview(f_d.as_slice(), dt, &mut ff)?;
         let mut g_pf = self.g_pf;
-        let ff = filter.update(f_d.as_slice(), dt)?;
         let f_filtered = Vector3::new(ff[0], ff[1], ff[2]);
         let mut t = AdaptiveTerms {
             f_desired: *f_d,
@@ -246,7 +247,7 @@ impl AdaptiveForceTracking {
         }
         crate::error::check_result("adaptive force set-point", t.setpoint.as_slice())?;
         crate::error::check_result("adaptive force gains", g_pf.as_slice())?;
-        self.filter = filter;
+        self.filter.commit(&ff);
         self.g_pf = g_pf;
         t.g_pf = g_pf;
         Ok(t)

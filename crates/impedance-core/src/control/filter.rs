@@ -10,6 +10,12 @@ use crate::valid::check_dt;
 use crate::{math, JointVector, MAX_NV};
 use nalgebra::Isometry3;
 
+/// One filter step of one channel: `y + a (u − y)`.
+#[inline]
+fn next(y: f64, u: f64, a: f64) -> f64 {
+    y + a * (u - y)
+}
+
 fn blend(time_constant: f64, dt: f64) -> f64 {
     if time_constant <= 0.0 {
         1.0
@@ -105,16 +111,47 @@ impl FirstOrderFilter {
             self.y.as_mut_slice()[..self.n].copy_from_slice(u);
             self.initialized = true;
         } else {
-            // Into a copy first: a sample whose step overflows leaves the state as it was.
+            // Checked before it is stored: a sample whose step overflows leaves the state as
+            // it was (the same arithmetic twice, never a copy of the capacity-sized state).
             let a = blend(self.time_constant, dt);
-            let mut y = self.y;
-            for i in 0..self.n {
-                y[i] += a * (u[i] - y[i]);
+            if !(0..self.n).all(|i| next(self.y[i], u[i], a).is_finite()) {
+                return Err(Error::Overflow {
+                    what: "filter state",
+                });
             }
-            crate::error::check_result("filter state", &y.as_slice()[..self.n])?;
-            self.y = y;
+            for i in 0..self.n {
+                self.y[i] = next(self.y[i], u[i], a);
+            }
         }
         Ok(&self.y.as_slice()[..self.n])
+    }
+
+    /// What [`update`](Self::update) with `u` would make the output, into `out` (`n`
+    /// entries), without changing the filter; [`commit`](Self::commit) stores it. For a law
+    /// that must check more than the filter before it changes any state.
+    ///
+    /// # Errors
+    /// As [`update`](Self::update).
+    pub(crate) fn preview(&self, u: &[f64], dt: f64, out: &mut [f64]) -> Result<()> {
+        check_dt(dt)?;
+        crate::error::check_len("u", u, self.n)?;
+        crate::error::check_len("out", out, self.n)?;
+        crate::error::check_finite("u", u)?;
+        if self.initialized {
+            let a = blend(self.time_constant, dt);
+            for i in 0..self.n {
+                out[i] = next(self.y[i], u[i], a);
+            }
+        } else {
+            out.copy_from_slice(u);
+        }
+        crate::error::check_result("filter state", out)
+    }
+
+    /// Store an output from [`preview`](Self::preview).
+    pub(crate) fn commit(&mut self, y: &[f64]) {
+        self.y.as_mut_slice()[..self.n].copy_from_slice(y);
+        self.initialized = true;
     }
 
     /// The current output.
