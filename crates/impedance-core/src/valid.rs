@@ -116,21 +116,7 @@ fn check_psd<const N: usize>(
     k: &SMatrix<f64, N, N>,
     min_eigenvalue: impl Fn(&SMatrix<f64, N, N>) -> f64,
 ) -> Result<()> {
-    if !k.iter().all(|x| x.is_finite()) {
-        return Err(Error::NonFinite { what });
-    }
-    if k.amax() > MAX_GAIN {
-        return Err(Error::InvalidParameter {
-            what,
-            reason: "an entry is larger than 1e12 (valid::MAX_GAIN)",
-        });
-    }
-    // Scaled so that every entry is at most 1: no sum below can overflow.
-    let scale = k.amax().max(1.0);
-    let unit = k / scale;
-    if (unit - unit.transpose()).amax() > MATRIX_TOL {
-        return Err(Error::NotSymmetric { what });
-    }
+    let (unit, scale) = scaled_symmetric(what, k)?;
     let min = min_eigenvalue(&(0.5 * (unit + unit.transpose())));
     // NaN eigenvalues (never expected of a finite matrix scaled to 1) are refused too.
     if !(min >= -MATRIX_TOL) {
@@ -142,19 +128,37 @@ fn check_psd<const N: usize>(
     Ok(())
 }
 
-/// Check that `k` is finite and symmetric (no sign requirement).
+/// Check that `k` is finite, within [`MAX_GAIN`] and symmetric (no sign requirement).
 ///
 /// # Errors
-/// [`Error::NonFinite`], [`Error::NotSymmetric`].
+/// [`Error::NonFinite`], [`Error::InvalidParameter`], [`Error::NotSymmetric`].
 pub fn check_symmetric<const N: usize>(what: &'static str, k: &SMatrix<f64, N, N>) -> Result<()> {
+    scaled_symmetric(what, k).map(|_| ())
+}
+
+/// The first half of the matrix rule: every entry finite, none beyond [`MAX_GAIN`], then
+/// symmetry of `k` scaled so that its largest entry is at most 1 (no sum of it can
+/// overflow). The scaled matrix and the scale.
+fn scaled_symmetric<const N: usize>(
+    what: &'static str,
+    k: &SMatrix<f64, N, N>,
+) -> Result<(SMatrix<f64, N, N>, f64)> {
     if !k.iter().all(|x| x.is_finite()) {
         return Err(Error::NonFinite { what });
     }
-    let unit = k / k.amax().max(1.0);
+    let big = k.amax();
+    if big > MAX_GAIN {
+        return Err(Error::InvalidParameter {
+            what,
+            reason: "an entry is larger than 1e12 (valid::MAX_GAIN)",
+        });
+    }
+    let scale = big.max(1.0);
+    let unit = k / scale;
     if (unit - unit.transpose()).amax() > MATRIX_TOL {
         return Err(Error::NotSymmetric { what });
     }
-    Ok(())
+    Ok((unit, scale))
 }
 
 /// The unit quaternion of `[x, y, z, w]`: finite, not zero, normalised without overflow; one
@@ -191,12 +195,10 @@ pub fn unit_quaternion(what: &'static str, xyzw: [f64; 4]) -> Result<UnitQuatern
 /// # Errors
 /// [`Error::NonFinite`], [`Error::InvalidParameter`].
 pub fn check_pose(what: &'static str, pose: &Isometry3<f64>) -> Result<()> {
-    let (p, q) = (&pose.translation.vector, &pose.rotation.coords);
-    if !p.iter().chain(q.iter()).all(|x| x.is_finite()) {
+    if !pose_is_finite(pose) {
         return Err(Error::NonFinite { what });
     }
-    check_unit(what, pose)?;
-    check_magnitude(what, p.as_slice())
+    check_pose_shape(what, pose)
 }
 
 /// Check a finite pose's shape: a quaternion of unit norm (within [`UNIT_TOL`]) and a
@@ -206,12 +208,17 @@ pub fn check_pose(what: &'static str, pose: &Isometry3<f64>) -> Result<()> {
 /// # Errors
 /// [`Error::InvalidParameter`].
 pub fn check_pose_shape(what: &'static str, pose: &Isometry3<f64>) -> Result<()> {
-    let (p, q) = (&pose.translation.vector, &pose.rotation.coords);
-    if !p.iter().chain(q.iter()).all(|x| x.is_finite()) {
+    if !pose_is_finite(pose) {
         return Ok(());
     }
     check_unit(what, pose)?;
-    check_magnitude(what, p.as_slice())
+    check_magnitude(what, pose.translation.vector.as_slice())
+}
+
+/// `true` if every number of `pose` is finite.
+pub(crate) fn pose_is_finite(pose: &Isometry3<f64>) -> bool {
+    let (p, q) = (&pose.translation.vector, &pose.rotation.coords);
+    crate::error::all_finite(&[p.x, p.y, p.z, q.x, q.y, q.z, q.w])
 }
 
 fn check_unit(what: &'static str, pose: &Isometry3<f64>) -> Result<()> {
@@ -233,11 +240,9 @@ fn check_unit(what: &'static str, pose: &Isometry3<f64>) -> Result<()> {
 /// # Errors
 /// [`Error::InvalidParameter`].
 pub fn check_magnitude(what: &'static str, s: &[f64]) -> Result<()> {
-    // On the magnitude's bits (sign cleared), a finite number beyond MAX_REFERENCE lies
-    // strictly between MAX_REFERENCE's bits and +∞'s: a branch-free scan the compiler
-    // vectorises (it runs on every reference of every control period).
-    // One unsigned comparison per number: m ∈ (limit, ∞) ⇔ m − (limit + 1) < ∞ − (limit + 1)
-    // (wrapping).
+    // On the magnitude's bits (sign cleared) a finite number beyond MAX_REFERENCE lies
+    // strictly between MAX_REFERENCE's bits and +∞'s: one wrapping unsigned comparison per
+    // number, branch-free (it runs on every reference of every control period).
     const SIGN: u64 = 1 << 63;
     const INFINITY: u64 = 0x7ff0_0000_0000_0000;
     let low = MAX_REFERENCE.to_bits() + 1;

@@ -105,11 +105,7 @@ pub(crate) fn check_pose_and(pose: &Isometry3<f64>, sixes: &[crate::Vector6]) ->
     Ok(())
 }
 
-/// `true` if every number of `pose` is finite.
-pub(crate) fn pose_is_finite(pose: &Isometry3<f64>) -> bool {
-    let (p, q) = (&pose.translation.vector, &pose.rotation.coords);
-    crate::error::all_finite(&[p.x, p.y, p.z, q.x, q.y, q.z, q.w])
-}
+pub(crate) use crate::valid::pose_is_finite;
 
 /// `true` if every twist (or acceleration) is finite.
 pub(crate) fn twists_are_finite(twists: &[&Twist]) -> bool {

@@ -46,7 +46,8 @@ impl SpatialSpring {
     /// [`Error::NotSymmetric`] if any block is not symmetric (a non-symmetric `K_c` breaks
     /// the co-stiffness construction: the wrench is then no longer `−∇V`),
     /// [`Error::NotPositiveSemidefinite`] if the assembled 6 × 6 `K` has a negative eigenvalue,
-    /// [`Error::NonFinite`] for NaN/∞ entries.
+    /// [`Error::NonFinite`] for NaN/∞ entries, [`Error::InvalidParameter`] for an entry beyond
+    /// [`crate::valid::MAX_GAIN`].
     pub fn new(k_t: Matrix3<f64>, k_o: Matrix3<f64>, k_c: Matrix3<f64>) -> Result<Self> {
         check_psd3("K_t", &k_t)?;
         check_psd3("K_o", &k_o)?;
@@ -60,10 +61,8 @@ impl SpatialSpring {
             g_c: co_stiffness(&k_c),
             coupled: k_c.iter().any(|x| *x != 0.0),
         };
+        // Entries within MAX_GAIN keep the co-stiffness (sums and differences of them) finite.
         check_psd6("K", &s.stiffness())?;
-        for g in [&s.g_t, &s.g_o, &s.g_c] {
-            crate::error::check_result("co-stiffness", g.as_slice())?;
-        }
         Ok(s)
     }
 

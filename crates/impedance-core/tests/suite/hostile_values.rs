@@ -5,9 +5,9 @@
 //! naive rule (the one that accepted −1e308) shown to fail the same property.
 
 use impedance_core::control::{
-    AdaptiveForceParams, AdaptiveForceTracking, CartesianImpedance, CartesianImpedanceGains,
-    ControlLaw, ForceReference, HoganGains, HoganImpedance, NullspacePosture, PoseFilter,
-    PoseReference, RobotState, SafetyLimits, TransformTrajectory,
+    AdaptiveForceTracking, CartesianImpedance, CartesianImpedanceGains, ControlLaw, ForceReference,
+    HoganGains, HoganImpedance, NullspacePosture, PoseFilter, PoseReference, RobotState,
+    SafetyLimits, TransformTrajectory,
 };
 use impedance_core::random::SplitMix64;
 use impedance_core::spatial::Wrench;
@@ -15,7 +15,7 @@ use impedance_core::spring::{GeometricSpring, SpatialSpring};
 use impedance_core::{frame_placement, valid, Data, Error, JointVector, Model, Vector6};
 use nalgebra::{Isometry3, Matrix3, Matrix6, Quaternion, SymmetricEigen, UnitQuaternion, Vector3};
 
-use crate::common::random_chain;
+use crate::common::{adaptive_params, random_chain};
 
 const Q: [f64; 7] = [0.3, 0.5, 2.9, -2.0, 0.4, 0.7, 1.2];
 const QD: [f64; 7] = [0.1, -0.2, 0.3, 0.0, 0.1, -0.1, 0.2];
@@ -193,20 +193,7 @@ fn a_setpoint_filter_refuses_a_huge_quaternion_and_goes_on_as_if_it_never_came()
 }
 
 fn s4(model: &Model) -> AdaptiveForceTracking {
-    let params = AdaptiveForceParams {
-        alpha: 1e-4,
-        h0: 0.25,
-        omega_f: 6.0,
-        stiffness: Vector3::repeat(2000.0),
-        mass: Vector3::repeat(5.0),
-        damping_ratio: 0.5,
-        rotational_stiffness: Vector3::repeat(50.0),
-        rotational_damping: Vector3::repeat(2.0),
-        force_axes: [true, false, false],
-        min_force: 0.1,
-        joint_damping: 0.1,
-    };
-    AdaptiveForceTracking::new(model, model.ee_frame(), params).unwrap()
+    AdaptiveForceTracking::new(model, model.ee_frame(), adaptive_params()).unwrap()
 }
 
 #[test]

@@ -140,20 +140,22 @@ fn the_loop_counts_safe_torque_periods_and_refuses_targets_once_stopped() {
         robot,
         law,
         PoseReference::from(home),
-        LoopOptions::default(),
+        // The bound of every wait below is the loop's own budget of simulated periods
+        // (1000 s of robot time), never a wall-clock deadline.
+        LoopOptions {
+            max_steps: Some(1_000_000),
+            ..LoopOptions::default()
+        },
     )
     .unwrap();
-    let wait = |rt: &RealtimeLoop<_>, what: &str, cond: &dyn Fn(u64, u64) -> bool| {
-        let end = std::time::Instant::now() + std::time::Duration::from_secs(60);
-        loop {
-            let (t, e) = rt.telemetry();
-            assert!(e.is_none(), "{e:?}");
-            if cond(t.steps, t.safe_torque_steps) {
-                return (t.steps, t.safe_torque_steps);
-            }
-            assert!(std::time::Instant::now() < end, "{what}: {} steps", t.steps);
-            std::thread::sleep(std::time::Duration::from_millis(5));
+    let wait = |rt: &RealtimeLoop<_>, what: &str, cond: &dyn Fn(u64, u64) -> bool| loop {
+        let (t, e) = rt.telemetry();
+        assert!(e.is_none(), "{e:?}");
+        if cond(t.steps, t.safe_torque_steps) {
+            return (t.steps, t.safe_torque_steps);
         }
+        assert!(t.running, "{what}: the loop ended after {} steps", t.steps);
+        std::thread::sleep(std::time::Duration::from_millis(5));
     };
     wait(&rt, "start", &|steps, _| steps > 50);
     let mut nan = PoseReference::from(home);

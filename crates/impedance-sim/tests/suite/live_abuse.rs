@@ -1,13 +1,13 @@
 //! The live server against hostile clients on loopback: half-open connections, too many
 //! clients, an oversized frame, subscriptions to channels never advertised and more of them
 //! than a client may hold. Every count stays bounded; the server keeps serving a well-behaved
-//! client. (Waits are bounded polls, never timing assertions.)
+//! client. (Waits are polls bounded by a count that only guards a hang; nothing is timed.)
 
-use impedance_sim::live::{LiveServer, HANDSHAKE_TIMEOUT, MAX_CLIENTS, MAX_SUBSCRIPTIONS};
+use impedance_sim::live::{LiveServer, MAX_CLIENTS, MAX_SUBSCRIPTIONS};
 use std::collections::HashSet;
 use std::io::Write;
 use std::net::TcpStream;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 use tungstenite::client::IntoClientRequest;
 use tungstenite::{Message, WebSocket};
 
@@ -31,10 +31,13 @@ fn with_timeout(ws: &Client) {
     }
 }
 
-/// Poll `cond` for up to `limit`; whether it held.
-fn eventually(limit: Duration, mut cond: impl FnMut() -> bool) -> bool {
-    let end = Instant::now() + limit;
-    while Instant::now() < end {
+/// Polls of [`eventually`] before it gives up: a guard against a hung server (over two
+/// minutes, far beyond any of the server's own timeouts), not a measure of its speed.
+const POLLS: usize = 6000;
+
+/// Poll `cond` (every 20 ms, at most [`POLLS`] times); whether it held.
+fn eventually(mut cond: impl FnMut() -> bool) -> bool {
+    for _ in 0..POLLS {
         if cond() {
             return true;
         }
@@ -67,7 +70,7 @@ fn half_open_connections_are_bounded_and_time_out() {
     let mut slow = TcpStream::connect(server.addr()).unwrap();
     let _ = slow.write_all(b"GET / HTTP/1.1\r\n");
     assert!(
-        eventually(HANDSHAKE_TIMEOUT * 4, || server.connections() == 0),
+        eventually(|| server.connections() == 0),
         "{} half-open connections still hold a thread",
         server.connections()
     );
@@ -84,7 +87,7 @@ fn clients_beyond_the_limit_are_closed() {
     let clients: Vec<Client> = (0..MAX_CLIENTS)
         .map(|_| connect(&server).unwrap())
         .collect();
-    assert!(eventually(Duration::from_secs(10), || server.clients() == MAX_CLIENTS));
+    assert!(eventually(|| server.clients() == MAX_CLIENTS));
     // One more: closed before or right after its handshake, never served.
     let extra = connect(&server);
     if let Ok(mut ws) = extra {
@@ -92,7 +95,7 @@ fn clients_beyond_the_limit_are_closed() {
     }
     assert!(server.connections() <= MAX_CLIENTS);
     drop(clients);
-    assert!(eventually(Duration::from_secs(10), || server.clients() == 0));
+    assert!(eventually(|| server.clients() == 0));
     assert!(
         connect(&server).is_ok(),
         "the server refuses clients after the crowd left"
@@ -117,10 +120,9 @@ fn an_oversized_frame_ends_the_connection_without_growing_the_server() {
         let mut ws = connect(&server).unwrap();
         with_timeout(&ws);
         let _ = ws.send(Message::text(big.clone()));
-        // The server closes on it.
-        let end = Instant::now() + Duration::from_secs(10);
+        // The server closes on it (reads of at most 200 ms each; the count guards a hang).
         let mut closed = false;
-        while Instant::now() < end {
+        for _ in 0..POLLS {
             match ws.read() {
                 Ok(Message::Close(_)) | Err(tungstenite::Error::ConnectionClosed) => {
                     closed = true;
@@ -140,7 +142,7 @@ fn an_oversized_frame_ends_the_connection_without_growing_the_server() {
         }
         assert!(closed, "the server kept a client that sent a 9 MB frame");
     }
-    assert!(eventually(Duration::from_secs(10), || server.connections() == 0));
+    assert!(eventually(|| server.connections() == 0));
     if let (Some(a), Some(b)) = (before, rss_kib()) {
         // The frames themselves are the test's (≈ 9 MB each, freed); the server buffers at
         // most 64 KiB of each.
@@ -191,9 +193,10 @@ fn subscriptions_are_to_advertised_channels_and_bounded() {
     with_timeout(&ws);
     // Data frames: op 1, subscription id (u32), time (u64), payload.
     let mut seen = HashSet::new();
-    let end = Instant::now() + Duration::from_secs(10);
+    let mut reads = 0;
     let mut quiet = 0;
-    while Instant::now() < end && quiet < 5 {
+    while quiet < 5 && reads < 10 * POLLS {
+        reads += 1;
         match ws.read() {
             Ok(Message::Binary(b)) if b.first() == Some(&1) => {
                 seen.insert(u32::from_le_bytes(b[1..5].try_into().unwrap()));

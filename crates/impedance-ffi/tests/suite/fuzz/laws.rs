@@ -82,6 +82,66 @@ pub(super) fn parts() -> ImpTorqueParts {
 
 pub(super) const STEPS: usize = 3;
 
+/// An `imp_<law>_update`.
+type Update<H, R> = unsafe extern "C" fn(
+    *mut H,
+    *const ImpState,
+    *const R,
+    f64,
+    *mut f64,
+    usize,
+    *mut ImpTorqueParts,
+) -> ImpStatus;
+
+/// What every law's run shares once the law is built: the setters on `c`, `STEPS` updates on
+/// `c`'s state and `dt`, each checked; then (unless the fuzzed field is a limit, built into
+/// the law) the setters on `clean` and one clean update that must show the law recovered;
+/// the law freed.
+///
+/// # Safety
+/// `law` from the matching `imp_<law>_new`, freed here.
+#[allow(clippy::too_many_arguments)]
+unsafe fn drive<H, R>(
+    law: *mut H,
+    name: &str,
+    c: &Case,
+    clean: &Case,
+    p: &mut Probe,
+    setters: impl Fn(*mut H, &Case, &mut Probe),
+    update: Update<H, R>,
+    free: unsafe extern "C" fn(*mut H),
+) {
+    setters(law, c, p);
+    let mut tau = [0.0; NV];
+    let mut out = parts();
+    for _ in 0..STEPS {
+        let s = update(
+            law,
+            &c.state(),
+            std::ptr::null(),
+            c.dt,
+            tau.as_mut_ptr(),
+            NV,
+            &mut out,
+        );
+        p.torque(name, s, &out, &c.effort);
+    }
+    if c.effort == clean.effort && c.clip == clean.clip && c.max_rate == clean.max_rate {
+        setters(law, clean, p);
+        let s = update(
+            law,
+            &clean.state(),
+            std::ptr::null(),
+            clean.dt,
+            tau.as_mut_ptr(),
+            NV,
+            &mut out,
+        );
+        p.recovered(s, &out, &clean.effort);
+    }
+    free(law);
+}
+
 /// S0: build, setters, reference, `STEPS` updates; then clean setters and reference, one update.
 pub(super) unsafe fn cartesian(model: *const ImpModel, c: &Case, clean: &Case, p: &mut Probe) {
     let mut config = std::mem::zeroed::<ImpCartesianConfig>();
@@ -161,35 +221,16 @@ pub(super) unsafe fn cartesian(model: *const ImpModel, c: &Case, clean: &Case, p
             p.call(name, status);
         }
     };
-    setters(law, c, p);
-    let mut tau = [0.0; NV];
-    let mut out = parts();
-    for _ in 0..STEPS {
-        let s = imp_cartesian_update(
-            law,
-            &c.state(),
-            std::ptr::null(),
-            c.dt,
-            tau.as_mut_ptr(),
-            NV,
-            &mut out,
-        );
-        p.torque("imp_cartesian_update", s, &out, &c.effort);
-    }
-    if c.effort == clean.effort && c.clip == clean.clip && c.max_rate == clean.max_rate {
-        setters(law, clean, p);
-        let s = imp_cartesian_update(
-            law,
-            &clean.state(),
-            std::ptr::null(),
-            clean.dt,
-            tau.as_mut_ptr(),
-            NV,
-            &mut out,
-        );
-        p.recovered(s, &out, &clean.effort);
-    }
-    imp_cartesian_free(law);
+    drive(
+        law,
+        "imp_cartesian_update",
+        c,
+        clean,
+        p,
+        setters,
+        imp_cartesian_update,
+        imp_cartesian_free,
+    );
 }
 
 pub(super) unsafe fn hogan(model: *const ImpModel, c: &Case, clean: &Case, p: &mut Probe) {
@@ -223,35 +264,16 @@ pub(super) unsafe fn hogan(model: *const ImpModel, c: &Case, clean: &Case, p: &m
         p.call("set_payload", imp_hogan_set_payload(law, &payload));
         p.call("set_reference", imp_hogan_set_reference(law, &reference));
     };
-    setters(law, c, p);
-    let mut tau = [0.0; NV];
-    let mut out = parts();
-    for _ in 0..STEPS {
-        let s = imp_hogan_update(
-            law,
-            &c.state(),
-            std::ptr::null(),
-            c.dt,
-            tau.as_mut_ptr(),
-            NV,
-            &mut out,
-        );
-        p.torque("imp_hogan_update", s, &out, &c.effort);
-    }
-    if c.effort == clean.effort && c.clip == clean.clip && c.max_rate == clean.max_rate {
-        setters(law, clean, p);
-        let s = imp_hogan_update(
-            law,
-            &clean.state(),
-            std::ptr::null(),
-            clean.dt,
-            tau.as_mut_ptr(),
-            NV,
-            &mut out,
-        );
-        p.recovered(s, &out, &clean.effort);
-    }
-    imp_hogan_free(law);
+    drive(
+        law,
+        "imp_hogan_update",
+        c,
+        clean,
+        p,
+        setters,
+        imp_hogan_update,
+        imp_hogan_free,
+    );
 }
 
 pub(super) unsafe fn joint_pid(model: *const ImpModel, c: &Case, clean: &Case, p: &mut Probe) {
@@ -286,35 +308,16 @@ pub(super) unsafe fn joint_pid(model: *const ImpModel, c: &Case, clean: &Case, p
             imp_joint_pid_set_reference(law, &reference),
         );
     };
-    setters(law, c, p);
-    let mut tau = [0.0; NV];
-    let mut out = parts();
-    for _ in 0..STEPS {
-        let s = imp_joint_pid_update(
-            law,
-            &c.state(),
-            std::ptr::null(),
-            c.dt,
-            tau.as_mut_ptr(),
-            NV,
-            &mut out,
-        );
-        p.torque("imp_joint_pid_update", s, &out, &c.effort);
-    }
-    if c.effort == clean.effort && c.clip == clean.clip && c.max_rate == clean.max_rate {
-        setters(law, clean, p);
-        let s = imp_joint_pid_update(
-            law,
-            &clean.state(),
-            std::ptr::null(),
-            clean.dt,
-            tau.as_mut_ptr(),
-            NV,
-            &mut out,
-        );
-        p.recovered(s, &out, &clean.effort);
-    }
-    imp_joint_pid_free(law);
+    drive(
+        law,
+        "imp_joint_pid_update",
+        c,
+        clean,
+        p,
+        setters,
+        imp_joint_pid_update,
+        imp_joint_pid_free,
+    );
 }
 
 pub(super) unsafe fn adaptive(model: *const ImpModel, c: &Case, clean: &Case, p: &mut Probe) {
@@ -358,35 +361,16 @@ pub(super) unsafe fn adaptive(model: *const ImpModel, c: &Case, clean: &Case, p:
             imp_adaptive_force_set_reference(law, &reference),
         );
     };
-    setters(law, c, p);
-    let mut tau = [0.0; NV];
-    let mut out = parts();
-    for _ in 0..STEPS {
-        let s = imp_adaptive_force_update(
-            law,
-            &c.state(),
-            std::ptr::null(),
-            c.dt,
-            tau.as_mut_ptr(),
-            NV,
-            &mut out,
-        );
-        p.torque("imp_adaptive_force_update", s, &out, &c.effort);
-    }
-    if c.effort == clean.effort && c.clip == clean.clip && c.max_rate == clean.max_rate {
-        setters(law, clean, p);
-        let s = imp_adaptive_force_update(
-            law,
-            &clean.state(),
-            std::ptr::null(),
-            clean.dt,
-            tau.as_mut_ptr(),
-            NV,
-            &mut out,
-        );
-        p.recovered(s, &out, &clean.effort);
-    }
-    imp_adaptive_force_free(law);
+    drive(
+        law,
+        "imp_adaptive_force_update",
+        c,
+        clean,
+        p,
+        setters,
+        imp_adaptive_force_update,
+        imp_adaptive_force_free,
+    );
 }
 
 pub(super) type Runner = unsafe fn(*const ImpModel, &Case, &Case, &mut Probe);
