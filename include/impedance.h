@@ -30,12 +30,6 @@
 
 
 
-// What to do with NaN/∞ inputs.
-#define IMP_NAN_POLICY_SAFE_TORQUE 0
-
-// Return `IMP_STATUS_NON_FINITE` on NaN/∞ inputs.
-#define IMP_NAN_POLICY_ERROR 1
-
 // What every call returns. `IMP_STATUS_OK` is 0; on any other code,
 // `imp_last_error_message()` says what went wrong (on the calling thread).
 enum ImpStatus
@@ -52,7 +46,7 @@ enum ImpStatus
   IMP_STATUS_INVALID_ARGUMENT = 2,
   // An array has the wrong length for the model.
   IMP_STATUS_DIMENSION_MISMATCH = 3,
-  // A NaN or infinite input under the error policy (`IMP_NAN_POLICY_ERROR`).
+  // A NaN or infinite input under the error policy (limits `"non_finite": "error"`).
   IMP_STATUS_NON_FINITE = 4,
   // The URDF could not be read, or a model number (inertia, payload, limit) is invalid.
   IMP_STATUS_MODEL = 5,
@@ -96,55 +90,6 @@ typedef struct ImpSim ImpSim;
 
 // A pose trajectory (opaque).
 typedef struct ImpTrajectory ImpTrajectory;
-
-// Safety limits of a law. Pass a null `ImpSafetyLimits*` for the model's effort limits.
-typedef struct ImpSafetyLimits {
-  // Effort limit per joint [N·m or N] (`nv` entries; `INFINITY` = none), or null for the
-  // model's limits.
-  const double *effort;
-  // Torque rate limit per joint [N·m/s] (`nv` entries), or null for none.
-  const double *max_rate;
-  // Length of `effort` / `max_rate` when given.
-  size_t nv;
-  // Largest position error the spring sees [m] (`INFINITY` or 0 = no clipping; NaN, −∞
-  // and negative values are refused).
-  double max_position_error;
-  // Largest orientation error [rad] (`INFINITY` or 0 = no clipping; NaN, −∞ and negative
-  // values are refused).
-  double max_orientation_error;
-  // `IMP_NAN_POLICY_SAFE_TORQUE` or `IMP_NAN_POLICY_ERROR`.
-  int32_t nan_policy;
-} ImpSafetyLimits;
-
-// Parameters of S4's law (eqs. 4–6; see the core's `AdaptiveForceParams`).
-typedef struct ImpAdaptiveForceConfig {
-  // Controlled frame (`IMP_EE_FRAME`: the end effector).
-  size_t frame;
-  // Deformation gain `α` [m/(N²·s)].
-  double alpha;
-  // Target additional damping `h₀`.
-  double h0;
-  // Reference-filter bandwidth `ω_f` [rad/s].
-  double omega_f;
-  // Translational stiffness `K_r` [N/m] (> 0).
-  double stiffness[3];
-  // Apparent mass `M_r` [kg] (> 0).
-  double mass[3];
-  // Impedance damping ratio `h_r`.
-  double damping_ratio;
-  // Rotational stiffness of the held orientation [N·m/rad].
-  double rotational_stiffness[3];
-  // Rotational damping [N·m·s/rad].
-  double rotational_damping[3];
-  // Which translational axes (world) track force; the others hold their position.
-  bool force_axes[3];
-  // `|f_d|` below which eqs. 4–5 are guarded [N] (> 0).
-  double min_force;
-  // Joint damping of the inner impedance [N·m·s/rad].
-  double joint_damping;
-  // Safety limits, or null for the model's effort limits.
-  const struct ImpSafetyLimits *limits;
-} ImpAdaptiveForceConfig;
 
 // A wrench: force [N] first, then moment [N·m] (world axes).
 typedef struct ImpWrench {
@@ -237,6 +182,22 @@ typedef struct ImpPayload {
   bool firmware_compensates_gravity;
 } ImpPayload;
 
+// A twist: linear velocity [m/s] first, then angular velocity [rad/s] (world axes).
+typedef struct ImpTwist {
+  // [m/s] (or [m/s²] for an acceleration).
+  double linear[3];
+  // [rad/s] (or [rad/s²]).
+  double angular[3];
+} ImpTwist;
+
+// The desired pose and twist of the controlled frame (world axes).
+typedef struct ImpPoseReference {
+  // `X_WD`.
+  struct ImpPose pose;
+  // `V_WD` (used by the Cartesian damping only).
+  struct ImpTwist twist;
+} ImpPoseReference;
+
 // A spatial stiffness: 3 × 3 blocks, row-major, `K_t` [N/m], `K_o` [N·m/rad], `K_c` [N/rad].
 typedef struct ImpStiffness {
   // Translational block `K_t` [N/m].
@@ -255,97 +216,6 @@ typedef struct ImpStiffnessFrame {
   double quaternion[4];
 } ImpStiffnessFrame;
 
-// An energy tank guarding stiffness increases [J].
-typedef struct ImpTank {
-  // Initial energy [J].
-  double initial;
-  // Energy below which nothing is withdrawn [J].
-  double floor;
-  // Most energy the tank holds [J].
-  double max;
-  // Energy band above the floor over which withdrawals fade out [J].
-  double fade;
-} ImpTank;
-
-// A null-space posture: stiffness [N·m/rad], damping [N·m·s/rad] and target [rad], `nv`
-// entries each.
-typedef struct ImpPosture {
-  // Posture stiffness per joint.
-  const double *stiffness;
-  // Posture damping per joint.
-  const double *damping;
-  // Posture target per joint.
-  const double *q;
-  // Length of the three arrays.
-  size_t nv;
-} ImpPosture;
-
-// How to build an `ImpCartesian`. Fill it with `imp_cartesian_config_default` first.
-typedef struct ImpCartesianConfig {
-  // Controlled frame (`IMP_EE_FRAME`: the model's end effector).
-  size_t frame;
-  // The spring.
-  struct ImpStiffness stiffness;
-  // The axes `stiffness` is given in.
-  struct ImpStiffnessFrame stiffness_frame;
-  // Joint damping `D_n` per joint [N·m·s/rad] (`nv` entries), or null for none.
-  const double *joint_damping;
-  // Length of `joint_damping`.
-  size_t nv;
-  // Diagonal Cartesian damping, linear first [N·s/m, N·m·s/rad].
-  double cartesian_damping[6];
-  // Add `g(q)` (turn off when the robot's firmware compensates gravity).
-  bool gravity_compensation;
-  // Time constant of the set-point filter [s] (0: no filter).
-  double setpoint_time_constant;
-  // Energy tank guarding stiffness changes, or null.
-  const struct ImpTank *tank;
-  // Null-space posture, or null.
-  const struct ImpPosture *posture;
-  // Safety limits, or null for the model's effort limits.
-  const struct ImpSafetyLimits *limits;
-} ImpCartesianConfig;
-
-// A twist: linear velocity [m/s] first, then angular velocity [rad/s] (world axes).
-typedef struct ImpTwist {
-  // [m/s] (or [m/s²] for an acceleration).
-  double linear[3];
-  // [rad/s] (or [rad/s²]).
-  double angular[3];
-} ImpTwist;
-
-// The desired pose and twist of the controlled frame (world axes).
-typedef struct ImpPoseReference {
-  // `X_WD`.
-  struct ImpPose pose;
-  // `V_WD` (used by the Cartesian damping only).
-  struct ImpTwist twist;
-} ImpPoseReference;
-
-// How to build an `ImpHogan`. Fill it with `imp_hogan_config_default` first.
-typedef struct ImpHoganConfig {
-  // Controlled frame (`IMP_EE_FRAME`: the end effector).
-  size_t frame;
-  // Desired inertia `M_d` per task axis (> 0), linear first [kg, kg·m²].
-  double mass[6];
-  // Desired damping `B_d` (≥ 0) [N·s/m, N·m·s/rad].
-  double damping[6];
-  // Desired stiffness `K_d` (≥ 0) [N/m, N·m/rad].
-  double stiffness[6];
-  // Damped pseudo-inverse: singular value below which damping starts (default 0.02).
-  double threshold;
-  // Largest damping of the pseudo-inverse (default 0.05).
-  double max_damping;
-  // Joint damping of the null space [N·m·s/rad] (default 1).
-  double nullspace_damping;
-  // Refuse gains whose sampled impedance is unstable at this period [s] (0: no check).
-  double check_dt;
-  // Energy tank guarding the desired force and stiffness increases, or null.
-  const struct ImpTank *tank;
-  // Safety limits, or null for the model's effort limits.
-  const struct ImpSafetyLimits *limits;
-} ImpHoganConfig;
-
 // S1's reference: pose, twist, acceleration and the wrench the tip should exert (world).
 typedef struct ImpHoganReference {
   // `x_d` as `X_WD`.
@@ -357,6 +227,16 @@ typedef struct ImpHoganReference {
   // `f_d` [N, N·m].
   struct ImpWrench force;
 } ImpHoganReference;
+
+// A joint-space reference: `q_d` [rad] and `q̇_d` [rad/s] (null: zero), `nv` each.
+typedef struct ImpJointReference {
+  // Desired positions.
+  const double *q;
+  // Desired velocities, or null for zero.
+  const double *qd;
+  // Length of the arrays.
+  size_t nv;
+} ImpJointReference;
 
 // PID gains per joint, `nv` entries each (all ≥ 0).
 typedef struct ImpJointPidGains {
@@ -375,16 +255,6 @@ typedef struct ImpJointPidGains {
   // Add `g(q)`.
   bool gravity_compensation;
 } ImpJointPidGains;
-
-// A joint-space reference: `q_d` [rad] and `q̇_d` [rad/s] (null: zero), `nv` each.
-typedef struct ImpJointReference {
-  // Desired positions.
-  const double *q;
-  // Desired velocities, or null for zero.
-  const double *qd;
-  // Length of the arrays.
-  size_t nv;
-} ImpJointReference;
 
 // Paper S0's `kinova-wall` task as the scenario defines it (default parameters).
 typedef struct ImpWallTask {
@@ -419,13 +289,25 @@ extern "C" {
 // The library's version, `"major.minor.patch"` (static, NUL-terminated).
 const char *imp_version(void);
 
-// Build an S4 law for `model` (copied) from `config`.
+// Build an S4 law for `model` (copied) from its parameters as a JSON object, e.g.
+// `{"stiffness": 500, "mass": 2, "alpha": 1e-4, "h0": 0.25, "omega_f": 6.28}` (the keys, units and defaults: the parameter list at the end of this header,
+// or `impedance describe adaptive`); `*out` is freed with `imp_adaptive_force_free`.
 //
 // # Safety
-// `model`, `config` and `out` valid.
+// `model`, `params_json` (NUL-terminated UTF-8) and `out` valid.
 ImpStatus imp_adaptive_force_new(const struct ImpModel *model,
-                                 const struct ImpAdaptiveForceConfig *config,
+                                 const char *params_json,
                                  struct ImpAdaptiveForce **out);
+
+// The law's parameters now as a JSON object `imp_adaptive_force_new` takes back (see
+// `imp_cartesian_params`).
+//
+// # Safety
+// `law`, `len` valid; `buf` null or `cap` writable bytes.
+ImpStatus imp_adaptive_force_params(const struct ImpAdaptiveForce *law,
+                                    char *buf,
+                                    size_t cap,
+                                    size_t *len);
 
 // Free an S4 law (null is a no-op).
 //
@@ -474,21 +356,24 @@ ImpStatus imp_adaptive_force_set_payload(struct ImpAdaptiveForce *law,
 // `law` valid.
 ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
 
-// Defaults: end-effector frame, zero stiffness in tip axes, no damping, gravity
-// compensation on, no filter, no tank, no posture, the model's limits.
+// Build an S0 law for `model` (copied) from its parameters as a JSON object, e.g.
+// `{"k_t": [400, 400, 800], "k_o": 15, "joint_damping": 2}` (the keys, units and defaults:
+// the parameter list at the end of this header, or `impedance describe cartesian`); `*out`
+// is freed with `imp_cartesian_free`.
 //
 // # Safety
-// `config` valid.
-ImpStatus imp_cartesian_config_default(struct ImpCartesianConfig *config);
-
-// Build an S0 law for `model` (copied) from `config`; `*out` is freed with
-// `imp_cartesian_free`.
-//
-// # Safety
-// `model`, `config` and `out` valid; `config`'s arrays as documented.
+// `model`, `params_json` (NUL-terminated UTF-8) and `out` valid.
 ImpStatus imp_cartesian_new(const struct ImpModel *model,
-                            const struct ImpCartesianConfig *config,
+                            const char *params_json,
                             struct ImpCartesian **out);
+
+// The law's parameters now (with its run-time changes) as a JSON object that
+// `imp_cartesian_new` takes back, into `buf` (`cap` bytes, NUL-terminated); `*len` ← the
+// length without the NUL (`buf` null and `cap` 0 to ask for it).
+//
+// # Safety
+// `law`, `len` valid; `buf` null or `cap` writable bytes.
+ImpStatus imp_cartesian_params(const struct ImpCartesian *law, char *buf, size_t cap, size_t *len);
 
 // Free an S0 law (null is a no-op).
 //
@@ -570,20 +455,22 @@ ImpStatus imp_cartesian_reset(struct ImpCartesian *law);
 // `law` null or valid.
 double imp_cartesian_tank_energy(const struct ImpCartesian *law);
 
-// Defaults: end effector, unit mass, zero damping and stiffness, the core's pseudo-inverse
-// damping, no check, no tank, the model's limits.
+// Build an S1 law for `model` (copied) from its parameters as a JSON object, e.g.
+// `{"mass": 2, "stiffness": [400, 400, 400, 30, 30, 30], "damping_ratio": 1}` (the keys, units and defaults: the parameter list at the end of this header,
+// or `impedance describe hogan`); `*out` is freed with `imp_hogan_free`.
 //
 // # Safety
-// `config` valid.
-ImpStatus imp_hogan_config_default(struct ImpHoganConfig *config);
-
-// Build an S1 law for `model` (copied) from `config`.
-//
-// # Safety
-// `model`, `config` and `out` valid.
+// `model`, `params_json` (NUL-terminated UTF-8) and `out` valid.
 ImpStatus imp_hogan_new(const struct ImpModel *model,
-                        const struct ImpHoganConfig *config,
+                        const char *params_json,
                         struct ImpHogan **out);
+
+// The law's parameters now as a JSON object `imp_hogan_new` takes back (see
+// `imp_cartesian_params`).
+//
+// # Safety
+// `law`, `len` valid; `buf` null or `cap` writable bytes.
+ImpStatus imp_hogan_params(const struct ImpHogan *law, char *buf, size_t cap, size_t *len);
 
 // Free an S1 law (null is a no-op).
 //
@@ -629,14 +516,22 @@ ImpStatus imp_hogan_set_payload(struct ImpHogan *law, const struct ImpPayload *p
 // `law` valid.
 ImpStatus imp_hogan_reset(struct ImpHogan *law);
 
-// Build a joint PID for `model` (copied) with `gains` and `limits` (null: the model's).
+// Build a joint PID for `model` (copied) from its parameters as a JSON object, e.g.
+// `{"kp": 100, "ki": 0, "kd": 10, "integral_limit": 5}` (the keys, units and defaults: the parameter list at the end of this header,
+// or `impedance describe joint_pid`); `*out` is freed with `imp_joint_pid_free`.
 //
 // # Safety
-// `model`, `gains` and `out` valid; `limits` null or valid.
+// `model`, `params_json` (NUL-terminated UTF-8) and `out` valid.
 ImpStatus imp_joint_pid_new(const struct ImpModel *model,
-                            const struct ImpJointPidGains *gains,
-                            const struct ImpSafetyLimits *limits,
+                            const char *params_json,
                             struct ImpJointPid **out);
+
+// The law's parameters now as a JSON object `imp_joint_pid_new` takes back (see
+// `imp_cartesian_params`).
+//
+// # Safety
+// `law`, `len` valid; `buf` null or `cap` writable bytes.
+ImpStatus imp_joint_pid_params(const struct ImpJointPid *law, char *buf, size_t cap, size_t *len);
 
 // Free a joint PID (null is a no-op).
 //
@@ -846,3 +741,122 @@ ImpStatus imp_trajectory_sample(const struct ImpTrajectory *trajectory,
 #endif  // __cplusplus
 
 #endif  /* IMPEDANCE_H */
+
+/* Parameters: the keys of the JSON object imp_<law>_new takes and imp_<law>_params
+ * gives back, from the core's description of each law (impedance describe <law>).
+ * JSON has no infinity: null stands for +INFINITY in a gain or limit. A gain is a
+ * number, an array (a diagonal, or one per joint) or an array of rows.
+ *
+ * imp_cartesian_new ("cartesian"): Paper S0's Cartesian impedance: `τ = Jᵀ W(X_DT) + g(q) − D_n
+ * q̇ (− Jᵀ D_c ΔV)`, the spatial spring of `k_t`, `k_o`, `k_c` between the desired frame D and
+ * the tip T.
+ *     "k_o" (required): Rotational stiffness `K_o` [N·m/rad]: one number, a diagonal (3,) or a
+ *     3 × 3 matrix.
+ *     "k_t" (required): Translational stiffness `K_t` [N/m]: one number, a diagonal (3,) or a 3
+ *     × 3 matrix.
+ *     "cartesian_damping" (default null): Cartesian damping `D_c` on the tip twist relative to
+ *     the desired twist [N·s/m, N·m·s/rad], linear first: a number, a diagonal (6,) or a 6 × 6
+ *     matrix; default none.
+ *     "frame" (default null): The controlled frame (index or name); default: the model's end
+ *     effector.
+ *     "gravity_compensation" (default true): Add `g(q)` (off when the robot's firmware
+ *     compensates gravity); default on.
+ *     "joint_damping" (default 0.0): Joint damping `D_n` [N·m·s/rad]: one number for every
+ *     joint or one per joint; default 0.
+ *     "k_c" (default 0.0): Coupling stiffness `K_c` [N/rad] (symmetric 3 × 3, diagonal or
+ *     number); default 0.
+ *     "limits" (default null): Safety limits; default: the model's effort limits.
+ *     "posture" (default null): Null-space posture target `q_n` [rad], one per joint; default:
+ *     no posture.
+ *     "posture_damping" (default null): Null-space posture damping [N·m·s/rad] per joint (needs
+ *     `posture`); default 0.
+ *     "posture_stiffness" (default null): Null-space posture stiffness [N·m/rad] per joint
+ *     (needs `posture`); default 0.
+ *     "setpoint_time_constant" (default 0.0): Time constant of the first-order set-point filter
+ *     [s]; 0 (the default): no filter.
+ *     "stiffness_frame" (default null): The axes the stiffness is given in (`"tip"`, `"base"`
+ *     or a user frame); default tip.
+ *     "tank" (default null): An energy tank that pays for stiffness increases; default none.
+ *
+ * imp_hogan_new ("hogan"): Paper S1's Hogan impedance over inverse dynamics, closing `M_d ë +
+ * B_d ė + K_d e = f_d − f_e` per axis (linear first, world axes).
+ *     "mass" (required): Desired inertia `M_d` [kg, kg·m²] (> 0): one number or (6,), linear
+ *     first.
+ *     "stiffness" (required): Desired stiffness `K_d` [N/m, N·m/rad]: one number or (6,),
+ *     linear first.
+ *     "damping" (default null): Desired damping `B_d` [N·s/m, N·m·s/rad]: one number or (6,);
+ *     give it or `damping_ratio`, not both.
+ *     "damping_ratio" (default null): Damping ratio `ζ` on every axis, `B_d = 2 ζ √(M_d K_d)`;
+ *     default 1 when `damping` is not given.
+ *     "dt" (default null): Refuse gains whose sampled impedance is unstable at this time step
+ *     [s]; default: no check.
+ *     "frame" (default null): The controlled frame (index or name); default: the model's end
+ *     effector.
+ *     "inverse_max_damping" (default 0.05): Damped pseudo-inverse: the largest damping `λ` [m
+ *     or rad]; default 0.05.
+ *     "inverse_threshold" (default 0.02): Damped pseudo-inverse: the smallest singular value of
+ *     J below which damping starts [m or rad]; default 0.02.
+ *     "limits" (default null): Safety limits; default: the model's effort limits.
+ *     "nullspace_damping" (default 1.0): Joint damping of a redundant arm's null space
+ *     [N·m·s/rad]; default 1.
+ *     "tank" (default null): An energy tank that pays for the desired-force feed-forward and
+ *     stiffness increases; default none.
+ *
+ * imp_joint_pid_new ("joint_pid"): Joint PID with gravity compensation and anti-windup, `τ =
+ * K_P e + K_I ∫e + K_D ė + g(q)`.
+ *     "kd" (required): Derivative gain `K_D` [N·m·s/rad]: one number for every joint or one per
+ *     joint.
+ *     "ki" (required): Integral gain `K_I` [N·m/(rad·s)]: one number for every joint or one per
+ *     joint.
+ *     "kp" (required): Proportional gain `K_P` [N·m/rad]: one number for every joint or one per
+ *     joint.
+ *     "derivative_on_measurement" (default false): Derivative on the measurement (`−K_D q̇`)
+ *     instead of on the error; default off.
+ *     "gravity_compensation" (default true): Add `g(q)`; default on.
+ *     "integral_limit" (default null): Anti-windup bound on `|K_I ∫e|` [N·m] per joint; default
+ *     none.
+ *     "limits" (default null): Safety limits; default: the model's effort limits.
+ *
+ * imp_adaptive_force_new ("adaptive"): Paper S4's adaptive force tracking (eqs. 4–6) over a
+ * Cartesian impedance: the set-point of the force-tracking axes moves so that the measured
+ * force follows the reference.
+ *     "alpha" (required): Deformation gain `α` [m/(N²·s)] (S4's 0.1 is in the paper's units,
+ *     see EXPERIMENTS.md).
+ *     "h0" (required): Target additional damping `h₀` (S4: 0.25).
+ *     "mass" (required): Apparent mass `M_r` [kg] (> 0): one number or (3,).
+ *     "omega_f" (required): Reference-filter bandwidth `ω_f` [rad/s] (S4: 3.14, 6.28, 12.56).
+ *     "stiffness" (required): Translational impedance stiffness `K_r` [N/m] (> 0): one number
+ *     or (3,).
+ *     "damping_ratio" (default 0.5): Impedance damping ratio `h_r`, `D_r = 2 h_r √(K_r M_r)`;
+ *     default 0.5 (S4's).
+ *     "force_axes" (default [true,false,false]): Which translational axes (world x, y, z) track
+ *     force; the others hold the pose; default x only.
+ *     "frame" (default null): The controlled frame (index or name); default: the model's end
+ *     effector.
+ *     "joint_damping" (default 0.0): Joint damping of the inner impedance [N·m·s/rad]; default
+ *     0.
+ *     "limits" (default null): Safety limits; default: the model's effort limits.
+ *     "min_force" (default 0.5): `|f^d|` below which eqs. 4–5 are guarded [N]; default 0.5.
+ *     "rotational_damping" (default 10.0): Damping of the held orientation [N·m·s/rad]: one
+ *     number or (3,); default 10.
+ *     "rotational_stiffness" (default 100.0): Stiffness of the held orientation [N·m/rad]: one
+ *     number or (3,); default 100.
+ *
+ * "limits" of every law (an object): The safety limits every law ends with (`SafetyLimits`).
+ *     "effort" (default null): Effort bound per joint [N·m or N] (one number or one per joint;
+ *     `+∞`: none); default: the model's effort limits.
+ *     "max_orientation_error" (default null): Bound on the Cartesian orientation error [rad];
+ *     default: none.
+ *     "max_position_error" (default null): Bound on the Cartesian position error [m]; default:
+ *     none.
+ *     "max_rate" (default null): Torque-rate bound per joint [N·m/s]; default: none.
+ *     "non_finite" (default "safe_torque"): What a NaN or infinite input does: `"safe_torque"`
+ *     (the default) or `"error"`.
+ *
+ * "tank" of every law (an object): An energy tank (`EnergyTank`) [J].
+ *     "floor" (required): The level the tank never goes below [J].
+ *     "initial" (required): Energy at the start [J].
+ *     "max" (required): The level the tank never goes above [J].
+ *     "fade" (default 0.0): The guarded terms fade out over this much energy above the floor
+ *     [J]; default 0.
+ */

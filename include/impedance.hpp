@@ -87,6 +87,18 @@ Handle<T, Free> make(Make &&make_handle) {
   check(make_handle(&raw));
   return Handle<T, Free>(raw);
 }
+
+/// A law's parameters as the JSON object its constructor takes back (`read` is its
+/// imp_<law>_params; asked for the length first).
+template <class H>
+std::string params(const H *h, ImpStatus (*read)(const H *, char *, std::size_t, std::size_t *)) {
+  std::size_t len = 0;
+  check(read(h, nullptr, 0, &len));
+  std::string text(len + 1, '\0');
+  check(read(h, &text[0], text.size(), &len));
+  text.resize(len);
+  return text;
+}
 }  // namespace detail
 
 /// The measured state of one period: `q`, `qd` (nv each) and the measured wrench.
@@ -179,16 +191,14 @@ class Cartesian
     : public Law<ImpCartesian, ImpPoseReference, imp_cartesian_free, imp_cartesian_update,
                  imp_cartesian_set_reference, imp_cartesian_set_payload, imp_cartesian_reset> {
  public:
-  /// Defaults from imp_cartesian_config_default.
-  static ImpCartesianConfig default_config() {
-    ImpCartesianConfig c;
-    check(imp_cartesian_config_default(&c));
-    return c;
-  }
-  Cartesian(const Model &model, const ImpCartesianConfig &config)
+  /// From its parameters as a JSON object (keys: the header's parameter list,
+  /// `impedance describe cartesian`), e.g. `{"k_t": 500, "k_o": 30, "joint_damping": 1}`.
+  Cartesian(const Model &model, const std::string &params)
       : Law(detail::make<ImpCartesian, imp_cartesian_free>([&](ImpCartesian **out) {
-          return imp_cartesian_new(model.get(), &config, out);
+          return imp_cartesian_new(model.get(), params.c_str(), out);
         })) {}
+  /// Its parameters now (with run-time changes), as JSON the constructor takes back.
+  std::string params() const { return detail::params(h_.get(), imp_cartesian_params); }
   void set_stiffness(const ImpStiffness &k) { check(imp_cartesian_set_stiffness(get(), &k)); }
   void set_stiffness_frame(const ImpStiffnessFrame &frame, double duration) {
     check(imp_cartesian_set_stiffness_frame(get(), &frame, duration));
@@ -207,14 +217,11 @@ class Cartesian
 class Hogan : public Law<ImpHogan, ImpHoganReference, imp_hogan_free, imp_hogan_update,
                          imp_hogan_set_reference, imp_hogan_set_payload, imp_hogan_reset> {
  public:
-  static ImpHoganConfig default_config() {
-    ImpHoganConfig c;
-    check(imp_hogan_config_default(&c));
-    return c;
-  }
-  Hogan(const Model &model, const ImpHoganConfig &config)
+  /// From its parameters as a JSON object (`impedance describe hogan`).
+  Hogan(const Model &model, const std::string &params)
       : Law(detail::make<ImpHogan, imp_hogan_free>(
-            [&](ImpHogan **out) { return imp_hogan_new(model.get(), &config, out); })) {}
+            [&](ImpHogan **out) { return imp_hogan_new(model.get(), params.c_str(), out); })) {}
+  std::string params() const { return detail::params(h_.get(), imp_hogan_params); }
   void set_stiffness(const std::array<double, 6> &k) {
     check(imp_hogan_set_stiffness(get(), k.data()));
   }
@@ -225,11 +232,12 @@ class JointPid
     : public Law<ImpJointPid, ImpJointReference, imp_joint_pid_free, imp_joint_pid_update,
                  imp_joint_pid_set_reference, imp_joint_pid_set_payload, imp_joint_pid_reset> {
  public:
-  JointPid(const Model &model, const ImpJointPidGains &gains,
-           const ImpSafetyLimits *limits = nullptr)
+  /// From its parameters as a JSON object (`impedance describe joint_pid`).
+  JointPid(const Model &model, const std::string &params)
       : Law(detail::make<ImpJointPid, imp_joint_pid_free>([&](ImpJointPid **out) {
-          return imp_joint_pid_new(model.get(), &gains, limits, out);
+          return imp_joint_pid_new(model.get(), params.c_str(), out);
         })) {}
+  std::string params() const { return detail::params(h_.get(), imp_joint_pid_params); }
   void set_gains(const ImpJointPidGains &gains) { check(imp_joint_pid_set_gains(get(), &gains)); }
 };
 
@@ -239,10 +247,12 @@ class AdaptiveForce
                  imp_adaptive_force_update, imp_adaptive_force_set_reference,
                  imp_adaptive_force_set_payload, imp_adaptive_force_reset> {
  public:
-  AdaptiveForce(const Model &model, const ImpAdaptiveForceConfig &config)
+  /// From its parameters as a JSON object (`impedance describe adaptive`).
+  AdaptiveForce(const Model &model, const std::string &params)
       : Law(detail::make<ImpAdaptiveForce, imp_adaptive_force_free>([&](ImpAdaptiveForce **out) {
-          return imp_adaptive_force_new(model.get(), &config, out);
+          return imp_adaptive_force_new(model.get(), params.c_str(), out);
         })) {}
+  std::string params() const { return detail::params(h_.get(), imp_adaptive_force_params); }
   void set_hold_pose(const ImpPose &pose) { check(imp_adaptive_force_set_hold_pose(get(), &pose)); }
 };
 

@@ -4,7 +4,10 @@ own (the Rust doc comments pyo3 exposes as ``__doc__``), so editors show them on
     python scripts/stub_docs.py          # rewrite the stub's docstrings from the installed extension
     python scripts/stub_docs.py --check  # exit 1, listing them, if any public item differs or has none
 
-The signatures in the stub are written by hand; only docstrings are generated.
+The signatures in the stub are written by hand, but for the classes whose keywords are a law's
+description in the core (their constructor takes ``**params``): their ``__new__`` — signature,
+types and docstring — is generated from ``_impedance.law_parameters``, so a parameter added to a
+description appears here with no edit.
 """
 
 from __future__ import annotations
@@ -12,15 +15,116 @@ from __future__ import annotations
 import argparse
 import ast
 import inspect
+import json
 import sys
 from pathlib import Path
-from typing import Any, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 STUB = Path(__file__).resolve().parents[1] / "python" / "impedance_control" / "_impedance.pyi"
 DUNDERS_WITH_DOCS = ("__new__", "__enter__", "__exit__")
 
 
+def described(module: Any, name: str) -> bool:
+    """Whether class ``name``'s keywords come from a description (``**params``)."""
+    sig = getattr(getattr(module, name, None), "__text_signature__", None) or ""
+    return "**params" in sig
+
+
+def py_type(schema: Dict[str, Any]) -> str:
+    """The stub type of one description field from its JSON Schema."""
+    refs = {
+        "Gain": "_ArrayLike",
+        "FrameRef": "Union[str, int]",
+        "Limits": "Union[SafetyLimits, Dict[str, Any]]",
+        "Tank": "Union[EnergyTank, Dict[str, Any]]",
+        "Axes": "Union[str, _ArrayLike]",
+        "NonFinite": "str",
+        "Pose": "Union[_ArrayLike, Dict[str, Any]]",
+    }
+    options = schema.get("anyOf") or [schema]
+    nullable = any(o.get("type") == "null" for o in options)
+    kinds = []
+    for o in options:
+        t = o.get("type")
+        if "$ref" in o:
+            kinds.append(refs.get(o["$ref"].rsplit("/", 1)[-1], "Any"))
+        elif t == "null":
+            continue
+        elif t == "boolean":
+            kinds.append("bool")
+        elif t == "number":
+            kinds.append("float")
+        elif t == "integer":
+            kinds.append("int")
+        elif t == "string":
+            kinds.append("str")
+        elif t == "array" or (isinstance(t, list) and "array" in t):
+            item = o.get("items", {})
+            if "$ref" in item:
+                kinds.append(f"Sequence[{refs.get(item['$ref'].rsplit('/', 1)[-1], 'Any')}]")
+            else:
+                kinds.append("Sequence[bool]" if item.get("type") == "boolean" else "_ArrayLike")
+            nullable = nullable or (isinstance(t, list) and "null" in t)
+        elif isinstance(t, list):
+            names = {"boolean": "bool", "number": "float", "integer": "int", "string": "str"}
+            types = [names.get(x, "Any") for x in t if x != "null"]
+            kinds.append(types[0] if len(types) == 1 else f"Union[{', '.join(types)}]")
+            nullable = nullable or "null" in t
+        else:
+            kinds.append("Any")
+    kind = kinds[0] if len(kinds) == 1 else f"Union[{', '.join(kinds)}]"
+    return f"Optional[{kind}]" if nullable else kind
+
+
+def default_text(schema: Dict[str, Any]) -> str:
+    d = schema.get("default", ...)
+    if d is None or isinstance(d, (bool, int, float, str)):
+        return repr(d)
+    return "..."
+
+
+def keywords(module: Any, name: str) -> List[Tuple[str, bool, str, Dict[str, Any]]]:
+    return [(n, r, d, json.loads(s)) for n, r, d, s in module.law_parameters(name)]
+
+
+def keyword_doc(module: Any, name: str) -> str:
+    lines = ["Keywords (the core's description of this law; `params` gives them back):", ""]
+    for n, required, doc, _ in keywords(module, name):
+        lines.append(f"- ``{n}``{' (required)' if required else ''}: {doc}")
+    return "\n".join(lines)
+
+
+def new_source(module: Any, name: str, node: Optional[ast.FunctionDef], indent: str) -> str:
+    """``__new__`` of described class ``name``: its own arguments (types kept from the stub),
+    then the description's keywords."""
+    cls = getattr(module, name)
+    own = [p for p in inspect.signature(cls).parameters.values() if p.kind != inspect.Parameter.VAR_KEYWORD]
+    known: Dict[str, str] = {}
+    if node is not None:
+        for a in node.args.args + node.args.kwonlyargs:
+            if a.annotation is not None:
+                known[a.arg] = ast.unparse(a.annotation)
+    inner = indent + "    "
+    args = [f"{inner}cls,"]
+    star = False
+    for p in own:
+        if p.kind == inspect.Parameter.KEYWORD_ONLY and not star:
+            args.append(f"{inner}*,")
+            star = True
+        args.append(f"{inner}{p.name}: {known.get(p.name, 'Any')},")
+    if not star:
+        args.append(f"{inner}*,")
+    for n, required, _, schema in keywords(module, name):
+        default = "" if required else f" = {default_text(schema)}"
+        args.append(f"{inner}{n}: {py_type(schema)}{default},")
+    doc = runtime_doc(module, [name, "__new__"]) or ""
+    return "\n".join([f"def __new__(", *args, f"{indent}) -> {name}:", f"{inner}{literal(doc, inner)}"])
+
+
 def runtime_doc(module: Any, path: List[str]) -> Optional[str]:
+    if len(path) == 2 and path[1] == "__new__" and described(module, path[0]):
+        doc = inspect.cleandoc(getattr(getattr(module, path[0]), "__doc__", "") or "")
+        return f"{doc}\n\n{keyword_doc(module, path[0])}"
     obj = module
     for i, name in enumerate(path):
         if name == "__new__" and i == len(path) - 1:
@@ -67,6 +171,11 @@ def rewrite(source: str, module: Any) -> Tuple[str, List[str]]:
     edits = []
     for path, node in items(tree):
         doc = runtime_doc(module, path)
+        if len(path) == 2 and path[1] == "__new__" and described(module, path[0]):
+            indent = " " * node.col_offset  # type: ignore[attr-defined]
+            text = new_source(module, path[0], node, indent)  # type: ignore[arg-type]
+            edits.append((node.lineno, node.col_offset, node.end_lineno, node.end_col_offset, text))  # type: ignore[attr-defined]
+            continue
         if not doc:
             missing.append(".".join(path))
             continue
@@ -106,7 +215,15 @@ def rewrite(source: str, module: Any) -> Tuple[str, List[str]]:
 
 def differences(source: str, module: Any) -> List[str]:
     bad = []
+    lines = source.splitlines()
     for path, node in items(ast.parse(source)):
+        if len(path) == 2 and path[1] == "__new__" and described(module, path[0]):
+            indent = " " * node.col_offset  # type: ignore[attr-defined]
+            have_text = "\n".join(lines[node.lineno - 1 : node.end_lineno])  # type: ignore[attr-defined]
+            want_text = indent + new_source(module, path[0], node, indent)  # type: ignore[arg-type]
+            if have_text != want_text:
+                bad.append(f"{'.'.join(path)}: the stub's signature or docstring is not the description's (run scripts/stub_docs.py)")
+            continue
         want = runtime_doc(module, path)
         have = stub_doc(node)
         if not want:

@@ -125,20 +125,11 @@ impl AbiS0 {
                 imp_model_from_urdf_file(path.as_ptr(), ee.as_ptr(), &mut model),
                 ImpStatus::Ok
             );
-            let mut config = std::mem::MaybeUninit::<ImpCartesianConfig>::uninit();
+            let params = c"{\"k_t\": 500, \"k_o\": 50, \"joint_damping\": 0.3}";
             assert_eq!(
-                imp_cartesian_config_default(config.as_mut_ptr()),
+                imp_cartesian_new(model, params.as_ptr(), &mut law),
                 ImpStatus::Ok
             );
-            let mut config = config.assume_init();
-            for i in 0..3 {
-                config.stiffness.translational[4 * i] = 500.0;
-                config.stiffness.rotational[4 * i] = 50.0;
-            }
-            let damping = [0.3; 7];
-            config.joint_damping = damping.as_ptr();
-            config.nv = 7;
-            assert_eq!(imp_cartesian_new(model, &config, &mut law), ImpStatus::Ok);
             imp_model_free(model);
         }
         let p = target.pose.translation.vector;

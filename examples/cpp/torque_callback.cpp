@@ -126,13 +126,9 @@ int run_on_franka(const Options &o) {
   franka::Robot robot(o.host, o.realtime ? franka::RealtimeConfig::kEnforce
                                          : franka::RealtimeConfig::kIgnore);
   auto model = impedance::Model::from_urdf_file(o.urdf);
-  auto config = impedance::Cartesian::default_config();
-  config.stiffness = impedance::diagonal_stiffness({600, 600, 600}, {40, 40, 40});
-  std::array<double, 7> damping{4, 4, 4, 4, 1, 1, 1};
-  config.joint_damping = damping.data();
-  config.nv = damping.size();
-  config.gravity_compensation = false;  // libfranka's torques are on top of gravity
-  impedance::Cartesian law(model, config);
+  // libfranka's torques are on top of gravity: ours is off.
+  impedance::Cartesian law(model, R"({"k_t": 600, "k_o": 40, "joint_damping": [4, 4, 4, 4, 1, 1, 1],
+                                      "gravity_compensation": false})");
   const franka::RobotState start = robot.readOnce();
   const ImpPoseReference hold{model.frame_pose(start.q), {}};
   std::vector<double> call_us;
@@ -189,13 +185,11 @@ int main(int argc, char **argv) try {
   const std::size_t nv = model.nv();
   if (nv != franka_like::kJoints) throw std::runtime_error("the example drives a 7-joint arm");
 
-  auto config = impedance::Cartesian::default_config();
-  config.stiffness = impedance::diagonal_stiffness({task.k_t, task.k_t, task.k_t},
-                                                   {task.k_o, task.k_o, task.k_o});
-  std::vector<double> damping(nv, task.joint_damping);
-  config.joint_damping = damping.data();
-  config.nv = nv;
-  impedance::Cartesian law(model, config);
+  // The law by name; %.17g prints each double so that it reads back to the same bits.
+  char params[256];
+  std::snprintf(params, sizeof params, R"({"k_t": %.17g, "k_o": %.17g, "joint_damping": %.17g})",
+                task.k_t, task.k_o, task.joint_damping);
+  impedance::Cartesian law(model, params);
   impedance::Trajectory trajectory(task.home, task.goal, task.t_start, task.t_end);
 
   // Everything the callback touches is made before the loop: it allocates nothing.

@@ -33,6 +33,7 @@ __all__ = [
     "SafetyLimits",
     "EnergyTank",
     "check_gains",
+    "law_parameters",
     "CartesianImpedance",
     "HoganImpedance",
     "JointPid",
@@ -103,6 +104,10 @@ def ready_pose(name: str) -> _FloatArray:
     """
 def robots() -> List[str]:
     """The names of our built-in robots (`Model.builtin(name)`, `Sim(robot=name)`)."""
+def law_parameters(cls: str) -> List[Tuple[str, bool, str, str]]:
+    """The keywords of law class `class` (`CartesianImpedance`, …) as `(name, required, doc,
+    schema JSON)`: what `scripts/stub_docs.py` writes the stub's signatures and docstrings from.
+    """
 def check_gains(m: _ArrayLike, d: _ArrayLike, k: _ArrayLike, *, dt: float) -> Dict[str, Any]:
     """Stability and passivity of the sampled diagonal impedance `m ẍ + d ẋ + k x = f` (one entry
     per axis: `m` [kg], `d` [N·s/m], `k` [N/m], each `(n,)` or a scalar) at step `dt` [s].
@@ -364,25 +369,34 @@ class ControlOutput:
 
 @final
 class SafetyLimits:
-    """Limits applied after every law: effort saturation [N·m or N], torque-rate limit [N·m/s],
-    Cartesian error clipping [m, rad], and the NaN policy (`"safe_torque"`: gravity plus joint
-    damping, flagged; `"error"`: raise `NonFiniteError`). Defaults: the model's effort limits,
-    nothing else.
+    """Limits applied after every law: effort saturation, torque-rate limit, Cartesian error
+    clipping and the NaN policy, for `model`'s joints. Its keywords are the core's description
+    of the limits (a law's `limits` keyword takes this object or that dict).
     """
+    @property
+    def params(self) -> Dict[str, Any]:
+        """Its keywords now, as a dict (what a law's `limits` keyword takes)."""
     def __new__(
         cls,
         model: Model,
         *,
         effort: Optional[_ArrayLike] = None,
-        max_rate: Optional[_ArrayLike] = None,
-        max_position_error: Optional[float] = None,
         max_orientation_error: Optional[float] = None,
-        non_finite: str = "safe_torque",
+        max_position_error: Optional[float] = None,
+        max_rate: Optional[_ArrayLike] = None,
+        non_finite: str = 'safe_torque',
     ) -> SafetyLimits:
-        """Limits applied after every law: effort saturation [N·m or N], torque-rate limit [N·m/s],
-        Cartesian error clipping [m, rad], and the NaN policy (`"safe_torque"`: gravity plus joint
-        damping, flagged; `"error"`: raise `NonFiniteError`). Defaults: the model's effort limits,
-        nothing else.
+        """Limits applied after every law: effort saturation, torque-rate limit, Cartesian error
+        clipping and the NaN policy, for `model`'s joints. Its keywords are the core's description
+        of the limits (a law's `limits` keyword takes this object or that dict).
+
+        Keywords (the core's description of this law; `params` gives them back):
+
+        - ``effort``: Effort bound per joint [N·m or N] (one number or one per joint; `+∞`: none); default: the model's effort limits.
+        - ``max_orientation_error``: Bound on the Cartesian orientation error [rad]; default: none.
+        - ``max_position_error``: Bound on the Cartesian position error [m]; default: none.
+        - ``max_rate``: Torque-rate bound per joint [N·m/s]; default: none.
+        - ``non_finite``: What a NaN or infinite input does: `"safe_torque"` (the default) or `"error"`.
         """
     def apply(self, tau: _ArrayLike, *, dt: float) -> Tuple[_FloatArray, Dict[str, bool]]:
         """Rate-limit then saturate `tau` `(nv,)` (remembering it for the next call); returns the
@@ -399,12 +413,29 @@ class SafetyLimits:
 
 @final
 class EnergyTank:
-    """An energy tank guarding non-passive torque terms: starts at `initial` [J], never below
-    `floor` nor above `max`; the guarded terms fade out over the `fade` [J] above the floor.
+    """An energy tank guarding non-passive torque terms. Its keywords are the core's description
+    of a tank (a law's `tank` keyword takes this object or that dict).
     """
-    def __new__(cls, *, initial: float, floor: float, max: float, fade: float = 0.0) -> EnergyTank:
-        """An energy tank guarding non-passive torque terms: starts at `initial` [J], never below
-        `floor` nor above `max`; the guarded terms fade out over the `fade` [J] above the floor.
+    @property
+    def params(self) -> Dict[str, Any]:
+        """Its keywords, as a dict (what a law's `tank` keyword takes; `initial`, not the level now)."""
+    def __new__(
+        cls,
+        *,
+        floor: float,
+        initial: float,
+        max: float,
+        fade: float = 0.0,
+    ) -> EnergyTank:
+        """An energy tank guarding non-passive torque terms. Its keywords are the core's description
+        of a tank (a law's `tank` keyword takes this object or that dict).
+
+        Keywords (the core's description of this law; `params` gives them back):
+
+        - ``floor`` (required): The level the tank never goes below [J].
+        - ``initial`` (required): Energy at the start [J].
+        - ``max`` (required): The level the tank never goes above [J].
+        - ``fade``: The guarded terms fade out over this much energy above the floor [J]; default 0.
         """
     @property
     def energy(self) -> float:
@@ -419,33 +450,54 @@ class EnergyTank:
 
 @final
 class CartesianImpedance:
-    """Paper S0's Cartesian impedance: `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c V)`, with the
-    spatial spring of stiffnesses `k_t` [N/m], `k_o` [N·m/rad], `k_c` (scalars, `(3,)` or
-    `(3, 3)`), joint damping `joint_damping` [N·m·s/rad] (scalar or `(nv,)`) and an optional
-    Cartesian damping `(6,)`/`(6, 6)` on the tip twist relative to the reference twist.
+    """Paper S0's Cartesian impedance, `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c ΔV)`: the spatial
+    spring between the desired frame and the tip, gravity compensation and joint damping. Its
+    keywords (units, defaults) are the core's description of the law (`params`).
     """
+    @property
+    def params(self) -> Dict[str, Any]:
+        """The law's parameters now (its keywords, with run-time changes): a dict that
+        `CartesianImpedance(model, **law.params)` takes back.
+        """
     def __new__(
         cls,
         model: Model,
         *,
-        k_t: _ArrayLike,
         k_o: _ArrayLike,
-        k_c: Optional[_ArrayLike] = None,
-        joint_damping: Optional[_ArrayLike] = None,
+        k_t: _ArrayLike,
         cartesian_damping: Optional[_ArrayLike] = None,
-        frame: _Frame = None,
+        frame: Optional[Union[str, int]] = None,
         gravity_compensation: bool = True,
-        limits: Optional[SafetyLimits] = None,
-        tank: Optional[EnergyTank] = None,
-        stiffness_frame: Union[str, _ArrayLike, None] = None,
+        joint_damping: _ArrayLike = 0.0,
+        k_c: _ArrayLike = 0.0,
+        limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
         posture: Optional[_ArrayLike] = None,
-        posture_stiffness: Optional[_ArrayLike] = None,
         posture_damping: Optional[_ArrayLike] = None,
+        posture_stiffness: Optional[_ArrayLike] = None,
+        setpoint_time_constant: float = 0.0,
+        stiffness_frame: Optional[Union[str, _ArrayLike]] = None,
+        tank: Optional[Union[EnergyTank, Dict[str, Any]]] = None,
     ) -> CartesianImpedance:
-        """Paper S0's Cartesian impedance: `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c V)`, with the
-        spatial spring of stiffnesses `k_t` [N/m], `k_o` [N·m/rad], `k_c` (scalars, `(3,)` or
-        `(3, 3)`), joint damping `joint_damping` [N·m·s/rad] (scalar or `(nv,)`) and an optional
-        Cartesian damping `(6,)`/`(6, 6)` on the tip twist relative to the reference twist.
+        """Paper S0's Cartesian impedance, `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c ΔV)`: the spatial
+        spring between the desired frame and the tip, gravity compensation and joint damping. Its
+        keywords (units, defaults) are the core's description of the law (`params`).
+
+        Keywords (the core's description of this law; `params` gives them back):
+
+        - ``k_o`` (required): Rotational stiffness `K_o` [N·m/rad]: one number, a diagonal (3,) or a 3 × 3 matrix.
+        - ``k_t`` (required): Translational stiffness `K_t` [N/m]: one number, a diagonal (3,) or a 3 × 3 matrix.
+        - ``cartesian_damping``: Cartesian damping `D_c` on the tip twist relative to the desired twist [N·s/m, N·m·s/rad], linear first: a number, a diagonal (6,) or a 6 × 6 matrix; default none.
+        - ``frame``: The controlled frame (index or name); default: the model's end effector.
+        - ``gravity_compensation``: Add `g(q)` (off when the robot's firmware compensates gravity); default on.
+        - ``joint_damping``: Joint damping `D_n` [N·m·s/rad]: one number for every joint or one per joint; default 0.
+        - ``k_c``: Coupling stiffness `K_c` [N/rad] (symmetric 3 × 3, diagonal or number); default 0.
+        - ``limits``: Safety limits; default: the model's effort limits.
+        - ``posture``: Null-space posture target `q_n` [rad], one per joint; default: no posture.
+        - ``posture_damping``: Null-space posture damping [N·m·s/rad] per joint (needs `posture`); default 0.
+        - ``posture_stiffness``: Null-space posture stiffness [N·m/rad] per joint (needs `posture`); default 0.
+        - ``setpoint_time_constant``: Time constant of the first-order set-point filter [s]; 0 (the default): no filter.
+        - ``stiffness_frame``: The axes the stiffness is given in (`"tip"`, `"base"` or a user frame); default tip.
+        - ``tank``: An energy tank that pays for stiffness increases; default none.
         """
     def update(
         self,
@@ -483,10 +535,15 @@ class CartesianImpedance:
 
 @final
 class HoganImpedance:
-    """Paper S1's Hogan impedance over inverse dynamics, closing
-    `M_d ë + B_d ė + K_d e = f_d − f_e`: `mass` [kg, kg·m²], `stiffness` [N/m, N·m/rad] and
-    either `damping` [N·s/m, N·m·s/rad] or `damping_ratio` (scalars or `(6,)`, linear first).
+    """Paper S1's Hogan impedance over inverse dynamics, closing `M_d ë + B_d ė + K_d e = f_d −
+    f_e` per axis. Its keywords (units, defaults) are the core's description of the law
+    (`params`).
     """
+    @property
+    def params(self) -> Dict[str, Any]:
+        """The law's parameters now (its keywords, with run-time changes): a dict that
+        `HoganImpedance(model, **law.params)` takes back.
+        """
     def __new__(
         cls,
         model: Model,
@@ -495,13 +552,31 @@ class HoganImpedance:
         stiffness: _ArrayLike,
         damping: Optional[_ArrayLike] = None,
         damping_ratio: Optional[float] = None,
-        frame: _Frame = None,
-        limits: Optional[SafetyLimits] = None,
         dt: Optional[float] = None,
+        frame: Optional[Union[str, int]] = None,
+        inverse_max_damping: float = 0.05,
+        inverse_threshold: float = 0.02,
+        limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
+        nullspace_damping: float = 1.0,
+        tank: Optional[Union[EnergyTank, Dict[str, Any]]] = None,
     ) -> HoganImpedance:
-        """Paper S1's Hogan impedance over inverse dynamics, closing
-        `M_d ë + B_d ė + K_d e = f_d − f_e`: `mass` [kg, kg·m²], `stiffness` [N/m, N·m/rad] and
-        either `damping` [N·s/m, N·m·s/rad] or `damping_ratio` (scalars or `(6,)`, linear first).
+        """Paper S1's Hogan impedance over inverse dynamics, closing `M_d ë + B_d ė + K_d e = f_d −
+        f_e` per axis. Its keywords (units, defaults) are the core's description of the law
+        (`params`).
+
+        Keywords (the core's description of this law; `params` gives them back):
+
+        - ``mass`` (required): Desired inertia `M_d` [kg, kg·m²] (> 0): one number or (6,), linear first.
+        - ``stiffness`` (required): Desired stiffness `K_d` [N/m, N·m/rad]: one number or (6,), linear first.
+        - ``damping``: Desired damping `B_d` [N·s/m, N·m·s/rad]: one number or (6,); give it or `damping_ratio`, not both.
+        - ``damping_ratio``: Damping ratio `ζ` on every axis, `B_d = 2 ζ √(M_d K_d)`; default 1 when `damping` is not given.
+        - ``dt``: Refuse gains whose sampled impedance is unstable at this time step [s]; default: no check.
+        - ``frame``: The controlled frame (index or name); default: the model's end effector.
+        - ``inverse_max_damping``: Damped pseudo-inverse: the largest damping `λ` [m or rad]; default 0.05.
+        - ``inverse_threshold``: Damped pseudo-inverse: the smallest singular value of J below which damping starts [m or rad]; default 0.02.
+        - ``limits``: Safety limits; default: the model's effort limits.
+        - ``nullspace_damping``: Joint damping of a redundant arm's null space [N·m·s/rad]; default 1.
+        - ``tank``: An energy tank that pays for the desired-force feed-forward and stiffness increases; default none.
         """
     def update(
         self,
@@ -532,23 +607,40 @@ class HoganImpedance:
 
 @final
 class JointPid:
-    """Joint PID with gravity compensation and anti-windup (paper S2's inner loop):
-    `τ = K_P e + K_I ∫e + K_D ė + g(q)`, gains [N·m/rad], [N·m/(rad·s)], [N·m·s/rad] as scalars
-    or `(nv,)`; `integral_limit` bounds `|K_I ∫e|` [N·m].
+    """Joint PID with gravity compensation and anti-windup (paper S2's inner loop),
+    `τ = K_P e + K_I ∫e + K_D ė + g(q)`. Its keywords (units, defaults) are the core's
+    description of the law (`params`).
     """
+    @property
+    def params(self) -> Dict[str, Any]:
+        """The law's parameters now (its keywords): a dict that `JointPid(model, **law.params)`
+        takes back.
+        """
     def __new__(
         cls,
         model: Model,
         *,
-        kp: _ArrayLike,
-        ki: _ArrayLike,
         kd: _ArrayLike,
-        integral_limit: Optional[float] = None,
-        limits: Optional[SafetyLimits] = None,
+        ki: _ArrayLike,
+        kp: _ArrayLike,
+        derivative_on_measurement: bool = False,
+        gravity_compensation: bool = True,
+        integral_limit: Optional[_ArrayLike] = None,
+        limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
     ) -> JointPid:
-        """Joint PID with gravity compensation and anti-windup (paper S2's inner loop):
-        `τ = K_P e + K_I ∫e + K_D ė + g(q)`, gains [N·m/rad], [N·m/(rad·s)], [N·m·s/rad] as scalars
-        or `(nv,)`; `integral_limit` bounds `|K_I ∫e|` [N·m].
+        """Joint PID with gravity compensation and anti-windup (paper S2's inner loop),
+        `τ = K_P e + K_I ∫e + K_D ė + g(q)`. Its keywords (units, defaults) are the core's
+        description of the law (`params`).
+
+        Keywords (the core's description of this law; `params` gives them back):
+
+        - ``kd`` (required): Derivative gain `K_D` [N·m·s/rad]: one number for every joint or one per joint.
+        - ``ki`` (required): Integral gain `K_I` [N·m/(rad·s)]: one number for every joint or one per joint.
+        - ``kp`` (required): Proportional gain `K_P` [N·m/rad]: one number for every joint or one per joint.
+        - ``derivative_on_measurement``: Derivative on the measurement (`−K_D q̇`) instead of on the error; default off.
+        - ``gravity_compensation``: Add `g(q)`; default on.
+        - ``integral_limit``: Anti-windup bound on `|K_I ∫e|` [N·m] per joint; default none.
+        - ``limits``: Safety limits; default: the model's effort limits.
         """
     @staticmethod
     def pole_placement(
@@ -556,11 +648,11 @@ class JointPid:
         *,
         q: _ArrayLike,
         poles: Tuple[float, float, float],
-        integral_limit: Optional[float] = None,
-        limits: Optional[SafetyLimits] = None,
+        **params: Any,
     ) -> JointPid:
         """Gains by pole placement: each joint as the inertia `M_ii(q)` (armature included) gets
-        the closed-loop poles `poles` (three negative reals [1/s]).
+        the closed-loop poles `poles` (three negative reals [1/s]); the other keywords are the
+        constructor's (not `kp`, `ki`, `kd`).
         """
     def update(self, q: _ArrayLike, qd: _ArrayLike, q_d: _ArrayLike, *, dt: float, qd_d: Optional[_ArrayLike] = None) -> ControlOutput:
         """One step towards `q_d` (and `qd_d`, default zero) `(nv,)`. Parts: `stiffness` = P,
@@ -609,11 +701,36 @@ class AdmittanceFilter:
 @final
 class NullspacePosture:
     """A joint posture spring–damper `τ₀ = K_n (q_n − q) − D_n q̇` projected into the null space
-    of a task frame with the dynamically consistent projector `I − Jᵀ Λ J M⁻¹`.
+    of a task frame with the dynamically consistent projector `I − Jᵀ Λ J M⁻¹`, towards
+    `posture` `(nv,)` [rad] (its reference). Its other keywords (units, defaults) are the
+    core's description of the law (`params`).
     """
-    def __new__(cls, model: Model, *, posture: _ArrayLike, stiffness: _ArrayLike, damping: _ArrayLike, frame: _Frame = None, limits: Optional[SafetyLimits] = None) -> NullspacePosture:
+    @property
+    def params(self) -> Dict[str, Any]:
+        """The law's parameters now (its keywords but `posture`, its reference)."""
+    def __new__(
+        cls,
+        model: Model,
+        *,
+        posture: _ArrayLike,
+        damping: _ArrayLike,
+        stiffness: _ArrayLike,
+        frame: Optional[Union[str, int]] = None,
+        limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
+        regularization: float = 1e-08,
+    ) -> NullspacePosture:
         """A joint posture spring–damper `τ₀ = K_n (q_n − q) − D_n q̇` projected into the null space
-        of a task frame with the dynamically consistent projector `I − Jᵀ Λ J M⁻¹`.
+        of a task frame with the dynamically consistent projector `I − Jᵀ Λ J M⁻¹`, towards
+        `posture` `(nv,)` [rad] (its reference). Its other keywords (units, defaults) are the
+        core's description of the law (`params`).
+
+        Keywords (the core's description of this law; `params` gives them back):
+
+        - ``damping`` (required): Posture damping `D_n` [N·m·s/rad]: one number for every joint or one per joint.
+        - ``stiffness`` (required): Posture stiffness `K_n` [N·m/rad]: one number for every joint or one per joint.
+        - ``frame``: The task frame whose null space the torque stays in (index or name); default: the model's end effector.
+        - ``limits``: Safety limits; default: the model's effort limits.
+        - ``regularization``: Regularisation `λ²` added to `J M⁻¹ Jᵀ` near singularities [m²/kg]; default 1e-8.
         """
     def update(self, q: _ArrayLike, qd: _ArrayLike, *, dt: float) -> ControlOutput:
         """One step at `q`, `qd` `(nv,)`: the projected posture torque (`tau`, after the safety
@@ -629,39 +746,64 @@ class NullspacePosture:
 class CooperativeImpedance:
     """Paper S3's controller for two arms holding one object: external (object) impedance
     eq. (22), internal impedance eq. (24) per arm, second-order CLIK and joint PID with gravity
-    compensation. Each arm's model is in its own base frame; `bases` are `X_WB` and `grasps`
-    `X_OE` (the controllers' belief, `(4, 4)` each). Impedance parameters are `(6,)` diagonals
-    (linear first) or scalars; PID gains scalars or `(nv,)` (the same for both arms).
+    compensation, for `models` (a pair, each in its own base frame). Its keywords (units,
+    defaults) are the core's description of the law (`params`).
     """
+    @property
+    def params(self) -> Dict[str, Any]:
+        """The law's parameters now (its keywords but `models`): a dict that
+        `CooperativeImpedance(models, **law.params)` takes back.
+        """
     def __new__(
         cls,
         models: Tuple[Model, Model],
         *,
-        bases: Tuple[_ArrayLike, _ArrayLike],
-        grasps: Tuple[_ArrayLike, _ArrayLike],
-        kp: _ArrayLike,
-        ki: _ArrayLike,
-        kd: _ArrayLike,
-        object_mass: float,
-        object_inertia: _ArrayLike,
+        bases: Sequence[Union[_ArrayLike, Dict[str, Any]]],
         external_damping: _ArrayLike,
         external_stiffness: _ArrayLike,
-        internal_mass: _ArrayLike,
+        grasps: Sequence[Union[_ArrayLike, Dict[str, Any]]],
         internal_damping: _ArrayLike,
+        internal_mass: _ArrayLike,
         internal_stiffness: _ArrayLike,
-        alpha: Tuple[float, float] = ...,
-        integral_limit: Optional[float] = None,
-        clik: Tuple[float, float, float, float] = ...,
-        gravity: Optional[_ArrayLike] = None,
+        kd: _ArrayLike,
+        ki: _ArrayLike,
+        kp: _ArrayLike,
+        object_inertia: _ArrayLike,
+        object_mass: float,
+        alpha: _ArrayLike = ...,
+        clik: _ArrayLike = ...,
         external: bool = True,
+        gravity: _ArrayLike = ...,
+        integral_limit: Optional[_ArrayLike] = None,
         internal: bool = True,
-        limits: Optional[Tuple[SafetyLimits, SafetyLimits]] = None,
+        limits: Optional[Sequence[Union[SafetyLimits, Dict[str, Any]]]] = None,
     ) -> CooperativeImpedance:
         """Paper S3's controller for two arms holding one object: external (object) impedance
         eq. (22), internal impedance eq. (24) per arm, second-order CLIK and joint PID with gravity
-        compensation. Each arm's model is in its own base frame; `bases` are `X_WB` and `grasps`
-        `X_OE` (the controllers' belief, `(4, 4)` each). Impedance parameters are `(6,)` diagonals
-        (linear first) or scalars; PID gains scalars or `(nv,)` (the same for both arms).
+        compensation, for `models` (a pair, each in its own base frame). Its keywords (units,
+        defaults) are the core's description of the law (`params`).
+
+        Keywords (the core's description of this law; `params` gives them back):
+
+        - ``bases`` (required): Each arm's base in the world, `X_WB` (two poses: 4 × 4 transforms, or position and quaternion).
+        - ``external_damping`` (required): External impedance damping `D_e` [N·s/m, N·m·s/rad]: one number or (6,).
+        - ``external_stiffness`` (required): External impedance stiffness `K_e` [N/m, N·m/rad]: one number or (6,).
+        - ``grasps`` (required): Each arm's grasp, its end effector in the object frame `X_OE` (two poses).
+        - ``internal_damping`` (required): Internal impedance damping `D_I` [N·s/m, N·m·s/rad]: one number or (6,).
+        - ``internal_mass`` (required): Internal impedance inertia `M_I` [kg, kg·m²]: one number or (6,).
+        - ``internal_stiffness`` (required): Internal impedance stiffness `K_I` [N/m, N·m/rad]: one number or (6,).
+        - ``kd`` (required): Joint PID `K_D` [N·m·s/rad] of both arms: one number or one per joint.
+        - ``ki`` (required): Joint PID `K_I` [N·m/(rad·s)] of both arms: one number or one per joint.
+        - ``kp`` (required): Joint PID `K_P` [N·m/rad] of both arms: one number or one per joint.
+        - ``object_inertia`` (required): Object inertia in its own frame [kg·m²]: one number, (3,) or 3 × 3.
+        - ``object_mass`` (required): Object mass [kg].
+        - ``alpha``: Inertia scaling `α_p, α_o` (≥ 1) of the external impedance; default S3's 1.5, 1.5.
+        - ``clik``: CLIK gains `k_Pp, k_Po, k_Vp, k_Vo`; default S3's 150, 50, 192, 13.8.
+        - ``external``: External (object) impedance on; default on.
+        - ``gravity``: Gravity in world axes [m/s²]; default (0, 0, −9.81).
+        - ``integral_limit``: Anti-windup bound of both PIDs [N·m] per joint; default none.
+        - ``internal``: Internal impedance on; default on.
+        - ``limits``: Safety limits of arm 1 and arm 2; default: each model's effort limits.
         """
     def update(
         self,
@@ -688,41 +830,56 @@ class CooperativeImpedance:
 
 @final
 class AdaptiveForceTracking:
-    """Paper S4's adaptive interaction controller (eqs. 4–6) over a Cartesian impedance.
-
-    `stiffness` `K_r` [N/m] and `mass` `M_r` [kg] per translational axis (scalars or `(3,)`),
-    `damping_ratio` `h_r` (`D_r = 2 h_r √(K_r M_r)`), `alpha` [m/(N²·s)] (SI: S4's α = 0.1 is
-    1e-4 here if read in millimetres, see EXPERIMENTS.md), `h0`, `omega_f` [rad/s];
-    `force_axes` picks the axes that track force (the others hold the first pose seen);
-    the orientation is held with `rotational_stiffness` (default 100 N·m/rad) and
-    `rotational_damping` (default 10 N·m·s/rad).
+    """Paper S4's adaptive interaction controller (eqs. 4–6) over a Cartesian impedance: the
+    set-point of the force-tracking axes moves so that the measured force follows the
+    reference; the other axes hold the first pose seen. Its keywords (units, defaults; SI,
+    so S4's α = 0.1 is 1e-4 if read in millimetres, see EXPERIMENTS.md) are the core's
+    description of the law (`params`).
     """
+    @property
+    def params(self) -> Dict[str, Any]:
+        """The law's parameters now (its keywords): a dict that
+        `AdaptiveForceTracking(model, **law.params)` takes back.
+        """
     def __new__(
         cls,
         model: Model,
         *,
-        stiffness: _ArrayLike,
-        mass: _ArrayLike,
         alpha: float,
         h0: float,
+        mass: _ArrayLike,
         omega_f: float,
+        stiffness: _ArrayLike,
         damping_ratio: float = 0.5,
-        rotational_stiffness: Optional[_ArrayLike] = None,
-        rotational_damping: Optional[_ArrayLike] = None,
-        force_axes: Tuple[bool, bool, bool] = ...,
-        min_force: float = 0.5,
+        force_axes: Sequence[bool] = ...,
+        frame: Optional[Union[str, int]] = None,
         joint_damping: float = 0.0,
-        frame: _Frame = None,
-        limits: Optional[SafetyLimits] = None,
+        limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
+        min_force: float = 0.5,
+        rotational_damping: _ArrayLike = 10.0,
+        rotational_stiffness: _ArrayLike = 100.0,
     ) -> AdaptiveForceTracking:
-        """Paper S4's adaptive interaction controller (eqs. 4–6) over a Cartesian impedance.
+        """Paper S4's adaptive interaction controller (eqs. 4–6) over a Cartesian impedance: the
+        set-point of the force-tracking axes moves so that the measured force follows the
+        reference; the other axes hold the first pose seen. Its keywords (units, defaults; SI,
+        so S4's α = 0.1 is 1e-4 if read in millimetres, see EXPERIMENTS.md) are the core's
+        description of the law (`params`).
 
-        `stiffness` `K_r` [N/m] and `mass` `M_r` [kg] per translational axis (scalars or `(3,)`),
-        `damping_ratio` `h_r` (`D_r = 2 h_r √(K_r M_r)`), `alpha` [m/(N²·s)] (SI: S4's α = 0.1 is
-        1e-4 here if read in millimetres, see EXPERIMENTS.md), `h0`, `omega_f` [rad/s];
-        `force_axes` picks the axes that track force (the others hold the first pose seen);
-        the orientation is held with `rotational_stiffness` (default 100 N·m/rad) and
-        `rotational_damping` (default 10 N·m·s/rad).
+        Keywords (the core's description of this law; `params` gives them back):
+
+        - ``alpha`` (required): Deformation gain `α` [m/(N²·s)] (S4's 0.1 is in the paper's units, see EXPERIMENTS.md).
+        - ``h0`` (required): Target additional damping `h₀` (S4: 0.25).
+        - ``mass`` (required): Apparent mass `M_r` [kg] (> 0): one number or (3,).
+        - ``omega_f`` (required): Reference-filter bandwidth `ω_f` [rad/s] (S4: 3.14, 6.28, 12.56).
+        - ``stiffness`` (required): Translational impedance stiffness `K_r` [N/m] (> 0): one number or (3,).
+        - ``damping_ratio``: Impedance damping ratio `h_r`, `D_r = 2 h_r √(K_r M_r)`; default 0.5 (S4's).
+        - ``force_axes``: Which translational axes (world x, y, z) track force; the others hold the pose; default x only.
+        - ``frame``: The controlled frame (index or name); default: the model's end effector.
+        - ``joint_damping``: Joint damping of the inner impedance [N·m·s/rad]; default 0.
+        - ``limits``: Safety limits; default: the model's effort limits.
+        - ``min_force``: `|f^d|` below which eqs. 4–5 are guarded [N]; default 0.5.
+        - ``rotational_damping``: Damping of the held orientation [N·m·s/rad]: one number or (3,); default 10.
+        - ``rotational_stiffness``: Stiffness of the held orientation [N·m/rad]: one number or (3,); default 100.
         """
     def update(self, q: _ArrayLike, qd: _ArrayLike, f_d: _ArrayLike, *, dt: float, wrench: Optional[_ArrayLike] = None) -> ControlOutput:
         """One step: `q`, `qd` `(nv,)`, reference force `f_d` `(3,)` [N] the tip should exert on

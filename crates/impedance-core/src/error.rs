@@ -302,6 +302,31 @@ impl fmt::Display for Error {
 impl std::error::Error for Error {}
 
 impl Error {
+    /// The same error about `what` (a description's field name) where it names an input;
+    /// other errors unchanged.
+    #[must_use]
+    pub fn named(self, what: &'static str) -> Error {
+        match self {
+            Error::DimensionMismatch {
+                expected, found, ..
+            } => Error::DimensionMismatch {
+                what,
+                expected,
+                found,
+            },
+            Error::NonFinite { .. } => Error::NonFinite { what },
+            Error::NotSymmetric { .. } => Error::NotSymmetric { what },
+            Error::NotPositiveSemidefinite { min_eigenvalue, .. } => {
+                Error::NotPositiveSemidefinite {
+                    what,
+                    min_eigenvalue,
+                }
+            }
+            Error::InvalidParameter { reason, .. } => Error::InvalidParameter { what, reason },
+            other => other,
+        }
+    }
+
     /// An inertia error ([`Error::NegativeMass`], [`Error::InvalidInertia`]) naming `link`;
     /// other errors unchanged.
     #[must_use]

@@ -83,6 +83,11 @@ pub use name::{Name, NAME_CAPACITY};
 #[doc = include_str!("../../../README.md")]
 pub struct ReadmeDoctests;
 
+/// This crate's README's Rust block, compiled as a doctest (feature `params`).
+#[cfg(all(doctest, feature = "params"))]
+#[doc = include_str!("../README.md")]
+pub struct CrateReadmeDoctests;
+
 /// The URDF parser our loader uses (feature `urdf`), re-exported so dependants parse with the
 /// same version.
 #[cfg(feature = "urdf")]

@@ -1,46 +1,13 @@
 //! `ImpAdaptiveForce`: paper S4's adaptive force tracking over a Cartesian impedance.
 
 use crate::handle::{self, LawHandle};
-use crate::model::{free, give, ImpModel};
+use crate::model::{free, ImpModel};
 use crate::runtime::ImpPayload;
-use crate::status::{ffi_call, FfiResult, ImpStatus};
-use crate::types::{
-    deref, deref_mut, safety_limits, ImpPose, ImpSafetyLimits, ImpState, ImpTorqueParts,
-};
-use impedance_core::control::{AdaptiveForceParams, AdaptiveForceTracking, ForceReference};
+use crate::status::{ffi_call, ImpStatus};
+use crate::types::{deref, deref_mut, ImpPose, ImpState, ImpTorqueParts};
+use impedance_core::control::{AdaptiveForceTracking, ForceReference};
 use nalgebra::Vector3;
-
-/// Parameters of S4's law (eqs. 4–6; see the core's `AdaptiveForceParams`).
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct ImpAdaptiveForceConfig {
-    /// Controlled frame (`IMP_EE_FRAME`: the end effector).
-    pub frame: usize,
-    /// Deformation gain `α` [m/(N²·s)].
-    pub alpha: f64,
-    /// Target additional damping `h₀`.
-    pub h0: f64,
-    /// Reference-filter bandwidth `ω_f` [rad/s].
-    pub omega_f: f64,
-    /// Translational stiffness `K_r` [N/m] (> 0).
-    pub stiffness: [f64; 3],
-    /// Apparent mass `M_r` [kg] (> 0).
-    pub mass: [f64; 3],
-    /// Impedance damping ratio `h_r`.
-    pub damping_ratio: f64,
-    /// Rotational stiffness of the held orientation [N·m/rad].
-    pub rotational_stiffness: [f64; 3],
-    /// Rotational damping [N·m·s/rad].
-    pub rotational_damping: [f64; 3],
-    /// Which translational axes (world) track force; the others hold their position.
-    pub force_axes: [bool; 3],
-    /// `|f_d|` below which eqs. 4–5 are guarded [N] (> 0).
-    pub min_force: f64,
-    /// Joint damping of the inner impedance [N·m·s/rad].
-    pub joint_damping: f64,
-    /// Safety limits, or null for the model's effort limits.
-    pub limits: *const ImpSafetyLimits,
-}
+use std::ffi::c_char;
 
 /// S4's reference: the force the tip should exert on the environment (world axes) [N], or
 /// `hold` to hold the current set-point.
@@ -66,51 +33,41 @@ impl ImpForceReference {
 /// S4's adaptive force tracking (opaque).
 pub struct ImpAdaptiveForce(pub(crate) LawHandle<AdaptiveForceTracking>);
 
-impl handle::FfiLaw for ImpAdaptiveForce {
-    type Law = AdaptiveForceTracking;
-    type CReference = ImpForceReference;
-    fn handle(&mut self) -> &mut LawHandle<AdaptiveForceTracking> {
-        &mut self.0
-    }
-    fn reference(
-        r: &ImpForceReference,
-    ) -> FfiResult<<AdaptiveForceTracking as impedance_core::control::ControlLaw>::Reference> {
-        Ok(r.to_reference())
-    }
-}
+handle::ffi_law!(
+    ImpAdaptiveForce,
+    AdaptiveForceTracking,
+    ImpForceReference,
+    |r: &ImpForceReference| Ok(r.to_reference())
+);
 
-/// Build an S4 law for `model` (copied) from `config`.
+/// Build an S4 law for `model` (copied) from its parameters as a JSON object, e.g.
+/// `{"stiffness": 500, "mass": 2, "alpha": 1e-4, "h0": 0.25, "omega_f": 6.28}` (the keys, units and defaults: the parameter list at the end of this header,
+/// or `impedance describe adaptive`); `*out` is freed with `imp_adaptive_force_free`.
 ///
 /// # Safety
-/// `model`, `config` and `out` valid.
+/// `model`, `params_json` (NUL-terminated UTF-8) and `out` valid.
 #[no_mangle]
 pub unsafe extern "C" fn imp_adaptive_force_new(
     model: *const ImpModel,
-    config: *const ImpAdaptiveForceConfig,
+    params_json: *const c_char,
     out: *mut *mut ImpAdaptiveForce,
 ) -> ImpStatus {
-    ffi_call(|| {
-        deref(out.cast_const(), "out")?;
-        let m = &deref(model, "model")?.model;
-        let c = deref(config, "config")?;
-        let params = AdaptiveForceParams {
-            alpha: c.alpha,
-            h0: c.h0,
-            omega_f: c.omega_f,
-            stiffness: Vector3::from(c.stiffness),
-            mass: Vector3::from(c.mass),
-            damping_ratio: c.damping_ratio,
-            rotational_stiffness: Vector3::from(c.rotational_stiffness),
-            rotational_damping: Vector3::from(c.rotational_damping),
-            force_axes: c.force_axes,
-            min_force: c.min_force,
-            joint_damping: c.joint_damping,
-        };
-        let frame = ImpModel::frame(m, c.frame)?;
-        let law =
-            AdaptiveForceTracking::new(m, frame, params)?.with_limits(safety_limits(m, c.limits)?);
-        give(out, ImpAdaptiveForce(LawHandle::new(m, law)))
-    })
+    handle::new(model, params_json, out)
+}
+
+/// The law's parameters now as a JSON object `imp_adaptive_force_new` takes back (see
+/// `imp_cartesian_params`).
+///
+/// # Safety
+/// `law`, `len` valid; `buf` null or `cap` writable bytes.
+#[no_mangle]
+pub unsafe extern "C" fn imp_adaptive_force_params(
+    law: *const ImpAdaptiveForce,
+    buf: *mut c_char,
+    cap: usize,
+    len: *mut usize,
+) -> ImpStatus {
+    handle::params(law, buf, cap, len)
 }
 
 /// Free an S4 law (null is a no-op).

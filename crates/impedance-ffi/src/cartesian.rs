@@ -2,20 +2,20 @@
 //! energy tank and set-point filter.
 
 use crate::handle::{self, LawHandle};
-use crate::model::{free, give, ImpModel};
+use crate::model::{free, ImpModel};
 use crate::runtime::ImpPayload;
 use crate::status::{ffi_call, FfiError, FfiResult, ImpStatus};
 use crate::types::{
-    check_len, deref, deref_mut, energy_tank, safety_limits, slice, ImpPose, ImpSafetyLimits,
-    ImpState, ImpTank, ImpTorqueParts, ImpTwist,
+    check_len, deref, deref_mut, slice, ImpPose, ImpState, ImpTorqueParts, ImpTwist,
 };
 use impedance_core::control::{
-    CartesianImpedance, CartesianImpedanceGains, PoseFilter, PoseReference, StiffnessFrame,
+    CartesianImpedance, CartesianImpedanceGains, PoseReference, StiffnessFrame,
 };
 use impedance_core::spring::SpatialSpring;
 use impedance_core::valid;
 use impedance_core::Matrix6;
 use nalgebra::Matrix3;
+use std::ffi::c_char;
 
 /// The stiffness is expressed in the desired (tip) frame's axes (paper S0).
 pub const IMP_STIFFNESS_FRAME_TIP: i32 = 0;
@@ -46,49 +46,6 @@ pub struct ImpStiffness {
     pub coupling: [f64; 9],
 }
 
-/// A null-space posture: stiffness [N·m/rad], damping [N·m·s/rad] and target [rad], `nv`
-/// entries each.
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct ImpPosture {
-    /// Posture stiffness per joint.
-    pub stiffness: *const f64,
-    /// Posture damping per joint.
-    pub damping: *const f64,
-    /// Posture target per joint.
-    pub q: *const f64,
-    /// Length of the three arrays.
-    pub nv: usize,
-}
-
-/// How to build an `ImpCartesian`. Fill it with `imp_cartesian_config_default` first.
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct ImpCartesianConfig {
-    /// Controlled frame (`IMP_EE_FRAME`: the model's end effector).
-    pub frame: usize,
-    /// The spring.
-    pub stiffness: ImpStiffness,
-    /// The axes `stiffness` is given in.
-    pub stiffness_frame: ImpStiffnessFrame,
-    /// Joint damping `D_n` per joint [N·m·s/rad] (`nv` entries), or null for none.
-    pub joint_damping: *const f64,
-    /// Length of `joint_damping`.
-    pub nv: usize,
-    /// Diagonal Cartesian damping, linear first [N·s/m, N·m·s/rad].
-    pub cartesian_damping: [f64; 6],
-    /// Add `g(q)` (turn off when the robot's firmware compensates gravity).
-    pub gravity_compensation: bool,
-    /// Time constant of the set-point filter [s] (0: no filter).
-    pub setpoint_time_constant: f64,
-    /// Energy tank guarding stiffness changes, or null.
-    pub tank: *const ImpTank,
-    /// Null-space posture, or null.
-    pub posture: *const ImpPosture,
-    /// Safety limits, or null for the model's effort limits.
-    pub limits: *const ImpSafetyLimits,
-}
-
 /// The desired pose and twist of the controlled frame (world axes).
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
@@ -111,18 +68,12 @@ impl ImpPoseReference {
 /// S0's Cartesian impedance law (opaque).
 pub struct ImpCartesian(pub(crate) LawHandle<CartesianImpedance>);
 
-impl handle::FfiLaw for ImpCartesian {
-    type Law = CartesianImpedance;
-    type CReference = ImpPoseReference;
-    fn handle(&mut self) -> &mut LawHandle<CartesianImpedance> {
-        &mut self.0
-    }
-    fn reference(
-        r: &ImpPoseReference,
-    ) -> FfiResult<<CartesianImpedance as impedance_core::control::ControlLaw>::Reference> {
-        r.to_reference()
-    }
-}
+handle::ffi_law!(
+    ImpCartesian,
+    CartesianImpedance,
+    ImpPoseReference,
+    |r: &ImpPoseReference| r.to_reference()
+);
 
 impl ImpStiffness {
     pub(crate) fn spring(&self) -> FfiResult<SpatialSpring> {
@@ -151,92 +102,36 @@ impl ImpStiffnessFrame {
     }
 }
 
-/// Defaults: end-effector frame, zero stiffness in tip axes, no damping, gravity
-/// compensation on, no filter, no tank, no posture, the model's limits.
+/// Build an S0 law for `model` (copied) from its parameters as a JSON object, e.g.
+/// `{"k_t": [400, 400, 800], "k_o": 15, "joint_damping": 2}` (the keys, units and defaults:
+/// the parameter list at the end of this header, or `impedance describe cartesian`); `*out`
+/// is freed with `imp_cartesian_free`.
 ///
 /// # Safety
-/// `config` valid.
-#[no_mangle]
-pub unsafe extern "C" fn imp_cartesian_config_default(
-    config: *mut ImpCartesianConfig,
-) -> ImpStatus {
-    ffi_call(|| {
-        *deref_mut(config, "config")? = ImpCartesianConfig {
-            frame: crate::types::IMP_EE_FRAME,
-            stiffness: ImpStiffness {
-                translational: [0.0; 9],
-                rotational: [0.0; 9],
-                coupling: [0.0; 9],
-            },
-            stiffness_frame: ImpStiffnessFrame {
-                kind: IMP_STIFFNESS_FRAME_TIP,
-                quaternion: [0.0, 0.0, 0.0, 1.0],
-            },
-            joint_damping: std::ptr::null(),
-            nv: 0,
-            cartesian_damping: [0.0; 6],
-            gravity_compensation: true,
-            setpoint_time_constant: 0.0,
-            tank: std::ptr::null(),
-            posture: std::ptr::null(),
-            limits: std::ptr::null(),
-        };
-        Ok(())
-    })
-}
-
-unsafe fn build(model: &ImpModel, c: &ImpCartesianConfig) -> FfiResult<CartesianImpedance> {
-    let m = &model.model;
-    let nv = m.nv();
-    let damping = if c.joint_damping.is_null() {
-        &[0.0; impedance_core::MAX_NV][..nv]
-    } else {
-        check_len("config.joint_damping", c.nv, nv)?;
-        slice(c.joint_damping, nv, "config.joint_damping")?
-    };
-    let dc = Matrix6::from_diagonal(&impedance_core::Vector6::from(c.cartesian_damping));
-    let gains =
-        CartesianImpedanceGains::new(c.stiffness.spring()?, damping)?.with_cartesian_damping(dc)?;
-    let frame = ImpModel::frame(m, c.frame)?;
-    let mut law = CartesianImpedance::new(m, frame, gains)?
-        .with_limits(safety_limits(m, c.limits)?)
-        .with_gravity_compensation(c.gravity_compensation)
-        .with_stiffness_frame(c.stiffness_frame.to_frame()?);
-    if let Some(tank) = energy_tank(c.tank)? {
-        law = law.with_tank(tank);
-    }
-    if c.setpoint_time_constant != 0.0 {
-        law = law.with_setpoint_filter(PoseFilter::new(c.setpoint_time_constant)?);
-    }
-    if let Some(p) = c.posture.as_ref() {
-        check_len("config.posture", p.nv, nv)?;
-        law = law.with_posture(
-            m,
-            slice(p.stiffness, nv, "posture.stiffness")?,
-            slice(p.damping, nv, "posture.damping")?,
-            slice(p.q, nv, "posture.q")?,
-        )?;
-    }
-    Ok(law)
-}
-
-/// Build an S0 law for `model` (copied) from `config`; `*out` is freed with
-/// `imp_cartesian_free`.
-///
-/// # Safety
-/// `model`, `config` and `out` valid; `config`'s arrays as documented.
+/// `model`, `params_json` (NUL-terminated UTF-8) and `out` valid.
 #[no_mangle]
 pub unsafe extern "C" fn imp_cartesian_new(
     model: *const ImpModel,
-    config: *const ImpCartesianConfig,
+    params_json: *const c_char,
     out: *mut *mut ImpCartesian,
 ) -> ImpStatus {
-    ffi_call(|| {
-        deref(out.cast_const(), "out")?;
-        let model = deref(model, "model")?;
-        let law = build(model, deref(config, "config")?)?;
-        give(out, ImpCartesian(LawHandle::new(&model.model, law)))
-    })
+    handle::new(model, params_json, out)
+}
+
+/// The law's parameters now (with its run-time changes) as a JSON object that
+/// `imp_cartesian_new` takes back, into `buf` (`cap` bytes, NUL-terminated); `*len` ← the
+/// length without the NUL (`buf` null and `cap` 0 to ask for it).
+///
+/// # Safety
+/// `law`, `len` valid; `buf` null or `cap` writable bytes.
+#[no_mangle]
+pub unsafe extern "C" fn imp_cartesian_params(
+    law: *const ImpCartesian,
+    buf: *mut c_char,
+    cap: usize,
+    len: *mut usize,
+) -> ImpStatus {
+    handle::params(law, buf, cap, len)
 }
 
 /// Free an S0 law (null is a no-op).

@@ -2,10 +2,14 @@
 //! the current reference. Each `imp_<law>_*` function is a thin call into it, so the ABI has
 //! one update path (through [`ControlLaw::update_into`], the core's one safety path).
 
+use crate::model::{c_str, give, ImpModel};
 use crate::status::{FfiError, FfiResult, ImpStatus};
 use crate::types::{check_len, deref, slice_mut, ImpState, ImpTorqueParts};
+use impedance_core::control::params::Described;
 use impedance_core::control::{ControlLaw, LawOutput};
 use impedance_core::{Data, Model};
+use impedance_sim::law_params;
+use std::ffi::c_char;
 
 /// A single-arm law with everything one step needs.
 pub(crate) struct LawHandle<L: ControlLaw<Plant = Model>> {
@@ -91,17 +95,107 @@ fn no_reference() -> FfiError {
 }
 
 /// An opaque law type of the ABI: its handle and how its C reference converts. The
-/// `imp_<law>_update` / `_set_reference` / `_set_payload` / `_reset` functions are one line
-/// each into the generic bodies below.
-pub(crate) trait FfiLaw {
-    /// The core law.
-    type Law: ControlLaw<Plant = Model>;
+/// `imp_<law>_new` / `_params` / `_update` / `_set_reference` / `_set_payload` / `_reset`
+/// functions are one line each into the generic bodies below.
+pub(crate) trait FfiLaw: Sized {
+    /// The core law, built from its description.
+    type Law: ControlLaw<Plant = Model> + Described<Plant = Model>;
     /// The reference as C passes it.
     type CReference;
+    /// The opaque handle around a law handle.
+    fn wrap(handle: LawHandle<Self::Law>) -> Self;
     /// The handle.
     fn handle(&mut self) -> &mut LawHandle<Self::Law>;
+    /// The handle, to read.
+    fn handle_ref(&self) -> &LawHandle<Self::Law>;
     /// The core's reference from C's.
     fn reference(r: &Self::CReference) -> FfiResult<<Self::Law as ControlLaw>::Reference>;
+}
+
+/// The one `FfiLaw` impl of opaque handle `$handle` (a tuple struct around
+/// `LawHandle<$law>`), its C reference `$reference` converting with `$convert`.
+macro_rules! ffi_law {
+    ($handle:ident, $law:ty, $reference:ty, $convert:expr) => {
+        impl $crate::handle::FfiLaw for $handle {
+            type Law = $law;
+            type CReference = $reference;
+            fn wrap(handle: $crate::handle::LawHandle<$law>) -> Self {
+                $handle(handle)
+            }
+            fn handle(&mut self) -> &mut $crate::handle::LawHandle<$law> {
+                &mut self.0
+            }
+            fn handle_ref(&self) -> &$crate::handle::LawHandle<$law> {
+                &self.0
+            }
+            fn reference(
+                r: &$reference,
+            ) -> $crate::status::FfiResult<<$law as impedance_core::control::ControlLaw>::Reference>
+            {
+                ($convert)(r)
+            }
+        }
+    };
+}
+pub(crate) use ffi_law;
+
+/// The body of every `imp_<law>_new`: the law for `model` (copied) from its description as
+/// a JSON object (`params_json`; the keys are the core's description of the law, as
+/// `impedance describe <law>` and the header's parameter list show them).
+///
+/// # Safety
+/// `model`, `params_json` (NUL-terminated) and `out` valid.
+pub(crate) unsafe fn new<H: FfiLaw>(
+    model: *const ImpModel,
+    params_json: *const c_char,
+    out: *mut *mut H,
+) -> ImpStatus {
+    crate::status::ffi_call(|| {
+        deref(out.cast_const(), "out")?;
+        let model = deref(model, "model")?;
+        let json = c_str(params_json, "params_json")?;
+        let params: <H::Law as Described>::Params =
+            law_params::from_json(json).map_err(|e| FfiError::invalid(e.to_string()))?;
+        let law = H::Law::from_params(&model.model, &params)?;
+        give(out, H::wrap(LawHandle::new(&model.model, law)))
+    })
+}
+
+/// The body of every `imp_<law>_params`: the law's description now (with its run-time
+/// changes) as JSON (`+∞` as `null`), NUL-terminated, into `buf` of `cap` bytes; `*len` ←
+/// its length without the NUL whatever `cap` is (`buf` null and `cap` 0 to ask).
+///
+/// # Safety
+/// `law` and `len` valid, `buf` null or `cap` writable bytes.
+pub(crate) unsafe fn params<H: FfiLaw>(
+    law: *const H,
+    buf: *mut c_char,
+    cap: usize,
+    len: *mut usize,
+) -> ImpStatus {
+    crate::status::ffi_call(|| {
+        let handle = deref(law, "law")?.handle_ref();
+        let json = serde_json::to_string(&handle.law.params())
+            .map_err(|e| FfiError::new(ImpStatus::Internal, e.to_string()))?;
+        *crate::types::deref_mut(len, "len")? = json.len();
+        if buf.is_null() && cap == 0 {
+            return Ok(());
+        }
+        if cap <= json.len() {
+            return Err(FfiError::invalid(format!(
+                "`buf` holds {cap} bytes; the parameters need {} (with the NUL)",
+                json.len() + 1
+            )));
+        }
+        if buf.is_null() {
+            return Err(FfiError::null("buf"));
+        }
+        // SAFETY: `buf` is not null and the caller gives `cap` > `json.len()` writable bytes.
+        let out = std::slice::from_raw_parts_mut(buf.cast::<u8>(), cap);
+        out[..json.len()].copy_from_slice(json.as_bytes());
+        out[json.len()] = 0;
+        Ok(())
+    })
 }
 
 /// The body of every `imp_<law>_update`.

@@ -2,41 +2,13 @@
 //! the desired force.
 
 use crate::handle::{self, LawHandle};
-use crate::model::{free, give, ImpModel};
+use crate::model::{free, ImpModel};
 use crate::runtime::ImpPayload;
 use crate::status::{ffi_call, FfiResult, ImpStatus};
-use crate::types::{
-    deref, deref_mut, energy_tank, safety_limits, ImpPose, ImpSafetyLimits, ImpState, ImpTank,
-    ImpTorqueParts, ImpTwist, ImpWrench, IMP_EE_FRAME,
-};
-use impedance_core::control::{HoganGains, HoganImpedance, HoganReference};
+use crate::types::{deref_mut, ImpPose, ImpState, ImpTorqueParts, ImpTwist, ImpWrench};
+use impedance_core::control::{HoganImpedance, HoganReference};
 use impedance_core::Vector6;
-
-/// How to build an `ImpHogan`. Fill it with `imp_hogan_config_default` first.
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct ImpHoganConfig {
-    /// Controlled frame (`IMP_EE_FRAME`: the end effector).
-    pub frame: usize,
-    /// Desired inertia `M_d` per task axis (> 0), linear first [kg, kg·m²].
-    pub mass: [f64; 6],
-    /// Desired damping `B_d` (≥ 0) [N·s/m, N·m·s/rad].
-    pub damping: [f64; 6],
-    /// Desired stiffness `K_d` (≥ 0) [N/m, N·m/rad].
-    pub stiffness: [f64; 6],
-    /// Damped pseudo-inverse: singular value below which damping starts (default 0.02).
-    pub threshold: f64,
-    /// Largest damping of the pseudo-inverse (default 0.05).
-    pub max_damping: f64,
-    /// Joint damping of the null space [N·m·s/rad] (default 1).
-    pub nullspace_damping: f64,
-    /// Refuse gains whose sampled impedance is unstable at this period [s] (0: no check).
-    pub check_dt: f64,
-    /// Energy tank guarding the desired force and stiffness increases, or null.
-    pub tank: *const ImpTank,
-    /// Safety limits, or null for the model's effort limits.
-    pub limits: *const ImpSafetyLimits,
-}
+use std::ffi::c_char;
 
 /// S1's reference: pose, twist, acceleration and the wrench the tip should exert (world).
 #[repr(C)]
@@ -66,74 +38,41 @@ impl ImpHoganReference {
 /// S1's Hogan impedance law (opaque).
 pub struct ImpHogan(pub(crate) LawHandle<HoganImpedance>);
 
-impl handle::FfiLaw for ImpHogan {
-    type Law = HoganImpedance;
-    type CReference = ImpHoganReference;
-    fn handle(&mut self) -> &mut LawHandle<HoganImpedance> {
-        &mut self.0
-    }
-    fn reference(
-        r: &ImpHoganReference,
-    ) -> FfiResult<<HoganImpedance as impedance_core::control::ControlLaw>::Reference> {
-        r.to_reference()
-    }
-}
+handle::ffi_law!(
+    ImpHogan,
+    HoganImpedance,
+    ImpHoganReference,
+    |r: &ImpHoganReference| r.to_reference()
+);
 
-/// Defaults: end effector, unit mass, zero damping and stiffness, the core's pseudo-inverse
-/// damping, no check, no tank, the model's limits.
+/// Build an S1 law for `model` (copied) from its parameters as a JSON object, e.g.
+/// `{"mass": 2, "stiffness": [400, 400, 400, 30, 30, 30], "damping_ratio": 1}` (the keys, units and defaults: the parameter list at the end of this header,
+/// or `impedance describe hogan`); `*out` is freed with `imp_hogan_free`.
 ///
 /// # Safety
-/// `config` valid.
-#[no_mangle]
-pub unsafe extern "C" fn imp_hogan_config_default(config: *mut ImpHoganConfig) -> ImpStatus {
-    ffi_call(|| {
-        *deref_mut(config, "config")? = ImpHoganConfig {
-            frame: IMP_EE_FRAME,
-            mass: [1.0; 6],
-            damping: [0.0; 6],
-            stiffness: [0.0; 6],
-            threshold: 0.02,
-            max_damping: 0.05,
-            nullspace_damping: 1.0,
-            check_dt: 0.0,
-            tank: std::ptr::null(),
-            limits: std::ptr::null(),
-        };
-        Ok(())
-    })
-}
-
-/// Build an S1 law for `model` (copied) from `config`.
-///
-/// # Safety
-/// `model`, `config` and `out` valid.
+/// `model`, `params_json` (NUL-terminated UTF-8) and `out` valid.
 #[no_mangle]
 pub unsafe extern "C" fn imp_hogan_new(
     model: *const ImpModel,
-    config: *const ImpHoganConfig,
+    params_json: *const c_char,
     out: *mut *mut ImpHogan,
 ) -> ImpStatus {
-    ffi_call(|| {
-        deref(out.cast_const(), "out")?;
-        let model = deref(model, "model")?;
-        let c = deref(config, "config")?;
-        let m = &model.model;
-        let v = |a: [f64; 6]| Vector6::from(a);
-        let gains = HoganGains::new(v(c.mass), v(c.damping), v(c.stiffness))?;
-        let frame = ImpModel::frame(m, c.frame)?;
-        // 0 means no check; anything else (NaN and negative too) is checked as a `dt`.
-        let mut law = if c.check_dt != 0.0 {
-            HoganImpedance::new_checked(m, frame, gains, c.check_dt)?
-        } else {
-            HoganImpedance::new(m, frame, gains)?
-        }
-        .with_inverse_damping(c.threshold, c.max_damping, c.nullspace_damping)?
-        .with_limits(safety_limits(m, c.limits)?);
-        if let Some(tank) = energy_tank(c.tank)? {
-            law = law.with_tank(tank);
-        }
-        give(out, ImpHogan(LawHandle::new(m, law)))
-    })
+    handle::new(model, params_json, out)
+}
+
+/// The law's parameters now as a JSON object `imp_hogan_new` takes back (see
+/// `imp_cartesian_params`).
+///
+/// # Safety
+/// `law`, `len` valid; `buf` null or `cap` writable bytes.
+#[no_mangle]
+pub unsafe extern "C" fn imp_hogan_params(
+    law: *const ImpHogan,
+    buf: *mut c_char,
+    cap: usize,
+    len: *mut usize,
+) -> ImpStatus {
+    handle::params(law, buf, cap, len)
 }
 
 /// Free an S1 law (null is a no-op).

@@ -1,14 +1,13 @@
 //! `ImpJointPid`: joint PID with gravity compensation and anti-windup.
 
 use crate::handle::{self, LawHandle};
-use crate::model::{free, give, ImpModel};
+use crate::model::{free, ImpModel};
 use crate::runtime::ImpPayload;
 use crate::status::{ffi_call, FfiResult, ImpStatus};
-use crate::types::{
-    check_len, deref, deref_mut, safety_limits, slice, ImpSafetyLimits, ImpState, ImpTorqueParts,
-};
+use crate::types::{check_len, deref, deref_mut, slice, ImpState, ImpTorqueParts};
 use impedance_core::control::{JointPid, JointPidGains, JointReference};
 use impedance_core::Model;
+use std::ffi::c_char;
 
 /// PID gains per joint, `nv` entries each (all ≥ 0).
 #[repr(C)]
@@ -45,19 +44,15 @@ pub struct ImpJointReference {
 /// The joint PID (opaque).
 pub struct ImpJointPid(pub(crate) LawHandle<JointPid>);
 
-impl handle::FfiLaw for ImpJointPid {
-    type Law = JointPid;
-    type CReference = ImpJointReference;
-    fn handle(&mut self) -> &mut LawHandle<JointPid> {
-        &mut self.0
-    }
-    fn reference(
-        r: &ImpJointReference,
-    ) -> FfiResult<<JointPid as impedance_core::control::ControlLaw>::Reference> {
+handle::ffi_law!(
+    ImpJointPid,
+    JointPid,
+    ImpJointReference,
+    |r: &ImpJointReference| {
         // SAFETY: the caller passes arrays of `r.nv`.
         unsafe { joint_reference(r) }
     }
-}
+);
 
 unsafe fn gains(model: &Model, g: &ImpJointPidGains) -> FfiResult<JointPidGains> {
     let nv = model.nv();
@@ -84,24 +79,34 @@ unsafe fn joint_reference(r: &ImpJointReference) -> FfiResult<JointReference> {
     }
 }
 
-/// Build a joint PID for `model` (copied) with `gains` and `limits` (null: the model's).
+/// Build a joint PID for `model` (copied) from its parameters as a JSON object, e.g.
+/// `{"kp": 100, "ki": 0, "kd": 10, "integral_limit": 5}` (the keys, units and defaults: the parameter list at the end of this header,
+/// or `impedance describe joint_pid`); `*out` is freed with `imp_joint_pid_free`.
 ///
 /// # Safety
-/// `model`, `gains` and `out` valid; `limits` null or valid.
+/// `model`, `params_json` (NUL-terminated UTF-8) and `out` valid.
 #[no_mangle]
 pub unsafe extern "C" fn imp_joint_pid_new(
     model: *const ImpModel,
-    gains: *const ImpJointPidGains,
-    limits: *const ImpSafetyLimits,
+    params_json: *const c_char,
     out: *mut *mut ImpJointPid,
 ) -> ImpStatus {
-    ffi_call(|| {
-        deref(out.cast_const(), "out")?;
-        let m = &deref(model, "model")?.model;
-        let g = self::gains(m, deref(gains, "gains")?)?;
-        let law = JointPid::new(m, g)?.with_limits(safety_limits(m, limits)?);
-        give(out, ImpJointPid(LawHandle::new(m, law)))
-    })
+    handle::new(model, params_json, out)
+}
+
+/// The law's parameters now as a JSON object `imp_joint_pid_new` takes back (see
+/// `imp_cartesian_params`).
+///
+/// # Safety
+/// `law`, `len` valid; `buf` null or `cap` writable bytes.
+#[no_mangle]
+pub unsafe extern "C" fn imp_joint_pid_params(
+    law: *const ImpJointPid,
+    buf: *mut c_char,
+    cap: usize,
+    len: *mut usize,
+) -> ImpStatus {
+    handle::params(law, buf, cap, len)
 }
 
 /// Free a joint PID (null is a no-op).

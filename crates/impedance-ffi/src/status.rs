@@ -21,7 +21,7 @@ pub enum ImpStatus {
     InvalidArgument = 2,
     /// An array has the wrong length for the model.
     DimensionMismatch = 3,
-    /// A NaN or infinite input under the error policy (`IMP_NAN_POLICY_ERROR`).
+    /// A NaN or infinite input under the error policy (limits `"non_finite": "error"`).
     NonFinite = 4,
     /// The URDF could not be read, or a model number (inertia, payload, limit) is invalid.
     Model = 5,

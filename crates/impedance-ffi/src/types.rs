@@ -1,9 +1,9 @@
 //! The plain-data structs of the ABI and their conversions to the core's types.
 
 use crate::status::{FfiError, FfiResult};
-use impedance_core::control::{EnergyTank, NonFinitePolicy, RobotState, SafetyLimits, TorqueParts};
+use impedance_core::control::{RobotState, TorqueParts};
 use impedance_core::spatial::{Twist, Wrench};
-use impedance_core::{valid, Model};
+use impedance_core::valid;
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 /// Largest number of joints a model may have (the core's capacity).
@@ -98,46 +98,6 @@ pub struct ImpTorqueParts {
     pub feedforward: [f64; IMP_MAX_NV],
     /// What the safety layer did.
     pub flags: ImpSafetyFlags,
-}
-
-/// What to do with NaN/∞ inputs.
-pub const IMP_NAN_POLICY_SAFE_TORQUE: i32 = 0;
-/// Return `IMP_STATUS_NON_FINITE` on NaN/∞ inputs.
-pub const IMP_NAN_POLICY_ERROR: i32 = 1;
-
-/// Safety limits of a law. Pass a null `ImpSafetyLimits*` for the model's effort limits.
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct ImpSafetyLimits {
-    /// Effort limit per joint [N·m or N] (`nv` entries; `INFINITY` = none), or null for the
-    /// model's limits.
-    pub effort: *const f64,
-    /// Torque rate limit per joint [N·m/s] (`nv` entries), or null for none.
-    pub max_rate: *const f64,
-    /// Length of `effort` / `max_rate` when given.
-    pub nv: usize,
-    /// Largest position error the spring sees [m] (`INFINITY` or 0 = no clipping; NaN, −∞
-    /// and negative values are refused).
-    pub max_position_error: f64,
-    /// Largest orientation error [rad] (`INFINITY` or 0 = no clipping; NaN, −∞ and negative
-    /// values are refused).
-    pub max_orientation_error: f64,
-    /// `IMP_NAN_POLICY_SAFE_TORQUE` or `IMP_NAN_POLICY_ERROR`.
-    pub nan_policy: i32,
-}
-
-/// An energy tank guarding stiffness increases [J].
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct ImpTank {
-    /// Initial energy [J].
-    pub initial: f64,
-    /// Energy below which nothing is withdrawn [J].
-    pub floor: f64,
-    /// Most energy the tank holds [J].
-    pub max: f64,
-    /// Energy band above the floor over which withdrawals fade out [J].
-    pub fade: f64,
 }
 
 /// A length error unless `len == expected`.
@@ -307,56 +267,5 @@ impl ImpTorqueParts {
             safe_torque: f.safe_torque,
             tank_limited: f.tank_limited,
         };
-    }
-}
-
-/// The limits `limits` describes for `model` (null: the model's effort limits).
-///
-/// # Safety
-/// `limits` null or valid, with arrays of `nv` numbers.
-pub(crate) unsafe fn safety_limits(
-    model: &Model,
-    limits: *const ImpSafetyLimits,
-) -> FfiResult<SafetyLimits> {
-    let mut out = SafetyLimits::from_model(model);
-    let Some(l) = limits.as_ref() else {
-        return Ok(out);
-    };
-    let nv = model.nv();
-    if (!l.effort.is_null() || !l.max_rate.is_null()) && l.nv != nv {
-        return Err(FfiError::new(
-            crate::ImpStatus::DimensionMismatch,
-            format!("limits.nv = {} but the model has {nv} joints", l.nv),
-        ));
-    }
-    if !l.effort.is_null() {
-        out = out.with_effort(slice(l.effort, nv, "limits.effort")?)?;
-    }
-    if !l.max_rate.is_null() {
-        out = out.with_rate_limits(slice(l.max_rate, nv, "limits.max_rate")?)?;
-    }
-    // 0 and +∞ mean no clipping; NaN, −∞ and negative bounds are refused by the core.
-    let clip = |x: f64| if x == 0.0 { f64::INFINITY } else { x };
-    out = out.with_error_clipping(clip(l.max_position_error), clip(l.max_orientation_error))?;
-    out = out.with_policy(match l.nan_policy {
-        IMP_NAN_POLICY_SAFE_TORQUE => NonFinitePolicy::SafeTorque,
-        IMP_NAN_POLICY_ERROR => NonFinitePolicy::Error,
-        other => {
-            return Err(FfiError::invalid(format!(
-                "limits.nan_policy = {other}: expected IMP_NAN_POLICY_SAFE_TORQUE (0) or IMP_NAN_POLICY_ERROR (1)"
-            )))
-        }
-    });
-    Ok(out)
-}
-
-/// The tank `tank` describes (null: none).
-///
-/// # Safety
-/// `tank` null or valid.
-pub(crate) unsafe fn energy_tank(tank: *const ImpTank) -> FfiResult<Option<EnergyTank>> {
-    match tank.as_ref() {
-        None => Ok(None),
-        Some(t) => Ok(Some(EnergyTank::new(t.initial, t.floor, t.max, t.fade)?)),
     }
 }

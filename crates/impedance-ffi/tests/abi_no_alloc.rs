@@ -1,5 +1,6 @@
 //! A counting allocator proves that a control period through the ABI allocates nothing:
-//! every law's `imp_*_update`, and the run-time setters a loop calls between updates.
+//! every law's `imp_*_update`, and the run-time setters a loop calls between updates (the
+//! laws are built from their JSON parameters before the counting starts).
 
 use impedance_ffi::*;
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -70,37 +71,17 @@ fn updates_and_setters_through_the_abi_do_not_allocate() {
             pose: x,
             twist: ImpTwist::default(),
         };
-        // S0 with tank and posture.
-        let mut c = std::mem::zeroed::<ImpCartesianConfig>();
-        ok(imp_cartesian_config_default(&mut c));
-        for i in 0..3 {
-            c.stiffness.translational[4 * i] = 300.0;
-            c.stiffness.rotational[4 * i] = 20.0;
-        }
-        c.joint_damping = damping.as_ptr();
-        c.nv = 7;
-        let tank = ImpTank {
-            initial: 1.0,
-            floor: 0.1,
-            max: 5.0,
-            fade: 0.2,
-        };
-        c.tank = &tank;
-        let posture = ImpPosture {
-            stiffness: damping.as_ptr(),
-            damping: damping.as_ptr(),
-            q: q.as_ptr(),
-            nv: 7,
-        };
-        c.posture = &posture;
+        // S0 with tank and posture (built from JSON before the counting starts).
+        let json = |s: &str| std::ffi::CString::new(s).unwrap();
+        let s0_params = json(&format!(
+            r#"{{"k_t": 300, "k_o": 20, "joint_damping": 1, "tank": {{"initial": 1, "floor": 0.1, "max": 5, "fade": 0.2}},
+                "posture": {q:?}, "posture_stiffness": 1, "posture_damping": 1}}"#
+        ));
         let mut s0 = std::ptr::null_mut();
-        ok(imp_cartesian_new(model, &c, &mut s0));
-        let mut h = std::mem::zeroed::<ImpHoganConfig>();
-        ok(imp_hogan_config_default(&mut h));
-        h.stiffness = [200.0; 6];
-        h.damping = [20.0; 6];
+        ok(imp_cartesian_new(model, s0_params.as_ptr(), &mut s0));
+        let s1_params = json(r#"{"mass": 1, "stiffness": 200, "damping": 20}"#);
         let mut s1 = std::ptr::null_mut();
-        ok(imp_hogan_new(model, &h, &mut s1));
+        ok(imp_hogan_new(model, s1_params.as_ptr(), &mut s1));
         let gains = ImpJointPidGains {
             kp: damping.as_ptr(),
             ki: damping.as_ptr(),
@@ -110,25 +91,16 @@ fn updates_and_setters_through_the_abi_do_not_allocate() {
             derivative_on_measurement: false,
             gravity_compensation: true,
         };
+        let pid_params = json(r#"{"kp": 1, "ki": 1, "kd": 1}"#);
         let mut pid = std::ptr::null_mut();
-        ok(imp_joint_pid_new(model, &gains, std::ptr::null(), &mut pid));
-        let a = ImpAdaptiveForceConfig {
-            frame: IMP_EE_FRAME,
-            alpha: 1e-4,
-            h0: 0.25,
-            omega_f: 6.0,
-            stiffness: [2000.0; 3],
-            mass: [5.0; 3],
-            damping_ratio: 0.5,
-            rotational_stiffness: [50.0; 3],
-            rotational_damping: [2.0; 3],
-            force_axes: [true, false, false],
-            min_force: 0.1,
-            joint_damping: 0.1,
-            limits: std::ptr::null(),
-        };
+        ok(imp_joint_pid_new(model, pid_params.as_ptr(), &mut pid));
+        let s4_params = json(
+            r#"{"alpha": 1e-4, "h0": 0.25, "omega_f": 6, "stiffness": 2000, "mass": 5,
+                "damping_ratio": 0.5, "rotational_stiffness": 50, "rotational_damping": 2,
+                "force_axes": [true, false, false], "min_force": 0.1, "joint_damping": 0.1}"#,
+        );
         let mut s4 = std::ptr::null_mut();
-        ok(imp_adaptive_force_new(model, &a, &mut s4));
+        ok(imp_adaptive_force_new(model, s4_params.as_ptr(), &mut s4));
         let state = ImpState {
             q: q.as_ptr(),
             qd: qd.as_ptr(),
@@ -160,8 +132,13 @@ fn updates_and_setters_through_the_abi_do_not_allocate() {
             inertia: [0.0; 9],
             firmware_compensates_gravity: false,
         };
+        let diagonal = |k: f64| [k, 0.0, 0.0, 0.0, k, 0.0, 0.0, 0.0, k];
         let stiffer = {
-            let mut k = c.stiffness;
+            let mut k = ImpStiffness {
+                translational: diagonal(300.0),
+                rotational: diagonal(20.0),
+                coupling: [0.0; 9],
+            };
             k.translational[0] = 400.0;
             k
         };
@@ -208,6 +185,7 @@ fn updates_and_setters_through_the_abi_do_not_allocate() {
                 7,
                 &mut *parts,
             ));
+            ok(imp_joint_pid_set_gains(pid, &gains));
             ok(imp_joint_pid_update(
                 pid,
                 &state,

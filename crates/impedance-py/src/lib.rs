@@ -12,6 +12,7 @@ mod errors;
 mod franka;
 mod interrupt;
 mod model;
+mod params;
 mod realtime;
 mod realtime_laws;
 mod scenarios;
@@ -33,6 +34,7 @@ fn _impedance(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<control::support::PySafetyLimits>()?;
     m.add_class::<control::support::PyEnergyTank>()?;
     m.add_function(wrap_pyfunction!(control::support::check_gains, m)?)?;
+    m.add_function(wrap_pyfunction!(params::law_parameters, m)?)?;
     m.add_class::<control::cartesian::PyCartesianImpedance>()?;
     m.add_class::<control::cartesian::PyHoganImpedance>()?;
     m.add_class::<control::joint::PyJointPid>()?;

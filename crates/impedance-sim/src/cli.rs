@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! impedance list
-//! impedance describe <scenario> [--json]
+//! impedance describe <scenario|law> [--json]
 //! impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--json] [--strict] [--set key=value …] [--duration S] [--seed N]
 //! ```
 //!
@@ -12,6 +12,7 @@
 //! `--help` works on every command and prints to standard output with exit code 0.
 
 use crate::scenarios::{self, Scenario, ScenarioOptions};
+use crate::text::wrap;
 use crate::SimError;
 use std::io::Write;
 use std::path::PathBuf;
@@ -21,6 +22,7 @@ use std::sync::Arc;
 const USAGE: &str = "usage:
   impedance list                     list the scenarios
   impedance describe <scenario>      show a scenario's parameters and defaults (--json: as JSON)
+  impedance describe <law>           show a law's parameters (cartesian, hogan, joint_pid, adaptive, nullspace, limits, tank)
   impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--live] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
   impedance sweep <scenario> --grid key=start:stop:step|key=a,b,c ... [--jobs N] [--out FILE.csv] [--set key=value ...] [--seed N] [--duration S] [--variant NAME] [--log-dir DIR [--topics LIST]]
   impedance <command> --help         help on one command";
@@ -134,30 +136,6 @@ fn flatten(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>)
 
 fn wants_help(args: &[String]) -> bool {
     args.iter().any(|a| a == "--help" || a == "-h")
-}
-
-/// `text` in lines of at most `width` characters (words kept whole), each after `indent`.
-fn wrap(text: &str, indent: &str, width: usize) -> String {
-    let mut out = String::new();
-    let mut line = String::new();
-    for word in text.split_whitespace() {
-        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
-            out.push_str(indent);
-            out.push_str(&line);
-            out.push('\n');
-            line.clear();
-        }
-        if !line.is_empty() {
-            line.push(' ');
-        }
-        line.push_str(word);
-    }
-    if !line.is_empty() {
-        out.push_str(indent);
-        out.push_str(&line);
-        out.push('\n');
-    }
-    out
 }
 
 fn list(io: &mut Io<'_>) -> Result<(), Failure> {
@@ -535,7 +513,7 @@ fn dispatch(io: &mut Io<'_>, args: &[String], extra: &[Command]) -> Result<(), F
         Some("list") if !rest.is_empty() => Err(usage(&format!("list takes no arguments, got `{}`", rest[0]))),
         Some("list") => list(io),
         Some("describe") if wants_help(rest) => {
-            writeln!(io.out, "usage: impedance describe <scenario> [--json]\n  its paper, summary, default duration, parameters (key, default, units) and variants\n  --json  the same as JSON (name, paper, summary, duration, params, variants)").map_err(write_failed)
+            writeln!(io.out, "usage: impedance describe <scenario|law> [--json]\n  a scenario: its paper, summary, default duration, parameters (key, default, units) and variants\n  a law (cartesian, hogan, joint_pid, adaptive, nullspace, limits, tank): its parameters (name, default, units), as Python's keywords and the C ABI's JSON keys\n  --json  the same as JSON").map_err(write_failed)
         }
         Some("describe") => {
             let json = rest.iter().any(|a| a == "--json");
@@ -543,11 +521,22 @@ fn dispatch(io: &mut Io<'_>, args: &[String], extra: &[Command]) -> Result<(), F
             if let Some(other) = names.iter().find(|a| a.starts_with('-')) {
                 return Err(usage(&format!("unknown option `{other}`")));
             }
-            let name = names.first().ok_or_else(|| usage("describe needs a scenario name"))?;
+            let name = names.first().ok_or_else(|| usage("describe needs a scenario or law name"))?;
             if names.len() > 1 {
-                return Err(usage(&format!("describe takes one scenario name, got `{}` too", names[1])));
+                return Err(usage(&format!("describe takes one name, got `{}` too", names[1])));
             }
-            let s = scenarios::find(name).map_err(|e| Failure(2, e.to_string()))?;
+            let s = match (scenarios::find(name), crate::law_params::find(name)) {
+                (Ok(s), _) => s,
+                (Err(_), Ok(law)) if json => {
+                    let text = serde_json::to_string_pretty(&crate::law_params::description(law)).unwrap_or_default();
+                    return writeln!(io.out, "{text}").map_err(write_failed);
+                }
+                (Err(_), Ok(law)) => return write!(io.out, "{}", crate::law_params::render(law)).map_err(write_failed),
+                (Err(e), Err(_)) => {
+                    let laws: Vec<&str> = crate::law_params::LAWS.iter().map(|l| l.kind).collect();
+                    return Err(Failure(2, format!("{e}; or a law: {}", laws.join(", "))));
+                }
+            };
             if json {
                 let text = serde_json::to_string_pretty(&scenarios::description(s)).unwrap_or_default();
                 writeln!(io.out, "{text}").map_err(write_failed)

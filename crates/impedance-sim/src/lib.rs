@@ -17,6 +17,7 @@ pub mod error;
 pub mod flange;
 pub mod health;
 pub mod law;
+pub mod law_params;
 pub mod live;
 pub mod log;
 mod quiet_panic;
@@ -27,6 +28,7 @@ pub mod runner;
 pub mod scenarios;
 pub mod scene;
 pub mod sensors;
+mod text;
 
 pub use error::{Result, SimError};
 pub use impedance_core as core;

@@ -172,9 +172,10 @@ impl AdaptiveForceTracking {
         self.frame
     }
 
-    /// Parameters.
+    /// Parameters (with the feature `params`, `Described::params` gives the whole
+    /// description: these, the frame and the limits).
     #[must_use]
-    pub fn params(&self) -> &AdaptiveForceParams {
+    pub fn force_params(&self) -> &AdaptiveForceParams {
         &self.params
     }
 

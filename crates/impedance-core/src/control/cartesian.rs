@@ -298,6 +298,36 @@ impl CartesianImpedance {
         &self.gains
     }
 
+    /// The spring it is moving to: a requested one not yet in, else the current one.
+    #[must_use]
+    pub fn target_spring(&self) -> &SpatialSpring {
+        self.pending_spring.as_ref().unwrap_or(&self.gains.spring)
+    }
+
+    /// Whether it adds `g(q)`.
+    #[must_use]
+    pub fn gravity_compensation(&self) -> bool {
+        self.gravity_compensation
+    }
+
+    /// Its energy tank, if any.
+    #[must_use]
+    pub fn tank(&self) -> Option<&EnergyTank> {
+        self.tank.as_ref()
+    }
+
+    /// Its set-point filter, if any.
+    #[must_use]
+    pub fn setpoint_filter(&self) -> Option<&PoseFilter> {
+        self.filter.as_ref()
+    }
+
+    /// Its null-space posture law, if any (the target is [`posture`](Self::posture)).
+    #[must_use]
+    pub fn posture_law(&self) -> Option<&NullspacePosture> {
+        self.posture.as_ref().map(|p| &p.law)
+    }
+
     /// Request a new spring; it takes effect at the next update (paid by the tank if any).
     pub fn set_spring(&mut self, spring: SpatialSpring) {
         self.pending_spring = Some(spring);

@@ -161,6 +161,18 @@ impl CooperativeImpedance {
         self
     }
 
+    /// The cell's configuration (with the impedances' current on/off).
+    #[must_use]
+    pub fn config(&self) -> &CooperativeConfig {
+        &self.config
+    }
+
+    /// How arm 1 and arm 2 are set up.
+    #[must_use]
+    pub fn setups(&self) -> [&ArmSetup; 2] {
+        [&self.arms[0].setup, &self.arms[1].setup]
+    }
+
     /// The safety limits of arm `k` (0 or 1).
     #[must_use]
     pub fn limits(&self, k: usize) -> Option<&SafetyLimits> {

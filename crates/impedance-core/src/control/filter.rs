@@ -189,6 +189,12 @@ impl PoseFilter {
         self.initialized = false;
     }
 
+    /// Its time constant \[s\].
+    #[must_use]
+    pub fn time_constant(&self) -> f64 {
+        self.time_constant
+    }
+
     /// Filter one pose sample. A sample that is refused leaves the state unchanged, so the
     /// next valid sample is filtered as if the refused ones had not come.
     ///

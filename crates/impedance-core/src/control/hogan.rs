@@ -244,6 +244,25 @@ impl HoganImpedance {
         &self.gains
     }
 
+    /// The stiffness it is moving to: a requested one not yet in, else the current one.
+    #[must_use]
+    pub fn target_stiffness(&self) -> Vector6 {
+        self.pending_stiffness.unwrap_or(self.gains.stiffness)
+    }
+
+    /// The pseudo-inverse damping `(threshold, max_damping, nullspace_damping)` (see
+    /// [`with_inverse_damping`](Self::with_inverse_damping)).
+    #[must_use]
+    pub fn inverse_damping(&self) -> (f64, f64, f64) {
+        (self.threshold, self.max_damping, self.nullspace_damping)
+    }
+
+    /// Its energy tank, if any.
+    #[must_use]
+    pub fn tank(&self) -> Option<&EnergyTank> {
+        self.tank.as_ref()
+    }
+
     /// Request a new stiffness `K_d` (≥ 0, finite); it takes effect at the next update. With
     /// a tank, the energy an increase adds to the spring (`½ Σ ΔK_i e_i²` at that step's
     /// error) is paid from the tank, and the change is spread over several steps when the

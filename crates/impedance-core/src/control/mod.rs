@@ -44,6 +44,8 @@ mod nullspace;
 mod object_impedance;
 mod one_dof;
 mod output;
+#[cfg(feature = "params")]
+pub mod params;
 mod pid;
 mod safety;
 mod stiffness;

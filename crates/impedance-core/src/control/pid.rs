@@ -105,6 +105,22 @@ impl JointPidGains {
         Ok(self)
     }
 
+    /// As [`with_integral_limit`](Self::with_integral_limit), one bound per joint.
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`]; [`Error::InvalidParameter`] for a negative or NaN bound.
+    pub fn with_integral_limits(mut self, limits: &[f64]) -> Result<Self> {
+        check_len("integral_limit", limits, self.nv)?;
+        if !limits.iter().all(|l| *l >= 0.0) {
+            return Err(Error::InvalidParameter {
+                what: "integral_limit",
+                reason: "must be non-negative [N·m]",
+            });
+        }
+        self.integral_limit.as_mut_slice()[..self.nv].copy_from_slice(limits);
+        Ok(self)
+    }
+
     /// Number of joints.
     #[must_use]
     pub fn nv(&self) -> usize {

@@ -73,6 +73,24 @@ impl EnergyTank {
         self.floor
     }
 
+    /// The level it starts from (and returns to on reset) \[J\].
+    #[must_use]
+    pub fn initial(&self) -> f64 {
+        self.initial
+    }
+
+    /// The level it never exceeds \[J\].
+    #[must_use]
+    pub fn max(&self) -> f64 {
+        self.max
+    }
+
+    /// The energy above the floor over which the guarded terms fade \[J\].
+    #[must_use]
+    pub fn fade(&self) -> f64 {
+        self.fade
+    }
+
     /// Take up to `energy` \[J\] out of the tank without going below the floor; returns what
     /// was taken.
     pub fn withdraw(&mut self, energy: f64) -> f64 {

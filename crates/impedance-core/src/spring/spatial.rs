@@ -136,6 +136,12 @@ impl SpatialSpring {
         &self.k_o
     }
 
+    /// Coupling block `K_c` [N/rad].
+    #[must_use]
+    pub fn coupling(&self) -> &Matrix3<f64> {
+        &self.k_c
+    }
+
     /// Wrench on the tip T, in T coordinates (moment about T's origin), for tip pose
     /// `x_dt = X_DT` seen from the desired frame D.
     #[must_use]

@@ -14,6 +14,7 @@ mod control_safety;
 mod dh;
 mod dynamics_identities;
 mod hostile_values;
+mod law_params;
 mod law_properties;
 mod payload;
 mod spatial;

@@ -50,47 +50,53 @@ int main(int argc, char **argv) {
   size_t frame = 0;
   EXPECT(imp_model_frame(model, "nowhere", &frame), IMP_STATUS_INVALID_ARGUMENT, "nowhere");
 
-  /* Building laws. */
-  ImpCartesianConfig config;
-  CHECK(imp_cartesian_config_default(&config));
-  for (int i = 0; i < 3; ++i) {
-    config.stiffness.translational[4 * i] = 300.0;
-    config.stiffness.rotational[4 * i] = 20.0;
-  }
+  /* Building laws: parameters by name, as JSON. */
+  const char *good = "{\"k_t\": 300, \"k_o\": 20, \"joint_damping\": 0.5,"
+                     " \"limits\": {\"effort\": 30, \"non_finite\": \"error\"}}";
   ImpCartesian *law = NULL;
-  EXPECT(imp_cartesian_new(model, NULL, &law), IMP_STATUS_NULL_POINTER, "config");
-  EXPECT(imp_cartesian_new(NULL, &config, &law), IMP_STATUS_NULL_POINTER, "model");
-  double damping[IMP_MAX_NV] = {0};
-  damping[2] = -1.0;
-  config.joint_damping = damping;
-  config.nv = nv;
-  EXPECT(imp_cartesian_new(model, &config, &law), IMP_STATUS_INVALID_ARGUMENT, "damping");
-  damping[2] = 0.5;
-  config.nv = nv - 1;
-  EXPECT(imp_cartesian_new(model, &config, &law), IMP_STATUS_DIMENSION_MISMATCH,
-         "joint_damping");
-  config.nv = nv;
-  config.stiffness.translational[1] = 50.0; /* not symmetric */
-  EXPECT(imp_cartesian_new(model, &config, &law), IMP_STATUS_INVALID_ARGUMENT, "K_t");
-  config.stiffness.translational[1] = 0.0;
-  config.stiffness_frame.kind = 7;
-  EXPECT(imp_cartesian_new(model, &config, &law), IMP_STATUS_INVALID_ARGUMENT, "kind 7");
-  config.stiffness_frame.kind = IMP_STIFFNESS_FRAME_TIP;
-  config.frame = 100000;
-  EXPECT(imp_cartesian_new(model, &config, &law), IMP_STATUS_INVALID_ARGUMENT, "frame");
-  config.frame = IMP_EE_FRAME;
-  ImpSafetyLimits limits = {NULL, NULL, 0, 0.0, 0.0, 5};
-  config.limits = &limits;
-  EXPECT(imp_cartesian_new(model, &config, &law), IMP_STATUS_INVALID_ARGUMENT, "nan_policy");
-  double effort[IMP_MAX_NV];
-  for (size_t i = 0; i < nv; ++i) effort[i] = 30.0;
-  effort[0] = NAN;
-  limits.effort = effort;
-  limits.nv = nv;
-  limits.nan_policy = IMP_NAN_POLICY_ERROR;
-  EXPECT(imp_cartesian_new(model, &config, &law), IMP_STATUS_INVALID_ARGUMENT, "effort");
-  effort[0] = 30.0;
-  CHECK(imp_cartesian_new(model, &config, &law));
+  EXPECT(imp_cartesian_new(model, NULL, &law), IMP_STATUS_NULL_POINTER, "params_json");
+  EXPECT(imp_cartesian_new(NULL, good, &law), IMP_STATUS_NULL_POINTER, "model");
+  EXPECT(imp_cartesian_new(model, "{\"k_t\": 300, \"k_o\": 20, \"joint_damping\": -1}", &law),
+         IMP_STATUS_INVALID_ARGUMENT, "joint_damping");
+  EXPECT(imp_cartesian_new(model, "{\"k_t\": 300, \"k_o\": 20, \"joint_damping\": [1, 1]}", &law),
+         IMP_STATUS_DIMENSION_MISMATCH, "joint_damping");
+  EXPECT(imp_cartesian_new(model, "{\"k_t\": [[300, 50, 0], [0, 300, 0], [0, 0, 300]], \"k_o\": 20}",
+                           &law),
+         IMP_STATUS_INVALID_ARGUMENT, "K_t"); /* not symmetric */
+  EXPECT(imp_cartesian_new(model, "{\"k_t\": 300, \"k_o\": 20, \"stiffness_frame\": \"sideways\"}",
+                           &law),
+         IMP_STATUS_INVALID_ARGUMENT, "stiffness_frame");
+  EXPECT(imp_cartesian_new(model, "{\"k_t\": 300, \"k_o\": 20, \"frame\": 100000}", &law),
+         IMP_STATUS_INVALID_ARGUMENT, "frame");
+  EXPECT(imp_cartesian_new(model, "{\"k_t\": 300, \"k_o\": 20, \"limits\": {\"non_finite\": 5}}",
+                           &law),
+         IMP_STATUS_INVALID_ARGUMENT, "non_finite");
+  EXPECT(imp_cartesian_new(model, "{\"k_t\": 300, \"k_o\": 20, \"limits\": {\"effort\": nan}}",
+                           &law),
+         IMP_STATUS_INVALID_ARGUMENT, "");
+  EXPECT(imp_cartesian_new(model, "{\"k_t\": 300, \"k_o\": 20, \"k_x\": 1}", &law),
+         IMP_STATUS_INVALID_ARGUMENT, "k_x");
+  EXPECT(imp_cartesian_new(model, "{\"k_t\": 300}", &law), IMP_STATUS_INVALID_ARGUMENT, "k_o");
+  if (law != NULL) {
+    fprintf(stderr, "a failed call wrote a handle\n");
+    ++failures;
+  }
+  CHECK(imp_cartesian_new(model, good, &law));
+  /* Its parameters come back as JSON; a short buffer is refused, the length still given. */
+  size_t len = 0;
+  CHECK(imp_cartesian_params(law, NULL, 0, &len));
+  char small[8];
+  EXPECT(imp_cartesian_params(law, small, sizeof small, &len), IMP_STATUS_INVALID_ARGUMENT, "buf");
+  char *text = (char *)malloc(len + 1);
+  CHECK(imp_cartesian_params(law, text, len + 1, &len));
+  if (strlen(text) != len || strstr(text, "\"non_finite\":\"error\"") == NULL) {
+    fprintf(stderr, "params: %s\n", text);
+    ++failures;
+  }
+  ImpCartesian *again = NULL;
+  CHECK(imp_cartesian_new(model, text, &again));
+  imp_cartesian_free(again);
+  free(text);
 
   /* Updates. */
   double q[IMP_MAX_NV] = {0}, qd[IMP_MAX_NV] = {0}, tau[IMP_MAX_NV];
@@ -132,8 +138,11 @@ int main(int argc, char **argv) {
          IMP_STATUS_NON_FINITE, "");
   q[3] = 0.0;
   EXPECT(imp_cartesian_set_posture(law, q, nv), IMP_STATUS_INVALID_ARGUMENT, "posture");
-  EXPECT(imp_cartesian_set_stiffness_frame(law, &config.stiffness_frame, -1.0),
-         IMP_STATUS_INVALID_ARGUMENT, "duration");
+  ImpStiffnessFrame tip = {IMP_STIFFNESS_FRAME_TIP, {0, 0, 0, 1}};
+  EXPECT(imp_cartesian_set_stiffness_frame(law, &tip, -1.0), IMP_STATUS_INVALID_ARGUMENT,
+         "duration");
+  tip.kind = 7;
+  EXPECT(imp_cartesian_set_stiffness_frame(law, &tip, 0.0), IMP_STATUS_INVALID_ARGUMENT, "kind 7");
   ImpPayload payload = {IMP_EE_FRAME, -2.0, {0, 0, 0.05}, {0}, false};
   EXPECT(imp_cartesian_set_payload(law, &payload), IMP_STATUS_MODEL, "mass");
   payload.mass = 1e9;
@@ -148,8 +157,7 @@ int main(int argc, char **argv) {
   imp_cartesian_free(law);
 
   /* The default policy answers NaN with a flagged safe torque. */
-  config.limits = NULL;
-  CHECK(imp_cartesian_new(model, &config, &law));
+  CHECK(imp_cartesian_new(model, "{\"k_t\": 300, \"k_o\": 20, \"joint_damping\": 0.5}", &law));
   ImpTorqueParts parts;
   qd[1] = NAN;
   CHECK(imp_cartesian_update(law, &state, &reference, 1e-3, tau, nv, &parts));
@@ -165,13 +173,14 @@ int main(int argc, char **argv) {
 
   /* Other laws, the simulator, trajectories. */
   ImpJointPid *pid = NULL;
+  CHECK(imp_joint_pid_new(model, "{\"kp\": 10, \"ki\": 0, \"kd\": 1}", &pid));
+  double damping[IMP_MAX_NV] = {0};
   ImpJointPidGains gains = {damping, damping, NULL, nv, INFINITY, false, true};
-  EXPECT(imp_joint_pid_new(model, &gains, NULL, &pid), IMP_STATUS_NULL_POINTER, "gains.kd");
-  ImpHoganConfig hogan;
-  CHECK(imp_hogan_config_default(&hogan));
-  hogan.mass[0] = 0.0;
+  EXPECT(imp_joint_pid_set_gains(pid, &gains), IMP_STATUS_NULL_POINTER, "gains.kd");
+  imp_joint_pid_free(pid);
   ImpHogan *s1 = NULL;
-  EXPECT(imp_hogan_new(model, &hogan, &s1), IMP_STATUS_INVALID_ARGUMENT, "M_d");
+  EXPECT(imp_hogan_new(model, "{\"mass\": [0, 1, 1, 1, 1, 1], \"stiffness\": 100}", &s1),
+         IMP_STATUS_INVALID_ARGUMENT, "M_d");
   ImpTrajectory *trajectory = NULL;
   EXPECT(imp_trajectory_new(&reference.pose, &reference.pose, 2.0, 1.0, &trajectory),
          IMP_STATUS_INVALID_ARGUMENT, "");

@@ -31,9 +31,12 @@ int main(int argc, char **argv) {
   expect_error(IMP_STATUS_MODEL, "", [] { impedance::Model::from_urdf_string("<robot"); });
   auto model = impedance::Model::from_urdf_file(argv[1]);
   const std::size_t nv = model.nv();
-  auto config = impedance::Cartesian::default_config();
-  config.stiffness = impedance::diagonal_stiffness({300, 300, 300}, {20, 20, 20});
-  impedance::Cartesian law(model, config);
+  expect_error(IMP_STATUS_INVALID_ARGUMENT, "k_o",
+               [&] { impedance::Cartesian missing(model, R"({"k_t": 300})"); });
+  impedance::Cartesian law(model, R"({"k_t": 300, "k_o": 20})");
+  // Its parameters round-trip through the constructor.
+  impedance::Cartesian twin(model, law.params());
+  if (twin.params() != law.params()) throw std::runtime_error("params do not round-trip");
   std::vector<double> q(nv, 0.0), qd(nv, 0.0), tau(nv), short_tau(nv - 1);
   impedance::State state{q, qd, {}};
   ImpPoseReference reference{model.frame_pose(q), {}};

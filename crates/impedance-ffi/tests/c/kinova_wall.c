@@ -22,18 +22,12 @@ int main(int argc, char **argv) {
     return 1;
   }
 
-  ImpCartesianConfig config;
-  CHECK(imp_cartesian_config_default(&config));
-  for (int i = 0; i < 3; ++i) {
-    config.stiffness.translational[4 * i] = task.k_t;
-    config.stiffness.rotational[4 * i] = task.k_o;
-  }
-  double damping[IMP_MAX_NV];
-  for (size_t i = 0; i < nv; ++i) damping[i] = task.joint_damping;
-  config.joint_damping = damping;
-  config.nv = nv;
+  /* The law by name; %.17g prints each double so that it reads back to the same bits. */
+  char params[256];
+  snprintf(params, sizeof params, "{\"k_t\": %.17g, \"k_o\": %.17g, \"joint_damping\": %.17g}",
+           task.k_t, task.k_o, task.joint_damping);
   ImpCartesian *law = NULL;
-  CHECK(imp_cartesian_new(model, &config, &law));
+  CHECK(imp_cartesian_new(model, params, &law));
   imp_model_free(model); /* the law keeps its own copy */
 
   ImpTrajectory *trajectory = NULL;

@@ -14,13 +14,11 @@ int main(int argc, char **argv) try {
   ImpWallTask task;
   auto sim = impedance::Sim::kinova_wall(&task);
   const std::size_t nv = model.nv();
-  ImpCartesianConfig config = impedance::Cartesian::default_config();
-  config.stiffness = impedance::diagonal_stiffness({task.k_t, task.k_t, task.k_t},
-                                                   {task.k_o, task.k_o, task.k_o});
-  std::vector<double> damping(nv, task.joint_damping);
-  config.joint_damping = damping.data();
-  config.nv = nv;
-  impedance::Cartesian law(model, config);
+  // The law by name; %.17g prints each double so that it reads back to the same bits.
+  char params[256];
+  std::snprintf(params, sizeof params, R"({"k_t": %.17g, "k_o": %.17g, "joint_damping": %.17g})",
+                task.k_t, task.k_o, task.joint_damping);
+  impedance::Cartesian law(model, params);
   impedance::Trajectory trajectory(task.home, task.goal, task.t_start, task.t_end);
 
   std::ofstream out(argv[3 - 1], std::ios::binary);

@@ -89,25 +89,15 @@ fn s0_with_payload_base_frame_and_posture_is_the_rust_law_bit_for_bit() {
     let m = abi_model();
     let mut tau = [0.0; 7];
     unsafe {
-        let mut c = std::mem::zeroed::<ImpCartesianConfig>();
-        ok(imp_cartesian_config_default(&mut c));
-        for i in 0..3 {
-            c.stiffness.translational[4 * i] = k.0[i];
-            c.stiffness.rotational[4 * i] = k.1[i];
-        }
-        let (damping, ks, ds, qn) = ([1.5; 7], [5.0; 7], [0.5; 7], [0.0; 7]);
-        c.joint_damping = damping.as_ptr();
-        c.nv = 7;
-        c.stiffness_frame.kind = IMP_STIFFNESS_FRAME_BASE;
-        let posture = ImpPosture {
-            stiffness: ks.as_ptr(),
-            damping: ds.as_ptr(),
-            q: qn.as_ptr(),
-            nv: 7,
-        };
-        c.posture = &posture;
+        let params = std::ffi::CString::new(format!(
+            r#"{{"k_t": {:?}, "k_o": {:?}, "joint_damping": 1.5, "stiffness_frame": "base",
+                "posture": [0, 0, 0, 0, 0, 0, 0], "posture_stiffness": 5, "posture_damping": 0.5}}"#,
+            k.0.as_slice(),
+            k.1.as_slice()
+        ))
+        .unwrap();
         let mut law = std::ptr::null_mut();
-        ok(imp_cartesian_new(m, &c, &mut law));
+        ok(imp_cartesian_new(m, params.as_ptr(), &mut law));
         let p = ImpPayload {
             frame: IMP_EE_FRAME,
             mass: 0.8,
@@ -181,13 +171,10 @@ fn s1_stiffness_set_through_the_abi_is_the_rust_set_stiffness() {
     let m = abi_model();
     let mut tau = [0.0; 7];
     unsafe {
-        let mut c = std::mem::zeroed::<ImpHoganConfig>();
-        ok(imp_hogan_config_default(&mut c));
-        c.mass = [2.0; 6];
-        c.damping = [40.0; 6];
-        c.stiffness = [200.0; 6];
+        let params =
+            std::ffi::CString::new(r#"{"mass": 2, "damping": 40, "stiffness": 200}"#).unwrap();
         let mut law = std::ptr::null_mut();
-        ok(imp_hogan_new(m, &c, &mut law));
+        ok(imp_hogan_new(m, params.as_ptr(), &mut law));
         let r = ImpHoganReference {
             pose: pose(&x_wd),
             twist: ImpTwist::default(),

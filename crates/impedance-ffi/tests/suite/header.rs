@@ -1,4 +1,5 @@
-//! The committed C header is what cbindgen generates from this crate now.
+//! The committed C header is what cbindgen generates from this crate now, with the laws'
+//! parameter list (from their descriptions) at its end.
 //! `IMPEDANCE_BLESS=1 cargo test -p impedance-ffi --test suite header` rewrites it.
 
 use std::path::Path;
@@ -6,7 +7,9 @@ use std::path::Path;
 #[test]
 fn the_committed_header_is_generated_from_the_crate() {
     let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let config = cbindgen::Config::from_file(crate_dir.join("cbindgen.toml")).expect("config");
+    let mut config = cbindgen::Config::from_file(crate_dir.join("cbindgen.toml")).expect("config");
+    // The laws' parameters, from their descriptions: a new parameter shows here.
+    config.trailer = Some(impedance_sim::law_params::c_parameter_list());
     let bindings = cbindgen::Builder::new()
         .with_crate(crate_dir)
         .with_config(config)

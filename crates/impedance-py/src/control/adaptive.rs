@@ -2,28 +2,22 @@
 
 use super::law::{step, PyLaw, RunArgs};
 use super::runtime::PyPayload;
-use super::support::{limits_for, PySafetyLimits};
 use super::{output, wrench_arg, PyControlOutput};
-use crate::convert::{out3, pose, scalar_or_vec, vec_n};
+use crate::convert::{out3, pose, vec_n};
 use crate::errors::IntoPy;
 use crate::model::PyModel;
-use impedance_core::control::{
-    self, AdaptiveForceOutput, AdaptiveForceParams, ControlLaw, ForceReference,
-};
+use impedance_core::control::params::Described;
+use impedance_core::control::{self, AdaptiveForceOutput, ControlLaw, ForceReference};
 use impedance_core::spatial::Wrench;
 use impedance_core::{Data, Model};
-use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// Paper S4's adaptive interaction controller (eqs. 4–6) over a Cartesian impedance.
-///
-/// `stiffness` `K_r` [N/m] and `mass` `M_r` [kg] per translational axis (scalars or `(3,)`),
-/// `damping_ratio` `h_r` (`D_r = 2 h_r √(K_r M_r)`), `alpha` [m/(N²·s)] (SI: S4's α = 0.1 is
-/// 1e-4 here if read in millimetres, see EXPERIMENTS.md), `h0`, `omega_f` [rad/s];
-/// `force_axes` picks the axes that track force (the others hold the first pose seen);
-/// the orientation is held with `rotational_stiffness` (default 100 N·m/rad) and
-/// `rotational_damping` (default 10 N·m·s/rad).
+/// Paper S4's adaptive interaction controller (eqs. 4–6) over a Cartesian impedance: the
+/// set-point of the force-tracking axes moves so that the measured force follows the
+/// reference; the other axes hold the first pose seen. Its keywords (units, defaults; SI,
+/// so S4's α = 0.1 is 1e-4 if read in millimetres, see EXPERIMENTS.md) are the core's
+/// description of the law (`params`).
 #[pyclass(
     name = "AdaptiveForceTracking",
     module = "impedance_control._impedance"
@@ -37,52 +31,21 @@ pub struct PyAdaptiveForceTracking {
 #[pymethods]
 impl PyAdaptiveForceTracking {
     #[new]
-    #[pyo3(signature = (model, *, stiffness, mass, alpha, h0, omega_f, damping_ratio=0.5, rotational_stiffness=None, rotational_damping=None, force_axes=(true, false, false), min_force=0.5, joint_damping=0.0, frame=None, limits=None))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        model: &PyModel,
-        stiffness: &Bound<'_, PyAny>,
-        mass: &Bound<'_, PyAny>,
-        alpha: f64,
-        h0: f64,
-        omega_f: f64,
-        damping_ratio: f64,
-        rotational_stiffness: Option<&Bound<'_, PyAny>>,
-        rotational_damping: Option<&Bound<'_, PyAny>>,
-        force_axes: (bool, bool, bool),
-        min_force: f64,
-        joint_damping: f64,
-        frame: Option<&Bound<'_, PyAny>>,
-        limits: Option<PyRef<'_, PySafetyLimits>>,
-    ) -> PyResult<Self> {
-        let m = model.model.clone();
-        let params = AdaptiveForceParams {
-            alpha,
-            h0,
-            omega_f,
-            stiffness: scalar_or_vec::<3>(stiffness, "stiffness")?,
-            mass: scalar_or_vec::<3>(mass, "mass")?,
-            damping_ratio,
-            rotational_stiffness: rotational_stiffness.map_or(Ok(Vector3::repeat(100.0)), |k| {
-                scalar_or_vec::<3>(k, "rotational_stiffness")
-            })?,
-            rotational_damping: rotational_damping.map_or(Ok(Vector3::repeat(10.0)), |d| {
-                scalar_or_vec::<3>(d, "rotational_damping")
-            })?,
-            force_axes: [force_axes.0, force_axes.1, force_axes.2],
-            min_force,
-            joint_damping,
-        };
-        let frame = crate::args::frame(&m, frame)?;
-        let mut law = control::AdaptiveForceTracking::new(&m, frame, params).py()?;
-        if let Some(l) = limits_for(limits, m.nv())? {
-            law = law.with_limits(l);
-        }
+    #[pyo3(signature = (model, **params))]
+    fn new(py: Python<'_>, model: &PyModel, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let law = crate::params::build(py, "AdaptiveForceTracking", &model.model, params)?;
         Ok(PyAdaptiveForceTracking {
-            data: Data::new(&m),
-            model: m,
+            data: Data::new(&model.model),
+            model: model.model.clone(),
             law,
         })
+    }
+
+    /// The law's parameters now (its keywords): a dict that
+    /// `AdaptiveForceTracking(model, **law.params)` takes back.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::params::to_dict(py, &self.law.params())
     }
 
     /// One step: `q`, `qd` `(nv,)`, reference force `f_d` `(3,)` [N] the tip should exert on

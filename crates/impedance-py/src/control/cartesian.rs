@@ -2,27 +2,21 @@
 
 use super::law::{step, PyLaw, RunArgs};
 use super::runtime::{self, PyPayload};
-use super::support::{limits_for, PyEnergyTank, PySafetyLimits};
 use super::{output, twist_arg, wrench_arg, PyControlOutput};
-use crate::convert::{
-    out6, out_pose, per_joint_or, pose, reference_pose, scalar_or_vec, square_or_diag, vec_n,
-    vector,
-};
-use crate::errors::{parameter, IntoPy};
+use crate::convert::{out6, out_pose, pose, reference_pose, square_or_diag, vec_n, vector};
+use crate::errors::IntoPy;
 use crate::model::PyModel;
-use impedance_core::control::{
-    self, CartesianImpedanceGains, ControlLaw, HoganGains, HoganReference, PoseReference,
-};
+use impedance_core::control::params::Described;
+use impedance_core::control::{self, ControlLaw, HoganReference, PoseReference};
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{Data, Model};
 use nalgebra::Matrix3;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// Paper S0's Cartesian impedance: `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c V)`, with the
-/// spatial spring of stiffnesses `k_t` [N/m], `k_o` [N·m/rad], `k_c` (scalars, `(3,)` or
-/// `(3, 3)`), joint damping `joint_damping` [N·m·s/rad] (scalar or `(nv,)`) and an optional
-/// Cartesian damping `(6,)`/`(6, 6)` on the tip twist relative to the reference twist.
+/// Paper S0's Cartesian impedance, `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c ΔV)`: the spatial
+/// spring between the desired frame and the tip, gravity compensation and joint damping. Its
+/// keywords (units, defaults) are the core's description of the law (`params`).
 #[pyclass(name = "CartesianImpedance", module = "impedance_control._impedance")]
 pub struct PyCartesianImpedance {
     pub(crate) model: Model,
@@ -33,64 +27,21 @@ pub struct PyCartesianImpedance {
 #[pymethods]
 impl PyCartesianImpedance {
     #[new]
-    #[pyo3(signature = (model, *, k_t, k_o, k_c=None, joint_damping=None, cartesian_damping=None, frame=None, gravity_compensation=true, limits=None, tank=None, stiffness_frame=None, posture=None, posture_stiffness=None, posture_damping=None))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        model: &PyModel,
-        k_t: &Bound<'_, PyAny>,
-        k_o: &Bound<'_, PyAny>,
-        k_c: Option<&Bound<'_, PyAny>>,
-        joint_damping: Option<&Bound<'_, PyAny>>,
-        cartesian_damping: Option<&Bound<'_, PyAny>>,
-        frame: Option<&Bound<'_, PyAny>>,
-        gravity_compensation: bool,
-        limits: Option<PyRef<'_, PySafetyLimits>>,
-        tank: Option<PyRef<'_, PyEnergyTank>>,
-        stiffness_frame: Option<&Bound<'_, PyAny>>,
-        posture: Option<&Bound<'_, PyAny>>,
-        posture_stiffness: Option<&Bound<'_, PyAny>>,
-        posture_damping: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<Self> {
-        let m = model.model.clone();
-        let nv = m.nv();
-        let spring = spring(k_t, k_o, k_c)?;
-        let dn = per_joint_or(joint_damping, "joint_damping", nv, 0.0)?;
-        let mut gains = CartesianImpedanceGains::new(spring, dn.as_slice()).py()?;
-        if let Some(d) = cartesian_damping {
-            gains = gains
-                .with_cartesian_damping(square_or_diag::<6>(d, "cartesian_damping")?)
-                .py()?;
-        }
-        let frame = crate::args::frame(&m, frame)?;
-        let mut law = control::CartesianImpedance::new(&m, frame, gains)
-            .py()?
-            .with_gravity_compensation(gravity_compensation);
-        if let Some(l) = limits_for(limits, nv)? {
-            law = law.with_limits(l);
-        }
-        if let Some(t) = tank {
-            law = law.with_tank(t.inner);
-        }
-        if let Some(f) = stiffness_frame {
-            law = law.with_stiffness_frame(runtime::stiffness_frame(f)?);
-        }
-        if let Some(q_n) = posture {
-            let q_n = vector(q_n, "posture", Some(nv))?;
-            let k = per_joint_or(posture_stiffness, "posture_stiffness", nv, 0.0)?;
-            let d = per_joint_or(posture_damping, "posture_damping", nv, 0.0)?;
-            law = law
-                .with_posture(&m, k.as_slice(), d.as_slice(), q_n.as_slice())
-                .py()?;
-        } else if posture_stiffness.is_some() || posture_damping.is_some() {
-            return Err(parameter(
-                "`posture_stiffness`/`posture_damping` need a `posture`",
-            ));
-        }
+    #[pyo3(signature = (model, **params))]
+    fn new(py: Python<'_>, model: &PyModel, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let law = crate::params::build(py, "CartesianImpedance", &model.model, params)?;
         Ok(PyCartesianImpedance {
-            data: Data::new(&m),
-            model: m,
+            data: Data::new(&model.model),
+            model: model.model.clone(),
             law,
         })
+    }
+
+    /// The law's parameters now (its keywords, with run-time changes): a dict that
+    /// `CartesianImpedance(model, **law.params)` takes back.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::params::to_dict(py, &self.law.params())
     }
 
     /// One step: joint state `q`, `qd` `(nv,)`, desired pose `target` `(4, 4)` (`X_WD`),
@@ -184,9 +135,9 @@ impl PyCartesianImpedance {
     }
 }
 
-/// Paper S1's Hogan impedance over inverse dynamics, closing
-/// `M_d ë + B_d ė + K_d e = f_d − f_e`: `mass` [kg, kg·m²], `stiffness` [N/m, N·m/rad] and
-/// either `damping` [N·s/m, N·m·s/rad] or `damping_ratio` (scalars or `(6,)`, linear first).
+/// Paper S1's Hogan impedance over inverse dynamics, closing `M_d ë + B_d ė + K_d e = f_d −
+/// f_e` per axis. Its keywords (units, defaults) are the core's description of the law
+/// (`params`).
 #[pyclass(name = "HoganImpedance", module = "impedance_control._impedance")]
 pub struct PyHoganImpedance {
     pub(crate) model: Model,
@@ -197,44 +148,21 @@ pub struct PyHoganImpedance {
 #[pymethods]
 impl PyHoganImpedance {
     #[new]
-    #[pyo3(signature = (model, *, mass, stiffness, damping=None, damping_ratio=None, frame=None, limits=None, dt=None))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        model: &PyModel,
-        mass: &Bound<'_, PyAny>,
-        stiffness: &Bound<'_, PyAny>,
-        damping: Option<&Bound<'_, PyAny>>,
-        damping_ratio: Option<f64>,
-        frame: Option<&Bound<'_, PyAny>>,
-        limits: Option<PyRef<'_, PySafetyLimits>>,
-        dt: Option<f64>,
-    ) -> PyResult<Self> {
-        let m = model.model.clone();
-        let (md, kd) = (
-            scalar_or_vec::<6>(mass, "mass")?,
-            scalar_or_vec::<6>(stiffness, "stiffness")?,
-        );
-        let gains = match (damping, damping_ratio) {
-            (Some(d), None) => HoganGains::new(md, scalar_or_vec::<6>(d, "damping")?, kd).py()?,
-            (None, Some(z)) => HoganGains::with_damping_ratio(md, kd, z).py()?,
-            (None, None) => HoganGains::with_damping_ratio(md, kd, 1.0).py()?,
-            (Some(_), Some(_)) => {
-                return Err(parameter("give `damping` or `damping_ratio`, not both"))
-            }
-        };
-        let frame = crate::args::frame(&m, frame)?;
-        let mut law = match dt {
-            Some(dt) => control::HoganImpedance::new_checked(&m, frame, gains, dt).py()?,
-            None => control::HoganImpedance::new(&m, frame, gains).py()?,
-        };
-        if let Some(l) = limits_for(limits, m.nv())? {
-            law = law.with_limits(l);
-        }
+    #[pyo3(signature = (model, **params))]
+    fn new(py: Python<'_>, model: &PyModel, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let law = crate::params::build(py, "HoganImpedance", &model.model, params)?;
         Ok(PyHoganImpedance {
-            data: Data::new(&m),
-            model: m,
+            data: Data::new(&model.model),
+            model: model.model.clone(),
             law,
         })
+    }
+
+    /// The law's parameters now (its keywords, with run-time changes): a dict that
+    /// `HoganImpedance(model, **law.params)` takes back.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::params::to_dict(py, &self.law.params())
     }
 
     /// One step: `q`, `qd` `(nv,)`, desired pose `target` `(4, 4)`, optional

@@ -3,11 +3,11 @@
 
 use super::law::{step, PyLaw, RunArgs};
 use super::runtime::PyPayload;
-use super::support::{limits_for, PySafetyLimits};
 use super::{output, PyControlOutput};
 use crate::convert::{out_vec, per_joint, per_joint_or, vector};
 use crate::errors::IntoPy;
 use crate::model::PyModel;
+use impedance_core::control::params::Described;
 use impedance_core::control::{self, ControlLaw, JointPidGains, JointReference};
 use impedance_core::spatial::Wrench;
 use impedance_core::{Data, JointVector, Model};
@@ -18,9 +18,9 @@ use pyo3::types::PyDict;
 /// A float64 numpy vector owned by Python.
 type Array<'py> = Bound<'py, PyArray1<f64>>;
 
-/// Joint PID with gravity compensation and anti-windup (paper S2's inner loop):
-/// `τ = K_P e + K_I ∫e + K_D ė + g(q)`, gains [N·m/rad], [N·m/(rad·s)], [N·m·s/rad] as scalars
-/// or `(nv,)`; `integral_limit` bounds `|K_I ∫e|` [N·m].
+/// Joint PID with gravity compensation and anti-windup (paper S2's inner loop),
+/// `τ = K_P e + K_I ∫e + K_D ė + g(q)`. Its keywords (units, defaults) are the core's
+/// description of the law (`params`).
 #[pyclass(name = "JointPid", module = "impedance_control._impedance")]
 pub struct PyJointPid {
     pub(crate) model: Model,
@@ -28,68 +28,61 @@ pub struct PyJointPid {
     pub(crate) law: control::JointPid,
 }
 
-impl PyJointPid {
-    fn build(
-        model: &Model,
-        gains: JointPidGains,
-        integral_limit: Option<f64>,
-        limits: Option<PyRef<'_, PySafetyLimits>>,
-    ) -> PyResult<Self> {
-        let gains = match integral_limit {
-            Some(l) => gains.with_integral_limit(l).py()?,
-            None => gains,
-        };
-        let mut law = control::JointPid::new(model, gains).py()?;
-        if let Some(l) = limits_for(limits, model.nv())? {
-            law = law.with_limits(l);
-        }
-        Ok(PyJointPid {
-            model: model.clone(),
-            data: Data::new(model),
-            law,
-        })
-    }
-}
-
 #[pymethods]
 impl PyJointPid {
     #[new]
-    #[pyo3(signature = (model, *, kp, ki, kd, integral_limit=None, limits=None))]
-    fn new(
-        model: &PyModel,
-        kp: &Bound<'_, PyAny>,
-        ki: &Bound<'_, PyAny>,
-        kd: &Bound<'_, PyAny>,
-        integral_limit: Option<f64>,
-        limits: Option<PyRef<'_, PySafetyLimits>>,
-    ) -> PyResult<Self> {
-        let nv = model.model.nv();
-        let gains = JointPidGains::new(
-            per_joint(kp, "kp", nv)?.as_slice(),
-            per_joint(ki, "ki", nv)?.as_slice(),
-            per_joint(kd, "kd", nv)?.as_slice(),
-        )
-        .py()?;
-        Self::build(&model.model, gains, integral_limit, limits)
+    #[pyo3(signature = (model, **params))]
+    fn new(py: Python<'_>, model: &PyModel, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let law = crate::params::build(py, "JointPid", &model.model, params)?;
+        Ok(PyJointPid {
+            data: Data::new(&model.model),
+            model: model.model.clone(),
+            law,
+        })
+    }
+
+    /// The law's parameters now (its keywords): a dict that `JointPid(model, **law.params)`
+    /// takes back.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::params::to_dict(py, &self.law.params())
     }
 
     /// Gains by pole placement: each joint as the inertia `M_ii(q)` (armature included) gets
-    /// the closed-loop poles `poles` (three negative reals [1/s]).
+    /// the closed-loop poles `poles` (three negative reals [1/s]); the other keywords are the
+    /// constructor's (not `kp`, `ki`, `kd`).
     #[staticmethod]
-    #[pyo3(signature = (model, *, q, poles, integral_limit=None, limits=None))]
+    #[pyo3(signature = (model, *, q, poles, **params))]
     fn pole_placement(
+        py: Python<'_>,
         model: &mut PyModel,
         q: &Bound<'_, PyAny>,
         poles: (f64, f64, f64),
-        integral_limit: Option<f64>,
-        limits: Option<PyRef<'_, PySafetyLimits>>,
+        params: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let nv = model.model.nv();
         let q = vector(q, "q", Some(nv))?;
         let m = impedance_core::crba(&model.model, &mut model.data, q.as_slice()).py()?;
         let inertia: Vec<f64> = (0..nv).map(|i| m[(i, i)]).collect();
         let gains = JointPidGains::pole_placement(&inertia, [poles.0, poles.1, poles.2]).py()?;
-        Self::build(&model.model, gains, integral_limit, limits)
+        let all = PyDict::new(py);
+        if let Some(p) = params {
+            all.update(p.as_mapping())?;
+        }
+        for (key, k) in [("kp", &gains.kp), ("ki", &gains.ki), ("kd", &gains.kd)] {
+            if all.contains(key)? {
+                return Err(crate::errors::parameter(format!(
+                    "`{key}` comes from the poles; give the other keywords only"
+                )));
+            }
+            all.set_item(key, k.as_slice()[..nv].to_vec())?;
+        }
+        let law = crate::params::build(py, "JointPid", &model.model, Some(&all))?;
+        Ok(PyJointPid {
+            data: Data::new(&model.model),
+            model: model.model.clone(),
+            law,
+        })
     }
 
     /// One step towards `q_d` (and `qd_d`, default zero) `(nv,)`. Parts: `stiffness` = P,
@@ -243,7 +236,9 @@ impl PyAdmittanceFilter {
 }
 
 /// A joint posture spring–damper `τ₀ = K_n (q_n − q) − D_n q̇` projected into the null space
-/// of a task frame with the dynamically consistent projector `I − Jᵀ Λ J M⁻¹`.
+/// of a task frame with the dynamically consistent projector `I − Jᵀ Λ J M⁻¹`, towards
+/// `posture` `(nv,)` [rad] (its reference). Its other keywords (units, defaults) are the
+/// core's description of the law (`params`).
 #[pyclass(name = "NullspacePosture", module = "impedance_control._impedance")]
 pub struct PyNullspacePosture {
     pub(crate) model: Model,
@@ -255,36 +250,28 @@ pub struct PyNullspacePosture {
 #[pymethods]
 impl PyNullspacePosture {
     #[new]
-    #[pyo3(signature = (model, *, posture, stiffness, damping, frame=None, limits=None))]
+    #[pyo3(signature = (model, *, posture, **params))]
     fn new(
+        py: Python<'_>,
         model: &PyModel,
         posture: &Bound<'_, PyAny>,
-        stiffness: &Bound<'_, PyAny>,
-        damping: &Bound<'_, PyAny>,
-        frame: Option<&Bound<'_, PyAny>>,
-        limits: Option<PyRef<'_, PySafetyLimits>>,
+        params: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let m = model.model.clone();
-        let nv = m.nv();
-        let frame = crate::args::frame(&m, frame)?;
-        let mut law = control::NullspacePosture::new(
-            &m,
-            frame,
-            per_joint(stiffness, "stiffness", nv)?.as_slice(),
-            per_joint(damping, "damping", nv)?.as_slice(),
-        )
-        .py()?;
-        if let Some(l) = limits_for(limits, nv)? {
-            law = law.with_limits(l);
-        }
-        let posture =
-            JointReference::position(vector(posture, "posture", Some(nv))?.as_slice()).py()?;
+        let m = &model.model;
+        let law = crate::params::build(py, "NullspacePosture", m, params)?;
+        let posture = vector(posture, "posture", Some(m.nv()))?;
         Ok(PyNullspacePosture {
-            data: Data::new(&m),
-            model: m,
+            data: Data::new(m),
+            model: m.clone(),
             law,
-            posture,
+            posture: JointReference::position(posture.as_slice()).py()?,
         })
+    }
+
+    /// The law's parameters now (its keywords but `posture`, its reference).
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::params::to_dict(py, &self.law.params())
     }
 
     /// One step at `q`, `qd` `(nv,)`: the projected posture torque (`tau`, after the safety

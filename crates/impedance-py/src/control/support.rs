@@ -4,15 +4,15 @@ use super::flags_dict;
 use crate::convert::{out_vec, per_joint, vector};
 use crate::errors::{parameter, IntoPy};
 use crate::model::PyModel;
-use impedance_core::control::{self, NonFinitePolicy, SafetyFlags, SafetyState};
+use impedance_core::control::params::{Limits, Tank};
+use impedance_core::control::{self, SafetyFlags, SafetyState};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-/// Limits applied after every law: effort saturation [N·m or N], torque-rate limit [N·m/s],
-/// Cartesian error clipping [m, rad], and the NaN policy (`"safe_torque"`: gravity plus joint
-/// damping, flagged; `"error"`: raise `NonFiniteError`). Defaults: the model's effort limits,
-/// nothing else.
+/// Limits applied after every law: effort saturation, torque-rate limit, Cartesian error
+/// clipping and the NaN policy, for `model`'s joints. Its keywords are the core's description
+/// of the limits (a law's `limits` keyword takes this object or that dict).
 #[pyclass(name = "SafetyLimits", module = "impedance_control._impedance")]
 #[derive(Clone)]
 pub struct PySafetyLimits {
@@ -23,46 +23,19 @@ pub struct PySafetyLimits {
 #[pymethods]
 impl PySafetyLimits {
     #[new]
-    #[pyo3(signature = (model, *, effort=None, max_rate=None, max_position_error=None, max_orientation_error=None, non_finite="safe_torque"))]
-    fn new(
-        model: &PyModel,
-        effort: Option<&Bound<'_, PyAny>>,
-        max_rate: Option<&Bound<'_, PyAny>>,
-        max_position_error: Option<f64>,
-        max_orientation_error: Option<f64>,
-        non_finite: &str,
-    ) -> PyResult<Self> {
-        let nv = model.model.nv();
-        let mut s = control::SafetyLimits::from_model(&model.model);
-        if let Some(e) = effort {
-            s = s.with_effort(per_joint(e, "effort", nv)?.as_slice()).py()?;
-        }
-        if let Some(r) = max_rate {
-            s = s
-                .with_rate_limits(per_joint(r, "max_rate", nv)?.as_slice())
-                .py()?;
-        }
-        if max_position_error.is_some() || max_orientation_error.is_some() {
-            s = s
-                .with_error_clipping(
-                    max_position_error.unwrap_or(f64::INFINITY),
-                    max_orientation_error.unwrap_or(f64::INFINITY),
-                )
-                .py()?;
-        }
-        let policy = match non_finite {
-            "safe_torque" => NonFinitePolicy::SafeTorque,
-            "error" => NonFinitePolicy::Error,
-            other => {
-                return Err(parameter(format!(
-                    "`non_finite` must be \"safe_torque\" or \"error\", got {other:?}"
-                )))
-            }
-        };
+    #[pyo3(signature = (model, **params))]
+    fn new(py: Python<'_>, model: &PyModel, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let limits: Limits = crate::params::description(py, "SafetyLimits", params)?;
         Ok(PySafetyLimits {
-            inner: s.with_policy(policy),
+            inner: limits.build(&model.model).py()?,
             state: SafetyState::default(),
         })
+    }
+
+    /// Its keywords now, as a dict (what a law's `limits` keyword takes).
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::params::to_dict(py, &Limits::of(&self.inner))
     }
 
     /// Rate-limit then saturate `tau` `(nv,)` (remembering it for the next call); returns the
@@ -111,23 +84,8 @@ impl PySafetyLimits {
     }
 }
 
-/// The limits' core value, checked against the controller's joint count.
-pub(crate) fn limits_for(
-    limits: Option<PyRef<'_, PySafetyLimits>>,
-    nv: usize,
-) -> PyResult<Option<control::SafetyLimits>> {
-    match limits {
-        Some(l) if l.inner.nv() != nv => Err(parameter(format!(
-            "`limits` were made for {} joints, the model has {nv}",
-            l.inner.nv()
-        ))),
-        Some(l) => Ok(Some(l.inner)),
-        None => Ok(None),
-    }
-}
-
-/// An energy tank guarding non-passive torque terms: starts at `initial` [J], never below
-/// `floor` nor above `max`; the guarded terms fade out over the `fade` [J] above the floor.
+/// An energy tank guarding non-passive torque terms. Its keywords are the core's description
+/// of a tank (a law's `tank` keyword takes this object or that dict).
 #[pyclass(name = "EnergyTank", module = "impedance_control._impedance")]
 #[derive(Clone)]
 pub struct PyEnergyTank {
@@ -137,11 +95,18 @@ pub struct PyEnergyTank {
 #[pymethods]
 impl PyEnergyTank {
     #[new]
-    #[pyo3(signature = (*, initial, floor, max, fade=0.0))]
-    fn new(initial: f64, floor: f64, max: f64, fade: f64) -> PyResult<Self> {
+    #[pyo3(signature = (**params))]
+    fn new(py: Python<'_>, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let tank: Tank = crate::params::description(py, "EnergyTank", params)?;
         Ok(PyEnergyTank {
-            inner: control::EnergyTank::new(initial, floor, max, fade).py()?,
+            inner: tank.build().py()?,
         })
+    }
+
+    /// Its keywords, as a dict (what a law's `tank` keyword takes; `initial`, not the level now).
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::params::to_dict(py, &Tank::of(&self.inner))
     }
 
     /// Current level [J].

@@ -159,15 +159,15 @@ impl Case {
         }
     }
 
-    pub(super) fn limits(&self) -> ImpSafetyLimits {
-        ImpSafetyLimits {
-            effort: self.effort.as_ptr(),
-            max_rate: self.max_rate.as_ptr(),
-            nv: NV,
-            max_position_error: self.clip[0],
-            max_orientation_error: self.clip[1],
-            nan_policy: IMP_NAN_POLICY_SAFE_TORQUE,
-        }
+    /// The safety limits as the `"limits"` object of a law's JSON parameters.
+    pub(super) fn limits(&self) -> String {
+        format!(
+            r#"{{"effort": {}, "max_rate": {}, "max_position_error": {}, "max_orientation_error": {}}}"#,
+            nums(&self.effort),
+            nums(&self.max_rate),
+            num(self.clip[0]),
+            num(self.clip[1])
+        )
     }
 
     pub(super) fn state(&self) -> ImpState {
@@ -209,6 +209,40 @@ impl Case {
             twist: Case::twist(&self.twist),
         }
     }
+}
+
+/// A number in a JSON text as a C caller's `printf("%g")` would write it: finite numbers as
+/// JSON numbers, NaN and ±∞ as the `nan`/`inf` tokens JSON does not have (which the ABI must
+/// refuse with a typed status, as it would the caller's).
+pub(super) fn num(x: f64) -> String {
+    if x.is_nan() {
+        "nan".into()
+    } else if x.is_infinite() {
+        if x > 0.0 { "inf" } else { "-inf" }.into()
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// Numbers as a JSON array (see [`num`]).
+pub(super) fn nums(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| num(*x)).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// A 3 × 3 block of 9 numbers (row-major) as a JSON array of rows.
+pub(super) fn rows(v: &[f64]) -> String {
+    format!(
+        "[{}, {}, {}]",
+        nums(&v[..3]),
+        nums(&v[3..6]),
+        nums(&v[6..9])
+    )
+}
+
+/// A JSON text as the C string the ABI takes.
+pub(super) fn c_json(text: &str) -> std::ffi::CString {
+    std::ffi::CString::new(text).unwrap()
 }
 
 /// One field of [`Case`], by name, as a mutable slot.
@@ -254,15 +288,15 @@ pub(super) fn all_fields() -> Vec<Field> {
         "dt": 1 => |c, _i| c.dt,
     );
     fields!(f, Law::Cartesian,
-        "config.stiffness": 27 => |c, i| c.cart_stiffness[i],
-        "config.stiffness_frame.quaternion": 4 => |c, i| c.cart_frame[i],
-        "config.joint_damping": NV => |c, i| c.joint_damping[i],
-        "config.cartesian_damping": 6 => |c, i| c.cart_damping[i],
-        "config.setpoint_time_constant": 1 => |c, _i| c.setpoint_tc,
-        "config.tank(initial, floor, max, fade)": 4 => |c, i| c.tank[i],
-        "config.posture.stiffness": NV => |c, i| c.posture[0][i],
-        "config.posture.damping": NV => |c, i| c.posture[1][i],
-        "config.posture.q": NV => |c, i| c.posture[2][i],
+        "params.k_t, k_o, k_c": 27 => |c, i| c.cart_stiffness[i],
+        "params.stiffness_frame (quaternion)": 4 => |c, i| c.cart_frame[i],
+        "params.joint_damping": NV => |c, i| c.joint_damping[i],
+        "params.cartesian_damping": 6 => |c, i| c.cart_damping[i],
+        "params.setpoint_time_constant": 1 => |c, _i| c.setpoint_tc,
+        "params.tank(initial, floor, max, fade)": 4 => |c, i| c.tank[i],
+        "params.posture_stiffness": NV => |c, i| c.posture[0][i],
+        "params.posture_damping": NV => |c, i| c.posture[1][i],
+        "params.posture": NV => |c, i| c.posture[2][i],
         "set_stiffness": 27 => |c, i| c.set_stiffness[i],
         "set_stiffness_frame(quaternion, duration)": 5 => |c, i| c.set_frame[i],
         "set_damping.joint": NV => |c, i| c.set_joint_damping[i],
@@ -272,8 +306,8 @@ pub(super) fn all_fields() -> Vec<Field> {
         "reference.twist": 6 => |c, i| c.twist[i],
     );
     fields!(f, Law::Hogan,
-        "config.mass, damping, stiffness": 18 => |c, i| c.hogan_gains[i],
-        "config.(threshold, max_damping, nullspace_damping, check_dt)": 4 => |c, i| c.hogan_scalars[i],
+        "params.mass, damping, stiffness": 18 => |c, i| c.hogan_gains[i],
+        "params.(inverse_threshold, inverse_max_damping, nullspace_damping, dt)": 4 => |c, i| c.hogan_scalars[i],
         "set_stiffness": 6 => |c, i| c.hogan_set_stiffness[i],
         "reference.pose": 7 => |c, i| c.pose[i],
         "reference.twist": 6 => |c, i| c.twist[i],
@@ -281,15 +315,15 @@ pub(super) fn all_fields() -> Vec<Field> {
         "reference.force": 6 => |c, i| c.hogan_force[i],
     );
     fields!(f, Law::JointPid,
-        "gains.kp": NV => |c, i| c.pid[0][i],
-        "gains.ki": NV => |c, i| c.pid[1][i],
-        "gains.kd": NV => |c, i| c.pid[2][i],
-        "gains.integral_limit": 1 => |c, _i| c.integral_limit,
+        "params.kp / set_gains.kp": NV => |c, i| c.pid[0][i],
+        "params.ki / set_gains.ki": NV => |c, i| c.pid[1][i],
+        "params.kd / set_gains.kd": NV => |c, i| c.pid[2][i],
+        "params.integral_limit / set_gains": 1 => |c, _i| c.integral_limit,
         "reference.q": NV => |c, i| c.joint_ref[0][i],
         "reference.qd": NV => |c, i| c.joint_ref[1][i],
     );
     fields!(f, Law::Adaptive,
-        "config(alpha, h0, omega_f, stiffness, mass, damping_ratio, rot. stiffness, rot. damping, min_force, joint_damping)": 18 => |c, i| c.s4[i],
+        "params(alpha, h0, omega_f, stiffness, mass, damping_ratio, rot. stiffness, rot. damping, min_force, joint_damping)": 18 => |c, i| c.s4[i],
         "set_hold_pose": 7 => |c, i| c.hold[i],
         "reference.force": 3 => |c, i| c.force_ref[i],
     );

@@ -1,6 +1,6 @@
 //! The fuzz's detectors (`Probe`) and one run of each law on a case.
 
-use super::case::{Case, Law, NV};
+use super::case::{c_json, num, nums, rows, Case, Law, NV};
 use impedance_ffi::*;
 use std::ffi::CStr;
 
@@ -144,37 +144,32 @@ unsafe fn drive<H, R>(
 
 /// S0: build, setters, reference, `STEPS` updates; then clean setters and reference, one update.
 pub(super) unsafe fn cartesian(model: *const ImpModel, c: &Case, clean: &Case, p: &mut Probe) {
-    let mut config = std::mem::zeroed::<ImpCartesianConfig>();
-    imp_cartesian_config_default(&mut config);
-    config.stiffness = Case::stiffness(&c.cart_stiffness);
-    config.stiffness_frame = ImpStiffnessFrame {
-        kind: IMP_STIFFNESS_FRAME_USER,
-        quaternion: c.cart_frame,
-    };
-    config.joint_damping = c.joint_damping.as_ptr();
-    config.nv = NV;
-    config.cartesian_damping = c.cart_damping;
-    config.setpoint_time_constant = c.setpoint_tc;
-    let tank = ImpTank {
-        initial: c.tank[0],
-        floor: c.tank[1],
-        max: c.tank[2],
-        fade: c.tank[3],
-    };
-    let posture = ImpPosture {
-        stiffness: c.posture[0].as_ptr(),
-        damping: c.posture[1].as_ptr(),
-        q: c.posture[2].as_ptr(),
-        nv: NV,
-    };
-    let limits = c.limits();
-    config.tank = &tank;
-    config.posture = &posture;
-    config.limits = &limits;
+    let k = &c.cart_stiffness;
+    let params = c_json(&format!(
+        r#"{{"k_t": {}, "k_o": {}, "k_c": {}, "stiffness_frame": {}, "joint_damping": {},
+            "cartesian_damping": {}, "setpoint_time_constant": {},
+            "tank": {{"initial": {}, "floor": {}, "max": {}, "fade": {}}},
+            "posture_stiffness": {}, "posture_damping": {}, "posture": {}, "limits": {}}}"#,
+        rows(&k[..9]),
+        rows(&k[9..18]),
+        rows(&k[18..]),
+        nums(&c.cart_frame),
+        nums(&c.joint_damping),
+        nums(&c.cart_damping),
+        num(c.setpoint_tc),
+        num(c.tank[0]),
+        num(c.tank[1]),
+        num(c.tank[2]),
+        num(c.tank[3]),
+        nums(&c.posture[0]),
+        nums(&c.posture[1]),
+        nums(&c.posture[2]),
+        c.limits()
+    ));
     let mut law = std::ptr::null_mut();
     if !p.call(
         "imp_cartesian_new",
-        imp_cartesian_new(model, &config, &mut law),
+        imp_cartesian_new(model, params.as_ptr(), &mut law),
     ) {
         return;
     }
@@ -234,19 +229,24 @@ pub(super) unsafe fn cartesian(model: *const ImpModel, c: &Case, clean: &Case, p
 }
 
 pub(super) unsafe fn hogan(model: *const ImpModel, c: &Case, clean: &Case, p: &mut Probe) {
-    let mut config = std::mem::zeroed::<ImpHoganConfig>();
-    imp_hogan_config_default(&mut config);
-    config.mass.copy_from_slice(&c.hogan_gains[..6]);
-    config.damping.copy_from_slice(&c.hogan_gains[6..12]);
-    config.stiffness.copy_from_slice(&c.hogan_gains[12..]);
-    config.threshold = c.hogan_scalars[0];
-    config.max_damping = c.hogan_scalars[1];
-    config.nullspace_damping = c.hogan_scalars[2];
-    config.check_dt = c.hogan_scalars[3];
-    let limits = c.limits();
-    config.limits = &limits;
+    let (g, x) = (&c.hogan_gains, &c.hogan_scalars);
+    let params = c_json(&format!(
+        r#"{{"mass": {}, "damping": {}, "stiffness": {}, "inverse_threshold": {},
+            "inverse_max_damping": {}, "nullspace_damping": {}, "dt": {}, "limits": {}}}"#,
+        nums(&g[..6]),
+        nums(&g[6..12]),
+        nums(&g[12..]),
+        num(x[0]),
+        num(x[1]),
+        num(x[2]),
+        num(x[3]),
+        c.limits()
+    ));
     let mut law = std::ptr::null_mut();
-    if !p.call("imp_hogan_new", imp_hogan_new(model, &config, &mut law)) {
+    if !p.call(
+        "imp_hogan_new",
+        imp_hogan_new(model, params.as_ptr(), &mut law),
+    ) {
         return;
     }
     let setters = |law, c: &Case, p: &mut Probe| {
@@ -286,11 +286,18 @@ pub(super) unsafe fn joint_pid(model: *const ImpModel, c: &Case, clean: &Case, p
         derivative_on_measurement: false,
         gravity_compensation: true,
     };
-    let limits = c.limits();
+    let params = c_json(&format!(
+        r#"{{"kp": {}, "ki": {}, "kd": {}, "integral_limit": {}, "limits": {}}}"#,
+        nums(&c.pid[0]),
+        nums(&c.pid[1]),
+        nums(&c.pid[2]),
+        num(c.integral_limit),
+        c.limits()
+    ));
     let mut law = std::ptr::null_mut();
     if !p.call(
         "imp_joint_pid_new",
-        imp_joint_pid_new(model, &gains(c), &limits, &mut law),
+        imp_joint_pid_new(model, params.as_ptr(), &mut law),
     ) {
         return;
     }
@@ -322,26 +329,27 @@ pub(super) unsafe fn joint_pid(model: *const ImpModel, c: &Case, clean: &Case, p
 
 pub(super) unsafe fn adaptive(model: *const ImpModel, c: &Case, clean: &Case, p: &mut Probe) {
     let s4 = &c.s4;
-    let limits = c.limits();
-    let config = ImpAdaptiveForceConfig {
-        frame: IMP_EE_FRAME,
-        alpha: s4[0],
-        h0: s4[1],
-        omega_f: s4[2],
-        stiffness: [s4[3], s4[4], s4[5]],
-        mass: [s4[6], s4[7], s4[8]],
-        damping_ratio: s4[9],
-        rotational_stiffness: [s4[10], s4[11], s4[12]],
-        rotational_damping: [s4[13], s4[14], s4[15]],
-        force_axes: [true, false, false],
-        min_force: s4[16],
-        joint_damping: s4[17],
-        limits: &limits,
-    };
+    let params = c_json(&format!(
+        r#"{{"alpha": {}, "h0": {}, "omega_f": {}, "stiffness": {}, "mass": {},
+            "damping_ratio": {}, "rotational_stiffness": {}, "rotational_damping": {},
+            "force_axes": [true, false, false], "min_force": {}, "joint_damping": {},
+            "limits": {}}}"#,
+        num(s4[0]),
+        num(s4[1]),
+        num(s4[2]),
+        nums(&s4[3..6]),
+        nums(&s4[6..9]),
+        num(s4[9]),
+        nums(&s4[10..13]),
+        nums(&s4[13..16]),
+        num(s4[16]),
+        num(s4[17]),
+        c.limits()
+    ));
     let mut law = std::ptr::null_mut();
     if !p.call(
         "imp_adaptive_force_new",
-        imp_adaptive_force_new(model, &config, &mut law),
+        imp_adaptive_force_new(model, params.as_ptr(), &mut law),
     ) {
         return;
     }

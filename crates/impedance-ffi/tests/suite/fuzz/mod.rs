@@ -14,7 +14,7 @@
 mod case;
 mod laws;
 
-use case::{all_fields, diag, Case, Law, NV, Q, URDF, VALUES};
+use case::{all_fields, c_json, diag, nums, Case, Law, NV, Q, URDF, VALUES};
 use impedance_ffi::*;
 use laws::{message, parts, Probe, LAWS};
 
@@ -132,17 +132,19 @@ fn the_reported_abi_cases_are_typed_errors() {
     let clean = Case::clean(tip(model));
     unsafe {
         // A huge negative stiffness or damping, at run time.
-        let mut config = std::mem::zeroed::<ImpCartesianConfig>();
-        imp_cartesian_config_default(&mut config);
-        let posture = ImpPosture {
-            stiffness: clean.posture[0].as_ptr(),
-            damping: clean.posture[1].as_ptr(),
-            q: clean.posture[2].as_ptr(),
-            nv: NV,
-        };
-        config.posture = &posture;
+        let s0 = c_json(&format!(
+            r#"{{"k_t": 0, "k_o": 0, "posture": {}, "posture_stiffness": {}, "posture_damping": {}}}"#,
+            nums(&clean.posture[2]),
+            nums(&clean.posture[0]),
+            nums(&clean.posture[1])
+        ));
         let mut law = std::ptr::null_mut();
-        assert_eq!(imp_cartesian_new(model, &config, &mut law), ImpStatus::Ok);
+        assert_eq!(
+            imp_cartesian_new(model, s0.as_ptr(), &mut law),
+            ImpStatus::Ok,
+            "{}",
+            message()
+        );
         refused(
             "set_stiffness(-1e308)",
             imp_cartesian_set_stiffness(law, &Case::stiffness(&diag(-1e308, 10.0))),
@@ -159,35 +161,63 @@ fn the_reported_abi_cases_are_typed_errors() {
         );
         imp_cartesian_free(law);
         // Clipping bounds of NaN or −∞ are refused, not read as "no clipping".
-        for bad in [f64::NAN, f64::NEG_INFINITY] {
-            let mut c = clean.clone();
-            c.clip[0] = bad;
-            let limits = c.limits();
-            config.limits = &limits;
+        for bad in ["nan", "-inf", "-1"] {
+            let json = c_json(&format!(
+                r#"{{"k_t": 1, "k_o": 1, "limits": {{"max_position_error": {bad}}}}}"#
+            ));
             refused(
                 "max_position_error",
-                imp_cartesian_new(model, &config, &mut law),
+                imp_cartesian_new(model, json.as_ptr(), &mut law),
             );
         }
-        // Hogan's check_dt NaN or negative no longer skips the stability check.
-        for bad in [f64::NAN, -1e-3] {
-            let mut h = std::mem::zeroed::<ImpHoganConfig>();
-            imp_hogan_config_default(&mut h);
-            h.check_dt = bad;
+        // What a JSON text can get wrong, each refused naming what.
+        for (bad, names) in [
+            (r#"{"k_t": 1, "k_o": 1, "k_q": 2}"#, "k_q"),
+            (r#"{"k_t": 1}"#, "k_o"),
+            (r#"{"k_t": "stiff", "k_o": 1}"#, "[N/m]"),
+            (r#"{"k_t": true, "k_o": 1}"#, "k_t"),
+            (r#"{"k_t": [1, 2], "k_o": 1}"#, "k_t"),
+            (r#"{"k_t": 1, "k_o": 1, "frame": -1}"#, "frame"),
+            (
+                r#"{"k_t": 1, "k_o": 1, "limits": {"non_finite": "ignore"}}"#,
+                "non_finite",
+            ),
+            (r#"[1, 2]"#, "params"),
+            ("", "params"),
+            (r#"{"k_t": 1, "k_o": 1"#, "params"),
+        ] {
+            let json = c_json(bad);
+            let status = imp_cartesian_new(model, json.as_ptr(), &mut law);
+            refused(bad, status);
+            assert!(message().contains(names), "{bad}: {}", message());
+        }
+        let deep = c_json(&("[".repeat(100_000) + &"]".repeat(100_000)));
+        refused("nesting", imp_cartesian_new(model, deep.as_ptr(), &mut law));
+        refused(
+            "null params",
+            imp_cartesian_new(model, std::ptr::null(), &mut law),
+        );
+        let invalid_utf8 = [b'{', 0xff, b'}', 0];
+        refused(
+            "invalid UTF-8",
+            imp_cartesian_new(model, invalid_utf8.as_ptr().cast(), &mut law),
+        );
+        // Hogan's check dt NaN or negative does not skip the stability check.
+        for bad in ["nan", "-1e-3", "0"] {
+            let json = c_json(&format!(r#"{{"mass": 1, "stiffness": 1, "dt": {bad}}}"#));
             let mut hogan = std::ptr::null_mut();
-            refused("check_dt", imp_hogan_new(model, &h, &mut hogan));
+            refused("dt", imp_hogan_new(model, json.as_ptr(), &mut hogan));
         }
         // S4's hold pose NaN.
         let mut nan = Case::pose(&clean.hold);
         nan.position[1] = f64::NAN;
-        let mut cfg = std::mem::zeroed::<ImpAdaptiveForceConfig>();
-        cfg.frame = IMP_EE_FRAME;
-        (cfg.alpha, cfg.h0, cfg.omega_f) = (1e-4, 0.25, 6.0);
-        (cfg.stiffness, cfg.mass, cfg.damping_ratio) = ([2000.0; 3], [5.0; 3], 0.5);
-        (cfg.min_force, cfg.force_axes) = (0.1, [true, false, false]);
+        let json = c_json(
+            r#"{"alpha": 1e-4, "h0": 0.25, "omega_f": 6, "stiffness": 2000, "mass": 5,
+                "damping_ratio": 0.5, "min_force": 0.1}"#,
+        );
         let mut s4 = std::ptr::null_mut();
         assert_eq!(
-            imp_adaptive_force_new(model, &cfg, &mut s4),
+            imp_adaptive_force_new(model, json.as_ptr(), &mut s4),
             ImpStatus::Ok,
             "{}",
             message()

@@ -1,0 +1,192 @@
+//! The description of paper S0's Cartesian impedance ([`CartesianImpedance`]).
+
+use super::parts::{Axes, FrameRef, Gain, Limits, Tank};
+use super::{Described, LawParams};
+use crate::control::{CartesianImpedance, CartesianImpedanceGains, PoseFilter};
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::spring::SpatialSpring;
+use alloc::vec::Vec;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+fn zero() -> Gain {
+    Gain::Scalar(0.0)
+}
+
+fn on() -> bool {
+    true
+}
+
+/// Paper S0's Cartesian impedance: `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c ΔV)`, the spatial
+/// spring of `k_t`, `k_o`, `k_c` between the desired frame D and the tip T.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Cartesian {
+    /// Translational stiffness `K_t` \[N/m\]: one number, a diagonal (3,) or a 3 × 3 matrix.
+    pub k_t: Gain,
+    /// Rotational stiffness `K_o` \[N·m/rad\]: one number, a diagonal (3,) or a 3 × 3 matrix.
+    pub k_o: Gain,
+    /// Coupling stiffness `K_c` \[N/rad\] (symmetric 3 × 3, diagonal or number); default 0.
+    #[serde(default = "zero")]
+    pub k_c: Gain,
+    /// Joint damping `D_n` \[N·m·s/rad\]: one number for every joint or one per joint; default 0.
+    #[serde(default = "zero")]
+    pub joint_damping: Gain,
+    /// Cartesian damping `D_c` on the tip twist relative to the desired twist \[N·s/m,
+    /// N·m·s/rad\], linear first: a number, a diagonal (6,) or a 6 × 6 matrix; default none.
+    #[serde(default)]
+    pub cartesian_damping: Option<Gain>,
+    /// The controlled frame (index or name); default: the model's end effector.
+    #[serde(default)]
+    pub frame: Option<FrameRef>,
+    /// Add `g(q)` (off when the robot's firmware compensates gravity); default on.
+    #[serde(default = "on")]
+    pub gravity_compensation: bool,
+    /// The axes the stiffness is given in (`"tip"`, `"base"` or a user frame); default tip.
+    #[serde(default)]
+    pub stiffness_frame: Option<Axes>,
+    /// Time constant of the first-order set-point filter \[s\]; 0 (the default): no filter.
+    #[serde(default)]
+    pub setpoint_time_constant: f64,
+    /// An energy tank that pays for stiffness increases; default none.
+    #[serde(default)]
+    pub tank: Option<Tank>,
+    /// Null-space posture target `q_n` \[rad\], one per joint; default: no posture.
+    #[serde(default)]
+    pub posture: Option<Vec<f64>>,
+    /// Null-space posture stiffness \[N·m/rad\] per joint (needs `posture`); default 0.
+    #[serde(default)]
+    pub posture_stiffness: Option<Gain>,
+    /// Null-space posture damping \[N·m·s/rad\] per joint (needs `posture`); default 0.
+    #[serde(default)]
+    pub posture_damping: Option<Gain>,
+    /// Safety limits; default: the model's effort limits.
+    #[serde(default)]
+    pub limits: Option<Limits>,
+}
+
+impl Cartesian {
+    /// Stiffnesses `k_t` \[N/m\] and `k_o` \[N·m/rad\], everything else at its default.
+    #[must_use]
+    pub fn new(k_t: impl Into<Gain>, k_o: impl Into<Gain>) -> Self {
+        Cartesian {
+            k_t: k_t.into(),
+            k_o: k_o.into(),
+            k_c: zero(),
+            joint_damping: zero(),
+            cartesian_damping: None,
+            frame: None,
+            gravity_compensation: true,
+            stiffness_frame: None,
+            setpoint_time_constant: 0.0,
+            tank: None,
+            posture: None,
+            posture_stiffness: None,
+            posture_damping: None,
+            limits: None,
+        }
+    }
+
+    /// The spring of `k_t`, `k_o` and `k_c`.
+    ///
+    /// # Errors
+    /// As [`SpatialSpring::new`].
+    pub fn spring(&self) -> Result<SpatialSpring> {
+        SpatialSpring::new(
+            self.k_t.square::<3>("k_t")?,
+            self.k_o.square::<3>("k_o")?,
+            self.k_c.square::<3>("k_c")?,
+        )
+    }
+}
+
+impl LawParams for Cartesian {
+    type Law = CartesianImpedance;
+}
+
+impl Described for CartesianImpedance {
+    type Plant = Model;
+    type Params = Cartesian;
+    const KIND: &'static str = "cartesian";
+
+    fn from_params(model: &Model, p: &Cartesian) -> Result<Self> {
+        let nv = model.nv();
+        let damping = p.joint_damping.per_joint("joint_damping", nv)?;
+        let mut gains = CartesianImpedanceGains::new(p.spring()?, &damping.as_slice()[..nv])?;
+        if let Some(d) = &p.cartesian_damping {
+            gains = gains.with_cartesian_damping(d.square::<6>("cartesian_damping")?)?;
+        }
+        let frame = FrameRef::resolve(p.frame.as_ref(), model)?;
+        let mut law = CartesianImpedance::new(model, frame, gains)?
+            .with_gravity_compensation(p.gravity_compensation);
+        if let Some(axes) = &p.stiffness_frame {
+            law = law.with_stiffness_frame(axes.resolve()?);
+        }
+        if p.setpoint_time_constant != 0.0 {
+            let filter = PoseFilter::new(p.setpoint_time_constant)
+                .map_err(|e| e.named("setpoint_time_constant"))?;
+            law = law.with_setpoint_filter(filter);
+        }
+        if let Some(t) = &p.tank {
+            law = law.with_tank(t.build()?);
+        }
+        match &p.posture {
+            Some(q_n) => {
+                let per_joint =
+                    |g: &Option<Gain>, what| g.as_ref().unwrap_or(&zero()).per_joint(what, nv);
+                let k = per_joint(&p.posture_stiffness, "posture_stiffness")?;
+                let d = per_joint(&p.posture_damping, "posture_damping")?;
+                law = law
+                    .with_posture(model, &k.as_slice()[..nv], &d.as_slice()[..nv], q_n)
+                    .map_err(|e| match e {
+                        Error::InvalidParameter {
+                            what: "posture gains",
+                            reason,
+                        } => Error::InvalidParameter {
+                            what: "posture_stiffness/posture_damping",
+                            reason,
+                        },
+                        other => other,
+                    })?;
+            }
+            None if p.posture_stiffness.is_some() || p.posture_damping.is_some() => {
+                return Err(Error::InvalidParameter {
+                    what: "posture_stiffness/posture_damping",
+                    reason: "need a `posture`",
+                })
+            }
+            None => {}
+        }
+        if let Some(l) = &p.limits {
+            law = law.with_limits(l.build(model)?);
+        }
+        Ok(law)
+    }
+
+    fn params(&self) -> Cartesian {
+        let nv = self.limits().nv();
+        let spring = self.target_spring();
+        let gains = self.gains();
+        let posture = self.posture_law();
+        Cartesian {
+            k_t: Gain::of_matrix(spring.translational()),
+            k_o: Gain::of_matrix(spring.rotational()),
+            k_c: Gain::of_matrix(spring.coupling()),
+            joint_damping: Gain::of_slice(&gains.joint_damping.as_slice()[..nv]),
+            cartesian_damping: (gains.cartesian_damping != crate::Matrix6::zeros())
+                .then(|| Gain::of_matrix(&gains.cartesian_damping)),
+            frame: Some(FrameRef::Index(self.frame().0)),
+            gravity_compensation: self.gravity_compensation(),
+            stiffness_frame: Some(Axes::of(self.stiffness_frame())),
+            setpoint_time_constant: self
+                .setpoint_filter()
+                .map_or(0.0, PoseFilter::time_constant),
+            tank: self.tank().map(Tank::of),
+            posture: self.posture().map(<[f64]>::to_vec),
+            posture_stiffness: posture.map(|l| Gain::of_slice(l.stiffness())),
+            posture_damping: posture.map(|l| Gain::of_slice(l.damping())),
+            limits: Some(Limits::of(self.limits())),
+        }
+    }
+}

@@ -1,0 +1,69 @@
+//! The description of the null-space posture ([`NullspacePosture`]).
+
+use super::parts::{FrameRef, Gain, Limits};
+use super::{Described, LawParams};
+use crate::control::NullspacePosture;
+use crate::error::Result;
+use crate::model::Model;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+fn regularization() -> f64 {
+    1e-8
+}
+
+/// A joint posture spring–damper `τ₀ = K_n (q_n − q) − D_n q̇` projected into the null space
+/// of a task frame (`I − Jᵀ Λ J M⁻¹`); the posture `q_n` is its reference.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Nullspace {
+    /// Posture stiffness `K_n` \[N·m/rad\]: one number for every joint or one per joint.
+    pub stiffness: Gain,
+    /// Posture damping `D_n` \[N·m·s/rad\]: one number for every joint or one per joint.
+    pub damping: Gain,
+    /// The task frame whose null space the torque stays in (index or name); default: the
+    /// model's end effector.
+    #[serde(default)]
+    pub frame: Option<FrameRef>,
+    /// Regularisation `λ²` added to `J M⁻¹ Jᵀ` near singularities \[m²/kg\]; default 1e-8.
+    #[serde(default = "regularization")]
+    pub regularization: f64,
+    /// Safety limits; default: the model's effort limits.
+    #[serde(default)]
+    pub limits: Option<Limits>,
+}
+
+impl LawParams for Nullspace {
+    type Law = NullspacePosture;
+}
+
+impl Described for NullspacePosture {
+    type Plant = Model;
+    type Params = Nullspace;
+    const KIND: &'static str = "nullspace";
+
+    fn from_params(model: &Model, p: &Nullspace) -> Result<Self> {
+        let nv = model.nv();
+        let k = p.stiffness.per_joint("stiffness", nv)?;
+        let d = p.damping.per_joint("damping", nv)?;
+        let frame = FrameRef::resolve(p.frame.as_ref(), model)?;
+        let mut law =
+            NullspacePosture::new(model, frame, &k.as_slice()[..nv], &d.as_slice()[..nv])?;
+        crate::valid::check_gains("regularization", [p.regularization].iter())?;
+        law.regularization = p.regularization;
+        if let Some(l) = &p.limits {
+            law = law.with_limits(l.build(model)?);
+        }
+        Ok(law)
+    }
+
+    fn params(&self) -> Nullspace {
+        Nullspace {
+            stiffness: Gain::of_slice(self.stiffness()),
+            damping: Gain::of_slice(self.damping()),
+            frame: Some(FrameRef::Index(self.frame().0)),
+            regularization: self.regularization,
+            limits: Some(Limits::of(self.limits())),
+        }
+    }
+}
