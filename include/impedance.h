@@ -91,73 +91,6 @@ typedef struct ImpSim ImpSim;
 // A pose trajectory (opaque).
 typedef struct ImpTrajectory ImpTrajectory;
 
-// A wrench: force [N] first, then moment [N·m] (world axes).
-typedef struct ImpWrench {
-  // [N].
-  double force[3];
-  // [N·m].
-  double torque[3];
-} ImpWrench;
-
-// The measured state of one control step. `q` and `qd` point to `nv` numbers each.
-typedef struct ImpState {
-  // Joint positions [rad or m].
-  const double *q;
-  // Joint velocities [rad/s or m/s].
-  const double *qd;
-  // Length of `q` and `qd` (the model's `nv`).
-  size_t nv;
-  // The wrench the controlled frame exerts on the environment (world axes, moment about
-  // the frame's origin); zero if there is no force sensor.
-  struct ImpWrench wrench;
-} ImpState;
-
-// S4's reference: the force the tip should exert on the environment (world axes) [N], or
-// `hold` to hold the current set-point.
-typedef struct ImpForceReference {
-  // Desired force [N].
-  double force[3];
-  // Hold the set-point instead of tracking `force`.
-  bool hold;
-} ImpForceReference;
-
-// What the safety layer did this step.
-typedef struct ImpSafetyFlags {
-  // Some torque was clipped to its effort limit.
-  bool saturated;
-  // Some torque was rate limited.
-  bool rate_limited;
-  // The Cartesian error was clipped.
-  bool error_clipped;
-  // An input was NaN or infinite.
-  bool non_finite_input;
-  // The law produced a non-finite torque and it was replaced.
-  bool non_finite_output;
-  // The safe fallback torque was commanded instead of the law's.
-  bool safe_torque;
-  // An energy tank limited the step.
-  bool tank_limited;
-} ImpSafetyFlags;
-
-// The commanded torque and its parts, `nv` meaningful entries each [N·m or N] (entries past
-// `nv` are never written: zero the struct once if you read them).
-typedef struct ImpTorqueParts {
-  // Number of meaningful entries.
-  size_t nv;
-  // Commanded torque (after the safety layer).
-  double total[IMP_MAX_NV];
-  // Elastic part.
-  double stiffness[IMP_MAX_NV];
-  // Damping part.
-  double damping[IMP_MAX_NV];
-  // Gravity compensation.
-  double gravity[IMP_MAX_NV];
-  // Feed-forward (desired force, inertial terms, integral).
-  double feedforward[IMP_MAX_NV];
-  // What the safety layer did.
-  struct ImpSafetyFlags flags;
-} ImpTorqueParts;
-
 // A pose `X_WF`: position [m] and unit quaternion, order x, y, z, w.
 typedef struct ImpPose {
   // Position of the frame's origin [m].
@@ -165,38 +98,6 @@ typedef struct ImpPose {
   // Orientation as a unit quaternion `[x, y, z, w]`.
   double quaternion[4];
 } ImpPose;
-
-// A tool or payload at a frame: mass [kg], centre of mass [m] and inertia about it [kg·m²]
-// in that frame's axes (row-major 3 × 3).
-typedef struct ImpPayload {
-  // The frame it is attached to (`IMP_EE_FRAME`: the end effector).
-  size_t frame;
-  // Mass [kg].
-  double mass;
-  // Centre of mass in the frame [m].
-  double com[3];
-  // Rotational inertia about the centre of mass, frame axes, row-major [kg·m²].
-  double inertia[9];
-  // `true` if the robot's firmware compensates the payload's weight (libfranka `setLoad`,
-  // Kortex payload settings): it stays in the dynamics but not in our gravity torque.
-  bool firmware_compensates_gravity;
-} ImpPayload;
-
-// A twist: linear velocity [m/s] first, then angular velocity [rad/s] (world axes).
-typedef struct ImpTwist {
-  // [m/s] (or [m/s²] for an acceleration).
-  double linear[3];
-  // [rad/s] (or [rad/s²]).
-  double angular[3];
-} ImpTwist;
-
-// The desired pose and twist of the controlled frame (world axes).
-typedef struct ImpPoseReference {
-  // `X_WD`.
-  struct ImpPose pose;
-  // `V_WD` (used by the Cartesian damping only).
-  struct ImpTwist twist;
-} ImpPoseReference;
 
 // A spatial stiffness: 3 × 3 blocks, row-major, `K_t` [N/m], `K_o` [N·m/rad], `K_c` [N/rad].
 typedef struct ImpStiffness {
@@ -215,28 +116,6 @@ typedef struct ImpStiffnessFrame {
   // For `_USER`: the user frame's orientation in the base, unit quaternion x, y, z, w.
   double quaternion[4];
 } ImpStiffnessFrame;
-
-// S1's reference: pose, twist, acceleration and the wrench the tip should exert (world).
-typedef struct ImpHoganReference {
-  // `x_d` as `X_WD`.
-  struct ImpPose pose;
-  // `ẋ_d` [m/s, rad/s].
-  struct ImpTwist twist;
-  // `ẍ_d` [m/s², rad/s²].
-  struct ImpTwist acceleration;
-  // `f_d` [N, N·m].
-  struct ImpWrench force;
-} ImpHoganReference;
-
-// A joint-space reference: `q_d` [rad] and `q̇_d` [rad/s] (null: zero), `nv` each.
-typedef struct ImpJointReference {
-  // Desired positions.
-  const double *q;
-  // Desired velocities, or null for zero.
-  const double *qd;
-  // Length of the arrays.
-  size_t nv;
-} ImpJointReference;
 
 // PID gains per joint, `nv` entries each (all ≥ 0).
 typedef struct ImpJointPidGains {
@@ -282,58 +161,133 @@ typedef struct ImpWallTask {
   double duration;
 } ImpWallTask;
 
+// A wrench: force [N] first, then moment [N·m] (world axes).
+typedef struct ImpWrench {
+  // [N].
+  double force[3];
+  // [N·m].
+  double torque[3];
+} ImpWrench;
+
+// A twist: linear velocity [m/s] first, then angular velocity [rad/s] (world axes).
+typedef struct ImpTwist {
+  // [m/s] (or [m/s²] for an acceleration).
+  double linear[3];
+  // [rad/s] (or [rad/s²]).
+  double angular[3];
+} ImpTwist;
+
+// The desired pose and twist of the controlled frame (world axes).
+typedef struct ImpPoseReference {
+  // `X_WD`.
+  struct ImpPose pose;
+  // `V_WD` (used by the Cartesian damping only).
+  struct ImpTwist twist;
+} ImpPoseReference;
+
+// The measured state of one control step. `q` and `qd` point to `nv` numbers each.
+typedef struct ImpState {
+  // Joint positions [rad or m].
+  const double *q;
+  // Joint velocities [rad/s or m/s].
+  const double *qd;
+  // Length of `q` and `qd` (the model's `nv`).
+  size_t nv;
+  // The wrench the controlled frame exerts on the environment (world axes, moment about
+  // the frame's origin); zero if there is no force sensor.
+  struct ImpWrench wrench;
+} ImpState;
+
+// What the safety layer did this step.
+typedef struct ImpSafetyFlags {
+  // Some torque was clipped to its effort limit.
+  bool saturated;
+  // Some torque was rate limited.
+  bool rate_limited;
+  // The Cartesian error was clipped.
+  bool error_clipped;
+  // An input was NaN or infinite.
+  bool non_finite_input;
+  // The law produced a non-finite torque and it was replaced.
+  bool non_finite_output;
+  // The safe fallback torque was commanded instead of the law's.
+  bool safe_torque;
+  // An energy tank limited the step.
+  bool tank_limited;
+} ImpSafetyFlags;
+
+// The commanded torque and its parts, `nv` meaningful entries each [N·m or N] (entries past
+// `nv` are never written: zero the struct once if you read them).
+typedef struct ImpTorqueParts {
+  // Number of meaningful entries.
+  size_t nv;
+  // Commanded torque (after the safety layer).
+  double total[IMP_MAX_NV];
+  // Elastic part.
+  double stiffness[IMP_MAX_NV];
+  // Damping part.
+  double damping[IMP_MAX_NV];
+  // Gravity compensation.
+  double gravity[IMP_MAX_NV];
+  // Feed-forward (desired force, inertial terms, integral).
+  double feedforward[IMP_MAX_NV];
+  // What the safety layer did.
+  struct ImpSafetyFlags flags;
+} ImpTorqueParts;
+
+// A tool or payload at a frame: mass [kg], centre of mass [m] and inertia about it [kg·m²]
+// in that frame's axes (row-major 3 × 3).
+typedef struct ImpPayload {
+  // The frame it is attached to (`IMP_EE_FRAME`: the end effector).
+  size_t frame;
+  // Mass [kg].
+  double mass;
+  // Centre of mass in the frame [m].
+  double com[3];
+  // Rotational inertia about the centre of mass, frame axes, row-major [kg·m²].
+  double inertia[9];
+  // `true` if the robot's firmware compensates the payload's weight (libfranka `setLoad`,
+  // Kortex payload settings): it stays in the dynamics but not in our gravity torque.
+  bool firmware_compensates_gravity;
+} ImpPayload;
+
+// S1's reference: pose, twist, acceleration and the wrench the tip should exert (world).
+typedef struct ImpHoganReference {
+  // `x_d` as `X_WD`.
+  struct ImpPose pose;
+  // `ẋ_d` [m/s, rad/s].
+  struct ImpTwist twist;
+  // `ẍ_d` [m/s², rad/s²].
+  struct ImpTwist acceleration;
+  // `f_d` [N, N·m].
+  struct ImpWrench force;
+} ImpHoganReference;
+
+// A joint-space reference: `q_d` [rad] and `q̇_d` [rad/s] (null: zero), `nv` each.
+typedef struct ImpJointReference {
+  // Desired positions.
+  const double *q;
+  // Desired velocities, or null for zero.
+  const double *qd;
+  // Length of the arrays.
+  size_t nv;
+} ImpJointReference;
+
+// S4's reference: the force the tip should exert on the environment (world axes) [N], or
+// `hold` to hold the current set-point.
+typedef struct ImpForceReference {
+  // Desired force [N].
+  double force[3];
+  // Hold the set-point instead of tracking `force`.
+  bool hold;
+} ImpForceReference;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
 
 // The library's version, `"major.minor.patch"` (static, NUL-terminated).
 const char *imp_version(void);
-
-// Build an S4 law for `model` (copied) from its parameters as a JSON object, e.g.
-// `{"stiffness": 500, "mass": 2, "alpha": 1e-4, "h0": 0.25, "omega_f": 6.28}` (the keys, units and defaults: the parameter list at the end of this header,
-// or `impedance describe adaptive`); `*out` is freed with `imp_adaptive_force_free`.
-//
-// # Safety
-// `model`, `params_json` (NUL-terminated UTF-8) and `out` valid.
-ImpStatus imp_adaptive_force_new(const struct ImpModel *model,
-                                 const char *params_json,
-                                 struct ImpAdaptiveForce **out);
-
-// The law's parameters now as a JSON object `imp_adaptive_force_new` takes back (see
-// `imp_cartesian_params`).
-//
-// # Safety
-// `law`, `len` valid; `buf` null or `cap` writable bytes.
-ImpStatus imp_adaptive_force_params(const struct ImpAdaptiveForce *law,
-                                    char *buf,
-                                    size_t cap,
-                                    size_t *len);
-
-// Free an S4 law (null is a no-op).
-//
-// # Safety
-// `law` null or from `imp_adaptive_force_new`, not used afterwards.
-void imp_adaptive_force_free(struct ImpAdaptiveForce *law);
-
-// One control period (see `imp_cartesian_update`); `state.wrench` is the measured force.
-//
-// # Safety
-// Pointers valid as documented.
-ImpStatus imp_adaptive_force_update(struct ImpAdaptiveForce *law,
-                                    const struct ImpState *state,
-                                    const struct ImpForceReference *reference,
-                                    double dt,
-                                    double *tau,
-                                    size_t tau_len,
-                                    struct ImpTorqueParts *parts);
-
-// Set the reference of the updates that are given none (a reference given to an update is
-// used for that update only).
-//
-// # Safety
-// `law` and `reference` valid.
-ImpStatus imp_adaptive_force_set_reference(struct ImpAdaptiveForce *law,
-                                           const struct ImpForceReference *reference);
 
 // Hold this pose on the axes that do not track force (default: the pose at the first
 // update).
@@ -342,66 +296,6 @@ ImpStatus imp_adaptive_force_set_reference(struct ImpAdaptiveForce *law,
 // `law` and `pose` valid.
 ImpStatus imp_adaptive_force_set_hold_pose(struct ImpAdaptiveForce *law,
                                            const struct ImpPose *pose);
-
-// Attach a payload to the law's model (null: remove it).
-//
-// # Safety
-// `law` valid, `payload` null or valid.
-ImpStatus imp_adaptive_force_set_payload(struct ImpAdaptiveForce *law,
-                                         const struct ImpPayload *payload);
-
-// Forget the law's memory (filter, set-point, rate-limit history).
-//
-// # Safety
-// `law` valid.
-ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
-
-// Build an S0 law for `model` (copied) from its parameters as a JSON object, e.g.
-// `{"k_t": [400, 400, 800], "k_o": 15, "joint_damping": 2}` (the keys, units and defaults:
-// the parameter list at the end of this header, or `impedance describe cartesian`); `*out`
-// is freed with `imp_cartesian_free`.
-//
-// # Safety
-// `model`, `params_json` (NUL-terminated UTF-8) and `out` valid.
-ImpStatus imp_cartesian_new(const struct ImpModel *model,
-                            const char *params_json,
-                            struct ImpCartesian **out);
-
-// The law's parameters now (with its run-time changes) as a JSON object that
-// `imp_cartesian_new` takes back, into `buf` (`cap` bytes, NUL-terminated); `*len` ← the
-// length without the NUL (`buf` null and `cap` 0 to ask for it).
-//
-// # Safety
-// `law`, `len` valid; `buf` null or `cap` writable bytes.
-ImpStatus imp_cartesian_params(const struct ImpCartesian *law, char *buf, size_t cap, size_t *len);
-
-// Free an S0 law (null is a no-op).
-//
-// # Safety
-// `law` null or from `imp_cartesian_new`, not used afterwards.
-void imp_cartesian_free(struct ImpCartesian *law);
-
-// One control period: `tau` (`tau_len` = nv) ← the commanded torque towards `reference`
-// (null: the one set by `imp_cartesian_set_reference`), `*parts` ← its parts (if `parts`
-// is not null). Allocation-free.
-//
-// # Safety
-// Pointers valid as documented.
-ImpStatus imp_cartesian_update(struct ImpCartesian *law,
-                               const struct ImpState *state,
-                               const struct ImpPoseReference *reference,
-                               double dt,
-                               double *tau,
-                               size_t tau_len,
-                               struct ImpTorqueParts *parts);
-
-// Set the reference of the updates that are given none (a reference given to an update is
-// used for that update only).
-//
-// # Safety
-// `law` and `reference` valid.
-ImpStatus imp_cartesian_set_reference(struct ImpCartesian *law,
-                                      const struct ImpPoseReference *reference);
 
 // Request a new stiffness (in the law's stiffness frame); it takes effect at the next
 // update, paid by the tank if the law has one (spread over steps while the tank is low).
@@ -436,66 +330,11 @@ ImpStatus imp_cartesian_set_damping(struct ImpCartesian *law,
 // `law` valid, `q` `nv` numbers.
 ImpStatus imp_cartesian_set_posture(struct ImpCartesian *law, const double *q, size_t nv);
 
-// Attach a payload to the law's model (null: remove it); included in gravity
-// compensation unless `firmware_compensates_gravity`.
-//
-// # Safety
-// `law` valid, `payload` null or valid.
-ImpStatus imp_cartesian_set_payload(struct ImpCartesian *law, const struct ImpPayload *payload);
-
-// Forget the law's memory (filter, tank level, rate-limit history).
-//
-// # Safety
-// `law` valid.
-ImpStatus imp_cartesian_reset(struct ImpCartesian *law);
-
 // Energy in the tank after the last update [J], or `NAN` without a tank.
 //
 // # Safety
 // `law` null or valid.
 double imp_cartesian_tank_energy(const struct ImpCartesian *law);
-
-// Build an S1 law for `model` (copied) from its parameters as a JSON object, e.g.
-// `{"mass": 2, "stiffness": [400, 400, 400, 30, 30, 30], "damping_ratio": 1}` (the keys, units and defaults: the parameter list at the end of this header,
-// or `impedance describe hogan`); `*out` is freed with `imp_hogan_free`.
-//
-// # Safety
-// `model`, `params_json` (NUL-terminated UTF-8) and `out` valid.
-ImpStatus imp_hogan_new(const struct ImpModel *model,
-                        const char *params_json,
-                        struct ImpHogan **out);
-
-// The law's parameters now as a JSON object `imp_hogan_new` takes back (see
-// `imp_cartesian_params`).
-//
-// # Safety
-// `law`, `len` valid; `buf` null or `cap` writable bytes.
-ImpStatus imp_hogan_params(const struct ImpHogan *law, char *buf, size_t cap, size_t *len);
-
-// Free an S1 law (null is a no-op).
-//
-// # Safety
-// `law` null or from `imp_hogan_new`, not used afterwards.
-void imp_hogan_free(struct ImpHogan *law);
-
-// One control period (see `imp_cartesian_update`).
-//
-// # Safety
-// Pointers valid as documented.
-ImpStatus imp_hogan_update(struct ImpHogan *law,
-                           const struct ImpState *state,
-                           const struct ImpHoganReference *reference,
-                           double dt,
-                           double *tau,
-                           size_t tau_len,
-                           struct ImpTorqueParts *parts);
-
-// Set the reference of the updates that are given none (a reference given to an update is
-// used for that update only).
-//
-// # Safety
-// `law` and `reference` valid.
-ImpStatus imp_hogan_set_reference(struct ImpHogan *law, const struct ImpHoganReference *reference);
 
 // Request a new stiffness `K_d` (6 numbers, ≥ 0), from the next update on, paid by the tank
 // if the law has one.
@@ -504,78 +343,11 @@ ImpStatus imp_hogan_set_reference(struct ImpHogan *law, const struct ImpHoganRef
 // `law` valid, `stiffness` 6 numbers.
 ImpStatus imp_hogan_set_stiffness(struct ImpHogan *law, const double *stiffness);
 
-// Attach a payload to the law's model (null: remove it).
-//
-// # Safety
-// `law` valid, `payload` null or valid.
-ImpStatus imp_hogan_set_payload(struct ImpHogan *law, const struct ImpPayload *payload);
-
-// Forget the law's memory (tank level, rate-limit history).
-//
-// # Safety
-// `law` valid.
-ImpStatus imp_hogan_reset(struct ImpHogan *law);
-
-// Build a joint PID for `model` (copied) from its parameters as a JSON object, e.g.
-// `{"kp": 100, "ki": 0, "kd": 10, "integral_limit": 5}` (the keys, units and defaults: the parameter list at the end of this header,
-// or `impedance describe joint_pid`); `*out` is freed with `imp_joint_pid_free`.
-//
-// # Safety
-// `model`, `params_json` (NUL-terminated UTF-8) and `out` valid.
-ImpStatus imp_joint_pid_new(const struct ImpModel *model,
-                            const char *params_json,
-                            struct ImpJointPid **out);
-
-// The law's parameters now as a JSON object `imp_joint_pid_new` takes back (see
-// `imp_cartesian_params`).
-//
-// # Safety
-// `law`, `len` valid; `buf` null or `cap` writable bytes.
-ImpStatus imp_joint_pid_params(const struct ImpJointPid *law, char *buf, size_t cap, size_t *len);
-
-// Free a joint PID (null is a no-op).
-//
-// # Safety
-// `law` null or from `imp_joint_pid_new`, not used afterwards.
-void imp_joint_pid_free(struct ImpJointPid *law);
-
-// One control period (see `imp_cartesian_update`).
-//
-// # Safety
-// Pointers valid as documented.
-ImpStatus imp_joint_pid_update(struct ImpJointPid *law,
-                               const struct ImpState *state,
-                               const struct ImpJointReference *reference,
-                               double dt,
-                               double *tau,
-                               size_t tau_len,
-                               struct ImpTorqueParts *parts);
-
-// Set the reference of the updates that are given none (a reference given to an update is
-// used for that update only).
-//
-// # Safety
-// `law` and `reference` valid.
-ImpStatus imp_joint_pid_set_reference(struct ImpJointPid *law,
-                                      const struct ImpJointReference *reference);
-
 // Replace the gains (the stiffness `K_P` among them) from the next update on.
 //
 // # Safety
 // `law` and `gains` valid.
 ImpStatus imp_joint_pid_set_gains(struct ImpJointPid *law, const struct ImpJointPidGains *gains);
-
-// Attach a payload to the law's model (null: remove it).
-//
-// # Safety
-// `law` valid, `payload` null or valid.
-ImpStatus imp_joint_pid_set_payload(struct ImpJointPid *law, const struct ImpPayload *payload);
-
-// Forget the integral and rate-limit history.
-//
-// # Safety
-// `law` valid.
-ImpStatus imp_joint_pid_reset(struct ImpJointPid *law);
 
 // Load a model from the URDF file at `path` (at most 16 MiB, a regular file).
 // `ee_frame` names the end-effector link (null: the last link of the chain).
@@ -741,6 +513,151 @@ ImpStatus imp_trajectory_sample(const struct ImpTrajectory *trajectory,
 #endif  // __cplusplus
 
 #endif  /* IMPEDANCE_H */
+
+
+/* The functions every law has (one macro makes them for every law in
+ * crates/impedance-ffi/src/laws.rs; the header test writes these declarations). */
+#ifndef IMPEDANCE_LAWS_H
+#define IMPEDANCE_LAWS_H
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ImpCartesian (an S0 law) */
+// Build an S0 law for `model` (copied) from its parameters, a JSON object (UTF-8,
+// NUL-terminated): the keys, units and defaults are in the parameter list below and
+// `impedance describe <law>`; an unknown or missing key or a bad value is
+// IMP_STATUS_INVALID_ARGUMENT naming it. `*out` is freed with imp_cartesian_free. Parsing
+// allocates: build before the control loop.
+ImpStatus imp_cartesian_new(const struct ImpModel *model, const char *params_json, struct ImpCartesian **out);
+
+// The law's parameters now (with its run-time changes) as the JSON object imp_cartesian_new
+// takes back, NUL-terminated, into `buf` (`cap` bytes); `*len` <- its length without
+// the NUL, whatever `cap` is (pass `buf` NULL and `cap` 0 to ask for it).
+ImpStatus imp_cartesian_params(const struct ImpCartesian *law, char *buf, size_t cap, size_t *len);
+
+// Free the law (NULL is a no-op); not used afterwards.
+void imp_cartesian_free(struct ImpCartesian *law);
+
+// One control period: `tau` (`tau_len` = nv) <- the commanded torque towards `reference`
+// (NULL: the one set by imp_cartesian_set_reference), `*parts` <- its parts (if `parts` is
+// not NULL). Allocation-free.
+ImpStatus imp_cartesian_update(struct ImpCartesian *law, const struct ImpState *state, const struct ImpPoseReference *reference, double dt, double *tau, size_t tau_len, struct ImpTorqueParts *parts);
+
+// Set the reference of the updates that are given none (a reference given to an update
+// is used for that update only).
+ImpStatus imp_cartesian_set_reference(struct ImpCartesian *law, const struct ImpPoseReference *reference);
+
+// Attach a payload to the law's model (NULL: remove it); in gravity compensation unless
+// `firmware_compensates_gravity`.
+ImpStatus imp_cartesian_set_payload(struct ImpCartesian *law, const struct ImpPayload *payload);
+
+// Forget the law's memory (filters, tank level, integrals, rate-limit history).
+ImpStatus imp_cartesian_reset(struct ImpCartesian *law);
+
+
+/* ImpHogan (an S1 law) */
+// Build an S1 law for `model` (copied) from its parameters, a JSON object (UTF-8,
+// NUL-terminated): the keys, units and defaults are in the parameter list below and
+// `impedance describe <law>`; an unknown or missing key or a bad value is
+// IMP_STATUS_INVALID_ARGUMENT naming it. `*out` is freed with imp_hogan_free. Parsing
+// allocates: build before the control loop.
+ImpStatus imp_hogan_new(const struct ImpModel *model, const char *params_json, struct ImpHogan **out);
+
+// The law's parameters now (with its run-time changes) as the JSON object imp_hogan_new
+// takes back, NUL-terminated, into `buf` (`cap` bytes); `*len` <- its length without
+// the NUL, whatever `cap` is (pass `buf` NULL and `cap` 0 to ask for it).
+ImpStatus imp_hogan_params(const struct ImpHogan *law, char *buf, size_t cap, size_t *len);
+
+// Free the law (NULL is a no-op); not used afterwards.
+void imp_hogan_free(struct ImpHogan *law);
+
+// One control period: `tau` (`tau_len` = nv) <- the commanded torque towards `reference`
+// (NULL: the one set by imp_hogan_set_reference), `*parts` <- its parts (if `parts` is
+// not NULL). Allocation-free.
+ImpStatus imp_hogan_update(struct ImpHogan *law, const struct ImpState *state, const struct ImpHoganReference *reference, double dt, double *tau, size_t tau_len, struct ImpTorqueParts *parts);
+
+// Set the reference of the updates that are given none (a reference given to an update
+// is used for that update only).
+ImpStatus imp_hogan_set_reference(struct ImpHogan *law, const struct ImpHoganReference *reference);
+
+// Attach a payload to the law's model (NULL: remove it); in gravity compensation unless
+// `firmware_compensates_gravity`.
+ImpStatus imp_hogan_set_payload(struct ImpHogan *law, const struct ImpPayload *payload);
+
+// Forget the law's memory (filters, tank level, integrals, rate-limit history).
+ImpStatus imp_hogan_reset(struct ImpHogan *law);
+
+
+/* ImpJointPid (a joint PID) */
+// Build a joint PID for `model` (copied) from its parameters, a JSON object (UTF-8,
+// NUL-terminated): the keys, units and defaults are in the parameter list below and
+// `impedance describe <law>`; an unknown or missing key or a bad value is
+// IMP_STATUS_INVALID_ARGUMENT naming it. `*out` is freed with imp_joint_pid_free. Parsing
+// allocates: build before the control loop.
+ImpStatus imp_joint_pid_new(const struct ImpModel *model, const char *params_json, struct ImpJointPid **out);
+
+// The law's parameters now (with its run-time changes) as the JSON object imp_joint_pid_new
+// takes back, NUL-terminated, into `buf` (`cap` bytes); `*len` <- its length without
+// the NUL, whatever `cap` is (pass `buf` NULL and `cap` 0 to ask for it).
+ImpStatus imp_joint_pid_params(const struct ImpJointPid *law, char *buf, size_t cap, size_t *len);
+
+// Free the law (NULL is a no-op); not used afterwards.
+void imp_joint_pid_free(struct ImpJointPid *law);
+
+// One control period: `tau` (`tau_len` = nv) <- the commanded torque towards `reference`
+// (NULL: the one set by imp_joint_pid_set_reference), `*parts` <- its parts (if `parts` is
+// not NULL). Allocation-free.
+ImpStatus imp_joint_pid_update(struct ImpJointPid *law, const struct ImpState *state, const struct ImpJointReference *reference, double dt, double *tau, size_t tau_len, struct ImpTorqueParts *parts);
+
+// Set the reference of the updates that are given none (a reference given to an update
+// is used for that update only).
+ImpStatus imp_joint_pid_set_reference(struct ImpJointPid *law, const struct ImpJointReference *reference);
+
+// Attach a payload to the law's model (NULL: remove it); in gravity compensation unless
+// `firmware_compensates_gravity`.
+ImpStatus imp_joint_pid_set_payload(struct ImpJointPid *law, const struct ImpPayload *payload);
+
+// Forget the law's memory (filters, tank level, integrals, rate-limit history).
+ImpStatus imp_joint_pid_reset(struct ImpJointPid *law);
+
+
+/* ImpAdaptiveForce (an S4 law) */
+// Build an S4 law for `model` (copied) from its parameters, a JSON object (UTF-8,
+// NUL-terminated): the keys, units and defaults are in the parameter list below and
+// `impedance describe <law>`; an unknown or missing key or a bad value is
+// IMP_STATUS_INVALID_ARGUMENT naming it. `*out` is freed with imp_adaptive_force_free. Parsing
+// allocates: build before the control loop.
+ImpStatus imp_adaptive_force_new(const struct ImpModel *model, const char *params_json, struct ImpAdaptiveForce **out);
+
+// The law's parameters now (with its run-time changes) as the JSON object imp_adaptive_force_new
+// takes back, NUL-terminated, into `buf` (`cap` bytes); `*len` <- its length without
+// the NUL, whatever `cap` is (pass `buf` NULL and `cap` 0 to ask for it).
+ImpStatus imp_adaptive_force_params(const struct ImpAdaptiveForce *law, char *buf, size_t cap, size_t *len);
+
+// Free the law (NULL is a no-op); not used afterwards.
+void imp_adaptive_force_free(struct ImpAdaptiveForce *law);
+
+// One control period: `tau` (`tau_len` = nv) <- the commanded torque towards `reference`
+// (NULL: the one set by imp_adaptive_force_set_reference), `*parts` <- its parts (if `parts` is
+// not NULL). Allocation-free.
+ImpStatus imp_adaptive_force_update(struct ImpAdaptiveForce *law, const struct ImpState *state, const struct ImpForceReference *reference, double dt, double *tau, size_t tau_len, struct ImpTorqueParts *parts);
+
+// Set the reference of the updates that are given none (a reference given to an update
+// is used for that update only).
+ImpStatus imp_adaptive_force_set_reference(struct ImpAdaptiveForce *law, const struct ImpForceReference *reference);
+
+// Attach a payload to the law's model (NULL: remove it); in gravity compensation unless
+// `firmware_compensates_gravity`.
+ImpStatus imp_adaptive_force_set_payload(struct ImpAdaptiveForce *law, const struct ImpPayload *payload);
+
+// Forget the law's memory (filters, tank level, integrals, rate-limit history).
+ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
+
+#ifdef __cplusplus
+}  // extern "C"
+#endif
+#endif  /* IMPEDANCE_LAWS_H */
 
 /* Parameters: the keys of the JSON object imp_<law>_new takes and imp_<law>_params
  * gives back, from the core's description of each law (impedance describe <law>).

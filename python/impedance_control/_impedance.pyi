@@ -456,8 +456,8 @@ class CartesianImpedance:
     """
     @property
     def params(self) -> Dict[str, Any]:
-        """The law's parameters now (its keywords, with run-time changes): a dict that
-        `CartesianImpedance(model, **law.params)` takes back.
+        """The law's parameters now (its keywords, with run-time changes): a dict the
+        constructor takes back (`Law(model, **law.params)`).
         """
     def __new__(
         cls,
@@ -531,7 +531,9 @@ class CartesianImpedance:
         largest damping [N·m·s/rad] that stays stable there.
         """
     def reset(self) -> None:
-        """Forget the safety layer's memory, the set-point filter and pending stiffness."""
+        """Forget the law's memory: filters, tank level, integrals, the adaptation,
+        pending changes, the safety layer's rate-limit history.
+        """
 
 @final
 class HoganImpedance:
@@ -541,8 +543,8 @@ class HoganImpedance:
     """
     @property
     def params(self) -> Dict[str, Any]:
-        """The law's parameters now (its keywords, with run-time changes): a dict that
-        `HoganImpedance(model, **law.params)` takes back.
+        """The law's parameters now (its keywords, with run-time changes): a dict the
+        constructor takes back (`Law(model, **law.params)`).
         """
     def __new__(
         cls,
@@ -603,7 +605,9 @@ class HoganImpedance:
     def set_payload(self, payload: Optional[Payload]) -> None:
         """Attach a `Payload` to the law's model (`None`: remove it)."""
     def reset(self) -> None:
-        """Forget the safety layer's memory."""
+        """Forget the law's memory: filters, tank level, integrals, the adaptation,
+        pending changes, the safety layer's rate-limit history.
+        """
 
 @final
 class JointPid:
@@ -613,8 +617,8 @@ class JointPid:
     """
     @property
     def params(self) -> Dict[str, Any]:
-        """The law's parameters now (its keywords): a dict that `JointPid(model, **law.params)`
-        takes back.
+        """The law's parameters now (its keywords, with run-time changes): a dict the
+        constructor takes back (`Law(model, **law.params)`).
         """
     def __new__(
         cls,
@@ -664,7 +668,9 @@ class JointPid:
     def set_payload(self, payload: Optional[Payload]) -> None:
         """Attach a `Payload` to the law's model (`None`: remove it)."""
     def reset(self) -> None:
-        """Zero the integral and the safety layer's memory."""
+        """Forget the law's memory: filters, tank level, integrals, the adaptation,
+        pending changes, the safety layer's rate-limit history.
+        """
 
 @final
 class AdmittanceFilter:
@@ -838,8 +844,8 @@ class AdaptiveForceTracking:
     """
     @property
     def params(self) -> Dict[str, Any]:
-        """The law's parameters now (its keywords): a dict that
-        `AdaptiveForceTracking(model, **law.params)` takes back.
+        """The law's parameters now (its keywords, with run-time changes): a dict the
+        constructor takes back (`Law(model, **law.params)`).
         """
     def __new__(
         cls,
@@ -896,7 +902,9 @@ class AdaptiveForceTracking:
     def set_payload(self, payload: Optional[Payload]) -> None:
         """Attach a `Payload` to the law's model (`None`: remove it)."""
     def reset(self) -> None:
-        """Restart the adaptation (`G_pf = 0`, filter at 0, hold pose taken again)."""
+        """Forget the law's memory: filters, tank level, integrals, the adaptation,
+        pending changes, the safety layer's rate-limit history.
+        """
 
 @final
 class Sim:

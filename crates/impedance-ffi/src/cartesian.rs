@@ -1,13 +1,10 @@
 //! `ImpCartesian`: paper S0's Cartesian impedance, with its optional null-space posture,
 //! energy tank and set-point filter.
 
-use crate::handle::{self, LawHandle};
-use crate::model::{free, ImpModel};
-use crate::runtime::ImpPayload;
+use crate::handle::LawHandle;
+use crate::laws::CReference;
 use crate::status::{ffi_call, FfiError, FfiResult, ImpStatus};
-use crate::types::{
-    check_len, deref, deref_mut, slice, ImpPose, ImpState, ImpTorqueParts, ImpTwist,
-};
+use crate::types::{check_len, deref, deref_mut, slice, ImpPose, ImpTwist};
 use impedance_core::control::{
     CartesianImpedance, CartesianImpedanceGains, PoseReference, StiffnessFrame,
 };
@@ -15,7 +12,6 @@ use impedance_core::spring::SpatialSpring;
 use impedance_core::valid;
 use impedance_core::Matrix6;
 use nalgebra::Matrix3;
-use std::ffi::c_char;
 
 /// The stiffness is expressed in the desired (tip) frame's axes (paper S0).
 pub const IMP_STIFFNESS_FRAME_TIP: i32 = 0;
@@ -56,8 +52,9 @@ pub struct ImpPoseReference {
     pub twist: ImpTwist,
 }
 
-impl ImpPoseReference {
-    pub(crate) fn to_reference(self) -> FfiResult<PoseReference> {
+impl CReference for ImpPoseReference {
+    type Core = PoseReference;
+    unsafe fn to_core(&self) -> FfiResult<PoseReference> {
         Ok(PoseReference {
             pose: self.pose.isometry()?,
             twist: self.twist.to_twist(),
@@ -67,13 +64,6 @@ impl ImpPoseReference {
 
 /// S0's Cartesian impedance law (opaque).
 pub struct ImpCartesian(pub(crate) LawHandle<CartesianImpedance>);
-
-handle::ffi_law!(
-    ImpCartesian,
-    CartesianImpedance,
-    ImpPoseReference,
-    |r: &ImpPoseReference| r.to_reference()
-);
 
 impl ImpStiffness {
     pub(crate) fn spring(&self) -> FfiResult<SpatialSpring> {
@@ -100,79 +90,6 @@ impl ImpStiffnessFrame {
             ))),
         }
     }
-}
-
-/// Build an S0 law for `model` (copied) from its parameters as a JSON object, e.g.
-/// `{"k_t": [400, 400, 800], "k_o": 15, "joint_damping": 2}` (the keys, units and defaults:
-/// the parameter list at the end of this header, or `impedance describe cartesian`); `*out`
-/// is freed with `imp_cartesian_free`.
-///
-/// # Safety
-/// `model`, `params_json` (NUL-terminated UTF-8) and `out` valid.
-#[no_mangle]
-pub unsafe extern "C" fn imp_cartesian_new(
-    model: *const ImpModel,
-    params_json: *const c_char,
-    out: *mut *mut ImpCartesian,
-) -> ImpStatus {
-    handle::new(model, params_json, out)
-}
-
-/// The law's parameters now (with its run-time changes) as a JSON object that
-/// `imp_cartesian_new` takes back, into `buf` (`cap` bytes, NUL-terminated); `*len` ← the
-/// length without the NUL (`buf` null and `cap` 0 to ask for it).
-///
-/// # Safety
-/// `law`, `len` valid; `buf` null or `cap` writable bytes.
-#[no_mangle]
-pub unsafe extern "C" fn imp_cartesian_params(
-    law: *const ImpCartesian,
-    buf: *mut c_char,
-    cap: usize,
-    len: *mut usize,
-) -> ImpStatus {
-    handle::params(law, buf, cap, len)
-}
-
-/// Free an S0 law (null is a no-op).
-///
-/// # Safety
-/// `law` null or from `imp_cartesian_new`, not used afterwards.
-#[no_mangle]
-pub unsafe extern "C" fn imp_cartesian_free(law: *mut ImpCartesian) {
-    free(law);
-}
-
-/// One control period: `tau` (`tau_len` = nv) ← the commanded torque towards `reference`
-/// (null: the one set by `imp_cartesian_set_reference`), `*parts` ← its parts (if `parts`
-/// is not null). Allocation-free.
-///
-/// # Safety
-/// Pointers valid as documented.
-#[no_mangle]
-pub unsafe extern "C" fn imp_cartesian_update(
-    law: *mut ImpCartesian,
-    state: *const ImpState,
-    reference: *const ImpPoseReference,
-    dt: f64,
-    tau: *mut f64,
-    tau_len: usize,
-    parts: *mut ImpTorqueParts,
-) -> ImpStatus {
-    handle::update(law, state, reference, dt, tau, tau_len, parts)
-}
-
-/// Set the reference of the updates that are given none (a reference given to an update is
-/// used for that update only).
-///
-/// # Safety
-/// `law` and `reference` valid.
-#[no_mangle]
-pub unsafe extern "C" fn imp_cartesian_set_reference(
-    law: *mut ImpCartesian,
-    reference: *const ImpPoseReference,
-) -> ImpStatus {
-    handle::set_reference(law, reference)
 }
 
 /// Request a new stiffness (in the law's stiffness frame); it takes effect at the next
@@ -254,28 +171,6 @@ pub unsafe extern "C" fn imp_cartesian_set_posture(
         deref_mut(law, "law")?.0.law.set_posture(q)?;
         Ok(())
     })
-}
-
-/// Attach a payload to the law's model (null: remove it); included in gravity
-/// compensation unless `firmware_compensates_gravity`.
-///
-/// # Safety
-/// `law` valid, `payload` null or valid.
-#[no_mangle]
-pub unsafe extern "C" fn imp_cartesian_set_payload(
-    law: *mut ImpCartesian,
-    payload: *const ImpPayload,
-) -> ImpStatus {
-    handle::set_payload(law, payload)
-}
-
-/// Forget the law's memory (filter, tank level, rate-limit history).
-///
-/// # Safety
-/// `law` valid.
-#[no_mangle]
-pub unsafe extern "C" fn imp_cartesian_reset(law: *mut ImpCartesian) -> ImpStatus {
-    handle::reset(law)
 }
 
 /// Energy in the tank after the last update [J], or `NAN` without a tank.

@@ -112,33 +112,6 @@ pub(crate) trait FfiLaw: Sized {
     fn reference(r: &Self::CReference) -> FfiResult<<Self::Law as ControlLaw>::Reference>;
 }
 
-/// The one `FfiLaw` impl of opaque handle `$handle` (a tuple struct around
-/// `LawHandle<$law>`), its C reference `$reference` converting with `$convert`.
-macro_rules! ffi_law {
-    ($handle:ident, $law:ty, $reference:ty, $convert:expr) => {
-        impl $crate::handle::FfiLaw for $handle {
-            type Law = $law;
-            type CReference = $reference;
-            fn wrap(handle: $crate::handle::LawHandle<$law>) -> Self {
-                $handle(handle)
-            }
-            fn handle(&mut self) -> &mut $crate::handle::LawHandle<$law> {
-                &mut self.0
-            }
-            fn handle_ref(&self) -> &$crate::handle::LawHandle<$law> {
-                &self.0
-            }
-            fn reference(
-                r: &$reference,
-            ) -> $crate::status::FfiResult<<$law as impedance_core::control::ControlLaw>::Reference>
-            {
-                ($convert)(r)
-            }
-        }
-    };
-}
-pub(crate) use ffi_law;
-
 /// The body of every `imp_<law>_new`: the law for `model` (copied) from its description as
 /// a JSON object (`params_json`; the keys are the core's description of the law, as
 /// `impedance describe <law>` and the header's parameter list show them).

@@ -1,13 +1,11 @@
 //! `ImpJointPid`: joint PID with gravity compensation and anti-windup.
 
-use crate::handle::{self, LawHandle};
-use crate::model::{free, ImpModel};
-use crate::runtime::ImpPayload;
+use crate::handle::LawHandle;
+use crate::laws::CReference;
 use crate::status::{ffi_call, FfiResult, ImpStatus};
-use crate::types::{check_len, deref, deref_mut, slice, ImpState, ImpTorqueParts};
+use crate::types::{check_len, deref, deref_mut, slice};
 use impedance_core::control::{JointPid, JointPidGains, JointReference};
 use impedance_core::Model;
-use std::ffi::c_char;
 
 /// PID gains per joint, `nv` entries each (all ≥ 0).
 #[repr(C)]
@@ -44,16 +42,6 @@ pub struct ImpJointReference {
 /// The joint PID (opaque).
 pub struct ImpJointPid(pub(crate) LawHandle<JointPid>);
 
-handle::ffi_law!(
-    ImpJointPid,
-    JointPid,
-    ImpJointReference,
-    |r: &ImpJointReference| {
-        // SAFETY: the caller passes arrays of `r.nv`.
-        unsafe { joint_reference(r) }
-    }
-);
-
 unsafe fn gains(model: &Model, g: &ImpJointPidGains) -> FfiResult<JointPidGains> {
     let nv = model.nv();
     check_len("gains.nv", g.nv, nv)?;
@@ -70,82 +58,19 @@ unsafe fn gains(model: &Model, g: &ImpJointPidGains) -> FfiResult<JointPidGains>
     Ok(out)
 }
 
-unsafe fn joint_reference(r: &ImpJointReference) -> FfiResult<JointReference> {
-    let q = slice(r.q, r.nv, "reference.q")?;
-    if r.qd.is_null() {
-        Ok(JointReference::position(q)?)
-    } else {
-        Ok(JointReference::new(q, slice(r.qd, r.nv, "reference.qd")?)?)
+impl CReference for ImpJointReference {
+    type Core = JointReference;
+    unsafe fn to_core(&self) -> FfiResult<JointReference> {
+        let q = slice(self.q, self.nv, "reference.q")?;
+        if self.qd.is_null() {
+            Ok(JointReference::position(q)?)
+        } else {
+            Ok(JointReference::new(
+                q,
+                slice(self.qd, self.nv, "reference.qd")?,
+            )?)
+        }
     }
-}
-
-/// Build a joint PID for `model` (copied) from its parameters as a JSON object, e.g.
-/// `{"kp": 100, "ki": 0, "kd": 10, "integral_limit": 5}` (the keys, units and defaults: the parameter list at the end of this header,
-/// or `impedance describe joint_pid`); `*out` is freed with `imp_joint_pid_free`.
-///
-/// # Safety
-/// `model`, `params_json` (NUL-terminated UTF-8) and `out` valid.
-#[no_mangle]
-pub unsafe extern "C" fn imp_joint_pid_new(
-    model: *const ImpModel,
-    params_json: *const c_char,
-    out: *mut *mut ImpJointPid,
-) -> ImpStatus {
-    handle::new(model, params_json, out)
-}
-
-/// The law's parameters now as a JSON object `imp_joint_pid_new` takes back (see
-/// `imp_cartesian_params`).
-///
-/// # Safety
-/// `law`, `len` valid; `buf` null or `cap` writable bytes.
-#[no_mangle]
-pub unsafe extern "C" fn imp_joint_pid_params(
-    law: *const ImpJointPid,
-    buf: *mut c_char,
-    cap: usize,
-    len: *mut usize,
-) -> ImpStatus {
-    handle::params(law, buf, cap, len)
-}
-
-/// Free a joint PID (null is a no-op).
-///
-/// # Safety
-/// `law` null or from `imp_joint_pid_new`, not used afterwards.
-#[no_mangle]
-pub unsafe extern "C" fn imp_joint_pid_free(law: *mut ImpJointPid) {
-    free(law);
-}
-
-/// One control period (see `imp_cartesian_update`).
-///
-/// # Safety
-/// Pointers valid as documented.
-#[no_mangle]
-pub unsafe extern "C" fn imp_joint_pid_update(
-    law: *mut ImpJointPid,
-    state: *const ImpState,
-    reference: *const ImpJointReference,
-    dt: f64,
-    tau: *mut f64,
-    tau_len: usize,
-    parts: *mut ImpTorqueParts,
-) -> ImpStatus {
-    handle::update(law, state, reference, dt, tau, tau_len, parts)
-}
-
-/// Set the reference of the updates that are given none (a reference given to an update is
-/// used for that update only).
-///
-/// # Safety
-/// `law` and `reference` valid.
-#[no_mangle]
-pub unsafe extern "C" fn imp_joint_pid_set_reference(
-    law: *mut ImpJointPid,
-    reference: *const ImpJointReference,
-) -> ImpStatus {
-    handle::set_reference(law, reference)
 }
 
 /// Replace the gains (the stiffness `K_P` among them) from the next update on.
@@ -163,25 +88,4 @@ pub unsafe extern "C" fn imp_joint_pid_set_gains(
         h.law.set_gains(g)?;
         Ok(())
     })
-}
-
-/// Attach a payload to the law's model (null: remove it).
-///
-/// # Safety
-/// `law` valid, `payload` null or valid.
-#[no_mangle]
-pub unsafe extern "C" fn imp_joint_pid_set_payload(
-    law: *mut ImpJointPid,
-    payload: *const ImpPayload,
-) -> ImpStatus {
-    handle::set_payload(law, payload)
-}
-
-/// Forget the integral and rate-limit history.
-///
-/// # Safety
-/// `law` valid.
-#[no_mangle]
-pub unsafe extern "C" fn imp_joint_pid_reset(law: *mut ImpJointPid) -> ImpStatus {
-    handle::reset(law)
 }

@@ -8,8 +8,13 @@ use std::path::Path;
 fn the_committed_header_is_generated_from_the_crate() {
     let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut config = cbindgen::Config::from_file(crate_dir.join("cbindgen.toml")).expect("config");
-    // The laws' parameters, from their descriptions: a new parameter shows here.
-    config.trailer = Some(impedance_sim::law_params::c_parameter_list());
+    // The functions every law has (made by one macro, which cbindgen does not expand) and the
+    // laws' parameters, from their descriptions: a new parameter shows here.
+    config.trailer = Some(format!(
+        "{}\n{}",
+        impedance_ffi::c_prototypes(),
+        impedance_sim::law_params::c_parameter_list()
+    ));
     let bindings = cbindgen::Builder::new()
         .with_crate(crate_dir)
         .with_config(config)

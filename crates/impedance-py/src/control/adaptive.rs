@@ -1,53 +1,25 @@
 //! Paper S4's adaptive force tracking.
 
-use super::law::{step, PyLaw, RunArgs};
-use super::runtime::PyPayload;
+use super::law::{law_class, step, PyLaw, RunArgs};
 use super::{output, wrench_arg, PyControlOutput};
 use crate::convert::{out3, pose, vec_n};
 use crate::errors::IntoPy;
-use crate::model::PyModel;
-use impedance_core::control::params::Described;
-use impedance_core::control::{self, AdaptiveForceOutput, ControlLaw, ForceReference};
+use impedance_core::control::{self, AdaptiveForceOutput, ForceReference};
 use impedance_core::spatial::Wrench;
-use impedance_core::{Data, Model};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// Paper S4's adaptive interaction controller (eqs. 4–6) over a Cartesian impedance: the
-/// set-point of the force-tracking axes moves so that the measured force follows the
-/// reference; the other axes hold the first pose seen. Its keywords (units, defaults; SI,
-/// so S4's α = 0.1 is 1e-4 if read in millimetres, see EXPERIMENTS.md) are the core's
-/// description of the law (`params`).
-#[pyclass(
-    name = "AdaptiveForceTracking",
-    module = "impedance_control._impedance"
-)]
-pub struct PyAdaptiveForceTracking {
-    pub(crate) model: Model,
-    pub(crate) data: Data,
-    pub(crate) law: control::AdaptiveForceTracking,
+law_class! {
+    /// Paper S4's adaptive interaction controller (eqs. 4–6) over a Cartesian impedance: the
+    /// set-point of the force-tracking axes moves so that the measured force follows the
+    /// reference; the other axes hold the first pose seen. Its keywords (units, defaults; SI,
+    /// so S4's α = 0.1 is 1e-4 if read in millimetres, see EXPERIMENTS.md) are the core's
+    /// description of the law (`params`).
+    PyAdaptiveForceTracking("AdaptiveForceTracking", control::AdaptiveForceTracking)
 }
 
 #[pymethods]
 impl PyAdaptiveForceTracking {
-    #[new]
-    #[pyo3(signature = (model, **params))]
-    fn new(py: Python<'_>, model: &PyModel, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let law = crate::params::build(py, "AdaptiveForceTracking", &model.model, params)?;
-        Ok(PyAdaptiveForceTracking {
-            data: Data::new(&model.model),
-            model: model.model.clone(),
-            law,
-        })
-    }
-
-    /// The law's parameters now (its keywords): a dict that
-    /// `AdaptiveForceTracking(model, **law.params)` takes back.
-    #[getter]
-    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        crate::params::to_dict(py, &self.law.params())
-    }
-
     /// One step: `q`, `qd` `(nv,)`, reference force `f_d` `(3,)` [N] the tip should exert on
     /// the environment (model root axes), measured `wrench` `(6,)`. Terms (`(3,)` each):
     /// `f_desired`, `f_filtered`, `f_measured`, `e_f`, `g_pf`, `g_h`, `g_d`, `setpoint`.
@@ -92,23 +64,6 @@ impl PyAdaptiveForceTracking {
     fn set_hold_pose(&mut self, hold: &Bound<'_, PyAny>) -> PyResult<()> {
         self.law.set_hold_pose(pose(hold, "hold")?).py()
     }
-
-    /// Attach a `Payload` to the law's model (`None`: remove it).
-    #[pyo3(signature = (payload))]
-    fn set_payload(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = crate::control::runtime::payload_arg)] payload: Option<
-            PyRef<'_, PyPayload>,
-        >,
-    ) -> PyResult<()> {
-        super::runtime::set_payload(py, &mut self.model, payload)
-    }
-
-    /// Restart the adaptation (`G_pf = 0`, filter at 0, hold pose taken again).
-    fn reset(&mut self) {
-        self.law.reset();
-    }
 }
 
 /// The torque parts and S4's terms (`(3,)` each) of one step.
@@ -131,10 +86,6 @@ fn adaptive_output(py: Python<'_>, out: &AdaptiveForceOutput) -> PyResult<PyCont
 }
 
 impl PyLaw for PyAdaptiveForceTracking {
-    type Law = control::AdaptiveForceTracking;
-    fn parts(&mut self) -> (&Model, &mut Data, &mut Self::Law) {
-        (&self.model, &mut self.data, &mut self.law)
-    }
     fn run_reference(&self, args: &RunArgs<'_, '_>) -> PyResult<ForceReference> {
         Ok(ForceReference::track(vec_n::<3>(
             RunArgs::need(args.f_d, "f_d")?,

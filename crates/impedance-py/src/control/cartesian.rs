@@ -1,49 +1,25 @@
 //! Cartesian laws: S0's spatial-spring impedance and S1's Hogan impedance.
 
-use super::law::{step, PyLaw, RunArgs};
-use super::runtime::{self, PyPayload};
+use super::law::{law_class, step, PyLaw, RunArgs};
+use super::runtime;
 use super::{output, twist_arg, wrench_arg, PyControlOutput};
 use crate::convert::{out6, out_pose, pose, reference_pose, square_or_diag, vec_n, vector};
 use crate::errors::IntoPy;
-use crate::model::PyModel;
-use impedance_core::control::params::Described;
-use impedance_core::control::{self, ControlLaw, HoganReference, PoseReference};
+use impedance_core::control::{self, HoganReference, PoseReference};
 use impedance_core::spring::SpatialSpring;
-use impedance_core::{Data, Model};
 use nalgebra::Matrix3;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// Paper S0's Cartesian impedance, `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c ΔV)`: the spatial
-/// spring between the desired frame and the tip, gravity compensation and joint damping. Its
-/// keywords (units, defaults) are the core's description of the law (`params`).
-#[pyclass(name = "CartesianImpedance", module = "impedance_control._impedance")]
-pub struct PyCartesianImpedance {
-    pub(crate) model: Model,
-    pub(crate) data: Data,
-    pub(crate) law: control::CartesianImpedance,
+law_class! {
+    /// Paper S0's Cartesian impedance, `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c ΔV)`: the spatial
+    /// spring between the desired frame and the tip, gravity compensation and joint damping. Its
+    /// keywords (units, defaults) are the core's description of the law (`params`).
+    PyCartesianImpedance("CartesianImpedance", control::CartesianImpedance)
 }
 
 #[pymethods]
 impl PyCartesianImpedance {
-    #[new]
-    #[pyo3(signature = (model, **params))]
-    fn new(py: Python<'_>, model: &PyModel, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let law = crate::params::build(py, "CartesianImpedance", &model.model, params)?;
-        Ok(PyCartesianImpedance {
-            data: Data::new(&model.model),
-            model: model.model.clone(),
-            law,
-        })
-    }
-
-    /// The law's parameters now (its keywords, with run-time changes): a dict that
-    /// `CartesianImpedance(model, **law.params)` takes back.
-    #[getter]
-    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        crate::params::to_dict(py, &self.law.params())
-    }
-
     /// One step: joint state `q`, `qd` `(nv,)`, desired pose `target` `(4, 4)` (`X_WD`),
     /// optional `target_velocity` `(6,)` `[v; ω]` (used by the Cartesian damping) and measured
     /// `wrench` `(6,)` (logged only by this law). Terms: `pose_error` (6,), `spring_energy`,
@@ -94,18 +70,6 @@ impl PyCartesianImpedance {
         self.law.set_posture(q.as_slice()).py()
     }
 
-    /// Attach a `Payload` to the law's model (`None`: remove it).
-    #[pyo3(signature = (payload))]
-    fn set_payload(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = crate::control::runtime::payload_arg)] payload: Option<
-            PyRef<'_, PyPayload>,
-        >,
-    ) -> PyResult<()> {
-        runtime::set_payload(py, &mut self.model, payload)
-    }
-
     /// Change the stiffness (applied at the next step; paid from the tank if there is one).
     #[pyo3(signature = (*, k_t, k_o, k_c=None))]
     fn set_stiffness(
@@ -128,43 +92,17 @@ impl PyCartesianImpedance {
             .check_joint_damping(&self.model, &mut self.data, q.as_slice(), dt)
             .py()
     }
-
-    /// Forget the safety layer's memory, the set-point filter and pending stiffness.
-    fn reset(&mut self) {
-        self.law.reset();
-    }
 }
 
-/// Paper S1's Hogan impedance over inverse dynamics, closing `M_d ë + B_d ė + K_d e = f_d −
-/// f_e` per axis. Its keywords (units, defaults) are the core's description of the law
-/// (`params`).
-#[pyclass(name = "HoganImpedance", module = "impedance_control._impedance")]
-pub struct PyHoganImpedance {
-    pub(crate) model: Model,
-    pub(crate) data: Data,
-    pub(crate) law: control::HoganImpedance,
+law_class! {
+    /// Paper S1's Hogan impedance over inverse dynamics, closing `M_d ë + B_d ė + K_d e = f_d −
+    /// f_e` per axis. Its keywords (units, defaults) are the core's description of the law
+    /// (`params`).
+    PyHoganImpedance("HoganImpedance", control::HoganImpedance)
 }
 
 #[pymethods]
 impl PyHoganImpedance {
-    #[new]
-    #[pyo3(signature = (model, **params))]
-    fn new(py: Python<'_>, model: &PyModel, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let law = crate::params::build(py, "HoganImpedance", &model.model, params)?;
-        Ok(PyHoganImpedance {
-            data: Data::new(&model.model),
-            model: model.model.clone(),
-            law,
-        })
-    }
-
-    /// The law's parameters now (its keywords, with run-time changes): a dict that
-    /// `HoganImpedance(model, **law.params)` takes back.
-    #[getter]
-    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        crate::params::to_dict(py, &self.law.params())
-    }
-
     /// One step: `q`, `qd` `(nv,)`, desired pose `target` `(4, 4)`, optional
     /// `target_velocity` and `target_acceleration` `(6,)` (world axes), the desired wrench
     /// `desired_wrench` and the measured `wrench` `(6,)` the tip exerts on the environment.
@@ -209,30 +147,9 @@ impl PyHoganImpedance {
             .set_stiffness(vec_n::<6>(stiffness, "stiffness")?)
             .py()
     }
-
-    /// Attach a `Payload` to the law's model (`None`: remove it).
-    #[pyo3(signature = (payload))]
-    fn set_payload(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = crate::control::runtime::payload_arg)] payload: Option<
-            PyRef<'_, PyPayload>,
-        >,
-    ) -> PyResult<()> {
-        runtime::set_payload(py, &mut self.model, payload)
-    }
-
-    /// Forget the safety layer's memory.
-    fn reset(&mut self) {
-        self.law.reset();
-    }
 }
 
 impl PyLaw for PyCartesianImpedance {
-    type Law = control::CartesianImpedance;
-    fn parts(&mut self) -> (&Model, &mut Data, &mut Self::Law) {
-        (&self.model, &mut self.data, &mut self.law)
-    }
     fn run_reference(&self, args: &RunArgs<'_, '_>) -> PyResult<PoseReference> {
         Ok(PoseReference::from(pose(
             RunArgs::need(args.target, "target")?,
@@ -242,10 +159,6 @@ impl PyLaw for PyCartesianImpedance {
 }
 
 impl PyLaw for PyHoganImpedance {
-    type Law = control::HoganImpedance;
-    fn parts(&mut self) -> (&Model, &mut Data, &mut Self::Law) {
-        (&self.model, &mut self.data, &mut self.law)
-    }
     fn run_reference(&self, args: &RunArgs<'_, '_>) -> PyResult<HoganReference> {
         let force = crate::control::wrench_named(args.desired_wrench, "desired_wrench")?;
         let pose = pose(RunArgs::need(args.target, "target")?, "target")?;

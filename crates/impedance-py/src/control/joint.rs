@@ -1,8 +1,7 @@
 //! Joint-level laws: S2's joint PID with gravity compensation and its admittance outer loop,
 //! and the null-space posture.
 
-use super::law::{step, PyLaw, RunArgs};
-use super::runtime::PyPayload;
+use super::law::{law_class, step, Held, PyLaw, RunArgs};
 use super::{output, PyControlOutput};
 use crate::convert::{out_vec, per_joint, per_joint_or, vector};
 use crate::errors::IntoPy;
@@ -18,36 +17,15 @@ use pyo3::types::PyDict;
 /// A float64 numpy vector owned by Python.
 type Array<'py> = Bound<'py, PyArray1<f64>>;
 
-/// Joint PID with gravity compensation and anti-windup (paper S2's inner loop),
-/// `τ = K_P e + K_I ∫e + K_D ė + g(q)`. Its keywords (units, defaults) are the core's
-/// description of the law (`params`).
-#[pyclass(name = "JointPid", module = "impedance_control._impedance")]
-pub struct PyJointPid {
-    pub(crate) model: Model,
-    pub(crate) data: Data,
-    pub(crate) law: control::JointPid,
+law_class! {
+    /// Joint PID with gravity compensation and anti-windup (paper S2's inner loop),
+    /// `τ = K_P e + K_I ∫e + K_D ė + g(q)`. Its keywords (units, defaults) are the core's
+    /// description of the law (`params`).
+    PyJointPid("JointPid", control::JointPid)
 }
 
 #[pymethods]
 impl PyJointPid {
-    #[new]
-    #[pyo3(signature = (model, **params))]
-    fn new(py: Python<'_>, model: &PyModel, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let law = crate::params::build(py, "JointPid", &model.model, params)?;
-        Ok(PyJointPid {
-            data: Data::new(&model.model),
-            model: model.model.clone(),
-            law,
-        })
-    }
-
-    /// The law's parameters now (its keywords): a dict that `JointPid(model, **law.params)`
-    /// takes back.
-    #[getter]
-    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        crate::params::to_dict(py, &self.law.params())
-    }
-
     /// Gains by pole placement: each joint as the inertia `M_ii(q)` (armature included) gets
     /// the closed-loop poles `poles` (three negative reals [1/s]); the other keywords are the
     /// constructor's (not `kp`, `ki`, `kd`).
@@ -115,23 +93,6 @@ impl PyJointPid {
         let nv = self.model.nv();
         let v = |x: &JointVector| out_vec(py, &x.as_slice()[..nv]);
         (v(&g.kp), v(&g.ki), v(&g.kd))
-    }
-
-    /// Attach a `Payload` to the law's model (`None`: remove it).
-    #[pyo3(signature = (payload))]
-    fn set_payload(
-        &mut self,
-        py: Python<'_>,
-        #[pyo3(from_py_with = crate::control::runtime::payload_arg)] payload: Option<
-            PyRef<'_, PyPayload>,
-        >,
-    ) -> PyResult<()> {
-        super::runtime::set_payload(py, &mut self.model, payload)
-    }
-
-    /// Zero the integral and the safety layer's memory.
-    fn reset(&mut self) {
-        self.law.reset();
     }
 }
 
@@ -323,10 +284,6 @@ impl PyNullspacePosture {
 }
 
 impl PyLaw for PyJointPid {
-    type Law = control::JointPid;
-    fn parts(&mut self) -> (&Model, &mut Data, &mut Self::Law) {
-        (&self.model, &mut self.data, &mut self.law)
-    }
     fn run_reference(&self, args: &RunArgs<'_, '_>) -> PyResult<JointReference> {
         let q_d = vector(
             RunArgs::need(args.q_d, "q_d")?,
@@ -337,11 +294,14 @@ impl PyLaw for PyJointPid {
     }
 }
 
-impl PyLaw for PyNullspacePosture {
+impl Held for PyNullspacePosture {
     type Law = control::NullspacePosture;
     fn parts(&mut self) -> (&Model, &mut Data, &mut Self::Law) {
         (&self.model, &mut self.data, &mut self.law)
     }
+}
+
+impl PyLaw for PyNullspacePosture {
     fn run_reference(&self, _: &RunArgs<'_, '_>) -> PyResult<JointReference> {
         Ok(self.posture)
     }

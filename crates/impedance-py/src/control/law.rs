@@ -11,18 +11,96 @@ use impedance_core::{Data, Model};
 use impedance_sim::law::{constant, LawController, LoggedLaw};
 use pyo3::prelude::*;
 
-/// A Python class wrapping a single-arm core law.
-pub(crate) trait PyLaw {
+/// A Python class wrapping a single-arm core law: its model, workspace and law
+/// (`law_class!` makes it).
+pub(crate) trait Held {
     /// The core law.
     type Law: LoggedLaw<Plant = Model> + Clone;
     /// Model, workspace and law.
     fn parts(&mut self) -> (&Model, &mut Data, &mut Self::Law);
+}
+
+/// A single-arm law class as `Sim.run` drives it.
+pub(crate) trait PyLaw: Held {
     /// The reference a `Sim.run` holds it at, from `Sim.run`'s keyword arguments.
     fn run_reference(
         &self,
         args: &RunArgs<'_, '_>,
     ) -> PyResult<<Self::Law as ControlLaw>::Reference>;
 }
+
+/// A single-arm law's class: the struct (`model`, `data`, `law`), and the methods every such
+/// class has, from the law's description — the constructor taking its keywords, `params`,
+/// `set_payload`, `reset` — in a `#[pymethods]` block of their own; the class's own methods
+/// (`update`, its run-time setters) are in its file.
+macro_rules! law_class {
+    ($(#[$doc:meta])* $ty:ident($class:literal, $law:ty)) => {
+        $(#[$doc])*
+        #[pyo3::pyclass(name = $class, module = "impedance_control._impedance")]
+        pub struct $ty {
+            pub(crate) model: impedance_core::Model,
+            pub(crate) data: impedance_core::Data,
+            pub(crate) law: $law,
+        }
+
+        #[pyo3::pymethods]
+        impl $ty {
+            #[new]
+            #[pyo3(signature = (model, **params))]
+            fn new(
+                py: pyo3::Python<'_>,
+                model: &crate::model::PyModel,
+                params: Option<&pyo3::Bound<'_, pyo3::types::PyDict>>,
+            ) -> pyo3::PyResult<Self> {
+                let law = crate::params::build(py, $class, &model.model, params)?;
+                Ok($ty {
+                    data: impedance_core::Data::new(&model.model),
+                    model: model.model.clone(),
+                    law,
+                })
+            }
+
+            /// The law's parameters now (its keywords, with run-time changes): a dict the
+            /// constructor takes back (`Law(model, **law.params)`).
+            #[getter]
+            fn params<'py>(
+                &self,
+                py: pyo3::Python<'py>,
+            ) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
+                use impedance_core::control::params::Described;
+                crate::params::to_dict(py, &self.law.params())
+            }
+
+            /// Attach a `Payload` to the law's model (`None`: remove it).
+            #[pyo3(signature = (payload))]
+            fn set_payload(
+                &mut self,
+                py: pyo3::Python<'_>,
+                #[pyo3(from_py_with = crate::control::runtime::payload_arg)] payload: Option<
+                    pyo3::PyRef<'_, crate::control::runtime::PyPayload>,
+                >,
+            ) -> pyo3::PyResult<()> {
+                crate::control::runtime::set_payload(py, &mut self.model, payload)
+            }
+
+            /// Forget the law's memory: filters, tank level, integrals, the adaptation,
+            /// pending changes, the safety layer's rate-limit history.
+            fn reset(&mut self) {
+                impedance_core::control::ControlLaw::reset(&mut self.law);
+            }
+        }
+
+        impl crate::control::law::Held for $ty {
+            type Law = $law;
+            fn parts(
+                &mut self,
+            ) -> (&impedance_core::Model, &mut impedance_core::Data, &mut $law) {
+                (&self.model, &mut self.data, &mut self.law)
+            }
+        }
+    };
+}
+pub(crate) use law_class;
 
 /// `Sim.run`'s reference arguments.
 pub(crate) struct RunArgs<'a, 'py> {
