@@ -220,21 +220,13 @@ impl PyModel {
     /// Joint names, in tree order.
     #[getter]
     fn joint_names(&self) -> Vec<String> {
-        self.model
-            .joint_names()
-            .iter()
-            .map(ToString::to_string)
-            .collect()
+        owned(&self.model.joint_names())
     }
 
     /// Frame names (links, fixed children, the end effector).
     #[getter]
     fn frame_names(&self) -> Vec<String> {
-        self.model
-            .frame_names()
-            .iter()
-            .map(ToString::to_string)
-            .collect()
+        owned(&self.model.frame_names())
     }
 
     /// Name of the end-effector frame.
@@ -251,37 +243,31 @@ impl PyModel {
     /// Lower joint limits `(nv,)` (−inf where none).
     #[getter]
     fn lower<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        out_vec(py, &self.model.lower_limits().as_slice()[..self.model.nv()])
+        self.per_joint(py, &self.model.lower_limits())
     }
 
     /// Upper joint limits `(nv,)` (+inf where none).
     #[getter]
     fn upper<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        out_vec(py, &self.model.upper_limits().as_slice()[..self.model.nv()])
+        self.per_joint(py, &self.model.upper_limits())
     }
 
     /// Effort limits `(nv,)` [N·m or N] (+inf where none).
     #[getter]
     fn effort_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        out_vec(
-            py,
-            &self.model.effort_limits().as_slice()[..self.model.nv()],
-        )
+        self.per_joint(py, &self.model.effort_limits())
     }
 
     /// Velocity limits `(nv,)` [rad/s or m/s] (+inf where none).
     #[getter]
     fn velocity_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        out_vec(
-            py,
-            &self.model.velocity_limits().as_slice()[..self.model.nv()],
-        )
+        self.per_joint(py, &self.model.velocity_limits())
     }
 
     /// Armature per joint `(nv,)` [kg·m²].
     #[getter]
     fn armature<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        out_vec(py, &self.model.armature().as_slice()[..self.model.nv()])
+        self.per_joint(py, &self.model.armature())
     }
 
     /// Total mass of the moving links [kg].
@@ -512,4 +498,20 @@ pub fn robots() -> Vec<String> {
 pub fn ready_pose<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
     let q = impedance_sim::robots::ready_pose(name).py()?;
     Ok(crate::convert::out_vec(py, q))
+}
+
+/// Names as Python strings.
+fn owned(names: &[&str]) -> Vec<String> {
+    names.iter().map(ToString::to_string).collect()
+}
+
+impl PyModel {
+    /// The first `nv` entries of a joint-space vector, as an array.
+    fn per_joint<'py>(
+        &self,
+        py: Python<'py>,
+        v: &impedance_core::JointVector,
+    ) -> Bound<'py, PyArray1<f64>> {
+        out_vec(py, &v.as_slice()[..self.model.nv()])
+    }
 }

@@ -18,6 +18,20 @@ pub enum ReferenceFrame {
     Local,
 }
 
+/// [`frame_jacobian`] in world-aligned axes, the laws' Jacobian.
+///
+/// # Errors
+/// As [`frame_jacobian`].
+pub(crate) fn world_jacobian(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: FrameId,
+    jac: &mut Jacobian,
+) -> Result<()> {
+    frame_jacobian(model, data, q, frame, ReferenceFrame::WorldAligned, jac)
+}
+
 /// Geometric Jacobian of `frame` at configuration `q`, written into `jac` (6 × `MAX_NV`;
 /// the first `nv` columns are meaningful, the rest are zeroed). Rows are linear first:
 /// `[v; ω] = J q̇`, with `v` the velocity of the frame origin.

@@ -18,6 +18,7 @@ pub(crate) mod spatial_inertia;
 pub use coriolis::coriolis_matrix;
 pub(crate) use crba::compute_mass_matrix as crba_into_data;
 pub use crba::{crba, forward_dynamics};
+pub(crate) use jacobian::world_jacobian;
 pub use jacobian::{frame_jacobian, frame_jacobian_dot_times_v, ReferenceFrame};
 pub(crate) use kinematics::{ensure_kinematics, frame_pose};
 pub use kinematics::{forward_kinematics, frame_placement};

@@ -28,7 +28,7 @@ use crate::spatial::{pose_from_parts, rotation_matrix};
 use crate::spring::SpatialSpring;
 use crate::valid::check_dt;
 use crate::Data;
-use crate::{frame_jacobian, frame_placement, math, Jacobian, Matrix6, ReferenceFrame};
+use crate::{frame_placement, math, Jacobian, Matrix6};
 use nalgebra::{Isometry3, Vector3};
 
 /// Parameters of [`AdaptiveForceTracking`].
@@ -266,14 +266,7 @@ impl AdaptiveForceTracking {
         let nv = model.nv();
         let x_wt = frame_placement(model, data, state.q, self.frame)?;
         let hold = *self.hold.get_or_insert(x_wt);
-        frame_jacobian(
-            model,
-            data,
-            state.q,
-            self.frame,
-            ReferenceFrame::WorldAligned,
-            &mut self.jac,
-        )?;
+        crate::algo::world_jacobian(model, data, state.q, self.frame, &mut self.jac)?;
         let mut xd = Vector3::zeros();
         for c in 0..nv {
             xd += self.jac.fixed_view::<3, 1>(0, c) * state.qd[c];

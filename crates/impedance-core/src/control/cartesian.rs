@@ -18,7 +18,7 @@ use crate::model::pose::{mul3, mul3v};
 use crate::model::{Data, FrameId, Model};
 use crate::spatial::{exp_so3, log_so3, rotation_matrix, Twist, Wrench};
 use crate::spring::SpatialSpring;
-use crate::{frame_jacobian, gravity, Jacobian, JointVector, Matrix6, ReferenceFrame, Vector6};
+use crate::{gravity, Jacobian, JointVector, Matrix6, Vector6};
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 /// Gains of [`CartesianImpedance`].
@@ -452,14 +452,7 @@ impl CartesianImpedance {
         torque.flags.tank_limited = spring_limited || frame_step.tank_limited;
         let spring = frame_step.spring.as_ref().unwrap_or(&self.gains.spring);
         if given.is_none() {
-            frame_jacobian(
-                model,
-                data,
-                state.q,
-                self.frame,
-                ReferenceFrame::WorldAligned,
-                &mut self.jac,
-            )?;
+            crate::algo::world_jacobian(model, data, state.q, self.frame, &mut self.jac)?;
         }
         let jac = given.unwrap_or(&self.jac);
         let d_n = &self.gains.joint_damping;

@@ -8,8 +8,7 @@ use crate::model::{Data, FrameId, Model};
 use crate::spatial::quaternion_error;
 use crate::valid::check_dt;
 use crate::{
-    frame_jacobian, frame_jacobian_dot_times_v, frame_placement, Jacobian, JointVector,
-    ReferenceFrame, Vector6,
+    frame_jacobian_dot_times_v, frame_placement, Jacobian, JointVector, ReferenceFrame, Vector6,
 };
 
 /// CLIK gains: `k_Pp` [1/s²], `k_Po` [1/s²], `k_Vp` [1/s], `k_Vo` [1/s] (S3 uses 150, 50, 192,
@@ -135,14 +134,7 @@ impl Clik {
         let qd = &self.qd.as_slice()[..nv];
         check_len("q_r", q, nv)?;
         let x_c = frame_placement(model, data, q, self.frame)?;
-        frame_jacobian(
-            model,
-            data,
-            q,
-            self.frame,
-            ReferenceFrame::WorldAligned,
-            &mut self.jac,
-        )?;
+        crate::algo::world_jacobian(model, data, q, self.frame, &mut self.jac)?;
         let jdqd = frame_jacobian_dot_times_v(
             model,
             data,

@@ -28,8 +28,8 @@ use crate::error::Result;
 use crate::model::{FrameId, Model};
 use crate::spatial::{log_so3, rotation_matrix, Twist, Wrench};
 use crate::{
-    coriolis, frame_jacobian, frame_jacobian_dot_times_v, frame_placement, gravity, Jacobian,
-    JointVector, ReferenceFrame, Vector6,
+    coriolis, frame_jacobian_dot_times_v, frame_placement, gravity, Jacobian, JointVector,
+    ReferenceFrame, Vector6,
 };
 use nalgebra::Isometry3;
 
@@ -356,14 +356,7 @@ impl Guarded for HoganImpedance {
         out.torque.clear(nv);
         let torque = &mut out.torque;
         let x = frame_placement(model, data, state.q, self.frame)?;
-        frame_jacobian(
-            model,
-            data,
-            state.q,
-            self.frame,
-            ReferenceFrame::WorldAligned,
-            &mut self.jac,
-        )?;
+        crate::algo::world_jacobian(model, data, state.q, self.frame, &mut self.jac)?;
         let jdqd = frame_jacobian_dot_times_v(
             model,
             data,

@@ -5,9 +5,7 @@ use super::dls::{inverse_with, jjt};
 use crate::error::{Error, Result};
 use crate::model::{Data, FrameId, Model};
 use crate::spatial::{log_so3, rotation_matrix};
-use crate::{
-    frame_jacobian, frame_placement, math, Jacobian, JointVector, ReferenceFrame, Vector6,
-};
+use crate::{frame_placement, math, Jacobian, JointVector, Vector6};
 use nalgebra::{Isometry3, Vector3};
 
 /// Which of the two elbow solutions of a planar 2-link sub-chain.
@@ -154,14 +152,7 @@ impl DlsIk {
             if it == self.max_iterations {
                 break;
             }
-            frame_jacobian(
-                model,
-                data,
-                &q.as_slice()[..nv],
-                frame,
-                ReferenceFrame::WorldAligned,
-                &mut jac,
-            )?;
+            crate::algo::world_jacobian(model, data, &q.as_slice()[..nv], frame, &mut jac)?;
             for r in 0..6 {
                 for c in 0..nv {
                     jac[(r, c)] *= self.weights[r];

@@ -14,9 +14,7 @@ use crate::algo::crba_into_data;
 use crate::algo::linalg::{cholesky, solve_lower, solve_upper_transposed, Chol6};
 use crate::error::{check_len, Error, Result};
 use crate::model::{Data, FrameId, Model};
-use crate::{
-    frame_jacobian, Jacobian, JointMatrix, JointVector, Matrix6, ReferenceFrame, Vector6, MAX_NV,
-};
+use crate::{Jacobian, JointMatrix, JointVector, Matrix6, Vector6, MAX_NV};
 
 /// Output of [`NullspacePosture`]'s update: `torque.stiffness` is the projected spring,
 /// `torque.damping` the projected damper.
@@ -58,14 +56,7 @@ impl Projector {
     ) -> Result<Self> {
         let nv = model.nv();
         let mut jac = Jacobian::zeros();
-        frame_jacobian(
-            model,
-            data,
-            q,
-            frame,
-            ReferenceFrame::WorldAligned,
-            &mut jac,
-        )?;
+        crate::algo::world_jacobian(model, data, q, frame, &mut jac)?;
         crba_into_data(model, data, q)?;
         let mut chol = JointMatrix::zeros();
         cholesky("mass matrix", &data.mass, nv, &mut chol)?;

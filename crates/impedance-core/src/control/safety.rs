@@ -18,6 +18,7 @@ pub enum NonFinitePolicy {
 
 /// What the safety layer did in one step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "params", derive(serde::Serialize))]
 pub struct SafetyFlags {
     /// At least one joint torque was clipped to its effort limit.
     pub saturated: bool,

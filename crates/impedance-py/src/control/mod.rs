@@ -69,16 +69,9 @@ impl PyControlOutput {
     }
 }
 
+/// The safety flags as a dict of their fields (`saturated`, `rate_limited`, …).
 pub(crate) fn flags_dict<'py>(py: Python<'py>, f: &SafetyFlags) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("saturated", f.saturated)?;
-    d.set_item("rate_limited", f.rate_limited)?;
-    d.set_item("error_clipped", f.error_clipped)?;
-    d.set_item("non_finite_input", f.non_finite_input)?;
-    d.set_item("non_finite_output", f.non_finite_output)?;
-    d.set_item("safe_torque", f.safe_torque)?;
-    d.set_item("tank_limited", f.tank_limited)?;
-    Ok(d)
+    Ok(crate::params::to_dict(py, f)?.cast_into::<PyDict>()?)
 }
 
 /// Build the output from the torque parts and the law's terms.
