@@ -22,6 +22,7 @@ pub enum ReferenceFrame {
 ///
 /// # Errors
 /// As [`frame_jacobian`].
+#[inline]
 pub(crate) fn world_jacobian(
     model: &Model,
     data: &mut Data,

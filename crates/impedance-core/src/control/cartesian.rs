@@ -378,6 +378,7 @@ impl CartesianImpedance {
     }
 
     /// Bring a pending spring in, as far as the tank allows (the spring energy is linear in K).
+    #[inline]
     fn blend_spring(&mut self, x_dt: &Relative, r_wd: &Matrix3<f64>) -> Result<bool> {
         let Some(new) = self.pending_spring else {
             return Ok(false);
