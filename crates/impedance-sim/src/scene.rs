@@ -207,19 +207,23 @@ impl Scene {
     /// Element `index` as a `E`, if it is one.
     #[must_use]
     pub fn element<E: Element>(&self, index: usize) -> Option<&E> {
-        self.elements.get(index)?.as_any().downcast_ref()
+        self.elements.get(index)?.as_ref().as_any().downcast_ref()
     }
 
     /// Element `index` as a `E`, if it is one.
     pub fn element_mut<E: Element>(&mut self, index: usize) -> Option<&mut E> {
-        self.elements.get_mut(index)?.as_any_mut().downcast_mut()
+        self.elements
+            .get_mut(index)?
+            .as_mut()
+            .as_any_mut()
+            .downcast_mut()
     }
 
     /// Every element that is a `E`, in insertion order.
     pub fn elements_of<E: Element>(&self) -> impl Iterator<Item = &E> {
         self.elements
             .iter()
-            .filter_map(|e| e.as_any().downcast_ref())
+            .filter_map(|e| e.as_ref().as_any().downcast_ref())
     }
 
     /// The noise-free contact reading of element `index` over the last period (default if it

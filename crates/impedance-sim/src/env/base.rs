@@ -6,7 +6,6 @@ use crate::convert::vec_glam;
 use crate::error::{config, Result};
 use crate::robot::SimRobot;
 use rapier3d_f64::prelude::*;
-use std::any::Any;
 
 /// The force law of the base spring, `F(x, ẋ)` along the mount axis (restoring).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -138,13 +137,5 @@ impl Element for BaseSpring {
         if let Some(robot) = robots.get(self.robot) {
             self.apply(robot, world);
         }
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 }

@@ -54,8 +54,26 @@ pub(crate) fn collider_shape(
     out(c.shape(), &crate::convert::pose_na(c.position()));
 }
 
+/// Downcasting to the concrete type: every element has it (a blanket impl), so no element
+/// writes its own.
+pub trait AsAny: Any {
+    /// For downcasting to the concrete element.
+    fn as_any(&self) -> &dyn Any;
+    /// For downcasting to the concrete element.
+    fn as_any_mut(&mut self) -> &mut dyn Any;
+}
+
+impl<T: Any> AsAny for T {
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}
+
 /// An environment element: a surface, a base spring, a held object.
-pub trait Element: Any + Send {
+pub trait Element: AsAny + Send {
     /// Name (the `source` of its `/wrench/contact` messages).
     fn name(&self) -> &str;
 
@@ -122,10 +140,4 @@ pub trait Element: Any + Send {
     fn wrist_wrench(&self, _robot: usize) -> Option<Wrench> {
         None
     }
-
-    /// For downcasting to the concrete element.
-    fn as_any(&self) -> &dyn Any;
-
-    /// For downcasting to the concrete element.
-    fn as_any_mut(&mut self) -> &mut dyn Any;
 }

@@ -9,7 +9,6 @@ use crate::robot::{SimRobot, ENV_GROUP};
 use impedance_core::spatial::Wrench;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 use rapier3d_f64::prelude::*;
-use std::any::Any;
 
 /// The wrench one end effector exerts on the object, world axes, moment about the end
 /// effector's frame origin (paper S3's `h_k`).
@@ -195,13 +194,5 @@ impl Element for Grasp {
             force: g.force,
             torque: g.torque,
         })
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 }

@@ -19,7 +19,7 @@ mod penalty;
 mod rigid;
 
 pub use base::{BaseLaw, BaseSpring};
-pub use element::{ColliderContact, ContactReading, Element};
+pub use element::{AsAny, ColliderContact, ContactReading, Element};
 pub use grasp::{Grasp, GraspReading};
 pub use penalty::PenaltySurface;
 pub use rigid::{RigidSurface, SprungPlate};

@@ -9,7 +9,6 @@ use nalgebra::{Isometry3, Vector3};
 use rapier3d_f64::parry::query;
 use rapier3d_f64::parry::shape::SharedShape;
 use rapier3d_f64::prelude::*;
-use std::any::Any;
 
 /// A target collider of a robot that the surface pushes, with what it met this period.
 #[derive(Debug, Clone, PartialEq)]
@@ -457,13 +456,5 @@ impl Element for PenaltySurface {
 
     fn collider_contacts(&self, out: &mut dyn FnMut(&ColliderContact)) {
         PenaltySurface::collider_contacts(self).for_each(out);
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 }

@@ -7,7 +7,6 @@ use crate::error::{config, Result};
 use crate::robot::{SimRobot, ENV_GROUP, ROBOT_GROUP};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
-use std::any::Any;
 
 fn slab(
     point: &Vector3<f64>,
@@ -237,14 +236,6 @@ impl Element for RigidSurface {
     fn reading(&self) -> Option<&ContactReading> {
         Some(&self.reading)
     }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
-    }
 }
 
 impl Element for SprungPlate {
@@ -288,13 +279,5 @@ impl Element for SprungPlate {
 
     fn reading(&self) -> Option<&ContactReading> {
         Some(&self.reading)
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 }
