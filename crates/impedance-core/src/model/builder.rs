@@ -35,6 +35,18 @@ fn name(s: &str) -> Result<Name> {
 }
 
 impl ModelBuilder {
+    /// A parent joint index that exists (`None`: the root).
+    fn check_parent(&self, parent: Option<usize>) -> Result<()> {
+        match parent {
+            Some(p) if p >= self.nv => Err(Error::InvalidIndex {
+                what: "parent joint",
+                index: p,
+                count: self.nv,
+            }),
+            _ => Ok(()),
+        }
+    }
+
     /// An empty model called `robot_name` whose root frame is called `"base"`.
     #[must_use]
     pub fn new(robot_name: &str) -> Self {
@@ -82,15 +94,7 @@ impl ModelBuilder {
             });
         }
         let n = name(joint_name)?;
-        if let Some(p) = parent {
-            if p >= self.nv {
-                return Err(Error::InvalidIndex {
-                    what: "parent joint",
-                    index: p,
-                    count: self.nv,
-                });
-            }
-        }
+        self.check_parent(parent)?;
         let norm = axis.norm();
         if !norm.is_finite() || norm < 1e-12 {
             return Err(Error::InvalidAxis { joint: n });
@@ -240,15 +244,7 @@ impl ModelBuilder {
                 capacity: MAX_FRAMES,
             });
         }
-        if let Some(p) = parent {
-            if p >= self.nv {
-                return Err(Error::InvalidIndex {
-                    what: "parent joint",
-                    index: p,
-                    count: self.nv,
-                });
-            }
-        }
+        self.check_parent(parent)?;
         let pose = Pose::from_isometry(placement);
         if !pose.r.iter().chain(pose.p.iter()).all(|x| x.is_finite()) {
             return Err(Error::NonFinite {

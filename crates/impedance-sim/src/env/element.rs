@@ -45,7 +45,7 @@ pub struct ColliderContact {
 
 /// Report collider `c`'s shape at its world pose (what [`Element::shapes`] gives for an element
 /// that is one Rapier collider).
-pub(crate) fn collider_shape(
+fn collider_shape(
     world: &PhysicsWorld,
     c: ColliderHandle,
     out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &nalgebra::Isometry3<f64>),
@@ -90,12 +90,21 @@ pub trait Element: AsAny + Send {
 
     /// Its geometry for viewers, each part as (shape, world pose): logged on
     /// `/scene/environment` and as a `/tf` frame named after the element (the first part's
-    /// pose; a surface's slab has its z axis along the outward normal). Default: nothing.
+    /// pose; a surface's slab has its z axis along the outward normal). Default: its
+    /// [`collider`](Self::collider)'s shape, or nothing.
     fn shapes(
         &self,
-        _world: &PhysicsWorld,
-        _out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &nalgebra::Isometry3<f64>),
+        world: &PhysicsWorld,
+        out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &nalgebra::Isometry3<f64>),
     ) {
+        if let Some(c) = self.collider() {
+            collider_shape(world, c, out);
+        }
+    }
+
+    /// The one Rapier collider the element is, if it is one: its `shapes` by default.
+    fn collider(&self) -> Option<ColliderHandle> {
+        None
     }
 
     /// Dynamic non-robot bodies this element pushes or holds: their user forces are reset

@@ -155,12 +155,8 @@ impl Grasp {
 }
 
 impl Element for Grasp {
-    fn shapes(
-        &self,
-        world: &PhysicsWorld,
-        out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &Isometry3<f64>),
-    ) {
-        super::element::collider_shape(world, self.collider, out);
+    fn collider(&self) -> Option<ColliderHandle> {
+        Some(self.collider)
     }
 
     fn name(&self) -> &str {

@@ -193,12 +193,8 @@ impl SprungPlate {
 }
 
 impl Element for RigidSurface {
-    fn shapes(
-        &self,
-        world: &PhysicsWorld,
-        out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &Isometry3<f64>),
-    ) {
-        super::element::collider_shape(world, self.collider, out);
+    fn collider(&self) -> Option<ColliderHandle> {
+        Some(self.collider)
     }
 
     fn name(&self) -> &str {
@@ -239,12 +235,8 @@ impl Element for RigidSurface {
 }
 
 impl Element for SprungPlate {
-    fn shapes(
-        &self,
-        world: &PhysicsWorld,
-        out: &mut dyn FnMut(&dyn rapier3d_f64::parry::shape::Shape, &Isometry3<f64>),
-    ) {
-        super::element::collider_shape(world, self.collider, out);
+    fn collider(&self) -> Option<ColliderHandle> {
+        Some(self.collider)
     }
 
     fn name(&self) -> &str {

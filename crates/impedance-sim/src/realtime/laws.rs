@@ -39,14 +39,20 @@ pub trait LoopLaw: ControlLaw<Plant = Model, Reference = Self::Target> + Send + 
     fn set_stiffness(&mut self, stiffness: Self::Stiffness) -> Result<()>;
 }
 
-/// The controlled frame's pose at `q_d`.
-fn pose_at(
-    model: &Model,
-    data: &mut Data,
-    frame: FrameId,
-    r: &JointReference,
-) -> Result<Option<Isometry3<f64>>> {
-    frame_placement(model, data, &r.q.as_slice()[..r.nv()], frame).map(Some)
+/// The `target_pose` of a law tracking a joint reference: its controlled frame's pose at
+/// `q_d`.
+macro_rules! joint_target {
+    () => {
+        fn target_pose(
+            &self,
+            model: &Model,
+            data: &mut Data,
+            r: &JointReference,
+        ) -> Result<Option<Isometry3<f64>>> {
+            let frame = self.controlled_frame(model);
+            frame_placement(model, data, &r.q.as_slice()[..r.nv()], frame).map(Some)
+        }
+    };
 }
 
 /// `LoopLaw` for a law whose reference carries the target pose (`pose`) and whose frame is
@@ -100,14 +106,7 @@ impl LoopLaw for JointPid {
         model.ee_frame()
     }
 
-    fn target_pose(
-        &self,
-        model: &Model,
-        data: &mut Data,
-        r: &JointReference,
-    ) -> Result<Option<Isometry3<f64>>> {
-        pose_at(model, data, model.ee_frame(), r)
-    }
+    joint_target!();
 
     fn set_stiffness(&mut self, gains: JointPidGains) -> Result<()> {
         self.set_gains(gains)
@@ -132,15 +131,7 @@ macro_rules! without_stiffness {
 impl LoopLaw for NullspacePosture {
     type Target = JointReference;
     without_stiffness!();
-
-    fn target_pose(
-        &self,
-        model: &Model,
-        data: &mut Data,
-        r: &JointReference,
-    ) -> Result<Option<Isometry3<f64>>> {
-        pose_at(model, data, self.frame(), r)
-    }
+    joint_target!();
 }
 
 impl LoopLaw for AdaptiveForceTracking {

@@ -345,15 +345,9 @@ fn one_run(
     };
     let plan_copy = Plan { ..plan };
     let mut cell = LawController::new(&scene, law, move |obs: &Observation| Ok(plan.at(obs.t)))?;
-    let (mut t, mut f_env, mut m_env, mut f_int, mut m_int, mut e_pos) = (
-        Vec::new(),
-        Vec::new(),
-        Vec::new(),
-        Vec::new(),
-        Vec::new(),
-        Vec::new(),
-    );
-    let (mut e_rot, mut h_e) = (Vec::new(), Vec::new());
+    // One series per signal, each a `Vec<f64>` of one entry per period.
+    let [mut t, mut f_env, mut m_env, mut f_int, mut m_int, mut e_pos, mut e_rot, mut h_e] =
+        std::array::from_fn::<Vec<f64>, 8, _>(|_| Vec::new());
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
         let g = s
             .grasp()

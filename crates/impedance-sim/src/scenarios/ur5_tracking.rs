@@ -254,14 +254,9 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
         law,
         move |obs: &Observation| Ok(reference.at(obs.t)),
     )?;
-    let (mut t, mut e_pos, mut e_rot, mut fx, mut fn_, mut f_flange) = (
-        Vec::new(),
-        Vec::new(),
-        Vec::new(),
-        Vec::new(),
-        Vec::new(),
-        Vec::new(),
-    );
+    // One series per signal, each a `Vec<f64>`.
+    let [mut t, mut e_pos, mut e_rot, mut fx, mut fn_, mut f_flange] =
+        std::array::from_fn::<Vec<f64>, 6, _>(|_| Vec::new());
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
         let r = &s.robots[0];
         let body = crate::convert::pose_na(s.world.bodies[r.ee_body()].position());
