@@ -31,8 +31,8 @@ pub struct Field {
 pub struct DescribedLaw {
     /// The core's name of the law (`Described::KIND`), `impedance describe`'s argument.
     pub kind: &'static str,
-    /// Its Python class.
-    pub class: &'static str,
+    /// Its Python class, if Python has the law.
+    pub class: Option<&'static str>,
     /// The C ABI's prefix (`imp_<prefix>_new`), if the ABI has the law.
     pub c_prefix: Option<&'static str>,
     /// Its summary (the description's doc comment).
@@ -42,7 +42,7 @@ pub struct DescribedLaw {
 }
 
 macro_rules! described {
-    ($kind:expr, $class:literal, $c:expr, $ty:ty) => {
+    ($kind:expr, $class:expr, $c:expr, $ty:ty) => {
         DescribedLaw {
             kind: $kind,
             class: $class,
@@ -55,50 +55,52 @@ macro_rules! described {
 
 use impedance_core::control::params::Described as _;
 use impedance_core::control::{
-    AdaptiveForceTracking, CartesianImpedance, CooperativeImpedance, HoganImpedance, JointPid,
-    NullspacePosture,
+    AdaptiveForceTracking, AdmittanceControl, CartesianImpedance, CooperativeImpedance,
+    HoganImpedance, JointPid, NullspacePosture, OneDofImpedance,
 };
 
 /// Every described law, and the safety limits and energy tank they share.
-pub const LAWS: [DescribedLaw; 8] = [
+pub const LAWS: [DescribedLaw; 10] = [
     described!(
         CartesianImpedance::KIND,
-        "CartesianImpedance",
+        Some("CartesianImpedance"),
         Some("cartesian"),
         params::Cartesian
     ),
     described!(
         HoganImpedance::KIND,
-        "HoganImpedance",
+        Some("HoganImpedance"),
         Some("hogan"),
         params::Hogan
     ),
     described!(
         JointPid::KIND,
-        "JointPid",
+        Some("JointPid"),
         Some("joint_pid"),
         params::JointPid
     ),
     described!(
         AdaptiveForceTracking::KIND,
-        "AdaptiveForceTracking",
+        Some("AdaptiveForceTracking"),
         Some("adaptive_force"),
         params::Adaptive
     ),
     described!(
         NullspacePosture::KIND,
-        "NullspacePosture",
+        Some("NullspacePosture"),
         None,
         params::Nullspace
     ),
     described!(
         CooperativeImpedance::KIND,
-        "CooperativeImpedance",
+        Some("CooperativeImpedance"),
         None,
         params::Cooperative
     ),
-    described!("limits", "SafetyLimits", None, params::Limits),
-    described!("tank", "EnergyTank", None, params::Tank),
+    described!(AdmittanceControl::KIND, None, None, params::Cic),
+    described!(OneDofImpedance::KIND, None, None, params::OneDof),
+    described!("limits", Some("SafetyLimits"), None, params::Limits),
+    described!("tank", Some("EnergyTank"), None, params::Tank),
 ];
 
 /// The law (or piece) called `name`: its kind or its Python class.
@@ -107,7 +109,7 @@ pub const LAWS: [DescribedLaw; 8] = [
 /// [`SimError::UnknownKey`] listing the kinds.
 pub fn find(name: &str) -> Result<&'static DescribedLaw> {
     LAWS.iter()
-        .find(|l| l.kind == name || l.class == name)
+        .find(|l| l.kind == name || l.class == Some(name))
         .ok_or_else(|| SimError::UnknownKey {
             key: name.into(),
             valid: LAWS.iter().map(|l| l.kind.to_string()).collect(),
@@ -249,14 +251,15 @@ pub fn render(law: &DescribedLaw) -> String {
     let fields = (law.fields)();
     let width = fields.iter().map(|f| f.name.len()).max().unwrap_or(0);
     let mut out = format!(
-        "{} — {} (Python: {}{})\n{}\nparameters (required first):\n",
+        "{} — {} ({}{})\n{}\nparameters (required first):\n",
         law.kind,
         if law.kind == "limits" || law.kind == "tank" {
             "shared by the laws"
         } else {
             "control law"
         },
-        law.class,
+        law.class
+            .map_or("Rust only".into(), |c| format!("Python: {c}")),
         law.c_prefix
             .map_or(String::new(), |p| format!(", C: imp_{p}_new")),
         (law.summary)()

@@ -76,6 +76,24 @@ impl AdmittanceControl {
         })
     }
 
+    /// The admittance filter, if any.
+    #[must_use]
+    pub fn admittance(&self) -> Option<&AdmittanceFilter> {
+        self.admittance.as_ref()
+    }
+
+    /// The inverse kinematics.
+    #[must_use]
+    pub fn ik(&self) -> &ThreeDofIk {
+        &self.ik
+    }
+
+    /// The inner joint PID.
+    #[must_use]
+    pub fn pid(&self) -> &JointPid {
+        &self.pid
+    }
+
     /// `true` with the admittance outer loop (C-IC), `false` for PID + GC.
     #[must_use]
     pub fn has_admittance(&self) -> bool {

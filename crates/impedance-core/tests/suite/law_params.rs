@@ -501,3 +501,73 @@ fn s3_from_its_description_is_s3_built_by_hand_and_round_trips() {
         })
     ));
 }
+
+#[test]
+fn s2_cic_and_the_s0_one_dof_law_from_their_descriptions_round_trip() {
+    use impedance_core::control::{
+        AdmittanceControl, AdmittanceFilter, Elbow, OneDofImpedance, ThreeDofIk,
+    };
+    let model = random_model(21, 3);
+    let pid = JointPidGains::new(&[400.0; 3], &[10.0; 3], &[20.0; 3]).unwrap();
+    let mut by_hand = AdmittanceControl::new(
+        Some(AdmittanceFilter::new(&[2.0; 3], &[40.0, 50.0, 60.0], &[300.0; 3]).unwrap()),
+        ThreeDofIk {
+            links: [0.3, 0.25, 0.2],
+            elbow: Elbow::Down,
+        },
+        JointPid::new(&model, pid).unwrap(),
+    )
+    .unwrap();
+    let p = params::Cic {
+        links: [0.3, 0.25, 0.2],
+        elbow: params::ElbowName::Down,
+        pid: params::JointPid::new(400.0, 10.0, 20.0),
+        admittance: Some(params::Admittance {
+            mass: Gain::Scalar(2.0),
+            damping: Gain::Vector(vec![40.0, 50.0, 60.0]),
+            stiffness: Gain::Scalar(300.0),
+        }),
+    };
+    let reference = Vector3::new(0.3, 0.1, 0.2);
+    assert_eq!(
+        torques(&model, &mut by_hand, &reference, 7),
+        torques(
+            &model,
+            &mut AdmittanceControl::from_params(&model, &p).unwrap(),
+            &reference,
+            7
+        )
+    );
+    round_trips::<AdmittanceControl>(&model, &p, &reference);
+    let mut no_filter = p.clone();
+    no_filter.admittance = None;
+    assert!(!AdmittanceControl::from_params(&model, &no_filter)
+        .unwrap()
+        .has_admittance());
+    let mut two_joints = p.clone();
+    two_joints.pid = params::JointPid::new(Gain::Vector(vec![1.0; 2]), 0.0, 0.0);
+    assert!(matches!(
+        two_joints.validate(&model),
+        Err(Error::DimensionMismatch { what: "kp", .. })
+    ));
+
+    let p = params::OneDof {
+        k_c: 500.0,
+        d_c: 20.0,
+        limits: None,
+    };
+    let mut by_hand = OneDofImpedance::new(500.0, 20.0).unwrap();
+    let reference = 0.05;
+    let one = random_model(22, 1);
+    assert_eq!(
+        torques(&one, &mut by_hand, &reference, 8),
+        torques(
+            &one,
+            &mut OneDofImpedance::from_params(&one, &p).unwrap(),
+            &reference,
+            8
+        )
+    );
+    round_trips::<OneDofImpedance>(&one, &p, &reference);
+    assert!(params::OneDof { k_c: -1.0, ..p }.validate(&one).is_err());
+}

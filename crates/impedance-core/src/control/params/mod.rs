@@ -16,9 +16,12 @@
 //! | [`AdaptiveForceTracking`](super::AdaptiveForceTracking) (S4) | [`Adaptive`] |
 //! | [`NullspacePosture`](super::NullspacePosture) | [`Nullspace`] |
 //! | [`CooperativeImpedance`](super::CooperativeImpedance) (S3, two arms) | [`Cooperative`] |
+//! | [`AdmittanceControl`](super::AdmittanceControl) (S2's C-IC) | [`Cic`] |
+//! | [`OneDofImpedance`](super::OneDofImpedance) (S0's 1-DOF example) | [`OneDof`] |
 
 mod adaptive;
 mod cartesian;
+mod cic;
 mod cooperative;
 mod hogan;
 mod nullspace;
@@ -27,6 +30,7 @@ mod pid;
 
 pub use adaptive::Adaptive;
 pub use cartesian::Cartesian;
+pub use cic::{Admittance, Cic, ElbowName, OneDof};
 pub use cooperative::Cooperative;
 pub use hogan::Hogan;
 pub use nullspace::Nullspace;

@@ -1,0 +1,146 @@
+//! The descriptions of paper S2's C-IC ([`AdmittanceControl`]: admittance over IK over a
+//! joint PID) and of paper S0's 1-DOF law ([`OneDofImpedance`]).
+
+use super::parts::{Gain, Limits};
+use super::{Described, LawParams};
+use crate::control::{
+    self, AdmittanceControl, AdmittanceFilter, Elbow, OneDofImpedance, ThreeDofIk,
+};
+use crate::error::Result;
+use crate::model::Model;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// The admittance filter `M ẍ + B ẋ + K x = f` of each tip axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Admittance {
+    /// Mass `M` \[kg\] (> 0): one number or (3,).
+    pub mass: Gain,
+    /// Damping `B` \[N·s/m\]: one number or (3,).
+    pub damping: Gain,
+    /// Stiffness `K` \[N/m\]: one number or (3,).
+    pub stiffness: Gain,
+}
+
+/// Which of the two IK solutions: `"up"` or `"down"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ElbowName {
+    /// The elbow above the shoulder–tip line.
+    Up,
+    /// The elbow below it.
+    Down,
+}
+
+/// Paper S2's C-IC on its 3-DOF arm: an admittance filter on the tip's position (none: S2's
+/// PID + GC), S2's closed-form IK and a joint PID with gravity compensation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Cic {
+    /// Link lengths `l₁, l₂, l₃` \[m\] of the IK.
+    pub links: [f64; 3],
+    /// The IK's solution: `"up"` or `"down"`.
+    pub elbow: ElbowName,
+    /// The inner joint PID (its keywords: `JointPid`'s).
+    pub pid: super::JointPid,
+    /// The admittance outer loop; none: PID + GC.
+    #[serde(default)]
+    pub admittance: Option<Admittance>,
+}
+
+impl LawParams for Cic {
+    type Law = AdmittanceControl;
+}
+
+impl Described for AdmittanceControl {
+    type Plant = Model;
+    type Params = Cic;
+    const KIND: &'static str = "cic";
+
+    fn from_params(model: &Model, p: &Cic) -> Result<Self> {
+        let admittance = match &p.admittance {
+            Some(a) => Some(AdmittanceFilter::new(
+                a.mass.diagonal::<3>("admittance.mass")?.as_slice(),
+                a.damping.diagonal::<3>("admittance.damping")?.as_slice(),
+                a.stiffness
+                    .diagonal::<3>("admittance.stiffness")?
+                    .as_slice(),
+            )?),
+            None => None,
+        };
+        let ik = ThreeDofIk {
+            links: p.links,
+            elbow: match p.elbow {
+                ElbowName::Up => Elbow::Up,
+                ElbowName::Down => Elbow::Down,
+            },
+        };
+        let pid = control::JointPid::from_params(model, &p.pid)?;
+        AdmittanceControl::new(admittance, ik, pid)
+    }
+
+    fn params(&self) -> Cic {
+        let ik = self.ik();
+        let admittance = self.admittance().map(|a| {
+            let axis = |f: fn((f64, f64, f64)) -> f64| {
+                Gain::Vector((0..3).map(|i| f(a.parameters(i))).collect())
+            };
+            Admittance {
+                mass: axis(|(m, _, _)| m),
+                damping: axis(|(_, b, _)| b),
+                stiffness: axis(|(_, _, k)| k),
+            }
+        });
+        Cic {
+            links: ik.links,
+            elbow: match ik.elbow {
+                Elbow::Up => ElbowName::Up,
+                Elbow::Down => ElbowName::Down,
+            },
+            pid: self.pid().params(),
+            admittance,
+        }
+    }
+}
+
+/// Paper S0's 1-DOF example: `F_c = K_c (x_d − x_m) − D_c ẋ_m` on joint 0 (no gravity).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct OneDof {
+    /// Stiffness `K_c` \[N/m\].
+    pub k_c: f64,
+    /// Damping `D_c` \[N·s/m\].
+    pub d_c: f64,
+    /// Safety limits; default: none (S0's example has none).
+    #[serde(default)]
+    pub limits: Option<Limits>,
+}
+
+impl LawParams for OneDof {
+    type Law = OneDofImpedance;
+}
+
+impl Described for OneDofImpedance {
+    type Plant = Model;
+    type Params = OneDof;
+    const KIND: &'static str = "one_dof";
+
+    fn from_params(model: &Model, p: &OneDof) -> Result<Self> {
+        let mut law = OneDofImpedance::new(p.k_c, p.d_c)?;
+        if let Some(l) = &p.limits {
+            law = law.with_limits(l.build(model)?);
+        }
+        Ok(law)
+    }
+
+    fn params(&self) -> OneDof {
+        let limits = self.limits();
+        let unlimited = crate::control::SafetyLimits::unlimited(limits.nv());
+        OneDof {
+            k_c: self.k_c,
+            d_c: self.d_c,
+            limits: (*limits != unlimited).then(|| Limits::of(limits)),
+        }
+    }
+}
