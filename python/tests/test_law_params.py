@@ -98,7 +98,13 @@ def test_a_bad_keyword_names_the_valid_ones_and_a_bad_value_its_field_and_unit(g
         imp.CartesianImpedance(gen3, k_t=1.0, k_o=1.0, frame=-1)
     with pytest.raises(imp.ParameterError, match=r"`non_finite`"):
         imp.SafetyLimits(gen3, non_finite="ignore")
-    # Ranges are the core's rules, with the core's exceptions.
+    # Ranges are the core's rules, with the core's exceptions, naming the field and its unit.
+    with pytest.raises(imp.ParameterError, match=r"`mass`.*\(mass: Desired inertia `M_d` \[kg, kg·m²\]"):
+        imp.HoganImpedance(gen3, mass=0.0, stiffness=100.0)
+    with pytest.raises(imp.ParameterError, match=r"`k_t`.*\[N/m\]"):
+        imp.CartesianImpedance(gen3, k_t=-1.0, k_o=1.0)
+    with pytest.raises(imp.ParameterError, match=r"`omega_f`.*\[rad/s\]"):
+        imp.AdaptiveForceTracking(gen3, stiffness=1.0, mass=1.0, alpha=1e-4, h0=0.2, omega_f=0.0)
     with pytest.raises(imp.ShapeError, match="joint_damping"):
         imp.CartesianImpedance(gen3, k_t=1.0, k_o=1.0, joint_damping=np.ones(5))
     with pytest.raises(imp.ParameterError, match="posture"):

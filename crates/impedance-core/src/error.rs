@@ -302,6 +302,19 @@ impl fmt::Display for Error {
 impl std::error::Error for Error {}
 
 impl Error {
+    /// The input the error is about, where it names one.
+    #[must_use]
+    pub fn what(&self) -> Option<&'static str> {
+        match self {
+            Error::DimensionMismatch { what, .. }
+            | Error::NonFinite { what }
+            | Error::NotSymmetric { what }
+            | Error::NotPositiveSemidefinite { what, .. }
+            | Error::InvalidParameter { what, .. } => Some(what),
+            _ => None,
+        }
+    }
+
     /// The same error about `what` (a description's field name) where it names an input;
     /// other errors unchanged.
     #[must_use]

@@ -129,7 +129,13 @@ pub(crate) unsafe fn new<H: FfiLaw>(
         let json = c_str(params_json, "params_json")?;
         let params: <H::Law as Described>::Params =
             law_params::from_json(json).map_err(|e| FfiError::invalid(e.to_string()))?;
-        let law = H::Law::from_params(&model.model, &params)?;
+        let law = H::Law::from_params(&model.model, &params).map_err(|e| {
+            let fields = law_params::fields::<<H::Law as Described>::Params>();
+            let note = law_params::annotate(e.to_string(), e.what(), &fields);
+            let mut error = FfiError::from(e);
+            error.message = note;
+            error
+        })?;
         give(out, H::wrap(LawHandle::new(&model.model, law)))
     })
 }

@@ -74,6 +74,11 @@ pub fn core(e: CoreError) -> PyErr {
     raise(core_class(&e), e.to_string())
 }
 
+/// A core error's class with another message (the error explained further).
+pub fn core_with_message(e: CoreError, message: String) -> PyErr {
+    raise(core_class(&e), message)
+}
+
 /// Convert an error of loading a URDF: every problem with the document or the model it
 /// describes is a `UrdfError` (a missing file stays `MissingFileError`).
 pub fn urdf(e: CoreError) -> PyErr {

@@ -6,7 +6,7 @@
 //! itself says it); a value of the wrong type is a `ParameterError` naming the field and its
 //! doc (units); ranges are the core's checks, with the core's exceptions.
 
-use crate::errors::{parameter, IntoPy};
+use crate::errors::parameter;
 use impedance_core::control::params::Described;
 use impedance_sim::law_params::{self, fields, Field};
 use pyo3::exceptions::PyTypeError;
@@ -154,7 +154,10 @@ pub(crate) fn build<L: Described>(
     kwargs: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<L> {
     let p: L::Params = description(py, class, kwargs)?;
-    L::from_params(model, &p).py()
+    L::from_params(model, &p).map_err(|e| {
+        let note = law_params::annotate(e.to_string(), e.what(), &fields::<L::Params>());
+        crate::errors::core_with_message(e, note)
+    })
 }
 
 /// A description as a Python dict (numbers, lists, strings, nested dicts; `+∞` as `inf`).

@@ -201,6 +201,19 @@ pub fn field_error(fields: &[Field], field: &str, inner: &str, got: &str) -> Str
     format!("`{field}`{doc}: {inner}{got}")
 }
 
+/// A core error's message about field `what` of a description with `fields`, with the
+/// field's doc (what it is, its unit) after it.
+#[must_use]
+pub fn annotate(message: String, what: Option<&str>, fields: &[Field]) -> String {
+    let field = what
+        .and_then(|w| w.split('.').next())
+        .and_then(|w| fields.iter().find(|f| f.name == w));
+    match field {
+        Some(f) => format!("{message} ({}: {})", f.name, f.doc),
+        None => message,
+    }
+}
+
 /// Description `P` from a JSON object.
 ///
 /// # Errors

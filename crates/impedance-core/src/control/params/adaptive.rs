@@ -73,6 +73,31 @@ impl Adaptive {
     /// # Errors
     /// [`crate::Error::DimensionMismatch`] for a gain that is not a number or (3,).
     pub fn force_params(&self) -> Result<AdaptiveForceParams> {
+        use crate::valid::{check_divisors, check_gains};
+        for (what, x) in [
+            ("alpha", self.alpha),
+            ("h0", self.h0),
+            ("damping_ratio", self.damping_ratio),
+            ("joint_damping", self.joint_damping),
+        ] {
+            check_gains(what, [x].iter())?;
+        }
+        check_divisors("omega_f", [self.omega_f].iter())?;
+        check_divisors("min_force", [self.min_force].iter())?;
+        check_divisors(
+            "stiffness",
+            self.stiffness.diagonal::<3>("stiffness")?.iter(),
+        )?;
+        check_divisors("mass", self.mass.diagonal::<3>("mass")?.iter())?;
+        let rotational = |g: &Gain, what| g.diagonal::<3>(what);
+        check_gains(
+            "rotational_stiffness",
+            rotational(&self.rotational_stiffness, "rotational_stiffness")?.iter(),
+        )?;
+        check_gains(
+            "rotational_damping",
+            rotational(&self.rotational_damping, "rotational_damping")?.iter(),
+        )?;
         Ok(AdaptiveForceParams {
             alpha: self.alpha,
             h0: self.h0,

@@ -1,6 +1,6 @@
 //! The description of paper S0's Cartesian impedance ([`CartesianImpedance`]).
 
-use super::parts::{Axes, FrameRef, Gain, Limits, Tank};
+use super::parts::{renamed, Axes, FrameRef, Gain, Limits, Tank};
 use super::{Described, LawParams};
 use crate::control::{CartesianImpedance, CartesianImpedanceGains, PoseFilter};
 use crate::error::{Error, Result};
@@ -98,6 +98,13 @@ impl Cartesian {
             self.k_o.square::<3>("k_o")?,
             self.k_c.square::<3>("k_c")?,
         )
+        .map_err(|e| {
+            // The assembled K fails only through the coupling (the blocks passed first).
+            renamed(
+                e,
+                &[("K_t", "k_t"), ("K_o", "k_o"), ("K_c", "k_c"), ("K", "k_c")],
+            )
+        })
     }
 }
 

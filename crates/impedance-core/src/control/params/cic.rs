@@ -60,13 +60,21 @@ impl Described for AdmittanceControl {
 
     fn from_params(model: &Model, p: &Cic) -> Result<Self> {
         let admittance = match &p.admittance {
-            Some(a) => Some(AdmittanceFilter::new(
-                a.mass.diagonal::<3>("admittance.mass")?.as_slice(),
-                a.damping.diagonal::<3>("admittance.damping")?.as_slice(),
-                a.stiffness
-                    .diagonal::<3>("admittance.stiffness")?
-                    .as_slice(),
-            )?),
+            Some(a) => {
+                let (m, b, k) = (
+                    a.mass.diagonal::<3>("admittance.mass")?,
+                    a.damping.diagonal::<3>("admittance.damping")?,
+                    a.stiffness.diagonal::<3>("admittance.stiffness")?,
+                );
+                crate::valid::check_divisors("admittance.mass", m.iter())?;
+                crate::valid::check_gains("admittance.damping", b.iter())?;
+                crate::valid::check_gains("admittance.stiffness", k.iter())?;
+                Some(AdmittanceFilter::new(
+                    m.as_slice(),
+                    b.as_slice(),
+                    k.as_slice(),
+                )?)
+            }
             None => None,
         };
         let ik = ThreeDofIk {
@@ -127,6 +135,8 @@ impl Described for OneDofImpedance {
     const KIND: &'static str = "one_dof";
 
     fn from_params(model: &Model, p: &OneDof) -> Result<Self> {
+        crate::valid::check_gains("k_c", [p.k_c].iter())?;
+        crate::valid::check_gains("d_c", [p.d_c].iter())?;
         let mut law = OneDofImpedance::new(p.k_c, p.d_c)?;
         if let Some(l) = &p.limits {
             law = law.with_limits(l.build(model)?);

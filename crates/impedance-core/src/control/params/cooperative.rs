@@ -103,6 +103,22 @@ impl Described for CooperativeImpedance {
     const KIND: &'static str = "cooperative";
 
     fn from_params(plant: &DualArm, p: &Cooperative) -> Result<Self> {
+        use crate::valid::{check_divisors, check_gains};
+        check_divisors("object_mass", [p.object_mass].iter())?;
+        for (what, g) in [
+            ("internal_mass", &p.internal_mass),
+            ("internal_damping", &p.internal_damping),
+            ("internal_stiffness", &p.internal_stiffness),
+            ("external_damping", &p.external_damping),
+            ("external_stiffness", &p.external_stiffness),
+        ] {
+            let v = g.diagonal::<6>(what)?;
+            if what == "internal_mass" {
+                check_divisors(what, v.iter())?;
+            } else {
+                check_gains(what, v.iter())?;
+            }
+        }
         let internal = ImpedanceParams {
             mass: p.internal_mass.diagonal::<6>("internal_mass")?,
             damping: p.internal_damping.diagonal::<6>("internal_damping")?,
@@ -122,6 +138,9 @@ impl Described for CooperativeImpedance {
             let nv = model.nv();
             let v = |g: &Gain, what| g.per_joint(what, nv);
             let (kp, ki, kd) = (v(&p.kp, "kp")?, v(&p.ki, "ki")?, v(&p.kd, "kd")?);
+            for (what, g) in [("kp", &kp), ("ki", &ki), ("kd", &kd)] {
+                check_gains(what, g.as_slice()[..nv].iter())?;
+            }
             let mut pid = JointPidGains::new(
                 &kp.as_slice()[..nv],
                 &ki.as_slice()[..nv],

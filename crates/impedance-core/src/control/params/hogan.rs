@@ -5,6 +5,7 @@ use super::{Described, LawParams};
 use crate::control::{HoganGains, HoganImpedance};
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::valid::{check_divisors, check_gains};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -91,6 +92,14 @@ impl Hogan {
     pub fn gains(&self) -> Result<HoganGains> {
         let md = self.mass.diagonal::<6>("mass")?;
         let kd = self.stiffness.diagonal::<6>("stiffness")?;
+        check_divisors("mass", md.iter())?;
+        check_gains("stiffness", kd.iter())?;
+        if let Some(d) = &self.damping {
+            check_gains("damping", d.diagonal::<6>("damping")?.iter())?;
+        }
+        if let Some(z) = self.damping_ratio {
+            check_gains("damping_ratio", [z].iter())?;
+        }
         match (&self.damping, self.damping_ratio) {
             (Some(d), None) => HoganGains::new(md, d.diagonal::<6>("damping")?, kd),
             (None, z) => HoganGains::with_damping_ratio(md, kd, z.unwrap_or(1.0)),
@@ -113,6 +122,9 @@ impl Described for HoganImpedance {
 
     fn from_params(model: &Model, p: &Hogan) -> Result<Self> {
         let gains = p.gains()?;
+        check_gains("inverse_threshold", [p.inverse_threshold].iter())?;
+        check_gains("inverse_max_damping", [p.inverse_max_damping].iter())?;
+        check_gains("nullspace_damping", [p.nullspace_damping].iter())?;
         let frame = FrameRef::resolve(p.frame.as_ref(), model)?;
         let mut law = match p.dt {
             Some(dt) => HoganImpedance::new_checked(model, frame, gains, dt)?,

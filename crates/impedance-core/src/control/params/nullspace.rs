@@ -46,6 +46,8 @@ impl Described for NullspacePosture {
         let nv = model.nv();
         let k = p.stiffness.per_joint("stiffness", nv)?;
         let d = p.damping.per_joint("damping", nv)?;
+        crate::valid::check_gains("stiffness", k.as_slice()[..nv].iter())?;
+        crate::valid::check_gains("damping", d.as_slice()[..nv].iter())?;
         let frame = FrameRef::resolve(p.frame.as_ref(), model)?;
         let mut law =
             NullspacePosture::new(model, frame, &k.as_slice()[..nv], &d.as_slice()[..nv])?;

@@ -59,6 +59,18 @@ fn rows<const N: usize>(m: &SMatrix<f64, N, N>) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// `e` about the description's field the table maps its input to (`(input, field)`), else
+/// unchanged.
+pub(crate) fn renamed(e: Error, table: &[(&str, &'static str)]) -> Error {
+    match e
+        .what()
+        .and_then(|w| table.iter().find(|(from, _)| *from == w))
+    {
+        Some((_, field)) => e.named(field),
+        None => e,
+    }
+}
+
 fn mismatch(what: &'static str, expected: usize, found: usize) -> Error {
     Error::DimensionMismatch {
         what,

@@ -58,6 +58,9 @@ impl JointPid {
     pub fn gains(&self, nv: usize) -> Result<JointPidGains> {
         let v = |g: &Gain, what| g.per_joint(what, nv);
         let (kp, ki, kd) = (v(&self.kp, "kp")?, v(&self.ki, "ki")?, v(&self.kd, "kd")?);
+        for (what, g) in [("kp", &kp), ("ki", &ki), ("kd", &kd)] {
+            crate::valid::check_gains(what, g.as_slice()[..nv].iter())?;
+        }
         let mut gains = JointPidGains::new(
             &kp.as_slice()[..nv],
             &ki.as_slice()[..nv],
