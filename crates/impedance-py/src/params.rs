@@ -145,6 +145,24 @@ fn read<P: DeserializeOwned>(dict: &Bound<'_, PyDict>, fields: &[Field]) -> PyRe
     })
 }
 
+/// One value of a description's piece `P` given on its own (a run-time setter's argument
+/// `what`), converted as a keyword is.
+pub(crate) fn value<P: DeserializeOwned + JsonSchema>(
+    obj: &Bound<'_, PyAny>,
+    what: &str,
+) -> PyResult<P> {
+    let plain = plain(obj)?;
+    pythonize::depythonize(&plain).map_err(|_| {
+        let repr = obj.repr().map_or_else(|_| "?".into(), |r| r.to_string());
+        let short: String = repr.chars().take(60).collect();
+        parameter(format!(
+            "`{what}`: expected {}; got {} {short}",
+            law_params::summary::<P>().trim_end_matches('.'),
+            crate::args::type_name(obj)
+        ))
+    })
+}
+
 /// A law of kind `L` for `plant` (a `Model`, or the dual-arm law's two) from class
 /// `class`'s keywords.
 pub(crate) fn build<L: Described>(

@@ -3,12 +3,12 @@
 
 use crate::convert::{square_or_diag, vec_n};
 use crate::errors::{parameter, IntoPy};
+use impedance_core::control::params::Axes;
 use impedance_core::control::StiffnessFrame;
 use impedance_core::model::{Payload, PayloadGravity};
 use impedance_core::Model;
-use nalgebra::{Matrix3, Rotation3, UnitQuaternion};
+use nalgebra::Matrix3;
 use pyo3::prelude::*;
-use pyo3::types::PyString;
 
 /// A tool or payload: `mass` [kg], centre of mass `com` `(3,)` [m] and `inertia` `(3,)`
 /// diagonal or `(3, 3)` about it [kg·m²] (default zero), in the axes of `frame` (a frame name
@@ -79,36 +79,11 @@ pub(crate) fn set_payload(
     model.set_payload(frame, &p.payload, p.gravity).py()
 }
 
-/// A stiffness frame from `"tip"`, `"base"`, or a user frame's orientation in the base: a
-/// `(3, 3)` rotation matrix or a `(4, 4)` pose (its rotation is used).
+/// A stiffness frame from `"tip"`, `"base"`, or a user frame's orientation in the base (a
+/// `(3, 3)` rotation, a `(4, 4)` pose, a quaternion): the description's `Axes` and its rule.
 pub(crate) fn stiffness_frame(obj: &Bound<'_, PyAny>) -> PyResult<StiffnessFrame> {
-    if obj.is_instance_of::<PyString>() {
-        let s: String = obj.extract()?;
-        return match s.as_str() {
-            "tip" => Ok(StiffnessFrame::Tip),
-            "base" => Ok(StiffnessFrame::Base),
-            other => Err(parameter(format!(
-                "stiffness frame {other:?}: expected \"tip\", \"base\" or a (3, 3) rotation"
-            ))),
-        };
-    }
-    let r: Matrix3<f64> = match square_or_diag::<3>(obj, "stiffness_frame") {
-        Ok(r) => r,
-        Err(_) => crate::convert::pose(obj, "stiffness_frame")?
-            .rotation
-            .to_rotation_matrix()
-            .into_inner(),
-    };
-    let orthonormal =
-        (r.transpose() * r - Matrix3::identity()).amax() < 1e-6 && r.determinant() > 0.0;
-    if !orthonormal {
-        return Err(parameter(
-            "`stiffness_frame` must be a rotation matrix (orthonormal, determinant +1)",
-        ));
-    }
-    Ok(StiffnessFrame::User(UnitQuaternion::from_rotation_matrix(
-        &Rotation3::from_matrix_unchecked(r),
-    )))
+    let axes: Axes = crate::params::value(obj, "stiffness_frame")?;
+    axes.resolve().py()
 }
 
 /// A [`PyPayload`] argument, or `None` for no payload (`#[pyo3(from_py_with = …)]`).
