@@ -5,9 +5,10 @@ own (the Rust doc comments pyo3 exposes as ``__doc__``), so editors show them on
     python scripts/stub_docs.py --check  # exit 1, listing them, if any public item differs or has none
 
 The signatures in the stub are written by hand, but for the classes whose keywords are a law's
-description in the core (their constructor takes ``**params``): their ``__new__`` — signature,
-types and docstring — is generated from ``_impedance.law_parameters``, so a parameter added to a
-description appears here with no edit.
+description in the core (their constructor takes ``**params``): their ``__new__`` and
+``set_params`` — signature, types and docstring — are generated from
+``_impedance.law_parameters``, so a parameter added to a description appears here with no edit
+(``set_params`` takes the description's run-time keywords).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 STUB = Path(__file__).resolve().parents[1] / "python" / "impedance_control" / "_impedance.pyi"
 DUNDERS_WITH_DOCS = ("__new__", "__enter__", "__exit__")
+GENERATED = ("__new__", "set_params")  # the methods of a described class written from its description
 
 
 def described(module: Any, name: str) -> bool:
@@ -83,15 +85,45 @@ def default_text(schema: Dict[str, Any]) -> str:
     return "..."
 
 
-def keywords(module: Any, name: str) -> List[Tuple[str, bool, str, Dict[str, Any]]]:
-    return [(n, r, d, json.loads(s)) for n, r, d, s in module.law_parameters(name)]
+def keywords(module: Any, name: str) -> List[Tuple[str, bool, str, Dict[str, Any], bool]]:
+    return [(n, r, d, json.loads(s), t) for n, r, d, s, t in module.law_parameters(name)]
 
 
 def keyword_doc(module: Any, name: str) -> str:
     lines = ["Keywords (the core's description of this law; `params` gives them back):", ""]
-    for n, required, doc, _ in keywords(module, name):
+    for n, required, doc, _, _ in keywords(module, name):
         lines.append(f"- ``{n}``{' (required)' if required else ''}: {doc}")
     return "\n".join(lines)
+
+
+def set_params_source(module: Any, name: str, indent: str) -> str:
+    """``set_params`` of described class ``name``: its run-time keywords, each optional."""
+    inner = indent + "    "
+    args = [f"{inner}self,", f"{inner}*,"]
+    run_time = [(n, schema) for n, _, _, schema, t in keywords(module, name) if t]
+    for n, schema in run_time:
+        kind = py_type(schema)
+        args.append(f"{inner}{n}: {kind if kind.startswith('Optional[') else f'Optional[{kind}]'} = ...,")
+    doc = runtime_doc(module, [name, "set_params"]) or ""
+    doc += "\n\nRun-time keywords: " + ", ".join(f"``{n}``" for n, _ in run_time) + "."
+    return "\n".join([f"def set_params(", *args, f"{indent}) -> None:", f"{inner}{literal(doc, inner)}"])
+
+
+def generates(module: Any, name: str, method: str) -> bool:
+    """Whether method ``method`` of class ``name`` is written from its description (a
+    described class's ``__new__``; its ``set_params`` where the class has one)."""
+    return described(module, name) and (method == "__new__" or hasattr(getattr(module, name), method))
+
+
+def generated_source(module: Any, path: List[str], node: ast.AST) -> Optional[str]:
+    """The generated text of method ``path`` (``__new__`` or ``set_params`` of a described
+    class), or None for a hand-written item."""
+    if len(path) != 2 or path[1] not in GENERATED or not generates(module, path[0], path[1]):
+        return None
+    indent = " " * node.col_offset  # type: ignore[attr-defined]
+    if path[1] == "__new__":
+        return new_source(module, path[0], node, indent)  # type: ignore[arg-type]
+    return set_params_source(module, path[0], indent)
 
 
 def new_source(module: Any, name: str, node: Optional[ast.FunctionDef], indent: str) -> str:
@@ -114,7 +146,7 @@ def new_source(module: Any, name: str, node: Optional[ast.FunctionDef], indent: 
         args.append(f"{inner}{p.name}: {known.get(p.name, 'Any')},")
     if not star:
         args.append(f"{inner}*,")
-    for n, required, _, schema in keywords(module, name):
+    for n, required, _, schema, _ in keywords(module, name):
         default = "" if required else f" = {default_text(schema)}"
         args.append(f"{inner}{n}: {py_type(schema)}{default},")
     doc = runtime_doc(module, [name, "__new__"]) or ""
@@ -171,9 +203,8 @@ def rewrite(source: str, module: Any) -> Tuple[str, List[str]]:
     edits = []
     for path, node in items(tree):
         doc = runtime_doc(module, path)
-        if len(path) == 2 and path[1] == "__new__" and described(module, path[0]):
-            indent = " " * node.col_offset  # type: ignore[attr-defined]
-            text = new_source(module, path[0], node, indent)  # type: ignore[arg-type]
+        text = generated_source(module, path, node)
+        if text is not None:
             edits.append((node.lineno, node.col_offset, node.end_lineno, node.end_col_offset, text))  # type: ignore[attr-defined]
             continue
         if not doc:
@@ -216,12 +247,18 @@ def rewrite(source: str, module: Any) -> Tuple[str, List[str]]:
 def differences(source: str, module: Any) -> List[str]:
     bad = []
     lines = source.splitlines()
-    for path, node in items(ast.parse(source)):
-        if len(path) == 2 and path[1] == "__new__" and described(module, path[0]):
+    found = items(ast.parse(source))
+    paths = [p for p, _ in found]
+    for name in sorted({p[0] for p in paths if described(module, p[0])}):
+        for method in GENERATED:
+            if generates(module, name, method) and [name, method] not in paths:
+                bad.append(f"{name}.{method}: missing from the stub (add `def {method}(self, **changes: Any) -> None: ...` and run scripts/stub_docs.py)")
+    for path, node in found:
+        generated = generated_source(module, path, node)
+        if generated is not None:
             indent = " " * node.col_offset  # type: ignore[attr-defined]
             have_text = "\n".join(lines[node.lineno - 1 : node.end_lineno])  # type: ignore[attr-defined]
-            want_text = indent + new_source(module, path[0], node, indent)  # type: ignore[arg-type]
-            if have_text != want_text:
+            if have_text != indent + generated:
                 bad.append(f"{'.'.join(path)}: the stub's signature or docstring is not the description's (run scripts/stub_docs.py)")
             continue
         want = runtime_doc(module, path)

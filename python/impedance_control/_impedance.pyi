@@ -104,9 +104,10 @@ def ready_pose(name: str) -> _FloatArray:
     """
 def robots() -> List[str]:
     """The names of our built-in robots (`Model.builtin(name)`, `Sim(robot=name)`)."""
-def law_parameters(cls: str) -> List[Tuple[str, bool, str, str]]:
+def law_parameters(cls: str) -> List[Tuple[str, bool, str, str, bool]]:
     """The keywords of law class `class` (`CartesianImpedance`, …) as `(name, required, doc,
-    schema JSON)`: what `scripts/stub_docs.py` writes the stub's signatures and docstrings from.
+    schema JSON, run_time)` (`run_time`: `set_params` changes it on a running law): what
+    `scripts/stub_docs.py` writes the stub's signatures and docstrings from.
     """
 def check_gains(m: _ArrayLike, d: _ArrayLike, k: _ArrayLike, *, dt: float) -> Dict[str, Any]:
     """Stability and passivity of the sampled diagonal impedance `m ẍ + d ẋ + k x = f` (one entry
@@ -499,6 +500,28 @@ class CartesianImpedance:
         - ``stiffness_frame``: The axes the stiffness is given in (`"tip"`, `"base"` or a user frame); default tip.
         - ``tank``: An energy tank that pays for stiffness increases; default none.
         """
+    def set_params(
+        self,
+        *,
+        k_o: Optional[_ArrayLike] = ...,
+        k_t: Optional[_ArrayLike] = ...,
+        cartesian_damping: Optional[_ArrayLike] = ...,
+        joint_damping: Optional[_ArrayLike] = ...,
+        k_c: Optional[_ArrayLike] = ...,
+        limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
+        posture: Optional[_ArrayLike] = ...,
+        stiffness_frame: Optional[Union[str, _ArrayLike]] = ...,
+    ) -> None:
+        """Change the running law by keyword (`law.set_params(k_t=800.0)`), keeping its
+        state: each keyword replaces its value in `params` (`None`: the default), and
+        each changed run-time field goes through the law's own run-time change (a
+        stiffness paid by the tank, a posture moved, the limits replaced). A keyword
+        only construction sets raises `ParameterError` naming it; nothing changes on
+        an error. Not for a tight loop (it builds a law); a law's typed setters
+        (`set_stiffness`, …) are.
+
+        Run-time keywords: ``k_o``, ``k_t``, ``cartesian_damping``, ``joint_damping``, ``k_c``, ``limits``, ``posture``, ``stiffness_frame``.
+        """
     def update(
         self,
         q: _ArrayLike,
@@ -580,6 +603,22 @@ class HoganImpedance:
         - ``nullspace_damping``: Joint damping of a redundant arm's null space [N·m·s/rad]; default 1.
         - ``tank``: An energy tank that pays for the desired-force feed-forward and stiffness increases; default none.
         """
+    def set_params(
+        self,
+        *,
+        stiffness: Optional[_ArrayLike] = ...,
+        limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
+    ) -> None:
+        """Change the running law by keyword (`law.set_params(k_t=800.0)`), keeping its
+        state: each keyword replaces its value in `params` (`None`: the default), and
+        each changed run-time field goes through the law's own run-time change (a
+        stiffness paid by the tank, a posture moved, the limits replaced). A keyword
+        only construction sets raises `ParameterError` naming it; nothing changes on
+        an error. Not for a tight loop (it builds a law); a law's typed setters
+        (`set_stiffness`, …) are.
+
+        Run-time keywords: ``stiffness``, ``limits``.
+        """
     def update(
         self,
         q: _ArrayLike,
@@ -657,6 +696,27 @@ class JointPid:
         """Gains by pole placement: each joint as the inertia `M_ii(q)` (armature included) gets
         the closed-loop poles `poles` (three negative reals [1/s]); the other keywords are the
         constructor's (not `kp`, `ki`, `kd`).
+        """
+    def set_params(
+        self,
+        *,
+        kd: Optional[_ArrayLike] = ...,
+        ki: Optional[_ArrayLike] = ...,
+        kp: Optional[_ArrayLike] = ...,
+        derivative_on_measurement: Optional[bool] = ...,
+        gravity_compensation: Optional[bool] = ...,
+        integral_limit: Optional[_ArrayLike] = ...,
+        limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
+    ) -> None:
+        """Change the running law by keyword (`law.set_params(k_t=800.0)`), keeping its
+        state: each keyword replaces its value in `params` (`None`: the default), and
+        each changed run-time field goes through the law's own run-time change (a
+        stiffness paid by the tank, a posture moved, the limits replaced). A keyword
+        only construction sets raises `ParameterError` naming it; nothing changes on
+        an error. Not for a tight loop (it builds a law); a law's typed setters
+        (`set_stiffness`, …) are.
+
+        Run-time keywords: ``kd``, ``ki``, ``kp``, ``derivative_on_measurement``, ``gravity_compensation``, ``integral_limit``, ``limits``.
         """
     def update(self, q: _ArrayLike, qd: _ArrayLike, q_d: _ArrayLike, *, dt: float, qd_d: Optional[_ArrayLike] = None) -> ControlOutput:
         """One step towards `q_d` (and `qd_d`, default zero) `(nv,)`. Parts: `stiffness` = P,
@@ -738,6 +798,17 @@ class NullspacePosture:
         - ``limits``: Safety limits; default: the model's effort limits.
         - ``regularization``: Regularisation `λ²` added to `J M⁻¹ Jᵀ` near singularities [m²/kg]; default 1e-8.
         """
+    def set_params(
+        self,
+        *,
+        limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
+        regularization: Optional[float] = ...,
+    ) -> None:
+        """Change the running law by keyword, keeping its state, as every law's `set_params`
+        does: a keyword only construction sets raises `ParameterError` naming it.
+
+        Run-time keywords: ``limits``, ``regularization``.
+        """
     def update(self, q: _ArrayLike, qd: _ArrayLike, *, dt: float) -> ControlOutput:
         """One step at `q`, `qd` `(nv,)`: the projected posture torque (`tau`, after the safety
         layer; parts `stiffness` and `damping` are the projected spring and damper). Terms:
@@ -810,6 +881,18 @@ class CooperativeImpedance:
         - ``integral_limit``: Anti-windup bound of both PIDs [N·m] per joint; default none.
         - ``internal``: Internal impedance on; default on.
         - ``limits``: Safety limits of arm 1 and arm 2; default: each model's effort limits.
+        """
+    def set_params(
+        self,
+        *,
+        external: Optional[bool] = ...,
+        internal: Optional[bool] = ...,
+        limits: Optional[Sequence[Union[SafetyLimits, Dict[str, Any]]]] = ...,
+    ) -> None:
+        """Change the running law by keyword, keeping its state, as every law's `set_params`
+        does: a keyword only construction sets raises `ParameterError` naming it.
+
+        Run-time keywords: ``external``, ``internal``, ``limits``.
         """
     def update(
         self,
@@ -886,6 +969,21 @@ class AdaptiveForceTracking:
         - ``min_force``: `|f^d|` below which eqs. 4–5 are guarded [N]; default 0.5.
         - ``rotational_damping``: Damping of the held orientation [N·m·s/rad]: one number or (3,); default 10.
         - ``rotational_stiffness``: Stiffness of the held orientation [N·m/rad]: one number or (3,); default 100.
+        """
+    def set_params(
+        self,
+        *,
+        limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
+    ) -> None:
+        """Change the running law by keyword (`law.set_params(k_t=800.0)`), keeping its
+        state: each keyword replaces its value in `params` (`None`: the default), and
+        each changed run-time field goes through the law's own run-time change (a
+        stiffness paid by the tank, a posture moved, the limits replaced). A keyword
+        only construction sets raises `ParameterError` naming it; nothing changes on
+        an error. Not for a tight loop (it builds a law); a law's typed setters
+        (`set_stiffness`, …) are.
+
+        Run-time keywords: ``limits``.
         """
     def update(self, q: _ArrayLike, qd: _ArrayLike, f_d: _ArrayLike, *, dt: float, wrench: Optional[_ArrayLike] = None) -> ControlOutput:
         """One step: `q`, `qd` `(nv,)`, reference force `f_d` `(3,)` [N] the tip should exert on

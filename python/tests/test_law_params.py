@@ -158,3 +158,53 @@ def test_the_dual_arm_law_round_trips_too() -> None:
         skewed = bases[1].copy()
         skewed[0, 0] = 2.0
         imp.CooperativeImpedance((ur5, ur5), **{**p, "bases": [bases[0], skewed]})
+    # A run-time change by name, and a construction-only one refused by name.
+    law.set_params(external=False)
+    assert law.params == {**p, "external": False}
+    with pytest.raises(imp.ParameterError, match="object_mass.*only a new law can change it"):
+        law.set_params(object_mass=2.0, internal=False)
+    assert law.params["internal"] is True
+
+
+@pytest.mark.parametrize("kind", sorted(LAWS))
+def test_set_params_of_its_own_params_changes_nothing(gen3: imp.Model, kind: str) -> None:
+    law, twin = LAWS[kind](gen3), LAWS[kind](gen3)
+    torques(law, gen3, kind)
+    torques(twin, gen3, kind)
+    before = law.params
+    law.set_params(**before)
+    assert law.params == before
+    np.testing.assert_array_equal(torques(law, gen3, kind), torques(twin, gen3, kind))
+
+
+def test_set_params_is_the_typed_setters_and_refuses_what_only_construction_sets(gen3: imp.Model) -> None:
+    make = LAWS["CartesianImpedance"]
+    by_name, typed = make(gen3), make(gen3)
+    torques(by_name, gen3, "CartesianImpedance")
+    torques(typed, gen3, "CartesianImpedance")
+    by_name.set_params(k_t=np.array([700.0, 700.0, 700.0]), k_o=7.0, posture=Q_HOME_GEN3 + 0.1)
+    typed.set_stiffness(k_t=700.0, k_o=7.0)
+    typed.set_posture(Q_HOME_GEN3 + 0.1)
+    assert by_name.params == typed.params
+    np.testing.assert_array_equal(torques(by_name, gen3, "CartesianImpedance"), torques(typed, gen3, "CartesianImpedance"))
+    np.testing.assert_array_equal(by_name.params["k_t"], np.eye(3) * 700.0)
+
+    before = by_name.params
+    with pytest.raises(imp.ParameterError, match=r"`tank`: only a new law can change it.*\(tank: An energy tank"):
+        by_name.set_params(k_t=900.0, tank=None)
+    with pytest.raises(imp.ParameterError, match="frame"):
+        by_name.set_params(frame=0)
+    with pytest.raises(TypeError, match=r"CartesianImpedance.set_params\(\) got an unexpected keyword argument 'k_q'"):
+        by_name.set_params(k_q=1.0)
+    with pytest.raises(imp.ParameterError, match=r"`k_t`.*\[N/m\].*got str"):
+        by_name.set_params(k_t="stiff")
+    with pytest.raises(imp.ParameterError, match=r"`k_t`.*\[N/m\]"):
+        by_name.set_params(k_t=-1.0)
+    with pytest.raises(imp.ShapeError, match="posture"):
+        by_name.set_params(posture=np.zeros(5))
+    assert by_name.params == before, "a refused change changes nothing"
+
+    # `None` is the default (no Cartesian damping); the new limits hold from the next step.
+    by_name.set_params(cartesian_damping=None, limits=imp.SafetyLimits(gen3, effort=2.0))
+    assert by_name.params["cartesian_damping"] is None
+    assert np.abs(torques(by_name, gen3, "CartesianImpedance")).max() <= 2.0 + 1e-12

@@ -64,11 +64,7 @@ pub(crate) fn description<P: DeserializeOwned + JsonSchema>(
     for (key, value) in kwargs.into_iter().flat_map(|k| k.iter()) {
         let name: String = key.extract()?;
         if !fields.iter().any(|f| f.name == name) {
-            let valid: Vec<&str> = fields.iter().map(|f| f.name.as_str()).collect();
-            return Err(PyTypeError::new_err(format!(
-                "{class}() got an unexpected keyword argument '{name}'; its keywords are: {}",
-                valid.join(", ")
-            )));
+            return Err(unknown(class, &name, &fields));
         }
         if !value.is_none() {
             let value = plain(&value)?;
@@ -172,10 +168,52 @@ pub(crate) fn build<L: Described>(
     kwargs: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<L> {
     let p: L::Params = description(py, class, kwargs)?;
-    L::from_params(model, &p).map_err(|e| {
-        let note = law_params::annotate(e.to_string(), e.what(), &fields::<L::Params>());
-        crate::errors::core_with_message(e, note)
-    })
+    L::from_params(model, &p).map_err(|e| core_error(e, &fields::<L::Params>()))
+}
+
+/// Change `law` (for `plant`) by keyword, for method `set_params` of class `class`: the
+/// keywords replace theirs in the law's `params` (`None`: back to the default), the result is
+/// read as the constructor reads its keywords and given to the core's `set_params` (a changed
+/// construction-only keyword is refused naming it; nothing changes on an error).
+pub(crate) fn set<L: Described>(
+    py: Python<'_>,
+    class: &str,
+    plant: &L::Plant,
+    law: &mut L,
+    changes: Option<&Bound<'_, PyDict>>,
+) -> PyResult<()> {
+    let fields = fields::<L::Params>();
+    let merged = to_dict(py, &law.params())?.cast_into::<PyDict>()?;
+    let method = format!("{class}.set_params");
+    for (key, value) in changes.into_iter().flat_map(|c| c.iter()) {
+        let name: String = key.extract()?;
+        if !fields.iter().any(|f| f.name == name) {
+            return Err(unknown(&method, &name, &fields));
+        }
+        if value.is_none() {
+            merged.del_item(&name)?;
+        } else {
+            merged.set_item(&name, value)?;
+        }
+    }
+    let p: L::Params = description(py, &method, Some(&merged))?;
+    law.set_params(plant, &p)
+        .map_err(|e| core_error(e, &fields))
+}
+
+/// The `TypeError` Python gives for keyword `name` that `method` does not take.
+fn unknown(method: &str, name: &str, fields: &[Field]) -> PyErr {
+    let valid: Vec<&str> = fields.iter().map(|f| f.name.as_str()).collect();
+    PyTypeError::new_err(format!(
+        "{method}() got an unexpected keyword argument '{name}'; its keywords are: {}",
+        valid.join(", ")
+    ))
+}
+
+/// A core error about a field of a description with `fields`, with the field's doc (units).
+fn core_error(e: impedance_core::Error, fields: &[Field]) -> PyErr {
+    let note = law_params::annotate(e.to_string(), e.what(), fields);
+    crate::errors::core_with_message(e, note)
 }
 
 /// A description as a Python dict (numbers, lists, strings, nested dicts; `+∞` as `inf`).
@@ -187,12 +225,16 @@ pub(crate) fn to_dict<'py, P: serde::Serialize>(
 }
 
 /// The keywords of law class `class` (`CartesianImpedance`, …) as `(name, required, doc,
-/// schema JSON)`: what `scripts/stub_docs.py` writes the stub's signatures and docstrings from.
+/// schema JSON, run_time)` (`run_time`: `set_params` changes it on a running law): what
+/// `scripts/stub_docs.py` writes the stub's signatures and docstrings from.
 #[pyfunction]
-pub(crate) fn law_parameters(class: &str) -> PyResult<Vec<(String, bool, String, String)>> {
+pub(crate) fn law_parameters(class: &str) -> PyResult<Vec<(String, bool, String, String, bool)>> {
     let law = law_params::find(class).map_err(|e| parameter(e.to_string()))?;
     Ok((law.fields)()
         .into_iter()
-        .map(|f| (f.name, f.required, f.doc, f.schema.to_string()))
+        .map(|f| {
+            let run_time = law.run_time.contains(&f.name.as_str());
+            (f.name, f.required, f.doc, f.schema.to_string(), run_time)
+        })
         .collect())
 }

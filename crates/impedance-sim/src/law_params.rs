@@ -39,68 +39,56 @@ pub struct DescribedLaw {
     pub summary: fn() -> String,
     /// Its keywords, required ones first.
     pub fields: fn() -> Vec<Field>,
+    /// The keywords `set_params` changes on a running law (`Described::RUN_TIME`); the others
+    /// only construction sets. Empty for a shared piece.
+    pub run_time: &'static [&'static str],
 }
 
 macro_rules! described {
-    ($kind:expr, $class:expr, $c:expr, $ty:ty) => {
+    ($class:expr, $c:expr, $ty:ty) => {
         DescribedLaw {
-            kind: $kind,
+            kind: <<$ty as LawParams>::Law as Described>::KIND,
             class: $class,
             c_prefix: $c,
             summary: summary::<$ty>,
             fields: fields::<$ty>,
+            run_time: <<$ty as LawParams>::Law as Described>::RUN_TIME,
+        }
+    };
+    (piece $kind:literal, $class:expr, $ty:ty) => {
+        DescribedLaw {
+            kind: $kind,
+            class: $class,
+            c_prefix: None,
+            summary: summary::<$ty>,
+            fields: fields::<$ty>,
+            run_time: &[],
         }
     };
 }
 
-use impedance_core::control::params::Described as _;
-use impedance_core::control::{
-    AdaptiveForceTracking, AdmittanceControl, CartesianImpedance, CooperativeImpedance,
-    HoganImpedance, JointPid, NullspacePosture, OneDofImpedance,
-};
+use impedance_core::control::params::{Described, LawParams};
 
 /// Every described law, and the safety limits and energy tank they share.
 pub const LAWS: [DescribedLaw; 10] = [
     described!(
-        CartesianImpedance::KIND,
         Some("CartesianImpedance"),
         Some("cartesian"),
         params::Cartesian
     ),
+    described!(Some("HoganImpedance"), Some("hogan"), params::Hogan),
+    described!(Some("JointPid"), Some("joint_pid"), params::JointPid),
     described!(
-        HoganImpedance::KIND,
-        Some("HoganImpedance"),
-        Some("hogan"),
-        params::Hogan
-    ),
-    described!(
-        JointPid::KIND,
-        Some("JointPid"),
-        Some("joint_pid"),
-        params::JointPid
-    ),
-    described!(
-        AdaptiveForceTracking::KIND,
         Some("AdaptiveForceTracking"),
         Some("adaptive_force"),
         params::Adaptive
     ),
-    described!(
-        NullspacePosture::KIND,
-        Some("NullspacePosture"),
-        None,
-        params::Nullspace
-    ),
-    described!(
-        CooperativeImpedance::KIND,
-        Some("CooperativeImpedance"),
-        None,
-        params::Cooperative
-    ),
-    described!(AdmittanceControl::KIND, None, None, params::Cic),
-    described!(OneDofImpedance::KIND, None, None, params::OneDof),
-    described!("limits", Some("SafetyLimits"), None, params::Limits),
-    described!("tank", Some("EnergyTank"), None, params::Tank),
+    described!(Some("NullspacePosture"), None, params::Nullspace),
+    described!(Some("CooperativeImpedance"), None, params::Cooperative),
+    described!(None, None, params::Cic),
+    described!(None, None, params::OneDof),
+    described!(piece "limits", Some("SafetyLimits"), params::Limits),
+    described!(piece "tank", Some("EnergyTank"), params::Tank),
 ];
 
 /// The law (or piece) called `name`: its kind or its Python class.
@@ -221,19 +209,47 @@ pub fn annotate(message: String, what: Option<&str>, fields: &[Field]) -> String
 /// one says so); a text that is not a JSON object (an array would fill the fields by
 /// position) is refused too.
 pub fn from_json<P: DeserializeOwned + JsonSchema>(json: &str) -> Result<P> {
+    read(json, |_| Ok(()))
+}
+
+/// Description `current` with the keys of the JSON object `changes` replaced (a run-time
+/// change by name: `{"k_t": 800}`), the keys and values checked as [`from_json`] checks them.
+///
+/// # Errors
+/// As [`from_json`].
+pub fn with_changes<P: DeserializeOwned + JsonSchema + serde::Serialize>(
+    current: &P,
+    changes: &str,
+) -> Result<P> {
+    read(changes, |object| {
+        let Ok(Value::Object(mut merged)) = serde_json::to_value(current) else {
+            return Err("the current parameters are not a JSON object".into());
+        };
+        merged.append(object);
+        *object = merged;
+        Ok(())
+    })
+}
+
+/// A description from the JSON object `json`, after `edit` of the object.
+fn read<P: DeserializeOwned + JsonSchema>(
+    json: &str,
+    edit: impl FnOnce(&mut serde_json::Map<String, Value>) -> std::result::Result<(), String>,
+) -> Result<P> {
     let bad = |key: &str, reason: String| SimError::InvalidValue {
         key: key.into(),
         value: json.chars().take(120).collect(),
         reason,
     };
     let value: Value = serde_json::from_str(json).map_err(|e| bad("params", e.to_string()))?;
-    if !value.is_object() {
+    let Value::Object(mut object) = value else {
         return Err(bad(
             "params",
             "must be a JSON object (key: value, …)".into(),
         ));
-    }
-    serde_path_to_error::deserialize(value).map_err(|e| {
+    };
+    edit(&mut object).map_err(|e| bad("params", e))?;
+    serde_path_to_error::deserialize(Value::Object(object)).map_err(|e| {
         let (key, message) = path_error(e, &fields::<P>(), |_| String::new());
         bad(&key, message)
     })
@@ -282,7 +298,18 @@ pub fn render(law: &DescribedLaw) -> String {
             .schema
             .get("default")
             .map_or_else(|| "(required)".to_string(), |d| format!("= {d}"));
-        out.push_str(&format!("  {:<width$}  {default:<12}  {}\n", f.name, f.doc));
+        let mark = if law.run_time.contains(&f.name.as_str()) {
+            "*"
+        } else {
+            " "
+        };
+        out.push_str(&format!(
+            " {mark} {:<width$}  {default:<12}  {}\n",
+            f.name, f.doc
+        ));
+    }
+    if !law.run_time.is_empty() {
+        out.push_str("* changes on a running law (set_params); the others only when it is built\n");
     }
     out
 }
@@ -296,6 +323,7 @@ pub fn description(law: &DescribedLaw) -> Value {
             serde_json::json!({
                 "name": f.name, "required": f.required, "doc": f.doc,
                 "default": f.schema.get("default").cloned().unwrap_or(Value::Null),
+                "run_time": law.run_time.contains(&f.name.as_str()),
             })
         })
         .collect();
@@ -313,7 +341,8 @@ pub fn c_parameter_list() -> String {
         "/* Parameters: the keys of the JSON object imp_<law>_new takes and imp_<law>_params\n \
          * gives back, from the core's description of each law (impedance describe <law>).\n \
          * JSON has no infinity: null stands for +INFINITY in a gain or limit. A gain is a\n \
-         * number, an array (a diagonal, or one per joint) or an array of rows.\n",
+         * number, an array (a diagonal, or one per joint) or an array of rows. The keys\n \
+         * marked run-time are the ones imp_<law>_set_params changes on a running law.\n",
     );
     for law in &LAWS {
         let head = match law.c_prefix {
@@ -330,8 +359,17 @@ pub fn c_parameter_list() -> String {
                 .schema
                 .get("default")
                 .map_or_else(|| "required".to_string(), |d| format!("default {d}"));
+            let run_time = if law.run_time.contains(&f.name.as_str()) {
+                ", run-time"
+            } else {
+                ""
+            };
             out.push_str(&wrap(
-                &format!("\"{}\" ({default}): {}", f.name, f.doc.replace("*/", "* /")),
+                &format!(
+                    "\"{}\" ({default}{run_time}): {}",
+                    f.name,
+                    f.doc.replace("*/", "* /")
+                ),
                 " *     ",
                 89,
             ));
@@ -339,4 +377,52 @@ pub fn c_parameter_list() -> String {
     }
     out.push_str(" */\n");
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn changes_replace_their_keys_and_are_checked_as_a_description_is() {
+        let now = params::Cartesian::new(100.0, 10.0);
+        let changed: params::Cartesian =
+            with_changes(&now, r#"{"k_t": [1, 2, 3], "gravity_compensation": false}"#).unwrap();
+        assert_eq!(changed.k_t, params::Gain::Vector(vec![1.0, 2.0, 3.0]));
+        assert!(!changed.gravity_compensation);
+        assert_eq!(
+            (changed.k_o, changed.k_c),
+            (now.k_o.clone(), now.k_c.clone())
+        );
+        let unknown = with_changes(&now, r#"{"k_q": 1}"#).unwrap_err().to_string();
+        assert!(
+            unknown.contains("k_q") && unknown.contains("k_t"),
+            "{unknown}"
+        );
+        let wrong = with_changes(&now, r#"{"k_t": "stiff"}"#)
+            .unwrap_err()
+            .to_string();
+        assert!(wrong.contains("`k_t`") && wrong.contains("N/m"), "{wrong}");
+        assert!(with_changes(&now, "[1]").is_err());
+    }
+
+    #[test]
+    fn describe_marks_the_run_time_fields() {
+        let law = find("cartesian").unwrap();
+        let text = render(law);
+        let marked = |name: &str| text.contains(&format!("\n * {name} "));
+        let plain = |name: &str| text.contains(&format!("\n   {name} "));
+        assert!(
+            marked("k_t") && marked("limits") && plain("frame") && plain("tank"),
+            "{text}"
+        );
+        let json = description(law);
+        let fields = json["params"].as_array().unwrap();
+        let flag = |n: &str| fields.iter().find(|f| f["name"] == n).unwrap()["run_time"].clone();
+        assert_eq!(
+            (flag("limits"), flag("tank")),
+            (Value::Bool(true), Value::Bool(false))
+        );
+        assert!(c_parameter_list().contains("\"k_t\" (required, run-time)"));
+    }
 }

@@ -94,6 +94,11 @@ impl AdmittanceControl {
         &self.pid
     }
 
+    /// The inner joint PID, to retune while the loop runs (its gains, its limits).
+    pub fn pid_mut(&mut self) -> &mut JointPid {
+        &mut self.pid
+    }
+
     /// `true` with the admittance outer loop (C-IC), `false` for PID + GC.
     #[must_use]
     pub fn has_admittance(&self) -> bool {

@@ -155,10 +155,16 @@ impl CooperativeImpedance {
     /// Their non-finite policies decide what a NaN/∞ input does to the whole cell.
     #[must_use]
     pub fn with_limits(mut self, limits: [SafetyLimits; 2]) -> Self {
-        for (arm, l) in self.arms.iter_mut().zip(limits) {
-            arm.pid = arm.pid.clone().with_limits(l);
-        }
+        self.set_limits(limits);
         self
+    }
+
+    /// Replace the safety limits of arm 1 and arm 2 while the cell runs (from the next step;
+    /// each arm's rate-limit history is kept).
+    pub fn set_limits(&mut self, limits: [SafetyLimits; 2]) {
+        for (arm, l) in self.arms.iter_mut().zip(limits) {
+            arm.pid.set_limits(l);
+        }
     }
 
     /// The cell's configuration (with the impedances' current on/off).

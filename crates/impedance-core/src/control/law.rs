@@ -270,10 +270,16 @@ macro_rules! guarded_law {
             /// Replace the safety limits.
             #[must_use]
             pub fn with_limits(mut self, limits: $crate::control::SafetyLimits) -> Self {
-                $crate::control::law::Guarded::guard(&mut self)
+                self.set_limits(limits);
+                self
+            }
+
+            /// Replace the safety limits while the law runs (from the next step; the
+            /// rate-limit history is kept, so a lower rate limit holds from the last torque).
+            pub fn set_limits(&mut self, limits: $crate::control::SafetyLimits) {
+                $crate::control::law::Guarded::guard(self)
                     .0
                     .set_limits(limits);
-                self
             }
 
             /// The safety limits.

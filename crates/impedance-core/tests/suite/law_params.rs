@@ -23,7 +23,7 @@ use nalgebra::{Isometry3, Matrix3, UnitQuaternion, Vector3};
 const STEPS: usize = 200;
 
 /// The torques of `STEPS` steps of `law` on a moving state (deterministic in `seed`).
-fn torques<L: ControlLaw<Plant = Model>>(
+pub(crate) fn torques<L: ControlLaw<Plant = Model>>(
     model: &Model,
     law: &mut L,
     reference: &L::Reference,
@@ -69,14 +69,14 @@ where
     );
 }
 
-fn setup() -> (Model, Isometry3<f64>) {
+pub(crate) fn setup() -> (Model, Isometry3<f64>) {
     let model = random_model(11, 7);
     let q = random_q(&mut SplitMix64::new(5), 7, 1.0);
     let x = frame_placement(&model, &mut Data::new(&model), &q, model.ee_frame()).unwrap();
     (model, x)
 }
 
-fn s0_description() -> params::Cartesian {
+pub(crate) fn s0_description() -> params::Cartesian {
     let mut p = params::Cartesian::new(Gain::Vector(vec![300.0, 400.0, 500.0]), 20.0);
     p.k_c = Gain::Matrix(vec![
         vec![0.0, 1.0, 0.0],
@@ -488,6 +488,23 @@ fn s3_from_its_description_is_s3_built_by_hand_and_round_trips() {
     let expected = run(&mut by_hand);
     assert_eq!(expected, run(&mut described));
     assert_eq!(expected, run(&mut rebuilt));
+    // A change by name is the typed setter's; a construction-only one is refused by name.
+    let mut off = described.params();
+    off.external = false;
+    described.set_params(&dual, &off).unwrap();
+    by_hand.set_impedances(false, true);
+    assert_eq!(described.params(), off);
+    assert_eq!(run(&mut by_hand), run(&mut described));
+    let mut heavier = off.clone();
+    heavier.object_mass = 2.0;
+    assert!(matches!(
+        described.set_params(&dual, &heavier),
+        Err(Error::InvalidParameter {
+            what: "object_mass",
+            ..
+        })
+    ));
+    assert_eq!(described.params(), off);
     // A base that is not a rigid transform is refused, naming it.
     let mut bad = p.clone();
     let mut skewed = rows(&base[1]);

@@ -16,6 +16,7 @@ mod dynamics_identities;
 mod hostile_values;
 mod law_params;
 mod law_properties;
+mod law_set_params;
 mod payload;
 mod spatial;
 mod springs;

@@ -49,6 +49,14 @@ impl PyCooperativeImpedance {
         crate::params::to_dict(py, &self.law.params())
     }
 
+    /// Change the running law by keyword, keeping its state, as every law's `set_params`
+    /// does: a keyword only construction sets raises `ParameterError` naming it.
+    #[pyo3(signature = (**changes))]
+    fn set_params(&mut self, py: Python<'_>, changes: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+        let class = "CooperativeImpedance";
+        crate::params::set(py, class, &self.plant, &mut self.law, changes)
+    }
+
     /// One step. `q`, `qd`, `wrenches`: pairs (one per arm) of `(nv,)`, `(nv,)` and `(6,)` —
     /// the wrench each end effector exerts on the object, world axes, moment about the end
     /// effector. `object_pose` `(4, 4)` (and optional `object_twist`, `object_acceleration`

@@ -235,6 +235,14 @@ impl PyNullspacePosture {
         crate::params::to_dict(py, &self.law.params())
     }
 
+    /// Change the running law by keyword, keeping its state, as every law's `set_params`
+    /// does: a keyword only construction sets raises `ParameterError` naming it.
+    #[pyo3(signature = (**changes))]
+    fn set_params(&mut self, py: Python<'_>, changes: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+        let class = "NullspacePosture";
+        crate::params::set(py, class, &self.model, &mut self.law, changes)
+    }
+
     /// One step at `q`, `qd` `(nv,)`: the projected posture torque (`tau`, after the safety
     /// layer; parts `stiffness` and `damping` are the projected spring and damper). Terms:
     /// `raw` `(nv,)`, the posture torque before projection.

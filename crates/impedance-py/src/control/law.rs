@@ -71,6 +71,22 @@ macro_rules! law_class {
                 crate::params::to_dict(py, &self.law.params())
             }
 
+            /// Change the running law by keyword (`law.set_params(k_t=800.0)`), keeping its
+            /// state: each keyword replaces its value in `params` (`None`: the default), and
+            /// each changed run-time field goes through the law's own run-time change (a
+            /// stiffness paid by the tank, a posture moved, the limits replaced). A keyword
+            /// only construction sets raises `ParameterError` naming it; nothing changes on
+            /// an error. Not for a tight loop (it builds a law); a law's typed setters
+            /// (`set_stiffness`, …) are.
+            #[pyo3(signature = (**changes))]
+            fn set_params(
+                &mut self,
+                py: pyo3::Python<'_>,
+                changes: Option<&pyo3::Bound<'_, pyo3::types::PyDict>>,
+            ) -> pyo3::PyResult<()> {
+                crate::params::set(py, $class, &self.model, &mut self.law, changes)
+            }
+
             /// Attach a `Payload` to the law's model (`None`: remove it).
             #[pyo3(signature = (payload))]
             fn set_payload(

@@ -155,4 +155,18 @@ impl Described for AdaptiveForceTracking {
             limits: Some(Limits::of(self.limits())),
         }
     }
+
+    super::run_time_fields! {
+        Adaptive;
+        fixed: stiffness, mass, alpha, h0, omega_f, damping_ratio, rotational_stiffness,
+            rotational_damping, force_axes, min_force, joint_damping, frame;
+        run_time: limits;
+    }
+
+    fn take_changes(&mut self, next: Self, now: &Adaptive, new: &Adaptive) -> Result<()> {
+        if now.limits != new.limits {
+            self.set_limits(next.limits().clone());
+        }
+        Ok(())
+    }
 }

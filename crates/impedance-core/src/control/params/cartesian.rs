@@ -142,6 +142,14 @@ impl Described for CartesianImpedance {
             Some(q_n) => {
                 let per_joint =
                     |g: &Option<Gain>, what| g.as_ref().unwrap_or(&zero()).per_joint(what, nv);
+                if q_n.len() != nv {
+                    return Err(Error::DimensionMismatch {
+                        what: "posture",
+                        expected: nv,
+                        found: q_n.len(),
+                    });
+                }
+                crate::error::check_finite("posture", q_n)?;
                 let k = per_joint(&p.posture_stiffness, "posture_stiffness")?;
                 let d = per_joint(&p.posture_damping, "posture_damping")?;
                 law = law
@@ -195,5 +203,37 @@ impl Described for CartesianImpedance {
             posture_damping: posture.map(|l| Gain::of_slice(l.damping())),
             limits: Some(Limits::of(self.limits())),
         }
+    }
+
+    super::run_time_fields! {
+        Cartesian;
+        fixed: frame, gravity_compensation, setpoint_time_constant, tank, posture_stiffness,
+            posture_damping;
+        run_time: k_t, k_o, k_c, joint_damping, cartesian_damping, stiffness_frame, posture,
+            limits;
+        // A posture can be moved, not added or removed.
+        also: |now, new| (now.posture.is_some() != new.posture.is_some()).then_some("posture");
+    }
+
+    fn take_changes(&mut self, next: Self, now: &Cartesian, new: &Cartesian) -> Result<()> {
+        if (&now.k_t, &now.k_o, &now.k_c) != (&new.k_t, &new.k_o, &new.k_c) {
+            self.set_spring(next.target_spring().clone());
+        }
+        if (&now.joint_damping, &now.cartesian_damping)
+            != (&new.joint_damping, &new.cartesian_damping)
+        {
+            let g = next.gains();
+            self.set_damping(g.joint_damping, g.cartesian_damping)?;
+        }
+        if now.stiffness_frame != new.stiffness_frame {
+            self.set_stiffness_frame(next.stiffness_frame(), 0.0)?;
+        }
+        if let (true, Some(q_n)) = (now.posture != new.posture, next.posture()) {
+            self.set_posture(q_n)?;
+        }
+        if now.limits != new.limits {
+            self.set_limits(next.limits().clone());
+        }
+        Ok(())
     }
 }

@@ -110,6 +110,19 @@ impl Described for AdmittanceControl {
             admittance,
         }
     }
+
+    super::run_time_fields! {
+        Cic;
+        fixed: links, elbow, admittance;
+        run_time: pid;
+        // The inner PID's own rule (it has no construction-only field today).
+        also: |now, new| control::JointPid::fixed_change(&now.pid, &new.pid);
+    }
+
+    fn take_changes(&mut self, next: Self, now: &Cic, new: &Cic) -> Result<()> {
+        self.pid_mut()
+            .take_changes(next.pid().clone(), &now.pid, &new.pid)
+    }
 }
 
 /// Paper S0's 1-DOF example: `F_c = K_c (x_d − x_m) − D_c ẋ_m` on joint 0 (no gravity).
@@ -152,5 +165,19 @@ impl Described for OneDofImpedance {
             d_c: self.d_c,
             limits: (*limits != unlimited).then(|| Limits::of(limits)),
         }
+    }
+
+    super::run_time_fields! {
+        OneDof;
+        fixed: ;
+        run_time: k_c, d_c, limits;
+    }
+
+    fn take_changes(&mut self, next: Self, now: &OneDof, new: &OneDof) -> Result<()> {
+        (self.k_c, self.d_c) = (next.k_c, next.d_c);
+        if now.limits != new.limits {
+            self.set_limits(next.limits().clone());
+        }
+        Ok(())
     }
 }

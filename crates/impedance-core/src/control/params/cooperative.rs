@@ -215,4 +215,23 @@ impl Described for CooperativeImpedance {
             limits,
         }
     }
+
+    super::run_time_fields! {
+        Cooperative;
+        fixed: bases, grasps, kp, ki, kd, object_mass, object_inertia, external_damping,
+            external_stiffness, internal_mass, internal_damping, internal_stiffness, alpha,
+            integral_limit, clik, gravity;
+        run_time: external, internal, limits;
+    }
+
+    fn take_changes(&mut self, next: Self, now: &Cooperative, new: &Cooperative) -> Result<()> {
+        if (now.external, now.internal) != (new.external, new.internal) {
+            self.set_impedances(new.external, new.internal);
+        }
+        if let (true, Some(a), Some(b)) = (now.limits != new.limits, next.limits(0), next.limits(1))
+        {
+            self.set_limits([a.clone(), b.clone()]);
+        }
+        Ok(())
+    }
 }

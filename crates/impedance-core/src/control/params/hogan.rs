@@ -161,4 +161,21 @@ impl Described for HoganImpedance {
             limits: Some(Limits::of(self.limits())),
         }
     }
+
+    super::run_time_fields! {
+        Hogan;
+        fixed: mass, damping, damping_ratio, dt, frame, inverse_threshold, inverse_max_damping,
+            nullspace_damping, tank;
+        run_time: stiffness, limits;
+    }
+
+    fn take_changes(&mut self, next: Self, now: &Hogan, new: &Hogan) -> Result<()> {
+        if now.stiffness != new.stiffness {
+            self.set_stiffness(next.target_stiffness())?;
+        }
+        if now.limits != new.limits {
+            self.set_limits(next.limits().clone());
+        }
+        Ok(())
+    }
 }

@@ -37,7 +37,7 @@ pub use nullspace::Nullspace;
 pub use parts::{Axes, AxesName, FrameRef, Gain, Limits, NonFinite, Pose, Tank};
 pub use pid::JointPid;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 #[cfg(doc)]
 use crate::model::Model;
 use core::fmt::Debug;
@@ -64,7 +64,72 @@ pub trait Described: Sized {
     /// The law's parameters now. `from_params` of them builds a law that behaves the same from
     /// a reset.
     fn params(&self) -> Self::Params;
+
+    /// Change the running law to `params` (its [`params`](Self::params) with some fields
+    /// changed), keeping its state (filters, tank level, integrals, rate-limit history).
+    ///
+    /// The whole description is checked first, by building a law from it; a changed field
+    /// that only construction sets (a frame, a tank, a mass) is refused by name; then each
+    /// changed run-time field goes through the law's own run-time method, as a typed setter
+    /// would: a stiffness is requested and paid by the tank, a damping replaced, a posture
+    /// target moved, the safety limits replaced. Nothing changes on an error.
+    ///
+    /// It builds a law and allocates: change parameters between control periods, or from the
+    /// control thread with the typed setters (`set_spring`, `set_stiffness`, …), which do not.
+    ///
+    /// # Errors
+    /// As [`from_params`](Self::from_params); [`Error::InvalidParameter`] naming a changed
+    /// construction-only field.
+    fn set_params(&mut self, plant: &Self::Plant, params: &Self::Params) -> Result<()> {
+        let next = Self::from_params(plant, params)?;
+        let (now, new) = (self.params(), next.params());
+        if let Some(field) = Self::fixed_change(&now, &new) {
+            return Err(Error::InvalidParameter {
+                what: field,
+                reason: "only a new law can change it (it is set when the law is built)",
+            });
+        }
+        self.take_changes(next, &now, &new)
+    }
+
+    /// The fields [`set_params`](Self::set_params) changes; the others only construction sets.
+    const RUN_TIME: &'static [&'static str];
+
+    /// The first field only construction sets that differs between `now` and `new` (both
+    /// [`params`](Self::params) of a law, so written alike).
+    fn fixed_change(now: &Self::Params, new: &Self::Params) -> Option<&'static str>;
+
+    /// Take from `next` (built from `new`) each run-time field that differs between `now` (this
+    /// law's) and `new`, through this law's run-time methods. `next` passed every check.
+    ///
+    /// # Errors
+    /// A run-time method's (none is expected: `next` was built from the same values).
+    fn take_changes(&mut self, next: Self, now: &Self::Params, new: &Self::Params) -> Result<()>;
 }
+
+/// A law's `RUN_TIME` and `fixed_change`, from the split of its description's fields:
+/// `run_time_fields! { Type; fixed: a, b; run_time: c, d; }` (and optionally `also: |now,
+/// new| …;`, a rule checked first). Every field of `Type` must be listed on one side or the
+/// other (a new field fails to compile until it is), so none is changed at run time by
+/// omission.
+macro_rules! run_time_fields {
+    ($ty:ident; fixed: $($fixed:ident),*; run_time: $($runtime:ident),*;
+     $(also: |$a:ident, $b:ident| $also:expr;)?) => {
+        const RUN_TIME: &'static [&'static str] = &[$(stringify!($runtime)),*];
+
+        fn fixed_change(now: &$ty, new: &$ty) -> Option<&'static str> {
+            let $ty { $($fixed: _,)* $($runtime: _,)* } = now;
+            let _ = new; // (a law with no construction-only field compares nothing)
+            let first: Option<&'static str> = None;
+            $(let first = first.or_else(|| {
+                let ($a, $b) = (now, new);
+                $also
+            });)?
+            first$(.or_else(|| (now.$fixed != new.$fixed).then_some(stringify!($fixed))))*
+        }
+    };
+}
+pub(crate) use run_time_fields;
 
 /// What every law's description is.
 pub trait LawParams: Serialize + DeserializeOwned + JsonSchema + Clone + PartialEq + Debug {

@@ -68,4 +68,18 @@ impl Described for NullspacePosture {
             limits: Some(Limits::of(self.limits())),
         }
     }
+
+    super::run_time_fields! {
+        Nullspace;
+        fixed: stiffness, damping, frame;
+        run_time: regularization, limits;
+    }
+
+    fn take_changes(&mut self, next: Self, now: &Nullspace, new: &Nullspace) -> Result<()> {
+        self.regularization = next.regularization;
+        if now.limits != new.limits {
+            self.set_limits(next.limits().clone());
+        }
+        Ok(())
+    }
 }

@@ -109,4 +109,22 @@ impl Described for control::JointPid {
             limits: Some(Limits::of(self.limits())),
         }
     }
+
+    super::run_time_fields! {
+        JointPid;
+        fixed: ;
+        run_time: kp, ki, kd, integral_limit, derivative_on_measurement, gravity_compensation,
+            limits;
+    }
+
+    fn take_changes(&mut self, next: Self, now: &JointPid, new: &JointPid) -> Result<()> {
+        if now.limits != new.limits {
+            self.set_limits(next.limits().clone());
+        }
+        // Every other field is part of the gains, replaced whole (the integral is kept).
+        if next.gains() != self.gains() {
+            self.set_gains(*next.gains())?;
+        }
+        Ok(())
+    }
 }
