@@ -536,6 +536,16 @@ ImpStatus imp_cartesian_new(const struct ImpModel *model, const char *params_jso
 // the NUL, whatever `cap` is (pass `buf` NULL and `cap` 0 to ask for it).
 ImpStatus imp_cartesian_params(const struct ImpCartesian *law, char *buf, size_t cap, size_t *len);
 
+// Change the running law by name: `changes_json` is a JSON object of some of its
+// parameters (the keys marked run-time in the parameter list below), each replacing its
+// value in imp_cartesian_params; each change goes through the law's own run-time change (a
+// stiffness paid by the tank, a posture moved, the limits replaced) and the law keeps its
+// state. A key only construction sets, an unknown key or a bad value is
+// IMP_STATUS_INVALID_ARGUMENT naming it, and nothing changes. Parsing allocates: call it
+// between control periods (the typed setters, imp_cartesian_set_stiffness and the like,
+// do not allocate).
+ImpStatus imp_cartesian_set_params(struct ImpCartesian *law, const char *changes_json);
+
 // Free the law (NULL is a no-op); not used afterwards.
 void imp_cartesian_free(struct ImpCartesian *law);
 
@@ -568,6 +578,16 @@ ImpStatus imp_hogan_new(const struct ImpModel *model, const char *params_json, s
 // takes back, NUL-terminated, into `buf` (`cap` bytes); `*len` <- its length without
 // the NUL, whatever `cap` is (pass `buf` NULL and `cap` 0 to ask for it).
 ImpStatus imp_hogan_params(const struct ImpHogan *law, char *buf, size_t cap, size_t *len);
+
+// Change the running law by name: `changes_json` is a JSON object of some of its
+// parameters (the keys marked run-time in the parameter list below), each replacing its
+// value in imp_hogan_params; each change goes through the law's own run-time change (a
+// stiffness paid by the tank, a posture moved, the limits replaced) and the law keeps its
+// state. A key only construction sets, an unknown key or a bad value is
+// IMP_STATUS_INVALID_ARGUMENT naming it, and nothing changes. Parsing allocates: call it
+// between control periods (the typed setters, imp_cartesian_set_stiffness and the like,
+// do not allocate).
+ImpStatus imp_hogan_set_params(struct ImpHogan *law, const char *changes_json);
 
 // Free the law (NULL is a no-op); not used afterwards.
 void imp_hogan_free(struct ImpHogan *law);
@@ -602,6 +622,16 @@ ImpStatus imp_joint_pid_new(const struct ImpModel *model, const char *params_jso
 // the NUL, whatever `cap` is (pass `buf` NULL and `cap` 0 to ask for it).
 ImpStatus imp_joint_pid_params(const struct ImpJointPid *law, char *buf, size_t cap, size_t *len);
 
+// Change the running law by name: `changes_json` is a JSON object of some of its
+// parameters (the keys marked run-time in the parameter list below), each replacing its
+// value in imp_joint_pid_params; each change goes through the law's own run-time change (a
+// stiffness paid by the tank, a posture moved, the limits replaced) and the law keeps its
+// state. A key only construction sets, an unknown key or a bad value is
+// IMP_STATUS_INVALID_ARGUMENT naming it, and nothing changes. Parsing allocates: call it
+// between control periods (the typed setters, imp_cartesian_set_stiffness and the like,
+// do not allocate).
+ImpStatus imp_joint_pid_set_params(struct ImpJointPid *law, const char *changes_json);
+
 // Free the law (NULL is a no-op); not used afterwards.
 void imp_joint_pid_free(struct ImpJointPid *law);
 
@@ -635,6 +665,16 @@ ImpStatus imp_adaptive_force_new(const struct ImpModel *model, const char *param
 // the NUL, whatever `cap` is (pass `buf` NULL and `cap` 0 to ask for it).
 ImpStatus imp_adaptive_force_params(const struct ImpAdaptiveForce *law, char *buf, size_t cap, size_t *len);
 
+// Change the running law by name: `changes_json` is a JSON object of some of its
+// parameters (the keys marked run-time in the parameter list below), each replacing its
+// value in imp_adaptive_force_params; each change goes through the law's own run-time change (a
+// stiffness paid by the tank, a posture moved, the limits replaced) and the law keeps its
+// state. A key only construction sets, an unknown key or a bad value is
+// IMP_STATUS_INVALID_ARGUMENT naming it, and nothing changes. Parsing allocates: call it
+// between control periods (the typed setters, imp_cartesian_set_stiffness and the like,
+// do not allocate).
+ImpStatus imp_adaptive_force_set_params(struct ImpAdaptiveForce *law, const char *changes_json);
+
 // Free the law (NULL is a no-op); not used afterwards.
 void imp_adaptive_force_free(struct ImpAdaptiveForce *law);
 
@@ -662,45 +702,46 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
 /* Parameters: the keys of the JSON object imp_<law>_new takes and imp_<law>_params
  * gives back, from the core's description of each law (impedance describe <law>).
  * JSON has no infinity: null stands for +INFINITY in a gain or limit. A gain is a
- * number, an array (a diagonal, or one per joint) or an array of rows.
+ * number, an array (a diagonal, or one per joint) or an array of rows. The keys
+ * marked run-time are the ones imp_<law>_set_params changes on a running law.
  *
  * imp_cartesian_new ("cartesian"): Paper S0's Cartesian impedance: `τ = Jᵀ W(X_DT) + g(q) − D_n
  * q̇ (− Jᵀ D_c ΔV)`, the spatial spring of `k_t`, `k_o`, `k_c` between the desired frame D and
  * the tip T.
- *     "k_o" (required): Rotational stiffness `K_o` [N·m/rad]: one number, a diagonal (3,) or a
- *     3 × 3 matrix.
- *     "k_t" (required): Translational stiffness `K_t` [N/m]: one number, a diagonal (3,) or a 3
- *     × 3 matrix.
- *     "cartesian_damping" (default null): Cartesian damping `D_c` on the tip twist relative to
- *     the desired twist [N·s/m, N·m·s/rad], linear first: a number, a diagonal (6,) or a 6 × 6
- *     matrix; default none.
+ *     "k_o" (required, run-time): Rotational stiffness `K_o` [N·m/rad]: one number, a diagonal
+ *     (3,) or a 3 × 3 matrix.
+ *     "k_t" (required, run-time): Translational stiffness `K_t` [N/m]: one number, a diagonal
+ *     (3,) or a 3 × 3 matrix.
+ *     "cartesian_damping" (default null, run-time): Cartesian damping `D_c` on the tip twist
+ *     relative to the desired twist [N·s/m, N·m·s/rad], linear first: a number, a diagonal (6,)
+ *     or a 6 × 6 matrix; default none.
  *     "frame" (default null): The controlled frame (index or name); default: the model's end
  *     effector.
  *     "gravity_compensation" (default true): Add `g(q)` (off when the robot's firmware
  *     compensates gravity); default on.
- *     "joint_damping" (default 0.0): Joint damping `D_n` [N·m·s/rad]: one number for every
- *     joint or one per joint; default 0.
- *     "k_c" (default 0.0): Coupling stiffness `K_c` [N/rad] (symmetric 3 × 3, diagonal or
- *     number); default 0.
- *     "limits" (default null): Safety limits; default: the model's effort limits.
- *     "posture" (default null): Null-space posture target `q_n` [rad], one per joint; default:
- *     no posture.
+ *     "joint_damping" (default 0.0, run-time): Joint damping `D_n` [N·m·s/rad]: one number for
+ *     every joint or one per joint; default 0.
+ *     "k_c" (default 0.0, run-time): Coupling stiffness `K_c` [N/rad] (symmetric 3 × 3,
+ *     diagonal or number); default 0.
+ *     "limits" (default null, run-time): Safety limits; default: the model's effort limits.
+ *     "posture" (default null, run-time): Null-space posture target `q_n` [rad], one per joint;
+ *     default: no posture.
  *     "posture_damping" (default null): Null-space posture damping [N·m·s/rad] per joint (needs
  *     `posture`); default 0.
  *     "posture_stiffness" (default null): Null-space posture stiffness [N·m/rad] per joint
  *     (needs `posture`); default 0.
  *     "setpoint_time_constant" (default 0.0): Time constant of the first-order set-point filter
  *     [s]; 0 (the default): no filter.
- *     "stiffness_frame" (default null): The axes the stiffness is given in (`"tip"`, `"base"`
- *     or a user frame); default tip.
+ *     "stiffness_frame" (default null, run-time): The axes the stiffness is given in (`"tip"`,
+ *     `"base"` or a user frame); default tip.
  *     "tank" (default null): An energy tank that pays for stiffness increases; default none.
  *
  * imp_hogan_new ("hogan"): Paper S1's Hogan impedance over inverse dynamics, closing `M_d ë +
  * B_d ė + K_d e = f_d − f_e` per axis (linear first, world axes).
  *     "mass" (required): Desired inertia `M_d` [kg, kg·m²] (> 0): one number or (6,), linear
  *     first.
- *     "stiffness" (required): Desired stiffness `K_d` [N/m, N·m/rad]: one number or (6,),
- *     linear first.
+ *     "stiffness" (required, run-time): Desired stiffness `K_d` [N/m, N·m/rad]: one number or
+ *     (6,), linear first.
  *     "damping" (default null): Desired damping `B_d` [N·s/m, N·m·s/rad]: one number or (6,);
  *     give it or `damping_ratio`, not both.
  *     "damping_ratio" (default null): Damping ratio `ζ` on every axis, `B_d = 2 ζ √(M_d K_d)`;
@@ -713,7 +754,7 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     or rad]; default 0.05.
  *     "inverse_threshold" (default 0.02): Damped pseudo-inverse: the smallest singular value of
  *     J below which damping starts [m or rad]; default 0.02.
- *     "limits" (default null): Safety limits; default: the model's effort limits.
+ *     "limits" (default null, run-time): Safety limits; default: the model's effort limits.
  *     "nullspace_damping" (default 1.0): Joint damping of a redundant arm's null space
  *     [N·m·s/rad]; default 1.
  *     "tank" (default null): An energy tank that pays for the desired-force feed-forward and
@@ -721,18 +762,18 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *
  * imp_joint_pid_new ("joint_pid"): Joint PID with gravity compensation and anti-windup, `τ =
  * K_P e + K_I ∫e + K_D ė + g(q)`.
- *     "kd" (required): Derivative gain `K_D` [N·m·s/rad]: one number for every joint or one per
- *     joint.
- *     "ki" (required): Integral gain `K_I` [N·m/(rad·s)]: one number for every joint or one per
- *     joint.
- *     "kp" (required): Proportional gain `K_P` [N·m/rad]: one number for every joint or one per
- *     joint.
- *     "derivative_on_measurement" (default false): Derivative on the measurement (`−K_D q̇`)
- *     instead of on the error; default off.
- *     "gravity_compensation" (default true): Add `g(q)`; default on.
- *     "integral_limit" (default null): Anti-windup bound on `|K_I ∫e|` [N·m] per joint; default
- *     none.
- *     "limits" (default null): Safety limits; default: the model's effort limits.
+ *     "kd" (required, run-time): Derivative gain `K_D` [N·m·s/rad]: one number for every joint
+ *     or one per joint.
+ *     "ki" (required, run-time): Integral gain `K_I` [N·m/(rad·s)]: one number for every joint
+ *     or one per joint.
+ *     "kp" (required, run-time): Proportional gain `K_P` [N·m/rad]: one number for every joint
+ *     or one per joint.
+ *     "derivative_on_measurement" (default false, run-time): Derivative on the measurement
+ *     (`−K_D q̇`) instead of on the error; default off.
+ *     "gravity_compensation" (default true, run-time): Add `g(q)`; default on.
+ *     "integral_limit" (default null, run-time): Anti-windup bound on `|K_I ∫e|` [N·m] per
+ *     joint; default none.
+ *     "limits" (default null, run-time): Safety limits; default: the model's effort limits.
  *
  * imp_adaptive_force_new ("adaptive"): Paper S4's adaptive force tracking (eqs. 4–6) over a
  * Cartesian impedance: the set-point of the force-tracking axes moves so that the measured
@@ -752,7 +793,7 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     effector.
  *     "joint_damping" (default 0.0): Joint damping of the inner impedance [N·m·s/rad]; default
  *     0.
- *     "limits" (default null): Safety limits; default: the model's effort limits.
+ *     "limits" (default null, run-time): Safety limits; default: the model's effort limits.
  *     "min_force" (default 0.5): `|f^d|` below which eqs. 4–5 are guarded [N]; default 0.5.
  *     "rotational_damping" (default 10.0): Damping of the held orientation [N·m·s/rad]: one
  *     number or (3,); default 10.

@@ -199,6 +199,8 @@ class Cartesian
         })) {}
   /// Its parameters now (with run-time changes), as JSON the constructor takes back.
   std::string params() const { return detail::params(h_.get(), imp_cartesian_params); }
+  /// Change the running law by name: a JSON object of run-time parameters.
+  void set_params(const std::string &changes) { check(imp_cartesian_set_params(get(), changes.c_str())); }
   void set_stiffness(const ImpStiffness &k) { check(imp_cartesian_set_stiffness(get(), &k)); }
   void set_stiffness_frame(const ImpStiffnessFrame &frame, double duration) {
     check(imp_cartesian_set_stiffness_frame(get(), &frame, duration));
@@ -222,6 +224,8 @@ class Hogan : public Law<ImpHogan, ImpHoganReference, imp_hogan_free, imp_hogan_
       : Law(detail::make<ImpHogan, imp_hogan_free>(
             [&](ImpHogan **out) { return imp_hogan_new(model.get(), params.c_str(), out); })) {}
   std::string params() const { return detail::params(h_.get(), imp_hogan_params); }
+  /// Change the running law by name: a JSON object of run-time parameters.
+  void set_params(const std::string &changes) { check(imp_hogan_set_params(get(), changes.c_str())); }
   void set_stiffness(const std::array<double, 6> &k) {
     check(imp_hogan_set_stiffness(get(), k.data()));
   }
@@ -238,6 +242,8 @@ class JointPid
           return imp_joint_pid_new(model.get(), params.c_str(), out);
         })) {}
   std::string params() const { return detail::params(h_.get(), imp_joint_pid_params); }
+  /// Change the running law by name: a JSON object of run-time parameters.
+  void set_params(const std::string &changes) { check(imp_joint_pid_set_params(get(), changes.c_str())); }
   void set_gains(const ImpJointPidGains &gains) { check(imp_joint_pid_set_gains(get(), &gains)); }
 };
 
@@ -253,6 +259,8 @@ class AdaptiveForce
           return imp_adaptive_force_new(model.get(), params.c_str(), out);
         })) {}
   std::string params() const { return detail::params(h_.get(), imp_adaptive_force_params); }
+  /// Change the running law by name: a JSON object of run-time parameters.
+  void set_params(const std::string &changes) { check(imp_adaptive_force_set_params(get(), changes.c_str())); }
   void set_hold_pose(const ImpPose &pose) { check(imp_adaptive_force_set_hold_pose(get(), &pose)); }
 };
 

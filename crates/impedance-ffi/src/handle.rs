@@ -129,14 +129,36 @@ pub(crate) unsafe fn new<H: FfiLaw>(
         let json = c_str(params_json, "params_json")?;
         let params: <H::Law as Described>::Params =
             law_params::from_json(json).map_err(|e| FfiError::invalid(e.to_string()))?;
-        let law = H::Law::from_params(&model.model, &params).map_err(|e| {
-            let fields = law_params::fields::<<H::Law as Described>::Params>();
-            let note = law_params::annotate(e.to_string(), e.what(), &fields);
-            let mut error = FfiError::from(e);
-            error.message = note;
-            error
-        })?;
+        let law = H::Law::from_params(&model.model, &params).map_err(core_error::<H>)?;
         give(out, H::wrap(LawHandle::new(&model.model, law)))
+    })
+}
+
+/// A core error about a field of `H`'s description, with the field's doc (units).
+fn core_error<H: FfiLaw>(e: impedance_core::Error) -> FfiError {
+    let fields = law_params::fields::<<H::Law as Described>::Params>();
+    let note = law_params::annotate(e.to_string(), e.what(), &fields);
+    let mut error = FfiError::from(e);
+    error.message = note;
+    error
+}
+
+/// The body of every `imp_<law>_set_params`: the keys of the JSON object `changes_json`
+/// replace theirs in the law's description, which the core's `set_params` takes (a changed
+/// construction-only key refused by name; nothing changes on an error).
+///
+/// # Safety
+/// `law` and `changes_json` (NUL-terminated) valid.
+pub(crate) unsafe fn set_params<H: FfiLaw>(law: *mut H, changes_json: *const c_char) -> ImpStatus {
+    crate::status::ffi_call(|| {
+        let handle = crate::types::deref_mut(law, "law")?.handle();
+        let json = c_str(changes_json, "changes_json")?;
+        let params = law_params::with_changes(&handle.law.params(), json)
+            .map_err(|e| FfiError::invalid(e.to_string()))?;
+        handle
+            .law
+            .set_params(&handle.model, &params)
+            .map_err(core_error::<H>)
     })
 }
 

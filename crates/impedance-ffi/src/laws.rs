@@ -1,6 +1,6 @@
 //! The functions every law of the ABI has, defined once for all of them: `imp_<law>_new`
-//! (from its parameters by name, JSON), `_params`, `_free`, `_update`, `_set_reference`,
-//! `_set_payload` and `_reset`, each a call into the generic body in `handle.rs`. A law's own
+//! (from its parameters by name, JSON), `_params`, `_set_params` (run-time changes by name),
+//! `_free`, `_update`, `_set_reference`, `_set_payload` and `_reset`, each a call into the generic body in `handle.rs`. A law's own
 //! file holds only what is truly its own: its opaque handle, its C reference and how that
 //! converts ([`CReference`]), and its typed run-time setters.
 //!
@@ -87,6 +87,14 @@ macro_rules! law_abi {
                 ) -> ImpStatus {
                     handle::params(law, buf, cap, len)
                 }
+                #[doc = concat!("Change the running ", $what, " by name, JSON (see the header).")]
+                #[no_mangle]
+                pub unsafe extern "C" fn [<imp_ $prefix _set_params>](
+                    law: *mut $handle,
+                    changes_json: *const c_char,
+                ) -> ImpStatus {
+                    handle::set_params(law, changes_json)
+                }
                 #[doc = concat!("Free ", $what, " (see the header).")]
                 #[no_mangle]
                 pub unsafe extern "C" fn [<imp_ $prefix _free>](law: *mut $handle) {
@@ -147,7 +155,7 @@ law_abi! {
 
 /// The common functions, as `(comment, declaration)` templates: `{p}` the prefix, `{H}` the
 /// handle, `{R}` the reference, `{w}` what the law is.
-const TEMPLATES: [(&str, &str); 7] = [
+const TEMPLATES: [(&str, &str); 8] = [
     (
         "Build {w} for `model` (copied) from its parameters, a JSON object (UTF-8,\n\
          NUL-terminated): the keys, units and defaults are in the parameter list below and\n\
@@ -161,6 +169,17 @@ const TEMPLATES: [(&str, &str); 7] = [
          takes back, NUL-terminated, into `buf` (`cap` bytes); `*len` <- its length without\n\
          the NUL, whatever `cap` is (pass `buf` NULL and `cap` 0 to ask for it).",
         "ImpStatus imp_{p}_params(const struct {H} *law, char *buf, size_t cap, size_t *len);",
+    ),
+    (
+        "Change the running law by name: `changes_json` is a JSON object of some of its\n\
+         parameters (the keys marked run-time in the parameter list below), each replacing its\n\
+         value in imp_{p}_params; each change goes through the law's own run-time change (a\n\
+         stiffness paid by the tank, a posture moved, the limits replaced) and the law keeps its\n\
+         state. A key only construction sets, an unknown key or a bad value is\n\
+         IMP_STATUS_INVALID_ARGUMENT naming it, and nothing changes. Parsing allocates: call it\n\
+         between control periods (the typed setters, imp_cartesian_set_stiffness and the like,\n\
+         do not allocate).",
+        "ImpStatus imp_{p}_set_params(struct {H} *law, const char *changes_json);",
     ),
     (
         "Free the law (NULL is a no-op); not used afterwards.",

@@ -224,11 +224,14 @@ pub(crate) fn to_dict<'py, P: serde::Serialize>(
     pythonize::pythonize(py, params).map_err(|e| parameter(e.to_string()))
 }
 
+/// One row of [`law_parameters`]: name, required, doc, schema JSON, run-time.
+type KeywordRow = (String, bool, String, String, bool);
+
 /// The keywords of law class `class` (`CartesianImpedance`, …) as `(name, required, doc,
 /// schema JSON, run_time)` (`run_time`: `set_params` changes it on a running law): what
 /// `scripts/stub_docs.py` writes the stub's signatures and docstrings from.
 #[pyfunction]
-pub(crate) fn law_parameters(class: &str) -> PyResult<Vec<(String, bool, String, String, bool)>> {
+pub(crate) fn law_parameters(class: &str) -> PyResult<Vec<KeywordRow>> {
     let law = law_params::find(class).map_err(|e| parameter(e.to_string()))?;
     Ok((law.fields)()
         .into_iter()

@@ -112,7 +112,7 @@ fn s0_changes_by_name_are_its_typed_setters() {
         .unwrap();
     typed.set_stiffness_frame(StiffnessFrame::Tip, 0.0).unwrap();
     typed.set_posture(&[0.3; 7]).unwrap();
-    let limits = typed.limits().clone().with_effort(&[30.0; 7]).unwrap();
+    let limits = (*typed.limits()).with_effort(&[30.0; 7]).unwrap();
     typed.set_limits(limits);
 
     let by_name_torques = torques(&model, &mut by_name, &reference, 2);
@@ -264,7 +264,7 @@ fn s1_stiffness_by_name_is_paid_by_its_tank_and_pid_gains_keep_the_integral() {
     let mut c = by_name.params();
     (c.kp, c.kd, c.derivative_on_measurement) = (Gain::Scalar(200.0), Gain::Scalar(9.0), true);
     by_name.set_params(&model, &c).unwrap();
-    let mut gains = typed.gains().clone();
+    let mut gains = *typed.gains();
     for i in 0..7 {
         (gains.kp[i], gains.kd[i]) = (200.0, 9.0);
     }

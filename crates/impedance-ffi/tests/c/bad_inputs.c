@@ -97,6 +97,24 @@ int main(int argc, char **argv) {
   CHECK(imp_cartesian_new(model, text, &again));
   imp_cartesian_free(again);
   free(text);
+  /* Run-time changes by name: bad ones are refused naming the key, and change nothing. */
+  EXPECT(imp_cartesian_set_params(NULL, "{}"), IMP_STATUS_NULL_POINTER, "law");
+  EXPECT(imp_cartesian_set_params(law, NULL), IMP_STATUS_NULL_POINTER, "changes_json");
+  EXPECT(imp_cartesian_set_params(law, "{\"frame\": 0}"), IMP_STATUS_INVALID_ARGUMENT, "frame");
+  EXPECT(imp_cartesian_set_params(law, "{\"k_q\": 1}"), IMP_STATUS_INVALID_ARGUMENT, "k_q");
+  EXPECT(imp_cartesian_set_params(law, "{\"k_t\": \"stiff\"}"), IMP_STATUS_INVALID_ARGUMENT,
+         "k_t");
+  EXPECT(imp_cartesian_set_params(law, "[1]"), IMP_STATUS_INVALID_ARGUMENT, "JSON object");
+  EXPECT(imp_cartesian_set_params(law, "{\"k_t\": 500, \"gravity_compensation\": false}"),
+         IMP_STATUS_INVALID_ARGUMENT, "gravity_compensation");
+  CHECK(imp_cartesian_set_params(law, "{\"k_t\": 500}"));
+  char changed[4096];
+  CHECK(imp_cartesian_params(law, changed, sizeof changed, &len));
+  if (strstr(changed, "\"k_t\":[[500.0,0.0,0.0]") == NULL ||
+      strstr(changed, "\"gravity_compensation\":true") == NULL) {
+    fprintf(stderr, "set_params: %s\n", changed);
+    ++failures;
+  }
 
   /* Updates. */
   double q[IMP_MAX_NV] = {0}, qd[IMP_MAX_NV] = {0}, tau[IMP_MAX_NV];

@@ -37,6 +37,10 @@ int main(int argc, char **argv) {
   // Its parameters round-trip through the constructor.
   impedance::Cartesian twin(model, law.params());
   if (twin.params() != law.params()) throw std::runtime_error("params do not round-trip");
+  // A run-time change by name shows in params; a construction-only one throws, naming it.
+  twin.set_params(R"({"k_o": 40})");
+  if (twin.params() == law.params()) throw std::runtime_error("set_params changed nothing");
+  expect_error(IMP_STATUS_INVALID_ARGUMENT, "frame", [&] { twin.set_params(R"({"frame": 0})"); });
   std::vector<double> q(nv, 0.0), qd(nv, 0.0), tau(nv), short_tau(nv - 1);
   impedance::State state{q, qd, {}};
   ImpPoseReference reference{model.frame_pose(q), {}};

@@ -143,7 +143,7 @@ fn s0_with_payload_base_frame_and_posture_is_the_rust_law_bit_for_bit() {
 }
 
 #[test]
-fn s1_stiffness_set_through_the_abi_is_the_rust_set_stiffness() {
+fn s1_stiffness_set_through_the_abi_typed_or_by_name_is_the_rust_set_stiffness() {
     let model = Model::from_urdf_file(URDF, None).unwrap();
     let x_wd = target(&model);
     let gains = HoganGains::new(
@@ -166,6 +166,10 @@ fn s1_stiffness_set_through_the_abi_is_the_rust_set_stiffness() {
         .unwrap();
     rust.set_stiffness(Vector6::repeat(600.0)).unwrap();
     let second = rust
+        .update(&model, &mut data, &rs, &reference, 1e-3)
+        .unwrap();
+    rust.set_stiffness(Vector6::repeat(900.0)).unwrap();
+    let third = rust
         .update(&model, &mut data, &rs, &reference, 1e-3)
         .unwrap();
     let m = abi_model();
@@ -208,6 +212,31 @@ fn s1_stiffness_set_through_the_abi_is_the_rust_set_stiffness() {
             imp_hogan_set_stiffness(law, [-1.0; 6].as_ptr()),
             ImpStatus::InvalidArgument
         );
+        // By name: a refused change (a construction-only key beside a run-time one) changes
+        // nothing and names the key; the run-time one alone is the typed setter's.
+        let message = || {
+            std::ffi::CStr::from_ptr(imp_last_error_message())
+                .to_string_lossy()
+                .into_owned()
+        };
+        let refused = std::ffi::CString::new(r#"{"stiffness": 900, "mass": 3}"#).unwrap();
+        assert_eq!(
+            imp_hogan_set_params(law, refused.as_ptr()),
+            ImpStatus::InvalidArgument
+        );
+        assert!(message().contains("`mass`"), "{}", message());
+        let changes = std::ffi::CString::new(r#"{"stiffness": 900}"#).unwrap();
+        ok(imp_hogan_set_params(law, changes.as_ptr()));
+        ok(imp_hogan_update(
+            law,
+            &state(),
+            std::ptr::null(),
+            1e-3,
+            tau.as_mut_ptr(),
+            7,
+            std::ptr::null_mut(),
+        ));
+        assert_eq!(bits(&tau), bits(third.torque.tau()));
         imp_hogan_free(law);
         imp_model_free(m);
     }

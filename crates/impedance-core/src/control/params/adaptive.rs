@@ -165,7 +165,7 @@ impl Described for AdaptiveForceTracking {
 
     fn take_changes(&mut self, next: Self, now: &Adaptive, new: &Adaptive) -> Result<()> {
         if now.limits != new.limits {
-            self.set_limits(next.limits().clone());
+            self.set_limits(*next.limits());
         }
         Ok(())
     }

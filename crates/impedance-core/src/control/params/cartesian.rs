@@ -217,7 +217,7 @@ impl Described for CartesianImpedance {
 
     fn take_changes(&mut self, next: Self, now: &Cartesian, new: &Cartesian) -> Result<()> {
         if (&now.k_t, &now.k_o, &now.k_c) != (&new.k_t, &new.k_o, &new.k_c) {
-            self.set_spring(next.target_spring().clone());
+            self.set_spring(*next.target_spring());
         }
         if (&now.joint_damping, &now.cartesian_damping)
             != (&new.joint_damping, &new.cartesian_damping)
@@ -232,7 +232,7 @@ impl Described for CartesianImpedance {
             self.set_posture(q_n)?;
         }
         if now.limits != new.limits {
-            self.set_limits(next.limits().clone());
+            self.set_limits(*next.limits());
         }
         Ok(())
     }

@@ -176,7 +176,7 @@ impl Described for OneDofImpedance {
     fn take_changes(&mut self, next: Self, now: &OneDof, new: &OneDof) -> Result<()> {
         (self.k_c, self.d_c) = (next.k_c, next.d_c);
         if now.limits != new.limits {
-            self.set_limits(next.limits().clone());
+            self.set_limits(*next.limits());
         }
         Ok(())
     }

@@ -230,7 +230,7 @@ impl Described for CooperativeImpedance {
         }
         if let (true, Some(a), Some(b)) = (now.limits != new.limits, next.limits(0), next.limits(1))
         {
-            self.set_limits([a.clone(), b.clone()]);
+            self.set_limits([*a, *b]);
         }
         Ok(())
     }

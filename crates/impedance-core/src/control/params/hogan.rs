@@ -174,7 +174,7 @@ impl Described for HoganImpedance {
             self.set_stiffness(next.target_stiffness())?;
         }
         if now.limits != new.limits {
-            self.set_limits(next.limits().clone());
+            self.set_limits(*next.limits());
         }
         Ok(())
     }

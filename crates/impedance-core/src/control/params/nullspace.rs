@@ -78,7 +78,7 @@ impl Described for NullspacePosture {
     fn take_changes(&mut self, next: Self, now: &Nullspace, new: &Nullspace) -> Result<()> {
         self.regularization = next.regularization;
         if now.limits != new.limits {
-            self.set_limits(next.limits().clone());
+            self.set_limits(*next.limits());
         }
         Ok(())
     }

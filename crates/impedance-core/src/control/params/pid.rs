@@ -119,7 +119,7 @@ impl Described for control::JointPid {
 
     fn take_changes(&mut self, next: Self, now: &JointPid, new: &JointPid) -> Result<()> {
         if now.limits != new.limits {
-            self.set_limits(next.limits().clone());
+            self.set_limits(*next.limits());
         }
         // Every other field is part of the gains, replaced whole (the integral is kept).
         if next.gains() != self.gains() {
