@@ -25,15 +25,17 @@ mod cic;
 mod cooperative;
 mod hogan;
 mod nullspace;
+mod one_dof;
 mod parts;
 mod pid;
 
 pub use adaptive::Adaptive;
 pub use cartesian::Cartesian;
-pub use cic::{Admittance, Cic, ElbowName, OneDof};
+pub use cic::{Admittance, Cic, ElbowName};
 pub use cooperative::Cooperative;
 pub use hogan::Hogan;
 pub use nullspace::Nullspace;
+pub use one_dof::OneDof;
 pub use parts::{Axes, AxesName, FrameRef, Gain, Limits, NonFinite, Pose, Tank};
 pub use pid::JointPid;
 

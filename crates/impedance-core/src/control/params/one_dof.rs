@@ -1,0 +1,66 @@
+//! The description of paper S0's 1-DOF example law ([`OneDofImpedance`]).
+
+use super::parts::Limits;
+use super::{Described, LawParams};
+use crate::control::OneDofImpedance;
+use crate::error::Result;
+use crate::model::Model;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// Paper S0's 1-DOF example: `F_c = K_c (x_d − x_m) − D_c ẋ_m` on joint 0 (no gravity).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct OneDof {
+    /// Stiffness `K_c` \[N/m\].
+    pub k_c: f64,
+    /// Damping `D_c` \[N·s/m\].
+    pub d_c: f64,
+    /// Safety limits; default: none (S0's example has none).
+    #[serde(default)]
+    pub limits: Option<Limits>,
+}
+
+impl LawParams for OneDof {
+    type Law = OneDofImpedance;
+}
+
+impl Described for OneDofImpedance {
+    type Plant = Model;
+    type Params = OneDof;
+    const KIND: &'static str = "one_dof";
+
+    fn from_params(model: &Model, p: &OneDof) -> Result<Self> {
+        crate::valid::check_gains("k_c", [p.k_c].iter())?;
+        crate::valid::check_gains("d_c", [p.d_c].iter())?;
+        let mut law = OneDofImpedance::new(p.k_c, p.d_c)?;
+        if let Some(l) = &p.limits {
+            law = law.with_limits(l.build(model)?);
+        }
+        Ok(law)
+    }
+
+    fn params(&self) -> OneDof {
+        let limits = self.limits();
+        let unlimited = crate::control::SafetyLimits::unlimited(limits.nv());
+        OneDof {
+            k_c: self.k_c,
+            d_c: self.d_c,
+            limits: (*limits != unlimited).then(|| Limits::of(limits)),
+        }
+    }
+
+    super::run_time_fields! {
+        OneDof;
+        fixed: ;
+        run_time: k_c, d_c, limits;
+    }
+
+    fn take_changes(&mut self, next: Self, now: &OneDof, new: &OneDof) -> Result<()> {
+        (self.k_c, self.d_c) = (next.k_c, next.d_c);
+        if now.limits != new.limits {
+            self.set_limits(*next.limits());
+        }
+        Ok(())
+    }
+}
