@@ -717,6 +717,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     or a 6 × 6 matrix; default none.
  *     "frame" (default null): The controlled frame (index or name); default: the model's end
  *     effector.
+ *     "friction" (default null, run-time): Joint friction compensation (an object; `{}`: the
+ *     URDF's friction); default none.
  *     "gravity_compensation" (default true): Add `g(q)` (off when the robot's firmware
  *     compensates gravity); default on.
  *     "joint_damping" (default 0.0, run-time): Joint damping `D_n` [N·m·s/rad]: one number for
@@ -750,6 +752,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     [s]; default: no check.
  *     "frame" (default null): The controlled frame (index or name); default: the model's end
  *     effector.
+ *     "friction" (default null, run-time): Joint friction compensation (an object; `{}`: the
+ *     URDF's friction); default none.
  *     "inverse_max_damping" (default 0.05): Damped pseudo-inverse: the largest damping `λ` [m
  *     or rad]; default 0.05.
  *     "inverse_threshold" (default 0.02): Damped pseudo-inverse: the smallest singular value of
@@ -770,6 +774,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     or one per joint.
  *     "derivative_on_measurement" (default false, run-time): Derivative on the measurement
  *     (`−K_D q̇`) instead of on the error; default off.
+ *     "friction" (default null, run-time): Joint friction compensation (an object; `{}`: the
+ *     URDF's friction); default none.
  *     "gravity_compensation" (default true, run-time): Add `g(q)`; default on.
  *     "integral_limit" (default null, run-time): Anti-windup bound on `|K_I ∫e|` [N·m] per
  *     joint; default none.
@@ -791,6 +797,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     force; the others hold the pose; default x only.
  *     "frame" (default null): The controlled frame (index or name); default: the model's end
  *     effector.
+ *     "friction" (default null, run-time): Joint friction compensation (an object; `{}`: the
+ *     URDF's friction); default none.
  *     "joint_damping" (default 0.0): Joint damping of the inner impedance [N·m·s/rad]; default
  *     0.
  *     "limits" (default null, run-time): Safety limits; default: the model's effort limits.
@@ -817,4 +825,24 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     "max" (required): The level the tank never goes above [J].
  *     "fade" (default 0.0): The guarded terms fade out over this much energy above the floor
  *     [J]; default 0.
+ *
+ * "friction" of every law (an object): Joint friction compensation, `τ_f = clamp([F_c + (F_s −
+ * F_c)·exp(−(q̇/v_s)²)]·d + F_v·q̇, ±τ_max)` per joint, added before the safety layer (an
+ * object; `{}`: the URDF's `<dynamics friction damping>`).
+ *     "coulomb" (default null): Coulomb friction `F_c` [N·m] per joint; default: the URDF's
+ *     `<dynamics friction>`.
+ *     "direction" (default "velocity"): `"velocity"` (default; nothing at rest) or
+ *     `"commanded"` (near rest, the way the law pulls).
+ *     "epsilon" (default 0.01): Velocity `ε` [rad/s] smoothing the sign, `tanh(q̇/ε)`, per
+ *     joint; default 0.01.
+ *     "max_torque" (default null): Clamp `τ_max` [N·m] of each joint's compensation; default
+ *     none.
+ *     "stiction" (default null): Static friction `F_s` [N·m] per joint; default: `F_c` (no
+ *     Stribeck dip).
+ *     "stribeck_velocity" (default 0.1): Stribeck velocity `v_s` [rad/s] per joint; default
+ *     0.1.
+ *     "torque_epsilon" (default 0.5): With `"commanded"`: the law's torque `τ_ε` [N·m] below
+ *     which the push at rest fades; default 0.5.
+ *     "viscous" (default null): Viscous friction `F_v` [N·m·s/rad] per joint; default: the
+ *     URDF's `<dynamics damping>`.
  */

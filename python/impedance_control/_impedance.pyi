@@ -468,6 +468,7 @@ class CartesianImpedance:
         k_t: _ArrayLike,
         cartesian_damping: Optional[_ArrayLike] = None,
         frame: Optional[Union[str, int]] = None,
+        friction: Optional[Dict[str, Any]] = None,
         gravity_compensation: bool = True,
         joint_damping: _ArrayLike = 0.0,
         k_c: _ArrayLike = 0.0,
@@ -489,6 +490,7 @@ class CartesianImpedance:
         - ``k_t`` (required): Translational stiffness `K_t` [N/m]: one number, a diagonal (3,) or a 3 × 3 matrix.
         - ``cartesian_damping``: Cartesian damping `D_c` on the tip twist relative to the desired twist [N·s/m, N·m·s/rad], linear first: a number, a diagonal (6,) or a 6 × 6 matrix; default none.
         - ``frame``: The controlled frame (index or name); default: the model's end effector.
+        - ``friction``: Joint friction compensation (an object; `{}`: the URDF's friction); default none.
         - ``gravity_compensation``: Add `g(q)` (off when the robot's firmware compensates gravity); default on.
         - ``joint_damping``: Joint damping `D_n` [N·m·s/rad]: one number for every joint or one per joint; default 0.
         - ``k_c``: Coupling stiffness `K_c` [N/rad] (symmetric 3 × 3, diagonal or number); default 0.
@@ -506,6 +508,7 @@ class CartesianImpedance:
         k_o: Optional[_ArrayLike] = ...,
         k_t: Optional[_ArrayLike] = ...,
         cartesian_damping: Optional[_ArrayLike] = ...,
+        friction: Optional[Dict[str, Any]] = ...,
         joint_damping: Optional[_ArrayLike] = ...,
         k_c: Optional[_ArrayLike] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
@@ -520,7 +523,7 @@ class CartesianImpedance:
         an error. Not for a tight loop (it builds a law); a law's typed setters
         (`set_stiffness`, …) are.
 
-        Run-time keywords: ``k_o``, ``k_t``, ``cartesian_damping``, ``joint_damping``, ``k_c``, ``limits``, ``posture``, ``stiffness_frame``.
+        Run-time keywords: ``k_o``, ``k_t``, ``cartesian_damping``, ``friction``, ``joint_damping``, ``k_c``, ``limits``, ``posture``, ``stiffness_frame``.
         """
     def update(
         self,
@@ -579,6 +582,7 @@ class HoganImpedance:
         damping_ratio: Optional[float] = None,
         dt: Optional[float] = None,
         frame: Optional[Union[str, int]] = None,
+        friction: Optional[Dict[str, Any]] = None,
         inverse_max_damping: float = 0.05,
         inverse_threshold: float = 0.02,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
@@ -597,6 +601,7 @@ class HoganImpedance:
         - ``damping_ratio``: Damping ratio `ζ` on every axis, `B_d = 2 ζ √(M_d K_d)`; default 1 when `damping` is not given.
         - ``dt``: Refuse gains whose sampled impedance is unstable at this time step [s]; default: no check.
         - ``frame``: The controlled frame (index or name); default: the model's end effector.
+        - ``friction``: Joint friction compensation (an object; `{}`: the URDF's friction); default none.
         - ``inverse_max_damping``: Damped pseudo-inverse: the largest damping `λ` [m or rad]; default 0.05.
         - ``inverse_threshold``: Damped pseudo-inverse: the smallest singular value of J below which damping starts [m or rad]; default 0.02.
         - ``limits``: Safety limits; default: the model's effort limits.
@@ -607,6 +612,7 @@ class HoganImpedance:
         self,
         *,
         stiffness: Optional[_ArrayLike] = ...,
+        friction: Optional[Dict[str, Any]] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
     ) -> None:
         """Change the running law by keyword (`law.set_params(k_t=800.0)`), keeping its
@@ -617,7 +623,7 @@ class HoganImpedance:
         an error. Not for a tight loop (it builds a law); a law's typed setters
         (`set_stiffness`, …) are.
 
-        Run-time keywords: ``stiffness``, ``limits``.
+        Run-time keywords: ``stiffness``, ``friction``, ``limits``.
         """
     def update(
         self,
@@ -667,6 +673,7 @@ class JointPid:
         ki: _ArrayLike,
         kp: _ArrayLike,
         derivative_on_measurement: bool = False,
+        friction: Optional[Dict[str, Any]] = None,
         gravity_compensation: bool = True,
         integral_limit: Optional[_ArrayLike] = None,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
@@ -681,6 +688,7 @@ class JointPid:
         - ``ki`` (required): Integral gain `K_I` [N·m/(rad·s)]: one number for every joint or one per joint.
         - ``kp`` (required): Proportional gain `K_P` [N·m/rad]: one number for every joint or one per joint.
         - ``derivative_on_measurement``: Derivative on the measurement (`−K_D q̇`) instead of on the error; default off.
+        - ``friction``: Joint friction compensation (an object; `{}`: the URDF's friction); default none.
         - ``gravity_compensation``: Add `g(q)`; default on.
         - ``integral_limit``: Anti-windup bound on `|K_I ∫e|` [N·m] per joint; default none.
         - ``limits``: Safety limits; default: the model's effort limits.
@@ -704,6 +712,7 @@ class JointPid:
         ki: Optional[_ArrayLike] = ...,
         kp: Optional[_ArrayLike] = ...,
         derivative_on_measurement: Optional[bool] = ...,
+        friction: Optional[Dict[str, Any]] = ...,
         gravity_compensation: Optional[bool] = ...,
         integral_limit: Optional[_ArrayLike] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
@@ -716,7 +725,7 @@ class JointPid:
         an error. Not for a tight loop (it builds a law); a law's typed setters
         (`set_stiffness`, …) are.
 
-        Run-time keywords: ``kd``, ``ki``, ``kp``, ``derivative_on_measurement``, ``gravity_compensation``, ``integral_limit``, ``limits``.
+        Run-time keywords: ``kd``, ``ki``, ``kp``, ``derivative_on_measurement``, ``friction``, ``gravity_compensation``, ``integral_limit``, ``limits``.
         """
     def update(self, q: _ArrayLike, qd: _ArrayLike, q_d: _ArrayLike, *, dt: float, qd_d: Optional[_ArrayLike] = None) -> ControlOutput:
         """One step towards `q_d` (and `qd_d`, default zero) `(nv,)`. Parts: `stiffness` = P,
@@ -782,6 +791,7 @@ class NullspacePosture:
         damping: _ArrayLike,
         stiffness: _ArrayLike,
         frame: Optional[Union[str, int]] = None,
+        friction: Optional[Dict[str, Any]] = None,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
         regularization: float = 1e-08,
     ) -> NullspacePosture:
@@ -795,19 +805,21 @@ class NullspacePosture:
         - ``damping`` (required): Posture damping `D_n` [N·m·s/rad]: one number for every joint or one per joint.
         - ``stiffness`` (required): Posture stiffness `K_n` [N·m/rad]: one number for every joint or one per joint.
         - ``frame``: The task frame whose null space the torque stays in (index or name); default: the model's end effector.
+        - ``friction``: Joint friction compensation (an object; `{}`: the URDF's friction); default none.
         - ``limits``: Safety limits; default: the model's effort limits.
         - ``regularization``: Regularisation `λ²` added to `J M⁻¹ Jᵀ` near singularities [m²/kg]; default 1e-8.
         """
     def set_params(
         self,
         *,
+        friction: Optional[Dict[str, Any]] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
         regularization: Optional[float] = ...,
     ) -> None:
         """Change the running law by keyword, keeping its state, as every law's `set_params`
         does: a keyword only construction sets raises `ParameterError` naming it.
 
-        Run-time keywords: ``limits``, ``regularization``.
+        Run-time keywords: ``friction``, ``limits``, ``regularization``.
         """
     def update(self, q: _ArrayLike, qd: _ArrayLike, *, dt: float) -> ControlOutput:
         """One step at `q`, `qd` `(nv,)`: the projected posture torque (`tau`, after the safety
@@ -850,6 +862,7 @@ class CooperativeImpedance:
         alpha: _ArrayLike = ...,
         clik: _ArrayLike = ...,
         external: bool = True,
+        friction: Optional[_ArrayLike] = None,
         gravity: _ArrayLike = ...,
         integral_limit: Optional[_ArrayLike] = None,
         internal: bool = True,
@@ -877,6 +890,7 @@ class CooperativeImpedance:
         - ``alpha``: Inertia scaling `α_p, α_o` (≥ 1) of the external impedance; default S3's 1.5, 1.5.
         - ``clik``: CLIK gains `k_Pp, k_Po, k_Vp, k_Vo`; default S3's 150, 50, 192, 13.8.
         - ``external``: External (object) impedance on; default on.
+        - ``friction``: Joint friction compensation of arm 1 and arm 2 (each an object or `null`); default none.
         - ``gravity``: Gravity in world axes [m/s²]; default (0, 0, −9.81).
         - ``integral_limit``: Anti-windup bound of both PIDs [N·m] per joint; default none.
         - ``internal``: Internal impedance on; default on.
@@ -886,13 +900,14 @@ class CooperativeImpedance:
         self,
         *,
         external: Optional[bool] = ...,
+        friction: Optional[_ArrayLike] = ...,
         internal: Optional[bool] = ...,
         limits: Optional[Sequence[Union[SafetyLimits, Dict[str, Any]]]] = ...,
     ) -> None:
         """Change the running law by keyword, keeping its state, as every law's `set_params`
         does: a keyword only construction sets raises `ParameterError` naming it.
 
-        Run-time keywords: ``external``, ``internal``, ``limits``.
+        Run-time keywords: ``external``, ``friction``, ``internal``, ``limits``.
         """
     def update(
         self,
@@ -942,6 +957,7 @@ class AdaptiveForceTracking:
         damping_ratio: float = 0.5,
         force_axes: Sequence[bool] = ...,
         frame: Optional[Union[str, int]] = None,
+        friction: Optional[Dict[str, Any]] = None,
         joint_damping: float = 0.0,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
         min_force: float = 0.5,
@@ -964,6 +980,7 @@ class AdaptiveForceTracking:
         - ``damping_ratio``: Impedance damping ratio `h_r`, `D_r = 2 h_r √(K_r M_r)`; default 0.5 (S4's).
         - ``force_axes``: Which translational axes (world x, y, z) track force; the others hold the pose; default x only.
         - ``frame``: The controlled frame (index or name); default: the model's end effector.
+        - ``friction``: Joint friction compensation (an object; `{}`: the URDF's friction); default none.
         - ``joint_damping``: Joint damping of the inner impedance [N·m·s/rad]; default 0.
         - ``limits``: Safety limits; default: the model's effort limits.
         - ``min_force``: `|f^d|` below which eqs. 4–5 are guarded [N]; default 0.5.
@@ -973,6 +990,7 @@ class AdaptiveForceTracking:
     def set_params(
         self,
         *,
+        friction: Optional[Dict[str, Any]] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
     ) -> None:
         """Change the running law by keyword (`law.set_params(k_t=800.0)`), keeping its
@@ -983,7 +1001,7 @@ class AdaptiveForceTracking:
         an error. Not for a tight loop (it builds a law); a law's typed setters
         (`set_stiffness`, …) are.
 
-        Run-time keywords: ``limits``.
+        Run-time keywords: ``friction``, ``limits``.
         """
     def update(self, q: _ArrayLike, qd: _ArrayLike, f_d: _ArrayLike, *, dt: float, wrench: Optional[_ArrayLike] = None) -> ControlOutput:
         """One step: `q`, `qd` `(nv,)`, reference force `f_d` `(3,)` [N] the tip should exert on

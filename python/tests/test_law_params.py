@@ -208,3 +208,19 @@ def test_set_params_is_the_typed_setters_and_refuses_what_only_construction_sets
     by_name.set_params(cartesian_damping=None, limits=imp.SafetyLimits(gen3, effort=2.0))
     assert by_name.params["cartesian_damping"] is None
     assert np.abs(torques(by_name, gen3, "CartesianImpedance")).max() <= 2.0 + 1e-12
+
+
+def test_friction_compensation_is_a_keyword_of_every_law(gen3: imp.Model) -> None:
+    plain = imp.JointPid(gen3, kp=100.0, ki=0.0, kd=5.0)
+    law = imp.JointPid(gen3, kp=100.0, ki=0.0, kd=5.0, friction={"coulomb": 1.5, "viscous": 0.2})
+    f = law.params["friction"]
+    assert f["coulomb"] == [1.5] * 7 and f["viscous"] == [0.2] * 7 and f["direction"] == "velocity"
+    q, qd = Q_HOME_GEN3, np.full(7, 0.5)
+    extra = law.update(q, qd, Q_HOME_GEN3, dt=1e-3).tau - plain.update(q, qd, Q_HOME_GEN3, dt=1e-3).tau
+    np.testing.assert_allclose(extra, 1.5 * np.tanh(0.5 / 0.01) + 0.2 * 0.5, rtol=1e-12)
+    law.set_params(friction=None)
+    assert law.params["friction"] is None
+    with pytest.raises(imp.ParameterError, match=r"friction\.coulomb.*\(friction: Joint friction compensation"):
+        imp.JointPid(gen3, kp=100.0, ki=0.0, kd=5.0, friction={"coulomb": -1.0})
+    with pytest.raises(imp.ParameterError, match=r"`friction`.*unknown field `colomb`"):
+        imp.JointPid(gen3, kp=100.0, ki=0.0, kd=5.0, friction={"colomb": 1.0})

@@ -42,6 +42,8 @@ pub struct DescribedLaw {
     /// The keywords `set_params` changes on a running law (`Described::RUN_TIME`); the others
     /// only construction sets. Empty for a shared piece.
     pub run_time: &'static [&'static str],
+    /// A piece the laws share (a field of theirs: limits, tank, friction), not a law.
+    pub shared: bool,
 }
 
 macro_rules! described {
@@ -53,6 +55,7 @@ macro_rules! described {
             summary: summary::<$ty>,
             fields: fields::<$ty>,
             run_time: <<$ty as LawParams>::Law as Described>::RUN_TIME,
+            shared: false,
         }
     };
     (piece $kind:literal, $class:expr, $ty:ty) => {
@@ -63,6 +66,7 @@ macro_rules! described {
             summary: summary::<$ty>,
             fields: fields::<$ty>,
             run_time: &[],
+            shared: true,
         }
     };
 }
@@ -70,7 +74,7 @@ macro_rules! described {
 use impedance_core::control::params::{Described, LawParams};
 
 /// Every described law, and the safety limits and energy tank they share.
-pub const LAWS: [DescribedLaw; 10] = [
+pub const LAWS: [DescribedLaw; 11] = [
     described!(
         Some("CartesianImpedance"),
         Some("cartesian"),
@@ -89,6 +93,7 @@ pub const LAWS: [DescribedLaw; 10] = [
     described!(None, None, params::OneDof),
     described!(piece "limits", Some("SafetyLimits"), params::Limits),
     described!(piece "tank", Some("EnergyTank"), params::Tank),
+    described!(piece "friction", None, params::Friction),
 ];
 
 /// The law (or piece) called `name`: its kind or its Python class.
@@ -282,13 +287,19 @@ pub fn render(law: &DescribedLaw) -> String {
     let mut out = format!(
         "{} — {} ({}{})\n{}\nparameters (required first):\n",
         law.kind,
-        if law.kind == "limits" || law.kind == "tank" {
+        if law.shared {
             "shared by the laws"
         } else {
             "control law"
         },
-        law.class
-            .map_or("Rust only".into(), |c| format!("Python: {c}")),
+        law.class.map_or(
+            if law.shared {
+                "a field of each law in every front end".into()
+            } else {
+                "Rust only".into()
+            },
+            |c| format!("Python: {c}")
+        ),
         law.c_prefix
             .map_or(String::new(), |p| format!(", C: imp_{p}_new")),
         (law.summary)()
@@ -347,7 +358,7 @@ pub fn c_parameter_list() -> String {
     for law in &LAWS {
         let head = match law.c_prefix {
             Some(p) => format!("imp_{p}_new (\"{}\"):", law.kind),
-            None if law.kind == "limits" || law.kind == "tank" => {
+            None if law.shared => {
                 format!("\"{}\" of every law (an object):", law.kind)
             }
             None => continue,

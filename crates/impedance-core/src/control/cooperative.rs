@@ -17,7 +17,7 @@ use super::law::{
 use super::object_impedance::{ExternalImpedance, ImpedanceParams, InternalImpedance};
 use super::pid::{JointPid, JointPidGains, PidOutput};
 use super::trajectory::TrajectoryPoint;
-use super::SafetyLimits;
+use super::{FrictionCompensation, SafetyLimits};
 use super::{RobotState, TorqueParts};
 use crate::error::Result;
 use crate::frame_placement;
@@ -165,6 +165,20 @@ impl CooperativeImpedance {
         for (arm, l) in self.arms.iter_mut().zip(limits) {
             arm.pid.set_limits(l);
         }
+    }
+
+    /// Add, replace or (`None`) remove the friction compensation of arm 1 and arm 2 (each
+    /// arm's joint PID adds it before its safety layer).
+    pub fn set_friction(&mut self, friction: [Option<FrictionCompensation>; 2]) {
+        for (arm, f) in self.arms.iter_mut().zip(friction) {
+            arm.pid.set_friction(f);
+        }
+    }
+
+    /// The friction compensation of arm `k` (0 or 1), if any.
+    #[must_use]
+    pub fn friction(&self, k: usize) -> Option<&FrictionCompensation> {
+        self.arms.get(k).and_then(|a| a.pid.friction())
     }
 
     /// The cell's configuration (with the impedances' current on/off).

@@ -7,13 +7,16 @@
 //!   in the state (q, q̇, measured wrench) or the reference. A non-finite input follows the
 //!   limits' [`NonFinitePolicy`]: the flagged safe torque, or [`Error::NonFinite`] — the same
 //!   for every input of every law.
-//! * [`Guard::finish`]: a non-finite requested torque is replaced by the safe fallback, then
-//!   the rate limit and the effort saturation are applied ([`SafetyLimits::apply`]).
+//! * [`Guard::finish`]: the joint-side terms are added (friction compensation,
+//!   [`FrictionCompensation`]), a non-finite requested torque is replaced by the safe
+//!   fallback, then the rate limit and the effort saturation are applied
+//!   ([`SafetyLimits::apply`]).
 //!
 //! The safe fallback is `g(q) − D q̇` when the joint state is finite (zero otherwise), with the
 //! law's own damping `D`; a law that is an add-on to another (the null-space posture) falls
 //! back to `−D q̇` without gravity.
 
+use super::friction::FrictionCompensation;
 use super::output::{RobotState, TorqueParts};
 use super::safety::{NonFinitePolicy, SafetyLimits, SafetyState};
 use crate::error::{check_len, Error, Result};
@@ -86,11 +89,13 @@ impl<'a> Fallback<'a> {
     }
 }
 
-/// A law's safety limits and the safety layer's memory.
+/// A law's safety limits, the safety layer's memory, and the joint-side terms every law
+/// can add before it (friction compensation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Guard {
     limits: SafetyLimits,
     memory: SafetyState,
+    friction: Option<FrictionCompensation>,
 }
 
 impl Guard {
@@ -100,7 +105,19 @@ impl Guard {
         Guard {
             limits,
             memory: SafetyState::default(),
+            friction: None,
         }
+    }
+
+    /// The friction compensation, if any.
+    #[must_use]
+    pub fn friction(&self) -> Option<&FrictionCompensation> {
+        self.friction.as_ref()
+    }
+
+    /// Add (or with `None` remove) friction compensation, from the next step.
+    pub fn set_friction(&mut self, friction: Option<FrictionCompensation>) {
+        self.friction = friction;
     }
 
     /// The limits.
@@ -145,6 +162,13 @@ impl Guard {
                 found: self.limits.nv(),
             });
         }
+        if let Some(f) = self.friction.as_ref().filter(|f| f.nv() != nv) {
+            return Err(Error::DimensionMismatch {
+                what: "friction",
+                expected: nv,
+                found: f.nv(),
+            });
+        }
         reference.check_dimensions(nv)?;
         reference.check_shape()?;
         let what = if !state.q.iter().chain(state.qd).all(|x| x.is_finite()) {
@@ -187,8 +211,9 @@ impl Guard {
         Ok(parts)
     }
 
-    /// The finish of every law: replace a non-finite requested torque by the fallback, then
-    /// rate-limit and saturate. `parts.total` receives the result.
+    /// The finish of every law: add the friction compensation to the feed-forward part (from
+    /// the law's own torque, before gravity), replace a non-finite requested torque by the
+    /// fallback, then rate-limit and saturate. `parts.total` receives the result.
     #[inline]
     pub(crate) fn finish(
         &mut self,
@@ -199,6 +224,12 @@ impl Guard {
         parts: &mut TorqueParts,
         dt: f64,
     ) {
+        if let Some(f) = &self.friction {
+            for (i, qd) in state.qd.iter().enumerate().take(model.nv()) {
+                let law = parts.stiffness[i] + parts.damping[i] + parts.feedforward[i];
+                parts.feedforward[i] += f.compensation(i, *qd, law);
+            }
+        }
         parts.sum_requested_into_total();
         if !crate::error::all_finite(&parts.total.as_slice()[..model.nv()]) {
             parts.flags.non_finite_output = true;

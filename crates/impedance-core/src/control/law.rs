@@ -282,6 +282,34 @@ macro_rules! guarded_law {
                     .set_limits(limits);
             }
 
+            /// Add joint friction compensation (see
+            /// [`FrictionCompensation`]($crate::control::FrictionCompensation)), in the one
+            /// finish before the safety layer.
+            #[must_use]
+            pub fn with_friction(
+                mut self,
+                friction: $crate::control::FrictionCompensation,
+            ) -> Self {
+                self.set_friction(Some(friction));
+                self
+            }
+
+            /// Add, replace or (`None`) remove the friction compensation while the law runs.
+            pub fn set_friction(
+                &mut self,
+                friction: Option<$crate::control::FrictionCompensation>,
+            ) {
+                $crate::control::law::Guarded::guard(self)
+                    .0
+                    .set_friction(friction);
+            }
+
+            /// The friction compensation, if any.
+            #[must_use]
+            pub fn friction(&self) -> Option<&$crate::control::FrictionCompensation> {
+                $crate::control::law::Guarded::guard_ref(self).friction()
+            }
+
             /// The safety limits.
             #[must_use]
             pub fn limits(&self) -> &$crate::control::SafetyLimits {

@@ -34,6 +34,7 @@ mod clik;
 mod cooperative;
 mod dls;
 mod filter;
+mod friction;
 mod gains;
 pub mod grasp;
 mod guard;
@@ -64,6 +65,7 @@ pub use cooperative::{
 };
 pub use dls::{damped_pseudo_inverse, DampedInverse};
 pub use filter::{FirstOrderFilter, PoseFilter};
+pub use friction::{FrictionCompensation, FrictionDirection, DEFAULT_FRICTION_EPSILON};
 pub use gains::{check_gains, check_joint_damping, AxisReport, Finding, GainReport};
 pub use guard::Guard;
 pub use hogan::{reference_acceleration, HoganGains, HoganImpedance, HoganOutput, HoganReference};

@@ -1,6 +1,6 @@
 //! The one safety path holds for every law: over ≥ 10,000 random cases per law (models, gains
 //! from 10⁻³ to 10⁹, effort and rate limits, states up to 10³ rad/s, wrenches, references near
-//! and far, occasional NaN/∞), every step either returns a typed error or torques that are
+//! and far, occasional NaN/∞, friction compensation on half the laws), every step either returns a typed error or torques that are
 //! finite and within their effort limits.
 
 use crate::common;
@@ -9,10 +9,10 @@ use common::random_model;
 use impedance_core::control::{
     AdaptiveForceParams, AdaptiveForceTracking, AdmittanceControl, AdmittanceFilter, ArmSetup,
     CartesianImpedance, CartesianImpedanceGains, ClikGains, ControlLaw, CooperativeConfig,
-    CooperativeImpedance, DualArm, Elbow, ForceReference, HoganGains, HoganImpedance,
-    HoganReference, ImpedanceParams, JointPid, JointPidGains, JointReference, LawOutput,
-    NullspacePosture, OneDofImpedance, PoseReference, RobotState, SafetyLimits, ThreeDofIk,
-    TrajectoryPoint,
+    CooperativeImpedance, DualArm, Elbow, ForceReference, FrictionCompensation, FrictionDirection,
+    HoganGains, HoganImpedance, HoganReference, ImpedanceParams, JointPid, JointPidGains,
+    JointReference, LawOutput, NullspacePosture, OneDofImpedance, PoseReference, RobotState,
+    SafetyLimits, ThreeDofIk, TrajectoryPoint,
 };
 use impedance_core::random::SplitMix64;
 use impedance_core::spatial::{Twist, Wrench};
@@ -50,6 +50,33 @@ fn effort_limits(r: &mut SplitMix64, nv: usize) -> Vec<f64> {
             }
         })
         .collect()
+}
+
+/// Half the time, friction compensation with gains from 10⁻³ to 10⁴ N·m (and as much again
+/// for the Stribeck peak), either direction rule.
+fn friction(r: &mut SplitMix64, nv: usize) -> Option<FrictionCompensation> {
+    if r.uniform() < 0.5 {
+        return None;
+    }
+    let g =
+        |r: &mut SplitMix64| -> Vec<f64> { (0..nv).map(|_| log_uniform(r, -3.0, 4.0)).collect() };
+    let (fc, fv) = (g(r), g(r));
+    let fs: Vec<f64> = fc.iter().map(|c| c * r.range(1.0, 2.0)).collect();
+    let direction = if r.uniform() < 0.5 {
+        FrictionDirection::Velocity
+    } else {
+        FrictionDirection::Commanded {
+            torque_epsilon: log_uniform(r, -3.0, 1.0),
+        }
+    };
+    let vs = g(r);
+    let f = FrictionCompensation::new(&fc, &fv)
+        .unwrap()
+        .with_stiction(&fs, &vs)
+        .unwrap()
+        .with_direction(direction)
+        .unwrap();
+    Some(f)
 }
 
 fn limits(r: &mut SplitMix64, model: &Model, effort: &[f64]) -> SafetyLimits {
@@ -159,6 +186,7 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
         )
         .unwrap()
         .with_limits(lim);
+        s0.set_friction(friction(&mut r, nv));
         ok[0] += steps(
             "S0",
             &mut s0,
@@ -178,6 +206,7 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
         let mut s1 = HoganImpedance::new(model, ee, gains)
             .unwrap()
             .with_limits(lim);
+        s1.set_friction(friction(&mut r, nv));
         let reference = HoganReference {
             pose: x,
             twist: Twist::default(),
@@ -196,6 +225,7 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
         let mut pid = JointPid::new(model, JointPidGains::new(&kp, &ki, &kd).unwrap())
             .unwrap()
             .with_limits(lim);
+        pid.set_friction(friction(&mut r, nv));
         let q_d: Vec<f64> = (0..nv).map(|_| wild(&mut r, 3.0)).collect();
         let q_ref = JointReference::position(&q_d).unwrap();
         ok[2] += steps("PID", &mut pid, model, &mut data, &mut r, &q_ref, &effort);
@@ -204,6 +234,7 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
         let mut null = NullspacePosture::new(model, ee, &ks, &ds)
             .unwrap()
             .with_limits(lim);
+        null.set_friction(friction(&mut r, nv));
         ok[3] += steps(
             "null space",
             &mut null,

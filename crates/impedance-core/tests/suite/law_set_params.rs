@@ -73,6 +73,7 @@ fn every_law_is_unchanged_by_its_own_params() {
         frame: None,
         regularization: 1e-6,
         limits: None,
+        friction: None,
     };
     unchanged_by_its_own_params::<NullspacePosture>(&model, &nullspace, &q_d);
     let adaptive =
@@ -213,6 +214,7 @@ fn construction_only_changes_are_refused_and_change_nothing() {
             frame: None,
             regularization: 1e-6,
             limits: None,
+            friction: None,
         },
     )
     .unwrap();
@@ -318,6 +320,7 @@ fn s2_cic_retunes_its_inner_pid_and_the_one_dof_law_its_spring() {
         k_c: 500.0,
         d_c: 20.0,
         limits: None,
+        friction: None,
     };
     unchanged_by_its_own_params::<OneDofImpedance>(&one, &p, &0.05);
     let mut law = OneDofImpedance::from_params(&one, &p).unwrap();

@@ -8,6 +8,7 @@ mod common;
 mod builtin;
 mod control_closed_forms;
 mod control_cooperative;
+mod control_friction;
 mod control_laws;
 mod control_runtime_changes;
 mod control_safety;

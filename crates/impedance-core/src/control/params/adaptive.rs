@@ -1,7 +1,7 @@
 //! The description of paper S4's adaptive force tracking ([`AdaptiveForceTracking`]).
 
 use super::parts::{FrameRef, Gain, Limits};
-use super::{Described, LawParams};
+use super::{Described, Friction, LawParams};
 use crate::control::{AdaptiveForceParams, AdaptiveForceTracking};
 use crate::error::Result;
 use crate::model::Model;
@@ -65,6 +65,9 @@ pub struct Adaptive {
     /// Safety limits; default: the model's effort limits.
     #[serde(default)]
     pub limits: Option<Limits>,
+    /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
+    #[serde(default)]
+    pub friction: Option<Friction>,
 }
 
 impl Adaptive {
@@ -133,6 +136,9 @@ impl Described for AdaptiveForceTracking {
         if let Some(l) = &p.limits {
             law = law.with_limits(l.build(model)?);
         }
+        if let Some(fr) = &p.friction {
+            law = law.with_friction(fr.build(model)?);
+        }
         Ok(law)
     }
 
@@ -153,6 +159,7 @@ impl Described for AdaptiveForceTracking {
             joint_damping: f.joint_damping,
             frame: Some(FrameRef::Index(self.frame().0)),
             limits: Some(Limits::of(self.limits())),
+            friction: self.friction().map(Friction::of),
         }
     }
 
@@ -160,10 +167,13 @@ impl Described for AdaptiveForceTracking {
         Adaptive;
         fixed: stiffness, mass, alpha, h0, omega_f, damping_ratio, rotational_stiffness,
             rotational_damping, force_axes, min_force, joint_damping, frame;
-        run_time: limits;
+        run_time: limits, friction;
     }
 
     fn take_changes(&mut self, next: Self, now: &Adaptive, new: &Adaptive) -> Result<()> {
+        if now.friction != new.friction {
+            self.set_friction(next.friction().copied());
+        }
         if now.limits != new.limits {
             self.set_limits(*next.limits());
         }

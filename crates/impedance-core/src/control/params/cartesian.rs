@@ -1,7 +1,7 @@
 //! The description of paper S0's Cartesian impedance ([`CartesianImpedance`]).
 
 use super::parts::{renamed, Axes, FrameRef, Gain, Limits, Tank};
-use super::{Described, LawParams};
+use super::{Described, Friction, LawParams};
 use crate::control::{CartesianImpedance, CartesianImpedanceGains, PoseFilter};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -64,6 +64,9 @@ pub struct Cartesian {
     /// Safety limits; default: the model's effort limits.
     #[serde(default)]
     pub limits: Option<Limits>,
+    /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
+    #[serde(default)]
+    pub friction: Option<Friction>,
 }
 
 impl Cartesian {
@@ -85,6 +88,7 @@ impl Cartesian {
             posture_stiffness: None,
             posture_damping: None,
             limits: None,
+            friction: None,
         }
     }
 
@@ -176,6 +180,9 @@ impl Described for CartesianImpedance {
         if let Some(l) = &p.limits {
             law = law.with_limits(l.build(model)?);
         }
+        if let Some(fr) = &p.friction {
+            law = law.with_friction(fr.build(model)?);
+        }
         Ok(law)
     }
 
@@ -202,6 +209,7 @@ impl Described for CartesianImpedance {
             posture_stiffness: posture.map(|l| Gain::of_slice(l.stiffness())),
             posture_damping: posture.map(|l| Gain::of_slice(l.damping())),
             limits: Some(Limits::of(self.limits())),
+            friction: self.friction().map(Friction::of),
         }
     }
 
@@ -210,7 +218,7 @@ impl Described for CartesianImpedance {
         fixed: frame, gravity_compensation, setpoint_time_constant, tank, posture_stiffness,
             posture_damping;
         run_time: k_t, k_o, k_c, joint_damping, cartesian_damping, stiffness_frame, posture,
-            limits;
+            limits, friction;
         // A posture can be moved, not added or removed.
         also: |now, new| (now.posture.is_some() != new.posture.is_some()).then_some("posture");
     }
@@ -230,6 +238,9 @@ impl Described for CartesianImpedance {
         }
         if let (true, Some(q_n)) = (now.posture != new.posture, next.posture()) {
             self.set_posture(q_n)?;
+        }
+        if now.friction != new.friction {
+            self.set_friction(next.friction().copied());
         }
         if now.limits != new.limits {
             self.set_limits(*next.limits());

@@ -2,7 +2,7 @@
 //! ([`CooperativeImpedance`]).
 
 use super::parts::{Gain, Limits, Pose};
-use super::{Described, LawParams};
+use super::{Described, Friction, LawParams};
 use crate::control::{
     ArmSetup, ClikGains, CooperativeConfig, CooperativeImpedance, DualArm, ImpedanceParams,
     JointPidGains,
@@ -81,6 +81,10 @@ pub struct Cooperative {
     /// Safety limits of arm 1 and arm 2; default: each model's effort limits.
     #[serde(default)]
     pub limits: Option<[Limits; 2]>,
+    /// Joint friction compensation of arm 1 and arm 2 (each an object or `null`); default
+    /// none.
+    #[serde(default)]
+    pub friction: Option<[Option<Friction>; 2]>,
 }
 
 impl LawParams for Cooperative {
@@ -177,6 +181,10 @@ impl Described for CooperativeImpedance {
         if let Some([la, lb]) = &p.limits {
             law = law.with_limits([la.build(a)?, lb.build(b)?]);
         }
+        if let Some([fa, fb]) = &p.friction {
+            let build = |f: &Option<Friction>, m| f.as_ref().map(|f| f.build(m)).transpose();
+            law.set_friction([build(fa, a)?, build(fb, b)?]);
+        }
         Ok(law)
     }
 
@@ -213,6 +221,12 @@ impl Described for CooperativeImpedance {
             external: c.external_on,
             internal: c.internal_on,
             limits,
+            friction: (self.friction(0).is_some() || self.friction(1).is_some()).then(|| {
+                [
+                    self.friction(0).map(Friction::of),
+                    self.friction(1).map(Friction::of),
+                ]
+            }),
         }
     }
 
@@ -221,12 +235,15 @@ impl Described for CooperativeImpedance {
         fixed: bases, grasps, kp, ki, kd, object_mass, object_inertia, external_damping,
             external_stiffness, internal_mass, internal_damping, internal_stiffness, alpha,
             integral_limit, clik, gravity;
-        run_time: external, internal, limits;
+        run_time: external, internal, limits, friction;
     }
 
     fn take_changes(&mut self, next: Self, now: &Cooperative, new: &Cooperative) -> Result<()> {
         if (now.external, now.internal) != (new.external, new.internal) {
             self.set_impedances(new.external, new.internal);
+        }
+        if now.friction != new.friction {
+            self.set_friction([next.friction(0).copied(), next.friction(1).copied()]);
         }
         if let (true, Some(a), Some(b)) = (now.limits != new.limits, next.limits(0), next.limits(1))
         {

@@ -1,7 +1,7 @@
 //! The description of paper S1's Hogan impedance ([`HoganImpedance`]).
 
 use super::parts::{FrameRef, Gain, Limits, Tank};
-use super::{Described, LawParams};
+use super::{Described, Friction, LawParams};
 use crate::control::{HoganGains, HoganImpedance};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -62,6 +62,9 @@ pub struct Hogan {
     /// Safety limits; default: the model's effort limits.
     #[serde(default)]
     pub limits: Option<Limits>,
+    /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
+    #[serde(default)]
+    pub friction: Option<Friction>,
 }
 
 impl Hogan {
@@ -81,6 +84,7 @@ impl Hogan {
             nullspace_damping: nullspace_damping(),
             tank: None,
             limits: None,
+            friction: None,
         }
     }
 
@@ -141,6 +145,9 @@ impl Described for HoganImpedance {
         if let Some(l) = &p.limits {
             law = law.with_limits(l.build(model)?);
         }
+        if let Some(fr) = &p.friction {
+            law = law.with_friction(fr.build(model)?);
+        }
         Ok(law)
     }
 
@@ -159,6 +166,7 @@ impl Described for HoganImpedance {
             nullspace_damping,
             tank: self.tank().map(Tank::of),
             limits: Some(Limits::of(self.limits())),
+            friction: self.friction().map(Friction::of),
         }
     }
 
@@ -166,12 +174,15 @@ impl Described for HoganImpedance {
         Hogan;
         fixed: mass, damping, damping_ratio, dt, frame, inverse_threshold, inverse_max_damping,
             nullspace_damping, tank;
-        run_time: stiffness, limits;
+        run_time: stiffness, limits, friction;
     }
 
     fn take_changes(&mut self, next: Self, now: &Hogan, new: &Hogan) -> Result<()> {
         if now.stiffness != new.stiffness {
             self.set_stiffness(next.target_stiffness())?;
+        }
+        if now.friction != new.friction {
+            self.set_friction(next.friction().copied());
         }
         if now.limits != new.limits {
             self.set_limits(*next.limits());

@@ -1,7 +1,7 @@
 //! The description of the null-space posture ([`NullspacePosture`]).
 
 use super::parts::{FrameRef, Gain, Limits};
-use super::{Described, LawParams};
+use super::{Described, Friction, LawParams};
 use crate::control::NullspacePosture;
 use crate::error::Result;
 use crate::model::Model;
@@ -31,6 +31,9 @@ pub struct Nullspace {
     /// Safety limits; default: the model's effort limits.
     #[serde(default)]
     pub limits: Option<Limits>,
+    /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
+    #[serde(default)]
+    pub friction: Option<Friction>,
 }
 
 impl LawParams for Nullspace {
@@ -56,6 +59,9 @@ impl Described for NullspacePosture {
         if let Some(l) = &p.limits {
             law = law.with_limits(l.build(model)?);
         }
+        if let Some(fr) = &p.friction {
+            law = law.with_friction(fr.build(model)?);
+        }
         Ok(law)
     }
 
@@ -66,17 +72,21 @@ impl Described for NullspacePosture {
             frame: Some(FrameRef::Index(self.frame().0)),
             regularization: self.regularization,
             limits: Some(Limits::of(self.limits())),
+            friction: self.friction().map(Friction::of),
         }
     }
 
     super::run_time_fields! {
         Nullspace;
         fixed: stiffness, damping, frame;
-        run_time: regularization, limits;
+        run_time: regularization, limits, friction;
     }
 
     fn take_changes(&mut self, next: Self, now: &Nullspace, new: &Nullspace) -> Result<()> {
         self.regularization = next.regularization;
+        if now.friction != new.friction {
+            self.set_friction(next.friction().copied());
+        }
         if now.limits != new.limits {
             self.set_limits(*next.limits());
         }

@@ -1,7 +1,7 @@
 //! The description of paper S0's 1-DOF example law ([`OneDofImpedance`]).
 
 use super::parts::Limits;
-use super::{Described, LawParams};
+use super::{Described, Friction, LawParams};
 use crate::control::OneDofImpedance;
 use crate::error::Result;
 use crate::model::Model;
@@ -19,6 +19,9 @@ pub struct OneDof {
     /// Safety limits; default: none (S0's example has none).
     #[serde(default)]
     pub limits: Option<Limits>,
+    /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
+    #[serde(default)]
+    pub friction: Option<Friction>,
 }
 
 impl LawParams for OneDof {
@@ -37,6 +40,9 @@ impl Described for OneDofImpedance {
         if let Some(l) = &p.limits {
             law = law.with_limits(l.build(model)?);
         }
+        if let Some(fr) = &p.friction {
+            law = law.with_friction(fr.build(model)?);
+        }
         Ok(law)
     }
 
@@ -47,17 +53,21 @@ impl Described for OneDofImpedance {
             k_c: self.k_c,
             d_c: self.d_c,
             limits: (*limits != unlimited).then(|| Limits::of(limits)),
+            friction: self.friction().map(Friction::of),
         }
     }
 
     super::run_time_fields! {
         OneDof;
         fixed: ;
-        run_time: k_c, d_c, limits;
+        run_time: k_c, d_c, limits, friction;
     }
 
     fn take_changes(&mut self, next: Self, now: &OneDof, new: &OneDof) -> Result<()> {
         (self.k_c, self.d_c) = (next.k_c, next.d_c);
+        if now.friction != new.friction {
+            self.set_friction(next.friction().copied());
+        }
         if now.limits != new.limits {
             self.set_limits(*next.limits());
         }

@@ -1,7 +1,7 @@
 //! The description of the joint PID with gravity compensation ([`JointPid`](crate::control::JointPid), paper S2's inner loop).
 
 use super::parts::{Gain, Limits};
-use super::{Described, LawParams};
+use super::{Described, Friction, LawParams};
 use crate::control::{self, JointPidGains};
 use crate::error::Result;
 use crate::model::Model;
@@ -34,6 +34,9 @@ pub struct JointPid {
     /// Safety limits; default: the model's effort limits.
     #[serde(default)]
     pub limits: Option<Limits>,
+    /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
+    #[serde(default)]
+    pub friction: Option<Friction>,
 }
 
 impl JointPid {
@@ -48,6 +51,7 @@ impl JointPid {
             derivative_on_measurement: false,
             gravity_compensation: true,
             limits: None,
+            friction: None,
         }
     }
 
@@ -89,6 +93,9 @@ impl Described for control::JointPid {
         if let Some(l) = &p.limits {
             law = law.with_limits(l.build(model)?);
         }
+        if let Some(fr) = &p.friction {
+            law = law.with_friction(fr.build(model)?);
+        }
         Ok(law)
     }
 
@@ -107,6 +114,7 @@ impl Described for control::JointPid {
             derivative_on_measurement: g.derivative_on_measurement,
             gravity_compensation: g.gravity_compensation,
             limits: Some(Limits::of(self.limits())),
+            friction: self.friction().map(Friction::of),
         }
     }
 
@@ -114,10 +122,13 @@ impl Described for control::JointPid {
         JointPid;
         fixed: ;
         run_time: kp, ki, kd, integral_limit, derivative_on_measurement, gravity_compensation,
-            limits;
+            limits, friction;
     }
 
     fn take_changes(&mut self, next: Self, now: &JointPid, new: &JointPid) -> Result<()> {
+        if now.friction != new.friction {
+            self.set_friction(next.friction().copied());
+        }
         if now.limits != new.limits {
             self.set_limits(*next.limits());
         }
