@@ -57,6 +57,7 @@ pub mod builtin;
 pub mod control;
 pub mod error;
 mod eval;
+pub mod identify;
 pub mod math;
 pub mod model;
 pub mod random;

@@ -33,6 +33,20 @@ unary!(
     exp,
 );
 
+/// Natural logarithm.
+#[inline(always)]
+#[must_use]
+pub fn ln(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.ln()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::log(x)
+    }
+}
+
 /// Four-quadrant arc tangent of `y / x` \[rad\].
 #[inline(always)]
 #[must_use]

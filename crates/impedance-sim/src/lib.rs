@@ -16,6 +16,7 @@ pub mod env;
 pub mod error;
 pub mod flange;
 pub mod health;
+pub mod identify;
 pub mod law;
 pub mod law_params;
 pub mod live;
@@ -33,7 +34,7 @@ mod text;
 pub use error::{Result, SimError};
 pub use impedance_core as core;
 pub use law::{LawController, LoggedLaw};
-pub use robot::{Mount, RobotOptions, SimRobot};
+pub use robot::{JointFriction, Mount, RobotOptions, SimRobot};
 pub use runner::{
     run, Controller, FnController, Observation, RobotObservation, RunOptions, RunReport,
 };

@@ -19,7 +19,9 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
 
 mod build;
+mod friction;
 use build::{attach_colliders, initialise_joints, insert_links, insert_mount, load_model};
+pub use friction::JointFriction;
 
 /// Interaction group of robot colliders.
 pub(crate) const ROBOT_GROUP: Group = Group::GROUP_1;
@@ -55,8 +57,13 @@ pub struct RobotOptions {
     /// Apply the URDF `<dynamics damping>` as joint damping (default off: controllers and
     /// sim then agree on the dynamics; turn on to test robustness).
     pub urdf_damping: bool,
-    /// Apply the URDF `<dynamics friction>` as Coulomb friction (default off).
+    /// Apply the URDF `<dynamics friction>` as Coulomb friction, with stiction at the same
+    /// level (default on; our URDFs carry none).
     pub urdf_friction: bool,
+    /// Each joint's friction in the plant (Stribeck dry friction and viscous friction,
+    /// [`JointFriction`]); empty (the default): the URDF's, as `urdf_friction` and
+    /// `urdf_damping` say.
+    pub friction: Vec<JointFriction>,
     /// The actuators deliver at most the URDF `<limit effort>` of each joint: a larger command
     /// is clipped in the plant (logged as `tau_applied` beside `tau_cmd`). Default on; off
     /// gives the ideal actuator that applies any finite torque.
@@ -71,7 +78,8 @@ impl Default for RobotOptions {
             q0: Vec::new(),
             mount: Mount::Fixed,
             urdf_damping: false,
-            urdf_friction: false,
+            urdf_friction: true,
+            friction: Vec::new(),
             actuator_saturation: true,
         }
     }
@@ -142,6 +150,8 @@ pub struct SimRobot {
     pub(crate) tau_cmd: Vec<f64>,
     /// Per joint, the largest torque the actuator delivers (`+∞`: unlimited).
     pub(crate) tau_max: Vec<f64>,
+    /// Per joint, its friction in the plant.
+    pub(crate) friction: Vec<JointFriction>,
 }
 
 impl SimRobot {
@@ -161,7 +171,8 @@ impl SimRobot {
             .handle
             .ok_or_else(|| config("a robot needs at least one moving joint"))?;
         let colliders = attach_colliders(world, &urdf, &model, &placed)?;
-        initialise_joints(world, handle, &model, options, &q0, &mut placed)?;
+        let friction = friction::plant_friction(&model, options)?;
+        initialise_joints(world, handle, &model, &friction, &q0, &mut placed)?;
         let (ee, nv) = (model.ee_frame(), model.nv());
         Ok(SimRobot {
             ee,
@@ -181,8 +192,31 @@ impl SimRobot {
                     _ => f64::INFINITY,
                 })
                 .collect(),
+            friction,
             model,
         })
+    }
+
+    /// Each joint's friction in the plant.
+    #[must_use]
+    pub fn friction(&self) -> &[JointFriction] {
+        &self.friction
+    }
+
+    /// Set the dry-friction level of each joint whose level follows its velocity (a Stribeck
+    /// dip), from the velocity now; before each substep.
+    pub(crate) fn update_friction(&self, world: &mut PhysicsWorld) {
+        if !self.friction.iter().any(JointFriction::varies) {
+            return;
+        }
+        if let Some((mb, _)) = world.multibody_joints.get_mut(self.handle) {
+            for (l, f) in self.links.iter().zip(&self.friction) {
+                if f.varies() {
+                    let qd = mb.generalized_velocity()[l.dof];
+                    mb.frictions_mut()[l.dof] = f.level(qd);
+                }
+            }
+        }
     }
 
     /// Number of arm joints.

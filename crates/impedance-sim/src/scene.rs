@@ -361,6 +361,7 @@ impl Scene {
                 });
             }
             for r in &self.robots {
+                r.update_friction(&mut self.world);
                 r.apply_torques(&mut self.world);
             }
             // A push applies from the period whose start is within half a period of `from`.

@@ -15,6 +15,7 @@ mod control_safety;
 mod dh;
 mod dynamics_identities;
 mod hostile_values;
+mod identify;
 mod law_params;
 mod law_properties;
 mod law_set_params;

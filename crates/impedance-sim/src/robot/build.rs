@@ -252,7 +252,7 @@ pub(super) fn initialise_joints(
     world: &mut PhysicsWorld,
     handle: MultibodyJointHandle,
     model: &Model,
-    options: &RobotOptions,
+    friction: &[super::JointFriction],
     q0: &[f64],
     placed: &mut Placed,
 ) -> Result<()> {
@@ -276,13 +276,12 @@ pub(super) fn initialise_joints(
     mb.forward_kinematics(&world.bodies, true);
     mb.update_rigid_bodies(&mut world.bodies, true);
     mb.damping_mut().fill(0.0);
-    for (l, j) in placed.links.iter().zip(model.joints()) {
+    for ((l, j), f) in placed.links.iter().zip(model.joints()).zip(friction) {
         mb.armature_mut()[l.dof] = j.armature();
-        if options.urdf_damping {
-            mb.damping_mut()[l.dof] = j.damping();
-        }
-        if options.urdf_friction {
-            mb.frictions_mut()[l.dof] = j.friction();
+        mb.damping_mut()[l.dof] = f.viscous;
+        let level = f.level(mb.generalized_velocity()[l.dof]);
+        if level > 0.0 {
+            mb.frictions_mut()[l.dof] = level;
         }
     }
     mb.set_self_contacts_enabled(false);

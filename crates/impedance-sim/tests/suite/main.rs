@@ -11,6 +11,7 @@ mod foxglove_view;
 mod grasp;
 mod live_abuse;
 mod measurement;
+mod plant_friction;
 mod robustness;
 mod runner;
 mod runs;

@@ -1,0 +1,227 @@
+//! Friction identification on a simulated robot: each joint in turn is driven through
+//! constant-velocity segments (out and back at each speed) by a joint PID holding every other
+//! joint still; in the last third of each segment (steady) the friction torque is what the actuator
+//! gives beyond the rigid-body dynamics, `τ − rnea(q, q̇, 0)`, against the measured velocity;
+//! the core's [`fit_friction`] fits the Stribeck curve to those samples.
+//!
+//! The result is written as the `friction` object of a law's description (`coulomb`,
+//! `stiction`, `stribeck_velocity`, `viscous`, one value per joint), so it can be given to any
+//! law as it is.
+
+use crate::error::{config, Result, SimError};
+use crate::robot::JointFriction;
+use crate::scene::Scene;
+use impedance_core::control::{ControlLaw, JointPid, JointPidGains, JointReference, RobotState};
+use impedance_core::identify::{fit_friction, FrictionFit};
+use impedance_core::{crba, rnea, Data};
+use serde::{Deserialize, Serialize};
+
+/// How the joints are driven.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrictionExperiment {
+    /// The joints to identify (core order); the others are left at zero friction in the result.
+    pub joints: Vec<usize>,
+    /// The speeds of the segments \[rad/s\] (each run out and back).
+    pub speeds: Vec<f64>,
+    /// The travel of a segment \[rad\] (bounded by `max_segment` seconds at low speed).
+    pub travel: f64,
+    /// The longest segment \[s\].
+    pub max_segment: f64,
+    /// The PID's bandwidth \[rad/s\] (gains from the joint-space inertia at the start).
+    pub bandwidth: f64,
+    /// The PID's least damping \[N·m·s/rad\] (it should exceed the steepest fall of the
+    /// Stribeck curve, `≈ 0.86 (F_s − F_c)/v_s`), capped at `0.8 I/dt` for the sampled loop.
+    /// A segment too slow for the joint still sticks and slips; it is dropped (its velocity
+    /// is not steady: it strays more than 10 % from the segment's speed).
+    pub min_damping: f64,
+}
+
+impl Default for FrictionExperiment {
+    fn default() -> Self {
+        FrictionExperiment {
+            joints: Vec::new(),
+            speeds: vec![0.01, 0.02, 0.04, 0.07, 0.1, 0.15, 0.25, 0.4, 0.6, 0.8],
+            travel: 0.8,
+            max_segment: 2.0,
+            bandwidth: 40.0,
+            min_damping: 20.0,
+        }
+    }
+}
+
+/// Identified friction, per joint of the robot (the `friction` object of a law).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IdentifiedFriction {
+    /// `F_c` \[N·m\] per joint.
+    pub coulomb: Vec<f64>,
+    /// `F_s` \[N·m\] per joint.
+    pub stiction: Vec<f64>,
+    /// `v_s` \[rad/s\] per joint.
+    pub stribeck_velocity: Vec<f64>,
+    /// `F_v` \[N·m·s/rad\] per joint.
+    pub viscous: Vec<f64>,
+}
+
+impl IdentifiedFriction {
+    /// The curve of joint `i` as the plant's friction.
+    #[must_use]
+    pub fn joint(&self, i: usize) -> JointFriction {
+        JointFriction {
+            coulomb: self.coulomb[i],
+            stiction: self.stiction[i],
+            stribeck_velocity: self.stribeck_velocity[i],
+            viscous: self.viscous[i],
+        }
+    }
+
+    /// Every joint's curve as the plant's friction (for a simulated robot's options).
+    ///
+    /// # Errors
+    /// Lists of different lengths.
+    pub fn joints(&self) -> Result<Vec<JointFriction>> {
+        let n = self.coulomb.len();
+        if [
+            self.stiction.len(),
+            self.stribeck_velocity.len(),
+            self.viscous.len(),
+        ] != [n; 3]
+        {
+            return Err(config("friction lists of different lengths"));
+        }
+        Ok((0..n).map(|i| self.joint(i)).collect())
+    }
+}
+
+/// One joint's samples and fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointFit {
+    /// The joint.
+    pub joint: usize,
+    /// Mean velocity of the last third of each segment \[rad/s\].
+    pub qd: Vec<f64>,
+    /// Mean friction torque of each \[N·m\].
+    pub tau: Vec<f64>,
+    /// The segments (their signed speed \[rad/s\]) dropped as not steady (stick-slip).
+    pub dropped: Vec<f64>,
+    /// The fit.
+    pub fit: FrictionFit,
+}
+
+/// Identify the friction of robot `r` of `scene` (from its state now); `poll` is asked every
+/// simulated 0.1 s and stops the run (`SimError::Interrupted`) when it says so.
+///
+/// # Errors
+/// A joint index out of range, no speeds, a bad step, a fit the samples do not allow.
+pub fn identify_friction(
+    scene: &mut Scene,
+    r: usize,
+    experiment: &FrictionExperiment,
+    poll: &mut dyn FnMut() -> bool,
+) -> Result<(IdentifiedFriction, Vec<JointFit>)> {
+    let model = scene.robots[r].model.clone();
+    let nv = model.nv();
+    if experiment
+        .speeds
+        .iter()
+        .any(|v| !(v.is_finite() && *v > 0.0))
+        || experiment.speeds.len() < 2
+    {
+        return Err(config("speeds: at least two, each finite and > 0 [rad/s]"));
+    }
+    if let Some(j) = experiment.joints.iter().find(|j| **j >= nv) {
+        return Err(config(format!("joint {j}: the robot has {nv}")));
+    }
+    let dt = scene.config.dt;
+    let mut data = Data::new(&model);
+    let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
+    scene.sense(r, &mut q, &mut qd);
+    let q0 = q.clone();
+    let m = crba(&model, &mut data, &q0)?;
+    let w = experiment.bandwidth;
+    let inertia: Vec<f64> = (0..nv)
+        .map(|i| m[(i, i)] + model.joints()[i].armature())
+        .collect();
+    let kp: Vec<f64> = inertia.iter().map(|m| m * w * w).collect();
+    let kd: Vec<f64> = inertia
+        .iter()
+        .map(|m| (2.0 * m * w).max(experiment.min_damping).min(0.8 * m / dt))
+        .collect();
+    let ki: Vec<f64> = kp.iter().map(|k| k * w / 4.0).collect();
+    let mut out = IdentifiedFriction {
+        coulomb: vec![0.0; nv],
+        stiction: vec![0.0; nv],
+        stribeck_velocity: vec![0.1; nv],
+        viscous: vec![0.0; nv],
+    };
+    let mut fits = Vec::new();
+    let mut steps_since_poll = 0usize;
+    for &j in &experiment.joints {
+        let mut pid = JointPid::new(&model, JointPidGains::new(&kp, &ki, &kd)?)?;
+        let (mut samples_v, mut samples_t, mut dropped) = (Vec::new(), Vec::new(), Vec::new());
+        let mut offset = 0.0;
+        for &speed in &experiment.speeds {
+            let duration = (experiment.travel / speed).min(experiment.max_segment);
+            for direction in [1.0, -1.0] {
+                let v = direction * speed;
+                let steps = (duration / dt).round().max(4.0) as usize;
+                let (mut sum_v, mut sum_t, mut n) = (0.0, 0.0, 0usize);
+                let mut steady = true;
+                for k in 0..steps {
+                    offset += v * dt;
+                    let mut q_ref = q0.clone();
+                    q_ref[j] += offset;
+                    let mut qd_ref = vec![0.0; nv];
+                    qd_ref[j] = v;
+                    let reference = JointReference::new(&q_ref, &qd_ref)?;
+                    let state = RobotState::new(&q, &qd);
+                    let tau = pid.update(&model, &mut data, &state, &reference, dt)?;
+                    scene.set_torques(r, tau.torque.tau())?;
+                    scene.step();
+                    scene.sense(r, &mut q, &mut qd);
+                    if 3 * k >= 2 * steps {
+                        let applied = scene.robots[r].torques()[j];
+                        let zero = vec![0.0; nv];
+                        let dynamics = rnea(&model, &mut data, &q, &qd, &zero)?[j];
+                        sum_v += qd[j];
+                        sum_t += applied - dynamics;
+                        n += 1;
+                        steady &= (qd[j] - v).abs() <= 0.1 * speed;
+                    }
+                    steps_since_poll += 1;
+                    if steps_since_poll as f64 * dt >= 0.1 {
+                        steps_since_poll = 0;
+                        if poll() {
+                            return Err(SimError::Interrupted { log: None });
+                        }
+                    }
+                    if !q.iter().chain(&qd).all(|x| x.is_finite()) {
+                        return Err(SimError::Diverged {
+                            time: scene.time(),
+                            what: "the friction experiment's joint state".into(),
+                        });
+                    }
+                }
+                if steady {
+                    samples_v.push(sum_v / n as f64);
+                    samples_t.push(sum_t / n as f64);
+                } else {
+                    dropped.push(v);
+                }
+            }
+        }
+        let fit = fit_friction(&samples_v, &samples_t)?;
+        out.coulomb[j] = fit.coulomb;
+        out.stiction[j] = fit.stiction;
+        out.stribeck_velocity[j] = fit.stribeck_velocity;
+        out.viscous[j] = fit.viscous;
+        fits.push(JointFit {
+            joint: j,
+            qd: samples_v,
+            tau: samples_t,
+            dropped,
+            fit,
+        });
+    }
+    Ok((out, fits))
+}
