@@ -36,6 +36,7 @@ from ._impedance import (
     SpatialSpring,
     __version__,
     check_gains,
+    identify_friction,
     ready_pose,
     robots,
 )
@@ -95,6 +96,7 @@ __all__ = [
     "UrdfError",
     "__version__",
     "check_gains",
+    "identify_friction",
     "describe",
     "errors",
     "read_log",

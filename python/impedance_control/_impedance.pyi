@@ -34,6 +34,7 @@ __all__ = [
     "EnergyTank",
     "check_gains",
     "law_parameters",
+    "identify_friction",
     "CartesianImpedance",
     "HoganImpedance",
     "JointPid",
@@ -108,6 +109,22 @@ def law_parameters(cls: str) -> List[Tuple[str, bool, str, str, bool]]:
     """The keywords of law class `class` (`CartesianImpedance`, …) as `(name, required, doc,
     schema JSON, run_time)` (`run_time`: `set_params` changes it on a running law): what
     `scripts/stub_docs.py` writes the stub's signatures and docstrings from.
+    """
+def identify_friction(
+    robot: str,
+    *,
+    plant_friction: Optional[Dict[str, Any]] = None,
+    joints: Optional[Sequence[int]] = None,
+    speeds: Optional[Sequence[float]] = None,
+) -> Dict[str, Any]:
+    """Identify the joint friction of one of our robots, simulated from its ready pose with
+    `plant_friction` (a dict `{coulomb, stiction, stribeck_velocity, viscous}` of `(nv,)` lists:
+    the plant's true friction; default the URDF's): each joint of `joints` (default all) is
+    driven out and back at each of `speeds` [rad/s] by a joint PID, and the Stribeck curve
+    `sgn(q̇)·[F_c + (F_s − F_c)·exp(−(q̇/v_s)²)] + F_v·q̇` is fitted to the friction torques.
+    Returns `{"friction": {coulomb, stiction, stribeck_velocity, viscous}}` (the `friction`
+    keyword every law takes) and `"joints"`: per joint driven, its samples `qd`, `tau`, the fit's
+    `rms` [N·m] and the segments `dropped` as stick-slip. Ctrl-C interrupts it.
     """
 def check_gains(m: _ArrayLike, d: _ArrayLike, k: _ArrayLike, *, dt: float) -> Dict[str, Any]:
     """Stability and passivity of the sampled diagonal impedance `m ẍ + d ẋ + k x = f` (one entry

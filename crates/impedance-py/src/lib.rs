@@ -10,6 +10,7 @@ mod control;
 mod convert;
 mod errors;
 mod franka;
+mod identify;
 mod interrupt;
 mod model;
 mod params;
@@ -35,6 +36,7 @@ fn _impedance(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<control::support::PyEnergyTank>()?;
     m.add_function(wrap_pyfunction!(control::support::check_gains, m)?)?;
     m.add_function(wrap_pyfunction!(params::law_parameters, m)?)?;
+    m.add_function(wrap_pyfunction!(identify::identify_friction, m)?)?;
     m.add_class::<control::cartesian::PyCartesianImpedance>()?;
     m.add_class::<control::cartesian::PyHoganImpedance>()?;
     m.add_class::<control::joint::PyJointPid>()?;

@@ -24,6 +24,7 @@ const USAGE: &str = "usage:
   impedance describe <scenario>      show a scenario's parameters and defaults (--json: as JSON)
   impedance describe <law>           show a law's parameters (cartesian, hogan, joint_pid, adaptive, nullspace, limits, tank)
   impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--live] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
+  impedance identify friction sim:<robot> [--plant-friction F.json] [--joints LIST] [--speeds LIST] [--out F.json]
   impedance sweep <scenario> --grid key=start:stop:step|key=a,b,c ... [--jobs N] [--out FILE.csv] [--set key=value ...] [--seed N] [--duration S] [--variant NAME] [--log-dir DIR [--topics LIST]]
   impedance <command> --help         help on one command";
 
@@ -547,6 +548,7 @@ fn dispatch(io: &mut Io<'_>, args: &[String], extra: &[Command]) -> Result<(), F
         Some("run") => run(io, rest),
         Some("sweep") if wants_help(rest) => writeln!(io.out, "{SWEEP_USAGE}").map_err(write_failed),
         Some("sweep") => sweep(io, rest),
+        Some("identify") => crate::identify::command::run(rest, io).map_err(|(c, m)| Failure(c, m)),
         Some(other) => Err(usage(&format!("unknown command `{other}`"))),
     }
 }

@@ -2,5 +2,6 @@
 //! per file).
 
 mod hostile_cli;
+mod identify_command;
 mod live;
 mod sweep_command;

@@ -152,3 +152,80 @@ fn identification_recovers_the_plants_friction_within_5_percent() {
     // The joints not driven are left at no friction.
     assert_eq!(found.coulomb[1], 0.0);
 }
+
+/// S0's spring (600 N/m, 30 N·m/rad) moving the Gen3's tip 5 cm on our plant with [`truth`]'s
+/// friction, with `friction` compensation or none: the final position error \[m\] after 4 s.
+fn s0_move(friction: Option<serde_json::Value>) -> f64 {
+    use impedance_core::control::params::{Cartesian, Described};
+    use impedance_core::control::{CartesianImpedance, ControlLaw, PoseReference, RobotState};
+    let mut scene = Scene::new(SceneConfig::default()).unwrap();
+    scene
+        .add_robot(
+            &common::urdf("kinova_gen3.urdf"),
+            &RobotOptions {
+                q0: Q.to_vec(),
+                friction: truth(),
+                ..RobotOptions::default()
+            },
+        )
+        .unwrap();
+    let model = scene.robots[0].model.clone();
+    let mut p = serde_json::json!({ "k_t": 600.0, "k_o": 30.0, "joint_damping": 0.5,
+        "cartesian_damping": [40, 40, 40, 1, 1, 1] });
+    if let Some(f) = friction {
+        p["friction"] = f;
+    }
+    let p: Cartesian = serde_json::from_value(p).unwrap();
+    let mut law = CartesianImpedance::from_params(&model, &p).unwrap();
+    let mut data = Data::new(&model);
+    let mut target =
+        impedance_core::frame_placement(&model, &mut data, &Q, model.ee_frame()).unwrap();
+    target.translation.vector += nalgebra::Vector3::new(0.05, 0.0, 0.0);
+    let reference = PoseReference::from(target);
+    let (mut q, mut qd) = (vec![0.0; 7], vec![0.0; 7]);
+    for _ in 0..4000 {
+        scene.sense(0, &mut q, &mut qd);
+        let out = law
+            .update(
+                &model,
+                &mut data,
+                &RobotState::new(&q, &qd),
+                &reference,
+                1e-3,
+            )
+            .unwrap();
+        scene.set_torques(0, out.torque.tau()).unwrap();
+        scene.step();
+    }
+    scene.sense(0, &mut q, &mut qd);
+    let x = impedance_core::frame_placement(&model, &mut data, &q, model.ee_frame()).unwrap();
+    (x.translation.vector - target.translation.vector).norm()
+}
+
+#[test]
+fn friction_compensation_brings_s0_to_its_target_on_a_plant_with_friction() {
+    let plain = s0_move(None);
+    let t = truth();
+    let field = |f: fn(&JointFriction) -> f64| t.iter().map(f).collect::<Vec<f64>>();
+    let known = serde_json::json!({
+        "coulomb": field(|j| j.coulomb), "stiction": field(|j| j.stiction),
+        "stribeck_velocity": field(|j| j.stribeck_velocity), "viscous": field(|j| j.viscous),
+    });
+    let by_velocity = s0_move(Some(known.clone()));
+    let mut commanded = known;
+    commanded["direction"] = "commanded".into();
+    commanded["torque_epsilon"] = 0.1.into();
+    let commanded = s0_move(Some(commanded));
+    // Measured here: 10.8 mm plain, 6.4 mm by velocity, 1.7 mm commanded (joints whose law
+    // torque fell below ~0.15 N·m stay stuck; the issue's 1 mm is for franka-sim, not this).
+    eprintln!(
+        "final error: plain {plain:.5} m, compensated by velocity {by_velocity:.5} m, \
+         commanded {commanded:.5} m"
+    );
+    assert!(
+        plain > 5e-3,
+        "friction stops the plain spring short ({plain} m)"
+    );
+    assert!(by_velocity < plain, "{by_velocity} vs {plain}");
+    assert!(commanded < plain / 5.0, "{commanded} vs {plain}");
+}

@@ -8,6 +8,8 @@
 //! `stiction`, `stribeck_velocity`, `viscous`, one value per joint), so it can be given to any
 //! law as it is.
 
+pub mod command;
+
 use crate::error::{config, Result, SimError};
 use crate::robot::JointFriction;
 use crate::scene::Scene;
