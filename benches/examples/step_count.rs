@@ -1,4 +1,5 @@
-//! A fixed number of control steps of S0, S1, S4 and the joint PID (or forward kinematics:
+//! A fixed number of control steps of S0 (`s0friction`: with friction compensation), S1, S4
+//! and the joint PID (or forward kinematics:
 //! `fk`, the dynamics `crba`, `rnea`, `fd`, or S0 through the C ABI: `abi`) on the Kinova Gen3, for
 //! `valgrind --tool=callgrind` (instruction counts are repeatable on a loaded machine):
 //!
@@ -20,6 +21,16 @@ fn main() {
     let which = args.get(1).map_or("s0", String::as_str).to_string();
     let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(2000);
     let (model, mut data, mut s0, target) = gen3_s0();
+    // S0 with friction compensation (Stribeck, commanded direction near rest) on every joint.
+    let friction = impedance_core::control::FrictionCompensation::new(&[1.0; 7], &[0.5; 7])
+        .unwrap()
+        .with_stiction(&[1.5; 7], &[0.1; 7])
+        .unwrap()
+        .with_direction(impedance_core::control::FrictionDirection::Commanded {
+            torque_epsilon: 0.1,
+        })
+        .unwrap();
+    let mut s0f = s0.clone().with_friction(friction);
     let ee = model.ee_frame();
     let gains =
         HoganGains::with_damping_ratio(Vector6::repeat(2.0), Vector6::repeat(300.0), 1.0).unwrap();
@@ -61,6 +72,11 @@ fn main() {
         acc += match which.as_str() {
             "s0" => {
                 s0.update_into(&model, &mut data, &st, &target, 1e-3, &mut o0)
+                    .unwrap();
+                o0.torque.total[0]
+            }
+            "s0friction" => {
+                s0f.update_into(&model, &mut data, &st, &target, 1e-3, &mut o0)
                     .unwrap();
                 o0.torque.total[0]
             }

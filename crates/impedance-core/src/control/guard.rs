@@ -151,6 +151,27 @@ impl Guard {
         fallback: Fallback<'_>,
         dt: f64,
     ) -> Result<Option<TorqueParts>> {
+        match self.check(model, state, reference, dt)? {
+            None => Ok(None),
+            Some(what) => self
+                .reject(what, model, data, state, fallback, dt)
+                .map(Some),
+        }
+    }
+
+    /// The screen's checks: `Ok(Some(what))` names the first non-finite input (the caller
+    /// then [`reject`](Self::reject)s it). A small result, so the common path copies nothing.
+    ///
+    /// # Errors
+    /// As [`screen`](Self::screen), but for the NaN policy.
+    #[inline]
+    pub(crate) fn check<R: Screen + ?Sized>(
+        &self,
+        model: &Model,
+        state: &RobotState<'_>,
+        reference: &R,
+        dt: f64,
+    ) -> Result<Option<&'static str>> {
         check_dt(dt)?;
         let nv = model.nv();
         check_len("q", state.q, nv)?;
@@ -162,12 +183,10 @@ impl Guard {
                 found: self.limits.nv(),
             });
         }
-        if let Some(f) = self.friction.as_ref().filter(|f| f.nv() != nv) {
-            return Err(Error::DimensionMismatch {
-                what: "friction",
-                expected: nv,
-                found: f.nv(),
-            });
+        if let Some(f) = &self.friction {
+            if f.nv() != nv {
+                return Err(friction_mismatch(nv, f.nv()));
+            }
         }
         reference.check_dimensions(nv)?;
         reference.check_shape()?;
@@ -180,8 +199,7 @@ impl Guard {
         } else {
             return Ok(None);
         };
-        self.reject(what, model, data, state, fallback, dt)
-            .map(Some)
+        Ok(Some(what))
     }
 
     /// The flagged, limited fallback torque for a non-finite input `what` (or the error, by
@@ -225,10 +243,7 @@ impl Guard {
         dt: f64,
     ) {
         if let Some(f) = &self.friction {
-            for (i, qd) in state.qd.iter().enumerate().take(model.nv()) {
-                let law = parts.stiffness[i] + parts.damping[i] + parts.feedforward[i];
-                parts.feedforward[i] += f.compensation(i, *qd, law);
-            }
+            add_friction(f, state.qd, model.nv(), parts);
         }
         parts.sum_requested_into_total();
         if !crate::error::all_finite(&parts.total.as_slice()[..model.nv()]) {
@@ -275,4 +290,25 @@ fn fallback_torque(
         tau = JointVector::zeros();
     }
     tau
+}
+
+/// The error of a friction compensation for another number of joints (out of the step's line).
+#[cold]
+#[inline(never)]
+fn friction_mismatch(expected: usize, found: usize) -> Error {
+    Error::DimensionMismatch {
+        what: "friction",
+        expected,
+        found,
+    }
+}
+
+/// Add `f`'s compensation of each joint to the feed-forward part (from the law's torque before
+/// gravity). Out of the step's line, so a law without friction pays only the test.
+#[inline(never)]
+fn add_friction(f: &FrictionCompensation, qd: &[f64], nv: usize, parts: &mut TorqueParts) {
+    for (i, v) in qd.iter().enumerate().take(nv) {
+        let law = parts.stiffness[i] + parts.damping[i] + parts.feedforward[i];
+        parts.feedforward[i] += f.compensation(i, *v, law);
+    }
 }

@@ -210,14 +210,8 @@ pub(crate) fn guarded_step<L: Guarded>(
     out: &mut L::Output,
 ) -> Result<()> {
     let (guard, fallback) = law.guard();
-    if let Some(torque) = guard.screen(
-        step.model,
-        step.data,
-        step.state,
-        step.reference,
-        fallback,
-        step.dt,
-    )? {
+    if let Some(what) = guard.check(step.model, step.state, step.reference, step.dt)? {
+        let torque = guard.reject(what, step.model, step.data, step.state, fallback, step.dt)?;
         *out = law.rejected(torque);
         return Ok(());
     }
