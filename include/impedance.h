@@ -725,6 +725,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     every joint or one per joint; default 0.
  *     "k_c" (default 0.0, run-time): Coupling stiffness `K_c` [N/rad] (symmetric 3 × 3,
  *     diagonal or number); default 0.
+ *     "limit_avoidance" (default null, run-time): Joint-limit avoidance (an object; `{}`: the
+ *     defaults); default none.
  *     "limits" (default null, run-time): Safety limits; default: the model's effort limits.
  *     "posture" (default null, run-time): Null-space posture target `q_n` [rad], one per joint;
  *     default: no posture.
@@ -758,6 +760,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     or rad]; default 0.05.
  *     "inverse_threshold" (default 0.02): Damped pseudo-inverse: the smallest singular value of
  *     J below which damping starts [m or rad]; default 0.02.
+ *     "limit_avoidance" (default null, run-time): Joint-limit avoidance (an object; `{}`: the
+ *     defaults); default none.
  *     "limits" (default null, run-time): Safety limits; default: the model's effort limits.
  *     "nullspace_damping" (default 1.0): Joint damping of a redundant arm's null space
  *     [N·m·s/rad]; default 1.
@@ -779,6 +783,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     "gravity_compensation" (default true, run-time): Add `g(q)`; default on.
  *     "integral_limit" (default null, run-time): Anti-windup bound on `|K_I ∫e|` [N·m] per
  *     joint; default none.
+ *     "limit_avoidance" (default null, run-time): Joint-limit avoidance (an object; `{}`: the
+ *     defaults); default none.
  *     "limits" (default null, run-time): Safety limits; default: the model's effort limits.
  *
  * imp_adaptive_force_new ("adaptive"): Paper S4's adaptive force tracking (eqs. 4–6) over a
@@ -801,6 +807,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     URDF's friction); default none.
  *     "joint_damping" (default 0.0): Joint damping of the inner impedance [N·m·s/rad]; default
  *     0.
+ *     "limit_avoidance" (default null, run-time): Joint-limit avoidance (an object; `{}`: the
+ *     defaults); default none.
  *     "limits" (default null, run-time): Safety limits; default: the model's effort limits.
  *     "min_force" (default 0.5): `|f^d|` below which eqs. 4–5 are guarded [N]; default 0.5.
  *     "rotational_damping" (default 10.0): Damping of the held orientation [N·m·s/rad]: one
@@ -845,4 +853,18 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     which the push at rest fades; default 0.5.
  *     "viscous" (default null): Viscous friction `F_v` [N·m·s/rad] per joint; default: the
  *     URDF's `<dynamics damping>`.
+ *
+ * "limit_avoidance" of every law (an object): Joint-limit avoidance: within `margin` of a
+ * position limit, a push `k·m·s(x)` away from it (`x` the depth into the margin, 1 at the
+ * limit) and damping of motion toward it, clamped to `±max_torque`, and the law's own torque
+ * toward the limit faded out by `min(x, 1)` (an object; `{}`: every default).
+ *     "damping" (default 5.0): Damping `c` [N·m·s/rad] of motion toward the limit, per joint;
+ *     default 5.
+ *     "margin" (default 0.1): Margin `m` [rad or m] inside each limit where the push acts, per
+ *     joint; default 0.1.
+ *     "max_torque" (default null): Clamp [N·m] per joint; default none (the safety layer's
+ *     saturation bounds the total).
+ *     "profile" (default "exponential"): `"exponential"` (default) or `"linear"`.
+ *     "stiffness" (default 100.0): Stiffness `k` [N·m/rad] per joint (the push at the limit is
+ *     `k·m`); default 100.
  */

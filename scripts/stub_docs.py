@@ -43,6 +43,7 @@ def py_type(schema: Dict[str, Any]) -> str:
         "NonFinite": "str",
         "Pose": "Union[_ArrayLike, Dict[str, Any]]",
         "Friction": "Dict[str, Any]",
+        "LimitAvoidance": "Dict[str, Any]",
     }
     options = schema.get("anyOf") or [schema]
     nullable = any(o.get("type") == "null" for o in options)

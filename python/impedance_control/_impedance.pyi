@@ -489,6 +489,7 @@ class CartesianImpedance:
         gravity_compensation: bool = True,
         joint_damping: _ArrayLike = 0.0,
         k_c: _ArrayLike = 0.0,
+        limit_avoidance: Optional[Dict[str, Any]] = None,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
         posture: Optional[_ArrayLike] = None,
         posture_damping: Optional[_ArrayLike] = None,
@@ -511,6 +512,7 @@ class CartesianImpedance:
         - ``gravity_compensation``: Add `g(q)` (off when the robot's firmware compensates gravity); default on.
         - ``joint_damping``: Joint damping `D_n` [N·m·s/rad]: one number for every joint or one per joint; default 0.
         - ``k_c``: Coupling stiffness `K_c` [N/rad] (symmetric 3 × 3, diagonal or number); default 0.
+        - ``limit_avoidance``: Joint-limit avoidance (an object; `{}`: the defaults); default none.
         - ``limits``: Safety limits; default: the model's effort limits.
         - ``posture``: Null-space posture target `q_n` [rad], one per joint; default: no posture.
         - ``posture_damping``: Null-space posture damping [N·m·s/rad] per joint (needs `posture`); default 0.
@@ -528,6 +530,7 @@ class CartesianImpedance:
         friction: Optional[Dict[str, Any]] = ...,
         joint_damping: Optional[_ArrayLike] = ...,
         k_c: Optional[_ArrayLike] = ...,
+        limit_avoidance: Optional[Dict[str, Any]] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
         posture: Optional[_ArrayLike] = ...,
         stiffness_frame: Optional[Union[str, _ArrayLike]] = ...,
@@ -540,7 +543,7 @@ class CartesianImpedance:
         an error. Not for a tight loop (it builds a law); a law's typed setters
         (`set_stiffness`, …) are.
 
-        Run-time keywords: ``k_o``, ``k_t``, ``cartesian_damping``, ``friction``, ``joint_damping``, ``k_c``, ``limits``, ``posture``, ``stiffness_frame``.
+        Run-time keywords: ``k_o``, ``k_t``, ``cartesian_damping``, ``friction``, ``joint_damping``, ``k_c``, ``limit_avoidance``, ``limits``, ``posture``, ``stiffness_frame``.
         """
     def update(
         self,
@@ -602,6 +605,7 @@ class HoganImpedance:
         friction: Optional[Dict[str, Any]] = None,
         inverse_max_damping: float = 0.05,
         inverse_threshold: float = 0.02,
+        limit_avoidance: Optional[Dict[str, Any]] = None,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
         nullspace_damping: float = 1.0,
         tank: Optional[Union[EnergyTank, Dict[str, Any]]] = None,
@@ -621,6 +625,7 @@ class HoganImpedance:
         - ``friction``: Joint friction compensation (an object; `{}`: the URDF's friction); default none.
         - ``inverse_max_damping``: Damped pseudo-inverse: the largest damping `λ` [m or rad]; default 0.05.
         - ``inverse_threshold``: Damped pseudo-inverse: the smallest singular value of J below which damping starts [m or rad]; default 0.02.
+        - ``limit_avoidance``: Joint-limit avoidance (an object; `{}`: the defaults); default none.
         - ``limits``: Safety limits; default: the model's effort limits.
         - ``nullspace_damping``: Joint damping of a redundant arm's null space [N·m·s/rad]; default 1.
         - ``tank``: An energy tank that pays for the desired-force feed-forward and stiffness increases; default none.
@@ -630,6 +635,7 @@ class HoganImpedance:
         *,
         stiffness: Optional[_ArrayLike] = ...,
         friction: Optional[Dict[str, Any]] = ...,
+        limit_avoidance: Optional[Dict[str, Any]] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
     ) -> None:
         """Change the running law by keyword (`law.set_params(k_t=800.0)`), keeping its
@@ -640,7 +646,7 @@ class HoganImpedance:
         an error. Not for a tight loop (it builds a law); a law's typed setters
         (`set_stiffness`, …) are.
 
-        Run-time keywords: ``stiffness``, ``friction``, ``limits``.
+        Run-time keywords: ``stiffness``, ``friction``, ``limit_avoidance``, ``limits``.
         """
     def update(
         self,
@@ -693,6 +699,7 @@ class JointPid:
         friction: Optional[Dict[str, Any]] = None,
         gravity_compensation: bool = True,
         integral_limit: Optional[_ArrayLike] = None,
+        limit_avoidance: Optional[Dict[str, Any]] = None,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
     ) -> JointPid:
         """Joint PID with gravity compensation and anti-windup (paper S2's inner loop),
@@ -708,6 +715,7 @@ class JointPid:
         - ``friction``: Joint friction compensation (an object; `{}`: the URDF's friction); default none.
         - ``gravity_compensation``: Add `g(q)`; default on.
         - ``integral_limit``: Anti-windup bound on `|K_I ∫e|` [N·m] per joint; default none.
+        - ``limit_avoidance``: Joint-limit avoidance (an object; `{}`: the defaults); default none.
         - ``limits``: Safety limits; default: the model's effort limits.
         """
     @staticmethod
@@ -732,6 +740,7 @@ class JointPid:
         friction: Optional[Dict[str, Any]] = ...,
         gravity_compensation: Optional[bool] = ...,
         integral_limit: Optional[_ArrayLike] = ...,
+        limit_avoidance: Optional[Dict[str, Any]] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
     ) -> None:
         """Change the running law by keyword (`law.set_params(k_t=800.0)`), keeping its
@@ -742,7 +751,7 @@ class JointPid:
         an error. Not for a tight loop (it builds a law); a law's typed setters
         (`set_stiffness`, …) are.
 
-        Run-time keywords: ``kd``, ``ki``, ``kp``, ``derivative_on_measurement``, ``friction``, ``gravity_compensation``, ``integral_limit``, ``limits``.
+        Run-time keywords: ``kd``, ``ki``, ``kp``, ``derivative_on_measurement``, ``friction``, ``gravity_compensation``, ``integral_limit``, ``limit_avoidance``, ``limits``.
         """
     def update(self, q: _ArrayLike, qd: _ArrayLike, q_d: _ArrayLike, *, dt: float, qd_d: Optional[_ArrayLike] = None) -> ControlOutput:
         """One step towards `q_d` (and `qd_d`, default zero) `(nv,)`. Parts: `stiffness` = P,
@@ -809,6 +818,7 @@ class NullspacePosture:
         stiffness: _ArrayLike,
         frame: Optional[Union[str, int]] = None,
         friction: Optional[Dict[str, Any]] = None,
+        limit_avoidance: Optional[Dict[str, Any]] = None,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
         regularization: float = 1e-08,
     ) -> NullspacePosture:
@@ -823,6 +833,7 @@ class NullspacePosture:
         - ``stiffness`` (required): Posture stiffness `K_n` [N·m/rad]: one number for every joint or one per joint.
         - ``frame``: The task frame whose null space the torque stays in (index or name); default: the model's end effector.
         - ``friction``: Joint friction compensation (an object; `{}`: the URDF's friction); default none.
+        - ``limit_avoidance``: Joint-limit avoidance (an object; `{}`: the defaults); default none.
         - ``limits``: Safety limits; default: the model's effort limits.
         - ``regularization``: Regularisation `λ²` added to `J M⁻¹ Jᵀ` near singularities [m²/kg]; default 1e-8.
         """
@@ -830,13 +841,14 @@ class NullspacePosture:
         self,
         *,
         friction: Optional[Dict[str, Any]] = ...,
+        limit_avoidance: Optional[Dict[str, Any]] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
         regularization: Optional[float] = ...,
     ) -> None:
         """Change the running law by keyword, keeping its state, as every law's `set_params`
         does: a keyword only construction sets raises `ParameterError` naming it.
 
-        Run-time keywords: ``friction``, ``limits``, ``regularization``.
+        Run-time keywords: ``friction``, ``limit_avoidance``, ``limits``, ``regularization``.
         """
     def update(self, q: _ArrayLike, qd: _ArrayLike, *, dt: float) -> ControlOutput:
         """One step at `q`, `qd` `(nv,)`: the projected posture torque (`tau`, after the safety
@@ -883,6 +895,7 @@ class CooperativeImpedance:
         gravity: _ArrayLike = ...,
         integral_limit: Optional[_ArrayLike] = None,
         internal: bool = True,
+        limit_avoidance: Optional[_ArrayLike] = None,
         limits: Optional[Sequence[Union[SafetyLimits, Dict[str, Any]]]] = None,
     ) -> CooperativeImpedance:
         """Paper S3's controller for two arms holding one object: external (object) impedance
@@ -911,6 +924,7 @@ class CooperativeImpedance:
         - ``gravity``: Gravity in world axes [m/s²]; default (0, 0, −9.81).
         - ``integral_limit``: Anti-windup bound of both PIDs [N·m] per joint; default none.
         - ``internal``: Internal impedance on; default on.
+        - ``limit_avoidance``: Joint-limit avoidance of arm 1 and arm 2 (each an object or `null`); default none.
         - ``limits``: Safety limits of arm 1 and arm 2; default: each model's effort limits.
         """
     def set_params(
@@ -919,12 +933,13 @@ class CooperativeImpedance:
         external: Optional[bool] = ...,
         friction: Optional[_ArrayLike] = ...,
         internal: Optional[bool] = ...,
+        limit_avoidance: Optional[_ArrayLike] = ...,
         limits: Optional[Sequence[Union[SafetyLimits, Dict[str, Any]]]] = ...,
     ) -> None:
         """Change the running law by keyword, keeping its state, as every law's `set_params`
         does: a keyword only construction sets raises `ParameterError` naming it.
 
-        Run-time keywords: ``external``, ``friction``, ``internal``, ``limits``.
+        Run-time keywords: ``external``, ``friction``, ``internal``, ``limit_avoidance``, ``limits``.
         """
     def update(
         self,
@@ -976,6 +991,7 @@ class AdaptiveForceTracking:
         frame: Optional[Union[str, int]] = None,
         friction: Optional[Dict[str, Any]] = None,
         joint_damping: float = 0.0,
+        limit_avoidance: Optional[Dict[str, Any]] = None,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
         min_force: float = 0.5,
         rotational_damping: _ArrayLike = 10.0,
@@ -999,6 +1015,7 @@ class AdaptiveForceTracking:
         - ``frame``: The controlled frame (index or name); default: the model's end effector.
         - ``friction``: Joint friction compensation (an object; `{}`: the URDF's friction); default none.
         - ``joint_damping``: Joint damping of the inner impedance [N·m·s/rad]; default 0.
+        - ``limit_avoidance``: Joint-limit avoidance (an object; `{}`: the defaults); default none.
         - ``limits``: Safety limits; default: the model's effort limits.
         - ``min_force``: `|f^d|` below which eqs. 4–5 are guarded [N]; default 0.5.
         - ``rotational_damping``: Damping of the held orientation [N·m·s/rad]: one number or (3,); default 10.
@@ -1008,6 +1025,7 @@ class AdaptiveForceTracking:
         self,
         *,
         friction: Optional[Dict[str, Any]] = ...,
+        limit_avoidance: Optional[Dict[str, Any]] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
     ) -> None:
         """Change the running law by keyword (`law.set_params(k_t=800.0)`), keeping its
@@ -1018,7 +1036,7 @@ class AdaptiveForceTracking:
         an error. Not for a tight loop (it builds a law); a law's typed setters
         (`set_stiffness`, …) are.
 
-        Run-time keywords: ``friction``, ``limits``.
+        Run-time keywords: ``friction``, ``limit_avoidance``, ``limits``.
         """
     def update(self, q: _ArrayLike, qd: _ArrayLike, f_d: _ArrayLike, *, dt: float, wrench: Optional[_ArrayLike] = None) -> ControlOutput:
         """One step: `q`, `qd` `(nv,)`, reference force `f_d` `(3,)` [N] the tip should exert on

@@ -224,3 +224,13 @@ def test_friction_compensation_is_a_keyword_of_every_law(gen3: imp.Model) -> Non
         imp.JointPid(gen3, kp=100.0, ki=0.0, kd=5.0, friction={"coulomb": -1.0})
     with pytest.raises(imp.ParameterError, match=r"`friction`.*unknown field `colomb`"):
         imp.JointPid(gen3, kp=100.0, ki=0.0, kd=5.0, friction={"colomb": 1.0})
+
+
+def test_limit_avoidance_is_a_keyword_of_every_law(gen3: imp.Model) -> None:
+    law = imp.JointPid(gen3, kp=100.0, ki=0.0, kd=5.0, limit_avoidance={"margin": 0.2})
+    a = law.params["limit_avoidance"]
+    assert a["margin"] == [0.2] * 7 and a["stiffness"] == [100.0] * 7 and a["profile"] == "exponential"
+    law.set_params(limit_avoidance=None)
+    assert law.params["limit_avoidance"] is None
+    with pytest.raises(imp.ParameterError, match=r"limit_avoidance\.margin"):
+        imp.JointPid(gen3, kp=100.0, ki=0.0, kd=5.0, limit_avoidance={"margin": 0.0})

@@ -74,7 +74,7 @@ macro_rules! described {
 use impedance_core::control::params::{Described, LawParams};
 
 /// Every described law, and the safety limits and energy tank they share.
-pub const LAWS: [DescribedLaw; 11] = [
+pub const LAWS: [DescribedLaw; 12] = [
     described!(
         Some("CartesianImpedance"),
         Some("cartesian"),
@@ -94,6 +94,7 @@ pub const LAWS: [DescribedLaw; 11] = [
     described!(piece "limits", Some("SafetyLimits"), params::Limits),
     described!(piece "tank", Some("EnergyTank"), params::Tank),
     described!(piece "friction", None, params::Friction),
+    described!(piece "limit_avoidance", None, params::LimitAvoidance),
 ];
 
 /// The law (or piece) called `name`: its kind or its Python class.

@@ -17,7 +17,7 @@ use super::law::{
 use super::object_impedance::{ExternalImpedance, ImpedanceParams, InternalImpedance};
 use super::pid::{JointPid, JointPidGains, PidOutput};
 use super::trajectory::TrajectoryPoint;
-use super::{FrictionCompensation, SafetyLimits};
+use super::{FrictionCompensation, JointLimitAvoidance, SafetyLimits};
 use super::{RobotState, TorqueParts};
 use crate::error::Result;
 use crate::frame_placement;
@@ -173,6 +173,19 @@ impl CooperativeImpedance {
         for (arm, f) in self.arms.iter_mut().zip(friction) {
             arm.pid.set_friction(f);
         }
+    }
+
+    /// Add, replace or (`None`) remove the joint-limit avoidance of arm 1 and arm 2.
+    pub fn set_limit_avoidance(&mut self, avoidance: [Option<JointLimitAvoidance>; 2]) {
+        for (arm, a) in self.arms.iter_mut().zip(avoidance) {
+            arm.pid.set_limit_avoidance(a);
+        }
+    }
+
+    /// The joint-limit avoidance of arm `k` (0 or 1), if any.
+    #[must_use]
+    pub fn limit_avoidance(&self, k: usize) -> Option<&JointLimitAvoidance> {
+        self.arms.get(k).and_then(|a| a.pid.limit_avoidance())
     }
 
     /// The friction compensation of arm `k` (0 or 1), if any.

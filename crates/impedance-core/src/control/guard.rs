@@ -8,7 +8,7 @@
 //!   limits' [`NonFinitePolicy`]: the flagged safe torque, or [`Error::NonFinite`] — the same
 //!   for every input of every law.
 //! * [`Guard::finish`]: the joint-side terms are added (friction compensation,
-//!   [`FrictionCompensation`]), a non-finite requested torque is replaced by the safe
+//!   [`FrictionCompensation`]; joint-limit avoidance, [`JointLimitAvoidance`]), a non-finite requested torque is replaced by the safe
 //!   fallback, then the rate limit and the effort saturation are applied
 //!   ([`SafetyLimits::apply`]).
 //!
@@ -17,6 +17,7 @@
 //! back to `−D q̇` without gravity.
 
 use super::friction::FrictionCompensation;
+use super::joint_limits::JointLimitAvoidance;
 use super::output::{RobotState, TorqueParts};
 use super::safety::{NonFinitePolicy, SafetyLimits, SafetyState};
 use crate::error::{check_len, Error, Result};
@@ -96,6 +97,7 @@ pub struct Guard {
     limits: SafetyLimits,
     memory: SafetyState,
     friction: Option<FrictionCompensation>,
+    limit_avoidance: Option<JointLimitAvoidance>,
 }
 
 impl Guard {
@@ -106,7 +108,19 @@ impl Guard {
             limits,
             memory: SafetyState::default(),
             friction: None,
+            limit_avoidance: None,
         }
+    }
+
+    /// The joint-limit avoidance, if any.
+    #[must_use]
+    pub fn limit_avoidance(&self) -> Option<&JointLimitAvoidance> {
+        self.limit_avoidance.as_ref()
+    }
+
+    /// Add (or with `None` remove) joint-limit avoidance, from the next step.
+    pub fn set_limit_avoidance(&mut self, avoidance: Option<JointLimitAvoidance>) {
+        self.limit_avoidance = avoidance;
     }
 
     /// The friction compensation, if any.
@@ -185,7 +199,12 @@ impl Guard {
         }
         if let Some(f) = &self.friction {
             if f.nv() != nv {
-                return Err(friction_mismatch(nv, f.nv()));
+                return Err(joint_terms_mismatch("friction", nv, f.nv()));
+            }
+        }
+        if let Some(a) = &self.limit_avoidance {
+            if a.nv() != nv {
+                return Err(joint_terms_mismatch("limit_avoidance", nv, a.nv()));
             }
         }
         reference.check_dimensions(nv)?;
@@ -242,8 +261,8 @@ impl Guard {
         parts: &mut TorqueParts,
         dt: f64,
     ) {
-        if let Some(f) = &self.friction {
-            add_friction(f, state.qd, model.nv(), parts);
+        if self.friction.is_some() || self.limit_avoidance.is_some() {
+            self.add_joint_terms(state, model.nv(), parts);
         }
         parts.sum_requested_into_total();
         if !crate::error::all_finite(&parts.total.as_slice()[..model.nv()]) {
@@ -253,6 +272,24 @@ impl Guard {
         }
         self.limits
             .apply(&mut self.memory, &mut parts.total, dt, &mut parts.flags);
+    }
+
+    /// Add the joint-side terms to the feed-forward part: the friction compensation (from the
+    /// law's own torque before gravity), then the joint-limit avoidance. Out of the step's
+    /// line, so a law without them pays only the test.
+    #[inline(never)]
+    fn add_joint_terms(&self, state: &RobotState<'_>, nv: usize, parts: &mut TorqueParts) {
+        for i in 0..nv.min(state.q.len()).min(state.qd.len()) {
+            let law = parts.stiffness[i] + parts.damping[i] + parts.feedforward[i];
+            let mut extra = 0.0;
+            if let Some(f) = &self.friction {
+                extra += f.compensation(i, state.qd[i], law);
+            }
+            if let Some(a) = &self.limit_avoidance {
+                extra += a.added(i, state.q[i], state.qd[i], law + extra);
+            }
+            parts.feedforward[i] += extra;
+        }
     }
 
     /// Clip a linear-first Cartesian error to the limits; `true` if it clipped.
@@ -292,23 +329,13 @@ fn fallback_torque(
     tau
 }
 
-/// The error of a friction compensation for another number of joints (out of the step's line).
+/// The error of a joint-side term for another number of joints (out of the step's line).
 #[cold]
 #[inline(never)]
-fn friction_mismatch(expected: usize, found: usize) -> Error {
+fn joint_terms_mismatch(what: &'static str, expected: usize, found: usize) -> Error {
     Error::DimensionMismatch {
-        what: "friction",
+        what,
         expected,
         found,
-    }
-}
-
-/// Add `f`'s compensation of each joint to the feed-forward part (from the law's torque before
-/// gravity). Out of the step's line, so a law without friction pays only the test.
-#[inline(never)]
-fn add_friction(f: &FrictionCompensation, qd: &[f64], nv: usize, parts: &mut TorqueParts) {
-    for (i, v) in qd.iter().enumerate().take(nv) {
-        let law = parts.stiffness[i] + parts.damping[i] + parts.feedforward[i];
-        parts.feedforward[i] += f.compensation(i, *v, law);
     }
 }

@@ -298,6 +298,34 @@ macro_rules! guarded_law {
                     .set_friction(friction);
             }
 
+            /// Add joint-limit avoidance (see
+            /// [`JointLimitAvoidance`]($crate::control::JointLimitAvoidance)), in the one
+            /// finish before the safety layer.
+            #[must_use]
+            pub fn with_limit_avoidance(
+                mut self,
+                avoidance: $crate::control::JointLimitAvoidance,
+            ) -> Self {
+                self.set_limit_avoidance(Some(avoidance));
+                self
+            }
+
+            /// Add, replace or (`None`) remove the joint-limit avoidance while the law runs.
+            pub fn set_limit_avoidance(
+                &mut self,
+                avoidance: Option<$crate::control::JointLimitAvoidance>,
+            ) {
+                $crate::control::law::Guarded::guard(self)
+                    .0
+                    .set_limit_avoidance(avoidance);
+            }
+
+            /// The joint-limit avoidance, if any.
+            #[must_use]
+            pub fn limit_avoidance(&self) -> Option<&$crate::control::JointLimitAvoidance> {
+                $crate::control::law::Guarded::guard_ref(self).limit_avoidance()
+            }
+
             /// The friction compensation, if any.
             #[must_use]
             pub fn friction(&self) -> Option<&$crate::control::FrictionCompensation> {

@@ -40,6 +40,7 @@ pub mod grasp;
 mod guard;
 mod hogan;
 mod ik;
+mod joint_limits;
 mod law;
 mod nullspace;
 mod object_impedance;
@@ -70,6 +71,7 @@ pub use gains::{check_gains, check_joint_damping, AxisReport, Finding, GainRepor
 pub use guard::Guard;
 pub use hogan::{reference_acceleration, HoganGains, HoganImpedance, HoganOutput, HoganReference};
 pub use ik::{ik_3dof, DlsIk, Elbow, IkSolution};
+pub use joint_limits::{JointLimitAvoidance, LimitProfile};
 pub use law::{ControlLaw, DualArm, JointReference, LawOutput, Plant, Screen};
 pub use nullspace::{NullspaceOutput, NullspacePosture};
 pub use object_impedance::{ExternalImpedance, ImpedanceParams, InternalImpedance};

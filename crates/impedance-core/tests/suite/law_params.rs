@@ -255,6 +255,7 @@ fn s1_pid_s4_and_nullspace_from_their_descriptions_are_built_by_hand() {
         frame: Some(FrameRef::Index(model.ee_frame().0)),
         limits: None,
         friction: None,
+        limit_avoidance: None,
     };
     let mut by_hand = AdaptiveForceTracking::new(&model, model.ee_frame(), core).unwrap();
     let reference = ForceReference::track(Vector3::new(5.0, 0.0, 0.0));
@@ -276,6 +277,7 @@ fn s1_pid_s4_and_nullspace_from_their_descriptions_are_built_by_hand() {
         regularization: 1e-6,
         limits: None,
         friction: None,
+        limit_avoidance: None,
     };
     let mut by_hand =
         NullspacePosture::new(&model, model.ee_frame(), &[4.0; 7], &[0.5; 7]).unwrap();
@@ -456,6 +458,7 @@ fn s3_from_its_description_is_s3_built_by_hand_and_round_trips() {
         internal: true,
         limits: None,
         friction: None,
+        limit_avoidance: None,
     };
     let mut described = CooperativeImpedance::from_params(&dual, &p).unwrap();
     let back = described.params();
@@ -576,6 +579,7 @@ fn s2_cic_and_the_s0_one_dof_law_from_their_descriptions_round_trip() {
         d_c: 20.0,
         limits: None,
         friction: None,
+        limit_avoidance: None,
     };
     let mut by_hand = OneDofImpedance::new(500.0, 20.0).unwrap();
     let reference = 0.05;

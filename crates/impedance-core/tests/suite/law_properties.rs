@@ -1,6 +1,6 @@
 //! The one safety path holds for every law: over ≥ 10,000 random cases per law (models, gains
 //! from 10⁻³ to 10⁹, effort and rate limits, states up to 10³ rad/s, wrenches, references near
-//! and far, occasional NaN/∞, friction compensation on half the laws), every step either returns a typed error or torques that are
+//! and far, occasional NaN/∞, friction compensation and joint-limit avoidance on half the laws), every step either returns a typed error or torques that are
 //! finite and within their effort limits.
 
 use crate::common;
@@ -10,9 +10,9 @@ use impedance_core::control::{
     AdaptiveForceParams, AdaptiveForceTracking, AdmittanceControl, AdmittanceFilter, ArmSetup,
     CartesianImpedance, CartesianImpedanceGains, ClikGains, ControlLaw, CooperativeConfig,
     CooperativeImpedance, DualArm, Elbow, ForceReference, FrictionCompensation, FrictionDirection,
-    HoganGains, HoganImpedance, HoganReference, ImpedanceParams, JointPid, JointPidGains,
-    JointReference, LawOutput, NullspacePosture, OneDofImpedance, PoseReference, RobotState,
-    SafetyLimits, ThreeDofIk, TrajectoryPoint,
+    HoganGains, HoganImpedance, HoganReference, ImpedanceParams, JointLimitAvoidance, JointPid,
+    JointPidGains, JointReference, LawOutput, LimitProfile, NullspacePosture, OneDofImpedance,
+    PoseReference, RobotState, SafetyLimits, ThreeDofIk, TrajectoryPoint,
 };
 use impedance_core::random::SplitMix64;
 use impedance_core::spatial::{Twist, Wrench};
@@ -77,6 +77,29 @@ fn friction(r: &mut SplitMix64, nv: usize) -> Option<FrictionCompensation> {
         .with_direction(direction)
         .unwrap();
     Some(f)
+}
+
+/// Half the time, joint-limit avoidance with margins from 10⁻³ to 1 rad and gains from 10⁻³
+/// to 10⁶, either profile.
+fn avoidance(r: &mut SplitMix64, model: &Model) -> Option<JointLimitAvoidance> {
+    if r.uniform() < 0.5 {
+        return None;
+    }
+    let nv = model.nv();
+    let g = |r: &mut SplitMix64, lo, hi| -> Vec<f64> {
+        (0..nv).map(|_| log_uniform(r, lo, hi)).collect()
+    };
+    let (m, k, c) = (g(r, -3.0, 0.0), g(r, -3.0, 6.0), g(r, -3.0, 6.0));
+    let profile = if r.uniform() < 0.5 {
+        LimitProfile::Linear
+    } else {
+        LimitProfile::Exponential
+    };
+    Some(
+        JointLimitAvoidance::new(model, &m, &k, &c)
+            .unwrap()
+            .with_profile(profile),
+    )
 }
 
 fn limits(r: &mut SplitMix64, model: &Model, effort: &[f64]) -> SafetyLimits {
@@ -187,6 +210,7 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
         .unwrap()
         .with_limits(lim);
         s0.set_friction(friction(&mut r, nv));
+        s0.set_limit_avoidance(avoidance(&mut r, model));
         ok[0] += steps(
             "S0",
             &mut s0,
@@ -207,6 +231,7 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
             .unwrap()
             .with_limits(lim);
         s1.set_friction(friction(&mut r, nv));
+        s1.set_limit_avoidance(avoidance(&mut r, model));
         let reference = HoganReference {
             pose: x,
             twist: Twist::default(),
@@ -226,6 +251,7 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
             .unwrap()
             .with_limits(lim);
         pid.set_friction(friction(&mut r, nv));
+        pid.set_limit_avoidance(avoidance(&mut r, model));
         let q_d: Vec<f64> = (0..nv).map(|_| wild(&mut r, 3.0)).collect();
         let q_ref = JointReference::position(&q_d).unwrap();
         ok[2] += steps("PID", &mut pid, model, &mut data, &mut r, &q_ref, &effort);
@@ -235,6 +261,7 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
             .unwrap()
             .with_limits(lim);
         null.set_friction(friction(&mut r, nv));
+        null.set_limit_avoidance(avoidance(&mut r, model));
         ok[3] += steps(
             "null space",
             &mut null,

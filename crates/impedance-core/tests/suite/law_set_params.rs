@@ -74,6 +74,7 @@ fn every_law_is_unchanged_by_its_own_params() {
         regularization: 1e-6,
         limits: None,
         friction: None,
+        limit_avoidance: None,
     };
     unchanged_by_its_own_params::<NullspacePosture>(&model, &nullspace, &q_d);
     let adaptive =
@@ -215,6 +216,7 @@ fn construction_only_changes_are_refused_and_change_nothing() {
             regularization: 1e-6,
             limits: None,
             friction: None,
+            limit_avoidance: None,
         },
     )
     .unwrap();
@@ -321,6 +323,7 @@ fn s2_cic_retunes_its_inner_pid_and_the_one_dof_law_its_spring() {
         d_c: 20.0,
         limits: None,
         friction: None,
+        limit_avoidance: None,
     };
     unchanged_by_its_own_params::<OneDofImpedance>(&one, &p, &0.05);
     let mut law = OneDofImpedance::from_params(&one, &p).unwrap();

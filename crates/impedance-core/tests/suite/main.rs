@@ -9,6 +9,7 @@ mod builtin;
 mod control_closed_forms;
 mod control_cooperative;
 mod control_friction;
+mod control_joint_limits;
 mod control_laws;
 mod control_runtime_changes;
 mod control_safety;

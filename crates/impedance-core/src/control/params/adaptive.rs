@@ -1,7 +1,7 @@
 //! The description of paper S4's adaptive force tracking ([`AdaptiveForceTracking`]).
 
 use super::parts::{FrameRef, Gain, Limits};
-use super::{Described, Friction, LawParams};
+use super::{Described, Friction, LawParams, LimitAvoidance};
 use crate::control::{AdaptiveForceParams, AdaptiveForceTracking};
 use crate::error::Result;
 use crate::model::Model;
@@ -68,6 +68,9 @@ pub struct Adaptive {
     /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
     #[serde(default)]
     pub friction: Option<Friction>,
+    /// Joint-limit avoidance (an object; `{}`: the defaults); default none.
+    #[serde(default)]
+    pub limit_avoidance: Option<LimitAvoidance>,
 }
 
 impl Adaptive {
@@ -139,6 +142,9 @@ impl Described for AdaptiveForceTracking {
         if let Some(fr) = &p.friction {
             law = law.with_friction(fr.build(model)?);
         }
+        if let Some(la) = &p.limit_avoidance {
+            law = law.with_limit_avoidance(la.build(model)?);
+        }
         Ok(law)
     }
 
@@ -160,6 +166,7 @@ impl Described for AdaptiveForceTracking {
             frame: Some(FrameRef::Index(self.frame().0)),
             limits: Some(Limits::of(self.limits())),
             friction: self.friction().map(Friction::of),
+            limit_avoidance: self.limit_avoidance().map(LimitAvoidance::of),
         }
     }
 
@@ -167,10 +174,13 @@ impl Described for AdaptiveForceTracking {
         Adaptive;
         fixed: stiffness, mass, alpha, h0, omega_f, damping_ratio, rotational_stiffness,
             rotational_damping, force_axes, min_force, joint_damping, frame;
-        run_time: limits, friction;
+        run_time: limits, friction, limit_avoidance;
     }
 
     fn take_changes(&mut self, next: Self, now: &Adaptive, new: &Adaptive) -> Result<()> {
+        if now.limit_avoidance != new.limit_avoidance {
+            self.set_limit_avoidance(next.limit_avoidance().copied());
+        }
         if now.friction != new.friction {
             self.set_friction(next.friction().copied());
         }

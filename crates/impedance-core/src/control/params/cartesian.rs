@@ -1,7 +1,7 @@
 //! The description of paper S0's Cartesian impedance ([`CartesianImpedance`]).
 
 use super::parts::{renamed, Axes, FrameRef, Gain, Limits, Tank};
-use super::{Described, Friction, LawParams};
+use super::{Described, Friction, LawParams, LimitAvoidance};
 use crate::control::{CartesianImpedance, CartesianImpedanceGains, PoseFilter};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -67,6 +67,9 @@ pub struct Cartesian {
     /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
     #[serde(default)]
     pub friction: Option<Friction>,
+    /// Joint-limit avoidance (an object; `{}`: the defaults); default none.
+    #[serde(default)]
+    pub limit_avoidance: Option<LimitAvoidance>,
 }
 
 impl Cartesian {
@@ -89,6 +92,7 @@ impl Cartesian {
             posture_damping: None,
             limits: None,
             friction: None,
+            limit_avoidance: None,
         }
     }
 
@@ -183,6 +187,9 @@ impl Described for CartesianImpedance {
         if let Some(fr) = &p.friction {
             law = law.with_friction(fr.build(model)?);
         }
+        if let Some(la) = &p.limit_avoidance {
+            law = law.with_limit_avoidance(la.build(model)?);
+        }
         Ok(law)
     }
 
@@ -210,6 +217,7 @@ impl Described for CartesianImpedance {
             posture_damping: posture.map(|l| Gain::of_slice(l.damping())),
             limits: Some(Limits::of(self.limits())),
             friction: self.friction().map(Friction::of),
+            limit_avoidance: self.limit_avoidance().map(LimitAvoidance::of),
         }
     }
 
@@ -218,7 +226,7 @@ impl Described for CartesianImpedance {
         fixed: frame, gravity_compensation, setpoint_time_constant, tank, posture_stiffness,
             posture_damping;
         run_time: k_t, k_o, k_c, joint_damping, cartesian_damping, stiffness_frame, posture,
-            limits, friction;
+            limits, friction, limit_avoidance;
         // A posture can be moved, not added or removed.
         also: |now, new| (now.posture.is_some() != new.posture.is_some()).then_some("posture");
     }
@@ -238,6 +246,9 @@ impl Described for CartesianImpedance {
         }
         if let (true, Some(q_n)) = (now.posture != new.posture, next.posture()) {
             self.set_posture(q_n)?;
+        }
+        if now.limit_avoidance != new.limit_avoidance {
+            self.set_limit_avoidance(next.limit_avoidance().copied());
         }
         if now.friction != new.friction {
             self.set_friction(next.friction().copied());

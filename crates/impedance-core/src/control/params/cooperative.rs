@@ -2,7 +2,7 @@
 //! ([`CooperativeImpedance`]).
 
 use super::parts::{Gain, Limits, Pose};
-use super::{Described, Friction, LawParams};
+use super::{Described, Friction, LawParams, LimitAvoidance};
 use crate::control::{
     ArmSetup, ClikGains, CooperativeConfig, CooperativeImpedance, DualArm, ImpedanceParams,
     JointPidGains,
@@ -85,6 +85,9 @@ pub struct Cooperative {
     /// none.
     #[serde(default)]
     pub friction: Option<[Option<Friction>; 2]>,
+    /// Joint-limit avoidance of arm 1 and arm 2 (each an object or `null`); default none.
+    #[serde(default)]
+    pub limit_avoidance: Option<[Option<LimitAvoidance>; 2]>,
 }
 
 impl LawParams for Cooperative {
@@ -185,6 +188,10 @@ impl Described for CooperativeImpedance {
             let build = |f: &Option<Friction>, m| f.as_ref().map(|f| f.build(m)).transpose();
             law.set_friction([build(fa, a)?, build(fb, b)?]);
         }
+        if let Some([la, lb]) = &p.limit_avoidance {
+            let build = |l: &Option<LimitAvoidance>, m| l.as_ref().map(|l| l.build(m)).transpose();
+            law.set_limit_avoidance([build(la, a)?, build(lb, b)?]);
+        }
         Ok(law)
     }
 
@@ -227,6 +234,14 @@ impl Described for CooperativeImpedance {
                     self.friction(1).map(Friction::of),
                 ]
             }),
+            limit_avoidance: (self.limit_avoidance(0).is_some()
+                || self.limit_avoidance(1).is_some())
+            .then(|| {
+                [
+                    self.limit_avoidance(0).map(LimitAvoidance::of),
+                    self.limit_avoidance(1).map(LimitAvoidance::of),
+                ]
+            }),
         }
     }
 
@@ -235,12 +250,19 @@ impl Described for CooperativeImpedance {
         fixed: bases, grasps, kp, ki, kd, object_mass, object_inertia, external_damping,
             external_stiffness, internal_mass, internal_damping, internal_stiffness, alpha,
             integral_limit, clik, gravity;
-        run_time: external, internal, limits, friction;
+        run_time: external, internal, limits, friction, limit_avoidance;
     }
 
     fn take_changes(&mut self, next: Self, now: &Cooperative, new: &Cooperative) -> Result<()> {
         if (now.external, now.internal) != (new.external, new.internal) {
             self.set_impedances(new.external, new.internal);
+        }
+        if now.limit_avoidance != new.limit_avoidance {
+            let a = [
+                next.limit_avoidance(0).copied(),
+                next.limit_avoidance(1).copied(),
+            ];
+            self.set_limit_avoidance(a);
         }
         if now.friction != new.friction {
             self.set_friction([next.friction(0).copied(), next.friction(1).copied()]);

@@ -1,7 +1,7 @@
 //! The description of paper S1's Hogan impedance ([`HoganImpedance`]).
 
 use super::parts::{FrameRef, Gain, Limits, Tank};
-use super::{Described, Friction, LawParams};
+use super::{Described, Friction, LawParams, LimitAvoidance};
 use crate::control::{HoganGains, HoganImpedance};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -65,6 +65,9 @@ pub struct Hogan {
     /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
     #[serde(default)]
     pub friction: Option<Friction>,
+    /// Joint-limit avoidance (an object; `{}`: the defaults); default none.
+    #[serde(default)]
+    pub limit_avoidance: Option<LimitAvoidance>,
 }
 
 impl Hogan {
@@ -85,6 +88,7 @@ impl Hogan {
             tank: None,
             limits: None,
             friction: None,
+            limit_avoidance: None,
         }
     }
 
@@ -148,6 +152,9 @@ impl Described for HoganImpedance {
         if let Some(fr) = &p.friction {
             law = law.with_friction(fr.build(model)?);
         }
+        if let Some(la) = &p.limit_avoidance {
+            law = law.with_limit_avoidance(la.build(model)?);
+        }
         Ok(law)
     }
 
@@ -167,6 +174,7 @@ impl Described for HoganImpedance {
             tank: self.tank().map(Tank::of),
             limits: Some(Limits::of(self.limits())),
             friction: self.friction().map(Friction::of),
+            limit_avoidance: self.limit_avoidance().map(LimitAvoidance::of),
         }
     }
 
@@ -174,12 +182,15 @@ impl Described for HoganImpedance {
         Hogan;
         fixed: mass, damping, damping_ratio, dt, frame, inverse_threshold, inverse_max_damping,
             nullspace_damping, tank;
-        run_time: stiffness, limits, friction;
+        run_time: stiffness, limits, friction, limit_avoidance;
     }
 
     fn take_changes(&mut self, next: Self, now: &Hogan, new: &Hogan) -> Result<()> {
         if now.stiffness != new.stiffness {
             self.set_stiffness(next.target_stiffness())?;
+        }
+        if now.limit_avoidance != new.limit_avoidance {
+            self.set_limit_avoidance(next.limit_avoidance().copied());
         }
         if now.friction != new.friction {
             self.set_friction(next.friction().copied());

@@ -1,7 +1,7 @@
 //! The description of the null-space posture ([`NullspacePosture`]).
 
 use super::parts::{FrameRef, Gain, Limits};
-use super::{Described, Friction, LawParams};
+use super::{Described, Friction, LawParams, LimitAvoidance};
 use crate::control::NullspacePosture;
 use crate::error::Result;
 use crate::model::Model;
@@ -34,6 +34,9 @@ pub struct Nullspace {
     /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
     #[serde(default)]
     pub friction: Option<Friction>,
+    /// Joint-limit avoidance (an object; `{}`: the defaults); default none.
+    #[serde(default)]
+    pub limit_avoidance: Option<LimitAvoidance>,
 }
 
 impl LawParams for Nullspace {
@@ -62,6 +65,9 @@ impl Described for NullspacePosture {
         if let Some(fr) = &p.friction {
             law = law.with_friction(fr.build(model)?);
         }
+        if let Some(la) = &p.limit_avoidance {
+            law = law.with_limit_avoidance(la.build(model)?);
+        }
         Ok(law)
     }
 
@@ -73,17 +79,21 @@ impl Described for NullspacePosture {
             regularization: self.regularization,
             limits: Some(Limits::of(self.limits())),
             friction: self.friction().map(Friction::of),
+            limit_avoidance: self.limit_avoidance().map(LimitAvoidance::of),
         }
     }
 
     super::run_time_fields! {
         Nullspace;
         fixed: stiffness, damping, frame;
-        run_time: regularization, limits, friction;
+        run_time: regularization, limits, friction, limit_avoidance;
     }
 
     fn take_changes(&mut self, next: Self, now: &Nullspace, new: &Nullspace) -> Result<()> {
         self.regularization = next.regularization;
+        if now.limit_avoidance != new.limit_avoidance {
+            self.set_limit_avoidance(next.limit_avoidance().copied());
+        }
         if now.friction != new.friction {
             self.set_friction(next.friction().copied());
         }

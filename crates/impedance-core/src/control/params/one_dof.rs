@@ -1,7 +1,7 @@
 //! The description of paper S0's 1-DOF example law ([`OneDofImpedance`]).
 
 use super::parts::Limits;
-use super::{Described, Friction, LawParams};
+use super::{Described, Friction, LawParams, LimitAvoidance};
 use crate::control::OneDofImpedance;
 use crate::error::Result;
 use crate::model::Model;
@@ -22,6 +22,9 @@ pub struct OneDof {
     /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
     #[serde(default)]
     pub friction: Option<Friction>,
+    /// Joint-limit avoidance (an object; `{}`: the defaults); default none.
+    #[serde(default)]
+    pub limit_avoidance: Option<LimitAvoidance>,
 }
 
 impl LawParams for OneDof {
@@ -43,6 +46,9 @@ impl Described for OneDofImpedance {
         if let Some(fr) = &p.friction {
             law = law.with_friction(fr.build(model)?);
         }
+        if let Some(la) = &p.limit_avoidance {
+            law = law.with_limit_avoidance(la.build(model)?);
+        }
         Ok(law)
     }
 
@@ -54,17 +60,21 @@ impl Described for OneDofImpedance {
             d_c: self.d_c,
             limits: (*limits != unlimited).then(|| Limits::of(limits)),
             friction: self.friction().map(Friction::of),
+            limit_avoidance: self.limit_avoidance().map(LimitAvoidance::of),
         }
     }
 
     super::run_time_fields! {
         OneDof;
         fixed: ;
-        run_time: k_c, d_c, limits, friction;
+        run_time: k_c, d_c, limits, friction, limit_avoidance;
     }
 
     fn take_changes(&mut self, next: Self, now: &OneDof, new: &OneDof) -> Result<()> {
         (self.k_c, self.d_c) = (next.k_c, next.d_c);
+        if now.limit_avoidance != new.limit_avoidance {
+            self.set_limit_avoidance(next.limit_avoidance().copied());
+        }
         if now.friction != new.friction {
             self.set_friction(next.friction().copied());
         }

@@ -1,7 +1,7 @@
 //! The description of the joint PID with gravity compensation ([`JointPid`](crate::control::JointPid), paper S2's inner loop).
 
 use super::parts::{Gain, Limits};
-use super::{Described, Friction, LawParams};
+use super::{Described, Friction, LawParams, LimitAvoidance};
 use crate::control::{self, JointPidGains};
 use crate::error::Result;
 use crate::model::Model;
@@ -37,6 +37,9 @@ pub struct JointPid {
     /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
     #[serde(default)]
     pub friction: Option<Friction>,
+    /// Joint-limit avoidance (an object; `{}`: the defaults); default none.
+    #[serde(default)]
+    pub limit_avoidance: Option<LimitAvoidance>,
 }
 
 impl JointPid {
@@ -52,6 +55,7 @@ impl JointPid {
             gravity_compensation: true,
             limits: None,
             friction: None,
+            limit_avoidance: None,
         }
     }
 
@@ -96,6 +100,9 @@ impl Described for control::JointPid {
         if let Some(fr) = &p.friction {
             law = law.with_friction(fr.build(model)?);
         }
+        if let Some(la) = &p.limit_avoidance {
+            law = law.with_limit_avoidance(la.build(model)?);
+        }
         Ok(law)
     }
 
@@ -115,6 +122,7 @@ impl Described for control::JointPid {
             gravity_compensation: g.gravity_compensation,
             limits: Some(Limits::of(self.limits())),
             friction: self.friction().map(Friction::of),
+            limit_avoidance: self.limit_avoidance().map(LimitAvoidance::of),
         }
     }
 
@@ -122,10 +130,13 @@ impl Described for control::JointPid {
         JointPid;
         fixed: ;
         run_time: kp, ki, kd, integral_limit, derivative_on_measurement, gravity_compensation,
-            limits, friction;
+            limits, friction, limit_avoidance;
     }
 
     fn take_changes(&mut self, next: Self, now: &JointPid, new: &JointPid) -> Result<()> {
+        if now.limit_avoidance != new.limit_avoidance {
+            self.set_limit_avoidance(next.limit_avoidance().copied());
+        }
         if now.friction != new.friction {
             self.set_friction(next.friction().copied());
         }
