@@ -1,25 +1,4 @@
-//! Joint friction compensation: the feed-forward a law adds to cancel the friction of each
-//! joint, in the one finish every law goes through ([`Guard`](super::Guard)).
-//!
-//! Per joint `i` (velocity `q̇` \[rad/s\]):
-//!
-//! ```text
-//! τ_f = clamp( [F_c + (F_s − F_c)·exp(−(q̇/v_s)²)] · d + F_v·q̇ ,  ±τ_max )
-//! ```
-//!
-//! with Coulomb friction `F_c` \[N·m\], static friction `F_s` \[N·m\] (`F_s = F_c`: the plain
-//! Coulomb + viscous law), Stribeck velocity `v_s` \[rad/s\], viscous friction `F_v`
-//! \[N·m·s/rad\] and the direction `d ∈ [−1, 1]`:
-//!
-//! * [`FrictionDirection::Velocity`]: `d = tanh(q̇/ε)` (`ε` \[rad/s\] smooths the sign).
-//!   At rest it adds nothing, so a joint held by static friction stays held: a spring pulling
-//!   less than `F_s` does not move it (the last millimetres of a move are left to the spring).
-//! * [`FrictionDirection::Commanded`]: below `|q̇| = ε` the direction blends into that of the
-//!   law's own torque (the torque before gravity and this term),
-//!   `d = w·tanh(q̇/ε) + (1 − w)·tanh(τ_law/τ_ε)`, `w = min(1, |q̇|/ε)`. At rest it pushes
-//!   the way the law pulls, with up to `F_s`, so a small spring force still breaks the joint
-//!   free; it fades as the law's torque falls below `τ_ε` \[N·m\] (at the target), so it does
-//!   not push past it. Too small a `τ_ε` for the arm can make it hunt around the target.
+//! Joint friction compensation ([`FrictionCompensation`]).
 
 use crate::error::{check_len, Error, Result};
 use crate::math::{exp, tanh};
@@ -27,7 +6,7 @@ use crate::model::Model;
 use crate::valid::{check_divisors, check_gains};
 use crate::JointVector;
 
-/// Which way the friction compensation pushes a joint (see the [module docs](self)).
+/// Which way the friction compensation pushes a joint.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FrictionDirection {
     /// The joint's velocity: `d = tanh(q̇/ε)`; nothing at rest.
@@ -39,7 +18,29 @@ pub enum FrictionDirection {
     },
 }
 
-/// A per-joint friction model and how it is compensated (see the [module docs](self)).
+/// Joint friction compensation: the feed-forward a law adds to cancel the friction of each
+/// joint, in the one finish every law goes through ([`Guard`](super::Guard)).
+///
+/// Per joint `i` (velocity `q̇` \[rad/s\]):
+///
+/// ```text
+/// τ_f = clamp( [F_c + (F_s − F_c)·exp(−(q̇/v_s)²)] · d + F_v·q̇ ,  ±τ_max )
+/// ```
+///
+/// with Coulomb friction `F_c` \[N·m\], static friction `F_s` \[N·m\] (`F_s = F_c`: the plain
+/// Coulomb + viscous law), Stribeck velocity `v_s` \[rad/s\], viscous friction `F_v`
+/// \[N·m·s/rad\] and the direction `d ∈ [−1, 1]`:
+///
+/// * [`FrictionDirection::Velocity`]: `d = tanh(q̇/ε)` (`ε` \[rad/s\] smooths the sign).
+///   At rest it adds nothing, so a joint held by static friction stays held: a spring pulling
+///   less than `F_s` does not move it (the last millimetres of a move are left to the spring).
+/// * [`FrictionDirection::Commanded`]: below `|q̇| = ε` the direction blends into that of the
+///   law's own torque (the torque before gravity and this term),
+///   `d = w·tanh(q̇/ε) + (1 − w)·tanh(τ_law/τ_ε)`, `w = min(1, |q̇|/ε)`. At rest it pushes
+///   the way the law pulls, with up to `F_s`, so a small spring force still breaks the joint
+///   free; it fades as the law's torque falls below `τ_ε` \[N·m\] (at the target), so it does
+///   not push past it. Too small a `τ_ε` for the arm can make it hunt around the target.
+///
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrictionCompensation {
     nv: usize,
@@ -139,14 +140,7 @@ impl FrictionCompensation {
     /// # Errors
     /// A length other than `nv`; a negative or NaN value.
     pub fn with_max_torque(mut self, max_torque: &[f64]) -> Result<Self> {
-        check_len("max_torque", max_torque, self.nv)?;
-        if max_torque.iter().any(|t| t.is_nan() || *t < 0.0) {
-            return Err(Error::InvalidParameter {
-                what: "max_torque",
-                reason: "must be ≥ 0 [N·m] (+∞: no clamp)",
-            });
-        }
-        self.max_torque.as_mut_slice()[..self.nv].copy_from_slice(max_torque);
+        set_clamps(&mut self.max_torque, max_torque, self.nv)?;
         Ok(self)
     }
 
@@ -168,41 +162,20 @@ impl FrictionCompensation {
         self.nv
     }
 
-    /// `F_c` \[N·m\] per joint.
-    #[must_use]
-    pub fn coulomb(&self) -> &[f64] {
-        &self.coulomb.as_slice()[..self.nv]
-    }
-
-    /// `F_s` \[N·m\] per joint.
-    #[must_use]
-    pub fn stiction(&self) -> &[f64] {
-        &self.stiction.as_slice()[..self.nv]
-    }
-
-    /// `v_s` \[rad/s\] per joint.
-    #[must_use]
-    pub fn stribeck_velocity(&self) -> &[f64] {
-        &self.stribeck_velocity.as_slice()[..self.nv]
-    }
-
-    /// `F_v` \[N·m·s/rad\] per joint.
-    #[must_use]
-    pub fn viscous(&self) -> &[f64] {
-        &self.viscous.as_slice()[..self.nv]
-    }
-
-    /// `ε` \[rad/s\] per joint.
-    #[must_use]
-    pub fn epsilon(&self) -> &[f64] {
-        &self.epsilon.as_slice()[..self.nv]
-    }
-
-    /// `τ_max` \[N·m\] per joint.
-    #[must_use]
-    pub fn max_torque(&self) -> &[f64] {
-        &self.max_torque.as_slice()[..self.nv]
-    }
+    super::per_joint_getters!(
+        /// `F_c` \[N·m\] per joint.
+        coulomb,
+        /// `F_s` \[N·m\] per joint.
+        stiction,
+        /// `v_s` \[rad/s\] per joint.
+        stribeck_velocity,
+        /// `F_v` \[N·m·s/rad\] per joint.
+        viscous,
+        /// `ε` \[rad/s\] per joint.
+        epsilon,
+        /// `τ_max` \[N·m\] per joint.
+        max_torque,
+    );
 
     /// Which way it pushes.
     #[must_use]
@@ -247,4 +220,20 @@ impl FrictionCompensation {
         let max = self.max_torque[i];
         t.clamp(-max, max)
     }
+}
+
+/// `out[..nv]` ← `clamps` (`max_torque` of a joint-side term: ≥ 0 \[N·m\], `+∞` for none).
+///
+/// # Errors
+/// A length other than `nv`; a negative or NaN value.
+pub(super) fn set_clamps(out: &mut JointVector, clamps: &[f64], nv: usize) -> Result<()> {
+    check_len("max_torque", clamps, nv)?;
+    if clamps.iter().any(|t| t.is_nan() || *t < 0.0) {
+        return Err(Error::InvalidParameter {
+            what: "max_torque",
+            reason: "must be ≥ 0 [N·m] (+∞: no clamp)",
+        });
+    }
+    out.as_mut_slice()[..nv].copy_from_slice(clamps);
+    Ok(())
 }

@@ -1,26 +1,7 @@
-//! Joint-limit avoidance: a repulsive torque within a margin of each joint's position limits,
-//! added in the one finish every law goes through ([`Guard`](super::Guard)).
-//!
-//! For joint `i` with limits `[q_min, q_max]`, margin `m` \[rad\], stiffness `k` \[N·m/rad\]
-//! and damping `c` \[N·m·s/rad\], with `x = (m − (q − q_min))/m` the depth into the lower
-//! margin (0 at its edge, 1 at the limit, more beyond it):
-//!
-//! ```text
-//! τ = k·m·s(x) + c·max(−q̇, 0)·min(x, 1)      for x > 0 (and the mirror at q_max)
-//! s(x) = x                         (linear)
-//! s(x) = (eˣ − 1)/(e − 1)          (exponential: gentle at the edge, steep at the limit)
-//! ```
-//!
-//! so the push is zero outside the margin, `k·m` at the limit and growing beyond it, and the
-//! damping acts only on motion toward the limit. Within the margin the law's own torque toward
-//! the limit (gravity compensation aside) is faded out by `min(x, 1)`, all of it at the limit
-//! ([`JointLimitAvoidance::added`]): however hard the law pulls, at the limit only the push is
-//! left, so a law cannot drive the joint through it. The sum is clamped to `±τ_max` (default none:
-//! a clamp at the effort limit would let a law pushing harder than that cross the limit; the
-//! safety layer's saturation bounds the total either way). A joint without finite limits
-//! (continuous) gets nothing.
+//! Joint-limit avoidance ([`JointLimitAvoidance`]).
 
-use crate::error::{check_len, Error, Result};
+use super::friction::set_clamps;
+use crate::error::{check_len, Result};
 use crate::math::exp;
 use crate::model::Model;
 use crate::valid::{check_divisors, check_gains};
@@ -35,7 +16,28 @@ pub enum LimitProfile {
     Exponential,
 }
 
-/// Joint-limit avoidance for every joint of a model (see the [module docs](self)).
+/// Joint-limit avoidance: a repulsive torque within a margin of each joint's position limits,
+/// added in the one finish every law goes through ([`Guard`](super::Guard)).
+///
+/// For joint `i` with limits `[q_min, q_max]`, margin `m` \[rad\], stiffness `k` \[N·m/rad\]
+/// and damping `c` \[N·m·s/rad\], with `x = (m − (q − q_min))/m` the depth into the lower
+/// margin (0 at its edge, 1 at the limit, more beyond it):
+///
+/// ```text
+/// τ = k·m·s(x) + c·max(−q̇, 0)·min(x, 1)      for x > 0 (and the mirror at q_max)
+/// s(x) = x                         (linear)
+/// s(x) = (eˣ − 1)/(e − 1)          (exponential: gentle at the edge, steep at the limit)
+/// ```
+///
+/// so the push is zero outside the margin, `k·m` at the limit and growing beyond it, and the
+/// damping acts only on motion toward the limit. Within the margin the law's own torque toward
+/// the limit (gravity compensation aside) is faded out by `min(x, 1)`, all of it at the limit
+/// ([`JointLimitAvoidance::added`]): however hard the law pulls, at the limit only the push is
+/// left, so a law cannot drive the joint through it. The sum is clamped to `±τ_max` (default none:
+/// a clamp at the effort limit would let a law pushing harder than that cross the limit; the
+/// safety layer's saturation bounds the total either way). A joint without finite limits
+/// (continuous) gets nothing.
+///
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointLimitAvoidance {
     nv: usize,
@@ -95,14 +97,7 @@ impl JointLimitAvoidance {
     /// # Errors
     /// A length other than `nv`; a negative or NaN value.
     pub fn with_max_torque(mut self, max_torque: &[f64]) -> Result<Self> {
-        check_len("max_torque", max_torque, self.nv)?;
-        if max_torque.iter().any(|t| t.is_nan() || *t < 0.0) {
-            return Err(Error::InvalidParameter {
-                what: "max_torque",
-                reason: "must be ≥ 0 [N·m] (+∞: no clamp)",
-            });
-        }
-        self.max_torque.as_mut_slice()[..self.nv].copy_from_slice(max_torque);
+        set_clamps(&mut self.max_torque, max_torque, self.nv)?;
         Ok(self)
     }
 
@@ -112,29 +107,16 @@ impl JointLimitAvoidance {
         self.nv
     }
 
-    /// The margin \[rad or m\] per joint.
-    #[must_use]
-    pub fn margin(&self) -> &[f64] {
-        &self.margin.as_slice()[..self.nv]
-    }
-
-    /// The stiffness \[N·m/rad\] per joint.
-    #[must_use]
-    pub fn stiffness(&self) -> &[f64] {
-        &self.stiffness.as_slice()[..self.nv]
-    }
-
-    /// The damping \[N·m·s/rad\] per joint.
-    #[must_use]
-    pub fn damping(&self) -> &[f64] {
-        &self.damping.as_slice()[..self.nv]
-    }
-
-    /// The clamp \[N·m\] per joint.
-    #[must_use]
-    pub fn max_torque(&self) -> &[f64] {
-        &self.max_torque.as_slice()[..self.nv]
-    }
+    super::per_joint_getters!(
+        /// The margin \[rad or m\] per joint.
+        margin,
+        /// The stiffness \[N·m/rad\] per joint.
+        stiffness,
+        /// The damping \[N·m·s/rad\] per joint.
+        damping,
+        /// The clamp \[N·m\] per joint.
+        max_torque,
+    );
 
     /// The profile.
     #[must_use]

@@ -26,6 +26,19 @@
 //! controlled frame exerts *on the environment*, in world axes, moment about that frame's
 //! origin (papers S1, S3 and S4 all use this sign).
 
+/// Getters of per-joint arrays (`JointVector` fields read as `&[f64]` of length `self.nv`),
+/// each with its doc.
+macro_rules! per_joint_getters {
+    ($($(#[$doc:meta])* $name:ident),* $(,)?) => {$(
+        $(#[$doc])*
+        #[must_use]
+        pub fn $name(&self) -> &[f64] {
+            &self.$name.as_slice()[..self.nv]
+        }
+    )*};
+}
+pub(crate) use per_joint_getters;
+
 mod adaptive;
 mod admittance;
 mod cartesian;
