@@ -760,11 +760,15 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     or rad]; default 0.05.
  *     "inverse_threshold" (default 0.02): Damped pseudo-inverse: the smallest singular value of
  *     J below which damping starts [m or rad]; default 0.02.
+ *     "keep_damping_ratio" (default false): Keep each axis' damping ratio when the stiffness
+ *     changes at run time (`B = 2ζ√(M K)`); default off (the damping stays).
  *     "limit_avoidance" (default null, run-time): Joint-limit avoidance (an object; `{}`: the
  *     defaults); default none.
  *     "limits" (default null, run-time): Safety limits; default: the model's effort limits.
  *     "nullspace_damping" (default 1.0): Joint damping of a redundant arm's null space
  *     [N·m·s/rad]; default 1.
+ *     "stiffness_time_constant" (default 0.0): Time constant [s] of the first-order approach to
+ *     a stiffness set at run time (no torque step); 0 (the default): at the next step.
  *     "tank" (default null): An energy tank that pays for the desired-force feed-forward and
  *     stiffness increases; default none.
  *

@@ -605,9 +605,11 @@ class HoganImpedance:
         friction: Optional[Dict[str, Any]] = None,
         inverse_max_damping: float = 0.05,
         inverse_threshold: float = 0.02,
+        keep_damping_ratio: bool = False,
         limit_avoidance: Optional[Dict[str, Any]] = None,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
         nullspace_damping: float = 1.0,
+        stiffness_time_constant: float = 0.0,
         tank: Optional[Union[EnergyTank, Dict[str, Any]]] = None,
     ) -> HoganImpedance:
         """Paper S1's Hogan impedance over inverse dynamics, closing `M_d ë + B_d ė + K_d e = f_d −
@@ -625,9 +627,11 @@ class HoganImpedance:
         - ``friction``: Joint friction compensation (an object; `{}`: the URDF's friction); default none.
         - ``inverse_max_damping``: Damped pseudo-inverse: the largest damping `λ` [m or rad]; default 0.05.
         - ``inverse_threshold``: Damped pseudo-inverse: the smallest singular value of J below which damping starts [m or rad]; default 0.02.
+        - ``keep_damping_ratio``: Keep each axis' damping ratio when the stiffness changes at run time (`B = 2ζ√(M K)`); default off (the damping stays).
         - ``limit_avoidance``: Joint-limit avoidance (an object; `{}`: the defaults); default none.
         - ``limits``: Safety limits; default: the model's effort limits.
         - ``nullspace_damping``: Joint damping of a redundant arm's null space [N·m·s/rad]; default 1.
+        - ``stiffness_time_constant``: Time constant [s] of the first-order approach to a stiffness set at run time (no torque step); 0 (the default): at the next step.
         - ``tank``: An energy tank that pays for the desired-force feed-forward and stiffness increases; default none.
         """
     def set_params(

@@ -234,3 +234,14 @@ def test_limit_avoidance_is_a_keyword_of_every_law(gen3: imp.Model) -> None:
     assert law.params["limit_avoidance"] is None
     with pytest.raises(imp.ParameterError, match=r"limit_avoidance\.margin"):
         imp.JointPid(gen3, kp=100.0, ki=0.0, kd=5.0, limit_avoidance={"margin": 0.0})
+
+
+def test_s1_smooth_stiffness_keywords(gen3: imp.Model) -> None:
+    law = imp.HoganImpedance(gen3, mass=2.0, stiffness=200.0, damping_ratio=0.8,
+                             stiffness_time_constant=0.1, keep_damping_ratio=True)
+    p = law.params
+    assert p["stiffness_time_constant"] == 0.1 and p["keep_damping_ratio"] is True
+    with pytest.raises(imp.ParameterError, match="stiffness_time_constant.*only a new law"):
+        law.set_params(stiffness_time_constant=0.2)
+    with pytest.raises(imp.ParameterError, match="stiffness_time_constant"):
+        imp.HoganImpedance(gen3, mass=2.0, stiffness=200.0, stiffness_time_constant=-1.0)

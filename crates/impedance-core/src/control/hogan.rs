@@ -171,6 +171,10 @@ pub struct HoganImpedance {
     nullspace_damping: f64,
     tank: Option<EnergyTank>,
     pending_stiffness: Option<Vector6>,
+    /// Time constant \[s\] of the first-order approach to a new stiffness (0: at once).
+    stiffness_time_constant: f64,
+    /// Per axis, the damping ratio kept when the stiffness changes (`None`: damping fixed).
+    damping_ratio: Option<Vector6>,
 }
 
 impl HoganImpedance {
@@ -191,7 +195,44 @@ impl HoganImpedance {
             nullspace_damping: 1.0,
             tank: None,
             pending_stiffness: None,
+            stiffness_time_constant: 0.0,
+            damping_ratio: None,
         })
+    }
+
+    /// Approach a stiffness set at run time through a first-order filter of time constant
+    /// `time_constant` \[s\] (`K ← K + (K_d − K)·(1 − e^(−dt/τ))` each step, the tank paying
+    /// each increment), so the torque has no step: per step it changes by at most
+    /// `|ΔK|·|e|·dt/τ` from the stiffness. With `keep_damping_ratio`, the damping follows the
+    /// stiffness, `B = 2 ζ √(M K)` with each axis' ratio `ζ` at this call.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a negative or non-finite time constant.
+    pub fn with_stiffness_smoothing(
+        mut self,
+        time_constant: f64,
+        keep_damping_ratio: bool,
+    ) -> Result<Self> {
+        crate::valid::check_gains("stiffness_time_constant", [time_constant].iter())?;
+        self.stiffness_time_constant = time_constant;
+        let g = &self.gains;
+        self.damping_ratio = keep_damping_ratio.then(|| {
+            Vector6::from_fn(|i, _| {
+                let critical = 2.0 * crate::math::sqrt(g.mass[i] * g.stiffness[i]);
+                if critical > 0.0 {
+                    g.damping[i] / critical
+                } else {
+                    0.0
+                }
+            })
+        });
+        Ok(self)
+    }
+
+    /// The stiffness smoothing: its time constant \[s\] and whether the damping ratio is kept.
+    #[must_use]
+    pub fn stiffness_smoothing(&self) -> (f64, bool) {
+        (self.stiffness_time_constant, self.damping_ratio.is_some())
     }
 
     /// As [`new`](Self::new), but refuse gains whose sampled impedance is unstable at `dt`
@@ -276,12 +317,26 @@ impl HoganImpedance {
         Ok(())
     }
 
-    /// Bring a pending stiffness in, as far as the tank allows; `true` if held back.
-    fn blend_stiffness(&mut self, e: &Vector6) -> bool {
-        let Some(new) = self.pending_stiffness else {
+    /// Bring a pending stiffness in (through the smoothing filter, if any), as far as the
+    /// tank allows; `true` if held back.
+    fn blend_stiffness(&mut self, e: &Vector6, dt: f64) -> bool {
+        let Some(target) = self.pending_stiffness else {
             return false;
         };
         let old = self.gains.stiffness;
+        let tau = self.stiffness_time_constant;
+        let new = if tau > 0.0 {
+            let step = old + (target - old) * (1.0 - crate::math::exp(-dt / tau));
+            // Within a part in 10⁹ of the target, take it (so the change ends).
+            let close = (target - step).amax() <= 1e-9 * (1.0 + target.amax());
+            if close {
+                target
+            } else {
+                step
+            }
+        } else {
+            target
+        };
         let dv: f64 = (0..6).map(|i| 0.5 * (new[i] - old[i]) * e[i] * e[i]).sum();
         let beta = match &mut self.tank {
             Some(tank) if dv > 0.0 => tank.withdraw(dv) / dv,
@@ -290,14 +345,22 @@ impl HoganImpedance {
         if let (Some(tank), true) = (&mut self.tank, dv < 0.0) {
             tank.deposit(-dv);
         }
-        if beta >= 1.0 {
+        let held = if beta >= 1.0 {
             self.gains.stiffness = new;
-            self.pending_stiffness = None;
+            if new == target {
+                self.pending_stiffness = None;
+            }
             false
         } else {
             self.gains.stiffness = old + (new - old) * beta;
             true
+        };
+        if let Some(z) = self.damping_ratio {
+            let g = &mut self.gains;
+            g.damping =
+                Vector6::from_fn(|i, _| 2.0 * z[i] * crate::math::sqrt(g.mass[i] * g.stiffness[i]));
         }
+        held
     }
 }
 
@@ -369,7 +432,7 @@ impl Guarded for HoganImpedance {
         let e_o = log_so3(&(rotation_matrix(&reference.pose) * rotation_matrix(&x).transpose()));
         let mut e = Vector6::new(e_p.x, e_p.y, e_p.z, e_o.x, e_o.y, e_o.z);
         torque.flags.error_clipped = self.guard.clip_error(&mut e);
-        let stiffness_limited = self.blend_stiffness(&e);
+        let stiffness_limited = self.blend_stiffness(&e, dt);
         let mut v = Vector6::zeros();
         for c in 0..nv {
             v += self.jac.column(c) * state.qd[c];

@@ -6,9 +6,7 @@
 
 use crate::common::random_q;
 use crate::law_params::{s0_description, setup};
-use impedance_core::control::params::{
-    self, Described, Friction, FrictionDirectionName, Gain, LawParams,
-};
+use impedance_core::control::params::{self, Described, Friction, Gain, LawParams};
 use impedance_core::control::{
     CartesianImpedance, ControlLaw, FrictionCompensation, FrictionDirection, JointPid,
     JointReference, LawOutput, PoseReference, RobotState,
@@ -234,5 +232,5 @@ fn an_empty_friction_object_is_the_urdfs() {
     assert_eq!(f.stiction(), f.coulomb());
     let back = Friction::of(&f);
     assert_eq!(back.build(&model).unwrap(), f);
-    assert_eq!(back.direction, FrictionDirectionName::Velocity);
+    assert_eq!(back.direction, params::FrictionDirectionName::Velocity);
 }

@@ -13,6 +13,7 @@ mod control_joint_limits;
 mod control_laws;
 mod control_runtime_changes;
 mod control_safety;
+mod control_smoothing;
 mod dh;
 mod dynamics_identities;
 mod hostile_values;

@@ -59,6 +59,14 @@ pub struct Hogan {
     /// default none.
     #[serde(default)]
     pub tank: Option<Tank>,
+    /// Time constant \[s\] of the first-order approach to a stiffness set at run time (no
+    /// torque step); 0 (the default): at the next step.
+    #[serde(default)]
+    pub stiffness_time_constant: f64,
+    /// Keep each axis' damping ratio when the stiffness changes at run time (`B = 2ζ√(M K)`);
+    /// default off (the damping stays).
+    #[serde(default)]
+    pub keep_damping_ratio: bool,
     /// Safety limits; default: the model's effort limits.
     #[serde(default)]
     pub limits: Option<Limits>,
@@ -86,6 +94,8 @@ impl Hogan {
             inverse_max_damping: max_damping(),
             nullspace_damping: nullspace_damping(),
             tank: None,
+            stiffness_time_constant: 0.0,
+            keep_damping_ratio: false,
             limits: None,
             friction: None,
             limit_avoidance: None,
@@ -146,6 +156,9 @@ impl Described for HoganImpedance {
         if let Some(t) = &p.tank {
             law = law.with_tank(t.build()?);
         }
+        if p.stiffness_time_constant != 0.0 || p.keep_damping_ratio {
+            law = law.with_stiffness_smoothing(p.stiffness_time_constant, p.keep_damping_ratio)?;
+        }
         if let Some(l) = &p.limits {
             law = law.with_limits(l.build(model)?);
         }
@@ -172,6 +185,8 @@ impl Described for HoganImpedance {
             inverse_max_damping: max_damping,
             nullspace_damping,
             tank: self.tank().map(Tank::of),
+            stiffness_time_constant: self.stiffness_smoothing().0,
+            keep_damping_ratio: self.stiffness_smoothing().1,
             limits: Some(Limits::of(self.limits())),
             friction: self.friction().map(Friction::of),
             limit_avoidance: self.limit_avoidance().map(LimitAvoidance::of),
@@ -181,7 +196,7 @@ impl Described for HoganImpedance {
     super::run_time_fields! {
         Hogan;
         fixed: mass, damping, damping_ratio, dt, frame, inverse_threshold, inverse_max_damping,
-            nullspace_damping, tank;
+            nullspace_damping, tank, stiffness_time_constant, keep_damping_ratio;
         run_time: stiffness, limits, friction, limit_avoidance;
     }
 
