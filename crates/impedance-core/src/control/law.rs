@@ -218,6 +218,31 @@ pub(crate) fn guarded_step<L: Guarded>(
     law.law(step, out)
 }
 
+/// The three methods of a joint-side term of the guard (`with_…`, `set_…`, and its getter), for
+/// every law [`guarded_law!`] makes.
+macro_rules! joint_term_methods {
+    ($what:literal, $link:literal, $ty:ident, $with:ident, $set:ident, $get:ident) => {
+        #[doc = concat!("Add ", $what, " (see ", $link, "), in the one finish before the safety layer.")]
+        #[must_use]
+        pub fn $with(mut self, term: $crate::control::$ty) -> Self {
+            self.$set(Some(term));
+            self
+        }
+
+        #[doc = concat!("Add, replace or (`None`) remove the ", $what, " while the law runs.")]
+        pub fn $set(&mut self, term: Option<$crate::control::$ty>) {
+            $crate::control::law::Guarded::guard(self).0.$set(term);
+        }
+
+        #[doc = concat!("The ", $what, ", if any.")]
+        #[must_use]
+        pub fn $get(&self) -> Option<&$crate::control::$ty> {
+            $crate::control::law::Guarded::guard_ref(self).$get()
+        }
+    };
+}
+pub(crate) use joint_term_methods;
+
 /// `impl ControlLaw` for a single-arm [`Guarded`] law (with the same reference and output
 /// types) named `$name`, and its `with_limits` and `limits`.
 macro_rules! guarded_law {
@@ -276,61 +301,22 @@ macro_rules! guarded_law {
                     .set_limits(limits);
             }
 
-            /// Add joint friction compensation (see
-            /// [`FrictionCompensation`]($crate::control::FrictionCompensation)), in the one
-            /// finish before the safety layer.
-            #[must_use]
-            pub fn with_friction(
-                mut self,
-                friction: $crate::control::FrictionCompensation,
-            ) -> Self {
-                self.set_friction(Some(friction));
-                self
-            }
-
-            /// Add, replace or (`None`) remove the friction compensation while the law runs.
-            pub fn set_friction(
-                &mut self,
-                friction: Option<$crate::control::FrictionCompensation>,
-            ) {
-                $crate::control::law::Guarded::guard(self)
-                    .0
-                    .set_friction(friction);
-            }
-
-            /// Add joint-limit avoidance (see
-            /// [`JointLimitAvoidance`]($crate::control::JointLimitAvoidance)), in the one
-            /// finish before the safety layer.
-            #[must_use]
-            pub fn with_limit_avoidance(
-                mut self,
-                avoidance: $crate::control::JointLimitAvoidance,
-            ) -> Self {
-                self.set_limit_avoidance(Some(avoidance));
-                self
-            }
-
-            /// Add, replace or (`None`) remove the joint-limit avoidance while the law runs.
-            pub fn set_limit_avoidance(
-                &mut self,
-                avoidance: Option<$crate::control::JointLimitAvoidance>,
-            ) {
-                $crate::control::law::Guarded::guard(self)
-                    .0
-                    .set_limit_avoidance(avoidance);
-            }
-
-            /// The joint-limit avoidance, if any.
-            #[must_use]
-            pub fn limit_avoidance(&self) -> Option<&$crate::control::JointLimitAvoidance> {
-                $crate::control::law::Guarded::guard_ref(self).limit_avoidance()
-            }
-
-            /// The friction compensation, if any.
-            #[must_use]
-            pub fn friction(&self) -> Option<&$crate::control::FrictionCompensation> {
-                $crate::control::law::Guarded::guard_ref(self).friction()
-            }
+            $crate::control::law::joint_term_methods!(
+                "joint friction compensation",
+                "[`FrictionCompensation`](crate::control::FrictionCompensation)",
+                FrictionCompensation,
+                with_friction,
+                set_friction,
+                friction
+            );
+            $crate::control::law::joint_term_methods!(
+                "joint-limit avoidance",
+                "[`JointLimitAvoidance`](crate::control::JointLimitAvoidance)",
+                JointLimitAvoidance,
+                with_limit_avoidance,
+                set_limit_avoidance,
+                limit_avoidance
+            );
 
             /// The safety limits.
             #[must_use]

@@ -1,7 +1,7 @@
 //! The description of paper S4's adaptive force tracking ([`AdaptiveForceTracking`]).
 
-use super::parts::{FrameRef, Gain, Limits};
-use super::{Described, Friction, LawParams, LimitAvoidance};
+use super::parts::{FrameRef, Gain};
+use super::Described;
 use crate::control::{AdaptiveForceParams, AdaptiveForceTracking};
 use crate::error::Result;
 use crate::model::Model;
@@ -24,6 +24,7 @@ fn x_only() -> [bool; 3] {
     [true, false, false]
 }
 
+super::guarding::guard_fields! {
 /// Paper S4's adaptive force tracking (eqs. 4–6) over a Cartesian impedance: the set-point
 /// of the force-tracking axes moves so that the measured force follows the reference.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -62,15 +63,7 @@ pub struct Adaptive {
     /// The controlled frame (index or name); default: the model's end effector.
     #[serde(default)]
     pub frame: Option<FrameRef>,
-    /// Safety limits; default: the model's effort limits.
-    #[serde(default)]
-    pub limits: Option<Limits>,
-    /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
-    #[serde(default)]
-    pub friction: Option<Friction>,
-    /// Joint-limit avoidance (an object; `{}`: the defaults); default none.
-    #[serde(default)]
-    pub limit_avoidance: Option<LimitAvoidance>,
+}
 }
 
 impl Adaptive {
@@ -124,31 +117,18 @@ impl Adaptive {
     }
 }
 
-impl LawParams for Adaptive {
-    type Law = AdaptiveForceTracking;
-}
-
 impl Described for AdaptiveForceTracking {
-    type Plant = Model;
-    type Params = Adaptive;
-    const KIND: &'static str = "adaptive";
+    super::law_header!(Adaptive, "adaptive");
 
     fn from_params(model: &Model, p: &Adaptive) -> Result<Self> {
         let frame = FrameRef::resolve(p.frame.as_ref(), model)?;
         let mut law = AdaptiveForceTracking::new(model, frame, p.force_params()?)?;
-        if let Some(l) = &p.limits {
-            law = law.with_limits(l.build(model)?);
-        }
-        if let Some(fr) = &p.friction {
-            law = law.with_friction(fr.build(model)?);
-        }
-        if let Some(la) = &p.limit_avoidance {
-            law = law.with_limit_avoidance(la.build(model)?);
-        }
+        super::guarding::build(&mut law, model, &p.limits, &p.friction, &p.limit_avoidance)?;
         Ok(law)
     }
 
     fn params(&self) -> Adaptive {
+        let (limits, friction, limit_avoidance) = super::guarding::describe(self);
         let f = self.force_params();
         let v = |x: &nalgebra::Vector3<f64>| Gain::of_slice(x.as_slice());
         Adaptive {
@@ -164,9 +144,9 @@ impl Described for AdaptiveForceTracking {
             min_force: f.min_force,
             joint_damping: f.joint_damping,
             frame: Some(FrameRef::Index(self.frame().0)),
-            limits: Some(Limits::of(self.limits())),
-            friction: self.friction().map(Friction::of),
-            limit_avoidance: self.limit_avoidance().map(LimitAvoidance::of),
+            limits,
+            friction,
+            limit_avoidance,
         }
     }
 
@@ -177,16 +157,8 @@ impl Described for AdaptiveForceTracking {
         run_time: limits, friction, limit_avoidance;
     }
 
-    fn take_changes(&mut self, next: Self, now: &Adaptive, new: &Adaptive) -> Result<()> {
-        if now.limit_avoidance != new.limit_avoidance {
-            self.set_limit_avoidance(next.limit_avoidance().copied());
-        }
-        if now.friction != new.friction {
-            self.set_friction(next.friction().copied());
-        }
-        if now.limits != new.limits {
-            self.set_limits(*next.limits());
-        }
+    fn take_changes(&mut self, next: Self, _: &Adaptive, _: &Adaptive) -> Result<()> {
+        super::guarding::take(self, &next);
         Ok(())
     }
 }

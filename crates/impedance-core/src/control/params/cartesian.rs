@@ -1,7 +1,7 @@
 //! The description of paper S0's Cartesian impedance ([`CartesianImpedance`]).
 
-use super::parts::{renamed, Axes, FrameRef, Gain, Limits, Tank};
-use super::{Described, Friction, LawParams, LimitAvoidance};
+use super::parts::{renamed, Axes, FrameRef, Gain, Tank};
+use super::Described;
 use crate::control::{CartesianImpedance, CartesianImpedanceGains, PoseFilter};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -18,6 +18,7 @@ fn on() -> bool {
     true
 }
 
+super::guarding::guard_fields! {
 /// Paper S0's Cartesian impedance: `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c ΔV)`, the spatial
 /// spring of `k_t`, `k_o`, `k_c` between the desired frame D and the tip T.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -61,15 +62,7 @@ pub struct Cartesian {
     /// Null-space posture damping \[N·m·s/rad\] per joint (needs `posture`); default 0.
     #[serde(default)]
     pub posture_damping: Option<Gain>,
-    /// Safety limits; default: the model's effort limits.
-    #[serde(default)]
-    pub limits: Option<Limits>,
-    /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
-    #[serde(default)]
-    pub friction: Option<Friction>,
-    /// Joint-limit avoidance (an object; `{}`: the defaults); default none.
-    #[serde(default)]
-    pub limit_avoidance: Option<LimitAvoidance>,
+}
 }
 
 impl Cartesian {
@@ -116,14 +109,8 @@ impl Cartesian {
     }
 }
 
-impl LawParams for Cartesian {
-    type Law = CartesianImpedance;
-}
-
 impl Described for CartesianImpedance {
-    type Plant = Model;
-    type Params = Cartesian;
-    const KIND: &'static str = "cartesian";
+    super::law_header!(Cartesian, "cartesian");
 
     fn from_params(model: &Model, p: &Cartesian) -> Result<Self> {
         let nv = model.nv();
@@ -181,19 +168,12 @@ impl Described for CartesianImpedance {
             }
             None => {}
         }
-        if let Some(l) = &p.limits {
-            law = law.with_limits(l.build(model)?);
-        }
-        if let Some(fr) = &p.friction {
-            law = law.with_friction(fr.build(model)?);
-        }
-        if let Some(la) = &p.limit_avoidance {
-            law = law.with_limit_avoidance(la.build(model)?);
-        }
+        super::guarding::build(&mut law, model, &p.limits, &p.friction, &p.limit_avoidance)?;
         Ok(law)
     }
 
     fn params(&self) -> Cartesian {
+        let (limits, friction, limit_avoidance) = super::guarding::describe(self);
         let nv = self.limits().nv();
         let spring = self.target_spring();
         let gains = self.gains();
@@ -215,9 +195,9 @@ impl Described for CartesianImpedance {
             posture: self.posture().map(<[f64]>::to_vec),
             posture_stiffness: posture.map(|l| Gain::of_slice(l.stiffness())),
             posture_damping: posture.map(|l| Gain::of_slice(l.damping())),
-            limits: Some(Limits::of(self.limits())),
-            friction: self.friction().map(Friction::of),
-            limit_avoidance: self.limit_avoidance().map(LimitAvoidance::of),
+            limits,
+            friction,
+            limit_avoidance,
         }
     }
 
@@ -247,15 +227,7 @@ impl Described for CartesianImpedance {
         if let (true, Some(q_n)) = (now.posture != new.posture, next.posture()) {
             self.set_posture(q_n)?;
         }
-        if now.limit_avoidance != new.limit_avoidance {
-            self.set_limit_avoidance(next.limit_avoidance().copied());
-        }
-        if now.friction != new.friction {
-            self.set_friction(next.friction().copied());
-        }
-        if now.limits != new.limits {
-            self.set_limits(*next.limits());
-        }
+        super::guarding::take(self, &next);
         Ok(())
     }
 }

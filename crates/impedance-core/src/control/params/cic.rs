@@ -2,7 +2,7 @@
 //! joint PID).
 
 use super::parts::Gain;
-use super::{Described, LawParams};
+use super::Described;
 use crate::control::{self, AdmittanceControl, AdmittanceFilter, Elbow, ThreeDofIk};
 use crate::error::Result;
 use crate::model::Model;
@@ -47,14 +47,8 @@ pub struct Cic {
     pub admittance: Option<Admittance>,
 }
 
-impl LawParams for Cic {
-    type Law = AdmittanceControl;
-}
-
 impl Described for AdmittanceControl {
-    type Plant = Model;
-    type Params = Cic;
-    const KIND: &'static str = "cic";
+    super::law_header!(Cic, "cic");
 
     fn from_params(model: &Model, p: &Cic) -> Result<Self> {
         let admittance = match &p.admittance {

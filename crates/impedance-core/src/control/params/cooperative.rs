@@ -2,7 +2,7 @@
 //! ([`CooperativeImpedance`]).
 
 use super::parts::{Gain, Limits, Pose};
-use super::{Described, Friction, LawParams, LimitAvoidance};
+use super::{Described, Friction, LimitAvoidance};
 use crate::control::{
     ArmSetup, ClikGains, CooperativeConfig, CooperativeImpedance, DualArm, ImpedanceParams,
     JointPidGains,
@@ -88,10 +88,6 @@ pub struct Cooperative {
     /// Joint-limit avoidance of arm 1 and arm 2 (each an object or `null`); default none.
     #[serde(default)]
     pub limit_avoidance: Option<[Option<LimitAvoidance>; 2]>,
-}
-
-impl LawParams for Cooperative {
-    type Law = CooperativeImpedance;
 }
 
 /// One value per joint of `nv`: the entries of `v` if they all agree across both arms as one

@@ -1,7 +1,7 @@
 //! The description of paper S1's Hogan impedance ([`HoganImpedance`]).
 
-use super::parts::{FrameRef, Gain, Limits, Tank};
-use super::{Described, Friction, LawParams, LimitAvoidance};
+use super::parts::{FrameRef, Gain, Tank};
+use super::Described;
 use crate::control::{HoganGains, HoganImpedance};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -21,6 +21,7 @@ fn nullspace_damping() -> f64 {
     1.0
 }
 
+super::guarding::guard_fields! {
 /// Paper S1's Hogan impedance over inverse dynamics, closing `M_d ë + B_d ė + K_d e = f_d −
 /// f_e` per axis (linear first, world axes).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -67,15 +68,7 @@ pub struct Hogan {
     /// default off (the damping stays).
     #[serde(default)]
     pub keep_damping_ratio: bool,
-    /// Safety limits; default: the model's effort limits.
-    #[serde(default)]
-    pub limits: Option<Limits>,
-    /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
-    #[serde(default)]
-    pub friction: Option<Friction>,
-    /// Joint-limit avoidance (an object; `{}`: the defaults); default none.
-    #[serde(default)]
-    pub limit_avoidance: Option<LimitAvoidance>,
+}
 }
 
 impl Hogan {
@@ -129,14 +122,8 @@ impl Hogan {
     }
 }
 
-impl LawParams for Hogan {
-    type Law = HoganImpedance;
-}
-
 impl Described for HoganImpedance {
-    type Plant = Model;
-    type Params = Hogan;
-    const KIND: &'static str = "hogan";
+    super::law_header!(Hogan, "hogan");
 
     fn from_params(model: &Model, p: &Hogan) -> Result<Self> {
         let gains = p.gains()?;
@@ -159,19 +146,12 @@ impl Described for HoganImpedance {
         if p.stiffness_time_constant != 0.0 || p.keep_damping_ratio {
             law = law.with_stiffness_smoothing(p.stiffness_time_constant, p.keep_damping_ratio)?;
         }
-        if let Some(l) = &p.limits {
-            law = law.with_limits(l.build(model)?);
-        }
-        if let Some(fr) = &p.friction {
-            law = law.with_friction(fr.build(model)?);
-        }
-        if let Some(la) = &p.limit_avoidance {
-            law = law.with_limit_avoidance(la.build(model)?);
-        }
+        super::guarding::build(&mut law, model, &p.limits, &p.friction, &p.limit_avoidance)?;
         Ok(law)
     }
 
     fn params(&self) -> Hogan {
+        let (limits, friction, limit_avoidance) = super::guarding::describe(self);
         let g = self.gains();
         let (threshold, max_damping, nullspace_damping) = self.inverse_damping();
         Hogan {
@@ -187,9 +167,9 @@ impl Described for HoganImpedance {
             tank: self.tank().map(Tank::of),
             stiffness_time_constant: self.stiffness_smoothing().0,
             keep_damping_ratio: self.stiffness_smoothing().1,
-            limits: Some(Limits::of(self.limits())),
-            friction: self.friction().map(Friction::of),
-            limit_avoidance: self.limit_avoidance().map(LimitAvoidance::of),
+            limits,
+            friction,
+            limit_avoidance,
         }
     }
 
@@ -204,15 +184,7 @@ impl Described for HoganImpedance {
         if now.stiffness != new.stiffness {
             self.set_stiffness(next.target_stiffness())?;
         }
-        if now.limit_avoidance != new.limit_avoidance {
-            self.set_limit_avoidance(next.limit_avoidance().copied());
-        }
-        if now.friction != new.friction {
-            self.set_friction(next.friction().copied());
-        }
-        if now.limits != new.limits {
-            self.set_limits(*next.limits());
-        }
+        super::guarding::take(self, &next);
         Ok(())
     }
 }

@@ -24,6 +24,7 @@ mod cartesian;
 mod cic;
 mod cooperative;
 mod friction;
+mod guarding;
 mod hogan;
 mod limit_avoidance;
 mod nullspace;
@@ -112,6 +113,37 @@ pub trait Described: Sized {
     /// A run-time method's (none is expected: `next` was built from the same values).
     fn take_changes(&mut self, next: Self, now: &Self::Params, new: &Self::Params) -> Result<()>;
 }
+
+/// The associated items of a single-arm law's `impl Described`: its plant (a [`Model`]), its
+/// description and its kind — `law_header!(Description, "kind");`.
+macro_rules! law_header {
+    ($params:ty, $kind:literal) => {
+        type Plant = crate::model::Model;
+        type Params = $params;
+        const KIND: &'static str = $kind;
+    };
+}
+pub(crate) use law_header;
+
+/// Each description names its law (one line per law, here).
+macro_rules! describes {
+    ($($params:ty => $law:ty),* $(,)?) => {$(
+        impl LawParams for $params {
+            type Law = $law;
+        }
+    )*};
+}
+
+describes!(
+    Cartesian => crate::control::CartesianImpedance,
+    Hogan => crate::control::HoganImpedance,
+    JointPid => crate::control::JointPid,
+    Adaptive => crate::control::AdaptiveForceTracking,
+    Nullspace => crate::control::NullspacePosture,
+    Cooperative => crate::control::CooperativeImpedance,
+    Cic => crate::control::AdmittanceControl,
+    OneDof => crate::control::OneDofImpedance,
+);
 
 /// A law's `RUN_TIME` and `fixed_change`, from the split of its description's fields:
 /// `run_time_fields! { Type; fixed: a, b; run_time: c, d; }` (and optionally `also: |now,

@@ -1,7 +1,7 @@
 //! The description of the null-space posture ([`NullspacePosture`]).
 
-use super::parts::{FrameRef, Gain, Limits};
-use super::{Described, Friction, LawParams, LimitAvoidance};
+use super::parts::{FrameRef, Gain};
+use super::Described;
 use crate::control::NullspacePosture;
 use crate::error::Result;
 use crate::model::Model;
@@ -12,6 +12,7 @@ fn regularization() -> f64 {
     1e-8
 }
 
+super::guarding::guard_fields! {
 /// A joint posture spring–damper `τ₀ = K_n (q_n − q) − D_n q̇` projected into the null space
 /// of a task frame (`I − Jᵀ Λ J M⁻¹`); the posture `q_n` is its reference.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -28,25 +29,11 @@ pub struct Nullspace {
     /// Regularisation `λ²` added to `J M⁻¹ Jᵀ` near singularities \[m²/kg\]; default 1e-8.
     #[serde(default = "regularization")]
     pub regularization: f64,
-    /// Safety limits; default: the model's effort limits.
-    #[serde(default)]
-    pub limits: Option<Limits>,
-    /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
-    #[serde(default)]
-    pub friction: Option<Friction>,
-    /// Joint-limit avoidance (an object; `{}`: the defaults); default none.
-    #[serde(default)]
-    pub limit_avoidance: Option<LimitAvoidance>,
 }
-
-impl LawParams for Nullspace {
-    type Law = NullspacePosture;
 }
 
 impl Described for NullspacePosture {
-    type Plant = Model;
-    type Params = Nullspace;
-    const KIND: &'static str = "nullspace";
+    super::law_header!(Nullspace, "nullspace");
 
     fn from_params(model: &Model, p: &Nullspace) -> Result<Self> {
         let nv = model.nv();
@@ -59,27 +46,20 @@ impl Described for NullspacePosture {
             NullspacePosture::new(model, frame, &k.as_slice()[..nv], &d.as_slice()[..nv])?;
         crate::valid::check_gains("regularization", [p.regularization].iter())?;
         law.regularization = p.regularization;
-        if let Some(l) = &p.limits {
-            law = law.with_limits(l.build(model)?);
-        }
-        if let Some(fr) = &p.friction {
-            law = law.with_friction(fr.build(model)?);
-        }
-        if let Some(la) = &p.limit_avoidance {
-            law = law.with_limit_avoidance(la.build(model)?);
-        }
+        super::guarding::build(&mut law, model, &p.limits, &p.friction, &p.limit_avoidance)?;
         Ok(law)
     }
 
     fn params(&self) -> Nullspace {
+        let (limits, friction, limit_avoidance) = super::guarding::describe(self);
         Nullspace {
             stiffness: Gain::of_slice(self.stiffness()),
             damping: Gain::of_slice(self.damping()),
             frame: Some(FrameRef::Index(self.frame().0)),
             regularization: self.regularization,
-            limits: Some(Limits::of(self.limits())),
-            friction: self.friction().map(Friction::of),
-            limit_avoidance: self.limit_avoidance().map(LimitAvoidance::of),
+            limits,
+            friction,
+            limit_avoidance,
         }
     }
 
@@ -89,17 +69,9 @@ impl Described for NullspacePosture {
         run_time: regularization, limits, friction, limit_avoidance;
     }
 
-    fn take_changes(&mut self, next: Self, now: &Nullspace, new: &Nullspace) -> Result<()> {
+    fn take_changes(&mut self, next: Self, _: &Nullspace, _: &Nullspace) -> Result<()> {
         self.regularization = next.regularization;
-        if now.limit_avoidance != new.limit_avoidance {
-            self.set_limit_avoidance(next.limit_avoidance().copied());
-        }
-        if now.friction != new.friction {
-            self.set_friction(next.friction().copied());
-        }
-        if now.limits != new.limits {
-            self.set_limits(*next.limits());
-        }
+        super::guarding::take(self, &next);
         Ok(())
     }
 }

@@ -1,7 +1,7 @@
 //! The description of paper S0's 1-DOF example law ([`OneDofImpedance`]).
 
 use super::parts::Limits;
-use super::{Described, Friction, LawParams, LimitAvoidance};
+use super::{Described, Friction, LimitAvoidance};
 use crate::control::OneDofImpedance;
 use crate::error::Result;
 use crate::model::Model;
@@ -27,14 +27,8 @@ pub struct OneDof {
     pub limit_avoidance: Option<LimitAvoidance>,
 }
 
-impl LawParams for OneDof {
-    type Law = OneDofImpedance;
-}
-
 impl Described for OneDofImpedance {
-    type Plant = Model;
-    type Params = OneDof;
-    const KIND: &'static str = "one_dof";
+    super::law_header!(OneDof, "one_dof");
 
     fn from_params(model: &Model, p: &OneDof) -> Result<Self> {
         crate::valid::check_gains("k_c", [p.k_c].iter())?;

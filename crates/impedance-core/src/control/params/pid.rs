@@ -1,7 +1,7 @@
 //! The description of the joint PID with gravity compensation ([`JointPid`](crate::control::JointPid), paper S2's inner loop).
 
-use super::parts::{Gain, Limits};
-use super::{Described, Friction, LawParams, LimitAvoidance};
+use super::parts::Gain;
+use super::Described;
 use crate::control::{self, JointPidGains};
 use crate::error::Result;
 use crate::model::Model;
@@ -12,6 +12,7 @@ fn on() -> bool {
     true
 }
 
+super::guarding::guard_fields! {
 /// Joint PID with gravity compensation and anti-windup, `τ = K_P e + K_I ∫e + K_D ė + g(q)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -31,15 +32,7 @@ pub struct JointPid {
     /// Add `g(q)`; default on.
     #[serde(default = "on")]
     pub gravity_compensation: bool,
-    /// Safety limits; default: the model's effort limits.
-    #[serde(default)]
-    pub limits: Option<Limits>,
-    /// Joint friction compensation (an object; `{}`: the URDF's friction); default none.
-    #[serde(default)]
-    pub friction: Option<Friction>,
-    /// Joint-limit avoidance (an object; `{}`: the defaults); default none.
-    #[serde(default)]
-    pub limit_avoidance: Option<LimitAvoidance>,
+}
 }
 
 impl JointPid {
@@ -83,30 +76,17 @@ impl JointPid {
     }
 }
 
-impl LawParams for JointPid {
-    type Law = control::JointPid;
-}
-
 impl Described for control::JointPid {
-    type Plant = Model;
-    type Params = JointPid;
-    const KIND: &'static str = "joint_pid";
+    super::law_header!(JointPid, "joint_pid");
 
     fn from_params(model: &Model, p: &JointPid) -> Result<Self> {
         let mut law = control::JointPid::new(model, p.gains(model.nv())?)?;
-        if let Some(l) = &p.limits {
-            law = law.with_limits(l.build(model)?);
-        }
-        if let Some(fr) = &p.friction {
-            law = law.with_friction(fr.build(model)?);
-        }
-        if let Some(la) = &p.limit_avoidance {
-            law = law.with_limit_avoidance(la.build(model)?);
-        }
+        super::guarding::build(&mut law, model, &p.limits, &p.friction, &p.limit_avoidance)?;
         Ok(law)
     }
 
     fn params(&self) -> JointPid {
+        let (limits, friction, limit_avoidance) = super::guarding::describe(self);
         let g = self.gains();
         let v = |x: &crate::JointVector| Gain::of_slice(&x.as_slice()[..g.nv()]);
         let limit = &g.integral_limit.as_slice()[..g.nv()];
@@ -120,9 +100,9 @@ impl Described for control::JointPid {
                 .then(|| Gain::of_slice(limit)),
             derivative_on_measurement: g.derivative_on_measurement,
             gravity_compensation: g.gravity_compensation,
-            limits: Some(Limits::of(self.limits())),
-            friction: self.friction().map(Friction::of),
-            limit_avoidance: self.limit_avoidance().map(LimitAvoidance::of),
+            limits,
+            friction,
+            limit_avoidance,
         }
     }
 
@@ -133,16 +113,8 @@ impl Described for control::JointPid {
             limits, friction, limit_avoidance;
     }
 
-    fn take_changes(&mut self, next: Self, now: &JointPid, new: &JointPid) -> Result<()> {
-        if now.limit_avoidance != new.limit_avoidance {
-            self.set_limit_avoidance(next.limit_avoidance().copied());
-        }
-        if now.friction != new.friction {
-            self.set_friction(next.friction().copied());
-        }
-        if now.limits != new.limits {
-            self.set_limits(*next.limits());
-        }
+    fn take_changes(&mut self, next: Self, _: &JointPid, _: &JointPid) -> Result<()> {
+        super::guarding::take(self, &next);
         // Every other field is part of the gains, replaced whole (the integral is kept).
         if next.gains() != self.gains() {
             self.set_gains(*next.gains())?;
