@@ -158,6 +158,9 @@ pub fn identify_friction(
     };
     let mut fits = Vec::new();
     let mut steps_since_poll = 0usize;
+    // The per-step buffers, reused: the reference (`q0` but the driven joint) and q̈ = 0.
+    let (mut q_ref, mut qd_ref, zero) = (q0.clone(), vec![0.0; nv], vec![0.0; nv]);
+    let mut reference = JointReference::new(&q_ref, &qd_ref)?;
     for &j in &experiment.joints {
         let mut pid = JointPid::new(&model, JointPidGains::new(&kp, &ki, &kd)?)?;
         let (mut samples_v, mut samples_t, mut dropped) = (Vec::new(), Vec::new(), Vec::new());
@@ -171,11 +174,8 @@ pub fn identify_friction(
                 let mut steady = true;
                 for k in 0..steps {
                     offset += v * dt;
-                    let mut q_ref = q0.clone();
-                    q_ref[j] += offset;
-                    let mut qd_ref = vec![0.0; nv];
-                    qd_ref[j] = v;
-                    let reference = JointReference::new(&q_ref, &qd_ref)?;
+                    (q_ref[j], qd_ref[j]) = (q0[j] + offset, v);
+                    reference.set(&q_ref, &qd_ref)?;
                     let state = RobotState::new(&q, &qd);
                     let tau = pid.update(&model, &mut data, &state, &reference, dt)?;
                     scene.set_torques(r, tau.torque.tau())?;
@@ -183,7 +183,6 @@ pub fn identify_friction(
                     scene.sense(r, &mut q, &mut qd);
                     if 3 * k >= 2 * steps {
                         let applied = scene.robots[r].torques()[j];
-                        let zero = vec![0.0; nv];
                         let dynamics = rnea(&model, &mut data, &q, &qd, &zero)?[j];
                         sum_v += qd[j];
                         sum_t += applied - dynamics;
@@ -212,6 +211,8 @@ pub fn identify_friction(
                 }
             }
         }
+        // The next joint's run holds this one at its start.
+        (q_ref[j], qd_ref[j]) = (q0[j], 0.0);
         let fit = fit_friction(&samples_v, &samples_t)?;
         out.coulomb[j] = fit.coulomb;
         out.stiction[j] = fit.stiction;
