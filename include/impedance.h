@@ -214,6 +214,14 @@ typedef struct ImpSafetyFlags {
   bool safe_torque;
   // An energy tank limited the step.
   bool tank_limited;
+  // A supervision reaction has fired (this period or before).
+  bool reacted;
+  // The reference is older than the watchdog's timeout.
+  bool reference_stale;
+  // The law is stopping: its torque ramps into (or is) the damping-only torque.
+  bool stopping;
+  // The stop has ended: ramp over and the arm at rest.
+  bool stopped;
 } ImpSafetyFlags;
 
 // The commanded torque and its parts, `nv` meaningful entries each [N·m or N] (entries past
@@ -555,8 +563,19 @@ void imp_cartesian_free(struct ImpCartesian *law);
 ImpStatus imp_cartesian_update(struct ImpCartesian *law, const struct ImpState *state, const struct ImpPoseReference *reference, double dt, double *tau, size_t tau_len, struct ImpTorqueParts *parts);
 
 // Set the reference of the updates that are given none (a reference given to an update
-// is used for that update only).
+// is used for that update only); it also feeds the supervision's watchdog, as
+// imp_cartesian_feed_reference does.
 ImpStatus imp_cartesian_set_reference(struct ImpCartesian *law, const struct ImpPoseReference *reference);
+
+// A new reference has arrived (for a caller that passes each period's reference to
+// imp_cartesian_update): the watchdog of the law's `supervision` starts its clock again;
+// nothing without a supervision. Allocation-free.
+ImpStatus imp_cartesian_feed_reference(struct ImpCartesian *law);
+
+// Begin the damping-only stop of the law's `supervision` now (the updates' flags then
+// say `stopping`, and `stopped` once the arm is at rest); IMP_STATUS_INVALID_ARGUMENT
+// if the law has no supervision. imp_cartesian_reset ends the stop.
+ImpStatus imp_cartesian_stop(struct ImpCartesian *law);
 
 // Attach a payload to the law's model (NULL: remove it); in gravity compensation unless
 // `firmware_compensates_gravity`.
@@ -598,8 +617,19 @@ void imp_hogan_free(struct ImpHogan *law);
 ImpStatus imp_hogan_update(struct ImpHogan *law, const struct ImpState *state, const struct ImpHoganReference *reference, double dt, double *tau, size_t tau_len, struct ImpTorqueParts *parts);
 
 // Set the reference of the updates that are given none (a reference given to an update
-// is used for that update only).
+// is used for that update only); it also feeds the supervision's watchdog, as
+// imp_hogan_feed_reference does.
 ImpStatus imp_hogan_set_reference(struct ImpHogan *law, const struct ImpHoganReference *reference);
+
+// A new reference has arrived (for a caller that passes each period's reference to
+// imp_hogan_update): the watchdog of the law's `supervision` starts its clock again;
+// nothing without a supervision. Allocation-free.
+ImpStatus imp_hogan_feed_reference(struct ImpHogan *law);
+
+// Begin the damping-only stop of the law's `supervision` now (the updates' flags then
+// say `stopping`, and `stopped` once the arm is at rest); IMP_STATUS_INVALID_ARGUMENT
+// if the law has no supervision. imp_hogan_reset ends the stop.
+ImpStatus imp_hogan_stop(struct ImpHogan *law);
 
 // Attach a payload to the law's model (NULL: remove it); in gravity compensation unless
 // `firmware_compensates_gravity`.
@@ -641,8 +671,19 @@ void imp_joint_pid_free(struct ImpJointPid *law);
 ImpStatus imp_joint_pid_update(struct ImpJointPid *law, const struct ImpState *state, const struct ImpJointReference *reference, double dt, double *tau, size_t tau_len, struct ImpTorqueParts *parts);
 
 // Set the reference of the updates that are given none (a reference given to an update
-// is used for that update only).
+// is used for that update only); it also feeds the supervision's watchdog, as
+// imp_joint_pid_feed_reference does.
 ImpStatus imp_joint_pid_set_reference(struct ImpJointPid *law, const struct ImpJointReference *reference);
+
+// A new reference has arrived (for a caller that passes each period's reference to
+// imp_joint_pid_update): the watchdog of the law's `supervision` starts its clock again;
+// nothing without a supervision. Allocation-free.
+ImpStatus imp_joint_pid_feed_reference(struct ImpJointPid *law);
+
+// Begin the damping-only stop of the law's `supervision` now (the updates' flags then
+// say `stopping`, and `stopped` once the arm is at rest); IMP_STATUS_INVALID_ARGUMENT
+// if the law has no supervision. imp_joint_pid_reset ends the stop.
+ImpStatus imp_joint_pid_stop(struct ImpJointPid *law);
 
 // Attach a payload to the law's model (NULL: remove it); in gravity compensation unless
 // `firmware_compensates_gravity`.
@@ -684,8 +725,19 @@ void imp_adaptive_force_free(struct ImpAdaptiveForce *law);
 ImpStatus imp_adaptive_force_update(struct ImpAdaptiveForce *law, const struct ImpState *state, const struct ImpForceReference *reference, double dt, double *tau, size_t tau_len, struct ImpTorqueParts *parts);
 
 // Set the reference of the updates that are given none (a reference given to an update
-// is used for that update only).
+// is used for that update only); it also feeds the supervision's watchdog, as
+// imp_adaptive_force_feed_reference does.
 ImpStatus imp_adaptive_force_set_reference(struct ImpAdaptiveForce *law, const struct ImpForceReference *reference);
+
+// A new reference has arrived (for a caller that passes each period's reference to
+// imp_adaptive_force_update): the watchdog of the law's `supervision` starts its clock again;
+// nothing without a supervision. Allocation-free.
+ImpStatus imp_adaptive_force_feed_reference(struct ImpAdaptiveForce *law);
+
+// Begin the damping-only stop of the law's `supervision` now (the updates' flags then
+// say `stopping`, and `stopped` once the arm is at rest); IMP_STATUS_INVALID_ARGUMENT
+// if the law has no supervision. imp_adaptive_force_reset ends the stop.
+ImpStatus imp_adaptive_force_stop(struct ImpAdaptiveForce *law);
 
 // Attach a payload to the law's model (NULL: remove it); in gravity compensation unless
 // `firmware_compensates_gravity`.
@@ -738,6 +790,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     [s]; 0 (the default): no filter.
  *     "stiffness_frame" (default null, run-time): The axes the stiffness is given in (`"tip"`,
  *     `"base"` or a user frame); default tip.
+ *     "supervision" (default null, run-time): Supervision: contact observer, reactions,
+ *     watchdog, stop (an object); default none.
  *     "tank" (default null): An energy tank that pays for stiffness increases; default none.
  *
  * imp_hogan_new ("hogan"): Paper S1's Hogan impedance over inverse dynamics, closing `M_d ë +
@@ -769,6 +823,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     [N·m·s/rad]; default 1.
  *     "stiffness_time_constant" (default 0.0): Time constant [s] of the first-order approach to
  *     a stiffness set at run time (no torque step); 0 (the default): at the next step.
+ *     "supervision" (default null, run-time): Supervision: contact observer, reactions,
+ *     watchdog, stop (an object); default none.
  *     "tank" (default null): An energy tank that pays for the desired-force feed-forward and
  *     stiffness increases; default none.
  *
@@ -790,6 +846,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     "limit_avoidance" (default null, run-time): Joint-limit avoidance (an object; `{}`: the
  *     defaults); default none.
  *     "limits" (default null, run-time): Safety limits; default: the model's effort limits.
+ *     "supervision" (default null, run-time): Supervision: contact observer, reactions,
+ *     watchdog, stop (an object); default none.
  *
  * imp_adaptive_force_new ("adaptive"): Paper S4's adaptive force tracking (eqs. 4–6) over a
  * Cartesian impedance: the set-point of the force-tracking axes moves so that the measured
@@ -819,6 +877,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     number or (3,); default 10.
  *     "rotational_stiffness" (default 100.0): Stiffness of the held orientation [N·m/rad]: one
  *     number or (3,); default 100.
+ *     "supervision" (default null, run-time): Supervision: contact observer, reactions,
+ *     watchdog, stop (an object); default none.
  *
  * "limits" of every law (an object): The safety limits every law ends with (`SafetyLimits`).
  *     "effort" (default null): Effort bound per joint [N·m or N] (one number or one per joint;
@@ -871,4 +931,39 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     "profile" (default "exponential"): `"exponential"` (default) or `"linear"`.
  *     "stiffness" (default 100.0): Stiffness `k` [N·m/rad] per joint (the push at the limit is
  *     `k·m`); default 100.
+ *
+ * "supervision" of every law (an object): A law's supervision: contact observer, reactions (at
+ * most 4), watchdog and stop (an object; `{}`: the stop's defaults and nothing else).
+ *     "observer" (default null): The contact observer; default none.
+ *     "observer.damping" (default 0.01): Damping `λ` of the wrench's least squares (J's units,
+ *     ≥ 0); default 0.01.
+ *     "observer.frame" (default null): The frame whose wrench is estimated (index or name);
+ *     default the end effector.
+ *     "observer.gain" (default 50.0): Gain `K_O` [1/s] (time constant `1/K_O`); default 50.
+ *     "reactions" (default []): Reactions, in order; default none.
+ *     "reactions.when" (required): The condition.
+ *     "reactions.when.force" (one of): The force the robot exerts on the environment along
+ *     `axis` (world axes) is above `above` [N].
+ *     "reactions.when.force.above" (required): Threshold [N].
+ *     "reactions.when.force.axis" (required): Axis, world axes (normalised; not zero).
+ *     "reactions.when.force.source" (default "observer"): `"observer"` (default) or `"sensor"`.
+ *     "reactions.when.joint_torque" (one of): `|τ_joint|` is above `above` [N·m or N].
+ *     "reactions.when.joint_torque.above" (required): Threshold [N·m or N].
+ *     "reactions.when.joint_torque.joint" (required): Joint index.
+ *     "reactions.when.joint_torque.source" (default "external"): `"external"` (default, the
+ *     observer's) or `"commanded"`.
+ *     "reactions.when.target_within" (one of): The law's distance to its target is below this
+ *     [m for a Cartesian law, rad for a joint law].
+ *     "reactions.when.elapsed" (one of): At least this much simulated time has passed since the
+ *     law started [s].
+ *     "reactions.then" (default "stop"): `"stop"` (default) or `"report"`.
+ *     "stop" (default null): The stop's ramp; default `{}`.
+ *     "stop.damping" (default null): Joint damping of the stop [N·m·s/rad]; default the law's
+ *     own fallback damping.
+ *     "stop.ramp_time" (default 0.02): Ramp time [s]; default 0.02 (short: a contact stop that
+ *     ramps slowly keeps pushing).
+ *     "stop.rest_speed" (default 0.02): Rest speed [rad/s]; default 0.02.
+ *     "watchdog" (default null): The watchdog; default none.
+ *     "watchdog.timeout" (required): Timeout [s] (> 0).
+ *     "watchdog.then" (default "stop"): `"stop"` (default) or `"hold"`.
  */

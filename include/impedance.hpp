@@ -147,12 +147,12 @@ class Model {
 };
 
 /// What every law offers: one update per period, a reference kept between updates, a
-/// payload on its model, reset.
+/// payload on its model, reset, and its supervision's watchdog feed and stop.
 template <class H, class R, void (*Free)(H *),
           ImpStatus (*Update)(H *, const ImpState *, const R *, double, double *, std::size_t,
                               ImpTorqueParts *),
           ImpStatus (*SetReference)(H *, const R *), ImpStatus (*SetPayload)(H *, const ImpPayload *),
-          ImpStatus (*Reset)(H *)>
+          ImpStatus (*Reset)(H *), ImpStatus (*FeedReference)(H *), ImpStatus (*Stop)(H *)>
 class Law {
  public:
   using Reference = R;
@@ -179,6 +179,10 @@ class Law {
   void set_payload(const ImpPayload &payload) { check(SetPayload(h_.get(), &payload)); }
   void clear_payload() { check(SetPayload(h_.get(), nullptr)); }
   void reset() { check(Reset(h_.get())); }
+  /// A new reference has arrived (restarts the supervision's watchdog clock).
+  void feed_reference() { check(FeedReference(h_.get())); }
+  /// Begin the supervision's damping-only stop (throws if the law has no supervision).
+  void stop() { check(Stop(h_.get())); }
   H *get() noexcept { return h_.get(); }
 
  protected:
@@ -189,7 +193,8 @@ class Law {
 /// Paper S0's Cartesian impedance (optional null-space posture, tank, set-point filter).
 class Cartesian
     : public Law<ImpCartesian, ImpPoseReference, imp_cartesian_free, imp_cartesian_update,
-                 imp_cartesian_set_reference, imp_cartesian_set_payload, imp_cartesian_reset> {
+                 imp_cartesian_set_reference, imp_cartesian_set_payload, imp_cartesian_reset,
+                 imp_cartesian_feed_reference, imp_cartesian_stop> {
  public:
   /// From its parameters as a JSON object (keys: the header's parameter list,
   /// `impedance describe cartesian`), e.g. `{"k_t": 500, "k_o": 30, "joint_damping": 1}`.
@@ -217,7 +222,8 @@ class Cartesian
 
 /// Paper S1's Hogan impedance over inverse dynamics.
 class Hogan : public Law<ImpHogan, ImpHoganReference, imp_hogan_free, imp_hogan_update,
-                         imp_hogan_set_reference, imp_hogan_set_payload, imp_hogan_reset> {
+                         imp_hogan_set_reference, imp_hogan_set_payload, imp_hogan_reset,
+                 imp_hogan_feed_reference, imp_hogan_stop> {
  public:
   /// From its parameters as a JSON object (`impedance describe hogan`).
   Hogan(const Model &model, const std::string &params)
@@ -234,7 +240,8 @@ class Hogan : public Law<ImpHogan, ImpHoganReference, imp_hogan_free, imp_hogan_
 /// Joint PID with gravity compensation.
 class JointPid
     : public Law<ImpJointPid, ImpJointReference, imp_joint_pid_free, imp_joint_pid_update,
-                 imp_joint_pid_set_reference, imp_joint_pid_set_payload, imp_joint_pid_reset> {
+                 imp_joint_pid_set_reference, imp_joint_pid_set_payload, imp_joint_pid_reset,
+                 imp_joint_pid_feed_reference, imp_joint_pid_stop> {
  public:
   /// From its parameters as a JSON object (`impedance describe joint_pid`).
   JointPid(const Model &model, const std::string &params)
@@ -251,7 +258,8 @@ class JointPid
 class AdaptiveForce
     : public Law<ImpAdaptiveForce, ImpForceReference, imp_adaptive_force_free,
                  imp_adaptive_force_update, imp_adaptive_force_set_reference,
-                 imp_adaptive_force_set_payload, imp_adaptive_force_reset> {
+                 imp_adaptive_force_set_payload, imp_adaptive_force_reset,
+                 imp_adaptive_force_feed_reference, imp_adaptive_force_stop> {
  public:
   /// From its parameters as a JSON object (`impedance describe adaptive`).
   AdaptiveForce(const Model &model, const std::string &params)

@@ -44,6 +44,7 @@ def py_type(schema: Dict[str, Any]) -> str:
         "Pose": "Union[_ArrayLike, Dict[str, Any]]",
         "Friction": "Dict[str, Any]",
         "LimitAvoidance": "Dict[str, Any]",
+        "Supervision": "Dict[str, Any]",
     }
     options = schema.get("anyOf") or [schema]
     nullable = any(o.get("type") == "null" for o in options)

@@ -379,7 +379,8 @@ class ControlOutput:
     @property
     def flags(self) -> Dict[str, bool]:
         """Safety flags: `saturated`, `rate_limited`, `error_clipped`, `non_finite_input`,
-        `non_finite_output`, `safe_torque`, `tank_limited`.
+        `non_finite_output`, `safe_torque`, `tank_limited`, and the supervision's `reacted`,
+        `reference_stale`, `stopping`, `stopped`.
         """
     @property
     def terms(self) -> Dict[str, Any]:
@@ -496,6 +497,7 @@ class CartesianImpedance:
         posture_stiffness: Optional[_ArrayLike] = None,
         setpoint_time_constant: float = 0.0,
         stiffness_frame: Optional[Union[str, _ArrayLike]] = None,
+        supervision: Optional[Dict[str, Any]] = None,
         tank: Optional[Union[EnergyTank, Dict[str, Any]]] = None,
     ) -> CartesianImpedance:
         """Paper S0's Cartesian impedance, `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c ΔV)`: the spatial
@@ -519,6 +521,7 @@ class CartesianImpedance:
         - ``posture_stiffness``: Null-space posture stiffness [N·m/rad] per joint (needs `posture`); default 0.
         - ``setpoint_time_constant``: Time constant of the first-order set-point filter [s]; 0 (the default): no filter.
         - ``stiffness_frame``: The axes the stiffness is given in (`"tip"`, `"base"` or a user frame); default tip.
+        - ``supervision``: Supervision: contact observer, reactions, watchdog, stop (an object); default none.
         - ``tank``: An energy tank that pays for stiffness increases; default none.
         """
     def set_params(
@@ -534,6 +537,7 @@ class CartesianImpedance:
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
         posture: Optional[_ArrayLike] = ...,
         stiffness_frame: Optional[Union[str, _ArrayLike]] = ...,
+        supervision: Optional[Dict[str, Any]] = ...,
     ) -> None:
         """Change the running law by keyword (`law.set_params(k_t=800.0)`), keeping its
         state: each keyword replaces its value in `params` (`None`: the default), and
@@ -543,7 +547,7 @@ class CartesianImpedance:
         an error. Not for a tight loop (it builds a law); a law's typed setters
         (`set_stiffness`, …) are.
 
-        Run-time keywords: ``k_o``, ``k_t``, ``cartesian_damping``, ``friction``, ``joint_damping``, ``k_c``, ``limit_avoidance``, ``limits``, ``posture``, ``stiffness_frame``.
+        Run-time keywords: ``k_o``, ``k_t``, ``cartesian_damping``, ``friction``, ``joint_damping``, ``k_c``, ``limit_avoidance``, ``limits``, ``posture``, ``stiffness_frame``, ``supervision``.
         """
     def update(
         self,
@@ -578,7 +582,19 @@ class CartesianImpedance:
         """
     def reset(self) -> None:
         """Forget the law's memory: filters, tank level, integrals, the adaptation,
-        pending changes, the safety layer's rate-limit history.
+        pending changes, the safety layer's rate-limit history, the supervision's
+        observer, reactions, watchdog clock and stop.
+        """
+    def feed_reference(self) -> None:
+        """A new reference has arrived: the watchdog of the law's `supervision` starts
+        its clock again (nothing without a supervision). Call it whenever the policy
+        delivers a reference; a reference older than the watchdog's `timeout` [s] is
+        held or stopped on (flags `reference_stale`, `stopping`).
+        """
+    def stop(self) -> None:
+        """Begin the damping-only stop of the law's `supervision` now: the torque ramps
+        over its `ramp_time` [s] into `g(q) − D q̇` (flags `stopping`, then `stopped`
+        at rest); `reset` ends it. Raises `ParameterError` without a supervision.
         """
 
 @final
@@ -610,6 +626,7 @@ class HoganImpedance:
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
         nullspace_damping: float = 1.0,
         stiffness_time_constant: float = 0.0,
+        supervision: Optional[Dict[str, Any]] = None,
         tank: Optional[Union[EnergyTank, Dict[str, Any]]] = None,
     ) -> HoganImpedance:
         """Paper S1's Hogan impedance over inverse dynamics, closing `M_d ë + B_d ė + K_d e = f_d −
@@ -632,6 +649,7 @@ class HoganImpedance:
         - ``limits``: Safety limits; default: the model's effort limits.
         - ``nullspace_damping``: Joint damping of a redundant arm's null space [N·m·s/rad]; default 1.
         - ``stiffness_time_constant``: Time constant [s] of the first-order approach to a stiffness set at run time (no torque step); 0 (the default): at the next step.
+        - ``supervision``: Supervision: contact observer, reactions, watchdog, stop (an object); default none.
         - ``tank``: An energy tank that pays for the desired-force feed-forward and stiffness increases; default none.
         """
     def set_params(
@@ -641,6 +659,7 @@ class HoganImpedance:
         friction: Optional[Dict[str, Any]] = ...,
         limit_avoidance: Optional[Dict[str, Any]] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
+        supervision: Optional[Dict[str, Any]] = ...,
     ) -> None:
         """Change the running law by keyword (`law.set_params(k_t=800.0)`), keeping its
         state: each keyword replaces its value in `params` (`None`: the default), and
@@ -650,7 +669,7 @@ class HoganImpedance:
         an error. Not for a tight loop (it builds a law); a law's typed setters
         (`set_stiffness`, …) are.
 
-        Run-time keywords: ``stiffness``, ``friction``, ``limit_avoidance``, ``limits``.
+        Run-time keywords: ``stiffness``, ``friction``, ``limit_avoidance``, ``limits``, ``supervision``.
         """
     def update(
         self,
@@ -678,7 +697,19 @@ class HoganImpedance:
         """Attach a `Payload` to the law's model (`None`: remove it)."""
     def reset(self) -> None:
         """Forget the law's memory: filters, tank level, integrals, the adaptation,
-        pending changes, the safety layer's rate-limit history.
+        pending changes, the safety layer's rate-limit history, the supervision's
+        observer, reactions, watchdog clock and stop.
+        """
+    def feed_reference(self) -> None:
+        """A new reference has arrived: the watchdog of the law's `supervision` starts
+        its clock again (nothing without a supervision). Call it whenever the policy
+        delivers a reference; a reference older than the watchdog's `timeout` [s] is
+        held or stopped on (flags `reference_stale`, `stopping`).
+        """
+    def stop(self) -> None:
+        """Begin the damping-only stop of the law's `supervision` now: the torque ramps
+        over its `ramp_time` [s] into `g(q) − D q̇` (flags `stopping`, then `stopped`
+        at rest); `reset` ends it. Raises `ParameterError` without a supervision.
         """
 
 @final
@@ -705,6 +736,7 @@ class JointPid:
         integral_limit: Optional[_ArrayLike] = None,
         limit_avoidance: Optional[Dict[str, Any]] = None,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
+        supervision: Optional[Dict[str, Any]] = None,
     ) -> JointPid:
         """Joint PID with gravity compensation and anti-windup (paper S2's inner loop),
         `τ = K_P e + K_I ∫e + K_D ė + g(q)`. Its keywords (units, defaults) are the core's
@@ -721,6 +753,7 @@ class JointPid:
         - ``integral_limit``: Anti-windup bound on `|K_I ∫e|` [N·m] per joint; default none.
         - ``limit_avoidance``: Joint-limit avoidance (an object; `{}`: the defaults); default none.
         - ``limits``: Safety limits; default: the model's effort limits.
+        - ``supervision``: Supervision: contact observer, reactions, watchdog, stop (an object); default none.
         """
     @staticmethod
     def pole_placement(
@@ -746,6 +779,7 @@ class JointPid:
         integral_limit: Optional[_ArrayLike] = ...,
         limit_avoidance: Optional[Dict[str, Any]] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
+        supervision: Optional[Dict[str, Any]] = ...,
     ) -> None:
         """Change the running law by keyword (`law.set_params(k_t=800.0)`), keeping its
         state: each keyword replaces its value in `params` (`None`: the default), and
@@ -755,7 +789,7 @@ class JointPid:
         an error. Not for a tight loop (it builds a law); a law's typed setters
         (`set_stiffness`, …) are.
 
-        Run-time keywords: ``kd``, ``ki``, ``kp``, ``derivative_on_measurement``, ``friction``, ``gravity_compensation``, ``integral_limit``, ``limit_avoidance``, ``limits``.
+        Run-time keywords: ``kd``, ``ki``, ``kp``, ``derivative_on_measurement``, ``friction``, ``gravity_compensation``, ``integral_limit``, ``limit_avoidance``, ``limits``, ``supervision``.
         """
     def update(self, q: _ArrayLike, qd: _ArrayLike, q_d: _ArrayLike, *, dt: float, qd_d: Optional[_ArrayLike] = None) -> ControlOutput:
         """One step towards `q_d` (and `qd_d`, default zero) `(nv,)`. Parts: `stiffness` = P,
@@ -768,7 +802,19 @@ class JointPid:
         """Attach a `Payload` to the law's model (`None`: remove it)."""
     def reset(self) -> None:
         """Forget the law's memory: filters, tank level, integrals, the adaptation,
-        pending changes, the safety layer's rate-limit history.
+        pending changes, the safety layer's rate-limit history, the supervision's
+        observer, reactions, watchdog clock and stop.
+        """
+    def feed_reference(self) -> None:
+        """A new reference has arrived: the watchdog of the law's `supervision` starts
+        its clock again (nothing without a supervision). Call it whenever the policy
+        delivers a reference; a reference older than the watchdog's `timeout` [s] is
+        held or stopped on (flags `reference_stale`, `stopping`).
+        """
+    def stop(self) -> None:
+        """Begin the damping-only stop of the law's `supervision` now: the torque ramps
+        over its `ramp_time` [s] into `g(q) − D q̇` (flags `stopping`, then `stopped`
+        at rest); `reset` ends it. Raises `ParameterError` without a supervision.
         """
 
 @final
@@ -825,6 +871,7 @@ class NullspacePosture:
         limit_avoidance: Optional[Dict[str, Any]] = None,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
         regularization: float = 1e-08,
+        supervision: Optional[Dict[str, Any]] = None,
     ) -> NullspacePosture:
         """A joint posture spring–damper `τ₀ = K_n (q_n − q) − D_n q̇` projected into the null space
         of a task frame with the dynamically consistent projector `I − Jᵀ Λ J M⁻¹`, towards
@@ -840,6 +887,7 @@ class NullspacePosture:
         - ``limit_avoidance``: Joint-limit avoidance (an object; `{}`: the defaults); default none.
         - ``limits``: Safety limits; default: the model's effort limits.
         - ``regularization``: Regularisation `λ²` added to `J M⁻¹ Jᵀ` near singularities [m²/kg]; default 1e-8.
+        - ``supervision``: Supervision: contact observer, reactions, watchdog, stop (an object); default none.
         """
     def set_params(
         self,
@@ -848,11 +896,12 @@ class NullspacePosture:
         limit_avoidance: Optional[Dict[str, Any]] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
         regularization: Optional[float] = ...,
+        supervision: Optional[Dict[str, Any]] = ...,
     ) -> None:
         """Change the running law by keyword, keeping its state, as every law's `set_params`
         does: a keyword only construction sets raises `ParameterError` naming it.
 
-        Run-time keywords: ``friction``, ``limit_avoidance``, ``limits``, ``regularization``.
+        Run-time keywords: ``friction``, ``limit_avoidance``, ``limits``, ``regularization``, ``supervision``.
         """
     def update(self, q: _ArrayLike, qd: _ArrayLike, *, dt: float) -> ControlOutput:
         """One step at `q`, `qd` `(nv,)`: the projected posture torque (`tau`, after the safety
@@ -1000,6 +1049,7 @@ class AdaptiveForceTracking:
         min_force: float = 0.5,
         rotational_damping: _ArrayLike = 10.0,
         rotational_stiffness: _ArrayLike = 100.0,
+        supervision: Optional[Dict[str, Any]] = None,
     ) -> AdaptiveForceTracking:
         """Paper S4's adaptive interaction controller (eqs. 4–6) over a Cartesian impedance: the
         set-point of the force-tracking axes moves so that the measured force follows the
@@ -1024,6 +1074,7 @@ class AdaptiveForceTracking:
         - ``min_force``: `|f^d|` below which eqs. 4–5 are guarded [N]; default 0.5.
         - ``rotational_damping``: Damping of the held orientation [N·m·s/rad]: one number or (3,); default 10.
         - ``rotational_stiffness``: Stiffness of the held orientation [N·m/rad]: one number or (3,); default 100.
+        - ``supervision``: Supervision: contact observer, reactions, watchdog, stop (an object); default none.
         """
     def set_params(
         self,
@@ -1031,6 +1082,7 @@ class AdaptiveForceTracking:
         friction: Optional[Dict[str, Any]] = ...,
         limit_avoidance: Optional[Dict[str, Any]] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
+        supervision: Optional[Dict[str, Any]] = ...,
     ) -> None:
         """Change the running law by keyword (`law.set_params(k_t=800.0)`), keeping its
         state: each keyword replaces its value in `params` (`None`: the default), and
@@ -1040,7 +1092,7 @@ class AdaptiveForceTracking:
         an error. Not for a tight loop (it builds a law); a law's typed setters
         (`set_stiffness`, …) are.
 
-        Run-time keywords: ``friction``, ``limit_avoidance``, ``limits``.
+        Run-time keywords: ``friction``, ``limit_avoidance``, ``limits``, ``supervision``.
         """
     def update(self, q: _ArrayLike, qd: _ArrayLike, f_d: _ArrayLike, *, dt: float, wrench: Optional[_ArrayLike] = None) -> ControlOutput:
         """One step: `q`, `qd` `(nv,)`, reference force `f_d` `(3,)` [N] the tip should exert on
@@ -1058,7 +1110,19 @@ class AdaptiveForceTracking:
         """Attach a `Payload` to the law's model (`None`: remove it)."""
     def reset(self) -> None:
         """Forget the law's memory: filters, tank level, integrals, the adaptation,
-        pending changes, the safety layer's rate-limit history.
+        pending changes, the safety layer's rate-limit history, the supervision's
+        observer, reactions, watchdog clock and stop.
+        """
+    def feed_reference(self) -> None:
+        """A new reference has arrived: the watchdog of the law's `supervision` starts
+        its clock again (nothing without a supervision). Call it whenever the policy
+        delivers a reference; a reference older than the watchdog's `timeout` [s] is
+        held or stopped on (flags `reference_stale`, `stopping`).
+        """
+    def stop(self) -> None:
+        """Begin the damping-only stop of the law's `supervision` now: the torque ramps
+        over its `ramp_time` [s] into `g(q) − D q̇` (flags `stopping`, then `stopped`
+        at rest); `reset` ends it. Raises `ParameterError` without a supervision.
         """
 
 @final

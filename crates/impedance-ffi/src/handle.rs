@@ -234,10 +234,41 @@ pub(crate) unsafe fn set_reference<H: FfiLaw>(
 ) -> ImpStatus {
     crate::status::ffi_call(|| {
         let r = H::reference(deref(reference, "reference")?)?;
+        let handle = crate::types::deref_mut(law, "law")?.handle();
+        handle.set_reference(r);
+        handle.law.feed_reference();
+        Ok(())
+    })
+}
+
+/// The body of every `imp_<law>_feed_reference`: the supervision's watchdog clock restarts.
+///
+/// # Safety
+/// `law` null or valid.
+pub(crate) unsafe fn feed_reference<H: FfiLaw>(law: *mut H) -> ImpStatus {
+    crate::status::ffi_call(|| {
         crate::types::deref_mut(law, "law")?
             .handle()
-            .set_reference(r);
+            .law
+            .feed_reference();
         Ok(())
+    })
+}
+
+/// The body of every `imp_<law>_stop`: the supervision's damping-only stop begins; a law
+/// without a supervision is an invalid argument (it has no stop to begin).
+///
+/// # Safety
+/// `law` null or valid.
+pub(crate) unsafe fn stop<H: FfiLaw>(law: *mut H) -> ImpStatus {
+    crate::status::ffi_call(|| {
+        if crate::types::deref_mut(law, "law")?.handle().law.stop() {
+            Ok(())
+        } else {
+            Err(FfiError::invalid(
+                "stop: the law has no supervision (set `supervision` in its parameters)",
+            ))
+        }
     })
 }
 

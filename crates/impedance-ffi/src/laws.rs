@@ -1,6 +1,7 @@
 //! The functions every law of the ABI has, defined once for all of them: `imp_<law>_new`
 //! (from its parameters by name, JSON), `_params`, `_set_params` (run-time changes by name),
-//! `_free`, `_update`, `_set_reference`, `_set_payload` and `_reset`, each a call into the generic body in `handle.rs`. A law's own
+//! `_free`, `_update`, `_set_reference`, `_feed_reference`, `_stop`, `_set_payload` and
+//! `_reset`, each a call into the generic body in `handle.rs`. A law's own
 //! file holds only what is truly its own: its opaque handle, its C reference and how that
 //! converts ([`CReference`]), and its typed run-time setters.
 //!
@@ -129,6 +130,16 @@ macro_rules! law_abi {
                 ) -> ImpStatus {
                     handle::set_payload(law, payload)
                 }
+                #[doc = concat!("A new reference for ", $what, "'s watchdog (see the header).")]
+                #[no_mangle]
+                pub unsafe extern "C" fn [<imp_ $prefix _feed_reference>](law: *mut $handle) -> ImpStatus {
+                    handle::feed_reference(law)
+                }
+                #[doc = concat!("Begin the supervised stop of ", $what, " (see the header).")]
+                #[no_mangle]
+                pub unsafe extern "C" fn [<imp_ $prefix _stop>](law: *mut $handle) -> ImpStatus {
+                    handle::stop(law)
+                }
                 #[doc = concat!("Reset ", $what, " (see the header).")]
                 #[no_mangle]
                 pub unsafe extern "C" fn [<imp_ $prefix _reset>](law: *mut $handle) -> ImpStatus {
@@ -155,7 +166,7 @@ law_abi! {
 
 /// The common functions, as `(comment, declaration)` templates: `{p}` the prefix, `{H}` the
 /// handle, `{R}` the reference, `{w}` what the law is.
-const TEMPLATES: [(&str, &str); 8] = [
+const TEMPLATES: [(&str, &str); 10] = [
     (
         "Build {w} for `model` (copied) from its parameters, a JSON object (UTF-8,\n\
          NUL-terminated): the keys, units and defaults are in the parameter list below and\n\
@@ -193,8 +204,21 @@ const TEMPLATES: [(&str, &str); 8] = [
     ),
     (
         "Set the reference of the updates that are given none (a reference given to an update\n\
-         is used for that update only).",
+         is used for that update only); it also feeds the supervision's watchdog, as\n\
+         imp_{p}_feed_reference does.",
         "ImpStatus imp_{p}_set_reference(struct {H} *law, const struct {R} *reference);",
+    ),
+    (
+        "A new reference has arrived (for a caller that passes each period's reference to\n\
+         imp_{p}_update): the watchdog of the law's `supervision` starts its clock again;\n\
+         nothing without a supervision. Allocation-free.",
+        "ImpStatus imp_{p}_feed_reference(struct {H} *law);",
+    ),
+    (
+        "Begin the damping-only stop of the law's `supervision` now (the updates' flags then\n\
+         say `stopping`, and `stopped` once the arm is at rest); IMP_STATUS_INVALID_ARGUMENT\n\
+         if the law has no supervision. imp_{p}_reset ends the stop.",
+        "ImpStatus imp_{p}_stop(struct {H} *law);",
     ),
     (
         "Attach a payload to the law's model (NULL: remove it); in gravity compensation unless\n\

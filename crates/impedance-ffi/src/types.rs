@@ -77,6 +77,14 @@ pub struct ImpSafetyFlags {
     pub safe_torque: bool,
     /// An energy tank limited the step.
     pub tank_limited: bool,
+    /// A supervision reaction has fired (this period or before).
+    pub reacted: bool,
+    /// The reference is older than the watchdog's timeout.
+    pub reference_stale: bool,
+    /// The law is stopping: its torque ramps into (or is) the damping-only torque.
+    pub stopping: bool,
+    /// The stop has ended: ramp over and the arm at rest.
+    pub stopped: bool,
 }
 
 /// The commanded torque and its parts, `nv` meaningful entries each [N·m or N] (entries past
@@ -266,6 +274,10 @@ impl ImpTorqueParts {
             non_finite_output: f.non_finite_output,
             safe_torque: f.safe_torque,
             tank_limited: f.tank_limited,
+            reacted: f.reacted,
+            reference_stale: f.reference_stale,
+            stopping: f.stopping,
+            stopped: f.stopped,
         };
     }
 }

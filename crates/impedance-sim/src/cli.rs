@@ -22,7 +22,7 @@ use std::sync::Arc;
 const USAGE: &str = "usage:
   impedance list                     list the scenarios
   impedance describe <scenario>      show a scenario's parameters and defaults (--json: as JSON)
-  impedance describe <law>           show a law's parameters (cartesian, hogan, joint_pid, adaptive, nullspace, cic, one_dof; limits, tank, friction, limit_avoidance)
+  impedance describe <law>           show a law's parameters (cartesian, hogan, joint_pid, adaptive, nullspace, cic, one_dof; limits, tank, friction, limit_avoidance, supervision)
   impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--live] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
   impedance identify friction sim:<robot> [--plant-friction F.json] [--joints LIST] [--speeds LIST] [--out F.json]
   impedance sweep <scenario> --grid key=start:stop:step|key=a,b,c ... [--jobs N] [--out FILE.csv] [--set key=value ...] [--seed N] [--duration S] [--variant NAME] [--log-dir DIR [--topics LIST]]
@@ -514,7 +514,7 @@ fn dispatch(io: &mut Io<'_>, args: &[String], extra: &[Command]) -> Result<(), F
         Some("list") if !rest.is_empty() => Err(usage(&format!("list takes no arguments, got `{}`", rest[0]))),
         Some("list") => list(io),
         Some("describe") if wants_help(rest) => {
-            writeln!(io.out, "usage: impedance describe <scenario|law> [--json]\n  a scenario: its paper, summary, default duration, parameters (key, default, units) and variants\n  a law (cartesian, hogan, joint_pid, adaptive, nullspace, cic, one_dof) or a piece every law has (limits, tank, friction, limit_avoidance): its parameters (name, default, units), as Python's keywords and the C ABI's JSON keys\n  --json  the same as JSON").map_err(write_failed)
+            writeln!(io.out, "usage: impedance describe <scenario|law> [--json]\n  a scenario: its paper, summary, default duration, parameters (key, default, units) and variants\n  a law (cartesian, hogan, joint_pid, adaptive, nullspace, cic, one_dof) or a piece every law has (limits, tank, friction, limit_avoidance, supervision): its parameters (name, default, units), as Python's keywords and the C ABI's JSON keys\n  --json  the same as JSON").map_err(write_failed)
         }
         Some("describe") => {
             let json = rest.iter().any(|a| a == "--json");

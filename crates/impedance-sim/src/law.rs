@@ -365,6 +365,9 @@ where
         });
         let state = <L::Plant as Plant>::state(&states[..arms])?;
         let reference = (self.reference)(obs)?;
+        // The reference closure is the simulated policy: it delivers every period, so the
+        // watchdog of a supervised law is fed every period (a custom loop feeds its own).
+        self.law.feed_reference();
         let dt = match &mut self.period {
             Some(p) => p(obs),
             None => obs.dt,

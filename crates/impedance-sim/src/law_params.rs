@@ -24,6 +24,8 @@ pub struct Field {
     pub kind: Option<String>,
     /// Its JSON Schema (type, default).
     pub schema: Value,
+    /// Its own keywords, where it takes an object (`observer.gain`, a reaction's `when`).
+    pub parts: Vec<Field>,
 }
 
 /// A described law (or a shared piece with a front-end class of its own).
@@ -74,7 +76,7 @@ macro_rules! described {
 use impedance_core::control::params::{Described, LawParams};
 
 /// Every described law, and the safety limits and energy tank they share.
-pub const LAWS: [DescribedLaw; 12] = [
+pub const LAWS: [DescribedLaw; 13] = [
     described!(
         Some("CartesianImpedance"),
         Some("cartesian"),
@@ -95,6 +97,7 @@ pub const LAWS: [DescribedLaw; 12] = [
     described!(piece "tank", Some("EnergyTank"), params::Tank),
     described!(piece "friction", None, params::Friction),
     described!(piece "limit_avoidance", None, params::LimitAvoidance),
+    described!(piece "supervision", None, params::Supervision),
 ];
 
 /// The law (or piece) called `name`: its kind or its Python class.
@@ -146,38 +149,79 @@ pub fn summary<P: JsonSchema>() -> String {
     )
 }
 
-/// The keywords of description `P`, required ones first (then in the schema's order).
+/// The keywords of description `P`, required ones first (then in the schema's order), each
+/// with its sub-keywords where it takes an object of its own.
 #[must_use]
 pub fn fields<P: JsonSchema>() -> Vec<Field> {
     let schema = schema::<P>();
-    let required: Vec<&str> = schema
+    object_fields(&schema, &schema, 3)
+}
+
+/// The keywords of `object` (a schema with `properties`; `$defs` in `root`), `depth` levels
+/// of sub-keywords deep.
+fn object_fields(root: &Value, object: &Value, depth: usize) -> Vec<Field> {
+    let required: Vec<&str> = object
         .get("required")
         .and_then(Value::as_array)
         .map(|r| r.iter().filter_map(Value::as_str).collect())
         .unwrap_or_default();
-    let Some(props) = schema.get("properties").and_then(Value::as_object) else {
+    let Some(props) = object.get("properties").and_then(Value::as_object) else {
         return Vec::new();
     };
+    let def = |p: &str| root.get("$defs")?.get(p);
     let def_doc = |p: &str| {
-        let doc = schema.get("$defs")?.get(p)?.get("description")?.as_str()?;
+        let doc = def(p)?.get("description")?.as_str()?;
         doc.split("\n\n").next().map(one_line)
     };
     let mut out: Vec<Field> = props
         .iter()
-        .map(|(name, prop)| Field {
-            name: name.clone(),
-            required: required.contains(&name.as_str()),
-            doc: one_line(
-                prop.get("description")
-                    .and_then(Value::as_str)
-                    .unwrap_or(""),
-            ),
-            kind: piece(prop).and_then(def_doc),
-            schema: prop.clone(),
+        .map(|(name, prop)| {
+            // A piece, a list of pieces, or an object written in place.
+            let inner = piece(prop)
+                .or_else(|| prop.get("items").and_then(piece))
+                .and_then(def)
+                .or_else(|| prop.get("properties").map(|_| prop));
+            Field {
+                name: name.clone(),
+                required: required.contains(&name.as_str()),
+                doc: one_line(
+                    prop.get("description")
+                        .and_then(Value::as_str)
+                        .unwrap_or(""),
+                ),
+                kind: piece(prop).and_then(def_doc),
+                parts: match inner {
+                    Some(o) if depth > 0 => sub_fields(root, o, depth - 1),
+                    _ => Vec::new(),
+                },
+                schema: prop.clone(),
+            }
         })
         .collect();
     out.sort_by_key(|f| !f.required);
     out
+}
+
+/// The sub-keywords of a field's object: its properties, or for a choice of tagged objects
+/// (`{"force": {…}}` or `{"elapsed": 0.1}`) one entry per tag.
+fn sub_fields(root: &Value, object: &Value, depth: usize) -> Vec<Field> {
+    let Some(variants) = object.get("oneOf").and_then(Value::as_array) else {
+        return object_fields(root, object, depth);
+    };
+    variants
+        .iter()
+        .filter(|v| v.get("properties").is_some())
+        .flat_map(|v| {
+            let doc = one_line(v.get("description").and_then(Value::as_str).unwrap_or(""));
+            object_fields(root, v, depth).into_iter().map(move |mut f| {
+                if f.doc.is_empty() {
+                    f.doc.clone_from(&doc);
+                }
+                f.required = false;
+                f
+            })
+        })
+        .collect()
 }
 
 /// The message of a value of `field` that does not deserialise: the field, its doc (units),
@@ -305,20 +349,23 @@ pub fn render(law: &DescribedLaw) -> String {
             .map_or(String::new(), |p| format!(", C: imp_{p}_new")),
         (law.summary)()
     );
-    for f in fields {
-        let default = f
-            .schema
-            .get("default")
-            .map_or_else(|| "(required)".to_string(), |d| format!("= {d}"));
+    for f in &fields {
         let mark = if law.run_time.contains(&f.name.as_str()) {
             "*"
         } else {
             " "
         };
         out.push_str(&format!(
-            " {mark} {:<width$}  {default:<12}  {}\n",
-            f.name, f.doc
+            " {mark} {:<width$}  {:<12}  {}\n",
+            f.name,
+            default_text(f),
+            f.doc
         ));
+        // A shared piece shows its objects' keywords too (a law's own listing stays short:
+        // `impedance describe <piece>` has them).
+        if law.shared {
+            render_parts(&mut out, &f.parts, &f.name);
+        }
     }
     if !law.run_time.is_empty() {
         out.push_str("* changes on a running law (set_params); the others only when it is built\n");
@@ -326,23 +373,74 @@ pub fn render(law: &DescribedLaw) -> String {
     out
 }
 
-/// `impedance describe <law> --json`: kind, class, C prefix, summary and the fields.
+/// `= default`, `(required)`, or `(one of)` for a choice's tags.
+fn default_text(f: &Field) -> String {
+    match f.schema.get("default") {
+        Some(d) => format!("= {d}"),
+        None if f.required => "(required)".into(),
+        None => "(one of)".into(),
+    }
+}
+
+/// `parts` of the field `path`, one line each as `path.name`, their own parts below.
+fn render_parts(out: &mut String, parts: &[Field], path: &str) {
+    for p in parts {
+        let name = format!("{path}.{}", p.name);
+        out.push_str(&format!(
+            "     {name:<36}  {:<12}  {}\n",
+            default_text(p),
+            p.doc
+        ));
+        render_parts(out, &p.parts, &name);
+    }
+}
+
+/// `impedance describe <law> --json`: kind, class, C prefix, summary and the fields (each
+/// with its `parts`, the keywords of an object it takes).
 #[must_use]
 pub fn description(law: &DescribedLaw) -> Value {
-    let fields: Vec<Value> = (law.fields)()
-        .into_iter()
-        .map(|f| {
-            serde_json::json!({
-                "name": f.name, "required": f.required, "doc": f.doc,
-                "default": f.schema.get("default").cloned().unwrap_or(Value::Null),
-                "run_time": law.run_time.contains(&f.name.as_str()),
-            })
+    fn field_json(f: &Field, run_time: &[&str]) -> Value {
+        let parts: Vec<Value> = f.parts.iter().map(|p| field_json(p, &[])).collect();
+        serde_json::json!({
+            "name": f.name, "required": f.required, "doc": f.doc,
+            "default": f.schema.get("default").cloned().unwrap_or(Value::Null),
+            "run_time": run_time.contains(&f.name.as_str()),
+            "parts": parts,
         })
+    }
+    let fields: Vec<Value> = (law.fields)()
+        .iter()
+        .map(|f| field_json(f, law.run_time))
         .collect();
     serde_json::json!({
         "kind": law.kind, "class": law.class, "c_prefix": law.c_prefix,
         "summary": (law.summary)(), "params": fields,
     })
+}
+
+/// One key of the header's parameter list, named `name`.
+fn c_field(out: &mut String, f: &Field, name: &str, run_time: bool) {
+    let default = default_text(f)
+        .replace("= ", "default ")
+        .replace(['(', ')'], "");
+    let run_time = if run_time { ", run-time" } else { "" };
+    out.push_str(&wrap(
+        &format!(
+            "\"{name}\" ({default}{run_time}): {}",
+            f.doc.replace("*/", "* /")
+        ),
+        " *     ",
+        89,
+    ));
+}
+
+/// The keys of the objects a piece's key takes, as `"path.key"`.
+fn c_parts(out: &mut String, parts: &[Field], path: &str) {
+    for p in parts {
+        let name = format!("{path}.{}", p.name);
+        c_field(out, p, &name, false);
+        c_parts(out, &p.parts, &name);
+    }
 }
 
 /// The C header's list of every law's parameters (its trailer): the keys of the JSON object
@@ -367,24 +465,11 @@ pub fn c_parameter_list() -> String {
         out.push_str(" *\n");
         out.push_str(&wrap(&format!("{head} {}", (law.summary)()), " * ", 93));
         for f in (law.fields)() {
-            let default = f
-                .schema
-                .get("default")
-                .map_or_else(|| "required".to_string(), |d| format!("default {d}"));
-            let run_time = if law.run_time.contains(&f.name.as_str()) {
-                ", run-time"
-            } else {
-                ""
-            };
-            out.push_str(&wrap(
-                &format!(
-                    "\"{}\" ({default}{run_time}): {}",
-                    f.name,
-                    f.doc.replace("*/", "* /")
-                ),
-                " *     ",
-                89,
-            ));
+            let run_time = law.run_time.contains(&f.name.as_str());
+            c_field(&mut out, &f, &f.name, run_time);
+            if law.shared {
+                c_parts(&mut out, &f.parts, &f.name);
+            }
         }
     }
     out.push_str(" */\n");

@@ -504,8 +504,9 @@ impl CartesianImpedance {
             None => None,
         };
         let fallback = Fallback::per_joint(d_n, self.gravity_compensation);
-        self.guard.finish(model, data, state, fallback, torque, dt);
         let e_p = p_wd - tip.p;
+        self.guard.note_distance(|| e_p.norm());
+        self.guard.finish(model, data, state, fallback, torque, dt);
         let e_o = log_so3(&mul3(&r_wd, &tip.r.transpose()));
         out.wrench_tip = w_tip;
         out.wrench_world = w_world;

@@ -20,6 +20,7 @@ use super::friction::FrictionCompensation;
 use super::joint_limits::JointLimitAvoidance;
 use super::output::{RobotState, TorqueParts};
 use super::safety::{NonFinitePolicy, SafetyLimits, SafetyState};
+use super::supervision::Supervision;
 use crate::error::{check_len, Error, Result};
 use crate::model::{Data, Model};
 use crate::valid::check_dt;
@@ -98,6 +99,7 @@ pub struct Guard {
     memory: SafetyState,
     friction: Option<FrictionCompensation>,
     limit_avoidance: Option<JointLimitAvoidance>,
+    supervision: Option<Supervision>,
 }
 
 impl Guard {
@@ -109,6 +111,36 @@ impl Guard {
             memory: SafetyState::default(),
             friction: None,
             limit_avoidance: None,
+            supervision: None,
+        }
+    }
+
+    /// The supervision (observer, reactions, watchdog, stop), if any.
+    #[must_use]
+    pub fn supervision(&self) -> Option<&Supervision> {
+        self.supervision.as_ref()
+    }
+
+    /// Add (or with `None` remove) the supervision, from the next step. The same setup as the
+    /// one running keeps the running one's state (observer, fired reactions, stop).
+    pub fn set_supervision(&mut self, supervision: Option<Supervision>) {
+        match (&self.supervision, &supervision) {
+            (Some(now), Some(new)) if now.same_setup(new) => {}
+            _ => self.supervision = supervision,
+        }
+    }
+
+    /// The supervision, to feed its watchdog or trigger its stop.
+    pub fn supervision_mut(&mut self) -> Option<&mut Supervision> {
+        self.supervision.as_mut()
+    }
+
+    /// The law's distance to its target this period \[m or rad\], for the reactions
+    /// (computed only when there is a supervision).
+    #[inline]
+    pub(crate) fn note_distance(&mut self, distance: impl FnOnce() -> f64) {
+        if let Some(s) = &mut self.supervision {
+            s.note_distance(distance());
         }
     }
 
@@ -148,6 +180,9 @@ impl Guard {
     /// Forget the last torque (the next step is not rate limited).
     pub fn reset(&mut self) {
         self.memory.reset();
+        if let Some(s) = &mut self.supervision {
+            s.reset();
+        }
     }
 
     /// The input screen. `Ok(None)`: the inputs are fine, run the law. `Ok(Some(parts))`: an
@@ -270,8 +305,39 @@ impl Guard {
             parts.flags.safe_torque = true;
             parts.total = fallback_torque(model, data, state, fallback);
         }
+        if self.supervision.is_some() {
+            self.supervise(model, data, state, fallback, parts, dt);
+        }
         self.limits
             .apply(&mut self.memory, &mut parts.total, dt, &mut parts.flags);
+        if let Some(s) = &mut self.supervision {
+            s.record(&parts.total);
+        }
+    }
+
+    /// The supervision's period (out of the step's line): observer, watchdog, reactions,
+    /// and the stop blended into the total with the law's damping-only fallback.
+    #[inline(never)]
+    fn supervise(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        state: &RobotState<'_>,
+        fallback: Fallback<'_>,
+        parts: &mut TorqueParts,
+        dt: f64,
+    ) {
+        let Some(s) = &mut self.supervision else {
+            return;
+        };
+        let stop_torque = |data: &mut Data, damping: Option<f64>| {
+            let f = match damping {
+                Some(d) => Fallback::uniform(d, fallback.gravity),
+                None => fallback,
+            };
+            fallback_torque(model, data, state, f)
+        };
+        s.supervise(model, data, state, parts, stop_torque, dt);
     }
 
     /// Add the joint-side terms to the feed-forward part: the friction compensation (from the
@@ -332,7 +398,7 @@ fn fallback_torque(
 /// The error of a joint-side term for another number of joints (out of the step's line).
 #[cold]
 #[inline(never)]
-fn joint_terms_mismatch(what: &'static str, expected: usize, found: usize) -> Error {
+pub(crate) fn joint_terms_mismatch(what: &'static str, expected: usize, found: usize) -> Error {
     Error::DimensionMismatch {
         what,
         expected,

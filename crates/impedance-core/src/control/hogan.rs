@@ -432,6 +432,7 @@ impl Guarded for HoganImpedance {
         let e_o = log_so3(&(rotation_matrix(&reference.pose) * rotation_matrix(&x).transpose()));
         let mut e = Vector6::new(e_p.x, e_p.y, e_p.z, e_o.x, e_o.y, e_o.z);
         torque.flags.error_clipped = self.guard.clip_error(&mut e);
+        self.guard.note_distance(|| e_p.norm());
         let stiffness_limited = self.blend_stiffness(&e, dt);
         let mut v = Vector6::zeros();
         for c in 0..nv {

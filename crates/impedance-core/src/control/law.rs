@@ -283,6 +283,10 @@ macro_rules! guarded_law {
             fn reset(&mut self) {
                 $crate::control::law::Guarded::reset_law(self);
             }
+
+            fn supervision_mut(&mut self) -> Option<&mut $crate::control::Supervision> {
+                $crate::control::law::Guarded::guard(self).0.supervision_mut()
+            }
         }
 
         impl $ty {
@@ -316,6 +320,14 @@ macro_rules! guarded_law {
                 with_limit_avoidance,
                 set_limit_avoidance,
                 limit_avoidance
+            );
+            $crate::control::law::joint_term_methods!(
+                "supervision",
+                "[`Supervision`](crate::control::Supervision): contact observer, reactions, watchdog, stop",
+                Supervision,
+                with_supervision,
+                set_supervision,
+                supervision
             );
 
             /// The safety limits.
@@ -389,6 +401,32 @@ pub trait ControlLaw {
 
     /// Forget everything the law remembers between steps.
     fn reset(&mut self);
+
+    /// The law's running [`Supervision`](super::Supervision), if it has one (the single-arm
+    /// laws can; `None` otherwise).
+    fn supervision_mut(&mut self) -> Option<&mut super::Supervision> {
+        None
+    }
+
+    /// A new reference has arrived: the supervision's watchdog starts its clock again
+    /// (nothing without a supervision).
+    fn feed_reference(&mut self) {
+        if let Some(s) = self.supervision_mut() {
+            s.feed();
+        }
+    }
+
+    /// Ramp into the supervision's damping-only stop now; `false`, and nothing happens,
+    /// without a supervision.
+    fn stop(&mut self) -> bool {
+        match self.supervision_mut() {
+            Some(s) => {
+                s.stop();
+                true
+            }
+            None => false,
+        }
+    }
 }
 
 /// A joint-space reference: positions and velocities, `nv` entries each.

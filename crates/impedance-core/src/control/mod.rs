@@ -57,6 +57,7 @@ mod joint_limits;
 mod law;
 mod nullspace;
 mod object_impedance;
+mod observer;
 mod one_dof;
 mod output;
 #[cfg(feature = "params")]
@@ -64,6 +65,7 @@ pub mod params;
 mod pid;
 mod safety;
 mod stiffness;
+mod supervision;
 mod tank;
 mod trajectory;
 
@@ -88,10 +90,15 @@ pub use joint_limits::{JointLimitAvoidance, LimitProfile};
 pub use law::{ControlLaw, DualArm, JointReference, LawOutput, Plant, Screen};
 pub use nullspace::{NullspaceOutput, NullspacePosture};
 pub use object_impedance::{ExternalImpedance, ImpedanceParams, InternalImpedance};
+pub use observer::{external_wrench, MomentumObserver};
 pub use one_dof::{OneDofImpedance, RandomDisturbance};
 pub use output::{RobotState, TorqueParts};
 pub use pid::{JointPid, JointPidGains, PidOutput};
 pub use safety::{NonFinitePolicy, SafetyFlags, SafetyLimits, SafetyState};
 pub use stiffness::StiffnessFrame;
+pub use supervision::{
+    Action, Condition, ForceSource, ObserverSetup, Reaction, StopRamp, Supervision, TorqueSource,
+    Watchdog, WatchdogAction, MAX_REACTIONS,
+};
 pub use tank::{EnergyTank, TankReport};
 pub use trajectory::{min_jerk, TrajectoryPoint, TransformTrajectory};

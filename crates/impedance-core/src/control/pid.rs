@@ -252,6 +252,9 @@ impl Guarded for JointPid {
             let grav = gravity(model, data, state.q)?;
             torque.gravity.as_mut_slice()[..nv].copy_from_slice(grav);
         }
+        self.guard.note_distance(|| {
+            crate::math::sqrt(error.as_slice()[..nv].iter().map(|e| e * e).sum::<f64>())
+        });
         self.guard.finish(
             model,
             data,

@@ -34,6 +34,14 @@ pub struct SafetyFlags {
     pub safe_torque: bool,
     /// An energy tank scaled the non-passive terms down.
     pub tank_limited: bool,
+    /// A reaction has fired (this period or before; see [`Supervision`](super::Supervision)).
+    pub reacted: bool,
+    /// The reference is older than the watchdog's timeout.
+    pub reference_stale: bool,
+    /// The law is stopping: its torque ramps into (or is) the damping-only torque.
+    pub stopping: bool,
+    /// The stop has ended: ramp over and the arm at rest.
+    pub stopped: bool,
 }
 
 impl SafetyFlags {
@@ -47,6 +55,10 @@ impl SafetyFlags {
             || self.non_finite_output
             || self.safe_torque
             || self.tank_limited
+            || self.reacted
+            || self.reference_stale
+            || self.stopping
+            || self.stopped
     }
 }
 

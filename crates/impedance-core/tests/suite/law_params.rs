@@ -256,6 +256,7 @@ fn s1_pid_s4_and_nullspace_from_their_descriptions_are_built_by_hand() {
         limits: None,
         friction: None,
         limit_avoidance: None,
+        supervision: None,
     };
     let mut by_hand = AdaptiveForceTracking::new(&model, model.ee_frame(), core).unwrap();
     let reference = ForceReference::track(Vector3::new(5.0, 0.0, 0.0));
@@ -278,6 +279,7 @@ fn s1_pid_s4_and_nullspace_from_their_descriptions_are_built_by_hand() {
         limits: None,
         friction: None,
         limit_avoidance: None,
+        supervision: None,
     };
     let mut by_hand =
         NullspacePosture::new(&model, model.ee_frame(), &[4.0; 7], &[0.5; 7]).unwrap();

@@ -1,11 +1,16 @@
 //! The one safety path holds for every law: over ≥ 10,000 random cases per law (models, gains
 //! from 10⁻³ to 10⁹, effort and rate limits, states up to 10³ rad/s, wrenches, references near
-//! and far, occasional NaN/∞, friction compensation and joint-limit avoidance on half the laws), every step either returns a typed error or torques that are
-//! finite and within their effort limits.
+//! and far, occasional NaN/∞, friction compensation, joint-limit avoidance and a supervision
+//! — observer, reactions, watchdog, stop — on half the laws each), every step either returns a
+//! typed error or torques that are finite and within their effort limits.
 
 use crate::common;
 
 use common::random_model;
+use impedance_core::control::{
+    Action, Condition, ForceSource, ObserverSetup, Reaction, StopRamp, Supervision, TorqueSource,
+    Watchdog, WatchdogAction,
+};
 use impedance_core::control::{
     AdaptiveForceParams, AdaptiveForceTracking, AdmittanceControl, AdmittanceFilter, ArmSetup,
     CartesianImpedance, CartesianImpedanceGains, ClikGains, ControlLaw, CooperativeConfig,
@@ -100,6 +105,86 @@ fn avoidance(r: &mut SplitMix64, model: &Model) -> Option<JointLimitAvoidance> {
             .unwrap()
             .with_profile(profile),
     )
+}
+
+/// Half the time, a supervision: an observer (gains 10⁻¹ to 10⁴ /s) on half of those, up to
+/// four reactions of every kind (thresholds from 0, so some fire at once, to 10⁴; stop or
+/// report), a watchdog (10⁻⁴ to 1 s, hold or stop), a stop ramp of 0 to 1 s with its own
+/// damping or the law's.
+fn supervision(r: &mut SplitMix64, model: &Model) -> Option<Supervision> {
+    if r.uniform() < 0.5 {
+        return None;
+    }
+    let nv = model.nv();
+    let mut s = Supervision::new();
+    // (A condition on the observer needs one: the core refuses it otherwise.)
+    let observed = r.uniform() < 0.5;
+    if observed {
+        let setup = ObserverSetup {
+            gain: log_uniform(r, -1.0, 4.0),
+            frame: model.ee_frame(),
+            damping: log_uniform(r, -4.0, 0.0),
+        };
+        s = s.with_observer(model, setup).unwrap();
+    }
+    for _ in 0..(r.next_u64() % 5) {
+        let above = if r.uniform() < 0.2 {
+            0.0
+        } else {
+            log_uniform(r, -2.0, 4.0)
+        };
+        let condition = match r.next_u64() % 4 {
+            0 => Condition::Force {
+                source: if observed && r.uniform() < 0.5 {
+                    ForceSource::Observer
+                } else {
+                    ForceSource::Sensor
+                },
+                axis: Vector3::new(r.range(-1.0, 1.0), r.range(-1.0, 1.0), 1.0).normalize(),
+                above,
+            },
+            1 => Condition::JointTorque {
+                source: if observed && r.uniform() < 0.5 {
+                    TorqueSource::External
+                } else {
+                    TorqueSource::Commanded
+                },
+                joint: (r.next_u64() as usize) % nv,
+                above,
+            },
+            2 => Condition::TargetWithin { below: above },
+            _ => Condition::Elapsed {
+                after: above * 1e-3,
+            },
+        };
+        let action = if r.uniform() < 0.5 {
+            Action::Stop
+        } else {
+            Action::Report
+        };
+        s = s.with_reaction(nv, Reaction { condition, action }).unwrap();
+    }
+    if r.uniform() < 0.5 {
+        let watchdog = Watchdog {
+            timeout: log_uniform(r, -4.0, 0.0),
+            action: if r.uniform() < 0.5 {
+                WatchdogAction::Hold
+            } else {
+                WatchdogAction::Stop
+            },
+        };
+        s = s.with_watchdog(watchdog).unwrap();
+    }
+    let stop = StopRamp {
+        ramp_time: if r.uniform() < 0.3 {
+            0.0
+        } else {
+            r.range(0.0, 1.0)
+        },
+        rest_speed: log_uniform(r, -3.0, 0.0),
+        damping: (r.uniform() < 0.5).then(|| log_uniform(r, -3.0, 4.0)),
+    };
+    Some(s.with_stop(stop).unwrap())
 }
 
 fn limits(r: &mut SplitMix64, model: &Model, effort: &[f64]) -> SafetyLimits {
@@ -211,6 +296,7 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
         .with_limits(lim);
         s0.set_friction(friction(&mut r, nv));
         s0.set_limit_avoidance(avoidance(&mut r, model));
+        s0.set_supervision(supervision(&mut r, model));
         ok[0] += steps(
             "S0",
             &mut s0,
@@ -232,6 +318,7 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
             .with_limits(lim);
         s1.set_friction(friction(&mut r, nv));
         s1.set_limit_avoidance(avoidance(&mut r, model));
+        s1.set_supervision(supervision(&mut r, model));
         let reference = HoganReference {
             pose: x,
             twist: Twist::default(),
@@ -252,6 +339,7 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
             .with_limits(lim);
         pid.set_friction(friction(&mut r, nv));
         pid.set_limit_avoidance(avoidance(&mut r, model));
+        pid.set_supervision(supervision(&mut r, model));
         let q_d: Vec<f64> = (0..nv).map(|_| wild(&mut r, 3.0)).collect();
         let q_ref = JointReference::position(&q_d).unwrap();
         ok[2] += steps("PID", &mut pid, model, &mut data, &mut r, &q_ref, &effort);
@@ -262,6 +350,7 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
             .with_limits(lim);
         null.set_friction(friction(&mut r, nv));
         null.set_limit_avoidance(avoidance(&mut r, model));
+        null.set_supervision(supervision(&mut r, model));
         ok[3] += steps(
             "null space",
             &mut null,

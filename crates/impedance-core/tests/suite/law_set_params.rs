@@ -75,6 +75,7 @@ fn every_law_is_unchanged_by_its_own_params() {
         limits: None,
         friction: None,
         limit_avoidance: None,
+        supervision: None,
     };
     unchanged_by_its_own_params::<NullspacePosture>(&model, &nullspace, &q_d);
     let adaptive =
@@ -217,6 +218,7 @@ fn construction_only_changes_are_refused_and_change_nothing() {
             limits: None,
             friction: None,
             limit_avoidance: None,
+            supervision: None,
         },
     )
     .unwrap();

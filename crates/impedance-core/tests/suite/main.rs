@@ -14,6 +14,7 @@ mod control_laws;
 mod control_runtime_changes;
 mod control_safety;
 mod control_smoothing;
+mod control_supervision;
 mod dh;
 mod dynamics_identities;
 mod hostile_values;

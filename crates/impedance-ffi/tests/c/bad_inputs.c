@@ -195,6 +195,38 @@ int main(int argc, char **argv) {
   double damping[IMP_MAX_NV] = {0};
   ImpJointPidGains gains = {damping, damping, NULL, nv, INFINITY, false, true};
   EXPECT(imp_joint_pid_set_gains(pid, &gains), IMP_STATUS_NULL_POINTER, "gains.kd");
+  EXPECT(imp_joint_pid_stop(pid), IMP_STATUS_INVALID_ARGUMENT, "supervision");
+  CHECK(imp_joint_pid_feed_reference(pid)); /* nothing to feed: not an error */
+  imp_joint_pid_free(pid);
+  EXPECT(imp_joint_pid_new(model,
+                           "{\"kp\": 10, \"ki\": 0, \"kd\": 1,"
+                           " \"supervision\": {\"watchdog\": {\"timeout\": -1}}}",
+                           &pid),
+         IMP_STATUS_INVALID_ARGUMENT, "watchdog.timeout");
+  /* A watchdog of 2 ms that stops: stale from the third period after the last feed. */
+  CHECK(imp_joint_pid_new(model,
+                          "{\"kp\": 10, \"ki\": 0, \"kd\": 1, \"supervision\":"
+                          " {\"watchdog\": {\"timeout\": 0.002, \"then\": \"stop\"}}}",
+                          &pid));
+  ImpJointReference hold = {q, NULL, nv};
+  CHECK(imp_joint_pid_set_reference(pid, &hold));
+  for (int k = 0; k < 4; ++k) {
+    CHECK(imp_joint_pid_update(pid, &state, NULL, 1e-3, tau, nv, &parts));
+    bool late = k >= 3;
+    if (parts.flags.reference_stale != late || parts.flags.stopping != late) {
+      fprintf(stderr, "watchdog: period %d stale %d stopping %d\n", k,
+              parts.flags.reference_stale, parts.flags.stopping);
+      ++failures;
+    }
+  }
+  CHECK(imp_joint_pid_reset(pid));
+  CHECK(imp_joint_pid_stop(pid));
+  CHECK(imp_joint_pid_feed_reference(pid));
+  CHECK(imp_joint_pid_update(pid, &state, NULL, 1e-3, tau, nv, &parts));
+  if (!parts.flags.stopping || parts.flags.reference_stale) {
+    fprintf(stderr, "stop: not stopping after imp_joint_pid_stop\n");
+    ++failures;
+  }
   imp_joint_pid_free(pid);
   ImpHogan *s1 = NULL;
   EXPECT(imp_hogan_new(model, "{\"mass\": [0, 1, 1, 1, 1, 1], \"stiffness\": 100}", &s1),

@@ -31,7 +31,7 @@ pub(crate) trait PyLaw: Held {
 
 /// A single-arm law's class: the struct (`model`, `data`, `law`), and the methods every such
 /// class has, from the law's description — the constructor taking its keywords, `params`,
-/// `set_payload`, `reset` — in a `#[pymethods]` block of their own; the class's own methods
+/// `set_params`, `set_payload`, `reset`, `feed_reference`, `stop` — in a `#[pymethods]` block of their own; the class's own methods
 /// (`update`, its run-time setters) are in its file.
 macro_rules! law_class {
     ($(#[$doc:meta])* $ty:ident($class:literal, $law:ty)) => {
@@ -100,9 +100,31 @@ macro_rules! law_class {
             }
 
             /// Forget the law's memory: filters, tank level, integrals, the adaptation,
-            /// pending changes, the safety layer's rate-limit history.
+            /// pending changes, the safety layer's rate-limit history, the supervision's
+            /// observer, reactions, watchdog clock and stop.
             fn reset(&mut self) {
                 impedance_core::control::ControlLaw::reset(&mut self.law);
+            }
+
+            /// A new reference has arrived: the watchdog of the law's `supervision` starts
+            /// its clock again (nothing without a supervision). Call it whenever the policy
+            /// delivers a reference; a reference older than the watchdog's `timeout` [s] is
+            /// held or stopped on (flags `reference_stale`, `stopping`).
+            fn feed_reference(&mut self) {
+                impedance_core::control::ControlLaw::feed_reference(&mut self.law);
+            }
+
+            /// Begin the damping-only stop of the law's `supervision` now: the torque ramps
+            /// over its `ramp_time` [s] into `g(q) − D q̇` (flags `stopping`, then `stopped`
+            /// at rest); `reset` ends it. Raises `ParameterError` without a supervision.
+            fn stop(&mut self) -> pyo3::PyResult<()> {
+                if impedance_core::control::ControlLaw::stop(&mut self.law) {
+                    Ok(())
+                } else {
+                    Err(crate::errors::parameter(
+                        "stop: the law has no supervision (pass `supervision=` to build it)",
+                    ))
+                }
             }
         }
 

@@ -42,7 +42,8 @@ pub struct PyControlOutput {
     #[pyo3(get)]
     feedforward: Py<PyArray1<f64>>,
     /// Safety flags: `saturated`, `rate_limited`, `error_clipped`, `non_finite_input`,
-    /// `non_finite_output`, `safe_torque`, `tank_limited`.
+    /// `non_finite_output`, `safe_torque`, `tank_limited`, and the supervision's `reacted`,
+    /// `reference_stale`, `stopping`, `stopped`.
     #[pyo3(get)]
     flags: Py<PyDict>,
     /// The law's own terms (pose error, spring energy, adaptive gains, …).

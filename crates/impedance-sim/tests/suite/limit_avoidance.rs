@@ -150,6 +150,7 @@ fn every_single_arm_law_stays_off_a_joint_limit_it_is_driven_toward() {
         limits: None,
         friction: None,
         limit_avoidance: None,
+        supervision: None,
     };
     // (The posture law is an add-on: no gravity compensation of its own, so it runs here
     // without gravity; alone, it moves joint 2 only as far as its null space lets it.)

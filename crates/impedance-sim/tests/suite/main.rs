@@ -16,4 +16,5 @@ mod plant_friction;
 mod robustness;
 mod runner;
 mod runs;
+mod supervision;
 mod sweep;

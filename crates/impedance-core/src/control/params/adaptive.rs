@@ -123,12 +123,12 @@ impl Described for AdaptiveForceTracking {
     fn from_params(model: &Model, p: &Adaptive) -> Result<Self> {
         let frame = FrameRef::resolve(p.frame.as_ref(), model)?;
         let mut law = AdaptiveForceTracking::new(model, frame, p.force_params()?)?;
-        super::guarding::build(&mut law, model, &p.limits, &p.friction, &p.limit_avoidance)?;
+        super::guarding::build(&mut law, model, p)?;
         Ok(law)
     }
 
     fn params(&self) -> Adaptive {
-        let (limits, friction, limit_avoidance) = super::guarding::describe(self);
+        let (limits, friction, limit_avoidance, supervision) = super::guarding::describe(self);
         let f = self.force_params();
         let v = |x: &nalgebra::Vector3<f64>| Gain::of_slice(x.as_slice());
         Adaptive {
@@ -147,6 +147,7 @@ impl Described for AdaptiveForceTracking {
             limits,
             friction,
             limit_avoidance,
+            supervision,
         }
     }
 
@@ -154,7 +155,7 @@ impl Described for AdaptiveForceTracking {
         Adaptive;
         fixed: stiffness, mass, alpha, h0, omega_f, damping_ratio, rotational_stiffness,
             rotational_damping, force_axes, min_force, joint_damping, frame;
-        run_time: limits, friction, limit_avoidance;
+        run_time: limits, friction, limit_avoidance, supervision;
     }
 
     fn take_changes(&mut self, next: Self, _: &Adaptive, _: &Adaptive) -> Result<()> {

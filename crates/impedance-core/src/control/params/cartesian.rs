@@ -86,6 +86,7 @@ impl Cartesian {
             limits: None,
             friction: None,
             limit_avoidance: None,
+            supervision: None,
         }
     }
 
@@ -168,12 +169,12 @@ impl Described for CartesianImpedance {
             }
             None => {}
         }
-        super::guarding::build(&mut law, model, &p.limits, &p.friction, &p.limit_avoidance)?;
+        super::guarding::build(&mut law, model, p)?;
         Ok(law)
     }
 
     fn params(&self) -> Cartesian {
-        let (limits, friction, limit_avoidance) = super::guarding::describe(self);
+        let (limits, friction, limit_avoidance, supervision) = super::guarding::describe(self);
         let nv = self.limits().nv();
         let spring = self.target_spring();
         let gains = self.gains();
@@ -198,6 +199,7 @@ impl Described for CartesianImpedance {
             limits,
             friction,
             limit_avoidance,
+            supervision,
         }
     }
 
@@ -206,7 +208,7 @@ impl Described for CartesianImpedance {
         fixed: frame, gravity_compensation, setpoint_time_constant, tank, posture_stiffness,
             posture_damping;
         run_time: k_t, k_o, k_c, joint_damping, cartesian_damping, stiffness_frame, posture,
-            limits, friction, limit_avoidance;
+            limits, friction, limit_avoidance, supervision;
         // A posture can be moved, not added or removed.
         also: |now, new| (now.posture.is_some() != new.posture.is_some()).then_some("posture");
     }

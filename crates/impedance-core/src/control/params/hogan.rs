@@ -92,6 +92,7 @@ impl Hogan {
             limits: None,
             friction: None,
             limit_avoidance: None,
+            supervision: None,
         }
     }
 
@@ -146,12 +147,12 @@ impl Described for HoganImpedance {
         if p.stiffness_time_constant != 0.0 || p.keep_damping_ratio {
             law = law.with_stiffness_smoothing(p.stiffness_time_constant, p.keep_damping_ratio)?;
         }
-        super::guarding::build(&mut law, model, &p.limits, &p.friction, &p.limit_avoidance)?;
+        super::guarding::build(&mut law, model, p)?;
         Ok(law)
     }
 
     fn params(&self) -> Hogan {
-        let (limits, friction, limit_avoidance) = super::guarding::describe(self);
+        let (limits, friction, limit_avoidance, supervision) = super::guarding::describe(self);
         let g = self.gains();
         let (threshold, max_damping, nullspace_damping) = self.inverse_damping();
         Hogan {
@@ -170,6 +171,7 @@ impl Described for HoganImpedance {
             limits,
             friction,
             limit_avoidance,
+            supervision,
         }
     }
 
@@ -177,7 +179,7 @@ impl Described for HoganImpedance {
         Hogan;
         fixed: mass, damping, damping_ratio, dt, frame, inverse_threshold, inverse_max_damping,
             nullspace_damping, tank, stiffness_time_constant, keep_damping_ratio;
-        run_time: stiffness, limits, friction, limit_avoidance;
+        run_time: stiffness, limits, friction, limit_avoidance, supervision;
     }
 
     fn take_changes(&mut self, next: Self, now: &Hogan, new: &Hogan) -> Result<()> {

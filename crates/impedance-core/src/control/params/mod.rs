@@ -31,6 +31,7 @@ mod nullspace;
 mod one_dof;
 mod parts;
 mod pid;
+mod supervision;
 
 pub use adaptive::Adaptive;
 pub use cartesian::Cartesian;
@@ -43,6 +44,10 @@ pub use nullspace::Nullspace;
 pub use one_dof::OneDof;
 pub use parts::{Axes, AxesName, FrameRef, Gain, Limits, NonFinite, Pose, Tank};
 pub use pid::JointPid;
+pub use supervision::{
+    ForceSource as ForceSourceName, Observer, Reaction as ReactionParams, Stop, Supervision, Then,
+    TorqueSource as TorqueSourceName, Watchdog as WatchdogParams, When,
+};
 
 use crate::error::{Error, Result};
 #[cfg(doc)]

@@ -46,12 +46,12 @@ impl Described for NullspacePosture {
             NullspacePosture::new(model, frame, &k.as_slice()[..nv], &d.as_slice()[..nv])?;
         crate::valid::check_gains("regularization", [p.regularization].iter())?;
         law.regularization = p.regularization;
-        super::guarding::build(&mut law, model, &p.limits, &p.friction, &p.limit_avoidance)?;
+        super::guarding::build(&mut law, model, p)?;
         Ok(law)
     }
 
     fn params(&self) -> Nullspace {
-        let (limits, friction, limit_avoidance) = super::guarding::describe(self);
+        let (limits, friction, limit_avoidance, supervision) = super::guarding::describe(self);
         Nullspace {
             stiffness: Gain::of_slice(self.stiffness()),
             damping: Gain::of_slice(self.damping()),
@@ -60,13 +60,14 @@ impl Described for NullspacePosture {
             limits,
             friction,
             limit_avoidance,
+            supervision,
         }
     }
 
     super::run_time_fields! {
         Nullspace;
         fixed: stiffness, damping, frame;
-        run_time: regularization, limits, friction, limit_avoidance;
+        run_time: regularization, limits, friction, limit_avoidance, supervision;
     }
 
     fn take_changes(&mut self, next: Self, _: &Nullspace, _: &Nullspace) -> Result<()> {

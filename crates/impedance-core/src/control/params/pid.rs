@@ -49,6 +49,7 @@ impl JointPid {
             limits: None,
             friction: None,
             limit_avoidance: None,
+            supervision: None,
         }
     }
 
@@ -81,12 +82,12 @@ impl Described for control::JointPid {
 
     fn from_params(model: &Model, p: &JointPid) -> Result<Self> {
         let mut law = control::JointPid::new(model, p.gains(model.nv())?)?;
-        super::guarding::build(&mut law, model, &p.limits, &p.friction, &p.limit_avoidance)?;
+        super::guarding::build(&mut law, model, p)?;
         Ok(law)
     }
 
     fn params(&self) -> JointPid {
-        let (limits, friction, limit_avoidance) = super::guarding::describe(self);
+        let (limits, friction, limit_avoidance, supervision) = super::guarding::describe(self);
         let g = self.gains();
         let v = |x: &crate::JointVector| Gain::of_slice(&x.as_slice()[..g.nv()]);
         let limit = &g.integral_limit.as_slice()[..g.nv()];
@@ -103,6 +104,7 @@ impl Described for control::JointPid {
             limits,
             friction,
             limit_avoidance,
+            supervision,
         }
     }
 
@@ -110,7 +112,7 @@ impl Described for control::JointPid {
         JointPid;
         fixed: ;
         run_time: kp, ki, kd, integral_limit, derivative_on_measurement, gravity_compensation,
-            limits, friction, limit_avoidance;
+            limits, friction, limit_avoidance, supervision;
     }
 
     fn take_changes(&mut self, next: Self, _: &JointPid, _: &JointPid) -> Result<()> {
