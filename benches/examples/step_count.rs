@@ -1,4 +1,6 @@
-//! A fixed number of control steps of S0 (`s0friction`: with friction compensation), S1, S4
+//! A fixed number of control steps of S0 (`s0friction`: with friction compensation;
+//! `s0observer`: with the contact observer; `s0supervised`: observer, a force and a torque
+//! reaction and a fed watchdog), S1, S4
 //! and the joint PID (or forward kinematics:
 //! `fk`, the dynamics `crba`, `rnea`, `fd`, or S0 through the C ABI: `abi`) on the Kinova Gen3, for
 //! `valgrind --tool=callgrind` (instruction counts are repeatable on a loaded machine):
@@ -31,6 +33,47 @@ fn main() {
         })
         .unwrap();
     let mut s0f = s0.clone().with_friction(friction);
+    use impedance_core::control::{
+        Action, Condition, ForceSource, ObserverSetup, Reaction, Supervision, TorqueSource,
+        Watchdog, WatchdogAction,
+    };
+    let observed = Supervision::new()
+        .with_observer(
+            &model,
+            ObserverSetup {
+                gain: 50.0,
+                frame: model.ee_frame(),
+                damping: 0.01,
+            },
+        )
+        .unwrap();
+    let mut s0o = s0.clone().with_supervision(observed.clone());
+    let force = Reaction {
+        condition: Condition::Force {
+            source: ForceSource::Observer,
+            axis: Vector3::z(),
+            above: 1e6,
+        },
+        action: Action::Stop,
+    };
+    let torque = Reaction {
+        condition: Condition::JointTorque {
+            source: TorqueSource::External,
+            joint: 1,
+            above: 1e6,
+        },
+        action: Action::Report,
+    };
+    let watchdog = Watchdog {
+        timeout: 0.1,
+        action: WatchdogAction::Stop,
+    };
+    let supervised = observed
+        .with_reaction(7, force)
+        .and_then(|s| s.with_reaction(7, torque))
+        .and_then(|s| s.with_watchdog(watchdog))
+        .unwrap();
+    let mut s0s = s0.clone().with_supervision(supervised);
     let ee = model.ee_frame();
     let gains =
         HoganGains::with_damping_ratio(Vector6::repeat(2.0), Vector6::repeat(300.0), 1.0).unwrap();
@@ -77,6 +120,17 @@ fn main() {
             }
             "s0friction" => {
                 s0f.update_into(&model, &mut data, &st, &target, 1e-3, &mut o0)
+                    .unwrap();
+                o0.torque.total[0]
+            }
+            "s0observer" => {
+                s0o.update_into(&model, &mut data, &st, &target, 1e-3, &mut o0)
+                    .unwrap();
+                o0.torque.total[0]
+            }
+            "s0supervised" => {
+                s0s.feed_reference();
+                s0s.update_into(&model, &mut data, &st, &target, 1e-3, &mut o0)
                     .unwrap();
                 o0.torque.total[0]
             }

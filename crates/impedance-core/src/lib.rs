@@ -11,7 +11,7 @@
 //! * [`model`]: the immutable [`Model`] (from URDF with feature `urdf`, from a modified-DH
 //!   table, or programmatically) and the reusable [`Data`] workspace.
 //! * [`algo`]: [`forward_kinematics`], [`frame_jacobian`], [`frame_jacobian_dot_times_v`],
-//!   [`gravity`], [`rnea`], [`crba`], [`coriolis`], [`coriolis_matrix`],
+//!   [`gravity`], [`rnea`], [`crba`], [`coriolis`], [`coriolis_matrix`], [`generalized_momentum`],
 //!   [`operational_space_inertia`], [`forward_dynamics`].
 //!
 //! Conventions (see `NOTATION.md`): frames in monogram notation (`X_WE` is the pose of E in W),
@@ -70,8 +70,8 @@ mod store;
 
 pub use algo::{
     coriolis, coriolis_matrix, crba, forward_dynamics, forward_kinematics, frame_jacobian,
-    frame_jacobian_dot_times_v, frame_placement, gravity, operational_space_inertia, rnea,
-    ReferenceFrame,
+    frame_jacobian_dot_times_v, frame_placement, generalized_momentum, gravity,
+    operational_space_inertia, rnea, ReferenceFrame,
 };
 pub use control::TorqueParts;
 pub use error::{Error, Result};

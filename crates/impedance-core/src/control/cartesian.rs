@@ -1,6 +1,8 @@
 //! Paper S0: Cartesian impedance with the co-stiffness spatial spring, gravity compensation
 //! and joint damping, `τ = Jᵀ(q) W⁰ + g(q) − D_n q̇`.
 
+mod spring_change;
+
 use super::guard::{Fallback, Guard};
 use super::law::JointReference;
 use super::law::{
@@ -20,6 +22,7 @@ use crate::spatial::{exp_so3, log_so3, rotation_matrix, Twist, Wrench};
 use crate::spring::SpatialSpring;
 use crate::{gravity, Jacobian, JointVector, Matrix6, Vector6};
 use nalgebra::{Isometry3, Matrix3, Vector3};
+use spring_change::SpringSmoothing;
 
 /// Gains of [`CartesianImpedance`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -119,7 +122,9 @@ pub struct CartesianOutput {
 /// `Ad_{H_0^t}ᵀ W^t` with the spatial Jacobian), plus an optional Cartesian damping
 /// `−D_c (V_T − V_D)`. Stiffness may be changed at run time ([`set_spring`](Self::set_spring));
 /// with an [`EnergyTank`] the energy a stiffness increase adds to the spring is paid from the
-/// tank, and the change is spread over several steps when the tank runs low.
+/// tank, and the change is spread over several steps when the tank runs low; with
+/// [`with_stiffness_smoothing`](Self::with_stiffness_smoothing) it is approached through a
+/// first-order filter (`cartesian/spring_change.rs`).
 #[derive(Debug, Clone)]
 pub struct CartesianImpedance {
     gains: CartesianImpedanceGains,
@@ -132,6 +137,7 @@ pub struct CartesianImpedance {
     filter: Option<PoseFilter>,
     frames: FrameSchedule,
     posture: Option<Posture>,
+    smoothing: SpringSmoothing,
 }
 
 /// The optional null-space posture of [`CartesianImpedance`] and its target.
@@ -165,6 +171,7 @@ impl CartesianImpedance {
             filter: None,
             frames: FrameSchedule::default(),
             posture: None,
+            smoothing: SpringSmoothing::default(),
         })
     }
 
@@ -333,7 +340,9 @@ impl CartesianImpedance {
         self.pending_spring = Some(spring);
     }
 
-    /// Replace the joint and Cartesian damping immediately (damping is passive).
+    /// Replace the joint and Cartesian damping immediately (damping is passive); with a kept
+    /// damping ratio ([`with_stiffness_smoothing`](Self::with_stiffness_smoothing)) the ratio
+    /// is this damping's at the present spring.
     ///
     /// # Errors
     /// The rules of [`CartesianImpedanceGains::new`] and
@@ -348,6 +357,10 @@ impl CartesianImpedance {
         crate::valid::check_psd6("cartesian_damping", &cartesian_damping)?;
         self.gains.joint_damping = joint_damping;
         self.gains.cartesian_damping = cartesian_damping;
+        if let Some(reference) = &mut self.smoothing.damping_reference {
+            // A kept damping ratio is kept from this damping at the present spring on.
+            *reference = (cartesian_damping, self.gains.spring.stiffness().diagonal());
+        }
         Ok(())
     }
 
@@ -375,38 +388,6 @@ impl CartesianImpedance {
         }
         *clipped = true;
         Relative { r: exp_so3(&w), p }
-    }
-
-    /// Bring a pending spring in, as far as the tank allows (the spring energy is linear in K).
-    #[inline]
-    fn blend_spring(&mut self, x_dt: &Relative, r_wd: &Matrix3<f64>) -> Result<bool> {
-        let Some(new) = self.pending_spring else {
-            return Ok(false);
-        };
-        let old = self.gains.spring;
-        let energy = |s: &SpatialSpring| self.frames.energy(s, r_wd, &x_dt.r, &x_dt.p);
-        let dv = energy(&new) - energy(&old);
-        let beta = match &mut self.tank {
-            Some(tank) if dv > 0.0 => tank.withdraw(dv) / dv,
-            _ => 1.0,
-        };
-        if beta >= 1.0 {
-            self.gains.spring = new;
-            self.pending_spring = None;
-        } else {
-            let lerp = |a: &nalgebra::Matrix3<f64>, b: &nalgebra::Matrix3<f64>| a + (b - a) * beta;
-            let coupling = |s: &SpatialSpring| s.stiffness().fixed_view::<3, 3>(3, 0).into_owned();
-            self.gains.spring = SpatialSpring::new(
-                lerp(old.translational(), new.translational()),
-                lerp(old.rotational(), new.rotational()),
-                lerp(&coupling(&old), &coupling(&new)),
-            )?;
-        }
-        if let (Some(tank), true) = (&mut self.tank, dv < 0.0) {
-            // A softer spring releases stored energy: it returns to the tank.
-            tank.deposit(-dv);
-        }
-        Ok(beta < 1.0)
     }
 
     /// The law itself, on screened inputs, with the frame's world-aligned Jacobian at `state.q`
@@ -441,7 +422,7 @@ impl CartesianImpedance {
             &mut clipped,
         );
         torque.flags.error_clipped = clipped;
-        let spring_limited = self.blend_spring(&x_dt, &r_wd)?;
+        let spring_limited = self.blend_spring(&x_dt, &r_wd, dt)?;
         let frame_step = self.frames.step(
             &self.gains.spring,
             &r_wd,

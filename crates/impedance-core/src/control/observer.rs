@@ -17,7 +17,7 @@ use crate::algo::linalg::Chol6;
 use crate::error::{check_len, Error, Result};
 use crate::model::{Data, FrameId, Model};
 use crate::spatial::Wrench;
-use crate::{coriolis_matrix, frame_jacobian, gravity, Jacobian, JointVector, ReferenceFrame};
+use crate::{frame_jacobian, generalized_momentum, gravity, Jacobian, JointVector, ReferenceFrame};
 use crate::{Vector6, MAX_NV};
 
 /// The generalized-momentum observer (module docs): its gain and its memory.
@@ -108,23 +108,8 @@ impl MomentumObserver {
         crate::valid::check_dt(dt)?;
         check_len("tau", tau, nv)?;
         crate::error::check_finite("tau", tau)?;
-        // C (and M, computed with it), then g.
-        coriolis_matrix(model, data, q, qd)?;
-        let mut p = JointVector::zeros();
-        let mut ct_qd = JointVector::zeros();
-        {
-            let m = data.mass_matrix_full();
-            let c = &*data.coriolis;
-            for i in 0..nv {
-                let (mut pi, mut ci) = (0.0, 0.0);
-                for j in 0..nv {
-                    pi += m[(i, j)] * qd[j];
-                    ci += c[(j, i)] * qd[j];
-                }
-                p[i] = pi;
-                ct_qd[i] = ci;
-            }
-        }
+        // p = M q̇ and Cᵀ q̇ in one O(n) pass (no mass or Coriolis matrix), then g.
+        let (p, ct_qd) = generalized_momentum(model, data, q, qd)?;
         let g = gravity(model, data, q)?;
         if !self.started {
             self.momentum0 = p;

@@ -1,4 +1,4 @@
-//! S1's smooth stiffness changes: with a time constant, a stiffness set at run time is
+//! S1's and S0's smooth stiffness changes: with a time constant, a stiffness set at run time is
 //! approached by a first-order filter, so at a fixed state the torque changes per step by at
 //! most the full jump's `dt/τ` (without it, the whole jump in one step); the damping follows
 //! the stiffness at the kept ratio; the description carries both.
@@ -6,8 +6,12 @@
 
 use crate::law_params::setup;
 use impedance_core::control::params::{self, Described};
-use impedance_core::control::{ControlLaw, HoganImpedance, HoganReference, RobotState};
-use impedance_core::{Data, Model, Vector6};
+use impedance_core::control::{
+    CartesianImpedance, CartesianImpedanceGains, ControlLaw, HoganImpedance, HoganReference,
+    PoseReference, RobotState, SafetyLimits,
+};
+use impedance_core::spring::SpatialSpring;
+use impedance_core::{Data, Matrix6, Model, Vector6};
 use nalgebra::Vector3;
 
 const Q: [f64; 7] = [0.1, 0.4, 0.3, -1.2, 0.3, 0.9, 1.2];
@@ -109,6 +113,97 @@ fn a_stiffness_change_is_smoothed_and_the_damping_ratio_kept() {
     p.stiffness_time_constant = -1.0;
     assert_eq!(
         HoganImpedance::from_params(&model, &p).unwrap_err().what(),
+        Some("stiffness_time_constant")
+    );
+}
+
+#[test]
+fn s0s_spring_change_is_smoothed_and_its_cartesian_damping_follows() {
+    let (model, _) = setup();
+    let mut data = Data::new(&model);
+    let x = impedance_core::frame_placement(&model, &mut data, &Q, model.ee_frame()).unwrap();
+    let mut pose = x;
+    pose.translation.vector += Vector3::new(0.03, -0.02, 0.01);
+    let reference = PoseReference::from(pose);
+    let spring = |k_t: f64| SpatialSpring::diagonal(Vector3::repeat(k_t), Vector3::repeat(10.0));
+    let mut d_c = Matrix6::zeros();
+    for i in 0..6 {
+        d_c[(i, i)] = if i < 3 { 20.0 } else { 1.0 };
+    }
+    let gains = CartesianImpedanceGains::new(spring(300.0).unwrap(), &[0.5; 7])
+        .unwrap()
+        .with_cartesian_damping(d_c)
+        .unwrap();
+    let limits = SafetyLimits::from_model(&model)
+        .with_effort(&[1e9; 7])
+        .unwrap();
+    let law = CartesianImpedance::new(&model, model.ee_frame(), gains)
+        .unwrap()
+        .with_limits(limits);
+    let torques = |law: &mut CartesianImpedance, steps: usize| -> Vec<Vec<f64>> {
+        let mut data = Data::new(&model);
+        let qd = [0.0; 7];
+        (0..steps)
+            .map(|_| {
+                let s = RobotState::new(&Q, &qd);
+                let out = law.update(&model, &mut data, &s, &reference, 1e-3).unwrap();
+                out.torque.tau().to_vec()
+            })
+            .collect()
+    };
+    let stiffer = spring(1200.0).unwrap();
+    let mut plain = law.clone();
+    let mut t = torques(&mut plain, 2);
+    plain.set_spring(stiffer);
+    t.extend(torques(&mut plain, 3));
+    let jump = largest_step(&t);
+    assert!(
+        jump > 1.0,
+        "the plain change steps the torque by {jump} N·m"
+    );
+    assert_eq!(
+        plain.gains().cartesian_damping,
+        d_c,
+        "no smoothing: damping stays"
+    );
+
+    let tau = 0.05;
+    let mut smooth = law.clone().with_stiffness_smoothing(tau, true).unwrap();
+    assert_eq!(smooth.stiffness_smoothing(), (tau, true));
+    let mut t = torques(&mut smooth, 2);
+    smooth.set_spring(stiffer);
+    t.extend(torques(&mut smooth, 1500));
+    // The wrench is linear in K: the first step carries (1 − e^(−dt/τ)) of the jump, and
+    // every later one less.
+    let bound = jump * (1.0 - (-1e-3_f64 / tau).exp());
+    let worst = largest_step(&t);
+    assert!(
+        worst <= bound * (1.0 + 1e-9) && worst > 0.9 * bound,
+        "per step {worst} N·m, bound {bound} (the jump {jump} × (1 − e^(−dt/τ)))"
+    );
+    // After 1500 steps (30 τ, 900·e^(−30) N/m left: within a part in 10⁹ the target is
+    // taken) the spring is the new one, and the translational damping is √4 = 2 times larger, the rotational one unchanged.
+    assert_eq!(smooth.gains().spring, stiffer);
+    assert_eq!(smooth.target_spring(), &stiffer);
+    let d = smooth.gains().cartesian_damping;
+    for i in 0..6 {
+        let want = if i < 3 { 40.0 } else { 1.0 };
+        assert!((d[(i, i)] - want).abs() < 1e-6, "D_c[{i}] = {}", d[(i, i)]);
+    }
+    // The description carries both, and builds the same law.
+    let p = smooth.params();
+    assert_eq!(
+        (p.stiffness_time_constant, p.keep_damping_ratio),
+        (tau, true)
+    );
+    let rebuilt = CartesianImpedance::from_params(&model, &p).unwrap();
+    assert_eq!(rebuilt.stiffness_smoothing(), (tau, true));
+    let mut bad = p.clone();
+    bad.stiffness_time_constant = f64::NAN;
+    assert_eq!(
+        CartesianImpedance::from_params(&model, &bad)
+            .unwrap_err()
+            .what(),
         Some("stiffness_time_constant")
     );
 }

@@ -11,8 +11,8 @@ use impedance_core::random::SplitMix64;
 use impedance_core::spatial::log_so3;
 use impedance_core::{
     coriolis, coriolis_matrix, crba, forward_dynamics, frame_jacobian, frame_jacobian_dot_times_v,
-    frame_placement, gravity, operational_space_inertia, rnea, Data, Jacobian, Model,
-    ReferenceFrame,
+    frame_placement, generalized_momentum, gravity, operational_space_inertia, rnea, Data,
+    Jacobian, Model, ReferenceFrame,
 };
 use nalgebra::DMatrix;
 
@@ -50,6 +50,27 @@ fn check_identities(model: &Model, seed: u64) {
         };
         let mq = &m * nalgebra::DVector::from_column_slice(&qdd);
         let cq = &c * nalgebra::DVector::from_column_slice(&qd);
+        // The momentum pass: p = M q̇, Cᵀ q̇ from the matrix and ∂T/∂q by central differences
+        // of T = ½ q̇ᵀ M(q) q̇.
+        let (p, ct_qd) = generalized_momentum(model, &mut data, &q, &qd).unwrap();
+        let qd_v = nalgebra::DVector::from_column_slice(&qd);
+        let (mp, ctq) = (&m * &qd_v, c.transpose() * &qd_v);
+        let pscale = mp.amax().max(ctq.amax()).max(1.0);
+        let energy = |data: &mut Data, q: &[f64]| 0.5 * qd_v.dot(&(mass(model, data, q) * &qd_v));
+        for k in 0..nv {
+            assert!((p[k] - mp[k]).abs() < 1e-10 * pscale, "p = M q̇ [{k}]");
+            assert!((ct_qd[k] - ctq[k]).abs() < 1e-10 * pscale, "Cᵀ q̇ [{k}]");
+            let h = 1e-6;
+            let (mut up, mut down) = (q.clone(), q.clone());
+            up[k] += h;
+            down[k] -= h;
+            let dt_dq = (energy(&mut data, &up) - energy(&mut data, &down)) / (2.0 * h);
+            assert!(
+                (ct_qd[k] - dt_dq).abs() < 1e-6 * pscale,
+                "Cᵀ q̇ [{k}] = {} vs ∂T/∂q = {dt_dq}",
+                ct_qd[k]
+            );
+        }
         for i in 0..nv {
             let tscale = tau.iter().fold(1.0f64, |a, b| a.max(b.abs()));
             assert!(

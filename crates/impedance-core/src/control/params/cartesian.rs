@@ -53,6 +53,14 @@ pub struct Cartesian {
     /// An energy tank that pays for stiffness increases; default none.
     #[serde(default)]
     pub tank: Option<Tank>,
+    /// Time constant \[s\] of the first-order approach to a stiffness set at run time (no
+    /// torque step); 0 (the default): at the next step.
+    #[serde(default)]
+    pub stiffness_time_constant: f64,
+    /// Keep each axis' damping ratio when the stiffness changes at run time (the Cartesian
+    /// damping scaled by `√(K/K⁰)` per axis); default off (the damping stays).
+    #[serde(default)]
+    pub keep_damping_ratio: bool,
     /// Null-space posture target `q_n` \[rad\], one per joint; default: no posture.
     #[serde(default)]
     pub posture: Option<Vec<f64>>,
@@ -80,6 +88,8 @@ impl Cartesian {
             stiffness_frame: None,
             setpoint_time_constant: 0.0,
             tank: None,
+            stiffness_time_constant: 0.0,
+            keep_damping_ratio: false,
             posture: None,
             posture_stiffness: None,
             posture_damping: None,
@@ -133,6 +143,9 @@ impl Described for CartesianImpedance {
         }
         if let Some(t) = &p.tank {
             law = law.with_tank(t.build()?);
+        }
+        if p.stiffness_time_constant != 0.0 || p.keep_damping_ratio {
+            law = law.with_stiffness_smoothing(p.stiffness_time_constant, p.keep_damping_ratio)?;
         }
         match &p.posture {
             Some(q_n) => {
@@ -193,6 +206,8 @@ impl Described for CartesianImpedance {
                 .setpoint_filter()
                 .map_or(0.0, PoseFilter::time_constant),
             tank: self.tank().map(Tank::of),
+            stiffness_time_constant: self.stiffness_smoothing().0,
+            keep_damping_ratio: self.stiffness_smoothing().1,
             posture: self.posture().map(<[f64]>::to_vec),
             posture_stiffness: posture.map(|l| Gain::of_slice(l.stiffness())),
             posture_damping: posture.map(|l| Gain::of_slice(l.damping())),
@@ -206,7 +221,7 @@ impl Described for CartesianImpedance {
     super::run_time_fields! {
         Cartesian;
         fixed: frame, gravity_compensation, setpoint_time_constant, tank, posture_stiffness,
-            posture_damping;
+            posture_damping, stiffness_time_constant, keep_damping_ratio;
         run_time: k_t, k_o, k_c, joint_damping, cartesian_damping, stiffness_frame, posture,
             limits, friction, limit_avoidance, supervision;
         // A posture can be moved, not added or removed.
