@@ -777,6 +777,9 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     every joint or one per joint; default 0.
  *     "k_c" (default 0.0, run-time): Coupling stiffness `K_c` [N/rad] (symmetric 3 × 3,
  *     diagonal or number); default 0.
+ *     "keep_damping_ratio" (default false): Keep each axis' damping ratio when the stiffness
+ *     changes at run time (the Cartesian damping scaled by `√(K/K⁰)` per axis); default off
+ *     (the damping stays).
  *     "limit_avoidance" (default null, run-time): Joint-limit avoidance (an object; `{}`: the
  *     defaults); default none.
  *     "limits" (default null, run-time): Safety limits; default: the model's effort limits.
@@ -790,6 +793,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     [s]; 0 (the default): no filter.
  *     "stiffness_frame" (default null, run-time): The axes the stiffness is given in (`"tip"`,
  *     `"base"` or a user frame); default tip.
+ *     "stiffness_time_constant" (default 0.0): Time constant [s] of the first-order approach to
+ *     a stiffness set at run time (no torque step); 0 (the default): at the next step.
  *     "supervision" (default null, run-time): Supervision: contact observer, reactions,
  *     watchdog, stop (an object); default none.
  *     "tank" (default null): An energy tank that pays for stiffness increases; default none.

@@ -490,6 +490,7 @@ class CartesianImpedance:
         gravity_compensation: bool = True,
         joint_damping: _ArrayLike = 0.0,
         k_c: _ArrayLike = 0.0,
+        keep_damping_ratio: bool = False,
         limit_avoidance: Optional[Dict[str, Any]] = None,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
         posture: Optional[_ArrayLike] = None,
@@ -497,6 +498,7 @@ class CartesianImpedance:
         posture_stiffness: Optional[_ArrayLike] = None,
         setpoint_time_constant: float = 0.0,
         stiffness_frame: Optional[Union[str, _ArrayLike]] = None,
+        stiffness_time_constant: float = 0.0,
         supervision: Optional[Dict[str, Any]] = None,
         tank: Optional[Union[EnergyTank, Dict[str, Any]]] = None,
     ) -> CartesianImpedance:
@@ -514,6 +516,7 @@ class CartesianImpedance:
         - ``gravity_compensation``: Add `g(q)` (off when the robot's firmware compensates gravity); default on.
         - ``joint_damping``: Joint damping `D_n` [N·m·s/rad]: one number for every joint or one per joint; default 0.
         - ``k_c``: Coupling stiffness `K_c` [N/rad] (symmetric 3 × 3, diagonal or number); default 0.
+        - ``keep_damping_ratio``: Keep each axis' damping ratio when the stiffness changes at run time (the Cartesian damping scaled by `√(K/K⁰)` per axis); default off (the damping stays).
         - ``limit_avoidance``: Joint-limit avoidance (an object; `{}`: the defaults); default none.
         - ``limits``: Safety limits; default: the model's effort limits.
         - ``posture``: Null-space posture target `q_n` [rad], one per joint; default: no posture.
@@ -521,6 +524,7 @@ class CartesianImpedance:
         - ``posture_stiffness``: Null-space posture stiffness [N·m/rad] per joint (needs `posture`); default 0.
         - ``setpoint_time_constant``: Time constant of the first-order set-point filter [s]; 0 (the default): no filter.
         - ``stiffness_frame``: The axes the stiffness is given in (`"tip"`, `"base"` or a user frame); default tip.
+        - ``stiffness_time_constant``: Time constant [s] of the first-order approach to a stiffness set at run time (no torque step); 0 (the default): at the next step.
         - ``supervision``: Supervision: contact observer, reactions, watchdog, stop (an object); default none.
         - ``tank``: An energy tank that pays for stiffness increases; default none.
         """
