@@ -47,7 +47,7 @@ fn main() {
             },
         )
         .unwrap();
-    let mut s0o = s0.clone().with_supervision(observed.clone());
+    let mut s0o = s0.clone().with_supervision(observed);
     let force = Reaction {
         condition: Condition::Force {
             source: ForceSource::Observer,

@@ -61,7 +61,10 @@ fn linear_fit(qd: &[f64], tau: &[f64], vs: f64) -> Option<(Vector3<f64>, f64)> {
 }
 
 /// Fit the Stribeck friction curve to samples `qd` \[rad/s\] (non-zero) and `tau` \[N·m\] (the
-/// friction torque at each, signed as the velocity).
+/// friction torque at each, signed as the velocity). The Stribeck curve is kept only where it
+/// is physical (no negative term, `F_s ≥ F_c`) and its residual is below 0.8 of the plain
+/// Coulomb + viscous curve's; otherwise the plain curve (non-negative terms, `F_s = F_c`) is
+/// returned: a few noisy speeds cannot tell a dip apart.
 ///
 /// # Errors
 /// [`Error::DimensionMismatch`] for slices of different lengths; [`Error::InvalidParameter`]
@@ -111,11 +114,66 @@ pub fn fit_friction(qd: &[f64], tau: &[f64]) -> Result<FrictionFit> {
     let vs = exp(0.5 * (x0 + x1));
     let (c, sse) = linear_fit(qd, tau, vs)
         .ok_or_else(|| bad("the samples cannot separate Coulomb, Stribeck and viscous friction"))?;
-    Ok(FrictionFit {
+    let stribeck = FrictionFit {
         coulomb: c[0],
         stiction: c[0] + c[1],
         stribeck_velocity: vs,
         viscous: c[2],
         rms: sqrt(sse / qd.len() as f64),
+    };
+    // The plain curve, unless the Stribeck dip is physical (no negative term) and explains
+    // the samples clearly better (a dip fitted to noise has a fifth of the residual at most
+    // by chance over few speeds).
+    let plain = coulomb_viscous(qd, tau);
+    let physical = [stribeck.coulomb, stribeck.viscous]
+        .iter()
+        .all(|x| *x >= 0.0)
+        && stribeck.stiction >= stribeck.coulomb;
+    Ok(if physical && stribeck.rms < 0.8 * plain.rms {
+        stribeck
+    } else {
+        plain
     })
+}
+
+/// The Coulomb + viscous curve `F_c·sign(q̇) + F_v·q̇` by least squares, both terms held
+/// non-negative (a negative one is set to zero and the other refitted); `F_s = F_c`, and
+/// `v_s` is 0.1 rad/s (unused without a dip).
+fn coulomb_viscous(qd: &[f64], tau: &[f64]) -> FrictionFit {
+    let (mut s11, mut s12, mut s22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (v, t) in qd.iter().zip(tau) {
+        let d = v.signum();
+        s11 += d * d;
+        s12 += d * v;
+        s22 += v * v;
+        b1 += d * t;
+        b2 += v * t;
+    }
+    let det = s11 * s22 - s12 * s12;
+    let (mut fc, mut fv) = if det > 0.0 {
+        ((s22 * b1 - s12 * b2) / det, (s11 * b2 - s12 * b1) / det)
+    } else {
+        (b1 / s11, 0.0)
+    };
+    if fv < 0.0 {
+        (fc, fv) = (b1 / s11, 0.0);
+    }
+    if fc < 0.0 {
+        (fc, fv) = (0.0, (b2 / s22).max(0.0));
+    }
+    let sse: f64 = qd
+        .iter()
+        .zip(tau)
+        .map(|(v, t)| {
+            let r = fc * v.signum() + fv * v - t;
+            r * r
+        })
+        .sum();
+    FrictionFit {
+        coulomb: fc,
+        stiction: fc,
+        stribeck_velocity: 0.1,
+        viscous: fv,
+        rms: sqrt(sse / qd.len() as f64),
+    }
 }

@@ -3,6 +3,7 @@
 //! to the simulator's (`impedance_sim::cli`).
 
 use crate::{Franka, FrankaOptions, MoveLaw, MoveOptions, Realtime};
+use impedance_core::control::params::FrictionDirectionName;
 use impedance_sim::cli::{Command, Io};
 use impedance_sim::SimError;
 use nalgebra::Vector3;
@@ -16,6 +17,11 @@ pub const ROBOT_USAGE: &str = "usage: impedance robot franka HOST[:PORT] [option
   --ramp S            time over which the target moves, minimum jerk [s] (default 1)
   --k-t N_PER_M       translational stiffness [N/m] (default 500)
   --k-o NM_PER_RAD    rotational stiffness [N·m/rad] (default 50)
+  --friction F.json   compensate joint friction: the `friction` object of a law (what
+                      `impedance identify friction franka HOST --out F.json` writes)
+  --friction-direction velocity|commanded
+                      which way the compensation pushes near rest (default: the file's, else
+                      velocity; commanded pushes the way the law pulls, for the last mm)
   --urdf FILE         use this URDF instead of the one the robot serves
   --realtime MODE     auto (default: ignore on loopback, enforce elsewhere), enforce, ignore
   --out FILE.mcap     write the run's log (the topics of a simulated run)
@@ -31,9 +37,43 @@ pub const ROBOT: Command = Command {
     run: robot,
 };
 
-/// The whole command line: the simulator's commands and `robot`.
+/// `impedance identify`, for [`impedance_sim::cli::main_with`]: a Franka here, a simulated
+/// robot in the simulator's command.
+pub const IDENTIFY: Command = Command {
+    name: "identify",
+    usage: "impedance identify friction sim:ROBOT|franka HOST[:PORT] [--joints …] [--speeds …] [--max-segment S] [--out F.json]",
+    run: identify,
+};
+
+/// The whole command line: the simulator's commands, `robot` and `identify`.
 pub fn main(args: &[String], io: &mut Io<'_>) -> u8 {
-    impedance_sim::cli::main_with(args, io, &[ROBOT])
+    impedance_sim::cli::main_with(args, io, &[ROBOT, IDENTIFY])
+}
+
+fn identify(args: &[String], io: &mut Io<'_>) -> Result<(), (u8, String)> {
+    use impedance_sim::identify::command::{interruption, parse, report, robot, run, USAGE};
+    if args.len() < 2 || args[1] != "franka" || args.iter().any(|a| a == "--help" || a == "-h") {
+        return run(args, io);
+    }
+    robot(args)?;
+    let host = args.get(2).ok_or_else(|| {
+        (
+            2,
+            format!("identify friction franka needs HOST[:PORT]\n{USAGE}"),
+        )
+    })?;
+    let mut o = parse(&args[3..], crate::identify::franka_experiment())?;
+    if o.plant.is_some() {
+        return Err((2, "--plant-friction is for a simulated robot".into()));
+    }
+    let mut franka =
+        Franka::connect(host, &FrankaOptions::default()).map_err(|e| (1, e.to_string()))?;
+    if o.experiment.joints.is_empty() {
+        o.experiment.joints = (0..7).collect();
+    }
+    let mut poll = interruption(io);
+    let result = crate::identify::identify_friction_realtime(&mut franka, &o.experiment, &mut poll);
+    report(io, result, o.out.as_deref())
 }
 
 fn usage(m: impl std::fmt::Display) -> (u8, String) {
@@ -66,6 +106,7 @@ fn robot(args: &[String], io: &mut Io<'_>) -> Result<(), (u8, String)> {
     };
     let mut connect = FrankaOptions::default();
     let mut json = false;
+    let mut direction = None;
     let mut it = args[2..].iter();
     while let Some(a) = it.next() {
         let mut value = || it.next().ok_or_else(|| usage(format!("{a} needs a value")));
@@ -88,6 +129,26 @@ fn robot(args: &[String], io: &mut Io<'_>) -> Result<(), (u8, String)> {
             "--k-t" => o.k_t = number(a, value()?)?,
             "--k-o" => o.k_o = number(a, value()?)?,
             "--out" => o.out = Some(PathBuf::from(value()?)),
+            "--friction-direction" => {
+                direction = Some(match value()?.as_str() {
+                    "velocity" => FrictionDirectionName::Velocity,
+                    "commanded" => FrictionDirectionName::Commanded,
+                    other => {
+                        return Err(usage(format!(
+                            "--friction-direction: velocity or commanded, not `{other}`"
+                        )))
+                    }
+                });
+            }
+            "--friction" => {
+                let path = value()?;
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| (2, format!("cannot read `{path}`: {e}")))?;
+                o.friction = Some(
+                    serde_json::from_str(&text)
+                        .map_err(|e| (2, format!("--friction {path}: {e}")))?,
+                );
+            }
             "--urdf" => {
                 let path = value()?;
                 let text = std::fs::read_to_string(path)
@@ -108,6 +169,11 @@ fn robot(args: &[String], io: &mut Io<'_>) -> Result<(), (u8, String)> {
             }
             other => return Err(usage(format!("unknown option `{other}`"))),
         }
+    }
+    match (&mut o.friction, direction) {
+        (Some(f), Some(d)) => f.direction = d,
+        (None, Some(_)) => return Err(usage("--friction-direction needs --friction F.json")),
+        _ => {}
     }
     let fail = |e: SimError| match e {
         SimError::InvalidValue { .. } | SimError::InvalidConfig { .. } => (2, e.to_string()),

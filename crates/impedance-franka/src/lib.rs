@@ -25,6 +25,7 @@
 #![warn(missing_docs)]
 
 pub mod cli;
+pub mod identify;
 mod metrics;
 pub mod sim_server;
 

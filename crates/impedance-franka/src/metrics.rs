@@ -67,6 +67,10 @@ pub struct MoveOptions {
     pub k_t: f64,
     /// Rotational stiffness [N·m/rad].
     pub k_o: f64,
+    /// Joint friction compensation for the law (the `friction` object of a law's
+    /// description, e.g. what `impedance identify friction franka HOST --out F.json` wrote);
+    /// `None`: none.
+    pub friction: Option<impedance_core::control::params::Friction>,
     /// Write the run's MCAP log here.
     pub out: Option<PathBuf>,
     /// Set to stop the run early (Ctrl-C): the calm stop follows.
@@ -85,6 +89,7 @@ impl Default for MoveOptions {
             ramp: 1.0,
             k_t: 500.0,
             k_o: 50.0,
+            friction: None,
             out: None,
             stop: Arc::new(AtomicBool::new(false)),
             poll: None,
@@ -209,11 +214,24 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
         start,
         goal,
     };
+    let friction = match &options.friction {
+        Some(f) => Some(f.build(&model)?),
+        None => None,
+    };
     let stats = match options.law {
-        MoveLaw::Cartesian => plan.drive(robot, cartesian(&model, options)?, PoseReference::from),
-        MoveLaw::Hogan => plan.drive(robot, hogan(&model, options)?, hogan_reference),
+        MoveLaw::Cartesian => {
+            let mut law = cartesian(&model, options)?;
+            law.set_friction(friction);
+            plan.drive(robot, law, PoseReference::from)
+        }
+        MoveLaw::Hogan => {
+            let mut law = hogan(&model, options)?;
+            law.set_friction(friction);
+            plan.drive(robot, law, hogan_reference)
+        }
         MoveLaw::Joint => {
-            let law = JointPid::new(&model, joint_gains(nv)?)?;
+            let mut law = JointPid::new(&model, joint_gains(nv)?)?;
+            law.set_friction(friction);
             let reference = JointReference::position(q0)?;
             plan.drive(robot, law, move |_| reference)
         }

@@ -62,9 +62,53 @@ fn bad_identify_arguments_exit_2_naming_them() {
     for (args, says) in [
         (vec!["identify", "stiffness"], "only `friction`"),
         (vec!["identify", "friction"], "needs a robot"),
+        (vec!["identify", "friction", "franka"], "needs HOST"),
         (
-            vec!["identify", "friction", "franka", "127.0.0.1"],
-            "not supported yet",
+            vec![
+                "identify",
+                "friction",
+                "franka",
+                "127.0.0.1:9",
+                "--plant-friction",
+                "f",
+            ],
+            "for a simulated robot",
+        ),
+        (
+            vec![
+                "identify",
+                "friction",
+                "franka",
+                "127.0.0.1:9",
+                "--max-segment",
+                "0",
+            ],
+            "--max-segment",
+        ),
+        // Nothing listens on the discard port: a typed robot error, not a panic.
+        (
+            vec!["identify", "friction", "franka", "127.0.0.1:9"],
+            "robot error (connection)",
+        ),
+        (
+            vec![
+                "robot",
+                "franka",
+                "127.0.0.1:9",
+                "--friction-direction",
+                "commanded",
+            ],
+            "needs --friction",
+        ),
+        (
+            vec![
+                "robot",
+                "franka",
+                "127.0.0.1:9",
+                "--friction",
+                "/no/such.json",
+            ],
+            "/no/such.json",
         ),
         (
             vec!["identify", "friction", "sim:no_such_robot"],

@@ -192,3 +192,97 @@ fn s1_and_the_joint_pid_run_on_the_franka_too() {
         std::thread::sleep(Duration::from_millis(1500)); // the server takes the next client
     }
 }
+
+/// The MuJoCo FR3's own joint friction (franky-sim's `fr3.xml`: `frictionloss` [N·m] and
+/// `damping` [N·m·s/rad]), what the identification should find.
+const MJCF_COULOMB: [f64; 7] = [1.137, 1.137, 1.137, 1.137, 0.763, 0.44, 0.248];
+const MJCF_VISCOUS: f64 = 0.21;
+
+#[test]
+fn identified_friction_compensation_brings_s0_to_its_goal() {
+    use impedance_core::control::params::{Friction, FrictionDirectionName, Gain};
+    let _one = serial();
+    let Some(server) = FrankaSim::start(None) else {
+        return;
+    };
+    // Identify every joint through the FCI protocol, as `impedance identify friction franka`.
+    let mut franka = connect(&server);
+    let experiment = impedance_franka::identify::franka_experiment();
+    let (found, fits) = impedance_franka::identify::identify_friction_realtime(
+        &mut franka,
+        &experiment,
+        &mut || false,
+    )
+    .unwrap_or_else(|e| panic!("{e}\n{}", server.logs()));
+    drop(franka);
+    for f in &fits {
+        println!(
+            "joint {}: F_c {:.4} (MJCF {}) F_s {:.4} v_s {:.4} F_v {:.4} (MJCF {MJCF_VISCOUS}) \
+             rms {:.4} dropped {:?}",
+            f.joint,
+            f.fit.coulomb,
+            MJCF_COULOMB[f.joint],
+            f.fit.stiction,
+            f.fit.stribeck_velocity,
+            f.fit.viscous,
+            f.fit.rms,
+            f.dropped
+        );
+    }
+    // The friction torque at 0.05 and 0.2 rad/s of every joint but the shoulder (joint 1
+    // carries the arm's weight, which the server's own gravity compensation leaves partly to
+    // the fit) within 5 % of the MJCF's `frictionloss + damping·q̇`.
+    for f in fits.iter().filter(|f| f.joint != 1) {
+        for v in [0.05, 0.2] {
+            let want = MJCF_COULOMB[f.joint] + MJCF_VISCOUS * v;
+            let got = f.fit.torque(v);
+            assert!(
+                (got - want).abs() < 0.05 * want,
+                "joint {} at {v} rad/s: {got} vs {want} N·m",
+                f.joint
+            );
+        }
+    }
+    // The 5 cm move of S0 at 500 N/m: plain, and compensated with what was identified.
+    let gain = |v: &[f64]| Gain::Vector(v.to_vec());
+    let friction = Friction {
+        coulomb: Some(gain(&found.coulomb)),
+        stiction: Some(gain(&found.stiction)),
+        stribeck_velocity: gain(&found.stribeck_velocity),
+        viscous: Some(gain(&found.viscous)),
+        ..Friction::default()
+    };
+    let commanded = Friction {
+        direction: FrictionDirectionName::Commanded,
+        ..friction.clone()
+    };
+    let mut error = Vec::new();
+    for (name, f) in [
+        ("none", None),
+        ("velocity", Some(friction)),
+        ("commanded", Some(commanded)),
+    ] {
+        let options = MoveOptions {
+            law: MoveLaw::Cartesian,
+            offset: Vector3::new(0.05, 0.0, 0.0),
+            duration: 4.0,
+            friction: f,
+            ..MoveOptions::default()
+        };
+        let r = run_move(connect(&server), &options)
+            .unwrap_or_else(|e| panic!("{e}\n{}", server.logs()));
+        println!(
+            "S0 500 N/m, 5 cm, friction compensation {name}: final error {:.2} mm, overshoot \
+             {:.2} mm",
+            r.final_position_error_m * 1e3,
+            r.overshoot_m * 1e3
+        );
+        assert!(r.stopped_still, "{r:?}");
+        assert!(r.peak_torque_rate_nm_s <= 1000.0 + 1e-6, "{r:?}");
+        error.push(r.final_position_error_m);
+    }
+    // Friction stops the plain spring short; compensated in the law's direction near rest,
+    // S0 ends within 1 mm (issue 28's target).
+    assert!(error[0] > 0.010, "plain: {} m", error[0]);
+    assert!(error[2] <= 0.001, "commanded compensation: {} m", error[2]);
+}

@@ -15,7 +15,7 @@ use crate::robot::JointFriction;
 use crate::scene::Scene;
 use impedance_core::control::{ControlLaw, JointPid, JointPidGains, JointReference, RobotState};
 use impedance_core::identify::{fit_friction, FrictionFit};
-use impedance_core::{crba, rnea, Data};
+use impedance_core::{crba, rnea, Data, Model};
 use serde::{Deserialize, Serialize};
 
 /// How the joints are driven.
@@ -36,6 +36,10 @@ pub struct FrictionExperiment {
     /// A segment too slow for the joint still sticks and slips; it is dropped (its velocity
     /// is not steady: it strays more than 10 % from the segment's speed).
     pub min_damping: f64,
+    /// The least joint inertia \[kg·m²\] the gains are made for: a real arm's rotors
+    /// (armature) add inertia its model may lack (a Franka's URDF has none; its wrist joints'
+    /// link inertia alone would give a loop too loose to hold a speed). 0: the model's.
+    pub min_inertia: f64,
 }
 
 impl Default for FrictionExperiment {
@@ -47,6 +51,7 @@ impl Default for FrictionExperiment {
             max_segment: 2.0,
             bandwidth: 40.0,
             min_damping: 20.0,
+            min_inertia: 0.0,
         }
     }
 }
@@ -110,6 +115,51 @@ pub struct JointFit {
     pub fit: FrictionFit,
 }
 
+/// What the friction experiment drives, one control period at a time: a simulated robot
+/// ([`identify_friction`]) or a real one (the Franka crate's torque session).
+pub trait JointPlant {
+    /// Apply `tau` \[N·m\] for one period; then `q`, `qd` ← the state after it and
+    /// `applied` ← the torque the plant applied (after its own limits).
+    ///
+    /// # Errors
+    /// The plant failed (a lost connection, a reflex, a limit, a diverged simulation).
+    fn period(
+        &mut self,
+        tau: &[f64],
+        q: &mut [f64],
+        qd: &mut [f64],
+        applied: &mut [f64],
+    ) -> Result<()>;
+    /// The plant's clock \[s\].
+    fn time(&self) -> f64;
+}
+
+/// Robot `r` of a scene as the experiment's plant.
+struct ScenePlant<'a> {
+    scene: &'a mut Scene,
+    r: usize,
+}
+
+impl JointPlant for ScenePlant<'_> {
+    fn period(
+        &mut self,
+        tau: &[f64],
+        q: &mut [f64],
+        qd: &mut [f64],
+        applied: &mut [f64],
+    ) -> Result<()> {
+        self.scene.set_torques(self.r, tau)?;
+        self.scene.step();
+        self.scene.sense(self.r, q, qd);
+        applied.copy_from_slice(self.scene.robots[self.r].torques());
+        Ok(())
+    }
+
+    fn time(&self) -> f64 {
+        self.scene.time()
+    }
+}
+
 /// Identify the friction of robot `r` of `scene` (from its state now); `poll` is asked every
 /// simulated 0.1 s and stops the run (`SimError::Interrupted`) when it says so.
 ///
@@ -122,6 +172,27 @@ pub fn identify_friction(
     poll: &mut dyn FnMut() -> bool,
 ) -> Result<(IdentifiedFriction, Vec<JointFit>)> {
     let model = scene.robots[r].model.clone();
+    let dt = scene.config.dt;
+    let nv = model.nv();
+    let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
+    scene.sense(r, &mut q, &mut qd);
+    let mut plant = ScenePlant { scene, r };
+    identify_friction_on(&mut plant, &model, (&q, &qd), dt, experiment, poll)
+}
+
+/// The experiment on any [`JointPlant`] of `model` at the state `(q, qd)` now, period `dt`
+/// \[s\] (as [`identify_friction`], whose plant is a simulated robot).
+///
+/// # Errors
+/// As [`identify_friction`], and the plant's.
+pub fn identify_friction_on(
+    plant: &mut dyn JointPlant,
+    model: &Model,
+    (q_now, qd_now): (&[f64], &[f64]),
+    dt: f64,
+    experiment: &FrictionExperiment,
+    poll: &mut dyn FnMut() -> bool,
+) -> Result<(IdentifiedFriction, Vec<JointFit>)> {
     let nv = model.nv();
     if experiment
         .speeds
@@ -134,15 +205,17 @@ pub fn identify_friction(
     if let Some(j) = experiment.joints.iter().find(|j| **j >= nv) {
         return Err(config(format!("joint {j}: the robot has {nv}")));
     }
-    let dt = scene.config.dt;
-    let mut data = Data::new(&model);
-    let (mut q, mut qd) = (vec![0.0; nv], vec![0.0; nv]);
-    scene.sense(r, &mut q, &mut qd);
+    if q_now.len() != nv || qd_now.len() != nv {
+        return Err(config(format!("the state needs {nv} joints")));
+    }
+    let mut data = Data::new(model);
+    let (mut q, mut qd) = (q_now.to_vec(), qd_now.to_vec());
+    let mut applied = vec![0.0; nv];
     let q0 = q.clone();
-    let m = crba(&model, &mut data, &q0)?;
+    let m = crba(model, &mut data, &q0)?;
     let w = experiment.bandwidth;
     let inertia: Vec<f64> = (0..nv)
-        .map(|i| m[(i, i)] + model.joints()[i].armature())
+        .map(|i| (m[(i, i)] + model.joints()[i].armature()).max(experiment.min_inertia))
         .collect();
     let kp: Vec<f64> = inertia.iter().map(|m| m * w * w).collect();
     let kd: Vec<f64> = inertia
@@ -162,7 +235,7 @@ pub fn identify_friction(
     let (mut q_ref, mut qd_ref, zero) = (q0.clone(), vec![0.0; nv], vec![0.0; nv]);
     let mut reference = JointReference::new(&q_ref, &qd_ref)?;
     for &j in &experiment.joints {
-        let mut pid = JointPid::new(&model, JointPidGains::new(&kp, &ki, &kd)?)?;
+        let mut pid = JointPid::new(model, JointPidGains::new(&kp, &ki, &kd)?)?;
         let (mut samples_v, mut samples_t, mut dropped) = (Vec::new(), Vec::new(), Vec::new());
         let mut offset = 0.0;
         for &speed in &experiment.speeds {
@@ -177,15 +250,12 @@ pub fn identify_friction(
                     (q_ref[j], qd_ref[j]) = (q0[j] + offset, v);
                     reference.set(&q_ref, &qd_ref)?;
                     let state = RobotState::new(&q, &qd);
-                    let tau = pid.update(&model, &mut data, &state, &reference, dt)?;
-                    scene.set_torques(r, tau.torque.tau())?;
-                    scene.step();
-                    scene.sense(r, &mut q, &mut qd);
+                    let tau = pid.update(model, &mut data, &state, &reference, dt)?;
+                    plant.period(tau.torque.tau(), &mut q, &mut qd, &mut applied)?;
                     if 3 * k >= 2 * steps {
-                        let applied = scene.robots[r].torques()[j];
-                        let dynamics = rnea(&model, &mut data, &q, &qd, &zero)?[j];
+                        let dynamics = rnea(model, &mut data, &q, &qd, &zero)?[j];
                         sum_v += qd[j];
-                        sum_t += applied - dynamics;
+                        sum_t += applied[j] - dynamics;
                         n += 1;
                         steady &= (qd[j] - v).abs() <= 0.1 * speed;
                     }
@@ -198,7 +268,7 @@ pub fn identify_friction(
                     }
                     if !q.iter().chain(&qd).all(|x| x.is_finite()) {
                         return Err(SimError::Diverged {
-                            time: scene.time(),
+                            time: plant.time(),
                             what: "the friction experiment's joint state".into(),
                         });
                     }
@@ -213,7 +283,12 @@ pub fn identify_friction(
         }
         // The next joint's run holds this one at its start.
         (q_ref[j], qd_ref[j]) = (q0[j], 0.0);
-        let fit = fit_friction(&samples_v, &samples_t)?;
+        let fit = fit_friction(&samples_v, &samples_t).map_err(|e| {
+            config(format!(
+                "joint {j}: {e}; segments dropped as not steady (stick-slip or a loose \
+                 tracking loop) at {dropped:?} rad/s"
+            ))
+        })?;
         out.coulomb[j] = fit.coulomb;
         out.stiction[j] = fit.stiction;
         out.stribeck_velocity[j] = fit.stribeck_velocity;

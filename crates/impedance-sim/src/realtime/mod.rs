@@ -359,8 +359,10 @@ impl<L: LoopLaw> Drop for RealtimeLoop<L> {
     }
 }
 
-/// The first joint outside its position or velocity limits, as an error.
-fn limit_violation(model: &Model, q: &[f64], qd: &[f64]) -> Option<SimError> {
+/// The first joint outside its position or velocity limits, as an error (what a real robot's
+/// loop stops on).
+#[must_use]
+pub fn limit_violation(model: &Model, q: &[f64], qd: &[f64]) -> Option<SimError> {
     let (lo, hi, vmax) = (
         model.lower_limits(),
         model.upper_limits(),
