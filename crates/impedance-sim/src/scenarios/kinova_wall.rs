@@ -11,11 +11,12 @@ use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{
-    CartesianImpedance, CartesianImpedanceGains, DlsIk, JointPid, JointPidGains, JointReference,
-    PoseReference, TransformTrajectory,
+    Action, CartesianImpedance, CartesianImpedanceGains, Condition, DlsIk, ForceSource, JointPid,
+    JointPidGains, JointReference, ObserverSetup, PoseReference, Reaction, Supervision,
+    TransformTrajectory,
 };
 use impedance_core::spring::SpatialSpring;
-use impedance_core::{frame_placement, Data, Matrix6, MAX_NV};
+use impedance_core::{frame_placement, Data, Matrix6, Model, MAX_NV};
 use nalgebra::Vector3;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -73,6 +74,11 @@ pub struct Params {
     pub pd_kd: f64,
     /// Rapier solver iterations (no rigid contact here)
     pub solver_iterations: u64,
+    /// stop the push when the contact observer's force into the wall exceeds this [N] (a
+    /// supervision reaction with the damping-only stop; 0: off)
+    pub stop_above: f64,
+    /// the contact observer's gain K_O [1/s] (with `stop_above`)
+    pub observer_gain: f64,
 }
 
 impl Default for Params {
@@ -92,6 +98,8 @@ impl Default for Params {
             pd_kp: 400.0,
             pd_kd: 20.0,
             solver_iterations: 1,
+            stop_above: 0.0,
+            observer_gain: 50.0,
         }
     }
 }
@@ -111,7 +119,9 @@ impl ScenarioParams for Params {
         positive("wall_offset", self.wall_offset)?;
         non_negative("ingress", self.ingress)?;
         positive("pd_kp", self.pd_kp)?;
-        non_negative("pd_kd", self.pd_kd)
+        non_negative("pd_kd", self.pd_kd)?;
+        non_negative("stop_above", self.stop_above)?;
+        positive("observer_gain", self.observer_gain)
     }
 }
 
@@ -207,6 +217,12 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
     let model = scene.robots[0].model.clone();
     let ee = model.ee_frame();
     let mut data = Data::new(&model);
+    // The wall's plane, for the depth of the tip from its pose (the tool sphere's far surface
+    // is the end-effector origin): independent of the contact law's own reading.
+    let (wall_point, wall_normal) = scene
+        .element::<crate::env::PenaltySurface>(surface)
+        .map(|w| (w.point(), w.normal()))
+        .ok_or_else(|| config("kinova-wall: the wall is missing"))?;
     let mut controller: Box<dyn Controller> = match p.controller {
         WallLaw::Impedance => {
             let spring = SpatialSpring::diagonal(Vector3::repeat(p.k_t), Vector3::repeat(p.k_o))?;
@@ -216,8 +232,9 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
             }
             let gains = CartesianImpedanceGains::new(spring, &vec![p.joint_damping; model.nv()])?
                 .with_cartesian_damping(dc)?;
-            let law =
+            let mut law =
                 CartesianImpedance::new_checked(&model, &mut data, ee, gains, &q_home, cfg.dt)?;
+            law.set_supervision(push_stop(p, &model, wall_normal)?);
             Box::new(LawController::new(
                 &scene,
                 law,
@@ -245,18 +262,11 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
                 }
                 Ok(JointReference::new(&q_d[..nv], &qd_d[..nv])?)
             };
-            Box::new(
-                LawController::new(&scene, JointPid::new(&model, gains)?, reference)?
-                    .named("joint_pd"),
-            )
+            let mut law = JointPid::new(&model, gains)?;
+            law.set_supervision(push_stop(p, &model, wall_normal)?);
+            Box::new(LawController::new(&scene, law, reference)?.named("joint_pd"))
         }
     };
-    // The wall's plane, for the depth of the tip from its pose (the tool sphere's far surface
-    // is the end-effector origin): independent of the contact law's own reading.
-    let (wall_point, wall_normal) = scene
-        .element::<crate::env::PenaltySurface>(surface)
-        .map(|w| (w.point(), w.normal()))
-        .ok_or_else(|| config("kinova-wall: the wall is missing"))?;
     let (mut t, mut force, mut depth, mut depth_pose) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut hook = |s: &Scene, _: &Observation, _: &[Vec<f64>]| {
@@ -302,6 +312,32 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
     });
     super::runs::merge(&mut out, metrics);
     Ok(out)
+}
+
+/// With `stop_above` > 0: the contact observer at the tip and a reaction that stops the law
+/// when the force the tip exerts into the wall (against its outward `normal`) exceeds it.
+fn push_stop(p: &Params, model: &Model, normal: Vector3<f64>) -> Result<Option<Supervision>> {
+    if p.stop_above <= 0.0 {
+        return Ok(None);
+    }
+    let observer = ObserverSetup {
+        gain: p.observer_gain,
+        frame: model.ee_frame(),
+        damping: 0.01,
+    };
+    let reaction = Reaction {
+        condition: Condition::Force {
+            source: ForceSource::Observer,
+            axis: -normal,
+            above: p.stop_above,
+        },
+        action: Action::Stop,
+    };
+    Ok(Some(
+        Supervision::new()
+            .with_observer(model, observer)?
+            .with_reaction(model.nv(), reaction)?,
+    ))
 }
 
 /// The id of the scenario's one run.

@@ -312,3 +312,26 @@ fn a_force_reaction_stops_the_push_soon_after_the_true_force_crosses_its_thresho
         );
     }
 }
+
+#[test]
+fn kinova_walls_stop_above_switch_stops_the_push_and_is_off_by_default() {
+    use impedance_sim::scenarios::{self, ScenarioOptions};
+    let o = ScenarioOptions::default();
+    let plain = scenarios::run("kinova-wall", &[], &o).unwrap();
+    let stopped = scenarios::run("kinova-wall", &[("stop_above".into(), "2".into())], &o).unwrap();
+    let f = |m: &serde_json::Value, k: &str| m[k].as_f64().unwrap();
+    println!(
+        "kinova-wall: max force {} N, steady {} N; with stop_above = 2 N: max {} N, steady {} N",
+        f(&plain, "max_contact_force_n"),
+        f(&plain, "steady_contact_force_n"),
+        f(&stopped, "max_contact_force_n"),
+        f(&stopped, "steady_contact_force_n")
+    );
+    assert_eq!(plain["parameters"]["stop_above"], 0.0);
+    assert!(f(&plain, "steady_contact_force_n") > 4.0);
+    // Stopped, the arm lets go of the skin; the push overshoots the threshold by its momentum.
+    assert!(f(&stopped, "steady_contact_force_n") < 0.05);
+    assert!(f(&stopped, "max_contact_force_n") < f(&plain, "max_contact_force_n") - 1.0);
+    let e = scenarios::run("kinova-wall", &[("stop_above".into(), "-1".into())], &o);
+    assert!(e.unwrap_err().to_string().contains("stop_above"));
+}
