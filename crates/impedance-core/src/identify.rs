@@ -62,7 +62,7 @@ fn linear_fit(qd: &[f64], tau: &[f64], vs: f64) -> Option<(Vector3<f64>, f64)> {
 
 /// Fit the Stribeck friction curve to samples `qd` \[rad/s\] (non-zero) and `tau` \[N·m\] (the
 /// friction torque at each, signed as the velocity). The Stribeck curve is kept only where it
-/// is physical (no negative term, `F_s ≥ F_c`) and its residual is below 0.8 of the plain
+/// is physical (no negative term, `F_s ≥ F_c`), rests on at least eight samples, and its residual is below 0.8 of the plain
 /// Coulomb + viscous curve's; otherwise the plain curve (non-negative terms, `F_s = F_c`) is
 /// returned: a few noisy speeds cannot tell a dip apart.
 ///
@@ -129,11 +129,14 @@ pub fn fit_friction(qd: &[f64], tau: &[f64]) -> Result<FrictionFit> {
         .iter()
         .all(|x| *x >= 0.0)
         && stribeck.stiction >= stribeck.coulomb;
-    Ok(if physical && stribeck.rms < 0.8 * plain.rms {
-        stribeck
-    } else {
-        plain
-    })
+    // Four terms from fewer than eight samples fit anything exactly.
+    Ok(
+        if physical && qd.len() >= 8 && stribeck.rms < 0.8 * plain.rms {
+            stribeck
+        } else {
+            plain
+        },
+    )
 }
 
 /// The Coulomb + viscous curve `F_c·sign(q̇) + F_v·q̇` by least squares, both terms held

@@ -34,7 +34,8 @@ pub struct FrictionExperiment {
     /// The PID's least damping \[N·m·s/rad\] (it should exceed the steepest fall of the
     /// Stribeck curve, `≈ 0.86 (F_s − F_c)/v_s`), capped at `0.8 I/dt` for the sampled loop.
     /// A segment too slow for the joint still sticks and slips; it is dropped (its velocity
-    /// is not steady: it strays more than 10 % from the segment's speed).
+    /// is not steady: its mean is more than 5 % from the segment's speed, or more than 5 % of
+    /// its samples stray more than 10 % from it).
     pub min_damping: f64,
     /// The least joint inertia \[kg·m²\] the gains are made for: a real arm's rotors
     /// (armature) add inertia its model may lack (a Franka's URDF has none; its wrist joints'
@@ -244,7 +245,7 @@ pub fn identify_friction_on(
                 let v = direction * speed;
                 let steps = (duration / dt).round().max(4.0) as usize;
                 let (mut sum_v, mut sum_t, mut n) = (0.0, 0.0, 0usize);
-                let mut steady = true;
+                let mut strays = 0usize;
                 for k in 0..steps {
                     offset += v * dt;
                     (q_ref[j], qd_ref[j]) = (q0[j] + offset, v);
@@ -257,7 +258,7 @@ pub fn identify_friction_on(
                         sum_v += qd[j];
                         sum_t += applied[j] - dynamics;
                         n += 1;
-                        steady &= (qd[j] - v).abs() <= 0.1 * speed;
+                        strays += usize::from((qd[j] - v).abs() > 0.1 * speed);
                     }
                     steps_since_poll += 1;
                     if steps_since_poll as f64 * dt >= 0.1 {
@@ -273,7 +274,10 @@ pub fn identify_friction_on(
                         });
                     }
                 }
-                if steady {
+                // Steady: the mean within 5 % of the speed and at most 5 % of the samples
+                // more than 10 % off it (a missed period or two pass; stick-slip does not).
+                let mean = sum_v / n as f64;
+                if (mean - v).abs() <= 0.05 * speed && 20 * strays <= n {
                     samples_v.push(sum_v / n as f64);
                     samples_t.push(sum_t / n as f64);
                 } else {
