@@ -74,10 +74,10 @@ pub struct Params {
     pub pd_kd: f64,
     /// Rapier solver iterations (no rigid contact here)
     pub solver_iterations: u64,
-    /// stop the push when the contact observer's force into the wall exceeds this [N] (a
+    /// stop the push when the contact observer's force into the wall exceeds this \[N\] (a
     /// supervision reaction with the damping-only stop; 0: off)
     pub stop_above: f64,
-    /// the contact observer's gain K_O [1/s] (with `stop_above`)
+    /// the contact observer's gain K_O \[1/s\] (with `stop_above`)
     pub observer_gain: f64,
 }
 
