@@ -918,8 +918,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     Stribeck dip).
  *     "stribeck_velocity" (default 0.1): Stribeck velocity `v_s` [rad/s] per joint; default
  *     0.1.
- *     "torque_epsilon" (default 0.5): With `"commanded"`: the law's torque `τ_ε` [N·m] below
- *     which the push at rest fades; default 0.5.
+ *     "torque_epsilon" (default 0.05): With `"commanded"`: the law's torque `τ_ε` [N·m] below
+ *     which the push at rest fades; default 0.05.
  *     "viscous" (default null): Viscous friction `F_v` [N·m·s/rad] per joint; default: the
  *     URDF's `<dynamics damping>`.
  *

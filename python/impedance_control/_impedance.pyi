@@ -111,20 +111,24 @@ def law_parameters(cls: str) -> List[Tuple[str, bool, str, str, bool]]:
     `scripts/stub_docs.py` writes the stub's signatures and docstrings from.
     """
 def identify_friction(
-    robot: str,
+    robot: Union[str, Franka],
     *,
     plant_friction: Optional[Dict[str, Any]] = None,
     joints: Optional[Sequence[int]] = None,
     speeds: Optional[Sequence[float]] = None,
 ) -> Dict[str, Any]:
-    """Identify the joint friction of one of our robots, simulated from its ready pose with
-    `plant_friction` (a dict `{coulomb, stiction, stribeck_velocity, viscous}` of `(nv,)` lists:
-    the plant's true friction; default the URDF's): each joint of `joints` (default all) is
-    driven out and back at each of `speeds` [rad/s] by a joint PID, and the Stribeck curve
+    """Identify the joint friction of `robot`: one of our robots by name, simulated from its
+    ready pose with `plant_friction` (a dict `{coulomb, stiction, stribeck_velocity, viscous}`
+    of `(nv,)` lists: the plant's true friction; default the URDF's), or a connected `Franka`
+    from where it stands, through its torque interface (what `impedance identify friction
+    franka HOST` runs; the Franka's defaults: speeds 0.05, 0.1, 0.2, 0.4 rad/s, segments of at
+    most 1 s; no `plant_friction`). Each joint of `joints` (default all) is driven out and back
+    at each of `speeds` [rad/s] by a joint PID, and the Stribeck curve
     `sgn(q̇)·[F_c + (F_s − F_c)·exp(−(q̇/v_s)²)] + F_v·q̇` is fitted to the friction torques.
     Returns `{"friction": {coulomb, stiction, stribeck_velocity, viscous}}` (the `friction`
     keyword every law takes) and `"joints"`: per joint driven, its samples `qd`, `tau`, the fit's
-    `rms` [N·m] and the segments `dropped` as stick-slip. Ctrl-C interrupts it.
+    `rms` [N·m] and the segments `dropped` as stick-slip. Ctrl-C interrupts it (a Franka is then
+    damped to rest). Robot faults raise `RobotError`; the Franka stays usable afterwards.
     """
 def check_gains(m: _ArrayLike, d: _ArrayLike, k: _ArrayLike, *, dt: float) -> Dict[str, Any]:
     """Stability and passivity of the sampled diagonal impedance `m ẍ + d ẋ + k x = f` (one entry

@@ -16,6 +16,8 @@ import time
 from pathlib import Path
 from typing import Iterator, Optional
 
+import pytest
+
 ENV = "IMPEDANCE_FRANKA_SIM"
 
 
@@ -85,3 +87,17 @@ def franka_sim(program: Path, port: Optional[int] = None) -> Iterator[str]:
                 os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
             log.close()
+
+
+@pytest.fixture
+def franka_address() -> Iterator[str]:
+    """A running server's address for one test; it skips (saying why) where the server is not
+    installed, and fails there when the test command requires it."""
+    program = server_program()
+    if program is None:
+        why = "franka-sim is not installed (IMPEDANCE_FRANKA_SIM); ./scripts/test installs it in its own venv"
+        if required():
+            pytest.fail(why)
+        pytest.skip(why)
+    with franka_sim(program) as address:
+        yield address

@@ -6,27 +6,15 @@ Assertions are on robot (simulated) time."""
 from __future__ import annotations
 
 import time
-from typing import Any, Callable, Dict, Iterator, Optional
+from typing import Any, Callable, Dict, Optional
 
 import numpy as np
 import pytest
 
 import impedance_control as imp
-from _franka_sim import franka_sim, free_port, required, server_program
+from _franka_sim import franka_address, free_port  # noqa: F401 (a fixture)
 
 WALL_TIMEOUT = 120.0  # [s] only guards against a hang
-
-
-@pytest.fixture
-def franka_address() -> Iterator[str]:
-    program = server_program()
-    if program is None:
-        why = "franka-sim is not installed (IMPEDANCE_FRANKA_SIM); ./scripts/test installs it in its own venv"
-        if required():
-            pytest.fail(why)
-        pytest.skip(why)
-    with franka_sim(program) as address:
-        yield address
 
 
 def run_for(loop: imp.RealtimeLoop, seconds: float, policy: Optional[Callable[[float], None]] = None) -> Dict[str, Any]:

@@ -22,6 +22,10 @@ pub const ROBOT_USAGE: &str = "usage: impedance robot franka HOST[:PORT] [option
   --friction-direction velocity|commanded
                       which way the compensation pushes near rest (default: the file's, else
                       velocity; commanded pushes the way the law pulls, for the last mm)
+  --supervision S.json
+                      supervise the law: the `supervision` object of a law (contact
+                      observer, reactions such as a stop on a pushing force, watchdog, stop;
+                      `impedance describe supervision` lists its keys)
   --urdf FILE         use this URDF instead of the one the robot serves
   --realtime MODE     auto (default: ignore on loopback, enforce elsewhere), enforce, ignore
   --out FILE.mcap     write the run's log (the topics of a simulated run)
@@ -140,15 +144,8 @@ fn robot(args: &[String], io: &mut Io<'_>) -> Result<(), (u8, String)> {
                     }
                 });
             }
-            "--friction" => {
-                let path = value()?;
-                let text = std::fs::read_to_string(path)
-                    .map_err(|e| (2, format!("cannot read `{path}`: {e}")))?;
-                o.friction = Some(
-                    serde_json::from_str(&text)
-                        .map_err(|e| (2, format!("--friction {path}: {e}")))?,
-                );
-            }
+            "--friction" => o.friction = Some(json_file(a, value()?)?),
+            "--supervision" => o.supervision = Some(json_file(a, value()?)?),
             "--urdf" => {
                 let path = value()?;
                 let text = std::fs::read_to_string(path)
@@ -198,4 +195,11 @@ fn robot(args: &[String], io: &mut Io<'_>) -> Result<(), (u8, String)> {
         return Err((130, "interrupted: the arm was brought to rest".into()));
     }
     Ok(())
+}
+
+/// The JSON file `path` given to `option`, read into its description type.
+fn json_file<T: serde::de::DeserializeOwned>(option: &str, path: &str) -> Result<T, (u8, String)> {
+    let text =
+        std::fs::read_to_string(path).map_err(|e| (2, format!("cannot read `{path}`: {e}")))?;
+    serde_json::from_str(&text).map_err(|e| (2, format!("{option} {path}: {e}")))
 }

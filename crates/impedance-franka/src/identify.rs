@@ -124,6 +124,7 @@ pub fn identify_friction_realtime<R: RealtimeRobot>(
     let model = robot.model().clone();
     let (nv, dt, limits) = (model.nv(), robot.dt(), robot.limits());
     let check_limits = robot.stops_at_state_limits();
+    experiment.check(nv)?;
     let mut session = robot.start()?;
     let mut reading = Reading::new(nv);
     session.read(&mut reading)?;

@@ -71,6 +71,9 @@ pub struct MoveOptions {
     /// description, e.g. what `impedance identify friction franka HOST --out F.json` wrote);
     /// `None`: none.
     pub friction: Option<impedance_core::control::params::Friction>,
+    /// The law's supervision (contact observer, reactions, watchdog, stop: the `supervision`
+    /// object of a law's description); `None`: none.
+    pub supervision: Option<impedance_core::control::params::Supervision>,
     /// Write the run's MCAP log here.
     pub out: Option<PathBuf>,
     /// Set to stop the run early (Ctrl-C): the calm stop follows.
@@ -90,6 +93,7 @@ impl Default for MoveOptions {
             k_t: 500.0,
             k_o: 50.0,
             friction: None,
+            supervision: None,
             out: None,
             stop: Arc::new(AtomicBool::new(false)),
             poll: None,
@@ -125,6 +129,18 @@ pub struct MoveReport {
     pub control_time_s: f64,
     /// Whether the run was stopped early (Ctrl-C).
     pub interrupted: bool,
+    /// Robot time from the start at which a reaction of the supervision first fired \[s\]
+    /// (`None`: none fired or no supervision).
+    pub reaction_time_s: Option<f64>,
+    /// The observer's force (what the tip exerts, its norm) in the period the reaction fired
+    /// \[N\] (`None`: no reaction or no observer).
+    pub observed_force_at_reaction_n: Option<f64>,
+    /// The largest force the observer estimated during the control phase \[N\] (0 without an
+    /// observer).
+    pub peak_observed_force_n: f64,
+    /// Whether the supervision's own stop had ended, the arm at rest, when the control phase
+    /// ended.
+    pub law_stopped: bool,
     /// Where the log was written.
     pub log: Option<String>,
 }
@@ -143,6 +159,8 @@ struct Track {
     overshoot: f64,
     last_outside: f64,
     end_t: f64,
+    reaction: Option<(f64, Option<f64>)>,
+    peak_observed: f64,
 }
 
 /// Run `options`' move on `robot`; the metrics, after the calm stop.
@@ -204,6 +222,11 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
                     k.last_outside = s.t - t0;
                 }
                 k.end_t = s.t - t0;
+                let observed = s.observed.map(|w| Vector3::new(w[0], w[1], w[2]).norm());
+                k.peak_observed = k.peak_observed.max(observed.unwrap_or(0.0));
+                if s.reacted && k.reaction.is_none() {
+                    k.reaction = Some((s.t - t0, observed));
+                }
             }
         })?
     };
@@ -218,20 +241,27 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
         Some(f) => Some(f.build(&model)?),
         None => None,
     };
+    let supervision = match &options.supervision {
+        Some(s) => Some(s.build(&model)?),
+        None => None,
+    };
     let stats = match options.law {
         MoveLaw::Cartesian => {
             let mut law = cartesian(&model, options)?;
             law.set_friction(friction);
+            law.set_supervision(supervision);
             plan.drive(robot, law, PoseReference::from)
         }
         MoveLaw::Hogan => {
             let mut law = hogan(&model, options)?;
             law.set_friction(friction);
+            law.set_supervision(supervision);
             plan.drive(robot, law, hogan_reference)
         }
         MoveLaw::Joint => {
             let mut law = JointPid::new(&model, joint_gains(nv)?)?;
             law.set_friction(friction);
+            law.set_supervision(supervision);
             let reference = JointReference::position(q0)?;
             plan.drive(robot, law, move |_| reference)
         }
@@ -256,6 +286,10 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
         stopped_still: stats.stopped_still,
         control_time_s: k.end_t,
         interrupted: options.stop.load(Ordering::SeqCst),
+        reaction_time_s: k.reaction.map(|r| r.0),
+        observed_force_at_reaction_n: k.reaction.and_then(|r| r.1),
+        peak_observed_force_n: k.peak_observed,
+        law_stopped: stats.law_stopped,
         log: options.out.as_ref().map(|p| p.display().to_string()),
     })
 }

@@ -7,6 +7,11 @@
 //! skip, unless `IMPEDANCE_REQUIRE_FRANKA_SIM=1`, where a missing server is a panic. Offline
 //! the server cannot fetch its FR3 model: `FR3_MJCF` is set to franky-sim's MJCF (installed in
 //! the same environment) with its `meshdir` made absolute.
+//!
+//! [`FrankaSim::start_with_obstacle`] adds a box to that scene and starts the server through
+//! our launcher (`obstacle_launcher.py`, run by the server's own Python), which records
+//! MuJoCo's own contact force on the box every physics step: the ground truth a test compares
+//! with, since the protocol's `O_F_ext_hat_K` stays zero on this server.
 
 use std::io::Read;
 use std::net::{TcpListener, TcpStream};
@@ -21,6 +26,31 @@ pub struct FrankaSim {
     dir: PathBuf,
 }
 
+/// A box fixed in the server's world (the robot's base frame), the arm's obstacle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Obstacle {
+    /// Its centre \[m\].
+    pub center: [f64; 3],
+    /// Its half extents along the base axes \[m\].
+    pub half_size: [f64; 3],
+}
+
+/// MuJoCo's contact force on the [`Obstacle`] after one physics step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObstacleForce {
+    /// The server's simulation time \[s\].
+    pub t: f64,
+    /// The sum of the normal forces of the contacts touching the box \[N\].
+    pub normal: f64,
+    /// The total contact force on the box, base axes \[N\].
+    pub force: [f64; 3],
+}
+
+/// The obstacle's geom name in the MJCF.
+const OBSTACLE_GEOM: &str = "impedance_obstacle";
+/// The launcher, run by the server's Python.
+const LAUNCHER: &str = include_str!("obstacle_launcher.py");
+
 /// A free TCP port on loopback.
 ///
 /// # Panics
@@ -34,7 +64,8 @@ pub fn free_port() -> u16 {
 }
 
 /// franky-sim's FR3 MJCF with its `meshdir` made absolute, written into `dir`.
-fn fr3_mjcf(program: &Path, dir: &Path) -> PathBuf {
+/// With an `obstacle`, the box is added to its world body.
+fn fr3_mjcf(program: &Path, dir: &Path, obstacle: Option<&Obstacle>) -> PathBuf {
     let python = program.with_file_name("python");
     let out = Command::new(&python)
         // Located, not imported: importing it would need its own dependencies (Pinocchio).
@@ -56,6 +87,20 @@ fn fr3_mjcf(program: &Path, dir: &Path) -> PathBuf {
         1,
     );
     assert_ne!(fixed, xml, "fr3.xml no longer has meshdir=\"assets\"");
+    let fixed = match obstacle {
+        None => fixed,
+        Some(o) => {
+            let [x, y, z] = o.center;
+            let [a, b, c] = o.half_size;
+            let geom = format!(
+                "<geom name=\"{OBSTACLE_GEOM}\" type=\"box\" pos=\"{x} {y} {z}\" \
+                 size=\"{a} {b} {c}\" rgba=\"0.8 0.4 0.2 1\"/>\n    </worldbody>"
+            );
+            let with_box = fixed.replacen("</worldbody>", &geom, 1);
+            assert_ne!(with_box, fixed, "fr3.xml has no </worldbody>");
+            with_box
+        }
+    };
     let path = dir.join("fr3.xml");
     std::fs::write(&path, fixed).expect("write the MJCF");
     path
@@ -91,6 +136,20 @@ impl FrankaSim {
     /// The server exits or does not listen within two minutes (its log is in the message).
     #[must_use]
     pub fn start(port: Option<u16>) -> Option<FrankaSim> {
+        Self::launch(port, None)
+    }
+
+    /// As [`start`](Self::start), with `obstacle` in the scene and MuJoCo's contact force on
+    /// it recorded every step ([`obstacle_forces`](Self::obstacle_forces)).
+    ///
+    /// # Panics
+    /// As [`start`](Self::start).
+    #[must_use]
+    pub fn start_with_obstacle(port: Option<u16>, obstacle: &Obstacle) -> Option<FrankaSim> {
+        Self::launch(port, Some(obstacle))
+    }
+
+    fn launch(port: Option<u16>, obstacle: Option<&Obstacle>) -> Option<FrankaSim> {
         let program = Self::program()?;
         let port = port.unwrap_or_else(free_port);
         let dir = std::env::temp_dir().join(format!(
@@ -98,9 +157,21 @@ impl FrankaSim {
             std::process::id()
         ));
         std::fs::create_dir_all(&dir).expect("temporary directory");
-        let mjcf = fr3_mjcf(&program, &dir);
+        let mjcf = fr3_mjcf(&program, &dir, obstacle);
         let log = std::fs::File::create(dir.join("server.log")).expect("log");
-        let child = Command::new(&program)
+        let mut command = match obstacle {
+            None => Command::new(&program),
+            Some(_) => {
+                let launcher = dir.join("obstacle_launcher.py");
+                std::fs::write(&launcher, LAUNCHER).expect("write the launcher");
+                let mut c = Command::new(program.with_file_name("python"));
+                c.arg(launcher)
+                    .env("IMPEDANCE_OBSTACLE_GEOM", OBSTACLE_GEOM)
+                    .env("IMPEDANCE_OBSTACLE_LOG", dir.join("obstacle.log"));
+                c
+            }
+        };
+        let child = command
             .args(["--no-gripper", "--port", &port.to_string()])
             .env("FR3_MJCF", &mjcf)
             .stdin(Stdio::null())
@@ -149,6 +220,37 @@ impl FrankaSim {
         let _ = std::fs::File::open(self.dir.join("server.log"))
             .and_then(|mut f| f.read_to_string(&mut s));
         s
+    }
+}
+
+impl FrankaSim {
+    /// MuJoCo's contact force on the obstacle, one entry per physics step so far (flushed
+    /// every 20 steps; empty without an obstacle).
+    ///
+    /// # Panics
+    /// A line the launcher did not write.
+    #[must_use]
+    pub fn obstacle_forces(&self) -> Vec<ObstacleForce> {
+        let mut text = String::new();
+        let _ = std::fs::File::open(self.dir.join("obstacle.log"))
+            .and_then(|mut f| f.read_to_string(&mut text));
+        // The last line may be cut by a flush in progress: only whole lines count.
+        let whole = text.rfind('\n').map_or("", |end| &text[..end]);
+        whole
+            .lines()
+            .map(|line| {
+                let v: Vec<f64> = line
+                    .split_whitespace()
+                    .map(|x| x.parse().expect("a number"))
+                    .collect();
+                assert_eq!(v.len(), 5, "obstacle log line {line:?}");
+                ObstacleForce {
+                    t: v[0],
+                    normal: v[1],
+                    force: [v[2], v[3], v[4]],
+                }
+            })
+            .collect()
     }
 }
 

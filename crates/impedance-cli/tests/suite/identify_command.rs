@@ -1,5 +1,6 @@
 //! `impedance identify friction`: on a simulated arm with known friction it writes the
-//! `friction` object a law takes, within 5 % of the truth; bad arguments exit 2, naming them.
+//! `friction` object a law takes, within 5 % of the truth; bad arguments (of `identify` and of
+//! `robot franka`) exit 2, naming them.
 
 use std::process::{Command, Output};
 
@@ -111,6 +112,16 @@ fn bad_identify_arguments_exit_2_naming_them() {
             "/no/such.json",
         ),
         (
+            vec![
+                "robot",
+                "franka",
+                "127.0.0.1:9",
+                "--supervision",
+                "/no/such.json",
+            ],
+            "/no/such.json",
+        ),
+        (
             vec!["identify", "friction", "sim:no_such_robot"],
             "no_such_robot",
         ),
@@ -136,4 +147,24 @@ fn bad_identify_arguments_exit_2_naming_them() {
         assert_ne!(o.status.code(), Some(0), "{args:?}");
         assert!(err.contains(says), "{args:?}: {err}");
     }
+}
+
+#[test]
+fn a_supervision_file_with_an_unknown_key_exits_2_naming_it() {
+    let path =
+        std::env::temp_dir().join(format!("impedance-supervision-{}.json", std::process::id()));
+    std::fs::write(
+        &path,
+        r#"{"reactions": [{"when": {"forse": {"axis": [0, 0, -1], "above": 15}}}]}"#,
+    )
+    .unwrap();
+    let p = path.to_str().unwrap();
+    let o = impedance(&["robot", "franka", "127.0.0.1:9", "--supervision", p]);
+    let _ = std::fs::remove_file(&path);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--supervision") && err.contains("forse"),
+        "{err}"
+    );
 }

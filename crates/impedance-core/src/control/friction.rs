@@ -11,12 +11,16 @@ use crate::JointVector;
 pub enum FrictionDirection {
     /// The joint's velocity: `d = tanh(q̇/ε)`; nothing at rest.
     Velocity,
-    /// Near rest (`|q̇| < ε`), the direction of the law's own torque, `tanh(τ_law/τ_ε)`.
+    /// Near rest (`|q̇|` within a few `ε`), the direction of the law's own torque,
+    /// `tanh(τ_law/τ_ε)`.
     Commanded {
         /// `τ_ε` \[N·m\]: below it the push fades with the law's torque.
         torque_epsilon: f64,
     },
 }
+
+/// The default `τ_ε` of [`FrictionDirection::Commanded`] \[N·m\].
+pub const DEFAULT_TORQUE_EPSILON: f64 = 0.05;
 
 /// Joint friction compensation: the feed-forward a law adds to cancel the friction of each
 /// joint, in the one finish every law goes through ([`Guard`](super::Guard)).
@@ -34,12 +38,17 @@ pub enum FrictionDirection {
 /// * [`FrictionDirection::Velocity`]: `d = tanh(q̇/ε)` (`ε` \[rad/s\] smooths the sign).
 ///   At rest it adds nothing, so a joint held by static friction stays held: a spring pulling
 ///   less than `F_s` does not move it (the last millimetres of a move are left to the spring).
-/// * [`FrictionDirection::Commanded`]: below `|q̇| = ε` the direction blends into that of the
-///   law's own torque (the torque before gravity and this term),
-///   `d = w·tanh(q̇/ε) + (1 − w)·tanh(τ_law/τ_ε)`, `w = min(1, |q̇|/ε)`. At rest it pushes
-///   the way the law pulls, with up to `F_s`, so a small spring force still breaks the joint
-///   free; it fades as the law's torque falls below `τ_ε` \[N·m\] (at the target), so it does
-///   not push past it. Too small a `τ_ε` for the arm can make it hunt around the target.
+/// * [`FrictionDirection::Commanded`]: near rest the direction becomes that of the law's own
+///   torque (the torque before gravity and this term):
+///   `d = t + (1 − |t|)·tanh(τ_law/τ_ε)`, `t = tanh(q̇/ε)`. Moving (`|q̇|` a few `ε`) it is
+///   the velocity's sign; at rest it pushes the way the law pulls, with up to `F_s`, so a
+///   small spring force still breaks the joint free; creeping the way the law pulls it stays
+///   whole (`d = ±1` whatever `q̇`: a blend weighted by `|q̇|/ε` would leave a quarter of
+///   the friction uncompensated at `|q̇| ≈ ε/2`, where a slow arm creeps). It fades as the
+///   law's torque falls below `τ_ε` \[N·m\] (at the target), so it does not push past it. Too
+///   small a `τ_ε` for the arm can make it hunt around the target (the default,
+///   [`DEFAULT_TORQUE_EPSILON`], suits a Franka FR3: on `franka-sim` it ends S0's 5 cm move
+///   within 1 mm, EXPERIMENTS.md).
 ///
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrictionCompensation {
@@ -200,8 +209,7 @@ impl FrictionCompensation {
         let d = match self.direction {
             FrictionDirection::Velocity => moving,
             FrictionDirection::Commanded { torque_epsilon } => {
-                let w = (qd.abs() / eps).min(1.0);
-                w * moving + (1.0 - w) * tanh(tau_law / torque_epsilon)
+                moving + (1.0 - moving.abs()) * tanh(tau_law / torque_epsilon)
             }
         };
         self.torque(i, qd, d)

@@ -81,7 +81,9 @@ pub use cooperative::{
 };
 pub use dls::{damped_pseudo_inverse, DampedInverse};
 pub use filter::{FirstOrderFilter, PoseFilter};
-pub use friction::{FrictionCompensation, FrictionDirection, DEFAULT_FRICTION_EPSILON};
+pub use friction::{
+    FrictionCompensation, FrictionDirection, DEFAULT_FRICTION_EPSILON, DEFAULT_TORQUE_EPSILON,
+};
 pub use gains::{check_gains, check_joint_damping, AxisReport, Finding, GainReport};
 pub use guard::Guard;
 pub use hogan::{reference_acceleration, HoganGains, HoganImpedance, HoganOutput, HoganReference};

@@ -53,8 +53,25 @@ fn the_stribeck_curve_at_points_worked_by_hand() {
     assert_eq!(c.compensation(0, 0.0, 0.0), 0.0);
     let half = c.compensation(0, 0.0, 0.25);
     assert!((half - 3.0 * 0.5_f64.tanh()).abs() < 1e-12);
-    // Moving at ε or faster it is the velocity law again.
+    // Moving at many ε it is the velocity law again.
     assert_eq!(c.compensation(0, 0.5, -100.0), f.compensation(0, 0.5, 0.0));
+    // Creeping (q̇ = ε/2) the way the law pulls: the whole push, d = 1 (the Stribeck level
+    // at q̇ = 0.005, plus F_v q̇) …
+    let level = 2.0 + 1.0 * (-(0.005_f64 / 0.2).powi(2)).exp();
+    let creep = c.compensation(0, 0.005, 100.0);
+    assert!((creep - (level + 0.5 * 0.005)).abs() < 1e-12, "{creep}");
+    // … and against it, d = t − (1 − t) with t = tanh(1/2): the law's way wins.
+    let t = 0.5_f64.tanh();
+    let against = c.compensation(0, 0.005, -100.0);
+    assert!(
+        (against - (level * (2.0 * t - 1.0) + 0.5 * 0.005)).abs() < 1e-12,
+        "{against}"
+    );
+    // The default τ_ε.
+    assert_eq!(
+        params::Friction::default().torque_epsilon,
+        impedance_core::control::DEFAULT_TORQUE_EPSILON
+    );
 }
 
 #[test]
@@ -133,7 +150,7 @@ where
         .with_stiction(&vec![2.0; model.nv()], &vec![0.1; model.nv()])
         .unwrap()
         .with_direction(FrictionDirection::Commanded {
-            torque_epsilon: 0.5,
+            torque_epsilon: impedance_core::control::DEFAULT_TORQUE_EPSILON,
         })
         .unwrap();
     let (mut da, mut db) = (Data::new(model), Data::new(model));

@@ -243,7 +243,10 @@ fn identified_friction_compensation_brings_s0_to_its_goal() {
             );
         }
     }
-    // The 5 cm move of S0 at 500 N/m: plain, and compensated with what was identified.
+    // The 5 cm move of S0 at 500 N/m over 6 s, plain and compensated with what was identified,
+    // each from the server's start pose (a fresh server per move, as EXPERIMENTS.md's table of
+    // this plant: moves chained from where the last one ended start further out each time).
+    drop(server);
     let gain = |v: &[f64]| Gain::Vector(v.to_vec());
     let friction = Friction {
         coulomb: Some(gain(&found.coulomb)),
@@ -265,9 +268,12 @@ fn identified_friction_compensation_brings_s0_to_its_goal() {
         let options = MoveOptions {
             law: MoveLaw::Cartesian,
             offset: Vector3::new(0.05, 0.0, 0.0),
-            duration: 4.0,
+            duration: 6.0,
             friction: f,
             ..MoveOptions::default()
+        };
+        let Some(server) = FrankaSim::start(None) else {
+            return;
         };
         let r = run_move(connect(&server), &options)
             .unwrap_or_else(|e| panic!("{e}\n{}", server.logs()));
@@ -281,17 +287,101 @@ fn identified_friction_compensation_brings_s0_to_its_goal() {
         assert!(r.peak_torque_rate_nm_s <= 1000.0 + 1e-6, "{r:?}");
         error.push(r.final_position_error_m);
     }
-    // Friction stops the plain spring short (16–17 mm in every run); compensated, S0 closes
-    // most of the gap. Where the compensated arm finally sticks varies from run to run on this
-    // wall-clock-paced server (commanded direction: 0.54 to 4.86 mm over six runs, within
-    // issue 28's 1 mm in three; EXPERIMENTS.md), so the test holds what every run showed.
+    // Friction stops the plain spring short (16–17 mm in every run); compensated by velocity
+    // it overshoots and sticks past the goal; in the commanded direction near rest S0 ends
+    // within issue 28's 1 mm (EXPERIMENTS.md).
     assert!(error[0] > 0.010, "plain: {} m", error[0]);
     assert!(
         error[1] < 0.6 * error[0],
         "velocity compensation: {error:?}"
     );
+    assert!(error[2] <= 0.001, "commanded compensation: {error:?}");
+}
+
+/// A box on the server's table, its top 2 cm below the fingertips of the arm's start pose
+/// (franka-sim's `ARM_INITIAL_Q`; the lowest collision geometry, the finger pads, is at
+/// z = 0.5125 m there, from MuJoCo's `mj_geomDistance`).
+const BOX: impedance_franka::sim_server::Obstacle = impedance_franka::sim_server::Obstacle {
+    center: [0.5544, 0.0, 0.4425],
+    half_size: [0.1, 0.1, 0.05],
+};
+
+/// S0 (500 N/m) pushes down into [`BOX`]: the target sinks 10 cm over 5 s, 8 cm past the box's
+/// top, and the contact observer's reaction at 15 N either stops the law (`then` = "stop") or
+/// only reports ("report"). The run's report and MuJoCo's contact force on the box, one entry
+/// per physics step.
+fn push_into_the_box(
+    then: &str,
+) -> Option<(
+    impedance_franka::MoveReport,
+    Vec<impedance_franka::sim_server::ObstacleForce>,
+)> {
+    let server = FrankaSim::start_with_obstacle(None, &BOX)?;
+    let supervision: impedance_core::control::params::Supervision =
+        serde_json::from_value(serde_json::json!({
+            "observer": {"gain": 50.0},
+            "reactions": [{"when": {"force": {"axis": [0.0, 0.0, -1.0], "above": 15.0}},
+                           "then": then}],
+        }))
+        .expect("a supervision");
+    let options = MoveOptions {
+        law: MoveLaw::Cartesian,
+        offset: Vector3::new(0.0, 0.0, -0.10),
+        ramp: 5.0,
+        duration: 6.0,
+        supervision: Some(supervision),
+        ..MoveOptions::default()
+    };
+    let r =
+        run_move(connect(&server), &options).unwrap_or_else(|e| panic!("{e}\n{}", server.logs()));
+    // The launcher flushes every 20 physics steps; the server keeps stepping after the run.
+    std::thread::sleep(Duration::from_millis(300));
+    Some((r, server.obstacle_forces()))
+}
+
+#[test]
+fn a_force_reaction_stops_a_push_into_a_box_before_20_n() {
+    let _one = serial();
+    let Some((reported, pushed)) = push_into_the_box("report") else {
+        return;
+    };
+    let Some((stopped, held)) = push_into_the_box("stop") else {
+        return;
+    };
+    let peak = |f: &[impedance_franka::sim_server::ObstacleForce]| {
+        f.iter().map(|x| x.normal).fold(0.0, f64::max)
+    };
+    let last =
+        |f: &[impedance_franka::sim_server::ObstacleForce]| f.last().map_or(f64::NAN, |x| x.normal);
+    for (name, r, f) in [("report", &reported, &pushed), ("stop", &stopped, &held)] {
+        println!(
+            "push into the box, reaction {name}: MuJoCo's peak contact force {:.2} N, last \
+             {:.2} N over {} steps; reaction at {:?} s with the observer at {:?} N; observer \
+             peak {:.2} N; law stopped {}",
+            peak(f),
+            last(f),
+            f.len(),
+            r.reaction_time_s,
+            r.observed_force_at_reaction_n,
+            r.peak_observed_force_n,
+            r.law_stopped
+        );
+    }
+    // Both runs reached the box and the observer saw the push cross 15 N.
     assert!(
-        error[2] < 0.4 * error[0],
-        "commanded compensation: {error:?}"
+        pushed.len() > 5000 && held.len() > 5000,
+        "the server logged the run"
+    );
+    assert!(reported.reaction_time_s.is_some(), "{reported:?}");
+    assert!(stopped.reaction_time_s.is_some(), "{stopped:?}");
+    // Reported only, the spring keeps pushing far past 20 N (8 cm × 500 N/m at the end) …
+    assert!(peak(&pushed) > 30.0, "peak {}", peak(&pushed));
+    // … stopped, the push ends before 20 N, the law comes to rest and lets go of the box.
+    assert!(peak(&held) < 20.0, "peak {}", peak(&held));
+    assert!(stopped.law_stopped, "{stopped:?}");
+    assert!(last(&held) < 5.0, "last {}", last(&held));
+    assert!(
+        stopped.peak_torque_rate_nm_s <= 1000.0 + 1e-6,
+        "{stopped:?}"
     );
 }

@@ -43,6 +43,22 @@ pub struct FrictionExperiment {
     pub min_inertia: f64,
 }
 
+impl FrictionExperiment {
+    /// Whether it can run on a robot of `nv` joints (before anything moves).
+    ///
+    /// # Errors
+    /// Fewer than two speeds, a speed not finite and positive, a joint the robot lacks.
+    pub fn check(&self, nv: usize) -> Result<()> {
+        if self.speeds.iter().any(|v| !(v.is_finite() && *v > 0.0)) || self.speeds.len() < 2 {
+            return Err(config("speeds: at least two, each finite and > 0 [rad/s]"));
+        }
+        if let Some(j) = self.joints.iter().find(|j| **j >= nv) {
+            return Err(config(format!("joint {j}: the robot has {nv}")));
+        }
+        Ok(())
+    }
+}
+
 impl Default for FrictionExperiment {
     fn default() -> Self {
         FrictionExperiment {
@@ -195,17 +211,7 @@ pub fn identify_friction_on(
     poll: &mut dyn FnMut() -> bool,
 ) -> Result<(IdentifiedFriction, Vec<JointFit>)> {
     let nv = model.nv();
-    if experiment
-        .speeds
-        .iter()
-        .any(|v| !(v.is_finite() && *v > 0.0))
-        || experiment.speeds.len() < 2
-    {
-        return Err(config("speeds: at least two, each finite and > 0 [rad/s]"));
-    }
-    if let Some(j) = experiment.joints.iter().find(|j| **j >= nv) {
-        return Err(config(format!("joint {j}: the robot has {nv}")));
-    }
+    experiment.check(nv)?;
     if q_now.len() != nv || qd_now.len() != nv {
         return Err(config(format!("the state needs {nv} joints")));
     }

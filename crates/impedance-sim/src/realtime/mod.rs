@@ -416,6 +416,8 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
     let mut stopping: Option<Stopping> = None;
     let mut failure: Option<SimError> = None;
     let mut previous: Option<Instant> = None;
+    // The law's supervision as the last period left it, for the samples.
+    let (mut observed, mut reacted): (Option<[f64; 6]>, bool) = (None, false);
     let mut session = robot.start()?;
     loop {
         let tick = session.read(&mut reading)?;
@@ -463,7 +465,17 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
                 match step {
                     Err(e) => failure = Some(e.into()),
                     Ok(()) => {
-                        stats.safe_torque_steps += u64::from(out.torques()[0].flags.safe_torque);
+                        let flags = out.torques()[0].flags;
+                        stats.safe_torque_steps += u64::from(flags.safe_torque);
+                        if flags.reacted && stats.reaction_time.is_none() {
+                            stats.reaction_time = Some(t);
+                        }
+                        stats.law_stopped = flags.stopped;
+                        reacted = flags.reacted;
+                        observed = law
+                            .supervision_mut()
+                            .and_then(|s| s.external_wrench())
+                            .map(|w| w.to_vector6().into());
                         let commanded = out.torques()[0].tau();
                         match commanded.iter().position(|x| !x.is_finite()) {
                             Some(bad) => {
@@ -528,7 +540,9 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
         stats.steps += 1;
         let tip = frame_placement(&model, &mut data, q, frame)?;
         if let Some(sink) = &sink {
-            let sample = Sample::new(&reading, &tau, tip, target, stopping.is_some());
+            let mut sample = Sample::new(&reading, &tau, tip, target, stopping.is_some());
+            sample.observed = observed;
+            sample.reacted = reacted;
             if sink.try_send(sample).is_err() {
                 stats.dropped_samples += 1;
             }

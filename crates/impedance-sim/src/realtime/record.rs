@@ -39,6 +39,11 @@ pub struct Sample {
     pub wrench: [f64; 6],
     /// Whether this period belongs to the calm stop.
     pub stopping: bool,
+    /// The law's contact observer's estimate of the wrench the tip exerts, linear first,
+    /// base axes [N, N·m] (`None` without an observer).
+    pub observed: Option<[f64; 6]>,
+    /// Whether a reaction of the law's supervision has fired (this period or before).
+    pub reacted: bool,
 }
 
 impl Sample {
@@ -63,6 +68,8 @@ impl Sample {
             target,
             wrench,
             stopping,
+            observed: None,
+            reacted: false,
         }
     }
 }
@@ -179,5 +186,24 @@ fn write_sample(log: &mut McapLog, s: &Sample, names: &[String]) -> Result<()> {
         WRENCH_SCHEMA,
         s.t,
         &wrench,
-    )
+    )?;
+    if let Some(w) = &s.observed {
+        let observed = WrenchMsg {
+            t: s.t,
+            source: "momentum_observer".into(),
+            force: [w[0], w[1], w[2]],
+            torque: [w[3], w[4], w[5]],
+            normal_force: 0.0,
+            penetration: 0.0,
+            point: [p.x, p.y, p.z],
+        };
+        log.write(
+            "/wrench/observer",
+            "impedance.Wrench",
+            WRENCH_SCHEMA,
+            s.t,
+            &observed,
+        )?;
+    }
+    Ok(())
 }

@@ -112,4 +112,10 @@ pub struct LoopStats {
     pub peak_torque_rate: f64,
     /// Samples a full recording channel dropped.
     pub dropped_samples: u64,
+    /// The robot time \[s\] of the first period in which the law's supervision reported a
+    /// fired reaction (`None`: none fired).
+    pub reaction_time: Option<f64>,
+    /// Whether the law's own supervised stop had ended (arm at rest) in the last period of the
+    /// control phase.
+    pub law_stopped: bool,
 }

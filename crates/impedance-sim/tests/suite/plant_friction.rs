@@ -214,10 +214,10 @@ fn friction_compensation_brings_s0_to_its_target_on_a_plant_with_friction() {
     let by_velocity = s0_move(Some(known.clone()));
     let mut commanded = known;
     commanded["direction"] = "commanded".into();
-    commanded["torque_epsilon"] = 0.1.into();
     let commanded = s0_move(Some(commanded));
-    // Measured here: 10.8 mm plain, 6.4 mm by velocity, 1.7 mm commanded (joints whose law
-    // torque fell below ~0.15 N·m stay stuck; the issue's 1 mm is for franka-sim, not this).
+    // Measured here: 10.8 mm plain, 6.4 mm by velocity, 0.55 mm commanded (the default
+    // τ_ε = 0.05 N·m; 1.7 mm with the earlier blend weighted by |q̇|/ε and τ_ε = 0.1, which
+    // left part of the friction uncompensated while a joint crept).
     eprintln!(
         "final error: plain {plain:.5} m, compensated by velocity {by_velocity:.5} m, \
          commanded {commanded:.5} m"
@@ -227,5 +227,5 @@ fn friction_compensation_brings_s0_to_its_target_on_a_plant_with_friction() {
         "friction stops the plain spring short ({plain} m)"
     );
     assert!(by_velocity < plain, "{by_velocity} vs {plain}");
-    assert!(commanded < plain / 5.0, "{commanded} vs {plain}");
+    assert!(commanded < 1e-3, "{commanded} m (plain {plain} m)");
 }

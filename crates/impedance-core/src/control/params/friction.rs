@@ -18,7 +18,7 @@ fn epsilon() -> Gain {
 }
 
 fn torque_epsilon() -> f64 {
-    0.5
+    crate::control::DEFAULT_TORQUE_EPSILON
 }
 
 /// Which way the compensation pushes a joint.
@@ -61,7 +61,7 @@ pub struct Friction {
     #[serde(default)]
     pub direction: Direction,
     /// With `"commanded"`: the law's torque `τ_ε` \[N·m\] below which the push at rest fades;
-    /// default 0.5.
+    /// default 0.05.
     #[serde(default = "torque_epsilon")]
     pub torque_epsilon: f64,
 }
