@@ -48,7 +48,11 @@ pub const DEFAULT_TORQUE_EPSILON: f64 = 0.05;
 ///   law's torque falls below `τ_ε` \[N·m\] (at the target), so it does not push past it. Too
 ///   small a `τ_ε` for the arm can make it hunt around the target (the default,
 ///   [`DEFAULT_TORQUE_EPSILON`], suits a Franka FR3: on `franka-sim` it ends S0's 5 cm move
-///   within 1 mm, EXPERIMENTS.md).
+///   within 1 mm, EXPERIMENTS.md). In contact, where the environment and not friction holds
+///   the law's torque, it goes on pushing with up to `F_s`, so the contact force can end
+///   above the frictionless one (`impedance run kinova-wall --set joint_friction=0.5 --set
+///   friction_compensation=commanded`: 6.06 N, against 4.96 N without friction and 2.83 N
+///   uncompensated; by velocity 3.92 N).
 ///
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrictionCompensation {

@@ -4,7 +4,7 @@
 //! 2.2, all over the same inner loop.
 
 use super::params::{list, non_negative, positive, to_json, ScenarioParams};
-use super::setup::{max, r6};
+use super::setup::{force_stop, max, r6};
 use super::{ScenarioOptions, Spec, Variant};
 use crate::env::PenaltySurface;
 use crate::error::Result;
@@ -13,8 +13,8 @@ use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{
-    ik_3dof, min_jerk, AdmittanceControl, AdmittanceFilter, Elbow, JointPid, JointPidGains,
-    ThreeDofIk,
+    ik_3dof, min_jerk, AdmittanceControl, AdmittanceFilter, Elbow, ForceSource, JointPid,
+    JointPidGains, ThreeDofIk,
 };
 use impedance_core::{crba, Data};
 use nalgebra::{Isometry3, Vector3};
@@ -84,6 +84,11 @@ pub struct Params {
     pub push: f64,
     /// which run the MCAP log (--out) records: cic or pid
     pub log_run: LogRun,
+    /// stop the wall runs' law when the contact observer's force into the wall (+x) exceeds
+    /// this \[N\] (a supervision reaction with the damping-only stop; 0: off)
+    pub stop_above: f64,
+    /// the contact observer's gain K_O \[1/s\] (with `stop_above`)
+    pub observer_gain: f64,
 }
 
 impl Default for Params {
@@ -103,6 +108,8 @@ impl Default for Params {
             mass: 1.0,
             push: 0.5,
             log_run: LogRun::Cic,
+            stop_above: 0.0,
+            observer_gain: 50.0,
         }
     }
 }
@@ -116,9 +123,14 @@ impl ScenarioParams for Params {
         ] {
             positive(k, x)?;
         }
-        for (k, x) in [("mass", self.mass), ("push", self.push)] {
+        for (k, x) in [
+            ("mass", self.mass),
+            ("push", self.push),
+            ("observer_gain", self.observer_gain),
+        ] {
             positive(k, x)?;
         }
+        non_negative("stop_above", self.stop_above)?;
         for (k, x) in [
             ("wall_damping", self.wall_damping),
             ("integral_limit", self.integral_limit),
@@ -248,7 +260,14 @@ fn one_run(
         p.wall_stiffness,
         p.wall_damping,
     )?);
-    let law = c_ic(p, &scene, &q0, zeta)?;
+    let mut law = c_ic(p, &scene, &q0, zeta)?;
+    law.set_supervision(force_stop(
+        &scene.robots[0].model,
+        ForceSource::Observer,
+        Vector3::x(),
+        p.stop_above,
+        p.observer_gain,
+    )?);
     let motion2 = Motion {
         p0: motion.p0,
         p1: motion.p1,

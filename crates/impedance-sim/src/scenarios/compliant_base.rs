@@ -8,7 +8,7 @@
 //! cycle). `outer_every` runs the adaptive law slower than the inner impedance.
 
 use super::params::{list, non_negative, positive, to_json, ScenarioParams};
-use super::setup::{iiwa_ahead, r6, IiwaAhead};
+use super::setup::{force_stop, iiwa_ahead, r6, IiwaAhead};
 use super::signals::{step_bandwidth_hz, step_figures};
 use super::{ScenarioOptions, Spec, Variant};
 use crate::env::{BaseLaw, BaseSpring, PenaltySurface};
@@ -18,7 +18,7 @@ use crate::robot::{Mount, RobotOptions};
 use crate::runner::{run as run_sim, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{
-    AdaptiveForceOutput, AdaptiveForceParams, AdaptiveForceTracking, ForceReference,
+    AdaptiveForceOutput, AdaptiveForceParams, AdaptiveForceTracking, ForceReference, ForceSource,
 };
 use impedance_core::{operational_space_inertia, Data, Model, ReferenceFrame};
 use nalgebra::Vector3;
@@ -119,6 +119,9 @@ pub struct Params {
     pub force_noise: f64,
     /// cut-off of the wrist force sensor's first-order low-pass [Hz] (0: none)
     pub force_filter_hz: f64,
+    /// stop the law when the wrist sensor's force on the environment along the reference's
+    /// direction exceeds this \[N\] (a supervision reaction with the damping-only stop; 0: off)
+    pub stop_above: f64,
 }
 
 impl Default for Params {
@@ -150,6 +153,7 @@ impl Default for Params {
             outer_every: 1,
             force_noise: 0.0,
             force_filter_hz: 0.0,
+            stop_above: 0.0,
         }
     }
 }
@@ -190,6 +194,7 @@ impl ScenarioParams for Params {
             ("t_step", self.t_step),
             ("force_noise", self.force_noise),
             ("force_filter_hz", self.force_filter_hz),
+            ("stop_above", self.stop_above),
         ] {
             non_negative(k, x)?;
         }
@@ -386,12 +391,20 @@ fn one_run(
         min_force: 0.5,
         joint_damping: p.joint_damping,
     };
-    let law = AdaptiveForceTracking::new(&model, model.ee_frame(), params)?;
+    let mut law = AdaptiveForceTracking::new(&model, model.ee_frame(), params)?;
     let (force, t_step, outer_every) = (p.force, p.t_step, p.outer_every);
     // The law works in base axes: the reference force is rotated into them (the measured
     // wrench is rotated by the adapter); the outer law adapts every `outer_every` periods over
     // that many periods and holds its set-point in between.
     let r_bw = s.base.rotation.inverse();
+    let pushing = r_bw * Vector3::new(force.signum(), 0.0, 0.0);
+    law.set_supervision(force_stop(
+        &model,
+        ForceSource::Sensor,
+        pushing,
+        p.stop_above,
+        0.0,
+    )?);
     let step = |obs: &Observation| (obs.t / obs.dt).round() as u64;
     let reference = move |obs: &Observation| {
         if step(obs) % outer_every == 0 {

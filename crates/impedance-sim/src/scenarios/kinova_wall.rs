@@ -2,18 +2,18 @@
 //! its tip 5 cm into a skin-like wall (500 N/m, 0.1 N·s/m) placed 10 cm beyond the home tip.
 
 use super::params::{non_negative, positive, to_json, ScenarioParams};
-use super::setup::{max, mean_after, r6};
+use super::setup::{force_stop, max, mean_after, r6};
 use super::{ScenarioOptions, Spec};
 use crate::env::PenaltySurface;
 use crate::error::{config, Result};
 use crate::law::LawController;
-use crate::robot::RobotOptions;
+use crate::robot::{JointFriction, RobotOptions};
 use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::{
-    Action, CartesianImpedance, CartesianImpedanceGains, Condition, DlsIk, ForceSource, JointPid,
-    JointPidGains, JointReference, ObserverSetup, PoseReference, Reaction, Supervision,
-    TransformTrajectory,
+    CartesianImpedance, CartesianImpedanceGains, DlsIk, ForceSource, FrictionCompensation,
+    FrictionDirection, JointPid, JointPidGains, JointReference, PoseReference, Supervision,
+    TransformTrajectory, DEFAULT_TORQUE_EPSILON,
 };
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{frame_placement, Data, Matrix6, Model, MAX_NV};
@@ -40,6 +40,18 @@ pub enum WallLaw {
     Impedance,
     /// A stiff joint-position PD + gravity along the IK of the same path.
     JointPd,
+}
+
+/// How the law compensates the plant's joint friction (`joint_friction`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum Compensation {
+    /// No compensation.
+    None,
+    /// The known Coulomb friction, the sign of each joint's velocity.
+    Velocity,
+    /// The same, near rest the sign of the law's own torque.
+    Commanded,
 }
 
 /// Parameters of `kinova-wall` (defaults: paper S0).
@@ -79,6 +91,11 @@ pub struct Params {
     pub stop_above: f64,
     /// the contact observer's gain K_O \[1/s\] (with `stop_above`)
     pub observer_gain: f64,
+    /// Coulomb friction of every joint of the simulated Gen3 \[N·m\] (static level the same;
+    /// 0: none, as its URDF)
+    pub joint_friction: f64,
+    /// the law's compensation of that friction (the known level): none, velocity or commanded
+    pub friction_compensation: Compensation,
 }
 
 impl Default for Params {
@@ -100,6 +117,8 @@ impl Default for Params {
             solver_iterations: 1,
             stop_above: 0.0,
             observer_gain: 50.0,
+            joint_friction: 0.0,
+            friction_compensation: Compensation::None,
         }
     }
 }
@@ -121,6 +140,7 @@ impl ScenarioParams for Params {
         positive("pd_kp", self.pd_kp)?;
         non_negative("pd_kd", self.pd_kd)?;
         non_negative("stop_above", self.stop_above)?;
+        non_negative("joint_friction", self.joint_friction)?;
         positive("observer_gain", self.observer_gain)
     }
 }
@@ -172,10 +192,16 @@ pub fn wall_scene(p: &Params) -> Result<WallScene> {
         ..SceneConfig::default()
     };
     let mut scene = Scene::new(cfg)?;
+    let friction = if p.joint_friction > 0.0 {
+        vec![JointFriction::coulomb_viscous(p.joint_friction, 0.0); q_home.len()]
+    } else {
+        Vec::new()
+    };
     let r = scene.add_robot(
         xml,
         &RobotOptions {
             q0: q_home.clone(),
+            friction,
             ..RobotOptions::default()
         },
     )?;
@@ -235,6 +261,7 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
             let mut law =
                 CartesianImpedance::new_checked(&model, &mut data, ee, gains, &q_home, cfg.dt)?;
             law.set_supervision(push_stop(p, &model, wall_normal)?);
+            law.set_friction(compensation(p, model.nv())?);
             Box::new(LawController::new(
                 &scene,
                 law,
@@ -264,6 +291,7 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
             };
             let mut law = JointPid::new(&model, gains)?;
             law.set_supervision(push_stop(p, &model, wall_normal)?);
+            law.set_friction(compensation(p, nv)?);
             Box::new(LawController::new(&scene, law, reference)?.named("joint_pd"))
         }
     };
@@ -317,26 +345,30 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
 /// With `stop_above` > 0: the contact observer at the tip and a reaction that stops the law
 /// when the force the tip exerts into the wall (against its outward `normal`) exceeds it.
 fn push_stop(p: &Params, model: &Model, normal: Vector3<f64>) -> Result<Option<Supervision>> {
-    if p.stop_above <= 0.0 {
+    force_stop(
+        model,
+        ForceSource::Observer,
+        -normal,
+        p.stop_above,
+        p.observer_gain,
+    )
+}
+
+/// The law's compensation of the plant's `joint_friction` (`None` without either).
+fn compensation(p: &Params, nv: usize) -> Result<Option<FrictionCompensation>> {
+    let direction = match p.friction_compensation {
+        Compensation::None => return Ok(None),
+        Compensation::Velocity => FrictionDirection::Velocity,
+        Compensation::Commanded => FrictionDirection::Commanded {
+            torque_epsilon: DEFAULT_TORQUE_EPSILON,
+        },
+    };
+    if p.joint_friction <= 0.0 {
         return Ok(None);
     }
-    let observer = ObserverSetup {
-        gain: p.observer_gain,
-        frame: model.ee_frame(),
-        damping: 0.01,
-    };
-    let reaction = Reaction {
-        condition: Condition::Force {
-            source: ForceSource::Observer,
-            axis: -normal,
-            above: p.stop_above,
-        },
-        action: Action::Stop,
-    };
     Ok(Some(
-        Supervision::new()
-            .with_observer(model, observer)?
-            .with_reaction(model.nv(), reaction)?,
+        FrictionCompensation::new(&vec![p.joint_friction; nv], &vec![0.0; nv])?
+            .with_direction(direction)?,
     ))
 }
 

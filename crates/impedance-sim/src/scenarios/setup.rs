@@ -1,4 +1,49 @@
-//! Pieces several scenarios share: statistics over recorded signals, JSON helpers.
+//! Pieces several scenarios share: statistics over recorded signals, JSON helpers, the
+//! force-stop switch.
+
+use crate::error::Result;
+use impedance_core::control::{
+    Action, Condition, ForceSource, ObserverSetup, Reaction, Supervision,
+};
+use impedance_core::Model;
+use nalgebra::Vector3;
+
+/// A scenario's `stop_above` switch: with `above` > 0 \[N\], a supervision whose reaction
+/// stops the law (the damping-only ramp) when the force the tip exerts along `axis` (base
+/// axes) read from `source` exceeds `above`; with the observer, its gain is `observer_gain`
+/// \[1/s\]. `None` for `above` = 0 (off).
+///
+/// # Errors
+/// A zero axis; an observer gain the supervision refuses.
+pub fn force_stop(
+    model: &Model,
+    source: ForceSource,
+    axis: Vector3<f64>,
+    above: f64,
+    observer_gain: f64,
+) -> Result<Option<Supervision>> {
+    if above <= 0.0 {
+        return Ok(None);
+    }
+    let mut s = Supervision::new();
+    if source == ForceSource::Observer {
+        let observer = ObserverSetup {
+            gain: observer_gain,
+            frame: model.ee_frame(),
+            damping: 0.01,
+        };
+        s = s.with_observer(model, observer)?;
+    }
+    let reaction = Reaction {
+        condition: Condition::Force {
+            source,
+            axis,
+            above,
+        },
+        action: Action::Stop,
+    };
+    Ok(Some(s.with_reaction(model.nv(), reaction)?))
+}
 
 /// Mean of `v` over the samples whose time is ≥ `from` (`t` and `v` aligned).
 #[must_use]

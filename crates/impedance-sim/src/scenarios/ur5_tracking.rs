@@ -3,7 +3,7 @@
 //! then presses on a surface normal to x with a desired force of 10 N.
 
 use super::params::{non_negative, positive, to_json, ScenarioParams};
-use super::setup::{max, mean_after, r6};
+use super::setup::{force_stop, max, mean_after, r6};
 use super::{ScenarioOptions, Spec};
 use crate::env::PenaltySurface;
 use crate::error::{config, Result};
@@ -11,7 +11,9 @@ use crate::law::LawController;
 use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Observation};
 use crate::scene::{Scene, SceneConfig};
-use impedance_core::control::{min_jerk, DlsIk, HoganGains, HoganImpedance, HoganReference};
+use impedance_core::control::{
+    min_jerk, DlsIk, ForceSource, HoganGains, HoganImpedance, HoganReference,
+};
 use impedance_core::spatial::{Twist, Wrench};
 use impedance_core::{Data, Model, Vector6};
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
@@ -56,6 +58,11 @@ pub struct Params {
     pub surface_half_size: f64,
     /// desired force f_d along +x [N] (S1: 10 N)
     pub force: f64,
+    /// stop the law when the contact observer's force into the surface (+x) exceeds this \[N\]
+    /// (a supervision reaction with the damping-only stop; 0: off)
+    pub stop_above: f64,
+    /// the contact observer's gain K_O \[1/s\] (with `stop_above`)
+    pub observer_gain: f64,
 }
 
 impl Default for Params {
@@ -73,6 +80,8 @@ impl Default for Params {
             surface_damping: 50.0,
             surface_half_size: 0.05,
             force: 10.0,
+            stop_above: 0.0,
+            observer_gain: 50.0,
         }
     }
 }
@@ -99,7 +108,9 @@ impl ScenarioParams for Params {
         ] {
             non_negative(k, x)?;
         }
-        non_negative("surface_damping", self.surface_damping)
+        non_negative("surface_damping", self.surface_damping)?;
+        non_negative("stop_above", self.stop_above)?;
+        positive("observer_gain", self.observer_gain)
     }
 }
 
@@ -248,7 +259,14 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
         Vector6::new(k, k, k, k / 5.0, k / 5.0, k / 5.0),
         zeta,
     )?;
-    let law = HoganImpedance::new_checked(&model, model.ee_frame(), gains, scene.config.dt)?;
+    let mut law = HoganImpedance::new_checked(&model, model.ee_frame(), gains, scene.config.dt)?;
+    law.set_supervision(force_stop(
+        &model,
+        ForceSource::Observer,
+        Vector3::x(),
+        p.stop_above,
+        p.observer_gain,
+    )?);
     let mut ctl = LawController::new(
         &scene,
         law,

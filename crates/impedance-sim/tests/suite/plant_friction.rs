@@ -229,3 +229,50 @@ fn friction_compensation_brings_s0_to_its_target_on_a_plant_with_friction() {
     assert!(by_velocity < plain, "{by_velocity} vs {plain}");
     assert!(commanded < 1e-3, "{commanded} m (plain {plain} m)");
 }
+
+#[test]
+fn kinova_walls_friction_switches_give_the_plant_friction_and_its_compensation() {
+    use impedance_sim::scenarios::{self, ScenarioOptions};
+    let o = ScenarioOptions::default();
+    let steady = |set: &[(&str, &str)]| {
+        let set: Vec<(String, String)> = set
+            .iter()
+            .map(|(k, v)| ((*k).into(), (*v).into()))
+            .collect();
+        let m = scenarios::run("kinova-wall", &set, &o).unwrap();
+        m["steady_contact_force_n"].as_f64().unwrap()
+    };
+    let frictionless = steady(&[]);
+    let plain = steady(&[("joint_friction", "0.5")]);
+    let by_velocity = steady(&[
+        ("joint_friction", "0.5"),
+        ("friction_compensation", "velocity"),
+    ]);
+    let commanded = steady(&[
+        ("joint_friction", "0.5"),
+        ("friction_compensation", "commanded"),
+    ]);
+    // Measured here: 4.956 N frictionless; with 0.5 N·m per joint 2.83 N plain, 3.92 N by
+    // velocity, 6.06 N commanded (in contact the law's torque is held by the wall, not by
+    // friction, so the commanded direction keeps pushing: the force ends above the
+    // frictionless one).
+    println!(
+        "kinova-wall steady force: frictionless {frictionless} N; joint friction 0.5 N·m: plain \
+         {plain} N, by velocity {by_velocity} N, commanded {commanded} N"
+    );
+    assert!(plain < frictionless - 1.0, "{plain} vs {frictionless}");
+    for c in [by_velocity, commanded] {
+        assert!(
+            (c - frictionless).abs() < (plain - frictionless).abs(),
+            "{c} vs plain {plain}, frictionless {frictionless}"
+        );
+    }
+    assert!(commanded > frictionless, "{commanded}");
+    // Compensation without plant friction compensates nothing: the frictionless run.
+    assert_eq!(
+        steady(&[("friction_compensation", "commanded")]),
+        frictionless
+    );
+    let e = scenarios::run("kinova-wall", &[("joint_friction".into(), "-1".into())], &o);
+    assert!(e.unwrap_err().to_string().contains("joint_friction"));
+}

@@ -335,3 +335,109 @@ fn kinova_walls_stop_above_switch_stops_the_push_and_is_off_by_default() {
     let e = scenarios::run("kinova-wall", &[("stop_above".into(), "-1".into())], &o);
     assert!(e.unwrap_err().to_string().contains("stop_above"));
 }
+
+#[test]
+fn compliant_bases_stop_above_switch_stops_the_push_past_it_and_is_off_by_default() {
+    use impedance_sim::scenarios::{self, ScenarioOptions};
+    let o = ScenarioOptions::default();
+    let set = |extra: &[(&str, &str)]| {
+        let mut s: Vec<(String, String)> = [("bases", "gap"), ("omega_f", "12.56")]
+            .iter()
+            .chain(extra)
+            .map(|(k, v)| ((*k).into(), (*v).into()))
+            .collect();
+        s.sort();
+        scenarios::run("compliant-base", &s, &o).unwrap()
+    };
+    let plain = set(&[]);
+    let stopped = set(&[("stop_above", "16")]);
+    assert_eq!(plain["parameters"]["stop_above"], 0.0);
+    let runs = |m: &serde_json::Value| m["runs"].as_array().unwrap().clone();
+    let (p, s) = (runs(&plain), runs(&stopped));
+    let f = |r: &serde_json::Value, k: &str| r[k].as_f64().unwrap();
+    for (a, b) in p.iter().zip(&s) {
+        println!(
+            "compliant-base gap, {} α {:?}: peak {} N, steady error {} N; with stop_above = 16 N: \
+             peak {} N, steady error {} N",
+            a["controller"],
+            a["alpha"],
+            f(a, "peak_force_n"),
+            f(a, "steady_error_n"),
+            f(b, "peak_force_n"),
+            f(b, "steady_error_n")
+        );
+        if f(a, "peak_force_n") < 16.0 {
+            // Never past the threshold: the run is the same, bit for bit.
+            assert_eq!(a, b);
+        } else {
+            // The fixed-offset baseline overshoots 15 N on the gap base's steel stop: the
+            // sensor's reaction stops it just past 16 N and the law lets go.
+            assert!(f(b, "peak_force_n") < f(a, "peak_force_n"), "{a} vs {b}");
+            assert!(f(b, "peak_force_n") < 16.5, "{b}");
+            assert!(f(b, "steady_error_n") > 10.0, "{b}");
+        }
+    }
+    assert!(
+        p.iter().any(|r| f(r, "peak_force_n") > 16.0),
+        "a run passes 16 N"
+    );
+    let e = scenarios::run("compliant-base", &[("stop_above".into(), "-1".into())], &o);
+    assert!(e.unwrap_err().to_string().contains("stop_above"));
+}
+
+#[test]
+fn ur5_tracking_and_beyhan_walls_stop_above_switches_stop_the_push() {
+    use impedance_sim::scenarios::{self, ScenarioOptions};
+    let o = ScenarioOptions::default();
+    let run = |name: &str, set: &[(&str, &str)]| {
+        let set: Vec<(String, String)> = set
+            .iter()
+            .map(|(k, v)| ((*k).into(), (*v).into()))
+            .collect();
+        scenarios::run(name, &set, &o).unwrap()
+    };
+    let f = |m: &serde_json::Value, k: &str| m[k].as_f64().unwrap();
+    // S1 presses 10 N on the plate; stopped on the observer's 8 N it lets go of it.
+    let (plain, stopped) = (
+        run("ur5-tracking", &[]),
+        run("ur5-tracking", &[("stop_above", "8")]),
+    );
+    println!(
+        "ur5-tracking: max {} N, steady {} N; stop_above = 8 N: max {} N, steady {} N",
+        f(&plain, "max_contact_force_n"),
+        f(&plain, "steady_contact_force_n"),
+        f(&stopped, "max_contact_force_n"),
+        f(&stopped, "steady_contact_force_n")
+    );
+    assert_eq!(plain["parameters"]["stop_above"], 0.0);
+    assert!(f(&plain, "steady_contact_force_n") > 9.5);
+    assert!(f(&stopped, "max_contact_force_n") < 9.0);
+    assert!(f(&stopped, "max_contact_force_n") > 8.0);
+    assert!(f(&stopped, "steady_contact_force_n") < 0.05);
+    // The free-space phase is before any contact: the same tracking.
+    assert_eq!(
+        plain["max_tracking_error_m"],
+        stopped["max_tracking_error_m"]
+    );
+    // S2's joint PID hits the wall at 24 N; stopped on the observer's 10 N, it peaks far
+    // lower (the impact's momentum still carries it past); the C-IC runs never reach 10 N.
+    let (plain, stopped) = (
+        run("beyhan-wall", &[]),
+        run("beyhan-wall", &[("stop_above", "10")]),
+    );
+    println!(
+        "beyhan-wall: PID peak {} N, C-IC {} N; stop_above = 10 N: PID {} N, C-IC {} N",
+        f(&plain, "peak_force_pid_n"),
+        f(&plain, "peak_force_cic_n"),
+        f(&stopped, "peak_force_pid_n"),
+        f(&stopped, "peak_force_cic_n")
+    );
+    assert!(f(&plain, "peak_force_pid_n") > 20.0);
+    assert!(f(&stopped, "peak_force_pid_n") < f(&plain, "peak_force_pid_n") - 5.0);
+    assert_eq!(plain["peak_force_cic_n"], stopped["peak_force_cic_n"]);
+    assert_eq!(plain["overshoot_by_zeta"], stopped["overshoot_by_zeta"]);
+    for name in ["ur5-tracking", "beyhan-wall"] {
+        let e = scenarios::run(name, &[("stop_above".into(), "-1".into())], &o);
+        assert!(e.unwrap_err().to_string().contains("stop_above"), "{name}");
+    }
+}
