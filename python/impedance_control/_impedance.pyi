@@ -958,6 +958,7 @@ class CooperativeImpedance:
         internal: bool = True,
         limit_avoidance: Optional[_ArrayLike] = None,
         limits: Optional[Sequence[Union[SafetyLimits, Dict[str, Any]]]] = None,
+        supervision: Optional[_ArrayLike] = None,
     ) -> CooperativeImpedance:
         """Paper S3's controller for two arms holding one object: external (object) impedance
         eq. (22), internal impedance eq. (24) per arm, second-order CLIK and joint PID with gravity
@@ -987,6 +988,7 @@ class CooperativeImpedance:
         - ``internal``: Internal impedance on; default on.
         - ``limit_avoidance``: Joint-limit avoidance of arm 1 and arm 2 (each an object or `null`); default none.
         - ``limits``: Safety limits of arm 1 and arm 2; default: each model's effort limits.
+        - ``supervision``: Supervision of arm 1 and arm 2 (each an object or `null`: observer, reactions, watchdog, stop); the cell stops as one when either arm's stop starts; default none.
         """
     def set_params(
         self,
@@ -996,11 +998,12 @@ class CooperativeImpedance:
         internal: Optional[bool] = ...,
         limit_avoidance: Optional[_ArrayLike] = ...,
         limits: Optional[Sequence[Union[SafetyLimits, Dict[str, Any]]]] = ...,
+        supervision: Optional[_ArrayLike] = ...,
     ) -> None:
         """Change the running law by keyword, keeping its state, as every law's `set_params`
         does: a keyword only construction sets raises `ParameterError` naming it.
 
-        Run-time keywords: ``external``, ``friction``, ``internal``, ``limit_avoidance``, ``limits``.
+        Run-time keywords: ``external``, ``friction``, ``internal``, ``limit_avoidance``, ``limits``, ``supervision``.
         """
     def update(
         self,
@@ -1024,6 +1027,14 @@ class CooperativeImpedance:
         """Switch the external and internal impedances on or off."""
     def reset(self) -> None:
         """Restart at the next update."""
+    def feed_reference(self) -> None:
+        """A new reference has arrived: the watchdogs of both arms' `supervision` start their
+        clocks again (nothing without a supervision).
+        """
+    def stop(self) -> None:
+        """Begin both arms' supervised damping-only stops now (the cell stops as one: a reaction
+        of either arm stops both). Raises `ParameterError` when neither arm has a supervision.
+        """
 
 @final
 class AdaptiveForceTracking:

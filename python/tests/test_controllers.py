@@ -215,6 +215,20 @@ def test_cooperative_impedance_runs_two_arms() -> None:
     np.testing.assert_allclose(o1.terms["object_reference"], obj, atol=1e-12)
     with pytest.raises(imp.ShapeError):
         c.update((q[0][:5], q[1]), zero, zero, obj, dt=1e-3)
+    # A supervision per arm; the cell stops as one: arm 1's reaction (after 4.5 ms) stops arm 2
+    # in the same period, though arm 2 has no reaction of its own.
+    with pytest.raises(imp.ParameterError, match="supervision"):
+        c.stop()
+    s = imp.CooperativeImpedance(
+        (ur5, ur5), **{**c.params, "supervision": [{"reactions": [{"when": {"elapsed": 0.0045}}]}, {}]},
+    )
+    flags = [s.update((q[0], q[1]), zero, zero, obj, dt=1e-3) for _ in range(7)]
+    assert [(a.flags["stopping"], b.flags["stopping"]) for a, b in flags] == [(False, False)] * 5 + [(True, True)] * 2
+    s.reset()
+    s.feed_reference()
+    s.stop()
+    a, b = s.update((q[0], q[1]), zero, zero, obj, dt=1e-3)
+    assert a.flags["stopping"] and b.flags["stopping"]
 
 
 def test_model_from_dh_is_the_planar_two_link_arm() -> None:

@@ -17,7 +17,7 @@ use super::law::{
 use super::object_impedance::{ExternalImpedance, ImpedanceParams, InternalImpedance};
 use super::pid::{JointPid, JointPidGains, PidOutput};
 use super::trajectory::TrajectoryPoint;
-use super::{FrictionCompensation, JointLimitAvoidance, SafetyLimits};
+use super::{FrictionCompensation, JointLimitAvoidance, SafetyLimits, Supervision};
 use super::{RobotState, TorqueParts};
 use crate::error::Result;
 use crate::frame_placement;
@@ -182,6 +182,46 @@ impl CooperativeImpedance {
         }
     }
 
+    /// Add, replace or (`None`) remove the supervision of arm 1 and arm 2 (contact observer,
+    /// reactions, watchdog, stop; each arm's joint PID runs its own). The cell stops as one:
+    /// when either arm's supervision starts its stop, the other's starts too — in the same
+    /// period when arm 1 stopped first, one period later when arm 2 did (the arms are stepped
+    /// in order).
+    pub fn set_supervision(&mut self, supervision: [Option<Supervision>; 2]) {
+        for (arm, s) in self.arms.iter_mut().zip(supervision) {
+            arm.pid.set_supervision(s);
+        }
+    }
+
+    /// The supervision of arm `k` (0 or 1), if any.
+    #[must_use]
+    pub fn supervision(&self, k: usize) -> Option<&Supervision> {
+        self.arms.get(k).and_then(|a| a.pid.supervision())
+    }
+
+    /// Once either arm's supervision is stopping, the other's stops too.
+    fn stop_together(&mut self) {
+        let stopping = self
+            .arms
+            .iter()
+            .any(|a| a.pid.supervision().is_some_and(Supervision::stopping));
+        if stopping {
+            self.stop_all();
+        }
+    }
+
+    /// Start every arm's supervised stop; `false` when neither arm has a supervision.
+    fn stop_all(&mut self) -> bool {
+        let mut any = false;
+        for a in &mut self.arms {
+            if let Some(s) = a.pid.supervision_mut() {
+                s.stop();
+                any = true;
+            }
+        }
+        any
+    }
+
     /// The joint-limit avoidance of arm `k` (0 or 1), if any.
     #[must_use]
     pub fn limit_avoidance(&self, k: usize) -> Option<&JointLimitAvoidance> {
@@ -303,6 +343,7 @@ impl CooperativeImpedance {
         };
         let mut arm_references = [object_reference; 2];
         for (k, data) in datas.iter_mut().enumerate() {
+            self.stop_together();
             let arm = &mut self.arms[k];
             let (pose, twist, acc) = end_effector_motion(
                 &object_reference.pose,
@@ -437,6 +478,21 @@ impl ControlLaw for CooperativeImpedance {
             arm_references: [point; 2],
             object_pose: Isometry3::identity(),
         }
+    }
+
+    /// A new reference has arrived: both arms' watchdogs start their clocks again.
+    fn feed_reference(&mut self) {
+        for a in &mut self.arms {
+            if let Some(s) = a.pid.supervision_mut() {
+                s.feed();
+            }
+        }
+    }
+
+    /// Ramp both arms into their supervised damping-only stops now; `false`, and nothing
+    /// happens, when neither arm has a supervision.
+    fn stop(&mut self) -> bool {
+        self.stop_all()
     }
 
     /// Restart everything at the next update.

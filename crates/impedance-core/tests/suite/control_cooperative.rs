@@ -1,6 +1,6 @@
 //! Paper S3's pieces: the grasp decomposition, the external impedance reproducing eq. (23),
 //! the internal impedance's steady state (eq. 25), CLIK convergence, and the four
-//! configurations' pass-through when a filter is off.
+//! configurations' pass-through when a filter is off, and the cell's stop as one.
 
 use crate::common;
 
@@ -15,7 +15,7 @@ use impedance_core::control::{
 use impedance_core::control::{ControlLaw, DualArm};
 use impedance_core::random::SplitMix64;
 use impedance_core::spatial::{skew, Twist};
-use impedance_core::{frame_placement, Data, Vector6};
+use impedance_core::{frame_placement, Data, Model, Vector6};
 use nalgebra::{Isometry3, Matrix3, SMatrix, Translation3, UnitQuaternion, Vector3};
 
 fn v6(r: &mut SplitMix64, s: f64) -> Vector6 {
@@ -245,10 +245,10 @@ fn clik_converges_to_a_reachable_pose() {
     assert!(x.rotation.angle_to(&target.rotation) < 1e-6);
 }
 
-#[test]
-fn disabled_filters_pass_the_trajectory_through() {
+/// Two random 6-joint arms holding an object 0.4 m wide under the cooperative law (filters
+/// off), with their models and grasps.
+fn cell() -> ([Model; 2], CooperativeImpedance, [Isometry3<f64>; 2]) {
     let models = [random_model(81, 6), random_model(82, 6)];
-    let mut datas = [Data::new(&models[0]), Data::new(&models[1])];
     let grasp = [
         Isometry3::translation(0.0, 0.2, 0.0),
         Isometry3::translation(0.0, -0.2, 0.0),
@@ -278,8 +278,15 @@ fn disabled_filters_pass_the_trajectory_through() {
         external_on: false,
         internal_on: false,
     };
-    let mut ctl =
+    let ctl =
         CooperativeImpedance::new([&models[0], &models[1]], [setup(0), setup(1)], config).unwrap();
+    (models, ctl, grasp)
+}
+
+#[test]
+fn disabled_filters_pass_the_trajectory_through() {
+    let (models, mut ctl, grasp) = cell();
+    let mut datas = [Data::new(&models[0]), Data::new(&models[1])];
     let reference = point(
         Isometry3::from_parts(
             Translation3::new(0.4, 0.0, 0.3),
@@ -327,4 +334,69 @@ fn disabled_filters_pass_the_trajectory_through() {
         .update(&dual, &mut datas, &states, &reference, 1e-3)
         .unwrap();
     assert_ne!(out.object_reference.acceleration, reference.acceleration);
+}
+
+#[test]
+fn the_cell_stops_as_one_when_either_arms_reaction_fires() {
+    use impedance_core::control::{Action, Condition, Reaction, Supervision};
+    let stop_after = |t: f64| {
+        Supervision::new()
+            .with_reaction(
+                6,
+                Reaction {
+                    condition: Condition::Elapsed { after: t },
+                    action: Action::Stop,
+                },
+            )
+            .unwrap()
+    };
+    let reference = point(
+        Isometry3::translation(0.4, 0.0, 0.3),
+        Vector6::zeros(),
+        Vector6::zeros(),
+    );
+    let q = [vec![0.1; 6], vec![-0.1; 6]];
+    let states = [
+        RobotState::new(&q[0], &[0.0; 6]),
+        RobotState::new(&q[1], &[0.0; 6]),
+    ];
+    // `first`'s reaction fires once 4.5 ms have passed (in period 5: the law's clock reads
+    // 5 ms there), the other arm has a supervision without one (or none at all): the periods
+    // each arm reports stopping from.
+    let stopping_from = |first: usize, other_supervised: bool| {
+        let (models, mut ctl, _) = cell();
+        let dual = DualArm {
+            arms: [models[0].clone(), models[1].clone()],
+        };
+        let mut sup = [None, None];
+        sup[first] = Some(stop_after(0.0045));
+        if other_supervised {
+            sup[1 - first] = Some(Supervision::new());
+        }
+        ctl.set_supervision(sup);
+        let mut datas = [Data::new(&models[0]), Data::new(&models[1])];
+        let mut from = [None, None];
+        for period in 0..10 {
+            let out = ctl
+                .update(&dual, &mut datas, &states, &reference, 1e-3)
+                .unwrap();
+            for (f, t) in from.iter_mut().zip(&out.torques) {
+                if t.flags.stopping && f.is_none() {
+                    *f = Some(period);
+                }
+            }
+        }
+        from
+    };
+    // Arm 1 reacts: arm 2 stops in the same period; arm 2 reacts: arm 1 one period later.
+    assert_eq!(stopping_from(0, true), [Some(5), Some(5)]);
+    assert_eq!(stopping_from(1, true), [Some(6), Some(5)]);
+    // An arm without a supervision has no stop of its own to start.
+    assert_eq!(stopping_from(0, false), [Some(5), None]);
+    // stop() stops both, feed_reference() feeds both; without supervision stop() says so.
+    let (_, mut ctl, _) = cell();
+    assert!(!ctl.stop());
+    ctl.set_supervision([Some(Supervision::new()), Some(Supervision::new())]);
+    assert!(ctl.stop());
+    assert!(ctl.supervision(0).unwrap().stopping() && ctl.supervision(1).unwrap().stopping());
 }

@@ -461,6 +461,7 @@ fn s3_from_its_description_is_s3_built_by_hand_and_round_trips() {
         limits: None,
         friction: None,
         limit_avoidance: None,
+        supervision: None,
     };
     let mut described = CooperativeImpedance::from_params(&dual, &p).unwrap();
     let back = described.params();

@@ -486,6 +486,7 @@ fn cooperative_torques_are_finite_and_within_both_arms_limits() {
             continue;
         };
         let mut coop = coop.with_limits([limits(&mut r, &a, &ea), limits(&mut r, &b, &eb)]);
+        coop.set_supervision([supervision(&mut r, &a), supervision(&mut r, &b)]);
         let x = target(&mut r, &a, &mut data[0]);
         let p = TrajectoryPoint {
             pose: x,

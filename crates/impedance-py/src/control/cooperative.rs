@@ -114,4 +114,22 @@ impl PyCooperativeImpedance {
     fn reset(&mut self) {
         self.law.reset();
     }
+
+    /// A new reference has arrived: the watchdogs of both arms' `supervision` start their
+    /// clocks again (nothing without a supervision).
+    fn feed_reference(&mut self) {
+        self.law.feed_reference();
+    }
+
+    /// Begin both arms' supervised damping-only stops now (the cell stops as one: a reaction
+    /// of either arm stops both). Raises `ParameterError` when neither arm has a supervision.
+    fn stop(&mut self) -> PyResult<()> {
+        if self.law.stop() {
+            Ok(())
+        } else {
+            Err(crate::errors::parameter(
+                "stop: neither arm has a supervision (pass `supervision=` to build it)",
+            ))
+        }
+    }
 }

@@ -2,7 +2,7 @@
 //! ([`CooperativeImpedance`]).
 
 use super::parts::{Gain, Limits, Pose};
-use super::{Described, Friction, LimitAvoidance};
+use super::{Described, Friction, LimitAvoidance, Supervision};
 use crate::control::{
     ArmSetup, ClikGains, CooperativeConfig, CooperativeImpedance, DualArm, ImpedanceParams,
     JointPidGains,
@@ -88,6 +88,10 @@ pub struct Cooperative {
     /// Joint-limit avoidance of arm 1 and arm 2 (each an object or `null`); default none.
     #[serde(default)]
     pub limit_avoidance: Option<[Option<LimitAvoidance>; 2]>,
+    /// Supervision of arm 1 and arm 2 (each an object or `null`: observer, reactions,
+    /// watchdog, stop); the cell stops as one when either arm's stop starts; default none.
+    #[serde(default)]
+    pub supervision: Option<[Option<Supervision>; 2]>,
 }
 
 /// One value per joint of `nv`: the entries of `v` if they all agree across both arms as one
@@ -188,6 +192,10 @@ impl Described for CooperativeImpedance {
             let build = |l: &Option<LimitAvoidance>, m| l.as_ref().map(|l| l.build(m)).transpose();
             law.set_limit_avoidance([build(la, a)?, build(lb, b)?]);
         }
+        if let Some([sa, sb]) = &p.supervision {
+            let build = |s: &Option<Supervision>, m| s.as_ref().map(|s| s.build(m)).transpose();
+            law.set_supervision([build(sa, a)?, build(sb, b)?]);
+        }
         Ok(law)
     }
 
@@ -238,6 +246,14 @@ impl Described for CooperativeImpedance {
                     self.limit_avoidance(1).map(LimitAvoidance::of),
                 ]
             }),
+            supervision: (self.supervision(0).is_some() || self.supervision(1).is_some()).then(
+                || {
+                    [
+                        self.supervision(0).map(Supervision::of),
+                        self.supervision(1).map(Supervision::of),
+                    ]
+                },
+            ),
         }
     }
 
@@ -246,7 +262,7 @@ impl Described for CooperativeImpedance {
         fixed: bases, grasps, kp, ki, kd, object_mass, object_inertia, external_damping,
             external_stiffness, internal_mass, internal_damping, internal_stiffness, alpha,
             integral_limit, clik, gravity;
-        run_time: external, internal, limits, friction, limit_avoidance;
+        run_time: external, internal, limits, friction, limit_avoidance, supervision;
     }
 
     fn take_changes(&mut self, next: Self, now: &Cooperative, new: &Cooperative) -> Result<()> {
@@ -262,6 +278,10 @@ impl Described for CooperativeImpedance {
         }
         if now.friction != new.friction {
             self.set_friction([next.friction(0).copied(), next.friction(1).copied()]);
+        }
+        if now.supervision != new.supervision {
+            let s = [next.supervision(0).copied(), next.supervision(1).copied()];
+            self.set_supervision(s);
         }
         if let (true, Some(a), Some(b)) = (now.limits != new.limits, next.limits(0), next.limits(1))
         {
