@@ -1352,6 +1352,13 @@ class RealtimeLoop:
         (`CartesianImpedance`, `HoganImpedance`: at rest there, no desired force). Every
         setter raises `ParameterError` once the loop has stopped (nothing would apply it).
         """
+    def set_reaction_target(self, target: _ArrayLike) -> None:
+        """The pose (`(4, 4)`, finite) the loop switches to, from the next period, when a reaction
+        of the law's `supervision` first fires (a `report` reaction: the law goes on tracking
+        it; e.g. retreat on contact within one period, not at the policy's rate). From then on
+        the loop keeps it and `set_target` raises (telemetry `switched`); a new loop starts
+        afresh (`CartesianImpedance`, `HoganImpedance`).
+        """
     def set_joint_target(self, q_d: _ArrayLike, *, qd_d: Optional[_ArrayLike] = None) -> None:
         """Track joint positions `q_d` `(nv,)` [rad] (and velocities `qd_d`, default zero) from the
         next period on (`JointPid`, `NullspacePosture`).
@@ -1371,7 +1378,8 @@ class RealtimeLoop:
         `tip_position` and `target_position` `(3,)`, `wrist` `(6,)` (the ideal contact
         wrench the law read, base axes), `missed_deadlines`, `safe_torque_steps` (periods
         in which the law commanded its safe fallback torque instead of its own),
-        `max_jitter_us`, `running`. Raises the loop's error (e.g. `DivergedError`) if one
+        `max_jitter_us`, `running`, `switched` (a reaction switched to the
+        `set_reaction_target` pose). Raises the loop's error (e.g. `DivergedError`) if one
         stopped it.
         """
     def stop(self) -> Dict[str, Any]:

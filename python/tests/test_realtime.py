@@ -145,3 +145,28 @@ def test_a_loop_over_your_own_sim_takes_its_scene() -> None:
         assert abs(tel["tip_position"][0] - target[0, 3]) < 0.01, tel["tip_position"]
     with pytest.raises(impedance_control.ParameterError):
         sim.state()  # the loop owns the scene now
+
+
+def test_a_reaction_switches_the_loop_to_its_reaction_target() -> None:
+    gen3 = impedance_control.Model.builtin("kinova_gen3")
+    law = impedance_control.CartesianImpedance(
+        gen3, k_t=300.0, k_o=30.0, joint_damping=2.0,
+        supervision={"observer": {"gain": 50.0},
+                     "reactions": [{"when": {"force": {"axis": [1.0, 0.0, 0.0], "above": 2.0}}, "then": "report"}]},
+    )
+    with impedance_control.RealtimeLoop(controller=law, paced=False, max_steps=1_000_000) as loop:
+        home = loop.home.copy()
+        loop.set_reaction_target(home)
+        wait_for_sim_time(loop, 0.05)
+        into = home.copy()
+        into[0, 3] += 0.15  # 5 cm into the skin
+        loop.set_target(into)
+        deadline = time.monotonic() + WALL_TIMEOUT
+        while not loop.telemetry()["switched"]:
+            assert loop.telemetry()["running"] and time.monotonic() < deadline
+            time.sleep(0.002)
+        with pytest.raises(impedance_control.ImpedanceError, match="reaction"):
+            loop.set_target(into)
+        switched = loop.telemetry()["t"]
+        end = wait_for_sim_time(loop, switched + 3.0)
+        assert np.linalg.norm(end["tip_position"] - home[:3, 3]) < 0.01

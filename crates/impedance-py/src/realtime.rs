@@ -160,14 +160,26 @@ impl PyRealtimeLoop {
     /// (`CartesianImpedance`, `HoganImpedance`: at rest there, no desired force). Every
     /// setter raises `ParameterError` once the loop has stopped (nothing would apply it).
     fn set_target(&self, target: &Bound<'_, PyAny>) -> PyResult<()> {
-        let x = pose(target, "target")?;
-        if !x.to_homogeneous().iter().all(|v| v.is_finite()) {
-            return Err(non_finite("`target` must be finite"));
-        }
+        let x = finite_pose(target)?;
         match &self.inner {
             Running::Cartesian(l) => l.set_reference(PoseReference::from(x)),
             Running::Hogan(l) => l.set_reference(hogan_at(x)),
             _ => return Err(wrong_setter("set_target")),
+        }
+        .py()
+    }
+
+    /// The pose (`(4, 4)`, finite) the loop switches to, from the next period, when a reaction
+    /// of the law's `supervision` first fires (a `report` reaction: the law goes on tracking
+    /// it; e.g. retreat on contact within one period, not at the policy's rate). From then on
+    /// the loop keeps it and `set_target` raises (telemetry `switched`); a new loop starts
+    /// afresh (`CartesianImpedance`, `HoganImpedance`).
+    fn set_reaction_target(&self, target: &Bound<'_, PyAny>) -> PyResult<()> {
+        let x = finite_pose(target)?;
+        match &self.inner {
+            Running::Cartesian(l) => l.set_reaction_reference(PoseReference::from(x)),
+            Running::Hogan(l) => l.set_reaction_reference(hogan_at(x)),
+            _ => return Err(wrong_setter("set_reaction_target")),
         }
         .py()
     }
@@ -249,7 +261,8 @@ impl PyRealtimeLoop {
     /// `tip_position` and `target_position` `(3,)`, `wrist` `(6,)` (the ideal contact
     /// wrench the law read, base axes), `missed_deadlines`, `safe_torque_steps` (periods
     /// in which the law commanded its safe fallback torque instead of its own),
-    /// `max_jitter_us`, `running`. Raises the loop's error (e.g. `DivergedError`) if one
+    /// `max_jitter_us`, `running`, `switched` (a reaction switched to the
+    /// `set_reaction_target` pose). Raises the loop's error (e.g. `DivergedError`) if one
     /// stopped it.
     fn telemetry<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let (t, error) = each!(&self.inner, l => l.telemetry());
@@ -270,6 +283,7 @@ impl PyRealtimeLoop {
         d.set_item("max_jitter_us", t.max_jitter_us)?;
         d.set_item("stopping", t.stopping)?;
         d.set_item("running", t.running)?;
+        d.set_item("switched", t.switched)?;
         Ok(d)
     }
 
@@ -317,6 +331,16 @@ impl PyRealtimeLoop {
     ) -> PyResult<bool> {
         self.stop_inner(py)?;
         Ok(false)
+    }
+}
+
+/// `target` as a pose, refused where not finite.
+fn finite_pose(target: &Bound<'_, PyAny>) -> PyResult<nalgebra::Isometry3<f64>> {
+    let x = pose(target, "target")?;
+    if x.to_homogeneous().iter().all(|v| v.is_finite()) {
+        Ok(x)
+    } else {
+        Err(non_finite("`target` must be finite"))
     }
 }
 

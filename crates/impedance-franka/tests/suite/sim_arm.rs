@@ -191,3 +191,105 @@ fn tip_rotation(model: &impedance_core::Model) -> nalgebra::UnitQuaternion<f64> 
     .unwrap()
     .rotation
 }
+
+/// S0 (300 N/m) holding the home tip of `robot`'s kinova-wall scene, with `supervision` (the
+/// description's JSON), in the loop for at most `max_steps` periods; the loop and the home pose.
+fn start_supervised(
+    robot: impedance_sim::realtime::SimArm,
+    supervision: serde_json::Value,
+    max_steps: u64,
+) -> (
+    impedance_sim::realtime::RealtimeLoop<impedance_core::control::CartesianImpedance>,
+    nalgebra::Isometry3<f64>,
+) {
+    use impedance_core::control::{
+        params, CartesianImpedance, CartesianImpedanceGains, PoseReference,
+    };
+    use impedance_core::spring::SpatialSpring;
+    use impedance_sim::realtime::{LoopOptions, RealtimeLoop, RealtimeRobot};
+    let model = robot.model().clone();
+    let supervision: params::Supervision = serde_json::from_value(supervision).unwrap();
+    let spring = SpatialSpring::diagonal(Vector3::repeat(300.0), Vector3::repeat(30.0)).unwrap();
+    let gains = CartesianImpedanceGains::new(spring, &vec![2.0; model.nv()]).unwrap();
+    let law = CartesianImpedance::new(&model, model.ee_frame(), gains)
+        .unwrap()
+        .with_supervision(supervision.build(&model).unwrap());
+    let tip = tip_now(&mut arm(), &model);
+    let home = nalgebra::Isometry3::from_parts(tip.into(), tip_rotation(&model));
+    let options = LoopOptions {
+        max_steps: Some(max_steps),
+        ..LoopOptions::default()
+    };
+    let rt = RealtimeLoop::start(robot, law, PoseReference::from(home), options).unwrap();
+    (rt, home)
+}
+
+/// A `report` reaction switches the loop to its reaction reference: pushed into the skin, the
+/// observer's force crosses 2 N, the loop retreats to the home pose by itself and refuses the
+/// policy's references from then on. Waits are bounded by simulated periods.
+#[test]
+fn a_reaction_switches_the_loop_to_its_reaction_reference() {
+    use impedance_core::control::PoseReference;
+    use impedance_sim::realtime::{RealtimeLoop, Telemetry};
+    let (mut rt, home) = start_supervised(
+        arm(),
+        serde_json::json!({
+            "observer": {"gain": 50.0},
+            "reactions": [{"when": {"force": {"axis": [1.0, 0.0, 0.0], "above": 2.0}},
+                           "then": "report"}],
+        }),
+        1_000_000,
+    );
+    rt.set_reaction_reference(PoseReference::from(home))
+        .unwrap();
+    let wait = |rt: &RealtimeLoop<_>, what: &str, cond: &dyn Fn(&Telemetry) -> bool| loop {
+        let (t, e) = rt.telemetry();
+        assert!(e.is_none(), "{e:?}");
+        if cond(&t) {
+            return t;
+        }
+        assert!(t.running, "{what}: the loop ended after {} steps", t.steps);
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    };
+    wait(&rt, "start", &|t| t.steps > 50);
+    // Into the skin (10 cm beyond home): 15 cm out.
+    let mut into = home;
+    into.translation.vector.x += 0.15;
+    rt.set_reference(PoseReference::from(into)).unwrap();
+    let at = wait(&rt, "the switch", &|t| t.switched).steps;
+    assert!(rt.set_reference(PoseReference::from(into)).is_err());
+    let back = wait(&rt, "the retreat", &|t| t.steps > at + 3000);
+    let off = (Vector3::from(back.tip) - home.translation.vector).norm();
+    let stats = rt.stop().unwrap();
+    let when = stats.reaction_time.expect("the reaction fired");
+    println!("reaction at {when} s (period {at}); back at home within {off} m");
+    assert!(off < 0.01, "the tip went back home: {off} m off");
+    // The tip reached the skin (≥ 10 cm out) before it fired: the reaction is the push's.
+    assert!(when > 0.05, "{when}");
+}
+
+/// A reference from the other side feeds the law's watchdog: fed every few periods the law
+/// runs on; never fed, the watchdog (0.2 s) stops it. Paced at the robot's 1 kHz.
+#[test]
+fn references_feed_the_watchdog_of_the_law_in_the_loop() {
+    use impedance_core::control::PoseReference;
+    use impedance_sim::realtime::SimArm;
+    use impedance_sim::scenarios::kinova_wall::{wall_scene, Params};
+    let run = |fed: bool| {
+        let robot = SimArm::new(wall_scene(&Params::default()).unwrap().scene, true).unwrap();
+        let watchdog = serde_json::json!({"watchdog": {"timeout": 0.2, "then": "stop"}});
+        let (mut rt, home) = start_supervised(robot, watchdog, 800);
+        while !rt.is_finished() {
+            if fed {
+                let _ = rt.set_reference(PoseReference::from(home));
+            }
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        rt.join().unwrap()
+    };
+    assert!(!run(true).law_stopped, "fed, the law runs on");
+    assert!(
+        run(false).law_stopped,
+        "never fed, the watchdog stops the law"
+    );
+}

@@ -23,16 +23,18 @@ mod laws;
 mod record;
 mod robot;
 mod stats;
+mod telemetry;
 
 pub use laws::LoopLaw;
 pub use record::{LogWriter, Sample};
 pub use robot::{Reading, RealtimeRobot, RobotSession, SimArm, SimSession, Tick};
 pub use stats::{Histogram, LoopStats, StopCause};
+use telemetry::publish;
+pub use telemetry::Telemetry;
 
 use crate::error::{config, Result, RobotFault, SimError};
 use impedance_core::control::{LawOutput, RobotState, SafetyFlags, SafetyState, Screen};
-use impedance_core::{frame_placement, gravity, Data, JointVector, Model, MAX_NV};
-use nalgebra::Isometry3;
+use impedance_core::{frame_placement, gravity, Data, JointVector, Model};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::SyncSender;
 use std::sync::{Arc, Mutex};
@@ -76,64 +78,10 @@ impl StopOptions {
     }
 }
 
-/// The loop's state as last published (fixed-size: no allocation to publish it).
-#[derive(Debug, Clone, Copy)]
-pub struct Telemetry {
-    /// The robot's time \[s\].
-    pub t: f64,
-    /// Periods stepped.
-    pub steps: u64,
-    /// Joints.
-    pub nv: usize,
-    /// Joint positions \[rad\].
-    pub q: [f64; MAX_NV],
-    /// Joint velocities [rad/s].
-    pub qd: [f64; MAX_NV],
-    /// Commanded torques [N·m] (after the robot's limits).
-    pub tau: [f64; MAX_NV],
-    /// The controlled frame's position in the robot's base frame \[m\].
-    pub tip: [f64; 3],
-    /// The position the reference asks of it \[m\] (NaN for a law without a Cartesian target).
-    pub target: [f64; 3],
-    /// The external wrench the law read ([`Reading::wrench`]), linear first, base axes [N, N·m].
-    pub wrench: [f64; 6],
-    /// Periods missed so far ([`LoopStats::missed_deadlines`]).
-    pub missed_deadlines: u64,
-    /// Periods so far in which the law commanded its safe fallback torque instead of its own
-    /// ([`LoopStats::safe_torque_steps`]).
-    pub safe_torque_steps: u64,
-    /// Largest period jitter so far \[µs\].
-    pub max_jitter_us: f64,
-    /// Whether the control phase is over and the calm stop runs.
-    pub stopping: bool,
-    /// Whether the loop still runs.
-    pub running: bool,
-}
-
-impl Telemetry {
-    fn new(nv: usize) -> Self {
-        Telemetry {
-            t: 0.0,
-            steps: 0,
-            nv,
-            q: [0.0; MAX_NV],
-            qd: [0.0; MAX_NV],
-            tau: [0.0; MAX_NV],
-            tip: [f64::NAN; 3],
-            target: [f64::NAN; 3],
-            wrench: [0.0; 6],
-            missed_deadlines: 0,
-            safe_torque_steps: 0,
-            max_jitter_us: 0.0,
-            stopping: false,
-            running: true,
-        }
-    }
-}
-
 struct Mailbox<L: LoopLaw> {
     reference: Option<L::Target>,
     stiffness: Option<L::Stiffness>,
+    on_reaction: Option<L::Target>,
 }
 
 struct Shared<L: LoopLaw> {
@@ -208,6 +156,7 @@ impl<L: LoopLaw> RealtimeLoop<L> {
             mailbox: Mutex::new(Mailbox {
                 reference: None,
                 stiffness: None,
+                on_reaction: None,
             }),
             telemetry: Mutex::new(Telemetry::new(nv)),
             stop: AtomicBool::new(false),
@@ -259,9 +208,32 @@ impl<L: LoopLaw> RealtimeLoop<L> {
     /// loop, which would stop it. (A NaN or infinite number follows the law's NaN policy.)
     pub fn set_reference(&self, reference: L::Target) -> Result<()> {
         self.check_running()?;
+        if self.telemetry().0.switched {
+            return Err(config(
+                "a reaction of the law's supervision switched the loop to its reaction \
+                 reference: it tracks that one until the loop ends",
+            ));
+        }
         reference.check_shape()?;
         if let Ok(mut m) = self.shared.mailbox.lock() {
             m.reference = Some(reference);
+        }
+        Ok(())
+    }
+
+    /// The reference the loop switches to, from the next period, when a reaction of the law's
+    /// supervision first fires (a `report` reaction: the law goes on, now tracking this; a
+    /// `stop` reaction stops it anyway). From then on the loop keeps it and refuses
+    /// [`set_reference`](Self::set_reference) (telemetry `switched`), so a slower policy
+    /// cannot undo the switch; a new loop starts afresh. Latest value wins.
+    ///
+    /// # Errors
+    /// As [`set_reference`](Self::set_reference).
+    pub fn set_reaction_reference(&self, reference: L::Target) -> Result<()> {
+        self.check_running()?;
+        reference.check_shape()?;
+        if let Ok(mut m) = self.shared.mailbox.lock() {
+            m.on_reaction = Some(reference);
         }
         Ok(())
     }
@@ -418,6 +390,8 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
     let mut previous: Option<Instant> = None;
     // The law's supervision as the last period left it, for the samples.
     let (mut observed, mut reacted): (Option<[f64; 6]>, bool) = (None, false);
+    // The reference a reaction switches to, and whether it has.
+    let (mut reaction_reference, mut switched): (Option<L::Target>, bool) = (None, false);
     let mut session = robot.start()?;
     loop {
         let tick = session.read(&mut reading)?;
@@ -447,9 +421,15 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
                 Some(StopCause::Error)
             } else {
                 if let Ok(mut m) = shared.mailbox.try_lock() {
-                    if let Some(r) = m.reference.take() {
+                    if let Some(r) = m.on_reaction.take() {
+                        reaction_reference = Some(r);
+                    }
+                    // A reference from the other side feeds the law's watchdog; after a
+                    // reaction's switch none is taken.
+                    if let (Some(r), false) = (m.reference.take(), switched) {
                         reference = r;
                         target = law.target_pose(&model, &mut target_data, &reference)?;
+                        law.feed_reference();
                     }
                     if let Some(s) = m.stiffness.take() {
                         if let Err(e) = law.set_stiffness(s) {
@@ -472,6 +452,12 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
                         }
                         stats.law_stopped = flags.stopped;
                         reacted = flags.reacted;
+                        if let (true, false, Some(r)) = (reacted, switched, reaction_reference) {
+                            reference = r;
+                            target = law.target_pose(&model, &mut target_data, &reference)?;
+                            law.feed_reference();
+                            switched = true;
+                        }
                         observed = law
                             .supervision_mut()
                             .and_then(|s| s.external_wrench())
@@ -554,7 +540,7 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
             &tip,
             target,
             &stats,
-            stopping.is_some(),
+            (stopping.is_some(), switched),
         );
         if finished {
             session.finish(&tau.as_slice()[..nv])?;
@@ -565,33 +551,5 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
     match failure {
         Some(e) => Err(e),
         None => Ok(stats),
-    }
-}
-
-/// Publish the telemetry if the other side is not reading it right now.
-fn publish<L: LoopLaw>(
-    shared: &Shared<L>,
-    reading: &Reading,
-    tau: &JointVector,
-    tip: &Isometry3<f64>,
-    target: Option<Isometry3<f64>>,
-    stats: &LoopStats,
-    stopping: bool,
-) {
-    let nv = reading.nv;
-    if let Ok(mut t) = shared.telemetry.try_lock() {
-        t.t = reading.time;
-        t.steps = stats.steps;
-        t.q[..nv].copy_from_slice(&reading.q[..nv]);
-        t.qd[..nv].copy_from_slice(&reading.qd[..nv]);
-        t.tau[..nv].copy_from_slice(&tau.as_slice()[..nv]);
-        t.tip = tip.translation.vector.into();
-        t.target = target.map_or([f64::NAN; 3], |p| p.translation.vector.into());
-        t.wrench
-            .copy_from_slice(reading.wrench.to_vector6().as_slice());
-        t.missed_deadlines = stats.missed_deadlines;
-        t.safe_torque_steps = stats.safe_torque_steps;
-        t.max_jitter_us = stats.jitter.max();
-        t.stopping = stopping;
     }
 }
