@@ -9,6 +9,7 @@ wall clock at 1 kHz): the test command runs it alone, in its last step."""
 from __future__ import annotations
 
 import math
+from typing import Any, Dict
 
 import pytest
 
@@ -20,16 +21,26 @@ MJCF_COULOMB = {5: 0.44, 6: 0.248}
 MJCF_VISCOUS = 0.21
 
 
-def curve(friction: dict, joint: int, v: float) -> float:
+def curve(friction: Dict[str, Any], joint: int, v: float) -> float:
     """The identified Stribeck + viscous torque of `joint` at `v` > 0 [rad/s]."""
     fc, fs = friction["coulomb"][joint], friction["stiction"][joint]
     vs, fv = friction["stribeck_velocity"][joint], friction["viscous"][joint]
-    return fc + (fs - fc) * math.exp(-((v / vs) ** 2)) + fv * v
+    return float(fc + (fs - fc) * math.exp(-((v / vs) ** 2)) + fv * v)
 
 
 def test_identify_friction_on_a_franka_finds_the_mjcf_friction(franka_address: str) -> None:
     franka = imp.Franka(franka_address, realtime="ignore")
-    found = imp.identify_friction(franka, joints=[5, 6])
+    # On a loaded (shared) machine the wall-clock-paced server misses periods and the
+    # identification refuses, naming the segments that were not steady: try again, as a user
+    # would, at most three times; any other error fails at once.
+    for attempt in range(1, 4):
+        try:
+            found = imp.identify_friction(franka, joints=[5, 6])
+            break
+        except imp.ImpedanceError as e:
+            if attempt == 3 or "not steady" not in str(e):
+                raise
+            print(f"identification attempt {attempt} refused, trying again: {e}")
     friction = found["friction"]
     assert sorted(found["joints"]) == [5, 6]
     for joint, coulomb in MJCF_COULOMB.items():

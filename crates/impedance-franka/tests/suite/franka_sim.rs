@@ -202,19 +202,31 @@ const MJCF_VISCOUS: f64 = 0.21;
 fn identified_friction_compensation_brings_s0_to_its_goal() {
     use impedance_core::control::params::{Friction, FrictionDirectionName, Gain};
     let _one = serial();
-    let Some(server) = FrankaSim::start(None) else {
-        return;
-    };
     // Identify every joint through the FCI protocol, as `impedance identify friction franka`.
-    let mut franka = connect(&server);
-    let experiment = impedance_franka::identify::franka_experiment();
-    let (found, fits) = impedance_franka::identify::identify_friction_realtime(
-        &mut franka,
-        &experiment,
-        &mut || false,
-    )
-    .unwrap_or_else(|e| panic!("{e}\n{}", server.logs()));
-    drop(franka);
+    // The server is paced by the wall clock: on a loaded (shared) machine it misses periods,
+    // the segments stop being steady and the identification refuses, naming them — what a
+    // user then does, the test does too: it tries again on a fresh server, at most three
+    // times. Any other error, and a wrong result, fail at once.
+    let mut attempt = 0;
+    let (found, fits) = loop {
+        attempt += 1;
+        let Some(server) = FrankaSim::start(None) else {
+            return;
+        };
+        let mut franka = connect(&server);
+        let experiment = impedance_franka::identify::franka_experiment();
+        match impedance_franka::identify::identify_friction_realtime(
+            &mut franka,
+            &experiment,
+            &mut || false,
+        ) {
+            Ok(found) => break found,
+            Err(e) if attempt < 3 && e.to_string().contains("not steady") => {
+                println!("identification attempt {attempt} refused, trying again: {e}");
+            }
+            Err(e) => panic!("{e}\n{}", server.logs()),
+        }
+    };
     for f in &fits {
         println!(
             "joint {}: F_c {:.4} (MJCF {}) F_s {:.4} v_s {:.4} F_v {:.4} (MJCF {MJCF_VISCOUS}) \
@@ -246,7 +258,6 @@ fn identified_friction_compensation_brings_s0_to_its_goal() {
     // The 5 cm move of S0 at 500 N/m over 6 s, plain and compensated with what was identified,
     // each from the server's start pose (a fresh server per move, as EXPERIMENTS.md's table of
     // this plant: moves chained from where the last one ended start further out each time).
-    drop(server);
     let gain = |v: &[f64]| Gain::Vector(v.to_vec());
     let friction = Friction {
         coulomb: Some(gain(&found.coulomb)),
