@@ -50,3 +50,19 @@ impl Drop for Tmp {
         }
     }
 }
+
+/// Scenario `name` at its defaults but for `set` (`--set KEY=VALUE` pairs): its metrics.
+///
+/// # Errors
+/// What the scenario refuses (a bad value names its key).
+pub fn scenario(name: &str, set: &[(&str, &str)]) -> impedance_sim::Result<serde_json::Value> {
+    let set: Vec<(String, String)> = set
+        .iter()
+        .map(|(k, v)| ((*k).into(), (*v).into()))
+        .collect();
+    impedance_sim::scenarios::run(
+        name,
+        &set,
+        &impedance_sim::scenarios::ScenarioOptions::default(),
+    )
+}

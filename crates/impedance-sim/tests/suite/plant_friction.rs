@@ -2,7 +2,7 @@
 //! `F_s`; above it, it breaks free and slides where the torque equals the sliding friction
 //! `F_c + (F_s − F_c)·exp(−(q̇/v_s)²) + F_v·q̇` (the Stribeck curve, worked by hand).
 
-use crate::common;
+use crate::common::{self, scenario};
 use impedance_core::{gravity, Data};
 use impedance_sim::robot::{JointFriction, RobotOptions};
 use impedance_sim::{Scene, SceneConfig};
@@ -232,14 +232,8 @@ fn friction_compensation_brings_s0_to_its_target_on_a_plant_with_friction() {
 
 #[test]
 fn kinova_walls_friction_switches_give_the_plant_friction_and_its_compensation() {
-    use impedance_sim::scenarios::{self, ScenarioOptions};
-    let o = ScenarioOptions::default();
     let steady = |set: &[(&str, &str)]| {
-        let set: Vec<(String, String)> = set
-            .iter()
-            .map(|(k, v)| ((*k).into(), (*v).into()))
-            .collect();
-        let m = scenarios::run("kinova-wall", &set, &o).unwrap();
+        let m = scenario("kinova-wall", set).unwrap();
         m["steady_contact_force_n"].as_f64().unwrap()
     };
     let frictionless = steady(&[]);
@@ -273,6 +267,6 @@ fn kinova_walls_friction_switches_give_the_plant_friction_and_its_compensation()
         steady(&[("friction_compensation", "commanded")]),
         frictionless
     );
-    let e = scenarios::run("kinova-wall", &[("joint_friction".into(), "-1".into())], &o);
+    let e = scenario("kinova-wall", &[("joint_friction", "-1")]);
     assert!(e.unwrap_err().to_string().contains("joint_friction"));
 }

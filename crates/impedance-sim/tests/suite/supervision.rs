@@ -3,6 +3,7 @@
 //! observer, with no wrist sensor, is compared with the simulator's true contact force; then a
 //! force reaction stops the push. Times are simulated periods, never wall time.
 
+use crate::common::scenario;
 use impedance_core::control::{
     Action, CartesianImpedance, CartesianImpedanceGains, Condition, ControlLaw, ForceSource,
     LawOutput, ObserverSetup, PoseReference, Reaction, RobotState, SafetyFlags, StopRamp,
@@ -315,10 +316,8 @@ fn a_force_reaction_stops_the_push_soon_after_the_true_force_crosses_its_thresho
 
 #[test]
 fn kinova_walls_stop_above_switch_stops_the_push_and_is_off_by_default() {
-    use impedance_sim::scenarios::{self, ScenarioOptions};
-    let o = ScenarioOptions::default();
-    let plain = scenarios::run("kinova-wall", &[], &o).unwrap();
-    let stopped = scenarios::run("kinova-wall", &[("stop_above".into(), "2".into())], &o).unwrap();
+    let plain = scenario("kinova-wall", &[]).unwrap();
+    let stopped = scenario("kinova-wall", &[("stop_above", "2")]).unwrap();
     let f = |m: &serde_json::Value, k: &str| m[k].as_f64().unwrap();
     println!(
         "kinova-wall: max force {} N, steady {} N; with stop_above = 2 N: max {} N, steady {} N",
@@ -332,22 +331,16 @@ fn kinova_walls_stop_above_switch_stops_the_push_and_is_off_by_default() {
     // Stopped, the arm lets go of the skin; the push overshoots the threshold by its momentum.
     assert!(f(&stopped, "steady_contact_force_n") < 0.05);
     assert!(f(&stopped, "max_contact_force_n") < f(&plain, "max_contact_force_n") - 1.0);
-    let e = scenarios::run("kinova-wall", &[("stop_above".into(), "-1".into())], &o);
+    let e = scenario("kinova-wall", &[("stop_above", "-1")]);
     assert!(e.unwrap_err().to_string().contains("stop_above"));
 }
 
 #[test]
 fn compliant_bases_stop_above_switch_stops_the_push_past_it_and_is_off_by_default() {
-    use impedance_sim::scenarios::{self, ScenarioOptions};
-    let o = ScenarioOptions::default();
     let set = |extra: &[(&str, &str)]| {
-        let mut s: Vec<(String, String)> = [("bases", "gap"), ("omega_f", "12.56")]
-            .iter()
-            .chain(extra)
-            .map(|(k, v)| ((*k).into(), (*v).into()))
-            .collect();
-        s.sort();
-        scenarios::run("compliant-base", &s, &o).unwrap()
+        let mut s = vec![("bases", "gap"), ("omega_f", "12.56")];
+        s.extend_from_slice(extra);
+        scenario("compliant-base", &s).unwrap()
     };
     let plain = set(&[]);
     let stopped = set(&[("stop_above", "16")]);
@@ -381,21 +374,13 @@ fn compliant_bases_stop_above_switch_stops_the_push_past_it_and_is_off_by_defaul
         p.iter().any(|r| f(r, "peak_force_n") > 16.0),
         "a run passes 16 N"
     );
-    let e = scenarios::run("compliant-base", &[("stop_above".into(), "-1".into())], &o);
+    let e = scenario("compliant-base", &[("stop_above", "-1")]);
     assert!(e.unwrap_err().to_string().contains("stop_above"));
 }
 
 #[test]
 fn ur5_tracking_and_beyhan_walls_stop_above_switches_stop_the_push() {
-    use impedance_sim::scenarios::{self, ScenarioOptions};
-    let o = ScenarioOptions::default();
-    let run = |name: &str, set: &[(&str, &str)]| {
-        let set: Vec<(String, String)> = set
-            .iter()
-            .map(|(k, v)| ((*k).into(), (*v).into()))
-            .collect();
-        scenarios::run(name, &set, &o).unwrap()
-    };
+    let run = |name: &str, set: &[(&str, &str)]| scenario(name, set).unwrap();
     let f = |m: &serde_json::Value, k: &str| m[k].as_f64().unwrap();
     // S1 presses 10 N on the plate; stopped on the observer's 8 N it lets go of it.
     let (plain, stopped) = (
@@ -437,7 +422,7 @@ fn ur5_tracking_and_beyhan_walls_stop_above_switches_stop_the_push() {
     assert_eq!(plain["peak_force_cic_n"], stopped["peak_force_cic_n"]);
     assert_eq!(plain["overshoot_by_zeta"], stopped["overshoot_by_zeta"]);
     for name in ["ur5-tracking", "beyhan-wall"] {
-        let e = scenarios::run(name, &[("stop_above".into(), "-1".into())], &o);
+        let e = scenario(name, &[("stop_above", "-1")]);
         assert!(e.unwrap_err().to_string().contains("stop_above"), "{name}");
     }
 }
