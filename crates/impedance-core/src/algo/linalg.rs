@@ -95,7 +95,8 @@ impl Chol6 {
         Some(Chol6 { l, inv_diag })
     }
 
-    /// Solve `a x = b`.
+    /// Solve `a x = b` (inlined: `inverse` runs it once per column).
+    #[inline]
     pub(crate) fn solve(&self, b: &crate::Vector6) -> crate::Vector6 {
         let l = &self.l;
         let mut y = [0.0; 6];

@@ -286,7 +286,7 @@ impl Guard {
     /// The finish of every law: add the friction compensation to the feed-forward part (from
     /// the law's own torque, before gravity), replace a non-finite requested torque by the
     /// fallback, then rate-limit and saturate. `parts.total` receives the result.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn finish(
         &mut self,
         model: &Model,
