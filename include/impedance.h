@@ -177,12 +177,16 @@ typedef struct ImpTwist {
   double angular[3];
 } ImpTwist;
 
-// The desired pose and twist of the controlled frame (world axes).
+// The desired pose, twist and acceleration of the controlled frame (world axes): one sample
+// of a streamed reference.
 typedef struct ImpPoseReference {
   // `X_WD`.
   struct ImpPose pose;
-  // `V_WD` (used by the Cartesian damping only).
+  // `V_WD` [m/s, rad/s] (read by the Cartesian damping and the feed-forward).
   struct ImpTwist twist;
+  // `A_WD` [m/s², rad/s²] (read only with the feed-forward or in the "osc" mode; zero
+  // otherwise).
+  struct ImpTwist acceleration;
 } ImpPoseReference;
 
 // The measured state of one control step. `q` and `qd` point to `nv` numbers each.
@@ -767,6 +771,8 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     "cartesian_damping" (default null, run-time): Cartesian damping `D_c` on the tip twist
  *     relative to the desired twist [N·s/m, N·m·s/rad], linear first: a number, a diagonal (6,)
  *     or a 6 × 6 matrix; default none.
+ *     "feedforward" (default false): Feed the reference's acceleration forward through the task
+ *     inertia, `Jᵀ Λ_ε (a_D − J̇ q̇) + c(q, q̇)`, for a streamed reference; default off.
  *     "frame" (default null): The controlled frame (index or name); default: the model's end
  *     effector.
  *     "friction" (default null, run-time): Joint friction compensation (an object; `{}`: the
@@ -783,6 +789,12 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     "limit_avoidance" (default null, run-time): Joint-limit avoidance (an object; `{}`: the
  *     defaults); default none.
  *     "limits" (default null, run-time): Safety limits; default: the model's effort limits.
+ *     "mode" (default "impedance"): `"impedance"` (paper S0, the default) or `"osc"`:
+ *     operational-space control, the spring and dampers acting through the task inertia on the
+ *     apparent mass `osc_mass`, every axis decoupled (it always feeds the reference's
+ *     acceleration forward).
+ *     "osc_mass" (default null): The apparent mass `M_d` of the `"osc"` mode [kg, kg·m²],
+ *     linear first: a number or six (needed by, and only with, `"osc"`).
  *     "posture" (default null, run-time): Null-space posture target `q_n` [rad], one per joint;
  *     default: no posture.
  *     "posture_damping" (default null): Null-space posture damping [N·m·s/rad] per joint (needs
@@ -798,6 +810,9 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     "supervision" (default null, run-time): Supervision: contact observer, reactions,
  *     watchdog, stop (an object); default none.
  *     "tank" (default null): An energy tank that pays for stiffness increases; default none.
+ *     "task_regularization" (default 0.001): `ε` added to `J M⁻¹ Jᵀ` before its inverse `Λ_ε`
+ *     [1/kg, 1/(kg·m²)], ≥ 0: caps the task inertia near singularities (with `feedforward` or
+ *     `"osc"`); default 10⁻³.
  *
  * imp_hogan_new ("hogan"): Paper S1's Hogan impedance over inverse dynamics, closing `M_d ë +
  * B_d ė + K_d e = f_d − f_e` per axis (linear first, world axes).

@@ -142,6 +142,7 @@ impl AbiS0 {
                     quaternion: [r.x, r.y, r.z, r.w],
                 },
                 twist: ImpTwist::default(),
+                acceleration: ImpTwist::default(),
             },
         }
     }

@@ -130,7 +130,7 @@ int run_on_franka(const Options &o) {
   impedance::Cartesian law(model, R"({"k_t": 600, "k_o": 40, "joint_damping": [4, 4, 4, 4, 1, 1, 1],
                                       "gravity_compensation": false})");
   const franka::RobotState start = robot.readOnce();
-  const ImpPoseReference hold{model.frame_pose(start.q), {}};
+  const ImpPoseReference hold{model.frame_pose(start.q), {}, {}};
   std::vector<double> call_us;
   call_us.reserve(static_cast<std::size_t>(o.callbacks));
   long calls = 0;

@@ -565,6 +565,7 @@ class CartesianImpedance:
         *,
         dt: float,
         target_velocity: Optional[_ArrayLike] = None,
+        target_acceleration: Optional[_ArrayLike] = None,
         wrench: Optional[_ArrayLike] = None,
     ) -> ControlOutput:
         """One step: joint state `q`, `qd` `(nv,)`, desired pose `target` `(4, 4)` (`X_WD`),

@@ -42,23 +42,28 @@ pub struct ImpStiffness {
     pub coupling: [f64; 9],
 }
 
-/// The desired pose and twist of the controlled frame (world axes).
+/// The desired pose, twist and acceleration of the controlled frame (world axes): one sample
+/// of a streamed reference.
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
 pub struct ImpPoseReference {
     /// `X_WD`.
     pub pose: ImpPose,
-    /// `V_WD` (used by the Cartesian damping only).
+    /// `V_WD` [m/s, rad/s] (read by the Cartesian damping and the feed-forward).
     pub twist: ImpTwist,
+    /// `A_WD` [m/s², rad/s²] (read only with the feed-forward or in the "osc" mode; zero
+    /// otherwise).
+    pub acceleration: ImpTwist,
 }
 
 impl CReference for ImpPoseReference {
     type Core = PoseReference;
     unsafe fn to_core(&self) -> FfiResult<PoseReference> {
-        Ok(PoseReference {
-            pose: self.pose.isometry()?,
-            twist: self.twist.to_twist(),
-        })
+        Ok(PoseReference::new(
+            self.pose.isometry()?,
+            self.twist.to_twist(),
+            self.acceleration.to_twist(),
+        ))
     }
 }
 

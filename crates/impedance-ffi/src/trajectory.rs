@@ -58,6 +58,7 @@ pub unsafe extern "C" fn imp_trajectory_sample(
         *deref_mut(reference, "reference")? = ImpPoseReference {
             pose: ImpPose::from_isometry(&p.pose),
             twist: ImpTwist::from_twist(&p.twist),
+            acceleration: ImpTwist::from_twist(&p.acceleration),
         };
         if let Some(a) = acceleration.as_mut() {
             *a = ImpTwist::from_twist(&p.acceleration);

@@ -70,6 +70,7 @@ fn updates_and_setters_through_the_abi_do_not_allocate() {
         let reference = ImpPoseReference {
             pose: x,
             twist: ImpTwist::default(),
+            acceleration: ImpTwist::default(),
         };
         // S0 with tank and posture (built from JSON before the counting starts).
         let json = |s: &str| std::ffi::CString::new(s).unwrap();

@@ -30,7 +30,7 @@ pub(crate) fn world_jacobian(
     frame: FrameId,
     jac: &mut Jacobian,
 ) -> Result<()> {
-    frame_jacobian(model, data, q, frame, ReferenceFrame::WorldAligned, jac)
+    jacobian_in::<false>(model, data, q, frame, jac)
 }
 
 /// Geometric Jacobian of `frame` at configuration `q`, written into `jac` (6 × `MAX_NV`;
@@ -52,6 +52,22 @@ pub fn frame_jacobian(
     reference: ReferenceFrame,
     jac: &mut Jacobian,
 ) -> Result<()> {
+    match reference {
+        ReferenceFrame::WorldAligned => jacobian_in::<false>(model, data, q, frame, jac),
+        ReferenceFrame::Local => jacobian_in::<true>(model, data, q, frame, jac),
+    }
+}
+
+/// [`frame_jacobian`] in the frame's own axes (`LOCAL`) or world-aligned ones: one copy per
+/// axes, so the laws' world-aligned Jacobian is compiled for them alone.
+#[inline(always)]
+fn jacobian_in<const LOCAL: bool>(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: FrameId,
+    jac: &mut Jacobian,
+) -> Result<()> {
     let f = model.frame(frame)?;
     ensure_kinematics(model, data, q)?;
     let x_wf = frame_pose(data, f);
@@ -66,9 +82,10 @@ pub fn frame_jacobian(
             JointKind::Prismatic => (a, Vector3::zeros()),
             _ => (a.cross(&(x_wf.p - origin(data, i))), a),
         };
-        let (v, w) = match reference {
-            ReferenceFrame::WorldAligned => (v, w),
-            ReferenceFrame::Local => (mul3v(&rt, &v), mul3v(&rt, &w)),
+        let (v, w) = if LOCAL {
+            (mul3v(&rt, &v), mul3v(&rt, &w))
+        } else {
+            (v, w)
         };
         let col = &mut out[6 * i..6 * i + 6];
         col[0] = v.x;

@@ -24,5 +24,6 @@ pub use jacobian::{frame_jacobian, frame_jacobian_dot_times_v, ReferenceFrame};
 pub(crate) use kinematics::{ensure_kinematics, frame_pose};
 pub use kinematics::{forward_kinematics, frame_placement};
 pub use momentum::generalized_momentum;
+pub(crate) use op_space::inverse_task_inertia;
 pub use op_space::operational_space_inertia;
 pub use rnea::{coriolis, gravity, nonlinear_effects, rnea};

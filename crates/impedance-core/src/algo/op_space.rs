@@ -25,7 +25,25 @@ pub fn operational_space_inertia(
     frame_jacobian(model, data, q, frame, reference, &mut jac)?;
     compute_mass_matrix(model, data, q)?;
     cholesky("mass matrix", &data.mass, nv, &mut data.chol)?;
-    // Y = L⁻¹ Jᵀ, one column per task row; then J M⁻¹ Jᵀ = Yᵀ Y.
+    let a = inverse_task_inertia(data, &jac, nv);
+    // Reject near-rank-deficient J (the reference data uses cond(J) < 1e4, i.e. a ratio of
+    // eigenvalues of J M⁻¹ Jᵀ above ~1e-8 scaled by M).
+    let chol = Chol6::new(&a).ok_or(Error::Singular {
+        what: "J M⁻¹ Jᵀ"
+    })?;
+    if !(chol.min_diagonal() > 1e-7 * chol.max_diagonal()) {
+        return Err(Error::Singular {
+            what: "J M⁻¹ Jᵀ"
+        });
+    }
+    data.lambda = chol.inverse();
+    crate::error::check_result("operational-space inertia", data.lambda.as_slice())?;
+    Ok(data.lambda)
+}
+
+/// `J M⁻¹ Jᵀ` (6 × 6) from the Cholesky factor of `M` in `data.chol` (`nv` joints): with
+/// `Y = L⁻¹ Jᵀ`, one column per task row, `J M⁻¹ Jᵀ = Yᵀ Y`.
+pub(crate) fn inverse_task_inertia(data: &Data, jac: &Jacobian, nv: usize) -> Matrix6 {
     let mut y = [[0.0; MAX_NV]; 6];
     for (r, yr) in y.iter_mut().enumerate() {
         for c in 0..nv {
@@ -41,17 +59,5 @@ pub fn operational_space_inertia(
             a[(c, r)] = v;
         }
     }
-    // Reject near-rank-deficient J (the reference data uses cond(J) < 1e4, i.e. a ratio of
-    // eigenvalues of J M⁻¹ Jᵀ above ~1e-8 scaled by M).
-    let chol = Chol6::new(&a).ok_or(Error::Singular {
-        what: "J M⁻¹ Jᵀ"
-    })?;
-    if !(chol.min_diagonal() > 1e-7 * chol.max_diagonal()) {
-        return Err(Error::Singular {
-            what: "J M⁻¹ Jᵀ"
-        });
-    }
-    data.lambda = chol.inverse();
-    crate::error::check_result("operational-space inertia", data.lambda.as_slice())?;
-    Ok(data.lambda)
+    a
 }

@@ -2,12 +2,13 @@
 //! and joint damping, `τ = Jᵀ(q) W⁰ + g(q) − D_n q̇`.
 
 mod spring_change;
+mod task_dynamics;
+
+pub use task_dynamics::{TaskDynamics, DEFAULT_TASK_REGULARIZATION};
 
 use super::guard::{Fallback, Guard};
 use super::law::JointReference;
-use super::law::{
-    check_pose_and, guarded_law, pose_is_finite, twists_are_finite, Guarded, Screen, Step,
-};
+use super::law::{guarded_law, pose_is_finite, Guarded, Screen, Step};
 use super::nullspace::NullspacePosture;
 use super::safety::SafetyLimits;
 use super::stiffness::{FrameSchedule, StiffnessFrame};
@@ -69,30 +70,42 @@ impl CartesianImpedanceGains {
     }
 }
 
-/// The desired pose of the controlled frame and (optionally) its twist.
+/// The desired pose of the controlled frame and (optionally) its twist and acceleration: one
+/// sample of a streamed reference.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PoseReference {
     /// `X_WD`.
     pub pose: Isometry3<f64>,
-    /// `V_WD` (world axes, velocity of D's origin); used by the Cartesian damping only.
+    /// `V_WD` (world axes, velocity of D's origin) [m/s, rad/s]; read by the Cartesian damping
+    /// and, with the feed-forward, by the task acceleration.
     pub twist: Twist,
+    /// `A_WD`, `d/dt V_WD` (world axes: the acceleration of D's origin and D's angular
+    /// acceleration) [m/s², rad/s²]; read only with the feed-forward or in the operational-space
+    /// mode ([`TaskDynamics`]).
+    pub acceleration: Twist,
+}
+
+impl PoseReference {
+    /// A pose with its twist and acceleration.
+    #[must_use]
+    pub fn new(pose: Isometry3<f64>, twist: Twist, acceleration: Twist) -> Self {
+        PoseReference {
+            pose,
+            twist,
+            acceleration,
+        }
+    }
 }
 
 impl From<Isometry3<f64>> for PoseReference {
     fn from(pose: Isometry3<f64>) -> Self {
-        PoseReference {
-            pose,
-            twist: Twist::default(),
-        }
+        PoseReference::new(pose, Twist::default(), Twist::default())
     }
 }
 
 impl From<TrajectoryPoint> for PoseReference {
     fn from(p: TrajectoryPoint) -> Self {
-        PoseReference {
-            pose: p.pose,
-            twist: p.twist,
-        }
+        PoseReference::new(p.pose, p.twist, p.acceleration)
     }
 }
 
@@ -138,6 +151,7 @@ pub struct CartesianImpedance {
     frames: FrameSchedule,
     posture: Option<Posture>,
     smoothing: SpringSmoothing,
+    task: Option<TaskDynamics>,
 }
 
 /// The optional null-space posture of [`CartesianImpedance`] and its target.
@@ -172,6 +186,7 @@ impl CartesianImpedance {
             frames: FrameSchedule::default(),
             posture: None,
             smoothing: SpringSmoothing::default(),
+            task: None,
         })
     }
 
@@ -451,6 +466,7 @@ impl CartesianImpedance {
             torque.damping[c] = -d_n[c] * state.qd[c];
             dissipated += d_n[c] * state.qd[c] * state.qd[c];
         }
+        let mut f_damp = Vector6::zeros();
         if self.gains.cartesian_damping.iter().any(|x| *x != 0.0) {
             // Cartesian damping on the relative twist at the tip point.
             let mut v_tip = Vector6::zeros();
@@ -460,13 +476,21 @@ impl CartesianImpedance {
             let v_d = reference.twist.linear + reference.twist.angular.cross(&(tip.p - p_wd));
             let w_d = reference.twist.angular;
             let dv = v_tip - Vector6::new(v_d.x, v_d.y, v_d.z, w_d.x, w_d.y, w_d.z);
-            let f_damp = -(self.gains.cartesian_damping * dv);
+            f_damp = -(self.gains.cartesian_damping * dv);
             dissipated += dv.dot(&(self.gains.cartesian_damping * dv));
             for c in 0..nv {
                 torque.damping[c] += jac.column(c).dot(&f_damp);
             }
             w_world.force += Vector3::new(f_damp[0], f_damp[1], f_damp[2]);
             w_world.torque += Vector3::new(f_damp[3], f_damp[4], f_damp[5]);
+        }
+        if let Some(task) = &self.task {
+            let r = tip.p - p_wd;
+            let a = task_dynamics::tip_acceleration(&reference.twist, &reference.acceleration, &r);
+            let wrenches = (&w6, &f_damp);
+            task.add(
+                model, data, state, self.frame, jac, &a, wrenches, d_n, torque,
+            )?;
         }
         if let Some(p) = &self.posture {
             p.law
@@ -516,13 +540,51 @@ impl CartesianImpedance {
     }
 }
 
+impl PoseReference {
+    /// The twist and the acceleration, the twelve numbers the screen checks beside the pose.
+    #[inline]
+    fn motion(&self) -> [f64; 12] {
+        let (v, a) = (&self.twist, &self.acceleration);
+        [
+            v.linear.x,
+            v.linear.y,
+            v.linear.z,
+            v.angular.x,
+            v.angular.y,
+            v.angular.z,
+            a.linear.x,
+            a.linear.y,
+            a.linear.z,
+            a.angular.x,
+            a.angular.y,
+            a.angular.z,
+        ]
+    }
+}
+
 impl Screen for PoseReference {
     fn is_finite(&self) -> bool {
-        pose_is_finite(&self.pose) && twists_are_finite(&[&self.twist])
+        pose_is_finite(&self.pose) && crate::error::all_finite(&self.motion())
     }
 
     fn check_shape(&self) -> Result<()> {
-        check_pose_and(&self.pose, &[self.twist.to_vector6()])
+        crate::valid::check_pose_shape("reference pose", &self.pose)?;
+        crate::valid::check_magnitude("reference", &self.motion())
+    }
+
+    #[inline]
+    fn check_shape_and_finite(&self) -> Result<bool> {
+        crate::valid::check_pose_shape("reference pose", &self.pose)?;
+        let motion = self.motion();
+        // Every number within the bound is finite too (a NaN fails the comparison): one pass.
+        let within = motion
+            .iter()
+            .fold(true, |ok, x| ok & (x.abs() <= crate::valid::MAX_REFERENCE));
+        if !within {
+            crate::valid::check_magnitude("reference", &motion)?;
+            return Ok(pose_is_finite(&self.pose) && crate::error::all_finite(&motion));
+        }
+        Ok(pose_is_finite(&self.pose))
     }
 }
 

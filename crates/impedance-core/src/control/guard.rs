@@ -46,6 +46,16 @@ pub trait Screen {
     fn check_shape(&self) -> Result<()> {
         Ok(())
     }
+    /// [`check_shape`](Self::check_shape), then [`is_finite`](Self::is_finite): one call, so a
+    /// reference can do both in one pass over its numbers.
+    ///
+    /// # Errors
+    /// As [`check_shape`](Self::check_shape).
+    #[inline]
+    fn check_shape_and_finite(&self) -> Result<bool> {
+        self.check_shape()?;
+        Ok(self.is_finite())
+    }
 }
 
 /// The joint damping of a fallback [N·m·s/rad].
@@ -243,12 +253,12 @@ impl Guard {
             }
         }
         reference.check_dimensions(nv)?;
-        reference.check_shape()?;
+        let reference_finite = reference.check_shape_and_finite()?;
         let what = if !state.q.iter().chain(state.qd).all(|x| x.is_finite()) {
             "state"
         } else if !state.wrench.to_vector6().iter().all(|x| x.is_finite()) {
             "measured wrench"
-        } else if !reference.is_finite() {
+        } else if !reference_finite {
             "reference"
         } else {
             return Ok(None);

@@ -73,7 +73,10 @@ pub use adaptive::{
     AdaptiveForceOutput, AdaptiveForceParams, AdaptiveForceTracking, AdaptiveTerms, ForceReference,
 };
 pub use admittance::AdmittanceFilter;
-pub use cartesian::{CartesianImpedance, CartesianImpedanceGains, CartesianOutput, PoseReference};
+pub use cartesian::{
+    CartesianImpedance, CartesianImpedanceGains, CartesianOutput, PoseReference, TaskDynamics,
+    DEFAULT_TASK_REGULARIZATION,
+};
 pub use cic::{AdmittanceControl, AdmittanceOutput, ThreeDofIk};
 pub use clik::{Clik, ClikGains, ClikReference};
 pub use cooperative::{

@@ -15,6 +15,7 @@ mod control_runtime_changes;
 mod control_safety;
 mod control_smoothing;
 mod control_supervision;
+mod control_task_dynamics;
 mod dh;
 mod dynamics_identities;
 mod hostile_values;

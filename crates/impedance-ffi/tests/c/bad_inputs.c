@@ -122,6 +122,7 @@ int main(int argc, char **argv) {
   ImpPoseReference reference;
   CHECK(imp_model_frame_pose(model, q, nv, IMP_EE_FRAME, &reference.pose));
   memset(&reference.twist, 0, sizeof reference.twist);
+  memset(&reference.acceleration, 0, sizeof reference.acceleration);
   EXPECT(imp_cartesian_update(law, &state, NULL, 1e-3, tau, nv, NULL), IMP_STATUS_INVALID_ARGUMENT,
          "no reference");
   EXPECT(imp_cartesian_update(NULL, &state, &reference, 1e-3, tau, nv, NULL),

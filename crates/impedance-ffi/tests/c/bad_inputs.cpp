@@ -43,7 +43,7 @@ int main(int argc, char **argv) {
   expect_error(IMP_STATUS_INVALID_ARGUMENT, "frame", [&] { twin.set_params(R"({"frame": 0})"); });
   std::vector<double> q(nv, 0.0), qd(nv, 0.0), tau(nv), short_tau(nv - 1);
   impedance::State state{q, qd, {}};
-  ImpPoseReference reference{model.frame_pose(q), {}};
+  ImpPoseReference reference{model.frame_pose(q), {}, {}};
   expect_error(IMP_STATUS_DIMENSION_MISMATCH, "tau",
                [&] { law.update(state, reference, 1e-3, short_tau); });
   expect_error(IMP_STATUS_INVALID_ARGUMENT, "dt", [&] { law.update(state, reference, -1.0, tau); });

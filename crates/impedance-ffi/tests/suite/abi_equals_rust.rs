@@ -109,6 +109,7 @@ fn s0_with_payload_base_frame_and_posture_is_the_rust_law_bit_for_bit() {
         let r = ImpPoseReference {
             pose: pose(&x_wd),
             twist: ImpTwist::default(),
+            acceleration: ImpTwist::default(),
         };
         ok(imp_cartesian_update(
             law,

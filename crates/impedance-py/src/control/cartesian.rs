@@ -21,10 +21,12 @@ law_class! {
 #[pymethods]
 impl PyCartesianImpedance {
     /// One step: joint state `q`, `qd` `(nv,)`, desired pose `target` `(4, 4)` (`X_WD`),
-    /// optional `target_velocity` `(6,)` `[v; ω]` (used by the Cartesian damping) and measured
-    /// `wrench` `(6,)` (logged only by this law). Terms: `pose_error` (6,), `spring_energy`,
-    /// `tip_pose` (4, 4), `wrench_tip` (6,), `wrench_world` (6,).
-    #[pyo3(signature = (q, qd, target, *, dt, target_velocity=None, wrench=None))]
+    /// optional `target_velocity` `(6,)` `[v; ω]` (used by the Cartesian damping and the
+    /// feed-forward), optional `target_acceleration` `(6,)` `[a; α]` (used only with
+    /// `feedforward=True` or `mode="osc"`) and measured `wrench` `(6,)` (logged only by this
+    /// law). Terms: `pose_error` (6,), `spring_energy`, `tip_pose` (4, 4), `wrench_tip` (6,),
+    /// `wrench_world` (6,).
+    #[pyo3(signature = (q, qd, target, *, dt, target_velocity=None, target_acceleration=None, wrench=None))]
     #[allow(clippy::too_many_arguments)]
     fn update(
         &mut self,
@@ -34,12 +36,14 @@ impl PyCartesianImpedance {
         target: &Bound<'_, PyAny>,
         dt: f64,
         target_velocity: Option<&Bound<'_, PyAny>>,
+        target_acceleration: Option<&Bound<'_, PyAny>>,
         wrench: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyControlOutput> {
-        let reference = PoseReference {
-            pose: reference_pose(target, "target")?,
-            twist: twist_arg(target_velocity, "target_velocity")?,
-        };
+        let reference = PoseReference::new(
+            reference_pose(target, "target")?,
+            twist_arg(target_velocity, "target_velocity")?,
+            twist_arg(target_acceleration, "target_acceleration")?,
+        );
         let out = step(self, q, qd, wrench_arg(wrench)?, &reference, dt)?;
         let terms = PyDict::new(py);
         terms.set_item("pose_error", out6(py, &out.pose_error))?;

@@ -2,7 +2,8 @@
 
 use super::parts::{renamed, Axes, FrameRef, Gain, Tank};
 use super::Described;
-use crate::control::{CartesianImpedance, CartesianImpedanceGains, PoseFilter};
+use crate::control::DEFAULT_TASK_REGULARIZATION;
+use crate::control::{CartesianImpedance, CartesianImpedanceGains, PoseFilter, TaskDynamics};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::spring::SpatialSpring;
@@ -16,6 +17,21 @@ fn zero() -> Gain {
 
 fn on() -> bool {
     true
+}
+
+fn regularization() -> f64 {
+    DEFAULT_TASK_REGULARIZATION
+}
+
+/// How S0 maps its spring and dampers to torque ([`TaskDynamics`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum TaskMode {
+    /// `τ = Jᵀ (W_K + W_D) + …`: paper S0.
+    #[default]
+    Impedance,
+    /// Operational-space control: `τ = Jᵀ Λ_ε (M_d⁻¹ (W_K + W_D) + a_D − J̇ q̇) + c + …`.
+    Osc,
 }
 
 super::guarding::guard_fields! {
@@ -70,6 +86,23 @@ pub struct Cartesian {
     /// Null-space posture damping \[N·m·s/rad\] per joint (needs `posture`); default 0.
     #[serde(default)]
     pub posture_damping: Option<Gain>,
+    /// `"impedance"` (paper S0, the default) or `"osc"`: operational-space control, the spring
+    /// and dampers acting through the task inertia on the apparent mass `osc_mass`, every axis
+    /// decoupled (it always feeds the reference's acceleration forward).
+    #[serde(default)]
+    pub mode: TaskMode,
+    /// Feed the reference's acceleration forward through the task inertia, `Jᵀ Λ_ε (a_D −
+    /// J̇ q̇) + c(q, q̇)`, for a streamed reference; default off.
+    #[serde(default)]
+    pub feedforward: bool,
+    /// The apparent mass `M_d` of the `"osc"` mode \[kg, kg·m²\], linear first: a number or
+    /// six (needed by, and only with, `"osc"`).
+    #[serde(default)]
+    pub osc_mass: Option<Gain>,
+    /// `ε` added to `J M⁻¹ Jᵀ` before its inverse `Λ_ε` \[1/kg, 1/(kg·m²)\], ≥ 0: caps the task
+    /// inertia near singularities (with `feedforward` or `"osc"`); default 10⁻³.
+    #[serde(default = "regularization")]
+    pub task_regularization: f64,
 }
 }
 
@@ -93,6 +126,10 @@ impl Cartesian {
             posture: None,
             posture_stiffness: None,
             posture_damping: None,
+            mode: TaskMode::Impedance,
+            feedforward: false,
+            osc_mass: None,
+            task_regularization: DEFAULT_TASK_REGULARIZATION,
             limits: None,
             friction: None,
             limit_avoidance: None,
@@ -117,6 +154,56 @@ impl Cartesian {
                 &[("K_t", "k_t"), ("K_o", "k_o"), ("K_c", "k_c"), ("K", "k_c")],
             )
         })
+    }
+}
+
+impl Cartesian {
+    /// The task dynamics of `mode`, `feedforward`, `osc_mass` and `task_regularization`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for `osc_mass` without `"osc"` or `"osc"` without it, an
+    /// `"osc"` with `feedforward` off (it always feeds forward), a `task_regularization`
+    /// changed with neither, and bad values.
+    pub fn task_dynamics(&self) -> Result<Option<TaskDynamics>> {
+        let eps = self.task_regularization;
+        let task = match (self.mode, &self.osc_mass) {
+            (TaskMode::Osc, Some(m)) => {
+                if !self.feedforward {
+                    return Err(Error::InvalidParameter {
+                        what: "feedforward",
+                        reason:
+                            "the \"osc\" mode always feeds the acceleration forward (leave it on)",
+                    });
+                }
+                Some(TaskDynamics::operational_space(
+                    m.diagonal::<6>("osc_mass")?,
+                    eps,
+                )?)
+            }
+            (TaskMode::Osc, None) => {
+                return Err(Error::InvalidParameter {
+                    what: "osc_mass",
+                    reason: "the \"osc\" mode needs its apparent mass [kg, kg·m²]",
+                })
+            }
+            (TaskMode::Impedance, Some(_)) => {
+                return Err(Error::InvalidParameter {
+                    what: "osc_mass",
+                    reason: "only the \"osc\" mode has an apparent mass",
+                })
+            }
+            (TaskMode::Impedance, None) if self.feedforward => {
+                Some(TaskDynamics::feedforward(eps)?)
+            }
+            (TaskMode::Impedance, None) => None,
+        };
+        if task.is_none() && eps != DEFAULT_TASK_REGULARIZATION {
+            return Err(Error::InvalidParameter {
+                what: "task_regularization",
+                reason: "has no effect without `feedforward` or the \"osc\" mode",
+            });
+        }
+        Ok(task)
     }
 }
 
@@ -182,6 +269,7 @@ impl Described for CartesianImpedance {
             }
             None => {}
         }
+        law = law.with_task_dynamics(p.task_dynamics()?);
         super::guarding::build(&mut law, model, p)?;
         Ok(law)
     }
@@ -211,6 +299,20 @@ impl Described for CartesianImpedance {
             posture: self.posture().map(<[f64]>::to_vec),
             posture_stiffness: posture.map(|l| Gain::of_slice(l.stiffness())),
             posture_damping: posture.map(|l| Gain::of_slice(l.damping())),
+            mode: match self.task_dynamics() {
+                Some(TaskDynamics::OperationalSpace { .. }) => TaskMode::Osc,
+                _ => TaskMode::Impedance,
+            },
+            feedforward: self.task_dynamics().is_some(),
+            osc_mass: match self.task_dynamics() {
+                Some(TaskDynamics::OperationalSpace { mass, .. }) => {
+                    Some(Gain::of_slice(mass.as_slice()))
+                }
+                _ => None,
+            },
+            task_regularization: self
+                .task_dynamics()
+                .map_or(DEFAULT_TASK_REGULARIZATION, TaskDynamics::regularization),
             limits,
             friction,
             limit_avoidance,
@@ -221,7 +323,8 @@ impl Described for CartesianImpedance {
     super::run_time_fields! {
         Cartesian;
         fixed: frame, gravity_compensation, setpoint_time_constant, tank, posture_stiffness,
-            posture_damping, stiffness_time_constant, keep_damping_ratio;
+            posture_damping, stiffness_time_constant, keep_damping_ratio, mode, feedforward,
+            osc_mass, task_regularization;
         run_time: k_t, k_o, k_c, joint_damping, cartesian_damping, stiffness_frame, posture,
             limits, friction, limit_avoidance, supervision;
         // A posture can be moved, not added or removed.

@@ -34,7 +34,7 @@ mod pid;
 mod supervision;
 
 pub use adaptive::Adaptive;
-pub use cartesian::Cartesian;
+pub use cartesian::{Cartesian, TaskMode};
 pub use cic::{Admittance, Cic, ElbowName};
 pub use cooperative::Cooperative;
 pub use friction::{Direction as FrictionDirectionName, Friction};

@@ -207,6 +207,7 @@ impl Case {
         ImpPoseReference {
             pose: Case::pose(&self.pose),
             twist: Case::twist(&self.twist),
+            acceleration: Case::twist(&self.accel),
         }
     }
 }
@@ -304,6 +305,7 @@ pub(super) fn all_fields() -> Vec<Field> {
         "set_posture": NV => |c, i| c.set_posture[i],
         "reference.pose": 7 => |c, i| c.pose[i],
         "reference.twist": 6 => |c, i| c.twist[i],
+        "reference.acceleration": 6 => |c, i| c.accel[i],
     );
     fields!(f, Law::Hogan,
         "params.mass, damping, stiffness": 18 => |c, i| c.hogan_gains[i],
