@@ -1,6 +1,7 @@
 //! A fixed number of control steps of S0 (`s0friction`: with friction compensation;
 //! `s0observer`: with the contact observer; `s0supervised`: observer, a force and a torque
-//! reaction and a fed watchdog), S1, S4
+//! reaction and a fed watchdog; `s0feedforward`, `s0osc`: with the task dynamics, a moving
+//! target), S1, S4
 //! and the joint PID (or forward kinematics:
 //! `fk`, the dynamics `crba`, `rnea`, `fd`, or S0 through the C ABI: `abi`) on the Kinova Gen3, for
 //! `valgrind --tool=callgrind` (instruction counts are repeatable on a loaded machine):
@@ -33,6 +34,25 @@ fn main() {
         })
         .unwrap();
     let mut s0f = s0.clone().with_friction(friction);
+    use impedance_core::control::TaskDynamics;
+    let mut s0ff = s0
+        .clone()
+        .with_task_dynamics(Some(TaskDynamics::feedforward(1e-3).unwrap()));
+    let mut s0osc = s0.clone().with_task_dynamics(Some(
+        TaskDynamics::operational_space(Vector6::new(2.0, 2.0, 2.0, 0.05, 0.05, 0.05), 1e-3)
+            .unwrap(),
+    ));
+    let moving = impedance_core::control::PoseReference::new(
+        target.pose,
+        impedance_core::spatial::Twist {
+            linear: Vector3::new(0.0, 0.1, -0.05),
+            angular: Vector3::new(0.0, 0.0, 0.2),
+        },
+        impedance_core::spatial::Twist {
+            linear: Vector3::new(0.0, -0.2, 0.1),
+            angular: Vector3::zeros(),
+        },
+    );
     use impedance_core::control::{
         Action, Condition, ForceSource, ObserverSetup, Reaction, Supervision, TorqueSource,
         Watchdog, WatchdogAction,
@@ -120,6 +140,17 @@ fn main() {
             }
             "s0friction" => {
                 s0f.update_into(&model, &mut data, &st, &target, 1e-3, &mut o0)
+                    .unwrap();
+                o0.torque.total[0]
+            }
+            "s0feedforward" => {
+                s0ff.update_into(&model, &mut data, &st, &moving, 1e-3, &mut o0)
+                    .unwrap();
+                o0.torque.total[0]
+            }
+            "s0osc" => {
+                s0osc
+                    .update_into(&model, &mut data, &st, &moving, 1e-3, &mut o0)
                     .unwrap();
                 o0.torque.total[0]
             }

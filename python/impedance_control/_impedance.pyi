@@ -489,6 +489,7 @@ class CartesianImpedance:
         k_o: _ArrayLike,
         k_t: _ArrayLike,
         cartesian_damping: Optional[_ArrayLike] = None,
+        feedforward: bool = False,
         frame: Optional[Union[str, int]] = None,
         friction: Optional[Dict[str, Any]] = None,
         gravity_compensation: bool = True,
@@ -497,6 +498,8 @@ class CartesianImpedance:
         keep_damping_ratio: bool = False,
         limit_avoidance: Optional[Dict[str, Any]] = None,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
+        mode: Any = 'impedance',
+        osc_mass: Optional[_ArrayLike] = None,
         posture: Optional[_ArrayLike] = None,
         posture_damping: Optional[_ArrayLike] = None,
         posture_stiffness: Optional[_ArrayLike] = None,
@@ -505,6 +508,7 @@ class CartesianImpedance:
         stiffness_time_constant: float = 0.0,
         supervision: Optional[Dict[str, Any]] = None,
         tank: Optional[Union[EnergyTank, Dict[str, Any]]] = None,
+        task_regularization: float = 0.001,
     ) -> CartesianImpedance:
         """Paper S0's Cartesian impedance, `τ = Jᵀ W(X_DT) + g(q) − D_n q̇ (− Jᵀ D_c ΔV)`: the spatial
         spring between the desired frame and the tip, gravity compensation and joint damping. Its
@@ -515,6 +519,7 @@ class CartesianImpedance:
         - ``k_o`` (required): Rotational stiffness `K_o` [N·m/rad]: one number, a diagonal (3,) or a 3 × 3 matrix.
         - ``k_t`` (required): Translational stiffness `K_t` [N/m]: one number, a diagonal (3,) or a 3 × 3 matrix.
         - ``cartesian_damping``: Cartesian damping `D_c` on the tip twist relative to the desired twist [N·s/m, N·m·s/rad], linear first: a number, a diagonal (6,) or a 6 × 6 matrix; default none.
+        - ``feedforward``: Feed the reference's acceleration forward through the task inertia, `Jᵀ Λ_ε (a_D − J̇ q̇) + c(q, q̇)`, for a streamed reference; default off.
         - ``frame``: The controlled frame (index or name); default: the model's end effector.
         - ``friction``: Joint friction compensation (an object; `{}`: the URDF's friction); default none.
         - ``gravity_compensation``: Add `g(q)` (off when the robot's firmware compensates gravity); default on.
@@ -523,6 +528,8 @@ class CartesianImpedance:
         - ``keep_damping_ratio``: Keep each axis' damping ratio when the stiffness changes at run time (the Cartesian damping scaled by `√(K/K⁰)` per axis); default off (the damping stays).
         - ``limit_avoidance``: Joint-limit avoidance (an object; `{}`: the defaults); default none.
         - ``limits``: Safety limits; default: the model's effort limits.
+        - ``mode``: `"impedance"` (paper S0, the default) or `"osc"`: operational-space control, the spring and dampers acting through the task inertia on the apparent mass `osc_mass`, every axis decoupled (it always feeds the reference's acceleration forward).
+        - ``osc_mass``: The apparent mass `M_d` of the `"osc"` mode [kg, kg·m²], linear first: a number or six (needed by, and only with, `"osc"`).
         - ``posture``: Null-space posture target `q_n` [rad], one per joint; default: no posture.
         - ``posture_damping``: Null-space posture damping [N·m·s/rad] per joint (needs `posture`); default 0.
         - ``posture_stiffness``: Null-space posture stiffness [N·m/rad] per joint (needs `posture`); default 0.
@@ -531,6 +538,7 @@ class CartesianImpedance:
         - ``stiffness_time_constant``: Time constant [s] of the first-order approach to a stiffness set at run time (no torque step); 0 (the default): at the next step.
         - ``supervision``: Supervision: contact observer, reactions, watchdog, stop (an object); default none.
         - ``tank``: An energy tank that pays for stiffness increases; default none.
+        - ``task_regularization``: `ε` added to `J M⁻¹ Jᵀ` before its inverse `Λ_ε` [1/kg, 1/(kg·m²)], ≥ 0: caps the task inertia near singularities (with `feedforward` or `"osc"`); default 10⁻³.
         """
     def set_params(
         self,
@@ -569,9 +577,11 @@ class CartesianImpedance:
         wrench: Optional[_ArrayLike] = None,
     ) -> ControlOutput:
         """One step: joint state `q`, `qd` `(nv,)`, desired pose `target` `(4, 4)` (`X_WD`),
-        optional `target_velocity` `(6,)` `[v; ω]` (used by the Cartesian damping) and measured
-        `wrench` `(6,)` (logged only by this law). Terms: `pose_error` (6,), `spring_energy`,
-        `tip_pose` (4, 4), `wrench_tip` (6,), `wrench_world` (6,).
+        optional `target_velocity` `(6,)` `[v; ω]` (used by the Cartesian damping and the
+        feed-forward), optional `target_acceleration` `(6,)` `[a; α]` (used only with
+        `feedforward=True` or `mode="osc"`) and measured `wrench` `(6,)` (logged only by this
+        law). Terms: `pose_error` (6,), `spring_energy`, `tip_pose` (4, 4), `wrench_tip` (6,),
+        `wrench_world` (6,).
         """
     def set_stiffness(self, *, k_t: _ArrayLike, k_o: _ArrayLike, k_c: Optional[_ArrayLike] = None) -> None:
         """Change the stiffness (applied at the next step; paid from the tank if there is one)."""
@@ -1303,7 +1313,10 @@ class RealtimeLoop:
     blends into damping only (plus gravity for a simulated robot) and the loop finishes when
     the arm is still. The loop holds no GIL: Python may compute, allocate and collect garbage
     at any rate meanwhile. Use it as a context manager, or call `stop()`, which returns the
-    loop's statistics.
+    loop's statistics. `reference_horizon` [s]: how long a moving target (`set_target` with
+    a `velocity` or an `acceleration`) is carried along its motion after it arrives, so a
+    stream slower than the loop moves smoothly between its samples (then it holds still where
+    it got to); 0 (the default): each target is held as it came.
     """
     def __new__(
         cls,
@@ -1315,6 +1328,7 @@ class RealtimeLoop:
         robot: Optional[Franka] = None,
         paced: bool = True,
         max_steps: Optional[int] = None,
+        reference_horizon: float = 0.0,
     ) -> RealtimeLoop:
         """A control law and a robot in a Rust thread, one law step per robot period, until
         `stop()` or `max_steps` periods. `controller` is any single-arm law: `CartesianImpedance`
@@ -1335,7 +1349,10 @@ class RealtimeLoop:
         blends into damping only (plus gravity for a simulated robot) and the loop finishes when
         the arm is still. The loop holds no GIL: Python may compute, allocate and collect garbage
         at any rate meanwhile. Use it as a context manager, or call `stop()`, which returns the
-        loop's statistics.
+        loop's statistics. `reference_horizon` [s]: how long a moving target (`set_target` with
+        a `velocity` or an `acceleration`) is carried along its motion after it arrives, so a
+        stream slower than the loop moves smoothly between its samples (then it holds still where
+        it got to); 0 (the default): each target is held as it came.
         """
     @property
     def home(self) -> _FloatArray:
@@ -1348,10 +1365,21 @@ class RealtimeLoop:
     @property
     def dt(self) -> float:
         """The control period [s]."""
-    def set_target(self, target: _ArrayLike) -> None:
+    def set_target(
+        self,
+        target: _ArrayLike,
+        *,
+        velocity: Optional[_ArrayLike] = None,
+        acceleration: Optional[_ArrayLike] = None,
+    ) -> None:
         """Track `target` (`(4, 4)` homogeneous transform, finite) from the next period on
-        (`CartesianImpedance`, `HoganImpedance`: at rest there, no desired force). Every
-        setter raises `ParameterError` once the loop has stopped (nothing would apply it).
+        (`CartesianImpedance`, `HoganImpedance`), moving with `velocity` `(6,)` `[v; ω]`
+        [m/s, rad/s] and `acceleration` `(6,)` `[a; α]` [m/s², rad/s²] (world axes, default
+        zero: at rest there; no desired force). A stream slower than the loop: with the
+        loop's `reference_horizon` the target is carried along its motion between samples.
+        The motion reaches S0 through its damping and, with `feedforward=True` or
+        `mode="osc"`, its feed-forward. Every setter raises `ParameterError` once the loop has
+        stopped (nothing would apply it).
         """
     def set_reaction_target(self, target: _ArrayLike) -> None:
         """The pose (`(4, 4)`, finite) the loop switches to, from the next period, when a reaction

@@ -40,7 +40,10 @@ use pyo3::types::PyDict;
 /// blends into damping only (plus gravity for a simulated robot) and the loop finishes when
 /// the arm is still. The loop holds no GIL: Python may compute, allocate and collect garbage
 /// at any rate meanwhile. Use it as a context manager, or call `stop()`, which returns the
-/// loop's statistics.
+/// loop's statistics. `reference_horizon` [s]: how long a moving target (`set_target` with
+/// a `velocity` or an `acceleration`) is carried along its motion after it arrives, so a
+/// stream slower than the loop moves smoothly between its samples (then it holds still where
+/// it got to); 0 (the default): each target is held as it came.
 #[pyclass(name = "RealtimeLoop", module = "impedance_control._impedance")]
 pub struct PyRealtimeLoop {
     inner: Running,
@@ -70,7 +73,7 @@ fn scenario_law(w: &WallScene, p: &Params) -> PyResult<CartesianImpedance> {
 #[pymethods]
 impl PyRealtimeLoop {
     #[new]
-    #[pyo3(signature = (*, controller=None, sim=None, robot=None, paced=true, max_steps=None))]
+    #[pyo3(signature = (*, controller=None, sim=None, robot=None, paced=true, max_steps=None, reference_horizon=0.0))]
     fn new(
         py: Python<'_>,
         controller: Option<&Bound<'_, PyAny>>,
@@ -78,7 +81,13 @@ impl PyRealtimeLoop {
         robot: Option<PyRefMut<'_, PyFranka>>,
         #[pyo3(from_py_with = crate::args::flag)] paced: bool,
         #[pyo3(from_py_with = crate::args::optional_count)] max_steps: Option<u64>,
+        reference_horizon: f64,
     ) -> PyResult<Self> {
+        if !(reference_horizon.is_finite() && reference_horizon >= 0.0) {
+            return Err(parameter(
+                "`reference_horizon` must be finite and ≥ 0 [s] (0: hold each target as it came)",
+            ));
+        }
         if max_steps == Some(0) {
             return Err(parameter(
                 "`max_steps` must be positive (or None: until stop())",
@@ -86,6 +95,7 @@ impl PyRealtimeLoop {
         }
         let options = LoopOptions {
             max_steps,
+            reference_horizon,
             ..LoopOptions::default()
         };
         let law = controller.map(law_of).transpose()?;
@@ -157,13 +167,39 @@ impl PyRealtimeLoop {
     }
 
     /// Track `target` (`(4, 4)` homogeneous transform, finite) from the next period on
-    /// (`CartesianImpedance`, `HoganImpedance`: at rest there, no desired force). Every
-    /// setter raises `ParameterError` once the loop has stopped (nothing would apply it).
-    fn set_target(&self, target: &Bound<'_, PyAny>) -> PyResult<()> {
+    /// (`CartesianImpedance`, `HoganImpedance`), moving with `velocity` `(6,)` `[v; ω]`
+    /// [m/s, rad/s] and `acceleration` `(6,)` `[a; α]` [m/s², rad/s²] (world axes, default
+    /// zero: at rest there; no desired force). A stream slower than the loop: with the
+    /// loop's `reference_horizon` the target is carried along its motion between samples.
+    /// The motion reaches S0 through its damping and, with `feedforward=True` or
+    /// `mode="osc"`, its feed-forward. Every setter raises `ParameterError` once the loop has
+    /// stopped (nothing would apply it).
+    #[pyo3(signature = (target, *, velocity=None, acceleration=None))]
+    fn set_target(
+        &self,
+        target: &Bound<'_, PyAny>,
+        velocity: Option<&Bound<'_, PyAny>>,
+        acceleration: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
         let x = finite_pose(target)?;
+        let v = crate::control::twist_arg(velocity, "velocity")?;
+        let a = crate::control::twist_arg(acceleration, "acceleration")?;
+        if !v
+            .to_vector6()
+            .iter()
+            .chain(a.to_vector6().iter())
+            .all(|x| x.is_finite())
+        {
+            return Err(non_finite("velocity and acceleration must be finite"));
+        }
         match &self.inner {
-            Running::Cartesian(l) => l.set_reference(PoseReference::from(x)),
-            Running::Hogan(l) => l.set_reference(hogan_at(x)),
+            Running::Cartesian(l) => l.set_reference(PoseReference::new(x, v, a)),
+            Running::Hogan(l) => {
+                let mut r = hogan_at(x);
+                r.twist = v;
+                r.acceleration = a;
+                l.set_reference(r)
+            }
             _ => return Err(wrong_setter("set_target")),
         }
         .py()

@@ -486,10 +486,18 @@ impl CartesianImpedance {
         }
         if let Some(task) = &self.task {
             let r = tip.p - p_wd;
-            let a = task_dynamics::tip_acceleration(&reference.twist, &reference.acceleration, &r);
+            let (v, a) = task_dynamics::tip_motion(&reference.twist, &reference.acceleration, &r);
             let wrenches = (&w6, &f_damp);
             task.add(
-                model, data, state, self.frame, jac, &a, wrenches, d_n, torque,
+                model,
+                data,
+                state,
+                self.frame,
+                jac,
+                (&v, &a),
+                wrenches,
+                d_n,
+                torque,
             )?;
         }
         if let Some(p) = &self.posture {

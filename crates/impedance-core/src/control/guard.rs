@@ -254,16 +254,20 @@ impl Guard {
         }
         reference.check_dimensions(nv)?;
         let reference_finite = reference.check_shape_and_finite()?;
-        let what = if !state.q.iter().chain(state.qd).all(|x| x.is_finite()) {
-            "state"
-        } else if !state.wrench.to_vector6().iter().all(|x| x.is_finite()) {
-            "measured wrench"
-        } else if !reference_finite {
-            "reference"
-        } else {
+        let all_finite = crate::error::all_finite;
+        let state_finite = all_finite(state.q) & all_finite(state.qd);
+        let wrench_finite = all_finite(state.wrench.to_vector6().as_slice());
+        if state_finite & wrench_finite & reference_finite {
             return Ok(None);
-        };
-        Ok(Some(what))
+        }
+        // The first that is not, in this order.
+        Ok(Some(if !state_finite {
+            "state"
+        } else if !wrench_finite {
+            "measured wrench"
+        } else {
+            "reference"
+        }))
     }
 
     /// The flagged, limited fallback torque for a non-finite input `what` (or the error, by

@@ -8,9 +8,10 @@ use impedance_core::control::{
     HoganReference, JointPid, JointPidGains, JointReference, NullspacePosture, PoseReference,
     Screen,
 };
+use impedance_core::spatial::Twist;
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{frame_placement, Data, FrameId, Model, Result, Vector6};
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 /// A single-arm law the real-time loop can run ([`RealtimeLoop`](super::RealtimeLoop)).
 pub trait LoopLaw: ControlLaw<Plant = Model, Reference = Self::Target> + Send + 'static {
@@ -37,6 +38,30 @@ pub trait LoopLaw: ControlLaw<Plant = Model, Reference = Self::Target> + Send + 
     /// # Errors
     /// A stiffness the law refuses.
     fn set_stiffness(&mut self, stiffness: Self::Stiffness) -> Result<()>;
+    /// The reference `elapsed` \[s\] after it arrived, carried along its own motion for at
+    /// most `horizon` \[s\] (the loop's
+    /// [`reference_horizon`](super::LoopOptions::reference_horizon)) and still after that
+    /// (where it got to, twist and acceleration zero); a reference without motion (the
+    /// default for every law) is itself.
+    fn carried(reference: &Self::Target, _elapsed: f64, _horizon: f64) -> Self::Target {
+        *reference
+    }
+}
+
+/// `(X_WD, V_WD)` `tau` \[s\] on from a pose moving with twist `v` and constant acceleration
+/// `a` (world axes): `p + v τ + a τ²/2`, `R ← exp(ω τ + α τ²/2) R`, `v + a τ`, `ω + α τ`.
+/// Exact for a constant acceleration and a rotation about a fixed axis.
+fn carry(pose: &Isometry3<f64>, v: &Twist, a: &Twist, tau: f64) -> (Isometry3<f64>, Twist) {
+    let h = 0.5 * tau * tau;
+    let p = pose.translation.vector + v.linear * tau + a.linear * h;
+    let turn = UnitQuaternion::from_scaled_axis(v.angular * tau + a.angular * h);
+    (
+        Isometry3::from_parts(Translation3::from(p), turn * pose.rotation),
+        Twist {
+            linear: v.linear + a.linear * tau,
+            angular: v.angular + a.angular * tau,
+        },
+    )
 }
 
 /// The `target_pose` of a law tracking a joint reference: its controlled frame's pose at
@@ -79,6 +104,26 @@ macro_rules! pose_law {
             fn set_stiffness(&mut self, $k: $stiffness) -> Result<()> {
                 let $l = self;
                 $set
+            }
+
+            /// Carried along its twist and acceleration (a still reference is itself).
+            fn carried(r: &$target, elapsed: f64, horizon: f64) -> $target {
+                let still = r.twist.to_vector6() == Vector6::zeros()
+                    && r.acceleration.to_vector6() == Vector6::zeros();
+                if still || elapsed <= 0.0 {
+                    return *r;
+                }
+                let tau = elapsed.min(horizon);
+                let (pose, twist) = carry(&r.pose, &r.twist, &r.acceleration, tau);
+                let mut out = *r;
+                out.pose = pose;
+                if elapsed > horizon {
+                    out.twist = Twist::default();
+                    out.acceleration = Twist::default();
+                } else {
+                    out.twist = twist;
+                }
+                out
             }
         }
     };

@@ -98,6 +98,11 @@ pub struct LoopOptions {
     pub max_steps: Option<u64>,
     /// The calm stop.
     pub stop: StopOptions,
+    /// How long \[s\] after it arrives a moving Cartesian reference (S0's, S1's) is carried
+    /// along its twist and acceleration, each period (a stream slower than the loop then
+    /// moves smoothly between its samples; [`LoopLaw::carried`]); after that it holds still
+    /// where it got to. 0 (the default): each reference is held as it came.
+    pub reference_horizon: f64,
 }
 
 /// A law and a robot in a thread of their own. References, targets and telemetry are in the
@@ -392,6 +397,8 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
     let (mut observed, mut reacted): (Option<[f64; 6]>, bool) = (None, false);
     // The reference a reaction switches to, and whether it has.
     let (mut reaction_reference, mut switched): (Option<L::Target>, bool) = (None, false);
+    // When the reference arrived (robot time), for carrying it along its motion.
+    let mut reference_since: Option<f64> = None;
     let mut session = robot.start()?;
     loop {
         let tick = session.read(&mut reading)?;
@@ -428,6 +435,7 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
                     // reaction's switch none is taken.
                     if let (Some(r), false) = (m.reference.take(), switched) {
                         reference = r;
+                        reference_since = None;
                         target = law.target_pose(&model, &mut target_data, &reference)?;
                         law.feed_reference();
                     }
@@ -438,9 +446,16 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
                     }
                 }
                 let state = RobotState::new(q, qd).with_wrench(reading.wrench);
+                let since = *reference_since.get_or_insert(t);
+                let horizon = options.reference_horizon;
+                let carried = (horizon > 0.0).then(|| L::carried(&reference, t - since, horizon));
+                if let Some(c) = &carried {
+                    // The telemetry's target is the one tracked now.
+                    target = law.target_pose(&model, &mut target_data, c)?;
+                }
+                let now = carried.as_ref().unwrap_or(&reference);
                 let t0 = Instant::now();
-                let step =
-                    law.update_into(&model, &mut data, &state, &reference, tick.dt, &mut out);
+                let step = law.update_into(&model, &mut data, &state, now, tick.dt, &mut out);
                 stats.control.add(t0.elapsed().as_secs_f64() * 1e6);
                 match step {
                     Err(e) => failure = Some(e.into()),
@@ -454,6 +469,7 @@ fn run<R: RealtimeRobot, L: LoopLaw>(
                         reacted = flags.reacted;
                         if let (true, false, Some(r)) = (reacted, switched, reaction_reference) {
                             reference = r;
+                            reference_since = None;
                             target = law.target_pose(&model, &mut target_data, &reference)?;
                             law.feed_reference();
                             switched = true;

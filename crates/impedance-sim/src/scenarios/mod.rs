@@ -11,6 +11,7 @@ pub mod batch;
 mod beyhan_wall;
 mod compliant_base;
 mod dual_arm;
+mod figure_eight;
 mod frf_mass;
 pub mod kinova_wall;
 mod one_dof;
@@ -234,7 +235,7 @@ impl ScenarioOptions {
 
 /// Every scenario, in the order `list` shows them.
 #[must_use]
-pub fn registry() -> [&'static dyn Scenario; 7] {
+pub fn registry() -> [&'static dyn Scenario; 8] {
     [
         &one_dof::SCENARIO,
         &kinova_wall::SCENARIO,
@@ -243,6 +244,7 @@ pub fn registry() -> [&'static dyn Scenario; 7] {
         &dual_arm::SCENARIO,
         &compliant_base::SCENARIO,
         &frf_mass::SCENARIO,
+        &figure_eight::SCENARIO,
     ]
 }
 

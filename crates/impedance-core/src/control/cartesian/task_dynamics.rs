@@ -7,7 +7,7 @@
 //! and the regularised task inertia `Λ_ε = (J M⁻¹ Jᵀ + ε I)⁻¹`.
 
 use super::CartesianImpedance;
-use crate::algo::linalg::{cholesky, Chol6};
+use crate::algo::linalg::{cholesky, solve_lower, solve_upper_transposed, Chol6};
 use crate::algo::{crba_into_data, inverse_task_inertia};
 use crate::control::output::{RobotState, TorqueParts};
 use crate::error::{Error, Result};
@@ -22,12 +22,15 @@ pub const DEFAULT_TASK_REGULARIZATION: f64 = 1e-3;
 
 /// What S0 adds to its spring and dampers (none: paper S0 as printed).
 ///
-/// * `Feedforward`: `τ += Jᵀ Λ_ε (a_D − J̇ q̇) + c(q, q̇)`, with `a_D` the reference's
-///   acceleration at the tip point. With a perfect model the tip then obeys
-///   `Λ_ε (ẍ − a_D) = W_K + W_D + W_ext` (in the limit `ε → 0`): the impedance acts on the
-///   tracking error instead of dragging the tip behind a moving target. The reference's twist
-///   enters through the Cartesian damping `W_D = −D_c (V_T − V_D)`.
-/// * `OperationalSpace`: `τ = Jᵀ Λ_ε (M_d⁻¹ (W_K + W_D) + a_D − J̇ q̇) + c(q, q̇) + g(q) − D_n q̇`
+/// * `Feedforward`: `τ += Jᵀ Λ_ε (a_D − J̇ q̇) + c(q, q̇) + D_n q̇_D`, with `a_D` the reference's
+///   acceleration at the tip point and `q̇_D = J̄ V_D = M⁻¹ Jᵀ Λ_ε V_D` the joint velocity of
+///   the reference's twist through the dynamically consistent inverse, so the joint damping
+///   acts on `q̇ − q̇_D`, the motion relative to the reference (not on the motion itself: on
+///   a moving target it would drag). With a perfect model and no joint damping the tip then
+///   obeys `Λ_ε (ẍ − a_D) = W_K + W_D + W_ext` (in the limit `ε → 0`): the impedance acts on
+///   the tracking error instead of dragging the tip behind a moving target. The reference's
+///   twist enters the Cartesian damping `W_D = −D_c (V_T − V_D)` as without feed-forward.
+/// * `OperationalSpace`: `τ = Jᵀ Λ_ε (M_d⁻¹ (W_K + W_D) + a_D − J̇ q̇) + c + g − D_n (q̇ − q̇_D)`
 ///   (Khatib's operational-space control; `W_K + W_D` plays `K e + D ė` with the law's spring and
 ///   Cartesian damping): with a perfect model every axis closes to
 ///   `M_d ë = W_K + W_D` — the six axes decoupled, each with the apparent mass `M_d` instead of
@@ -36,8 +39,8 @@ pub const DEFAULT_TASK_REGULARIZATION: f64 = 1e-3;
 /// `ε` regularises `Λ` near singularities (where `J M⁻¹ Jᵀ` loses rank, `Λ` would grow without
 /// bound): it caps the task inertia at `1/ε` and changes it by a relative `ε/λ` where the
 /// eigenvalue `λ` of `J M⁻¹ Jᵀ` is large (Gen3: `λ ≈ 0.2–0.5 /kg` in translation, so
-/// `ε = 10⁻³` changes `Λ` by ≤ 0.5 %). The joint damping `D_n` and a null-space posture act in
-/// joint space as without task dynamics. An energy tank books the spring's and dampers'
+/// `ε = 10⁻³` changes `Λ` by ≤ 0.5 %). A null-space posture acts in joint space as without
+/// task dynamics. An energy tank books the spring's and dampers'
 /// dissipation only; the shaped inertia of the operational-space mode is outside its
 /// passivity guarantee.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -89,10 +92,10 @@ impl TaskDynamics {
     }
 
     /// Add the task dynamics to `torque`, whose stiffness and damping parts hold
-    /// `Jᵀ W_K` and `Jᵀ W_D − D_n q̇`: the feed-forward `Jᵀ Λ_ε (a − J̇ q̇) + c` joins the
-    /// feed-forward part; in the operational-space mode the stiffness and damping parts become
-    /// `Jᵀ Λ_ε M_d⁻¹ W_K` and `Jᵀ Λ_ε M_d⁻¹ W_D − D_n q̇`. `a` is the desired acceleration of
-    /// the tip point (world axes, linear first).
+    /// `Jᵀ W_K` and `Jᵀ W_D − D_n q̇`: the feed-forward `Jᵀ Λ_ε (a − J̇ q̇) + c + D_n q̇_D`
+    /// joins the feed-forward part; in the operational-space mode the stiffness and damping
+    /// parts become `Jᵀ Λ_ε M_d⁻¹ W_K` and `Jᵀ Λ_ε M_d⁻¹ W_D − D_n q̇`. `v` and `a` are the
+    /// desired twist and acceleration of the tip point (world axes, linear first).
     ///
     /// # Errors
     /// [`Error::Singular`] when `J M⁻¹ Jᵀ + ε I` is not positive definite (only at `ε = 0`
@@ -105,7 +108,7 @@ impl TaskDynamics {
         state: &RobotState<'_>,
         frame: FrameId,
         jac: &Jacobian,
-        a: &Vector6,
+        (v, a): (&Vector6, &Vector6),
         wrenches: (&Vector6, &Vector6),
         d_n: &JointVector,
         torque: &mut TorqueParts,
@@ -124,9 +127,17 @@ impl TaskDynamics {
         let jdqd =
             frame_jacobian_dot_times_v(model, data, q, qd, frame, ReferenceFrame::WorldAligned)?;
         let f_ff = lambda.solve(&(a - jdqd));
+        // q̇_D = M⁻¹ Jᵀ Λ_ε V_D, through the factor of M.
+        let lv = lambda.solve(v);
+        let mut qd_d = [0.0; crate::MAX_NV];
+        for (i, x) in qd_d.iter_mut().enumerate().take(nv) {
+            *x = jac.column(i).dot(&lv);
+        }
+        solve_lower(&data.chol, nv, &mut qd_d[..nv]);
+        solve_upper_transposed(&data.chol, nv, &mut qd_d[..nv]);
         let c = coriolis(model, data, q, qd)?;
         for i in 0..nv {
-            torque.feedforward[i] += jac.column(i).dot(&f_ff) + c[i];
+            torque.feedforward[i] += jac.column(i).dot(&f_ff) + c[i] + d_n[i] * qd_d[i];
         }
         if let TaskDynamics::OperationalSpace { mass, .. } = self {
             let (w_k, w_d) = wrenches;
@@ -142,13 +153,22 @@ impl TaskDynamics {
     }
 }
 
-/// The desired acceleration of the tip point `p_T` as a point of the desired frame D (world
-/// axes, linear first): `a_D + α × r + ω × (ω × r)`, `r = p_T − p_D`.
-pub(super) fn tip_acceleration(twist: &Twist, acceleration: &Twist, r: &Vector3<f64>) -> Vector6 {
+/// The desired twist and acceleration of the tip point `p_T` as a point of the desired frame
+/// D (world axes, linear first): `[v_D + ω × r; ω]` and `[a_D + α × r + ω × (ω × r); α]`,
+/// `r = p_T − p_D`.
+pub(super) fn tip_motion(
+    twist: &Twist,
+    acceleration: &Twist,
+    r: &Vector3<f64>,
+) -> (Vector6, Vector6) {
     let w = twist.angular;
+    let v = twist.linear + w.cross(r);
     let a = acceleration.linear + acceleration.angular.cross(r) + w.cross(&w.cross(r));
     let al = acceleration.angular;
-    Vector6::new(a.x, a.y, a.z, al.x, al.y, al.z)
+    (
+        Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z),
+        Vector6::new(a.x, a.y, a.z, al.x, al.y, al.z),
+    )
 }
 
 impl CartesianImpedance {
