@@ -789,6 +789,9 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     "limit_avoidance" (default null, run-time): Joint-limit avoidance (an object; `{}`: the
  *     defaults); default none.
  *     "limits" (default null, run-time): Safety limits; default: the model's effort limits.
+ *     "manipulability_gain" (default 0.0): Gain `k_m` of the null-space manipulability task
+ *     `k_m ∇_q √det(J Jᵀ)`, added to the posture torque before its projection [N·m per unit of
+ *     manipulability] (needs `posture`, whose stiffness may be 0); default 0 (none).
  *     "mode" (default "impedance"): `"impedance"` (paper S0, the default) or `"osc"`:
  *     operational-space control, the spring and dampers acting through the task inertia on the
  *     apparent mass `osc_mass`, every axis decoupled (it always feeds the reference's

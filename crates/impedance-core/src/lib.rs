@@ -70,7 +70,7 @@ mod store;
 
 pub use algo::{
     coriolis, coriolis_matrix, crba, forward_dynamics, forward_kinematics, frame_jacobian,
-    frame_jacobian_dot_times_v, frame_placement, generalized_momentum, gravity,
+    frame_jacobian_dot_times_v, frame_placement, generalized_momentum, gravity, manipulability,
     operational_space_inertia, rnea, ReferenceFrame,
 };
 pub use control::TorqueParts;

@@ -128,6 +128,11 @@ impl Chol6 {
         inv
     }
 
+    /// `√det a`, the product of the factor's diagonal.
+    pub(crate) fn sqrt_det(&self) -> f64 {
+        (0..6).map(|i| self.l[i][i]).product()
+    }
+
     /// Smallest diagonal entry of the factor.
     pub(crate) fn min_diagonal(&self) -> f64 {
         (0..6).map(|i| self.l[i][i]).fold(f64::INFINITY, f64::min)

@@ -1,15 +1,14 @@
 //! Paper S0: Cartesian impedance with the co-stiffness spatial spring, gravity compensation
 //! and joint damping, `τ = Jᵀ(q) W⁰ + g(q) − D_n q̇`.
 
+mod posture;
 mod spring_change;
 mod task_dynamics;
 
 pub use task_dynamics::{TaskDynamics, DEFAULT_TASK_REGULARIZATION};
 
 use super::guard::{Fallback, Guard};
-use super::law::JointReference;
 use super::law::{guarded_law, pose_is_finite, Guarded, Screen, Step};
-use super::nullspace::NullspacePosture;
 use super::safety::SafetyLimits;
 use super::stiffness::{FrameSchedule, StiffnessFrame};
 use super::tank::{EnergyTank, TankReport};
@@ -23,6 +22,7 @@ use crate::spatial::{exp_so3, log_so3, rotation_matrix, Twist, Wrench};
 use crate::spring::SpatialSpring;
 use crate::{gravity, Jacobian, JointVector, Matrix6, Vector6};
 use nalgebra::{Isometry3, Matrix3, Vector3};
+use posture::Posture;
 use spring_change::SpringSmoothing;
 
 /// Gains of [`CartesianImpedance`].
@@ -154,13 +154,6 @@ pub struct CartesianImpedance {
     task: Option<TaskDynamics>,
 }
 
-/// The optional null-space posture of [`CartesianImpedance`] and its target.
-#[derive(Debug, Clone)]
-struct Posture {
-    law: NullspacePosture,
-    reference: JointReference,
-}
-
 /// `R` and `p` of a relative pose, clipped to the error bounds.
 struct Relative {
     r: Matrix3<f64>,
@@ -263,51 +256,6 @@ impl CartesianImpedance {
         self.frames.frame
     }
 
-    /// Add a null-space posture (Khatib's dynamically consistent projector, see
-    /// [`NullspacePosture`]) with stiffness \[N·m/rad\] and damping \[N·m·s/rad\] per joint,
-    /// towards `q_n`; its torque joins the law's before the one safety finish.
-    ///
-    /// # Errors
-    /// As [`NullspacePosture::new`] and [`set_posture`](Self::set_posture).
-    pub fn with_posture(
-        mut self,
-        model: &Model,
-        stiffness: &[f64],
-        damping: &[f64],
-        q_n: &[f64],
-    ) -> Result<Self> {
-        let law = NullspacePosture::new(model, self.frame, stiffness, damping)?;
-        let reference = JointReference::position(q_n)?;
-        reference.check_dimensions(model.nv())?;
-        self.posture = Some(Posture { law, reference });
-        self.set_posture(q_n)?;
-        Ok(self)
-    }
-
-    /// Move the null-space posture target to `q_n` \[rad\] (no allocation).
-    ///
-    /// # Errors
-    /// [`Error::InvalidParameter`] without a posture ([`with_posture`](Self::with_posture)),
-    /// [`Error::DimensionMismatch`], [`Error::NonFinite`].
-    pub fn set_posture(&mut self, q_n: &[f64]) -> Result<()> {
-        let p = self.posture.as_mut().ok_or(Error::InvalidParameter {
-            what: "posture",
-            reason: "this law has no null-space posture (build it with with_posture)",
-        })?;
-        crate::error::check_finite("posture", q_n)?;
-        crate::valid::check_magnitude("posture", q_n)?;
-        let zeros = [0.0; crate::MAX_NV];
-        p.reference.set(q_n, &zeros[..q_n.len().min(crate::MAX_NV)])
-    }
-
-    /// The null-space posture target, if the law has one.
-    #[must_use]
-    pub fn posture(&self) -> Option<&[f64]> {
-        self.posture
-            .as_ref()
-            .map(|p| &p.reference.q.as_slice()[..p.reference.nv()])
-    }
-
     /// The controlled frame.
     #[must_use]
     pub fn frame(&self) -> FrameId {
@@ -342,12 +290,6 @@ impl CartesianImpedance {
     #[must_use]
     pub fn setpoint_filter(&self) -> Option<&PoseFilter> {
         self.filter.as_ref()
-    }
-
-    /// Its null-space posture law, if any (the target is [`posture`](Self::posture)).
-    #[must_use]
-    pub fn posture_law(&self) -> Option<&NullspacePosture> {
-        self.posture.as_ref().map(|p| &p.law)
     }
 
     /// Request a new spring; it takes effect at the next update (paid by the tank if any).

@@ -1,6 +1,8 @@
 //! Null-space posture control for redundant arms with the dynamically consistent projector
 //! (Khatib 1987): `τ = (I − Jᵀ J̄ᵀ) τ₀`, `J̄ = M⁻¹ Jᵀ Λ`, `Λ = (J M⁻¹ Jᵀ)⁻¹`,
-//! `τ₀ = K_n (q_n − q) + D_n (q̇_n − q̇)`. The projected torque produces no task-space
+//! `τ₀ = K_n (q_n − q) + D_n (q̇_n − q̇) + k_m ∇_q w(q)`, the last a manipulability task
+//! climbing Yoshikawa's `w = √det(J Jᵀ)` ([`manipulability`](crate::manipulability); gain
+//! `k_m`, 0 by default) away from singularities. The projected torque produces no task-space
 //! acceleration (`J M⁻¹ τ = 0`, tested), so it can be added to any task-space law.
 //!
 //! It is a [`ControlLaw`] like the others: its reference is the posture ([`JointReference`]),
@@ -24,6 +26,9 @@ pub struct NullspaceOutput {
     pub torque: TorqueParts,
     /// The posture torque before projection, `τ₀`.
     pub raw: JointVector,
+    /// The manipulability `w = √det(J Jᵀ)` at `q` (computed only with a manipulability task;
+    /// 0 otherwise).
+    pub manipulability: f64,
 }
 
 /// Joint-space posture spring–damper projected into the null space of a task frame.
@@ -35,6 +40,8 @@ pub struct NullspacePosture {
     damping: JointVector,
     /// Regularisation `λ²` added to `J M⁻¹ Jᵀ` near singularities.
     pub regularization: f64,
+    /// The manipulability task's gain `k_m` \[N·m\] per unit of `w` (0: none).
+    manipulability_gain: f64,
     guard: Guard,
 }
 
@@ -131,8 +138,28 @@ impl NullspacePosture {
             stiffness: v(stiffness),
             damping: v(damping),
             regularization: 1e-8,
+            manipulability_gain: 0.0,
             guard: Guard::new(SafetyLimits::from_model(model)),
         })
+    }
+
+    /// Add the manipulability task `k_m ∇_q w(q)` to the posture torque before its projection
+    /// (`gain` \[N·m per unit of `w`\], ≥ 0; 0: none). It climbs `w` in the task's null space,
+    /// away from the singularities where the task loses a direction; `w` mixes metres and
+    /// radians (the linear and angular rows of `J`), so the gain is set for the arm at hand.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a negative or non-finite gain.
+    pub fn with_manipulability(mut self, gain: f64) -> Result<Self> {
+        crate::valid::check_gains("manipulability_gain", [gain].iter())?;
+        self.manipulability_gain = gain;
+        Ok(self)
+    }
+
+    /// `k_m` \[N·m per unit of `w`\] (0: no manipulability task).
+    #[must_use]
+    pub fn manipulability_gain(&self) -> f64 {
+        self.manipulability_gain
     }
 
     /// The controlled frame.
@@ -172,9 +199,10 @@ impl NullspacePosture {
 }
 
 impl NullspacePosture {
-    /// Add the projected posture spring and damper towards `reference` to `torque`'s
-    /// stiffness and damping parts (no screen, no finish: the caller's law does both);
-    /// returns the unprojected `τ₀`.
+    /// Add the projected posture spring and damper towards `reference` (and the
+    /// manipulability task, into the spring part) to `torque`'s stiffness and damping parts
+    /// (no screen, no finish: the caller's law does both); returns the unprojected `τ₀` and
+    /// the manipulability (0 without its task).
     pub(crate) fn add_projected(
         &self,
         model: &Model,
@@ -182,17 +210,23 @@ impl NullspacePosture {
         state: &RobotState<'_>,
         reference: &JointReference,
         torque: &mut TorqueParts,
-    ) -> Result<JointVector> {
+    ) -> Result<(JointVector, f64)> {
         let nv = model.nv();
         let (mut spring, mut damper) = (JointVector::zeros(), JointVector::zeros());
         for i in 0..nv {
             spring[i] = self.stiffness[i] * (reference.q[i] - state.q[i]);
             damper[i] = self.damping[i] * (reference.qd[i] - state.qd[i]);
         }
+        let mut w = 0.0;
+        if self.manipulability_gain > 0.0 {
+            let (m, grad) = crate::algo::manipulability(model, data, state.q, self.frame)?;
+            w = m;
+            spring += grad * self.manipulability_gain;
+        }
         let projector = Projector::new(model, data, self.frame, state.q, self.regularization)?;
         torque.stiffness += projector.apply(&spring);
         torque.damping += projector.apply(&damper);
-        Ok(spring + damper)
+        Ok((spring + damper, w))
     }
 }
 
@@ -213,6 +247,7 @@ impl Guarded for NullspacePosture {
         NullspaceOutput {
             torque,
             raw: JointVector::zeros(),
+            manipulability: 0.0,
         }
     }
 
@@ -220,7 +255,8 @@ impl Guarded for NullspacePosture {
     fn law(&mut self, step: Step<'_, '_, JointReference>, out: &mut NullspaceOutput) -> Result<()> {
         let (model, data, state, reference, dt) = step.parts();
         out.torque.clear(model.nv());
-        out.raw = self.add_projected(model, data, state, reference, &mut out.torque)?;
+        (out.raw, out.manipulability) =
+            self.add_projected(model, data, state, reference, &mut out.torque)?;
         let fallback = Fallback::per_joint(&self.damping, false);
         self.guard
             .finish(model, data, state, fallback, &mut out.torque, dt);

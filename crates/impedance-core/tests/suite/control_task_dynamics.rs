@@ -380,3 +380,113 @@ fn the_task_parameters_are_checked_and_described() {
         .unwrap();
     assert!(out.torque.flags.non_finite_input);
 }
+
+/// The manipulability gradient's component along the self-motion at `q` (the unit null
+/// vector of the 6 × 7 Jacobian: the smallest eigenvector of `Jᵀ J`).
+fn self_motion_slope(model: &Model, q: &[f64]) -> f64 {
+    let mut data = Data::new(model);
+    let (_, g) = impedance_core::manipulability(model, &mut data, q, model.ee_frame()).unwrap();
+    let mut j = Jacobian::zeros();
+    frame_jacobian(
+        model,
+        &mut data,
+        q,
+        model.ee_frame(),
+        ReferenceFrame::WorldAligned,
+        &mut j,
+    )
+    .unwrap();
+    let jd = nalgebra::DMatrix::from_fn(6, 7, |r, c| j[(r, c)]);
+    let eig = (jd.transpose() * &jd).symmetric_eigen();
+    let smallest = eig.eigenvalues.imin();
+    let n = eig.eigenvectors.column(smallest);
+    (0..7).map(|i| g[i] * n[i]).sum::<f64>().abs()
+}
+
+/// `(w at the start, w after 3 s, the tip's largest excursion [m], q after 3 s)` of S0
+/// holding its start pose with a null-space posture of no stiffness (damping 1 N·m·s/rad) and
+/// the manipulability task of gain `k_m`.
+fn manipulability_run(k_m: f64) -> (f64, f64, f64, Vec<f64>) {
+    let model = gen3();
+    let q0 = Q;
+    let mut p = params::Cartesian::new(400.0, 20.0);
+    p.cartesian_damping = Some(Gain::Vector(vec![56.6, 56.6, 56.6, 2.0, 2.0, 2.0]));
+    p.posture = Some(q0.to_vec());
+    p.posture_stiffness = Some(Gain::Scalar(0.0));
+    p.posture_damping = Some(Gain::Scalar(1.0));
+    p.manipulability_gain = k_m;
+    let mut law = CartesianImpedance::from_params(&model, &p).unwrap();
+    let mut data = Data::new(&model);
+    let x0 = frame_placement(&model, &mut data, &q0, model.ee_frame()).unwrap();
+    let w = |q: &[f64]| {
+        impedance_core::manipulability(&model, &mut Data::new(&model), q, model.ee_frame())
+            .unwrap()
+            .0
+    };
+    let w0 = w(&q0);
+    let mut excursion = 0.0_f64;
+    let mut q_end = q0.to_vec();
+    let (mut q, mut qd) = (q0.to_vec(), vec![0.0; 7]);
+    for _ in 0..3000 {
+        let tau = law
+            .update(
+                &model,
+                &mut data,
+                &RobotState::new(&q, &qd),
+                &PoseReference::from(x0),
+                DT,
+            )
+            .unwrap()
+            .torque
+            .tau()
+            .to_vec();
+        for _ in 0..10 {
+            let qdd = forward_dynamics(&model, &mut data, &q, &qd, &tau)
+                .unwrap()
+                .to_vec();
+            for i in 0..7 {
+                qd[i] += qdd[i] * DT / 10.0;
+                q[i] += qd[i] * DT / 10.0;
+            }
+        }
+        let x = frame_placement(&model, &mut data, &q, model.ee_frame()).unwrap();
+        excursion = excursion.max((x.translation.vector - x0.translation.vector).norm());
+        q_end.copy_from_slice(&q);
+    }
+    (w0, w(&q_end), excursion, q_end)
+}
+
+#[test]
+fn the_manipulability_task_climbs_away_from_the_singularity_in_the_null_space() {
+    let model = gen3();
+    let (w0, w_off, _, _) = manipulability_run(0.0);
+    let (_, w_on, excursion, q_end) = manipulability_run(500.0);
+    let (slope0, slope_end) = (
+        self_motion_slope(&model, &Q),
+        self_motion_slope(&model, &q_end),
+    );
+    eprintln!(
+        "manipulability from {w0:.5}: {w_off:.5} without the task, {w_on:.5} with it; \
+         tip excursion {:.4} mm; slope along the self-motion {slope0:.2e} → {slope_end:.2e}",
+        excursion * 1e3
+    );
+    assert!(
+        (w_off - w0).abs() < 0.005 * w0,
+        "without the task w stays: {w0} → {w_off}"
+    );
+    // With it w climbs along the self-motion to where it no longer rises (the top of w on the
+    // set of postures that hold the tip).
+    assert!(w_on > 1.03 * w0, "the task raises w: {w0} → {w_on}");
+    assert!(slope_end < 0.1 * slope0, "slope {slope0:e} → {slope_end:e}");
+    // Projected into the null space, it leaves the tip where the spring holds it.
+    assert!(excursion < 1e-3, "tip moved {excursion} m");
+    let mut p = params::Cartesian::new(400.0, 20.0);
+    p.manipulability_gain = 1.0;
+    assert!(matches!(
+        CartesianImpedance::from_params(&gen3(), &p),
+        Err(Error::InvalidParameter {
+            what: "manipulability_gain",
+            ..
+        })
+    ));
+}

@@ -276,13 +276,16 @@ fn s1_pid_s4_and_nullspace_from_their_descriptions_are_built_by_hand() {
         damping: Gain::Vector(vec![0.5; nv]),
         frame: None,
         regularization: 1e-6,
+        manipulability_gain: 0.5,
         limits: None,
         friction: None,
         limit_avoidance: None,
         supervision: None,
     };
-    let mut by_hand =
-        NullspacePosture::new(&model, model.ee_frame(), &[4.0; 7], &[0.5; 7]).unwrap();
+    let mut by_hand = NullspacePosture::new(&model, model.ee_frame(), &[4.0; 7], &[0.5; 7])
+        .unwrap()
+        .with_manipulability(0.5)
+        .unwrap();
     by_hand.regularization = 1e-6;
     let reference = JointReference::position(&[0.2; 7]).unwrap();
     assert_eq!(

@@ -17,7 +17,7 @@ use impedance_core::control::{
     CooperativeImpedance, DualArm, Elbow, ForceReference, FrictionCompensation, FrictionDirection,
     HoganGains, HoganImpedance, HoganReference, ImpedanceParams, JointLimitAvoidance, JointPid,
     JointPidGains, JointReference, LawOutput, LimitProfile, NullspacePosture, OneDofImpedance,
-    PoseReference, RobotState, SafetyLimits, ThreeDofIk, TrajectoryPoint,
+    PoseReference, RobotState, SafetyLimits, TaskDynamics, ThreeDofIk, TrajectoryPoint,
 };
 use impedance_core::random::SplitMix64;
 use impedance_core::spatial::{Twist, Wrench};
@@ -297,15 +297,31 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
         s0.set_friction(friction(&mut r, nv));
         s0.set_limit_avoidance(avoidance(&mut r, model));
         s0.set_supervision(supervision(&mut r, model));
-        ok[0] += steps(
-            "S0",
-            &mut s0,
-            model,
-            &mut data,
-            &mut r,
-            &PoseReference::from(x),
-            &effort,
-        );
+        // The task dynamics (none, the feed-forward or the osc mode) on a moving reference.
+        let eps = log_uniform(&mut r, -9.0, 1.0);
+        let task = match (r.range(0.0, 3.0)) as usize {
+            0 => None,
+            1 => Some(TaskDynamics::feedforward(eps).unwrap()),
+            _ => Some(
+                TaskDynamics::operational_space(
+                    Vector6::from_fn(|_, _| log_uniform(&mut r, -3.0, 2.0)),
+                    eps,
+                )
+                .unwrap(),
+            ),
+        };
+        let mut s0 = s0.with_task_dynamics(task);
+        // Moderate motion, one reference in ten with wild numbers (NaN, ∞, 1e12).
+        let motion = |r: &mut SplitMix64, wild_one: bool| {
+            let mut n = |s: f64| if wild_one { wild(r, s) } else { r.range(-s, s) };
+            Twist {
+                linear: Vector3::new(n(2.0), n(2.0), n(2.0)),
+                angular: Vector3::new(n(5.0), n(5.0), n(5.0)),
+            }
+        };
+        let wild_one = r.range(0.0, 1.0) < 0.1;
+        let moving = PoseReference::new(x, motion(&mut r, wild_one), motion(&mut r, wild_one));
+        ok[0] += steps("S0", &mut s0, model, &mut data, &mut r, &moving, &effort);
 
         let gains = HoganGains::with_damping_ratio(
             Vector6::repeat(log_uniform(&mut r, -2.0, 3.0)),
@@ -346,6 +362,12 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
 
         let (ks, ds) = (g(&mut r), g(&mut r));
         let mut null = NullspacePosture::new(model, ee, &ks, &ds)
+            .unwrap()
+            .with_manipulability(if r.range(0.0, 1.0) < 0.5 {
+                0.0
+            } else {
+                log_uniform(&mut r, -2.0, 4.0)
+            })
             .unwrap()
             .with_limits(lim);
         null.set_friction(friction(&mut r, nv));

@@ -23,6 +23,7 @@ mod identify;
 mod law_params;
 mod law_properties;
 mod law_set_params;
+mod manipulability;
 mod payload;
 mod spatial;
 mod springs;

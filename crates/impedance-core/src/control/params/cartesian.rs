@@ -3,7 +3,9 @@
 use super::parts::{renamed, Axes, FrameRef, Gain, Tank};
 use super::Described;
 use crate::control::DEFAULT_TASK_REGULARIZATION;
-use crate::control::{CartesianImpedance, CartesianImpedanceGains, PoseFilter, TaskDynamics};
+use crate::control::{
+    CartesianImpedance, CartesianImpedanceGains, NullspacePosture, PoseFilter, TaskDynamics,
+};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::spring::SpatialSpring;
@@ -86,6 +88,11 @@ pub struct Cartesian {
     /// Null-space posture damping \[N·m·s/rad\] per joint (needs `posture`); default 0.
     #[serde(default)]
     pub posture_damping: Option<Gain>,
+    /// Gain `k_m` of the null-space manipulability task `k_m ∇_q √det(J Jᵀ)`, added to the
+    /// posture torque before its projection \[N·m per unit of manipulability\] (needs
+    /// `posture`, whose stiffness may be 0); default 0 (none).
+    #[serde(default)]
+    pub manipulability_gain: f64,
     /// `"impedance"` (paper S0, the default) or `"osc"`: operational-space control, the spring
     /// and dampers acting through the task inertia on the apparent mass `osc_mass`, every axis
     /// decoupled (it always feeds the reference's acceleration forward).
@@ -126,6 +133,7 @@ impl Cartesian {
             posture: None,
             posture_stiffness: None,
             posture_damping: None,
+            manipulability_gain: 0.0,
             mode: TaskMode::Impedance,
             feedforward: false,
             osc_mass: None,
@@ -269,6 +277,9 @@ impl Described for CartesianImpedance {
             }
             None => {}
         }
+        if p.manipulability_gain != 0.0 {
+            law = law.with_manipulability(p.manipulability_gain)?;
+        }
         law = law.with_task_dynamics(p.task_dynamics()?);
         super::guarding::build(&mut law, model, p)?;
         Ok(law)
@@ -299,6 +310,7 @@ impl Described for CartesianImpedance {
             posture: self.posture().map(<[f64]>::to_vec),
             posture_stiffness: posture.map(|l| Gain::of_slice(l.stiffness())),
             posture_damping: posture.map(|l| Gain::of_slice(l.damping())),
+            manipulability_gain: posture.map_or(0.0, NullspacePosture::manipulability_gain),
             mode: match self.task_dynamics() {
                 Some(TaskDynamics::OperationalSpace { .. }) => TaskMode::Osc,
                 _ => TaskMode::Impedance,
@@ -323,7 +335,8 @@ impl Described for CartesianImpedance {
     super::run_time_fields! {
         Cartesian;
         fixed: frame, gravity_compensation, setpoint_time_constant, tank, posture_stiffness,
-            posture_damping, stiffness_time_constant, keep_damping_ratio, mode, feedforward,
+            posture_damping, stiffness_time_constant, keep_damping_ratio, manipulability_gain,
+            mode, feedforward,
             osc_mass, task_regularization;
         run_time: k_t, k_o, k_c, joint_damping, cartesian_damping, stiffness_frame, posture,
             limits, friction, limit_avoidance, supervision;

@@ -29,6 +29,10 @@ pub struct Nullspace {
     /// Regularisation `λ²` added to `J M⁻¹ Jᵀ` near singularities \[m²/kg\]; default 1e-8.
     #[serde(default = "regularization")]
     pub regularization: f64,
+    /// Gain `k_m` of the manipulability task `k_m ∇_q √det(J Jᵀ)`, added to the posture
+    /// torque before the projection \[N·m per unit of manipulability\]; default 0 (none).
+    #[serde(default)]
+    pub manipulability_gain: f64,
 }
 }
 
@@ -46,6 +50,7 @@ impl Described for NullspacePosture {
             NullspacePosture::new(model, frame, &k.as_slice()[..nv], &d.as_slice()[..nv])?;
         crate::valid::check_gains("regularization", [p.regularization].iter())?;
         law.regularization = p.regularization;
+        law = law.with_manipulability(p.manipulability_gain)?;
         super::guarding::build(&mut law, model, p)?;
         Ok(law)
     }
@@ -57,6 +62,7 @@ impl Described for NullspacePosture {
             damping: Gain::of_slice(self.damping()),
             frame: Some(FrameRef::Index(self.frame().0)),
             regularization: self.regularization,
+            manipulability_gain: self.manipulability_gain(),
             limits,
             friction,
             limit_avoidance,
@@ -66,7 +72,7 @@ impl Described for NullspacePosture {
 
     super::run_time_fields! {
         Nullspace;
-        fixed: stiffness, damping, frame;
+        fixed: stiffness, damping, frame, manipulability_gain;
         run_time: regularization, limits, friction, limit_avoidance, supervision;
     }
 
