@@ -40,7 +40,7 @@ from ._impedance import (
     ready_pose,
     robots,
 )
-from ._result import Result, describe, read_log, run, scenarios
+from ._result import Result, describe, gain_guidance, read_log, run, scenarios
 from ._sweep import SweepTable, sweep
 from .errors import (
     DivergedError,
@@ -96,6 +96,7 @@ __all__ = [
     "UrdfError",
     "__version__",
     "check_gains",
+    "gain_guidance",
     "identify_friction",
     "describe",
     "errors",

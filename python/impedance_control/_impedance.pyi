@@ -45,6 +45,7 @@ __all__ = [
     "Sim",
     "scenarios_list",
     "describe",
+    "gain_guidance",
     "run_scenario",
     "read_log",
     "cli",
@@ -161,6 +162,12 @@ def run_scenario(
     them), from its named parameter set `variant` if given; logs the primary run to `out` or
     every run to the folder `out_dir` (with `manifest.json`), only the topics `topics` and those
     below them if given; returns the metrics as JSON text. The GIL is released while it runs.
+    """
+def gain_guidance(name: str, params: List[Tuple[str, str]]) -> Dict[str, Any]:
+    """Gain guidance for a scenario's Cartesian impedance (`impedance check-gains`): per axis the
+    law's mass, damping and stiffness at the start pose and the stiffness the loop rate allows
+    at that damping, with the sampled check's verdict. `params`: `(key, value)` pairs as
+    `--set` takes them.
     """
 def read_log(path: _StrPath) -> Tuple[List[Tuple[str, List[float], str]], Optional[str]]:
     """The messages of an MCAP log written by the simulator, grouped by topic, and `None` or, for
@@ -498,6 +505,7 @@ class CartesianImpedance:
         keep_damping_ratio: bool = False,
         limit_avoidance: Optional[Dict[str, Any]] = None,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
+        manipulability_gain: float = 0.0,
         mode: Any = 'impedance',
         osc_mass: Optional[_ArrayLike] = None,
         posture: Optional[_ArrayLike] = None,
@@ -528,6 +536,7 @@ class CartesianImpedance:
         - ``keep_damping_ratio``: Keep each axis' damping ratio when the stiffness changes at run time (the Cartesian damping scaled by `√(K/K⁰)` per axis); default off (the damping stays).
         - ``limit_avoidance``: Joint-limit avoidance (an object; `{}`: the defaults); default none.
         - ``limits``: Safety limits; default: the model's effort limits.
+        - ``manipulability_gain``: Gain `k_m` of the null-space manipulability task `k_m ∇_q √det(J Jᵀ)`, added to the posture torque before its projection [N·m per unit of manipulability] (needs `posture`, whose stiffness may be 0); default 0 (none).
         - ``mode``: `"impedance"` (paper S0, the default) or `"osc"`: operational-space control, the spring and dampers acting through the task inertia on the apparent mass `osc_mass`, every axis decoupled (it always feeds the reference's acceleration forward).
         - ``osc_mass``: The apparent mass `M_d` of the `"osc"` mode [kg, kg·m²], linear first: a number or six (needed by, and only with, `"osc"`).
         - ``posture``: Null-space posture target `q_n` [rad], one per joint; default: no posture.
@@ -889,6 +898,7 @@ class NullspacePosture:
         friction: Optional[Dict[str, Any]] = None,
         limit_avoidance: Optional[Dict[str, Any]] = None,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = None,
+        manipulability_gain: float = 0.0,
         regularization: float = 1e-08,
         supervision: Optional[Dict[str, Any]] = None,
     ) -> NullspacePosture:
@@ -905,6 +915,7 @@ class NullspacePosture:
         - ``friction``: Joint friction compensation (an object; `{}`: the URDF's friction); default none.
         - ``limit_avoidance``: Joint-limit avoidance (an object; `{}`: the defaults); default none.
         - ``limits``: Safety limits; default: the model's effort limits.
+        - ``manipulability_gain``: Gain `k_m` of the manipulability task `k_m ∇_q √det(J Jᵀ)`, added to the posture torque before the projection [N·m per unit of manipulability]; default 0 (none).
         - ``regularization``: Regularisation `λ²` added to `J M⁻¹ Jᵀ` near singularities [m²/kg]; default 1e-8.
         - ``supervision``: Supervision: contact observer, reactions, watchdog, stop (an object); default none.
         """

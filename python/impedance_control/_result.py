@@ -155,6 +155,15 @@ def _cli_value(v: Any) -> str:
     return str(v)
 
 
+def gain_guidance(name: str, **params: Any) -> Dict[str, Any]:
+    """Gain guidance for a scenario's Cartesian impedance, as ``impedance check-gains`` prints it:
+    ``axes`` (six dicts: ``axis``, ``mass``, ``damping``, ``stiffness``, ``stable_below``,
+    ``well_sampled_up_to``, ``overshoot_free_up_to``, ``damping_too_large``, ``stable``,
+    ``passive``, ``findings``), ``law``, ``dt`` and ``mass_source``; ``params`` as :func:`run`
+    takes them. Scenarios without a Cartesian impedance raise :class:`ParameterError`."""
+    return _impedance.gain_guidance(name, [(k, _cli_value(v)) for k, v in params.items()])
+
+
 def run(
     name: str,
     *,

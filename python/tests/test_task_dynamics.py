@@ -98,3 +98,18 @@ def test_a_20_hz_stream_is_carried_between_its_samples() -> None:
     with imp.RealtimeLoop(paced=False) as loop:
         with pytest.raises(imp.NonFiniteError):
             loop.set_target(loop.home, velocity=np.full(6, np.nan))
+
+
+def test_gain_guidance_shows_where_a_stiffer_spring_stops_being_stable() -> None:
+    g = imp.gain_guidance("ur5-tracking", damping_ratio=0.01, stiffness=2000.0)
+    assert [a["axis"] for a in g["axes"]] == ["x", "y", "z", "rx", "ry", "rz"]
+    x, rx = g["axes"][0], g["axes"][3]
+    # 2d/dt with d = 2ζ√(m k): the rotational axes (k/5, m/10) are past it, x is not.
+    assert x["stable_below"] == pytest.approx(2 * 2 * 0.01 * np.sqrt(2.0 * 2000.0) / g["dt"])
+    assert x["stable"] and not rx["stable"]
+    with pytest.raises(imp.UnstableGainsError):
+        imp.run("ur5-tracking", log=False, damping_ratio=0.01, stiffness=2000.0)
+    with pytest.raises(imp.ParameterError, match="no Cartesian impedance"):
+        imp.gain_guidance("dual-arm")
+    osc = imp.gain_guidance("figure-eight", feedforward=True, mode="osc")
+    assert osc["axes"][0]["mass"] == 2.0 and all(a["stable"] for a in osc["axes"])

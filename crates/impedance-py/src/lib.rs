@@ -50,6 +50,7 @@ fn _impedance(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<control::runtime::PyPayload>()?;
     m.add_function(wrap_pyfunction!(scenarios::scenarios_list, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios::describe, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios::gain_guidance, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios::run_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios::sweep_points, m)?)?;

@@ -25,6 +25,20 @@ pub fn describe<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>>
     py.import("json")?.call_method1("loads", (text,))
 }
 
+/// Gain guidance for a scenario's Cartesian impedance (`impedance check-gains`): per axis the
+/// law's mass, damping and stiffness at the start pose and the stiffness the loop rate allows
+/// at that damping, with the sampled check's verdict. `params`: `(key, value)` pairs as
+/// `--set` takes them.
+#[pyfunction]
+pub fn gain_guidance<'py>(
+    py: Python<'py>,
+    name: &str,
+    params: Vec<(String, String)>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let v = scenarios::gain_guidance::guidance(name, &params).py()?;
+    py.import("json")?.call_method1("loads", (v.to_string(),))
+}
+
 /// The `impedance` command line (the same code as the Rust binary): `argv` without the program
 /// name; writes to the process's standard output and error; returns the exit code (0 success,
 /// 1 run failure, 2 usage error). Ctrl-C stops a running scenario (the log is finalised).

@@ -24,6 +24,7 @@ const USAGE: &str = "usage:
   impedance describe <scenario>      show a scenario's parameters and defaults (--json: as JSON)
   impedance describe <law>           show a law's parameters (cartesian, hogan, joint_pid, adaptive, nullspace, cic, one_dof; limits, tank, friction, limit_avoidance, supervision)
   impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--live] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
+  impedance check-gains <scenario> [--set key=value ...] [--json]   per axis the stiffness the loop rate allows at the law's damping (kinova-wall, figure-eight, ur5-tracking)
   impedance identify friction sim:<robot> [--plant-friction F.json] [--joints LIST] [--speeds LIST] [--out F.json]
   impedance sweep <scenario> --grid key=start:stop:step|key=a,b,c ... [--jobs N] [--out FILE.csv] [--set key=value ...] [--seed N] [--duration S] [--variant NAME] [--log-dir DIR [--topics LIST]]
   impedance <command> --help         help on one command";
@@ -298,7 +299,6 @@ fn duration_arg(v: &str) -> Result<f64, Failure> {
         })
 }
 
-/// `--seed`'s value: a non-negative integer.
 /// A command's arguments after its name, one option at a time.
 struct Options<'a> {
     args: &'a [String],
@@ -338,6 +338,41 @@ fn set_arg(v: &str) -> Result<(String, String), Failure> {
     Ok((k.trim().to_string(), x.trim().to_string()))
 }
 
+/// `impedance check-gains <scenario> [--set key=value ...] [--json]`.
+fn check_gains(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
+    let (mut name, mut sets, mut json) = (None, Vec::new(), false);
+    let mut o = Options { args, i: 0 };
+    while let Some(a) = o.next() {
+        match a {
+            "--json" => json = true,
+            "--set" => sets.push(set_arg(&o.value(a)?)?),
+            other if other.starts_with('-') => {
+                return Err(usage(&format!("unknown option `{other}`")))
+            }
+            other if name.is_none() => name = Some(other.to_string()),
+            other => {
+                return Err(usage(&format!(
+                    "check-gains takes one scenario, got `{other}` too"
+                )))
+            }
+        }
+    }
+    let name = name.ok_or_else(|| usage("check-gains needs a scenario"))?;
+    let v =
+        scenarios::gain_guidance::guidance(&name, &sets).map_err(|e| Failure(2, e.to_string()))?;
+    if json {
+        writeln!(
+            io.out,
+            "{}",
+            serde_json::to_string_pretty(&v).unwrap_or_default()
+        )
+        .map_err(write_failed)
+    } else {
+        write!(io.out, "{}", scenarios::gain_guidance::render(&v)).map_err(write_failed)
+    }
+}
+
+/// `--seed`'s value: a non-negative integer.
 fn seed_arg(v: &str) -> Result<u64, Failure> {
     v.parse::<u64>()
         .map_err(|_| usage(&format!("--seed: `{v}` is not a non-negative integer")))
@@ -549,6 +584,7 @@ fn dispatch(io: &mut Io<'_>, args: &[String], extra: &[Command]) -> Result<(), F
         Some("sweep") if wants_help(rest) => writeln!(io.out, "{SWEEP_USAGE}").map_err(write_failed),
         Some("sweep") => sweep(io, rest),
         Some("identify") => crate::identify::command::run(rest, io).map_err(|(c, m)| Failure(c, m)),
+        Some("check-gains") => check_gains(io, rest),
         Some(other) => Err(usage(&format!("unknown command `{other}`"))),
     }
 }

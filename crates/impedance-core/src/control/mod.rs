@@ -48,6 +48,7 @@ mod cooperative;
 mod dls;
 mod filter;
 mod friction;
+mod gain_range;
 mod gains;
 pub mod grasp;
 mod guard;
@@ -87,6 +88,7 @@ pub use filter::{FirstOrderFilter, PoseFilter};
 pub use friction::{
     FrictionCompensation, FrictionDirection, DEFAULT_FRICTION_EPSILON, DEFAULT_TORQUE_EPSILON,
 };
+pub use gain_range::{stiffness_range, StiffnessRange};
 pub use gains::{check_gains, check_joint_damping, AxisReport, Finding, GainReport};
 pub use guard::Guard;
 pub use hogan::{reference_acceleration, HoganGains, HoganImpedance, HoganOutput, HoganReference};

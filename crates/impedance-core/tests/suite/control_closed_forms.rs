@@ -389,3 +389,56 @@ fn two_link() -> Model {
         .unwrap();
     b.build().unwrap()
 }
+
+/// The stiffness range's bounds against the sampled check itself, just inside and just
+/// outside each bound, over masses, dampings and rates.
+#[test]
+fn the_stiffness_range_agrees_with_the_sampled_check() {
+    use impedance_core::control::{check_gains, stiffness_range, Finding};
+    for (m, d, dt) in [
+        (2.0, 56.6, 1e-3),
+        (0.05, 2.0, 1e-3),
+        (10.0, 5.0, 4e-3),
+        (1.0, 0.3, 1e-2),
+    ] {
+        let r = stiffness_range(m, d, dt).unwrap();
+        assert!(!r.damping_too_large);
+        let report = |k: f64| check_gains(&[m], &[d], &[k], dt).unwrap();
+        let inside = report(r.stable_below * (1.0 - 1e-6));
+        let outside = report(r.stable_below * (1.0 + 1e-6));
+        assert!(inside.stable && inside.passive, "{m} {d} {dt}: inside");
+        assert!(!outside.stable && !outside.passive, "{m} {d} {dt}: outside");
+        // The softer limits, as the check words them.
+        let coarse = |k: f64| {
+            report(k)
+                .findings()
+                .iter()
+                .any(|f| matches!(f, Finding::CoarseSampling { .. }))
+        };
+        let overshoots = |k: f64| {
+            report(k)
+                .findings()
+                .iter()
+                .any(|f| matches!(f, Finding::Overshoots { .. }))
+        };
+        if r.well_sampled_up_to < r.stable_below {
+            assert!(
+                !coarse(r.well_sampled_up_to * (1.0 - 1e-6))
+                    && coarse(r.well_sampled_up_to * (1.0 + 1e-6))
+            );
+        }
+        assert!(
+            !overshoots(r.overshoot_free_up_to * (1.0 - 1e-6))
+                && overshoots(r.overshoot_free_up_to * (1.0 + 1e-6))
+        );
+    }
+    // Damping beyond 2m/dt: no stiffness is stable.
+    let r = stiffness_range(1.0, 2500.0, 1e-3).unwrap();
+    assert!(r.damping_too_large && r.stable_below == 0.0);
+    assert!(
+        !check_gains(&[1.0], &[2500.0], &[100.0], 1e-3)
+            .unwrap()
+            .stable
+    );
+    assert!(stiffness_range(0.0, 1.0, 1e-3).is_err());
+}

@@ -171,7 +171,7 @@ impl Path {
 }
 
 /// The law's description: S0 with the Cartesian damping sized for the apparent masses.
-fn law_description(p: &Params) -> law_params::Cartesian {
+pub(super) fn law_description(p: &Params) -> law_params::Cartesian {
     let d_t = 2.0 * p.damping_ratio * (p.k_t * p.osc_mass).sqrt();
     let d_o = 2.0 * p.damping_ratio * (p.k_o * p.osc_inertia).sqrt();
     let mut c = law_params::Cartesian::new(p.k_t, p.k_o);
@@ -188,11 +188,7 @@ fn law_description(p: &Params) -> law_params::Cartesian {
 
 fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
     let xml = crate::robots::urdf("kinova_gen3")?;
-    // kinova-wall's home.
-    let q_home: Vec<f64> = [0.0, 15.0, 180.0, -130.0, 0.0, 55.0, 90.0]
-        .iter()
-        .map(|d: &f64| d.to_radians())
-        .collect();
+    let q_home = super::setup::gen3_home();
     let mut scene = Scene::new(SceneConfig {
         solver_iterations: 1,
         ..SceneConfig::default()

@@ -183,10 +183,7 @@ pub struct WallScene {
 pub fn wall_scene(p: &Params) -> Result<WallScene> {
     p.validate()?;
     let xml = crate::robots::urdf("kinova_gen3")?;
-    let q_home: Vec<f64> = [0.0, 15.0, 180.0, -130.0, 0.0, 55.0, 90.0]
-        .iter()
-        .map(|d: &f64| d.to_radians())
-        .collect();
+    let q_home = super::setup::gen3_home();
     let cfg = SceneConfig {
         solver_iterations: p.solver_iterations.max(1) as usize,
         ..SceneConfig::default()

@@ -13,6 +13,7 @@ mod compliant_base;
 mod dual_arm;
 mod figure_eight;
 mod frf_mass;
+pub mod gain_guidance;
 pub mod kinova_wall;
 mod one_dof;
 pub mod params;

@@ -45,6 +45,14 @@ pub fn force_stop(
     Ok(Some(s.with_reaction(model.nv(), reaction)?))
 }
 
+/// The Gen3's home of kinova-wall and figure-eight (S0's start) \[rad\].
+pub fn gen3_home() -> Vec<f64> {
+    [0.0, 15.0, 180.0, -130.0, 0.0, 55.0, 90.0]
+        .iter()
+        .map(|d: &f64| d.to_radians())
+        .collect()
+}
+
 /// Mean of `v` over the samples whose time is ≥ `from` (`t` and `v` aligned).
 #[must_use]
 pub fn mean_after(t: &[f64], v: &[f64], from: f64) -> f64 {

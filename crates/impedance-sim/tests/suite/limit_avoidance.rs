@@ -147,6 +147,7 @@ fn every_single_arm_law_stays_off_a_joint_limit_it_is_driven_toward() {
         damping: params::Gain::Scalar(5.0),
         frame: None,
         regularization: 1e-6,
+        manipulability_gain: 0.0,
         limits: None,
         friction: None,
         limit_avoidance: None,

@@ -36,3 +36,59 @@ fn the_osc_mode_without_the_feedforward_is_refused() {
     let e = scenario("figure-eight", &[("mode", "osc")]).unwrap_err();
     assert!(e.to_string().contains("feedforward"), "{e}");
 }
+
+/// `impedance check-gains`' verdict against the law's own refusal: ur5-tracking's S1 checks
+/// its sampled loop when it is built, so the scenario refuses exactly the gains the guidance
+/// calls unstable on some axis.
+#[test]
+fn the_gain_guidance_calls_unstable_what_the_law_refuses() {
+    use impedance_sim::scenarios::gain_guidance::guidance;
+    let mut both = [0usize; 2];
+    for (zeta, k) in [
+        (1.0, 500.0),
+        (0.01, 2000.0),
+        (0.01, 300.0),
+        (0.05, 20000.0),
+        (0.5, 1e6),
+    ] {
+        let sets = vec![
+            ("damping_ratio".to_string(), zeta.to_string()),
+            ("stiffness".to_string(), k.to_string()),
+        ];
+        let g = guidance("ur5-tracking", &sets).unwrap();
+        let stable = g["axes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|a| a["stable"] == true);
+        let below = g["axes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|a| a["stiffness"].as_f64() < a["stable_below"].as_f64());
+        assert_eq!(
+            stable, below,
+            "ζ {zeta}, k {k}: the range and the verdict agree"
+        );
+        let refs = [
+            ("damping_ratio", sets[0].1.as_str()),
+            ("stiffness", sets[1].1.as_str()),
+        ];
+        let run = crate::common::scenario("ur5-tracking", &refs);
+        let refused = matches!(&run, Err(e) if e.to_string().contains("unstable"));
+        assert_eq!(
+            refused,
+            !stable,
+            "ζ {zeta}, k {k}: {:?}",
+            run.as_ref().err()
+        );
+        both[usize::from(stable)] += 1;
+    }
+    assert!(
+        both[0] > 0 && both[1] > 0,
+        "both verdicts are exercised: {both:?}"
+    );
+    let e = guidance("dual-arm", &[]).unwrap_err();
+    assert!(e.to_string().contains("no Cartesian impedance"), "{e}");
+    assert!(guidance("kinova-wall", &[("controller".into(), "joint-pd".into())]).is_err());
+}
