@@ -60,6 +60,22 @@ fn bits(a: &[f64]) -> Vec<u64> {
     a.iter().map(|x| x.to_bits()).collect()
 }
 
+/// One 1 ms step of an ABI S0 at `state()` towards `r`, its torque into `tau`.
+///
+/// # Safety
+/// `law` valid.
+unsafe fn s0_update(law: *mut ImpCartesian, r: &ImpPoseReference, tau: &mut [f64; 7]) {
+    ok(imp_cartesian_update(
+        law,
+        &state(),
+        r,
+        1e-3,
+        tau.as_mut_ptr(),
+        7,
+        std::ptr::null_mut(),
+    ));
+}
+
 #[test]
 fn s0_with_payload_base_frame_and_posture_is_the_rust_law_bit_for_bit() {
     let mut model = Model::from_urdf_file(URDF, None).unwrap();
@@ -111,15 +127,7 @@ fn s0_with_payload_base_frame_and_posture_is_the_rust_law_bit_for_bit() {
             twist: ImpTwist::default(),
             acceleration: ImpTwist::default(),
         };
-        ok(imp_cartesian_update(
-            law,
-            &state(),
-            &r,
-            1e-3,
-            tau.as_mut_ptr(),
-            7,
-            std::ptr::null_mut(),
-        ));
+        s0_update(law, &r, &mut tau);
         assert_eq!(bits(&tau), bits(expected.torque.tau()));
         // Removing the payload changes the gravity part back.
         ok(imp_cartesian_set_payload(law, std::ptr::null()));
@@ -241,4 +249,74 @@ fn s1_stiffness_set_through_the_abi_typed_or_by_name_is_the_rust_set_stiffness()
         imp_hogan_free(law);
         imp_model_free(m);
     }
+}
+
+/// S0's task dynamics through the ABI: the feed-forward and the osc mode from the JSON
+/// description, a moving reference (twist and acceleration in `ImpPoseReference`), bit for
+/// bit the Rust law's torque.
+#[test]
+fn s0_task_dynamics_with_a_moving_reference_are_the_rust_law_bit_for_bit() {
+    use impedance_core::control::params::{self, Described, Gain, TaskMode};
+    let model = Model::from_urdf_file(URDF, None).unwrap();
+    let x_wd = target(&model);
+    let (v, a) = (
+        Twist {
+            linear: Vector3::new(0.05, -0.1, 0.02),
+            angular: Vector3::new(0.0, 0.1, -0.2),
+        },
+        Twist {
+            linear: Vector3::new(-0.3, 0.2, 0.1),
+            angular: Vector3::new(0.5, 0.0, 0.1),
+        },
+    );
+    let m = abi_model();
+    for (mode, json_mode) in [
+        (TaskMode::Impedance, ""),
+        (
+            TaskMode::Osc,
+            r#", "mode": "osc", "osc_mass": [2, 2, 2, 0.05, 0.05, 0.05]"#,
+        ),
+    ] {
+        let mut p = params::Cartesian::new(400.0, 20.0);
+        p.joint_damping = Gain::Scalar(0.5);
+        p.cartesian_damping = Some(Gain::Vector(vec![56.0, 56.0, 56.0, 2.0, 2.0, 2.0]));
+        p.feedforward = true;
+        p.mode = mode;
+        if mode == TaskMode::Osc {
+            p.osc_mass = Some(Gain::Vector(vec![2.0, 2.0, 2.0, 0.05, 0.05, 0.05]));
+        }
+        let mut rust = CartesianImpedance::from_params(&model, &p).unwrap();
+        let expected = rust
+            .update(
+                &model,
+                &mut Data::new(&model),
+                &RobotState::new(&Q, &QD),
+                &PoseReference::new(x_wd, v, a),
+                1e-3,
+            )
+            .unwrap();
+        let mut tau = [0.0; 7];
+        unsafe {
+            let params = std::ffi::CString::new(format!(
+                r#"{{"k_t": 400, "k_o": 20, "joint_damping": 0.5,
+                    "cartesian_damping": [56, 56, 56, 2, 2, 2], "feedforward": true{json_mode}}}"#
+            ))
+            .unwrap();
+            let mut law = std::ptr::null_mut();
+            ok(imp_cartesian_new(m, params.as_ptr(), &mut law));
+            let twist = |t: &Twist| ImpTwist {
+                linear: [t.linear.x, t.linear.y, t.linear.z],
+                angular: [t.angular.x, t.angular.y, t.angular.z],
+            };
+            let r = ImpPoseReference {
+                pose: pose(&x_wd),
+                twist: twist(&v),
+                acceleration: twist(&a),
+            };
+            s0_update(law, &r, &mut tau);
+            imp_cartesian_free(law);
+        }
+        assert_eq!(bits(&tau), bits(expected.torque.tau()), "{mode:?}");
+    }
+    unsafe { imp_model_free(m) };
 }
