@@ -490,3 +490,37 @@ fn the_manipulability_task_climbs_away_from_the_singularity_in_the_null_space() 
         })
     ));
 }
+
+/// At a singular configuration (the Gen3 stretched straight up: `J M⁻¹ Jᵀ` loses rank) the
+/// regularised task inertia stays bounded by `1/ε`: the osc torque is finite and moderate,
+/// and it shrinks towards the plain spring's as `ε` grows; with `ε = 0` the law refuses with
+/// a typed error instead of an unbounded torque.
+#[test]
+fn near_a_singularity_the_regularised_task_inertia_keeps_the_torque_bounded() {
+    let model = gen3();
+    let q = [0.0; 7];
+    let mut data = Data::new(&model);
+    let x = frame_placement(&model, &mut data, &q, model.ee_frame()).unwrap();
+    let mut pose = x;
+    pose.translation.vector += Vector3::new(0.01, 0.01, -0.01);
+    let r = PoseReference::new(pose, Twist::default(), accel());
+    let mut torque = |eps: f64| {
+        let mut law = s0(
+            &model,
+            (400.0, 20.0),
+            (56.6, 2.0),
+            (TaskMode::Osc, true, eps),
+        );
+        law.update(&model, &mut data, &RobotState::new(&q, &[0.0; 7]), &r, DT)
+            .map(|o| o.torque.tau().iter().map(|t| t.abs()).fold(0.0, f64::max))
+    };
+    let (small, large) = (torque(1e-3).unwrap(), torque(1e-1).unwrap());
+    eprintln!("stretched Gen3, osc: largest torque {small:.2} N·m at ε = 1e-3, {large:.2} at 1e-1");
+    assert!(small.is_finite() && small < 1e3, "{small}");
+    assert!(large < small);
+    assert!(
+        matches!(torque(0.0), Err(Error::Singular { .. })),
+        "{:?}",
+        torque(0.0)
+    );
+}

@@ -98,8 +98,9 @@ impl TaskDynamics {
     /// desired twist and acceleration of the tip point (world axes, linear first).
     ///
     /// # Errors
-    /// [`Error::Singular`] when `J M⁻¹ Jᵀ + ε I` is not positive definite (only at `ε = 0`
-    /// on a singularity) or `M` is singular; model errors.
+    /// [`Error::Singular`] when `J M⁻¹ Jᵀ + ε I` is not positive definite or nearly singular
+    /// (a Cholesky pivot below 10⁻⁷ of the largest: only with `ε ≈ 0` near a singularity) or
+    /// `M` is singular; model errors.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn add(
         &self,
@@ -121,9 +122,14 @@ impl TaskDynamics {
         for i in 0..6 {
             a_inv[(i, i)] += self.regularization();
         }
-        let lambda = Chol6::new(&a_inv).ok_or(Error::Singular {
-            what: "J M⁻¹ Jᵀ + ε I",
-        })?;
+        // Nearly singular (a pivot below 10⁻⁷ of the largest, as `operational_space_inertia`
+        // refuses): only at ε ≈ 0 near a singularity, where Λ — and the torque — would be
+        // the rounding error's (10¹⁶ N·m on the stretched Gen3 at ε = 0).
+        let lambda = Chol6::new(&a_inv)
+            .filter(|c| c.min_diagonal() > 1e-7 * c.max_diagonal())
+            .ok_or(Error::Singular {
+                what: "J M⁻¹ Jᵀ + ε I",
+            })?;
         let jdqd =
             frame_jacobian_dot_times_v(model, data, q, qd, frame, ReferenceFrame::WorldAligned)?;
         let f_ff = lambda.solve(&(a - jdqd));
