@@ -123,6 +123,21 @@ pub fn max_abs(a: impl IntoIterator<Item = f64>) -> f64 {
     a.into_iter().fold(0.0, |m, x| m.max(x.abs()))
 }
 
+/// The end effector's world-aligned Jacobian at `q` (linear first), through `frame_jacobian`.
+pub fn ee_jacobian(model: &impedance_core::Model, q: &[f64]) -> impedance_core::Jacobian {
+    let mut j = impedance_core::Jacobian::zeros();
+    impedance_core::frame_jacobian(
+        model,
+        &mut impedance_core::Data::new(model),
+        q,
+        model.ee_frame(),
+        impedance_core::ReferenceFrame::WorldAligned,
+        &mut j,
+    )
+    .expect("the end effector's Jacobian");
+    j
+}
+
 /// Our URDF robots (only with feature `urdf`).
 #[cfg(feature = "urdf")]
 pub fn urdf_models() -> Vec<Model> {

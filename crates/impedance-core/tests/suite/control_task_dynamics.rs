@@ -13,8 +13,8 @@ use impedance_core::control::params::{self, Described, Gain, TaskMode};
 use impedance_core::control::{CartesianImpedance, ControlLaw, PoseReference, RobotState};
 use impedance_core::spatial::Twist;
 use impedance_core::{
-    forward_dynamics, frame_jacobian, frame_jacobian_dot_times_v, frame_placement, Data, Error,
-    Jacobian, Model, ReferenceFrame, Vector6,
+    forward_dynamics, frame_jacobian_dot_times_v, frame_placement, Data, Error, Model,
+    ReferenceFrame, Vector6,
 };
 use nalgebra::{Isometry3, Vector3};
 
@@ -57,17 +57,8 @@ fn tip_acceleration(model: &Model, q: &[f64], qd: &[f64], tau: &[f64]) -> Vector
     let qdd = forward_dynamics(model, &mut data, q, qd, tau)
         .unwrap()
         .to_vec();
-    let mut j = Jacobian::zeros();
+    let j = crate::common::ee_jacobian(model, q);
     let frame = model.ee_frame();
-    frame_jacobian(
-        model,
-        &mut data,
-        q,
-        frame,
-        ReferenceFrame::WorldAligned,
-        &mut j,
-    )
-    .unwrap();
     let jdqd =
         frame_jacobian_dot_times_v(model, &mut data, q, qd, frame, ReferenceFrame::WorldAligned)
             .unwrap();
@@ -79,17 +70,7 @@ fn tip_acceleration(model: &Model, q: &[f64], qd: &[f64], tau: &[f64]) -> Vector
 }
 
 fn tip_twist(model: &Model, q: &[f64], qd: &[f64]) -> Twist {
-    let mut j = Jacobian::zeros();
-    let mut data = Data::new(model);
-    frame_jacobian(
-        model,
-        &mut data,
-        q,
-        model.ee_frame(),
-        ReferenceFrame::WorldAligned,
-        &mut j,
-    )
-    .unwrap();
+    let j = crate::common::ee_jacobian(model, q);
     let mut v = Vector6::zeros();
     for (c, qd_c) in qd.iter().enumerate() {
         v += j.column(c) * *qd_c;
@@ -386,16 +367,7 @@ fn the_task_parameters_are_checked_and_described() {
 fn self_motion_slope(model: &Model, q: &[f64]) -> f64 {
     let mut data = Data::new(model);
     let (_, g) = impedance_core::manipulability(model, &mut data, q, model.ee_frame()).unwrap();
-    let mut j = Jacobian::zeros();
-    frame_jacobian(
-        model,
-        &mut data,
-        q,
-        model.ee_frame(),
-        ReferenceFrame::WorldAligned,
-        &mut j,
-    )
-    .unwrap();
+    let j = crate::common::ee_jacobian(model, q);
     let jd = nalgebra::DMatrix::from_fn(6, 7, |r, c| j[(r, c)]);
     let eig = (jd.transpose() * &jd).symmetric_eigen();
     let smallest = eig.eigenvalues.imin();

@@ -4,21 +4,11 @@
 
 use crate::common::{random_chain, random_q, H};
 use impedance_core::random::SplitMix64;
-use impedance_core::{frame_jacobian, manipulability, Data, Jacobian, Model, ReferenceFrame};
+use impedance_core::{manipulability, Data, Model};
 
 /// `√det(J Jᵀ)` from the Jacobian, by nalgebra's determinant.
 fn w_of(model: &Model, q: &[f64]) -> f64 {
-    let mut j = Jacobian::zeros();
-    let mut data = Data::new(model);
-    frame_jacobian(
-        model,
-        &mut data,
-        q,
-        model.ee_frame(),
-        ReferenceFrame::WorldAligned,
-        &mut j,
-    )
-    .unwrap();
+    let j = crate::common::ee_jacobian(model, q);
     let jj = j * j.transpose();
     jj.determinant().max(0.0).sqrt()
 }

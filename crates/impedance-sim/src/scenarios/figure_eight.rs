@@ -121,6 +121,7 @@ impl ScenarioParams for Params {
 }
 
 /// The figure-eight through `home`'s tip: pose, twist and acceleration at `t`.
+#[derive(Clone, Copy)]
 struct Path {
     home: Isometry3<f64>,
     half: f64,
@@ -208,6 +209,8 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
         omega: std::f64::consts::TAU / p.period,
         ramp: p.period,
     };
+    // The same path for the metrics hook (the reference closure owns its own copy).
+    let check = path;
     let law = CartesianImpedance::from_params(&model, &law_description(p))?;
     let feedforward = p.feedforward;
     let reference = move |obs: &Observation| {
@@ -218,12 +221,6 @@ fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
         } else {
             PoseReference::from(r.pose)
         })
-    };
-    let check = Path {
-        home,
-        half: 0.5 * p.size,
-        omega: std::f64::consts::TAU / p.period,
-        ramp: p.period,
     };
     let mut ctl = LawController::new(&scene, law, reference)?;
     let (mut error, mut rotation) = (Vec::new(), Vec::new());
