@@ -804,6 +804,9 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     `posture`); default 0.
  *     "posture_stiffness" (default null): Null-space posture stiffness [N·m/rad] per joint
  *     (needs `posture`); default 0.
+ *     "selection" (default null, run-time): Selected axes: each of six axes compliant,
+ *     force-controlled (closed-loop force tracking of a setpoint in N) or free — hybrid
+ *     force/motion; default none (every axis compliant).
  *     "setpoint_time_constant" (default 0.0): Time constant of the first-order set-point filter
  *     [s]; 0 (the default): no filter.
  *     "stiffness_frame" (default null, run-time): The axes the stiffness is given in (`"tip"`,

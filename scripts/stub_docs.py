@@ -45,6 +45,7 @@ def py_type(schema: Dict[str, Any]) -> str:
         "Friction": "Dict[str, Any]",
         "LimitAvoidance": "Dict[str, Any]",
         "Supervision": "Dict[str, Any]",
+        "SelectedAxes": "Dict[str, Any]",
     }
     options = schema.get("anyOf") or [schema]
     nullable = any(o.get("type") == "null" for o in options)

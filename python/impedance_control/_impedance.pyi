@@ -511,6 +511,7 @@ class CartesianImpedance:
         posture: Optional[_ArrayLike] = None,
         posture_damping: Optional[_ArrayLike] = None,
         posture_stiffness: Optional[_ArrayLike] = None,
+        selection: Optional[Dict[str, Any]] = None,
         setpoint_time_constant: float = 0.0,
         stiffness_frame: Optional[Union[str, _ArrayLike]] = None,
         stiffness_time_constant: float = 0.0,
@@ -542,6 +543,7 @@ class CartesianImpedance:
         - ``posture``: Null-space posture target `q_n` [rad], one per joint; default: no posture.
         - ``posture_damping``: Null-space posture damping [N·m·s/rad] per joint (needs `posture`); default 0.
         - ``posture_stiffness``: Null-space posture stiffness [N·m/rad] per joint (needs `posture`); default 0.
+        - ``selection``: Selected axes: each of six axes compliant, force-controlled (closed-loop force tracking of a setpoint in N) or free — hybrid force/motion; default none (every axis compliant).
         - ``setpoint_time_constant``: Time constant of the first-order set-point filter [s]; 0 (the default): no filter.
         - ``stiffness_frame``: The axes the stiffness is given in (`"tip"`, `"base"` or a user frame); default tip.
         - ``stiffness_time_constant``: Time constant [s] of the first-order approach to a stiffness set at run time (no torque step); 0 (the default): at the next step.
@@ -561,6 +563,7 @@ class CartesianImpedance:
         limit_avoidance: Optional[Dict[str, Any]] = ...,
         limits: Optional[Union[SafetyLimits, Dict[str, Any]]] = ...,
         posture: Optional[_ArrayLike] = ...,
+        selection: Optional[Dict[str, Any]] = ...,
         stiffness_frame: Optional[Union[str, _ArrayLike]] = ...,
         supervision: Optional[Dict[str, Any]] = ...,
     ) -> None:
@@ -572,7 +575,7 @@ class CartesianImpedance:
         an error. Not for a tight loop (it builds a law); a law's typed setters
         (`set_stiffness`, …) are.
 
-        Run-time keywords: ``k_o``, ``k_t``, ``cartesian_damping``, ``friction``, ``joint_damping``, ``k_c``, ``limit_avoidance``, ``limits``, ``posture``, ``stiffness_frame``, ``supervision``.
+        Run-time keywords: ``k_o``, ``k_t``, ``cartesian_damping``, ``friction``, ``joint_damping``, ``k_c``, ``limit_avoidance``, ``limits``, ``posture``, ``selection``, ``stiffness_frame``, ``supervision``.
         """
     def update(
         self,
@@ -588,9 +591,10 @@ class CartesianImpedance:
         """One step: joint state `q`, `qd` `(nv,)`, desired pose `target` `(4, 4)` (`X_WD`),
         optional `target_velocity` `(6,)` `[v; ω]` (used by the Cartesian damping and the
         feed-forward), optional `target_acceleration` `(6,)` `[a; α]` (used only with
-        `feedforward=True` or `mode="osc"`) and measured `wrench` `(6,)` (logged only by this
-        law). Terms: `pose_error` (6,), `spring_energy`, `tip_pose` (4, 4), `wrench_tip` (6,),
-        `wrench_world` (6,).
+        `feedforward=True` or `mode="osc"`) and the measured `wrench` `(6,)` `[f; m]` the tip
+        exerts on the environment (world axes, moment about the tip; read by the force axes of a
+        `selection`). Terms: `pose_error` (6,), `spring_energy`, `tip_pose` (4, 4), `wrench_tip`
+        (6,), `wrench_world` (6,), with a `selection` `force_integral` (6,) (its frame's axes).
         """
     def set_stiffness(self, *, k_t: _ArrayLike, k_o: _ArrayLike, k_c: Optional[_ArrayLike] = None) -> None:
         """Change the stiffness (applied at the next step; paid from the tank if there is one)."""
@@ -601,6 +605,10 @@ class CartesianImpedance:
         """
     def set_posture(self, q: _ArrayLike) -> None:
         """Move the null-space posture target to `q` `(nv,)` [rad] (the law needs a `posture`)."""
+    def set_force_setpoint(self, force: _ArrayLike) -> None:
+        """Move the force setpoints `force` `(6,)` [N, N·m] of the `selection`'s force axes (in
+        its frame's axes; the integral is kept).
+        """
     def set_payload(self, payload: Optional[Payload]) -> None:
         """Attach a `Payload` to the law's model (`None`: remove it)."""
     def check_joint_damping(self, q: _ArrayLike, *, dt: float) -> float:

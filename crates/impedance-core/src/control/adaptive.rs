@@ -206,13 +206,12 @@ impl AdaptiveForceTracking {
         dt: f64,
     ) -> Result<AdaptiveTerms> {
         check_dt(dt)?;
-        if !x
-            .iter()
-            .chain(xd.iter())
-            .chain(f.iter())
-            .chain(f_d.iter())
-            .all(|v| v.is_finite())
-        {
+        // One branch-free pass over the twelve numbers (a chained iterator is not always
+        // inlined: a call per step).
+        let inputs = [
+            x.x, x.y, x.z, xd.x, xd.y, xd.z, f.x, f.y, f.z, f_d.x, f_d.y, f_d.z,
+        ];
+        if !crate::error::all_finite(&inputs) {
             return Err(Error::NonFinite {
                 what: "adaptive force inputs",
             });

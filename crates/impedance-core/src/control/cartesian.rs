@@ -2,23 +2,26 @@
 //! and joint damping, `τ = Jᵀ(q) W⁰ + g(q) − D_n q̇`.
 
 mod posture;
+mod reference;
+mod selection;
 mod spring_change;
 mod task_dynamics;
 
+pub use reference::PoseReference;
+pub use selection::{AxisMode, ForceGains, Selection};
 pub use task_dynamics::{TaskDynamics, DEFAULT_TASK_REGULARIZATION};
 
 use super::guard::{Fallback, Guard};
-use super::law::{guarded_law, pose_is_finite, Guarded, Screen, Step};
+use super::law::{guarded_law, Guarded, Step};
 use super::safety::SafetyLimits;
 use super::stiffness::{FrameSchedule, StiffnessFrame};
 use super::tank::{EnergyTank, TankReport};
-use super::trajectory::TrajectoryPoint;
 use super::{PoseFilter, TorqueParts};
 use crate::algo::{ensure_kinematics, frame_pose};
 use crate::error::{Error, Result};
 use crate::model::pose::{mul3, mul3v};
 use crate::model::{Data, FrameId, Model};
-use crate::spatial::{exp_so3, log_so3, rotation_matrix, Twist, Wrench};
+use crate::spatial::{exp_so3, log_so3, rotation_matrix, Wrench};
 use crate::spring::SpatialSpring;
 use crate::{gravity, Jacobian, JointVector, Matrix6, Vector6};
 use nalgebra::{Isometry3, Matrix3, Vector3};
@@ -70,45 +73,6 @@ impl CartesianImpedanceGains {
     }
 }
 
-/// The desired pose of the controlled frame and (optionally) its twist and acceleration: one
-/// sample of a streamed reference.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PoseReference {
-    /// `X_WD`.
-    pub pose: Isometry3<f64>,
-    /// `V_WD` (world axes, velocity of D's origin) [m/s, rad/s]; read by the Cartesian damping
-    /// and, with the feed-forward, by the task acceleration.
-    pub twist: Twist,
-    /// `A_WD`, `d/dt V_WD` (world axes: the acceleration of D's origin and D's angular
-    /// acceleration) [m/s², rad/s²]; read only with the feed-forward or in the operational-space
-    /// mode ([`TaskDynamics`]).
-    pub acceleration: Twist,
-}
-
-impl PoseReference {
-    /// A pose with its twist and acceleration.
-    #[must_use]
-    pub fn new(pose: Isometry3<f64>, twist: Twist, acceleration: Twist) -> Self {
-        PoseReference {
-            pose,
-            twist,
-            acceleration,
-        }
-    }
-}
-
-impl From<Isometry3<f64>> for PoseReference {
-    fn from(pose: Isometry3<f64>) -> Self {
-        PoseReference::new(pose, Twist::default(), Twist::default())
-    }
-}
-
-impl From<TrajectoryPoint> for PoseReference {
-    fn from(p: TrajectoryPoint) -> Self {
-        PoseReference::new(p.pose, p.twist, p.acceleration)
-    }
-}
-
 /// Everything one step of [`CartesianImpedance`] computed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CartesianOutput {
@@ -116,7 +80,9 @@ pub struct CartesianOutput {
     pub torque: TorqueParts,
     /// The spring's wrench on the tip in tip coordinates (moment about the tip origin).
     pub wrench_tip: Wrench,
-    /// The total Cartesian wrench (spring + Cartesian damping) in world axes, at the tip.
+    /// The total Cartesian wrench (spring + Cartesian damping, with selected axes: the spring
+    /// and damping of their compliant axes and the force axes' command) in world axes, at the
+    /// tip.
     pub wrench_world: Wrench,
     /// `[p_D − p_T; log(R_WD R_WTᵀ)]`, world axes, after clipping.
     pub pose_error: Vector6,
@@ -152,6 +118,7 @@ pub struct CartesianImpedance {
     posture: Option<Posture>,
     smoothing: SpringSmoothing,
     task: Option<TaskDynamics>,
+    selection: Option<Selection>,
 }
 
 /// `R` and `p` of a relative pose, clipped to the error bounds.
@@ -180,6 +147,7 @@ impl CartesianImpedance {
             posture: None,
             smoothing: SpringSmoothing::default(),
             task: None,
+            selection: None,
         })
     }
 
@@ -400,7 +368,7 @@ impl CartesianImpedance {
             force: mul3v(&tip.r, &w_tip.force),
             torque: mul3v(&tip.r, &w_tip.torque),
         };
-        let w6 = w_world.to_vector6();
+        let mut w6 = w_world.to_vector6();
         let mut dissipated = 0.0;
         for c in 0..nv {
             let col = jac.fixed_view::<6, 1>(0, c);
@@ -425,6 +393,19 @@ impl CartesianImpedance {
             }
             w_world.force += Vector3::new(f_damp[0], f_damp[1], f_damp[2]);
             w_world.torque += Vector3::new(f_damp[3], f_damp[4], f_damp[5]);
+        }
+        if let Some(s) = &mut self.selection {
+            let at = selection::At {
+                r_wd: &r_wd,
+                jac,
+                state,
+                twist: &reference.twist,
+                r_dt: &(tip.p - p_wd),
+                gains: &self.gains,
+                dt,
+            };
+            let wrenches = (&mut w6, &mut f_damp);
+            w_world = s.apply(&at, wrenches, &mut dissipated, torque)?;
         }
         if let Some(task) = &self.task {
             let r = tip.p - p_wd;
@@ -462,6 +443,9 @@ impl CartesianImpedance {
         let e_p = p_wd - tip.p;
         self.guard.note_distance(|| e_p.norm());
         self.guard.finish(model, data, state, fallback, torque, dt);
+        if let Some(s) = &mut self.selection {
+            s.note_saturated(torque.flags.saturated);
+        }
         let e_o = log_so3(&mul3(&r_wd, &tip.r.transpose()));
         out.wrench_tip = w_tip;
         out.wrench_world = w_world;
@@ -487,54 +471,6 @@ impl CartesianImpedance {
         dt: f64,
     ) -> Result<f64> {
         super::gains::check_joint_damping(model, data, q, &self.gains.joint_damping, dt)
-    }
-}
-
-impl PoseReference {
-    /// The twist and the acceleration, the twelve numbers the screen checks beside the pose.
-    #[inline]
-    fn motion(&self) -> [f64; 12] {
-        let (v, a) = (&self.twist, &self.acceleration);
-        [
-            v.linear.x,
-            v.linear.y,
-            v.linear.z,
-            v.angular.x,
-            v.angular.y,
-            v.angular.z,
-            a.linear.x,
-            a.linear.y,
-            a.linear.z,
-            a.angular.x,
-            a.angular.y,
-            a.angular.z,
-        ]
-    }
-}
-
-impl Screen for PoseReference {
-    fn is_finite(&self) -> bool {
-        pose_is_finite(&self.pose) && crate::error::all_finite(&self.motion())
-    }
-
-    fn check_shape(&self) -> Result<()> {
-        crate::valid::check_pose_shape("reference pose", &self.pose)?;
-        crate::valid::check_magnitude("reference", &self.motion())
-    }
-
-    #[inline]
-    fn check_shape_and_finite(&self) -> Result<bool> {
-        crate::valid::check_pose_shape("reference pose", &self.pose)?;
-        let motion = self.motion();
-        // Every number within the bound is finite too (a NaN fails the comparison): one pass.
-        let within = motion
-            .iter()
-            .fold(true, |ok, x| ok & (x.abs() <= crate::valid::MAX_REFERENCE));
-        if !within {
-            crate::valid::check_magnitude("reference", &motion)?;
-            return Ok(pose_is_finite(&self.pose) && crate::error::all_finite(&motion));
-        }
-        Ok(pose_is_finite(&self.pose))
     }
 }
 
@@ -583,6 +519,9 @@ impl Guarded for CartesianImpedance {
         }
         if let Some(t) = &mut self.tank {
             t.reset();
+        }
+        if let Some(s) = &mut self.selection {
+            s.reset();
         }
     }
 }

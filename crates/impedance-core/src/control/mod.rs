@@ -75,8 +75,8 @@ pub use adaptive::{
 };
 pub use admittance::AdmittanceFilter;
 pub use cartesian::{
-    CartesianImpedance, CartesianImpedanceGains, CartesianOutput, PoseReference, TaskDynamics,
-    DEFAULT_TASK_REGULARIZATION,
+    AxisMode, CartesianImpedance, CartesianImpedanceGains, CartesianOutput, ForceGains,
+    PoseReference, Selection, TaskDynamics, DEFAULT_TASK_REGULARIZATION,
 };
 pub use cic::{AdmittanceControl, AdmittanceOutput, ThreeDofIk};
 pub use clik::{Clik, ClikGains, ClikReference};

@@ -13,17 +13,18 @@ use impedance_core::control::{
 };
 use impedance_core::control::{
     AdaptiveForceParams, AdaptiveForceTracking, AdmittanceControl, AdmittanceFilter, ArmSetup,
-    CartesianImpedance, CartesianImpedanceGains, ClikGains, ControlLaw, CooperativeConfig,
-    CooperativeImpedance, DualArm, Elbow, ForceReference, FrictionCompensation, FrictionDirection,
-    HoganGains, HoganImpedance, HoganReference, ImpedanceParams, JointLimitAvoidance, JointPid,
-    JointPidGains, JointReference, LawOutput, LimitProfile, NullspacePosture, OneDofImpedance,
-    PoseReference, RobotState, SafetyLimits, TaskDynamics, ThreeDofIk, TrajectoryPoint,
+    AxisMode, CartesianImpedance, CartesianImpedanceGains, ClikGains, ControlLaw,
+    CooperativeConfig, CooperativeImpedance, DualArm, Elbow, ForceGains, ForceReference,
+    FrictionCompensation, FrictionDirection, HoganGains, HoganImpedance, HoganReference,
+    ImpedanceParams, JointLimitAvoidance, JointPid, JointPidGains, JointReference, LawOutput,
+    LimitProfile, NullspacePosture, OneDofImpedance, PoseReference, RobotState, SafetyLimits,
+    Selection, StiffnessFrame, TaskDynamics, ThreeDofIk, TrajectoryPoint,
 };
 use impedance_core::random::SplitMix64;
 use impedance_core::spatial::{Twist, Wrench};
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{frame_placement, Data, Model, Vector6};
-use nalgebra::{Isometry3, Matrix3, Vector3};
+use nalgebra::{Isometry3, Matrix3, UnitQuaternion, Vector3};
 
 /// Cases per law.
 const CASES: usize = 10_000;
@@ -310,7 +311,31 @@ fn cartesian_hogan_pid_and_nullspace_torques_are_finite_and_within_limits() {
                 .unwrap(),
             ),
         };
-        let mut s0 = s0.with_task_dynamics(task);
+        // Selected axes in half the cases: random modes, frame, setpoints and force gains.
+        let selection = (r.range(0.0, 1.0) < 0.5).then(|| {
+            let modes = core::array::from_fn(|_| match (r.range(0.0, 3.0)) as usize {
+                0 => AxisMode::Impedance,
+                1 => AxisMode::Force,
+                _ => AxisMode::Free,
+            });
+            let frame = match (r.range(0.0, 3.0)) as usize {
+                0 => StiffnessFrame::Tip,
+                1 => StiffnessFrame::Base,
+                _ => StiffnessFrame::User(UnitQuaternion::from_scaled_axis(
+                    crate::common::random_unit(&mut r) * r.range(0.0, 3.0),
+                )),
+            };
+            let mut six = |lo: f64, hi: f64| Vector6::from_fn(|_, _| log_uniform(&mut r, lo, hi));
+            let gains = ForceGains {
+                proportional: six(-3.0, 1.0),
+                integral: six(-3.0, 3.0),
+                integral_limit: six(-3.0, 3.0),
+                contact_threshold: six(-3.0, 1.0),
+            };
+            let setpoint = Vector6::from_fn(|_, _| r.range(-50.0, 50.0));
+            Selection::new(frame, modes, setpoint, gains).unwrap()
+        });
+        let mut s0 = s0.with_task_dynamics(task).with_selection(selection);
         // Moderate motion, one reference in ten with wild numbers (NaN, ∞, 1e12).
         let motion = |r: &mut SplitMix64, wild_one: bool| {
             let mut n = |s: f64| if wild_one { wild(r, s) } else { r.range(-s, s) };

@@ -13,6 +13,7 @@ mod control_joint_limits;
 mod control_laws;
 mod control_runtime_changes;
 mod control_safety;
+mod control_selection;
 mod control_smoothing;
 mod control_supervision;
 mod control_task_dynamics;

@@ -23,9 +23,10 @@ impl PyCartesianImpedance {
     /// One step: joint state `q`, `qd` `(nv,)`, desired pose `target` `(4, 4)` (`X_WD`),
     /// optional `target_velocity` `(6,)` `[v; ω]` (used by the Cartesian damping and the
     /// feed-forward), optional `target_acceleration` `(6,)` `[a; α]` (used only with
-    /// `feedforward=True` or `mode="osc"`) and measured `wrench` `(6,)` (logged only by this
-    /// law). Terms: `pose_error` (6,), `spring_energy`, `tip_pose` (4, 4), `wrench_tip` (6,),
-    /// `wrench_world` (6,).
+    /// `feedforward=True` or `mode="osc"`) and the measured `wrench` `(6,)` `[f; m]` the tip
+    /// exerts on the environment (world axes, moment about the tip; read by the force axes of a
+    /// `selection`). Terms: `pose_error` (6,), `spring_energy`, `tip_pose` (4, 4), `wrench_tip`
+    /// (6,), `wrench_world` (6,), with a `selection` `force_integral` (6,) (its frame's axes).
     #[pyo3(signature = (q, qd, target, *, dt, target_velocity=None, target_acceleration=None, wrench=None))]
     #[allow(clippy::too_many_arguments)]
     fn update(
@@ -55,7 +56,17 @@ impl PyCartesianImpedance {
             terms.set_item("tank_energy", t.energy)?;
             terms.set_item("tank_scale", t.scale)?;
         }
+        if let Some(s) = self.law.selection() {
+            terms.set_item("force_integral", out6(py, s.integral()))?;
+        }
         output(py, &out.torque, terms)
+    }
+
+    /// Move the force setpoints `force` `(6,)` [N, N·m] of the `selection`'s force axes (in
+    /// its frame's axes; the integral is kept).
+    fn set_force_setpoint(&mut self, force: &Bound<'_, PyAny>) -> PyResult<()> {
+        let f = vec_n::<6>(force, "force")?;
+        self.law.set_force_setpoint(f).py()
     }
 
     /// Express the stiffness in `frame`'s axes: `"tip"` (S0's, the default), `"base"`, or a

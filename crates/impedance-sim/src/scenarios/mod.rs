@@ -14,6 +14,7 @@ mod dual_arm;
 mod figure_eight;
 mod frf_mass;
 pub mod gain_guidance;
+mod hybrid_press;
 pub mod kinova_wall;
 mod one_dof;
 pub mod params;
@@ -236,7 +237,7 @@ impl ScenarioOptions {
 
 /// Every scenario, in the order `list` shows them.
 #[must_use]
-pub fn registry() -> [&'static dyn Scenario; 8] {
+pub fn registry() -> [&'static dyn Scenario; 9] {
     [
         &one_dof::SCENARIO,
         &kinova_wall::SCENARIO,
@@ -246,6 +247,7 @@ pub fn registry() -> [&'static dyn Scenario; 8] {
         &compliant_base::SCENARIO,
         &frf_mass::SCENARIO,
         &figure_eight::SCENARIO,
+        &hybrid_press::SCENARIO,
     ]
 }
 

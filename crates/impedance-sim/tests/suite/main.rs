@@ -9,6 +9,7 @@ mod contact;
 mod dynamics;
 mod foxglove_view;
 mod grasp;
+mod hybrid_press;
 mod limit_avoidance;
 mod live_abuse;
 mod measurement;

@@ -1,6 +1,7 @@
 //! The description of paper S0's Cartesian impedance ([`CartesianImpedance`]).
 
 use super::parts::{renamed, Axes, FrameRef, Gain, Tank};
+use super::selection::SelectedAxes;
 use super::Described;
 use crate::control::DEFAULT_TASK_REGULARIZATION;
 use crate::control::{
@@ -110,6 +111,11 @@ pub struct Cartesian {
     /// inertia near singularities (with `feedforward` or `"osc"`); default 10⁻³.
     #[serde(default = "regularization")]
     pub task_regularization: f64,
+    /// Selected axes: each of six axes compliant, force-controlled (closed-loop force
+    /// tracking of a setpoint in N) or free — hybrid force/motion; default none (every axis
+    /// compliant).
+    #[serde(default)]
+    pub selection: Option<SelectedAxes>,
 }
 }
 
@@ -138,6 +144,7 @@ impl Cartesian {
             feedforward: false,
             osc_mass: None,
             task_regularization: DEFAULT_TASK_REGULARIZATION,
+            selection: None,
             limits: None,
             friction: None,
             limit_avoidance: None,
@@ -281,6 +288,7 @@ impl Described for CartesianImpedance {
             law = law.with_manipulability(p.manipulability_gain)?;
         }
         law = law.with_task_dynamics(p.task_dynamics()?);
+        law = law.with_selection(p.selection.as_ref().map(SelectedAxes::build).transpose()?);
         super::guarding::build(&mut law, model, p)?;
         Ok(law)
     }
@@ -325,6 +333,7 @@ impl Described for CartesianImpedance {
             task_regularization: self
                 .task_dynamics()
                 .map_or(DEFAULT_TASK_REGULARIZATION, TaskDynamics::regularization),
+            selection: self.selection().map(SelectedAxes::of),
             limits,
             friction,
             limit_avoidance,
@@ -339,7 +348,7 @@ impl Described for CartesianImpedance {
             mode, feedforward,
             osc_mass, task_regularization;
         run_time: k_t, k_o, k_c, joint_damping, cartesian_damping, stiffness_frame, posture,
-            limits, friction, limit_avoidance, supervision;
+            selection, limits, friction, limit_avoidance, supervision;
         // A posture can be moved, not added or removed.
         also: |now, new| (now.posture.is_some() != new.posture.is_some()).then_some("posture");
     }
@@ -359,6 +368,9 @@ impl Described for CartesianImpedance {
         }
         if let (true, Some(q_n)) = (now.posture != new.posture, next.posture()) {
             self.set_posture(q_n)?;
+        }
+        if now.selection != new.selection {
+            self.set_selection(next.selection().copied());
         }
         super::guarding::take(self, &next);
         Ok(())

@@ -31,6 +31,7 @@ mod nullspace;
 mod one_dof;
 mod parts;
 mod pid;
+mod selection;
 mod supervision;
 
 pub use adaptive::Adaptive;
@@ -44,6 +45,7 @@ pub use nullspace::Nullspace;
 pub use one_dof::OneDof;
 pub use parts::{Axes, AxesName, FrameRef, Gain, Limits, NonFinite, Pose, Tank};
 pub use pid::JointPid;
+pub use selection::{AxisKind, SelectedAxes, DEFAULT_FORCE_INTEGRAL, DEFAULT_FORCE_INTEGRAL_LIMIT};
 pub use supervision::{
     ForceSource as ForceSourceName, Observer, Reaction as ReactionParams, Stop, Supervision, Then,
     TorqueSource as TorqueSourceName, Watchdog as WatchdogParams, When,
