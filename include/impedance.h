@@ -768,6 +768,9 @@ ImpStatus imp_adaptive_force_reset(struct ImpAdaptiveForce *law);
  *     (3,) or a 3 × 3 matrix.
  *     "k_t" (required, run-time): Translational stiffness `K_t` [N/m]: one number, a diagonal
  *     (3,) or a 3 × 3 matrix.
+ *     "admittance" (default null, run-time): An admittance from the measured wrench (through a
+ *     wrist sensor's reading, its offset and tool weight removed): the reference displaced by a
+ *     mass–damper–spring on SE(3), the spring above tracking it; default none.
  *     "cartesian_damping" (default null, run-time): Cartesian damping `D_c` on the tip twist
  *     relative to the desired twist [N·s/m, N·m·s/rad], linear first: a number, a diagonal (6,)
  *     or a 6 × 6 matrix; default none.

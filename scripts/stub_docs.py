@@ -46,6 +46,7 @@ def py_type(schema: Dict[str, Any]) -> str:
         "LimitAvoidance": "Dict[str, Any]",
         "Supervision": "Dict[str, Any]",
         "SelectedAxes": "Dict[str, Any]",
+        "SensorAdmittance": "Dict[str, Any]",
     }
     options = schema.get("anyOf") or [schema]
     nullable = any(o.get("type") == "null" for o in options)

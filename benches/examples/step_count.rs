@@ -1,7 +1,8 @@
 //! A fixed number of control steps of S0 (`s0friction`: with friction compensation;
 //! `s0observer`: with the contact observer; `s0supervised`: observer, a force and a torque
 //! reaction and a fed watchdog; `s0feedforward`, `s0osc`: with the task dynamics, a moving
-//! target), S1, S4
+//! target; `s0selection`: z force-controlled, rz free; `s0admittance`: a wrist admittance with
+//! its sensor model), S1, S4
 //! and the joint PID (or forward kinematics:
 //! `fk`, the dynamics `crba`, `rnea`, `fd`, or S0 through the C ABI: `abi`) on the Kinova Gen3, for
 //! `valgrind --tool=callgrind` (instruction counts are repeatable on a loaded machine):
@@ -42,6 +43,44 @@ fn main() {
         TaskDynamics::operational_space(Vector6::new(2.0, 2.0, 2.0, 0.05, 0.05, 0.05), 1e-3)
             .unwrap(),
     ));
+    // Selected axes (z force-controlled, rz free, base axes) and a wrist admittance with a
+    // sensor model (offset and the end-effector body's weight removed).
+    use impedance_core::control::{
+        AxisMode, ForceGains, Selection, SpatialAdmittance, StiffnessFrame, ToolWeight,
+        WristAdmittance, WristSensor,
+    };
+    let mut modes = [AxisMode::Impedance; 6];
+    modes[2] = AxisMode::Force;
+    modes[5] = AxisMode::Free;
+    let selection = Selection::new(
+        StiffnessFrame::Base,
+        modes,
+        Vector6::new(0.0, 0.0, 5.0, 0.0, 0.0, 0.0),
+        ForceGains {
+            proportional: Vector6::repeat(0.2),
+            integral: Vector6::repeat(10.0),
+            integral_limit: Vector6::repeat(10.0),
+            contact_threshold: Vector6::zeros(),
+        },
+    )
+    .unwrap();
+    let mut s0sel = s0.clone().with_selection(Some(selection));
+    let sensor = WristSensor::new(
+        nalgebra::Isometry3::identity(),
+        Vector6::repeat(0.5),
+        ToolWeight::Body,
+    )
+    .unwrap();
+    let admittance = SpatialAdmittance::new(
+        StiffnessFrame::Base,
+        Vector6::new(2.0, 2.0, 2.0, 0.05, 0.05, 0.05),
+        Vector6::new(40.0, 40.0, 40.0, 1.4, 1.4, 1.4),
+        Vector6::new(200.0, 200.0, 200.0, 10.0, 10.0, 10.0),
+    )
+    .unwrap();
+    let mut s0adm = s0
+        .clone()
+        .with_admittance(Some(WristAdmittance::new(Some(sensor), admittance)));
     let moving = impedance_core::control::PoseReference::new(
         target.pose,
         impedance_core::spatial::Twist {
@@ -140,6 +179,26 @@ fn main() {
             }
             "s0friction" => {
                 s0f.update_into(&model, &mut data, &st, &target, 1e-3, &mut o0)
+                    .unwrap();
+                o0.torque.total[0]
+            }
+            "s0selection" => {
+                let st = st.with_wrench(impedance_core::spatial::Wrench {
+                    force: Vector3::new(0.0, 0.0, 4.0),
+                    torque: Vector3::zeros(),
+                });
+                s0sel
+                    .update_into(&model, &mut data, &st, &target, 1e-3, &mut o0)
+                    .unwrap();
+                o0.torque.total[0]
+            }
+            "s0admittance" => {
+                let st = st.with_wrench(impedance_core::spatial::Wrench {
+                    force: Vector3::new(1.0, -2.0, 4.0),
+                    torque: Vector3::new(0.1, 0.0, 0.05),
+                });
+                s0adm
+                    .update_into(&model, &mut data, &st, &target, 1e-3, &mut o0)
                     .unwrap();
                 o0.torque.total[0]
             }

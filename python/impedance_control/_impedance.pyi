@@ -495,6 +495,7 @@ class CartesianImpedance:
         *,
         k_o: _ArrayLike,
         k_t: _ArrayLike,
+        admittance: Optional[Dict[str, Any]] = None,
         cartesian_damping: Optional[_ArrayLike] = None,
         feedforward: bool = False,
         frame: Optional[Union[str, int]] = None,
@@ -527,6 +528,7 @@ class CartesianImpedance:
 
         - ``k_o`` (required): Rotational stiffness `K_o` [N·m/rad]: one number, a diagonal (3,) or a 3 × 3 matrix.
         - ``k_t`` (required): Translational stiffness `K_t` [N/m]: one number, a diagonal (3,) or a 3 × 3 matrix.
+        - ``admittance``: An admittance from the measured wrench (through a wrist sensor's reading, its offset and tool weight removed): the reference displaced by a mass–damper–spring on SE(3), the spring above tracking it; default none.
         - ``cartesian_damping``: Cartesian damping `D_c` on the tip twist relative to the desired twist [N·s/m, N·m·s/rad], linear first: a number, a diagonal (6,) or a 6 × 6 matrix; default none.
         - ``feedforward``: Feed the reference's acceleration forward through the task inertia, `Jᵀ Λ_ε (a_D − J̇ q̇) + c(q, q̇)`, for a streamed reference; default off.
         - ``frame``: The controlled frame (index or name); default: the model's end effector.
@@ -556,6 +558,7 @@ class CartesianImpedance:
         *,
         k_o: Optional[_ArrayLike] = ...,
         k_t: Optional[_ArrayLike] = ...,
+        admittance: Optional[Dict[str, Any]] = ...,
         cartesian_damping: Optional[_ArrayLike] = ...,
         friction: Optional[Dict[str, Any]] = ...,
         joint_damping: Optional[_ArrayLike] = ...,
@@ -575,7 +578,7 @@ class CartesianImpedance:
         an error. Not for a tight loop (it builds a law); a law's typed setters
         (`set_stiffness`, …) are.
 
-        Run-time keywords: ``k_o``, ``k_t``, ``cartesian_damping``, ``friction``, ``joint_damping``, ``k_c``, ``limit_avoidance``, ``limits``, ``posture``, ``selection``, ``stiffness_frame``, ``supervision``.
+        Run-time keywords: ``k_o``, ``k_t``, ``admittance``, ``cartesian_damping``, ``friction``, ``joint_damping``, ``k_c``, ``limit_avoidance``, ``limits``, ``posture``, ``selection``, ``stiffness_frame``, ``supervision``.
         """
     def update(
         self,
@@ -594,7 +597,11 @@ class CartesianImpedance:
         `feedforward=True` or `mode="osc"`) and the measured `wrench` `(6,)` `[f; m]` the tip
         exerts on the environment (world axes, moment about the tip; read by the force axes of a
         `selection`). Terms: `pose_error` (6,), `spring_energy`, `tip_pose` (4, 4), `wrench_tip`
-        (6,), `wrench_world` (6,), with a `selection` `force_integral` (6,) (its frame's axes).
+        (6,), `wrench_world` (6,); with a `selection` `force_integral` (6,) (its frame's axes);
+        with an `admittance` `compliant_pose` (4, 4) (the displaced reference the spring tracks)
+        and `contact_wrench` (6,) (what the tool exerts, world axes, the sensor's reading
+        compensated). With an admittance's `sensor` the `wrench` is that sensor's reading (its
+        axes, moment about its origin).
         """
     def set_stiffness(self, *, k_t: _ArrayLike, k_o: _ArrayLike, k_c: Optional[_ArrayLike] = None) -> None:
         """Change the stiffness (applied at the next step; paid from the tank if there is one)."""

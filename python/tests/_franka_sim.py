@@ -14,11 +14,12 @@ import subprocess
 import tempfile
 import time
 from pathlib import Path
-from typing import Iterator, Optional
+from typing import Any, Callable, Dict, Iterator, Optional
 
 import pytest
 
 ENV = "IMPEDANCE_FRANKA_SIM"
+WALL_TIMEOUT = 120.0  # [s] only guards against a hang
 
 
 def server_program() -> Optional[Path]:
@@ -101,3 +102,23 @@ def franka_address() -> Iterator[str]:
         pytest.skip(why)
     with franka_sim(program) as address:
         yield address
+
+
+def run_for(loop: Any, seconds: float, policy: Optional[Callable[[float], None]] = None) -> Dict[str, Any]:
+    """Call `policy(t)` at 20 Hz (t: robot time since the loop's first period) until `seconds`
+    of robot time have passed; the telemetry then."""
+    start = loop.telemetry()
+    begun = time.monotonic()
+    while start["steps"] == 0:
+        assert time.monotonic() - begun < WALL_TIMEOUT, "the loop never started"
+        time.sleep(0.005)
+        start = loop.telemetry()
+    while True:
+        tel = loop.telemetry()
+        t = tel["t"] - start["t"]
+        if t >= seconds:
+            return dict(tel)
+        if policy is not None:
+            policy(t)
+        assert time.monotonic() - begun < WALL_TIMEOUT, "the loop stopped advancing"
+        time.sleep(0.05)

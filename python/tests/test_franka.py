@@ -12,29 +12,7 @@ import numpy as np
 import pytest
 
 import impedance_control as imp
-from _franka_sim import franka_address, free_port  # noqa: F401 (a fixture)
-
-WALL_TIMEOUT = 120.0  # [s] only guards against a hang
-
-
-def run_for(loop: imp.RealtimeLoop, seconds: float, policy: Optional[Callable[[float], None]] = None) -> Dict[str, Any]:
-    """Call `policy(t)` at 20 Hz (t: robot time since the loop's first period) until `seconds`
-    of robot time have passed; the telemetry then."""
-    start = loop.telemetry()
-    begun = time.monotonic()
-    while start["steps"] == 0:
-        assert time.monotonic() - begun < WALL_TIMEOUT, "the loop never started"
-        time.sleep(0.005)
-        start = loop.telemetry()
-    while True:
-        tel = loop.telemetry()
-        t = tel["t"] - start["t"]
-        if t >= seconds:
-            return tel
-        if policy is not None:
-            policy(t)
-        assert time.monotonic() - begun < WALL_TIMEOUT, "the loop stopped advancing"
-        time.sleep(0.05)
+from _franka_sim import WALL_TIMEOUT, franka_address, free_port, run_for  # noqa: F401 (a fixture)
 
 
 def follow(loop: imp.RealtimeLoop, offset: np.ndarray, seconds: float) -> Dict[str, Any]:

@@ -43,7 +43,9 @@ def test_the_loop_follows_a_target_set_from_python() -> None:
 
 def test_a_stiffer_spring_set_from_python_tracks_closer() -> None:
     def error_after_step(k_t: float | None) -> float:
-        with impedance_control.RealtimeLoop(paced=False, max_steps=20_000) as loop:
+        # Paced: unpaced on a loaded machine the loop ran seconds of simulated time past 0.6 s
+        # before Python read it, and both arms had settled.
+        with impedance_control.RealtimeLoop(paced=True, max_steps=20_000) as loop:
             if k_t is not None:
                 loop.set_stiffness(k_t=k_t, k_o=10.0)
             wait_for_sim_time(loop, 0.1)

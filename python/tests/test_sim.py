@@ -51,7 +51,7 @@ def test_metrics_equal_the_clis(name: str) -> None:
 
 def test_scenario_list_and_description() -> None:
     names = imp.scenarios()
-    assert names == ["one-dof", "kinova-wall", "ur5-tracking", "beyhan-wall", "dual-arm", "compliant-base", "frf-mass", "figure-eight", "hybrid-press"]
+    assert names == ["one-dof", "kinova-wall", "ur5-tracking", "beyhan-wall", "dual-arm", "compliant-base", "frf-mass", "figure-eight", "hybrid-press", "wrist-admittance"]
     d = imp.describe("kinova-wall")
     assert d["paper"].startswith("S0") and any(p["key"] == "wall_stiffness" and p["default"] == "500" for p in d["params"])
 

@@ -124,6 +124,47 @@ fn every_update_is_allocation_free() {
     .with_tank(EnergyTank::new(1.0, 0.1, 5.0, 0.2).unwrap())
     .with_posture(&model, &[1.0; 6], &[0.1; 6], &[0.0; 6])
     .unwrap();
+    // S0's task-space features on: feed-forward, selected axes, a wrist admittance.
+    let selection = impedance_core::control::Selection::new(
+        StiffnessFrame::Base,
+        [impedance_core::control::AxisMode::Force; 6],
+        Vector6::repeat(2.0),
+        impedance_core::control::ForceGains {
+            proportional: Vector6::repeat(0.1),
+            integral: Vector6::repeat(5.0),
+            integral_limit: Vector6::repeat(3.0),
+            contact_threshold: Vector6::zeros(),
+        },
+    )
+    .unwrap();
+    let admittance = impedance_core::control::WristAdmittance::new(
+        Some(
+            impedance_core::control::WristSensor::new(
+                Isometry3::translation(0.0, 0.0, 0.02),
+                Vector6::repeat(0.1),
+                impedance_core::control::ToolWeight::Body,
+            )
+            .unwrap(),
+        ),
+        impedance_core::control::SpatialAdmittance::new(
+            StiffnessFrame::Tip,
+            Vector6::repeat(2.0),
+            Vector6::repeat(40.0),
+            Vector6::repeat(200.0),
+        )
+        .unwrap(),
+    );
+    let mut s0_task = CartesianImpedance::new(
+        &model,
+        ee,
+        CartesianImpedanceGains::new(spring, &[0.5; 6]).unwrap(),
+    )
+    .unwrap()
+    .with_task_dynamics(Some(
+        impedance_core::control::TaskDynamics::feedforward(1e-3).unwrap(),
+    ))
+    .with_selection(Some(selection))
+    .with_admittance(Some(admittance));
     let mut loaded = model.clone();
     let payload = Payload::point_mass(0.5, Vector3::new(0.0, 0.0, 0.05));
     let before = common::allocations();
@@ -132,6 +173,12 @@ fn every_update_is_allocation_free() {
         let p = traj.sample(t).unwrap();
         let st = RobotState::new(&q, &qd).with_wrench(w);
         s0.update(&model, &mut data, &st, &PoseReference::from(p), 1e-3)
+            .unwrap();
+        s0_task
+            .update(&model, &mut data, &st, &PoseReference::from(p), 1e-3)
+            .unwrap();
+        s0_task
+            .set_force_setpoint(Vector6::repeat(k as f64))
             .unwrap();
         let frame = if k % 2 == 0 {
             StiffnessFrame::Base

@@ -17,6 +17,10 @@ pub struct RobotObservation {
     /// Wrist force/torque sensor: wrench the end effector exerts on the environment (world
     /// axes, about the end-effector origin) over the last period.
     pub wrist: Wrench,
+    /// The measuring flange sensor: the wrench the last joint passes into the end-effector
+    /// body over the last period (world axes, about the end-effector origin; the last link's
+    /// weight and inertial forces included, see [`Scene::flange_wrench`]).
+    pub flange: Wrench,
 }
 
 /// What a controller sees at a control step.
@@ -42,6 +46,7 @@ impl Observation {
                 q: vec![0.0; r.nv()],
                 qd: vec![0.0; r.nv()],
                 wrist: Wrench::default(),
+                flange: Wrench::default(),
             })
             .collect();
         Observation {
@@ -57,6 +62,7 @@ impl Observation {
         for (k, r) in self.robots.iter_mut().enumerate() {
             scene.sense(k, &mut r.q, &mut r.qd);
             r.wrist = scene.wrist_wrench(k);
+            r.flange = scene.flange_wrench(k);
         }
     }
 }

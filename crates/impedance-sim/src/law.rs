@@ -202,6 +202,7 @@ impl LoggedLaw for OneDofImpedance {
 
 type ReferenceFn<'a, L> = Box<dyn FnMut(&Observation) -> Result<<L as ControlLaw>::Reference> + 'a>;
 type PeriodFn<'a> = Box<dyn FnMut(&Observation) -> f64 + 'a>;
+type WrenchFn<'a> = Box<dyn FnMut(&Observation, usize) -> Wrench + 'a>;
 type LogFn<'a, L> =
     Box<dyn Fn(&<L as ControlLaw>::Reference, &<L as ControlLaw>::Output) -> Value + 'a>;
 
@@ -216,6 +217,7 @@ where
     law: L,
     reference: ReferenceFn<'a, L>,
     period: Option<PeriodFn<'a>>,
+    wrench: Option<WrenchFn<'a>>,
     log: Option<LogFn<'a, L>>,
     first: usize,
     bases: [Isometry3<f64>; MAX_ARMS],
@@ -263,6 +265,7 @@ where
             law,
             reference: Box::new(reference),
             period: None,
+            wrench: None,
             log: None,
             first,
             bases,
@@ -302,6 +305,14 @@ where
     #[must_use]
     pub fn with_period(mut self, period: impl FnMut(&Observation) -> f64 + 'a) -> Self {
         self.period = Some(Box::new(period));
+        self
+    }
+
+    /// The `wrench` each arm's law reads, `wrench(obs, arm)`, instead of the wrist wrench (e.g.
+    /// a sensor model on the flange reading: its axes, offset and noise).
+    #[must_use]
+    pub fn with_wrench(mut self, wrench: impl FnMut(&Observation, usize) -> Wrench + 'a) -> Self {
+        self.wrench = Some(Box::new(wrench));
         self
     }
 
@@ -352,15 +363,22 @@ where
         }
         let robots = &obs.robots[self.first..self.first + arms];
         let empty: &[f64] = &[];
-        let states: [RobotState<'_>; MAX_ARMS] = core::array::from_fn(|k| match robots.get(k) {
+        let wrenches: [Wrench; MAX_ARMS] = core::array::from_fn(|k| match robots.get(k) {
             Some(r) => {
-                let w = if L::BASE_AXES {
-                    to_base(&self.bases[k].rotation, &r.wrist)
-                } else {
-                    r.wrist
+                let w = match &mut self.wrench {
+                    Some(f) => f(obs, k),
+                    None => r.wrist,
                 };
-                RobotState::new(&r.q, &r.qd).with_wrench(w)
+                if L::BASE_AXES {
+                    to_base(&self.bases[k].rotation, &w)
+                } else {
+                    w
+                }
             }
+            None => Wrench::default(),
+        });
+        let states: [RobotState<'_>; MAX_ARMS] = core::array::from_fn(|k| match robots.get(k) {
+            Some(r) => RobotState::new(&r.q, &r.qd).with_wrench(wrenches[k]),
             None => RobotState::new(empty, empty),
         });
         let state = <L::Plant as Plant>::state(&states[..arms])?;

@@ -1,12 +1,14 @@
 //! Paper S0: Cartesian impedance with the co-stiffness spatial spring, gravity compensation
 //! and joint damping, `τ = Jᵀ(q) W⁰ + g(q) − D_n q̇`.
 
+mod admittance;
 mod posture;
 mod reference;
 mod selection;
 mod spring_change;
 mod task_dynamics;
 
+pub use admittance::{SpatialAdmittance, ToolWeight, WristAdmittance, WristSensor};
 pub use reference::PoseReference;
 pub use selection::{AxisMode, ForceGains, Selection};
 pub use task_dynamics::{TaskDynamics, DEFAULT_TASK_REGULARIZATION};
@@ -119,6 +121,7 @@ pub struct CartesianImpedance {
     smoothing: SpringSmoothing,
     task: Option<TaskDynamics>,
     selection: Option<Selection>,
+    admittance: Option<WristAdmittance>,
 }
 
 /// `R` and `p` of a relative pose, clipped to the error bounds.
@@ -148,6 +151,7 @@ impl CartesianImpedance {
             smoothing: SpringSmoothing::default(),
             task: None,
             selection: None,
+            admittance: None,
         })
     }
 
@@ -335,6 +339,17 @@ impl CartesianImpedance {
         let frame = model.frame(self.frame)?;
         ensure_kinematics(model, data, state.q)?;
         let tip = frame_pose(data, frame);
+        // A wrist admittance displaces the (filtered) reference and gives the contact wrench
+        // every later reader of the state sees (the force axes, the supervision).
+        let compliant;
+        let (state, reference, x_wd) = match &mut self.admittance {
+            Some(a) => {
+                let filtered = PoseReference::new(x_wd, reference.twist, reference.acceleration);
+                compliant = a.step(model, data, self.frame, state, &filtered, dt)?;
+                (&compliant.0, &compliant.1, compliant.1.pose)
+            }
+            None => (state, reference, x_wd),
+        };
         let r_wd = rotation_matrix(&x_wd);
         let p_wd = x_wd.translation.vector;
         let r_dw = r_wd.transpose();
@@ -522,6 +537,9 @@ impl Guarded for CartesianImpedance {
         }
         if let Some(s) = &mut self.selection {
             s.reset();
+        }
+        if let Some(a) = &mut self.admittance {
+            a.reset();
         }
     }
 }

@@ -76,7 +76,8 @@ pub use adaptive::{
 pub use admittance::AdmittanceFilter;
 pub use cartesian::{
     AxisMode, CartesianImpedance, CartesianImpedanceGains, CartesianOutput, ForceGains,
-    PoseReference, Selection, TaskDynamics, DEFAULT_TASK_REGULARIZATION,
+    PoseReference, Selection, SpatialAdmittance, TaskDynamics, ToolWeight, WristAdmittance,
+    WristSensor, DEFAULT_TASK_REGULARIZATION,
 };
 pub use cic::{AdmittanceControl, AdmittanceOutput, ThreeDofIk};
 pub use clik::{Clik, ClikGains, ClikReference};

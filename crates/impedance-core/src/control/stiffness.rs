@@ -25,6 +25,16 @@ pub enum StiffnessFrame {
 }
 
 impl StiffnessFrame {
+    /// `R_WF`, this frame's axes in the world, for the desired orientation `r_wd`.
+    #[inline]
+    pub(crate) fn axes(&self, r_wd: &Matrix3<f64>) -> Matrix3<f64> {
+        match self {
+            StiffnessFrame::Tip => *r_wd,
+            StiffnessFrame::Base => Matrix3::identity(),
+            StiffnessFrame::User(r_wu) => *r_wu.to_rotation_matrix().matrix(),
+        }
+    }
+
     /// `R_DF` for the desired orientation `r_wd` (`None`: the identity).
     fn rotation_from_desired(&self, r_wd: &Matrix3<f64>) -> Option<Matrix3<f64>> {
         match self {

@@ -116,3 +116,11 @@ pub(crate) fn mul3v_with<M: Eval>(a: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3
     let row = |i: usize| M::mad(a[6 + i], v.z, M::mad(a[3 + i], v.y, a[i] * v.x));
     Vector3::new(row(0), row(1), row(2))
 }
+
+/// A spatial 6-vector (linear first) with both halves rotated by `r`.
+#[inline]
+pub(crate) fn rotate6(r: &Matrix3<f64>, v: &crate::Vector6) -> crate::Vector6 {
+    let l = mul3v(r, &Vector3::new(v[0], v[1], v[2]));
+    let a = mul3v(r, &Vector3::new(v[3], v[4], v[5]));
+    crate::Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z)
+}

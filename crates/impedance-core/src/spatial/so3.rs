@@ -53,6 +53,7 @@ pub fn exp_so3(w: &Vector3<f64>) -> Matrix3<f64> {
 ///
 /// The result has a non-negative scalar part.
 #[must_use]
+#[inline]
 pub fn quaternion_from_matrix(r: &Matrix3<f64>) -> UnitQuaternion<f64> {
     // Each branch gives the quaternion times 4·(its largest component): the largest is then
     // normalised away, so one square root and one division serve (instead of a root for the
@@ -90,6 +91,7 @@ pub fn quaternion_from_matrix(r: &Matrix3<f64>) -> UnitQuaternion<f64> {
 /// Goes through the unit quaternion, `θ = 2·atan2(|ε|, η)`, which stays accurate near 0 and
 /// near π (where `acos((tr R − 1)/2)` loses half the digits).
 #[must_use]
+#[inline]
 pub fn log_so3(r: &Matrix3<f64>) -> Vector3<f64> {
     let q = quaternion_from_matrix(r);
     log_quaternion(&q)

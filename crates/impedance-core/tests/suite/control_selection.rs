@@ -251,6 +251,10 @@ fn the_integral_grows_at_its_rate_up_to_its_bound() {
         let want = (0.12 * f64::from(n)).min(3.0);
         assert!((i - want).abs() < 1e-12, "step {n}: {i} vs {want}");
     }
+    // Threshold 0 integrates whatever the measured force: pulling away from the surface too.
+    let mut away = integral_law(&model, 0.0, f64::INFINITY);
+    step(&model, &mut away, pressing(-2.0));
+    assert!((away.selection().unwrap().integral()[2] - 0.24).abs() < 1e-12);
     // An error of the other sign winds it back.
     step(&model, &mut law, pressing(16.0));
     assert!((law.selection().unwrap().integral()[2] - (3.0 - 0.12)).abs() < 1e-12);

@@ -17,6 +17,7 @@ mod control_selection;
 mod control_smoothing;
 mod control_supervision;
 mod control_task_dynamics;
+mod control_wrist_admittance;
 mod dh;
 mod dynamics_identities;
 mod hostile_values;

@@ -6,7 +6,7 @@ use impedance_core::control::{
     HoganReference, PoseReference, RobotState, StiffnessFrame,
 };
 use impedance_core::model::{Payload, PayloadGravity};
-use impedance_core::spatial::Twist;
+use impedance_core::spatial::{Twist, Wrench};
 use impedance_core::spring::SpatialSpring;
 use impedance_core::{frame_placement, Data, Model, Vector6};
 use impedance_ffi::*;
@@ -319,4 +319,81 @@ fn s0_task_dynamics_with_a_moving_reference_are_the_rust_law_bit_for_bit() {
         assert_eq!(bits(&tau), bits(expected.torque.tau()), "{mode:?}");
     }
     unsafe { imp_model_free(m) };
+}
+
+/// S0's selected axes and its wrist admittance through the ABI, from the JSON description:
+/// a sensor reading in `ImpState.wrench` (its axes, with an offset and a tool's weight),
+/// five steps, bit for bit the Rust law's torque at each (the integral and the admittance's
+/// state carried inside the handle as in the Rust law).
+#[test]
+fn s0_selection_and_wrist_admittance_are_the_rust_law_bit_for_bit() {
+    use impedance_core::control::params::{Cartesian, Described};
+    let model = Model::from_urdf_file(URDF, None).unwrap();
+    let x_wd = target(&model);
+    let json = r#"{"k_t": 800, "k_o": 30, "joint_damping": 0.5,
+        "cartesian_damping": [60, 60, 60, 2, 2, 2], "feedforward": true,
+        "selection": {"modes": ["impedance", "impedance", "force", "impedance", "free", "impedance"],
+                      "frame": "base", "force": [0, 0, 8, 0, 0, 0], "force_integral": 15,
+                      "force_proportional": 0.3},
+        "admittance": {"mass": [2, 2, 2, 0.05, 0.05, 0.05], "stiffness": [300, 300, 300, 10, 10, 10],
+                       "damping_ratio": 0.8,
+                       "sensor": {"offset": [1.0, -0.5, 0.3, 0.02, 0.0, -0.01],
+                                  "tool": {"mass": 0.7, "com": [0.0, 0.01, 0.05]}}}}"#;
+    let p: Cartesian = serde_json::from_str(json).unwrap();
+    let mut rust = CartesianImpedance::from_params(&model, &p).unwrap();
+    let mut data = Data::new(&model);
+    let reading = Wrench {
+        force: Vector3::new(2.0, -3.0, 9.0),
+        torque: Vector3::new(0.1, -0.2, 0.05),
+    };
+    let m = abi_model();
+    unsafe {
+        let params = std::ffi::CString::new(json).unwrap();
+        let mut law = std::ptr::null_mut();
+        ok(imp_cartesian_new(m, params.as_ptr(), &mut law));
+        let r = ImpPoseReference {
+            pose: pose(&x_wd),
+            twist: ImpTwist::default(),
+            acceleration: ImpTwist::default(),
+        };
+        let mut st = state();
+        st.wrench = ImpWrench {
+            force: [reading.force.x, reading.force.y, reading.force.z],
+            torque: [reading.torque.x, reading.torque.y, reading.torque.z],
+        };
+        for step in 0..5 {
+            let expected = rust
+                .update(
+                    &model,
+                    &mut data,
+                    &RobotState::new(&Q, &QD).with_wrench(reading),
+                    &PoseReference::from(x_wd),
+                    1e-3,
+                )
+                .unwrap();
+            let mut tau = [0.0; 7];
+            ok(imp_cartesian_update(
+                law,
+                &st,
+                &r,
+                1e-3,
+                tau.as_mut_ptr(),
+                7,
+                std::ptr::null_mut(),
+            ));
+            assert_eq!(bits(&tau), bits(expected.torque.tau()), "step {step}");
+        }
+        imp_cartesian_free(law);
+        imp_model_free(m);
+    }
+    assert!(rust.selection().unwrap().integral()[2] != 0.0);
+    assert!(
+        rust.admittance()
+            .unwrap()
+            .admittance
+            .displacement()
+            .0
+            .norm()
+            > 0.0
+    );
 }

@@ -26,7 +26,11 @@ impl PyCartesianImpedance {
     /// `feedforward=True` or `mode="osc"`) and the measured `wrench` `(6,)` `[f; m]` the tip
     /// exerts on the environment (world axes, moment about the tip; read by the force axes of a
     /// `selection`). Terms: `pose_error` (6,), `spring_energy`, `tip_pose` (4, 4), `wrench_tip`
-    /// (6,), `wrench_world` (6,), with a `selection` `force_integral` (6,) (its frame's axes).
+    /// (6,), `wrench_world` (6,); with a `selection` `force_integral` (6,) (its frame's axes);
+    /// with an `admittance` `compliant_pose` (4, 4) (the displaced reference the spring tracks)
+    /// and `contact_wrench` (6,) (what the tool exerts, world axes, the sensor's reading
+    /// compensated). With an admittance's `sensor` the `wrench` is that sensor's reading (its
+    /// axes, moment about its origin).
     #[pyo3(signature = (q, qd, target, *, dt, target_velocity=None, target_acceleration=None, wrench=None))]
     #[allow(clippy::too_many_arguments)]
     fn update(
@@ -58,6 +62,12 @@ impl PyCartesianImpedance {
         }
         if let Some(s) = self.law.selection() {
             terms.set_item("force_integral", out6(py, s.integral()))?;
+        }
+        if let Some(a) = self.law.admittance() {
+            if let Some(c) = a.compliant() {
+                terms.set_item("compliant_pose", out_pose(py, &c.pose))?;
+            }
+            terms.set_item("contact_wrench", out6(py, &a.contact_wrench().to_vector6()))?;
         }
         output(py, &out.torque, terms)
     }

@@ -23,6 +23,7 @@ pub(crate) mod setup;
 pub mod signals;
 pub mod sweep;
 mod ur5_tracking;
+mod wrist_admittance;
 
 pub use params::{ParamDoc, ScenarioParams};
 pub use runs::{RunBook, RunEntry};
@@ -237,7 +238,7 @@ impl ScenarioOptions {
 
 /// Every scenario, in the order `list` shows them.
 #[must_use]
-pub fn registry() -> [&'static dyn Scenario; 9] {
+pub fn registry() -> [&'static dyn Scenario; 10] {
     [
         &one_dof::SCENARIO,
         &kinova_wall::SCENARIO,
@@ -248,6 +249,7 @@ pub fn registry() -> [&'static dyn Scenario; 9] {
         &frf_mass::SCENARIO,
         &figure_eight::SCENARIO,
         &hybrid_press::SCENARIO,
+        &wrist_admittance::SCENARIO,
     ]
 }
 

@@ -21,3 +21,4 @@ mod runs;
 mod supervision;
 mod sweep;
 mod task_dynamics;
+mod wrist_admittance;

@@ -18,7 +18,7 @@ pub struct PoseReference {
     pub twist: Twist,
     /// `A_WD`, `d/dt V_WD` (world axes: the acceleration of D's origin and D's angular
     /// acceleration) [m/s², rad/s²]; read only with the feed-forward or in the operational-space
-    /// mode ([`TaskDynamics`]).
+    /// mode ([`TaskDynamics`](super::TaskDynamics)).
     pub acceleration: Twist,
 }
 

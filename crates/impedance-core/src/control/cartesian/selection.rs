@@ -25,7 +25,7 @@
 //! through `Jᵀ` alone (a force is what the tip exerts, whatever the apparent mass).
 
 use crate::error::{Error, Result};
-use crate::model::pose::mul3v;
+use crate::model::pose::rotate6;
 use crate::spatial::Wrench;
 use crate::Vector6;
 use nalgebra::{Matrix3, Vector3};
@@ -89,13 +89,6 @@ pub(super) struct At<'a, 's> {
     pub gains: &'a CartesianImpedanceGains,
     /// The step \[s\].
     pub dt: f64,
-}
-
-/// `v` (linear first) with both halves rotated by `r`.
-fn rotate6(r: &Matrix3<f64>, v: &Vector6) -> Vector6 {
-    let l = mul3v(r, &Vector3::new(v[0], v[1], v[2]));
-    let a = mul3v(r, &Vector3::new(v[3], v[4], v[5]));
-    Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z)
 }
 
 impl Selection {
@@ -193,11 +186,7 @@ impl Selection {
 
     /// `R_WF` for the desired orientation `r_wd`.
     fn rotation(&self, r_wd: &Matrix3<f64>) -> Matrix3<f64> {
-        match &self.frame {
-            StiffnessFrame::Tip => *r_wd,
-            StiffnessFrame::Base => Matrix3::identity(),
-            StiffnessFrame::User(r_wu) => *r_wu.to_rotation_matrix().matrix(),
-        }
+        self.frame.axes(r_wd)
     }
 
     /// `w` (world axes) with its components on the axes whose mode fails `keep` zeroed in F.
@@ -260,7 +249,8 @@ impl Selection {
             } else {
                 w_m[i]
             };
-            if !self.hold && side >= self.gains.contact_threshold[i] {
+            let threshold = self.gains.contact_threshold[i];
+            if !self.hold && (threshold == 0.0 || side >= threshold) {
                 let limit = self.gains.integral_limit[i];
                 self.integral[i] =
                     (self.integral[i] + self.gains.integral[i] * e * dt).clamp(-limit, limit);
@@ -280,6 +270,9 @@ impl Selection {
     /// both become the selected ones, the torque's stiffness and damping parts too, the force
     /// axes' command joins the feed-forward part, `dissipated` books the selected damping.
     /// Returns the total Cartesian wrench.
+    // Out of line: inlined, its code made S0's step too large for the inliner to keep
+    // `log_so3` and `to_isometry` in it (+50 instructions per step with the feature off).
+    #[inline(never)]
     pub(super) fn apply(
         &mut self,
         at: &At<'_, '_>,

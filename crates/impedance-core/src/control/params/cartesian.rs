@@ -2,6 +2,7 @@
 
 use super::parts::{renamed, Axes, FrameRef, Gain, Tank};
 use super::selection::SelectedAxes;
+use super::wrist::SensorAdmittance;
 use super::Described;
 use crate::control::DEFAULT_TASK_REGULARIZATION;
 use crate::control::{
@@ -116,6 +117,11 @@ pub struct Cartesian {
     /// compliant).
     #[serde(default)]
     pub selection: Option<SelectedAxes>,
+    /// An admittance from the measured wrench (through a wrist sensor's reading, its offset and
+    /// tool weight removed): the reference displaced by a mass–damper–spring on SE(3), the
+    /// spring above tracking it; default none.
+    #[serde(default)]
+    pub admittance: Option<SensorAdmittance>,
 }
 }
 
@@ -145,6 +151,7 @@ impl Cartesian {
             osc_mass: None,
             task_regularization: DEFAULT_TASK_REGULARIZATION,
             selection: None,
+            admittance: None,
             limits: None,
             friction: None,
             limit_avoidance: None,
@@ -289,6 +296,12 @@ impl Described for CartesianImpedance {
         }
         law = law.with_task_dynamics(p.task_dynamics()?);
         law = law.with_selection(p.selection.as_ref().map(SelectedAxes::build).transpose()?);
+        law = law.with_admittance(
+            p.admittance
+                .as_ref()
+                .map(SensorAdmittance::build)
+                .transpose()?,
+        );
         super::guarding::build(&mut law, model, p)?;
         Ok(law)
     }
@@ -334,6 +347,7 @@ impl Described for CartesianImpedance {
                 .task_dynamics()
                 .map_or(DEFAULT_TASK_REGULARIZATION, TaskDynamics::regularization),
             selection: self.selection().map(SelectedAxes::of),
+            admittance: self.admittance().map(SensorAdmittance::of),
             limits,
             friction,
             limit_avoidance,
@@ -348,7 +362,7 @@ impl Described for CartesianImpedance {
             mode, feedforward,
             osc_mass, task_regularization;
         run_time: k_t, k_o, k_c, joint_damping, cartesian_damping, stiffness_frame, posture,
-            selection, limits, friction, limit_avoidance, supervision;
+            selection, admittance, limits, friction, limit_avoidance, supervision;
         // A posture can be moved, not added or removed.
         also: |now, new| (now.posture.is_some() != new.posture.is_some()).then_some("posture");
     }
@@ -371,6 +385,9 @@ impl Described for CartesianImpedance {
         }
         if now.selection != new.selection {
             self.set_selection(next.selection().copied());
+        }
+        if now.admittance != new.admittance {
+            self.set_admittance(next.admittance().copied());
         }
         super::guarding::take(self, &next);
         Ok(())

@@ -33,6 +33,7 @@ mod parts;
 mod pid;
 mod selection;
 mod supervision;
+mod wrist;
 
 pub use adaptive::Adaptive;
 pub use cartesian::{Cartesian, TaskMode};
@@ -50,6 +51,7 @@ pub use supervision::{
     ForceSource as ForceSourceName, Observer, Reaction as ReactionParams, Stop, Supervision, Then,
     TorqueSource as TorqueSourceName, Watchdog as WatchdogParams, When,
 };
+pub use wrist::{Sensor, SensorAdmittance, Tool, ToolName};
 
 use crate::error::{Error, Result};
 #[cfg(doc)]
