@@ -410,6 +410,10 @@ impl CartesianImpedance {
             w_world.torque += Vector3::new(f_damp[3], f_damp[4], f_damp[5]);
         }
         if let Some(s) = &mut self.selection {
+            let observer = self
+                .guard
+                .supervision()
+                .and_then(super::Supervision::external_wrench);
             let at = selection::At {
                 r_wd: &r_wd,
                 jac,
@@ -418,6 +422,7 @@ impl CartesianImpedance {
                 r_dt: &(tip.p - p_wd),
                 gains: &self.gains,
                 dt,
+                observer,
             };
             let wrenches = (&mut w6, &mut f_damp);
             w_world = s.apply(&at, wrenches, &mut dissipated, torque)?;

@@ -399,3 +399,68 @@ fn bad_force_parameters_are_typed_errors() {
         "unchanged on error"
     );
 }
+
+#[test]
+fn a_force_axis_closed_on_the_observer_reads_its_estimate_of_the_step_before() {
+    let model = gen3();
+    let law_with = |source: params::ForceSourceName, supervised: bool| {
+        let mut s = selection(
+            [AxisKind::Force, I, I, I, I, I],
+            Some(params::Axes::Named(params::AxesName::Base)),
+        );
+        s.force_integral = Gain::Scalar(20.0);
+        s.force_source = source;
+        let mut p = params::Cartesian::new(Gain::Vector(vec![300.0, 500.0, 400.0]), 25.0);
+        p.joint_damping = Gain::Scalar(0.3);
+        p.selection = Some(s);
+        if supervised {
+            p.supervision = Some(params::Supervision {
+                observer: Some(params::Observer {
+                    gain: 50.0,
+                    frame: None,
+                    damping: 0.01,
+                }),
+                reactions: Vec::new(),
+                watchdog: None,
+                stop: None,
+            });
+        }
+        CartesianImpedance::from_params(&model, &p)
+    };
+    // Without an observer to read, refused.
+    assert!(matches!(
+        law_with(params::ForceSourceName::Observer, false),
+        Err(Error::InvalidParameter {
+            what: "selection.force_source",
+            ..
+        })
+    ));
+    let mut observed = law_with(params::ForceSourceName::Observer, true).unwrap();
+    let mut sensed = law_with(params::ForceSourceName::Sensor, true).unwrap();
+    // Both see the same first step; then the observer-fed law, whatever its wrench input, acts
+    // as the sensor-fed one given the observer's estimate as its wrench.
+    // (The observer's first estimate is zero: the sensor-fed law gets a zero wrench then.)
+    step(&model, &mut observed, measured());
+    step(&model, &mut sensed, Wrench::default());
+    let mut seen: f64 = 0.0;
+    for _ in 0..5 {
+        let estimate = observed.supervision().unwrap().external_wrench().unwrap();
+        seen = seen.max(estimate.force.norm());
+        let a = step(&model, &mut observed, Wrench::default());
+        let b = step(&model, &mut sensed, estimate);
+        assert_eq!(a.torque.tau(), b.torque.tau());
+        assert_eq!(
+            observed.selection().unwrap().integral(),
+            sensed.selection().unwrap().integral()
+        );
+    }
+    assert!(
+        seen > 0.1,
+        "the observer sees the unbalanced torque: {seen}"
+    );
+    let p = observed.params();
+    assert_eq!(
+        p.selection.unwrap().force_source,
+        params::ForceSourceName::Observer
+    );
+}

@@ -20,7 +20,7 @@ use crate::robot::{JointFriction, RobotOptions};
 use crate::runner::{run as run_sim, Observation};
 use crate::scene::{Scene, SceneConfig};
 use impedance_core::control::params::{self as law_params, AxisKind, Described, Gain};
-use impedance_core::control::params::{Axes, AxesName, SelectedAxes};
+use impedance_core::control::params::{Axes, AxesName, ForceSourceName, SelectedAxes};
 use impedance_core::control::{CartesianImpedance, PoseReference, TransformTrajectory};
 use impedance_core::{frame_placement, Data};
 use nalgebra::Vector3;
@@ -38,6 +38,11 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
             name: "open-loop",
             summary: "the force axis without its integral (the setpoint fed through Jᵀ alone)",
             sets: &[("force_integral", "0")],
+        },
+        Variant {
+            name: "observer",
+            summary: "no wrist sensor: the force axis closed on the law's momentum observer",
+            sets: &[("force_source", "observer")],
         },
         Variant {
             name: "stiffness",
@@ -66,6 +71,9 @@ pub struct Params {
     pub contact_threshold: f64,
     /// feed the slide's twist and acceleration forward (S0's task dynamics)
     pub feedforward: bool,
+    /// where the force axis reads the force: sensor (the wrist's contact wrench) or observer
+    /// (the law's momentum observer, no sensor: it also reads the joint friction as contact)
+    pub force_source: ForceSourceName,
     /// Cartesian damping along the force axis \[N·s/m\] (its only damping besides the joints')
     pub force_damping: f64,
     /// translational stiffness K_t \[N/m\] (isotropic)
@@ -102,6 +110,7 @@ impl Default for Params {
             force_integral_limit: 10.0,
             contact_threshold: 1.0,
             feedforward: true,
+            force_source: ForceSourceName::Sensor,
             force_damping: 100.0,
             k_t: 400.0,
             k_o: 20.0,
@@ -179,6 +188,19 @@ fn law_description(p: &Params) -> law_params::Cartesian {
         s.force_proportional = Gain::Scalar(p.force_proportional);
         s.force_integral_limit = Gain::Scalar(p.force_integral_limit);
         s.force_contact_threshold = Gain::Scalar(p.contact_threshold);
+        s.force_source = p.force_source;
+        if p.force_source == ForceSourceName::Observer {
+            c.supervision = Some(law_params::Supervision {
+                observer: Some(law_params::Observer {
+                    gain: 50.0,
+                    frame: None,
+                    damping: 0.01,
+                }),
+                reactions: Vec::new(),
+                watchdog: None,
+                stop: None,
+            });
+        }
         c.selection = Some(s);
     }
     c

@@ -56,3 +56,19 @@ fn without_friction_force_and_path_are_exact_and_the_threshold_stops_the_wind_up
         "peak {without} N without the threshold, {with} N with"
     );
 }
+
+#[test]
+fn closed_on_the_observer_the_force_axis_is_as_good_as_the_estimate() {
+    // Frictionless, the momentum observer's estimate is the contact's: within 0.05 N of 10 N.
+    let clean = run(&[("force_source", "observer"), ("joint_friction", "0")]);
+    assert!(num(&clean, "max_force_error_n") < 0.05, "{clean}");
+    // With 0.2 N·m of joint friction the observer reads the friction as contact too: the loop
+    // holds its estimate, not the wall's force — off by tenths of a newton, unlike the sensor.
+    let rough = run(&[("force_source", "observer")]);
+    let sensed = run(&[]);
+    assert!(
+        (num(&rough, "mean_force_after_slide_n") - 10.0).abs() > 0.1,
+        "{rough}"
+    );
+    assert!(num(&rough, "rms_force_error_n") > 5.0 * num(&sensed, "rms_force_error_n"));
+}

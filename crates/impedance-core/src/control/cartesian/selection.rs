@@ -31,7 +31,7 @@ use crate::Vector6;
 use nalgebra::{Matrix3, Vector3};
 
 use super::{CartesianImpedance, CartesianImpedanceGains};
-use crate::control::{RobotState, StiffnessFrame, TorqueParts};
+use crate::control::{ForceSource, RobotState, StiffnessFrame, TorqueParts};
 use crate::spatial::Twist;
 use crate::Jacobian;
 
@@ -71,6 +71,7 @@ pub struct Selection {
     gains: ForceGains,
     integral: Vector6,
     hold: bool,
+    source: ForceSource,
 }
 
 /// What [`Selection::apply`] reads of S0's step.
@@ -89,6 +90,8 @@ pub(super) struct At<'a, 's> {
     pub gains: &'a CartesianImpedanceGains,
     /// The step \[s\].
     pub dt: f64,
+    /// The supervision's observer estimate (what the tip exerts), if it has an observer.
+    pub observer: Option<Wrench>,
 }
 
 impl Selection {
@@ -115,9 +118,26 @@ impl Selection {
             gains,
             integral: Vector6::zeros(),
             hold: false,
+            source: ForceSource::Sensor,
         };
         s.set_setpoint(setpoint)?;
         Ok(s)
+    }
+
+    /// The same selection reading its measured force from `source`: the law's `wrench` input
+    /// (`Sensor`, the default) or the supervision's contact observer (`Observer`: its estimate
+    /// of the step before, at its frame — for a robot without a wrist sensor; the law then
+    /// needs a supervision with an observer of its own frame).
+    #[must_use]
+    pub fn with_source(mut self, source: ForceSource) -> Self {
+        self.source = source;
+        self
+    }
+
+    /// Where the force axes read the measured force.
+    #[must_use]
+    pub fn source(&self) -> ForceSource {
+        self.source
     }
 
     /// Move the force setpoints \[N, N·m\] (no allocation; the integral is kept).
@@ -179,6 +199,7 @@ impl Selection {
                 self.integral[i].clamp(-next.gains.integral_limit[i], next.gains.integral_limit[i]);
         }
         self.frame = next.frame;
+        self.source = next.source;
         self.modes = next.modes;
         self.setpoint = next.setpoint;
         self.gains = next.gains;
@@ -299,7 +320,14 @@ impl Selection {
             *f_damp = self.damping(&r_wf, &-(d_c * dv));
             *dissipated += (-f_damp.dot(&dv)).max(0.0);
         }
-        let f = self.command(&r_wf, &at.state.wrench, at.dt)?;
+        let measured = match self.source {
+            ForceSource::Sensor => at.state.wrench,
+            ForceSource::Observer => at.observer.ok_or(Error::InvalidParameter {
+                what: "force_source",
+                reason: "\"observer\" needs the supervision's contact observer",
+            })?,
+        };
+        let f = self.command(&r_wf, &measured, at.dt)?;
         let d_n = &at.gains.joint_damping;
         for c in 0..nv {
             let col = jac.column(c);

@@ -303,6 +303,7 @@ impl Described for CartesianImpedance {
                 .transpose()?,
         );
         super::guarding::build(&mut law, model, p)?;
+        check_force_source(&law)?;
         Ok(law)
     }
 
@@ -391,5 +392,29 @@ impl Described for CartesianImpedance {
         }
         super::guarding::take(self, &next);
         Ok(())
+    }
+}
+
+/// A selection reading the observer needs the supervision's observer, of the law's frame.
+fn check_force_source(law: &CartesianImpedance) -> Result<()> {
+    if law.selection().map(crate::control::Selection::source)
+        != Some(crate::control::ForceSource::Observer)
+    {
+        return Ok(());
+    }
+    let frame = law
+        .supervision()
+        .and_then(crate::control::Supervision::observer_setup)
+        .map(|o| o.frame);
+    match frame {
+        Some(f) if f == law.frame() => Ok(()),
+        Some(_) => Err(Error::InvalidParameter {
+            what: "selection.force_source",
+            reason: "the supervision's observer estimates another frame's wrench than the law's",
+        }),
+        None => Err(Error::InvalidParameter {
+            what: "selection.force_source",
+            reason: "\"observer\" needs a `supervision` with an `observer`",
+        }),
     }
 }

@@ -2,13 +2,18 @@
 //! are compliant, force-controlled or free, the force setpoints and the force loop's gains.
 
 use super::parts::{Axes, Gain};
-use crate::control::{AxisMode, ForceGains, Selection};
+use super::supervision::ForceSource as Source;
+use crate::control::{AxisMode, ForceGains, ForceSource, Selection};
 use crate::error::Result;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 fn zero() -> Gain {
     Gain::Scalar(0.0)
+}
+
+fn sensor() -> Source {
+    Source::Sensor
 }
 
 fn integral() -> Gain {
@@ -68,6 +73,12 @@ pub struct SelectedAxes {
     /// default 0 (always).
     #[serde(default = "zero")]
     pub force_contact_threshold: Gain,
+    /// Where the force axes read the measured force: `"sensor"` (the law's `wrench` input, the
+    /// default) or `"observer"` (the supervision's contact observer, its estimate of the step
+    /// before — for a robot without a wrist sensor; needs a `supervision` with an `observer` of
+    /// the law's frame).
+    #[serde(default = "sensor")]
+    pub force_source: Source,
 }
 
 impl SelectedAxes {
@@ -82,6 +93,7 @@ impl SelectedAxes {
             force_integral: integral(),
             force_integral_limit: integral_limit(),
             force_contact_threshold: zero(),
+            force_source: sensor(),
         }
     }
 
@@ -111,7 +123,14 @@ impl SelectedAxes {
                 .force_contact_threshold
                 .diagonal::<6>("force_contact_threshold")?,
         };
-        Selection::new(frame, modes, self.force.diagonal::<6>("force")?, gains)
+        let source = match self.force_source {
+            Source::Sensor => ForceSource::Sensor,
+            Source::Observer => ForceSource::Observer,
+        };
+        Ok(
+            Selection::new(frame, modes, self.force.diagonal::<6>("force")?, gains)?
+                .with_source(source),
+        )
     }
 
     /// The description of `s`.
@@ -130,6 +149,10 @@ impl SelectedAxes {
             force_integral: Gain::of_slice(g.integral.as_slice()),
             force_integral_limit: Gain::of_slice(g.integral_limit.as_slice()),
             force_contact_threshold: Gain::of_slice(g.contact_threshold.as_slice()),
+            force_source: match s.source() {
+                ForceSource::Sensor => Source::Sensor,
+                ForceSource::Observer => Source::Observer,
+            },
         }
     }
 }
