@@ -414,16 +414,7 @@ fn a_force_axis_closed_on_the_observer_reads_its_estimate_of_the_step_before() {
         p.joint_damping = Gain::Scalar(0.3);
         p.selection = Some(s);
         if supervised {
-            p.supervision = Some(params::Supervision {
-                observer: Some(params::Observer {
-                    gain: 50.0,
-                    frame: None,
-                    damping: 0.01,
-                }),
-                reactions: Vec::new(),
-                watchdog: None,
-                stop: None,
-            });
+            p.supervision = Some(params::Supervision::observing(50.0));
         }
         CartesianImpedance::from_params(&model, &p)
     };

@@ -190,16 +190,7 @@ fn law_description(p: &Params) -> law_params::Cartesian {
         s.force_contact_threshold = Gain::Scalar(p.contact_threshold);
         s.force_source = p.force_source;
         if p.force_source == ForceSourceName::Observer {
-            c.supervision = Some(law_params::Supervision {
-                observer: Some(law_params::Observer {
-                    gain: 50.0,
-                    frame: None,
-                    damping: 0.01,
-                }),
-                reactions: Vec::new(),
-                watchdog: None,
-                stop: None,
-            });
+            c.supervision = Some(law_params::Supervision::observing(50.0));
         }
         c.selection = Some(s);
     }

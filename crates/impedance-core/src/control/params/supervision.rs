@@ -172,6 +172,22 @@ fn bad(what: &'static str, reason: &'static str) -> crate::Error {
 }
 
 impl Supervision {
+    /// A contact observer of gain `gain` \[1/s\] on the end effector alone (no reaction, no
+    /// watchdog): the estimate the force axes or a log read.
+    #[must_use]
+    pub fn observing(gain: f64) -> Self {
+        Supervision {
+            observer: Some(Observer {
+                gain,
+                frame: None,
+                damping: observer_damping(),
+            }),
+            reactions: Vec::new(),
+            watchdog: None,
+            stop: None,
+        }
+    }
+
     /// The supervision for `model`.
     ///
     /// # Errors
