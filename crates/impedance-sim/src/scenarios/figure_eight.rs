@@ -13,13 +13,11 @@ use super::setup::{max, r6};
 use super::{ScenarioOptions, Spec, Variant};
 use crate::error::{config, Result};
 use crate::law::LawController;
-use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Observation};
-use crate::scene::{Scene, SceneConfig};
+use crate::scene::Scene;
 use impedance_core::control::params::{self as law_params, Described, Gain, TaskMode};
 use impedance_core::control::{min_jerk, CartesianImpedance, PoseReference};
 use impedance_core::spatial::Twist;
-use impedance_core::{frame_placement, Data};
 use nalgebra::{Isometry3, Vector3};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -188,21 +186,7 @@ pub(super) fn law_description(p: &Params) -> law_params::Cartesian {
 }
 
 fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
-    let xml = crate::robots::urdf("kinova_gen3")?;
-    let q_home = super::setup::gen3_home();
-    let mut scene = Scene::new(SceneConfig {
-        solver_iterations: 1,
-        ..SceneConfig::default()
-    })?;
-    scene.add_robot(
-        xml,
-        &RobotOptions {
-            q0: q_home.clone(),
-            ..RobotOptions::default()
-        },
-    )?;
-    let model = scene.robots[0].model.clone();
-    let home = frame_placement(&model, &mut Data::new(&model), &q_home, model.ee_frame())?;
+    let (mut scene, model, home) = super::setup::gen3_scene(0.0)?;
     let path = Path {
         home,
         half: 0.5 * p.size,

@@ -16,13 +16,11 @@ use super::{ScenarioOptions, Spec, Variant};
 use crate::env::PenaltySurface;
 use crate::error::{config, Result};
 use crate::law::LawController;
-use crate::robot::{JointFriction, RobotOptions};
 use crate::runner::{run as run_sim, Observation};
-use crate::scene::{Scene, SceneConfig};
+use crate::scene::Scene;
 use impedance_core::control::params::{self as law_params, AxisKind, Described, Gain};
 use impedance_core::control::params::{Axes, AxesName, ForceSourceName, SelectedAxes};
 use impedance_core::control::{CartesianImpedance, PoseReference, TransformTrajectory};
-use impedance_core::{frame_placement, Data};
 use nalgebra::Vector3;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -198,27 +196,7 @@ fn law_description(p: &Params) -> law_params::Cartesian {
 }
 
 fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
-    let xml = crate::robots::urdf("kinova_gen3")?;
-    let q_home = super::setup::gen3_home();
-    let mut scene = Scene::new(SceneConfig {
-        solver_iterations: 1,
-        ..SceneConfig::default()
-    })?;
-    let friction = if p.joint_friction > 0.0 {
-        vec![JointFriction::coulomb_viscous(p.joint_friction, 0.0); q_home.len()]
-    } else {
-        Vec::new()
-    };
-    scene.add_robot(
-        xml,
-        &RobotOptions {
-            q0: q_home.clone(),
-            friction,
-            ..RobotOptions::default()
-        },
-    )?;
-    let model = scene.robots[0].model.clone();
-    let home = frame_placement(&model, &mut Data::new(&model), &q_home, model.ee_frame())?;
+    let (mut scene, model, home) = super::setup::gen3_scene(p.joint_friction)?;
     let wall_x = home.translation.vector.x + p.wall_offset;
     let wall = scene.add_surface(PenaltySurface::new(
         "wall",

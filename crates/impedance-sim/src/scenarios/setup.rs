@@ -53,6 +53,49 @@ pub fn gen3_home() -> Vec<f64> {
         .collect()
 }
 
+/// A scene of one Kinova Gen3 at [`gen3_home`] (one solver iteration, no rigid contact), with
+/// `friction` \[N·m\] of Coulomb friction on every joint (0: none), its model and the home tip
+/// pose `X_WE`.
+///
+/// # Errors
+/// Model and scene errors.
+pub(crate) fn gen3_scene(
+    friction: f64,
+) -> Result<(
+    crate::scene::Scene,
+    impedance_core::Model,
+    nalgebra::Isometry3<f64>,
+)> {
+    use crate::robot::{JointFriction, RobotOptions};
+    use crate::scene::{Scene, SceneConfig};
+    let q_home = gen3_home();
+    let mut scene = Scene::new(SceneConfig {
+        solver_iterations: 1,
+        ..SceneConfig::default()
+    })?;
+    let friction = if friction > 0.0 {
+        vec![JointFriction::coulomb_viscous(friction, 0.0); q_home.len()]
+    } else {
+        Vec::new()
+    };
+    scene.add_robot(
+        crate::robots::urdf("kinova_gen3")?,
+        &RobotOptions {
+            q0: q_home.clone(),
+            friction,
+            ..RobotOptions::default()
+        },
+    )?;
+    let model = scene.robots[0].model.clone();
+    let home = impedance_core::frame_placement(
+        &model,
+        &mut impedance_core::Data::new(&model),
+        &q_home,
+        model.ee_frame(),
+    )?;
+    Ok((scene, model, home))
+}
+
 /// Mean of `v` over the samples whose time is ≥ `from` (`t` and `v` aligned).
 #[must_use]
 pub fn mean_after(t: &[f64], v: &[f64], from: f64) -> f64 {

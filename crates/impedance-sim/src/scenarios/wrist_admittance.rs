@@ -16,9 +16,8 @@ use super::setup::{max, r6};
 use super::{ScenarioOptions, Spec, Variant};
 use crate::error::{config, Result};
 use crate::law::LawController;
-use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Observation};
-use crate::scene::{Scene, SceneConfig};
+use crate::scene::Scene;
 use impedance_core::control::params::{self as law_params, Described, Gain};
 use impedance_core::control::params::{Sensor, SensorAdmittance, Tool, ToolName};
 use impedance_core::control::{CartesianImpedance, PoseReference};
@@ -156,22 +155,8 @@ fn law_description(p: &Params) -> law_params::Cartesian {
 }
 
 fn run(p: &Params, o: &ScenarioOptions) -> Result<serde_json::Value> {
-    let xml = crate::robots::urdf("kinova_gen3")?;
-    let q_home = super::setup::gen3_home();
-    let mut scene = Scene::new(SceneConfig {
-        solver_iterations: 1,
-        ..SceneConfig::default()
-    })?;
-    scene.add_robot(
-        xml,
-        &RobotOptions {
-            q0: q_home.clone(),
-            ..RobotOptions::default()
-        },
-    )?;
-    let model = scene.robots[0].model.clone();
+    let (mut scene, model, home) = super::setup::gen3_scene(0.0)?;
     let ee = model.ee_frame();
-    let home = frame_placement(&model, &mut Data::new(&model), &q_home, ee)?;
     scene.schedule_external_force(0, Vector3::new(0.0, p.push, 0.0), p.t_push);
     let law = CartesianImpedance::from_params(&model, &law_description(p))?;
     let reference = move |_: &Observation| Ok(PoseReference::from(home));
