@@ -4,13 +4,13 @@
 //!
 //! [`SimArm`]: impedance_sim::realtime::SimArm
 
+use impedance_core::control::params::{self as law_params, Described, Gain};
 use impedance_core::control::{
-    CartesianImpedance, CartesianImpedanceGains, HoganGains, HoganImpedance, HoganReference,
-    JointPid, JointPidGains, JointReference, PoseReference,
+    AxisMode, CartesianImpedance, HoganGains, HoganImpedance, HoganReference, JointPid,
+    JointPidGains, JointReference, PoseReference, Selection, StiffnessFrame,
 };
 use impedance_core::spatial::{Twist, Wrench};
-use impedance_core::spring::SpatialSpring;
-use impedance_core::{frame_placement, Data, Matrix6, Model, Vector6};
+use impedance_core::{frame_placement, Data, Model, Vector6};
 use impedance_sim::error::config;
 use impedance_sim::realtime::{
     LogWriter, LoopLaw, LoopOptions, LoopStats, Reading, RealtimeLoop, RealtimeRobot, Sample,
@@ -74,6 +74,10 @@ pub struct MoveOptions {
     /// The law's supervision (contact observer, reactions, watchdog, stop: the `supervision`
     /// object of a law's description); `None`: none.
     pub supervision: Option<impedance_core::control::params::Supervision>,
+    /// S0's selected axes (hybrid force/motion: the `selection` object of a Cartesian law's
+    /// description, e.g. base z force-controlled from the observer); `None`: every axis
+    /// compliant. Only for [`MoveLaw::Cartesian`].
+    pub selection: Option<impedance_core::control::params::SelectedAxes>,
     /// Write the run's MCAP log here.
     pub out: Option<PathBuf>,
     /// Set to stop the run early (Ctrl-C): the calm stop follows.
@@ -94,6 +98,7 @@ impl Default for MoveOptions {
             k_o: 50.0,
             friction: None,
             supervision: None,
+            selection: None,
             out: None,
             stop: Arc::new(AtomicBool::new(false)),
             poll: None,
@@ -108,6 +113,10 @@ pub struct MoveReport {
     pub final_position_error_m: f64,
     /// The largest `|p_E − p_D|` from the moving target during the control phase \[m\].
     pub max_position_error_m: f64,
+    /// The largest `|p_E − p_D|` along the axes the target moves: with a
+    /// [`selection`](MoveOptions::selection), its compliant linear axes only (a force or free
+    /// axis does not follow the target); without one, [`max_position_error_m`](Self::max_position_error_m) \[m\].
+    pub max_path_error_m: f64,
     /// The largest travel past the goal along the move (0 when it never passes it) \[m\].
     pub overshoot_m: f64,
     /// Robot time from the start after which `|p_E − p_goal|` stays within 5 % of the move
@@ -127,6 +136,9 @@ pub struct MoveReport {
     pub stopped_still: bool,
     /// Robot time of the control phase \[s\].
     pub control_time_s: f64,
+    /// The robot's clock at the control phase's first period \[s\] (to place the run in a
+    /// record kept on the robot's time, as a simulated server's).
+    pub start_robot_time_s: f64,
     /// Whether the run was stopped early (Ctrl-C).
     pub interrupted: bool,
     /// Robot time from the start at which a reaction of the supervision first fired \[s\]
@@ -138,6 +150,12 @@ pub struct MoveReport {
     /// The largest force the observer estimated during the control phase \[N\] (0 without an
     /// observer).
     pub peak_observed_force_n: f64,
+    /// The observer's force (what the tip exerts, base axes) averaged over the last second of
+    /// the control phase (its last half when shorter) \[N\] (`None`: no observer).
+    pub mean_observed_force_n: Option<[f64; 3]>,
+    /// The external force the robot reports (a Franka's `O_F_ext_hat_K`, our simulator's
+    /// contact wrench), base axes, averaged over the same window \[N\].
+    pub mean_reported_force_n: [f64; 3],
     /// Whether the supervision's own stop had ended, the arm at rest, when the control phase
     /// ended.
     pub law_stopped: bool,
@@ -156,11 +174,45 @@ struct Track {
     start: Option<f64>,
     end_error: f64,
     max_error: f64,
+    max_path_error: f64,
     overshoot: f64,
     last_outside: f64,
     end_t: f64,
     reaction: Option<(f64, Option<f64>)>,
     peak_observed: f64,
+    observed_sum: Vector3<f64>,
+    observed_n: u32,
+    reported_sum: Vector3<f64>,
+    reported_n: u32,
+}
+
+/// The linear axes a selection leaves following the target: its frame and, per axis, whether
+/// it is compliant.
+struct Followed {
+    frame: StiffnessFrame,
+    linear: [bool; 3],
+}
+
+impl Followed {
+    fn of(selection: &Selection) -> Self {
+        let m = selection.modes();
+        Followed {
+            frame: selection.frame(),
+            linear: [0, 1, 2].map(|i| m[i] == AxisMode::Impedance),
+        }
+    }
+
+    /// `e` (world axes) without its components along the axes that do not follow the target.
+    fn project(&self, e: Vector3<f64>, r_wd: &nalgebra::Matrix3<f64>) -> Vector3<f64> {
+        let r = self.frame.axes(r_wd);
+        let mut local = r.transpose() * e;
+        for (x, on) in local.iter_mut().zip(self.linear) {
+            if !on {
+                *x = 0.0;
+            }
+        }
+        r * local
+    }
 }
 
 /// Run `options`' move on `robot`; the metrics, after the calm stop.
@@ -178,6 +230,17 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
             "the joint law holds the start posture: give no --move",
         ));
     }
+    if options.law != MoveLaw::Cartesian && options.selection.is_some() {
+        return Err(config(
+            "selected axes are S0's: give --law cartesian with a selection",
+        ));
+    }
+    let followed = match &options.selection {
+        Some(s) => Some(Followed::of(&s.build()?)),
+        None => None,
+    };
+    // The window of the observer's mean: the control phase's last second (or half).
+    let mean_from = options.duration - (options.duration / 2.0).min(1.0);
     let model = robot.model().clone();
     let nv = model.nv();
     let mut now = Reading::new(nv);
@@ -212,6 +275,16 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
                 let p = s.tip.translation.vector;
                 let target = s.target.map_or(g, |x| x.translation.vector);
                 k.max_error = k.max_error.max((p - target).norm());
+                let path = match (&followed, s.target) {
+                    (Some(f), Some(x)) => {
+                        f.project(p - target, x.rotation.to_rotation_matrix().matrix())
+                    }
+                    (Some(f), None) => {
+                        f.project(p - target, start.rotation.to_rotation_matrix().matrix())
+                    }
+                    (None, _) => p - target,
+                };
+                k.max_path_error = k.max_path_error.max(path.norm());
                 k.end_error = (p - g).norm();
                 let dir = g - p0;
                 if dir.norm() > 0.0 {
@@ -222,7 +295,16 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
                     k.last_outside = s.t - t0;
                 }
                 k.end_t = s.t - t0;
-                let observed = s.observed.map(|w| Vector3::new(w[0], w[1], w[2]).norm());
+                let force = s.observed.map(|w| Vector3::new(w[0], w[1], w[2]));
+                if s.t - t0 >= mean_from {
+                    if let Some(f) = force {
+                        k.observed_sum += f;
+                        k.observed_n += 1;
+                    }
+                    k.reported_sum += Vector3::new(s.wrench[0], s.wrench[1], s.wrench[2]);
+                    k.reported_n += 1;
+                }
+                let observed = force.map(|f| f.norm());
                 k.peak_observed = k.peak_observed.max(observed.unwrap_or(0.0));
                 if s.reacted && k.reaction.is_none() {
                     k.reaction = Some((s.t - t0, observed));
@@ -247,9 +329,7 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
     };
     let stats = match options.law {
         MoveLaw::Cartesian => {
-            let mut law = cartesian(&model, options)?;
-            law.set_friction(friction);
-            law.set_supervision(supervision);
+            let law = CartesianImpedance::from_params(&model, &cartesian(options))?;
             plan.drive(robot, law, PoseReference::from)
         }
         MoveLaw::Hogan => {
@@ -276,6 +356,7 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
     Ok(MoveReport {
         final_position_error_m: k.end_error,
         max_position_error_m: k.max_error,
+        max_path_error_m: k.max_path_error,
         overshoot_m: k.overshoot,
         settling_time_s: if settled { k.last_outside } else { f64::NAN },
         periods: stats.steps,
@@ -285,10 +366,14 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
         stop_periods: stats.stop_steps,
         stopped_still: stats.stopped_still,
         control_time_s: k.end_t,
+        start_robot_time_s: k.start.unwrap_or(0.0),
         interrupted: options.stop.load(Ordering::SeqCst),
         reaction_time_s: k.reaction.map(|r| r.0),
         observed_force_at_reaction_n: k.reaction.and_then(|r| r.1),
         peak_observed_force_n: k.peak_observed,
+        mean_observed_force_n: (k.observed_n > 0)
+            .then(|| (k.observed_sum / f64::from(k.observed_n)).into()),
+        mean_reported_force_n: (k.reported_sum / f64::from(k.reported_n.max(1))).into(),
         law_stopped: stats.law_stopped,
         log: options.out.as_ref().map(|p| p.display().to_string()),
     })
@@ -355,14 +440,18 @@ impl Plan<'_> {
     }
 }
 
-fn cartesian(model: &Model, o: &MoveOptions) -> Result<CartesianImpedance> {
-    let spring = SpatialSpring::diagonal(Vector3::repeat(o.k_t), Vector3::repeat(o.k_o))?;
-    // Critically damped for ≈ 2 kg and 0.2 kg·m² at the tip, plus a little joint damping.
+/// S0's description: the spring, critically damped for ≈ 2 kg and 0.2 kg·m² at the tip, a
+/// little joint damping, and the move's friction, supervision and selection (validated
+/// together by the description: an observer-fed selection needs the observer).
+fn cartesian(o: &MoveOptions) -> law_params::Cartesian {
     let (dt, dr) = (2.0 * (o.k_t * 2.0).sqrt(), 2.0 * (o.k_o * 0.2).sqrt());
-    let d = Matrix6::from_diagonal(&Vector6::new(dt, dt, dt, dr, dr, dr));
-    let gains =
-        CartesianImpedanceGains::new(spring, &vec![0.5; model.nv()])?.with_cartesian_damping(d)?;
-    Ok(CartesianImpedance::new(model, model.ee_frame(), gains)?)
+    let mut c = law_params::Cartesian::new(o.k_t, o.k_o);
+    c.joint_damping = Gain::Scalar(0.5);
+    c.cartesian_damping = Some(Gain::Vector(vec![dt, dt, dt, dr, dr, dr]));
+    c.friction.clone_from(&o.friction);
+    c.supervision.clone_from(&o.supervision);
+    c.selection.clone_from(&o.selection);
+    c
 }
 
 fn hogan(model: &Model, o: &MoveOptions) -> Result<HoganImpedance> {

@@ -44,6 +44,9 @@ pub struct ObstacleForce {
     pub normal: f64,
     /// The total contact force on the box, base axes \[N\].
     pub force: [f64; 3],
+    /// The robot time of the state the server last stamped for its client (FCI's
+    /// `message_id` in ms, the clock of a client's samples; 0 before one connected) \[s\].
+    pub robot_time: f64,
 }
 
 /// The obstacle's geom name in the MJCF.
@@ -243,11 +246,12 @@ impl FrankaSim {
                     .split_whitespace()
                     .map(|x| x.parse().expect("a number"))
                     .collect();
-                assert_eq!(v.len(), 5, "obstacle log line {line:?}");
+                assert_eq!(v.len(), 6, "obstacle log line {line:?}");
                 ObstacleForce {
                     t: v[0],
                     normal: v[1],
                     force: [v[2], v[3], v[4]],
+                    robot_time: v[5] * 1e-3,
                 }
             })
             .collect()

@@ -27,7 +27,8 @@ pub enum StiffnessFrame {
 impl StiffnessFrame {
     /// `R_WF`, this frame's axes in the world, for the desired orientation `r_wd`.
     #[inline]
-    pub(crate) fn axes(&self, r_wd: &Matrix3<f64>) -> Matrix3<f64> {
+    #[must_use]
+    pub fn axes(&self, r_wd: &Matrix3<f64>) -> Matrix3<f64> {
         match self {
             StiffnessFrame::Tip => *r_wd,
             StiffnessFrame::Base => Matrix3::identity(),

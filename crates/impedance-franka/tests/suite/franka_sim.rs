@@ -20,7 +20,7 @@ use std::time::Duration;
 /// One server at a time: two MuJoCo servers and their clients would share two cores.
 static SERIAL: Mutex<()> = Mutex::new(());
 
-fn connect(server: &FrankaSim) -> Franka {
+pub(crate) fn connect(server: &FrankaSim) -> Franka {
     let options = FrankaOptions {
         realtime: Realtime::Ignore,
         urdf: None,
@@ -29,7 +29,7 @@ fn connect(server: &FrankaSim) -> Franka {
         .unwrap_or_else(|e| panic!("{e}\n{}", server.logs()))
 }
 
-fn serial() -> std::sync::MutexGuard<'static, ()> {
+pub(crate) fn serial() -> std::sync::MutexGuard<'static, ()> {
     SERIAL.lock().unwrap_or_else(|p| p.into_inner())
 }
 
@@ -195,8 +195,8 @@ fn s1_and_the_joint_pid_run_on_the_franka_too() {
 
 /// The MuJoCo FR3's own joint friction (franky-sim's `fr3.xml`: `frictionloss` [N·m] and
 /// `damping` [N·m·s/rad]), what the identification should find.
-const MJCF_COULOMB: [f64; 7] = [1.137, 1.137, 1.137, 1.137, 0.763, 0.44, 0.248];
-const MJCF_VISCOUS: f64 = 0.21;
+pub(crate) const MJCF_COULOMB: [f64; 7] = [1.137, 1.137, 1.137, 1.137, 0.763, 0.44, 0.248];
+pub(crate) const MJCF_VISCOUS: f64 = 0.21;
 
 #[test]
 fn identified_friction_compensation_brings_s0_to_its_goal() {
@@ -322,10 +322,11 @@ fn identified_friction_compensation_brings_s0_to_its_goal() {
 /// A box on the server's table, its top 2 cm below the fingertips of the arm's start pose
 /// (franka-sim's `ARM_INITIAL_Q`; the lowest collision geometry, the finger pads, is at
 /// z = 0.5125 m there, from MuJoCo's `mj_geomDistance`).
-const BOX: impedance_franka::sim_server::Obstacle = impedance_franka::sim_server::Obstacle {
-    center: [0.5544, 0.0, 0.4425],
-    half_size: [0.1, 0.1, 0.05],
-};
+pub(crate) const BOX: impedance_franka::sim_server::Obstacle =
+    impedance_franka::sim_server::Obstacle {
+        center: [0.5544, 0.0, 0.4425],
+        half_size: [0.1, 0.1, 0.05],
+    };
 
 /// S0 (500 N/m) pushes down into [`BOX`]: the target sinks 10 cm over 5 s, 8 cm past the box's
 /// top, and the contact observer's reaction at 15 N either stops the law (`then` = "stop") or
