@@ -58,3 +58,28 @@ def test_bad_admittances_are_parameter_errors() -> None:
                                admittance={"mass": 2.0, "stiffness": 100.0, "sensor": {"tool": "hammer"}})
     ok = imp.CartesianImpedance(GEN3, k_t=1500.0, k_o=60.0, admittance={"mass": 2.0, "damping": 20.0})
     assert ok.params["admittance"]["damping"] == [20.0] * 6
+
+
+def test_an_admittance_on_the_observer_needs_the_observer_and_no_sensor() -> None:
+    """Without a wrist sensor (a Franka on FCI) the admittance reads the contact observer."""
+    adm = {"mass": 2.0, "stiffness": 200.0, "frame": "base", "force_source": "observer"}
+    with pytest.raises(imp.ParameterError, match="observer"):
+        imp.CartesianImpedance(GEN3, k_t=1500.0, k_o=60.0, admittance=adm)
+    with pytest.raises(imp.ParameterError, match="sensor"):
+        imp.CartesianImpedance(GEN3, k_t=1500.0, k_o=60.0, supervision={"observer": {"gain": 50.0}},
+                               admittance={**adm, "sensor": {}})
+    a = imp.CartesianImpedance(GEN3, k_t=1500.0, k_o=60.0, supervision={"observer": {"gain": 50.0}},
+                               admittance=adm)
+    assert a.params["admittance"]["force_source"] == "observer"
+    # The reference 2 cm off: the law's torque at a constant state is what the observer reads
+    # as contact, and it is that estimate (the step before's) which moves the compliant frame,
+    # whatever the wrench input says.
+    x = GEN3.forward_kinematics(Q)
+    target = x.copy()
+    target[0, 3] += 0.02
+    huge = np.array([500.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    first = a.update(Q, np.zeros(7), target, dt=DT, wrench=huge)
+    np.testing.assert_array_equal(first.terms["contact_wrench"], np.zeros(6))
+    for _ in range(5):  # the observer's estimate starts from zero
+        seen = a.update(Q, np.zeros(7), target, dt=DT, wrench=huge).terms["contact_wrench"]
+    assert 0.0 < np.linalg.norm(seen[:3]) < 50.0, seen

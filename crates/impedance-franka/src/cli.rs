@@ -29,6 +29,8 @@ pub const ROBOT_USAGE: &str = "usage: impedance robot franka HOST[:PORT] [option
   --selection A.json  S0's selected axes (hybrid force/motion): the `selection` object of a
                       cartesian law, e.g. base z force-controlled from the observer (its
                       `force_source` \"observer\" needs --supervision with an observer)
+  --admittance A.json S0's admittance: the `admittance` object of a cartesian law (virtual
+                      mass, damping, stiffness; `force_source` \"observer\" as above)
   --urdf FILE         use this URDF instead of the one the robot serves
   --realtime MODE     auto (default: ignore on loopback, enforce elsewhere), enforce, ignore
   --out FILE.mcap     write the run's log (the topics of a simulated run)
@@ -150,6 +152,7 @@ fn robot(args: &[String], io: &mut Io<'_>) -> Result<(), (u8, String)> {
             "--friction" => o.friction = Some(json_file(a, value()?)?),
             "--supervision" => o.supervision = Some(json_file(a, value()?)?),
             "--selection" => o.selection = Some(json_file(a, value()?)?),
+            "--admittance" => o.admittance = Some(json_file(a, value()?)?),
             "--urdf" => {
                 let path = value()?;
                 let text = std::fs::read_to_string(path)

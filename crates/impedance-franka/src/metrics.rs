@@ -78,6 +78,10 @@ pub struct MoveOptions {
     /// description, e.g. base z force-controlled from the observer); `None`: every axis
     /// compliant. Only for [`MoveLaw::Cartesian`].
     pub selection: Option<impedance_core::control::params::SelectedAxes>,
+    /// S0's admittance (the `admittance` object of a Cartesian law's description: the target
+    /// displaced by a mass–damper–spring driven by the measured wrench or, on a robot without
+    /// a wrist sensor, the observer's estimate); `None`: none. Only for [`MoveLaw::Cartesian`].
+    pub admittance: Option<impedance_core::control::params::SensorAdmittance>,
     /// Write the run's MCAP log here.
     pub out: Option<PathBuf>,
     /// Set to stop the run early (Ctrl-C): the calm stop follows.
@@ -99,6 +103,7 @@ impl Default for MoveOptions {
             friction: None,
             supervision: None,
             selection: None,
+            admittance: None,
             out: None,
             stop: Arc::new(AtomicBool::new(false)),
             poll: None,
@@ -230,9 +235,11 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
             "the joint law holds the start posture: give no --move",
         ));
     }
-    if options.law != MoveLaw::Cartesian && options.selection.is_some() {
+    if options.law != MoveLaw::Cartesian
+        && (options.selection.is_some() || options.admittance.is_some())
+    {
         return Err(config(
-            "selected axes are S0's: give --law cartesian with a selection",
+            "selected axes and the admittance are S0's: give --law cartesian with them",
         ));
     }
     let followed = match &options.selection {
@@ -441,8 +448,8 @@ impl Plan<'_> {
 }
 
 /// S0's description: the spring, critically damped for ≈ 2 kg and 0.2 kg·m² at the tip, a
-/// little joint damping, and the move's friction, supervision and selection (validated
-/// together by the description: an observer-fed selection needs the observer).
+/// little joint damping, and the move's friction, supervision, selection and admittance
+/// (validated together by the description: an observer-fed selection needs the observer).
 fn cartesian(o: &MoveOptions) -> law_params::Cartesian {
     let (dt, dr) = (2.0 * (o.k_t * 2.0).sqrt(), 2.0 * (o.k_o * 0.2).sqrt());
     let mut c = law_params::Cartesian::new(o.k_t, o.k_o);
@@ -451,6 +458,7 @@ fn cartesian(o: &MoveOptions) -> law_params::Cartesian {
     c.friction.clone_from(&o.friction);
     c.supervision.clone_from(&o.supervision);
     c.selection.clone_from(&o.selection);
+    c.admittance.clone_from(&o.admittance);
     c
 }
 

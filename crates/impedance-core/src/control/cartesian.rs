@@ -345,7 +345,11 @@ impl CartesianImpedance {
         let (state, reference, x_wd) = match &mut self.admittance {
             Some(a) => {
                 let filtered = PoseReference::new(x_wd, reference.twist, reference.acceleration);
-                compliant = a.step(model, data, self.frame, state, &filtered, dt)?;
+                let observer = self
+                    .guard
+                    .supervision()
+                    .and_then(super::Supervision::external_wrench);
+                compliant = a.step(model, data, (self.frame, observer), state, &filtered, dt)?;
                 (&compliant.0, &compliant.1, compliant.1.pose)
             }
             None => (state, reference, x_wd),

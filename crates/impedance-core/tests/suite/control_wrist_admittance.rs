@@ -418,3 +418,91 @@ fn bad_admittances_are_typed_errors() {
     assert_eq!(a.displacement().0, Vector3::zeros(), "unchanged on error");
     let _ = FrameId(0);
 }
+
+#[test]
+fn an_admittance_driven_by_the_observer_reads_its_estimate_of_the_step_before() {
+    let model = gen3();
+    let law_with = |source: params::ForceSourceName, supervised: bool, sensor: bool| {
+        let mut a = admittance();
+        a.force_source = source;
+        if sensor {
+            a.sensor = Some(Sensor {
+                pose: None,
+                offset: Gain::Scalar(0.0),
+                tool: None,
+            });
+        }
+        let mut p = params::Cartesian::new(1500.0, 60.0);
+        p.joint_damping = Gain::Scalar(0.5);
+        p.admittance = Some(a);
+        if supervised {
+            p.supervision = Some(params::Supervision::observing(50.0));
+        }
+        CartesianImpedance::from_params(&model, &p)
+    };
+    let observer = params::ForceSourceName::Observer;
+    // Without an observer to read, or with a sensor model the estimate would not fit: refused.
+    for (supervised, sensor) in [(false, false), (true, true)] {
+        let e = law_with(observer, supervised, sensor)
+            .map(|_| ())
+            .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                Error::InvalidParameter {
+                    what: "admittance.force_source",
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+    }
+    let mut observed = law_with(observer, true, false).unwrap();
+    let mut sensed = law_with(params::ForceSourceName::Sensor, true, false).unwrap();
+    let mut data = Data::new(&model);
+    // The reference 2 cm off the tip: the law's torque, unbalanced at a constant state, is
+    // what the observer reads.
+    let mut x = frame_placement(&model, &mut data, &Q, model.ee_frame()).unwrap();
+    x.translation.vector.x += 0.02;
+    let reference = PoseReference::from(x);
+    let qd = [0.1, -0.2, 0.05, 0.0, 0.3, -0.1, 0.2];
+    let mut step = |law: &mut CartesianImpedance, w: Wrench| {
+        let st = RobotState::new(&Q, &qd).with_wrench(w);
+        law.update(&model, &mut data, &st, &reference, DT).unwrap()
+    };
+    // The observer's first estimate is zero: the sensor-fed law gets a zero wrench then; after
+    // it, whatever its wrench input, the observer-fed law acts as the sensor-fed one given the
+    // estimate, bit for bit, and its compliant frame moves as the estimate pushes it.
+    let pushed = Wrench {
+        force: Vector3::new(4.0, -2.5, 6.0),
+        torque: Vector3::new(0.3, -0.2, 0.5),
+    };
+    step(&mut observed, pushed);
+    step(&mut sensed, Wrench::default());
+    let mut seen: f64 = 0.0;
+    for _ in 0..5 {
+        let estimate = observed.supervision().unwrap().external_wrench().unwrap();
+        seen = seen.max(estimate.force.norm());
+        let a = step(&mut observed, pushed);
+        let b = step(&mut sensed, estimate);
+        assert_eq!(a.torque.tau(), b.torque.tau());
+        let (ca, cb) = (
+            observed.admittance().unwrap().compliant().unwrap(),
+            sensed.admittance().unwrap().compliant().unwrap(),
+        );
+        assert_eq!(ca, cb);
+        assert_eq!(
+            observed.admittance().unwrap().contact_wrench(),
+            &estimate,
+            "the estimate is the contact the law and its readers see"
+        );
+    }
+    assert!(
+        seen > 0.1,
+        "the observer sees the unbalanced torque: {seen}"
+    );
+    let moved = observed.admittance().unwrap().compliant().unwrap().pose;
+    assert!((moved.translation.vector - x.translation.vector).norm() > 0.0);
+    let p = observed.params();
+    assert_eq!(p.admittance.unwrap().force_source, observer);
+}

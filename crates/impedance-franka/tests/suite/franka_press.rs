@@ -14,7 +14,7 @@
 use super::franka_sim::{connect, serial, BOX, MJCF_COULOMB, MJCF_VISCOUS};
 use impedance_core::control::params::{
     Axes, AxesName, AxisKind, ForceSourceName, Friction, FrictionDirectionName, Gain, SelectedAxes,
-    Supervision,
+    SensorAdmittance, Supervision,
 };
 use impedance_franka::sim_server::FrankaSim;
 use impedance_franka::{run_move, MoveLaw, MoveOptions, MoveReport};
@@ -40,6 +40,28 @@ enum Press {
     Force,
     /// No force axis: the target `FORCE / K_T` below the surface.
     Stiffness,
+    /// No force axis: the target [`DEPTH`] below the surface, displaced by S0's admittance
+    /// driven by the observer.
+    Admittance,
+}
+
+/// How far the admittance's target goes below the surface \[m\].
+const DEPTH: f64 = 0.02;
+/// The admittance's stiffness on translation [N/m] (in series with S0's `K_T`).
+const K_A: f64 = 500.0;
+/// Our simulator's floor [N/m].
+const K_FLOOR: f64 = 20_000.0;
+
+/// A mass–damper–spring in the base's axes (2 kg / 0.2 kg·m², [`K_A`] / 50 N·m/rad,
+/// critically damped) driven by the observer's estimate: franka-sim has no wrist sensor.
+fn observer_admittance() -> SensorAdmittance {
+    let mut a = SensorAdmittance::new(
+        Gain::Vector(vec![2.0, 2.0, 2.0, 0.2, 0.2, 0.2]),
+        Gain::Vector(vec![K_A, K_A, K_A, 50.0, 50.0, 50.0]),
+    );
+    a.frame = Some(Axes::Named(AxesName::Base));
+    a.force_source = ForceSourceName::Observer;
+    a
 }
 
 /// z of the base force-controlled (the setpoint 10 N down, integral 10 /s up to 10 N, past
@@ -69,9 +91,10 @@ fn options(press: Press, direction: Option<FrictionDirectionName>) -> MoveOption
         direction: d,
         ..Friction::default()
     });
-    let (selection, dz) = match press {
-        Press::Force => (Some(z_force_axis()), 0.0),
-        Press::Stiffness => (None, -(GAP + FORCE / K_T)),
+    let (selection, admittance, dz) = match press {
+        Press::Force => (Some(z_force_axis()), None, 0.0),
+        Press::Stiffness => (None, None, -(GAP + FORCE / K_T)),
+        Press::Admittance => (None, Some(observer_admittance()), -(GAP + DEPTH)),
     };
     MoveOptions {
         law: MoveLaw::Cartesian,
@@ -82,6 +105,7 @@ fn options(press: Press, direction: Option<FrictionDirectionName>) -> MoveOption
         friction,
         supervision: Some(Supervision::observing(50.0)),
         selection,
+        admittance,
         ..MoveOptions::default()
     }
 }
@@ -163,7 +187,7 @@ fn on_our_simulator(
             tip - Vector3::new(0.0, 0.0, GAP),
             Vector3::z(),
             0.1,
-            20_000.0,
+            K_FLOOR,
             100.0,
         )
         .unwrap(),
@@ -177,10 +201,12 @@ fn on_our_simulator(
     (r, f)
 }
 
+/// One run's line: the plant's force, the observer's, the path error off the force axes (with
+/// no force axis: the whole distance from the target).
 fn show(plant: &str, name: &str, r: &MoveReport, truth: f64) {
     let observed = r.mean_observed_force_n.map_or(f64::NAN, |f| -f[2]);
     println!(
-        "press {plant}, {name}: contact force {truth:.2} N (setpoint {FORCE}), observer {observed:.2} N, \
+        "press {plant}, {name}: contact force {truth:.2} N, observer {observed:.2} N, \
          path error {:.2} mm, peak torque rate {:.0} N·m/s, stopped still {}",
         r.max_path_error_m * 1e3,
         r.peak_torque_rate_nm_s,
@@ -275,4 +301,58 @@ fn the_force_axis_presses_with_its_setpoint_on_franka_sim_and_on_our_simulator()
     // Uncompensated, franka-sim's 0.25–1.14 N·m per joint is read as contact: the plant is
     // pushed 3–4 N harder (13.8 N seen), at least twice the compensated error.
     assert!(error(franka[2].1) > 2.0 * error(franka[0].1), "{franka:?}");
+}
+
+/// S0's admittance on the observer (no wrist sensor) against the same surfaces: the target
+/// [`DEPTH`] below the surface, the contact force the springs in series give,
+/// `DEPTH / (1/K_t + 1/k_a)` (5 N; on our simulator with its floor's `1/k` in the series too).
+#[test]
+fn the_admittance_on_the_observer_yields_as_its_springs_in_series() {
+    let _one = serial();
+    let velocity = Some(FrictionDirectionName::Velocity);
+    let series = |k_floor: f64| DEPTH / (1.0 / K_T + 1.0 / K_A + 1.0 / k_floor);
+    let ours = [
+        ("no joint friction", false, None),
+        ("MJCF friction compensated (velocity)", true, velocity),
+    ]
+    .map(|(name, plant_friction, direction)| {
+        let (r, f) = on_our_simulator(Press::Admittance, plant_friction, direction);
+        show("our simulator", &format!("admittance, {name}"), &r, f);
+        (r, f)
+    });
+    let expected = series(K_FLOOR);
+    println!(
+        "springs in series: {expected:.3} N (our floor), {:.3} N (rigid)",
+        series(f64::INFINITY)
+    );
+    for (r, _) in &ours {
+        assert!(r.stopped_still, "{r:?}");
+    }
+    // Without joint friction the observer sees the contact alone: the series to 2 %.
+    assert!(
+        (ours[0].1 - expected).abs() < 0.02 * expected,
+        "{:?}",
+        ours[0]
+    );
+    // With the friction compensated by velocity, what it misses at rest (static friction)
+    // shares the load and the observer reads it as contact (5.23 N seen).
+    assert!((ours[1].1 - expected).abs() < 1.0, "{:?}", ours[1]);
+    let mut franka = Vec::new();
+    for (name, direction) in [
+        ("MJCF friction compensated (velocity)", velocity),
+        ("friction not compensated", None),
+    ] {
+        let Some((r, f)) = on_franka_sim(Press::Admittance, direction) else {
+            return;
+        };
+        show("franka-sim", &format!("admittance, {name}"), &r, f);
+        assert!(r.stopped_still, "{r:?}");
+        assert!(r.peak_torque_rate_nm_s <= 1000.0 + 1e-6, "{r:?}");
+        franka.push((r, f));
+    }
+    // MuJoCo's contact is stiff beside 250 N/m: the two springs' 5 N, within the 1.5 N the
+    // force axis is held to (the joints' stiction at rest, which neither the velocity
+    // compensation nor the observer sees, shares the load with the springs: 5.9 N seen).
+    let rigid = series(f64::INFINITY);
+    assert!((franka[0].1 - rigid).abs() < 1.5, "{:?}", franka[0]);
 }

@@ -20,7 +20,7 @@
 
 use super::CartesianImpedance;
 use crate::algo::frame_pose;
-use crate::control::{PoseReference, RobotState, StiffnessFrame};
+use crate::control::{ForceSource, PoseReference, RobotState, StiffnessFrame};
 use crate::error::{Error, Result};
 use crate::model::pose::{mul3, mul3v, rotate6, Pose};
 use crate::model::{Data, FrameId, Model};
@@ -269,6 +269,7 @@ pub struct WristAdmittance {
     pub sensor: Option<WristSensor>,
     /// The admittance.
     pub admittance: SpatialAdmittance,
+    source: ForceSource,
     compliant: Option<PoseReference>,
     contact: Wrench,
 }
@@ -280,9 +281,34 @@ impl WristAdmittance {
         WristAdmittance {
             sensor,
             admittance,
+            source: ForceSource::Sensor,
             compliant: None,
             contact: Wrench::default(),
         }
+    }
+
+    /// Driven by `source`: the law's `wrench` input (through the sensor if any; the default)
+    /// or the supervision's contact observer (its estimate of the step before, what the tip
+    /// exerts: for a robot without a wrist sensor, as a Franka's own estimate would be).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for the observer with a sensor model: the observer's
+    /// estimate holds no sensor reading to compensate.
+    pub fn with_source(mut self, source: ForceSource) -> Result<Self> {
+        if source == ForceSource::Observer && self.sensor.is_some() {
+            return Err(Error::InvalidParameter {
+                what: "admittance.force_source",
+                reason: "the observer's estimate is no sensor reading: give no `sensor` with \"observer\"",
+            });
+        }
+        self.source = source;
+        Ok(self)
+    }
+
+    /// Where the admittance reads the wrench.
+    #[must_use]
+    pub fn source(&self) -> ForceSource {
+        self.source
     }
 
     /// The compliant frame's reference of the last step (`None` before the first).
@@ -306,14 +332,20 @@ impl WristAdmittance {
         &mut self,
         model: &Model,
         data: &Data,
-        frame: FrameId,
+        (frame, observer): (FrameId, Option<Wrench>),
         state: &RobotState<'s>,
         reference: &PoseReference,
         dt: f64,
     ) -> Result<(RobotState<'s>, PoseReference)> {
-        let contact = match &self.sensor {
-            Some(s) => s.contact_wrench(model, data, frame, &state.wrench)?,
-            None => state.wrench,
+        let contact = match (self.source, &self.sensor) {
+            (ForceSource::Observer, _) => observer.ok_or(Error::InvalidParameter {
+                what: "admittance.force_source",
+                reason: "\"observer\" needs the supervision's contact observer",
+            })?,
+            (ForceSource::Sensor, Some(s)) => {
+                s.contact_wrench(model, data, frame, &state.wrench)?
+            }
+            (ForceSource::Sensor, None) => state.wrench,
         };
         let on_tool = Wrench {
             force: -contact.force,

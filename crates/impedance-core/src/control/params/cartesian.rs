@@ -395,26 +395,44 @@ impl Described for CartesianImpedance {
     }
 }
 
-/// A selection reading the observer needs the supervision's observer, of the law's frame.
+/// A selection or an admittance reading the observer needs the supervision's observer, of the
+/// law's frame.
 fn check_force_source(law: &CartesianImpedance) -> Result<()> {
-    if law.selection().map(crate::control::Selection::source)
-        != Some(crate::control::ForceSource::Observer)
-    {
-        return Ok(());
-    }
+    use crate::control::ForceSource::Observer;
     let frame = law
         .supervision()
         .and_then(crate::control::Supervision::observer_setup)
         .map(|o| o.frame);
-    match frame {
-        Some(f) if f == law.frame() => Ok(()),
-        Some(_) => Err(Error::InvalidParameter {
-            what: "selection.force_source",
-            reason: "the supervision's observer estimates another frame's wrench than the law's",
-        }),
-        None => Err(Error::InvalidParameter {
-            what: "selection.force_source",
-            reason: "\"observer\" needs a `supervision` with an `observer`",
-        }),
+    for (what, source) in [
+        (
+            "selection.force_source",
+            law.selection().map(crate::control::Selection::source),
+        ),
+        (
+            "admittance.force_source",
+            law.admittance()
+                .map(crate::control::WristAdmittance::source),
+        ),
+    ] {
+        if source != Some(Observer) {
+            continue;
+        }
+        match frame {
+            Some(f) if f == law.frame() => {}
+            Some(_) => {
+                return Err(Error::InvalidParameter {
+                    what,
+                    reason:
+                        "the supervision's observer estimates another frame's wrench than the law's",
+                })
+            }
+            None => {
+                return Err(Error::InvalidParameter {
+                    what,
+                    reason: "\"observer\" needs a `supervision` with an `observer`",
+                })
+            }
+        }
     }
+    Ok(())
 }

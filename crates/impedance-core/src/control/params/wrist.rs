@@ -3,7 +3,10 @@
 //! offset and the tool whose weight it reads).
 
 use super::parts::{Axes, Gain, Pose};
-use crate::control::{SpatialAdmittance, StiffnessFrame, ToolWeight, WristAdmittance, WristSensor};
+use super::supervision::ForceSource as Source;
+use crate::control::{
+    ForceSource, SpatialAdmittance, StiffnessFrame, ToolWeight, WristAdmittance, WristSensor,
+};
 use crate::error::{Error, Result};
 use nalgebra::Vector3;
 use schemars::JsonSchema;
@@ -15,6 +18,10 @@ fn zero() -> Gain {
 
 fn one() -> Gain {
     Gain::Scalar(1.0)
+}
+
+fn sensor() -> Source {
+    Source::Sensor
 }
 
 /// A named tool.
@@ -88,6 +95,12 @@ pub struct SensorAdmittance {
     /// axes, moment about the controlled frame).
     #[serde(default)]
     pub sensor: Option<Sensor>,
+    /// Where the admittance reads the wrench: `"sensor"` (the law's `wrench` input, through
+    /// `sensor` if given; the default) or `"observer"` (the supervision's contact observer, its
+    /// estimate of the step before — for a robot without a wrist sensor; needs a `supervision`
+    /// with an `observer` of the law's frame, and no `sensor`).
+    #[serde(default = "sensor")]
+    pub force_source: Source,
 }
 
 impl SensorAdmittance {
@@ -101,6 +114,7 @@ impl SensorAdmittance {
             damping: None,
             frame: None,
             sensor: None,
+            force_source: sensor(),
         }
     }
 
@@ -137,7 +151,11 @@ impl SensorAdmittance {
         };
         let admittance = SpatialAdmittance::new(frame, m, d, k)?;
         let sensor = self.sensor.as_ref().map(Sensor::build).transpose()?;
-        Ok(WristAdmittance::new(sensor, admittance))
+        let source = match self.force_source {
+            Source::Sensor => ForceSource::Sensor,
+            Source::Observer => ForceSource::Observer,
+        };
+        WristAdmittance::new(sensor, admittance).with_source(source)
     }
 
     /// The description of `a` (its damping given per axis).
@@ -151,6 +169,10 @@ impl SensorAdmittance {
             damping: Some(Gain::of_slice(d.as_slice())),
             frame: Some(Axes::of(frame)),
             sensor: a.sensor.as_ref().map(Sensor::of),
+            force_source: match a.source() {
+                ForceSource::Sensor => Source::Sensor,
+                ForceSource::Observer => Source::Observer,
+            },
         }
     }
 }
