@@ -14,7 +14,7 @@ import subprocess
 import tempfile
 import time
 from pathlib import Path
-from typing import Any, Callable, Dict, Iterator, Optional
+from typing import Any, Callable, Dict, Iterator, Optional, Sequence, Tuple
 
 import pytest
 
@@ -54,6 +54,27 @@ def fr3_mjcf(program: Path, folder: Path) -> Path:
     out = folder / "fr3.xml"
     out.write_text(fixed)
     return out
+
+
+def fr3_urdf(folder: Path, q: Sequence[float]) -> Tuple[Path, Any]:
+    """A URDF of the FR3 franka-sim simulates (franky-sim's MJCF, converted by `_fr3_urdf.py`
+    in the server's own Python), written into `folder`, and MuJoCo's mass matrix of its arm at
+    `q` `(7, 7)`, to check the model against. Needs the server (`server_program()`)."""
+    import json
+
+    import numpy as np
+
+    program = server_program()
+    assert program is not None, "the server's environment is needed"
+    mjcf = fr3_mjcf(program, folder)
+    out = subprocess.check_output(
+        [str(program.with_name("python")), str(Path(__file__).with_name("_fr3_urdf.py")), str(mjcf),
+         ",".join(f"{x!r}" for x in q)],
+        text=True,
+    ).strip().split("\n")
+    path = folder / "fr3_from_mjcf.urdf"
+    path.write_text("\n".join(out[:-1]) + "\n")
+    return path, np.array(json.loads(out[-1])["mass_matrix"])
 
 
 @contextlib.contextmanager
