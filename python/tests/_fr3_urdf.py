@@ -3,7 +3,8 @@ MuJoCo's joint-space mass matrix of its arm at a given posture (JSON on the last
 
 Run with the server's own Python (its virtual environment has MuJoCo; our environment's MuJoCo
 may be another version): ``python _fr3_urdf.py FR3_MJCF Q1,…,Q7``. Written by impedance for its
-tests (franka-sim serves no URDF of its own): the arm's bodies 1–7 with their inertials and
+tests (the URDF franka-sim serves over FCI, its `models/fr3.urdf`, has the FR3's links but
+neither the MJCF's armature nor its hand): the arm's bodies 1–7 with their inertials and
 hinge joints (axis, range, effort, armature), the hand and fingers fixed as compiled (their
 slide joints locked at rest), and a massless ``fr3_link8`` flange 0.107 m along link 7's z.
 Joint damping and friction are left out: the laws that take this model compensate friction

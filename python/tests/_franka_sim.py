@@ -69,7 +69,7 @@ def fr3_urdf(folder: Path, q: Sequence[float]) -> Tuple[Path, Any]:
     mjcf = fr3_mjcf(program, folder)
     out = subprocess.check_output(
         [str(program.with_name("python")), str(Path(__file__).with_name("_fr3_urdf.py")), str(mjcf),
-         ",".join(f"{x!r}" for x in q)],
+         ",".join(repr(float(x)) for x in q)],
         text=True,
     ).strip().split("\n")
     path = folder / "fr3_from_mjcf.urdf"

@@ -9,7 +9,10 @@ in its quiet last step."""
 
 from __future__ import annotations
 
+import json
 import math
+import subprocess
+import sys
 import time
 from pathlib import Path
 from typing import Any, Dict, List, Tuple
@@ -22,6 +25,7 @@ from _franka_sim import WALL_TIMEOUT, franka_address, fr3_urdf, run_for  # noqa:
 PERIOD = 4.0  # [s] one figure-eight
 SIZE = 0.12  # [m] its width along y (height along z: half)
 Q0 = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
+FRANKA_SIM_START = np.array([0.0, 0.0, 0.0, -1.57, 0.0, 1.57, 0.785])  # its ARM_INITIAL_Q
 
 
 def phase(t: float) -> Tuple[float, float, float]:
@@ -106,11 +110,11 @@ def test_the_feedforward_tracks_a_streamed_figure_eight_on_franka_sim_and_on_our
     # franka-sim's joints carry 0.25–1.14 N·m of Coulomb friction: uncompensated, its lag
     # dominates and the feed-forward changes little (EXPERIMENTS.md reports the numbers).
     # Compensated, the feed-forward lowers the error — by less than on our simulator: its Λ(q)
-    # is our Panda URDF's (franka-sim serves none), not the FR3 MJCF's masses and armature,
-    # and the wall-clock-paced server varies from run to run (ratios 0.57–0.81 seen).
+    # is that of the URDF franka-sim serves (the FR3's links without the MJCF's armature and
+    # hand), and the wall-clock-paced server varies from run to run (ratios 0.57–0.81 seen).
     with_friction = results["franka-sim plain + friction"]["rms"]
     assert results["franka-sim feed-forward + friction"]["rms"] < 0.9 * with_friction, results
-    # With the plant's own model (the MJCF's FR3: its masses and armature in Λ(q)) the
+    # With the plant's own model (the MJCF's FR3: its armature and hand in Λ(q)) the
     # feed-forward lowers the error further.
     with_fr3 = results["franka-sim plain + friction, FR3 model"]["rms"]
     assert results["franka-sim feed-forward + friction, FR3 model"]["rms"] < 0.9 * with_fr3, results
@@ -186,7 +190,7 @@ def test_the_osc_mode_decouples_a_step_on_franka_sim_and_on_our_simulator(franka
         loop = imp.RealtimeLoop(sim=imp.Sim("franka_panda", q0=Q0), controller=step_law(panda, osc, False),
                                 paced=True)
         results[f"simulator {name}"] = step_response(loop, panda)
-        for model_name, urdf in (("our Panda URDF", None), ("the MJCF's FR3", fr3)):
+        for model_name, urdf in (("the URDF it serves", None), ("the MJCF's FR3", fr3)):
             robot = imp.Franka(franka_address, urdf=urdf)
             model = robot.model
             loop = imp.RealtimeLoop(robot=robot, controller=step_law(model, osc, True))
@@ -202,8 +206,9 @@ def test_the_osc_mode_decouples_a_step_on_franka_sim_and_on_our_simulator(franka
     # axis and turns it by under 0.3 of S0's (0.18 and 0.12 seen) …
     assert sim_osc["off"] < 0.3 * sim_s0["off"] and sim_osc["turn"] < 0.3 * sim_s0["turn"], results
     # … on franka-sim only with the plant's own model (the MJCF's FR3): off the axis under half
-    # of S0's (0.25 seen), turned less; with our Panda URDF's masses its Λ maps the step into
-    # the wrist (53 mrad against S0's 20 seen) — reported, not asserted.
+    # of S0's (0.25 seen), turned less; with the URDF franka-sim serves (no armature: joint 7's
+    # inertia 10⁻⁴ kg·m² against the MJCF's 0.076) its Λ maps the step into the wrist (53 mrad
+    # against S0's 20 seen) — reported, not asserted.
     assert fr3_osc["off"] < 0.5 * fr3_s0["off"] and fr3_osc["turn"] < fr3_s0["turn"], results
     for r in (sim_osc, fr3_osc):
         assert abs(r["x"] - STEP) < 0.001, results
@@ -281,3 +286,48 @@ def test_the_manipulability_task_climbs_on_franka_sim_and_on_our_simulator(frank
         assert abs(still["w1"] / still["w0"] - 1.0) < 0.005, results
         assert climbing["w1"] > 1.05 * climbing["w0"], results
         assert climbing["tip"] < 0.005, results
+
+
+def check_gains(address: str, *extra: str) -> Dict[str, Any]:
+    """`impedance robot franka ADDRESS --check-gains --json …` through `python -m impedance_control`."""
+    out = subprocess.run(
+        [sys.executable, "-m", "impedance_control", "robot", "franka", address, "--check-gains", "--json", *extra],
+        capture_output=True, text=True, timeout=WALL_TIMEOUT,
+    )
+    assert out.returncode == 0, out.stderr
+    return dict(json.loads(out.stdout))
+
+
+def test_check_gains_reads_the_robots_model_and_posture(franka_address: str, tmp_path: Path) -> None:
+    """The gain guidance of the law a move would run, without moving: per axis the task inertia
+    of the robot's model where the arm stands (franka-sim's start posture), the damping and the
+    stiffness ranges at FCI's 1 ms — on the URDF the server serves and on the plant's FR3."""
+    fr3, _ = fr3_urdf(tmp_path, list(FRANKA_SIM_START))
+    served = imp.Franka(franka_address).model
+    for name, model, extra in (("served URDF", served, ()),
+                               ("the MJCF's FR3", imp.Model.from_urdf(fr3, ee_frame="fr3_link8"), ("--urdf", str(fr3)))):
+        # Our own Λ at the start posture, beside the command's at the posture it read (the
+        # server's settling leaves the arm within a hair of it).
+        j = model.jacobian(FRANKA_SIM_START)
+        lam = np.linalg.inv(j @ np.linalg.inv(model.mass_matrix(FRANKA_SIM_START)) @ j.T)
+        time.sleep(1.5)  # the server takes the next client
+        v = check_gains(franka_address, "--k-t", "500", "--k-o", "50", *extra)
+        assert v["dt"] == 0.001 and v["law"] == "cartesian (S0)", v
+        masses = np.array([a["mass"] for a in v["axes"]])
+        print(f"check-gains, {name}: masses {np.round(masses, 5).tolist()}, "
+              + ", ".join(f"{a['axis']} {'ok' if a['stable'] else 'UNSTABLE'}" for a in v["axes"]))
+        np.testing.assert_allclose(masses, np.diag(lam), rtol=1e-3)
+        for a in v["axes"]:
+            assert a["stiffness"] == (500.0 if a["axis"] in "xyz" else 50.0), a
+            # Its verdict follows its own range.
+            assert a["stable"] == (a["stiffness"] < a["stable_below"]), a
+        if name == "the MJCF's FR3":
+            # On the plant's model the move's gains are stable on every axis (as every run on
+            # franka-sim shows); the served URDF, whose joint 7 has no armature, puts rz's mass
+            # at 10⁻⁴ kg·m² and calls K_o = 50 unstable at 1 ms — the guidance is the model's.
+            assert all(a["stable"] for a in v["axes"]), v
+            # The move's damping grows with √K_t (critical for 2 kg) and the stable range with
+            # the damping (≈ 2 d / dt): past K_t ≈ 3·10⁷ N/m the spring outruns it, flagged.
+            time.sleep(1.5)
+            past = check_gains(franka_address, "--k-t", "1e8", *extra)
+            assert not any(a["stable"] for a in past["axes"][:3]), past["axes"][:3]

@@ -31,6 +31,9 @@ pub const ROBOT_USAGE: &str = "usage: impedance robot franka HOST[:PORT] [option
                       `force_source` \"observer\" needs --supervision with an observer)
   --admittance A.json S0's admittance: the `admittance` object of a cartesian law (virtual
                       mass, damping, stiffness; `force_source` \"observer\" as above)
+  --check-gains       move nothing: print the gain guidance of the cartesian law these options
+                      give, at the robot's posture, model and 1 ms period (per axis the task
+                      inertia, the damping, the stable and well-sampled stiffness ranges)
   --urdf FILE         use this URDF instead of the one the robot serves
   --realtime MODE     auto (default: ignore on loopback, enforce elsewhere), enforce, ignore
   --out FILE.mcap     write the run's log (the topics of a simulated run)
@@ -115,12 +118,14 @@ fn robot(args: &[String], io: &mut Io<'_>) -> Result<(), (u8, String)> {
     };
     let mut connect = FrankaOptions::default();
     let mut json = false;
+    let mut check_gains = false;
     let mut direction = None;
     let mut it = args[2..].iter();
     while let Some(a) = it.next() {
         let mut value = || it.next().ok_or_else(|| usage(format!("{a} needs a value")));
         match a.as_str() {
             "--json" => json = true,
+            "--check-gains" => check_gains = true,
             "--law" => o.law = MoveLaw::parse(value()?).map_err(usage)?,
             "--move" => {
                 let v = value()?;
@@ -179,11 +184,10 @@ fn robot(args: &[String], io: &mut Io<'_>) -> Result<(), (u8, String)> {
         (None, Some(_)) => return Err(usage("--friction-direction needs --friction F.json")),
         _ => {}
     }
-    let fail = |e: SimError| match e {
-        SimError::InvalidValue { .. } | SimError::InvalidConfig { .. } => (2, e.to_string()),
-        other => (1, other.to_string()),
-    };
-    let franka = Franka::connect(host, &connect).map_err(fail)?;
+    let mut franka = Franka::connect(host, &connect).map_err(fail)?;
+    if check_gains {
+        return print_guidance(&mut franka, &o, json, io);
+    }
     let report = crate::run_move(franka, &o).map_err(fail)?;
     let written = if json {
         serde_json::to_string_pretty(&report)
@@ -209,4 +213,44 @@ fn json_file<T: serde::de::DeserializeOwned>(option: &str, path: &str) -> Result
     let text =
         std::fs::read_to_string(path).map_err(|e| (2, format!("cannot read `{path}`: {e}")))?;
     serde_json::from_str(&text).map_err(|e| (2, format!("{option} {path}: {e}")))
+}
+
+/// `--check-gains`: the guidance of S0 as `o` describes it, at the robot's posture.
+fn print_guidance(
+    franka: &mut Franka,
+    o: &MoveOptions,
+    json: bool,
+    io: &mut Io,
+) -> Result<(), (u8, String)> {
+    use impedance_sim::realtime::{Reading, RealtimeRobot};
+    if o.law != MoveLaw::Cartesian {
+        return Err(usage(
+            "--check-gains covers the cartesian law (--law cartesian)",
+        ));
+    }
+    let model = franka.model().clone();
+    let mut now = Reading::new(model.nv());
+    franka.read_now(&mut now).map_err(fail)?;
+    let mut v = impedance_sim::scenarios::gain_guidance::law_guidance(
+        &model,
+        &now.q[..model.nv()],
+        &crate::metrics::cartesian(o),
+        crate::DT,
+    )
+    .map_err(fail)?;
+    v["robot"] = serde_json::json!(format!("franka {}", franka.address()));
+    let text = if json {
+        serde_json::to_string_pretty(&v).map_err(|e| (1, e.to_string()))? + "\n"
+    } else {
+        impedance_sim::scenarios::gain_guidance::render(&v)
+    };
+    write!(io.out, "{text}").map_err(|e| (1, e.to_string()))
+}
+
+/// Exit code 2 for what the user gave, 1 for what the robot or the run did.
+fn fail(e: SimError) -> (u8, String) {
+    match e {
+        SimError::InvalidValue { .. } | SimError::InvalidConfig { .. } => (2, e.to_string()),
+        other => (1, other.to_string()),
+    }
 }

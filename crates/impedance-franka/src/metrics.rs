@@ -450,7 +450,7 @@ impl Plan<'_> {
 /// S0's description: the spring, critically damped for ≈ 2 kg and 0.2 kg·m² at the tip, a
 /// little joint damping, and the move's friction, supervision, selection and admittance
 /// (validated together by the description: an observer-fed selection needs the observer).
-fn cartesian(o: &MoveOptions) -> law_params::Cartesian {
+pub(crate) fn cartesian(o: &MoveOptions) -> law_params::Cartesian {
     let (dt, dr) = (2.0 * (o.k_t * 2.0).sqrt(), 2.0 * (o.k_o * 0.2).sqrt());
     let mut c = law_params::Cartesian::new(o.k_t, o.k_o);
     c.joint_damping = Gain::Scalar(0.5);

@@ -13,7 +13,7 @@
 use super::params::{parse, ScenarioParams};
 use super::{figure_eight, kinova_wall, ur5_tracking};
 use crate::error::{config, Result};
-use impedance_core::control::params::TaskMode;
+use impedance_core::control::params::{self as law_params, TaskMode};
 use impedance_core::control::{check_gains, stiffness_range};
 use impedance_core::ReferenceFrame;
 use impedance_core::{crba, frame_jacobian, operational_space_inertia, Data, Jacobian, Model};
@@ -103,7 +103,69 @@ pub fn guidance(name: &str, sets: &[(String, String)]) -> Result<Value> {
             )));
         }
     };
-    let report = check_gains(&m, &d, &k, dt)?;
+    let mut out = axes_report(law, source, &m, &d, &k, dt)?;
+    out["scenario"] = json!(name);
+    Ok(out)
+}
+
+/// The guidance for S0 described by `c` on `model` at the posture `q` and the period `dt` \[s\]
+/// (a robot's own: `impedance robot franka HOST --check-gains`): per axis the task inertia
+/// `Λ_ii(q)` of the law's frame (the osc mode: its `M_d`), the Cartesian damping plus the
+/// joint damping seen at the task, and the spring; as [`guidance`] without `scenario`.
+///
+/// # Errors
+/// Bad gains in `c`, model errors, a singular mass matrix at `q`.
+pub fn law_guidance(model: &Model, q: &[f64], c: &law_params::Cartesian, dt: f64) -> Result<Value> {
+    let k_t = c.k_t.diagonal::<3>("k_t")?;
+    let k_o = c.k_o.diagonal::<3>("k_o")?;
+    let k = [k_t[0], k_t[1], k_t[2], k_o[0], k_o[1], k_o[2]];
+    let d_c: [f64; 6] = match &c.cartesian_damping {
+        Some(g) => {
+            let d = g.square::<6>("cartesian_damping")?;
+            core::array::from_fn(|i| d[(i, i)])
+        }
+        None => [0.0; 6],
+    };
+    let frame = law_params::FrameRef::resolve(c.frame.as_ref(), model)?;
+    if c.mode == TaskMode::Osc {
+        let m = c
+            .osc_mass
+            .as_ref()
+            .ok_or_else(|| config("the osc mode needs osc_mass"))?
+            .diagonal::<6>("osc_mass")?;
+        let m: [f64; 6] = m.into();
+        return axes_report(
+            "cartesian (S0), osc mode",
+            "the apparent mass M_d",
+            &m,
+            &d_c,
+            &k,
+            dt,
+        );
+    }
+    let d_n = c.joint_damping.per_joint("joint_damping", model.nv())?;
+    let (m, d_joint) = task_axes(model, q, frame, &d_n.as_slice()[..model.nv()])?;
+    axes_report(
+        "cartesian (S0)",
+        "task inertia Λ_ii at the posture",
+        &m,
+        &add(d_c, d_joint),
+        &k,
+        dt,
+    )
+}
+
+/// Per axis the range the loop rate allows and the sampled check's verdict, with the law,
+/// `dt` and where the mass came from.
+fn axes_report(
+    law: &str,
+    source: &str,
+    m: &[f64; 6],
+    d: &[f64; 6],
+    k: &[f64; 6],
+    dt: f64,
+) -> Result<Value> {
+    let report = check_gains(m, d, k, dt)?;
     let mut axes = Vec::new();
     for i in 0..6 {
         let r = stiffness_range(m[i], d[i], dt)?;
@@ -129,7 +191,6 @@ pub fn guidance(name: &str, sets: &[(String, String)]) -> Result<Value> {
         }));
     }
     Ok(json!({
-        "scenario": name,
         "law": law,
         "dt": dt,
         "mass_source": source,
@@ -143,7 +204,7 @@ pub fn render(v: &Value) -> String {
     let mut out = format!(
         "{}: {} at dt = {} s; mass: {}\n\
          axis  mass        damping     stiffness   stable+passive below  ≥10 samples/period up to  no overshoot up to  now\n",
-        v["scenario"].as_str().unwrap_or(""),
+        v["scenario"].as_str().or(v["robot"].as_str()).unwrap_or(""),
         v["law"].as_str().unwrap_or(""),
         v["dt"],
         v["mass_source"].as_str().unwrap_or(""),
@@ -189,30 +250,43 @@ fn axis_of(f: &impedance_core::control::Finding) -> usize {
     }
 }
 
-/// The Gen3 at its home: `diag Λ` and the joint damping `D_n` seen at the task,
-/// `diag(J̄ᵀ D_n J̄)` with `J̄ = M⁻¹ Jᵀ Λ`.
+/// The Gen3 at its home: as [`task_axes`].
 fn gen3_task(joint_damping: &[f64]) -> Result<([f64; 6], [f64; 6])> {
     let model = Model::from_urdf_str(crate::robots::urdf("kinova_gen3")?, None)?;
-    let q = super::setup::gen3_home();
+    task_axes(
+        &model,
+        &super::setup::gen3_home(),
+        model.ee_frame(),
+        joint_damping,
+    )
+}
+
+/// `diag Λ` of `frame` at `q` and the joint damping `D_n` seen at the task,
+/// `diag(J̄ᵀ D_n J̄)` with `J̄ = M⁻¹ Jᵀ Λ`.
+fn task_axes(
+    model: &Model,
+    q: &[f64],
+    frame: impedance_core::FrameId,
+    joint_damping: &[f64],
+) -> Result<([f64; 6], [f64; 6])> {
     let nv = model.nv();
-    let mut data = Data::new(&model);
-    let frame = model.ee_frame();
+    let mut data = Data::new(model);
     let lambda =
-        operational_space_inertia(&model, &mut data, &q, frame, ReferenceFrame::WorldAligned)?;
+        operational_space_inertia(model, &mut data, q, frame, ReferenceFrame::WorldAligned)?;
     let mut jac = Jacobian::zeros();
     frame_jacobian(
-        &model,
+        model,
         &mut data,
-        &q,
+        q,
         frame,
         ReferenceFrame::WorldAligned,
         &mut jac,
     )?;
-    let m = crba(&model, &mut data, &q)?;
+    let m = crba(model, &mut data, q)?;
     let m = DMatrix::from_fn(nv, nv, |r, c| m[(r, c)]);
     let m_inv = m
         .try_inverse()
-        .ok_or_else(|| config("the Gen3's mass matrix is singular at home"))?;
+        .ok_or_else(|| config("the mass matrix is singular at this posture"))?;
     let j = DMatrix::from_fn(6, nv, |r, c| jac[(r, c)]);
     let l = DMatrix::from_fn(6, 6, |r, c| lambda[(r, c)]);
     let j_bar = &m_inv * j.transpose() * &l;
