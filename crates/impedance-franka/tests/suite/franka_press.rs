@@ -262,7 +262,7 @@ fn the_force_axis_presses_with_its_setpoint_on_franka_sim_and_on_our_simulator()
     assert!(error(ours[0].1) < 0.2, "{:?}", ours[0]);
     assert!(ours[0].0.max_path_error_m < 0.006, "{:?}", ours[0]);
     // … and within 1.5 N of it where the joints' friction is compensated by velocity (the
-    // observer reads what the compensation misses as contact: 9.6 N here, 9.4–9.5 N on
+    // observer reads what the compensation misses as contact: 9.6 N here, 10.2–10.4 N on
     // franka-sim), the slide lagging up to 3 cm behind the friction (14–20 mm seen).
     let near = |(r, f): &(MoveReport, f64)| {
         assert!(error(*f) < 1.5, "{f} N: {r:?}");
@@ -271,8 +271,8 @@ fn the_force_axis_presses_with_its_setpoint_on_franka_sim_and_on_our_simulator()
     near(&ours[1]);
     // Compensated in the commanded direction, in contact the compensation goes on pushing the
     // way the law pulls with up to F_s (core `FrictionDirection::Commanded`): never less than
-    // the setpoint, more by as much as the static friction holds (10.5 N here; 10.9 and
-    // 13.1 N in two runs on franka-sim) — reported, bounded only from below.
+    // the setpoint, more by as much as the static friction holds (10.5 N here; 10.3–10.5 N
+    // on franka-sim, once 13.1 N) — reported, bounded only from below.
     assert!(ours[2].1 > FORCE - 0.5, "{:?}", ours[2]);
     let mut franka = Vec::new();
     for (name, press, direction) in [
