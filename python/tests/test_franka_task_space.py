@@ -15,7 +15,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import Any, Dict, List, Tuple
+from typing import Any, Callable, Dict, List, Tuple
 
 import numpy as np
 import pytest
@@ -96,9 +96,7 @@ def test_the_feedforward_tracks_a_streamed_figure_eight_on_franka_sim_and_on_our
                                 paced=True, reference_horizon=0.1)
         results[f"simulator {name}"] = track(loop)
         for friction, urdf in ((False, None), (True, None), (True, fr3)):
-            robot = imp.Franka(franka_address, urdf=urdf)
-            loop = imp.RealtimeLoop(robot=robot, controller=law(robot.model, on, friction),
-                                    reference_horizon=0.1)
+            loop, _ = on_franka(franka_address, urdf, lambda m: law(m, on, friction), reference_horizon=0.1)
             key = f"franka-sim {name}{' + friction' if friction else ''}{', FR3 model' if urdf else ''}"
             results[key] = track(loop)
     for name, r in results.items():
@@ -121,6 +119,14 @@ def test_the_feedforward_tracks_a_streamed_figure_eight_on_franka_sim_and_on_our
 
 
 STEP = 0.03  # [m] the target's step along the base x
+
+
+def on_franka(address: str, urdf: Any, law_of: Callable[[imp.Model], Any], **options: Any) -> Tuple[imp.RealtimeLoop, imp.Model]:
+    """A `RealtimeLoop` on the Franka at `address` (its model from `urdf`, or the one it
+    serves) running `law_of(model)`, and that model (the loop takes the connection)."""
+    robot = imp.Franka(address, urdf=urdf)
+    model = robot.model
+    return imp.RealtimeLoop(robot=robot, controller=law_of(model), **options), model
 
 
 def step_law(model: imp.Model, osc: bool, friction: bool) -> imp.CartesianImpedance:
@@ -148,11 +154,7 @@ def step_response(loop: imp.RealtimeLoop, model: imp.Model) -> Dict[str, Any]:
         target[0, 3] += STEP
         r0 = home[:3, :3]
         begun = time.monotonic()
-        start = loop.telemetry()
-        while start["steps"] == 0:
-            assert time.monotonic() - begun < WALL_TIMEOUT, "the loop never started"
-            time.sleep(0.002)
-            start = loop.telemetry()
+        start = run_for(loop, 0.0)  # its first period
         stepped = False
         while True:
             tel = loop.telemetry()
@@ -191,9 +193,7 @@ def test_the_osc_mode_decouples_a_step_on_franka_sim_and_on_our_simulator(franka
                                 paced=True)
         results[f"simulator {name}"] = step_response(loop, panda)
         for model_name, urdf in (("the URDF it serves", None), ("the MJCF's FR3", fr3)):
-            robot = imp.Franka(franka_address, urdf=urdf)
-            model = robot.model
-            loop = imp.RealtimeLoop(robot=robot, controller=step_law(model, osc, True))
+            loop, model = on_franka(franka_address, urdf, lambda m: step_law(m, osc, True))
             results[f"franka-sim {name}, {model_name}"] = step_response(loop, model)
     for name, r in results.items():
         print(f"step {STEP * 1e3:.0f} mm along x, {name}: off the axis {r['off'] * 1e3:.3f} mm, "
@@ -260,9 +260,8 @@ def test_the_manipulability_task_climbs_on_franka_sim_and_on_our_simulator(frank
                                 controller=hold_with_manipulability(panda, gain, False))
         results[f"simulator, gain {gain:g}"] = self_motion(loop, panda)
         # franka-sim starts at its own posture: a joint PID takes the arm to QG first.
-        robot = imp.Franka(franka_address, urdf=fr3)
-        pid = imp.JointPid(robot.model, kp=[300.0] * 4 + [60.0] * 3, ki=[0.0] * 7, kd=[30.0] * 4 + [6.0] * 3)
-        move = imp.RealtimeLoop(robot=robot, controller=pid)
+        move, _ = on_franka(franka_address, fr3, lambda m: imp.JointPid(
+            m, kp=[300.0] * 4 + [60.0] * 3, ki=[0.0] * 7, kd=[30.0] * 4 + [6.0] * 3))
         with move:
             start = np.asarray(run_for(move, 0.0)["q"])
 
@@ -272,9 +271,7 @@ def test_the_manipulability_task_climbs_on_franka_sim_and_on_our_simulator(frank
 
             run_for(move, 3.0, towards)
             move.stop()
-        robot = imp.Franka(franka_address, urdf=fr3)
-        model = robot.model
-        loop = imp.RealtimeLoop(robot=robot, controller=hold_with_manipulability(model, gain, True))
+        loop, model = on_franka(franka_address, fr3, lambda m: hold_with_manipulability(m, gain, True))
         results[f"franka-sim (FR3 model, friction compensated), gain {gain:g}"] = self_motion(loop, model)
     for name, r in results.items():
         print(f"manipulability, {name}: w {r['w0']:.5f} -> {r['w1']:.5f} ({100 * (r['w1'] / r['w0'] - 1):+.2f} %), "

@@ -326,13 +326,20 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
         start,
         goal,
     };
-    let friction = match &options.friction {
-        Some(f) => Some(f.build(&model)?),
-        None => None,
-    };
-    let supervision = match &options.supervision {
-        Some(s) => Some(s.build(&model)?),
-        None => None,
+    // S1 and the joint PID take their guard's parts built here; S0's description builds its own.
+    let guards = || -> Result<_> {
+        Ok((
+            options
+                .friction
+                .as_ref()
+                .map(|f| f.build(&model))
+                .transpose()?,
+            options
+                .supervision
+                .as_ref()
+                .map(|s| s.build(&model))
+                .transpose()?,
+        ))
     };
     let stats = match options.law {
         MoveLaw::Cartesian => {
@@ -341,12 +348,14 @@ pub fn run_move<R: RealtimeRobot>(mut robot: R, options: &MoveOptions) -> Result
         }
         MoveLaw::Hogan => {
             let mut law = hogan(&model, options)?;
+            let (friction, supervision) = guards()?;
             law.set_friction(friction);
             law.set_supervision(supervision);
             plan.drive(robot, law, hogan_reference)
         }
         MoveLaw::Joint => {
             let mut law = JointPid::new(&model, joint_gains(nv)?)?;
+            let (friction, supervision) = guards()?;
             law.set_friction(friction);
             law.set_supervision(supervision);
             let reference = JointReference::position(q0)?;
