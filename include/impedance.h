@@ -25,6 +25,12 @@
 // The stiffness is expressed in a user frame fixed in the base (`quaternion` = `R_BU`).
 #define IMP_STIFFNESS_FRAME_USER 2
 
+// `imp_sim_set_backend`: Rapier's multibody and solver integrate the arm.
+#define IMP_BACKEND_RAPIER 0
+
+// `imp_sim_set_backend`: the core's own dynamics integrate the arm (penalty contacts only).
+#define IMP_BACKEND_CORE 1
+
 // Largest number of joints a model may have (the core's capacity).
 #define IMP_MAX_NV 64
 
@@ -429,6 +435,21 @@ ImpStatus imp_sim_new_robot(const char *urdf_path,
                             size_t nv,
                             double dt,
                             struct ImpSim **out);
+
+// Integrate the arm with `backend` from now on (`IMP_BACKEND_RAPIER`, the default of
+// `imp_sim_new_robot`, or `IMP_BACKEND_CORE`, `imp_sim_new_kinova_wall`'s), the state carried
+// over. `IMP_STATUS_INVALID_ARGUMENT` for another number or a scene the core backend cannot
+// run (the message says why).
+//
+// # Safety
+// `sim` valid.
+ImpStatus imp_sim_set_backend(struct ImpSim *sim, int32_t backend);
+
+// The backend that integrates the arm (`IMP_BACKEND_*`; −1 for null).
+//
+// # Safety
+// `sim` null or valid.
+int32_t imp_sim_backend(const struct ImpSim *sim);
 
 // Free a simulator (null is a no-op).
 //

@@ -160,3 +160,51 @@ impl Drop for AbiS0 {
         unsafe { impedance_ffi::imp_cartesian_free(self.law) };
     }
 }
+
+/// The Kinova Gen3 at the simulator benchmarks' home pose, in a scene on `backend` with
+/// `iterations` Rapier solver iterations; with `wall`, S0's skin 5 mm behind the tip (the tool
+/// sphere in contact from the start). Returns the scene and the robot's model.
+///
+/// # Panics
+/// If the built-in Gen3 cannot be built (a bug).
+#[must_use]
+pub fn gen3_sim(
+    iterations: usize,
+    wall: bool,
+    backend: impedance_sim::Backend,
+) -> (impedance_sim::Scene, Model) {
+    use impedance_sim::{env::PenaltySurface, robots, RobotOptions, Scene, SceneConfig};
+    let q_home: Vec<f64> = [0.0, 15.0, 180.0, -130.0, 0.0, 55.0, 90.0]
+        .iter()
+        .map(|d: &f64| d.to_radians())
+        .collect();
+    let mut s = Scene::new(SceneConfig {
+        solver_iterations: iterations,
+        ..SceneConfig::default()
+    })
+    .expect("scene");
+    let r = s
+        .add_robot(
+            robots::urdf("kinova_gen3").expect("gen3"),
+            &RobotOptions {
+                q0: q_home.clone(),
+                ..RobotOptions::default()
+            },
+        )
+        .expect("robot");
+    let model = s.robots[r].model.clone();
+    if wall {
+        let mut d = impedance_core::Data::new(&model);
+        let x = impedance_core::frame_placement(&model, &mut d, &q_home, model.ee_frame())
+            .expect("tip");
+        s.add_surface(
+            PenaltySurface::skin(
+                x.translation.vector - nalgebra::Vector3::new(0.005, 0.0, 0.0),
+                -nalgebra::Vector3::x(),
+            )
+            .expect("skin"),
+        );
+    }
+    s.set_backend(backend).expect("backend");
+    (s, model)
+}

@@ -12,6 +12,11 @@ use std::ffi::c_char;
 /// Joint speed beyond which a step reports `IMP_STATUS_DIVERGED` [rad/s] (the runner's).
 const MAX_JOINT_VELOCITY: f64 = 100.0;
 
+/// `imp_sim_set_backend`: Rapier's multibody and solver integrate the arm.
+pub const IMP_BACKEND_RAPIER: i32 = 0;
+/// `imp_sim_set_backend`: the core's own dynamics integrate the arm (penalty contacts only).
+pub const IMP_BACKEND_CORE: i32 = 1;
+
 /// A simulated world with one robot (opaque).
 pub struct ImpSim {
     scene: Scene,
@@ -87,6 +92,9 @@ pub unsafe extern "C" fn imp_sim_new_kinova_wall(
             goal,
             ..
         } = wall_scene(&p)?;
+        // The scenario's own backend, so a C loop reproduces its runs bit for bit.
+        let mut scene = scene;
+        scene.set_backend(impedance_sim::scenarios::find("kinova-wall")?.backends()[0])?;
         if let Some(t) = task.as_mut() {
             let mut q = [0.0; IMP_MAX_NV];
             q[..q_home.len()].copy_from_slice(&q_home);
@@ -139,6 +147,44 @@ pub unsafe extern "C" fn imp_sim_new_robot(
         };
         scene.add_robot(&xml, &options)?;
         give(out, ImpSim::new(scene, None))
+    })
+}
+
+/// Integrate the arm with `backend` from now on (`IMP_BACKEND_RAPIER`, the default of
+/// `imp_sim_new_robot`, or `IMP_BACKEND_CORE`, `imp_sim_new_kinova_wall`'s), the state carried
+/// over. `IMP_STATUS_INVALID_ARGUMENT` for another number or a scene the core backend cannot
+/// run (the message says why).
+///
+/// # Safety
+/// `sim` valid.
+#[no_mangle]
+pub unsafe extern "C" fn imp_sim_set_backend(sim: *mut ImpSim, backend: i32) -> ImpStatus {
+    ffi_call(|| {
+        let s = deref_mut(sim, "sim")?;
+        let b = match backend {
+            IMP_BACKEND_RAPIER => impedance_sim::Backend::Rapier,
+            IMP_BACKEND_CORE => impedance_sim::Backend::Core,
+            other => {
+                return Err(FfiError::invalid(format!(
+                    "backend {other}: IMP_BACKEND_RAPIER (0) or IMP_BACKEND_CORE (1)"
+                )))
+            }
+        };
+        s.scene
+            .set_backend(b)
+            .map_err(|e| FfiError::invalid(e.to_string()))
+    })
+}
+
+/// The backend that integrates the arm (`IMP_BACKEND_*`; −1 for null).
+///
+/// # Safety
+/// `sim` null or valid.
+#[no_mangle]
+pub unsafe extern "C" fn imp_sim_backend(sim: *const ImpSim) -> i32 {
+    sim.as_ref().map_or(-1, |s| match s.scene.backend() {
+        impedance_sim::Backend::Core => IMP_BACKEND_CORE,
+        _ => IMP_BACKEND_RAPIER,
     })
 }
 

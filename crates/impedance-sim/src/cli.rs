@@ -4,7 +4,7 @@
 //! ```text
 //! impedance list
 //! impedance describe <scenario|law> [--json]
-//! impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--json] [--strict] [--set key=value …] [--duration S] [--seed N]
+//! impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--json] [--strict] [--set key=value …] [--duration S] [--seed N] [--backend core|rapier]
 //! ```
 //!
 //! Exit codes: 0 success, 1 the run failed (divergence, a bad configuration found while
@@ -23,10 +23,10 @@ const USAGE: &str = "usage:
   impedance list                     list the scenarios
   impedance describe <scenario>      show a scenario's parameters and defaults (--json: as JSON)
   impedance describe <law>           show a law's parameters (cartesian, hogan, joint_pid, adaptive, nullspace, cic, one_dof; limits, tank, friction, limit_avoidance, supervision)
-  impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--live] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N]
+  impedance run <scenario> [--variant NAME] [--out FILE.mcap | --out-dir DIR] [--topics LIST] [--live] [--json] [--strict] [--set key=value ...] [--duration S] [--seed N] [--backend core|rapier]
   impedance check-gains <scenario> [--set key=value ...] [--json]   per axis the stiffness the loop rate allows at the law's damping (kinova-wall, figure-eight, ur5-tracking)
   impedance identify friction sim:<robot> [--plant-friction F.json] [--joints LIST] [--speeds LIST] [--out F.json]
-  impedance sweep <scenario> --grid key=start:stop:step|key=a,b,c ... [--jobs N] [--out FILE.csv] [--set key=value ...] [--seed N] [--duration S] [--variant NAME] [--log-dir DIR [--topics LIST]]
+  impedance sweep <scenario> --grid key=start:stop:step|key=a,b,c ... [--jobs N] [--out FILE.csv] [--set key=value ...] [--seed N] [--duration S] [--variant NAME] [--backend core|rapier] [--log-dir DIR [--topics LIST]]
   impedance <command> --help         help on one command";
 
 const SWEEP_USAGE: &str =
@@ -37,6 +37,7 @@ const SWEEP_USAGE: &str =
   --out FILE.csv      write the table here (default: standard output)
   --set key=value     a parameter fixed for every run
   --seed N            the seed of every run (default: the scenario's; the same for all runs)
+  --backend core|rapier  every run on this engine (default: the scenario's fastest)
   --duration S        simulated duration of each run [s]
   --variant NAME      every run starts from this named parameter set
   --log-dir DIR       also log each run (DIR/run-<index>.mcap; default: metrics only)
@@ -63,6 +64,8 @@ const RUN_USAGE: &str = "usage: impedance run <scenario> [options]
   --set key=value     override a parameter (repeatable; `impedance describe <scenario>` lists them)
   --duration S        simulated duration of each run [s]
   --seed N            seed of the random sources
+  --backend core|rapier  the engine that integrates the arms (default: the scenario's
+                      fastest; `impedance describe <scenario>` lists those it runs on)
   --strict            exit 1 when the run has warnings (most control periods saturated, …)
 
 The log is written beside FILE and renamed onto it when the run ends, so FILE is never torn;
@@ -235,6 +238,7 @@ fn run(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
             }
             "--duration" => options.duration = Some(duration_arg(&o.value(a)?)?),
             "--seed" => options.seed = Some(seed_arg(&o.value(a)?)?),
+            "--backend" => options.backend = Some(backend_arg(&o.value(a)?)?),
             "--set" => sets.push(set_arg(&o.value(a)?)?),
             other => return Err(usage(&format!("unknown option `{other}`"))),
         }
@@ -373,6 +377,10 @@ fn check_gains(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
 }
 
 /// `--seed`'s value: a non-negative integer.
+fn backend_arg(v: &str) -> Result<crate::plant::Backend, Failure> {
+    crate::plant::Backend::parse(v).map_err(|e| usage(&e.to_string()))
+}
+
 fn seed_arg(v: &str) -> Result<u64, Failure> {
     v.parse::<u64>()
         .map_err(|_| usage(&format!("--seed: `{v}` is not a non-negative integer")))
@@ -403,6 +411,7 @@ fn sweep(io: &mut Io<'_>, args: &[String]) -> Result<(), Failure> {
                     })?;
             }
             "--seed" => seed = Some(seed_arg(&o.value(a)?)?),
+            "--backend" => options.backend = Some(backend_arg(&o.value(a)?)?),
             "--duration" => options.duration = Some(duration_arg(&o.value(a)?)?),
             other => return Err(usage(&format!("unknown option `{other}`"))),
         }

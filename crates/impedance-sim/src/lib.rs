@@ -21,6 +21,7 @@ pub mod law;
 pub mod law_params;
 pub mod live;
 pub mod log;
+pub mod plant;
 mod quiet_panic;
 pub mod realtime;
 pub mod robot;
@@ -34,6 +35,7 @@ mod text;
 pub use error::{Result, SimError};
 pub use impedance_core as core;
 pub use law::{LawController, LoggedLaw};
+pub use plant::Backend;
 pub use robot::{JointFriction, Mount, RobotOptions, SimRobot};
 pub use runner::{
     run, Controller, FnController, Observation, RobotObservation, RunOptions, RunReport,

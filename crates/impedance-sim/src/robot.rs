@@ -152,6 +152,11 @@ pub struct SimRobot {
     pub(crate) tau_max: Vec<f64>,
     /// Per joint, its friction in the plant.
     pub(crate) friction: Vec<JointFriction>,
+    /// How its root is held.
+    pub(crate) mount: Mount,
+    /// Its joints integrated by the core ([`crate::plant`]) instead of Rapier, when the scene
+    /// runs on [`Backend::Core`](crate::plant::Backend::Core).
+    pub(crate) plant: Option<Box<crate::plant::CorePlant>>,
 }
 
 impl SimRobot {
@@ -173,6 +178,19 @@ impl SimRobot {
         let colliders = attach_colliders(world, &urdf, &model, &placed)?;
         let friction = friction::plant_friction(&model, options)?;
         initialise_joints(world, handle, &model, &friction, &q0, &mut placed)?;
+        // Rapier folds the additional mass properties in at its first step; until then a body's
+        // centre of mass reads as its origin. Fold them in now, so forces applied before the
+        // first step (and every step of the core backend, which never runs Rapier's) act
+        // about the right centre of mass and `point_velocity` is right.
+        for b in placed
+            .links
+            .iter()
+            .map(|l| l.body)
+            .chain(placed.mount.map(|m| m.body))
+        {
+            let colliders = &world.colliders;
+            world.bodies[b].recompute_mass_properties_from_colliders(colliders);
+        }
         let (ee, nv) = (model.ee_frame(), model.nv());
         Ok(SimRobot {
             ee,
@@ -193,6 +211,8 @@ impl SimRobot {
                 })
                 .collect(),
             friction,
+            mount: options.mount,
+            plant: None,
             model,
         })
     }
@@ -258,8 +278,28 @@ impl SimRobot {
         }
     }
 
+    /// How its root is held.
+    #[must_use]
+    pub fn mount_kind(&self) -> Mount {
+        self.mount
+    }
+
+    /// Which engine integrates its joints.
+    #[must_use]
+    pub fn backend(&self) -> crate::plant::Backend {
+        if self.plant.is_some() {
+            crate::plant::Backend::Core
+        } else {
+            crate::plant::Backend::Rapier
+        }
+    }
+
     /// Joint positions and velocities in the core's order.
     pub fn read_state(&self, world: &PhysicsWorld, q: &mut [f64], qd: &mut [f64]) {
+        if let Some(p) = &self.plant {
+            p.read(q, qd);
+            return;
+        }
         if let Some((mb, _)) = world.multibody_joints.get(self.handle) {
             let v = mb.generalized_velocity();
             for (i, l) in self.links.iter().enumerate() {
@@ -279,6 +319,9 @@ impl SimRobot {
     /// Position \[m\] and velocity [m/s] of the compliant mount along its axis, if any.
     #[must_use]
     pub fn mount_state(&self, world: &PhysicsWorld) -> Option<(f64, f64)> {
+        if let Some(p) = &self.plant {
+            return p.mount_state();
+        }
         let mount = self.mount_body?;
         let (mb, _) = world.multibody_joints.get(self.handle)?;
         let link = mb.link(mount.link_id)?;
@@ -298,10 +341,27 @@ impl SimRobot {
     ///
     /// # Errors
     /// Wrong lengths.
-    pub fn set_state(&self, world: &mut PhysicsWorld, q: &[f64], qd: &[f64]) -> Result<()> {
+    pub fn set_state(&mut self, world: &mut PhysicsWorld, q: &[f64], qd: &[f64]) -> Result<()> {
         if q.len() != self.nv() || qd.len() != self.nv() {
             return Err(config("set_state: wrong length"));
         }
+        if let Some(mut p) = self.plant.take() {
+            let mount = p.mount_state().map(|(x, _)| (x, 0.0));
+            let r = p.set_state(world, q, qd, mount);
+            self.plant = Some(p);
+            return r;
+        }
+        self.set_rapier_state(world, q, qd, None)
+    }
+
+    /// Set the state of Rapier's multibody: the joints' and the mount's (`None`: zero).
+    pub(crate) fn set_rapier_state(
+        &self,
+        world: &mut PhysicsWorld,
+        q: &[f64],
+        qd: &[f64],
+        mount: Option<(f64, f64)>,
+    ) -> Result<()> {
         let mut now_q = vec![0.0; self.nv()];
         let mut now_qd = vec![0.0; self.nv()];
         self.read_state(world, &mut now_q, &mut now_qd);
@@ -313,15 +373,59 @@ impl SimRobot {
         for (i, l) in self.links.iter().enumerate() {
             disp[l.dof] = q[i] - now_q[i];
         }
+        if let (Some(m), Some((x, _))) = (self.mount_body, mount) {
+            let now = mb
+                .link(m.link_id)
+                .map_or(0.0, |link| link.joint().coords()[0]);
+            disp[m.dof] = x - now;
+        }
         mb.apply_displacements(&disp);
         let mut v = mb.generalized_velocity_mut();
         v.fill(0.0);
         for (i, l) in self.links.iter().enumerate() {
             v[l.dof] = qd[i];
         }
+        if let (Some(m), Some((_, xd))) = (self.mount_body, mount) {
+            v[m.dof] = xd;
+        }
         mb.forward_kinematics(&world.bodies, true);
         mb.update_rigid_bodies(&mut world.bodies, true);
         Ok(())
+    }
+
+    /// Integrate its joints with `backend` from now on, carrying the state over.
+    ///
+    /// # Errors
+    /// The core plant cannot be built from its model.
+    pub(crate) fn use_backend(
+        &mut self,
+        world: &mut PhysicsWorld,
+        backend: crate::plant::Backend,
+    ) -> Result<()> {
+        match (backend, self.plant.take()) {
+            (crate::plant::Backend::Core, None) => {
+                self.plant = Some(Box::new(crate::plant::CorePlant::new(self, world)?));
+            }
+            (crate::plant::Backend::Core, Some(p)) => self.plant = Some(p),
+            (crate::plant::Backend::Rapier, Some(p)) => {
+                let (mut q, mut qd) = (vec![0.0; self.nv()], vec![0.0; self.nv()]);
+                p.read(&mut q, &mut qd);
+                self.set_rapier_state(world, &q, &qd, p.mount_state())?;
+            }
+            (crate::plant::Backend::Rapier, None) => {}
+        }
+        Ok(())
+    }
+
+    /// One substep of `h` \[s\] of the core plant, if it runs on one: the applied torques and
+    /// the forces on its bodies integrated (see [`crate::plant`]). A failed step (a non-finite
+    /// state) leaves the joint state non-finite, which the runner reports as a divergence.
+    pub(crate) fn step_core(&mut self, world: &mut PhysicsWorld, h: f64) {
+        if let Some(p) = &mut self.plant {
+            if p.step(world, h, &self.tau).is_err() {
+                p.poison();
+            }
+        }
     }
 
     /// World pose of the body of core joint `i`.

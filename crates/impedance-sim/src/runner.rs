@@ -53,6 +53,8 @@ pub struct RunOptions {
     /// Serve every logged message to this live view too (with or without a log file) and
     /// pace the run to real time (see [`crate::live`]).
     pub live: Option<crate::live::LiveServer>,
+    /// Integrate the arms with this backend (see [`crate::plant`]); `None`: the scene's.
+    pub backend: Option<crate::plant::Backend>,
 }
 
 /// Where a run appends its commanded torques (see [`RunOptions::record_torques`]).
@@ -73,6 +75,7 @@ impl Default for RunOptions {
             progress: false,
             record_torques: None,
             live: None,
+            backend: None,
         }
     }
 }
@@ -107,6 +110,9 @@ pub fn run(
     options: &RunOptions,
     hook: Option<&mut StepHook<'_>>,
 ) -> Result<RunReport> {
+    if let Some(b) = options.backend {
+        scene.set_backend(b)?;
+    }
     let mut log = match (&options.log, &options.live) {
         (Some(p), live) => Some(McapLog::create(p)?.with_live(live.clone())),
         (None, Some(live)) => Some(McapLog::live_only(live.clone())),
@@ -129,6 +135,7 @@ pub fn run(
                 t: scene.time(),
                 level: level.into(),
                 message,
+                backend: scene.backend().name().into(),
             },
         )?;
         l.finish()?;

@@ -62,6 +62,7 @@ pub struct Scene {
     /// The end-effector bodies' motion at the start of the period, and the flange sensors.
     flange_before: Vec<crate::flange::BodyMotion>,
     flange: Vec<Wrench>,
+    backend: crate::plant::Backend,
 }
 
 /// Most physics substeps per control period.
@@ -112,7 +113,53 @@ impl Scene {
             rigid_wrist: Vec::new(),
             flange_before: Vec::new(),
             flange: Vec::new(),
+            backend: crate::plant::Backend::Rapier,
         })
+    }
+
+    /// Which engine integrates the arms (see [`crate::plant`]).
+    #[must_use]
+    pub fn backend(&self) -> crate::plant::Backend {
+        self.backend
+    }
+
+    /// Integrate the arms with `backend` from now on, carrying their state over.
+    /// [`Backend::Core`](crate::plant::Backend::Core) needs a scene whose only dynamic bodies
+    /// are the robots' and whose elements all run on it (penalty surfaces, base springs); an
+    /// element added later that does not (a rigid surface, a held object) switches the scene
+    /// back to Rapier, which [`backend`](Self::backend) then reports.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidConfig`](crate::SimError::InvalidConfig) naming what needs Rapier.
+    pub fn set_backend(&mut self, backend: crate::plant::Backend) -> Result<()> {
+        if backend == crate::plant::Backend::Core {
+            if let Some(e) = self.elements.iter().find(|e| !e.runs_on_core()) {
+                return Err(config(format!(
+                    "the core backend cannot run element `{}` (rigid bodies, rigid contacts and held objects need Rapier): use the rapier backend",
+                    e.name()
+                )));
+            }
+            let own: std::collections::HashSet<RigidBodyHandle> = self
+                .robots
+                .iter()
+                .flat_map(|r| (0..r.nv()).map(|i| r.body(i)).chain(r.mount().map(|m| m.0)))
+                .collect();
+            if let Some((h, _)) = self
+                .world
+                .bodies
+                .iter()
+                .find(|(h, b)| b.is_dynamic() && !own.contains(h))
+            {
+                return Err(config(format!(
+                    "the core backend integrates only the robots' links; the scene has another dynamic body ({h:?}): use the rapier backend"
+                )));
+            }
+        }
+        for r in &mut self.robots {
+            r.use_backend(&mut self.world, backend)?;
+        }
+        self.backend = backend;
+        Ok(())
     }
 
     /// The sensor settings.
@@ -131,7 +178,8 @@ impl Scene {
     /// # Errors
     /// As [`SimRobot::build`].
     pub fn add_robot(&mut self, xml: &str, options: &RobotOptions) -> Result<usize> {
-        let r = SimRobot::build(&mut self.world, xml, options)?;
+        let mut r = SimRobot::build(&mut self.world, xml, options)?;
+        r.use_backend(&mut self.world, self.backend)?;
         for e in &mut self.elements {
             e.touch_robot(self.robots.len(), &r, &self.world);
         }
@@ -160,6 +208,10 @@ impl Scene {
             for other in &mut self.elements {
                 other.touch_object(c, &self.world);
             }
+        }
+        if self.backend == crate::plant::Backend::Core && !element.runs_on_core() {
+            // Switching back carries the exact state over; it cannot fail.
+            let _ = self.set_backend(crate::plant::Backend::Rapier);
         }
         self.elements.push(Box::new(element));
         self.elements.len() - 1
@@ -348,6 +400,7 @@ impl Scene {
         for (before, r) in self.flange_before.iter_mut().zip(&self.robots) {
             *before = crate::flange::motion(r, &self.world);
         }
+        let core = self.backend == crate::plant::Backend::Core;
         for _ in 0..self.config.substeps {
             for r in &self.robots {
                 r.reset_forces(&mut self.world);
@@ -360,9 +413,11 @@ impl Scene {
                     bodies[body].reset_torques(true);
                 });
             }
-            for r in &self.robots {
-                r.update_friction(&mut self.world);
-                r.apply_torques(&mut self.world);
+            if !core {
+                for r in &self.robots {
+                    r.update_friction(&mut self.world);
+                    r.apply_torques(&mut self.world);
+                }
             }
             // A push applies from the period whose start is within half a period of `from`.
             let now = self.time + 0.5 * self.config.dt;
@@ -378,12 +433,21 @@ impl Scene {
             for e in &mut self.elements {
                 e.before_substep(&self.robots, &mut self.world);
             }
-            self.world.step();
+            if core {
+                for r in &mut self.robots {
+                    r.step_core(&mut self.world, sub_dt);
+                }
+            } else {
+                self.world.step();
+            }
             for e in &mut self.elements {
                 e.after_substep(&self.world, sub_dt, iterations);
             }
-            for (i, r) in self.robots.iter().enumerate() {
-                self.rigid_wrist[i] = self.rigid_wrist[i] + rigid_contact_wrench(&self.world, r);
+            if !core {
+                for (i, r) in self.robots.iter().enumerate() {
+                    self.rigid_wrist[i] =
+                        self.rigid_wrist[i] + rigid_contact_wrench(&self.world, r);
+                }
             }
         }
         for e in &mut self.elements {

@@ -61,7 +61,8 @@ pub fn coriolis_matrix<'d>(
             data.b_composite[p] += b;
         }
     }
-    data.coriolis.fill(0.0);
+    // Only the n × n block is read (`coriolis_matrix()` is that view).
+    data.coriolis.view_mut((0, 0), (nv, nv)).fill(0.0);
     for d in 0..nv {
         let ic = data.composite[d];
         let bc: Matrix6 = data.b_composite[d];

@@ -240,6 +240,16 @@ int main(int argc, char **argv) {
   EXPECT(imp_sim_read_state(sim, q, qd, nv + 2, NULL), IMP_STATUS_DIMENSION_MISMATCH, "q");
   tau[0] = NAN;
   EXPECT(imp_sim_set_torques(sim, tau, nv), IMP_STATUS_SIMULATOR, "non-finite");
+  if (imp_sim_backend(sim) != IMP_BACKEND_CORE) {
+    fprintf(stderr, "kinova-wall's scene runs on the core backend, got %d\n", imp_sim_backend(sim));
+    ++failures;
+  }
+  EXPECT(imp_sim_set_backend(sim, 7), IMP_STATUS_INVALID_ARGUMENT, "IMP_BACKEND_CORE");
+  CHECK(imp_sim_set_backend(sim, IMP_BACKEND_RAPIER));
+  if (imp_sim_backend(sim) != IMP_BACKEND_RAPIER || imp_sim_backend(NULL) != -1) {
+    fprintf(stderr, "imp_sim_backend after the switch: %d\n", imp_sim_backend(sim));
+    ++failures;
+  }
   EXPECT(imp_sim_new_robot("/no/such.urdf", q, nv, 0.0, &sim), IMP_STATUS_MODEL, "such.urdf");
   imp_sim_free(sim);
   imp_model_free(model);

@@ -133,6 +133,10 @@ impl Element for BaseSpring {
         "base"
     }
 
+    fn runs_on_core(&self) -> bool {
+        true
+    }
+
     fn before_substep(&mut self, robots: &[SimRobot], world: &mut PhysicsWorld) {
         if let Some(robot) = robots.get(self.robot) {
             self.apply(robot, world);

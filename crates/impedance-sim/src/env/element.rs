@@ -111,6 +111,13 @@ pub trait Element: AsAny + Send {
     /// before every substep (Rapier keeps them until they are).
     fn pushed_bodies(&self, _out: &mut dyn FnMut(RigidBodyHandle)) {}
 
+    /// Whether it runs on the core backend ([`crate::plant`]): it only applies forces to the
+    /// robots' bodies (`add_force_at_point`) and reads their motion, needing no Rapier step.
+    /// Default `false`.
+    fn runs_on_core(&self) -> bool {
+        false
+    }
+
     /// Start of a control period.
     fn begin_period(&mut self) {}
 

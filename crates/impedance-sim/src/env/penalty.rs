@@ -20,6 +20,9 @@ struct Target {
     /// Summed over the period's substeps: its contact, `point` weighted by the normal force.
     met: ColliderContact,
     touched: bool,
+    /// The collider's bounding sphere: centre (collider frame) and radius \[m\]; a collider
+    /// whose sphere misses the slab cannot touch it, so its exact query is skipped.
+    bound: (Vector3<f64>, f64),
 }
 
 impl Target {
@@ -28,8 +31,13 @@ impl Target {
         collider: ColliderHandle,
         body: RigidBodyHandle,
         label: String,
+        world: &PhysicsWorld,
     ) -> Self {
+        let sphere = world.colliders[collider]
+            .shape()
+            .compute_local_bounding_sphere();
         Target {
+            bound: (vec_na(sphere.center()), sphere.radius()),
             robot,
             collider,
             body,
@@ -216,7 +224,7 @@ impl PenaltySurface {
             if let Some(parent) = world.colliders[c.handle].parent() {
                 let label = format!("arm{index}/{}", c.link);
                 self.targets
-                    .push(Target::new(Some(index), c.handle, parent, label));
+                    .push(Target::new(Some(index), c.handle, parent, label, world));
             }
         }
     }
@@ -226,7 +234,7 @@ impl PenaltySurface {
     pub fn touch_collider(&mut self, collider: ColliderHandle, world: &PhysicsWorld) {
         if let Some(parent) = world.colliders[collider].parent() {
             self.targets
-                .push(Target::new(None, collider, parent, "object".into()));
+                .push(Target::new(None, collider, parent, "object".into(), world));
         }
     }
 
@@ -281,6 +289,7 @@ impl PenaltySurface {
                     &vec_na(cuboid.half_extents),
                     &mut points,
                 ),
+                None if !self.may_touch(col, &t.bound) => continue,
                 None => {
                     let Ok(Some(c)) = query::contact(
                         col.position(),
@@ -330,6 +339,33 @@ impl PenaltySurface {
         self.acc.penetration_rate += rate;
         self.acc.in_contact |= any;
         self.samples += 1;
+    }
+
+    /// Whether collider `col`, whose bounding sphere is `bound` (centre in the collider's
+    /// frame, radius), can overlap the slab: `false` only when it cannot — its sphere misses
+    /// the slab's box, or its deepest point along the inward normal (its support point) lies
+    /// in front of the face. The exact query of a collider that passes decides.
+    fn may_touch(&self, col: &Collider, bound: &(Vector3<f64>, f64)) -> bool {
+        let Some(slab) = self.shape.as_cuboid() else {
+            return true;
+        };
+        let pose = pose_na(col.position());
+        let c = pose * nalgebra::Point3::from(bound.0);
+        let q = self.pose.inverse_transform_point(&c);
+        let hs = vec_na(slab.half_extents);
+        let r = bound.1;
+        if !(q.x.abs() <= hs.x + r && q.y.abs() <= hs.y + r && q.z.abs() <= hs.z + r) {
+            return false;
+        }
+        if let Some(support) = col.shape().as_support_map() {
+            let inward = pose.rotation.inverse() * -self.normal;
+            let deepest = pose
+                * nalgebra::Point3::from(vec_na(support.local_support_point(vec_glam(&inward))));
+            if self.normal.dot(&(deepest.coords - self.point())) > 0.0 {
+                return false;
+            }
+        }
+        true
     }
 
     /// The vertices of the cuboid `half_extents` at `pose` that lie inside the slab, with their
@@ -417,6 +453,10 @@ impl Element for PenaltySurface {
 
     fn pushed_bodies(&self, out: &mut dyn FnMut(RigidBodyHandle)) {
         self.object_bodies().for_each(out);
+    }
+
+    fn runs_on_core(&self) -> bool {
+        self.targets.iter().all(|t| t.robot.is_some())
     }
 
     fn begin_period(&mut self) {

@@ -108,7 +108,9 @@ pub struct Diagnostic {
     pub level: String,
     /// What happened.
     pub message: String,
+    /// Which engine integrated the arms: `core` or `rapier` (see [`crate::plant`]).
+    pub backend: String,
 }
 
 /// Schema of [`Diagnostic`].
-pub const DIAGNOSTIC_SCHEMA: &str = r#"{"type":"object","title":"impedance.Diagnostic","properties":{"t":{"type":"number"},"level":{"type":"string"},"message":{"type":"string"}},"required":["t","level","message"]}"#;
+pub const DIAGNOSTIC_SCHEMA: &str = r#"{"type":"object","title":"impedance.Diagnostic","properties":{"t":{"type":"number"},"level":{"type":"string"},"message":{"type":"string"},"backend":{"type":"string"}},"required":["t","level","message"]}"#;

@@ -51,6 +51,8 @@ pub struct BatchOptions {
     pub progress: Option<Progress>,
     /// Index of the first run, for the log names (a chunk of a larger sweep).
     pub first_index: usize,
+    /// Every run on this backend (default: the scenario's).
+    pub backend: Option<crate::plant::Backend>,
 }
 
 impl std::fmt::Debug for BatchOptions {
@@ -109,6 +111,7 @@ pub fn run_batch(
             seed: run.seed,
             stop: Some(stop.clone()),
             poll: options.poll.clone(),
+            backend: options.backend,
             ..ScenarioOptions::default()
         };
         let r = super::run(name, &run.parameters, &scenario_options);

@@ -9,6 +9,7 @@ use super::{ScenarioOptions, Spec, Variant};
 use crate::env::PenaltySurface;
 use crate::error::Result;
 use crate::law::LawController;
+use crate::plant::Backend;
 use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Observation};
 use crate::scene::{Scene, SceneConfig};
@@ -39,6 +40,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
             sets: &[("poles", "-0.23,-5.4,-16.5"), ("integral_limit", "0")],
         },
     ],
+    backends: &[Backend::Core, Backend::Rapier],
     run,
 };
 
@@ -89,6 +91,9 @@ pub struct Params {
     pub stop_above: f64,
     /// the contact observer's gain K_O \[1/s\] (with `stop_above`)
     pub observer_gain: f64,
+    /// physics substeps per 1 ms control period (the stiff wall's impact peak converges with
+    /// more; EXPERIMENTS.md, "Backends")
+    pub substeps: u64,
 }
 
 impl Default for Params {
@@ -110,6 +115,7 @@ impl Default for Params {
             log_run: LogRun::Cic,
             stop_above: 0.0,
             observer_gain: 50.0,
+            substeps: 1,
         }
     }
 }
@@ -131,6 +137,7 @@ impl ScenarioParams for Params {
             positive(k, x)?;
         }
         non_negative("stop_above", self.stop_above)?;
+        super::params::substeps("substeps", self.substeps)?;
         for (k, x) in [
             ("wall_damping", self.wall_damping),
             ("integral_limit", self.integral_limit),
@@ -193,10 +200,11 @@ struct Outcome {
 }
 
 /// The 3-DOF arm with its tip at `start` (closed-form IK, elbow up), in a scene of its own.
-fn arm_at(start: &Vector3<f64>) -> Result<(Scene, Vec<f64>)> {
+fn arm_at(start: &Vector3<f64>, substeps: u64) -> Result<(Scene, Vec<f64>)> {
     let q0 = ik_3dof(L.0, L.1, L.2, start, Elbow::Up)?.to_vec();
     let mut scene = Scene::new(SceneConfig {
         solver_iterations: 1,
+        substeps: substeps as usize,
         ..SceneConfig::default()
     })?;
     scene.add_robot(
@@ -250,7 +258,7 @@ fn one_run(
         p1: Vector3::from(p.end),
         duration: p.t_move,
     };
-    let (mut scene, q0) = arm_at(&motion.p0)?;
+    let (mut scene, q0) = arm_at(&motion.p0, p.substeps)?;
     let wall_x = p.wall_x;
     let surface = scene.add_surface(PenaltySurface::new(
         "wall",
@@ -309,7 +317,7 @@ fn one_run(
 /// that displacement over F/k shows the damping ratio (S2 Fig. 11).
 fn push_run(p: &Params, o: &ScenarioOptions, zeta: f64) -> Result<f64> {
     let p0 = Vector3::from(p.start);
-    let (mut scene, q0) = arm_at(&p0)?;
+    let (mut scene, q0) = arm_at(&p0, p.substeps)?;
     let (omega, mass, push) = (p.omega_n, p.mass, p.push);
     let motion = Motion {
         p0,

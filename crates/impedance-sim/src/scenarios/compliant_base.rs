@@ -14,6 +14,7 @@ use super::{ScenarioOptions, Spec, Variant};
 use crate::env::{BaseLaw, BaseSpring, PenaltySurface};
 use crate::error::Result;
 use crate::law::LawController;
+use crate::plant::Backend;
 use crate::robot::{Mount, RobotOptions};
 use crate::runner::{run as run_sim, Observation};
 use crate::scene::{Scene, SceneConfig};
@@ -42,6 +43,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
             ("alpha_gap", "0.0001"),
         ],
     }],
+    backends: &[Backend::Core, Backend::Rapier],
     run,
 };
 
@@ -115,6 +117,9 @@ pub struct Params {
     pub dt: f64,
     /// the adaptive law (eqs. 4–6) updates the set-point every this many periods; the inner impedance runs every period
     pub outer_every: u64,
+    /// physics substeps per control period (the plant alone at dt/substeps; EXPERIMENTS.md,
+    /// "Backends")
+    pub substeps: u64,
     /// standard deviation of the wrist force sensor's noise [N] (0: ideal)
     pub force_noise: f64,
     /// cut-off of the wrist force sensor's first-order low-pass [Hz] (0: none)
@@ -151,6 +156,7 @@ impl Default for Params {
             t_step: 0.5,
             dt: 0.00025,
             outer_every: 1,
+            substeps: 1,
             force_noise: 0.0,
             force_filter_hz: 0.0,
             stop_above: 0.0,
@@ -171,6 +177,7 @@ impl ScenarioParams for Params {
         }
         positive("env_stiffness", self.env_stiffness)?;
         positive("dt", self.dt)?;
+        super::params::substeps("substeps", self.substeps)?;
         for (k, x) in [
             ("alpha", self.alpha),
             ("alpha_gap", self.alpha_gap),
@@ -329,6 +336,7 @@ fn one_run(
     let mut scene = Scene::new(SceneConfig {
         solver_iterations: 1,
         dt: p.dt,
+        substeps: p.substeps as usize,
         ..SceneConfig::default()
     })?;
     scene.set_sensors(crate::scene::SensorConfig {

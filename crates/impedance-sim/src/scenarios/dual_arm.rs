@@ -10,6 +10,7 @@ use super::{ScenarioOptions, Spec};
 use crate::env::{Grasp, PenaltySurface};
 use crate::error::Result;
 use crate::law::LawController;
+use crate::plant::Backend;
 use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Observation};
 use crate::scene::{Scene, SceneConfig};
@@ -31,6 +32,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
     summary: "two UR5 hold the S3 box against a compliant surface in the four configurations",
     duration: 12.0,
     variants: &[],
+    backends: &[Backend::Rapier],
     run,
 };
 

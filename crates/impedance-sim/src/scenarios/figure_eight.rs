@@ -13,6 +13,7 @@ use super::setup::{max, r6};
 use super::{ScenarioOptions, Spec, Variant};
 use crate::error::{config, Result};
 use crate::law::LawController;
+use crate::plant::Backend;
 use crate::runner::{run as run_sim, Observation};
 use crate::scene::Scene;
 use impedance_core::control::params::{self as law_params, Described, Gain, TaskMode};
@@ -40,6 +41,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
             sets: &[("feedforward", "true"), ("mode", "osc")],
         },
     ],
+    backends: &[Backend::Core, Backend::Rapier],
     run,
 };
 

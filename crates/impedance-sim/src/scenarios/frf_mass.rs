@@ -9,6 +9,7 @@ use super::signals::{h1_estimate, low_frequency_gain, quadrature_frequency};
 use super::{ScenarioOptions, Spec, Variant};
 use crate::error::{config, Result};
 use crate::law::LawController;
+use crate::plant::Backend;
 use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Observation};
 use crate::scene::{Scene, SceneConfig};
@@ -34,6 +35,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
         summary: "the other axes held as a KUKA's Cartesian impedance would: 2500 N/m and 200 N·m/rad instead of 20000 and 1000",
         sets: &[("k_hold", "2500"), ("k_rot", "200")],
     }],
+    backends: &[Backend::Core, Backend::Rapier],
     run,
 };
 

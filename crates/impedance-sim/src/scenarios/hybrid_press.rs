@@ -16,6 +16,7 @@ use super::{ScenarioOptions, Spec, Variant};
 use crate::env::PenaltySurface;
 use crate::error::{config, Result};
 use crate::law::LawController;
+use crate::plant::Backend;
 use crate::runner::{run as run_sim, Observation};
 use crate::scene::Scene;
 use impedance_core::control::params::{self as law_params, AxisKind, Described, Gain};
@@ -48,6 +49,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
             sets: &[("force_control", "false")],
         },
     ],
+    backends: &[Backend::Core, Backend::Rapier],
     run,
 };
 

@@ -7,6 +7,7 @@ use super::{ScenarioOptions, Spec};
 use crate::env::PenaltySurface;
 use crate::error::{config, Result};
 use crate::law::LawController;
+use crate::plant::Backend;
 use crate::robot::{JointFriction, RobotOptions};
 use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
@@ -29,6 +30,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
         "Gen3 tip driven 5 cm into a 500 N/m skin 10 cm beyond home; S0 reports ≈ 1 cm and < 6 N",
     duration: 6.0,
     variants: &[],
+    backends: &[Backend::Core, Backend::Rapier],
     run,
 };
 

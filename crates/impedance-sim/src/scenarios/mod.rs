@@ -48,6 +48,8 @@ pub trait Scenario: Sync {
     fn params(&self) -> Vec<ParamDoc>;
     /// Its named parameter sets (`--variant NAME`), e.g. closer to a paper's set-up.
     fn variants(&self) -> &'static [Variant];
+    /// The backends it runs on, its default (the fastest) first.
+    fn backends(&self) -> &'static [crate::plant::Backend];
     /// Run with the `--set` overrides `sets`; returns the metrics object.
     ///
     /// # Errors
@@ -77,6 +79,8 @@ pub(crate) struct Spec<P> {
     pub summary: &'static str,
     pub duration: f64,
     pub variants: &'static [Variant],
+    /// The backends it runs on, the default first.
+    pub backends: &'static [crate::plant::Backend],
     pub run: fn(&P, &ScenarioOptions) -> Result<serde_json::Value>,
 }
 
@@ -98,6 +102,9 @@ impl<P: ScenarioParams> Scenario for Spec<P> {
     }
     fn variants(&self) -> &'static [Variant] {
         self.variants
+    }
+    fn backends(&self) -> &'static [crate::plant::Backend] {
+        self.backends
     }
     fn run(
         &self,
@@ -131,6 +138,22 @@ impl<P: ScenarioParams> Scenario for Spec<P> {
         }
         all.extend(sets.iter().cloned());
         let p = params::parse::<P>(&all)?;
+        let backend = options.backend.unwrap_or(self.backends[0]);
+        if !self.backends.contains(&backend) {
+            return Err(SimError::InvalidValue {
+                key: "--backend".into(),
+                value: backend.name().into(),
+                reason: format!(
+                    "a backend {} runs on ({})",
+                    self.name,
+                    self.backends
+                        .iter()
+                        .map(|b| b.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            });
+        }
         let runs = match (&options.out, &options.out_dir) {
             (Some(_), Some(_)) => {
                 return Err(crate::error::config(
@@ -151,6 +174,7 @@ impl<P: ScenarioParams> Scenario for Spec<P> {
             stop: Some(stop.clone()),
             health: Some(tally.clone()),
             runs: runs.clone(),
+            backend: Some(backend),
             ..options.clone()
         };
         let result = (self.run)(&p, &options);
@@ -165,6 +189,7 @@ impl<P: ScenarioParams> Scenario for Spec<P> {
                 let health = tally.lock().map(|h| *h).unwrap_or_default();
                 if let Some(m) = metrics.as_object_mut() {
                     m.insert("variant".into(), serde_json::json!(options.variant));
+                    m.insert("backend".into(), serde_json::json!(backend.name()));
                     m.insert("health".into(), health.to_json());
                     m.insert("warnings".into(), serde_json::json!(health.warnings()));
                 }
@@ -216,6 +241,9 @@ pub struct ScenarioOptions {
     pub live: Option<crate::live::LiveServer>,
     /// Log only these topics and those below them (default: every topic).
     pub topics: Option<crate::log::TopicFilter>,
+    /// Integrate the arms with this backend (`--backend`; default: the scenario's fastest,
+    /// [`Scenario::backends`]' first).
+    pub backend: Option<crate::plant::Backend>,
 }
 
 impl ScenarioOptions {
@@ -231,6 +259,7 @@ impl ScenarioOptions {
             record_torques: self.record_torques.clone(),
             live: self.live.clone(),
             topics: self.topics.clone(),
+            backend: self.backend,
             ..RunOptions::default()
         }
     }
@@ -292,6 +321,7 @@ pub fn description(s: &dyn Scenario) -> serde_json::Value {
     serde_json::json!({
         "name": s.name(), "paper": s.paper(), "summary": s.summary(),
         "duration": s.duration(), "params": params, "variants": variants,
+        "backends": s.backends().iter().map(|b| b.name()).collect::<Vec<_>>(),
     })
 }
 

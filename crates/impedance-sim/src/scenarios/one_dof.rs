@@ -6,6 +6,7 @@ use super::params::{list, non_negative, positive, to_json, ScenarioParams};
 use super::setup::{mean_after, r6};
 use super::{ScenarioOptions, Spec};
 use crate::error::Result;
+use crate::plant::Backend;
 use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Controller, Observation};
 use crate::scene::{Scene, SceneConfig};
@@ -22,6 +23,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
     summary: "mass–spring–damper impedance with a random disturbance: sweeps of K_c and D_c",
     duration: 10.0,
     variants: &[],
+    backends: &[Backend::Core, Backend::Rapier],
     run,
 };
 

@@ -190,6 +190,21 @@ pub fn positive(key: &str, x: f64) -> Result<()> {
     check(key, x, Bound::Above(0.0))
 }
 
+/// A count of physics substeps per control period: 1 to [`MAX_SUBSTEPS`](crate::scene::MAX_SUBSTEPS).
+///
+/// # Errors
+/// [`SimError::InvalidConfig`](crate::SimError::InvalidConfig) naming `key`.
+pub fn substeps(key: &str, n: u64) -> Result<()> {
+    if (1..=crate::scene::MAX_SUBSTEPS as u64).contains(&n) {
+        Ok(())
+    } else {
+        Err(crate::error::config(format!(
+            "{key} must be 1 to {}, got {n}",
+            crate::scene::MAX_SUBSTEPS
+        )))
+    }
+}
+
 /// `x ≥ 0` (finite).
 ///
 /// # Errors

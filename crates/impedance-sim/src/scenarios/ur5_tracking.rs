@@ -8,6 +8,7 @@ use super::{ScenarioOptions, Spec};
 use crate::env::PenaltySurface;
 use crate::error::{config, Result};
 use crate::law::LawController;
+use crate::plant::Backend;
 use crate::robot::RobotOptions;
 use crate::runner::{run as run_sim, Observation};
 use crate::scene::{Scene, SceneConfig};
@@ -27,6 +28,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
     summary: "Hogan impedance over inverse dynamics: x/y tracking within 0.30–0.40 m, then f_d = 10 N on a surface normal to x",
     duration: 12.0,
     variants: &[],
+    backends: &[Backend::Core, Backend::Rapier],
     run,
 };
 

@@ -16,6 +16,7 @@ use super::setup::{max, r6};
 use super::{ScenarioOptions, Spec, Variant};
 use crate::error::{config, Result};
 use crate::law::LawController;
+use crate::plant::Backend;
 use crate::runner::{run as run_sim, Observation};
 use crate::scene::Scene;
 use impedance_core::control::params::{self as law_params, Described, Gain};
@@ -38,6 +39,7 @@ pub(crate) const SCENARIO: Spec<Params> = Spec {
         summary: "the reading taken as it is: the link's weight and the sensor offset act as a push",
         sets: &[("compensate", "false")],
     }],
+    backends: &[Backend::Core, Backend::Rapier],
     run,
 };
 

@@ -5,6 +5,7 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod backends;
 mod contact;
 mod dynamics;
 mod foxglove_view;

@@ -5,7 +5,7 @@
 use crate::common::{self, scenario};
 use impedance_core::{gravity, Data};
 use impedance_sim::robot::{JointFriction, RobotOptions};
-use impedance_sim::{Scene, SceneConfig};
+use impedance_sim::{Backend, Scene, SceneConfig};
 
 const Q: [f64; 7] = [0.1, 0.4, 3.0, -2.0, 0.3, 0.9, 1.2];
 const WRIST: JointFriction = JointFriction {
@@ -16,9 +16,9 @@ const WRIST: JointFriction = JointFriction {
 };
 
 /// The Gen3 with joints 1–6 held by a stiction no torque here reaches and joint 7 given
-/// [`WRIST`]; gravity compensated exactly, plus `extra` \[N·m\] on joint 7 for `seconds`.
-/// Returns joint 7's travel \[rad\] and final velocity \[rad/s\].
-fn push_the_wrist(extra: f64, seconds: f64) -> (f64, f64) {
+/// [`WRIST`]; gravity compensated exactly, plus `extra` \[N·m\] on joint 7 for `seconds`, on
+/// `backend`. Returns joint 7's travel \[rad\] and final velocity \[rad/s\].
+fn push_the_wrist(extra: f64, seconds: f64, backend: Backend) -> (f64, f64) {
     let mut friction = vec![JointFriction::coulomb_viscous(1e4, 0.0); 6];
     friction.push(WRIST);
     let mut scene = Scene::new(SceneConfig::default()).unwrap();
@@ -33,6 +33,7 @@ fn push_the_wrist(extra: f64, seconds: f64) -> (f64, f64) {
             },
         )
         .unwrap();
+    scene.set_backend(backend).unwrap();
     let model = scene.robots[0].model.clone();
     let mut data = Data::new(&model);
     let (mut q, mut qd) = (vec![0.0; 7], vec![0.0; 7]);
@@ -51,14 +52,23 @@ fn push_the_wrist(extra: f64, seconds: f64) -> (f64, f64) {
 
 #[test]
 fn a_joint_is_held_below_its_static_friction_and_slides_on_the_stribeck_curve_above_it() {
+    held_then_sliding(Backend::Rapier);
+}
+
+#[test]
+fn on_the_core_backend_too_a_joint_is_held_by_stiction_and_slides_on_the_stribeck_curve() {
+    held_then_sliding(Backend::Core);
+}
+
+fn held_then_sliding(backend: Backend) {
     // Below F_s = 1.5 N·m (but above F_c = 1): stiction holds it.
-    let (travel, v) = push_the_wrist(1.4, 0.5);
+    let (travel, v) = push_the_wrist(1.4, 0.5, backend);
     assert!(
         travel.abs() < 1e-6 && v.abs() < 1e-6,
         "held: {travel} rad, {v} rad/s"
     );
     // Above F_s it breaks free; sliding, the dry level falls to F_c: 1.6 = 1 + 0.2 v → 3 rad/s.
-    let (travel, v) = push_the_wrist(1.6, 3.0);
+    let (travel, v) = push_the_wrist(1.6, 3.0, backend);
     let expected = (1.6 - WRIST.coulomb) / WRIST.viscous;
     assert!(travel > 1.0, "it slid ({travel} rad)");
     assert!(
@@ -67,7 +77,7 @@ fn a_joint_is_held_below_its_static_friction_and_slides_on_the_stribeck_curve_ab
     );
     assert!((WRIST.torque(v) - 1.6).abs() < 0.02);
     // The same the other way.
-    let (_, v) = push_the_wrist(-1.6, 3.0);
+    let (_, v) = push_the_wrist(-1.6, 3.0, backend);
     assert!((v + expected).abs() < 0.01 * expected, "{v}");
 }
 
