@@ -66,12 +66,14 @@ def sweep(
     log_dir: Optional[str] = None,
     topics: Optional[List[str]] = None,
     progress: bool = False,
+    physics: Optional[str] = None,
 ) -> Tuple[List[str], str]:
     """Run every combination of `axes` of scenario `name` on `jobs` threads (0: every core), each
     with `seed` and the fixed `params`; returns the table as `(columns, rows as JSON text)`.
     The GIL is released while it runs; Ctrl-C stops the runs in flight and raises
     `KeyboardInterrupt`. A failing run is a row (`status`, `error`), never an exception.
-    `log_dir` logs each run (`topics`: only those topics and those below them).
+    `log_dir` logs each run (`topics`: only those topics and those below them); `physics`
+    runs every run on that engine (`"core"`, `"rapier"`; `None`: the scenario's default).
     """
 def sweep_points(axes: List[Tuple[str, List[str]]], *, params: List[Tuple[str, str]] = ...) -> List[List[Tuple[str, str]]]:
     """Every run's parameters of the grid `axes` (the first axis slowest), each after the fixed
@@ -88,11 +90,12 @@ def batch(
     log_dir: Optional[str] = None,
     topics: Optional[List[str]] = None,
     first_index: int = 0,
+    physics: Optional[str] = None,
 ) -> List[Tuple[Optional[str], Optional[str], Optional[str]]]:
     """Run `runs` (parameter lists) of scenario `name` on `jobs` threads, each with `seed`;
     returns per run `(metrics JSON, None, None)` or `(None, status, error)`. Logs, with
     `log_dir` (`topics`: only those and those below them), are named from `first_index` on.
-    One chunk of a distributed sweep.
+    One chunk of a distributed sweep; `physics` as `sweep`'s.
     """
 def sweep_table(
     axes: List[Tuple[str, List[str]]], outcomes: List[Tuple[Optional[str], Optional[str], Optional[str]]]
@@ -144,8 +147,9 @@ def scenarios_list() -> List[str]:
     """Names of the papers' scenarios."""
 def describe(name: str) -> Dict[str, Any]:
     """A scenario's description: `name`, `paper`, `summary`, `duration` and `params` (a list of
-    `{key, default, help}`, generated from the scenario's parameter struct), and `variants`
-    (each `name`, `summary`, `params`: its overrides) — `impedance describe NAME --json`.
+    `{key, default, help}`, generated from the scenario's parameter struct), `variants`
+    (each `name`, `summary`, `params`: its overrides) and `backends` (the engines it runs on,
+    its default first: `physics=`) — `impedance describe NAME --json`.
     """
 def run_scenario(
     name: str,
@@ -157,11 +161,14 @@ def run_scenario(
     duration: Optional[float] = None,
     seed: Optional[int] = None,
     topics: Optional[Sequence[str]] = None,
+    physics: Optional[str] = None,
 ) -> str:
     """Run scenario `name` with parameter overrides `params` (values as the CLI's `--set` takes
     them), from its named parameter set `variant` if given; logs the primary run to `out` or
     every run to the folder `out_dir` (with `manifest.json`), only the topics `topics` and those
-    below them if given; returns the metrics as JSON text. The GIL is released while it runs.
+    below them if given; `physics` the engine that integrates the arms (`"core"`, `"rapier"`;
+    `None`: the scenario's default, the metrics' `backend`); returns the metrics as JSON text.
+    The GIL is released while it runs.
     """
 def gain_guidance(name: str, params: List[Tuple[str, str]]) -> Dict[str, Any]:
     """Gain guidance for a scenario's Cartesian impedance (`impedance check-gains`): per axis the
@@ -1183,10 +1190,12 @@ class AdaptiveForceTracking:
 
 @final
 class Sim:
-    """A simulated robot for custom loops: Rapier multibody built from our URDF (or `urdf` text),
-    torque-driven, with penalty surfaces to touch. `dt` [s] is the control period. The
-    actuators deliver at most the URDF effort limits (`actuator_saturation=False`: any finite
-    torque).
+    """A simulated robot for custom loops, built from our URDF (or `urdf` text), torque-driven,
+    with penalty surfaces to touch. `dt` [s] is the control period. The actuators deliver at
+    most the URDF effort limits (`actuator_saturation=False`: any finite torque). `physics`
+    chooses the engine that integrates the arm: `"rapier"` (Rapier's multibody) or `"core"`
+    (the core's own dynamics, several times faster; the same results within the scenarios'
+    tolerances, EXPERIMENTS.md "Backends").
     """
     def __new__(
         cls,
@@ -1202,15 +1211,23 @@ class Sim:
         gravity: Optional[_ArrayLike] = None,
         urdf_damping: bool = False,
         actuator_saturation: bool = True,
+        physics: str = "rapier",
     ) -> Sim:
-        """A simulated robot for custom loops: Rapier multibody built from our URDF (or `urdf` text),
-        torque-driven, with penalty surfaces to touch. `dt` [s] is the control period. The
-        actuators deliver at most the URDF effort limits (`actuator_saturation=False`: any finite
-        torque).
+        """A simulated robot for custom loops, built from our URDF (or `urdf` text), torque-driven,
+        with penalty surfaces to touch. `dt` [s] is the control period. The actuators deliver at
+        most the URDF effort limits (`actuator_saturation=False`: any finite torque). `physics`
+        chooses the engine that integrates the arm: `"rapier"` (Rapier's multibody) or `"core"`
+        (the core's own dynamics, several times faster; the same results within the scenarios'
+        tolerances, EXPERIMENTS.md "Backends").
         """
     @property
     def model(self) -> Model:
         """The robot's model (a new `Model`, in its base frame)."""
+    @property
+    def physics(self) -> str:
+        """The engine that integrates the arm: `"core"` (the core's own dynamics; penalty
+        surfaces only) or `"rapier"`.
+        """
     @property
     def time(self) -> float:
         """Simulated time [s]."""

@@ -174,6 +174,7 @@ def run(
     seed: Optional[int] = None,
     log: bool = True,
     topics: Optional[Sequence[str]] = None,
+    physics: Optional[str] = None,
     **params: Any,
 ) -> Result:
     """Run one of the papers' scenarios (``impedance_control.scenarios()``) with parameter overrides.
@@ -186,7 +187,10 @@ def run(
     primary run's log goes to a temporary file that lives as long as the result. ``topics``
     logs only those topics and the ones below each (``["/ee/pose", "/wrench/contact"]``;
     ``/ee/pose`` includes ``/ee/pose/arm1``; ``docs/logs.md``): the run is the same, its logs
-    smaller. A name that is no topic of the log raises :class:`ParameterError`.
+    smaller. A name that is no topic of the log raises :class:`ParameterError`. ``physics``
+    chooses the engine that integrates the arms, ``"core"`` or ``"rapier"`` (the CLI's
+    ``--backend``; ``None``: the scenario's default, the fastest that runs it); the metrics'
+    ``backend`` says which ran.
     """
     if isinstance(topics, str):
         raise TypeError("topics= is a list of topic names, e.g. ['/ee/pose'], not one string")
@@ -215,6 +219,7 @@ def run(
             duration=duration,
             seed=seed,
             topics=None if topics is None else list(topics),
+            physics=physics,
         )
     except DivergedError as e:
         # The diverged run's log is finalised and kept (also a temporary one): it shows why.

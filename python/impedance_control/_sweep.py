@@ -116,6 +116,7 @@ def sweep(
     log_dir: Optional[Union[str, "os.PathLike[str]"]] = None,
     topics: Optional[Sequence[str]] = None,
     progress: bool = False,
+    physics: Optional[str] = None,
 ) -> SweepTable:
     """Run scenario ``scenario`` at every combination of ``grid`` and return the table.
 
@@ -132,6 +133,9 @@ def sweep(
     the cluster of an earlier ``ray.init(address=...)``, or a local one started here; ``jobs``
     is then the number of chunks in flight (``None``: the cluster's CPUs). Workers need this
     package: ``ray.init(runtime_env={"pip": ["impedance-control"]})`` (or the wheel's path).
+
+    ``physics`` runs every run on that engine, ``"core"`` or ``"rapier"`` (``None``: the
+    scenario's default; ``backend`` is where the runs run, ``physics`` what integrates them).
 
     Ctrl-C stops the sweep (Ray: cancels its tasks) and raises ``KeyboardInterrupt``. A run
     that fails (an invalid value, a divergence) is a row with its ``status`` and ``error``; an
@@ -164,11 +168,12 @@ def sweep(
             log_dir=None if log_dir is None else os.fspath(log_dir),
             topics=None if topics is None else list(topics),
             progress=progress,
+            physics=physics,
         )
     elif backend == "ray":
         if topics is not None and log_dir is None:
             raise ParameterError("`topics` chooses what `log_dir` logs: give `log_dir` too")
-        columns, rows = _ray_sweep(scenario, axes, fixed, jobs, seed, duration, variant, log_dir, None if topics is None else list(topics), progress)
+        columns, rows = _ray_sweep(scenario, axes, fixed, jobs, seed, duration, variant, log_dir, None if topics is None else list(topics), progress, physics)
     else:
         raise ParameterError(f"backend must be 'threads' or 'ray', got {backend!r}")
     return SweepTable(columns, json.loads(rows))
@@ -177,7 +182,7 @@ def sweep(
 Outcome = Tuple[Optional[str], Optional[str], Optional[str]]
 
 
-def _chunk(scenario: str, runs: List[List[Tuple[str, str]]], seed: Optional[int], duration: Optional[float], variant: Optional[str], log_dir: Optional[str], topics: Optional[List[str]], first: int) -> List[Outcome]:
+def _chunk(scenario: str, runs: List[List[Tuple[str, str]]], seed: Optional[int], duration: Optional[float], variant: Optional[str], log_dir: Optional[str], topics: Optional[List[str]], first: int, physics: Optional[str]) -> List[Outcome]:
     """One Ray task: a chunk of runs on this worker's Rust pool (one thread per CPU it holds)."""
     import ray  # type: ignore[import-not-found,unused-ignore]
 
@@ -185,7 +190,7 @@ def _chunk(scenario: str, runs: List[List[Tuple[str, str]]], seed: Optional[int]
 
     held = ray.get_runtime_context().get_assigned_resources()  # type: ignore[no-untyped-call,unused-ignore]
     cpus = max(1, int(held.get("CPU", 1)))
-    return list(ext.batch(scenario, runs, jobs=cpus, seed=seed, duration=duration, variant=variant, log_dir=log_dir, topics=topics, first_index=first))
+    return list(ext.batch(scenario, runs, jobs=cpus, seed=seed, duration=duration, variant=variant, log_dir=log_dir, topics=topics, first_index=first, physics=physics))
 
 
 def _ray_sweep(
@@ -199,6 +204,7 @@ def _ray_sweep(
     log_dir: Optional[Union[str, "os.PathLike[str]"]],
     topics: Optional[List[str]],
     progress: bool,
+    physics: Optional[str],
 ) -> Tuple[List[str], str]:
     try:
         import ray  # type: ignore[import-not-found,unused-ignore]
@@ -209,7 +215,7 @@ def _ray_sweep(
     points = _impedance.sweep_points(axes, params=fixed)
     # One run here first: it checks the scenario and sizes the chunks (≥ ~100 ms of work each).
     t0 = time.perf_counter()
-    first = _impedance.batch(scenario, points[:1], jobs=1, seed=seed, duration=duration, variant=variant, log_dir=None if log_dir is None else os.fspath(log_dir), topics=topics, first_index=0)
+    first = _impedance.batch(scenario, points[:1], jobs=1, seed=seed, duration=duration, variant=variant, log_dir=None if log_dir is None else os.fspath(log_dir), topics=topics, first_index=0, physics=physics)
     per_run = max(time.perf_counter() - t0, 1e-4)
     if not ray.is_initialized():
         ray.init(logging_level=logging.ERROR, log_to_driver=False)
@@ -229,7 +235,7 @@ def _ray_sweep(
         while queue or pending:
             while queue and len(pending) < in_flight:
                 start, runs = queue.pop(0)
-                pending[task.remote(scenario, runs, seed, duration, variant, logs, topics, start)] = start
+                pending[task.remote(scenario, runs, seed, duration, variant, logs, topics, start, physics)] = start
             ready, _ = ray.wait(list(pending), num_returns=1)
             for ref in ready:
                 start = pending.pop(ref)

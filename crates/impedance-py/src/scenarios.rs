@@ -16,8 +16,9 @@ pub fn scenarios_list() -> Vec<String> {
 }
 
 /// A scenario's description: `name`, `paper`, `summary`, `duration` and `params` (a list of
-/// `{key, default, help}`, generated from the scenario's parameter struct), and `variants`
-/// (each `name`, `summary`, `params`: its overrides) — `impedance describe NAME --json`.
+/// `{key, default, help}`, generated from the scenario's parameter struct), `variants`
+/// (each `name`, `summary`, `params`: its overrides) and `backends` (the engines it runs on,
+/// its default first: `physics=`) — `impedance describe NAME --json`.
 #[pyfunction]
 pub fn describe<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
     let s = scenarios::find(name).py()?;
@@ -66,9 +67,11 @@ pub fn cli(py: Python<'_>, argv: Vec<String>) -> PyResult<u8> {
 /// Run scenario `name` with parameter overrides `params` (values as the CLI's `--set` takes
 /// them), from its named parameter set `variant` if given; logs the primary run to `out` or
 /// every run to the folder `out_dir` (with `manifest.json`), only the topics `topics` and those
-/// below them if given; returns the metrics as JSON text. The GIL is released while it runs.
+/// below them if given; `physics` the engine that integrates the arms (`"core"`, `"rapier"`;
+/// `None`: the scenario's default, the metrics' `backend`); returns the metrics as JSON text.
+/// The GIL is released while it runs.
 #[pyfunction]
-#[pyo3(signature = (name, params, *, out=None, out_dir=None, variant=None, duration=None, seed=None, topics=None))]
+#[pyo3(signature = (name, params, *, out=None, out_dir=None, variant=None, duration=None, seed=None, topics=None, physics=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn run_scenario(
     py: Python<'_>,
@@ -80,7 +83,9 @@ pub fn run_scenario(
     duration: Option<f64>,
     #[pyo3(from_py_with = crate::args::optional_count)] seed: Option<u64>,
     topics: Option<Vec<String>>,
+    physics: Option<&str>,
 ) -> PyResult<String> {
+    let backend = physics_of(physics)?;
     let topics = topics
         .map(|t| impedance_sim::log::TopicFilter::new(&t))
         .transpose()
@@ -99,6 +104,7 @@ pub fn run_scenario(
         seed,
         topics,
         poll: Some(watch.poll()),
+        backend,
         ..ScenarioOptions::default()
     };
     let name = name.to_string();
@@ -174,6 +180,20 @@ fn grid_of(axes: Axes) -> PyResult<impedance_sim::scenarios::batch::Grid> {
     Grid::from_axes(parsed).py()
 }
 
+/// `physics`: the engine that integrates the arms (`"core"`, `"rapier"`; `None`: the
+/// scenario's default), as `ParameterError` when it is neither.
+pub(crate) fn physics_of(physics: Option<&str>) -> PyResult<Option<impedance_sim::Backend>> {
+    physics
+        .map(|p| {
+            impedance_sim::Backend::parse(p).map_err(|_| {
+                parameter(format!(
+                    "`physics` must be \"core\" or \"rapier\", got {p:?}"
+                ))
+            })
+        })
+        .transpose()
+}
+
 fn check_duration(duration: Option<f64>) -> PyResult<()> {
     match duration {
         Some(d) if !(d > 0.0 && d.is_finite()) => Err(parameter("`duration` must be positive [s]")),
@@ -243,9 +263,10 @@ fn table_text(
 /// with `seed` and the fixed `params`; returns the table as `(columns, rows as JSON text)`.
 /// The GIL is released while it runs; Ctrl-C stops the runs in flight and raises
 /// `KeyboardInterrupt`. A failing run is a row (`status`, `error`), never an exception.
-/// `log_dir` logs each run (`topics`: only those topics and those below them).
+/// `log_dir` logs each run (`topics`: only those topics and those below them); `physics`
+/// runs every run on that engine (`"core"`, `"rapier"`; `None`: the scenario's default).
 #[pyfunction]
-#[pyo3(signature = (name, axes, *, params=Vec::new(), jobs=0, seed=None, duration=None, variant=None, log_dir=None, topics=None, progress=false))]
+#[pyo3(signature = (name, axes, *, params=Vec::new(), jobs=0, seed=None, duration=None, variant=None, log_dir=None, topics=None, progress=false, physics=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn sweep(
     py: Python<'_>,
@@ -259,6 +280,7 @@ pub fn sweep(
     log_dir: Option<PathBuf>,
     topics: Option<Vec<String>>,
     #[pyo3(from_py_with = crate::args::flag)] progress: bool,
+    physics: Option<&str>,
 ) -> PyResult<(Vec<String>, String)> {
     use impedance_sim::scenarios::batch::BatchOptions;
     check_duration(duration)?;
@@ -272,6 +294,7 @@ pub fn sweep(
         variant,
         duration,
         progress: progress.then(progress_bar),
+        backend: physics_of(physics)?,
         ..BatchOptions::default()
     };
     let results = wait_for_batch(py, name, runs, options)?;
@@ -294,9 +317,9 @@ pub fn sweep_points(
 /// Run `runs` (parameter lists) of scenario `name` on `jobs` threads, each with `seed`;
 /// returns per run `(metrics JSON, None, None)` or `(None, status, error)`. Logs, with
 /// `log_dir` (`topics`: only those and those below them), are named from `first_index` on.
-/// One chunk of a distributed sweep.
+/// One chunk of a distributed sweep; `physics` as `sweep`'s.
 #[pyfunction]
-#[pyo3(signature = (name, runs, *, jobs=0, seed=None, duration=None, variant=None, log_dir=None, topics=None, first_index=0))]
+#[pyo3(signature = (name, runs, *, jobs=0, seed=None, duration=None, variant=None, log_dir=None, topics=None, first_index=0, physics=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn batch(
     py: Python<'_>,
@@ -309,6 +332,7 @@ pub fn batch(
     log_dir: Option<PathBuf>,
     topics: Option<Vec<String>>,
     #[pyo3(from_py_with = crate::args::size)] first_index: usize,
+    physics: Option<&str>,
 ) -> PyResult<Vec<RunOutcome>> {
     use impedance_sim::scenarios::batch::{BatchOptions, BatchRun};
     check_duration(duration)?;
@@ -323,6 +347,7 @@ pub fn batch(
         variant,
         duration,
         first_index,
+        backend: physics_of(physics)?,
         ..BatchOptions::default()
     };
     let results = wait_for_batch(py, name, runs, options)?;

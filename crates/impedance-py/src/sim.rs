@@ -21,10 +21,12 @@ use std::path::PathBuf;
 /// Most steps one `Sim.run` records (each is kept in memory: ≈ 0.2 kB for a 7-DOF arm).
 pub const MAX_RECORDED_STEPS: usize = 10_000_000;
 
-/// A simulated robot for custom loops: Rapier multibody built from our URDF (or `urdf` text),
-/// torque-driven, with penalty surfaces to touch. `dt` [s] is the control period. The
-/// actuators deliver at most the URDF effort limits (`actuator_saturation=False`: any finite
-/// torque).
+/// A simulated robot for custom loops, built from our URDF (or `urdf` text), torque-driven,
+/// with penalty surfaces to touch. `dt` [s] is the control period. The actuators deliver at
+/// most the URDF effort limits (`actuator_saturation=False`: any finite torque). `physics`
+/// chooses the engine that integrates the arm: `"rapier"` (Rapier's multibody) or `"core"`
+/// (the core's own dynamics, several times faster; the same results within the scenarios'
+/// tolerances, EXPERIMENTS.md "Backends").
 #[pyclass(name = "Sim", module = "impedance_control._impedance", unsendable)]
 pub struct PySim {
     /// `None` once given to a `RealtimeLoop`.
@@ -58,7 +60,7 @@ fn given_away() -> PyErr {
 #[pymethods]
 impl PySim {
     #[new]
-    #[pyo3(signature = (robot=None, *, urdf=None, q0=None, base=None, dt=0.001, substeps=1, solver_iterations=4, contact_frequency=300.0, gravity=None, urdf_damping=false, actuator_saturation=true))]
+    #[pyo3(signature = (robot=None, *, urdf=None, q0=None, base=None, dt=0.001, substeps=1, solver_iterations=4, contact_frequency=300.0, gravity=None, urdf_damping=false, actuator_saturation=true, physics="rapier"))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         robot: Option<&str>,
@@ -72,7 +74,9 @@ impl PySim {
         gravity: Option<&Bound<'_, PyAny>>,
         urdf_damping: bool,
         actuator_saturation: bool,
+        physics: &str,
     ) -> PyResult<Self> {
+        let backend = crate::scenarios::physics_of(Some(physics))?.unwrap_or_default();
         let xml = match (robot, urdf) {
             (Some(name), None) => impedance_sim::robots::urdf(name).py()?.to_string(),
             (None, Some(x)) => x.to_string(),
@@ -121,6 +125,7 @@ impl PySim {
                 impedance_sim::SimError::Core(c) if user_urdf => crate::errors::urdf(c),
                 other => crate::errors::sim(other),
             })?;
+        scene.set_backend(backend).py()?;
         Ok(PySim { scene: Some(scene) })
     }
 
@@ -128,6 +133,13 @@ impl PySim {
     #[getter]
     fn model(&self) -> PyResult<PyModel> {
         Ok(PyModel::wrap(self.scene()?.robots[0].model.clone()))
+    }
+
+    /// The engine that integrates the arm: `"core"` (the core's own dynamics; penalty
+    /// surfaces only) or `"rapier"`.
+    #[getter]
+    fn physics(&self) -> PyResult<&'static str> {
+        Ok(self.scene()?.backend().name())
     }
 
     /// Simulated time [s].

@@ -168,11 +168,16 @@ fn describe(io: &mut Io<'_>, s: &dyn Scenario) -> Result<(), Failure> {
         .min(24);
     writeln!(
         io.out,
-        "{} — {}\n{}\ndefault duration: {} s\nparameters (--set key=value):",
+        "{} — {}\n{}\ndefault duration: {} s\nbackends (--backend, the default first): {}\nparameters (--set key=value):",
         s.name(),
         s.paper(),
         s.summary(),
-        s.duration()
+        s.duration(),
+        s.backends()
+            .iter()
+            .map(|b| b.name())
+            .collect::<Vec<_>>()
+            .join(", ")
     )
     .map_err(write_failed)?;
     for p in params {
