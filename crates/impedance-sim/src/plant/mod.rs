@@ -10,7 +10,7 @@
 //! 2. the velocity is updated semi-implicitly, implicit in the joints' viscous damping:
 //!    `(M + h D) q̇⁺ = M q̇ + h (τ + τ_ext − C(q, q̇) q̇ − g(q))` (CRBA and RNEA of the core,
 //!    armature in `M`), then dry friction and position limits as bounded impulses
-//!    ([`solve`]);
+//!    (`solve.rs`);
 //! 3. the position follows with the new velocity, `q⁺ = q + h q̇⁺` (symplectic Euler);
 //! 4. the links' Rapier bodies and colliders are moved to the new forward kinematics and
 //!    given the new velocities, so penalty queries, sensors and logs read them as before.

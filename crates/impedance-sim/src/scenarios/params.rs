@@ -193,7 +193,7 @@ pub fn positive(key: &str, x: f64) -> Result<()> {
 /// A count of physics substeps per control period: 1 to [`MAX_SUBSTEPS`](crate::scene::MAX_SUBSTEPS).
 ///
 /// # Errors
-/// [`SimError::InvalidConfig`](crate::SimError::InvalidConfig) naming `key`.
+/// [`SimError::InvalidConfig`] naming `key`.
 pub fn substeps(key: &str, n: u64) -> Result<()> {
     if (1..=crate::scene::MAX_SUBSTEPS as u64).contains(&n) {
         Ok(())
