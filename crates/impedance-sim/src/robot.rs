@@ -354,7 +354,8 @@ impl SimRobot {
         self.set_rapier_state(world, q, qd, None)
     }
 
-    /// Set the state of Rapier's multibody: the joints' and the mount's (`None`: zero).
+    /// Set the state of Rapier's multibody: the joints' and the mount's (`None`: the mount
+    /// stays where it is, at rest).
     pub(crate) fn set_rapier_state(
         &self,
         world: &mut PhysicsWorld,
