@@ -1193,9 +1193,10 @@ class Sim:
     """A simulated robot for custom loops, built from our URDF (or `urdf` text), torque-driven,
     with penalty surfaces to touch. `dt` [s] is the control period. The actuators deliver at
     most the URDF effort limits (`actuator_saturation=False`: any finite torque). `physics`
-    chooses the engine that integrates the arm: `"rapier"` (Rapier's multibody) or `"core"`
-    (the core's own dynamics, several times faster; the same results within the scenarios'
-    tolerances, EXPERIMENTS.md "Backends").
+    chooses the engine that integrates the arm: `"core"` (the default: the core's own dynamics,
+    several times faster, and all a `Sim`'s penalty surfaces and pushes need) or `"rapier"`
+    (Rapier's multibody; the same results within the scenarios' tolerances, EXPERIMENTS.md
+    "Backends").
     """
     def __new__(
         cls,
@@ -1211,14 +1212,15 @@ class Sim:
         gravity: Optional[_ArrayLike] = None,
         urdf_damping: bool = False,
         actuator_saturation: bool = True,
-        physics: str = "rapier",
+        physics: str = "core",
     ) -> Sim:
         """A simulated robot for custom loops, built from our URDF (or `urdf` text), torque-driven,
         with penalty surfaces to touch. `dt` [s] is the control period. The actuators deliver at
         most the URDF effort limits (`actuator_saturation=False`: any finite torque). `physics`
-        chooses the engine that integrates the arm: `"rapier"` (Rapier's multibody) or `"core"`
-        (the core's own dynamics, several times faster; the same results within the scenarios'
-        tolerances, EXPERIMENTS.md "Backends").
+        chooses the engine that integrates the arm: `"core"` (the default: the core's own dynamics,
+        several times faster, and all a `Sim`'s penalty surfaces and pushes need) or `"rapier"`
+        (Rapier's multibody; the same results within the scenarios' tolerances, EXPERIMENTS.md
+        "Backends").
         """
     @property
     def model(self) -> Model:

@@ -42,8 +42,10 @@ def test_the_same_script_drives_the_simulator_and_the_franka(franka_address: str
     panda = imp.Model.builtin("franka_panda")
     q0 = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
     sim = imp.Sim("franka_panda", q0=q0)
+    # Paced like the robot: the script steers the target at 20 Hz of wall time, which an unpaced
+    # simulation would outrun (3 s of it take ≈ 15 ms on the core backend).
     simulated = the_script(imp.RealtimeLoop(
-        sim=sim, controller=imp.CartesianImpedance(panda, k_t=500.0, k_o=50.0, joint_damping=3.0), paced=False))
+        sim=sim, controller=imp.CartesianImpedance(panda, k_t=500.0, k_o=50.0, joint_damping=3.0), paced=True))
     robot = imp.Franka(franka_address)
     assert robot.dt == pytest.approx(1e-3)
     # The robot compensates gravity: its model has none, so the law adds none.

@@ -24,9 +24,10 @@ pub const MAX_RECORDED_STEPS: usize = 10_000_000;
 /// A simulated robot for custom loops, built from our URDF (or `urdf` text), torque-driven,
 /// with penalty surfaces to touch. `dt` [s] is the control period. The actuators deliver at
 /// most the URDF effort limits (`actuator_saturation=False`: any finite torque). `physics`
-/// chooses the engine that integrates the arm: `"rapier"` (Rapier's multibody) or `"core"`
-/// (the core's own dynamics, several times faster; the same results within the scenarios'
-/// tolerances, EXPERIMENTS.md "Backends").
+/// chooses the engine that integrates the arm: `"core"` (the default: the core's own dynamics,
+/// several times faster, and all a `Sim`'s penalty surfaces and pushes need) or `"rapier"`
+/// (Rapier's multibody; the same results within the scenarios' tolerances, EXPERIMENTS.md
+/// "Backends").
 #[pyclass(name = "Sim", module = "impedance_control._impedance", unsendable)]
 pub struct PySim {
     /// `None` once given to a `RealtimeLoop`.
@@ -60,7 +61,7 @@ fn given_away() -> PyErr {
 #[pymethods]
 impl PySim {
     #[new]
-    #[pyo3(signature = (robot=None, *, urdf=None, q0=None, base=None, dt=0.001, substeps=1, solver_iterations=4, contact_frequency=300.0, gravity=None, urdf_damping=false, actuator_saturation=true, physics="rapier"))]
+    #[pyo3(signature = (robot=None, *, urdf=None, q0=None, base=None, dt=0.001, substeps=1, solver_iterations=4, contact_frequency=300.0, gravity=None, urdf_damping=false, actuator_saturation=true, physics="core"))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         robot: Option<&str>,
