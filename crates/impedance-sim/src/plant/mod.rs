@@ -198,18 +198,16 @@ impl CorePlant {
             .collect();
         let mut friction = vec![JointFriction::NONE; offset];
         friction.extend_from_slice(robot.friction());
-        let limit = |l: &JointLimits, kind: JointKind, lo: bool| {
-            let x = if lo { l.lower } else { l.upper };
-            if kind == JointKind::Continuous || !x.is_finite() {
-                if lo {
-                    f64::NEG_INFINITY
-                } else {
-                    f64::INFINITY
+        // Each joint's position bounds: none for the mount or a continuous joint.
+        let (lower, upper): (Vec<f64>, Vec<f64>) = (0..n)
+            .map(|k| match k.checked_sub(offset).map(|a| &arm[a]) {
+                Some(j) if j.kind() != JointKind::Continuous => {
+                    let l: &JointLimits = j.limits();
+                    (l.lower, l.upper)
                 }
-            } else {
-                x
-            }
-        };
+                _ => (f64::NEG_INFINITY, f64::INFINITY),
+            })
+            .unzip();
         let mut plant = CorePlant {
             data: Data::new(&model),
             offset,
@@ -224,24 +222,8 @@ impl CorePlant {
             colliders,
             viscous: friction.iter().map(|f| f.viscous).collect(),
             friction,
-            lower: (0..n)
-                .map(|k| {
-                    if k < offset {
-                        f64::NEG_INFINITY
-                    } else {
-                        limit(arm[k - offset].limits(), arm[k - offset].kind(), true)
-                    }
-                })
-                .collect(),
-            upper: (0..n)
-                .map(|k| {
-                    if k < offset {
-                        f64::INFINITY
-                    } else {
-                        limit(arm[k - offset].limits(), arm[k - offset].kind(), false)
-                    }
-                })
-                .collect(),
+            lower,
+            upper,
             poses: vec![Isometry3::identity(); n],
             world_axes: vec![Vector3::zeros(); n],
             world_coms: vec![Vector3::zeros(); n],
