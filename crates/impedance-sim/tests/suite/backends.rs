@@ -70,11 +70,22 @@ fn tolerance(path: &str) -> (f64, f64) {
     }
 }
 
+/// `f` on Rapier and on the core, side by side on two threads (the machine's cores the other
+/// tests leave idle): `(rapier, core)`.
+fn on_both<T: Send>(f: impl Fn(Backend) -> T + Sync) -> (T, T) {
+    std::thread::scope(|s| {
+        let rapier = s.spawn(|| f(Backend::Rapier));
+        let core = f(Backend::Core);
+        (rapier.join().expect("the Rapier run panicked"), core)
+    })
+}
+
 /// Run `name` on both backends and compare every metric.
 fn agree(name: &str, set: &[(&str, &str)]) {
     let (mut rapier, mut core) = (Vec::new(), Vec::new());
-    leaves(&metrics(name, set, Backend::Rapier), "", &mut rapier);
-    leaves(&metrics(name, set, Backend::Core), "", &mut core);
+    let (m_rapier, m_core) = on_both(|backend| metrics(name, set, backend));
+    leaves(&m_rapier, "", &mut rapier);
+    leaves(&m_core, "", &mut core);
     assert_eq!(rapier.len(), core.len(), "{name}: the same metrics");
     let mut bad = Vec::new();
     for ((path, r), (path_c, c)) in rapier.iter().zip(&core) {
@@ -113,7 +124,10 @@ agreement! {
     // `beyhan_walls_impact_converges_on_both_backends`); at 4 substeps both are converged
     // to 0.3 %, and every metric is compared there.
     beyhan_wall_agrees_on_both_backends: "beyhan-wall", "substeps" = "4";
-    compliant_base_agrees_on_both_backends: "compliant-base";
+    // Its three bases as three tests (each a full 6 s run on both backends), side by side.
+    compliant_base_linear_agrees_on_both_backends: "compliant-base", "bases" = "linear";
+    compliant_base_hardening_agrees_on_both_backends: "compliant-base", "bases" = "hardening";
+    compliant_base_gap_agrees_on_both_backends: "compliant-base", "bases" = "gap";
     frf_mass_agrees_on_both_backends: "frf-mass";
     figure_eight_agrees_on_both_backends: "figure-eight";
     hybrid_press_agrees_on_both_backends: "hybrid-press";
@@ -131,19 +145,13 @@ fn impact_peak(substeps: &str, backend: Backend) -> f64 {
 #[test]
 fn beyhan_walls_impact_converges_on_both_backends() {
     // The converged peak: both backends at 16 substeps agree to 0.1 %.
-    let (r16, c16) = (
-        impact_peak("16", Backend::Rapier),
-        impact_peak("16", Backend::Core),
-    );
+    let (r16, c16) = on_both(|backend| impact_peak("16", backend));
     assert!(
         (r16 - c16).abs() < 1e-3 * c16,
         "converged: rapier {r16}, core {c16}"
     );
     // At the default one substep the core is the closer of the two.
-    let (r1, c1) = (
-        impact_peak("1", Backend::Rapier),
-        impact_peak("1", Backend::Core),
-    );
+    let (r1, c1) = on_both(|backend| impact_peak("1", backend));
     let truth = 0.5 * (r16 + c16);
     assert!(
         (c1 - truth).abs() < 0.005 * truth && (c1 - truth).abs() < (r1 - truth).abs(),
